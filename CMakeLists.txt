@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(hilemu VERSION 0.1.0 DESCRIPTION "Hardware-in-the-loop CAN bus vehicle emulator" LANGUAGES CXX)
+
+# Layers, in dependency order (each may use only those listed before it):
+#   dbc        CAN frames and DBC databases; knows nothing of vehicles
+#   can_io     SocketCAN transport and candump logs; knows nothing of vehicles
+#   realtime   fixed-step loop and clocks; knows nothing of CAN or vehicles
+#   emulator   vehicle models; knows nothing of CAN or wall-clock time
+#   tools      the `hilemu` application, the only place that wires the layers together
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HILEMU_WERROR "Treat compiler warnings as errors" OFF)
+option(HILEMU_BUILD_TESTS "Build the test suite" ON)
+option(HILEMU_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HILEMU_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+set(HILEMU_SANITIZERS "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
+
+include(cmake/hilemu_compile_options.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(dbc)
+add_subdirectory(can_io)
+add_subdirectory(realtime)
+add_subdirectory(emulator)
+add_subdirectory(tools)
+
+if(HILEMU_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

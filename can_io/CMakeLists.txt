@@ -1,0 +1,1 @@
+# The can_io layer.

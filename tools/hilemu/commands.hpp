@@ -1,0 +1,19 @@
+#pragma once
+// The subcommands of the `hilemu` program, one file each (cantools style: `hilemu dbc decode ...`).
+// Each adds itself to the parent CLI11 app and returns nothing; its callback sets the exit status
+// through `CommandResult`.
+
+#include <CLI/CLI.hpp>
+
+namespace hilemu::app {
+
+// Exit status of the subcommand that ran; 0 unless a callback set it.
+int& command_exit_status();
+
+void add_dbc_command(CLI::App& app);        // hilemu dbc info|decode|encode
+void add_scenario_command(CLI::App& app);   // hilemu scenario NAME --vehicle PRESET --out run.csv
+void add_linearize_command(CLI::App& app);  // hilemu linearize --vehicle PRESET --speed V
+void add_run_command(CLI::App& app);        // hilemu run --iface vcan0
+void add_replay_command(CLI::App& app);     // hilemu replay DIR --check
+
+}  // namespace hilemu::app

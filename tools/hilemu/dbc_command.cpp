@@ -1,0 +1,17 @@
+// hilemu dbc: placeholder until the work that owns this subcommand lands.
+
+#include <iostream>
+
+#include "tools/hilemu/commands.hpp"
+
+namespace hilemu::app {
+
+void add_dbc_command(CLI::App& app) {
+  auto* command = app.add_subcommand("dbc", "(not available yet in this build)");
+  command->callback([] {
+    std::cerr << "hilemu dbc: not available yet in this build\n";
+    command_exit_status() = 2;
+  });
+}
+
+}  // namespace hilemu::app

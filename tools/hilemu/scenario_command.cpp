@@ -1,0 +1,17 @@
+// hilemu scenario: placeholder until the work that owns this subcommand lands.
+
+#include <iostream>
+
+#include "tools/hilemu/commands.hpp"
+
+namespace hilemu::app {
+
+void add_scenario_command(CLI::App& app) {
+  auto* command = app.add_subcommand("scenario", "(not available yet in this build)");
+  command->callback([] {
+    std::cerr << "hilemu scenario: not available yet in this build\n";
+    command_exit_status() = 2;
+  });
+}
+
+}  // namespace hilemu::app
