@@ -1,1 +1,24 @@
-# The emulator layer.
+# The emulator layer: vehicle models, tires, powertrain, presets. Knows nothing of CAN or wall-clock
+# time; depends on Eigen, toml++ (preset files) and the standard library only.
+add_library(hilemu_emulator
+  vehicle.cpp
+  vehicle_outputs.cpp
+  parameter_loader.cpp
+  two_track_model.cpp
+  bicycle_model.cpp
+  brake_system.cpp
+  powertrain.cpp
+  steering_system.cpp
+  linearization.cpp
+  tires/tire_model.cpp)
+add_library(hilemu::emulator ALIAS hilemu_emulator)
+target_link_libraries(hilemu_emulator
+  PUBLIC hilemu::compile_options Eigen3::Eigen
+  PRIVATE tomlplusplus::tomlplusplus)
+# Eigen's SIMD paths may reorder reductions differently on other CPUs; the model is scalar code with
+# fixed-size vectors, so vectorisation buys little (measured in docs/model.md) and is switched off for
+# bit-identical results everywhere.
+target_compile_definitions(hilemu_emulator PUBLIC EIGEN_DONT_VECTORIZE
+  PRIVATE HILEMU_SOURCE_PRESETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/presets")
+
+install(DIRECTORY presets/ DESTINATION share/hilemu/presets FILES_MATCHING PATTERN "*.toml")

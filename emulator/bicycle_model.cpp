@@ -1,0 +1,261 @@
+#include "emulator/bicycle_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "emulator/tires/tire_model.hpp"
+#include "emulator/vehicle_input_sanitizer.hpp"
+
+namespace hilemu::emulator {
+
+namespace {
+inline void rotate(double sin0, double cos0, double delta, double& sine, double& cosine) {
+  const double d2 = delta * delta;
+  const double cos_delta = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0));
+  const double sin_delta = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)));
+  sine = sin0 * cos_delta + cos0 * sin_delta;
+  cosine = cos0 * cos_delta - sin0 * sin_delta;
+}
+}  // namespace
+
+BicycleConstants bicycle_constants(const VehicleParameters& parameters) {
+  BicycleConstants c;
+  c.mass = parameters.total_mass();
+  c.yaw_inertia = parameters.chassis.yaw_inertia;
+  c.front = parameters.chassis.cg_to_front_axle;
+  c.rear = parameters.chassis.cg_to_rear_axle;
+  const auto tire = make_tire_model(parameters.tires);
+  const double wheelbase = c.front + c.rear;
+  const double load_front = c.mass * standard_gravity * c.rear / wheelbase / 2.0;
+  const double load_rear = c.mass * standard_gravity * c.front / wheelbase / 2.0;
+  c.cornering_front = tire->cornering_stiffness(Axle::front, load_front);
+  c.cornering_rear = tire->cornering_stiffness(Axle::rear, load_rear);
+  return c;
+}
+
+BicycleModel::BicycleModel(const VehicleParameters& parameters, double step_size)
+    : parameters_(parameters),
+      constants_(bicycle_constants(parameters)),
+      step_size_(step_size),
+      substeps_(std::max(1, static_cast<int>(std::ceil(step_size / parameters.integration.max_internal_step - 1e-9)))),
+      substep_(step_size / substeps_),
+      brakes_(parameters.brakes, step_size),
+      powertrain_(parameters.powertrain),
+      steering_(parameters.steering) {
+  reset(0.0);
+}
+
+void BicycleModel::reset(double initial_speed) {
+  state_.setZero();
+  state_[longitudinal_velocity] = std::isfinite(initial_speed) ? initial_speed : 0.0;
+  steps_ = 0;
+  brakes_.reset();
+  powertrain_.reset(state_[longitudinal_velocity] / parameters_.wheels.radius);
+  inputs_ = VehicleInputs{};
+  drive_ = DriveCommand{};
+  drive_.share = powertrain_.share();
+  steering_command_ = SteeringCommand{};
+  specific_force_x_ = specific_force_y_ = 0.0;
+  outputs_valid_ = false;
+}
+
+void BicycleModel::prepare_context(Context& context) const {
+  context.heading0 = state_[heading];
+  context.sin_heading0 = std::sin(context.heading0);
+  context.cos_heading0 = std::cos(context.heading0);
+  double front = 0.0, total = 0.0;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    const double park = drive_.park_lock && drive_.share[i] > 0.0 ? parameters_.brakes.park_holding_torque : 0.0;
+    const double capacity = brakes_.capacity(i) + park;
+    total += capacity;
+    if (wheel::is_front(i)) front += capacity;
+  }
+  context.brake_force_capacity = total / parameters_.wheels.radius;
+  context.front_brake_fraction = total > 0.0 ? front / total : 0.5;
+  context.sin_grade = std::sin(inputs_.road.grade);
+  context.cos_grade = std::cos(inputs_.road.grade);
+}
+
+template <bool with_detail>
+void BicycleModel::derivative(const State& x, const Context& context, State& rate, Detail* detail) const {
+  const BicycleConstants& c = constants_;
+  const double radius = parameters_.wheels.radius;
+  const double vx = x[longitudinal_velocity];
+  const double vy = x[lateral_velocity];
+  const double r = x[yaw_rate];
+  const double delta = steering_.road_wheel_angle(x[column_angle]);
+  const double speed = std::max(std::abs(vx), parameters_.bicycle.min_speed);
+  // seed 003: alpha_f = delta - (vy + a r)/vx, alpha_r = -(vy - b r)/vx, written with |vx| so that the
+  // force opposes the lateral sliding also when reversing.
+  const double alpha_front = (vx * delta - (vy + c.front * r)) / speed;
+  const double alpha_rear = -(vy - c.rear * r) / speed;
+  const double lateral_front = 2.0 * c.cornering_front * alpha_front;  // seed 003: 2*cfc*alpha_f
+  const double lateral_rear = 2.0 * c.cornering_rear * alpha_rear;
+
+  // Longitudinal: driveline torque at the wheels, sticking brake at vehicle level, resistances.
+  const double hold_stiffness = 4.0 * parameters_.brakes.hold_stiffness / (radius * radius);
+  const double hold_damping = 4.0 * parameters_.brakes.hold_damping / (radius * radius);
+  const double brake = brake_torque(x[brake_deflection], vx, context.brake_force_capacity, hold_stiffness, hold_damping);
+  rate[brake_deflection] = brake_deflection_rate(x[brake_deflection], vx, context.brake_force_capacity, hold_stiffness);
+  const double drive_front = drive_.wheel_torque * (drive_.share[wheel::front_left] + drive_.share[wheel::front_right]) / radius;
+  const double drive_rear = drive_.wheel_torque * (drive_.share[wheel::rear_left] + drive_.share[wheel::rear_right]) / radius;
+  const double longitudinal_front = drive_front + context.front_brake_fraction * brake;
+  const double longitudinal_rear = drive_rear + (1.0 - context.front_brake_fraction) * brake;
+  const double weight = c.mass * standard_gravity;
+  const double rolling = -parameters_.wheels.rolling_resistance_coefficient * weight * context.cos_grade * vx /
+                         (std::abs(vx) + 0.5 * radius);
+  const double drag = 0.5 * parameters_.aero.air_density * parameters_.aero.drag_coefficient *
+                      parameters_.aero.frontal_area * vx * std::abs(vx);
+
+  // seed 003 (small-angle form of its s-function)
+  const double sum_x = longitudinal_front + longitudinal_rear - lateral_front * delta - drag + rolling;
+  const double sum_y = lateral_front + lateral_rear + longitudinal_front * delta;
+  const double specific_x = sum_x / c.mass;
+  const double specific_y = sum_y / c.mass;
+  rate[longitudinal_velocity] = vy * r + specific_x - standard_gravity * context.sin_grade;
+  rate[lateral_velocity] = -vx * r + specific_y;
+  rate[yaw_rate] = (c.front * (lateral_front + longitudinal_front * delta) - c.rear * lateral_rear) / c.yaw_inertia;
+  double sin_heading = 0.0, cos_heading = 1.0;
+  rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
+  rate[position_x] = vx * cos_heading - vy * sin_heading;
+  rate[position_y] = vx * sin_heading + vy * cos_heading;
+  rate[heading] = r;
+
+  const double kingpin = (parameters_.tires.pneumatic_trail + parameters_.tires.mechanical_trail) * lateral_front;
+  const SteeringState steering_state{x[steering_wheel_angle], x[steering_wheel_rate], x[column_angle], x[column_rate]};
+  SteeringState steering_rate;
+  const SteeringTorques torques = steering_.derivative(steering_state, steering_command_, kingpin, steering_rate);
+  rate[steering_wheel_angle] = steering_rate.wheel_angle;
+  rate[steering_wheel_rate] = steering_rate.wheel_rate;
+  rate[column_angle] = steering_rate.column_angle;
+  rate[column_rate] = steering_rate.column_rate;
+
+  if constexpr (with_detail) {
+    detail->front_lateral = lateral_front;
+    detail->rear_lateral = lateral_rear;
+    detail->front_longitudinal = longitudinal_front;
+    detail->rear_longitudinal = longitudinal_rear;
+    detail->brake_force = brake;
+    detail->kingpin = kingpin;
+    detail->torsion_bar = torques.torsion_bar;
+    detail->assist = torques.assist;
+    detail->longitudinal_acceleration = rate[longitudinal_velocity] - vy * r;
+    detail->lateral_acceleration = rate[lateral_velocity] + vx * r;
+    detail->specific_x = specific_x;
+    detail->specific_y = specific_y;
+  } else {
+    (void)detail;
+  }
+}
+
+void BicycleModel::step(const VehicleInputs& raw_inputs) {
+  inputs_ = sanitize_inputs(raw_inputs);
+  brakes_.update(inputs_);
+  const double wheel = state_[longitudinal_velocity] / parameters_.wheels.radius;
+  drive_ = powertrain_.update({wheel, wheel, wheel, wheel}, inputs_.accelerator_pedal, inputs_.direction, step_size_);
+  const SteeringState steering_state{state_[steering_wheel_angle], state_[steering_wheel_rate], state_[column_angle],
+                                     state_[column_rate]};
+  steering_command_ = steering_.command(inputs_, steering_state, step_size_, state_[longitudinal_velocity]);
+  if (steering_command_.mode == SteeringInputMode::wheel_angle) state_[steering_wheel_rate] = steering_command_.wheel_rate;
+
+  State k1, k2, k3, k4, stage;
+  const double h = substep_;
+  Context context;
+  for (int sub = 0; sub < substeps_; ++sub) {
+    prepare_context(context);
+    derivative<false>(state_, context, k1, nullptr);
+    stage = state_ + (0.5 * h) * k1;
+    derivative<false>(stage, context, k2, nullptr);
+    stage = state_ + (0.5 * h) * k2;
+    derivative<false>(stage, context, k3, nullptr);
+    stage = state_ + h * k3;
+    derivative<false>(stage, context, k4, nullptr);
+    state_ += (h / 6.0) * (((k1 + 2.0 * k2) + 2.0 * k3) + k4);
+    const double hold_stiffness = 4.0 * parameters_.brakes.hold_stiffness / (parameters_.wheels.radius * parameters_.wheels.radius);
+    const double limit = context.brake_force_capacity / hold_stiffness;
+    state_[brake_deflection] = std::clamp(state_[brake_deflection], -limit, limit);
+    const double mean_x = (((k1[longitudinal_velocity] + 2.0 * k2[longitudinal_velocity]) + 2.0 * k3[longitudinal_velocity]) +
+                           k4[longitudinal_velocity]) / 6.0;
+    const double mean_y = (((k1[lateral_velocity] + 2.0 * k2[lateral_velocity]) + 2.0 * k3[lateral_velocity]) +
+                           k4[lateral_velocity]) / 6.0;
+    specific_force_x_ = mean_x - state_[yaw_rate] * state_[lateral_velocity] + standard_gravity * context.sin_grade;
+    specific_force_y_ = mean_y + state_[yaw_rate] * state_[longitudinal_velocity];
+  }
+  if (steering_command_.mode == SteeringInputMode::wheel_angle) {
+    state_[steering_wheel_angle] =
+        std::isfinite(inputs_.steering_wheel_angle) ? inputs_.steering_wheel_angle : state_[steering_wheel_angle];
+  }
+  ++steps_;
+  outputs_valid_ = false;
+}
+
+const VehicleOutputs& BicycleModel::outputs() const {
+  if (!outputs_valid_) fill_outputs();
+  return outputs_;
+}
+
+void BicycleModel::fill_outputs() const {
+  Context context;
+  prepare_context(context);
+  State rate;
+  Detail detail;
+  derivative<true>(state_, context, rate, &detail);
+  const BicycleConstants& c = constants_;
+  const double radius = parameters_.wheels.radius;
+  const double wheelbase = c.front + c.rear;
+  const double h = parameters_.chassis.cg_height;
+  VehicleOutputs& o = outputs_;
+  o = VehicleOutputs{};
+  o.time = time();
+  const double vx = state_[longitudinal_velocity];
+  const double r = state_[yaw_rate];
+  const double delta = steering_.road_wheel_angle(state_[column_angle]);
+  const PerWheel<double> y{0.5 * parameters_.chassis.track_front, -0.5 * parameters_.chassis.track_front,
+                           0.5 * parameters_.chassis.track_rear, -0.5 * parameters_.chassis.track_rear};
+  // Quasi-static loads from the last step's specific forces (reporting only: the bicycle has no loads).
+  const double weight = c.mass * standard_gravity * std::cos(inputs_.road.grade);
+  const double transfer = c.mass * specific_force_x_ * h / wheelbase;
+  const double axle_front = weight * c.rear / wheelbase - transfer;
+  const double axle_rear = weight * c.front / wheelbase + transfer;
+  const double lateral_front = c.mass * specific_force_y_ * h * (c.rear / wheelbase) / parameters_.chassis.track_front;
+  const double lateral_rear = c.mass * specific_force_y_ * h * (c.front / wheelbase) / parameters_.chassis.track_rear;
+  const PerWheel<double> load{0.5 * axle_front - lateral_front, 0.5 * axle_front + lateral_front,
+                              0.5 * axle_rear - lateral_rear, 0.5 * axle_rear + lateral_rear};
+  const double speed = std::max(std::abs(vx), parameters_.bicycle.min_speed);
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    const bool front = wheel::is_front(i);
+    o.wheel_circumferential_speed[i] = vx - r * y[i];
+    o.wheel_angular_speed[i] = o.wheel_circumferential_speed[i] / radius;
+    o.road_wheel_angle[i] = front ? delta : 0.0;
+    o.tire_longitudinal_force[i] = 0.5 * (front ? detail.front_longitudinal : detail.rear_longitudinal);
+    o.tire_lateral_force[i] = 0.5 * (front ? detail.front_lateral : detail.rear_lateral);
+    o.tire_vertical_force[i] = std::max(0.0, load[i]);
+    o.slip_angle[i] = front ? (vx * delta - (state_[lateral_velocity] + c.front * r)) / speed
+                            : -(state_[lateral_velocity] - c.rear * r) / speed;
+    o.slip_ratio[i] = 0.0;
+    o.brake_pressure[i] = brakes_.pressure()[i];
+    o.brake_torque[i] = brakes_.capacity(i) > 0.0 ? std::abs(detail.brake_force) * radius *
+                                                        (brakes_.capacity(i) / std::max(1e-9, context.brake_force_capacity * radius))
+                                                  : 0.0;
+    o.drive_torque[i] = drive_.share[i] * drive_.wheel_torque;
+  }
+  o.vehicle_speed = vx;
+  o.lateral_velocity = state_[lateral_velocity];
+  o.yaw_rate = r;
+  o.longitudinal_acceleration = detail.longitudinal_acceleration;
+  o.lateral_acceleration = detail.lateral_acceleration;
+  o.sideslip_angle = std::atan2(state_[lateral_velocity], std::abs(vx));
+  o.position_x = state_[position_x];
+  o.position_y = state_[position_y];
+  o.heading = state_[heading];
+  o.steering_wheel_angle = state_[steering_wheel_angle];
+  o.steering_wheel_rate = state_[steering_wheel_rate];
+  o.column_torque = detail.torsion_bar;
+  o.self_aligning_torque = detail.kingpin;
+  o.assist_torque = detail.assist;
+  o.gear = drive_.gear;
+  o.engine_speed = drive_.engine_speed;
+  outputs_valid_ = true;
+}
+
+}  // namespace hilemu::emulator

@@ -1,0 +1,540 @@
+#include "emulator/parameter_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+namespace hilemu::emulator {
+namespace {
+
+constexpr double rpm = 2.0 * std::numbers::pi / 60.0;  // rad/s per rpm
+constexpr double bar = 1.0e5;                           // Pa per bar
+
+enum class Constraint { positive, non_negative, fraction, at_least_one, any };
+
+using Applies = bool (*)(const VehicleParameters&);
+
+bool always(const VehicleParameters&) { return true; }
+bool electric(const VehicleParameters& p) { return p.powertrain.kind == PowertrainKind::electric; }
+bool combustion(const VehicleParameters& p) { return p.powertrain.kind == PowertrainKind::combustion; }
+bool all_wheel_drive(const VehicleParameters& p) { return p.powertrain.layout == DriveLayout::all_wheel_drive; }
+// The Magic Formula derives its stiffness from B*C*D*Fz; the other tire models need explicit ones.
+bool explicit_tire_stiffness(const VehicleParameters& p) { return p.tires.model != TireModelKind::magic_formula; }
+
+struct NumberField {
+  std::string_view table;
+  std::string_view key;
+  double& (*target)(VehicleParameters&);
+  Constraint constraint;
+  double scale = 1.0;  // file unit -> SI
+  Applies applies = always;
+};
+
+struct ArrayField {
+  std::string_view table;
+  std::string_view key;
+  std::vector<double>& (*target)(VehicleParameters&);
+  Constraint constraint;
+  double scale = 1.0;
+  Applies applies = always;
+};
+
+// clang-format off
+#define HILEMU_FIELD(table, key, member, constraint, ...) \
+  NumberField{table, key, [](VehicleParameters& p) -> double& { return p.member; }, Constraint::constraint, __VA_ARGS__}
+const std::vector<NumberField>& number_fields() {
+  static const std::vector<NumberField> fields{
+      HILEMU_FIELD("chassis", "sprung_mass_kg", chassis.sprung_mass, positive),
+      HILEMU_FIELD("chassis", "unsprung_mass_front_kg", chassis.unsprung_mass_front, non_negative),
+      HILEMU_FIELD("chassis", "unsprung_mass_rear_kg", chassis.unsprung_mass_rear, non_negative),
+      HILEMU_FIELD("chassis", "cg_to_front_axle_m", chassis.cg_to_front_axle, positive),
+      HILEMU_FIELD("chassis", "cg_to_rear_axle_m", chassis.cg_to_rear_axle, positive),
+      HILEMU_FIELD("chassis", "track_front_m", chassis.track_front, positive),
+      HILEMU_FIELD("chassis", "track_rear_m", chassis.track_rear, positive),
+      HILEMU_FIELD("chassis", "cg_height_m", chassis.cg_height, positive),
+      HILEMU_FIELD("chassis", "roll_inertia_kg_m2", chassis.roll_inertia, positive),
+      HILEMU_FIELD("chassis", "pitch_inertia_kg_m2", chassis.pitch_inertia, positive),
+      HILEMU_FIELD("chassis", "yaw_inertia_kg_m2", chassis.yaw_inertia, positive),
+
+      HILEMU_FIELD("suspension", "spring_rate_front_n_per_m", suspension.spring_rate_front, positive),
+      HILEMU_FIELD("suspension", "spring_rate_rear_n_per_m", suspension.spring_rate_rear, positive),
+      HILEMU_FIELD("suspension", "damping_front_n_s_per_m", suspension.damping_front, non_negative),
+      HILEMU_FIELD("suspension", "damping_rear_n_s_per_m", suspension.damping_rear, non_negative),
+      HILEMU_FIELD("suspension", "anti_roll_bar_front_n_m_per_rad", suspension.anti_roll_bar_front, non_negative),
+      HILEMU_FIELD("suspension", "anti_roll_bar_rear_n_m_per_rad", suspension.anti_roll_bar_rear, non_negative),
+      HILEMU_FIELD("suspension", "roll_centre_height_front_m", suspension.roll_centre_height_front, any),
+      HILEMU_FIELD("suspension", "roll_centre_height_rear_m", suspension.roll_centre_height_rear, any),
+      HILEMU_FIELD("suspension", "pitch_centre_height_m", suspension.pitch_centre_height, any),
+      HILEMU_FIELD("suspension", "tire_vertical_stiffness_n_per_m", suspension.tire_vertical_stiffness, positive),
+
+      HILEMU_FIELD("wheels", "radius_m", wheels.radius, positive),
+      HILEMU_FIELD("wheels", "inertia_front_kg_m2", wheels.inertia_front, positive),
+      HILEMU_FIELD("wheels", "inertia_rear_kg_m2", wheels.inertia_rear, positive),
+      HILEMU_FIELD("wheels", "rolling_resistance_coefficient", wheels.rolling_resistance_coefficient, non_negative),
+
+      HILEMU_FIELD("tires", "cornering_stiffness_front_n_per_rad", tires.cornering_stiffness_front, positive, 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "cornering_stiffness_rear_n_per_rad", tires.cornering_stiffness_rear, positive, 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "longitudinal_stiffness_front_n", tires.longitudinal_stiffness_front, positive, 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "longitudinal_stiffness_rear_n", tires.longitudinal_stiffness_rear, positive, 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "pneumatic_trail_m", tires.pneumatic_trail, non_negative),
+      HILEMU_FIELD("tires", "mechanical_trail_m", tires.mechanical_trail, any),
+      HILEMU_FIELD("tires", "relaxation_length_longitudinal_m", tires.relaxation_length_longitudinal, positive),
+      HILEMU_FIELD("tires", "relaxation_length_lateral_m", tires.relaxation_length_lateral, positive),
+      HILEMU_FIELD("tires", "low_speed_damping_time_s", tires.low_speed_damping_time, non_negative),
+      HILEMU_FIELD("tires", "low_speed_damping_speed_m_per_s", tires.low_speed_damping_speed, positive),
+
+      HILEMU_FIELD("aero", "drag_coefficient", aero.drag_coefficient, non_negative),
+      HILEMU_FIELD("aero", "frontal_area_m2", aero.frontal_area, non_negative),
+      HILEMU_FIELD("aero", "air_density_kg_per_m3", aero.air_density, non_negative),
+      HILEMU_FIELD("aero", "drag_height_m", aero.drag_height, non_negative),
+
+      HILEMU_FIELD("steering", "ratio", steering.ratio, positive),
+      HILEMU_FIELD("steering", "ackermann_factor", steering.ackermann_factor, fraction),
+      HILEMU_FIELD("steering", "steering_wheel_inertia_kg_m2", steering.steering_wheel_inertia, positive),
+      HILEMU_FIELD("steering", "column_inertia_kg_m2", steering.column_inertia, positive),
+      HILEMU_FIELD("steering", "torsion_bar_stiffness_n_m_per_rad", steering.torsion_bar_stiffness, positive),
+      HILEMU_FIELD("steering", "torsion_bar_damping_n_m_s_per_rad", steering.torsion_bar_damping, non_negative),
+      HILEMU_FIELD("steering", "column_friction_n_m", steering.column_friction, non_negative),
+      HILEMU_FIELD("steering", "column_damping_n_m_s_per_rad", steering.column_damping, non_negative),
+      HILEMU_FIELD("steering", "steering_wheel_damping_n_m_s_per_rad", steering.steering_wheel_damping, non_negative),
+      HILEMU_FIELD("steering", "assist_gain", steering.assist_gain, non_negative),
+      HILEMU_FIELD("steering", "assist_speed_decay_s_per_m", steering.assist_speed_decay, non_negative),
+
+      HILEMU_FIELD("brakes", "torque_per_pressure_front_n_m_per_bar", brakes.torque_per_pressure_front, positive, 1.0 / bar),
+      HILEMU_FIELD("brakes", "torque_per_pressure_rear_n_m_per_bar", brakes.torque_per_pressure_rear, positive, 1.0 / bar),
+      HILEMU_FIELD("brakes", "max_pressure_bar", brakes.max_pressure, positive, bar),
+      HILEMU_FIELD("brakes", "hydraulic_time_constant_s", brakes.hydraulic_time_constant, non_negative),
+      HILEMU_FIELD("brakes", "hold_stiffness_n_m_per_rad", brakes.hold_stiffness, positive),
+      HILEMU_FIELD("brakes", "hold_damping_n_m_s_per_rad", brakes.hold_damping, non_negative),
+      HILEMU_FIELD("brakes", "park_holding_torque_n_m", brakes.park_holding_torque, non_negative),
+
+      HILEMU_FIELD("powertrain", "front_torque_share", powertrain.front_torque_share, fraction, 1.0, all_wheel_drive),
+      HILEMU_FIELD("powertrain", "driveline_efficiency", powertrain.driveline_efficiency, fraction),
+
+      HILEMU_FIELD("powertrain.electric", "max_torque_n_m", powertrain.electric.max_torque, positive, 1.0, electric),
+      HILEMU_FIELD("powertrain.electric", "max_power_kw", powertrain.electric.max_power, positive, 1000.0, electric),
+      HILEMU_FIELD("powertrain.electric", "max_speed_rpm", powertrain.electric.max_speed, positive, rpm, electric),
+      HILEMU_FIELD("powertrain.electric", "reduction_ratio", powertrain.electric.reduction_ratio, positive, 1.0, electric),
+      HILEMU_FIELD("powertrain.electric", "rotor_inertia_kg_m2", powertrain.electric.rotor_inertia, non_negative, 1.0, electric),
+
+      HILEMU_FIELD("powertrain.combustion", "idle_speed_rpm", powertrain.combustion.idle_speed, positive, rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "max_speed_rpm", powertrain.combustion.max_speed, positive, rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "engine_inertia_kg_m2", powertrain.combustion.engine_inertia, non_negative, 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "transmission_inertia_kg_m2", powertrain.combustion.transmission_inertia, non_negative, 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "reverse_ratio", powertrain.combustion.reverse_ratio, positive, 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "final_drive_ratio", powertrain.combustion.final_drive_ratio, positive, 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "first_gear_torque_limit", powertrain.combustion.first_gear_torque_limit, fraction, 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "upshift_speed_light_rpm", powertrain.combustion.upshift_speed_light, positive, rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "upshift_speed_full_rpm", powertrain.combustion.upshift_speed_full, positive, rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "downshift_speed_rpm", powertrain.combustion.downshift_speed, positive, rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "min_shift_interval_s", powertrain.combustion.min_shift_interval, non_negative, 1.0, combustion),
+
+      HILEMU_FIELD("bicycle", "min_speed_m_per_s", bicycle.min_speed, positive),
+      HILEMU_FIELD("integration", "max_internal_step_s", integration.max_internal_step, positive),
+  };
+  return fields;
+}
+#undef HILEMU_FIELD
+
+#define HILEMU_ARRAY(table, key, member, constraint, ...) \
+  ArrayField{table, key, [](VehicleParameters& p) -> std::vector<double>& { return p.member; }, Constraint::constraint, __VA_ARGS__}
+const std::vector<ArrayField>& array_fields() {
+  static const std::vector<ArrayField> fields{
+      HILEMU_ARRAY("powertrain.combustion", "map_speed_rpm", powertrain.combustion.map_speed, non_negative, rpm, combustion),
+      HILEMU_ARRAY("powertrain.combustion", "full_load_torque_n_m", powertrain.combustion.full_load_torque, non_negative, 1.0, combustion),
+      HILEMU_ARRAY("powertrain.combustion", "drag_torque_n_m", powertrain.combustion.drag_torque, non_negative, 1.0, combustion),
+      HILEMU_ARRAY("powertrain.combustion", "gear_ratios", powertrain.combustion.gear_ratios, positive, 1.0, combustion),
+  };
+  return fields;
+}
+#undef HILEMU_ARRAY
+// clang-format on
+
+// Keys whose value is a string (an enumeration or free text), with their allowed values.
+struct StringField {
+  std::string_view table;
+  std::string_view key;
+  std::vector<std::string_view> choices;  // empty: free text
+};
+
+const std::vector<StringField>& string_fields() {
+  static const std::vector<StringField> fields{
+      {"vehicle", "name", {}},
+      {"vehicle", "description", {}},
+      {"vehicle", "model", {"two_track", "bicycle"}},
+      {"tires", "model", {"dugoff", "magic_formula", "saturating"}},
+      {"powertrain", "type", {"electric", "combustion"}},
+      {"powertrain", "layout", {"fwd", "rwd", "awd"}},
+  };
+  return fields;
+}
+
+// Optional Magic Formula rows [B, C, D, E] (default: seed 002 Table 2.2).
+constexpr std::array<std::string_view, 4> magic_formula_conditions{"dry", "wet", "snow", "ice"};
+constexpr std::string_view magic_formula_table = "tires.magic_formula";
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> previous(b.size() + 1), current(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    current[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitution = previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, substitution});
+    }
+    std::swap(previous, current);
+  }
+  return previous[b.size()];
+}
+
+std::string join_path(std::string_view table, std::string_view key) {
+  return table.empty() ? std::string{key} : std::string{table} + "." + std::string{key};
+}
+
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const toml::node* where, const std::string& message) const {
+    std::ostringstream text;
+    text << source_;
+    if (where != nullptr && where->source().begin.line > 0) {
+      text << ':' << where->source().begin.line << ':' << where->source().begin.column;
+    }
+    text << ": error: " << message;
+    throw ParameterError(text.str());
+  }
+
+  const toml::table* table(std::string_view path) const {
+    const toml::node* node = root_.at_path(path).node();
+    return node != nullptr ? node->as_table() : nullptr;
+  }
+
+  const toml::node* node(std::string_view table_path, std::string_view key) const {
+    const toml::table* parent = table(table_path);
+    return parent != nullptr ? parent->get(key) : nullptr;
+  }
+
+  // The closest existing node to point at when a key is missing: its table, else the file start.
+  const toml::node* anchor(std::string_view table_path) const {
+    const toml::table* parent = table(table_path);
+    return parent != nullptr ? static_cast<const toml::node*>(parent) : nullptr;
+  }
+
+  void check_unknown_keys() const { check_table(root_, ""); }
+
+  std::string read_string(std::string_view table_path, std::string_view key, bool required) const {
+    const std::string path = join_path(table_path, key);
+    const toml::node* value = node(table_path, key);
+    if (value == nullptr) {
+      if (required) fail(anchor(table_path), "missing key '" + path + "'");
+      return {};
+    }
+    if (!value->is_string()) fail(value, path + ": expected a string");
+    std::string text{value->as_string()->get()};
+    for (const StringField& field : string_fields()) {
+      if (field.table != table_path || field.key != key || field.choices.empty()) continue;
+      if (std::find(field.choices.begin(), field.choices.end(), text) == field.choices.end()) {
+        std::string list;
+        for (std::string_view choice : field.choices) list += (list.empty() ? "" : ", ") + std::string{choice};
+        fail(value, path + ": '" + text + "' is not one of " + list);
+      }
+    }
+    return text;
+  }
+
+  void read_number(const NumberField& field, VehicleParameters& parameters) const {
+    const std::string path = join_path(field.table, field.key);
+    const toml::node* value = node(field.table, field.key);
+    if (!field.applies(parameters)) {
+      if (value != nullptr) fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
+      return;
+    }
+    if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
+    if (!value->is_number()) fail(value, path + ": expected a number");
+    const double number = value->value<double>().value_or(std::nan(""));
+    check(value, path, number, field.constraint);
+    field.target(parameters) = number * field.scale;
+  }
+
+  void read_array(const ArrayField& field, VehicleParameters& parameters) const {
+    const std::string path = join_path(field.table, field.key);
+    const toml::node* value = node(field.table, field.key);
+    if (!field.applies(parameters)) {
+      if (value != nullptr) fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
+      return;
+    }
+    if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
+    const toml::array* array = value->as_array();
+    if (array == nullptr || array->empty()) fail(value, path + ": expected a non-empty array of numbers");
+    std::vector<double>& target = field.target(parameters);
+    target.clear();
+    for (const toml::node& element : *array) {
+      if (!element.is_number()) fail(&element, path + ": expected a number");
+      const double number = element.value<double>().value_or(std::nan(""));
+      check(&element, path, number, field.constraint);
+      target.push_back(number * field.scale);
+    }
+  }
+
+  void read_magic_formula(VehicleParameters& parameters) const {
+    for (std::size_t index = 0; index < magic_formula_conditions.size(); ++index) {
+      const std::string path = join_path(magic_formula_table, magic_formula_conditions[index]);
+      const toml::node* value = node(magic_formula_table, magic_formula_conditions[index]);
+      if (value == nullptr) continue;
+      const toml::array* array = value->as_array();
+      if (array == nullptr || array->size() != 4) fail(value, path + ": expected [B, C, D, E]");
+      std::array<double, 4> numbers{};
+      for (std::size_t i = 0; i < 4; ++i) {
+        const toml::node& element = *array->get(i);
+        if (!element.is_number()) fail(&element, path + ": expected a number");
+        numbers[i] = element.value<double>().value_or(std::nan(""));
+        check(&element, path, numbers[i], i == 3 ? Constraint::any : Constraint::positive);
+        if (i == 3 && numbers[i] > 1.0) fail(&element, path + ": curvature factor E must be <= 1");
+      }
+      parameters.tires.magic_formula[index] = {numbers[0], numbers[1], numbers[2], numbers[3]};
+    }
+  }
+
+ private:
+  static std::string context(std::string_view table) {
+    if (table.starts_with("powertrain.")) return "powertrain.type";
+    if (table == "tires") return "tires.model";
+    return "powertrain.layout";
+  }
+
+  void check(const toml::node* where, const std::string& path, double number, Constraint constraint) const {
+    std::ostringstream value_text;
+    value_text << number;
+    const std::string prefix = path + " = " + value_text.str() + " is not physically possible: ";
+    if (!std::isfinite(number)) fail(where, path + ": value must be finite");
+    switch (constraint) {
+      case Constraint::positive:
+        if (!(number > 0.0)) fail(where, prefix + "must be > 0");
+        break;
+      case Constraint::non_negative:
+        if (number < 0.0) fail(where, prefix + "must be >= 0");
+        break;
+      case Constraint::fraction:
+        if (number < 0.0 || number > 1.0) fail(where, prefix + "must be within [0, 1]");
+        break;
+      case Constraint::at_least_one:
+        if (number < 1.0) fail(where, prefix + "must be >= 1");
+        break;
+      case Constraint::any:
+        break;
+    }
+  }
+
+  std::set<std::string> known_keys(std::string_view table_path) const {
+    std::set<std::string> keys;
+    for (const NumberField& field : number_fields())
+      if (field.table == table_path) keys.emplace(field.key);
+    for (const ArrayField& field : array_fields())
+      if (field.table == table_path) keys.emplace(field.key);
+    for (const StringField& field : string_fields())
+      if (field.table == table_path) keys.emplace(field.key);
+    if (table_path == magic_formula_table)
+      for (std::string_view condition : magic_formula_conditions) keys.emplace(condition);
+    // sub-tables
+    auto add_child = [&](std::string_view full) {
+      const std::string prefix = table_path.empty() ? "" : std::string{table_path} + ".";
+      if (!full.starts_with(prefix) || full.size() == prefix.size()) return;
+      const std::string_view rest = full.substr(prefix.size());
+      keys.emplace(rest.substr(0, rest.find('.')));
+    };
+    for (const NumberField& field : number_fields()) add_child(field.table);
+    for (const ArrayField& field : array_fields()) add_child(field.table);
+    for (const StringField& field : string_fields()) add_child(field.table);
+    add_child(magic_formula_table);
+    return keys;
+  }
+
+  void check_table(const toml::table& table, const std::string& path) const {
+    const std::set<std::string> keys = known_keys(path);
+    for (const auto& [key, value] : table) {
+      const std::string name{key.str()};
+      const std::string full = join_path(path, name);
+      if (keys.count(name) == 0) {
+        std::string best;
+        std::size_t best_distance = 1000;
+        for (const std::string& candidate : keys) {
+          const std::size_t distance = edit_distance(name, candidate);
+          if (distance < best_distance) {
+            best_distance = distance;
+            best = candidate;
+          }
+        }
+        std::string message = "unknown key '" + full + "'";
+        if (!best.empty() && best_distance <= std::max<std::size_t>(3, name.size() / 3)) {
+          message += "; did you mean '" + join_path(path, best) + "'?";
+        }
+        fail(&value, message);
+      }
+      if (const toml::table* child = value.as_table()) check_table(*child, full);
+    }
+  }
+
+  const toml::table& root_;
+  std::string source_;
+};
+
+VehicleParameters read(const toml::table& root, const std::string& source) {
+  Reader reader{root, source};
+  reader.check_unknown_keys();
+
+  VehicleParameters parameters;
+  parameters.source_file = source;
+  parameters.name = reader.read_string("vehicle", "name", true);
+  parameters.description = reader.read_string("vehicle", "description", false);
+  parameters.model = reader.read_string("vehicle", "model", true) == "bicycle" ? ModelKind::bicycle : ModelKind::two_track;
+  const std::string tire = reader.read_string("tires", "model", true);
+  parameters.tires.model = tire == "magic_formula" ? TireModelKind::magic_formula
+                           : tire == "saturating"  ? TireModelKind::saturating
+                                                   : TireModelKind::dugoff;
+  parameters.powertrain.kind =
+      reader.read_string("powertrain", "type", true) == "combustion" ? PowertrainKind::combustion : PowertrainKind::electric;
+  const std::string layout = reader.read_string("powertrain", "layout", true);
+  parameters.powertrain.layout = layout == "fwd"   ? DriveLayout::front_wheel_drive
+                                 : layout == "awd" ? DriveLayout::all_wheel_drive
+                                                   : DriveLayout::rear_wheel_drive;
+  for (const NumberField& field : number_fields()) reader.read_number(field, parameters);
+  for (const ArrayField& field : array_fields()) reader.read_array(field, parameters);
+  reader.read_magic_formula(parameters);
+  if (parameters.powertrain.layout == DriveLayout::front_wheel_drive) parameters.powertrain.front_torque_share = 1.0;
+  if (parameters.powertrain.layout == DriveLayout::rear_wheel_drive) parameters.powertrain.front_torque_share = 0.0;
+
+  // Array shapes are checked here because only the reader knows where the arrays are.
+  if (parameters.powertrain.kind == PowertrainKind::combustion) {
+    const CombustionDriveParameters& engine = parameters.powertrain.combustion;
+    const toml::node* speeds = reader.node("powertrain.combustion", "map_speed_rpm");
+    if (engine.full_load_torque.size() != engine.map_speed.size() || engine.drag_torque.size() != engine.map_speed.size()) {
+      reader.fail(speeds, "powertrain.combustion: map_speed_rpm, full_load_torque_n_m and drag_torque_n_m must have the same length");
+    }
+    for (std::size_t i = 1; i < engine.map_speed.size(); ++i) {
+      if (!(engine.map_speed[i] > engine.map_speed[i - 1])) {
+        reader.fail(speeds, "powertrain.combustion.map_speed_rpm: breakpoints must be strictly ascending");
+      }
+    }
+  }
+  validate_vehicle_parameters(parameters);
+  return parameters;
+}
+
+}  // namespace
+
+void validate_vehicle_parameters(const VehicleParameters& p) {
+  auto fail = [&](const std::string& message) {
+    throw ParameterError((p.source_file.empty() ? std::string{"parameters"} : p.source_file) + ": error: " + message);
+  };
+  const double mass = p.total_mass();
+  const double wheelbase = p.wheelbase();
+  if (!(mass > 0.0) || !(wheelbase > 0.0)) fail("mass and wheelbase must be > 0");
+  const double unsprung = mass - p.chassis.sprung_mass;
+  const double sprung_height = (mass * p.chassis.cg_height - unsprung * p.wheels.radius) / p.chassis.sprung_mass;
+  if (!(sprung_height > 0.0)) {
+    fail("chassis.cg_height_m is below the wheel centres once the unsprung masses are taken out; "
+         "the sprung centre of gravity would be underground");
+  }
+  const double roll_axis = (p.suspension.roll_centre_height_front * p.chassis.cg_to_rear_axle +
+                            p.suspension.roll_centre_height_rear * p.chassis.cg_to_front_axle) / wheelbase;
+  const double roll_arm = sprung_height - roll_axis;
+  const double roll_stiffness =
+      p.suspension.spring_rate_front * p.chassis.track_front * p.chassis.track_front / 2.0 + p.suspension.anti_roll_bar_front +
+      p.suspension.spring_rate_rear * p.chassis.track_rear * p.chassis.track_rear / 2.0 + p.suspension.anti_roll_bar_rear;
+  if (p.model == ModelKind::two_track && !(roll_stiffness > p.chassis.sprung_mass * standard_gravity * roll_arm)) {
+    fail("suspension roll stiffness is below the sprung mass's gravity roll moment (m_s g h'); the body would fall over");
+  }
+  if (p.brakes.max_pressure <= 0.0) fail("brakes.max_pressure_bar must be > 0");
+  if (p.powertrain.kind == PowertrainKind::combustion) {
+    const CombustionDriveParameters& engine = p.powertrain.combustion;
+    if (engine.map_speed.size() < 2) fail("powertrain.combustion.map_speed_rpm needs at least two breakpoints");
+    if (!(engine.max_speed > engine.idle_speed)) fail("powertrain.combustion: max_speed_rpm must exceed idle_speed_rpm");
+    if (!(engine.upshift_speed_light > engine.downshift_speed) || !(engine.upshift_speed_full > engine.downshift_speed)) {
+      fail("powertrain.combustion: upshift speeds must exceed downshift_speed_rpm (else the gearbox hunts)");
+    }
+    if (engine.gear_ratios.empty()) fail("powertrain.combustion.gear_ratios must not be empty");
+  }
+}
+
+VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name) {
+  try {
+    const toml::table root = toml::parse(text, source_name);
+    return read(root, source_name);
+  } catch (const toml::parse_error& error) {
+    std::ostringstream message;
+    message << source_name << ':' << error.source().begin.line << ':' << error.source().begin.column
+            << ": error: " << error.description();
+    throw ParameterError(message.str());
+  }
+}
+
+VehicleParameters load_vehicle_parameters(const std::filesystem::path& file) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) {
+    throw ParameterError(file.string() + ": error: no such preset file");
+  }
+  try {
+    const toml::table root = toml::parse_file(file.string());
+    return read(root, file.string());
+  } catch (const toml::parse_error& parse_error) {
+    std::ostringstream message;
+    message << file.string() << ':' << parse_error.source().begin.line << ':' << parse_error.source().begin.column
+            << ": error: " << parse_error.description();
+    throw ParameterError(message.str());
+  }
+}
+
+std::vector<std::filesystem::path> preset_search_path() {
+  std::vector<std::filesystem::path> directories;
+  if (const char* data = std::getenv("HILEMU_DATA_DIR"); data != nullptr && *data != '\0') {
+    directories.emplace_back(std::filesystem::path{data} / "presets");
+  }
+#ifdef HILEMU_SOURCE_PRESETS_DIR
+  directories.emplace_back(HILEMU_SOURCE_PRESETS_DIR);
+#endif
+  std::error_code error;
+  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) directories.emplace_back(executable.parent_path().parent_path() / "share" / "hilemu" / "presets");
+  return directories;
+}
+
+std::vector<std::string> available_presets() {
+  std::set<std::string> names;
+  for (const std::filesystem::path& directory : preset_search_path()) {
+    std::error_code error;
+    for (std::filesystem::directory_iterator it{directory, error}, end; !error && it != end; it.increment(error)) {
+      if (it->path().extension() == ".toml") names.insert(it->path().stem().string());
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+std::filesystem::path find_preset(const std::string& name_or_path) {
+  std::error_code error;
+  const std::filesystem::path given{name_or_path};
+  const bool looks_like_path = name_or_path.find('/') != std::string::npos || given.extension() == ".toml";
+  if (looks_like_path) {
+    if (std::filesystem::is_regular_file(given, error)) return given;
+    throw ParameterError(name_or_path + ": error: no such preset file");
+  }
+  const std::vector<std::filesystem::path> directories = preset_search_path();
+  for (const std::filesystem::path& directory : directories) {
+    const std::filesystem::path candidate = directory / (name_or_path + ".toml");
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate;
+  }
+  std::string message = "error: no vehicle preset named '" + name_or_path + "'; searched:";
+  for (const std::filesystem::path& directory : directories) message.append(" ").append(directory.string());
+  message += "; available:";
+  for (const std::string& name : available_presets()) message.append(" ").append(name);
+  throw ParameterError(message);
+}
+
+VehicleParameters load_preset(const std::string& name_or_path) { return load_vehicle_parameters(find_preset(name_or_path)); }
+
+}  // namespace hilemu::emulator

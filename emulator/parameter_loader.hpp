@@ -1,0 +1,40 @@
+#pragma once
+// Reads vehicle presets (TOML, units in the key names) into VehicleParameters.
+// Every problem is reported as `file:line:column: error: <key>: <what>`: syntax errors, unknown keys
+// (with the closest valid key suggested), missing keys, wrong types and physically impossible values.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "emulator/vehicle_parameters.hpp"
+
+namespace hilemu::emulator {
+
+class ParameterError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Parses one preset file. Throws ParameterError.
+VehicleParameters load_vehicle_parameters(const std::filesystem::path& file);
+// Parses preset text; `source_name` is used in messages in place of a file name. Throws ParameterError.
+VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name);
+
+// Checks cross-field physics (static stability, loads, ...). Throws ParameterError naming `source`.
+void validate_vehicle_parameters(const VehicleParameters& parameters);
+
+// Directories searched for presets by name, in order: $HILEMU_DATA_DIR/presets, the source tree's
+// emulator/presets (compiled in), <directory of the executable>/../share/hilemu/presets.
+std::vector<std::filesystem::path> preset_search_path();
+// Names (file stems) of every preset found on the search path, sorted, without duplicates.
+std::vector<std::string> available_presets();
+// `name_or_path` is a preset name (e.g. "semar_t") or a path to a .toml file. Throws ParameterError
+// listing the directories searched and the presets available when nothing matches.
+std::filesystem::path find_preset(const std::string& name_or_path);
+// find_preset + load_vehicle_parameters.
+VehicleParameters load_preset(const std::string& name_or_path);
+
+}  // namespace hilemu::emulator

@@ -1,0 +1,58 @@
+#pragma once
+// Steering column and rack (seed 001 eqs. 2.1-2.4, as a dynamic torque balance): the steering wheel
+// and the lower column are joined by the torsion bar, whose torque is what an EPS torque sensor (and
+// the driver) feels. The lower column carries the EPS assist, friction, damping and the tires'
+// aligning torque divided by the steering ratio; the road-wheel angle is its angle over the ratio.
+// In wheel_angle mode the steering-wheel angle is imposed; in driver_torque mode it is a state.
+
+#include "emulator/vehicle_inputs.hpp"
+#include "emulator/vehicle_parameters.hpp"
+
+namespace hilemu::emulator {
+
+struct SteeringState {
+  double wheel_angle = 0.0;   // rad, steering wheel
+  double wheel_rate = 0.0;    // rad/s
+  double column_angle = 0.0;  // rad, lower column (in steering-wheel units)
+  double column_rate = 0.0;   // rad/s
+};
+
+// Held over one step.
+struct SteeringCommand {
+  SteeringInputMode mode = SteeringInputMode::wheel_angle;
+  double wheel_rate = 0.0;       // rad/s, imposed rate in wheel_angle mode
+  double driver_torque = 0.0;    // N·m, driver_torque mode
+  bool external_assist = false;  // an EPS ECU's request replaces the built-in assist
+  double assist_torque = 0.0;    // N·m, the request
+  double assist_factor = 0.0;    // K_a * exp(-alpha*|v|), seed 001 eqs. (2.1), (2.2)
+};
+
+struct SteeringTorques {
+  double torsion_bar = 0.0;  // N·m
+  double assist = 0.0;       // N·m
+};
+
+class SteeringSystem {
+ public:
+  explicit SteeringSystem(const SteeringParameters& parameters);
+
+  SteeringCommand command(const VehicleInputs& inputs, const SteeringState& state, double step_size,
+                          double vehicle_speed) const;
+  // Time derivative of the state; `kingpin_torque` is the aligning torque of both front tires about
+  // their kingpins (N·m, positive turns the wheels right).
+  SteeringTorques derivative(const SteeringState& state, const SteeringCommand& command, double kingpin_torque,
+                             SteeringState& rate) const;
+
+  double road_wheel_angle(double column_angle) const { return column_angle * inverse_ratio_; }
+  // Left and right road-wheel angles for the mean angle `angle`, with the Ackermann factor, and their
+  // derivatives with respect to `angle`. Mirror-exact: left(-a) == -right(a).
+  void ackermann(double angle, double wheelbase, double track, double& left, double& right, double& left_gain,
+                 double& right_gain) const;
+  double ratio() const { return parameters_.ratio; }
+
+ private:
+  SteeringParameters parameters_;
+  double inverse_ratio_ = 0.0;
+};
+
+}  // namespace hilemu::emulator

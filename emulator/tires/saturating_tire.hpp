@@ -1,0 +1,39 @@
+#pragma once
+// The saturating tire of seed 001 eq. (2.5), F = C*s / (1 + C*|s|/(mu*Fz)), extended to combined slip
+// by applying it to the resultant of the linear forces (isotropic). Rational: no transcendental calls.
+
+#include <cmath>
+
+#include "emulator/tires/tire_model.hpp"
+
+namespace hilemu::emulator {
+
+class SaturatingTire final : public TireModelBase<SaturatingTire> {
+ public:
+  explicit SaturatingTire(const TireParameters& parameters)
+      : cornering_{parameters.cornering_stiffness_front, parameters.cornering_stiffness_rear},
+        longitudinal_{parameters.longitudinal_stiffness_front, parameters.longitudinal_stiffness_rear} {}
+
+  TireForces evaluate(const TireInput& input, Axle axle) const {
+    const double limit = input.friction * input.vertical_force;
+    if (!(limit > 0.0)) return {0.0, 0.0};
+    const std::size_t a = axle == Axle::front ? 0 : 1;
+    const double linear_x = longitudinal_[a] * input.slip_ratio;
+    const double linear_y = cornering_[a] * input.lateral_slip;
+    const double resultant = std::sqrt(linear_x * linear_x + linear_y * linear_y);
+    // seed 001 eq. (2.5) with |C*alpha| in the denominator (the seed omits the absolute value, which
+    // would make the force singular at C*alpha = -mu*Fz): F_lin * muFz / (muFz + |F_lin|)
+    const double gain = limit / (limit + resultant);
+    return {linear_x * gain, linear_y * gain};
+  }
+
+  double cornering_stiffness(Axle axle, double) const override { return cornering_[axle == Axle::front ? 0 : 1]; }
+  double longitudinal_stiffness(Axle axle, double) const override { return longitudinal_[axle == Axle::front ? 0 : 1]; }
+  std::string_view name() const override { return "saturating"; }
+
+ private:
+  double cornering_[2];
+  double longitudinal_[2];
+};
+
+}  // namespace hilemu::emulator

@@ -1,0 +1,81 @@
+#include "emulator/tires/tire_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "emulator/tires/dugoff_tire.hpp"
+#include "emulator/tires/magic_formula_tire.hpp"
+#include "emulator/tires/saturating_tire.hpp"
+
+namespace hilemu::emulator {
+
+MagicFormulaTire::MagicFormulaTire(const TireParameters& parameters) : table_(parameters.magic_formula) {
+  std::sort(table_.begin(), table_.end(), [](const MagicFormulaCoefficients& a, const MagicFormulaCoefficients& b) {
+    return a.peak_factor > b.peak_factor;
+  });
+}
+
+MagicFormulaCoefficients MagicFormulaTire::coefficients(double friction) const {
+  const double mu = std::max(friction, 0.0);
+  if (mu >= table_.front().peak_factor) {
+    MagicFormulaCoefficients c = table_.front();
+    c.peak_factor = mu;
+    return c;
+  }
+  for (std::size_t i = 1; i < table_.size(); ++i) {
+    const MagicFormulaCoefficients& upper = table_[i - 1];
+    const MagicFormulaCoefficients& lower = table_[i];
+    if (mu >= lower.peak_factor) {
+      const double span = upper.peak_factor - lower.peak_factor;
+      const double w = span > 0.0 ? (mu - lower.peak_factor) / span : 1.0;
+      return {lower.stiffness_factor + w * (upper.stiffness_factor - lower.stiffness_factor),
+              lower.shape_factor + w * (upper.shape_factor - lower.shape_factor), mu,
+              lower.curvature_factor + w * (upper.curvature_factor - lower.curvature_factor)};
+    }
+  }
+  MagicFormulaCoefficients c = table_.back();
+  c.peak_factor = mu;
+  return c;
+}
+
+namespace {
+// seed 002 eqs. (2.24)/(2.25): D*sin(C*atan(B*x - E*(B*x - atan(B*x)))), without the Fz factor
+double magic_formula(const MagicFormulaCoefficients& c, double slip) {
+  const double bx = c.stiffness_factor * slip;
+  return c.peak_factor * std::sin(c.shape_factor * std::atan(bx - c.curvature_factor * (bx - std::atan(bx))));
+}
+}  // namespace
+
+TireForces MagicFormulaTire::evaluate(const TireInput& input, Axle) const {
+  if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) return {0.0, 0.0};
+  const MagicFormulaCoefficients c = coefficients(input.friction);
+  const double longitudinal = input.vertical_force * magic_formula(c, input.slip_ratio);
+  const double lateral = input.vertical_force * magic_formula(c, input.lateral_slip);
+  // seed 002 eq. (2.28): the lateral force may use only what the friction circle (2.27) leaves
+  const double limit = c.peak_factor * input.vertical_force;
+  const double remaining = std::sqrt(std::max(0.0, limit * limit - longitudinal * longitudinal));
+  return {longitudinal, std::clamp(lateral, -remaining, remaining)};
+}
+
+double MagicFormulaTire::cornering_stiffness(Axle, double vertical_force) const {
+  const MagicFormulaCoefficients c = coefficients(1.0);
+  return c.stiffness_factor * c.shape_factor * c.peak_factor * vertical_force;  // B*C*D*Fz
+}
+
+double MagicFormulaTire::longitudinal_stiffness(Axle axle, double vertical_force) const {
+  return cornering_stiffness(axle, vertical_force);
+}
+
+std::unique_ptr<TireModel> make_tire_model(const TireParameters& parameters) {
+  switch (parameters.model) {
+    case TireModelKind::magic_formula:
+      return std::make_unique<MagicFormulaTire>(parameters);
+    case TireModelKind::saturating:
+      return std::make_unique<SaturatingTire>(parameters);
+    case TireModelKind::dugoff:
+      break;
+  }
+  return std::make_unique<DugoffTire>(parameters);
+}
+
+}  // namespace hilemu::emulator

@@ -1,0 +1,438 @@
+#include "emulator/two_track_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "emulator/vehicle_input_sanitizer.hpp"
+
+namespace hilemu::emulator {
+
+namespace {
+constexpr double rolling_resistance_smoothing = 0.5;  // rad/s, sign regularisation of rolling resistance
+constexpr double slip_state_limit = 50.0;             // |kappa|, |tan(alpha)| bound (spinning at standstill)
+
+double series(double a, double b) { return a * b / (a + b); }
+
+// sin and cos of (angle0 + delta) from those of angle0, for the small |delta| of one sub-step.
+inline void rotate(double sin0, double cos0, double delta, double& sine, double& cosine) {
+  const double d2 = delta * delta;
+  const double cos_delta = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0));
+  const double sin_delta = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)));
+  sine = sin0 * cos_delta + cos0 * sin_delta;
+  cosine = cos0 * cos_delta - sin0 * sin_delta;
+}
+}  // namespace
+
+struct TwoTrackModel::Constants {
+  double mass, inverse_mass, gravity;
+  double front, rear, wheelbase, inverse_wheelbase, half_track_front, half_track_rear;
+  double inverse_track_front, inverse_track_rear;
+  PerWheel<double> x, y;  // wheel positions relative to the CG
+  double static_load_front, static_load_rear;  // N per axle on level ground
+  double sprung_mass, roll_arm, pitch_arm;
+  double roll_stiffness_front, roll_stiffness_rear, roll_damping_front, roll_damping_rear;
+  double roll_stiffness, roll_damping, pitch_stiffness, pitch_damping;
+  double geometric_lateral_front, geometric_lateral_rear, geometric_longitudinal;
+  double inverse_roll_inertia, inverse_pitch_inertia, inverse_yaw_inertia;
+  double drag_factor, drag_height;
+  double radius, rolling_resistance;
+  PerWheel<double> inverse_wheel_inertia;
+  double inverse_relaxation_x, inverse_relaxation_y, damping_time, inverse_damping_speed_squared;
+  double pneumatic_trail, mechanical_trail;
+  double hold_stiffness, hold_damping, park_torque;
+};
+
+// Held over one sub-step.
+struct TwoTrackModel::StageContext {
+  double heading0, sin_heading0, cos_heading0;
+  double steer0;                                   // mean road-wheel angle at the sub-step start
+  PerWheel<double> steer_angle0, sin_steer0, cos_steer0, steer_gain;
+  PerWheel<double> capacity;                       // N·m, brake + park lock
+  PerWheel<double> friction;
+  double sin_grade, cos_grade;
+  double specific_force_x, specific_force_y;       // previous sub-step, for geometric load transfer
+};
+
+// Everything the outputs need besides the state.
+struct TwoTrackModel::Detail {
+  PerWheel<double> longitudinal_force, lateral_force, vertical_force, brake_torque, drive_torque, road_wheel_angle;
+  double longitudinal_acceleration, lateral_acceleration, specific_force_x, specific_force_y;
+  double torsion_bar, assist, kingpin_torque;
+};
+
+TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_size)
+    : parameters_(parameters),
+      step_size_(step_size),
+      substeps_(std::max(1, static_cast<int>(std::ceil(step_size / parameters.integration.max_internal_step - 1e-9)))),
+      substep_(step_size / substeps_),
+      tire_(make_tire_model(parameters.tires)),
+      brakes_(parameters.brakes, step_size),
+      powertrain_(parameters.powertrain),
+      steering_(parameters.steering),
+      constants_(std::make_unique<Constants>()),
+      context_(std::make_unique<StageContext>()) {
+  const ChassisParameters& chassis = parameters.chassis;
+  const SuspensionParameters& suspension = parameters.suspension;
+  Constants& c = *constants_;
+  c.mass = parameters.total_mass();
+  c.inverse_mass = 1.0 / c.mass;
+  c.gravity = standard_gravity;
+  c.front = chassis.cg_to_front_axle;
+  c.rear = chassis.cg_to_rear_axle;
+  c.wheelbase = c.front + c.rear;
+  c.inverse_wheelbase = 1.0 / c.wheelbase;
+  c.half_track_front = 0.5 * chassis.track_front;
+  c.half_track_rear = 0.5 * chassis.track_rear;
+  c.inverse_track_front = 1.0 / chassis.track_front;
+  c.inverse_track_rear = 1.0 / chassis.track_rear;
+  c.x = {c.front, c.front, -c.rear, -c.rear};
+  c.y = {c.half_track_front, -c.half_track_front, c.half_track_rear, -c.half_track_rear};
+  c.static_load_front = c.mass * c.gravity * c.rear * c.inverse_wheelbase;
+  c.static_load_rear = c.mass * c.gravity * c.front * c.inverse_wheelbase;
+
+  c.sprung_mass = chassis.sprung_mass;
+  const double unsprung = c.mass - c.sprung_mass;
+  const double radius = parameters.wheels.radius;
+  const double sprung_height = (c.mass * chassis.cg_height - unsprung * radius) / c.sprung_mass;
+  const double roll_axis_height =
+      (suspension.roll_centre_height_front * c.rear + suspension.roll_centre_height_rear * c.front) * c.inverse_wheelbase;
+  c.roll_arm = sprung_height - roll_axis_height;
+  c.pitch_arm = sprung_height - suspension.pitch_centre_height;
+  // Roll stiffness per axle: springs (k t^2/2) + anti-roll bar, in series with the tires (k_t t^2/2).
+  const double tf2 = chassis.track_front * chassis.track_front / 2.0;
+  const double tr2 = chassis.track_rear * chassis.track_rear / 2.0;
+  const double kt = suspension.tire_vertical_stiffness;
+  c.roll_stiffness_front = series(suspension.spring_rate_front * tf2 + suspension.anti_roll_bar_front, kt * tf2);
+  c.roll_stiffness_rear = series(suspension.spring_rate_rear * tr2 + suspension.anti_roll_bar_rear, kt * tr2);
+  c.roll_damping_front = suspension.damping_front * tf2;
+  c.roll_damping_rear = suspension.damping_rear * tr2;
+  c.roll_stiffness = c.roll_stiffness_front + c.roll_stiffness_rear;
+  c.roll_damping = c.roll_damping_front + c.roll_damping_rear;
+  const double lf2 = c.front * c.front, lr2 = c.rear * c.rear;
+  c.pitch_stiffness = series(2.0 * (suspension.spring_rate_front * lf2 + suspension.spring_rate_rear * lr2),
+                             2.0 * kt * (lf2 + lr2));
+  c.pitch_damping = 2.0 * (suspension.damping_front * lf2 + suspension.damping_rear * lr2);
+  // Load transfer that bypasses the springs: through the roll/pitch centres and the unsprung masses.
+  c.geometric_lateral_front = c.sprung_mass * (c.rear * c.inverse_wheelbase) * suspension.roll_centre_height_front +
+                              2.0 * chassis.unsprung_mass_front * radius;
+  c.geometric_lateral_rear = c.sprung_mass * (c.front * c.inverse_wheelbase) * suspension.roll_centre_height_rear +
+                             2.0 * chassis.unsprung_mass_rear * radius;
+  c.geometric_longitudinal = c.sprung_mass * suspension.pitch_centre_height + unsprung * radius;
+  c.inverse_roll_inertia = 1.0 / chassis.roll_inertia;
+  c.inverse_pitch_inertia = 1.0 / chassis.pitch_inertia;
+  c.inverse_yaw_inertia = 1.0 / chassis.yaw_inertia;
+  c.drag_factor = 0.5 * parameters.aero.air_density * parameters.aero.drag_coefficient * parameters.aero.frontal_area;
+  c.drag_height = parameters.aero.drag_height;
+  c.radius = radius;
+  c.rolling_resistance = parameters.wheels.rolling_resistance_coefficient;
+  c.inverse_wheel_inertia = {1.0 / parameters.wheels.inertia_front, 1.0 / parameters.wheels.inertia_front,
+                             1.0 / parameters.wheels.inertia_rear, 1.0 / parameters.wheels.inertia_rear};
+  c.inverse_relaxation_x = 1.0 / parameters.tires.relaxation_length_longitudinal;
+  c.inverse_relaxation_y = 1.0 / parameters.tires.relaxation_length_lateral;
+  c.damping_time = parameters.tires.low_speed_damping_time;
+  c.inverse_damping_speed_squared =
+      1.0 / (parameters.tires.low_speed_damping_speed * parameters.tires.low_speed_damping_speed);
+  c.pneumatic_trail = parameters.tires.pneumatic_trail;
+  c.mechanical_trail = parameters.tires.mechanical_trail;
+  c.hold_stiffness = parameters.brakes.hold_stiffness;
+  c.hold_damping = parameters.brakes.hold_damping;
+  c.park_torque = parameters.brakes.park_holding_torque;
+  reset(0.0);
+}
+
+TwoTrackModel::~TwoTrackModel() = default;
+
+void TwoTrackModel::reset(double initial_speed) {
+  const double speed = std::isfinite(initial_speed) ? initial_speed : 0.0;
+  state_.setZero();
+  state_[longitudinal_velocity] = speed;
+  for (int i = 0; i < 4; ++i) state_[wheel_speed + i] = speed / constants_->radius;
+  steps_ = 0;
+  brakes_.reset();
+  powertrain_.reset(speed / constants_->radius);
+  inputs_ = VehicleInputs{};
+  drive_ = DriveCommand{};
+  drive_.share = powertrain_.share();
+  steering_command_ = SteeringCommand{};
+  specific_force_x_ = specific_force_y_ = 0.0;
+  prepare_context(*context_);
+  outputs_valid_ = false;
+}
+
+void TwoTrackModel::prepare_context(StageContext& context) const {
+  const Constants& c = *constants_;
+  context.heading0 = state_[heading];
+  context.sin_heading0 = std::sin(context.heading0);
+  context.cos_heading0 = std::cos(context.heading0);
+  context.steer0 = steering_.road_wheel_angle(state_[column_angle]);
+  double left = 0.0, right = 0.0, left_gain = 1.0, right_gain = 1.0;
+  steering_.ackermann(context.steer0, c.wheelbase, parameters_.chassis.track_front, left, right, left_gain, right_gain);
+  context.steer_angle0 = {left, right, 0.0, 0.0};
+  context.steer_gain = {left_gain, right_gain, 0.0, 0.0};
+  context.sin_steer0 = {std::sin(left), std::sin(right), 0.0, 0.0};
+  context.cos_steer0 = {std::cos(left), std::cos(right), 1.0, 1.0};
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    const bool driven = drive_.share[i] > 0.0;
+    context.capacity[i] = brakes_.capacity(i) + (drive_.park_lock && driven ? c.park_torque : 0.0);
+    context.friction[i] = inputs_.road.friction_coefficient[i];
+  }
+  context.sin_grade = std::sin(inputs_.road.grade);
+  context.cos_grade = std::cos(inputs_.road.grade);
+  context.specific_force_x = specific_force_x_;
+  context.specific_force_y = specific_force_y_;
+}
+
+template <bool with_detail>
+void TwoTrackModel::derivative(const State& x, const StageContext& context, State& rate, Detail* detail) const {
+  const Constants& c = *constants_;
+  const double vx = x[longitudinal_velocity];
+  const double vy = x[lateral_velocity];
+  const double r = x[yaw_rate];
+
+  // Road-wheel angles and their sin/cos, corrected from the sub-step start (no trig per stage).
+  const double steer_delta = steering_.road_wheel_angle(x[column_angle]) - context.steer0;
+  PerWheel<double> sin_steer{0.0, 0.0, 0.0, 0.0}, cos_steer{1.0, 1.0, 1.0, 1.0};
+  for (std::size_t i = 0; i < 2; ++i) {
+    rotate(context.sin_steer0[i], context.cos_steer0[i], context.steer_gain[i] * steer_delta, sin_steer[i], cos_steer[i]);
+  }
+
+  // Vertical loads: static + elastic transfer (roll/pitch states) + geometric transfer (previous
+  // sub-step's specific force) + aero; clipped at zero (a lifted wheel).
+  const double drag = c.drag_factor * vx * std::abs(vx);
+  const double pitch_transfer =
+      ((c.pitch_stiffness * x[pitch] + c.pitch_damping * x[pitch_rate]) -
+       (c.geometric_longitudinal * context.specific_force_x + c.drag_height * drag)) * c.inverse_wheelbase;
+  const double axle_front = c.static_load_front * context.cos_grade + pitch_transfer;
+  const double axle_rear = c.static_load_rear * context.cos_grade - pitch_transfer;
+  const double lateral_front = (c.roll_stiffness_front * x[roll] + c.roll_damping_front * x[roll_rate] +
+                                c.geometric_lateral_front * context.specific_force_y) * c.inverse_track_front;
+  const double lateral_rear = (c.roll_stiffness_rear * x[roll] + c.roll_damping_rear * x[roll_rate] +
+                               c.geometric_lateral_rear * context.specific_force_y) * c.inverse_track_rear;
+  const PerWheel<double> load{std::max(0.0, 0.5 * axle_front - lateral_front), std::max(0.0, 0.5 * axle_front + lateral_front),
+                              std::max(0.0, 0.5 * axle_rear - lateral_rear), std::max(0.0, 0.5 * axle_rear + lateral_rear)};
+
+  // Wheel-centre velocities in the wheel frames and the transient slips.
+  PerWheel<TireInput> tire_input;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    const double vx_centre = vx - r * c.y[i];
+    const double vy_centre = vy + r * c.x[i];
+    const double vx_wheel = vx_centre * cos_steer[i] + vy_centre * sin_steer[i];
+    const double vy_wheel = vy_centre * cos_steer[i] - vx_centre * sin_steer[i];
+    const double speed = std::abs(vx_wheel);
+    const double kappa = x[slip_ratio + static_cast<int>(i)];
+    const double tangent = x[lateral_slip + static_cast<int>(i)];
+    const double omega = x[wheel_speed + static_cast<int>(i)];
+    const double kappa_rate = ((omega * c.radius - vx_wheel) - speed * kappa) * c.inverse_relaxation_x;
+    const double tangent_rate = (-vy_wheel - speed * tangent) * c.inverse_relaxation_y;
+    rate[slip_ratio + static_cast<int>(i)] = kappa_rate;
+    rate[lateral_slip + static_cast<int>(i)] = tangent_rate;
+    // Carcass damping near standstill: slip + tau(v)*d(slip)/dt, tau fading out above the damping speed.
+    const double damping = c.damping_time / (1.0 + speed * speed * c.inverse_damping_speed_squared);
+    tire_input[i] = {kappa + damping * kappa_rate, tangent + damping * tangent_rate, load[i], context.friction[i]};
+  }
+  PerWheel<TireForces> force;
+  tire_->forces(tire_input, force);
+
+  // Forces in the vehicle frame.
+  PerWheel<double> fx_body, fy_body;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    fx_body[i] = force[i].longitudinal * cos_steer[i] - force[i].lateral * sin_steer[i];
+    fy_body[i] = force[i].longitudinal * sin_steer[i] + force[i].lateral * cos_steer[i];
+  }
+  using namespace wheel;
+  // Left/right pairs are summed first so that mirrored inputs give exactly mirrored results.
+  const double sum_fx = (fx_body[front_left] + fx_body[front_right]) + (fx_body[rear_left] + fx_body[rear_right]);
+  const double sum_fy = (fy_body[front_left] + fy_body[front_right]) + (fy_body[rear_left] + fy_body[rear_right]);
+  const double yaw_moment = (c.front * (fy_body[front_left] + fy_body[front_right]) -
+                             c.rear * (fy_body[rear_left] + fy_body[rear_right])) +
+                            (c.half_track_front * (fx_body[front_right] - fx_body[front_left]) +
+                             c.half_track_rear * (fx_body[rear_right] - fx_body[rear_left]));
+  const double specific_x = (sum_fx - drag) * c.inverse_mass;  // what an accelerometer reads
+  const double specific_y = sum_fy * c.inverse_mass;
+
+  rate[longitudinal_velocity] = specific_x - c.gravity * context.sin_grade + r * vy;
+  rate[lateral_velocity] = specific_y - r * vx;
+  rate[yaw_rate] = yaw_moment * c.inverse_yaw_inertia;
+
+  double sin_heading = 0.0, cos_heading = 1.0;
+  rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
+  rate[position_x] = vx * cos_heading - vy * sin_heading;
+  rate[position_y] = vx * sin_heading + vy * cos_heading;
+  rate[heading] = r;
+
+  // Roll and pitch of the sprung mass (seed 000 eqs. 14-15 with ISO signs, a_x in the pitch equation).
+  const double gravity_roll = c.sprung_mass * c.roll_arm;
+  const double gravity_pitch = c.sprung_mass * c.pitch_arm;
+  rate[roll] = x[roll_rate];
+  rate[roll_rate] = (gravity_roll * (specific_y + c.gravity * x[roll]) - c.roll_stiffness * x[roll] -
+                     c.roll_damping * x[roll_rate]) * c.inverse_roll_inertia;
+  rate[pitch] = x[pitch_rate];
+  rate[pitch_rate] = (gravity_pitch * (c.gravity * x[pitch] - specific_x) - c.pitch_stiffness * x[pitch] -
+                      c.pitch_damping * x[pitch_rate]) * c.inverse_pitch_inertia;
+
+  // Wheels: external torque on each, then the driveline couples the driven wheels (seed 002 eq. 2.7
+  // generalised to open differentials: the driveline inertia resists only the share-weighted speed).
+  PerWheel<double> external, brake;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    const int s = static_cast<int>(i);
+    const double omega = x[wheel_speed + s];
+    brake[i] = brake_torque(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness, c.hold_damping);
+    rate[brake_deflection + s] = brake_deflection_rate(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness);
+    const double rolling = -c.rolling_resistance * load[i] * c.radius * omega / (std::abs(omega) + rolling_resistance_smoothing);
+    // seed 000 eqs. (16)-(17) with the tire force opposing the rotation: I*domega = T_drive - T_brake - Fx*R
+    external[i] = brake[i] + rolling - force[i].longitudinal * c.radius;
+  }
+  const PerWheel<double>& share = drive_.share;
+  const double weighted = (share[front_left] * external[front_left] * c.inverse_wheel_inertia[front_left] +
+                           share[front_right] * external[front_right] * c.inverse_wheel_inertia[front_right]) +
+                          (share[rear_left] * external[rear_left] * c.inverse_wheel_inertia[rear_left] +
+                           share[rear_right] * external[rear_right] * c.inverse_wheel_inertia[rear_right]);
+  const double share_squared = (share[front_left] * share[front_left] * c.inverse_wheel_inertia[front_left] +
+                                share[front_right] * share[front_right] * c.inverse_wheel_inertia[front_right]) +
+                               (share[rear_left] * share[rear_left] * c.inverse_wheel_inertia[rear_left] +
+                                share[rear_right] * share[rear_right] * c.inverse_wheel_inertia[rear_right]);
+  const double shaft = (drive_.wheel_torque - drive_.driveline_inertia * weighted) /
+                       (1.0 + drive_.driveline_inertia * share_squared);
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    rate[wheel_speed + static_cast<int>(i)] = (share[i] * shaft + external[i]) * c.inverse_wheel_inertia[i];
+  }
+
+  // Steering: aligning torque of the front tires about the kingpins, pneumatic trail falling with
+  // lateral utilisation (zero when sliding).
+  PerWheel<double> trail{0.0, 0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double limit = context.friction[i] * load[i];
+    const double utilisation = limit > 0.0 ? std::min(1.0, std::abs(force[i].lateral) / limit) : 1.0;
+    trail[i] = c.pneumatic_trail * (1.0 - utilisation) + c.mechanical_trail;  // seed 001 eq. (2.4)
+  }
+  const double kingpin = trail[front_left] * force[front_left].lateral + trail[front_right] * force[front_right].lateral;
+  const SteeringState steering_state{x[steering_wheel_angle], x[steering_wheel_rate], x[column_angle], x[column_rate]};
+  SteeringState steering_rate;
+  const SteeringTorques torques = steering_.derivative(steering_state, steering_command_, kingpin, steering_rate);
+  rate[steering_wheel_angle] = steering_rate.wheel_angle;
+  rate[steering_wheel_rate] = steering_rate.wheel_rate;
+  rate[column_angle] = steering_rate.column_angle;
+  rate[column_rate] = steering_rate.column_rate;
+
+  if constexpr (with_detail) {
+    for (std::size_t i = 0; i < wheel::count; ++i) {
+      detail->longitudinal_force[i] = force[i].longitudinal;
+      detail->lateral_force[i] = force[i].lateral;
+      detail->vertical_force[i] = load[i];
+      detail->brake_torque[i] = std::abs(brake[i]);
+      detail->drive_torque[i] = share[i] * shaft;
+      detail->road_wheel_angle[i] = i < 2 ? context.steer_angle0[i] + context.steer_gain[i] * steer_delta : 0.0;
+    }
+    detail->longitudinal_acceleration = rate[longitudinal_velocity] - r * vy;
+    detail->lateral_acceleration = rate[lateral_velocity] + r * vx;
+    detail->specific_force_x = specific_x;
+    detail->specific_force_y = specific_y;
+    detail->torsion_bar = torques.torsion_bar;
+    detail->assist = torques.assist;
+    detail->kingpin_torque = kingpin;
+  } else {
+    (void)detail;
+  }
+}
+
+void TwoTrackModel::step(const VehicleInputs& raw_inputs) {
+  inputs_ = sanitize_inputs(raw_inputs);
+  brakes_.update(inputs_);
+  PerWheel<double> wheel_speeds;
+  for (int i = 0; i < 4; ++i) wheel_speeds[static_cast<std::size_t>(i)] = state_[wheel_speed + i];
+  drive_ = powertrain_.update(wheel_speeds, inputs_.accelerator_pedal, inputs_.direction, step_size_);
+  const SteeringState steering_state{state_[steering_wheel_angle], state_[steering_wheel_rate], state_[column_angle],
+                                     state_[column_rate]};
+  steering_command_ = steering_.command(inputs_, steering_state, step_size_, state_[longitudinal_velocity]);
+  if (steering_command_.mode == SteeringInputMode::wheel_angle) state_[steering_wheel_rate] = steering_command_.wheel_rate;
+
+  State k1, k2, k3, k4, stage;
+  const double h = substep_;
+  for (int sub = 0; sub < substeps_; ++sub) {
+    StageContext& context = *context_;
+    prepare_context(context);
+    derivative<false>(state_, context, k1, nullptr);
+    stage = state_ + (0.5 * h) * k1;
+    derivative<false>(stage, context, k2, nullptr);
+    stage = state_ + (0.5 * h) * k2;
+    derivative<false>(stage, context, k3, nullptr);
+    stage = state_ + h * k3;
+    derivative<false>(stage, context, k4, nullptr);
+    state_ += (h / 6.0) * (((k1 + 2.0 * k2) + 2.0 * k3) + k4);
+
+    // Projections that keep discrete physical limits exact.
+    for (int i = 0; i < 4; ++i) {
+      const double limit = context.capacity[static_cast<std::size_t>(i)] / constants_->hold_stiffness;
+      state_[brake_deflection + i] = std::clamp(state_[brake_deflection + i], -limit, limit);
+      state_[slip_ratio + i] = std::clamp(state_[slip_ratio + i], -slip_state_limit, slip_state_limit);
+      state_[lateral_slip + i] = std::clamp(state_[lateral_slip + i], -slip_state_limit, slip_state_limit);
+    }
+    // Specific forces for the next sub-step's geometric load transfer: RK4-weighted mean over this one.
+    const double mean_rate_x = (((k1[longitudinal_velocity] + 2.0 * k2[longitudinal_velocity]) +
+                                 2.0 * k3[longitudinal_velocity]) + k4[longitudinal_velocity]) / 6.0;
+    const double mean_rate_y = (((k1[lateral_velocity] + 2.0 * k2[lateral_velocity]) + 2.0 * k3[lateral_velocity]) +
+                                k4[lateral_velocity]) / 6.0;
+    specific_force_x_ = mean_rate_x - state_[yaw_rate] * state_[lateral_velocity] +
+                        constants_->gravity * context.sin_grade;
+    specific_force_y_ = mean_rate_y + state_[yaw_rate] * state_[longitudinal_velocity];
+  }
+  if (steering_command_.mode == SteeringInputMode::wheel_angle) {
+    state_[steering_wheel_angle] =
+        std::isfinite(inputs_.steering_wheel_angle) ? inputs_.steering_wheel_angle : state_[steering_wheel_angle];
+  }
+  ++steps_;
+  outputs_valid_ = false;
+}
+
+const VehicleOutputs& TwoTrackModel::outputs() const {
+  if (!outputs_valid_) fill_outputs();
+  return outputs_;
+}
+
+void TwoTrackModel::fill_outputs() const {
+  StageContext context;
+  prepare_context(context);
+  State rate;
+  Detail detail;
+  derivative<true>(state_, context, rate, &detail);
+  const Constants& c = *constants_;
+  VehicleOutputs& o = outputs_;
+  o.time = time();
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    const int s = static_cast<int>(i);
+    o.wheel_angular_speed[i] = state_[wheel_speed + s];
+    o.wheel_circumferential_speed[i] = state_[wheel_speed + s] * c.radius;
+    o.road_wheel_angle[i] = detail.road_wheel_angle[i];
+    o.tire_longitudinal_force[i] = detail.longitudinal_force[i];
+    o.tire_lateral_force[i] = detail.lateral_force[i];
+    o.tire_vertical_force[i] = detail.vertical_force[i];
+    o.slip_angle[i] = std::atan(state_[lateral_slip + s]);
+    o.slip_ratio[i] = state_[slip_ratio + s];
+    o.brake_pressure[i] = brakes_.pressure()[i];
+    o.brake_torque[i] = detail.brake_torque[i];
+    o.drive_torque[i] = detail.drive_torque[i];
+  }
+  o.vehicle_speed = state_[longitudinal_velocity];
+  o.lateral_velocity = state_[lateral_velocity];
+  o.yaw_rate = state_[yaw_rate];
+  o.longitudinal_acceleration = detail.longitudinal_acceleration;
+  o.lateral_acceleration = detail.lateral_acceleration;
+  o.sideslip_angle = std::atan2(state_[lateral_velocity], std::abs(state_[longitudinal_velocity]));
+  o.roll_angle = state_[roll];
+  o.roll_rate = state_[roll_rate];
+  o.pitch_angle = state_[pitch];
+  o.pitch_rate = state_[pitch_rate];
+  o.position_x = state_[position_x];
+  o.position_y = state_[position_y];
+  o.heading = state_[heading];
+  o.steering_wheel_angle = state_[steering_wheel_angle];
+  o.steering_wheel_rate = state_[steering_wheel_rate];
+  o.column_torque = detail.torsion_bar;
+  o.self_aligning_torque = detail.kingpin_torque;
+  o.assist_torque = detail.assist;
+  o.gear = drive_.gear;
+  o.engine_speed = drive_.engine_speed;
+  outputs_valid_ = true;
+}
+
+}  // namespace hilemu::emulator

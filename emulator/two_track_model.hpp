@@ -1,0 +1,94 @@
+#pragma once
+// The 7-DOF two-track model of seed 000 section II (vx, vy, yaw rate, four wheel spins) with roll and
+// pitch of the sprung mass (seed 000 eqs. 14-15, corrected), planar pose, transient tire slip (one
+// relaxation length per direction, so slip stays finite through 0 km/h), sticking brakes, a coupled
+// driveline and the steering column. Fixed-step RK4, allocation-free; see docs/model.md.
+
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "emulator/brake_system.hpp"
+#include "emulator/powertrain.hpp"
+#include "emulator/steering_system.hpp"
+#include "emulator/tires/tire_model.hpp"
+#include "emulator/vehicle_model.hpp"
+
+namespace hilemu::emulator {
+
+class TwoTrackModel final : public VehicleModel {
+ public:
+  // State vector layout.
+  enum Index : int {
+    longitudinal_velocity = 0,
+    lateral_velocity,
+    yaw_rate,
+    position_x,
+    position_y,
+    heading,
+    roll,
+    roll_rate,
+    pitch,
+    pitch_rate,
+    wheel_speed,                         // 4 entries
+    slip_ratio = wheel_speed + 4,        // 4 entries, transient longitudinal slip
+    lateral_slip = slip_ratio + 4,       // 4 entries, transient tan(slip angle)
+    brake_deflection = lateral_slip + 4, // 4 entries, hold deflection of each brake
+    steering_wheel_angle = brake_deflection + 4,
+    steering_wheel_rate,
+    column_angle,
+    column_rate,
+    state_size
+  };
+  using State = Eigen::Matrix<double, state_size, 1>;
+
+  TwoTrackModel(const VehicleParameters& parameters, double step_size);
+  ~TwoTrackModel() override;
+
+  void reset(double initial_speed) override;
+  void step(const VehicleInputs& inputs) override;
+  // Computed on first access after a step (one extra derivative evaluation); not thread-safe.
+  const VehicleOutputs& outputs() const override;
+  double time() const override { return static_cast<double>(steps_) * step_size_; }
+  double step_size() const override { return step_size_; }
+  ModelKind kind() const override { return ModelKind::two_track; }
+  const VehicleParameters& parameters() const override { return parameters_; }
+
+  const State& state() const { return state_; }
+
+  struct StageContext;
+  struct Detail;
+
+ private:
+  template <bool with_detail>
+  void derivative(const State& x, const StageContext& context, State& rate, Detail* detail) const;
+  void prepare_context(StageContext& context) const;
+  void fill_outputs() const;
+
+  VehicleParameters parameters_;
+  double step_size_;
+  int substeps_;
+  double substep_;
+  std::unique_ptr<TireModel> tire_;
+  BrakeSystem brakes_;
+  Powertrain powertrain_;
+  SteeringSystem steering_;
+
+  // Constants derived from the parameters (see the constructor for the formulas).
+  struct Constants;
+  std::unique_ptr<Constants> constants_;
+  std::unique_ptr<StageContext> context_;
+
+  State state_ = State::Zero();
+  long long steps_ = 0;
+  DriveCommand drive_;
+  SteeringCommand steering_command_;
+  VehicleInputs inputs_;
+  double specific_force_x_ = 0.0;  // m/s^2, mean over the last sub-step (geometric load transfer)
+  double specific_force_y_ = 0.0;
+
+  mutable VehicleOutputs outputs_;
+  mutable bool outputs_valid_ = false;
+};
+
+}  // namespace hilemu::emulator
