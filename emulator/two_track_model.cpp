@@ -8,7 +8,7 @@
 namespace hilemu::emulator {
 
 namespace {
-constexpr double rolling_resistance_smoothing = 0.5;  // rad/s, sign regularisation of rolling resistance
+constexpr double rolling_resistance_smoothing = 1.0;  // rad/s, sign regularisation of rolling resistance
 constexpr double slip_state_limit = 50.0;             // |kappa|, |tan(alpha)| bound (spinning at standstill)
 
 double series(double a, double b) { return a * b / (a + b); }
@@ -16,8 +16,8 @@ double series(double a, double b) { return a * b / (a + b); }
 // sin and cos of (angle0 + delta) from those of angle0, for the small |delta| of one sub-step.
 inline void rotate(double sin0, double cos0, double delta, double& sine, double& cosine) {
   const double d2 = delta * delta;
-  const double cos_delta = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0));
-  const double sin_delta = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)));
+  const double cos_delta = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
+  const double sin_delta = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
   sine = sin0 * cos_delta + cos0 * sin_delta;
   cosine = cos0 * cos_delta - sin0 * sin_delta;
 }
@@ -37,7 +37,7 @@ struct TwoTrackModel::Constants {
   double drag_factor, drag_height;
   double radius, rolling_resistance;
   PerWheel<double> inverse_wheel_inertia;
-  double inverse_relaxation_x, inverse_relaxation_y, damping_time, inverse_damping_speed_squared;
+  double inverse_relaxation_x, inverse_relaxation_y, damping_time, inverse_damping_speed;
   double pneumatic_trail, mechanical_trail;
   double hold_stiffness, hold_damping, park_torque;
 };
@@ -130,8 +130,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   c.inverse_relaxation_x = 1.0 / parameters.tires.relaxation_length_longitudinal;
   c.inverse_relaxation_y = 1.0 / parameters.tires.relaxation_length_lateral;
   c.damping_time = parameters.tires.low_speed_damping_time;
-  c.inverse_damping_speed_squared =
-      1.0 / (parameters.tires.low_speed_damping_speed * parameters.tires.low_speed_damping_speed);
+  c.inverse_damping_speed = 1.0 / parameters.tires.low_speed_damping_speed;
   c.pneumatic_trail = parameters.tires.pneumatic_trail;
   c.mechanical_trail = parameters.tires.mechanical_trail;
   c.hold_stiffness = parameters.brakes.hold_stiffness;
@@ -155,29 +154,58 @@ void TwoTrackModel::reset(double initial_speed) {
   drive_.share = powertrain_.share();
   steering_command_ = SteeringCommand{};
   specific_force_x_ = specific_force_y_ = 0.0;
-  prepare_context(*context_);
+  anchors_ = Anchors{};
+  anchors_.heading = 1.0e9;  // force a first evaluation
+  anchors_.steer = 1.0e9;
+  update_anchors();
   outputs_valid_ = false;
+}
+
+void TwoTrackModel::update_anchors() {
+  constexpr double tolerance = 0.02;  // rad; series error below 1e-15 relative (see rotate())
+  Anchors& a = anchors_;
+  const double psi = state_[heading];
+  if (!(std::abs(psi - a.heading) <= tolerance)) {
+    a.heading = psi;
+    a.sin_heading = std::sin(psi);
+    a.cos_heading = std::cos(psi);
+  }
+  const double steer = steering_.road_wheel_angle(state_[column_angle]);
+  if (!(std::abs(steer - a.steer) <= tolerance)) {
+    double left = 0.0, right = 0.0, left_gain = 1.0, right_gain = 1.0;
+    steering_.ackermann(steer, constants_->wheelbase, parameters_.chassis.track_front, left, right, left_gain,
+                        right_gain);
+    a.steer = steer;
+    a.steer_angle = {left, right, 0.0, 0.0};
+    a.steer_gain = {left_gain, right_gain, 0.0, 0.0};
+    a.sin_steer = {std::sin(left), std::sin(right), 0.0, 0.0};
+    a.cos_steer = {std::cos(left), std::cos(right), 1.0, 1.0};
+  }
+  if (inputs_.road.grade != a.grade) {
+    a.grade = inputs_.road.grade;
+    a.sin_grade = std::sin(a.grade);
+    a.cos_grade = std::cos(a.grade);
+  }
 }
 
 void TwoTrackModel::prepare_context(StageContext& context) const {
   const Constants& c = *constants_;
-  context.heading0 = state_[heading];
-  context.sin_heading0 = std::sin(context.heading0);
-  context.cos_heading0 = std::cos(context.heading0);
-  context.steer0 = steering_.road_wheel_angle(state_[column_angle]);
-  double left = 0.0, right = 0.0, left_gain = 1.0, right_gain = 1.0;
-  steering_.ackermann(context.steer0, c.wheelbase, parameters_.chassis.track_front, left, right, left_gain, right_gain);
-  context.steer_angle0 = {left, right, 0.0, 0.0};
-  context.steer_gain = {left_gain, right_gain, 0.0, 0.0};
-  context.sin_steer0 = {std::sin(left), std::sin(right), 0.0, 0.0};
-  context.cos_steer0 = {std::cos(left), std::cos(right), 1.0, 1.0};
+  const Anchors& a = anchors_;
+  context.heading0 = a.heading;
+  context.sin_heading0 = a.sin_heading;
+  context.cos_heading0 = a.cos_heading;
+  context.steer0 = a.steer;
+  context.steer_angle0 = a.steer_angle;
+  context.steer_gain = a.steer_gain;
+  context.sin_steer0 = a.sin_steer;
+  context.cos_steer0 = a.cos_steer;
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const bool driven = drive_.share[i] > 0.0;
     context.capacity[i] = brakes_.capacity(i) + (drive_.park_lock && driven ? c.park_torque : 0.0);
     context.friction[i] = inputs_.road.friction_coefficient[i];
   }
-  context.sin_grade = std::sin(inputs_.road.grade);
-  context.cos_grade = std::cos(inputs_.road.grade);
+  context.sin_grade = a.sin_grade;
+  context.cos_grade = a.cos_grade;
   context.specific_force_x = specific_force_x_;
   context.specific_force_y = specific_force_y_;
 }
@@ -226,8 +254,10 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     const double tangent_rate = (-vy_wheel - speed * tangent) * c.inverse_relaxation_y;
     rate[slip_ratio + static_cast<int>(i)] = kappa_rate;
     rate[lateral_slip + static_cast<int>(i)] = tangent_rate;
-    // Carcass damping near standstill: slip + tau(v)*d(slip)/dt, tau fading out above the damping speed.
-    const double damping = c.damping_time / (1.0 + speed * speed * c.inverse_damping_speed_squared);
+    // Carcass damping near standstill: slip + tau(v)*d(slip)/dt, tau = tau0*(1 - v/v_d)^2 fading out
+    // smoothly (C1) at the damping speed v_d.
+    const double fade = std::max(0.0, 1.0 - speed * c.inverse_damping_speed);
+    const double damping = c.damping_time * fade * fade;
     tire_input[i] = {kappa + damping * kappa_rate, tangent + damping * tangent_rate, load[i], context.friction[i]};
   }
   PerWheel<TireForces> force;
@@ -278,7 +308,9 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     const double omega = x[wheel_speed + s];
     brake[i] = brake_torque(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness, c.hold_damping);
     rate[brake_deflection + s] = brake_deflection_rate(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness);
-    const double rolling = -c.rolling_resistance * load[i] * c.radius * omega / (std::abs(omega) + rolling_resistance_smoothing);
+    // Rolling resistance opposes the rotation; its sign is regularised linearly near standstill.
+    const double direction = std::clamp(omega * (1.0 / rolling_resistance_smoothing), -1.0, 1.0);
+    const double rolling = -c.rolling_resistance * load[i] * c.radius * direction;
     // seed 000 eqs. (16)-(17) with the tire force opposing the rotation: I*domega = T_drive - T_brake - Fx*R
     external[i] = brake[i] + rolling - force[i].longitudinal * c.radius;
   }
@@ -349,6 +381,7 @@ void TwoTrackModel::step(const VehicleInputs& raw_inputs) {
   State k1, k2, k3, k4, stage;
   const double h = substep_;
   for (int sub = 0; sub < substeps_; ++sub) {
+    update_anchors();
     StageContext& context = *context_;
     prepare_context(context);
     derivative<false>(state_, context, k1, nullptr);

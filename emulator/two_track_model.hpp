@@ -63,6 +63,9 @@ class TwoTrackModel final : public VehicleModel {
   template <bool with_detail>
   void derivative(const State& x, const StageContext& context, State& rate, Detail* detail) const;
   void prepare_context(StageContext& context) const;
+  // Re-evaluates sin/cos of heading, road-wheel angles and grade only when they moved far enough
+  // from the last anchor for the per-stage series correction to lose accuracy (|delta| > 0.02 rad).
+  void update_anchors();
   void fill_outputs() const;
 
   VehicleParameters parameters_;
@@ -86,6 +89,13 @@ class TwoTrackModel final : public VehicleModel {
   VehicleInputs inputs_;
   double specific_force_x_ = 0.0;  // m/s^2, mean over the last sub-step (geometric load transfer)
   double specific_force_y_ = 0.0;
+
+  struct Anchors {
+    double heading = 0.0, sin_heading = 0.0, cos_heading = 1.0;
+    double steer = 0.0;
+    PerWheel<double> steer_angle{}, sin_steer{}, cos_steer{1.0, 1.0, 1.0, 1.0}, steer_gain{};
+    double grade = 0.0, sin_grade = 0.0, cos_grade = 1.0;
+  } anchors_;
 
   mutable VehicleOutputs outputs_;
   mutable bool outputs_valid_ = false;

@@ -26,12 +26,14 @@ class DugoffTire final : public TireModelBase<DugoffTire> {
     const double one_plus_slip = 1.0 + input.slip_ratio;
     if (2.0 * resultant <= limit * one_plus_slip) {
       // lambda >= 1, f(lambda) = 1: seed 000 eqs. (18), (19), (22)
-      return {linear_x / one_plus_slip, linear_y / one_plus_slip};
+      const double inverse = 1.0 / one_plus_slip;
+      return {linear_x * inverse, linear_y * inverse};
     }
     // lambda < 1: f(lambda)/(1+sigma) = (2 - lambda)*mu*Fz/(2*resultant), seed 000 eqs. (20), (21).
     // lambda is clamped at 0 for a wheel spinning against the motion (1 + sigma <= 0).
-    const double lambda = std::max(0.0, limit * one_plus_slip / (2.0 * resultant));
-    const double gain = (2.0 - lambda) * limit / (2.0 * resultant);
+    const double inverse = 0.5 / resultant;
+    const double lambda = std::max(0.0, limit * one_plus_slip * inverse);
+    const double gain = (2.0 - lambda) * limit * inverse;
     return {linear_x * gain, linear_y * gain};
   }
 
