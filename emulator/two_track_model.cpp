@@ -227,17 +227,25 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   // Vertical loads: static + elastic transfer (roll/pitch states) + geometric transfer (previous
   // sub-step's specific force) + aero; clipped at zero (a lifted wheel).
   const double drag = c.drag_factor * vx * std::abs(vx);
-  const double pitch_transfer =
+  // A transfer larger than an axle's (or a wheel's) load lifts it: the transfer is clipped there, so
+  // the lifted wheel carries exactly zero and the total stays m*g*cos(grade).
+  const double static_front = c.static_load_front * context.cos_grade;
+  const double static_rear = c.static_load_rear * context.cos_grade;
+  const double pitch_transfer = std::clamp(
       ((c.pitch_stiffness * x[pitch] + c.pitch_damping * x[pitch_rate]) -
-       (c.geometric_longitudinal * context.specific_force_x + c.drag_height * drag)) * c.inverse_wheelbase;
-  const double axle_front = c.static_load_front * context.cos_grade + pitch_transfer;
-  const double axle_rear = c.static_load_rear * context.cos_grade - pitch_transfer;
-  const double lateral_front = (c.roll_stiffness_front * x[roll] + c.roll_damping_front * x[roll_rate] +
-                                c.geometric_lateral_front * context.specific_force_y) * c.inverse_track_front;
-  const double lateral_rear = (c.roll_stiffness_rear * x[roll] + c.roll_damping_rear * x[roll_rate] +
-                               c.geometric_lateral_rear * context.specific_force_y) * c.inverse_track_rear;
-  const PerWheel<double> load{std::max(0.0, 0.5 * axle_front - lateral_front), std::max(0.0, 0.5 * axle_front + lateral_front),
-                              std::max(0.0, 0.5 * axle_rear - lateral_rear), std::max(0.0, 0.5 * axle_rear + lateral_rear)};
+       (c.geometric_longitudinal * context.specific_force_x + c.drag_height * drag)) * c.inverse_wheelbase,
+      -static_front, static_rear);
+  const double axle_front = static_front + pitch_transfer;
+  const double axle_rear = static_rear - pitch_transfer;
+  const double half_front = 0.5 * axle_front, half_rear = 0.5 * axle_rear;
+  const double lateral_front = std::clamp((c.roll_stiffness_front * x[roll] + c.roll_damping_front * x[roll_rate] +
+                                           c.geometric_lateral_front * context.specific_force_y) * c.inverse_track_front,
+                                          -half_front, half_front);
+  const double lateral_rear = std::clamp((c.roll_stiffness_rear * x[roll] + c.roll_damping_rear * x[roll_rate] +
+                                          c.geometric_lateral_rear * context.specific_force_y) * c.inverse_track_rear,
+                                         -half_rear, half_rear);
+  const PerWheel<double> load{half_front - lateral_front, half_front + lateral_front, half_rear - lateral_rear,
+                              half_rear + lateral_rear};
 
   // Wheel-centre velocities in the wheel frames and the transient slips.
   PerWheel<TireInput> tire_input;

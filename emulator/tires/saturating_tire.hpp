@@ -1,6 +1,7 @@
 #pragma once
-// The saturating tire of seed 001 eq. (2.5), F = C*s / (1 + C*|s|/(mu*Fz)), extended to combined slip
-// by applying it to the resultant of the linear forces (isotropic). Rational: no transcendental calls.
+// The saturating tire of seed 001 eq. (2.5), F = C*s / (1 + C*|s|/(mu*Fz)), applied to the lateral
+// and (same form, longitudinal stiffness) the longitudinal slip separately, then limited to the friction
+// circle as in seed 002 eq. (2.27): small traction forces do not change the cornering stiffness.
 
 #include <cmath>
 
@@ -20,11 +21,14 @@ class SaturatingTire final : public TireModelBase<SaturatingTire> {
     const std::size_t a = axle == Axle::front ? 0 : 1;
     const double linear_x = longitudinal_[a] * input.slip_ratio;
     const double linear_y = cornering_[a] * input.lateral_slip;
-    const double resultant = std::sqrt(linear_x * linear_x + linear_y * linear_y);
     // seed 001 eq. (2.5) with |C*alpha| in the denominator (the seed omits the absolute value, which
     // would make the force singular at C*alpha = -mu*Fz): F_lin * muFz / (muFz + |F_lin|)
-    const double gain = limit / (limit + resultant);
-    return {linear_x * gain, linear_y * gain};
+    const double x = linear_x * (limit / (limit + std::abs(linear_x)));
+    const double y = linear_y * (limit / (limit + std::abs(linear_y)));
+    const double squared = x * x + y * y;
+    if (squared <= limit * limit) return {x, y};
+    const double scale = limit / std::sqrt(squared);  // friction circle, seed 002 eq. (2.27)
+    return {x * scale, y * scale};
   }
 
   double cornering_stiffness(Axle axle, double) const override { return cornering_[axle == Axle::front ? 0 : 1]; }

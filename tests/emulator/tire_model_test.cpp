@@ -1,0 +1,119 @@
+// Tire models: each checked against its seed equation at points where the answer is known by hand.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "emulator/tires/dugoff_tire.hpp"
+#include "emulator/tires/magic_formula_tire.hpp"
+#include "emulator/tires/saturating_tire.hpp"
+
+namespace hilemu::emulator {
+namespace {
+
+TireParameters stiff_tire() {
+  TireParameters p;
+  p.cornering_stiffness_front = 60000.0;
+  p.cornering_stiffness_rear = 70000.0;
+  p.longitudinal_stiffness_front = 80000.0;
+  p.longitudinal_stiffness_rear = 90000.0;
+  return p;
+}
+
+TEST(DugoffTire, SmallSlipIsLinearWithTheSeedOnePlusSigmaFactor) {
+  // seed 000 eqs. (18)-(19) with f(lambda) = 1: Fx = C_s*s/(1+s), Fy = C_a*tan(a)/(1+s)
+  const DugoffTire tire{stiff_tire()};
+  const TireForces f = tire.forces({0.01, 0.005, 4000.0, 1.0}, Axle::front);
+  EXPECT_DOUBLE_EQ(f.longitudinal, 80000.0 * 0.01 / 1.01);
+  EXPECT_DOUBLE_EQ(f.lateral, 60000.0 * 0.005 / 1.01);
+  const TireForces rear = tire.forces({0.0, 0.005, 4000.0, 1.0}, Axle::rear);
+  EXPECT_DOUBLE_EQ(rear.lateral, 70000.0 * 0.005);
+}
+
+TEST(DugoffTire, FullSlidingApproachesTheFrictionLimitAndNeverExceedsIt) {
+  const DugoffTire tire{stiff_tire()};
+  for (double slip : {-1.0, -0.5, 0.3, 2.0, 20.0}) {
+    for (double tangent : {0.0, 0.2, -0.8, 3.0}) {
+      const TireForces f = tire.forces({slip, tangent, 5000.0, 0.8}, Axle::front);
+      EXPECT_LE(std::hypot(f.longitudinal, f.lateral), 0.8 * 5000.0 * (1.0 + 1e-12)) << slip << " " << tangent;
+    }
+  }
+  // Locked wheel (s = -1): lambda = 0, f = 0 * ... the resultant is mu*Fz along the slip direction.
+  const TireForces locked = tire.forces({-1.0, 0.0, 5000.0, 0.8}, Axle::front);
+  EXPECT_NEAR(locked.longitudinal, -0.8 * 5000.0, 1e-9);
+}
+
+TEST(DugoffTire, CombinedSlipReducesLateralForce) {
+  const DugoffTire tire{stiff_tire()};
+  const double pure = tire.forces({0.0, 0.1, 4000.0, 1.0}, Axle::front).lateral;
+  const double braking = tire.forces({-0.2, 0.1, 4000.0, 1.0}, Axle::front).lateral;
+  EXPECT_LT(braking, 0.6 * pure);
+}
+
+TEST(DugoffTire, LiftedWheelMakesNoForce) {
+  const DugoffTire tire{stiff_tire()};
+  const TireForces f = tire.forces({0.3, 0.2, 0.0, 1.0}, Axle::rear);
+  EXPECT_EQ(f.longitudinal, 0.0);
+  EXPECT_EQ(f.lateral, 0.0);
+}
+
+TEST(TireModels, LateralForceIsExactlyOddInSlipAngleForMirrorSymmetry) {
+  const TireParameters parameters = stiff_tire();
+  const DugoffTire dugoff{parameters};
+  const SaturatingTire saturating{parameters};
+  const MagicFormulaTire magic{parameters};
+  for (double tangent : {1e-4, 0.03, 0.2, 1.5}) {
+    for (double slip : {0.0, -0.1, 0.05}) {
+      const TireInput left{slip, tangent, 3500.0, 0.9}, right{slip, -tangent, 3500.0, 0.9};
+      EXPECT_EQ(dugoff.forces(left, Axle::front).lateral, -dugoff.forces(right, Axle::front).lateral);
+      EXPECT_EQ(saturating.forces(left, Axle::front).lateral, -saturating.forces(right, Axle::front).lateral);
+      EXPECT_EQ(magic.forces(left, Axle::front).lateral, -magic.forces(right, Axle::front).lateral);
+      EXPECT_EQ(magic.forces(left, Axle::front).longitudinal, magic.forces(right, Axle::front).longitudinal);
+    }
+  }
+}
+
+TEST(SaturatingTire, MatchesSeed001Equation25AndSaturatesAtMuFz) {
+  // seed 001 eq. (2.5): F = C*a / (1 + C*|a|/(mu*Fz))
+  const SaturatingTire tire{stiff_tire()};
+  const double c = 60000.0, alpha = 0.05, mu_fz = 0.9 * 4000.0;
+  EXPECT_NEAR(tire.forces({0.0, alpha, 4000.0, 0.9}, Axle::front).lateral, c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
+  EXPECT_NEAR(tire.forces({0.0, -alpha, 4000.0, 0.9}, Axle::front).lateral, -c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
+  EXPECT_LT(tire.forces({0.0, 100.0, 4000.0, 0.9}, Axle::front).lateral, mu_fz);
+  EXPECT_GT(tire.forces({0.0, 100.0, 4000.0, 0.9}, Axle::front).lateral, 0.99 * mu_fz);
+}
+
+TEST(MagicFormulaTire, DryTarmacPeakIsDFzAndSlopeIsBCDFz) {
+  const MagicFormulaTire tire{TireParameters{}};
+  double peak = 0.0;
+  for (double slip = 0.0; slip < 0.5; slip += 0.001) {
+    peak = std::max(peak, tire.forces({slip, 0.0, 4000.0, 1.0}, Axle::front).longitudinal);
+  }
+  EXPECT_NEAR(peak, 1.0 * 4000.0, 4000.0 * 1e-3);  // D = 1 on dry tarmac (seed 002 Table 2.2)
+  const double small = 1e-6;
+  EXPECT_NEAR(tire.forces({0.0, small, 4000.0, 1.0}, Axle::front).lateral / small, 10.0 * 1.9 * 1.0 * 4000.0, 1.0);
+  EXPECT_DOUBLE_EQ(tire.cornering_stiffness(Axle::front, 4000.0), 10.0 * 1.9 * 1.0 * 4000.0);
+}
+
+TEST(MagicFormulaTire, RoadFrictionSelectsTheSeedRoadConditionRows) {
+  const MagicFormulaTire tire{TireParameters{}};
+  const MagicFormulaCoefficients wet = tire.coefficients(0.82);
+  EXPECT_DOUBLE_EQ(wet.stiffness_factor, 12.0);
+  EXPECT_DOUBLE_EQ(wet.shape_factor, 2.3);
+  const MagicFormulaCoefficients ice = tire.coefficients(0.1);
+  EXPECT_DOUBLE_EQ(ice.stiffness_factor, 4.0);
+  const MagicFormulaCoefficients between = tire.coefficients(0.2);  // halfway between ice and snow
+  EXPECT_DOUBLE_EQ(between.stiffness_factor, 4.5);
+  EXPECT_DOUBLE_EQ(between.peak_factor, 0.2);
+}
+
+TEST(MagicFormulaTire, FrictionCircleLimitsLateralForceWhenBraking) {
+  // seed 002 eq. (2.28): Fy <= sqrt((mu*Fz)^2 - Fx^2)
+  const MagicFormulaTire tire{TireParameters{}};
+  const TireForces f = tire.forces({-0.1, 0.2, 4000.0, 1.0}, Axle::front);
+  EXPECT_LE(f.lateral * f.lateral + f.longitudinal * f.longitudinal, 4000.0 * 4000.0 * (1.0 + 1e-12));
+  EXPECT_LT(f.lateral, tire.forces({0.0, 0.2, 4000.0, 1.0}, Axle::front).lateral);
+}
+
+}  // namespace
+}  // namespace hilemu::emulator

@@ -1,0 +1,388 @@
+// The 7-DOF two-track model against physics that can be stated without running it: the linear bicycle
+// steady state, mirror symmetry, conservation when nothing dissipates, friction-limited braking,
+// standstill, lift-off, brake hold on a grade and the split-mu yaw moment.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+#include "emulator/vehicle.hpp"
+#include "tests/emulator/test_support.hpp"
+
+namespace hilemu::emulator {
+namespace {
+
+using testing::preset;
+
+struct SteadyState {
+  double yaw_rate = 0.0, lateral_acceleration = 0.0, road_wheel_angle = 0.0, speed = 0.0;
+};
+
+// Constant steering-wheel angle at constant speed (speed held by the pedal) for 10 s; mean of the last second.
+SteadyState steady_cornering(const VehicleParameters& parameters, ModelKind kind, double speed, double wheel_angle) {
+  Vehicle vehicle{parameters, 0.001, kind};
+  vehicle.reset(speed);
+  VehicleInputs inputs;
+  inputs.steering_wheel_angle = wheel_angle;
+  SteadyState mean;
+  const int steps = 10000, averaged = 1000;
+  for (int i = 0; i < steps; ++i) {
+    inputs.accelerator_pedal = testing::hold_speed_pedal(vehicle.outputs(), speed);
+    vehicle.step(inputs);
+    if (i >= steps - averaged) {
+      const VehicleOutputs& o = vehicle.outputs();
+      mean.yaw_rate += o.yaw_rate / averaged;
+      mean.lateral_acceleration += o.lateral_acceleration / averaged;
+      mean.road_wheel_angle += 0.5 * (o.road_wheel_angle[wheel::front_left] + o.road_wheel_angle[wheel::front_right]) / averaged;
+      mean.speed += o.vehicle_speed / averaged;
+    }
+  }
+  return mean;
+}
+
+class LinearRangeSteadyState : public ::testing::TestWithParam<std::tuple<std::string, ModelKind>> {};
+
+// Acceptance 1: in the linear range (a_y ~ 0.1 m/s^2; seed 001's saturating tire bends from the origin
+// on, so "linear" has to be small there) the steady yaw rate and lateral acceleration equal
+// the bicycle result r = v*delta/(L + K*v^2), a_y = r*v, within 2 %, with delta the mean road-wheel angle
+// the model reports (the column twists a little under the aligning torque) and K from the preset's
+// linear tire stiffness.
+TEST_P(LinearRangeSteadyState, YawRateAndLateralAccelerationMatchTheAnalyticBicycleWithin2Percent) {
+  const auto& [name, kind] = GetParam();
+  VehicleParameters parameters = preset(name);
+  // The analytic bicycle has no rolling resistance; in the model the outer wheels, loaded more, roll
+  // harder and add an understeering yaw moment (7 % on the tall Semar-T), so it is removed here.
+  parameters.wheels.rolling_resistance_coefficient = 0.0;
+  const double wheelbase = parameters.wheelbase();
+  const double gradient = testing::understeer_gradient(parameters);
+  for (double speed : {10.0, 20.0}) {
+    const double target_yaw_rate = 0.1 / speed;
+    const double road_angle = target_yaw_rate * (wheelbase + gradient * speed * speed) / speed;
+    const SteadyState s = steady_cornering(parameters, kind, speed, road_angle * parameters.steering.ratio);
+    const double expected = s.speed * s.road_wheel_angle / (wheelbase + gradient * s.speed * s.speed);
+    EXPECT_NEAR(s.yaw_rate, expected, 0.02 * std::abs(expected)) << name << " at " << speed << " m/s";
+    EXPECT_NEAR(s.lateral_acceleration, expected * s.speed, 0.02 * std::abs(expected * s.speed)) << name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Presets, LinearRangeSteadyState,
+    ::testing::Values(std::make_tuple("semar_t", ModelKind::two_track), std::make_tuple("b_segment", ModelKind::two_track),
+                      std::make_tuple("volvo_s90", ModelKind::two_track),
+                      std::make_tuple("bicycle_carsim", ModelKind::two_track),
+                      std::make_tuple("semar_t", ModelKind::bicycle), std::make_tuple("b_segment", ModelKind::bicycle),
+                      std::make_tuple("volvo_s90", ModelKind::bicycle),
+                      std::make_tuple("bicycle_carsim", ModelKind::bicycle)),
+    [](const auto& test_info) {
+      return std::get<0>(test_info.param) + (std::get<1>(test_info.param) == ModelKind::bicycle ? "_bicycle" : "_two_track");
+    });
+
+bool bits_equal(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+// Exact equality that treats +0 and -0 as the same number (mirroring 0 gives -0).
+bool exactly(double a, double b) { return a == b; }
+
+// A left and a right manoeuvre are physically the same event; left/right sums are written so that the
+// floating-point results are exact negatives, not merely close.
+TEST(TwoTrackModel, MirroredSteeringGivesExactlyMirroredOutputs) {
+  for (const char* name : {"semar_t", "volvo_s90", "b_segment"}) {
+    const VehicleParameters parameters = preset(name);
+    Vehicle left{parameters}, right{parameters};
+    left.reset(20.0);
+    right.reset(20.0);
+    VehicleInputs to_left, to_right;
+    for (int i = 0; i < 6000; ++i) {
+      const double t = i * 0.001;
+      const double angle = 1.5 * std::sin(2.0 * t) + (t > 3.0 ? 2.0 : 0.0);  // sine then a hard step
+      to_left.steering_wheel_angle = angle;
+      to_right.steering_wheel_angle = -angle;
+      to_left.accelerator_pedal = to_right.accelerator_pedal = t < 2.0 ? 0.4 : 0.0;
+      to_left.master_cylinder_pressure = to_right.master_cylinder_pressure = t > 4.5 ? 30e5 : 0.0;
+      left.step(to_left);
+      right.step(to_right);
+      const VehicleOutputs& a = left.outputs();
+      const VehicleOutputs& b = right.outputs();
+      ASSERT_TRUE(exactly(a.yaw_rate, -b.yaw_rate)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.lateral_acceleration, -b.lateral_acceleration)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.position_y, -b.position_y)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.heading, -b.heading)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.roll_angle, -b.roll_angle)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.vehicle_speed, b.vehicle_speed)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.position_x, b.position_x)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.pitch_angle, b.pitch_angle)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.column_torque, -b.column_torque)) << name << " step " << i;
+      ASSERT_TRUE(exactly(a.tire_vertical_force[wheel::front_left], b.tire_vertical_force[wheel::front_right]));
+      ASSERT_TRUE(exactly(a.wheel_angular_speed[wheel::rear_left], b.wheel_angular_speed[wheel::rear_right]));
+      ASSERT_TRUE(exactly(a.tire_lateral_force[wheel::rear_right], -b.tire_lateral_force[wheel::rear_left]));
+      ASSERT_TRUE(exactly(a.slip_angle[wheel::front_left], -b.slip_angle[wheel::front_right]));
+    }
+  }
+}
+
+TEST(TwoTrackModel, SameInputsGiveBitIdenticalOutputs) {
+  const VehicleParameters parameters = preset("volvo_s90");
+  Vehicle a{parameters}, b{parameters};
+  a.reset(5.0);
+  b.reset(5.0);
+  VehicleInputs inputs;
+  for (int i = 0; i < 3000; ++i) {
+    inputs.accelerator_pedal = 0.7;
+    inputs.steering_wheel_angle = 0.8 * std::sin(i * 0.003);
+    a.step(inputs);
+    b.step(inputs);
+  }
+  for (const OutputSignal& signal : output_signals()) {
+    EXPECT_TRUE(bits_equal(signal.value(a.outputs()), signal.value(b.outputs()))) << signal.name;
+  }
+}
+
+// Without rolling resistance, drag or grade nothing removes energy from a straight free-rolling car.
+TEST(TwoTrackModel, FreeRollingWithoutLossesKeepsItsSpeed) {
+  for (const char* name : {"semar_t", "volvo_s90", "b_segment"}) {
+    VehicleParameters parameters = preset(name);
+    parameters.wheels.rolling_resistance_coefficient = 0.0;
+    parameters.aero.drag_coefficient = 0.0;
+    Vehicle vehicle{parameters};
+    vehicle.reset(30.0);
+    VehicleInputs inputs;
+    inputs.direction = DirectionRequest::neutral;
+    for (int i = 0; i < 60000; ++i) vehicle.step(inputs);
+    EXPECT_NEAR(vehicle.outputs().vehicle_speed, 30.0, 1e-9) << name;
+    EXPECT_NEAR(vehicle.outputs().position_x, 30.0 * 60.0, 1e-6) << name;
+  }
+}
+
+// Locked wheels slide: the whole vehicle's weight times mu decelerates it (plus drag and rolling
+// resistance, removed here). Dugoff presets: a locked Dugoff tire gives exactly mu*Fz. (The saturating
+// tire of seed 001 reaches mu*Fz only asymptotically, the Magic Formula's sliding value is below its
+// peak: those are covered in tire_model_test.cpp.)
+TEST(TwoTrackModel, LockedWheelBrakingDeceleratesAtMuG) {
+  for (const char* name : {"semar_t", "bicycle_carsim"}) {
+    VehicleParameters parameters = preset(name);
+    parameters.wheels.rolling_resistance_coefficient = 0.0;
+    parameters.aero.drag_coefficient = 0.0;
+    for (double mu : {0.3, 0.8}) {
+      Vehicle vehicle{parameters, 0.001, ModelKind::two_track};
+      vehicle.reset(25.0);
+      VehicleInputs inputs;
+      inputs.esc.active = true;
+      inputs.esc.brake_pressure = {1e8, 1e8, 1e8, 1e8};  // clipped to the preset's maximum: wheels lock
+      inputs.road.friction_coefficient = {mu, mu, mu, mu};
+      double sum = 0.0;
+      int samples = 0;
+      for (int i = 0; i < 8000 && vehicle.outputs().vehicle_speed > 2.0; ++i) {
+        vehicle.step(inputs);
+        if (i > 500) {
+          sum += vehicle.outputs().longitudinal_acceleration;
+          ++samples;
+          EXPECT_NEAR(vehicle.outputs().wheel_angular_speed[wheel::front_left], 0.0, 0.05);
+        }
+      }
+      ASSERT_GT(samples, 100);
+      EXPECT_NEAR(-sum / samples, mu * standard_gravity, 0.02 * mu * standard_gravity) << name << " mu " << mu;
+    }
+  }
+}
+
+// Brake to a stop, then stand 60 s with and without the brake: the car stays where it stopped
+// (only the tire and brake compliance relax, by millimetres), every state finite, no oscillation left.
+TEST(TwoTrackModel, StandingSixtySecondsAtZeroSpeedStaysAtZero) {
+  for (const char* name : {"semar_t", "volvo_s90", "b_segment"}) {
+    const VehicleParameters parameters = preset(name);
+    Vehicle vehicle{parameters};
+    vehicle.reset(15.0);
+    VehicleInputs inputs;
+    inputs.master_cylinder_pressure = 40e5;
+    while (vehicle.outputs().vehicle_speed > 1e-3 && vehicle.time() < 20.0) vehicle.step(inputs);
+    const double stop_position = vehicle.outputs().position_x;
+    double lowest = stop_position, highest = stop_position;
+    for (int i = 0; i < 60000; ++i) {
+      inputs.master_cylinder_pressure = i < 30000 ? 40e5 : 0.0;  // last 30 s released on level ground
+      vehicle.step(inputs);
+      const VehicleOutputs& o = vehicle.outputs();
+      for (const OutputSignal& signal : output_signals()) ASSERT_TRUE(std::isfinite(signal.value(o))) << signal.name;
+      lowest = std::min(lowest, o.position_x);
+      highest = std::max(highest, o.position_x);
+    }
+    const VehicleOutputs& o = vehicle.outputs();
+    EXPECT_LT(std::abs(o.vehicle_speed), 1e-6) << name;
+    EXPECT_LT(std::abs(o.wheel_angular_speed[wheel::rear_left]), 1e-5) << name;
+    EXPECT_LT(std::abs(o.yaw_rate), 1e-12) << name;
+    // The tire and brake compliance release the braking force's deflection: centimetres, once.
+    EXPECT_GT(lowest, stop_position - 0.05) << name << ": rolled back after stopping";
+    EXPECT_LT(highest, stop_position + 0.05) << name;
+  }
+}
+
+TEST(TwoTrackModel, StartsFromStandstillWithoutNanOrChatter) {
+  const VehicleParameters parameters = preset("semar_t");
+  Vehicle vehicle{parameters};
+  vehicle.reset(0.0);
+  VehicleInputs inputs;
+  for (int i = 0; i < 1000; ++i) vehicle.step(inputs);  // standing, nothing applied
+  EXPECT_EQ(vehicle.outputs().vehicle_speed, 0.0);
+  inputs.accelerator_pedal = 0.5;
+  double previous = 0.0;
+  int decreases = 0;
+  for (int i = 0; i < 3000; ++i) {
+    vehicle.step(inputs);
+    const double speed = vehicle.outputs().vehicle_speed;
+    ASSERT_TRUE(std::isfinite(speed));
+    if (speed < previous - 1e-6) ++decreases;
+    previous = speed;
+  }
+  EXPECT_GT(previous, 3.0);
+  EXPECT_LT(decreases, 20) << "speed should rise monotonically from standstill, not chatter";
+}
+
+// A violent step steer lifts the inner wheels of the tall Semar-T: the load reaches zero and stays
+// non-negative, and a lifted wheel makes no tire force.
+TEST(TwoTrackModel, WheelLiftOffGivesZeroLoadNeverNegative) {
+  const VehicleParameters parameters = preset("semar_t");
+  Vehicle vehicle{parameters};
+  vehicle.reset(60.0 / 3.6);
+  VehicleInputs inputs;
+  bool lifted = false;
+  for (int i = 0; i < 4000; ++i) {
+    inputs.steering_wheel_angle = i > 200 ? 4.0 : 0.0;
+    vehicle.step(inputs);
+    const VehicleOutputs& o = vehicle.outputs();
+    for (std::size_t w = 0; w < wheel::count; ++w) {
+      ASSERT_GE(o.tire_vertical_force[w], 0.0);
+      if (o.tire_vertical_force[w] == 0.0) {
+        lifted = true;
+        EXPECT_EQ(o.tire_lateral_force[w], 0.0);
+        EXPECT_EQ(o.tire_longitudinal_force[w], 0.0);
+      }
+    }
+  }
+  EXPECT_TRUE(lifted) << "the manoeuvre should lift a wheel of this preset";
+}
+
+TEST(TwoTrackModel, BrakeHoldsAStoppedCarOnAFifteenPercentGradeWithoutReversing) {
+  for (const char* name : {"semar_t", "volvo_s90"}) {
+    const VehicleParameters parameters = preset(name);
+    Vehicle vehicle{parameters};
+    vehicle.reset(5.0);  // driving uphill, then braking to a stop
+    VehicleInputs inputs;
+    inputs.road.grade = std::atan(0.15);
+    inputs.master_cylinder_pressure = 30e5;
+    while (vehicle.outputs().vehicle_speed > 1e-3 && vehicle.time() < 10.0) vehicle.step(inputs);
+    const double stop_position = vehicle.outputs().position_x;
+    double lowest = stop_position, settled = 0.0;
+    for (int i = 0; i < 30000; ++i) {
+      vehicle.step(inputs);
+      lowest = std::min(lowest, vehicle.outputs().position_x);
+      if (i == 10000) settled = vehicle.outputs().position_x;
+    }
+    // Only the compliance of tires and brakes gives way (a few centimetres), then nothing moves.
+    EXPECT_GT(lowest, stop_position - 0.04) << name << ": the brake let the car roll back";
+    EXPECT_NEAR(vehicle.outputs().position_x, settled, 1e-6) << name << ": creeping on the grade";
+    EXPECT_LT(std::abs(vehicle.outputs().vehicle_speed), 1e-9) << name;
+    // Released: the car now rolls downhill, as it must.
+    inputs.master_cylinder_pressure = 0.0;
+    inputs.direction = DirectionRequest::neutral;
+    for (int i = 0; i < 2000; ++i) vehicle.step(inputs);
+    EXPECT_LT(vehicle.outputs().vehicle_speed, -1.0) << name;
+  }
+}
+
+TEST(TwoTrackModel, ParkLockHoldsOnAGrade) {
+  const VehicleParameters parameters = preset("b_segment");
+  Vehicle vehicle{parameters};
+  vehicle.reset(0.0);
+  VehicleInputs inputs;
+  inputs.road.grade = -std::atan(0.10);
+  inputs.direction = DirectionRequest::park;
+  for (int i = 0; i < 20000; ++i) vehicle.step(inputs);
+  EXPECT_LT(std::abs(vehicle.outputs().position_x), 0.02);
+  EXPECT_LT(std::abs(vehicle.outputs().vehicle_speed), 1e-9);
+}
+
+// Split-mu braking: the high-friction (left) side brakes harder, so the car yaws towards it (left, +).
+TEST(TwoTrackModel, SplitMuBrakingYawsTowardsTheHighFrictionSide) {
+  const VehicleParameters parameters = preset("volvo_s90");
+  Vehicle vehicle{parameters};
+  vehicle.reset(25.0);
+  VehicleInputs inputs;
+  inputs.master_cylinder_pressure = 80e5;
+  inputs.road.friction_coefficient = {0.9, 0.2, 0.9, 0.2};
+  for (int i = 0; i < 500; ++i) vehicle.step(inputs);
+  const VehicleOutputs& o = vehicle.outputs();
+  EXPECT_GT(o.yaw_rate, 0.01);
+  EXPECT_LT(o.tire_longitudinal_force[wheel::front_left], o.tire_longitudinal_force[wheel::front_right]);
+}
+
+TEST(TwoTrackModel, EscPressureRequestsReplaceTheDriverPressureOnlyWhileActive) {
+  const VehicleParameters parameters = preset("semar_t");
+  Vehicle vehicle{parameters};
+  vehicle.reset(20.0);
+  VehicleInputs inputs;
+  inputs.master_cylinder_pressure = 20e5;
+  inputs.esc.brake_pressure = {0.0, 50e5, 0.0, 0.0};
+  for (int i = 0; i < 300; ++i) vehicle.step(inputs);
+  EXPECT_NEAR(vehicle.outputs().brake_pressure[wheel::front_right], 20e5, 1e3);  // inactive: driver pressure
+  inputs.esc.active = true;
+  for (int i = 0; i < 300; ++i) vehicle.step(inputs);
+  EXPECT_NEAR(vehicle.outputs().brake_pressure[wheel::front_right], 50e5, 1e3);
+  EXPECT_NEAR(vehicle.outputs().brake_pressure[wheel::front_left], 0.0, 1e3);  // replaced, not added
+  EXPECT_LT(vehicle.outputs().yaw_rate, 0.0) << "braking the right front yaws the car right";
+}
+
+TEST(TwoTrackModel, NonFiniteInputsDoNotReachTheStates) {
+  const VehicleParameters parameters = preset("b_segment");
+  Vehicle vehicle{parameters};
+  vehicle.reset(10.0);
+  VehicleInputs inputs;
+  inputs.accelerator_pedal = std::nan("");
+  inputs.master_cylinder_pressure = std::numeric_limits<double>::infinity();
+  inputs.steering_wheel_angle = std::nan("");
+  inputs.road.friction_coefficient[0] = std::nan("");
+  inputs.road.grade = std::nan("");
+  for (int i = 0; i < 1000; ++i) vehicle.step(inputs);
+  for (const OutputSignal& signal : output_signals()) EXPECT_TRUE(std::isfinite(signal.value(vehicle.outputs()))) << signal.name;
+}
+
+TEST(TwoTrackModel, LongStepsAreSplitIntoStableSubsteps) {
+  const VehicleParameters parameters = preset("semar_t");
+  Vehicle fine{parameters, 0.001}, coarse{parameters, 0.01};
+  fine.reset(0.0);
+  coarse.reset(0.0);
+  VehicleInputs inputs;
+  inputs.accelerator_pedal = 0.6;
+  for (int i = 0; i < 5000; ++i) fine.step(inputs);
+  for (int i = 0; i < 500; ++i) coarse.step(inputs);
+  EXPECT_NEAR(coarse.time(), 5.0, 1e-12);
+  EXPECT_NEAR(coarse.outputs().vehicle_speed, fine.outputs().vehicle_speed, 0.01);
+}
+
+TEST(TwoTrackModel, StepSizeOutsideTheSupportedRangeIsRefused) {
+  const VehicleParameters parameters = preset("semar_t");
+  EXPECT_THROW(Vehicle(parameters, 0.0), std::invalid_argument);
+  EXPECT_THROW(Vehicle(parameters, 0.05), std::invalid_argument);
+  EXPECT_THROW(Vehicle(parameters, std::nan("")), std::invalid_argument);
+}
+
+TEST(VehicleOutputs, SignalTableNamesEveryFieldOnceWithAUnit) {
+  std::set<std::string_view> names;
+  for (const OutputSignal& signal : output_signals()) {
+    EXPECT_TRUE(names.insert(signal.name).second) << signal.name;
+    EXPECT_FALSE(signal.unit.empty()) << signal.name;
+  }
+  EXPECT_EQ(names.size(), 1u + 4 * 3 + 10 + 3 + 5 + 4 * 8 + 2);
+  VehicleOutputs outputs;
+  outputs.tire_vertical_force[wheel::rear_right] = 1234.5;
+  outputs.gear = 3;
+  bool found_force = false, found_gear = false;
+  for (const OutputSignal& signal : output_signals()) {
+    if (signal.name == "tire_vertical_force_rear_right") found_force = signal.value(outputs) == 1234.5;
+    if (signal.name == "gear") found_gear = signal.value(outputs) == 3.0;
+  }
+  EXPECT_TRUE(found_force);
+  EXPECT_TRUE(found_gear);
+}
+
+}  // namespace
+}  // namespace hilemu::emulator
