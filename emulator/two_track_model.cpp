@@ -152,6 +152,7 @@ void TwoTrackModel::reset(double initial_speed) {
   inputs_ = VehicleInputs{};
   drive_ = DriveCommand{};
   drive_.share = powertrain_.share();
+  driveline_coupling_ = 1.0;
   steering_command_ = SteeringCommand{};
   specific_force_x_ = specific_force_y_ = 0.0;
   anchors_ = Anchors{};
@@ -252,8 +253,9 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const double vx_centre = vx - r * c.y[i];
     const double vy_centre = vy + r * c.x[i];
-    const double vx_wheel = vx_centre * cos_steer[i] + vy_centre * sin_steer[i];
-    const double vy_wheel = vy_centre * cos_steer[i] - vx_centre * sin_steer[i];
+    const bool steered = wheel::is_front(i);  // rear wheels: cos = 1, sin = 0 exactly
+    const double vx_wheel = steered ? vx_centre * cos_steer[i] + vy_centre * sin_steer[i] : vx_centre;
+    const double vy_wheel = steered ? vy_centre * cos_steer[i] - vx_centre * sin_steer[i] : vy_centre;
     const double speed = std::abs(vx_wheel);
     const double kappa = x[slip_ratio + static_cast<int>(i)];
     const double tangent = x[lateral_slip + static_cast<int>(i)];
@@ -273,9 +275,13 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
 
   // Forces in the vehicle frame.
   PerWheel<double> fx_body, fy_body;
-  for (std::size_t i = 0; i < wheel::count; ++i) {
+  for (std::size_t i = 0; i < 2; ++i) {
     fx_body[i] = force[i].longitudinal * cos_steer[i] - force[i].lateral * sin_steer[i];
     fy_body[i] = force[i].longitudinal * sin_steer[i] + force[i].lateral * cos_steer[i];
+  }
+  for (std::size_t i = 2; i < wheel::count; ++i) {
+    fx_body[i] = force[i].longitudinal;
+    fy_body[i] = force[i].lateral;
   }
   using namespace wheel;
   // Left/right pairs are summed first so that mirrored inputs give exactly mirrored results.
@@ -327,12 +333,7 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
                            share[front_right] * external[front_right] * c.inverse_wheel_inertia[front_right]) +
                           (share[rear_left] * external[rear_left] * c.inverse_wheel_inertia[rear_left] +
                            share[rear_right] * external[rear_right] * c.inverse_wheel_inertia[rear_right]);
-  const double share_squared = (share[front_left] * share[front_left] * c.inverse_wheel_inertia[front_left] +
-                                share[front_right] * share[front_right] * c.inverse_wheel_inertia[front_right]) +
-                               (share[rear_left] * share[rear_left] * c.inverse_wheel_inertia[rear_left] +
-                                share[rear_right] * share[rear_right] * c.inverse_wheel_inertia[rear_right]);
-  const double shaft = (drive_.wheel_torque - drive_.driveline_inertia * weighted) /
-                       (1.0 + drive_.driveline_inertia * share_squared);
+  const double shaft = (drive_.wheel_torque - drive_.driveline_inertia * weighted) * driveline_coupling_;
   for (std::size_t i = 0; i < wheel::count; ++i) {
     rate[wheel_speed + static_cast<int>(i)] = (share[i] * shaft + external[i]) * c.inverse_wheel_inertia[i];
   }
@@ -381,6 +382,16 @@ void TwoTrackModel::step(const VehicleInputs& raw_inputs) {
   PerWheel<double> wheel_speeds;
   for (int i = 0; i < 4; ++i) wheel_speeds[static_cast<std::size_t>(i)] = state_[wheel_speed + i];
   drive_ = powertrain_.update(wheel_speeds, inputs_.accelerator_pedal, inputs_.direction, step_size_);
+  {
+    using namespace wheel;
+    const PerWheel<double>& share = drive_.share;
+    const PerWheel<double>& inverse = constants_->inverse_wheel_inertia;
+    const double share_squared = (share[front_left] * share[front_left] * inverse[front_left] +
+                                  share[front_right] * share[front_right] * inverse[front_right]) +
+                                 (share[rear_left] * share[rear_left] * inverse[rear_left] +
+                                  share[rear_right] * share[rear_right] * inverse[rear_right]);
+    driveline_coupling_ = 1.0 / (1.0 + drive_.driveline_inertia * share_squared);
+  }
   const SteeringState steering_state{state_[steering_wheel_angle], state_[steering_wheel_rate], state_[column_angle],
                                      state_[column_rate]};
   steering_command_ = steering_.command(inputs_, steering_state, step_size_, state_[longitudinal_velocity]);

@@ -85,6 +85,7 @@ class TwoTrackModel final : public VehicleModel {
   State state_ = State::Zero();
   long long steps_ = 0;
   DriveCommand drive_;
+  double driveline_coupling_ = 1.0;  // 1/(1 + J_d*sum(w_i^2/J_i)), constant over a step
   SteeringCommand steering_command_;
   VehicleInputs inputs_;
   double specific_force_x_ = 0.0;  // m/s^2, mean over the last sub-step (geometric load transfer)
