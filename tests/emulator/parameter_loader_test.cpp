@@ -99,6 +99,8 @@ TEST(ParameterLoader, PhysicallyUnstableBodyIsRefused) {
   // Springs far too soft for the sprung mass's gravity roll moment: the body would fall over.
   std::string text = replace(preset_text("semar_t"), "spring_rate_front_n_per_m = 18000.0", "spring_rate_front_n_per_m = 100.0");
   text = replace(text, "spring_rate_rear_n_per_m = 18000.0", "spring_rate_rear_n_per_m = 100.0");
+  text = replace(text, "anti_roll_bar_front_n_m_per_rad = 60000.0", "anti_roll_bar_front_n_m_per_rad = 0.0");
+  text = replace(text, "anti_roll_bar_rear_n_m_per_rad = 46000.0", "anti_roll_bar_rear_n_m_per_rad = 0.0");
   EXPECT_NE(error_of(text).find("fall over"), std::string::npos) << error_of(text);
 }
 

@@ -237,13 +237,15 @@ TEST(TwoTrackModel, StartsFromStandstillWithoutNanOrChatter) {
   EXPECT_LT(decreases, 20) << "speed should rise monotonically from standstill, not chatter";
 }
 
-// A violent step steer lifts the inner wheels of the tall Semar-T: the load reaches zero and stays
-// non-negative, and a lifted wheel makes no tire force.
+// A violent step steer on a grippy surface (mu 1.5 > the narrow Semar-T's rigid lift-off limit
+// g*t/(2h) = 1.18 g) lifts the inner wheels: the load reaches zero, never goes negative, and a lifted
+// wheel makes no tire force.
 TEST(TwoTrackModel, WheelLiftOffGivesZeroLoadNeverNegative) {
   const VehicleParameters parameters = preset("semar_t");
   Vehicle vehicle{parameters};
   vehicle.reset(60.0 / 3.6);
   VehicleInputs inputs;
+  inputs.road.friction_coefficient = {1.5, 1.5, 1.5, 1.5};
   bool lifted = false;
   for (int i = 0; i < 4000; ++i) {
     inputs.steering_wheel_angle = i > 200 ? 4.0 : 0.0;
