@@ -388,3 +388,41 @@ TEST(VehicleOutputs, SignalTableNamesEveryFieldOnceWithAUnit) {
 
 }  // namespace
 }  // namespace hilemu::emulator
+
+namespace hilemu::emulator {
+namespace {
+
+// The integrator must stay stable over the whole speed range and step range: 250 km/h with a lane
+// change, at 1 ms and at the coarsest 10 ms step, and a launch from standstill at 0.1 ms.
+TEST(TwoTrackModel, StableFromStandstillTo250KilometresPerHourAtEveryStepSize) {
+  for (const char* name : {"volvo_s90", "semar_t", "b_segment"}) {
+    for (double step : {0.0001, 0.001, 0.01}) {
+      Vehicle vehicle{testing::preset(name), step};
+      vehicle.reset(250.0 / 3.6);
+      VehicleInputs inputs;
+      const int steps = static_cast<int>(8.0 / step);
+      double peak_yaw_rate = 0.0;
+      for (int i = 0; i < steps; ++i) {
+        const double t = i * step;
+        inputs.steering_wheel_angle = t > 1.0 && t < 2.5 ? 0.1 * std::sin(2.0 * 3.14159 * (t - 1.0) / 1.5) : 0.0;
+        inputs.accelerator_pedal = testing::hold_speed_pedal(vehicle.outputs(), 250.0 / 3.6);
+        vehicle.step(inputs);
+        peak_yaw_rate = std::max(peak_yaw_rate, std::abs(vehicle.outputs().yaw_rate));
+      }
+      const VehicleOutputs& o = vehicle.outputs();
+      for (const OutputSignal& signal : output_signals()) ASSERT_TRUE(std::isfinite(signal.value(o))) << name << " " << signal.name;
+      EXPECT_LT(std::abs(o.yaw_rate), 0.005) << name << " dt " << step << ": the lane change must settle";
+      EXPECT_GT(peak_yaw_rate, 0.01) << name << " dt " << step;
+      EXPECT_GT(o.vehicle_speed, 50.0) << name << " dt " << step;
+    }
+    Vehicle launch{testing::preset(name), 0.0001};
+    launch.reset(0.0);
+    VehicleInputs inputs;
+    inputs.accelerator_pedal = 1.0;
+    for (int i = 0; i < 20000; ++i) launch.step(inputs);
+    EXPECT_GT(launch.outputs().vehicle_speed, 2.0) << name;
+  }
+}
+
+}  // namespace
+}  // namespace hilemu::emulator
