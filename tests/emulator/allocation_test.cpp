@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <new>
+#include <vector>
 
 #include "tests/emulator/test_support.hpp"
 
@@ -14,13 +15,15 @@ namespace {
 std::atomic<long> allocations{0};
 }
 
-void* operator new(std::size_t size) {
+__attribute__((noinline)) void* operator new(std::size_t size) {
   allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
   throw std::bad_alloc{};
 }
-void operator delete(void* memory) noexcept { std::free(memory); }
-void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+// noinline: GCC 12 otherwise sees free() on memory from new at inlined call sites and warns
+// (-Wmismatched-new-delete); the pair malloc/free is exactly what these replacements do.
+__attribute__((noinline)) void operator delete(void* memory) noexcept { std::free(memory); }
+__attribute__((noinline)) void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
 
 namespace hilemu::emulator {
 namespace {
@@ -51,9 +54,9 @@ TEST(Allocation, ModelStepsAndOutputsNeverAllocate) {
 
 TEST(Allocation, CounterSeesAllocations) {
   const long before = allocations.load();
-  auto* value = new int(3);
+  std::vector<int> values(16, 3);
   EXPECT_EQ(allocations.load() - before, 1) << "the counting operator new is in effect";
-  delete value;
+  EXPECT_EQ(values[15], 3);
 }
 
 }  // namespace
