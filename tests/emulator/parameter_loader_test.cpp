@@ -50,6 +50,16 @@ TEST(ParameterLoader, EverySeedPresetLoadsWithSiUnits) {
   EXPECT_EQ(s90.powertrain.layout, DriveLayout::all_wheel_drive);
 }
 
+TEST(ParameterLoader, IntegerValuesAreAcceptedAsNumbers) {
+  const std::string text = replace(preset_text("semar_t"), "sprung_mass_kg = 1400.0", "sprung_mass_kg = 1400");
+  EXPECT_DOUBLE_EQ(parse_vehicle_parameters(text, "int.toml").chassis.sprung_mass, 1400.0);
+}
+
+TEST(ParameterLoader, MisspelledTableIsAnUnknownKeyWithSuggestion) {
+  const std::string message = error_of(replace(preset_text("semar_t"), "[chassis]", "[chasis]"));
+  EXPECT_NE(message.find("unknown key 'chasis'; did you mean 'chassis'?"), std::string::npos) << message;
+}
+
 TEST(ParameterLoader, UnknownKeyIsAnErrorWithLineAndClosestKey) {
   const std::string text = replace(preset_text("semar_t"), "sprung_mass_kg = 1400.0", "sprung_mas_kg = 1400.0");
   const std::string message = error_of(text);
