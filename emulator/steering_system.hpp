@@ -5,6 +5,8 @@
 // aligning torque divided by the steering ratio; the road-wheel angle is its angle over the ratio.
 // In wheel_angle mode the steering-wheel angle is imposed; in driver_torque mode it is a state.
 
+#include <cmath>
+
 #include "emulator/vehicle_inputs.hpp"
 #include "emulator/vehicle_parameters.hpp"
 
@@ -32,6 +34,8 @@ struct SteeringTorques {
   double assist = 0.0;       // N·m
 };
 
+inline constexpr double steering_friction_smoothing_speed = 0.05;  // rad/s, Coulomb friction regularisation
+
 class SteeringSystem {
  public:
   explicit SteeringSystem(const SteeringParameters& parameters);
@@ -54,5 +58,33 @@ class SteeringSystem {
   SteeringParameters parameters_;
   double inverse_ratio_ = 0.0;
 };
+
+// Inline: called once per RK stage.
+inline SteeringTorques SteeringSystem::derivative(const SteeringState& state, const SteeringCommand& command,
+                                           double kingpin_torque, SteeringState& rate) const {
+  SteeringTorques torques;
+  const double wheel_rate = command.mode == SteeringInputMode::wheel_angle ? command.wheel_rate : state.wheel_rate;
+  torques.torsion_bar = parameters_.torsion_bar_stiffness * (state.wheel_angle - state.column_angle) +
+                        parameters_.torsion_bar_damping * (wheel_rate - state.column_rate);
+  // Built-in assist: seed 001 eq. (2.1) read as a boost curve on the torsion-bar torque (the seed's
+  // reference driver torque is not defined), scaled by f(v) of eq. (2.2).
+  torques.assist = command.external_assist ? command.assist_torque : command.assist_factor * torques.torsion_bar;
+  const double friction =
+      parameters_.column_friction * state.column_rate / (std::abs(state.column_rate) + steering_friction_smoothing_speed);
+  // seed 001 eq. (2.3) as the column's torque balance: T_driver + T_assist - T_fric - T_align
+  rate.column_angle = state.column_rate;
+  rate.column_rate = (torques.torsion_bar + torques.assist - friction - parameters_.column_damping * state.column_rate -
+                      kingpin_torque * inverse_ratio_) /
+                     parameters_.column_inertia;
+  if (command.mode == SteeringInputMode::wheel_angle) {
+    rate.wheel_angle = command.wheel_rate;
+    rate.wheel_rate = 0.0;
+  } else {
+    rate.wheel_angle = state.wheel_rate;
+    rate.wheel_rate = (command.driver_torque - torques.torsion_bar - parameters_.steering_wheel_damping * state.wheel_rate) /
+                      parameters_.steering_wheel_inertia;
+  }
+  return torques;
+}
 
 }  // namespace hilemu::emulator

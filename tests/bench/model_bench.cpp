@@ -11,6 +11,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "emulator/parameter_loader.hpp"
 #include "emulator/vehicle.hpp"
@@ -31,9 +32,13 @@ void run_steps(benchmark::State& state, const std::string& name, ModelKind kind,
   vehicle.reset(20.0);
   VehicleInputs inputs;
   inputs.accelerator_pedal = 0.25;
-  long long i = 0;
+  // Inputs precomputed so that the timed loop measures the model, not std::sin.
+  std::vector<double> angles(100000);
+  for (std::size_t k = 0; k < angles.size(); ++k) angles[k] = 0.8 * std::sin(0.002 * static_cast<double>(k));
+  std::size_t i = 0;
   for (auto _ : state) {
-    inputs.steering_wheel_angle = 0.8 * std::sin(0.002 * static_cast<double>(i++ % 100000));
+    inputs.steering_wheel_angle = angles[i];
+    i = i + 1 == angles.size() ? 0 : i + 1;
     vehicle.step(inputs);
     if (read_outputs) benchmark::DoNotOptimize(vehicle.outputs().yaw_rate);
   }
