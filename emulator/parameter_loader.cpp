@@ -451,6 +451,32 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
     fail("suspension roll stiffness is below the sprung mass's gravity roll moment (m_s g h'); the body would fall over");
   }
   if (p.brakes.max_pressure <= 0.0) fail("brakes.max_pressure_bar must be > 0");
+
+  // Explicit RK4 is stable for |lambda*h| < 2.78. The stiffest modes are the wheel on its tire carcass
+  // (oscillation sqrt(C R^2/(sigma J))) and, at standstill, the carcass damping on a free wheel
+  // (C tau R^2/(sigma J)); refuse an internal step the model cannot integrate.
+  const double load_front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
+  const double load_rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
+  const double slope = p.tires.magic_formula[0].stiffness_factor * p.tires.magic_formula[0].shape_factor *
+                       p.tires.magic_formula[0].peak_factor;
+  const double stiffness_front =
+      p.tires.model == TireModelKind::magic_formula ? slope * load_front : p.tires.longitudinal_stiffness_front;
+  const double stiffness_rear =
+      p.tires.model == TireModelKind::magic_formula ? slope * load_rear : p.tires.longitudinal_stiffness_rear;
+  const double radius2 = p.wheels.radius * p.wheels.radius;
+  const double sigma = p.tires.relaxation_length_longitudinal;
+  const double stiff = std::max(stiffness_front * radius2 / (sigma * p.wheels.inertia_front),
+                                stiffness_rear * radius2 / (sigma * p.wheels.inertia_rear));
+  const double h = p.integration.max_internal_step;
+  if (h * std::sqrt(stiff) > 2.5 || h * stiff * p.tires.low_speed_damping_time > 2.5) {
+    std::ostringstream message;
+    message << "integration.max_internal_step_s = " << h
+            << " s is too long for this tire/wheel combination (explicit RK4 would diverge); use at most "
+            << 2.5 / std::max(std::sqrt(stiff), stiff * p.tires.low_speed_damping_time)
+            << " s, or a longer relaxation length / shorter low_speed_damping_time_s";
+    fail(message.str());
+  }
+  if (h > 0.01) fail("integration.max_internal_step_s must be <= 0.01 s");
   if (p.powertrain.kind == PowertrainKind::combustion) {
     const CombustionDriveParameters& engine = p.powertrain.combustion;
     if (engine.map_speed.size() < 2) fail("powertrain.combustion.map_speed_rpm needs at least two breakpoints");

@@ -1,6 +1,7 @@
 #pragma once
 // The vehicle as the rest of hilemu sees it: a two-track (7-DOF + roll, pitch) or a 3-DOF bicycle
-// model chosen at run time, behind one value-like handle.
+// model chosen at run time, behind one handle (movable, not copyable; build a second Vehicle from the
+// same parameters for a second run).
 //
 //   auto parameters = hilemu::emulator::load_preset("semar_t");
 //   hilemu::emulator::Vehicle vehicle{parameters, 0.001};

@@ -114,6 +114,12 @@ TEST(ParameterLoader, PhysicallyUnstableBodyIsRefused) {
   EXPECT_NE(error_of(text).find("fall over"), std::string::npos) << error_of(text);
 }
 
+TEST(ParameterLoader, InternalStepTooLongForTheWheelDynamicsIsRefused) {
+  const std::string message =
+      error_of(replace(preset_text("volvo_s90"), "max_internal_step_s = 0.001", "max_internal_step_s = 0.005"));
+  EXPECT_NE(message.find("too long for this tire/wheel combination"), std::string::npos) << message;
+}
+
 TEST(PresetLookup, FindsByNameByPathAndThroughTheDataDirectory) {
   EXPECT_EQ(find_preset("semar_t").filename(), "semar_t.toml");
   const std::string path = std::string{HILEMU_SOURCE_DIR} + "/emulator/presets/b_segment.toml";
