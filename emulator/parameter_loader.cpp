@@ -104,6 +104,7 @@ const std::vector<NumberField>& number_fields() {
       HILEMU_FIELD("steering", "steering_wheel_damping_n_m_s_per_rad", steering.steering_wheel_damping, non_negative),
       HILEMU_FIELD("steering", "assist_gain", steering.assist_gain, non_negative),
       HILEMU_FIELD("steering", "assist_speed_decay_s_per_m", steering.assist_speed_decay, non_negative),
+      HILEMU_FIELD("steering", "assist_damping_n_m_s_per_rad", steering.assist_damping, non_negative),
 
       HILEMU_FIELD("brakes", "torque_per_pressure_front_n_m_per_bar", brakes.torque_per_pressure_front, positive, 1.0 / bar),
       HILEMU_FIELD("brakes", "torque_per_pressure_rear_n_m_per_bar", brakes.torque_per_pressure_rear, positive, 1.0 / bar),

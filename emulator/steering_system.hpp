@@ -68,7 +68,11 @@ inline SteeringTorques SteeringSystem::derivative(const SteeringState& state, co
                         parameters_.torsion_bar_damping * (wheel_rate - state.column_rate);
   // Built-in assist: seed 001 eq. (2.1) read as a boost curve on the torsion-bar torque (the seed's
   // reference driver torque is not defined), scaled by f(v) of eq. (2.2).
-  torques.assist = command.external_assist ? command.assist_torque : command.assist_factor * torques.torsion_bar;
+  // The built-in law also damps the column actively, as production EPS controllers do (the torsion-bar
+  // mode would otherwise ring at 10-15 Hz); an external ECU is responsible for its own damping.
+  torques.assist = command.external_assist
+                       ? command.assist_torque
+                       : command.assist_factor * torques.torsion_bar - parameters_.assist_damping * state.column_rate;
   const double friction =
       parameters_.column_friction * state.column_rate / (std::abs(state.column_rate) + steering_friction_smoothing_speed);
   // seed 001 eq. (2.3) as the column's torque balance: T_driver + T_assist - T_fric - T_align

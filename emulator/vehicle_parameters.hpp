@@ -97,6 +97,7 @@ struct SteeringParameters {
   double steering_wheel_damping = 0.0; // N·m·s/rad (driver_torque mode)
   double assist_gain = 0.0;            // K_a of seed 001 eq. (2.1)
   double assist_speed_decay = 0.0;     // s/m, alpha of seed 001 eq. (2.2)
+  double assist_damping = 0.0;         // N·m·s/rad, active column damping of the built-in assist law
 };
 
 struct BrakeParameters {
