@@ -2,7 +2,8 @@
 add_library(hilemu_can_io
   error_frame.cpp
   id_filter.cpp
-  kernel_frame.cpp)
+  kernel_frame.cpp
+  link_monitor.cpp)
 add_library(hilemu::can_io ALIAS hilemu_can_io)
 target_link_libraries(hilemu_can_io
   PUBLIC hilemu::compile_options hilemu::frame Boost::headers spdlog::spdlog
