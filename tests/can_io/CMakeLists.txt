@@ -21,4 +21,5 @@ target_link_libraries(can_io_vcan_tests PRIVATE hilemu::can_io fmt::fmt GTest::g
 target_compile_definitions(can_io_vcan_tests PRIVATE
   HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HILEMU_SYSTEM_PYTHON="${HILEMU_SYSTEM_PYTHON}")
-gtest_discover_tests(can_io_vcan_tests PROPERTIES LABELS vcan TIMEOUT 120)
+# A generous per-test limit: under qemu's TCG on a loaded machine a python-can start alone takes ~20 s.
+gtest_discover_tests(can_io_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)

@@ -4,6 +4,7 @@
 #include <linux/can.h>
 #include <linux/can/error.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <string>
@@ -107,13 +108,12 @@ TEST(SocketCanBusWithPeers, SentClassicFdAndRemoteFramesReachCandumpUnchanged) {
   EXPECT_EQ(dumped, sent);
 }
 
-TEST(SocketCanBusWithPeers, PythonCanEcuAnswersClassicAndFdRequests) {
+TEST(SocketCanBusWithPeers, PythonCanEcuAnswersClassicAndFdRequestsAndItsErrorFrameSurfaces) {
   BusOptions options = options_for(test_interface());
   options.filters = {IdFilter::exact(0x180), IdFilter::exact(0x181)};
   BusHarness harness(options);
-  ChildProcess ecu({HILEMU_SYSTEM_PYTHON, HILEMU_SOURCE_DIR "/tests/can_io/python_can_peer.py", "ecu",
-                    test_interface()});
-  const auto ready = ecu.read_line();
+  ChildProcess ecu({HILEMU_SYSTEM_PYTHON, HILEMU_SOURCE_DIR "/tests/can_io/python_can_peer.py", test_interface()});
+  const auto ready = ecu.read_line(process_start_timeout);
   ASSERT_TRUE(ready && *ready == "ready") << "the python-can peer did not start (is python3-can installed for "
                                           << HILEMU_SYSTEM_PYTHON << "?)";
 
@@ -136,6 +136,16 @@ TEST(SocketCanBusWithPeers, PythonCanEcuAnswersClassicAndFdRequests) {
                                           false, true, true));
     }
   }
+
+  // The error frame python-can sends (is_error_frame) reaches us through the kernel's error filter.
+  ASSERT_EQ(harness.bus->send(make_frame(0x1FE, {})), SendStatus::sent);
+  ASSERT_TRUE(harness.wait_for_event(BusEventKind::error_frame));
+  const auto error = std::find_if(harness.events.begin(), harness.events.end(),
+                                  [](const BusEvent& event) { return event.kind == BusEventKind::error_frame; });
+  EXPECT_TRUE(error->error.bus_off());
+  EXPECT_EQ(error->error.data[1], CAN_ERR_CRTL_TX_PASSIVE);
+  EXPECT_EQ(error->error.transmit_error_counter(), 255);
+
   ASSERT_EQ(harness.bus->send(make_frame(0x1FF, {})), SendStatus::sent);
   EXPECT_EQ(ecu.read_line(), std::optional<std::string>(fmt::format("answered {}", requests)));
   EXPECT_EQ(ecu.wait(), 0);
@@ -244,17 +254,6 @@ TEST(SocketCanBusWithPeers, InjectedErrorFrameSurfacesAsADecodedEventNotAsAFrame
   const auto statistics = harness.bus->statistics();
   EXPECT_EQ(statistics.error_frames_received, 1U);
   EXPECT_EQ(statistics.frames_received, 1U) << "the error frame must not be counted as data";
-}
-
-TEST(SocketCanBusWithPeers, PythonCanErrorFrameSurfacesAsAnEvent) {
-  BusHarness harness(options_for(test_interface()));
-  ChildProcess peer({HILEMU_SYSTEM_PYTHON, HILEMU_SOURCE_DIR "/tests/can_io/python_can_peer.py", "error-frame",
-                     test_interface()});
-  EXPECT_EQ(peer.wait(), 0);
-  ASSERT_TRUE(harness.wait_for_event(BusEventKind::error_frame));
-  const BusEvent& event = harness.events.back();
-  EXPECT_TRUE(event.error.bus_off());
-  EXPECT_EQ(event.error.data[1], CAN_ERR_CRTL_TX_PASSIVE);
 }
 
 TEST(SocketCanBusWithPeers, ErrorMaskSelectsWhichErrorClassesArrive) {

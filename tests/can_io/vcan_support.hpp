@@ -19,6 +19,8 @@
 namespace hilemu::can_io::testing {
 
 inline constexpr std::chrono::seconds generous_timeout{20};
+// For a child process to start: `import can` alone takes some 20 s under TCG on a loaded host.
+inline constexpr std::chrono::seconds process_start_timeout{120};
 
 // Polls `condition` every millisecond until it holds or `timeout` passes; returns the last result.
 bool wait_until(const std::function<bool()>& condition,
