@@ -1,6 +1,8 @@
 # Test suite. Labels: `unit` (always), `corpus` (reads ../shared; skips when absent),
 # `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm).
 include(GoogleTest)
+
+add_subdirectory(can_io)
 add_subdirectory(emulator)
 if(HILEMU_BUILD_BENCHMARKS)
   add_subdirectory(bench)

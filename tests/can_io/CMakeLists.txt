@@ -1,0 +1,25 @@
+# can_io tests. `unit`: no kernel needed. `vcan`: need a SocketCAN kernel with vcan; tools/test runs
+# them through tools/vcan-vm (they fail with a clear message elsewhere).
+add_executable(can_io_unit_tests
+  error_frame_test.cpp
+  id_filter_test.cpp
+  kernel_frame_test.cpp
+  link_monitor_test.cpp)
+target_link_libraries(can_io_unit_tests PRIVATE hilemu::can_io GTest::gtest_main)
+gtest_discover_tests(can_io_unit_tests PROPERTIES LABELS unit)
+
+# Debian's interpreter: it has python3-can (a `python3` earlier on PATH may not).
+find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
+add_executable(can_io_vcan_tests
+  allocation_counter.cpp
+  socketcan_bus_backpressure_test.cpp
+  socketcan_bus_interop_test.cpp
+  socketcan_bus_link_test.cpp
+  vcan_support.cpp)
+target_link_libraries(can_io_vcan_tests PRIVATE hilemu::can_io fmt::fmt GTest::gtest_main Threads::Threads)
+target_compile_definitions(can_io_vcan_tests PRIVATE
+  HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HILEMU_SYSTEM_PYTHON="${HILEMU_SYSTEM_PYTHON}")
+# A generous per-test limit: under qemu's TCG on a loaded machine a python-can start alone takes ~20 s.
+gtest_discover_tests(can_io_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)
