@@ -14,7 +14,7 @@ FixedStepLoop::FixedStepLoop(Clock& clock, LoopConfig config) : clock_(clock), c
 
 LoopResult FixedStepLoop::run_ticks(FunctionRef<bool(const Tick&)> callback) {
   const Nanoseconds step = config_.step;
-  const Nanoseconds origin = clock_.now();
+  const Nanoseconds origin = clock_.now() + step;
   const std::uint64_t max_catch_up = config_.overrun_policy.max_catch_up_ticks;
   const auto deadline_of = [&](std::uint64_t index) {
     return origin + step * static_cast<Nanoseconds::rep>(index);

@@ -1,7 +1,8 @@
 #pragma once
 // The fixed-step loop: calls a callback once per tick on an absolute deadline grid,
 //   deadline(n) = origin + n * step,   simulated_time(n) = n * step,
-// where origin is clock.now() when run() starts (tick 0 runs at once). Each deadline is computed
+// where origin is one step after clock.now() when run() starts, so that every tick, tick 0
+// included, begins with a real timer wake-up (its latency is a true sample). Each deadline is computed
 // from the tick index, never by adding steps to the previous wake-up, so late wake-ups never
 // accumulate into drift: the loop stays phase-locked to the clock for as long as it runs.
 //

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -57,10 +58,15 @@ int real_open_write_only(const char* path, int& descriptor) {
   return descriptor >= 0 ? 0 : errno;
 }
 
+int real_set_timer_slack(unsigned long nanoseconds) {
+  return prctl(PR_SET_TIMERSLACK, nanoseconds, 0, 0, 0) == 0 ? 0 : errno;
+}
+
 }  // namespace
 
 SystemCalls SystemCalls::real() noexcept {
-  return {real_lock_all_memory, real_set_thread_scheduler, real_set_thread_affinity, real_open_write_only};
+  return {real_lock_all_memory, real_set_thread_scheduler, real_set_thread_affinity, real_open_write_only,
+          real_set_timer_slack};
 }
 
 TuningResult lock_memory(const SystemCalls& calls) {
@@ -131,6 +137,19 @@ TuningResult set_cpu_affinity(std::span<const int> cpus, const SystemCalls& call
   return {false, what + error_text(error) + "; the scheduler may move the loop between CPUs" + advice};
 }
 
+TuningResult set_timer_slack(unsigned long nanoseconds, const SystemCalls& calls) {
+  if (nanoseconds == 0) {
+    // PR_SET_TIMERSLACK with 0 means "reset to the default", the opposite of what a caller wants.
+    return {false, "timer slack not set: 0 would restore the default slack; use 1 ns for the smallest"};
+  }
+  const int error = calls.set_timer_slack(nanoseconds);
+  if (error == 0) {
+    return {true, "loop thread timer slack set to " + std::to_string(nanoseconds) + " ns"};
+  }
+  return {false, "timer slack not set: " + error_text(error) +
+                     "; under SCHED_OTHER the kernel may wake the loop up to 50 us late to batch timers"};
+}
+
 CpuLatencyRequest::~CpuLatencyRequest() {
   if (descriptor_ >= 0) {
     close(descriptor_);
@@ -194,6 +213,9 @@ TuningReport apply_tuning(const TuningOptions& options, const SystemCalls& calls
   }
   if (options.fifo_priority) {
     report.results.push_back(set_fifo_priority(*options.fifo_priority, calls));
+  }
+  if (options.timer_slack_ns) {
+    report.results.push_back(set_timer_slack(*options.timer_slack_ns, calls));
   }
   if (options.cpu_latency_us) {
     report.results.push_back(

@@ -1,7 +1,9 @@
 #pragma once
 // Optional real-time tuning for the loop thread: lock memory (no page faults mid-tick), SCHED_FIFO
-// priority (preempts ordinary tasks), CPU affinity (pin to an isolated core), and a PM QoS request
-// on /dev/cpu_dma_latency (keeps cores out of deep idle states whose exit latency adds to wake-ups).
+// priority (preempts ordinary tasks), CPU affinity (pin to an isolated core), a PM QoS request on
+// /dev/cpu_dma_latency (keeps cores out of deep idle states whose exit latency adds to wake-ups),
+// and the thread's timer slack (Linux lets the timers of a SCHED_OTHER thread fire up to 50 us late
+// by default, to batch wake-ups; SCHED_FIFO threads have none; setting it needs no privilege).
 //
 // Each step degrades instead of failing: without the privilege it needs, it returns applied = false
 // and a message that says what did not happen, why (the errno text), what it costs, and how to
@@ -30,6 +32,7 @@ struct SystemCalls {
   int (*set_thread_scheduler)(int policy, int priority);
   int (*set_thread_affinity)(const cpu_set_t& cpus);
   int (*open_write_only)(const char* path, int& descriptor);
+  int (*set_timer_slack)(unsigned long nanoseconds);
 
   static SystemCalls real() noexcept;
 };
@@ -37,6 +40,7 @@ struct SystemCalls {
 TuningResult lock_memory(const SystemCalls& calls = SystemCalls::real());
 TuningResult set_fifo_priority(int priority, const SystemCalls& calls = SystemCalls::real());
 TuningResult set_cpu_affinity(std::span<const int> cpus, const SystemCalls& calls = SystemCalls::real());
+TuningResult set_timer_slack(unsigned long nanoseconds, const SystemCalls& calls = SystemCalls::real());
 
 // Holds a PM QoS CPU latency request while alive (the kernel drops it when the file is closed).
 class CpuLatencyRequest {
@@ -64,6 +68,7 @@ struct TuningOptions {
   std::optional<int> fifo_priority;       // 1..99; none = stay SCHED_OTHER
   std::vector<int> cpus;                  // empty = leave affinity alone
   std::optional<int> cpu_latency_us;      // none = no PM QoS request
+  std::optional<unsigned long> timer_slack_ns;  // none = keep the inherited slack (50 us by default)
 };
 
 struct TuningReport {

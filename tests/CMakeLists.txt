@@ -3,3 +3,6 @@
 include(GoogleTest)
 
 add_subdirectory(realtime)
+if(HILEMU_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -67,12 +67,12 @@ TEST(FixedStepLoop, VirtualTimeRunsExactlyTheRequestedTicksAtExactTimes) {
   ASSERT_EQ(ticks.size(), 1000u);
   for (std::uint64_t n = 0; n < ticks.size(); ++n) {
     EXPECT_EQ(ticks[n].index, n);
-    EXPECT_EQ(ticks[n].deadline, 5us + n * step);
+    EXPECT_EQ(ticks[n].deadline, 5us + (n + 1) * step);  // origin = start + one step
     EXPECT_EQ(ticks[n].simulated_time, n * step);
     EXPECT_EQ(ticks[n].skipped_before, 0u);
   }
   // The last sleep ended exactly on the last deadline: virtual time never overshoots.
-  EXPECT_EQ(clock.now(), 5us + 999 * step);
+  EXPECT_EQ(clock.now(), 5us + 1000 * step);
   const TimingSummary summary = loop.statistics().summary();
   EXPECT_EQ(summary.ticks, 1000u);
   EXPECT_EQ(summary.overruns, 0u);
@@ -84,8 +84,9 @@ TEST(FixedStepLoop, VirtualTimeRunsExactlyTheRequestedTicksAtExactTimes) {
 TEST(FixedStepLoop, LateWakeUpsNeverShiftLaterDeadlines) {
   // Every wake-up is up to 0.3 ms late and every tick computes 0.2 ms; a loop that scheduled
   // "previous wake + step" would drift by the sum of those. Ours must sleep to origin + n * step.
-  const Nanoseconds origin = 1'000'000'007ns;
-  ScriptedClock clock(origin);
+  const Nanoseconds start = 1'000'000'007ns;
+  const Nanoseconds origin = start + step;
+  ScriptedClock clock(start);
   FixedStepLoop loop(clock, config_with(5000));
   std::vector<Tick> ticks;
   loop.run([&](const Tick& tick) {
@@ -96,13 +97,14 @@ TEST(FixedStepLoop, LateWakeUpsNeverShiftLaterDeadlines) {
   for (std::uint64_t n = 0; n < ticks.size(); ++n) {
     ASSERT_EQ(ticks[n].deadline, origin + n * step) << "tick " << n;
   }
-  ASSERT_EQ(clock.requested_deadlines.size(), 4999u);  // tick 0 runs at once
+  ASSERT_EQ(clock.requested_deadlines.size(), 5000u);  // every tick, tick 0 included, sleeps first
   for (std::size_t wake = 0; wake < clock.requested_deadlines.size(); ++wake) {
-    ASSERT_EQ(clock.requested_deadlines[wake], origin + (wake + 1) * step) << "sleep " << wake;
+    ASSERT_EQ(clock.requested_deadlines[wake], origin + wake * step) << "sleep " << wake;
   }
   const TimingSummary summary = loop.statistics().summary();
   EXPECT_EQ(summary.overruns, 0u);  // 0.3 + 0.2 ms fit in a 1 ms step
   EXPECT_EQ(summary.wake_latency.max, 299'000u);
+  EXPECT_EQ(summary.wake_latency.min, 0u);
   EXPECT_EQ(summary.compute_time.min, 200'000u);
   EXPECT_EQ(summary.compute_time.max, 200'000u);
 }
@@ -124,8 +126,9 @@ std::vector<Tick> run_with_stall(OverrunPolicy policy, Nanoseconds stall, std::u
 }
 
 TEST(FixedStepLoop, CatchUpRunsEveryMissedTickLateSoSimulatedTimeCatchesUpWithTheClock) {
-  // Tick 3 ends at 6.5 ms: ticks 4, 5, 6 are due and run back to back at 6.5 ms; tick 6 ends
-  // before tick 7's deadline, so the loop is back on the grid.
+  // (Virtual time starts at 0, so tick n is due at n + 1 ms.) Tick 3 ends 3.5 ms after its
+  // deadline: ticks 4, 5, 6 are due and run back to back; tick 6 ends before tick 7's deadline,
+  // so the loop is back on the grid.
   TimingSummary summary;
   const auto ticks = run_with_stall(OverrunPolicy{}, 3500us, 10, summary);
   ASSERT_EQ(ticks.size(), 10u);
@@ -135,7 +138,7 @@ TEST(FixedStepLoop, CatchUpRunsEveryMissedTickLateSoSimulatedTimeCatchesUpWithTh
   }
   EXPECT_EQ(summary.overruns, 3u);  // ticks 3, 4 and 5 ended after their successor's deadline
   EXPECT_EQ(summary.skipped_ticks, 0u);
-  EXPECT_EQ(summary.wake_latency.max, 2'500'000u);  // tick 4: due at 4 ms, started at 6.5 ms
+  EXPECT_EQ(summary.wake_latency.max, 2'500'000u);  // tick 4 started 2.5 ms after its deadline
   EXPECT_EQ(summary.compute_time.max, 3'500'000u);
 }
 
@@ -151,7 +154,7 @@ TEST(FixedStepLoop, SkipMissedRejoinsTheGridAtTheNewestPassedDeadline) {
   EXPECT_EQ(ticks[4].simulated_time, 6ms);  // still index * step: locked to wall time
   EXPECT_EQ(summary.overruns, 1u);
   EXPECT_EQ(summary.skipped_ticks, 2u);
-  EXPECT_EQ(summary.wake_latency.max, 500'000u);  // tick 6 due at 6 ms, ran at 6.5 ms
+  EXPECT_EQ(summary.wake_latency.max, 500'000u);  // tick 6 ran 0.5 ms after its deadline
 }
 
 TEST(FixedStepLoop, CatchUpWithinItsLimitSkipsNothing) {
@@ -223,7 +226,7 @@ TEST(FixedStepLoop, VirtualTimeRunsAreDeterministic) {
   EXPECT_EQ(first.summary.compute_time.max, second.summary.compute_time.max);
   // Whatever happened, the last tick ran in its own slot: simulated time stayed locked to the grid.
   const Tick& last = first.ticks.back();
-  EXPECT_EQ(last.deadline, 123ns + last.simulated_time);
+  EXPECT_EQ(last.deadline, 123ns + step + last.simulated_time);
 }
 
 TEST(FixedStepLoop, StopRequestFinishesTheCurrentTickAndReturns) {
@@ -337,22 +340,15 @@ TEST(FixedStepLoop, SignalInterruptsTheSleepAndStopsTheLoopBeforeTheNextDeadline
   sigemptyset(&action.sa_mask);
   ASSERT_EQ(sigaction(SIGUSR1, &action, &previous), 0);
 
-  std::atomic<bool> first_tick_done{false};
   std::atomic<bool> returned{false};
   LoopResult result;
+  const Nanoseconds started_at = clock.now();
   Nanoseconds returned_at{0};
-  Nanoseconds first_deadline{0};
   std::thread runner([&] {
-    result = loop.run([&](const Tick& tick) {
-      first_deadline = tick.deadline;
-      first_tick_done.store(true);
-    });
+    result = loop.run([](const Tick&) {});  // tick 0 is one hour away
     returned_at = clock.now();
     returned.store(true);
   });
-  while (!first_tick_done.load()) {
-    std::this_thread::yield();
-  }
   // Repeat: a signal that lands between the loop's stop check and its sleep only sets the flag.
   while (!returned.load()) {
     pthread_kill(runner.native_handle(), SIGUSR1);
@@ -363,8 +359,8 @@ TEST(FixedStepLoop, SignalInterruptsTheSleepAndStopsTheLoopBeforeTheNextDeadline
   signalled_loop.store(nullptr);
 
   EXPECT_EQ(result.reason, StopReason::stop_requested);
-  EXPECT_EQ(result.ticks_run, 1u);
-  EXPECT_LT(returned_at, first_deadline + config.step);
+  EXPECT_EQ(result.ticks_run, 0u);
+  EXPECT_LT(returned_at, started_at + config.step);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <cerrno>
 #include <cstdint>
@@ -28,6 +29,7 @@ int fails_with_enomem_lock(int) { return ENOMEM; }
 int fails_with_eperm_scheduler(int, int) { return EPERM; }
 int fails_with_eperm_affinity(const cpu_set_t&) { return EPERM; }
 int fails_with_eacces_open(const char*, int&) { return EACCES; }
+int fails_with_einval_slack(unsigned long) { return EINVAL; }
 
 int last_flags = 0;
 int records_lock(int flags) {
@@ -45,7 +47,8 @@ int records_scheduler(int policy, int priority) {
 }
 
 SystemCalls all_failing() {
-  return {fails_with_eperm_lock, fails_with_eperm_scheduler, fails_with_eperm_affinity, fails_with_eacces_open};
+  return {fails_with_eperm_lock, fails_with_eperm_scheduler, fails_with_eperm_affinity, fails_with_eacces_open,
+          fails_with_einval_slack};
 }
 
 TEST(Tuning, MemoryLockWithoutPermissionExplainsCapIpcLock) {
@@ -156,6 +159,24 @@ TEST(Tuning, AffinityReallyPinsTheCallingThread) {
   EXPECT_TRUE(CPU_ISSET(0, &set));
 }
 
+TEST(Tuning, TimerSlackReallyChangesTheCallingThread) {
+  TuningResult result;
+  long slack = -1;
+  std::thread worker([&] {
+    result = set_timer_slack(1);
+    slack = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
+  });
+  worker.join();
+  EXPECT_TRUE(result.applied) << result.message;
+  EXPECT_EQ(slack, 1);
+}
+
+TEST(Tuning, ZeroTimerSlackIsRefusedBecauseItMeansTheDefault) {
+  const TuningResult result = set_timer_slack(0, all_failing());
+  EXPECT_FALSE(result.applied);
+  EXPECT_THAT(result.message, HasSubstr("use 1 ns"));
+}
+
 TEST(Tuning, CpuLatencyRequestWritesTheBinaryValueAndHoldsTheFile) {
   const std::string path = testing::TempDir() + "hilemu_cpu_latency_test";
   std::ofstream(path).close();
@@ -185,14 +206,16 @@ TEST(Tuning, ApplyReportsEveryRequestedStepInOrder) {
   options.fifo_priority = 80;
   options.cpus = {1};
   options.cpu_latency_us = 0;
+  options.timer_slack_ns = 1;
   const TuningReport report = apply_tuning(options, all_failing());
-  ASSERT_EQ(report.results.size(), 4u);
+  ASSERT_EQ(report.results.size(), 5u);
   EXPECT_FALSE(report.all_applied());
   EXPECT_THAT(report.results[0].message, HasSubstr("memory not locked"));
   EXPECT_THAT(report.results[1].message, HasSubstr("CPU affinity"));
   EXPECT_THAT(report.results[2].message, HasSubstr("SCHED_FIFO"));
-  EXPECT_THAT(report.results[3].message, HasSubstr("Permission denied"));
-  EXPECT_THAT(report.results[3].message, HasSubstr("run as root"));
+  EXPECT_THAT(report.results[3].message, HasSubstr("timer slack not set: Invalid argument"));
+  EXPECT_THAT(report.results[4].message, HasSubstr("Permission denied"));
+  EXPECT_THAT(report.results[4].message, HasSubstr("run as root"));
 }
 
 TEST(Tuning, ApplyWithNothingRequestedDoesNothing) {
