@@ -126,7 +126,10 @@ struct LatencyRunOptions {
   std::vector<int> cpus;
   std::optional<unsigned long> timer_slack_ns;  // cyclictest leaves the default (50 us) in place
   bool status_reader = true;
-  std::string overrun_policy = "catch-up";
+  // cyclictest, frozen for 50 ms (SIGSTOP), records one 55 ms sample and resumes at the next future
+  // deadline: it skips missed cycles. skip_missed is the like-for-like policy; catch-up would count a
+  // 100 ms stall as 100 late samples and inflate p99 under load.
+  std::string overrun_policy = "skip";
 };
 
 int run_latency(const LatencyRunOptions& options) {
@@ -149,8 +152,7 @@ int run_latency(const LatencyRunOptions& options) {
   LoopConfig config;
   config.step = std::chrono::microseconds(options.interval_us);
   config.tick_limit = options.ticks;
-  // cyclictest runs every late cycle (no skipping), so the comparison does the same by default.
-  config.overrun_policy = options.overrun_policy == "skip" ? OverrunPolicy::skip_missed()
+  config.overrun_policy = options.overrun_policy == "skip"      ? OverrunPolicy::skip_missed()
                           : options.overrun_policy == "default" ? OverrunPolicy{}
                                                                  : OverrunPolicy::catch_up_always();
   FixedStepLoop loop(clock, config);
@@ -212,7 +214,8 @@ int main(int argc, char** argv) {
     app.add_option("--cpu", options.cpus, "pin the loop thread to these CPUs");
     app.add_option("--timer-slack-ns", options.timer_slack_ns, "set the loop thread's timer slack (>= 1)");
     app.add_flag("!--no-status-reader", options.status_reader, "no 100 ms statistics reader thread");
-    app.add_option("--overrun-policy", options.overrun_policy, "catch-up (cyclictest-like), default, skip")
+    app.add_option("--overrun-policy", options.overrun_policy,
+                   "skip (like cyclictest, the default here), default (the loop's: catch up to 10), catch-up (always)")
         ->check(CLI::IsMember({"catch-up", "default", "skip"}));
     try {
       app.parse(argc - 1, argv + 1);
