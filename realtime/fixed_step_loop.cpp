@@ -39,7 +39,8 @@ LoopResult FixedStepLoop::run_ticks(FunctionRef<bool(const Tick&)> callback) {
 
     const Nanoseconds deadline = deadline_of(index);
     Nanoseconds start = clock_.now();
-    if (start < deadline) {
+    const bool slept = start < deadline;
+    if (slept) {
       while (clock_.sleep_until(deadline) == SleepResult::interrupted) {
         if (stop_.requested()) {
           return finish(StopReason::stop_requested);
@@ -54,7 +55,7 @@ LoopResult FixedStepLoop::run_ticks(FunctionRef<bool(const Tick&)> callback) {
     const Tick tick{index, deadline, step * static_cast<Nanoseconds::rep>(index), skipped_before};
     const bool keep_going = callback(tick);
     const Nanoseconds end = clock_.now();
-    statistics_.record_tick(start - deadline, end - start);
+    statistics_.record_tick(slept, start - deadline, end - start);
     ++result.ticks_run;
 
     std::uint64_t next = index + 1;

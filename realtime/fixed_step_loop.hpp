@@ -15,9 +15,9 @@
 // way tick n always means simulated time n * step = wall time since origin; a callback that must
 // integrate through skipped ticks (the model) advances by (skipped_before + 1) steps.
 //
-// Statistics per tick (see loop_statistics.hpp): wake-up latency = time the tick started - its
-// deadline (the kernel's timer latency for a tick that slept, the lateness for a catch-up tick),
-// compute time = the callback's duration; overruns and skipped ticks are counted.
+// Statistics per tick (see loop_statistics.hpp): wake-up latency (ticks that slept: the kernel's
+// timer latency), start latency (every tick, catch-up ticks included: how late the callback began),
+// compute time (the callback's duration); overruns and skipped ticks are counted.
 //
 // Stop: request_stop() (or a signal handler via stop_flag(), see stop_flag.hpp) makes the loop
 // finish the tick in progress and return; it is checked before each tick and when a signal

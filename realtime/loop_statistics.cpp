@@ -26,8 +26,12 @@ std::string format_histogram(const char* label, const HistogramSummary& histogra
 
 }  // namespace
 
-void LoopStatistics::record_tick(Nanoseconds wake_latency, Nanoseconds compute_time) noexcept {
-  wake_latency_.record(non_negative(wake_latency));
+void LoopStatistics::record_tick(bool slept, Nanoseconds start_latency, Nanoseconds compute_time) noexcept {
+  const std::uint64_t latency = non_negative(start_latency);
+  if (slept) {
+    wake_latency_.record(latency);
+  }
+  start_latency_.record(latency);
   compute_time_.record(non_negative(compute_time));
   increment(ticks_, 1);
 }
@@ -42,6 +46,7 @@ TimingSummary LoopStatistics::summary() const noexcept {
   summary.overruns = overruns_.load(std::memory_order_relaxed);
   summary.skipped_ticks = skipped_ticks_.load(std::memory_order_relaxed);
   summary.wake_latency = wake_latency_.summary();
+  summary.start_latency = start_latency_.summary();
   summary.compute_time = compute_time_.summary();
   return summary;
 }
@@ -53,6 +58,7 @@ std::string format_timing_summary(const TimingSummary& summary) {
                 static_cast<unsigned long long>(summary.overruns),
                 static_cast<unsigned long long>(summary.skipped_ticks));
   return line + format_histogram("wake-up latency us:", summary.wake_latency) +
+         format_histogram("start latency us:  ", summary.start_latency) +
          format_histogram("compute time us:   ", summary.compute_time);
 }
 

@@ -85,7 +85,7 @@ void BM_StatisticsRecordTick(benchmark::State& state) {
   static LoopStatistics statistics;
   std::size_t next = 0;
   for (auto _ : state) {
-    statistics.record_tick(Nanoseconds(values[next]), Nanoseconds(values[next] / 10));
+    statistics.record_tick(true, Nanoseconds(values[next]), Nanoseconds(values[next] / 10));
     next = (next + 1) & (values.size() - 1);
   }
   state.SetItemsProcessed(state.iterations());
@@ -93,11 +93,11 @@ void BM_StatisticsRecordTick(benchmark::State& state) {
 BENCHMARK(BM_StatisticsRecordTick);
 
 void BM_StatisticsSummary(benchmark::State& state) {
-  // What the status-frame reader pays every 100 ms (two 4352-bucket scans).
+  // What the status-frame reader pays every 100 ms (three 4352-bucket scans).
   const auto values = latency_like_values();
   static LoopStatistics statistics;
   for (const auto value : values) {
-    statistics.record_tick(Nanoseconds(value), Nanoseconds(value / 10));
+    statistics.record_tick(true, Nanoseconds(value), Nanoseconds(value / 10));
   }
   for (auto _ : state) {
     benchmark::DoNotOptimize(statistics.summary());
@@ -182,14 +182,17 @@ int run_latency(const LatencyRunOptions& options) {
   const TimingSummary summary = loop.statistics().summary();
   const auto& latency = summary.wake_latency;
   std::printf(
-      "RESULT tool=ours ticks=%llu min_ns=%llu p50_ns=%llu p90_ns=%llu p99_ns=%llu p999_ns=%llu max_ns=%llu "
-      "mean_ns=%.0f overruns=%llu skipped=%llu compute_p99_ns=%llu compute_max_ns=%llu status_reads=%llu "
-      "stopped_early=%d all_tuning_applied=%d\n",
-      static_cast<unsigned long long>(summary.ticks), static_cast<unsigned long long>(latency.min),
+      "RESULT tool=ours ticks=%llu wakeups=%llu min_ns=%llu p50_ns=%llu p90_ns=%llu p99_ns=%llu p999_ns=%llu max_ns=%llu "
+      "mean_ns=%.0f overruns=%llu skipped=%llu start_p99_ns=%llu start_max_ns=%llu compute_p99_ns=%llu "
+      "compute_max_ns=%llu status_reads=%llu stopped_early=%d all_tuning_applied=%d\n",
+      static_cast<unsigned long long>(summary.ticks), static_cast<unsigned long long>(latency.count),
+      static_cast<unsigned long long>(latency.min),
       static_cast<unsigned long long>(latency.p50), static_cast<unsigned long long>(latency.p90),
       static_cast<unsigned long long>(latency.p99), static_cast<unsigned long long>(latency.p999),
       static_cast<unsigned long long>(latency.max), latency.mean,
       static_cast<unsigned long long>(summary.overruns), static_cast<unsigned long long>(summary.skipped_ticks),
+      static_cast<unsigned long long>(summary.start_latency.p99),
+      static_cast<unsigned long long>(summary.start_latency.max),
       static_cast<unsigned long long>(summary.compute_time.p99),
       static_cast<unsigned long long>(summary.compute_time.max),
       static_cast<unsigned long long>(status_reads.load()),

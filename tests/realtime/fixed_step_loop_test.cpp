@@ -104,6 +104,7 @@ TEST(FixedStepLoop, LateWakeUpsNeverShiftLaterDeadlines) {
   const TimingSummary summary = loop.statistics().summary();
   EXPECT_EQ(summary.overruns, 0u);  // 0.3 + 0.2 ms fit in a 1 ms step
   EXPECT_EQ(summary.wake_latency.max, 299'000u);
+  EXPECT_EQ(summary.wake_latency.count, 5000u);
   EXPECT_EQ(summary.wake_latency.min, 0u);
   EXPECT_EQ(summary.compute_time.min, 200'000u);
   EXPECT_EQ(summary.compute_time.max, 200'000u);
@@ -138,7 +139,9 @@ TEST(FixedStepLoop, CatchUpRunsEveryMissedTickLateSoSimulatedTimeCatchesUpWithTh
   }
   EXPECT_EQ(summary.overruns, 3u);  // ticks 3, 4 and 5 ended after their successor's deadline
   EXPECT_EQ(summary.skipped_ticks, 0u);
-  EXPECT_EQ(summary.wake_latency.max, 2'500'000u);  // tick 4 started 2.5 ms after its deadline
+  EXPECT_EQ(summary.start_latency.max, 2'500'000u);  // tick 4 started 2.5 ms after its deadline
+  EXPECT_EQ(summary.wake_latency.count, 7u);          // ticks 4, 5, 6 never slept: not wake-ups
+  EXPECT_EQ(summary.start_latency.count, 10u);
   EXPECT_EQ(summary.compute_time.max, 3'500'000u);
 }
 
@@ -154,7 +157,8 @@ TEST(FixedStepLoop, SkipMissedRejoinsTheGridAtTheNewestPassedDeadline) {
   EXPECT_EQ(ticks[4].simulated_time, 6ms);  // still index * step: locked to wall time
   EXPECT_EQ(summary.overruns, 1u);
   EXPECT_EQ(summary.skipped_ticks, 2u);
-  EXPECT_EQ(summary.wake_latency.max, 500'000u);  // tick 6 ran 0.5 ms after its deadline
+  EXPECT_EQ(summary.start_latency.max, 500'000u);  // tick 6 ran 0.5 ms after its deadline
+  EXPECT_EQ(summary.wake_latency.count, 7u);        // tick 6 ran without sleeping
 }
 
 TEST(FixedStepLoop, CatchUpWithinItsLimitSkipsNothing) {
@@ -222,7 +226,8 @@ TEST(FixedStepLoop, VirtualTimeRunsAreDeterministic) {
   EXPECT_GT(first.summary.overruns, 0u) << "the scenario must exercise overruns";
   EXPECT_EQ(first.summary.overruns, second.summary.overruns);
   EXPECT_EQ(first.summary.skipped_ticks, second.summary.skipped_ticks);
-  EXPECT_EQ(first.summary.wake_latency.p99, second.summary.wake_latency.p99);
+  EXPECT_EQ(first.summary.start_latency.p99, second.summary.start_latency.p99);
+  EXPECT_EQ(first.summary.wake_latency.count, second.summary.wake_latency.count);
   EXPECT_EQ(first.summary.compute_time.max, second.summary.compute_time.max);
   // Whatever happened, the last tick ran in its own slot: simulated time stayed locked to the grid.
   const Tick& last = first.ticks.back();
