@@ -6,7 +6,7 @@
 // exact whatever the range.
 //
 // Why this shape: recording is a few integer operations and two stores, with no allocation and no
-// lock, so the loop can record every tick; memory is fixed (35 KiB), so it can be mlock'ed.
+// lock, so the loop can record every tick; memory is fixed (34 KiB), so it can be mlock'ed.
 //
 // Threading: one writer (the loop thread) calls record(); any number of other threads may call
 // snapshot()/summary() at any time. Every count is a relaxed atomic, so nothing tears: a snapshot's

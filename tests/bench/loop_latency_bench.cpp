@@ -70,7 +70,7 @@ std::vector<std::uint64_t> latency_like_values() {
 
 void BM_HistogramRecord(benchmark::State& state) {
   const auto values = latency_like_values();
-  static LogLinearHistogram histogram;  // static: 35 KiB, kept off the benchmark's stack
+  static LogLinearHistogram histogram;  // static: 34 KiB, kept off the benchmark's stack
   std::size_t next = 0;
   for (auto _ : state) {
     histogram.record(values[next]);
