@@ -4,6 +4,7 @@ include(GoogleTest)
 
 add_subdirectory(can_io)
 add_subdirectory(emulator)
+add_subdirectory(realtime)
 if(HILEMU_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
