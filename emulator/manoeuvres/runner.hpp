@@ -1,0 +1,75 @@
+#pragma once
+// Runs a manoeuvre on a vehicle model in simulated time (no clock, no CAN): the drivers read the
+// model's outputs at the start of each step, the model steps with their commands held. Everything the
+// metrics need is kept at full rate in a Recording; a RunObserver sees every sample (the CSV writer).
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "emulator/manoeuvres/manoeuvre.hpp"
+#include "emulator/manoeuvres/speed_controller.hpp"
+#include "emulator/vehicle.hpp"
+
+namespace hilemu::emulator::manoeuvres {
+
+struct RunSettings {
+  double step_size = default_step_size;  // s
+  std::optional<ModelKind> model;        // overrides the preset's model
+  SpeedControllerSettings speed_controller;
+  // The Recording keeps at most this many samples (every k-th step for long runs), bounding memory
+  // at about 30 MB per 100 000 samples; the observer still sees every step.
+  std::size_t max_recorded_samples = 400000;
+};
+
+// What the drivers command for the step starting at a sample (NaN where not applicable).
+struct DriverCommand {
+  double target_speed = std::numeric_limits<double>::quiet_NaN();          // m/s, closed loop only
+  double steering_wheel_angle = 0.0;                                       // rad
+  double accelerator_pedal = 0.0;                                          // 0..1
+  double master_cylinder_pressure = 0.0;                                   // Pa
+  double crosswind_speed = std::numeric_limits<double>::quiet_NaN();       // m/s
+  double path_lateral_offset = std::numeric_limits<double>::quiet_NaN();   // m, path following only
+  int phase = 0;                                                           // index into Manoeuvre::phases
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // Sample `index` (0 = the state after reset); the last call has `last` set.
+  virtual void sample(long long index, const DriverCommand& command, const VehicleOutputs& outputs, bool last) = 0;
+};
+
+struct PhaseSpan {
+  std::string name;
+  std::size_t first = 0;  // sample index of the phase's first step
+  std::size_t last = 0;   // sample index after its last step
+  double start_time = 0.0;
+  double end_time = 0.0;
+};
+
+// Full-rate history of the signals the metrics use (SI units, ISO 8855 signs).
+struct Recording {
+  double step_size = 0.0;  // s between samples (a multiple of the model step for long runs)
+  std::vector<double> time;
+  // commands
+  std::vector<double> target_speed, accelerator_pedal, master_cylinder_pressure, crosswind_speed, path_lateral_offset;
+  std::vector<int> phase;
+  // vehicle
+  std::vector<double> speed, lateral_velocity, yaw_rate, longitudinal_acceleration, lateral_acceleration;
+  std::vector<double> sideslip_angle, roll_angle, pitch_angle, pitch_rate, position_x, position_y, heading;
+  std::vector<double> steering_wheel_angle, road_wheel_angle, column_torque;
+  std::array<std::vector<double>, 4> slip_ratio, vertical_force;
+  std::vector<PhaseSpan> phases;
+
+  std::size_t size() const { return time.size(); }
+  const PhaseSpan* find_phase(const std::string& name) const;
+};
+
+// Runs `manoeuvre` to its end. Throws std::invalid_argument for a bad step size (see Vehicle).
+Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& parameters, const RunSettings& settings,
+                        RunObserver* observer = nullptr);
+
+}  // namespace hilemu::emulator::manoeuvres

@@ -1,0 +1,23 @@
+#pragma once
+// The definitions that make up the scenario catalogue (internal to the manoeuvres library), one
+// function each, grouped by file: lateral_scenarios.cpp, longitudinal_scenarios.cpp,
+// campaign_scenario.cpp.
+
+#include "emulator/manoeuvres/scenarios.hpp"
+
+namespace hilemu::emulator::manoeuvres::definitions {
+
+ScenarioDefinition step_steer();
+ScenarioDefinition seed000_step_steer();
+ScenarioDefinition sine_sweep();
+ScenarioDefinition double_lane_change();
+ScenarioDefinition slalom();
+ScenarioDefinition steady_state_circular();
+ScenarioDefinition constant_steer_ramp();
+ScenarioDefinition sudden_braking();
+ScenarioDefinition sudden_acceleration();
+ScenarioDefinition acceleration_0_100();
+ScenarioDefinition braking_100_0();
+ScenarioDefinition campaign_180s();
+
+}  // namespace hilemu::emulator::manoeuvres::definitions

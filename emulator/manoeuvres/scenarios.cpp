@@ -1,0 +1,232 @@
+#include "emulator/manoeuvres/scenarios.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "emulator/manoeuvres/scenario_definitions.hpp"
+#include "emulator/manoeuvres/scenario_support.hpp"
+#include "emulator/manoeuvres/steering_calibration.hpp"
+
+namespace hilemu::emulator::manoeuvres {
+
+namespace support {
+
+std::vector<OptionSpec> road_options(double default_friction) {
+  return {{"mu", "-", default_friction, "peak tire-road friction coefficient of all wheels"},
+          {"mu-right", "-", unset, "friction of the right-hand wheels (split mu); default: same as --mu"}};
+}
+
+std::vector<OptionSpec> gradient_window_options(double minimum, double maximum) {
+  return {{"ay-min", "m/s^2", minimum, "lower |lateral acceleration| of the gradient fits"},
+          {"ay-max", "m/s^2", maximum, "upper |lateral acceleration| of the gradient fits (linear range)"}};
+}
+
+GradientWindow gradient_window(const ScenarioContext& context) {
+  GradientWindow window;
+  window.minimum_lateral_acceleration = context.option("ay-min");
+  window.maximum_lateral_acceleration = context.option("ay-max");
+  require(window.minimum_lateral_acceleration >= 0.0, "ay-min", "be >= 0");
+  require(window.maximum_lateral_acceleration > window.minimum_lateral_acceleration, "ay-max", "exceed --ay-min");
+  return window;
+}
+
+void require(bool condition, std::string_view option, std::string_view what) {
+  if (!condition) throw ScenarioError("--" + std::string{option} + ": must " + std::string{what});
+}
+
+Phase cruise(std::string name, double speed, double duration) {
+  Phase phase;
+  phase.name = std::move(name);
+  phase.duration = duration;
+  phase.longitudinal = SpeedTracking{Profile::constant(speed)};
+  phase.steering = SteeringProfile{Profile::constant(0.0)};
+  return phase;
+}
+
+SampleRange phase_range(const Recording& recording, std::string_view phase) {
+  for (const PhaseSpan& span : recording.phases) {
+    if (span.name == phase) return {span.first, std::min(span.last + 1, recording.size())};
+  }
+  return {0, 0};
+}
+
+SampleRange time_range(const Recording& recording, double start, double end) {
+  const auto first = std::lower_bound(recording.time.begin(), recording.time.end(), start - 1e-9);
+  const auto last = std::lower_bound(recording.time.begin(), recording.time.end(), end - 1e-9);
+  return {static_cast<std::size_t>(first - recording.time.begin()), static_cast<std::size_t>(last - recording.time.begin())};
+}
+
+SampleRange tail(const Recording& recording, SampleRange range, double seconds) {
+  const auto count = static_cast<std::size_t>(std::llround(seconds / recording.step_size));
+  range.last = std::min(range.last, recording.size());
+  range.first = range.last > range.first + count ? range.last - count : range.first;
+  return range;
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+void add_steady_state_gradients(const ScenarioContext& context, const Recording& recording, SampleRange range,
+                                Summary& summary, const std::string& prefix) {
+  const VehicleParameters& parameters = context.parameters();
+  const GradientWindow window = gradient_window(context);
+  const double wheelbase = parameters.wheelbase();
+  const double ratio = parameters.steering.ratio;
+  std::vector<double> steer(recording.size());
+  for (std::size_t i = 0; i < recording.size(); ++i) steer[i] = recording.steering_wheel_angle[i] / ratio;
+  const SteadyStateSignals vehicle{recording.speed, recording.lateral_acceleration,
+                                   recording.longitudinal_acceleration};
+  const LinearFit standard = understeer_fit(steer, recording.yaw_rate, vehicle, wheelbase, range, window);
+  const LinearFit road = understeer_fit(recording.road_wheel_angle, recording.yaw_rate, vehicle, wheelbase, range, window);
+  const LinearFit steering_gradient = lateral_gradient_fit(recording.steering_wheel_angle, vehicle, range, window);
+  const LinearFit roll = lateral_gradient_fit(recording.roll_angle, vehicle, range, window);
+  const LinearFit sideslip = lateral_gradient_fit(recording.sideslip_angle, vehicle, range, window);
+  const std::string p = prefix;
+  summary.add(p + "understeer_gradient", to_degrees(standard.slope), "deg/(m/s^2)",
+              "ISO 4138: slope of (steering-wheel angle / steering ratio - L*r/v) against ay");
+  summary.add(p + "understeer_gradient_road_wheel", to_degrees(road.slope), "deg/(m/s^2)",
+              "the same with the mean front road-wheel angle (without steering compliance)");
+  summary.add(p + "understeer_fit_r_squared", standard.r_squared, "-", "");
+  summary.add(p + "understeer_fit_samples", static_cast<double>(standard.samples), "-",
+              "samples with |ay| in [" + number(window.minimum_lateral_acceleration) + ", " +
+                  number(window.maximum_lateral_acceleration) + "] m/s^2 and |ax| <= " +
+                  number(window.maximum_longitudinal_acceleration) + " m/s^2");
+  summary.add(p + "steering_wheel_angle_gradient", to_degrees(steering_gradient.slope), "deg/(m/s^2)",
+              "slope of the steering-wheel angle against ay");
+  summary.add(p + "characteristic_speed", characteristic_speed(standard.slope, wheelbase), "m/s",
+              "sqrt(L/K) from the understeer gradient (NaN when not understeering)");
+  summary.add(p + "critical_speed", critical_speed(standard.slope, wheelbase), "m/s",
+              "sqrt(-L/K) (NaN when not oversteering)");
+  summary.add(p + "roll_gradient", to_degrees(roll.slope), "deg/(m/s^2)", "slope of the roll angle against ay");
+  summary.add(p + "sideslip_gradient", to_degrees(sideslip.slope), "deg/(m/s^2)",
+              "slope of the sideslip angle at the CG against ay");
+  // The slopes at the origin (|ay| <= 1 m/s^2): where a saturating tire is still nearly linear.
+  GradientWindow origin = window;
+  origin.minimum_lateral_acceleration = 0.1;
+  origin.maximum_lateral_acceleration = 1.0;
+  const LinearFit origin_standard = understeer_fit(steer, recording.yaw_rate, vehicle, wheelbase, range, origin);
+  const LinearFit origin_roll = lateral_gradient_fit(recording.roll_angle, vehicle, range, origin);
+  summary.add(p + "understeer_gradient_at_origin", to_degrees(origin_standard.slope), "deg/(m/s^2)",
+              "as understeer_gradient, over 0.1 <= |ay| <= 1 m/s^2 (" + std::to_string(origin_standard.samples) +
+                  " samples)");
+  summary.add(p + "characteristic_speed_at_origin", characteristic_speed(origin_standard.slope, wheelbase), "m/s",
+              "sqrt(L/K) from understeer_gradient_at_origin");
+  summary.add(p + "roll_gradient_at_origin", to_degrees(origin_roll.slope), "deg/(m/s^2)",
+              "as roll_gradient, over 0.1 <= |ay| <= 1 m/s^2");
+}
+
+double calibrated_steering(const ScenarioContext& context, double speed, double target, Manoeuvre& manoeuvre) {
+  const SteeringCalibration calibration = steering_for_lateral_acceleration(
+      context.parameters(), context.settings(), context.road(), speed, target);
+  manoeuvre.notes.push_back("steering-wheel angle " + number(to_degrees(calibration.steering_wheel_angle)) +
+                            " deg found for a steady-state lateral acceleration of " + number(target) +
+                            " m/s^2 at " + number(speed / km_per_h) + " km/h (reached " +
+                            number(calibration.lateral_acceleration) + " m/s^2 in " + std::to_string(calibration.runs) +
+                            " runs" + (calibration.converged ? ")" : "; the target is out of reach)"));
+  return calibration.steering_wheel_angle;
+}
+
+}  // namespace support
+
+double ScenarioContext::option(std::string_view name) const {
+  const auto found = options_.find(name);
+  if (found == options_.end()) throw std::logic_error("scenario option --" + std::string{name} + " is not declared");
+  return found->second;
+}
+
+bool ScenarioContext::is_set(std::string_view name) const { return !std::isnan(option(name)); }
+
+RoadConditions ScenarioContext::road() const {
+  RoadConditions road;
+  const double left = option("mu");
+  const double right = is_set("mu-right") ? option("mu-right") : left;
+  support::require(left >= 0.0 && left <= 3.0, "mu", "be within [0, 3]");
+  support::require(right >= 0.0 && right <= 3.0, "mu-right", "be within [0, 3]");
+  road.friction_coefficient = {left, right, left, right};
+  return road;
+}
+
+std::span<const ScenarioDefinition> scenario_catalogue() {
+  static const std::vector<ScenarioDefinition> catalogue = [] {
+    std::vector<ScenarioDefinition> all{
+        definitions::step_steer(),         definitions::seed000_step_steer(),
+        definitions::sine_sweep(),         definitions::double_lane_change(),
+        definitions::slalom(),             definitions::steady_state_circular(),
+        definitions::constant_steer_ramp(), definitions::sudden_braking(),
+        definitions::sudden_acceleration(), definitions::acceleration_0_100(),
+        definitions::braking_100_0(),      definitions::campaign_180s(),
+    };
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    return all;
+  }();
+  return catalogue;
+}
+
+const ScenarioDefinition* find_scenario(std::string_view name) {
+  for (const ScenarioDefinition& definition : scenario_catalogue()) {
+    if (definition.name == name) return &definition;
+  }
+  return nullptr;
+}
+
+std::vector<Metric> standard_peaks(const Recording& recording) {
+  using support::to_degrees;
+  const SampleRange all{0, recording.size()};
+  std::vector<Metric> peaks;
+  auto add_extremes = [&](const std::string& name, const std::vector<double>& series, double scale,
+                          const std::string& unit) {
+    peaks.push_back({name + "_max", maximum(recording.time, series, all).value * scale, unit, ""});
+    peaks.push_back({name + "_min", minimum(recording.time, series, all).value * scale, unit, ""});
+  };
+  add_extremes("lateral_acceleration", recording.lateral_acceleration, 1.0, "m/s^2");
+  add_extremes("longitudinal_acceleration", recording.longitudinal_acceleration, 1.0, "m/s^2");
+  add_extremes("yaw_rate", recording.yaw_rate, 1.0 / support::degree, "deg/s");
+  add_extremes("roll_angle", recording.roll_angle, 1.0 / support::degree, "deg");
+  add_extremes("pitch_rate", recording.pitch_rate, 1.0 / support::degree, "deg/s");
+  add_extremes("sideslip_angle", recording.sideslip_angle, 1.0 / support::degree, "deg");
+  add_extremes("steering_wheel_angle", recording.steering_wheel_angle, 1.0 / support::degree, "deg");
+  add_extremes("speed", recording.speed, 3.6, "km/h");
+  double lowest_load = std::numeric_limits<double>::infinity();
+  for (const auto& load : recording.vertical_force) lowest_load = std::min(lowest_load, minimum(recording.time, load, all).value);
+  peaks.push_back({"tire_vertical_force_min", lowest_load, "N", "lowest load of any tire (0 = a wheel lifted)"});
+  auto axle_extremes = [&](const std::string& name, std::size_t left, std::size_t right) {
+    const double high = std::max(maximum(recording.time, recording.slip_ratio[left], all).value,
+                                 maximum(recording.time, recording.slip_ratio[right], all).value);
+    const double low = std::min(minimum(recording.time, recording.slip_ratio[left], all).value,
+                                minimum(recording.time, recording.slip_ratio[right], all).value);
+    peaks.push_back({name + "_max", high, "-", ""});
+    peaks.push_back({name + "_min", low, "-", ""});
+  };
+  axle_extremes("slip_ratio_front", wheel::front_left, wheel::front_right);
+  axle_extremes("slip_ratio_rear", wheel::rear_left, wheel::rear_right);
+  return peaks;
+}
+
+ScenarioResult run_scenario(const ScenarioDefinition& definition, const VehicleParameters& parameters,
+                            const RunSettings& settings, const OptionValues& given, RunObserver* observer) {
+  ScenarioResult result;
+  for (const OptionSpec& spec : definition.options) result.options[spec.name] = spec.default_value;
+  for (const auto& [name, value] : given) {
+    const auto found = result.options.find(name);
+    if (found == result.options.end()) {
+      std::string accepted;
+      for (const OptionSpec& spec : definition.options) accepted += " --" + spec.name;
+      throw ScenarioError("scenario " + definition.name + " has no option --" + name + " (its options:" + accepted + ")");
+    }
+    if (!std::isfinite(value)) throw ScenarioError("--" + name + ": not a finite number");
+    found->second = value;
+  }
+  const ScenarioContext context{parameters, settings, result.options};
+  result.manoeuvre = definition.build(context);
+  result.recording = run_manoeuvre(result.manoeuvre, parameters, settings, observer);
+  result.summary.notes = result.manoeuvre.notes;
+  definition.analyse(context, result.manoeuvre, result.recording, result.summary);
+  result.summary.peaks = standard_peaks(result.recording);
+  return result;
+}
+
+}  // namespace hilemu::emulator::manoeuvres

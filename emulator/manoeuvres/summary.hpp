@@ -1,0 +1,45 @@
+#pragma once
+// The result of a scenario: named metrics with units (understeer gradient, response times, 0-100 km/h
+// time ...), the standard peaks of every run, tables (e.g. a frequency response) and notes a reader
+// must see (assumptions, calibrations, what did not apply). Ordered as added, so output is stable.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hilemu::emulator::manoeuvres {
+
+struct Metric {
+  std::string name;  // snake_case, e.g. "understeer_gradient"
+  double value = 0.0;  // NaN when it could not be computed
+  std::string unit;  // e.g. "deg/(m/s^2)"
+  std::string description;
+};
+
+struct SummaryTable {
+  std::string name;
+  std::vector<std::string> columns;  // "frequency[Hz]" style, unit in brackets
+  std::vector<std::vector<double>> rows;
+};
+
+struct Summary {
+  std::vector<Metric> metrics;
+  std::vector<Metric> peaks;
+  std::vector<SummaryTable> tables;
+  std::vector<std::string> notes;
+
+  void add(std::string name, double value, std::string unit, std::string description = {}) {
+    metrics.push_back({std::move(name), value, std::move(unit), std::move(description)});
+  }
+  const Metric* find(std::string_view name) const {
+    for (const Metric& metric : metrics) {
+      if (metric.name == name) return &metric;
+    }
+    for (const Metric& metric : peaks) {
+      if (metric.name == name) return &metric;
+    }
+    return nullptr;
+  }
+};
+
+}  // namespace hilemu::emulator::manoeuvres

@@ -1,0 +1,146 @@
+// Whole scenarios through the library, checked against physics that must hold whatever the preset.
+
+#include "emulator/manoeuvres/scenarios.hpp"
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "emulator/parameter_loader.hpp"
+
+namespace hilemu::emulator::manoeuvres {
+namespace {
+
+ScenarioResult run(const std::string& scenario, const std::string& preset, const OptionValues& options = {}) {
+  const ScenarioDefinition* definition = find_scenario(scenario);
+  if (!definition) throw std::logic_error("no scenario " + scenario);
+  return run_scenario(*definition, load_preset(preset), RunSettings{}, options);
+}
+
+double metric(const ScenarioResult& result, const std::string& name) {
+  const Metric* found = result.summary.find(name);
+  if (!found) throw std::logic_error("no metric " + name);
+  return found->value;
+}
+
+// Friction bounds the deceleration: no car stops from v in less than v^2 / (2 mu g). Locked or not, a
+// passenger car with full brake pressure stops within v^2 / (2 * 0.6 mu g) (locked-wheel sliding
+// friction is above 0.6 mu for every tire model here).
+TEST(ScenarioEndToEnd, FullBrakingFrom60KmhStopsWithinTheFrictionBounds) {
+  for (const char* preset : {"semar_t", "b_segment", "volvo_s90"}) {
+    for (double mu : {1.0, 0.5}) {
+      const ScenarioResult result = run("braking_100_0", preset, {{"speed", 60.0}, {"mu", mu}});
+      const double v = 60.0 / 3.6;
+      const double distance = metric(result, "stopping_distance");
+      EXPECT_GT(distance, v * v / (2.0 * mu * standard_gravity) * 0.98) << preset << " mu " << mu;
+      EXPECT_LT(distance, v * v / (2.0 * 0.6 * mu * standard_gravity)) << preset << " mu " << mu;
+    }
+  }
+}
+
+// Known model bug (reported to the model owner, docs/validation.md): after a locked-wheel stop the
+// transient slip state keeps the full sliding deflection, so the tire pushes the stopped car backwards
+// at up to 1.5 m/s. Enable when the model clamps the slip state at the sliding limit.
+TEST(ScenarioEndToEnd, DISABLED_ACarStoppedOnLockedWheelsStaysStopped) {
+  for (const char* preset : {"semar_t", "b_segment", "volvo_s90"}) {
+    const ScenarioResult result = run("braking_100_0", preset, {{"speed", 60.0}});
+    // The last 0.5 s: the run ends 1 s after the stop.
+    for (std::size_t i = result.recording.size() - 500; i < result.recording.size(); ++i) {
+      ASSERT_LT(std::abs(result.recording.speed[i]), 0.02) << preset << " at " << result.recording.time[i] << " s";
+    }
+  }
+}
+
+TEST(ScenarioEndToEnd, SuddenBrakingAt60KmhDeceleratesAtTheRequestedLevel) {
+  const ScenarioResult result = run("sudden_braking", "b_segment", {{"deceleration", 4.0}});
+  // Pressure set for 4 m/s^2 from the brake torque alone; drag and rolling resistance add a little.
+  EXPECT_NEAR(metric(result, "longitudinal_acceleration_plateau"), -4.1, 0.3);
+  EXPECT_GT(metric(result, "pitch_rate_peak"), 0.0) << "the nose dives when braking";
+  EXPECT_LT(metric(result, "slip_ratio_front_plateau"), 0.0);
+}
+
+// Steady state on a circle: ay = r v exactly (kinematics); left steer turns left; a mirrored input
+// gives a mirrored run.
+TEST(ScenarioEndToEnd, StepSteerSteadyStateIsAConsistentLeftTurnAndMirrorsExactly) {
+  for (const char* preset : {"b_segment", "volvo_s90", "bicycle_carsim"}) {
+    const ScenarioResult left = run("step_steer", preset, {{"steer", 30.0}, {"speed", 60.0}});
+    const ScenarioResult right = run("step_steer", preset, {{"steer", -30.0}, {"speed", 60.0}});
+    const double yaw = metric(left, "yaw_rate_steady_state");
+    EXPECT_GT(yaw, 0.0) << preset;
+    EXPECT_GT(metric(left, "lateral_acceleration_steady_state"), 0.0) << preset;
+    EXPECT_NEAR(metric(left, "kinematic_consistency"), 1.0, 0.02) << preset;
+    EXPECT_GE(metric(left, "roll_angle_steady_state"), 0.0) << preset << ": a left turn rolls right side down";
+    EXPECT_EQ(metric(right, "yaw_rate_steady_state"), -yaw) << preset;
+    for (std::size_t i = 0; i < left.recording.size(); i += 97) {
+      ASSERT_EQ(left.recording.yaw_rate[i], -right.recording.yaw_rate[i]) << preset << " sample " << i;
+      ASSERT_EQ(left.recording.speed[i], right.recording.speed[i]) << preset << " sample " << i;
+    }
+  }
+}
+
+TEST(ScenarioEndToEnd, IdenticalRunsGiveIdenticalRecordings) {
+  const ScenarioResult a = run("double_lane_change", "volvo_s90");
+  const ScenarioResult b = run("double_lane_change", "volvo_s90");
+  ASSERT_EQ(a.recording.size(), b.recording.size());
+  for (std::size_t i = 0; i < a.recording.size(); ++i) {
+    ASSERT_EQ(a.recording.position_y[i], b.recording.position_y[i]);
+    ASSERT_EQ(a.recording.steering_wheel_angle[i], b.recording.steering_wheel_angle[i]);
+  }
+}
+
+// ISO 4138 on a linear-range circle: the understeer gradient from the constant-radius run matches
+// the one the constant-steer run gives (two methods of the same standard, one vehicle).
+TEST(ScenarioEndToEnd, ConstantRadiusAndConstantSteerMethodsAgreeAtTheOrigin) {
+  const ScenarioResult radius = run("steady_state_circular", "bicycle_carsim", {{"speed-end", 60.0}});
+  const ScenarioResult steer = run("constant_steer_ramp", "bicycle_carsim", {{"steer", 10.0}, {"speed-end", 120.0}});
+  // Road-wheel based: the steering-wheel based gradient also holds the column compliance, whose EPS
+  // assist changes with speed, so it legitimately differs between a speed sweep and a radius sweep.
+  const double a = metric(radius, "understeer_gradient_road_wheel");
+  const double b = metric(steer, "understeer_gradient_road_wheel");
+  EXPECT_GT(a, 0.0);
+  EXPECT_NEAR(a, b, 0.05 * std::abs(a));
+}
+
+TEST(ScenarioEndToEnd, TheCampaignRunsAllPhasesAndSaysTheCrosswindDidNotAct) {
+  const ScenarioResult result = run("campaign_180s", "b_segment");
+  EXPECT_NEAR(result.recording.time.back(), 180.0, 1e-9);
+  bool noted = false;
+  for (const std::string& note : result.summary.notes) noted = noted || note.find("NOT applied") != std::string::npos;
+  EXPECT_TRUE(noted);
+  for (double value : result.recording.yaw_rate) ASSERT_TRUE(std::isfinite(value));
+  EXPECT_GT(metric(result, "cornering_yaw_rate_peak"), 5.0);
+  const double speed = metric(result, "tight_turn_speed");
+  EXPECT_NEAR(metric(result, "tight_turn_lateral_acceleration"), speed * speed / metric(result, "tight_turn_radius"), 0.1);
+  EXPECT_GT(metric(result, "understeer_gradient"), 0.0);
+}
+
+TEST(ScenarioEndToEnd, BadOptionsAreRefusedWithTheOptionName) {
+  const ScenarioDefinition* definition = find_scenario("steady_state_circular");
+  ASSERT_NE(definition, nullptr);
+  const VehicleParameters parameters = load_preset("b_segment");
+  try {
+    run_scenario(*definition, parameters, RunSettings{}, {{"pressure", 10.0}});
+    FAIL() << "an option the scenario does not have must be refused";
+  } catch (const ScenarioError& error) {
+    EXPECT_NE(std::string{error.what()}.find("--pressure"), std::string::npos);
+    EXPECT_NE(std::string{error.what()}.find("--radius"), std::string::npos) << "lists the options it has";
+  }
+  EXPECT_THROW(run_scenario(*definition, parameters, RunSettings{}, {{"radius", 0.0}}), ScenarioError);
+  EXPECT_THROW(run_scenario(*definition, parameters, RunSettings{}, {{"speed", -5.0}}), ScenarioError);
+}
+
+TEST(ScenarioEndToEnd, CatalogueNamesAreUniqueAndEveryScenarioHasFrictionOptions) {
+  std::set<std::string> names;
+  for (const ScenarioDefinition& definition : scenario_catalogue()) {
+    EXPECT_TRUE(names.insert(definition.name).second) << definition.name;
+    bool mu = false;
+    for (const OptionSpec& spec : definition.options) mu = mu || spec.name == "mu";
+    EXPECT_TRUE(mu) << definition.name;
+  }
+  EXPECT_EQ(find_scenario("no_such_scenario"), nullptr);
+}
+
+}  // namespace
+}  // namespace hilemu::emulator::manoeuvres
