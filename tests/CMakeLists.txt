@@ -2,3 +2,4 @@
 # `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm).
 include(GoogleTest)
 add_subdirectory(manoeuvres)
+add_subdirectory(tools)

@@ -1,16 +1,281 @@
-// hilemu scenario: placeholder until the work that owns this subcommand lands.
+// hilemu scenario: runs an offline manoeuvre (emulator/manoeuvres) on a preset in simulated time and
+// writes the time series as CSV and the metrics as JSON.
+//
+//   hilemu scenario --list                        the scenarios
+//   hilemu scenario step_steer --list             that scenario's options and defaults
+//   hilemu scenario step_steer --vehicle semar_t --speed 50 --out run.csv [--summary run.json]
 
+#include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <tuple>
+#include <string>
+#include <vector>
 
+#include <fmt/format.h>
+
+#include "emulator/manoeuvres/scenarios.hpp"
+#include "emulator/parameter_loader.hpp"
 #include "tools/hilemu/commands.hpp"
+#include "tools/hilemu/name_suggestions.hpp"
+#include "tools/hilemu/scenario_output.hpp"
 
 namespace hilemu::app {
 
+namespace {
+
+namespace manoeuvres = emulator::manoeuvres;
+
+struct ScenarioArguments {
+  std::string name;
+  bool list = false;
+  std::string vehicle;
+  std::string out;
+  std::string summary;
+  long long every = 10;
+  double step = emulator::default_step_size;
+  std::string tire;
+  std::string model;
+  std::string driver = "seed001";
+  bool no_feedforward = false;
+  double kp = std::numeric_limits<double>::quiet_NaN();
+  double ki = std::numeric_limits<double>::quiet_NaN();
+  double kd = std::numeric_limits<double>::quiet_NaN();
+  std::map<std::string, double> values;  // scenario options, by name
+  std::map<std::string, CLI::Option*> options;
+};
+
+// A usage problem: message printed, exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<std::string> scenario_names() {
+  std::vector<std::string> names;
+  for (const auto& definition : manoeuvres::scenario_catalogue()) names.push_back(definition.name);
+  return names;
+}
+
+std::string format_default(const manoeuvres::OptionSpec& spec) {
+  return std::isnan(spec.default_value) ? std::string{"-"} : fmt::format("{:g}", spec.default_value);
+}
+
+void print_catalogue() {
+  std::cout << "Scenarios (hilemu scenario NAME --list shows the options of one):\n";
+  for (const auto& definition : manoeuvres::scenario_catalogue()) {
+    std::cout << fmt::format("  {:<22} {}\n  {:<22} [{}]\n", definition.name, definition.title, "", definition.reference);
+  }
+}
+
+void print_scenario(const manoeuvres::ScenarioDefinition& definition) {
+  std::cout << definition.name << ": " << definition.title << "\n  reference: " << definition.reference << "\n  options:\n";
+  for (const auto& spec : definition.options) {
+    std::cout << fmt::format("    --{:<22} {:>8} {:<8} {}\n", spec.name, format_default(spec), spec.unit, spec.help);
+  }
+}
+
+emulator::TireModelKind tire_kind(const std::string& name) {
+  if (name == "dugoff") return emulator::TireModelKind::dugoff;
+  if (name == "magic_formula") return emulator::TireModelKind::magic_formula;
+  if (name == "saturating") return emulator::TireModelKind::saturating;
+  throw UsageError("--tire: unknown tire model '" + name + "'" +
+                   did_you_mean(name, {"dugoff", "magic_formula", "saturating"}) +
+                   "; choose dugoff, magic_formula or saturating");
+}
+
+emulator::ModelKind model_kind(const std::string& name) {
+  if (name == "two_track") return emulator::ModelKind::two_track;
+  if (name == "bicycle") return emulator::ModelKind::bicycle;
+  throw UsageError("--model: unknown model '" + name + "'" + did_you_mean(name, {"two_track", "bicycle"}) +
+                   "; choose two_track or bicycle");
+}
+
+manoeuvres::SpeedControllerSettings driver_settings(const std::string& name) {
+  if (name == "seed001") return manoeuvres::SpeedControllerSettings::seed001();
+  if (name == "seed002") return manoeuvres::SpeedControllerSettings::seed002();
+  throw UsageError("--driver: unknown speed controller '" + name + "'" + did_you_mean(name, {"seed001", "seed002"}) +
+                   "; choose seed001 (Kp 150, Ki 20, Kd 5, wheel torque) or seed002 (Kp 200, Ki 20, Kd 10, percent)");
+}
+
+std::filesystem::path default_summary_path(const std::filesystem::path& csv) {
+  std::filesystem::path summary = csv;
+  if (summary.extension() == ".csv") return summary.replace_extension(".json");
+  return summary += ".json";
+}
+
+int run(const ScenarioArguments& arguments, CLI::App& command) {
+  const manoeuvres::ScenarioDefinition* definition = nullptr;
+  if (!arguments.name.empty()) {
+    definition = manoeuvres::find_scenario(arguments.name);
+    if (!definition) {
+      throw UsageError("unknown scenario '" + arguments.name + "'" + did_you_mean(arguments.name, scenario_names()) +
+                       "; hilemu scenario --list shows them");
+    }
+  }
+  if (arguments.list) {
+    if (definition) {
+      print_scenario(*definition);
+    } else {
+      print_catalogue();
+    }
+    return 0;
+  }
+  if (!definition) throw UsageError("missing scenario name; hilemu scenario --list shows them");
+
+  std::vector<std::string> known;  // for suggestions: every option this scenario and the command accept
+  for (const auto& spec : definition->options) known.push_back("--" + spec.name);
+  for (const CLI::Option* option : command.get_options()) {
+    for (const std::string& name : option->get_lnames()) known.push_back("--" + name);
+  }
+  for (const std::string& extra : command.remaining()) {
+    if (extra.rfind("--", 0) == 0) {
+      const std::string bare = extra.substr(0, extra.find('='));
+      throw UsageError("unknown option " + bare + did_you_mean(bare, known));
+    }
+    throw UsageError("unexpected argument '" + extra + "'");
+  }
+
+  manoeuvres::OptionValues given;
+  for (const auto& [name, option] : arguments.options) {
+    if (option->count() == 0) continue;
+    bool accepted = false;
+    for (const auto& spec : definition->options) accepted = accepted || spec.name == name;
+    if (!accepted) {
+      std::vector<std::string> own;
+      for (const auto& spec : definition->options) own.push_back("--" + spec.name);
+      std::string list;
+      for (const auto& item : own) list += " " + item;
+      throw UsageError("scenario " + definition->name + " has no option --" + name + did_you_mean("--" + name, own) +
+                       "; its options:" + list);
+    }
+    given[name] = arguments.values.at(name);
+  }
+
+  if (arguments.vehicle.empty()) throw UsageError("missing --vehicle PRESET (a preset name or a .toml file)");
+  if (arguments.out.empty()) throw UsageError("missing --out FILE.csv");
+  emulator::VehicleParameters parameters;
+  try {
+    parameters = emulator::load_preset(arguments.vehicle);
+  } catch (const emulator::ParameterError& error) {
+    throw UsageError(std::string{error.what()} + did_you_mean(arguments.vehicle, emulator::available_presets()));
+  }
+  if (!arguments.tire.empty()) {
+    parameters.tires.model = tire_kind(arguments.tire);
+    emulator::validate_vehicle_parameters(parameters);
+  }
+  manoeuvres::RunSettings settings;
+  settings.step_size = arguments.step;
+  if (!(settings.step_size >= emulator::min_step_size && settings.step_size <= emulator::max_step_size)) {
+    throw UsageError(fmt::format("--step: {:g} s is outside [{:g}, {:g}] s", settings.step_size, emulator::min_step_size,
+                                 emulator::max_step_size));
+  }
+  if (!arguments.model.empty()) settings.model = model_kind(arguments.model);
+  settings.speed_controller = driver_settings(arguments.driver);
+  settings.speed_controller.feedforward = !arguments.no_feedforward;
+  for (auto [value, name, gain] : {std::tuple{arguments.kp, "--kp", &settings.speed_controller.proportional_gain},
+                                   std::tuple{arguments.ki, "--ki", &settings.speed_controller.integral_gain},
+                                   std::tuple{arguments.kd, "--kd", &settings.speed_controller.derivative_gain}}) {
+    if (std::isnan(value)) continue;
+    if (!(value >= 0.0 && std::isfinite(value))) throw UsageError(std::string{name} + ": must be a finite number >= 0");
+    *gain = value;
+  }
+  if (arguments.every < 1) throw UsageError("--every: must be at least 1");
+
+  const std::filesystem::path csv = arguments.out;
+  const std::filesystem::path summary = arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
+  manoeuvres::ScenarioResult result;
+  long long rows = 0;
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    CsvRunWriter writer{csv, arguments.every};
+    result = manoeuvres::run_scenario(*definition, parameters, settings, given, &writer);
+    writer.close();
+    rows = writer.rows();
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(csv, ignored);  // no half-written run left behind
+    throw;
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  RunDescription description;
+  description.definition = definition;
+  description.parameters = &parameters;
+  description.settings = &settings;
+  description.driver_name = arguments.driver;
+  description.csv_name = csv.filename().string();
+  description.csv_every = arguments.every;
+  write_json(summary, summary_json(description, result));
+
+  const double simulated = result.recording.time.empty() ? 0.0 : result.recording.time.back();
+  std::cerr << fmt::format("hilemu scenario: {} on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock = {:.0f}x real "
+                           "time; wrote {} ({} rows) and {}\n",
+                           definition->name, parameters.name, simulated, result.recording.size() - 1, elapsed,
+                           elapsed > 0.0 ? simulated / elapsed : 0.0, csv.string(), rows, summary.string());
+  for (const std::string& note : result.summary.notes) std::cerr << "  note: " << note << "\n";
+  return 0;
+}
+
+}  // namespace
+
 void add_scenario_command(CLI::App& app) {
-  auto* command = app.add_subcommand("scenario", "(not available yet in this build)");
-  command->callback([] {
-    std::cerr << "hilemu scenario: not available yet in this build\n";
-    command_exit_status() = 2;
+  auto arguments = std::make_shared<ScenarioArguments>();
+  auto* command = app.add_subcommand("scenario", "run an offline manoeuvre in simulated time, write CSV + JSON metrics");
+  command->add_option("name", arguments->name, "scenario (hilemu scenario --list)");
+  command->add_flag("--list", arguments->list, "list the scenarios, or the options of the named one");
+  command->add_option("--vehicle", arguments->vehicle, "preset name (e.g. semar_t) or path to a .toml preset");
+  command->add_option("--out", arguments->out, "CSV file for the time series");
+  command->add_option("--summary", arguments->summary, "JSON file for the metrics (default: --out with .json)");
+  command->add_option("--every", arguments->every, "write every N-th step to the CSV (default 10; 1 = every step)");
+  command->add_option("--step", arguments->step, "model step size in s (default 0.001)");
+  command->add_option("--tire", arguments->tire, "override the preset's tire model: dugoff, magic_formula, saturating");
+  command->add_option("--model", arguments->model, "override the preset's model: two_track, bicycle");
+  command->add_option("--driver", arguments->driver,
+                      "speed controller gains: seed001 (default, Kp 150 Ki 20 Kd 5 on wheel torque) or seed002 "
+                      "(Kp 200 Ki 20 Kd 10 in percent)");
+  command->add_flag("--no-feedforward", arguments->no_feedforward, "speed controller without feed-forward (PID only)");
+  command->add_option("--kp", arguments->kp, "override the proportional gain of --driver (N*m/(m/s) or %/(m/s))");
+  command->add_option("--ki", arguments->ki, "override the integral gain of --driver (N*m/m or %/m)");
+  command->add_option("--kd", arguments->kd, "override the derivative gain of --driver (N*m*s^2/m or %*s^2/m)");
+
+  // The scenarios' numeric options, each registered once; which scenario takes which is checked later.
+  std::map<std::string, std::pair<manoeuvres::OptionSpec, std::vector<std::string>>> union_of_options;
+  for (const auto& definition : manoeuvres::scenario_catalogue()) {
+    for (const auto& spec : definition.options) {
+      auto& entry = union_of_options[spec.name];
+      if (entry.second.empty()) entry.first = spec;
+      entry.second.push_back(definition.name);
+    }
+  }
+  for (const auto& [name, entry] : union_of_options) {
+    std::string users;
+    for (const auto& scenario : entry.second) users += (users.empty() ? "" : ", ") + scenario;
+    auto* option = command->add_option("--" + name, arguments->values[name], entry.first.help + " [" + users + "]");
+    option->type_name(entry.first.unit == "-" ? "NUMBER" : entry.first.unit);
+    arguments->options[name] = option;
+  }
+  command->allow_extras();
+  command->callback([arguments, command] {
+    try {
+      command_exit_status() = run(*arguments, *command);
+    } catch (const UsageError& error) {
+      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
+      command_exit_status() = 2;
+    } catch (const manoeuvres::ScenarioError& error) {
+      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
+      command_exit_status() = 2;
+    } catch (const emulator::ParameterError& error) {
+      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
+      command_exit_status() = 2;
+    } catch (const std::exception& error) {
+      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
+      command_exit_status() = 1;
+    }
   });
 }
 

@@ -1,0 +1,150 @@
+// `hilemu scenario` as a user runs it: the real executable, real files in a scratch directory.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "emulator/vehicle_outputs.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+class ScenarioCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "hilemu-scenario-XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    directory_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  Result hilemu(const std::string& arguments) const {
+    const std::string command = "cd '" + directory_.string() + "' && '" HILEMU_EXECUTABLE "' " + arguments + " 2>&1";
+    Result result;
+    std::FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return result;
+    std::array<char, 4096> buffer{};
+    while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+    const int status = pclose(pipe);
+    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+  }
+
+  std::string read(const std::string& name) const {
+    std::ifstream file{directory_ / name, std::ios::binary};
+    std::stringstream text;
+    text << file.rdbuf();
+    return text.str();
+  }
+
+  fs::path directory_;
+};
+
+TEST_F(ScenarioCommand, WritesACsvWithUnitsForEveryOutputSignalAndAJsonSummary) {
+  const Result result = hilemu("scenario sudden_braking --vehicle semar_t --out run.csv --every 50");
+  ASSERT_EQ(result.status, 0) << result.output;
+  const std::string csv = read("run.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.rfind("time[s],target_speed[m/s],input_steering_wheel_angle[rad],input_accelerator_pedal[-],"
+                         "input_master_cylinder_pressure[Pa]",
+                         0),
+            0u)
+      << header;
+  for (const auto& signal : hilemu::emulator::output_signals()) {
+    if (signal.name == "time") continue;
+    const std::string column = std::string{signal.name} + "[" + std::string{signal.unit} + "]";
+    EXPECT_NE(header.find("," + column), std::string::npos) << column;
+  }
+  EXPECT_NE(header.find(",yaw_rate[rad/s]"), std::string::npos);
+
+  const auto summary = nlohmann::json::parse(read("run.json"));  // next to the CSV by default
+  EXPECT_EQ(summary["scenario"], "sudden_braking");
+  EXPECT_EQ(summary["vehicle"], "semar_t");
+  EXPECT_EQ(summary["csv"], "run.csv");
+  EXPECT_TRUE(summary["options"]["speed"]["value"].is_number());
+  EXPECT_EQ(summary["options"]["speed"]["unit"], "km/h");
+  EXPECT_TRUE(summary["metrics"]["stopping_distance"]["value"].is_number());
+  EXPECT_EQ(summary["metrics"]["stopping_distance"]["unit"], "m");
+  EXPECT_TRUE(summary["peaks"]["pitch_rate_max"]["value"].is_number());
+  EXPECT_TRUE(summary["notes"].is_array());
+  // Rows: every 50th step and the last sample.
+  const std::size_t rows = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+  const std::size_t samples = summary["samples"];
+  EXPECT_EQ(rows, (samples - 1) / 50 + 1 + ((samples - 1) % 50 != 0 ? 1 : 0));
+}
+
+TEST_F(ScenarioCommand, IdenticalRunsWriteIdenticalBytes) {
+  ASSERT_EQ(hilemu("scenario slalom --vehicle b_segment --out a.csv --summary a.json").status, 0);
+  ASSERT_EQ(hilemu("scenario slalom --vehicle b_segment --out b.csv --summary b.json").status, 0);
+  EXPECT_EQ(read("a.csv"), read("b.csv"));
+  std::string b = read("b.json");
+  b.replace(b.find("\"b.csv\""), 7, "\"a.csv\"");
+  EXPECT_EQ(read("a.json"), b);
+}
+
+TEST_F(ScenarioCommand, ListNamesEveryScenarioAndOneScenariosOptions) {
+  const Result all = hilemu("scenario --list");
+  ASSERT_EQ(all.status, 0) << all.output;
+  for (const char* name : {"step_steer", "double_lane_change", "slalom", "sudden_braking", "sudden_acceleration",
+                           "steady_state_circular", "sine_sweep", "acceleration_0_100", "braking_100_0", "campaign_180s"}) {
+    EXPECT_NE(all.output.find(name), std::string::npos) << name;
+  }
+  const Result one = hilemu("scenario steady_state_circular --list");
+  ASSERT_EQ(one.status, 0);
+  EXPECT_NE(one.output.find("--radius"), std::string::npos);
+  EXPECT_NE(one.output.find("45.5"), std::string::npos);
+}
+
+TEST_F(ScenarioCommand, MistakesGetAnErrorWithASuggestionAndExitStatusTwo) {
+  const Result scenario = hilemu("scenario step_stear --vehicle semar_t --out x.csv");
+  EXPECT_EQ(scenario.status, 2);
+  EXPECT_NE(scenario.output.find("did you mean step_steer"), std::string::npos) << scenario.output;
+
+  const Result preset = hilemu("scenario step_steer --vehicle semar --out x.csv");
+  EXPECT_EQ(preset.status, 2);
+  EXPECT_NE(preset.output.find("semar_t"), std::string::npos) << preset.output;
+
+  const Result option = hilemu("scenario steady_state_circular --vehicle semar_t --radus 12 --out x.csv");
+  EXPECT_EQ(option.status, 2);
+  EXPECT_NE(option.output.find("--radius"), std::string::npos) << option.output;
+
+  const Result foreign = hilemu("scenario sudden_braking --vehicle semar_t --radius 12 --out x.csv");
+  EXPECT_EQ(foreign.status, 2);
+  EXPECT_NE(foreign.output.find("has no option --radius"), std::string::npos) << foreign.output;
+
+  const Result value = hilemu("scenario steady_state_circular --vehicle semar_t --radius 0 --out x.csv");
+  EXPECT_EQ(value.status, 2);
+  EXPECT_NE(value.output.find("--radius"), std::string::npos) << value.output;
+
+  const Result step = hilemu("scenario step_steer --vehicle semar_t --step 0.5 --out x.csv");
+  EXPECT_EQ(step.status, 2);
+  EXPECT_NE(step.output.find("--step"), std::string::npos) << step.output;
+  EXPECT_FALSE(fs::exists(directory_ / "x.csv")) << "no output file after a refused run";
+
+  const Result missing = hilemu("scenario step_steer --out x.csv");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("--vehicle"), std::string::npos);
+}
+
+TEST_F(ScenarioCommand, UnwritableOutputIsARuntimeError) {
+  const Result result = hilemu("scenario sudden_braking --vehicle semar_t --out no/such/dir/run.csv");
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.output.find("no/such/dir/run.csv"), std::string::npos) << result.output;
+}
+
+}  // namespace

@@ -1,0 +1,58 @@
+#pragma once
+// Files written by `hilemu scenario`: the CSV time series (one row per recorded sample: time, the
+// driver's commands, every VehicleOutputs signal from output_signals(), units in the header) and the
+// summary JSON. Both are byte-identical for identical runs: fixed number formatting (fmt "%.9g", no
+// locale), keys in a fixed order.
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "emulator/manoeuvres/runner.hpp"
+#include "emulator/manoeuvres/scenarios.hpp"
+
+namespace hilemu::app {
+
+class CsvRunWriter final : public emulator::manoeuvres::RunObserver {
+ public:
+  // Writes every `every`-th sample and the last one. Throws std::runtime_error if the file cannot be
+  // opened or written.
+  CsvRunWriter(const std::filesystem::path& file, long long every);
+  ~CsvRunWriter() override;
+  CsvRunWriter(const CsvRunWriter&) = delete;
+  CsvRunWriter& operator=(const CsvRunWriter&) = delete;
+
+  void sample(long long index, const emulator::manoeuvres::DriverCommand& command,
+              const emulator::VehicleOutputs& outputs, bool last) override;
+  // Flushes and closes; throws on a write error. Called by the destructor too (which then only logs).
+  void close();
+  long long rows() const { return rows_; }
+
+ private:
+  void flush();
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+  long long every_;
+  long long rows_ = 0;
+  std::string buffer_;
+};
+
+// Everything the JSON summary records about the run (deterministic: no wall-clock time, no absolute
+// paths).
+struct RunDescription {
+  const emulator::manoeuvres::ScenarioDefinition* definition = nullptr;
+  const emulator::VehicleParameters* parameters = nullptr;
+  const emulator::manoeuvres::RunSettings* settings = nullptr;
+  std::string driver_name;  // "seed001" / "seed002"
+  std::string csv_name;     // as given on the command line
+  long long csv_every = 1;
+};
+
+nlohmann::ordered_json summary_json(const RunDescription& description, const emulator::manoeuvres::ScenarioResult& result);
+
+// Writes `json` with two-space indentation and a final newline. Throws std::runtime_error on failure.
+void write_json(const std::filesystem::path& file, const nlohmann::ordered_json& json);
+
+}  // namespace hilemu::app
