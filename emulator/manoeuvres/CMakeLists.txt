@@ -6,6 +6,7 @@ add_library(hilemu_manoeuvres
   path.cpp
   path_follower.cpp
   runner.cpp
+  anti_lock_brake.cpp
   steering_calibration.cpp
   metrics.cpp
   scenarios.cpp

@@ -45,6 +45,17 @@ double brake_pressure(const ScenarioContext& context, Manoeuvre& manoeuvre) {
   return pressure;
 }
 
+// --abs 0/1: the ideal ABS stand-in of anti_lock_brake.hpp.
+bool anti_lock(const ScenarioContext& context, Manoeuvre& manoeuvre) {
+  const double value = context.option("abs");
+  require(value == 0.0 || value == 1.0, "abs", "be 0 (no ABS) or 1 (the ideal ABS stand-in)");
+  if (value == 1.0) {
+    manoeuvre.notes.push_back("ideal ABS stand-in active: each wheel's brake torque capped at 0.95 mu Fz R through the "
+                              "ESC pressure request (a best-case bound, not a model of the car's ABS)");
+  }
+  return value == 1.0;
+}
+
 void add_stopping(Summary& summary, const Recording& recording, SampleRange range) {
   const StoppingPerformance stop = stopping_performance(recording.time, recording.speed, range, 0.05);
   summary.add("braking_initial_speed", stop.initial_speed / km_per_h, "km/h", "");
@@ -54,11 +65,11 @@ void add_stopping(Summary& summary, const Recording& recording, SampleRange rang
 }
 
 // Brake phase: pedal off, pressure on; ends `hold` seconds after standstill.
-Phase brake_phase(std::string name, double pressure, double rise, double duration, double hold) {
+Phase brake_phase(std::string name, double pressure, double rise, double duration, double hold, bool anti_lock) {
   Phase phase;
   phase.name = std::move(name);
   phase.duration = duration;
-  phase.longitudinal = PedalStep{0.0, pressure, rise};
+  phase.longitudinal = PedalStep{0.0, pressure, rise, anti_lock};
   phase.steering = SteeringProfile{Profile::constant(0.0)};
   phase.end.speed_at_most = standstill;
   phase.end.hold = hold;
@@ -81,7 +92,7 @@ Manoeuvre build_sudden_braking(const ScenarioContext& context) {
   manoeuvre.road = context.road();
   const double pressure = brake_pressure(context, manoeuvre);
   manoeuvre.phases.push_back(cruise("cruise", speed, lead_time));
-  manoeuvre.phases.push_back(brake_phase("braking", pressure, rise, duration, 2.0));
+  manoeuvre.phases.push_back(brake_phase("braking", pressure, rise, duration, 2.0, anti_lock(context, manoeuvre)));
   return manoeuvre;
 }
 
@@ -213,9 +224,10 @@ Manoeuvre build_braking_100_0(const ScenarioContext& context) {
   manoeuvre.initial_speed = speed;
   manoeuvre.road = context.road();
   manoeuvre.phases.push_back(cruise("cruise", speed, lead_time));
-  manoeuvre.phases.push_back(brake_phase("braking", pressure, rise, 60.0, 1.0));
-  manoeuvre.notes.push_back("master-cylinder pressure " + number(pressure / bar) +
-                            " bar (default: the preset's maximum), no ABS: wheels may lock");
+  const bool abs = anti_lock(context, manoeuvre);
+  manoeuvre.phases.push_back(brake_phase("braking", pressure, rise, 60.0, 1.0, abs));
+  manoeuvre.notes.push_back("master-cylinder pressure " + number(pressure / bar) + " bar (default: the preset's maximum)" +
+                            (abs ? "" : ", no ABS: wheels may lock"));
   return manoeuvre;
 }
 
@@ -242,6 +254,7 @@ ScenarioDefinition sudden_braking() {
                  {"deceleration", "m/s^2", 4.0, "sets the brake pressure when --pressure is not given"},
                  {"pressure", "bar", unset, "master-cylinder pressure; default: from --deceleration"},
                  {"rise", "s", 0.2, "pressure ramp time"},
+                 {"abs", "-", 0.0, "1: brake through the ideal ABS stand-in (anti_lock_brake.hpp)"},
                  {"duration", "s", 9.0, "longest time after the brake application"}},
                 road_options()}),
           &build_sudden_braking, &analyse_sudden_braking};
@@ -272,7 +285,8 @@ ScenarioDefinition braking_100_0() {
   return {"braking_100_0", "full braking from 100 km/h to standstill (seed 002 Fig. 6.9)", "seed 002 sections 5.5, 6.2",
           join({{{"speed", "km/h", 100.0, "initial speed"},
                  {"pressure", "bar", unset, "master-cylinder pressure; default: the preset's maximum"},
-                 {"rise", "s", 0.1, "pressure ramp time"}},
+                 {"rise", "s", 0.1, "pressure ramp time"},
+                 {"abs", "-", 0.0, "1: brake through the ideal ABS stand-in (anti_lock_brake.hpp)"}},
                 road_options()}),
           &build_braking_100_0, &analyse_braking_100_0};
 }

@@ -28,6 +28,7 @@ struct PedalStep {
   double accelerator_pedal = 0.0;         // 0..1
   double master_cylinder_pressure = 0.0;  // Pa
   double rise_time = 0.0;                 // s
+  bool anti_lock = false;                 // pressure capped per wheel by the ideal ABS stand-in
 };
 
 using LongitudinalControl = std::variant<SpeedTracking, PedalStep>;

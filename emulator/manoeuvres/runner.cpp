@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "emulator/manoeuvres/anti_lock_brake.hpp"
 #include "emulator/manoeuvres/path_follower.hpp"
 
 namespace hilemu::emulator::manoeuvres {
@@ -88,6 +89,7 @@ Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& par
 
   SpeedController speed_controller{parameters, settings.speed_controller};
   std::unique_ptr<PathFollower> follower;
+  const AntiLockBrake anti_lock{parameters};
   VehicleInputs inputs;
   inputs.road = manoeuvre.road;
   DriverCommand command;
@@ -149,6 +151,8 @@ Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& par
       inputs.steering_wheel_angle = command.steering_wheel_angle;
       inputs.accelerator_pedal = command.accelerator_pedal;
       inputs.master_cylinder_pressure = command.master_cylinder_pressure;
+      const auto* step = std::get_if<PedalStep>(&phase.longitudinal);
+      inputs.esc = step && step->anti_lock ? anti_lock.update(command.master_cylinder_pressure, outputs, manoeuvre.road) : EscRequest{};
       vehicle.step(inputs);
 
       if (condition_step < 0 && condition_holds(phase.end, vehicle.outputs(), follower.get())) condition_step = j;

@@ -53,6 +53,18 @@ TEST(ScenarioEndToEnd, DISABLED_ACarStoppedOnLockedWheelsStaysStopped) {
   }
 }
 
+// A Magic Formula tire has a force peak below locking: braking just under the peak (the ideal ABS
+// stand-in) must not lock a wheel and must stop shorter than sliding on locked wheels.
+TEST(ScenarioEndToEnd, IdealAntiLockKeepsWheelsTurningAndStopsShorterThanLockedWheels) {
+  const ScenarioResult locked = run("braking_100_0", "volvo_s90");
+  const ScenarioResult modulated = run("braking_100_0", "volvo_s90", {{"abs", 1.0}});
+  EXPECT_GT(metric(locked, "front_wheel_locked_time"), 1.0);
+  EXPECT_EQ(metric(modulated, "front_wheel_locked_time"), 0.0);
+  EXPECT_LT(metric(modulated, "stopping_distance"), metric(locked, "stopping_distance"));
+  const double v = 100.0 / 3.6;
+  EXPECT_GT(metric(modulated, "stopping_distance"), v * v / (2.0 * standard_gravity)) << "never beyond mu = 1";
+}
+
 TEST(ScenarioEndToEnd, SuddenBrakingAt60KmhDeceleratesAtTheRequestedLevel) {
   const ScenarioResult result = run("sudden_braking", "b_segment", {{"deceleration", 4.0}});
   // Pressure set for 4 m/s^2 from the brake torque alone; drag and rolling resistance add a little.

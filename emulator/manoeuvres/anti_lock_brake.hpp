@@ -1,0 +1,33 @@
+#pragma once
+// An ideal anti-lock stand-in, so full-braking scenarios can be compared with seed 002's measured car
+// (which has ABS) as well as run locked. It is a best-case bound, not an ABS algorithm: each wheel's
+// pressure is capped where its brake torque equals `utilisation` x mu x Fz x R, using the tire load
+// the model reports and the road friction the scenario set, so the wheel works just below the peak of
+// its force curve without ever locking. It acts through the model's ESC pressure request
+// (VehicleInputs::esc), like a hydraulic unit.
+
+#include "emulator/vehicle_inputs.hpp"
+#include "emulator/vehicle_outputs.hpp"
+#include "emulator/vehicle_parameters.hpp"
+
+namespace hilemu::emulator::manoeuvres {
+
+struct AntiLockSettings {
+  double utilisation = 0.95;   // fraction of the friction torque the brake may apply
+  double minimum_speed = 1.0;  // m/s, below which the cap is lifted (the car holds still)
+};
+
+class AntiLockBrake {
+ public:
+  AntiLockBrake(const VehicleParameters& parameters, const AntiLockSettings& settings = {});
+  // The ESC request for the next step, given the driver's master pressure (Pa).
+  EscRequest update(double master_cylinder_pressure, const VehicleOutputs& outputs, const RoadConditions& road) const;
+
+ private:
+  AntiLockSettings settings_;
+  PerWheel<double> torque_per_pressure_{};  // N·m/Pa
+  double radius_ = 0.0;
+  double max_pressure_ = 0.0;
+};
+
+}  // namespace hilemu::emulator::manoeuvres
