@@ -15,6 +15,7 @@ double smoothstep(double u) {
   const double t = std::clamp(u, 0.0, 1.0);
   return t * t * (3.0 - 2.0 * t);
 }
+
 }  // namespace
 
 std::shared_ptr<PolylinePath> PolylinePath::from_lateral_profile(const std::function<double(double)>& lateral,

@@ -61,7 +61,9 @@ class CirclePath final : public Path {
 };
 
 // ISO 3888-1 double lane change (sections 15, 30, 25, 25, 15, 15 m + run-out), centreline shifted by
-// `offset` metres to the left in section 3 with half-cosine transitions over sections 2 and 4.
+// `offset` metres to the left in section 3 with half-cosine transitions over sections 2 and 4: the
+// smooth shape with the lowest peak curvature for the displacement (its curvature steps at the ends
+// are smoothed by the driver's look-ahead).
 struct DoubleLaneChangeTrack {
   double approach = 0.0;  // m of straight before section 1 begins
   double offset = 3.5;    // m, lateral offset of the lane-3 centreline

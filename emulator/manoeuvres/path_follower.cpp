@@ -11,6 +11,7 @@ namespace hilemu::emulator::manoeuvres {
 
 namespace {
 constexpr double integral_limit = 0.2;  // rad of road-wheel angle
+constexpr int feedforward_samples = 8;
 }
 
 PathFollower::PathFollower(std::shared_ptr<const Path> path, const VehicleParameters& parameters,
@@ -53,7 +54,13 @@ double PathFollower::update(const VehicleOutputs& outputs, double dt) {
   const double preview_offset = offset + preview * std::sin(heading_error);
   const double feedback = -settings_.feedback_gain * 2.0 * wheelbase_ / (preview * preview) * preview_offset;
 
-  const double curvature = path_->point_at(station_ + front_ + settings_.feedforward_time * speed).curvature;
+  const double ahead = station_ + front_ + settings_.feedforward_time * speed;
+  const double window = std::max(2.0, settings_.feedforward_window * speed);
+  double curvature = 0.0;
+  for (int k = 0; k < feedforward_samples; ++k) {
+    curvature += path_->point_at(ahead + window * k / (feedforward_samples - 1)).curvature;
+  }
+  curvature /= feedforward_samples;
   const double feedforward = (wheelbase_ + understeer_gradient_ * speed * speed) * curvature;
 
   double road_wheel = feedforward + feedback;

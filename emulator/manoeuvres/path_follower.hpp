@@ -1,8 +1,9 @@
 #pragma once
 // The lateral driver: curvature feed-forward plus look-ahead feedback.
-//  - feed-forward: the steady-state road-wheel angle for the path curvature a little ahead,
-//    delta_ff = (L + K v²) kappa, with the understeer gradient K of the linear single-track model of
-//    the preset (its cornering stiffnesses), so the driver does not need an error to turn;
+//  - feed-forward: the steady-state road-wheel angle for the path curvature a little ahead (averaged
+//    over a short stretch, as a driver reads the road), delta_ff = (L + K v²) kappa, with the
+//    understeer gradient K of the linear single-track model of the preset (its cornering
+//    stiffnesses), so the driver does not need an error to turn;
 //  - feedback on the lateral offset of a point l_p ahead on the vehicle's axis,
 //    e_p = e + l_p sin(heading error), delta_fb = -g (2 L / l_p²) e_p. This is pure pursuit linearised
 //    (pure pursuit with look-ahead l_p is exactly this law for small errors, g = 1); the look-ahead grows
@@ -22,10 +23,11 @@ struct PathFollowerSettings {
   double preview_time = 0.6;          // s, T_p of the feedback look-ahead
   double minimum_preview = 4.0;       // m
   double feedback_gain = 1.0;         // g (1 = linearised pure pursuit)
-  double feedforward_time = 0.15;     // s, curvature taken this far ahead of the front axle
+  double feedforward_time = 0.15;     // s, curvature read from this far ahead of the front axle ...
+  double feedforward_window = 0.3;    // s, ... averaged over this much further road (at least 2 m)
   bool understeer_compensation = true;  // K v² term of the feed-forward
   double offset_integral_gain = 0.0;  // rad of road-wheel angle per (m·s) of lateral offset
-  double max_steering_rate = 20.0;    // rad/s at the steering wheel
+  double max_steering_rate = 15.0;    // rad/s at the steering wheel (860 deg/s, an emergency rate)
   double max_steering_angle = 12.0;   // rad at the steering wheel (about two turns)
 };
 
