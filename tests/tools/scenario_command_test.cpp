@@ -136,6 +136,10 @@ TEST_F(ScenarioCommand, MistakesGetAnErrorWithASuggestionAndExitStatusTwo) {
   EXPECT_NE(step.output.find("--step"), std::string::npos) << step.output;
   EXPECT_FALSE(fs::exists(directory_ / "x.csv")) << "no output file after a refused run";
 
+  const Result tire = hilemu("scenario step_steer --vehicle volvo_s90 --tire dugoff --out x.csv");
+  EXPECT_EQ(tire.status, 2) << "the Volvo preset has Magic Formula data only";
+  EXPECT_NE(tire.output.find("cornering_stiffness"), std::string::npos) << tire.output;
+
   const Result missing = hilemu("scenario step_steer --out x.csv");
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.output.find("--vehicle"), std::string::npos);

@@ -166,6 +166,14 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   }
   if (!arguments.tire.empty()) {
     parameters.tires.model = tire_kind(arguments.tire);
+    const emulator::TireParameters& tires = parameters.tires;
+    const bool stiffnesses = tires.cornering_stiffness_front > 0.0 && tires.cornering_stiffness_rear > 0.0 &&
+                             tires.longitudinal_stiffness_front > 0.0 && tires.longitudinal_stiffness_rear > 0.0;
+    if (tires.model != emulator::TireModelKind::magic_formula && !stiffnesses) {
+      throw UsageError("--tire " + arguments.tire + ": preset " + parameters.name +
+                       " gives no tire stiffnesses (tires.cornering_stiffness_*_n_per_rad, "
+                       "tires.longitudinal_stiffness_*_n), which that tire model needs");
+    }
     emulator::validate_vehicle_parameters(parameters);
   }
   manoeuvres::RunSettings settings;
@@ -252,10 +260,18 @@ void add_scenario_command(CLI::App& app) {
       entry.second.push_back(definition.name);
     }
   }
+  std::map<std::string, bool> same_help;  // one meaning everywhere: show it; else point to --list
+  for (const auto& definition : manoeuvres::scenario_catalogue()) {
+    for (const auto& spec : definition.options) {
+      const auto [entry, inserted] = same_help.emplace(spec.name, true);
+      if (!inserted && union_of_options.at(spec.name).first.help != spec.help) entry->second = false;
+    }
+  }
   for (const auto& [name, entry] : union_of_options) {
     std::string users;
     for (const auto& scenario : entry.second) users += (users.empty() ? "" : ", ") + scenario;
-    auto* option = command->add_option("--" + name, arguments->values[name], entry.first.help + " [" + users + "]");
+    const std::string help = same_help.at(name) ? entry.first.help : "see hilemu scenario NAME --list";
+    auto* option = command->add_option("--" + name, arguments->values[name], help + " [" + users + "]");
     option->type_name(entry.first.unit == "-" ? "NUMBER" : entry.first.unit);
     arguments->options[name] = option;
   }
