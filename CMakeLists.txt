@@ -38,7 +38,7 @@ add_subdirectory(dbc)
 add_subdirectory(can_io)
 add_subdirectory(realtime)
 add_subdirectory(emulator)
-add_subdirectory(emulator/manoeuvres)
+add_subdirectory(emulator/manoeuvres)  # offline manoeuvres: part of the emulator layer, on top of the model
 add_subdirectory(tools)
 
 if(HILEMU_BUILD_TESTS)

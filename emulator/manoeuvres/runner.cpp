@@ -101,12 +101,19 @@ Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& par
     PhaseSpan span{phase.name, recording.size(), recording.size(), vehicle.time(), vehicle.time()};
     const VehicleOutputs& entry = vehicle.outputs();
     const PedalCommand entry_pedals = pedals;
-    // The speed controller keeps its state across consecutive closed-loop phases, starts empty at the
-    // beginning and takes over bumplessly from an open-loop phase.
+    // The speed controller keeps its state across consecutive closed-loop phases and starts empty at the
+    // beginning. After an open-loop phase it starts empty too when its feed-forward carries the steady
+    // state (a driver lifting off after a full-throttle launch); without feed-forward it takes over
+    // bumplessly, from the pedal and pressure then held.
     const bool closed_loop = std::holds_alternative<SpeedTracking>(phase.longitudinal);
     const bool was_closed_loop = p > 0 && std::holds_alternative<SpeedTracking>(manoeuvre.phases[p - 1].longitudinal);
-    if (closed_loop && p == 0) speed_controller.reset(entry);
-    if (closed_loop && p > 0 && !was_closed_loop) speed_controller.reset(entry, pedals);
+    if (closed_loop && !was_closed_loop) {
+      if (p == 0 || settings.speed_controller.feedforward) {
+        speed_controller.reset(entry);
+      } else {
+        speed_controller.reset(entry, pedals);
+      }
+    }
     if (const auto* follow = std::get_if<FollowPath>(&phase.steering)) {
       if (!follower || &follower->path() != follow->path.get()) {
         follower = std::make_unique<PathFollower>(follow->path, parameters, follow->settings);
