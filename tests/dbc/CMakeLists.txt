@@ -1,0 +1,16 @@
+# Tests of the DBC library.
+
+# Hand-written tests of the grammar, the diagnostics and the codec (no external files).
+add_executable(dbc_tests
+  bit_layout_test.cpp)
+target_compile_definitions(dbc_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(dbc_tests PRIVATE hilemu::dbc hilemu::compile_options GTest::gtest_main)
+gtest_discover_tests(dbc_tests PROPERTIES LABELS unit)
+
+# The real-world corpus and the reference vectors in ../shared (skipped when absent).
+add_executable(dbc_corpus_tests
+  dbc_vectors_test.cpp)
+target_compile_definitions(dbc_corpus_tests PRIVATE HILEMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(dbc_corpus_tests PRIVATE hilemu::dbc hilemu::compile_options nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+gtest_discover_tests(dbc_corpus_tests PROPERTIES LABELS corpus)
