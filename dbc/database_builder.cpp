@@ -62,10 +62,12 @@ class BuildContext {
     }
     return nullptr;
   }
-  const AttributeDefinition* find_definition(std::string_view name, AttributeObjectType type) const {
+  // A definition of `name` for objects of `type`, else one for another kind of object, else nullptr.
+  const AttributeDefinition* find_definition(const std::string& name, AttributeObjectType type) const {
+    const auto [first, last] = definitions_by_name_.equal_range(name);
     const AttributeDefinition* any = nullptr;
-    for (const AttributeDefinition& definition : database_.attribute_definitions_) {
-      if (definition.name != name) continue;
+    for (auto it = first; it != last; ++it) {
+      const AttributeDefinition& definition = database_.attribute_definitions_[it->second];
       if (definition.object_type == type) return &definition;
       if (any == nullptr) any = &definition;
     }
@@ -112,6 +114,7 @@ class BuildContext {
   Database& database_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> dbc_ids_;  // sorted (dbc id, first message index)
   std::map<std::string, std::uint32_t> nodes_by_name_;
+  std::multimap<std::string, std::uint32_t> definitions_by_name_;
   std::vector<std::vector<RawSignal>> raw_signals_;  // per message, for multiplexing details
   struct MultiplexEntry {
     std::string multiplexer;
@@ -161,8 +164,9 @@ void BuildContext::add_nodes(std::vector<Node>&& nodes) {
 }
 
 void BuildContext::add_value_tables(std::vector<ValueTable>&& tables) {
+  std::map<std::string, std::uint32_t> names;
   for (ValueTable& table : tables) {
-    if (database_.find_value_table(table.name) != nullptr) {
+    if (!names.emplace(table.name, 0).second) {
       sink_.warning(DiagnosticCode::duplicate_name, table.location,
                     "value table " + quote(table.name) + " is defined twice; the second is ignored");
       continue;
@@ -191,7 +195,7 @@ Signal BuildContext::make_signal(RawSignal&& raw) {
                 "signal " + quote(signal.name_) + " has length " + std::to_string(raw.length) +
                     "; a signal has 1 to 64 bits");
   }
-  signal.layout_ = BitLayout::make(raw.start_bit, raw.length, raw.byte_order);
+  signal.codec_.layout = BitLayout::make(raw.start_bit, raw.length, raw.byte_order);
   if (raw.factor == 0.0) {
     sink_.warning(DiagnosticCode::questionable_signal, raw.location,
                   "signal " + quote(signal.name_) + " has factor 0: every raw value decodes to the offset, "
@@ -286,6 +290,9 @@ void BuildContext::add_definitions(std::vector<AttributeDefinition>&& definition
       continue;
     }
     database_.attribute_definitions_.push_back(std::move(definition));
+  }
+  for (std::uint32_t i = 0; i < database_.attribute_definitions_.size(); ++i) {
+    definitions_by_name_.emplace(database_.attribute_definitions_[i].name, i);
   }
   for (RawAttributeDefault& entry : defaults) {
     bool found = false;
@@ -729,7 +736,7 @@ void BuildContext::derive_attributes(Message& message) {
 
   for (Signal& signal : message.signals_) {
     const AttributeValue* start = database_.attribute(signal, "GenSigStartValue");
-    if (start == nullptr || start->type == AttributeValueType::string || !signal.layout_.usable()) continue;
+    if (start == nullptr || start->type == AttributeValueType::string || !signal.codec_.layout.usable()) continue;
     const bool integral = start->type != AttributeValueType::floating_point;
     const double value = integral ? static_cast<double>(start->integer) : start->number;
     const std::uint32_t bits = signal.length_;
@@ -774,7 +781,7 @@ void BuildContext::derive_attributes(Message& message) {
                         " bits; the start value is 0");
       continue;
     }
-    signal.start_raw_ = raw;
+    signal.limits_.start_raw = raw;
     signal.has_start_value_ = true;
   }
 }
@@ -885,17 +892,17 @@ void BuildContext::check_layout(Message& message) {
   for (std::size_t i = 0; i < count; ++i) {
     const Signal& signal = signals[i];
     if (signal.length_ == 0 || signal.length_ > 64) continue;  // already an error
-    signal.layout_.mark(occupancy[i]);
-    if (!signal.layout_.usable()) {
+    signal.codec_.layout.mark(occupancy[i]);
+    if (!signal.codec_.layout.usable()) {
       sink_.warning(DiagnosticCode::signal_outside_payload, signal.location_,
                     "signal " + quote(signal.name_) + " (" + std::to_string(signal.start_bit_) + "|" +
                         std::to_string(signal.length_) + (signal.byte_order_ == ByteOrder::big_endian ? "@0" : "@1") +
                         ") reaches beyond a 64-byte payload; it can never be decoded or encoded");
-    } else if (signal.layout_.required_length() > message.length_) {
+    } else if (signal.codec_.layout.required_length() > message.length_) {
       sink_.warning(DiagnosticCode::signal_outside_payload, signal.location_,
                     "signal " + quote(signal.name_) + " (" + std::to_string(signal.start_bit_) + "|" +
                         std::to_string(signal.length_) + (signal.byte_order_ == ByteOrder::big_endian ? "@0" : "@1") +
-                        ") needs " + std::to_string(signal.layout_.required_length()) + " bytes but message " +
+                        ") needs " + std::to_string(signal.codec_.layout.required_length()) + " bytes but message " +
                         quote(message.name_) + " has " + std::to_string(message.length_) +
                         "; it is decoded only from frames that long");
     }
@@ -963,9 +970,10 @@ void BuildContext::build_codecs(Message& message) {
   message.codecs_.clear();
   message.multiplex_ranges_.clear();
   message.codecs_.reserve(signals.size());
-  for (const Signal& signal : signals) {
-    detail::FieldCodec codec;
-    codec.layout = signal.layout_;
+  message.limits_.clear();
+  message.limits_.reserve(signals.size());
+  for (Signal& signal : signals) {
+    detail::FieldCodec& codec = signal.codec_;
     codec.value_type = signal.value_type_;
     codec.is_signed = signal.is_signed_;
     codec.factor = signal.factor_;
@@ -975,7 +983,19 @@ void BuildContext::build_codecs(Message& message) {
     codec.range_count = static_cast<std::uint32_t>(signal.multiplexer_values_.size());
     message.multiplex_ranges_.insert(message.multiplex_ranges_.end(), signal.multiplexer_values_.begin(),
                                      signal.multiplexer_values_.end());
+    detail::FieldLimits& limits = signal.limits_;
+    if (signal.has_range() && signal.minimum_ <= signal.maximum_) {
+      // A little slack for values that went through decimal text or a decode/encode round trip.
+      const double slack =
+          1e-9 * std::max({std::fabs(signal.minimum_), std::fabs(signal.maximum_), std::fabs(signal.factor_)});
+      limits.minimum = signal.minimum_ - slack;
+      limits.maximum = signal.maximum_ + slack;
+    }
+    const double span = std::ldexp(1.0, static_cast<int>(std::min<std::uint32_t>(signal.length_, 64)));
+    limits.raw_lowest = signal.is_signed_ ? -span / 2 : 0.0;
+    limits.raw_limit = signal.is_signed_ ? span / 2 : span;
     message.codecs_.push_back(codec);
+    message.limits_.push_back(limits);
   }
   // Encoding writes multiplexers before the signals they select (their bits decide which are active).
   message.encode_order_.resize(signals.size());

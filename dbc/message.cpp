@@ -5,23 +5,6 @@
 
 namespace hilemu::dbc {
 
-namespace {
-
-inline double decode_field(const detail::FieldCodec& codec, const std::uint8_t* data) noexcept {
-  switch (codec.value_type) {
-    case ValueType::integer:
-      if (codec.is_signed) return static_cast<double>(codec.layout.extract_signed(data)) * codec.factor + codec.offset;
-      return static_cast<double>(codec.layout.extract(data)) * codec.factor + codec.offset;
-    case ValueType::ieee_float:
-      return static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(codec.layout.extract(data)))) *
-                 codec.factor + codec.offset;
-    case ValueType::ieee_double:
-      return std::bit_cast<double>(codec.layout.extract(data)) * codec.factor + codec.offset;
-  }
-  return 0.0;
-}
-
-}  // namespace
 
 std::optional<std::chrono::milliseconds> Message::cycle_time() const noexcept {
   if (cycle_time_ms_ == 0) return std::nullopt;
@@ -86,7 +69,7 @@ DecodeResult Message::decode(const Frame& frame, std::span<double> values, std::
         missing = true;
         continue;
       }
-      values[i] = decode_field(codec, data);
+      values[i] = detail::decode_field(codec, data);
       states[i] = SignalState::valid;
       ++valid;
     }
@@ -106,7 +89,7 @@ DecodeResult Message::decode(const Frame& frame, std::span<double> values, std::
           continue;
         }
       }
-      values[i] = decode_field(codec, data);
+      values[i] = detail::decode_field(codec, data);
       states[i] = SignalState::valid;
       ++valid;
     }
@@ -149,9 +132,9 @@ EncodeResult Message::encode_with(const ValueSource& source, Frame& frame, const
       if (given && ValueSource::reject_inactive) return {EncodeStatus::inactive_signal, i};
       continue;
     }
-    std::uint64_t raw = signals_[i].start_raw();
+    std::uint64_t raw = limits_[i].start_raw;
     if (given) {
-      const EncodeStatus status = signals_[i].physical_to_raw(source.get(i), raw, options.check_range);
+      const EncodeStatus status = detail::physical_to_raw(codec, limits_[i], source.get(i), raw, options.check_range);
       if (status != EncodeStatus::ok) return {status, i};
     }
     codec.layout.insert(data, raw);

@@ -21,17 +21,6 @@ namespace hilemu::dbc {
 namespace detail {
 class BuildContext;
 
-// The per-signal decode plan, kept contiguous per message for the hot loop.
-struct FieldCodec {
-  BitLayout layout;
-  ValueType value_type = ValueType::integer;
-  bool is_signed = false;
-  std::int32_t multiplexer = -1;  // index of the switch signal, -1 if not multiplexed
-  std::uint32_t range_begin = 0;  // into Message::multiplex_ranges_
-  std::uint32_t range_count = 0;
-  double factor = 1.0;
-  double offset = 0.0;
-};
 }  // namespace detail
 
 // SIG_GROUP_
@@ -122,7 +111,8 @@ class Message {
   std::uint32_t cycle_time_ms_ = 0;
   std::string send_type_;
 
-  std::vector<detail::FieldCodec> codecs_;
+  std::vector<detail::FieldCodec> codecs_;  // copies of the signals' plans, contiguous for the frame loop
+  std::vector<detail::FieldLimits> limits_;
   std::vector<MultiplexRange> multiplex_ranges_;
   std::vector<std::uint32_t> encode_order_;  // multiplexers before the signals they select
 };

@@ -153,12 +153,16 @@ class Cursor {
       (void)ptr;
       result.overflow = error != std::errc{};
     }
-    // from_chars does not take a leading '+'; the sign is applied separately.
-    const auto [ptr, error] =
-        std::from_chars(unsigned_text.data(), unsigned_text.data() + unsigned_text.size(), result.value);
-    (void)ptr;
-    if (error != std::errc{} && !result.is_integer) return std::nullopt;  // out of double range
-    if (error != std::errc{}) result.value = std::numeric_limits<double>::infinity();
+    if (result.is_integer && !result.overflow && result.magnitude <= (std::uint64_t{1} << 53)) {
+      result.value = static_cast<double>(result.magnitude);  // exact; the common case, and fast
+    } else {
+      // from_chars does not take a leading '+'; the sign is applied separately.
+      const auto [ptr, error] =
+          std::from_chars(unsigned_text.data(), unsigned_text.data() + unsigned_text.size(), result.value);
+      (void)ptr;
+      if (error != std::errc{} && !result.is_integer) return std::nullopt;  // out of double range
+      if (error != std::errc{}) result.value = std::numeric_limits<double>::infinity();
+    }
     if (result.negative) result.value = -result.value;
     pos_ = end;
     return result;

@@ -12,6 +12,7 @@
 #include "dbc/attribute.hpp"
 #include "dbc/bit_layout.hpp"
 #include "dbc/codec.hpp"
+#include "dbc/field_codec.hpp"
 #include "dbc/frame.hpp"
 #include "dbc/value_table.hpp"
 
@@ -20,12 +21,6 @@ namespace hilemu::dbc {
 namespace detail {
 class BuildContext;
 }
-
-enum class ValueType : std::uint8_t {
-  integer,      // two's complement when signed
-  ieee_float,   // SIG_VALTYPE_ 1: 32-bit IEEE 754
-  ieee_double,  // SIG_VALTYPE_ 2: 64-bit IEEE 754
-};
 
 // Raw values of the multiplexer that select a multiplexed signal: [first, last], inclusive.
 struct MultiplexRange {
@@ -60,7 +55,7 @@ class Signal {
   std::optional<double> start_value() const noexcept;
   // The raw bits the encoder writes for this signal when the caller gives no value:
   // GenSigStartValue (raw) when present and representable, else 0.
-  std::uint64_t start_raw() const noexcept { return start_raw_; }
+  std::uint64_t start_raw() const noexcept { return limits_.start_raw; }
 
   // Multiplexing. A multiplexer (switch) is `M` (or `mNM` for extended multiplexing); a multiplexed
   // signal is present only when its multiplexer is present and holds one of multiplexer_values().
@@ -74,26 +69,29 @@ class Signal {
   std::span<const MultiplexRange> multiplexer_values() const noexcept { return multiplexer_values_; }
   bool selected_by(std::uint64_t multiplexer_raw) const noexcept;
 
-  const BitLayout& layout() const noexcept { return layout_; }
+  const BitLayout& layout() const noexcept { return codec_.layout; }
   // Bytes a payload needs to hold this signal (BitLayout::unusable if no payload can).
-  std::uint32_t required_length() const noexcept { return layout_.required_length(); }
-  bool fits_in(std::size_t payload_length) const noexcept { return layout_.required_length() <= payload_length; }
+  std::uint32_t required_length() const noexcept { return codec_.layout.required_length(); }
+  bool fits_in(std::size_t payload_length) const noexcept { return codec_.layout.required_length() <= payload_length; }
 
   // --- codec -------------------------------------------------------------------------------------
   // Precondition for the frame readers: fits_in(frame.length).
-  std::uint64_t extract_raw(const Frame& frame) const noexcept { return layout_.extract(frame.data.data()); }
+  std::uint64_t extract_raw(const Frame& frame) const noexcept { return codec_.layout.extract(frame.data.data()); }
   // The raw field as an integer: sign-extended when signed, else zero-extended (wraps above INT64_MAX).
   std::int64_t raw_to_integer(std::uint64_t raw) const noexcept {
-    return is_signed_ ? layout_.sign_extend(raw) : static_cast<std::int64_t>(raw);
+    return is_signed_ ? codec_.layout.sign_extend(raw) : static_cast<std::int64_t>(raw);
   }
-  double raw_to_physical(std::uint64_t raw) const noexcept;
+  double raw_to_physical(std::uint64_t raw) const noexcept { return detail::raw_to_physical(codec_, raw); }
   double decode(const Frame& frame) const noexcept { return raw_to_physical(extract_raw(frame)); }
 
   // Physical value -> raw bits (round to nearest). Fails for non-finite input to integer signals,
   // values outside [minimum, maximum] (when check_range), and raw values the bits cannot hold.
-  EncodeStatus physical_to_raw(double physical, std::uint64_t& raw, bool check_range = true) const noexcept;
+  // The range check allows a relative slack of 1e-9 for values that went through decimal text.
+  EncodeStatus physical_to_raw(double physical, std::uint64_t& raw, bool check_range = true) const noexcept {
+    return detail::physical_to_raw(codec_, limits_, physical, raw, check_range);
+  }
   // Writes the low length() bits of `raw` into the frame. Precondition: fits_in(frame.length).
-  void insert_raw(std::uint64_t raw, Frame& frame) const noexcept { layout_.insert(frame.data.data(), raw); }
+  void insert_raw(std::uint64_t raw, Frame& frame) const noexcept { codec_.layout.insert(frame.data.data(), raw); }
   // physical_to_raw + insert_raw; the frame is unchanged on failure.
   EncodeStatus encode(double physical, Frame& frame, bool check_range = true) const noexcept;
 
@@ -118,10 +116,10 @@ class Signal {
   ValueDescriptions value_descriptions_;
   std::vector<Attribute> attributes_;
   SourceLocation location_;
-  std::uint64_t start_raw_ = 0;
   std::int32_t multiplexer_index_ = -1;
   std::vector<MultiplexRange> multiplexer_values_;
-  BitLayout layout_;
+  detail::FieldCodec codec_;
+  detail::FieldLimits limits_;
 };
 
 }  // namespace hilemu::dbc
