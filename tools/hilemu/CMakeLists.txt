@@ -7,4 +7,4 @@ add_executable(hilemu
   run_command.cpp
   replay_command.cpp)
 target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hilemu PRIVATE hilemu::compile_options CLI11::CLI11)
+target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::dbc hilemu::can_io CLI11::CLI11 fmt::fmt)

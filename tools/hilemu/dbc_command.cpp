@@ -1,17 +1,415 @@
-// hilemu dbc: placeholder until the work that owns this subcommand lands.
+// hilemu dbc: the cantools-style front door to DBC databases.
+//   hilemu dbc info FILE                       messages and signals as tables
+//   hilemu dbc decode FILE [LOG]               candump output (file or stdin) with decoded signals
+//   hilemu dbc encode FILE MESSAGE sig=value   one frame as ID#DATA, ready for cansend
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
+#include "can_io/candump_format.hpp"
+#include "dbc/name_suggestion.hpp"
+#include "dbc/parser.hpp"
+#include "dbc/text_encoding.hpp"
 #include "tools/hilemu/commands.hpp"
 
 namespace hilemu::app {
 
+namespace {
+
+using namespace hilemu::dbc;
+
+struct DbcOptions {
+  std::string file;
+  bool strict = false;
+  bool quiet = false;
+  // decode
+  std::string log;
+  bool single_line = false;
+  // encode
+  std::string message;
+  std::vector<std::string> assignments;
+  bool no_range_check = false;
+  bool fill_ones = false;
+};
+
+// Loads the database and reports its diagnostics on stderr; nullopt when it cannot be used.
+std::optional<Database> load(const DbcOptions& options) {
+  LoadOptions load_options;
+  load_options.warnings_as_errors = options.strict;
+  LoadResult result = load_file(options.file, load_options);
+  for (const Diagnostic& diagnostic : result.diagnostics) {
+    if (options.quiet && diagnostic.severity == Severity::warning) continue;
+    std::cerr << to_utf8(to_string(diagnostic)) << '\n';
+  }
+  if (!result.ok()) {
+    std::cerr << "hilemu dbc: " << options.file << ": " << result.error_count() << " error(s), database not loaded\n";
+    return std::nullopt;
+  }
+  return std::move(result.database);
+}
+
+std::string id_text(const Message& message) {
+  if (!message.has_frame_id()) return fmt::format("(BO_ {})", message.dbc_id());
+  return message.is_extended() ? fmt::format("0x{:08X}", message.id()) : fmt::format("0x{:03X}", message.id());
+}
+
+std::string number(double value) { return fmt::format("{}", value); }
+
+// Terminal columns of UTF-8 text (code points; the units and names in DBC files are not wide).
+std::size_t display_width(std::string_view text) {
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  }));
+}
+
+std::string pad(const std::string& text, std::size_t width, bool right) {
+  const std::string fill(width > display_width(text) ? width - display_width(text) : 0, ' ');
+  return right ? fill + text : text + fill;
+}
+
+// Decimals a signal's resolution needs (0.1 -> 1, 0.05 -> 2, 0.25 -> 2, 1 -> 0), so that decoded values
+// print as 12.3 and not as 12.300000000000001.
+int decimals_for(const Signal& signal) {
+  int decimals = 0;
+  for (const double value : {signal.factor(), signal.offset()}) {
+    for (int d = 0; d <= 12; ++d) {
+      const double scaled = std::fabs(value) * std::pow(10.0, d);
+      if (std::fabs(scaled - std::round(scaled)) <= 1e-9 * std::max(1.0, scaled)) {
+        decimals = std::max(decimals, d);
+        break;
+      }
+      if (d == 12) decimals = 12;
+    }
+  }
+  return decimals;
+}
+
+std::string format_value(const Signal& signal, double physical, std::uint64_t raw) {
+  if (signal.value_type() == ValueType::integer) {
+    if (const std::string* name = signal.value_descriptions().find(signal.raw_to_integer(raw))) {
+      return "'" + to_utf8(*name) + "'";
+    }
+  }
+  std::string text;
+  if (signal.value_type() != ValueType::integer || !std::isfinite(physical)) {
+    text = number(physical);
+  } else {
+    text = fmt::format("{:.{}f}", physical, decimals_for(signal));
+    if (text.front() == '-' && text.find_first_not_of("0.", 1) == std::string::npos) text.erase(0, 1);  // no "-0.0"
+  }
+  if (!signal.unit().empty()) text += " " + to_utf8(signal.unit());
+  return text;
+}
+
+std::string multiplex_text(const Message& message, const Signal& signal) {
+  std::string text;
+  if (signal.is_multiplexed()) {
+    text = "m";
+    const auto values = signal.multiplexer_values();
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (i != 0) text += ",";
+      text += values[i].first == values[i].last ? std::to_string(values[i].first)
+                                                : fmt::format("{}-{}", values[i].first, values[i].last);
+    }
+    if (values.size() != 1 || signal.is_multiplexer()) {
+      text += "(" + message.signals()[*signal.multiplexer_index()].name() + ")";
+    }
+  }
+  if (signal.is_multiplexer()) text += "M";
+  return text;
+}
+
+// --- info -----------------------------------------------------------------------------------------
+
+int run_info(const DbcOptions& options) {
+  const auto database = load(options);
+  if (!database) return 1;
+  std::size_t signal_count = 0;
+  for (const Message& message : database->messages()) signal_count += message.signals().size();
+  fmt::print("{}\n", options.file);
+  if (!database->version().empty()) fmt::print("  version   {}\n", to_utf8(database->version()));
+  if (!database->bus_type().empty()) fmt::print("  bus type  {}\n", to_utf8(database->bus_type()));
+  std::string nodes;
+  for (const Node& node : database->nodes()) nodes += (nodes.empty() ? "" : " ") + node.name;
+  fmt::print("  nodes     {}\n", nodes.empty() ? "-" : nodes);
+  fmt::print("  {} messages, {} signals\n", database->messages().size(), signal_count);
+
+  for (const Message& message : database->messages()) {
+    std::string senders;
+    for (const std::string& sender : message.senders()) senders += (senders.empty() ? "" : ",") + sender;
+    std::string flags;
+    if (message.is_fd()) flags += message.bitrate_switch() ? "  CAN FD (BRS)" : "  CAN FD";
+    if (message.is_multiplexed()) flags += "  multiplexed";
+    fmt::print("\n{}  {}  dlc {}  cycle {}  {}  senders {}{}\n", id_text(message), message.name(), message.length(),
+               message.cycle_time() ? fmt::format("{} ms", message.cycle_time()->count()) : std::string("-"),
+               message.send_type().empty() ? std::string("-") : to_utf8(message.send_type()),
+               senders.empty() ? "-" : senders, flags);
+    if (message.signals().empty()) continue;
+
+    struct Row {
+      std::string cells[10];
+    };
+    std::vector<Row> rows;
+    rows.push_back({{"signal", "mux", "start", "len", "order", "type", "factor", "offset", "range", "unit"}});
+    for (const Signal& signal : message.signals()) {
+      const char* type = signal.value_type() == ValueType::ieee_float    ? "float"
+                         : signal.value_type() == ValueType::ieee_double ? "double"
+                         : signal.is_signed()                            ? "signed"
+                                                                         : "unsigned";
+      rows.push_back({{signal.name(), multiplex_text(message, signal), std::to_string(signal.start_bit()),
+                       std::to_string(signal.length()),
+                       signal.byte_order() == ByteOrder::little_endian ? "Intel" : "Motorola", type,
+                       number(signal.factor()), number(signal.offset()),
+                       signal.has_range() ? fmt::format("[{}, {}]", number(signal.minimum()), number(signal.maximum()))
+                                          : std::string("-"),
+                       to_utf8(signal.unit())}});
+    }
+    std::size_t widths[10] = {};
+    for (const Row& row : rows) {
+      for (std::size_t c = 0; c < 10; ++c) widths[c] = std::max(widths[c], display_width(row.cells[c]));
+    }
+    for (const Row& row : rows) {
+      std::string line = "  ";
+      for (std::size_t c = 0; c < 10; ++c) {
+        line += "  ";
+        line += pad(row.cells[c], widths[c], c == 2 || c == 3);
+      }
+      while (!line.empty() && line.back() == ' ') line.pop_back();
+      fmt::print("{}\n", line);
+    }
+  }
+  return 0;
+}
+
+// --- decode ---------------------------------------------------------------------------------------
+
+int run_decode(const DbcOptions& options) {
+  const auto database = load(options);
+  if (!database) return 1;
+  std::ifstream file;
+  std::istream* input = &std::cin;
+  const std::string source = options.log.empty() ? std::string("<stdin>") : options.log;
+  if (!options.log.empty()) {
+    file.open(options.log, std::ios::binary);
+    if (!file) {
+      std::cerr << "hilemu dbc decode: " << options.log << ": cannot open\n";
+      return 1;
+    }
+    input = &file;
+  }
+  std::vector<double> values(database->max_signal_count());
+  std::vector<SignalState> states(database->max_signal_count());
+  std::size_t bad_lines = 0;
+  can_io::CandumpReader reader(*input);
+  can_io::CandumpReader::Line line;
+  std::string out;
+  while (reader.next(line)) {
+    out = line.text;
+    if (!line.blank && !line.parsed) {
+      ++bad_lines;
+      std::cerr << source << ':' << line.number << ':' << line.parsed.column << ": error: " << line.parsed.error
+                << " (line passed through)\n";
+    } else if (!line.blank && !line.parsed.record->error_frame) {
+      const can_io::CandumpRecord& record = *line.parsed.record;
+      const Frame& frame = record.frame;
+      if (const Message* message = database->find_message(frame)) {
+        const DecodeResult result = message->decode(frame, values, states);
+        out += " ::";
+        if (result.status == DecodeStatus::remote_frame) {
+          out += " " + message->name() + " (remote request)";
+        } else {
+          std::vector<std::string> fields;
+          std::vector<std::string> missing;
+          for (std::size_t i = 0; i < message->signals().size(); ++i) {
+            const Signal& signal = message->signals()[i];
+            if (states[i] == SignalState::missing) missing.push_back(signal.name());
+            if (states[i] != SignalState::valid) continue;
+            fields.push_back(signal.name() + ": " + format_value(signal, values[i], signal.extract_raw(frame)));
+          }
+          if (options.single_line) {
+            out += " " + message->name() + "(";
+            for (std::size_t i = 0; i < fields.size(); ++i) out += (i == 0 ? "" : ", ") + fields[i];
+            out += ")";
+          } else {
+            out += "\n" + message->name() + "(\n";
+            for (const std::string& field : fields) out += "    " + field + ",\n";
+            out += ")";
+          }
+          if (result.status == DecodeStatus::short_frame) {
+            std::string names;
+            for (const std::string& name : missing) names += (names.empty() ? "" : ", ") + name;
+            std::cerr << source << ':' << line.number << ": warning: frame " << can_io::format_cansend_frame(frame)
+                      << " has " << int(frame.length) << " bytes, " << message->name() << " has "
+                      << message->length() << (missing.empty() ? "" : "; not decoded: " + names) << '\n';
+            if (!missing.empty()) out += options.single_line ? " [missing: " + names + "]" : "\n    [missing: " + names + "]";
+          }
+        }
+      }
+    }
+    out += '\n';
+    std::cout << out << std::flush;  // line by line, so that `candump | hilemu dbc decode` streams
+  }
+  if (bad_lines != 0) {
+    std::cerr << "hilemu dbc decode: " << bad_lines << " line(s) could not be read as candump output\n";
+    return 1;
+  }
+  return 0;
+}
+
+// --- encode ---------------------------------------------------------------------------------------
+
+std::optional<double> parse_number(std::string_view text) {
+  double value = 0.0;
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  const auto [ptr, error] = std::from_chars(begin, end, value);
+  if (error != std::errc{} || ptr != end || begin == end) return std::nullopt;
+  return value;
+}
+
+std::string suggestion_text(const std::vector<std::string>& names) {
+  if (names.empty()) return {};
+  std::string text = "; did you mean ";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("'" + names[i] + "'");
+  }
+  return text + "?";
+}
+
+const Message* find_message_argument(const Database& database, const std::string& argument) {
+  if (const Message* message = database.find_message(argument)) return message;
+  // Also accept the id: 0x100, 256, or 0x18DAF110 for an extended id.
+  std::uint32_t id = 0;
+  const bool hex = argument.size() > 2 && argument[0] == '0' && (argument[1] == 'x' || argument[1] == 'X');
+  const char* begin = argument.data() + (hex ? 2 : 0);
+  const auto [ptr, error] = std::from_chars(begin, argument.data() + argument.size(), id, hex ? 16 : 10);
+  if (error != std::errc{} || ptr != argument.data() + argument.size()) return nullptr;
+  if (const Message* message = database.find_message(id, false)) return message;
+  return database.find_message(id, true);
+}
+
+int run_encode(const DbcOptions& options) {
+  const auto database = load(options);
+  if (!database) return 1;
+  const Message* message = find_message_argument(*database, options.message);
+  if (message == nullptr) {
+    std::cerr << "hilemu dbc encode: no message '" << options.message << "' in " << options.file
+              << suggestion_text(suggest_message_names(*database, options.message)) << '\n';
+    return 1;
+  }
+  if (!message->has_frame_id()) {
+    std::cerr << "hilemu dbc encode: message " << message->name() << " has no CAN id a frame can carry\n";
+    return 1;
+  }
+  std::vector<std::optional<double>> values(message->signals().size());
+  for (const std::string& assignment : options.assignments) {
+    const std::size_t equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0) {
+      std::cerr << "hilemu dbc encode: '" << assignment << "' is not SIGNAL=VALUE\n";
+      return 1;
+    }
+    const std::string name = assignment.substr(0, equals);
+    const std::string text = assignment.substr(equals + 1);
+    const auto index = message->signal_index(name);
+    if (!index) {
+      std::cerr << "hilemu dbc encode: message " << message->name() << " has no signal '" << name << "'"
+                << suggestion_text(suggest_signal_names(*message, name)) << '\n';
+      return 1;
+    }
+    if (values[*index]) {
+      std::cerr << "hilemu dbc encode: signal " << name << " is given twice\n";
+      return 1;
+    }
+    const Signal& signal = message->signals()[*index];
+    if (const auto value = parse_number(text)) {
+      values[*index] = *value;
+    } else if (const auto raw = signal.value_descriptions().find_value(text)) {
+      values[*index] = static_cast<double>(*raw) * signal.factor() + signal.offset();  // a value-table name
+    } else {
+      std::string names;
+      for (const ValueDescription& entry : signal.value_descriptions().entries()) {
+        names += (names.empty() ? "" : ", ") + to_utf8(entry.description);
+      }
+      std::cerr << "hilemu dbc encode: value '" << text << "' for " << name << " is not a number"
+                << (names.empty() ? std::string() : " nor one of " + names) << '\n';
+      return 1;
+    }
+  }
+  EncodeOptions encode_options;
+  encode_options.check_range = !options.no_range_check;
+  encode_options.fill_byte = options.fill_ones ? 0xFF : 0x00;
+  Frame frame;
+  const EncodeResult result = message->encode(values, frame, encode_options);
+  if (!result) {
+    const Signal& signal = message->signals()[result.signal_index];
+    std::string detail;
+    const double value = values[result.signal_index].value_or(0.0);
+    switch (result.status) {
+      case EncodeStatus::out_of_range:
+        detail = fmt::format("{} is outside [{}, {}]{}", number(value), number(signal.minimum()), number(signal.maximum()),
+                             signal.unit().empty() ? "" : " " + to_utf8(signal.unit()));
+        break;
+      case EncodeStatus::not_representable:
+        detail = fmt::format("{} does not fit {} {} bits with factor {} and offset {}", number(value), signal.length(),
+                             signal.is_signed() ? "signed" : "unsigned", number(signal.factor()), number(signal.offset()));
+        break;
+      case EncodeStatus::inactive_signal: {
+        const Signal& multiplexer = message->signals()[*signal.multiplexer_index()];
+        detail = "it is not selected by the multiplexer value of " + multiplexer.name() + " (set " + multiplexer.name() +
+                 "=" + multiplex_text(*message, signal).substr(1) + ")";
+        break;
+      }
+      default:
+        detail = std::string(to_string(result.status));
+    }
+    std::cerr << "hilemu dbc encode: " << message->name() << "." << signal.name() << ": " << detail << '\n';
+    return 1;
+  }
+  std::cout << can_io::format_cansend_frame(frame) << '\n';
+  return 0;
+}
+
+}  // namespace
+
 void add_dbc_command(CLI::App& app) {
-  auto* command = app.add_subcommand("dbc", "(not available yet in this build)");
-  command->callback([] {
-    std::cerr << "hilemu dbc: not available yet in this build\n";
-    command_exit_status() = 2;
-  });
+  auto options = std::make_shared<DbcOptions>();
+  auto* dbc = app.add_subcommand("dbc", "Inspect DBC databases, decode candump output, encode frames for cansend");
+  dbc->require_subcommand(1);
+  const auto common = [&](CLI::App* command) {
+    command->add_option("FILE", options->file, "DBC database")->required();
+    command->add_flag("--strict", options->strict, "Treat DBC warnings as errors");
+    command->add_flag("-q,--quiet", options->quiet, "Do not print DBC warnings");
+  };
+
+  auto* info = dbc->add_subcommand("info", "Print the messages and signals of a database");
+  common(info);
+  info->callback([options] { command_exit_status() = run_info(*options); });
+
+  auto* decode = dbc->add_subcommand(
+      "decode", "Decode candump output (candump -l log lines or candump's listing), from LOG or stdin");
+  common(decode);
+  decode->add_option("LOG", options->log, "candump output file (default: standard input)");
+  decode->add_flag("-s,--single-line", options->single_line, "Print each decoded frame on one line");
+  decode->callback([options] { command_exit_status() = run_decode(*options); });
+
+  auto* encode = dbc->add_subcommand("encode", "Encode one frame and print it as ID#DATA for cansend");
+  common(encode);
+  encode->add_option("MESSAGE", options->message, "Message name (or id, e.g. 0x100)")->required();
+  encode->add_option("SIGNALS", options->assignments,
+                     "SIGNAL=VALUE pairs (physical values or value-table names); others take their start value");
+  encode->add_flag("--no-range-check", options->no_range_check, "Accept values outside [minimum, maximum]");
+  encode->add_flag("--fill-ones", options->fill_ones, "Set unused bits to 1 instead of 0");
+  encode->callback([options] { command_exit_status() = run_encode(*options); });
 }
 
 }  // namespace hilemu::app
