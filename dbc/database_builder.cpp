@@ -988,6 +988,7 @@ void BuildContext::build_codecs(Message& message) {
       // A little slack for values that went through decimal text or a decode/encode round trip.
       const double slack =
           1e-9 * std::max({std::fabs(signal.minimum_), std::fabs(signal.maximum_), std::fabs(signal.factor_)});
+      limits.checked = true;
       limits.minimum = signal.minimum_ - slack;
       limits.maximum = signal.maximum_ + slack;
     }

@@ -34,7 +34,8 @@ struct FieldCodec {
 
 // What encoding needs in addition.
 struct FieldLimits {
-  double minimum = -INFINITY;  // physical range including a small slack; infinite when unchecked
+  bool checked = false;        // the DBC gives a range ([0|0] means none)
+  double minimum = -INFINITY;  // physical range including a small slack
   double maximum = INFINITY;
   double raw_lowest = 0.0;     // integer raw values: [raw_lowest, raw_limit)
   double raw_limit = 0.0;
@@ -77,7 +78,9 @@ inline EncodeStatus physical_to_raw(const FieldCodec& codec, const FieldLimits& 
                                     std::uint64_t& raw, bool check_range) noexcept {
   if (!codec.layout.usable()) return EncodeStatus::signal_not_in_frame;
   if (codec.value_type == ValueType::integer && !std::isfinite(physical)) return EncodeStatus::not_finite;
-  if (check_range && !(physical >= limits.minimum && physical <= limits.maximum)) return EncodeStatus::out_of_range;
+  if (check_range && limits.checked && !(physical >= limits.minimum && physical <= limits.maximum)) {
+    return EncodeStatus::out_of_range;
+  }
   if (codec.factor == 0.0) return EncodeStatus::not_representable;
   const double scaled = (physical - codec.offset) / codec.factor;
   if (codec.value_type == ValueType::ieee_float) {

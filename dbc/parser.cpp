@@ -69,6 +69,9 @@ class Cursor {
     return {line_, static_cast<std::uint32_t>(std::min<std::size_t>(pos_ - line_start_ + 1, UINT32_MAX))};
   }
   std::size_t position() const noexcept { return pos_; }
+  // Where the last token ended: a missing ';' is reported there, not at the next statement.
+  SourceLocation token_end() const noexcept { return token_end_; }
+  void mark_token_end() noexcept { token_end_ = location(); }
 
   void advance() noexcept {
     if (at_end()) return;
@@ -95,6 +98,7 @@ class Cursor {
   bool accept(char c) noexcept {
     if (at_end() || text_[pos_] != c) return false;
     advance();
+    mark_token_end();
     return true;
   }
   std::string_view peek_word() const noexcept {
@@ -105,6 +109,7 @@ class Cursor {
   std::string_view word() noexcept {
     const std::string_view result = peek_word();
     pos_ += result.size();
+    if (!result.empty()) mark_token_end();
     return result;
   }
   void skip_to_next_line() noexcept {
@@ -165,6 +170,7 @@ class Cursor {
     }
     if (result.negative) result.value = -result.value;
     pos_ = end;
+    mark_token_end();
     return result;
   }
 
@@ -179,6 +185,7 @@ class Cursor {
       if (c == '"') {
         result.append(text_.substr(run, pos_ - run));
         advance();
+        mark_token_end();
         return result;
       }
       if (c == '\\' && pos_ + 1 < text_.size() && (text_[pos_ + 1] == '"' || text_[pos_ + 1] == '\\')) {
@@ -199,6 +206,7 @@ class Cursor {
   std::size_t pos_ = 0;
   std::uint32_t line_ = 1;
   std::size_t line_start_ = 0;
+  SourceLocation token_end_{1, 1};
 };
 
 std::string quote_text(std::string_view text, std::size_t limit = 24) {
@@ -231,7 +239,7 @@ class StatementParser {
         statement(keyword, location);
         previous_ = keyword;
       } catch (const StatementFailed&) {
-        previous_ = {};
+        previous_ = keyword;  // a broken SG_ still belongs to its BO_
         recover();
       }
     }
@@ -368,7 +376,7 @@ class StatementParser {
   }
   // `;` closing a statement. Missing before the next statement: warning (real files do this).
   void end_statement(std::string_view keyword) {
-    const SourceLocation end = cursor_.location();
+    const SourceLocation end = cursor_.token_end();
     cursor_.skip_space();
     if (cursor_.accept(';')) return;
     if (cursor_.at_end() || is_keyword(cursor_.peek_word())) {

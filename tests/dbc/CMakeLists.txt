@@ -2,7 +2,10 @@
 
 # Hand-written tests of the grammar, the diagnostics and the codec (no external files).
 add_executable(dbc_tests
-  bit_layout_test.cpp)
+  bit_layout_test.cpp
+  codec_test.cpp
+  parser_diagnostics_test.cpp
+  parser_grammar_test.cpp)
 target_compile_definitions(dbc_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dbc_tests PRIVATE hilemu::dbc hilemu::compile_options GTest::gtest_main)
 gtest_discover_tests(dbc_tests PROPERTIES LABELS unit)
