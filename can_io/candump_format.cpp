@@ -180,7 +180,7 @@ CandumpParseResult parse_listing(const std::vector<Token>& tokens, std::size_t f
       if (text.size() != 2 || hex_value(text[0]) < 0 || hex_value(text[1]) < 0) {
         return failure("expected " + std::to_string(length) + " data bytes after " + std::string(length_text) +
                            ", byte " + std::to_string(byte + 1) + " is " + (text.empty() ? "missing" : "'" + std::string(text) + "'"),
-                       i < tokens.size() ? tokens[i].column : tokens[length_index].column);
+                       i < tokens.size() ? tokens[i].column : tokens.back().column + tokens.back().text.size());
       }
       record.frame.data[byte] = static_cast<std::uint8_t>(hex_value(text[0]) * 16 + hex_value(text[1]));
     }
@@ -254,7 +254,7 @@ CandumpParseResult parse_cansend_frame(std::string_view text) {
     frame.length = static_cast<std::uint8_t>(count);
     if (frame.fd && !is_valid_fd_length(count)) {
       return failure(std::to_string(count) + " bytes is not a CAN FD payload length (0..8, 12, 16, 20, 24, 32, 48, 64)",
-                     hash + 3);
+                     hash + 4);  // the first data byte
     }
   }
   if (i < text.size() && text[i] == '_') {

@@ -1,0 +1,68 @@
+# Tests of the `hilemu` program, run as a user runs it.
+set(vehicle "${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.dbc")
+set(data "${CMAKE_CURRENT_SOURCE_DIR}/data")
+set(expect "${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake")
+
+function(hilemu_cli_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 test "" "" "ARGS;CHECKS")
+  list(JOIN test_ARGS "|" command)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:hilemu>|${command}" ${test_CHECKS} -P ${expect})
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
+
+hilemu_cli_test(hilemu_dbc_info_lists_messages_and_signals
+  ARGS dbc info ${vehicle}
+  CHECKS "-DSTDOUT_REGEX=0x100  DRIVER_STEERING  dlc 8  cycle 10 ms  Cyclic  senders DRIVER.*SteeringWheelAngleCommand +16 +16  Intel  signed +0.1 +0 +\\[-1080, 1080\\]  deg"
+         -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_info_reports_warnings_with_position
+  ARGS dbc info ${data}/duplicate_id.dbc
+  CHECKS "-DSTDERR_REGEX=duplicate_id.dbc:5:1: warning: message 'Second' has the same id 0x100")
+hilemu_cli_test(hilemu_dbc_info_quiet_hides_warnings
+  ARGS dbc info --quiet ${data}/duplicate_id.dbc
+  CHECKS -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_info_strict_refuses_warnings
+  ARGS dbc info --strict ${data}/duplicate_id.dbc
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=duplicate_id.dbc:5:1: error: .*database not loaded")
+hilemu_cli_test(hilemu_dbc_info_missing_file
+  ARGS dbc info ${data}/no_such.dbc
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=no_such.dbc: error: no such file")
+
+# decode: the expected outputs were checked by hand against the bit layouts of hilemu_vehicle.dbc.
+hilemu_cli_test(hilemu_dbc_decode_log_file
+  ARGS dbc decode ${vehicle} ${data}/vehicle.log
+  CHECKS -DEXPECTED_EXIT=1 -DEXPECTED_STDOUT=${data}/vehicle.decoded
+         "-DSTDERR_REGEX=vehicle.log:7: warning: frame 230#55E120 has 3 bytes.*vehicle.log:9:27: error: expected a CAN id")
+hilemu_cli_test(hilemu_dbc_decode_stdin_single_line
+  ARGS dbc decode --single-line ${vehicle}
+  CHECKS -DINPUT=${data}/vehicle.log -DEXPECTED_EXIT=1 -DEXPECTED_STDOUT=${data}/vehicle.decoded-single-line
+         "-DSTDERR_REGEX=<stdin>:9:27: error")
+add_test(NAME hilemu_dbc_decode_streams_line_by_line
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decode_streams.py $<TARGET_FILE:hilemu> ${vehicle})
+set_tests_properties(hilemu_dbc_decode_streams_line_by_line PROPERTIES LABELS unit TIMEOUT 30)
+
+hilemu_cli_test(hilemu_dbc_encode_prints_cansend_frame
+  ARGS dbc encode ${vehicle} DRIVER_STEERING SteeringWheelAngleCommand=-12.3 DriverTorque=1.5
+  CHECKS "-DSTDOUT_REGEX=^100#000085FF00009600\n$" -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_encode_accepts_value_names_and_ids
+  ARGS dbc encode ${vehicle} 0x3F0 StatusPage=InputHealth EmulatorState=Running InputTimeoutDriverPedals=TimedOut
+  CHECKS "-DSTDOUT_REGEX=^3F0#0020020001000000\n$")
+hilemu_cli_test(hilemu_dbc_encode_suggests_close_signal_names
+  ARGS dbc encode ${vehicle} DRIVER_PEDALS GearReqest=D
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=no signal 'GearReqest'; did you mean 'GearRequest'\\?")
+hilemu_cli_test(hilemu_dbc_encode_suggests_close_message_names
+  ARGS dbc encode ${vehicle} DRIVR_PEDALS
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=no message 'DRIVR_PEDALS'.*did you mean 'DRIVER_PEDALS'\\?")
+hilemu_cli_test(hilemu_dbc_encode_refuses_out_of_range
+  ARGS dbc encode ${vehicle} DRIVER_PEDALS AcceleratorPedal=130
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=AcceleratorPedal: 130 is outside \\[0, 100\\] %")
+hilemu_cli_test(hilemu_dbc_encode_refuses_unselected_page_signal
+  ARGS dbc encode ${vehicle} EMULATOR_STATUS StatusPage=1 WakeupLatencyMax=3
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=WakeupLatencyMax: it is not selected by the multiplexer value of StatusPage \\(set StatusPage=0\\)")
+hilemu_cli_test(hilemu_dbc_encode_refuses_non_numbers
+  ARGS dbc encode ${vehicle} DRIVER_PEDALS GearRequest=X
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=value 'X' for GearRequest is not a number nor one of P, R, N, D")
+
+add_test(NAME hilemu_dbc_info_prints_every_corpus_database
+         COMMAND ${CMAKE_COMMAND} -DHILEMU=$<TARGET_FILE:hilemu> -DCORPUS=${PROJECT_SOURCE_DIR}/../shared/dbc
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/info_corpus.cmake)
+set_tests_properties(hilemu_dbc_info_prints_every_corpus_database PROPERTIES LABELS corpus SKIP_RETURN_CODE 77)
