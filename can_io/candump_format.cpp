@@ -194,6 +194,9 @@ CandumpParseResult parse_listing(const std::vector<Token>& tokens, std::size_t f
     return failure("unexpected '" + std::string(text) + "' after the data", tokens[i].column);
   }
   if (record.frame.remote && record.frame.fd) return failure("remote request on a CAN FD frame", tokens[length_index].column);
+  if (record.error_frame && (record.frame.fd || record.frame.remote)) {
+    return failure("an error frame (id with CAN_ERR_FLAG) is a classic data frame", tokens[length_index].column);
+  }
   CandumpParseResult result;
   result.record = std::move(record);
   return result;
@@ -266,6 +269,9 @@ CandumpParseResult parse_cansend_frame(std::string_view text) {
     i += 2;
   }
   if (i != text.size()) return failure("unexpected '" + std::string(text.substr(i)) + "' after the frame", i + 1);
+  if (record.error_frame && (frame.fd || frame.remote)) {
+    return failure("an error frame (id with CAN_ERR_FLAG) is a classic data frame", 1);
+  }
   CandumpParseResult result;
   result.record = std::move(record);
   return result;

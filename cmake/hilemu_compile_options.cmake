@@ -20,3 +20,9 @@ if(HILEMU_SANITIZERS)
   add_compile_options(-fsanitize=${HILEMU_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HILEMU_SANITIZERS})
 endif()
+
+# Fuzzing: coverage instrumentation for every library the fuzz targets link (tests/fuzz adds
+# -fsanitize=fuzzer, with libFuzzer's main, to the targets themselves).
+if(HILEMU_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()

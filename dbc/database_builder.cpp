@@ -978,6 +978,7 @@ void BuildContext::build_codecs(Message& message) {
     codec.is_signed = signal.is_signed_;
     codec.factor = signal.factor_;
     codec.offset = signal.offset_;
+    codec.identity = signal.factor_ == 1.0 && signal.offset_ == 0.0;
     codec.multiplexer = signal.multiplexer_index_;
     codec.range_begin = static_cast<std::uint32_t>(message.multiplex_ranges_.size());
     codec.range_count = static_cast<std::uint32_t>(signal.multiplexer_values_.size());

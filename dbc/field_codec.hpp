@@ -25,6 +25,7 @@ struct FieldCodec {
   BitLayout layout;
   ValueType value_type = ValueType::integer;
   bool is_signed = false;
+  bool identity = true;           // factor 1, offset 0: IEEE values pass unchanged (keeps -0.0 and NaN bits)
   std::int32_t multiplexer = -1;  // index of the switch signal in the message, -1 if not multiplexed
   std::uint32_t range_begin = 0;  // multiplexer values that select the signal, in the message's pool
   std::uint32_t range_count = 0;
@@ -44,10 +45,14 @@ struct FieldLimits {
 
 inline double raw_to_physical(const FieldCodec& codec, std::uint64_t raw) noexcept {
   switch (codec.value_type) {
-    case ValueType::ieee_float:
-      return static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(raw))) * codec.factor + codec.offset;
-    case ValueType::ieee_double:
-      return std::bit_cast<double>(raw) * codec.factor + codec.offset;
+    case ValueType::ieee_float: {
+      const auto value = static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(raw)));
+      return codec.identity ? value : value * codec.factor + codec.offset;
+    }
+    case ValueType::ieee_double: {
+      const double value = std::bit_cast<double>(raw);
+      return codec.identity ? value : value * codec.factor + codec.offset;
+    }
     case ValueType::integer:
       break;
   }

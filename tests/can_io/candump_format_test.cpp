@@ -134,6 +134,7 @@ TEST(CandumpErrors, SayWhatIsWrongAndWhere) {
       {"  vcan0  123   [1]  00 extra", 24, "unexpected 'extra'"},
       {"(1.000000) vcan0 123#00 X", 25, "unexpected 'X'"},
       {"vcan0", 6, "missing frame"},
+      {"(1.000000) vcan0 20000080##1EE", 18, "error frame"},
   };
   for (const Case& test_case : cases) {
     const CandumpParseResult result = parse_candump_line(test_case.line);

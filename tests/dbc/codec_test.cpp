@@ -131,6 +131,10 @@ TEST_F(Codec, IeeeFloatAndDoubleSignalsInACanFdFrame) {
   decode(frame);
   EXPECT_TRUE(std::isnan(values_[0]));
   EXPECT_EQ(values_[1], INFINITY);
+  ASSERT_TRUE(floats.encode(std::vector<double>{-0.0, -0.0}, frame));
+  decode(frame);
+  EXPECT_TRUE(std::signbit(values_[0])) << "-0.0 keeps its sign through decode";
+  EXPECT_TRUE(std::signbit(values_[1]));
   EXPECT_EQ(floats.encode(std::vector<double>{1e39, 0}, frame).status, EncodeStatus::not_representable)
       << "beyond float range";
 }

@@ -1,0 +1,16 @@
+# libFuzzer targets (clang only; preset `fuzz`, HILEMU_BUILD_FUZZERS=ON). Run them with tools/fuzz.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "HILEMU_BUILD_FUZZERS needs clang (cmake --preset fuzz)")
+endif()
+
+function(hilemu_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE hilemu::compile_options ${ARGN})
+endfunction()
+
+hilemu_fuzzer(dbc_parser_fuzzer hilemu::dbc)
+hilemu_fuzzer(dbc_decode_fuzzer hilemu::dbc)
+hilemu_fuzzer(candump_line_fuzzer hilemu::can_io)
