@@ -6,7 +6,7 @@
 
 #include <fstream>
 #include <iostream>
-#include <regex>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,15 +30,65 @@ std::vector<std::filesystem::path> corpus_files() {
 
 std::filesystem::path corpus_file(const std::string& relative) { return test::shared_directory() / "dbc" / relative; }
 
+using LinePattern = std::function<bool(std::string_view)>;
+
 // 1-based numbers of the lines matching `pattern`.
-std::vector<std::uint32_t> lines_matching(const std::filesystem::path& path, const std::regex& pattern) {
+std::vector<std::uint32_t> lines_matching(const std::filesystem::path& path, const LinePattern& pattern) {
   std::ifstream stream(path, std::ios::binary);
   std::vector<std::uint32_t> lines;
   std::string line;
   for (std::uint32_t number = 1; std::getline(stream, line); ++number) {
-    if (std::regex_search(line, pattern)) lines.push_back(number);
+    if (pattern(line)) lines.push_back(number);
   }
   return lines;
+}
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// The decimal number at the start of `text` (0 if none), and the rest.
+std::pair<unsigned long long, std::string_view> leading_number(std::string_view text) {
+  unsigned long long value = 0;
+  std::size_t i = 0;
+  while (i < text.size() && is_digit(text[i]) && value < (1ULL << 40)) value = value * 10 + static_cast<unsigned>(text[i++] - '0');
+  return {i == 0 ? 0 : value, text.substr(i)};
+}
+
+// `BO_ <id> ` with the id written in the file within [low, high].
+LinePattern message_with_id(unsigned long long low, unsigned long long high) {
+  return [=](std::string_view line) {
+    if (line.substr(0, 4) != "BO_ ") return false;
+    const auto [id, rest] = leading_number(line.substr(4));
+    return id >= low && id <= high && !rest.empty() && rest.front() == ' ';
+  };
+}
+
+// A message or signal definition whose name starts with a digit.
+bool defines_name_with_digit(std::string_view line) {
+  if (line.substr(0, 4) == "BO_ ") {
+    const auto [id, rest] = leading_number(line.substr(4));
+    return rest.size() > 1 && rest[0] == ' ' && is_digit(rest[1]);
+  }
+  const std::size_t start = line.find_first_not_of(" \t");
+  return start != std::string_view::npos && line.substr(start, 4) == "SG_ " && line.size() > start + 4 &&
+         is_digit(line[start + 4]);
+}
+
+bool has_number_without_leading_digit(std::string_view line) {
+  for (std::size_t i = 1; i + 1 < line.size(); ++i) {
+    if (line[i] == '.' && is_digit(line[i + 1]) && std::string_view("(|,[-").find(line[i - 1]) != std::string_view::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// `<prefix><digits> "`
+LinePattern number_then_string(std::string prefix) {
+  return [prefix = std::move(prefix)](std::string_view line) {
+    if (line.substr(0, prefix.size()) != prefix) return false;
+    const auto [id, rest] = leading_number(line.substr(prefix.size()));
+    return rest.substr(0, 2) == " \"" && rest.size() < line.size() - prefix.size();
+  };
 }
 
 std::string line_text(const std::filesystem::path& path, std::uint32_t wanted) {
@@ -73,7 +123,7 @@ class Corpus : public ::testing::Test {
     return result;
   }
   // Every line matching `pattern` carries a warning `code`, and there is at least one such line.
-  static void expect_warning_on_lines(const std::string& relative, const std::regex& pattern, DiagnosticCode code) {
+  static void expect_warning_on_lines(const std::string& relative, const LinePattern& pattern, DiagnosticCode code) {
     const LoadResult result = load(relative);
     const auto lines = lines_matching(corpus_file(relative), pattern);
     EXPECT_FALSE(lines.empty()) << relative << ": the quirk is no longer in the file";
@@ -109,15 +159,12 @@ TEST_F(Corpus, EveryFileLoadsWithoutErrors) {
 
 TEST_F(Corpus, StandardIdsAbove0x7FFWithoutBit31AreWarningsAndBecome29BitIds) {
   // BO_ ids 2048 .. 2^29-1 written without bit 31.
-  const std::regex pattern(R"(^BO_ (204[89]|20[5-9]\d|2[1-9]\d\d|[3-9]\d{3}|\d{5,9}) )");
+  const LinePattern pattern = message_with_id(2048, 0x1FFFFFFF);
   for (const std::string file : {"opendbc/chrysler_cusw.dbc", "opendbc/fca_giorgio.dbc", "opendbc/gm_global_a_lowspeed.dbc",
                                  "opendbc/vw_mqbevo.dbc", "opendbc_generated/vw_meb_generated.dbc",
                                  "opendbc_generated/honda_crv_ex_2017_body_generated.dbc"}) {
     const LoadResult result = load(file);
     for (const std::uint32_t line : lines_matching(corpus_file(file), pattern)) {
-      const std::string text = line_text(corpus_file(file), line);
-      const unsigned long long id = std::stoull(text.substr(4));
-      if (id < 2048 || id > 0x1FFFFFFF) continue;
       EXPECT_TRUE(warned_at(result, DiagnosticCode::standard_id_above_11_bits, line)) << file << ":" << line;
     }
     EXPECT_GT(warnings_with(result, DiagnosticCode::standard_id_above_11_bits), 0U) << file;
@@ -130,14 +177,14 @@ TEST_F(Corpus, StandardIdsAbove0x7FFWithoutBit31AreWarningsAndBecome29BitIds) {
 }
 
 TEST_F(Corpus, IdWithBit30SetIsAWarning) {
-  expect_warning_on_lines("opendbc/toyota_2017_ref_pt.dbc", std::regex(R"(^BO_ 107\d{7} )"), DiagnosticCode::id_above_29_bits);
+  expect_warning_on_lines("opendbc/toyota_2017_ref_pt.dbc", message_with_id(0x20000000, 0x7FFFFFFF),
+                          DiagnosticCode::id_above_29_bits);
 }
 
 TEST_F(Corpus, NamesStartingWithADigitAreWarnings) {
-  const std::regex pattern(R"(^(BO_ \d+ \d|\s*SG_ \d))");
-  expect_warning_on_lines("opendbc/mazda_2017.dbc", pattern, DiagnosticCode::name_starts_with_digit);
-  expect_warning_on_lines("opendbc/psa_aee2010_r3.dbc", pattern, DiagnosticCode::name_starts_with_digit);
-  expect_warning_on_lines("opendbc/opendbc_can_tests_test.dbc", pattern, DiagnosticCode::name_starts_with_digit);
+  for (const char* file : {"opendbc/mazda_2017.dbc", "opendbc/psa_aee2010_r3.dbc", "opendbc/opendbc_can_tests_test.dbc"}) {
+    expect_warning_on_lines(file, defines_name_with_digit, DiagnosticCode::name_starts_with_digit);
+  }
 }
 
 TEST_F(Corpus, MissingSemicolonsAfterCommentsAndValueTablesAreWarnings) {
@@ -157,19 +204,19 @@ TEST_F(Corpus, MissingSemicolonsAfterCommentsAndValueTablesAreWarnings) {
 }
 
 TEST_F(Corpus, NumbersWithoutLeadingDigitAreWarnings) {
-  expect_warning_on_lines("opendbc_generated/chrysler_pacifica_2017_hybrid_generated.dbc", std::regex(R"([(|,\[-]\.\d)"),
+  expect_warning_on_lines("opendbc_generated/chrysler_pacifica_2017_hybrid_generated.dbc", has_number_without_leading_digit,
                           DiagnosticCode::number_without_leading_digit);
 }
 
 TEST_F(Corpus, SignalCommentsWithoutSignalNameAreWarnings) {
-  const std::regex pattern(R"(^CM_ SG_ \d+ ")");
+  const LinePattern pattern = number_then_string("CM_ SG_ ");
   expect_warning_on_lines("opendbc_generated/acura_ilx_2016_can_generated.dbc", pattern, DiagnosticCode::comment_without_signal_name);
   expect_warning_on_lines("opendbc_generated/honda_civic_hatchback_ex_2017_can_generated.dbc", pattern,
                           DiagnosticCode::comment_without_signal_name);
 }
 
 TEST_F(Corpus, CommentsWithoutObjectKeywordAreWarnings) {
-  expect_warning_on_lines("opendbc_generated/hyundai_can_generated.dbc", std::regex(R"(^CM_ \d+ ")"),
+  expect_warning_on_lines("opendbc_generated/hyundai_can_generated.dbc", number_then_string("CM_ "),
                           DiagnosticCode::comment_without_object_type);
 }
 
