@@ -171,6 +171,16 @@ CandumpParseResult parse_listing(const std::vector<Token>& tokens, std::size_t f
   record.frame.length = static_cast<std::uint8_t>(length);
   const std::size_t length_index = i;
   ++i;
+  // candump -8: the raw DLC of a classic 8-byte frame, `{9}` .. `{F}`.
+  const std::string_view raw_dlc = at(i);
+  if (raw_dlc.size() == 3 && raw_dlc.front() == '{' && raw_dlc.back() == '}') {
+    const int dlc = hex_value(raw_dlc[1]);
+    if (record.frame.fd || length != 8 || dlc < 9) {
+      return failure("raw DLC " + std::string(raw_dlc) + " needs a classic 8-byte frame and 9..F", tokens[i].column);
+    }
+    record.classic_dlc = static_cast<std::uint8_t>(dlc);
+    ++i;
+  }
   if (at(i) == "remote" && at(i + 1) == "request") {
     record.frame.remote = true;
     i += 2;

@@ -108,6 +108,7 @@ TEST(CandumpListing, TimestampsExtraInfoFdAsciiAndRemote) {
   EXPECT_TRUE(parsed("  vcan0  123  [08]  00 01 02 03 04 05 06 07").frame.fd) << "two-digit length: CAN FD";
   EXPECT_EQ(parsed("  vcan0  123   [3]  31 32 33   '123'").frame.length, 3U);
   EXPECT_EQ(parsed("  vcan0  123   [3]  31 20 33   '1 3'").frame.data[1], 0x20);
+  EXPECT_EQ(parsed("  vcan0  123   [8] {C}  00 01 02 03 04 05 06 07").classic_dlc, 12U) << "candump -8";
   const CandumpRecord remote = parsed("  vcan0  123   [4]  remote request");
   EXPECT_TRUE(remote.frame.remote);
   EXPECT_EQ(remote.frame.length, 4U);
