@@ -1,6 +1,8 @@
-# The can_io layer: SocketCAN transport (and candump logs). Knows nothing of vehicles or DBC.
+# The can_io layer: SocketCAN transport and the candump/cansend text formats. Knows nothing of
+# vehicles or DBC databases; shares only the Frame value type with dbc.
 add_library(hilemu_can_io
   bus_event.cpp
+  candump_format.cpp
   error_frame.cpp
   id_filter.cpp
   kernel_frame.cpp

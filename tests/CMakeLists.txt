@@ -2,11 +2,15 @@
 # `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm).
 include(GoogleTest)
 
+add_subdirectory(dbc)
 add_subdirectory(can_io)
 add_subdirectory(emulator)
 add_subdirectory(manoeuvres)
 add_subdirectory(realtime)
-add_subdirectory(tools)
+add_subdirectory(hilemu)
 if(HILEMU_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(HILEMU_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -1,5 +1,10 @@
-# Google Benchmark programs, one executable per topic (<topic>_bench.cpp).
+# Google Benchmark programs (<topic>_bench.cpp, one executable each). Run them all with tools/bench.
 find_package(benchmark REQUIRED)
+
+# DBC: load time, decode and encode throughput on real databases.
+add_executable(dbc_bench dbc_bench.cpp)
+target_compile_definitions(dbc_bench PRIVATE HILEMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(dbc_bench PRIVATE hilemu::dbc hilemu::compile_options benchmark::benchmark)
 
 # Vehicle model: ns per step and real-time factor.
 add_executable(model_bench model_bench.cpp)

@@ -9,5 +9,5 @@ add_executable(hilemu
   run_command.cpp
   replay_command.cpp)
 target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::manoeuvres CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json)
+target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::dbc hilemu::can_io hilemu::manoeuvres
+                                     CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
