@@ -73,3 +73,16 @@ target_link_libraries(hilemu_scenario_tests PRIVATE hilemu::emulator GTest::gtes
 target_compile_definitions(hilemu_scenario_tests PRIVATE HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_scenario_tests hilemu)
 gtest_discover_tests(hilemu_scenario_tests PROPERTIES LABELS unit)
+
+# The application core (tools/hilemu, target hilemu::app): mapping files, E2E protection, unit
+# conversion, the deterministic session. Natively, no CAN needed.
+add_executable(hilemu_core_tests
+  core_support.cpp
+  e2e_protection_test.cpp
+  mapping_file_test.cpp
+  session_test.cpp
+  unit_conversion_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/can_io/allocation_counter.cpp)
+target_link_libraries(hilemu_core_tests PRIVATE hilemu::app GTest::gmock GTest::gtest_main)
+target_compile_definitions(hilemu_core_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(hilemu_core_tests PROPERTIES LABELS unit)

@@ -102,7 +102,15 @@ void OutputScheduler::encode(std::size_t output_index, std::size_t page_index, s
       signal.insert_raw(signal.start_raw(), frame);
       continue;
     }
-    if (mapped.wrap > 0.0) value -= std::floor(value / mapped.wrap) * mapped.wrap;
+    if (mapped.wrap > 0.0) {
+      value -= std::floor(value / mapped.wrap) * mapped.wrap;
+      // Rounded to the signal's resolution, 359.996 deg (0.01 deg steps) would be 360: that is 0.
+      std::uint64_t rounded = 0;
+      if (signal.physical_to_raw(value, rounded, false) == dbc::EncodeStatus::ok &&
+          signal.raw_to_physical(rounded) >= mapped.wrap) {
+        value = 0.0;
+      }
+    }
     if (value < mapped.lower || value > mapped.upper) {
       if (mapped.count_saturation) {
         ++state.statistics.saturated_values;
@@ -113,10 +121,6 @@ void OutputScheduler::encode(std::size_t output_index, std::size_t page_index, s
     }
     std::uint64_t raw = 0;
     if (signal.physical_to_raw(value, raw, false) != dbc::EncodeStatus::ok) raw = signal.start_raw();
-    if (mapped.wrap > 0.0 && signal.raw_to_physical(raw) >= mapped.wrap) {
-      // Rounded up to the wrap value itself (359.996 deg with 0.01 deg resolution): that is 0.
-      if (signal.physical_to_raw(0.0, raw, false) != dbc::EncodeStatus::ok) raw = signal.start_raw();
-    }
     signal.insert_raw(raw, frame);
   }
   if (output.e2e.counter) {

@@ -1,0 +1,221 @@
+// The mapping file as a user writes it: every mistake is reported with file, line, column, the
+// message and signal concerned, and the closest existing names.
+
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/hilemu/core_support.hpp"
+#include "tools/hilemu/mapping_file.hpp"
+
+namespace hilemu::app {
+namespace {
+
+using testing::vehicle_database;
+using ::testing::HasSubstr;
+
+MappingLoadResult parse(const std::string& text) { return parse_mapping(text, "test.mapping.toml", vehicle_database()); }
+
+std::string all_errors(const MappingLoadResult& result) {
+  std::string text;
+  for (const auto& error : result.errors) text += error + "\n";
+  return text;
+}
+
+const std::string steering_input = R"(
+[inputs.DRIVER_STEERING]
+timeout_ms = 100
+counter = "DRIVER_STEERING_Counter"
+crc = { signal = "DRIVER_STEERING_CRC", algorithm = "crc8_h2f", data_id = 0x100 }
+signals.SteeringWheelAngleCommand = { input = "steering_wheel_angle", fail_safe = 0 }
+)";
+
+TEST(MappingFile, TheShippedMappingLoadsWithoutErrorsOrWarnings) {
+  const auto result = load_mapping(testing::source_path("dbc/hilemu_vehicle.mapping.toml"), vehicle_database());
+  ASSERT_TRUE(result.ok()) << all_errors(result);
+  EXPECT_TRUE(result.warnings.empty());
+  EXPECT_EQ(result.mapping->inputs.size(), 4U);
+  EXPECT_EQ(result.mapping->outputs.size(), 7U);
+  const OutputMapping* status = result.mapping->find_output("EMULATOR_STATUS");
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->pages.size(), 3U) << "Timing, ReceiveErrors and InputHealth pages";
+}
+
+TEST(MappingFile, AMinimalMappingResolvesUnitsAutomatically) {
+  const auto result = parse(steering_input);
+  ASSERT_TRUE(result.ok()) << all_errors(result);
+  const InputSignalMapping& angle = result.mapping->inputs.at(0).signals.at(0);
+  EXPECT_NEAR(angle.conversion.scale, 3.141592653589793 / 180.0, 1e-15) << "deg -> rad";
+  EXPECT_EQ(result.mapping->inputs.at(0).timeout, std::chrono::milliseconds(100));
+}
+
+TEST(MappingFile, UnknownMessageIsReportedAtItsLineWithTheClosestNames) {
+  const auto result = parse("[inputs.DRIVER_STERING]\nsignals.X = { input = \"steering_wheel_angle\", fail_safe = 0 }\n");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("test.mapping.toml:1:"));
+  EXPECT_THAT(all_errors(result), HasSubstr("no message 'DRIVER_STERING' in the database (did you mean 'DRIVER_STEERING'"));
+}
+
+TEST(MappingFile, UnknownSignalNamesTheMessageAndSuggests) {
+  const auto result = parse(R"([inputs.DRIVER_STEERING]
+timeout_ms = 100
+signals.SteeringWheelAngleComand = { input = "steering_wheel_angle", fail_safe = 0 }
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("test.mapping.toml:3:9: error: [inputs.DRIVER_STEERING]: no signal "
+                                            "'SteeringWheelAngleComand' in DRIVER_STEERING (0x100) (did you mean "
+                                            "'SteeringWheelAngleCommand'"));
+}
+
+TEST(MappingFile, UnknownModelInputSuggestsTheClosest) {
+  const auto result = parse(R"([inputs.DRIVER_STEERING]
+signals.SteeringWheelAngleCommand = { input = "steering_wheel_angel", fail_safe = 0 }
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("test.mapping.toml:2:"));
+  EXPECT_THAT(all_errors(result), HasSubstr("signal 'SteeringWheelAngleCommand': no model input 'steering_wheel_angel' "
+                                            "(did you mean 'steering_wheel_angle'"));
+}
+
+TEST(MappingFile, UnknownOutputSuggestsModelOutputsAndStatusQuantities) {
+  const auto result = parse(steering_input + R"(
+[outputs.YAW_ACCEL]
+signals.YawRate = "yaw_rat"
+[outputs.EMULATOR_STATUS]
+signals.BadCrcCount = "status.bad_crc_cont"
+signals.InputTimeoutDriverSteering = "status.input_timeout.DRIVER_STEERNG"
+)");
+  ASSERT_FALSE(result.ok());
+  const std::string errors = all_errors(result);
+  EXPECT_THAT(errors, HasSubstr("[outputs.YAW_ACCEL] signal 'YawRate': no output 'yaw_rat' (did you mean 'yaw_rate'"));
+  EXPECT_THAT(errors, HasSubstr("no output 'status.bad_crc_cont' (did you mean 'status.bad_crc_count'"));
+  EXPECT_THAT(errors, HasSubstr("(did you mean 'status.input_timeout.DRIVER_STEERING'"));
+}
+
+TEST(MappingFile, UnitsOfDifferentDimensionsNeedAnExplicitScale) {
+  const auto result = parse(R"([inputs.DRIVER_PEDALS]
+signals.AcceleratorPedal = { input = "steering_wheel_angle", fail_safe = 0 }
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result),
+              HasSubstr("unit '%' of signal 'AcceleratorPedal' cannot be converted to rad (the unit of "
+                        "'steering_wheel_angle'); give scale"));
+  const auto explicit_scale = parse(R"([inputs.DRIVER_PEDALS]
+signals.AcceleratorPedal = { input = "steering_wheel_angle", fail_safe = 0, scale = 0.001 }
+)");
+  EXPECT_TRUE(explicit_scale.ok()) << all_errors(explicit_scale);
+}
+
+TEST(MappingFile, UnknownKeysAreRefusedWithASuggestion) {
+  const auto result = parse(R"([inputs.DRIVER_STEERING]
+timout_ms = 100
+signals.SteeringWheelAngleCommand = { input = "steering_wheel_angle", failsafe = 0 }
+)");
+  ASSERT_FALSE(result.ok());
+  const std::string errors = all_errors(result);
+  EXPECT_THAT(errors, HasSubstr("test.mapping.toml:2:1: error: [inputs.DRIVER_STEERING]: unknown key 'timout_ms' (did "
+                                "you mean 'timeout_ms'"));
+  EXPECT_THAT(errors, HasSubstr("unknown key 'failsafe' (did you mean 'fail_safe'"));
+}
+
+TEST(MappingFile, EveryInputSignalNeedsAFailSafeValue) {
+  const auto result = parse(R"([inputs.DRIVER_STEERING]
+signals.SteeringWheelAngleCommand = { input = "steering_wheel_angle" }
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("signal 'SteeringWheelAngleCommand': needs 'fail_safe'"));
+}
+
+TEST(MappingFile, AFailSafeOutsideTheSignalRangeIsRefused) {
+  const auto result = parse(R"([inputs.DRIVER_PEDALS]
+signals.AcceleratorPedal = { input = "accelerator_pedal", fail_safe = 120 }
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("120 is outside the signal's range [0, 100]"));
+}
+
+TEST(MappingFile, OneModelInputFedTwiceIsRefusedNamingTheFirst) {
+  const auto result = parse(steering_input + R"(
+[inputs.EPS_ASSIST_REQUEST]
+signals.AssistTorqueRequest = { input = "steering_wheel_angle", fail_safe = 0, scale = 1 }
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("model input 'steering_wheel_angle' is already fed by [inputs.DRIVER_STEERING] "
+                                            "signal 'SteeringWheelAngleCommand' (test.mapping.toml:6:"));
+}
+
+TEST(MappingFile, ChoiceInputsNeedValuesUnlessTheNamesMatch) {
+  const auto missing = parse(R"([inputs.DRIVER_PEDALS]
+signals.GearRequest = { input = "direction", fail_safe = "hold", initial = "D" }
+)");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_THAT(all_errors(missing), HasSubstr("give values"));
+  const auto wrong = parse(R"([inputs.DRIVER_PEDALS]
+signals.GearRequest = { input = "direction", fail_safe = "P", values = { P = "park", R = "revers", Q = "drive" } }
+)");
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_THAT(all_errors(wrong), HasSubstr("values.R must be one of 'park', 'reverse', 'neutral', 'drive' (did you mean "
+                                           "'reverse'"));
+  EXPECT_THAT(all_errors(wrong), HasSubstr("'Q' is not a value name of signal 'GearRequest' nor an integer"));
+}
+
+TEST(MappingFile, CrcRulesAreChecked) {
+  const auto result = parse(R"([inputs.DRIVER_STEERING]
+crc = { signal = "DRIVER_STEERING_Counter", algorithm = "crc8_h2f" }
+counter = { signal = "DRIVER_STEERING_Counter", max_delta = 40 }
+signals.SteeringWheelAngleCommand = { input = "steering_wheel_angle", fail_safe = 0 }
+[inputs.DRIVER_PEDALS]
+crc = { signal = "DRIVER_PEDALS_CRC", algorithm = "crc8_autosar" }
+signals.AcceleratorPedal = { input = "accelerator_pedal", fail_safe = 0 }
+)");
+  ASSERT_FALSE(result.ok());
+  const std::string errors = all_errors(result);
+  EXPECT_THAT(errors, HasSubstr("test.mapping.toml:2:"));
+  EXPECT_THAT(errors, HasSubstr("CRC signal 'DRIVER_STEERING_Counter' must be 8 bits filling one payload byte"));
+  EXPECT_THAT(errors, HasSubstr("counter max_delta must be an integer from 1 to 15"));
+  EXPECT_THAT(errors, HasSubstr("unknown algorithm 'crc8_autosar'; expected 'crc8_h2f' or 'crc8_sae_j1850'"));
+}
+
+TEST(MappingFile, AMessageCannotBeBothReceivedAndSent) {
+  const auto result = parse(steering_input + R"(
+[outputs.DRIVER_STEERING]
+signals.SteeringWheelAngleCommand = "steering_wheel_angle"
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("DRIVER_STEERING (0x100) is already mapped as an input"));
+}
+
+TEST(MappingFile, TheCounterOrCrcCannotAlsoBeAValue) {
+  const auto result = parse(R"([outputs.YAW_ACCEL]
+counter = "YAW_ACCEL_Counter"
+signals.YAW_ACCEL_Counter = "yaw_rate"
+)");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("signal 'YAW_ACCEL_Counter': it is the message's counter or CRC"));
+}
+
+TEST(MappingFile, TomlSyntaxErrorsHaveTheirPosition) {
+  const auto result = parse("[inputs.DRIVER_STEERING\ntimeout_ms = 1\n");
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("test.mapping.toml:1:"));
+}
+
+TEST(MappingFile, AMissingFileSaysSo) {
+  const auto result = load_mapping("/nonexistent/x.mapping.toml", vehicle_database());
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("/nonexistent/x.mapping.toml: error: cannot read the mapping file"));
+}
+
+TEST(MappingFile, EveryErrorIsReportedNotOnlyTheFirst) {
+  const auto result = parse(R"([inputs.DRIVER_STEERING]
+signals.A = { input = "steering_wheel_angle", fail_safe = 0 }
+signals.B = { input = "steering_wheel_angle", fail_safe = 0 }
+[outputs.YAW_ACCEL]
+signals.C = "yaw_rate"
+)");
+  EXPECT_EQ(result.errors.size(), 3U) << all_errors(result);
+}
+
+}  // namespace
+}  // namespace hilemu::app
