@@ -86,3 +86,19 @@ add_executable(hilemu_core_tests
 target_link_libraries(hilemu_core_tests PRIVATE hilemu::app GTest::gmock GTest::gtest_main)
 target_compile_definitions(hilemu_core_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hilemu_core_tests PROPERTIES LABELS unit)
+
+# The live emulator on a real kernel (label vcan: tools/test runs these in tools/vcan-vm) with real
+# peers: raw sockets, cansend, candump and a python-can ECU (Debian's python3, which has python-can).
+find_program(HILEMU_SYSTEM_PYTHON_FOR_APP python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_executable(hilemu_vcan_tests
+  core_support.cpp
+  live_vcan_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/can_io/vcan_support.cpp)
+target_link_libraries(hilemu_vcan_tests PRIVATE hilemu::app fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main
+                                                Threads::Threads)
+target_compile_definitions(hilemu_vcan_tests PRIVATE
+  HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>"
+  HILEMU_SYSTEM_PYTHON="${HILEMU_SYSTEM_PYTHON_FOR_APP}")
+add_dependencies(hilemu_vcan_tests hilemu)
+gtest_discover_tests(hilemu_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)

@@ -1,0 +1,219 @@
+#!/usr/bin/python3
+"""A tiny ECU prototype for hilemu: copy it and start your own ESC or EPS from here.
+
+  tools/example_ecu.py --iface vcan0 --mode esc --yaw-limit 12      # ESC stub: yaw-rate limiter
+  tools/example_ecu.py --iface vcan0 --mode eps --assist-gain 2.0   # EPS stub: boost on column torque
+
+It reads the emulator's sensor frames (dbc/hilemu_vehicle.dbc), checks their CRC and alive counter
+the way the emulator checks ours, and sends its request every 10 ms:
+
+  ESC  (ESC_BRAKE_REQUEST)  while |yaw rate| exceeds --yaw-limit, brakes the outer front wheel with a
+       PI controller on the excess (braking the outer front wheel yaws the car out of the turn).
+  EPS  (EPS_ASSIST_REQUEST) assist torque = --assist-gain x the torsion-bar torque the emulator
+       reports (ColumnTorque), i.e. a plain boost curve; run hilemu with --steering-mode
+       driver_torque and send DriverTorque to feel it.
+
+Run it with Debian's /usr/bin/python3 (python3-can, python3-crcmod; tools/setup installs both).
+Debian 12 has no python3-cantools, so the few signals are packed and unpacked by hand below; all
+of them are Intel (little-endian) signals, whose bits count up from bit 0 of byte 0.
+"""
+
+import argparse
+import sys
+import time
+
+import can
+import crcmod
+
+# --- the database, the part an ECU needs (ids, bit positions, scaling) ------------------------------
+# signal: (start bit, length, signed, factor)
+MESSAGES = {
+    "DRIVER_STEERING": (0x100, 8, {"Counter": (8, 4, False, 1), "SteeringWheelAngleCommand": (16, 16, True, 0.1),
+                                   "SteeringWheelRateCommand": (32, 16, True, 0.1), "DriverTorque": (48, 12, True, 0.01)}),
+    "DRIVER_PEDALS": (0x101, 8, {"Counter": (8, 4, False, 1), "GearRequest": (12, 4, False, 1),
+                                 "AcceleratorPedal": (16, 10, False, 0.1), "BrakePedalPosition": (26, 10, False, 0.1),
+                                 "MasterCylinderPressure": (36, 12, False, 0.1)}),
+    "ESC_BRAKE_REQUEST": (0x120, 8, {"Counter": (8, 4, False, 1), "BrakeRequestActive": (12, 1, False, 1),
+                                     "BrakePressureRequestFL": (16, 12, False, 0.1),
+                                     "BrakePressureRequestFR": (28, 12, False, 0.1),
+                                     "BrakePressureRequestRL": (40, 12, False, 0.1),
+                                     "BrakePressureRequestRR": (52, 12, False, 0.1)}),
+    "EPS_ASSIST_REQUEST": (0x121, 8, {"Counter": (8, 4, False, 1), "AssistActive": (12, 1, False, 1),
+                                      "AssistTorqueRequest": (16, 16, True, 0.01)}),
+    "WHEEL_SPEEDS": (0x200, 8, {"Counter": (8, 4, False, 1), "WheelSpeedFL": (12, 13, False, 0.05),
+                                "WheelSpeedFR": (25, 13, False, 0.05), "WheelSpeedRL": (38, 13, False, 0.05),
+                                "WheelSpeedRR": (51, 13, False, 0.05)}),
+    "YAW_ACCEL": (0x210, 8, {"Counter": (8, 4, False, 1), "YawRate": (16, 16, True, 0.01),
+                             "LateralAcceleration": (32, 16, True, 0.001),
+                             "LongitudinalAcceleration": (48, 16, True, 0.001)}),
+    "STEERING_ANGLE_SENSOR": (0x220, 8, {"Counter": (8, 4, False, 1), "SteeringWheelAngle": (16, 16, True, 0.1),
+                                         "SteeringWheelSpeed": (32, 16, True, 0.1), "ColumnTorque": (48, 12, True, 0.01)}),
+    "VEHICLE_SPEED": (0x230, 4, {"Counter": (8, 4, False, 1), "DrivingDirection": (12, 2, False, 1),
+                                 "VehicleSpeed": (16, 16, False, 0.01)}),
+    "EMULATOR_STATUS": (0x3F0, 8, {"Counter": (8, 4, False, 1), "StatusPage": (12, 4, False, 1)}),
+}
+# Multiplexed pages of EMULATOR_STATUS, selected by StatusPage.
+STATUS_PAGES = {
+    0: {"WakeupLatencyP99": (16, 16, False, 1), "WakeupLatencyMax": (32, 16, False, 1),
+        "OverrunCount": (48, 8, False, 1), "TickCountLow": (56, 8, False, 1)},
+    1: {"BadCrcCount": (16, 12, False, 1), "BadCounterCount": (28, 12, False, 1),
+        "WrongLengthCount": (40, 12, False, 1), "UnknownIdCount": (52, 12, False, 1)},
+    2: {"InputTimeoutDriverSteering": (16, 1, False, 1), "InputTimeoutDriverPedals": (17, 1, False, 1),
+        "InputTimeoutEscBrakeRequest": (18, 1, False, 1), "InputTimeoutEpsAssistRequest": (19, 1, False, 1),
+        "InputsInFailSafe": (24, 8, False, 1), "EmulatorState": (32, 3, False, 1)},
+}
+BY_ID = {frame_id: name for name, (frame_id, _, _) in MESSAGES.items()}
+
+# --- end-to-end protection, as in dbc/hilemu_vehicle.mapping.toml ------------------------------------
+# AUTOSAR CRC8H2F (poly 0x2F, init 0xFF, final XOR 0xFF; crcmod's initCrc is init XOR final XOR).
+# Covered: the data id (= the message id here), low byte then high byte, then payload bytes 1..n-1.
+crc8_h2f = crcmod.mkCrcFun(0x12F, initCrc=0x00, rev=False, xorOut=0xFF)
+
+
+def frame_crc(frame_id, payload):
+    return crc8_h2f(bytes([frame_id & 0xFF, frame_id >> 8]) + bytes(payload[1:]))
+
+
+def put_bits(payload, start, length, raw):
+    """Writes `raw` into an Intel signal."""
+    word = int.from_bytes(payload, "little")
+    mask = ((1 << length) - 1) << start
+    word = (word & ~mask) | ((raw << start) & mask)
+    payload[:] = word.to_bytes(len(payload), "little")
+
+
+def get_bits(payload, start, length, signed=False):
+    raw = (int.from_bytes(payload, "little") >> start) & ((1 << length) - 1)
+    if signed and raw >> (length - 1):
+        raw -= 1 << length
+    return raw
+
+
+def encode(name, counter, **values):
+    """A protected frame of message `name`: physical values by signal name, counter, CRC."""
+    frame_id, length, signals = MESSAGES[name]
+    payload = bytearray(length)
+    for signal, value in values.items():
+        start, bits, _, factor = signals[signal]
+        put_bits(payload, start, bits, int(round(value / factor)))
+    put_bits(payload, 8, 4, counter % 16)
+    payload[0] = frame_crc(frame_id, payload)
+    return can.Message(arbitration_id=frame_id, is_extended_id=False, data=payload)
+
+
+def decode(message):
+    """(name, {signal: physical value}) of a valid emulator frame, None for others or bad ones."""
+    name = BY_ID.get(message.arbitration_id)
+    if name is None or message.is_error_frame:
+        return None
+    frame_id, length, signals = MESSAGES[name]
+    payload = bytes(message.data)
+    if len(payload) != length or payload[0] != frame_crc(frame_id, payload):
+        return None
+    layout = dict(signals)
+    if name == "EMULATOR_STATUS":
+        layout.update(STATUS_PAGES.get(get_bits(payload, 12, 4), {}))
+    return name, {signal: get_bits(payload, start, bits, signed) * factor
+                  for signal, (start, bits, signed, factor) in layout.items()}
+
+
+class Sender:
+    """One request message with its own alive counter (+1 per frame, mod 16)."""
+
+    def __init__(self, bus, name):
+        self.bus, self.name, self.counter = bus, name, 0
+
+    def send(self, **values):
+        self.bus.send(encode(self.name, self.counter, **values))
+        self.counter = (self.counter + 1) % 16
+
+
+class Vehicle:
+    """What the ECU knows of the car: the latest value of every signal it received."""
+
+    def __init__(self):
+        self.values = {}
+        self.status = {}
+        self.last_counter = {}
+        self.counter_errors = 0
+
+    def take(self, message):
+        decoded = decode(message)
+        if decoded is None:
+            return None
+        name, values = decoded
+        expected = (self.last_counter.get(name, values["Counter"] - 1) + 1) % 16
+        if values["Counter"] != expected:
+            self.counter_errors += 1
+        self.last_counter[name] = values["Counter"]
+        (self.status if name == "EMULATOR_STATUS" else self.values).update(values)
+        return name
+
+    def drain(self, bus):
+        while True:
+            message = bus.recv(timeout=0)
+            if message is None:
+                return
+            self.take(message)
+
+
+# --- the control laws ----------------------------------------------------------------------------------
+class YawLimiter:
+    """ESC stub: keeps |yaw rate| below `limit` (deg/s) by braking the outer front wheel (PI, bar)."""
+
+    def __init__(self, limit, gain=6.0, integral_gain=20.0, max_pressure=80.0):
+        self.limit, self.gain, self.integral_gain, self.max_pressure = limit, gain, integral_gain, max_pressure
+        self.integral = 0.0
+
+    def request(self, yaw_rate, dt):
+        excess = abs(yaw_rate) - self.limit
+        self.integral = min(max(self.integral + self.integral_gain * excess * dt, 0.0), self.max_pressure)
+        pressure = min(max(self.gain * excess + self.integral, 0.0), self.max_pressure)
+        # Left turn (positive yaw rate): the outer wheel is the front right.
+        outer = "BrakePressureRequestFR" if yaw_rate > 0 else "BrakePressureRequestFL"
+        return {"BrakeRequestActive": 1 if pressure > 0.0 else 0, outer: pressure}
+
+
+class Boost:
+    """EPS stub: assist = gain x column torque (Nm at the column), limited."""
+
+    def __init__(self, gain, limit=40.0):
+        self.gain, self.limit = gain, limit
+
+    def request(self, column_torque):
+        assist = min(max(self.gain * column_torque, -self.limit), self.limit)
+        return {"AssistActive": 1, "AssistTorqueRequest": assist}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--iface", default="vcan0")
+    parser.add_argument("--mode", choices=["esc", "eps", "both"], default="esc")
+    parser.add_argument("--yaw-limit", type=float, default=15.0, help="ESC: deg/s")
+    parser.add_argument("--assist-gain", type=float, default=2.0, help="EPS: assist per Nm of column torque")
+    parser.add_argument("--duration", type=float, default=0.0, help="stop after S seconds (0: run until Ctrl-C)")
+    arguments = parser.parse_args()
+    with can.Bus(interface="socketcan", channel=arguments.iface) as bus:
+        vehicle = Vehicle()
+        esc, eps = Sender(bus, "ESC_BRAKE_REQUEST"), Sender(bus, "EPS_ASSIST_REQUEST")
+        limiter, boost = YawLimiter(arguments.yaw_limit), Boost(arguments.assist_gain)
+        start = next_send = time.monotonic()
+        print(f"example_ecu: {arguments.mode} on {arguments.iface}", flush=True)
+        try:
+            while arguments.duration <= 0 or time.monotonic() - start < arguments.duration:
+                vehicle.drain(bus)
+                if "YawRate" in vehicle.values and arguments.mode in ("esc", "both"):
+                    esc.send(**limiter.request(vehicle.values["YawRate"], 0.01))
+                if "ColumnTorque" in vehicle.values and arguments.mode in ("eps", "both"):
+                    eps.send(**boost.request(vehicle.values["ColumnTorque"]))
+                next_send += 0.01
+                time.sleep(max(0.0, next_send - time.monotonic()))
+        except KeyboardInterrupt:
+            pass
+        print(f"example_ecu: stopped; yaw rate {vehicle.values.get('YawRate', 0.0):.2f} deg/s, "
+              f"counter errors seen {vehicle.counter_errors}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
