@@ -198,7 +198,19 @@ TEST(Session, EachOutputGoesOutOnItsOwnCycleAndPhaseWithCountersAndValidCrcs) {
   EXPECT_LT(front_left, 30.5);
 }
 
-TEST(Session, SkippedTickIndicesStepTheModelThroughTheGap) {
+TEST(Session, SkippedTickIndicesStepTheModelThroughTheGapAndSendWhatFellDueInItOnceLate) {
+  auto session = make_session(10.0);
+  EXPECT_EQ(run_tick(*session, 0).size(), 1U) << "WHEEL_SPEEDS (phase 0)";
+  // Ticks 1..4 skipped: the messages due then (phases 1..4) go out once, late, in tick 5 (with
+  // GROUND_TRUTH_POSITION, due at 5 itself).
+  EXPECT_EQ(run_tick(*session, 5).size(), 5U);
+  EXPECT_EQ(frames_with_id(run_tick(*session, 25), wheel_speeds).size(), 1U) << "due at 10 and 20: sent once";
+  EXPECT_EQ(session->model_steps(), 26U);
+  EXPECT_NEAR(session->vehicle_outputs().time, 0.026, 1e-12);
+  EXPECT_TRUE(run_tick(*session, 25).empty()) << "a tick index that does not advance is ignored";
+}
+
+TEST(Session, SkippedTickIndicesStepTheModelOncePerIndex) {
   auto session = make_session(10.0);
   run_tick(*session, 0);
   run_tick(*session, 5);

@@ -43,17 +43,23 @@ OutputScheduler::OutputScheduler(const SignalMapping& mapping, std::chrono::nano
   }
 }
 
-bool OutputScheduler::any_due(std::uint64_t tick) const noexcept {
-  return std::any_of(states_.begin(), states_.end(), [tick](const State& state) {
-    return tick >= state.phase && (tick - state.phase) % state.period == 0;
-  });
+bool OutputScheduler::State::due_in(std::uint64_t first, std::uint64_t last) const noexcept {
+  // The first due tick at or after `first`.
+  const std::uint64_t next =
+      first <= phase ? phase : phase + (first - phase + period - 1) / period * period;
+  return next <= last;
 }
 
-void OutputScheduler::emit_due(std::uint64_t tick, const SourceContext& context, std::vector<Frame>& frames,
-                               NoticeSink* notices) noexcept {
+bool OutputScheduler::any_due(std::uint64_t first, std::uint64_t last) const noexcept {
+  return std::any_of(states_.begin(), states_.end(),
+                     [first, last](const State& state) { return state.due_in(first, last); });
+}
+
+void OutputScheduler::emit_due(std::uint64_t first, std::uint64_t tick, const SourceContext& context,
+                               std::vector<Frame>& frames, NoticeSink* notices) noexcept {
   for (std::size_t index = 0; index < states_.size(); ++index) {
     State& state = states_[index];
-    if (tick < state.phase || (tick - state.phase) % state.period != 0) continue;
+    if (!state.due_in(first, tick)) continue;
     if (frames.size() == frames.capacity()) return;  // cannot happen: sized for every output
     const std::size_t page = state.next_page;
     state.next_page = (page + 1) % mapping_.outputs[index].pages.size();
@@ -111,14 +117,16 @@ void OutputScheduler::encode(std::size_t output_index, std::size_t page_index, s
         value = 0.0;
       }
     }
-    if (value < mapped.lower || value > mapped.upper) {
+    // Saturated: the value does not round into the range (300.004 with 0.01 steps is 300.00).
+    const double half_step = signal.value_type() == dbc::ValueType::integer ? std::fabs(signal.factor()) / 2.0 : 0.0;
+    if (value < mapped.lower - half_step || value > mapped.upper + half_step) {
       if (mapped.count_saturation) {
         ++state.statistics.saturated_values;
         ++saturated_;
         notify(NoticeKind::output_saturated, mapped, value);
       }
-      value = std::clamp(value, mapped.lower, mapped.upper);
     }
+    value = std::clamp(value, mapped.lower, mapped.upper);
     std::uint64_t raw = 0;
     if (signal.physical_to_raw(value, raw, false) != dbc::EncodeStatus::ok) raw = signal.start_raw();
     signal.insert_raw(raw, frame);

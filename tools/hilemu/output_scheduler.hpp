@@ -1,7 +1,8 @@
 #pragma once
 // The sending side of a session: each output message goes out on its own cycle, phase-aligned to
 // the tick grid (message m is due at tick n when n >= phase_m and (n - phase_m) % period_m == 0,
-// with period and phase in ticks), encoded from the model outputs just computed: unit conversion,
+// with period and phase in ticks); after skipped ticks, a message due during the gap goes out once,
+// late, in the tick that ends the gap. Frames are encoded from the model outputs just computed: unit conversion,
 // saturation to the signal's range (counted), the alive counter (+1 per transmission), the CRC
 // last. Multiplexed messages send their pages in turn. Allocation-free after construction.
 
@@ -30,9 +31,12 @@ class OutputScheduler {
   // (at least one); each such rounding is described in `warnings`.
   OutputScheduler(const SignalMapping& mapping, std::chrono::nanoseconds step, std::vector<std::string>& warnings);
 
-  bool any_due(std::uint64_t tick) const noexcept;
-  // Appends the frames due at `tick` to `frames` (whose capacity must hold every output).
-  void emit_due(std::uint64_t tick, const SourceContext& context, std::vector<Frame>& frames, NoticeSink* notices) noexcept;
+  // Whether an output is due at a tick in [first, last].
+  bool any_due(std::uint64_t first, std::uint64_t last) const noexcept;
+  // Appends one frame of each output due at a tick in [first, last] to `frames` (whose capacity
+  // must hold every output); `last` is the tick being run.
+  void emit_due(std::uint64_t first, std::uint64_t last, const SourceContext& context, std::vector<Frame>& frames,
+                NoticeSink* notices) noexcept;
   // Appends one frame of each output that carries status.emulator_state (the page holding it).
   void emit_final_status(std::uint64_t tick, const SourceContext& context, std::vector<Frame>& frames,
                          NoticeSink* notices) noexcept;
@@ -44,6 +48,8 @@ class OutputScheduler {
 
  private:
   struct State {
+    bool due_in(std::uint64_t first, std::uint64_t last) const noexcept;
+
     std::uint64_t period = 1;
     std::uint64_t phase = 0;
     std::uint64_t counter = 0;

@@ -47,6 +47,7 @@ std::span<const Frame> Session::tick(std::uint64_t index, std::span<const TimedF
   frames_.clear();
   if (last_tick_ && index <= *last_tick_) return {};
   const std::uint64_t steps = last_tick_ ? index - *last_tick_ : 1;
+  const std::uint64_t first = last_tick_ ? *last_tick_ + 1 : index;
   last_tick_ = index;
 
   for (const TimedFrame& frame : received) monitor_.receive(frame, index, notices_);
@@ -57,9 +58,9 @@ std::span<const Frame> Session::tick(std::uint64_t index, std::span<const TimedF
   model_steps_ += steps;
   update_status(index);
 
-  if (scheduler_.any_due(index)) {
+  if (scheduler_.any_due(first, index)) {
     const SourceContext context{vehicle_.outputs(), status_, mapping_.standstill_speed};
-    scheduler_.emit_due(index, context, frames_, notices_);
+    scheduler_.emit_due(first, index, context, frames_, notices_);
   }
   status_.saturated_values = scheduler_.saturated_values();
   return frames_;

@@ -10,7 +10,8 @@
 // Per tick: every received frame is checked and, if valid, decoded into the model inputs
 // (input_monitor.hpp); inputs overdue as of this tick fall back to their fail-safe values; the model
 // steps (once per tick, or once per tick index skipped since the previous call, with the same
-// inputs); the output messages due at this tick are encoded (output_scheduler.hpp). A frame
+// inputs); the output messages due at this tick (or during the skipped ticks before it) are
+// encoded (output_scheduler.hpp). A frame
 // received before tick n is applied in tick n, and the frames tick n returns already reflect it.
 //
 // Nothing on the tick path allocates or formats text; notices go to a NoticeSink.
