@@ -16,3 +16,9 @@ target_compile_definitions(model_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOUR
 # compares with cyclictest.
 add_executable(loop_latency_bench loop_latency_bench.cpp)
 target_link_libraries(loop_latency_bench PRIVATE hilemu::realtime benchmark::benchmark CLI11::CLI11)
+
+# The application core: per-tick cost of the deterministic session, and `session_bench latency`,
+# the end-to-end latency through the live loop on an in-process bus (docs/realtime.md).
+add_executable(session_bench session_bench.cpp ${PROJECT_SOURCE_DIR}/tests/hilemu/core_support.cpp)
+target_link_libraries(session_bench PRIVATE hilemu::app benchmark::benchmark CLI11::CLI11 Boost::headers Threads::Threads)
+target_compile_definitions(session_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

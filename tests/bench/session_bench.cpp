@@ -1,0 +1,340 @@
+// The application core's cost and the end-to-end latency of the live loop.
+//
+//   session_bench [--benchmark_* flags]
+//       Google Benchmark: per-tick cost of the deterministic core (Session::tick: checks and decode
+//       of the received frames, fail-safe, model step, encode with counter and CRC of the frames
+//       due), of its parts, and of the model step alone for comparison.
+//
+//   session_bench latency [--ticks 20000] [--cycle tick|dbc] [--priority 80] [--mlock]
+//       End-to-end latency, natively, without CAN: the real LiveRunner loop on CLOCK_MONOTONIC with
+//       the real Session, on an in-process bus. A peer thread injects DRIVER_STEERING frames at
+//       random moments (each with a new angle, stamped when handed to the bus); the time until the
+//       first STEERING_ANGLE_SENSOR frame showing that angle leaves send() is the latency.
+//       --cycle tick sends STEERING_ANGLE_SENSOR every tick (the pipeline: at most one tick plus the
+//       send); --cycle dbc keeps its GenMsgCycleTime of 10 ms (adds the wait for the next slot).
+//       Not included: the kernel and wire time of the frame on a real bus, the I/O thread's wake-up
+//       and recvmmsg() (SocketCAN is absent on this build machine); see docs/realtime.md.
+
+#include <benchmark/benchmark.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <boost/lockfree/spsc_queue.hpp>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "emulator/parameter_loader.hpp"
+#include "tests/hilemu/core_support.hpp"
+#include "tools/hilemu/live_runner.hpp"
+
+namespace {
+
+using namespace hilemu;
+using namespace hilemu::app;
+using hilemu::app::testing::input_frame;
+
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// --- Google Benchmark part ---------------------------------------------------------------------
+
+// A 10 ms cycle of traffic as a bench sees it: steering and pedals every 10 ticks.
+std::vector<std::vector<TimedFrame>> traffic(std::size_t cycles) {
+  std::vector<std::vector<TimedFrame>> ticks(cycles * 10);
+  for (std::size_t cycle = 0; cycle < cycles; ++cycle) {
+    const double angle = 30.0 * std::sin(static_cast<double>(cycle) * 0.05);
+    ticks[cycle * 10].push_back({input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", angle}}, cycle), {}});
+    ticks[cycle * 10].push_back(
+        {input_frame("DRIVER_PEDALS", {{"AcceleratorPedal", 15.0}, {"GearRequest", 3}}, cycle), {}});
+  }
+  return ticks;
+}
+
+void BM_SessionTick(benchmark::State& state) {
+  // The whole deterministic core per tick, averaged over the shipped schedule: 2 frames received
+  // and 6.1 frames encoded per 10 ticks (the status frame every 100), one model step per tick.
+  const auto schedule = traffic(1000);
+  auto session = testing::make_session(60.0 / 3.6);
+  std::uint64_t tick = 0;
+  std::size_t sent = 0;
+  for (auto _ : state) {
+    const auto frames = session->tick(tick, schedule[tick % schedule.size()]);
+    sent += frames.size();
+    ++tick;
+  }
+  state.counters["frames_sent_per_tick"] = static_cast<double>(sent) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_SessionTick);
+
+void BM_ModelStepOnly(benchmark::State& state) {
+  // For comparison: the same vehicle's step() and outputs() without any CAN work.
+  emulator::Vehicle vehicle(emulator::load_preset("semar_t"), 0.001);
+  vehicle.reset(60.0 / 3.6);
+  emulator::VehicleInputs inputs;
+  inputs.accelerator_pedal = 0.15;
+  for (auto _ : state) {
+    vehicle.step(inputs);
+    benchmark::DoNotOptimize(vehicle.outputs().yaw_rate);
+  }
+}
+BENCHMARK(BM_ModelStepOnly);
+
+void BM_InputCheckAndDecode(benchmark::State& state) {
+  // One received DRIVER_STEERING frame: id lookup, length, CRC, alive counter, decode, convert.
+  const auto& mapping = testing::vehicle_mapping();
+  InputMonitor monitor(testing::vehicle_database(), mapping, std::chrono::milliseconds(1));
+  std::vector<TimedFrame> frames;
+  for (std::uint64_t counter = 0; counter < 16; ++counter) {
+    frames.push_back({input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", 10.0}}, counter), {}});
+  }
+  std::uint64_t tick = 0;
+  for (auto _ : state) {
+    monitor.receive(frames[tick % 16], tick, nullptr);
+    ++tick;
+  }
+  if (monitor.statistics().applied != static_cast<std::uint64_t>(state.iterations())) state.SkipWithError("frames refused");
+}
+BENCHMARK(BM_InputCheckAndDecode);
+
+void BM_OutputEncodeAllDue(benchmark::State& state) {
+  // The six 10 ms messages in one go (values, conversion, saturation check, counter, CRC).
+  const auto& mapping = testing::vehicle_mapping();
+  std::vector<std::string> warnings;
+  OutputScheduler scheduler(mapping, std::chrono::milliseconds(1), warnings);
+  emulator::Vehicle vehicle(emulator::load_preset("semar_t"), 0.001);
+  vehicle.reset(20.0);
+  vehicle.step({});
+  StatusValues status;
+  status.input_timed_out.assign(mapping.inputs.size(), 0);
+  status.input_in_fail_safe.assign(mapping.inputs.size(), 0);
+  const SourceContext context{vehicle.outputs(), status, mapping.standstill_speed};
+  std::vector<Frame> frames;
+  frames.reserve(16);
+  for (auto _ : state) {
+    frames.clear();
+    scheduler.emit_due(10, 19, context, frames, nullptr);
+    benchmark::DoNotOptimize(frames.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(frames.size()));
+}
+BENCHMARK(BM_OutputEncodeAllDue);
+
+void BM_SendSyscallStandIn(benchmark::State& state) {
+  // NOT a CAN send: this machine has no SocketCAN. A 72-byte datagram on an AF_UNIX socket pair
+  // stands in for the syscall a SocketCAN write() costs (canfd_frame is 72 bytes); the real CAN
+  // path (can_raw, qdisc, driver) is longer. Shown only to size what "plus the send" adds.
+  int pair[2];
+  if (::socketpair(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0, pair) != 0) {
+    state.SkipWithError("socketpair failed");
+    return;
+  }
+  char buffer[72] = {};
+  char sink[72];
+  for (auto _ : state) {
+    // send + the peer's recv (pausing the timer around recv would cost more than both): an upper
+    // bound of the send alone.
+    if (::send(pair[0], buffer, sizeof buffer, 0) != static_cast<ssize_t>(sizeof buffer)) state.SkipWithError("send");
+    if (::recv(pair[1], sink, sizeof sink, 0) < 0) state.SkipWithError("recv");
+  }
+  ::close(pair[0]);
+  ::close(pair[1]);
+}
+BENCHMARK(BM_SendSyscallStandIn);  // send + recv pair
+
+// --- End-to-end latency through the live loop ----------------------------------------------------
+
+// The bus substitute: frames in through a lock-free queue (as SocketCanBus's receive queue),
+// out through send(), which stamps the STEERING_ANGLE_SENSOR frames it is given.
+class InProcessBus final : public BusPort {
+ public:
+  explicit InProcessBus(std::size_t expected_sends) { sends_.reserve(expected_sends); }
+
+  bool inject(const Frame& frame) { return incoming_.push(TimedFrame{frame, std::chrono::nanoseconds(monotonic_ns())}); }
+
+  std::size_t receive(std::span<TimedFrame> frames) noexcept override {
+    return incoming_.pop(frames.data(), frames.size());
+  }
+  can_io::SendStatus send(const Frame& frame) noexcept override {
+    if (frame.id == 0x220 && sends_.size() < sends_.capacity()) {
+      const auto raw = static_cast<std::int16_t>(frame.data[2] | (frame.data[3] << 8));
+      sends_.push_back({monotonic_ns(), raw});
+    }
+    return can_io::SendStatus::sent;
+  }
+  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
+
+  struct Sent {
+    std::int64_t time;
+    std::int16_t raw_angle;
+  };
+  const std::vector<Sent>& sends() const { return sends_; }
+
+ private:
+  boost::lockfree::spsc_queue<TimedFrame> incoming_{4096};
+  std::vector<Sent> sends_;
+};
+
+struct LatencyOptions {
+  std::uint64_t ticks = 20000;
+  std::string cycle = "tick";
+  int priority = 0;
+  bool mlock = false;
+};
+
+SignalMapping mapping_for(const std::string& cycle) {
+  std::ifstream file(testing::source_path("dbc/hilemu_vehicle.mapping.toml"));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string mapping = text.str();
+  if (cycle == "tick") {
+    const std::string from = "[outputs.STEERING_ANGLE_SENSOR]\nphase_ms = 2";
+    mapping.replace(mapping.find(from), from.size(), "[outputs.STEERING_ANGLE_SENSOR]\ncycle_ms = 1\nphase_ms = 0");
+  }
+  auto result = parse_mapping(mapping, "bench.mapping.toml", testing::vehicle_database());
+  if (!result.ok()) throw std::runtime_error(result.errors.front());
+  return std::move(*result.mapping);
+}
+
+int run_latency(const LatencyOptions& options) {
+  const SignalMapping mapping = mapping_for(options.cycle);
+  auto session = testing::make_session(30.0 / 3.6, 0.001, nullptr, &mapping);
+  LiveOptions live;
+  live.tick_limit = options.ticks;
+  live.tuning.lock_memory = options.mlock;
+  if (options.priority > 0) live.tuning.fifo_priority = options.priority;
+  live.tuning.timer_slack_ns = 1;
+  auto logger = spdlog::default_logger();
+  logger->set_level(spdlog::level::warn);
+  LiveRunner runner(*session, live, logger);
+  InProcessBus bus(options.ticks + 16);
+
+  // The peer: a frame every 3..11 ms at a random phase of the 1 ms grid, a new angle each time
+  // (raw 0.1 deg steps, -100..+100 deg), so that each frame is recognisable in the output.
+  struct Injection {
+    std::int64_t time;
+    std::int16_t raw_angle;
+  };
+  std::vector<Injection> injections;
+  injections.reserve(options.ticks);
+  std::atomic<bool> done{false};
+  std::thread peer([&] {
+    std::mt19937 random(7);
+    std::uniform_int_distribution<int> gap_us(3000, 11000);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (std::uint64_t counter = 0; !done; ++counter) {
+      const auto raw = static_cast<std::int16_t>(static_cast<int>(counter % 2001) - 1000);
+      const Frame frame = input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", raw * 0.1}}, counter);
+      const std::int64_t before = monotonic_ns();
+      if (bus.inject(frame)) injections.push_back({before, raw});
+      std::this_thread::sleep_for(std::chrono::microseconds(gap_us(random)));
+    }
+  });
+  const LiveResult result = runner.run_with(bus);
+  done = true;
+  peer.join();
+
+  // For each injection, the first STEERING_ANGLE_SENSOR frame after it that shows its angle. With a
+  // 10 ms output cycle and a frame every 3..11 ms, some commands are replaced before their slot:
+  // they are never reflected (counted as superseded, not as latency).
+  std::vector<std::int64_t> latencies;
+  std::size_t superseded = 0;
+  std::size_t search_from = 0;
+  const auto& sends = bus.sends();
+  for (std::size_t number = 0; number < injections.size(); ++number) {
+    const Injection& injection = injections[number];
+    while (search_from < sends.size() && sends[search_from].time < injection.time) ++search_from;
+    for (std::size_t index = search_from; index < sends.size(); ++index) {
+      if (sends[index].raw_angle == injection.raw_angle) {
+        latencies.push_back(sends[index].time - injection.time);
+        break;
+      }
+      // Showing the angle of a later command (injected before this frame was sent): superseded.
+      bool later = false;
+      for (std::size_t next = number + 1; next < injections.size() && next <= number + 64; ++next) {
+        if (injections[next].time > sends[index].time) break;
+        if (sends[index].raw_angle == injections[next].raw_angle) later = true;
+      }
+      if (later) {
+        ++superseded;
+        break;
+      }
+    }
+  }
+  if (latencies.empty()) {
+    std::fprintf(stderr, "no injection was seen in the output\n");
+    return 1;
+  }
+  std::vector<std::int64_t> sorted = latencies;
+  std::sort(sorted.begin(), sorted.end());
+  const auto at = [&sorted](double quantile) {
+    const auto rank = static_cast<std::size_t>(std::ceil(quantile * static_cast<double>(sorted.size())));
+    return static_cast<double>(sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)]) / 1000.0;
+  };
+  const double step_us = 1000.0;
+  const double cycle_us = options.cycle == "tick" ? step_us : 10000.0;
+  const auto within = std::count_if(sorted.begin(), sorted.end(), [&](std::int64_t value) {
+    return static_cast<double>(value) / 1000.0 <= cycle_us + (options.cycle == "tick" ? 0.0 : step_us);
+  });
+  std::printf("end-to-end latency, steering frame handed to the bus -> first STEERING_ANGLE_SENSOR frame out of send()\n");
+  std::printf("  output cycle: %s; %zu injections over %llu ticks of 1 ms (%llu overruns, %llu skipped), priority %d%s\n",
+              options.cycle == "tick" ? "every tick" : "GenMsgCycleTime 10 ms", latencies.size(),
+              static_cast<unsigned long long>(result.loop.ticks_run),
+              static_cast<unsigned long long>(result.timing.overruns),
+              static_cast<unsigned long long>(result.timing.skipped_ticks), options.priority,
+              options.mlock ? ", mlockall" : "");
+  if (superseded > 0) std::printf("  %zu commands were replaced by the next before their output slot (not counted)\n", superseded);
+  std::printf("  latency us: min %.1f p50 %.1f p90 %.1f p99 %.1f p99.9 %.1f max %.1f\n", at(0.0), at(0.5), at(0.9),
+              at(0.99), at(0.999), at(1.0));
+  std::printf("  within %s: %.2f %% of injections\n",
+              options.cycle == "tick" ? "one tick (1000 us)" : "one cycle + one tick (11000 us)",
+              100.0 * static_cast<double>(within) / static_cast<double>(sorted.size()));
+  std::printf("  loop: wake-up latency us p50 %.1f p99 %.1f max %.1f; compute time us p50 %.1f p99 %.1f max %.1f\n",
+              static_cast<double>(result.timing.wake_latency.p50) / 1000.0,
+              static_cast<double>(result.timing.wake_latency.p99) / 1000.0,
+              static_cast<double>(result.timing.wake_latency.max) / 1000.0,
+              static_cast<double>(result.timing.compute_time.p50) / 1000.0,
+              static_cast<double>(result.timing.compute_time.p99) / 1000.0,
+              static_cast<double>(result.timing.compute_time.max) / 1000.0);
+  std::printf("RESULT cycle=%s injections=%zu p50_us=%.1f p99_us=%.1f max_us=%.1f within_percent=%.2f\n",
+              options.cycle.c_str(), latencies.size(), at(0.5), at(0.99), at(1.0),
+              100.0 * static_cast<double>(within) / static_cast<double>(sorted.size()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "latency") == 0) {
+    LatencyOptions options;
+    CLI::App app{"session_bench latency: end-to-end latency through the live loop (no CAN)"};
+    app.add_option("--ticks", options.ticks, "ticks of 1 ms to run")->capture_default_str();
+    app.add_option("--cycle", options.cycle, "tick: STEERING_ANGLE_SENSOR every tick; dbc: every 10 ms")
+        ->check(CLI::IsMember({"tick", "dbc"}))
+        ->capture_default_str();
+    app.add_option("--priority", options.priority, "SCHED_FIFO priority (0: SCHED_OTHER)");
+    app.add_flag("--mlock", options.mlock, "mlockall before the loop");
+    try {
+      app.parse(argc - 1, argv + 1);
+    } catch (const CLI::ParseError& error) {
+      return app.exit(error);
+    }
+    return run_latency(options);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
