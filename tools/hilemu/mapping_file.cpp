@@ -108,7 +108,10 @@ class Resolver {
       error(root.source(), "the mapping", "maps no message: give [inputs.MESSAGE] and [outputs.MESSAGE] tables");
     }
     MappingLoadResult result;
-    result.errors = std::move(errors_);
+    std::stable_sort(errors_.begin(), errors_.end(), [](const Located& a, const Located& b) {
+      return a.line != b.line ? a.line < b.line : a.column < b.column;
+    });
+    for (Located& located : errors_) result.errors.push_back(std::move(located.text));
     result.warnings = std::move(warnings_);
     if (result.errors.empty()) result.mapping = std::move(mapping_);
     return result;
@@ -122,7 +125,7 @@ class Resolver {
   }
 
   void error(const toml::source_region& where, const std::string& context, const std::string& text) {
-    errors_.push_back(fmt::format("{}: error: {}: {}", location(where), context, text));
+    errors_.push_back({where.begin.line, where.begin.column, fmt::format("{}: error: {}: {}", location(where), context, text)});
   }
 
   void warning(const toml::source_region& where, const std::string& context, const std::string& text) {
@@ -782,7 +785,12 @@ class Resolver {
   SignalMapping mapping_;
   std::vector<std::string> input_names_;
   std::map<std::string_view, std::string> fed_inputs_;
-  std::vector<std::string> errors_;
+  struct Located {
+    std::uint32_t line;
+    std::uint32_t column;
+    std::string text;
+  };
+  std::vector<Located> errors_;  // reported in file order
   std::vector<std::string> warnings_;
 };
 
