@@ -74,12 +74,27 @@ target_compile_definitions(hilemu_scenario_tests PRIVATE HILEMU_EXECUTABLE="$<TA
 add_dependencies(hilemu_scenario_tests hilemu)
 gtest_discover_tests(hilemu_scenario_tests PROPERTIES LABELS unit)
 
+# hilemu run: the mapping as the command line reports it (no bus needed for --check).
+hilemu_cli_test(hilemu_run_check_prints_the_resolved_shipped_mapping
+  ARGS run --check
+  CHECKS "-DSTDOUT_REGEX=SteeringWheelAngleCommand +-> steering_wheel_angle.*EMULATOR_STATUS \\(0x3F0\\): every 100 ms from 7 ms.*3 pages"
+         -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_run_reports_every_mapping_error_with_its_position
+  ARGS run --check --mapping ${data}/typos.mapping.toml
+  CHECKS -DEXPECTED_EXIT=1
+         "-DSTDERR_REGEX=typos.mapping.toml:3:9: error: \\[inputs.DRIVER_STEERING\\]: no signal 'SteeringWheelAngleComand' in DRIVER_STEERING \\(0x100\\) \\(did you mean 'SteeringWheelAngleCommand'.*typos.mapping.toml:6:19: error: .*no output 'yaw_rat' \\(did you mean 'yaw_rate'.*2 errors; mapping not loaded")
+hilemu_cli_test(hilemu_run_refuses_a_dbc_without_a_mapping
+  ARGS run --check --dbc ${data}/duplicate_id.dbc
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no mapping for .*duplicate_id.dbc: give --mapping FILE")
+
 # The application core (tools/hilemu, target hilemu::app): mapping files, E2E protection, unit
 # conversion, the deterministic session. Natively, no CAN needed.
 add_executable(hilemu_core_tests
   core_support.cpp
   e2e_protection_test.cpp
+  live_runner_test.cpp
   mapping_file_test.cpp
+  notice_and_timing_test.cpp
   session_test.cpp
   unit_conversion_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/can_io/allocation_counter.cpp)

@@ -18,11 +18,12 @@
 
 namespace hilemu::app {
 
-// A received frame as the session sees it. `receive_time` is metadata (logs, recordings): no
-// decision depends on it.
+// A received frame as the session sees it. The times are metadata (logs, recordings): no decision
+// depends on them.
 struct TimedFrame {
   Frame frame;
-  std::chrono::nanoseconds receive_time{};
+  std::chrono::nanoseconds receive_time{};  // CLOCK_MONOTONIC, the loop's clock (0: unknown)
+  std::chrono::nanoseconds kernel_time{};   // CLOCK_REALTIME as the kernel stamped it (0: unknown)
 };
 
 enum class InputHealth : std::uint8_t {

@@ -21,6 +21,7 @@ class SocketCanPort final : public BusPort {
     for (std::size_t index = 0; index < count; ++index) {
       frames[index].frame = scratch_[index].frame;
       frames[index].receive_time = scratch_[index].monotonic_time;
+      frames[index].kernel_time = scratch_[index].kernel_time;
     }
     return count;
   }
