@@ -256,6 +256,9 @@ TEST(HilemuRun, SurvivesGarbageTimeoutsInterfaceDownUpDeleteAndAddWithoutEverSto
   ASSERT_EQ(shell(fmt::format("cansend {} {}", interface.name(), can_io::format_cansend_frame(bad_crc))), 0);
   ASSERT_EQ(shell(fmt::format("cansend {} 100#0011", interface.name())), 0);
   ASSERT_EQ(shell(fmt::format("cansend {} 7FF#01", interface.name())), 0);
+  // A controller's error report (bus-off), as a failing node's driver would send it: logged and
+  // counted as a bus event, never a reason to stop.
+  peer->send_raw(0x20000000U | 0x40U, {0, 0, 0, 0, 0, 0, 0, 0});
 
   const auto errors = wait_for_status(*peer, 1, [](const Frame& frame) { return status_value(frame, "UnknownIdCount") >= 1; });
   ASSERT_TRUE(errors) << "no receive-error page with the injected unknown id";
@@ -313,6 +316,7 @@ TEST(HilemuRun, SurvivesGarbageTimeoutsInterfaceDownUpDeleteAndAddWithoutEverSto
   EXPECT_GE(json["bus"]["link_down_events"].get<int>(), 1);
   EXPECT_GE(json["bus"]["link_removed_events"].get<int>(), 1);
   EXPECT_GE(json["bus"]["reattachments"].get<int>(), 1);
+  EXPECT_GE(json["bus"]["events"]["error frame"].get<int>(), 1);
   EXPECT_EQ(json["inputs"]["DRIVER_STEERING"]["timeouts"].get<int>(), 1);
   EXPECT_EQ(json["inputs"]["DRIVER_STEERING"]["bad_crc"].get<int>(), 1);
   // Never stopped: simulated time kept up with the wall clock (the loop steps through overruns),
