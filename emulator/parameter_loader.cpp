@@ -87,6 +87,7 @@ const std::vector<NumberField>& number_fields() {
       HILEMU_FIELD("tires", "relaxation_length_lateral_m", tires.relaxation_length_lateral, positive),
       HILEMU_FIELD("tires", "low_speed_damping_time_s", tires.low_speed_damping_time, non_negative),
       HILEMU_FIELD("tires", "low_speed_damping_speed_m_per_s", tires.low_speed_damping_speed, positive),
+      HILEMU_FIELD("tires", "static_friction_speed_m_per_s", tires.static_friction_speed, positive),
 
       HILEMU_FIELD("aero", "drag_coefficient", aero.drag_coefficient, non_negative),
       HILEMU_FIELD("aero", "frontal_area_m2", aero.frontal_area, non_negative),

@@ -9,7 +9,13 @@ namespace hilemu::emulator {
 
 namespace {
 constexpr double rolling_resistance_smoothing = 1.0;  // rad/s, sign regularisation of rolling resistance
-constexpr double slip_state_limit = 50.0;             // |kappa|, |tan(alpha)| bound (spinning at standstill)
+// The kinematic slip handed to the tire model is bounded by +-50 (a wheel spinning on the spot): the
+// reference speed never falls below |slip velocity| / 50, so 0/0 never occurs while anything slides.
+constexpr double inverse_slip_limit = 1.0 / 50.0;
+// Reported slip ratio and slip angle divide by at least this speed, so that they read 0 (not noise)
+// on a car at rest; above it they are the exact kinematic values. m/s.
+constexpr double slip_display_speed = 0.1;
+constexpr double minimum_reference_speed = 1e-12;  // m/s
 
 double series(double a, double b) { return a * b / (a + b); }
 
@@ -37,7 +43,12 @@ struct TwoTrackModel::Constants {
   double drag_factor, drag_height;
   double radius, rolling_resistance;
   PerWheel<double> inverse_wheel_inertia;
+  // Tire carcass stiffness k = C/sigma (N/m), C the slip stiffness at the static load on a dry road.
+  PerWheel<double> carcass_stiffness_x, carcass_stiffness_y;
+  PerWheel<double> inverse_carcass_x, inverse_carcass_y;
   double inverse_relaxation_x, inverse_relaxation_y, damping_time, inverse_damping_speed;
+  double max_relaxation_rate;  // 1/s, numerical floor of the deflection's time constant (half a sub-step)
+  double inverse_peak_slip, static_friction_speed;  // falling force-slip curves at low speed
   double pneumatic_trail, mechanical_trail;
   double hold_stiffness, hold_damping, park_torque;
 };
@@ -56,6 +67,7 @@ struct TwoTrackModel::StageContext {
 // Everything the outputs need besides the state.
 struct TwoTrackModel::Detail {
   PerWheel<double> longitudinal_force, lateral_force, vertical_force, brake_torque, drive_torque, road_wheel_angle;
+  PerWheel<double> slip_ratio, slip_angle;
   double longitudinal_acceleration, lateral_acceleration, specific_force_x, specific_force_y;
   double torsion_bar, assist, kingpin_torque;
 };
@@ -129,6 +141,19 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
                              1.0 / parameters.wheels.inertia_rear, 1.0 / parameters.wheels.inertia_rear};
   c.inverse_relaxation_x = 1.0 / parameters.tires.relaxation_length_longitudinal;
   c.inverse_relaxation_y = 1.0 / parameters.tires.relaxation_length_lateral;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    // The carcass is a structural spring: its stiffness is the tire's slip stiffness at the static
+    // load on a dry road divided by the relaxation length (the relaxation length is quoted there).
+    const Axle axle = axle_of(i);
+    const double static_load = 0.5 * (wheel::is_front(i) ? c.static_load_front : c.static_load_rear);
+    c.carcass_stiffness_x[i] = tire_->longitudinal_stiffness(axle, static_load) * c.inverse_relaxation_x;
+    c.carcass_stiffness_y[i] = tire_->cornering_stiffness(axle, static_load) * c.inverse_relaxation_y;
+    c.inverse_carcass_x[i] = 1.0 / c.carcass_stiffness_x[i];
+    c.inverse_carcass_y[i] = 1.0 / c.carcass_stiffness_y[i];
+  }
+  c.max_relaxation_rate = 2.0 / substep_;
+  c.inverse_peak_slip = 1.0 / tire_->peak_slip();  // 0 for curves that never fall
+  c.static_friction_speed = parameters.tires.static_friction_speed;
   c.damping_time = parameters.tires.low_speed_damping_time;
   c.inverse_damping_speed = 1.0 / parameters.tires.low_speed_damping_speed;
   c.pneumatic_trail = parameters.tires.pneumatic_trail;
@@ -213,6 +238,7 @@ void TwoTrackModel::prepare_context(StageContext& context) const {
 
 template <bool with_detail>
 void TwoTrackModel::derivative(const State& x, const StageContext& context, State& rate, Detail* detail) const {
+  using namespace wheel;
   const Constants& c = *constants_;
   const double vx = x[longitudinal_velocity];
   const double vy = x[lateral_velocity];
@@ -248,8 +274,10 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   const PerWheel<double> load{half_front - lateral_front, half_front + lateral_front, half_rear - lateral_rear,
                               half_rear + lateral_rear};
 
-  // Wheel-centre velocities in the wheel frames and the transient slips.
+  // Wheel-centre velocities in the wheel frames and the kinematic slips the tire model sees: slip
+  // velocity of the rim over the road divided by the rolling speed (docs/model.md section 4).
   PerWheel<TireInput> tire_input;
+  PerWheel<double> rolling_speed, reference_speed, slip_velocity_longitudinal, slip_velocity_lateral;
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const double vx_centre = vx - r * c.y[i];
     const double vy_centre = vy + r * c.x[i];
@@ -257,21 +285,76 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     const double vx_wheel = steered ? vx_centre * cos_steer[i] + vy_centre * sin_steer[i] : vx_centre;
     const double vy_wheel = steered ? vy_centre * cos_steer[i] - vx_centre * sin_steer[i] : vy_centre;
     const double speed = std::abs(vx_wheel);
-    const double kappa = x[slip_ratio + static_cast<int>(i)];
-    const double tangent = x[lateral_slip + static_cast<int>(i)];
-    const double omega = x[wheel_speed + static_cast<int>(i)];
-    const double kappa_rate = ((omega * c.radius - vx_wheel) - speed * kappa) * c.inverse_relaxation_x;
-    const double tangent_rate = (-vy_wheel - speed * tangent) * c.inverse_relaxation_y;
-    rate[slip_ratio + static_cast<int>(i)] = kappa_rate;
-    rate[lateral_slip + static_cast<int>(i)] = tangent_rate;
-    // Carcass damping near standstill: slip + tau(v)*d(slip)/dt, tau = tau0*(1 - v/v_d)^2 fading out
-    // smoothly (C1) at the damping speed v_d.
-    const double fade = std::max(0.0, 1.0 - speed * c.inverse_damping_speed);
-    const double damping = c.damping_time * fade * fade;
-    tire_input[i] = {kappa + damping * kappa_rate, tangent + damping * tangent_rate, load[i], context.friction[i]};
+    const double slip_velocity_x = x[wheel_speed + static_cast<int>(i)] * c.radius - vx_wheel;  // positive driving
+    const double slip_velocity_y = -vy_wheel;  // positive makes a positive (leftward) force
+    // Below the static-friction speed a slip past the force peak is read as the peak slip: the
+    // falling branch of a force-slip curve is a sliding-speed effect, absent while sliding slowly.
+    const double sliding = std::max(std::abs(slip_velocity_x), std::abs(slip_velocity_y));
+    // The floor only avoids 0/0: the slip then reads 0, and the relaxation rate it sets is negligible.
+    rolling_speed[i] = speed;
+    reference_speed[i] = std::max(std::max(std::max(speed, sliding * inverse_slip_limit),
+                                           std::min(sliding * c.inverse_peak_slip, c.static_friction_speed)),
+                                  minimum_reference_speed);
+    slip_velocity_longitudinal[i] = slip_velocity_x;
+    slip_velocity_lateral[i] = slip_velocity_y;
   }
+  {
+    // One division for the four reciprocals (each speed is at most ~100 m/s and at least 1e-12 m/s, so
+    // the product stays far from overflow and underflow); pairs are multiplied left and right alike,
+    // which keeps mirrored runs exact.
+    const PerWheel<double>& v = reference_speed;
+    const double front = v[front_left] * v[front_right], rear = v[rear_left] * v[rear_right];
+    const double inverse = 1.0 / (front * rear);
+    const PerWheel<double> inverse_reference{v[front_right] * rear * inverse, v[front_left] * rear * inverse,
+                                             v[rear_right] * front * inverse, v[rear_left] * front * inverse};
+    for (std::size_t i = 0; i < wheel::count; ++i) {
+      tire_input[i] = {slip_velocity_longitudinal[i] * inverse_reference[i],
+                       slip_velocity_lateral[i] * inverse_reference[i], load[i], context.friction[i]};
+    }
+  }
+  PerWheel<TireForces> steady;
+  tire_->forces(tire_input, steady);
+
+  // Carcass: a massless contact point on a spring-damper (k, c = k*tau) that the road drags with the
+  // steady-state force law. The deflection u relaxes towards F_ss/k at the rate |V_s| k/|F_ss|
+  // (= |v|/sigma in the linear range: the classical relaxation length; faster by the secant ratio
+  // once the patch slides, so it never holds more deflection than friction can load it with); the
+  // force is k*u + c*du/dt (docs/model.md section 4).
   PerWheel<TireForces> force;
-  tire_->forces(tire_input, force);
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    const int s = static_cast<int>(i);
+    const double fade = std::max(0.0, 1.0 - rolling_speed[i] * c.inverse_damping_speed);
+    const double damping = c.damping_time * fade * fade;  // tau(v) = tau0 (1 - v/v_d)^2, C1 at v_d
+    const double dahl_x = reference_speed[i] * c.inverse_relaxation_x * steady[i].longitudinal_ratio;
+    const double dahl_y = reference_speed[i] * c.inverse_relaxation_y * steady[i].lateral_ratio;
+    // In series with the carcass damper the deflection relaxes at most at 1/tau.
+    double relax_x = dahl_x, relax_y = dahl_y;
+    if (damping > 0.0) {
+      relax_x = dahl_x / (1.0 + damping * dahl_x);
+      relax_y = dahl_y / (1.0 + damping * dahl_y);
+    }
+    relax_x = std::min(relax_x, c.max_relaxation_rate);
+    relax_y = std::min(relax_y, c.max_relaxation_rate);
+    const double deflection_x = x[tire_deflection_longitudinal + s];
+    const double deflection_y = x[tire_deflection_lateral + s];
+    const double deflection_rate_x = relax_x * (steady[i].longitudinal * c.inverse_carcass_x[i] - deflection_x);
+    const double deflection_rate_y = relax_y * (steady[i].lateral * c.inverse_carcass_y[i] - deflection_y);
+    rate[tire_deflection_longitudinal + s] = deflection_rate_x;
+    rate[tire_deflection_lateral + s] = deflection_rate_y;
+    double fx = c.carcass_stiffness_x[i] * (deflection_x + damping * deflection_rate_x);
+    double fy = c.carcass_stiffness_y[i] * (deflection_y + damping * deflection_rate_y);
+    // The contact patch transmits at most mu*Fz (a lifted wheel: exactly nothing).
+    const double limit = context.friction[i] * load[i];
+    const double squared = fx * fx + fy * fy;
+    if (!(limit > 0.0)) {
+      fx = fy = 0.0;
+    } else if (squared > limit * limit) {
+      const double scale = limit / std::sqrt(squared);
+      fx *= scale;
+      fy *= scale;
+    }
+    force[i] = {fx, fy};
+  }
 
   // Forces in the vehicle frame.
   PerWheel<double> fx_body, fy_body;
@@ -283,7 +366,6 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     fx_body[i] = force[i].longitudinal;
     fy_body[i] = force[i].lateral;
   }
-  using namespace wheel;
   // Left/right pairs are summed first so that mirrored inputs give exactly mirrored results.
   const double sum_fx = (fx_body[front_left] + fx_body[front_right]) + (fx_body[rear_left] + fx_body[rear_right]);
   const double sum_fy = (fy_body[front_left] + fy_body[front_right]) + (fy_body[rear_left] + fy_body[rear_right]);
@@ -339,14 +421,27 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   }
 
   // Steering: aligning torque of the front tires about the kingpins, pneumatic trail falling with
-  // lateral utilisation (zero when sliding).
-  PerWheel<double> trail{0.0, 0.0, 0.0, 0.0};
-  for (std::size_t i = 0; i < 2; ++i) {
-    const double limit = context.friction[i] * load[i];
-    const double utilisation = limit > 0.0 ? std::min(1.0, std::abs(force[i].lateral) / limit) : 1.0;
-    trail[i] = c.pneumatic_trail * (1.0 - utilisation) + c.mechanical_trail;  // seed 001 eq. (2.4)
+  // lateral utilisation |F_y|/(mu Fz) (<= 1: the carcass force is limited to mu Fz above), seed 001
+  // eq. (2.4): sum of (t_p (1 - |F_y|/(mu Fz)) + t_m) F_y, with one division for both wheels.
+  double kingpin = 0.0;
+  {
+    const double left = force[front_left].lateral, right = force[front_right].lateral;
+    const double limit_left = context.friction[front_left] * load[front_left];
+    const double limit_right = context.friction[front_right] * load[front_right];
+    double utilised_left = 0.0, utilised_right = 0.0;  // F_y |F_y| / (mu Fz)
+    if (limit_left > 0.0 && limit_right > 0.0) {
+      const double inverse = 1.0 / (limit_left * limit_right);
+      utilised_left = left * std::abs(left) * limit_right * inverse;
+      utilised_right = right * std::abs(right) * limit_left * inverse;
+    }
+    const double trail = c.pneumatic_trail + c.mechanical_trail;
+    kingpin = (trail * left - c.pneumatic_trail * utilised_left) + (trail * right - c.pneumatic_trail * utilised_right);
+    if (!(limit_left > 0.0 && limit_right > 0.0)) {  // a lifted front wheel: only the other one acts
+      kingpin = 0.0;
+      if (limit_left > 0.0) kingpin = trail * left - c.pneumatic_trail * left * std::abs(left) / limit_left;
+      if (limit_right > 0.0) kingpin = trail * right - c.pneumatic_trail * right * std::abs(right) / limit_right;
+    }
   }
-  const double kingpin = trail[front_left] * force[front_left].lateral + trail[front_right] * force[front_right].lateral;
   const SteeringState steering_state{x[steering_wheel_angle], x[steering_wheel_rate], x[column_angle], x[column_rate]};
   SteeringState steering_rate;
   const SteeringTorques torques = steering_.derivative(steering_state, steering_command_, kingpin, steering_rate);
@@ -363,6 +458,11 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
       detail->brake_torque[i] = std::abs(brake[i]);
       detail->drive_torque[i] = share[i] * shaft;
       detail->road_wheel_angle[i] = i < 2 ? context.steer_angle0[i] + context.steer_gain[i] * steer_delta : 0.0;
+      // Kinematic slip (slip velocity over rolling speed), with the rolling speed floored for display.
+      const double sliding = std::max(std::abs(slip_velocity_longitudinal[i]), std::abs(slip_velocity_lateral[i]));
+      const double display = 1.0 / std::max(std::max(rolling_speed[i], sliding * inverse_slip_limit), slip_display_speed);
+      detail->slip_ratio[i] = slip_velocity_longitudinal[i] * display;
+      detail->slip_angle[i] = std::atan(slip_velocity_lateral[i] * display);
     }
     detail->longitudinal_acceleration = rate[longitudinal_velocity] - r * vy;
     detail->lateral_acceleration = rate[lateral_velocity] + r * vx;
@@ -412,12 +512,10 @@ void TwoTrackModel::step(const VehicleInputs& raw_inputs) {
     derivative<false>(stage, context, k4, nullptr);
     state_ += (h / 6.0) * (((k1 + 2.0 * k2) + 2.0 * k3) + k4);
 
-    // Projections that keep discrete physical limits exact.
+    // Projection that keeps a discrete physical limit exact: a brake holds at most its capacity.
     for (int i = 0; i < 4; ++i) {
       const double limit = context.capacity[static_cast<std::size_t>(i)] / constants_->hold_stiffness;
       state_[brake_deflection + i] = std::clamp(state_[brake_deflection + i], -limit, limit);
-      state_[slip_ratio + i] = std::clamp(state_[slip_ratio + i], -slip_state_limit, slip_state_limit);
-      state_[lateral_slip + i] = std::clamp(state_[lateral_slip + i], -slip_state_limit, slip_state_limit);
     }
     // Specific forces for the next sub-step's geometric load transfer: RK4-weighted mean over this one.
     const double mean_rate_x = (((k1[longitudinal_velocity] + 2.0 * k2[longitudinal_velocity]) +
@@ -458,8 +556,8 @@ void TwoTrackModel::fill_outputs() const {
     o.tire_longitudinal_force[i] = detail.longitudinal_force[i];
     o.tire_lateral_force[i] = detail.lateral_force[i];
     o.tire_vertical_force[i] = detail.vertical_force[i];
-    o.slip_angle[i] = std::atan(state_[lateral_slip + s]);
-    o.slip_ratio[i] = state_[slip_ratio + s];
+    o.slip_angle[i] = detail.slip_angle[i];
+    o.slip_ratio[i] = detail.slip_ratio[i];
     o.brake_pressure[i] = brakes_.pressure()[i];
     o.brake_torque[i] = detail.brake_torque[i];
     o.drive_torque[i] = detail.drive_torque[i];

@@ -1,8 +1,8 @@
 #pragma once
 // The 7-DOF two-track model of seed 000 section II (vx, vy, yaw rate, four wheel spins) with roll and
-// pitch of the sprung mass (seed 000 eqs. 14-15, corrected), planar pose, transient tire slip (one
-// relaxation length per direction, so slip stays finite through 0 km/h), sticking brakes, a coupled
-// driveline and the steering column. Fixed-step RK4, allocation-free; see docs/model.md.
+// pitch of the sprung mass (seed 000 eqs. 14-15, corrected), planar pose, tire carcass deflections
+// (a contact point on a carcass spring that sticks or slides, so forces stay finite and physical through
+// 0 km/h), sticking brakes, a coupled driveline and the steering column. Fixed-step RK4, allocation-free; see docs/model.md.
 
 #include <memory>
 
@@ -31,9 +31,9 @@ class TwoTrackModel final : public VehicleModel {
     pitch,
     pitch_rate,
     wheel_speed,                         // 4 entries
-    slip_ratio = wheel_speed + 4,        // 4 entries, transient longitudinal slip
-    lateral_slip = slip_ratio + 4,       // 4 entries, transient tan(slip angle)
-    brake_deflection = lateral_slip + 4, // 4 entries, hold deflection of each brake
+    tire_deflection_longitudinal = wheel_speed + 4,           // 4 entries, m, carcass deflection
+    tire_deflection_lateral = tire_deflection_longitudinal + 4,  // 4 entries, m
+    brake_deflection = tire_deflection_lateral + 4,           // 4 entries, rad, hold deflection of each brake
     steering_wheel_angle = brake_deflection + 4,
     steering_wheel_rate,
     column_angle,

@@ -68,6 +68,9 @@ struct TireParameters {
   double relaxation_length_lateral = 0.0;       // m
   double low_speed_damping_time = 0.0;          // s, carcass damping added near standstill
   double low_speed_damping_speed = 0.0;         // m/s, speed below which that damping acts
+  // m/s: below this rolling speed a tire with a falling force-slip curve (Magic Formula) slides on
+  // its peak, not its sliding friction: rubber friction rises to its static value as sliding slows.
+  double static_friction_speed = 0.0;
   // Road conditions ordered dry, wet, snow, ice; the wheel's friction coefficient selects (and
   // interpolates between) them by their peak factor D.
   std::array<MagicFormulaCoefficients, 4> magic_formula{{

@@ -22,19 +22,21 @@ class DugoffTire final : public TireModelBase<DugoffTire> {
     const double linear_x = longitudinal_[a] * input.slip_ratio;  // C_sigma*sigma
     const double linear_y = cornering_[a] * input.lateral_slip;   // C_alpha*tan(alpha)
     const double resultant = std::sqrt(linear_x * linear_x + linear_y * linear_y);
-    if (!(limit > 0.0) || resultant == 0.0) return {0.0, 0.0};
+    if (!(limit > 0.0)) return {0.0, 0.0, no_force_ratio, no_force_ratio};
+    if (resultant == 0.0) return {0.0, 0.0, 1.0, 1.0};
     const double one_plus_slip = 1.0 + input.slip_ratio;
     if (2.0 * resultant <= limit * one_plus_slip) {
       // lambda >= 1, f(lambda) = 1: seed 000 eqs. (18), (19), (22)
       const double inverse = 1.0 / one_plus_slip;
-      return {linear_x * inverse, linear_y * inverse};
+      return {linear_x * inverse, linear_y * inverse, one_plus_slip, one_plus_slip};
     }
     // lambda < 1: f(lambda)/(1+sigma) = (2 - lambda)*mu*Fz/(2*resultant), seed 000 eqs. (20), (21).
     // lambda is clamped at 0 for a wheel spinning against the motion (1 + sigma <= 0).
     const double inverse = 0.5 / resultant;
     const double lambda = std::max(0.0, limit * one_plus_slip * inverse);
     const double gain = (2.0 - lambda) * limit * inverse;
-    return {linear_x * gain, linear_y * gain};
+    const double ratio = 1.0 / gain;
+    return {linear_x * gain, linear_y * gain, ratio, ratio};
   }
 
   double cornering_stiffness(Axle axle, double) const override { return cornering_[axle == Axle::front ? 0 : 1]; }

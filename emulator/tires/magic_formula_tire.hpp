@@ -21,10 +21,12 @@ class MagicFormulaTire final : public TireModelBase<MagicFormulaTire> {
 
   double cornering_stiffness(Axle axle, double vertical_force) const override;
   double longitudinal_stiffness(Axle axle, double vertical_force) const override;
+  double peak_slip() const override { return peak_slip_; }
   std::string_view name() const override { return "magic_formula"; }
 
  private:
   std::array<MagicFormulaCoefficients, 4> table_;  // sorted by peak factor, descending
+  double peak_slip_;                               // of the highest-friction row
 };
 
 }  // namespace hilemu::emulator

@@ -17,18 +17,25 @@ class SaturatingTire final : public TireModelBase<SaturatingTire> {
 
   TireForces evaluate(const TireInput& input, Axle axle) const {
     const double limit = input.friction * input.vertical_force;
-    if (!(limit > 0.0)) return {0.0, 0.0};
+    if (!(limit > 0.0)) return {0.0, 0.0, no_force_ratio, no_force_ratio};
     const std::size_t a = axle == Axle::front ? 0 : 1;
     const double linear_x = longitudinal_[a] * input.slip_ratio;
     const double linear_y = cornering_[a] * input.lateral_slip;
     // seed 001 eq. (2.5) with |C*alpha| in the denominator (the seed omits the absolute value, which
-    // would make the force singular at C*alpha = -mu*Fz): F_lin * muFz / (muFz + |F_lin|)
-    const double x = linear_x * (limit / (limit + std::abs(linear_x)));
-    const double y = linear_y * (limit / (limit + std::abs(linear_y)));
+    // would make the force singular at C*alpha = -mu*Fz): F_lin * muFz / (muFz + |F_lin|), i.e.
+    // F_lin / ratio with the secant ratio 1 + |F_lin|/(mu Fz); one division serves both directions.
+    const double inverse_limit = 1.0 / limit;
+    const double ratio_x = 1.0 + std::abs(linear_x) * inverse_limit;
+    const double ratio_y = 1.0 + std::abs(linear_y) * inverse_limit;
+    const double inverse_product = 1.0 / (ratio_x * ratio_y);
+    const double x = linear_x * ratio_y * inverse_product;
+    const double y = linear_y * ratio_x * inverse_product;
     const double squared = x * x + y * y;
-    if (squared <= limit * limit) return {x, y};
-    const double scale = limit / std::sqrt(squared);  // friction circle, seed 002 eq. (2.27)
-    return {x * scale, y * scale};
+    if (squared <= limit * limit) return {x, y, ratio_x, ratio_y};
+    const double magnitude = std::sqrt(squared);  // friction circle, seed 002 eq. (2.27)
+    const double scale = limit / magnitude;
+    const double growth = magnitude * inverse_limit;
+    return {x * scale, y * scale, ratio_x * growth, ratio_y * growth};
   }
 
   double cornering_stiffness(Axle axle, double) const override { return cornering_[axle == Axle::front ? 0 : 1]; }

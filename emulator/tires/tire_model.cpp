@@ -9,10 +9,30 @@
 
 namespace hilemu::emulator {
 
+namespace {
+// The slip where D sin(C atan(Bx - E(Bx - atan Bx))) peaks: C atan(...) = pi/2, found by bisection
+// (the argument grows monotonically with x for E <= 1). A shape factor C <= 1 never falls: infinity.
+double magic_formula_peak_slip(const MagicFormulaCoefficients& c) {
+  constexpr double half_pi = 1.5707963267948966;
+  auto phase = [&](double slip) {
+    const double bx = c.stiffness_factor * slip;
+    return c.shape_factor * std::atan(bx - c.curvature_factor * (bx - std::atan(bx)));
+  };
+  double low = 0.0, high = 50.0;
+  if (!(phase(high) > half_pi)) return std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 100; ++i) {
+    const double middle = 0.5 * (low + high);
+    (phase(middle) < half_pi ? low : high) = middle;
+  }
+  return 0.5 * (low + high);
+}
+}  // namespace
+
 MagicFormulaTire::MagicFormulaTire(const TireParameters& parameters) : table_(parameters.magic_formula) {
   std::sort(table_.begin(), table_.end(), [](const MagicFormulaCoefficients& a, const MagicFormulaCoefficients& b) {
     return a.peak_factor > b.peak_factor;
   });
+  peak_slip_ = magic_formula_peak_slip(table_.front());
 }
 
 MagicFormulaCoefficients MagicFormulaTire::coefficients(double friction) const {
@@ -47,14 +67,23 @@ double magic_formula(const MagicFormulaCoefficients& c, double slip) {
 }  // namespace
 
 TireForces MagicFormulaTire::evaluate(const TireInput& input, Axle) const {
-  if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) return {0.0, 0.0};
+  if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) return {0.0, 0.0, no_force_ratio, no_force_ratio};
   const MagicFormulaCoefficients c = coefficients(input.friction);
   const double longitudinal = input.vertical_force * magic_formula(c, input.slip_ratio);
-  const double lateral = input.vertical_force * magic_formula(c, input.lateral_slip);
+  const double lateral_free = input.vertical_force * magic_formula(c, input.lateral_slip);
   // seed 002 eq. (2.28): the lateral force may use only what the friction circle (2.27) leaves
   const double limit = c.peak_factor * input.vertical_force;
   const double remaining = std::sqrt(std::max(0.0, limit * limit - longitudinal * longitudinal));
-  return {longitudinal, std::clamp(lateral, -remaining, remaining)};
+  const double lateral = std::clamp(lateral_free, -remaining, remaining);
+  // Secant ratios against the slope B*C*D*Fz at the origin (1 at zero slip, by the force floor).
+  constexpr double force_floor = 1e-6;  // N
+  const double slope = c.stiffness_factor * c.shape_factor * limit;
+  const double linear_x = std::abs(slope * input.slip_ratio) + force_floor;
+  const double linear_y = std::abs(slope * input.lateral_slip) + force_floor;
+  const double actual_x = std::abs(longitudinal) + force_floor;
+  const double actual_y = std::abs(lateral) + force_floor;
+  const double inverse_product = 1.0 / (actual_x * actual_y);
+  return {longitudinal, lateral, linear_x * actual_y * inverse_product, linear_y * actual_x * inverse_product};
 }
 
 double MagicFormulaTire::cornering_stiffness(Axle, double vertical_force) const {

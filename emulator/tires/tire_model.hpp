@@ -3,6 +3,7 @@
 // from slip, load and road friction. The two-track model calls the four-wheel overload once per RK
 // stage, so the virtual dispatch costs one call per stage, not one per wheel.
 
+#include <limits>
 #include <memory>
 #include <string_view>
 
@@ -21,7 +22,16 @@ struct TireInput {
 struct TireForces {
   double longitudinal = 0.0;  // N, along the wheel heading
   double lateral = 0.0;       // N, to the wheel's left
+  // Secant ratios |C*slip| / |F| per direction, C the model's own slope at zero slip for this load
+  // and road: 1 in the linear range (and at zero slip), growing as the contact patch slides, very
+  // large (no_force_ratio) where a slip meets no force (no load, no friction). The carcass model
+  // shortens its relaxation length by this factor (docs/model.md section 4).
+  double longitudinal_ratio = 1.0;
+  double lateral_ratio = 1.0;
 };
+
+// Secant ratio reported where the force vanishes under a non-zero slip (finite, so that 0 * ratio = 0).
+inline constexpr double no_force_ratio = 1e30;
 
 class TireModel {
  public:
@@ -32,6 +42,9 @@ class TireModel {
   // Slopes at zero slip on a mu = 1 road, N/rad and N per unit slip (used by the bicycle model and tests).
   virtual double cornering_stiffness(Axle axle, double vertical_force) const = 0;
   virtual double longitudinal_stiffness(Axle axle, double vertical_force) const = 0;
+  // Slip (|kappa| or |tan alpha|) at which the force peaks on a mu = 1 road; infinity for a model
+  // whose force never falls with slip (Dugoff, saturating).
+  virtual double peak_slip() const { return std::numeric_limits<double>::infinity(); }
   virtual std::string_view name() const = 0;
 };
 

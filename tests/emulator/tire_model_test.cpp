@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "emulator/tires/dugoff_tire.hpp"
 #include "emulator/tires/magic_formula_tire.hpp"
@@ -113,6 +114,41 @@ TEST(MagicFormulaTire, FrictionCircleLimitsLateralForceWhenBraking) {
   const TireForces f = tire.forces({-0.1, 0.2, 4000.0, 1.0}, Axle::front);
   EXPECT_LE(f.lateral * f.lateral + f.longitudinal * f.longitudinal, 4000.0 * 4000.0 * (1.0 + 1e-12));
   EXPECT_LT(f.lateral, tire.forces({0.0, 0.2, 4000.0, 1.0}, Axle::front).lateral);
+}
+
+// The carcass model (docs/model.md section 4) reads the static friction at the peak slip and shortens
+// the relaxation length by the secant ratio |C*slip|/|F|; both come from the tire models.
+TEST(MagicFormulaTire, PeakSlipIsWhereTheForceStopsRising) {
+  const MagicFormulaTire tire{TireParameters{}};
+  const double peak = tire.peak_slip();
+  EXPECT_NEAR(peak, 0.181, 0.001);  // B x = 1.81 for seed 002's dry row
+  auto force = [&](double slip) { return tire.forces({slip, 0.0, 4000.0, 1.0}, Axle::front).longitudinal; };
+  EXPECT_NEAR(force(peak), 4000.0, 1e-6);
+  EXPECT_GT(force(peak), force(0.98 * peak));
+  EXPECT_GT(force(peak), force(1.02 * peak));
+  EXPECT_TRUE(std::isinf(DugoffTire{stiff_tire()}.peak_slip())) << "Dugoff never falls past a peak";
+  EXPECT_TRUE(std::isinf(SaturatingTire{stiff_tire()}.peak_slip()));
+}
+
+TEST(TireModels, SecantRatioIsOneAtTheOriginAndGrowsAsTheTireSlides) {
+  const TireParameters parameters = stiff_tire();
+  const DugoffTire dugoff{parameters};
+  const SaturatingTire saturating{parameters};
+  const MagicFormulaTire magic{parameters};
+  for (const TireModel* model : std::initializer_list<const TireModel*>{&dugoff, &saturating, &magic}) {
+    const TireForces origin = model->forces({0.0, 0.0, 4000.0, 1.0}, Axle::front);
+    EXPECT_DOUBLE_EQ(origin.longitudinal_ratio, 1.0) << model->name();
+    EXPECT_DOUBLE_EQ(origin.lateral_ratio, 1.0) << model->name();
+    const double stiffness = model->longitudinal_stiffness(Axle::front, 4000.0);
+    for (double slip : {0.001, 0.05, 0.3, -1.0}) {
+      const TireForces f = model->forces({slip, 0.0, 4000.0, 1.0}, Axle::front);
+      EXPECT_NEAR(f.longitudinal_ratio, std::abs(stiffness * slip) / std::abs(f.longitudinal),
+                  1e-9 * f.longitudinal_ratio) << model->name() << " slip " << slip;
+    }
+    EXPECT_GT(model->forces({-1.0, 0.0, 4000.0, 1.0}, Axle::front).longitudinal_ratio, 5.0) << model->name();
+    EXPECT_GE(model->forces({0.3, 0.0, 0.0, 1.0}, Axle::front).longitudinal_ratio, no_force_ratio)
+        << model->name() << ": a lifted wheel holds no deflection";
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "emulator/manoeuvres/scenarios.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -40,26 +41,40 @@ TEST(ScenarioEndToEnd, FullBrakingFrom60KmhStopsWithinTheFrictionBounds) {
   }
 }
 
-// Known model bug (reported to the model owner, docs/validation.md): after a locked-wheel stop the
-// transient slip state keeps the full sliding deflection, so the tire pushes the stopped car backwards
-// at up to 1.5 m/s. Enable when the model clamps the slip state at the sliding limit.
-TEST(ScenarioEndToEnd, DISABLED_ACarStoppedOnLockedWheelsStaysStopped) {
+// A stop on locked wheels from 100 km/h: afterwards the tires and brakes release the deflection the
+// sliding force put into them (F/k_carcass + F R^2/k_hold: about 1.5 + 1.5 cm), so the car may rock
+// back by a few centimetres and then settles. (Before the carcass model bounded the deflection by
+// friction, the tire kept a whole relaxation length of deflection at full sliding force and pushed
+// the stopped car back 29 cm at -5.7 km/h.) The run ends 1 s after the stop; tests/emulator's
+// standstill tests hold cars for 60 s.
+TEST(ScenarioEndToEnd, ACarStoppedOnLockedWheelsStaysStopped) {
   for (const char* preset : {"semar_t", "b_segment", "volvo_s90"}) {
-    const ScenarioResult result = run("braking_100_0", preset, {{"speed", 60.0}});
-    // The last 0.5 s: the run ends 1 s after the stop.
-    for (std::size_t i = result.recording.size() - 500; i < result.recording.size(); ++i) {
-      ASSERT_LT(std::abs(result.recording.speed[i]), 0.02) << preset << " at " << result.recording.time[i] << " s";
+    const ScenarioResult result = run("braking_100_0", preset);
+    const Recording& r = result.recording;
+    std::size_t stop = 0;
+    while (stop < r.size() && !(r.time[stop] > 1.0 && r.speed[stop] <= 0.0)) ++stop;
+    ASSERT_LT(stop, r.size()) << preset << ": never stopped";
+    double lowest = r.position_x[stop], first_rebound = 0.0, late = 0.0;
+    for (std::size_t i = stop; i < r.size(); ++i) {
+      lowest = std::min(lowest, r.position_x[i]);
+      if (r.time[i] < r.time[stop] + 0.25) first_rebound = std::max(first_rebound, std::abs(r.speed[i]));
+      if (r.time[i] > r.time.back() - 0.25) late = std::max(late, std::abs(r.speed[i]));
     }
+    EXPECT_GT(lowest, r.position_x[stop] - 0.05) << preset << ": rolled back after the stop";
+    EXPECT_LT(first_rebound, 0.5) << preset << ": m/s, rebound speed";
+    EXPECT_LT(late, 0.25 * first_rebound) << preset << ": the rocking does not die out";
   }
 }
 
 // A Magic Formula tire has a force peak below locking: braking just under the peak (the ideal ABS
-// stand-in) must not lock a wheel and must stop shorter than sliding on locked wheels.
+// stand-in) must not lock a wheel and must stop shorter than sliding on locked wheels. Below its
+// cut-off speed (1 m/s, as real ABS hands back control near standstill) the stand-in passes the full
+// master pressure on, so the wheels may lock for the last metre per second: about 0.1 s at 1 g.
 TEST(ScenarioEndToEnd, IdealAntiLockKeepsWheelsTurningAndStopsShorterThanLockedWheels) {
   const ScenarioResult locked = run("braking_100_0", "volvo_s90");
   const ScenarioResult modulated = run("braking_100_0", "volvo_s90", {{"abs", 1.0}});
   EXPECT_GT(metric(locked, "front_wheel_locked_time"), 1.0);
-  EXPECT_EQ(metric(modulated, "front_wheel_locked_time"), 0.0);
+  EXPECT_LT(metric(modulated, "front_wheel_locked_time"), 1.0 / standard_gravity);
   EXPECT_LT(metric(modulated, "stopping_distance"), metric(locked, "stopping_distance"));
   const double v = 100.0 / 3.6;
   EXPECT_GT(metric(modulated, "stopping_distance"), v * v / (2.0 * standard_gravity)) << "never beyond mu = 1";
