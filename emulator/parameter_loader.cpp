@@ -71,6 +71,11 @@ const std::vector<NumberField>& number_fields() {
       HILEMU_FIELD("suspension", "roll_centre_height_rear_m", suspension.roll_centre_height_rear, any),
       HILEMU_FIELD("suspension", "pitch_centre_height_m", suspension.pitch_centre_height, any),
       HILEMU_FIELD("suspension", "tire_vertical_stiffness_n_per_m", suspension.tire_vertical_stiffness, positive),
+      HILEMU_FIELD("suspension", "bump_travel_front_m", suspension.bump_travel_front, positive),
+      HILEMU_FIELD("suspension", "bump_travel_rear_m", suspension.bump_travel_rear, positive),
+      HILEMU_FIELD("suspension", "rebound_travel_front_m", suspension.rebound_travel_front, positive),
+      HILEMU_FIELD("suspension", "rebound_travel_rear_m", suspension.rebound_travel_rear, positive),
+      HILEMU_FIELD("suspension", "travel_stop_stiffness_n_per_m", suspension.travel_stop_stiffness, positive),
 
       HILEMU_FIELD("wheels", "radius_m", wheels.radius, positive),
       HILEMU_FIELD("wheels", "inertia_front_kg_m2", wheels.inertia_front, positive),

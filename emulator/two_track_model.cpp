@@ -39,6 +39,11 @@ struct TwoTrackModel::Constants {
   double roll_stiffness_front, roll_stiffness_rear, roll_damping_front, roll_damping_rear;
   double roll_stiffness, roll_damping, pitch_stiffness, pitch_damping;
   double geometric_lateral_front, geometric_lateral_rear, geometric_longitudinal;
+  // Suspension travel (m, positive = compression) per rad of body roll / pitch: the suspension's share
+  // of the angle (the tire is in series) times the lever arm; the stops (in series with the tire).
+  double travel_per_roll_front, travel_per_roll_rear, travel_per_pitch_front, travel_per_pitch_rear;
+  PerWheel<double> bump_travel, rebound_travel;
+  double stop_stiffness, stop_compliance;  // series(stop, tire) N/m; 1/stop m/N (the stop's own)
   double inverse_roll_inertia, inverse_pitch_inertia, inverse_yaw_inertia;
   double drag_factor, drag_height;
   double radius, rolling_resistance;
@@ -67,7 +72,7 @@ struct TwoTrackModel::StageContext {
 // Everything the outputs need besides the state.
 struct TwoTrackModel::Detail {
   PerWheel<double> longitudinal_force, lateral_force, vertical_force, brake_torque, drive_torque, road_wheel_angle;
-  PerWheel<double> slip_ratio, slip_angle;
+  PerWheel<double> slip_ratio, slip_angle, suspension_travel;
   double longitudinal_acceleration, lateral_acceleration, specific_force_x, specific_force_y;
   double torsion_bar, assist, kingpin_torque;
 };
@@ -124,6 +129,19 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   c.pitch_stiffness = series(2.0 * (suspension.spring_rate_front * lf2 + suspension.spring_rate_rear * lr2),
                              2.0 * kt * (lf2 + lr2));
   c.pitch_damping = 2.0 * (suspension.damping_front * lf2 + suspension.damping_rear * lr2);
+  const double suspension_roll_front = suspension.spring_rate_front * tf2 + suspension.anti_roll_bar_front;
+  const double suspension_roll_rear = suspension.spring_rate_rear * tr2 + suspension.anti_roll_bar_rear;
+  const double suspension_pitch = 2.0 * (suspension.spring_rate_front * lf2 + suspension.spring_rate_rear * lr2);
+  c.travel_per_roll_front = c.half_track_front * c.roll_stiffness_front / suspension_roll_front;
+  c.travel_per_roll_rear = c.half_track_rear * c.roll_stiffness_rear / suspension_roll_rear;
+  c.travel_per_pitch_front = c.front * c.pitch_stiffness / suspension_pitch;
+  c.travel_per_pitch_rear = c.rear * c.pitch_stiffness / suspension_pitch;
+  c.bump_travel = {suspension.bump_travel_front, suspension.bump_travel_front, suspension.bump_travel_rear,
+                   suspension.bump_travel_rear};
+  c.rebound_travel = {suspension.rebound_travel_front, suspension.rebound_travel_front, suspension.rebound_travel_rear,
+                      suspension.rebound_travel_rear};
+  c.stop_stiffness = series(suspension.travel_stop_stiffness, kt);
+  c.stop_compliance = 1.0 / suspension.travel_stop_stiffness;
   // Load transfer that bypasses the springs: through the roll/pitch centres and the unsprung masses.
   c.geometric_lateral_front = c.sprung_mass * (c.rear * c.inverse_wheelbase) * suspension.roll_centre_height_front +
                               2.0 * chassis.unsprung_mass_front * radius;
@@ -251,25 +269,42 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     rotate(context.sin_steer0[i], context.cos_steer0[i], context.steer_gain[i] * steer_delta, sin_steer[i], cos_steer[i]);
   }
 
-  // Vertical loads: static + elastic transfer (roll/pitch states) + geometric transfer (previous
-  // sub-step's specific force) + aero; clipped at zero (a lifted wheel).
+  // Suspension travel at each wheel from body roll (positive = right side down) and pitch (nose
+  // down), and the bump/rebound stop forces beyond the travel limits (positive pushes the body up).
+  // Their moments resist roll and pitch and transfer load like the springs do.
+  const double roll_front = c.travel_per_roll_front * x[roll], roll_rear = c.travel_per_roll_rear * x[roll];
+  const double pitch_front = c.travel_per_pitch_front * x[pitch], pitch_rear = c.travel_per_pitch_rear * x[pitch];
+  const PerWheel<double> travel{pitch_front - roll_front, pitch_front + roll_front, -pitch_rear - roll_rear,
+                                -pitch_rear + roll_rear};
+  PerWheel<double> stop;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    stop[i] = c.stop_stiffness * (std::max(0.0, travel[i] - c.bump_travel[i]) + std::min(0.0, travel[i] + c.rebound_travel[i]));
+  }
+  const double stop_roll_front = c.half_track_front * (stop[front_right] - stop[front_left]);
+  const double stop_roll_rear = c.half_track_rear * (stop[rear_right] - stop[rear_left]);
+  const double stop_pitch = c.front * (stop[front_left] + stop[front_right]) - c.rear * (stop[rear_left] + stop[rear_right]);
+
+  // Vertical loads: static + elastic transfer (roll/pitch states and the stops) + geometric transfer
+  // (previous sub-step's specific force) + aero; clipped at zero (a lifted wheel).
   const double drag = c.drag_factor * vx * std::abs(vx);
   // A transfer larger than an axle's (or a wheel's) load lifts it: the transfer is clipped there, so
   // the lifted wheel carries exactly zero and the total stays m*g*cos(grade).
   const double static_front = c.static_load_front * context.cos_grade;
   const double static_rear = c.static_load_rear * context.cos_grade;
   const double pitch_transfer = std::clamp(
-      ((c.pitch_stiffness * x[pitch] + c.pitch_damping * x[pitch_rate]) -
+      ((c.pitch_stiffness * x[pitch] + c.pitch_damping * x[pitch_rate] + stop_pitch) -
        (c.geometric_longitudinal * context.specific_force_x + c.drag_height * drag)) * c.inverse_wheelbase,
       -static_front, static_rear);
   const double axle_front = static_front + pitch_transfer;
   const double axle_rear = static_rear - pitch_transfer;
   const double half_front = 0.5 * axle_front, half_rear = 0.5 * axle_rear;
   const double lateral_front = std::clamp((c.roll_stiffness_front * x[roll] + c.roll_damping_front * x[roll_rate] +
-                                           c.geometric_lateral_front * context.specific_force_y) * c.inverse_track_front,
+                                           stop_roll_front + c.geometric_lateral_front * context.specific_force_y) *
+                                              c.inverse_track_front,
                                           -half_front, half_front);
   const double lateral_rear = std::clamp((c.roll_stiffness_rear * x[roll] + c.roll_damping_rear * x[roll_rate] +
-                                          c.geometric_lateral_rear * context.specific_force_y) * c.inverse_track_rear,
+                                          stop_roll_rear + c.geometric_lateral_rear * context.specific_force_y) *
+                                             c.inverse_track_rear,
                                          -half_rear, half_rear);
   const PerWheel<double> load{half_front - lateral_front, half_front + lateral_front, half_rear - lateral_rear,
                               half_rear + lateral_rear};
@@ -391,10 +426,10 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   const double gravity_pitch = c.sprung_mass * c.pitch_arm;
   rate[roll] = x[roll_rate];
   rate[roll_rate] = (gravity_roll * (specific_y + c.gravity * x[roll]) - c.roll_stiffness * x[roll] -
-                     c.roll_damping * x[roll_rate]) * c.inverse_roll_inertia;
+                     c.roll_damping * x[roll_rate] - (stop_roll_front + stop_roll_rear)) * c.inverse_roll_inertia;
   rate[pitch] = x[pitch_rate];
   rate[pitch_rate] = (gravity_pitch * (c.gravity * x[pitch] - specific_x) - c.pitch_stiffness * x[pitch] -
-                      c.pitch_damping * x[pitch_rate]) * c.inverse_pitch_inertia;
+                      c.pitch_damping * x[pitch_rate] - stop_pitch) * c.inverse_pitch_inertia;
 
   // Wheels: external torque on each, then the driveline couples the driven wheels (seed 002 eq. 2.7
   // generalised to open differentials: the driveline inertia resists only the share-weighted speed).
@@ -455,6 +490,9 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
       detail->longitudinal_force[i] = force[i].longitudinal;
       detail->lateral_force[i] = force[i].lateral;
       detail->vertical_force[i] = load[i];
+      // Past a stop the linear share over-reads the travel (the tire takes the rest): report the
+      // stop's position plus its compression.
+      detail->suspension_travel[i] = std::clamp(travel[i], -c.rebound_travel[i], c.bump_travel[i]) + stop[i] * c.stop_compliance;
       detail->brake_torque[i] = std::abs(brake[i]);
       detail->drive_torque[i] = share[i] * shaft;
       detail->road_wheel_angle[i] = i < 2 ? context.steer_angle0[i] + context.steer_gain[i] * steer_delta : 0.0;
@@ -556,6 +594,7 @@ void TwoTrackModel::fill_outputs() const {
     o.tire_longitudinal_force[i] = detail.longitudinal_force[i];
     o.tire_lateral_force[i] = detail.lateral_force[i];
     o.tire_vertical_force[i] = detail.vertical_force[i];
+    o.suspension_travel[i] = detail.suspension_travel[i];
     o.slip_angle[i] = detail.slip_angle[i];
     o.slip_ratio[i] = detail.slip_ratio[i];
     o.brake_pressure[i] = brakes_.pressure()[i];

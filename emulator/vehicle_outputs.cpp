@@ -37,6 +37,7 @@ constexpr std::array signals{
     HILEMU_SCALAR(roll_rate, "rad/s"),
     HILEMU_SCALAR(pitch_angle, "rad"),
     HILEMU_SCALAR(pitch_rate, "rad/s"),
+    HILEMU_PER_WHEEL(suspension_travel, "m"),
     HILEMU_SCALAR(position_x, "m"),
     HILEMU_SCALAR(position_y, "m"),
     HILEMU_SCALAR(heading, "rad"),

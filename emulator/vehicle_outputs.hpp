@@ -29,6 +29,7 @@ struct VehicleOutputs {
   double roll_rate = 0.0;                  // rad/s
   double pitch_angle = 0.0;                // rad, positive = nose down (braking pitches positive)
   double pitch_rate = 0.0;                 // rad/s
+  PerWheel<double> suspension_travel{};    // m, wheel travel from the static position, positive = bump
 
   // Planar pose in the earth frame (x east/forward at reset, y left at reset)
   double position_x = 0.0;  // m

@@ -39,6 +39,13 @@ struct SuspensionParameters {
   double roll_centre_height_rear = 0.0;  // m
   double pitch_centre_height = 0.0;      // m
   double tire_vertical_stiffness = 0.0;  // N/m, per tire, in series with the suspension
+  // Wheel travel from the static position to the bump stop (compression) and to the rebound stop
+  // (extension), at the wheel; beyond them the stop spring (in series with the tire) takes over.
+  double bump_travel_front = 0.0;        // m
+  double bump_travel_rear = 0.0;         // m
+  double rebound_travel_front = 0.0;     // m
+  double rebound_travel_rear = 0.0;      // m
+  double travel_stop_stiffness = 0.0;    // N/m, per wheel, bump and rebound stops
 };
 
 struct WheelParameters {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <set>
 
 #include "emulator/vehicle.hpp"
@@ -177,7 +178,7 @@ TEST(TwoTrackModel, LockedWheelBrakingDeceleratesAtMuG) {
         if (i > 500) {
           sum += vehicle.outputs().longitudinal_acceleration;
           ++samples;
-          EXPECT_NEAR(vehicle.outputs().wheel_angular_speed[wheel::front_left], 0.0, 0.05);
+          EXPECT_LT(vehicle.outputs().slip_ratio[wheel::front_left], -0.99) << "the wheel must stay locked";
         }
       }
       ASSERT_GT(samples, 100);
@@ -261,6 +262,81 @@ TEST(TwoTrackModel, WheelLiftOffGivesZeroLoadNeverNegative) {
     }
   }
   EXPECT_TRUE(lifted) << "the manoeuvre should lift a wheel of this preset";
+}
+
+struct BodyExtremes {
+  double roll = 0.0, pitch = 0.0, travel = 0.0, lowest_load = 1e30;  // rad, rad, m (|max|), N
+  bool lifted_wheel_made_force = false;
+};
+
+// A violent step steer (or full braking) held for 6 s, speed held by the pedal.
+BodyExtremes hard_manoeuvre(const VehicleParameters& parameters, double steering, double pressure, double mu) {
+  Vehicle vehicle{parameters};
+  vehicle.reset(50.0 / 3.6);
+  VehicleInputs inputs;
+  inputs.road.friction_coefficient = {mu, mu, mu, mu};
+  BodyExtremes extremes;
+  for (int i = 0; i < 6000; ++i) {
+    inputs.steering_wheel_angle = i > 200 ? steering : 0.0;
+    inputs.master_cylinder_pressure = i > 200 ? pressure : 0.0;
+    inputs.accelerator_pedal = pressure > 0.0 ? 0.0 : testing::hold_speed_pedal(vehicle.outputs(), 50.0 / 3.6);
+    vehicle.step(inputs);
+    const VehicleOutputs& o = vehicle.outputs();
+    extremes.roll = std::max(extremes.roll, std::abs(o.roll_angle));
+    extremes.pitch = std::max(extremes.pitch, std::abs(o.pitch_angle));
+    for (std::size_t w = 0; w < wheel::count; ++w) {
+      extremes.travel = std::max(extremes.travel, std::abs(o.suspension_travel[w]));
+      extremes.lowest_load = std::min(extremes.lowest_load, o.tire_vertical_force[w]);
+      if (o.tire_vertical_force[w] == 0.0 && (o.tire_lateral_force[w] != 0.0 || o.tire_longitudinal_force[w] != 0.0)) {
+        extremes.lifted_wheel_made_force = true;
+      }
+    }
+  }
+  return extremes;
+}
+
+VehicleParameters without_stops(VehicleParameters parameters) {
+  SuspensionParameters& s = parameters.suspension;
+  s.bump_travel_front = s.bump_travel_rear = s.rebound_travel_front = s.rebound_travel_rear = 10.0;  // out of reach
+  return parameters;
+}
+
+// Seed 000 Table 1 taken literally (CG 0.885 m above ground on a 1.3 m track, springs only) lifts its
+// inner wheels at 4 m/s^2; past lift-off nothing but the suspension's linear roll stiffness resisted
+// the roll, which reached 50-70 deg. The bump and rebound stops end the travel: the body can then only
+// roll further on the stops and tires (in series), a few degrees. The load of a lifted wheel stays
+// exactly zero, never negative, and it makes no force. (The model has no rollover: such a car, beyond
+// its static stability factor g*t/(2h) = 0.73 g, would tip over in reality; the model keeps it on its
+// outer wheels with the roll the stops allow - docs/model.md section 6.)
+TEST(TwoTrackModel, BumpAndReboundStopsBoundTheRollPastLiftOff) {
+  VehicleParameters parameters = preset("semar_t");
+  parameters.chassis.cg_height = 0.885;
+  parameters.suspension.anti_roll_bar_front = parameters.suspension.anti_roll_bar_rear = 0.0;
+  const BodyExtremes free = hard_manoeuvre(without_stops(parameters), -4.0, 0.0, 1.5);
+  const BodyExtremes stopped = hard_manoeuvre(parameters, -4.0, 0.0, 1.5);
+  EXPECT_GT(free.roll, 40.0 * std::numbers::pi / 180.0) << "without stops the roll runs away past lift-off";
+  EXPECT_LT(stopped.roll, 16.0 * std::numbers::pi / 180.0);
+  // The stop (250 kN/m) compresses at most under the whole car's weight: 6 cm beyond its 8 cm.
+  EXPECT_LT(stopped.travel, parameters.suspension.bump_travel_front + parameters.total_mass() * standard_gravity /
+                                                                         parameters.suspension.travel_stop_stiffness);
+  EXPECT_EQ(stopped.lowest_load, 0.0) << "the manoeuvre must lift a wheel";
+  EXPECT_FALSE(stopped.lifted_wheel_made_force);
+}
+
+// Full braking on a grippy road pitches the soft Semar-T (18 kN/m corners, pitch axis on the ground)
+// into its front bump stops: the dive ends there instead of growing with the deceleration.
+TEST(TwoTrackModel, BumpStopsBoundTheDiveUnderFullBraking) {
+  const VehicleParameters parameters = preset("semar_t");
+  const BodyExtremes free = hard_manoeuvre(without_stops(parameters), 0.0, parameters.brakes.max_pressure, 1.2);
+  const BodyExtremes stopped = hard_manoeuvre(parameters, 0.0, parameters.brakes.max_pressure, 1.2);
+  // As above: the stop compresses at most under the whole car's weight.
+  const double bound = parameters.suspension.bump_travel_front +
+                       parameters.total_mass() * standard_gravity / parameters.suspension.travel_stop_stiffness;
+  EXPECT_GT(free.travel, bound) << "without stops the dive exceeds the travel";
+  EXPECT_LT(stopped.pitch, 0.8 * free.pitch);
+  EXPECT_LT(stopped.travel, bound);
+  EXPECT_GE(stopped.lowest_load, 0.0);
+  EXPECT_FALSE(stopped.lifted_wheel_made_force);
 }
 
 TEST(TwoTrackModel, BrakeHoldsAStoppedCarOnAFifteenPercentGradeWithoutReversing) {
@@ -373,7 +449,7 @@ TEST(VehicleOutputs, SignalTableNamesEveryFieldOnceWithAUnit) {
     EXPECT_TRUE(names.insert(signal.name).second) << signal.name;
     EXPECT_FALSE(signal.unit.empty()) << signal.name;
   }
-  EXPECT_EQ(names.size(), 1u + 4 * 3 + 10 + 3 + 5 + 4 * 8 + 2);
+  EXPECT_EQ(names.size(), 1u + 4 * 3 + 10 + 4 + 3 + 5 + 4 * 8 + 2);
   VehicleOutputs outputs;
   outputs.tire_vertical_force[wheel::rear_right] = 1234.5;
   outputs.gear = 3;
