@@ -41,7 +41,8 @@ BicycleModel::BicycleModel(const VehicleParameters& parameters, double step_size
       substep_(step_size / substeps_),
       brakes_(parameters.brakes, step_size),
       powertrain_(parameters.powertrain),
-      steering_(parameters.steering) {
+      steering_(parameters.steering),
+      aerodynamics_(parameters.aero) {
   reset(0.0);
 }
 
@@ -74,6 +75,8 @@ void BicycleModel::prepare_context(Context& context) const {
   context.front_brake_fraction = total > 0.0 ? front / total : 0.5;
   context.sin_grade = std::sin(inputs_.road.grade);
   context.cos_grade = std::cos(inputs_.road.grade);
+  context.wind_x = inputs_.wind.velocity_x;
+  context.wind_y = inputs_.wind.velocity_y;
 }
 
 template <bool with_detail>
@@ -104,19 +107,21 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
   const double weight = c.mass * standard_gravity;
   const double rolling = -parameters_.wheels.rolling_resistance_coefficient * weight * context.cos_grade * vx /
                          (std::abs(vx) + 0.5 * radius);
-  const double drag = 0.5 * parameters_.aero.air_density * parameters_.aero.drag_coefficient *
-                      parameters_.aero.frontal_area * vx * std::abs(vx);
+  double sin_heading = 0.0, cos_heading = 1.0;
+  rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
+  double wind_along = 0.0, wind_across = 0.0;
+  wind_in_vehicle_frame(context.wind_x, context.wind_y, sin_heading, cos_heading, wind_along, wind_across);
+  const AeroForces aero = aerodynamics_.forces(vx, vy, wind_along, wind_across);
 
-  // seed 003 (small-angle form of its s-function)
-  const double sum_x = longitudinal_front + longitudinal_rear - lateral_front * delta - drag + rolling;
-  const double sum_y = lateral_front + lateral_rear + longitudinal_front * delta;
+  // seed 003 (small-angle form of its s-function), plus the aerodynamic forces
+  const double sum_x = longitudinal_front + longitudinal_rear - lateral_front * delta + aero.longitudinal + rolling;
+  const double sum_y = lateral_front + lateral_rear + longitudinal_front * delta + aero.lateral;
   const double specific_x = sum_x / c.mass;
   const double specific_y = sum_y / c.mass;
   rate[longitudinal_velocity] = vy * r + specific_x - standard_gravity * context.sin_grade;
   rate[lateral_velocity] = -vx * r + specific_y;
-  rate[yaw_rate] = (c.front * (lateral_front + longitudinal_front * delta) - c.rear * lateral_rear) / c.yaw_inertia;
-  double sin_heading = 0.0, cos_heading = 1.0;
-  rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
+  rate[yaw_rate] =
+      (c.front * (lateral_front + longitudinal_front * delta) - c.rear * lateral_rear + aero.yaw_moment) / c.yaw_inertia;
   rate[position_x] = vx * cos_heading - vy * sin_heading;
   rate[position_y] = vx * sin_heading + vy * cos_heading;
   rate[heading] = r;
@@ -143,6 +148,8 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
     detail->lateral_acceleration = rate[lateral_velocity] + vx * r;
     detail->specific_x = specific_x;
     detail->specific_y = specific_y;
+    detail->aero_longitudinal = aero.longitudinal;
+    detail->aero_lateral = aero.lateral;
   } else {
     (void)detail;
   }
@@ -255,6 +262,8 @@ void BicycleModel::fill_outputs() const {
   o.assist_torque = detail.assist;
   o.gear = drive_.gear;
   o.engine_speed = drive_.engine_speed;
+  o.aerodynamic_force_longitudinal = detail.aero_longitudinal;
+  o.aerodynamic_force_lateral = detail.aero_lateral;
   outputs_valid_ = true;
 }
 

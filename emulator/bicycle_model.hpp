@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "emulator/aerodynamics.hpp"
 #include "emulator/brake_system.hpp"
 #include "emulator/powertrain.hpp"
 #include "emulator/steering_system.hpp"
@@ -65,12 +66,14 @@ class BicycleModel final : public VehicleModel {
     double brake_force_capacity = 0.0;  // N
     double front_brake_fraction = 0.5;
     double sin_grade = 0.0, cos_grade = 1.0;
+    double wind_x = 0.0, wind_y = 0.0;  // m/s, earth frame
   };
   struct Detail {
     double front_lateral = 0.0, rear_lateral = 0.0, front_longitudinal = 0.0, rear_longitudinal = 0.0;
     double brake_force = 0.0, kingpin = 0.0, torsion_bar = 0.0, assist = 0.0;
     double longitudinal_acceleration = 0.0, lateral_acceleration = 0.0;
     double specific_x = 0.0, specific_y = 0.0;
+    double aero_longitudinal = 0.0, aero_lateral = 0.0;
   };
   template <bool with_detail>
   void derivative(const State& x, const Context& context, State& rate, Detail* detail) const;
@@ -85,6 +88,7 @@ class BicycleModel final : public VehicleModel {
   BrakeSystem brakes_;
   Powertrain powertrain_;
   SteeringSystem steering_;
+  Aerodynamics aerodynamics_;
   State state_ = State::Zero();
   long long steps_ = 0;
   DriveCommand drive_;

@@ -98,6 +98,9 @@ const std::vector<NumberField>& number_fields() {
       HILEMU_FIELD("aero", "frontal_area_m2", aero.frontal_area, non_negative),
       HILEMU_FIELD("aero", "air_density_kg_per_m3", aero.air_density, non_negative),
       HILEMU_FIELD("aero", "drag_height_m", aero.drag_height, non_negative),
+      HILEMU_FIELD("aero", "side_force_coefficient", aero.side_force_coefficient, non_negative),
+      HILEMU_FIELD("aero", "side_area_m2", aero.side_area, non_negative),
+      HILEMU_FIELD("aero", "centre_of_pressure_ahead_of_cg_m", aero.centre_of_pressure_ahead_of_cg, any),
 
       HILEMU_FIELD("steering", "ratio", steering.ratio, positive),
       HILEMU_FIELD("steering", "ackermann_factor", steering.ackermann_factor, fraction),

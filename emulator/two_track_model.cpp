@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "emulator/aerodynamics.hpp"
 #include "emulator/vehicle_input_sanitizer.hpp"
 
 namespace hilemu::emulator {
@@ -45,7 +46,7 @@ struct TwoTrackModel::Constants {
   PerWheel<double> bump_travel, rebound_travel;
   double stop_stiffness, stop_compliance;  // series(stop, tire) N/m; 1/stop m/N (the stop's own)
   double inverse_roll_inertia, inverse_pitch_inertia, inverse_yaw_inertia;
-  double drag_factor, drag_height;
+  double drag_height;
   double radius, rolling_resistance;
   PerWheel<double> inverse_wheel_inertia;
   // Tire carcass stiffness k = C/sigma (N/m), C the slip stiffness at the static load on a dry road.
@@ -67,6 +68,7 @@ struct TwoTrackModel::StageContext {
   PerWheel<double> friction;
   double sin_grade, cos_grade;
   double specific_force_x, specific_force_y;       // previous sub-step, for geometric load transfer
+  double wind_x, wind_y;                           // m/s, earth frame
 };
 
 // Everything the outputs need besides the state.
@@ -75,6 +77,7 @@ struct TwoTrackModel::Detail {
   PerWheel<double> slip_ratio, slip_angle, suspension_travel;
   double longitudinal_acceleration, lateral_acceleration, specific_force_x, specific_force_y;
   double torsion_bar, assist, kingpin_torque;
+  double aero_longitudinal, aero_lateral;
 };
 
 TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_size)
@@ -83,6 +86,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
       substeps_(std::max(1, static_cast<int>(std::ceil(step_size / parameters.integration.max_internal_step - 1e-9)))),
       substep_(step_size / substeps_),
       tire_(make_tire_model(parameters.tires)),
+      aerodynamics_(parameters.aero),
       brakes_(parameters.brakes, step_size),
       powertrain_(parameters.powertrain),
       steering_(parameters.steering),
@@ -151,7 +155,6 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   c.inverse_roll_inertia = 1.0 / chassis.roll_inertia;
   c.inverse_pitch_inertia = 1.0 / chassis.pitch_inertia;
   c.inverse_yaw_inertia = 1.0 / chassis.yaw_inertia;
-  c.drag_factor = 0.5 * parameters.aero.air_density * parameters.aero.drag_coefficient * parameters.aero.frontal_area;
   c.drag_height = parameters.aero.drag_height;
   c.radius = radius;
   c.rolling_resistance = parameters.wheels.rolling_resistance_coefficient;
@@ -252,6 +255,8 @@ void TwoTrackModel::prepare_context(StageContext& context) const {
   context.cos_grade = a.cos_grade;
   context.specific_force_x = specific_force_x_;
   context.specific_force_y = specific_force_y_;
+  context.wind_x = inputs_.wind.velocity_x;
+  context.wind_y = inputs_.wind.velocity_y;
 }
 
 template <bool with_detail>
@@ -284,9 +289,16 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   const double stop_roll_rear = c.half_track_rear * (stop[rear_right] - stop[rear_left]);
   const double stop_pitch = c.front * (stop[front_left] + stop[front_right]) - c.rear * (stop[rear_left] + stop[rear_right]);
 
+  // Aerodynamics from the air-relative velocity (the wind turned into the vehicle frame).
+  double sin_heading = 0.0, cos_heading = 1.0;
+  rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
+  double wind_along = 0.0, wind_across = 0.0;
+  wind_in_vehicle_frame(context.wind_x, context.wind_y, sin_heading, cos_heading, wind_along, wind_across);
+  const AeroForces aero = aerodynamics_.forces(vx, vy, wind_along, wind_across);
+  const double drag = -aero.longitudinal;
+
   // Vertical loads: static + elastic transfer (roll/pitch states and the stops) + geometric transfer
-  // (previous sub-step's specific force) + aero; clipped at zero (a lifted wheel).
-  const double drag = c.drag_factor * vx * std::abs(vx);
+  // (previous sub-step's specific force) + aero drag; clipped at zero (a lifted wheel).
   // A transfer larger than an axle's (or a wheel's) load lifts it: the transfer is clipped there, so
   // the lifted wheel carries exactly zero and the total stays m*g*cos(grade).
   const double static_front = c.static_load_front * context.cos_grade;
@@ -404,19 +416,18 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   // Left/right pairs are summed first so that mirrored inputs give exactly mirrored results.
   const double sum_fx = (fx_body[front_left] + fx_body[front_right]) + (fx_body[rear_left] + fx_body[rear_right]);
   const double sum_fy = (fy_body[front_left] + fy_body[front_right]) + (fy_body[rear_left] + fy_body[rear_right]);
-  const double yaw_moment = (c.front * (fy_body[front_left] + fy_body[front_right]) -
-                             c.rear * (fy_body[rear_left] + fy_body[rear_right])) +
-                            (c.half_track_front * (fx_body[front_right] - fx_body[front_left]) +
-                             c.half_track_rear * (fx_body[rear_right] - fx_body[rear_left]));
+  const double yaw_moment = ((c.front * (fy_body[front_left] + fy_body[front_right]) -
+                              c.rear * (fy_body[rear_left] + fy_body[rear_right])) +
+                             (c.half_track_front * (fx_body[front_right] - fx_body[front_left]) +
+                              c.half_track_rear * (fx_body[rear_right] - fx_body[rear_left]))) +
+                            aero.yaw_moment;
   const double specific_x = (sum_fx - drag) * c.inverse_mass;  // what an accelerometer reads
-  const double specific_y = sum_fy * c.inverse_mass;
+  const double specific_y = (sum_fy + aero.lateral) * c.inverse_mass;
 
   rate[longitudinal_velocity] = specific_x - c.gravity * context.sin_grade + r * vy;
   rate[lateral_velocity] = specific_y - r * vx;
   rate[yaw_rate] = yaw_moment * c.inverse_yaw_inertia;
 
-  double sin_heading = 0.0, cos_heading = 1.0;
-  rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
   rate[position_x] = vx * cos_heading - vy * sin_heading;
   rate[position_y] = vx * sin_heading + vy * cos_heading;
   rate[heading] = r;
@@ -509,6 +520,8 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     detail->torsion_bar = torques.torsion_bar;
     detail->assist = torques.assist;
     detail->kingpin_torque = kingpin;
+    detail->aero_longitudinal = aero.longitudinal;
+    detail->aero_lateral = aero.lateral;
   } else {
     (void)detail;
   }
@@ -621,6 +634,8 @@ void TwoTrackModel::fill_outputs() const {
   o.assist_torque = detail.assist;
   o.gear = drive_.gear;
   o.engine_speed = drive_.engine_speed;
+  o.aerodynamic_force_longitudinal = detail.aero_longitudinal;
+  o.aerodynamic_force_lateral = detail.aero_lateral;
   outputs_valid_ = true;
 }
 

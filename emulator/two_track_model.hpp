@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "emulator/aerodynamics.hpp"
 #include "emulator/brake_system.hpp"
 #include "emulator/powertrain.hpp"
 #include "emulator/steering_system.hpp"
@@ -73,6 +74,7 @@ class TwoTrackModel final : public VehicleModel {
   int substeps_;
   double substep_;
   std::unique_ptr<TireModel> tire_;
+  Aerodynamics aerodynamics_;
   BrakeSystem brakes_;
   Powertrain powertrain_;
   SteeringSystem steering_;

@@ -26,6 +26,8 @@ VehicleInputs sanitize_inputs(const VehicleInputs& in) {
   out.road.grade = std::clamp(finite_or(in.road.grade, 0.0), -0.6, 0.6);
   out.driver_steering_torque = finite_or(in.driver_steering_torque, 0.0);
   out.eps.assist_torque = finite_or(in.eps.assist_torque, 0.0);
+  out.wind.velocity_x = std::clamp(finite_or(in.wind.velocity_x, 0.0), -100.0, 100.0);
+  out.wind.velocity_y = std::clamp(finite_or(in.wind.velocity_y, 0.0), -100.0, 100.0);
   return out;
 }
 

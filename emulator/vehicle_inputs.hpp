@@ -30,6 +30,14 @@ struct EpsRequest {
   double assist_torque = 0.0;  // N·m, positive steers left
 };
 
+// Wind: the velocity of the air over the ground (where it blows to) in the earth frame of the pose
+// outputs (X, Y axes of the car at reset). A wind from the right of a car heading along +X has
+// velocity_y > 0. The model applies drag, side force and yaw moment from the air-relative velocity.
+struct Wind {
+  double velocity_x = 0.0;  // m/s
+  double velocity_y = 0.0;  // m/s
+};
+
 struct RoadConditions {
   PerWheel<double> friction_coefficient{1.0, 1.0, 1.0, 1.0};  // peak tire-road friction, per wheel
   double grade = 0.0;  // rad, road inclination along the vehicle's x axis, positive = nose uphill
@@ -45,6 +53,7 @@ struct VehicleInputs {
   EscRequest esc;
   EpsRequest eps;
   RoadConditions road;
+  Wind wind;
 };
 
 }  // namespace hilemu::emulator

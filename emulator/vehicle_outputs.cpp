@@ -56,6 +56,8 @@ constexpr std::array signals{
     HILEMU_PER_WHEEL(drive_torque, "N*m"),
     HILEMU_SCALAR(gear, "-"),
     HILEMU_SCALAR(engine_speed, "rad/s"),
+    HILEMU_SCALAR(aerodynamic_force_longitudinal, "N"),
+    HILEMU_SCALAR(aerodynamic_force_lateral, "N"),
 };
 
 #undef HILEMU_SCALAR

@@ -57,6 +57,10 @@ struct VehicleOutputs {
   PerWheel<double> drive_torque{};    // N·m, driveshaft torque at each wheel (negative = engine braking)
   int gear = 0;                       // -1 reverse, 0 neutral/park, 1.. forward gear (EV: 1)
   double engine_speed = 0.0;          // rad/s, engine or motor speed
+
+  // Aerodynamics (vehicle frame, from the air-relative velocity: wind and motion)
+  double aerodynamic_force_longitudinal = 0.0;  // N, negative = drag
+  double aerodynamic_force_lateral = 0.0;       // N, side force, positive left
 };
 
 // One named output signal: `value(outputs)` reads it as double (the gear too).

@@ -93,6 +93,9 @@ struct AeroParameters {
   double frontal_area = 0.0;      // m^2
   double air_density = 1.225;     // kg/m^3
   double drag_height = 0.0;       // m, height at which the drag acts
+  double side_force_coefficient = 0.0;        // -, C_s: side force / (1/2 rho A_s |V_a| v_a)
+  double side_area = 0.0;                     // m^2, projected side area A_s
+  double centre_of_pressure_ahead_of_cg = 0.0;  // m, where the side force acts (negative = behind)
 };
 
 struct SteeringParameters {

@@ -11,7 +11,9 @@
 //  - 120-130 s: acceleration in a curve toward 40 m/s with a small constant angle (30 deg): at 40 m/s
 //    only some 100 deg of steering-wheel angle are within grip.
 //  - 130-180 s: sweep +30 -> -120 deg (the seed's "+300 to -1200" scaled by 1/10) at a 40 m/s target.
-//  - the crosswind pulse (25 s) is recorded but cannot act: the model has no side-force input yet.
+//  - 20-30 s: the crosswind pulse at 25 s blows across the straight (earth-frame wind along Y, from the
+//    right), with the steering wheel held straight: the driver does not correct, so the lateral
+//    deviation and yaw rate are the car's own crosswind sensitivity (as in ISO 12021 open loop).
 
 #include <algorithm>
 #include <cmath>
@@ -73,8 +75,7 @@ Manoeuvre build_campaign(const ScenarioContext& context) {
   phase.crosswind = Profile::piecewise_linear({{24.75, 0.0}, {25.0, wind}, {26.0, wind}, {26.25, 0.0}});
   manoeuvre.phases.push_back(std::move(phase));
   manoeuvre.notes.push_back("crosswind pulse of " + number(wind) +
-                            " m/s at 25 s recorded but NOT applied: the vehicle model has no aerodynamic side-force "
-                            "input (see docs/validation.md)");
+                            " m/s from the right at 25 s (24.75-26.25 s), steering wheel held straight");
   manoeuvre.notes.push_back("phases adapted to stay drivable (see docs/validation.md): cornering 10 -> 25 m/s at " +
                             number(to_degrees(corner)) + " deg, tight turn at 7 m/s, sweep " +
                             number(to_degrees(sweep_start)) + " -> " + number(to_degrees(sweep_end)) + " deg");
@@ -97,10 +98,22 @@ void analyse_campaign(const ScenarioContext& context, const Manoeuvre&, const Re
   summary.add("braking_speed_at_20_s", recording.speed[at(20.0)], "m/s", "target 10 m/s");
   summary.add("braking_deceleration_peak", minimum(recording.time, recording.longitudinal_acceleration, braking).value,
               "m/s^2", "");
-  const SampleRange crosswind = time_range(recording, 20.0, 30.0);
-  summary.add("crosswind_lateral_drift", recording.position_y[at(30.0)] - recording.position_y[at(20.0)], "m",
-              "y(30 s) - y(20 s); zero while the wind cannot act");
+  // Crosswind: deviation from the straight line the car drove when the gust began (its pose at
+  // 24.75 s), positive to the left (downwind for a wind from the right).
+  const std::size_t gust = at(24.75);
+  const double x0 = recording.position_x[gust], y0 = recording.position_y[gust], heading0 = recording.heading[gust];
+  std::vector<double> deviation(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    deviation[i] = (recording.position_y[i] - y0) * std::cos(heading0) - (recording.position_x[i] - x0) * std::sin(heading0);
+  }
+  const SampleRange crosswind = time_range(recording, 24.75, 30.0);
+  summary.add("crosswind_lateral_deviation_peak", peak(recording.time, deviation, crosswind).value, "m",
+              "largest offset from the line driven when the gust began (24.75-30 s), steering held straight");
+  summary.add("crosswind_lateral_deviation_at_30_s", deviation[at(30.0)], "m", "");
+  summary.add("crosswind_heading_change", to_degrees(recording.heading[at(30.0)] - heading0), "deg", "heading(30 s) - heading(24.75 s)");
   summary.add("crosswind_yaw_rate_peak", to_degrees(peak(recording.time, recording.yaw_rate, crosswind).value), "deg/s", "");
+  summary.add("crosswind_lateral_acceleration_peak", peak(recording.time, recording.lateral_acceleration, crosswind).value,
+              "m/s^2", "");
 
   const SampleRange cornering = time_range(recording, 31.0, 86.0);
   const Extremum yaw = peak(recording.time, recording.yaw_rate, cornering);
@@ -153,7 +166,7 @@ ScenarioDefinition campaign_180s() {
            {"tight-steer", "deg", 300.0, "steering-wheel angle of the 90-110 s tight turn"},
            {"sweep-start", "deg", 30.0, "steering-wheel angle at 120-130 s and at the start of the sweep"},
            {"sweep-end", "deg", -120.0, "steering-wheel angle at the end of the sweep (180 s)"},
-           {"wind", "m/s", 15.0, "crosswind pulse speed at 25 s (recorded only)"},
+           {"wind", "m/s", 15.0, "crosswind pulse at 25 s: wind speed from the right (negative: from the left)"},
            {"ay-min", "m/s^2", 0.5, "lower |lateral acceleration| of the sweep's gradient fits"},
            {"ay-max", "m/s^2", 4.0, "upper |lateral acceleration| of the sweep's gradient fits"},
            {"mu", "-", 0.9, "peak tire-road friction coefficient (seed 001 section 2.5: 0.9)"},

@@ -60,8 +60,8 @@ struct Phase {
   LongitudinalControl longitudinal = SpeedTracking{};
   SteeringControl steering = SteeringProfile{};
   PhaseEnd end;
-  // Lateral wind speed (m/s, from the right = positive). Recorded with the run; the model has no
-  // aerodynamic side-force input yet, so it does not act on the vehicle (see docs/validation.md).
+  // Crosswind (m/s): the earth-frame wind velocity along Y, i.e. across the heading the car has at
+  // reset; positive blows from its right to its left. Applied through VehicleInputs::wind.
   std::optional<Profile> crosswind;
 };
 

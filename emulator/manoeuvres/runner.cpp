@@ -156,6 +156,7 @@ Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& par
       ++index;
 
       inputs.steering_wheel_angle = command.steering_wheel_angle;
+      inputs.wind.velocity_y = std::isfinite(command.crosswind_speed) ? command.crosswind_speed : 0.0;
       inputs.accelerator_pedal = command.accelerator_pedal;
       inputs.master_cylinder_pressure = command.master_cylinder_pressure;
       const auto* step = std::get_if<PedalStep>(&phase.longitudinal);

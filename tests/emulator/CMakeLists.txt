@@ -3,6 +3,7 @@ add_executable(emulator_tests
   parameter_loader_test.cpp
   two_track_model_test.cpp
   standstill_test.cpp
+  aerodynamics_test.cpp
   bicycle_and_linearization_test.cpp
   powertrain_test.cpp
   steering_test.cpp

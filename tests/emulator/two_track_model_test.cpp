@@ -449,7 +449,7 @@ TEST(VehicleOutputs, SignalTableNamesEveryFieldOnceWithAUnit) {
     EXPECT_TRUE(names.insert(signal.name).second) << signal.name;
     EXPECT_FALSE(signal.unit.empty()) << signal.name;
   }
-  EXPECT_EQ(names.size(), 1u + 4 * 3 + 10 + 4 + 3 + 5 + 4 * 8 + 2);
+  EXPECT_EQ(names.size(), 1u + 4 * 3 + 10 + 4 + 3 + 5 + 4 * 8 + 2 + 2);
   VehicleOutputs outputs;
   outputs.tire_vertical_force[wheel::rear_right] = 1234.5;
   outputs.gear = 3;

@@ -130,17 +130,25 @@ TEST(ScenarioEndToEnd, ConstantRadiusAndConstantSteerMethodsAgreeAtTheOrigin) {
   EXPECT_NEAR(a, b, 0.05 * std::abs(a));
 }
 
-TEST(ScenarioEndToEnd, TheCampaignRunsAllPhasesAndSaysTheCrosswindDidNotAct) {
+// The campaign's gust from the right pushes the car to the left (downwind) and, with the centre of
+// pressure ahead of the CG, yaws it downwind too; a gust from the left does the exact mirror image;
+// without wind the straight stays straight.
+TEST(ScenarioEndToEnd, TheCampaignRunsAllPhasesAndItsCrosswindPushesTheCarDownwind) {
   const ScenarioResult result = run("campaign_180s", "b_segment");
   EXPECT_NEAR(result.recording.time.back(), 180.0, 1e-9);
-  bool noted = false;
-  for (const std::string& note : result.summary.notes) noted = noted || note.find("NOT applied") != std::string::npos;
-  EXPECT_TRUE(noted);
   for (double value : result.recording.yaw_rate) ASSERT_TRUE(std::isfinite(value));
   EXPECT_GT(metric(result, "cornering_yaw_rate_peak"), 5.0);
   const double speed = metric(result, "tight_turn_speed");
   EXPECT_NEAR(metric(result, "tight_turn_lateral_acceleration"), speed * speed / metric(result, "tight_turn_radius"), 0.1);
   EXPECT_GT(metric(result, "understeer_gradient"), 0.0);
+
+  const double deviation = metric(result, "crosswind_lateral_deviation_peak");
+  EXPECT_GT(deviation, 0.05) << "m: a 15 m/s gust from the right moves the car left";
+  EXPECT_GT(metric(result, "crosswind_yaw_rate_peak"), 0.0) << "and yaws it left, downwind";
+  const ScenarioResult from_left = run("campaign_180s", "b_segment", {{"wind", -15.0}});
+  EXPECT_EQ(metric(from_left, "crosswind_lateral_deviation_peak"), -deviation);
+  const ScenarioResult calm = run("campaign_180s", "b_segment", {{"wind", 0.0}});
+  EXPECT_LT(std::abs(metric(calm, "crosswind_lateral_deviation_peak")), 1e-6);
 }
 
 TEST(ScenarioEndToEnd, BadOptionsAreRefusedWithTheOptionName) {
