@@ -238,6 +238,9 @@ class Reader {
 
   void check_unknown_keys() const { check_table(root_, ""); }
 
+  // Remembers where each key and table of the file is (VehicleParameters::key_locations).
+  void record_locations(VehicleParameters& parameters) const { record_table(root_, "", parameters); }
+
   std::string read_string(std::string_view table_path, std::string_view key, bool required) const {
     const std::string path = join_path(table_path, key);
     const toml::node* value = node(table_path, key);
@@ -365,6 +368,25 @@ class Reader {
     return keys;
   }
 
+  std::string location(const toml::node& where) const {
+    std::ostringstream text;
+    text << source_;
+    if (where.source().begin.line > 0) text << ':' << where.source().begin.line << ':' << where.source().begin.column;
+    return text.str();
+  }
+
+  void record_table(const toml::table& table, const std::string& path, VehicleParameters& parameters) const {
+    if (!path.empty()) parameters.key_locations[path] = location(table);
+    for (const auto& [key, value] : table) {
+      const std::string full = join_path(path, key.str());
+      if (const toml::table* child = value.as_table()) {
+        record_table(*child, full, parameters);
+      } else {
+        parameters.key_locations[full] = location(value);
+      }
+    }
+  }
+
   void check_table(const toml::table& table, const std::string& path) const {
     const std::set<std::string> keys = known_keys(path);
     for (const auto& [key, value] : table) {
@@ -416,6 +438,7 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
   for (const NumberField& field : number_fields()) reader.read_number(field, parameters);
   for (const ArrayField& field : array_fields()) reader.read_array(field, parameters);
   reader.read_magic_formula(parameters);
+  reader.record_locations(parameters);
   if (parameters.powertrain.layout == DriveLayout::front_wheel_drive) parameters.powertrain.front_torque_share = 1.0;
   if (parameters.powertrain.layout == DriveLayout::rear_wheel_drive) parameters.powertrain.front_torque_share = 0.0;
 
@@ -438,18 +461,50 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
 
 }  // namespace
 
+namespace {
+
+// Where a problem with `key` shows in the file: the key itself, else the closest enclosing table
+// that the file has, else the file (or "parameters" when they were built in code).
+std::string location_of(const VehicleParameters& p, std::string_view key) {
+  std::string path{key};
+  while (true) {
+    const auto found = p.key_locations.find(path);
+    if (found != p.key_locations.end()) return found->second;
+    const std::size_t dot = path.rfind('.');
+    if (dot == std::string::npos) break;
+    path.resize(dot);
+  }
+  return p.source_file.empty() ? std::string{"parameters"} : p.source_file;
+}
+
+std::string tire_model_name(TireModelKind kind) {
+  switch (kind) {
+    case TireModelKind::magic_formula:
+      return "magic_formula";
+    case TireModelKind::saturating:
+      return "saturating";
+    case TireModelKind::dugoff:
+      break;
+  }
+  return "dugoff";
+}
+
+}  // namespace
+
 void validate_vehicle_parameters(const VehicleParameters& p) {
-  auto fail = [&](const std::string& message) {
-    throw ParameterError((p.source_file.empty() ? std::string{"parameters"} : p.source_file) + ": error: " + message);
+  // `key` names the preset key the problem is about; the message then starts with its file:line.
+  auto fail = [&](std::string_view key, const std::string& message) {
+    throw ParameterError(location_of(p, key) + ": error: " + std::string{key} + ": " + message);
   };
   const double mass = p.total_mass();
   const double wheelbase = p.wheelbase();
-  if (!(mass > 0.0) || !(wheelbase > 0.0)) fail("mass and wheelbase must be > 0");
+  if (!(mass > 0.0)) fail("chassis.sprung_mass_kg", "the total mass must be > 0");
+  if (!(wheelbase > 0.0)) fail("chassis.cg_to_front_axle_m", "the wheelbase (cg_to_front_axle_m + cg_to_rear_axle_m) must be > 0");
   const double unsprung = mass - p.chassis.sprung_mass;
   const double sprung_height = (mass * p.chassis.cg_height - unsprung * p.wheels.radius) / p.chassis.sprung_mass;
   if (!(sprung_height > 0.0)) {
-    fail("chassis.cg_height_m is below the wheel centres once the unsprung masses are taken out; "
-         "the sprung centre of gravity would be underground");
+    fail("chassis.cg_height_m", "below the wheel centres once the unsprung masses are taken out; "
+                                "the sprung centre of gravity would be underground");
   }
   const double roll_axis = (p.suspension.roll_centre_height_front * p.chassis.cg_to_rear_axle +
                             p.suspension.roll_centre_height_rear * p.chassis.cg_to_front_axle) / wheelbase;
@@ -458,15 +513,56 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
       p.suspension.spring_rate_front * p.chassis.track_front * p.chassis.track_front / 2.0 + p.suspension.anti_roll_bar_front +
       p.suspension.spring_rate_rear * p.chassis.track_rear * p.chassis.track_rear / 2.0 + p.suspension.anti_roll_bar_rear;
   if (p.model == ModelKind::two_track && !(roll_stiffness > p.chassis.sprung_mass * standard_gravity * roll_arm)) {
-    fail("suspension roll stiffness is below the sprung mass's gravity roll moment (m_s g h'); the body would fall over");
+    fail("suspension", "the roll stiffness of springs and anti-roll bars is below the sprung mass's gravity roll "
+                       "moment (m_s g h'); the body would fall over");
   }
-  if (p.brakes.max_pressure <= 0.0) fail("brakes.max_pressure_bar must be > 0");
+  if (p.brakes.max_pressure <= 0.0) fail("brakes.max_pressure_bar", "must be > 0");
+
+  // The explicit tire stiffnesses (Dugoff, saturating; the Magic Formula derives its own from B*C*D*Fz)
+  // must exist and be those of a road tire: a slip stiffness below twice the wheel's static load would
+  // need more than 50 % slip (or a 27 deg slip angle) to use the friction mu = 1 (road tires: 5-30
+  // times their load). Zero, e.g. a preset written for the Magic Formula run with --tire dugoff,
+  // would make a car without grip that never stops.
+  const double load_front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
+  const double load_rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
+  if (p.tires.model != TireModelKind::magic_formula) {
+    const std::string model = tire_model_name(p.tires.model);
+    struct Stiffness {
+      std::string_view key;
+      double value;
+      double load;
+      std::string_view unit;
+    };
+    const Stiffness stiffnesses[] = {
+        {"tires.cornering_stiffness_front_n_per_rad", p.tires.cornering_stiffness_front, load_front, "N/rad"},
+        {"tires.cornering_stiffness_rear_n_per_rad", p.tires.cornering_stiffness_rear, load_rear, "N/rad"},
+        {"tires.longitudinal_stiffness_front_n", p.tires.longitudinal_stiffness_front, load_front, "N"},
+        {"tires.longitudinal_stiffness_rear_n", p.tires.longitudinal_stiffness_rear, load_rear, "N"},
+    };
+    std::string missing;
+    for (const Stiffness& s : stiffnesses) {
+      if (!p.key_locations.empty() && !p.key_locations.contains(s.key)) missing += (missing.empty() ? "" : ", ") + std::string{s.key};
+    }
+    if (!missing.empty()) {
+      const auto chosen = p.key_locations.find("tires.model");
+      fail("tires", "the " + model + " tire model needs " + missing +
+                        " (N/rad and N per unit slip, per tire), which this table does not give" +
+                        (chosen != p.key_locations.end() ? " (the file names its tire model at " + chosen->second + ")" : ""));
+    }
+    for (const Stiffness& s : stiffnesses) {
+      if (!(s.value >= 2.0 * s.load)) {
+        std::ostringstream message;
+        message << s.value << " " << s.unit << " is not physically possible with the " << model
+                << " tire model: it must be at least twice the static wheel load, " << std::llround(2.0 * s.load) << " "
+                << s.unit << " (a road tire's slip stiffness is 5-30 times its load)";
+        fail(s.key, message.str());
+      }
+    }
+  }
 
   // Explicit RK4 is stable for |lambda*h| < 2.78. The stiffest modes are the wheel on its tire carcass
   // (oscillation sqrt(C R^2/(sigma J))) and, at standstill, the carcass damping on a free wheel
   // (C tau R^2/(sigma J)); refuse an internal step the model cannot integrate.
-  const double load_front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
-  const double load_rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
   const double slope = p.tires.magic_formula[0].stiffness_factor * p.tires.magic_formula[0].shape_factor *
                        p.tires.magic_formula[0].peak_factor;
   const double stiffness_front =
@@ -480,21 +576,20 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   const double h = p.integration.max_internal_step;
   if (h * std::sqrt(stiff) > 2.5 || h * stiff * p.tires.low_speed_damping_time > 2.5) {
     std::ostringstream message;
-    message << "integration.max_internal_step_s = " << h
-            << " s is too long for this tire/wheel combination (explicit RK4 would diverge); use at most "
+    message << h << " s is too long for this tire/wheel combination (explicit RK4 would diverge); use at most "
             << 2.5 / std::max(std::sqrt(stiff), stiff * p.tires.low_speed_damping_time)
             << " s, or a longer relaxation length / shorter low_speed_damping_time_s";
-    fail(message.str());
+    fail("integration.max_internal_step_s", message.str());
   }
-  if (h > 0.01) fail("integration.max_internal_step_s must be <= 0.01 s");
+  if (h > 0.01) fail("integration.max_internal_step_s", "must be <= 0.01 s");
   if (p.powertrain.kind == PowertrainKind::combustion) {
     const CombustionDriveParameters& engine = p.powertrain.combustion;
-    if (engine.map_speed.size() < 2) fail("powertrain.combustion.map_speed_rpm needs at least two breakpoints");
-    if (!(engine.max_speed > engine.idle_speed)) fail("powertrain.combustion: max_speed_rpm must exceed idle_speed_rpm");
+    if (engine.map_speed.size() < 2) fail("powertrain.combustion.map_speed_rpm", "needs at least two breakpoints");
+    if (!(engine.max_speed > engine.idle_speed)) fail("powertrain.combustion.max_speed_rpm", "must exceed idle_speed_rpm");
     if (!(engine.upshift_speed_light > engine.downshift_speed) || !(engine.upshift_speed_full > engine.downshift_speed)) {
-      fail("powertrain.combustion: upshift speeds must exceed downshift_speed_rpm (else the gearbox hunts)");
+      fail("powertrain.combustion.downshift_speed_rpm", "must be below both upshift speeds (else the gearbox hunts)");
     }
-    if (engine.gear_ratios.empty()) fail("powertrain.combustion.gear_ratios must not be empty");
+    if (engine.gear_ratios.empty()) fail("powertrain.combustion.gear_ratios", "must not be empty");
   }
 }
 

@@ -4,6 +4,8 @@
 // physically impossible values, so the models can rely on them being positive where it matters.
 
 #include <array>
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -170,6 +172,9 @@ struct VehicleParameters {
   std::string name;
   std::string description;
   std::string source_file;  // where it was loaded from (empty when built in code)
+  // "file:line:column" of every key and table the file gave ("tires", "tires.model", ...), so that
+  // checks made after loading (validate_vehicle_parameters, e.g. after a CLI override) can point at it.
+  std::map<std::string, std::string, std::less<>> key_locations;
   ModelKind model = ModelKind::two_track;
   ChassisParameters chassis;
   SuspensionParameters suspension;

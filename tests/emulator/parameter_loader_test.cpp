@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -118,6 +119,60 @@ TEST(ParameterLoader, InternalStepTooLongForTheWheelDynamicsIsRefused) {
   const std::string message =
       error_of(replace(preset_text("volvo_s90"), "max_internal_step_s = 0.001", "max_internal_step_s = 0.005"));
   EXPECT_NE(message.find("too long for this tire/wheel combination"), std::string::npos) << message;
+}
+
+std::string validation_error_of(const VehicleParameters& parameters) {
+  try {
+    validate_vehicle_parameters(parameters);
+  } catch (const ParameterError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+// A preset written for the Magic Formula (no explicit stiffnesses) switched to Dugoff after loading,
+// as `hilemu scenario --tire dugoff` does, would be a car without grip that never stops: the check
+// names the keys it lacks and points at the file's [tires] table (line 45 of volvo_s90.toml).
+TEST(ParameterValidation, TireStiffnessesTheTireModelNeedsMustBeInTheFile) {
+  VehicleParameters volvo = testing::preset("volvo_s90");
+  volvo.tires.model = TireModelKind::dugoff;
+  const std::string message = validation_error_of(volvo);
+  EXPECT_NE(message.find("volvo_s90.toml:45:1: error: tires: the dugoff tire model needs "
+                         "tires.cornering_stiffness_front_n_per_rad"),
+            std::string::npos) << message;
+  EXPECT_NE(message.find("tires.longitudinal_stiffness_rear_n"), std::string::npos) << message;
+  volvo.tires.model = TireModelKind::saturating;
+  EXPECT_NE(validation_error_of(volvo).find("the saturating tire model needs"), std::string::npos);
+  volvo.tires.model = TireModelKind::magic_formula;
+  EXPECT_EQ(validation_error_of(volvo), "no error");
+  // Parameters built in code have no file: the zero stiffness itself is refused.
+  VehicleParameters in_code = volvo;
+  in_code.key_locations.clear();
+  in_code.source_file.clear();
+  in_code.tires.model = TireModelKind::dugoff;
+  EXPECT_NE(validation_error_of(in_code).find("parameters: error: tires.cornering_stiffness_front_n_per_rad: 0 N/rad"),
+            std::string::npos) << validation_error_of(in_code);
+}
+
+// A slip stiffness below twice the wheel load could not reach the friction limit before 50 % slip.
+TEST(ParameterValidation, ATireStiffnessNoRoadTireHasIsRefusedAtItsLine) {
+  const std::string text = replace(preset_text("semar_t"), "cornering_stiffness_front_n_per_rad = 40000.0",
+                                   "cornering_stiffness_front_n_per_rad = 500.0");
+  const std::string message = error_of(text);
+  const std::size_t line = 1 + std::count(text.begin(), text.begin() + text.find("cornering_stiffness_front"), '\n');
+  EXPECT_NE(message.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << message;
+  EXPECT_NE(message.find("tires.cornering_stiffness_front_n_per_rad: 500 N/rad is not physically possible with the "
+                         "dugoff tire model: it must be at least twice the static wheel load, 7600 N/rad"),
+            std::string::npos) << message;
+}
+
+// Checks across keys point at a key too, not only at the file.
+TEST(ParameterValidation, CrossFieldProblemsCarryTheLineOfTheirKey) {
+  const std::string text = replace(preset_text("volvo_s90"), "max_internal_step_s = 0.001", "max_internal_step_s = 0.005");
+  const std::size_t line = 1 + std::count(text.begin(), text.begin() + text.find("max_internal_step_s"), '\n');
+  EXPECT_NE(error_of(text).find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << error_of(text);
+  EXPECT_NE(error_of(text).find(": error: integration.max_internal_step_s: 0.005 s is too long"),
+            std::string::npos) << error_of(text);
 }
 
 TEST(PresetLookup, FindsByNameByPathAndThroughTheDataDirectory) {

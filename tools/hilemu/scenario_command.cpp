@@ -165,16 +165,14 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
     throw UsageError(std::string{error.what()} + did_you_mean(arguments.vehicle, emulator::available_presets()));
   }
   if (!arguments.tire.empty()) {
+    // The override is checked like a preset value (stiffnesses the model needs, integrator stability);
+    // the message points at the preset's keys and says that --tire made the choice.
     parameters.tires.model = tire_kind(arguments.tire);
-    const emulator::TireParameters& tires = parameters.tires;
-    const bool stiffnesses = tires.cornering_stiffness_front > 0.0 && tires.cornering_stiffness_rear > 0.0 &&
-                             tires.longitudinal_stiffness_front > 0.0 && tires.longitudinal_stiffness_rear > 0.0;
-    if (tires.model != emulator::TireModelKind::magic_formula && !stiffnesses) {
-      throw UsageError("--tire " + arguments.tire + ": preset " + parameters.name +
-                       " gives no tire stiffnesses (tires.cornering_stiffness_*_n_per_rad, "
-                       "tires.longitudinal_stiffness_*_n), which that tire model needs");
+    try {
+      emulator::validate_vehicle_parameters(parameters);
+    } catch (const emulator::ParameterError& error) {
+      throw UsageError(std::string{error.what()} + " [the tire model was chosen by --tire " + arguments.tire + "]");
     }
-    emulator::validate_vehicle_parameters(parameters);
   }
   manoeuvres::RunSettings settings;
   settings.step_size = arguments.step;
