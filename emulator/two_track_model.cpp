@@ -44,6 +44,7 @@ struct TwoTrackModel::Constants {
   // of the angle (the tire is in series) times the lever arm; the stops (in series with the tire).
   double travel_per_roll_front, travel_per_roll_rear, travel_per_pitch_front, travel_per_pitch_rear;
   PerWheel<double> bump_travel, rebound_travel;
+  double free_travel_front, free_travel_rear;  // m, the smaller of bump and rebound travel
   double stop_stiffness, stop_compliance;  // series(stop, tire) N/m; 1/stop m/N (the stop's own)
   double inverse_roll_inertia, inverse_pitch_inertia, inverse_yaw_inertia;
   double drag_height;
@@ -144,6 +145,8 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
                    suspension.bump_travel_rear};
   c.rebound_travel = {suspension.rebound_travel_front, suspension.rebound_travel_front, suspension.rebound_travel_rear,
                       suspension.rebound_travel_rear};
+  c.free_travel_front = std::min(suspension.bump_travel_front, suspension.rebound_travel_front);
+  c.free_travel_rear = std::min(suspension.bump_travel_rear, suspension.rebound_travel_rear);
   c.stop_stiffness = series(suspension.travel_stop_stiffness, kt);
   c.stop_compliance = 1.0 / suspension.travel_stop_stiffness;
   // Load transfer that bypasses the springs: through the roll/pitch centres and the unsprung masses.
@@ -281,13 +284,19 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   const double pitch_front = c.travel_per_pitch_front * x[pitch], pitch_rear = c.travel_per_pitch_rear * x[pitch];
   const PerWheel<double> travel{pitch_front - roll_front, pitch_front + roll_front, -pitch_rear - roll_rear,
                                 -pitch_rear + roll_rear};
-  PerWheel<double> stop;
-  for (std::size_t i = 0; i < wheel::count; ++i) {
-    stop[i] = c.stop_stiffness * (std::max(0.0, travel[i] - c.bump_travel[i]) + std::min(0.0, travel[i] + c.rebound_travel[i]));
+  PerWheel<double> stop{0.0, 0.0, 0.0, 0.0};
+  double stop_roll_front = 0.0, stop_roll_rear = 0.0, stop_pitch = 0.0;
+  // Skipped (with exactly the same zero result) while no wheel can be past a stop.
+  if (std::abs(roll_front) + std::abs(pitch_front) > c.free_travel_front ||
+      std::abs(roll_rear) + std::abs(pitch_rear) > c.free_travel_rear) {
+    for (std::size_t i = 0; i < wheel::count; ++i) {
+      stop[i] = c.stop_stiffness *
+                (std::max(0.0, travel[i] - c.bump_travel[i]) + std::min(0.0, travel[i] + c.rebound_travel[i]));
+    }
+    stop_roll_front = c.half_track_front * (stop[front_right] - stop[front_left]);
+    stop_roll_rear = c.half_track_rear * (stop[rear_right] - stop[rear_left]);
+    stop_pitch = c.front * (stop[front_left] + stop[front_right]) - c.rear * (stop[rear_left] + stop[rear_right]);
   }
-  const double stop_roll_front = c.half_track_front * (stop[front_right] - stop[front_left]);
-  const double stop_roll_rear = c.half_track_rear * (stop[rear_right] - stop[rear_left]);
-  const double stop_pitch = c.front * (stop[front_left] + stop[front_right]) - c.rear * (stop[rear_left] + stop[rear_right]);
 
   // Aerodynamics from the air-relative velocity (the wind turned into the vehicle frame).
   double sin_heading = 0.0, cos_heading = 1.0;
@@ -337,7 +346,8 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     // Below the static-friction speed a slip past the force peak is read as the peak slip: the
     // falling branch of a force-slip curve is a sliding-speed effect, absent while sliding slowly.
     const double sliding = std::max(std::abs(slip_velocity_x), std::abs(slip_velocity_y));
-    // The floor only avoids 0/0: the slip then reads 0, and the relaxation rate it sets is negligible.
+    // The floor only avoids 0/0 in the tire models: the slip then reads 0, and the relaxation rate
+    // it sets is negligible.
     rolling_speed[i] = speed;
     reference_speed[i] = std::max(std::max(std::max(speed, sliding * inverse_slip_limit),
                                            std::min(sliding * c.inverse_peak_slip, c.static_friction_speed)),
@@ -345,19 +355,9 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     slip_velocity_longitudinal[i] = slip_velocity_x;
     slip_velocity_lateral[i] = slip_velocity_y;
   }
-  {
-    // One division for the four reciprocals (each speed is at most ~100 m/s and at least 1e-12 m/s, so
-    // the product stays far from overflow and underflow); pairs are multiplied left and right alike,
-    // which keeps mirrored runs exact.
-    const PerWheel<double>& v = reference_speed;
-    const double front = v[front_left] * v[front_right], rear = v[rear_left] * v[rear_right];
-    const double inverse = 1.0 / (front * rear);
-    const PerWheel<double> inverse_reference{v[front_right] * rear * inverse, v[front_left] * rear * inverse,
-                                             v[rear_right] * front * inverse, v[rear_left] * front * inverse};
-    for (std::size_t i = 0; i < wheel::count; ++i) {
-      tire_input[i] = {slip_velocity_longitudinal[i] * inverse_reference[i],
-                       slip_velocity_lateral[i] * inverse_reference[i], load[i], context.friction[i]};
-    }
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    tire_input[i] = {slip_velocity_longitudinal[i], slip_velocity_lateral[i], reference_speed[i], load[i],
+                     context.friction[i]};
   }
   PerWheel<TireForces> steady;
   tire_->forces(tire_input, steady);
@@ -370,15 +370,16 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   PerWheel<TireForces> force;
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const int s = static_cast<int>(i);
-    const double fade = std::max(0.0, 1.0 - rolling_speed[i] * c.inverse_damping_speed);
-    const double damping = c.damping_time * fade * fade;  // tau(v) = tau0 (1 - v/v_d)^2, C1 at v_d
-    const double dahl_x = reference_speed[i] * c.inverse_relaxation_x * steady[i].longitudinal_ratio;
-    const double dahl_y = reference_speed[i] * c.inverse_relaxation_y * steady[i].lateral_ratio;
-    // In series with the carcass damper the deflection relaxes at most at 1/tau.
-    double relax_x = dahl_x, relax_y = dahl_y;
+    double relax_x = steady[i].longitudinal_relaxation_speed * c.inverse_relaxation_x;
+    double relax_y = steady[i].lateral_relaxation_speed * c.inverse_relaxation_y;
+    // Below v_d the carcass damper tau(v) = tau0 (1 - v/v_d)^2 (C1 at v_d) acts; in series with it
+    // the deflection relaxes at most at 1/tau.
+    const double speed_fraction = rolling_speed[i] * c.inverse_damping_speed;
+    const double fade = speed_fraction < 1.0 ? 1.0 - speed_fraction : 0.0;
+    const double damping = c.damping_time * fade * fade;
     if (damping > 0.0) {
-      relax_x = dahl_x / (1.0 + damping * dahl_x);
-      relax_y = dahl_y / (1.0 + damping * dahl_y);
+      relax_x = relax_x / (1.0 + damping * relax_x);
+      relax_y = relax_y / (1.0 + damping * relax_y);
     }
     relax_x = std::min(relax_x, c.max_relaxation_rate);
     relax_y = std::min(relax_y, c.max_relaxation_rate);
@@ -388,8 +389,12 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     const double deflection_rate_y = relax_y * (steady[i].lateral * c.inverse_carcass_y[i] - deflection_y);
     rate[tire_deflection_longitudinal + s] = deflection_rate_x;
     rate[tire_deflection_lateral + s] = deflection_rate_y;
-    double fx = c.carcass_stiffness_x[i] * (deflection_x + damping * deflection_rate_x);
-    double fy = c.carcass_stiffness_y[i] * (deflection_y + damping * deflection_rate_y);
+    double fx = c.carcass_stiffness_x[i] * deflection_x;
+    double fy = c.carcass_stiffness_y[i] * deflection_y;
+    if (damping > 0.0) {
+      fx = c.carcass_stiffness_x[i] * (deflection_x + damping * deflection_rate_x);
+      fy = c.carcass_stiffness_y[i] * (deflection_y + damping * deflection_rate_y);
+    }
     // The contact patch transmits at most mu*Fz (a lifted wheel: exactly nothing).
     const double limit = context.friction[i] * load[i];
     const double squared = fx * fx + fy * fy;

@@ -2,6 +2,7 @@
 // The saturating tire of seed 001 eq. (2.5), F = C*s / (1 + C*|s|/(mu*Fz)), applied to the lateral
 // and (same form, longitudinal stiffness) the longitudinal slip separately, then limited to the friction
 // circle as in seed 002 eq. (2.27): small traction forces do not change the cornering stiffness.
+// Written with the slip velocities (slip = V/v): F = C V mu Fz / (v mu Fz + |C V|), no division by v.
 
 #include <cmath>
 
@@ -17,25 +18,26 @@ class SaturatingTire final : public TireModelBase<SaturatingTire> {
 
   TireForces evaluate(const TireInput& input, Axle axle) const {
     const double limit = input.friction * input.vertical_force;
-    if (!(limit > 0.0)) return {0.0, 0.0, no_force_ratio, no_force_ratio};
+    if (!(limit > 0.0)) return {0.0, 0.0, no_force_relaxation_speed, no_force_relaxation_speed};
     const std::size_t a = axle == Axle::front ? 0 : 1;
-    const double linear_x = longitudinal_[a] * input.slip_ratio;
-    const double linear_y = cornering_[a] * input.lateral_slip;
+    const double linear_x = longitudinal_[a] * input.slip_velocity_longitudinal;  // v * C*kappa
+    const double linear_y = cornering_[a] * input.slip_velocity_lateral;          // v * C*tan(alpha)
     // seed 001 eq. (2.5) with |C*alpha| in the denominator (the seed omits the absolute value, which
     // would make the force singular at C*alpha = -mu*Fz): F_lin * muFz / (muFz + |F_lin|), i.e.
-    // F_lin / ratio with the secant ratio 1 + |F_lin|/(mu Fz); one division serves both directions.
+    // F_lin / ratio with the secant ratio 1 + |F_lin|/(mu Fz); times v: the relaxation speeds
+    // s = v + |v F_lin|/(mu Fz), forces (v F_lin)/s, one division for both directions.
     const double inverse_limit = 1.0 / limit;
-    const double ratio_x = 1.0 + std::abs(linear_x) * inverse_limit;
-    const double ratio_y = 1.0 + std::abs(linear_y) * inverse_limit;
-    const double inverse_product = 1.0 / (ratio_x * ratio_y);
-    const double x = linear_x * ratio_y * inverse_product;
-    const double y = linear_y * ratio_x * inverse_product;
+    const double speed_x = input.reference_speed + std::abs(linear_x) * inverse_limit;
+    const double speed_y = input.reference_speed + std::abs(linear_y) * inverse_limit;
+    const double inverse_product = 1.0 / (speed_x * speed_y);
+    const double x = linear_x * speed_y * inverse_product;
+    const double y = linear_y * speed_x * inverse_product;
     const double squared = x * x + y * y;
-    if (squared <= limit * limit) return {x, y, ratio_x, ratio_y};
+    if (squared <= limit * limit) return {x, y, speed_x, speed_y};
     const double magnitude = std::sqrt(squared);  // friction circle, seed 002 eq. (2.27)
     const double scale = limit / magnitude;
     const double growth = magnitude * inverse_limit;
-    return {x * scale, y * scale, ratio_x * growth, ratio_y * growth};
+    return {x * scale, y * scale, speed_x * growth, speed_y * growth};
   }
 
   double cornering_stiffness(Axle axle, double) const override { return cornering_[axle == Axle::front ? 0 : 1]; }

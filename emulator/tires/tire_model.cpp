@@ -67,10 +67,15 @@ double magic_formula(const MagicFormulaCoefficients& c, double slip) {
 }  // namespace
 
 TireForces MagicFormulaTire::evaluate(const TireInput& input, Axle) const {
-  if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) return {0.0, 0.0, no_force_ratio, no_force_ratio};
+  if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) {
+    return {0.0, 0.0, no_force_relaxation_speed, no_force_relaxation_speed};
+  }
   const MagicFormulaCoefficients c = coefficients(input.friction);
-  const double longitudinal = input.vertical_force * magic_formula(c, input.slip_ratio);
-  const double lateral_free = input.vertical_force * magic_formula(c, input.lateral_slip);
+  const double inverse_speed = 1.0 / input.reference_speed;
+  const double slip_ratio = input.slip_velocity_longitudinal * inverse_speed;
+  const double lateral_slip = input.slip_velocity_lateral * inverse_speed;
+  const double longitudinal = input.vertical_force * magic_formula(c, slip_ratio);
+  const double lateral_free = input.vertical_force * magic_formula(c, lateral_slip);
   // seed 002 eq. (2.28): the lateral force may use only what the friction circle (2.27) leaves
   const double limit = c.peak_factor * input.vertical_force;
   const double remaining = std::sqrt(std::max(0.0, limit * limit - longitudinal * longitudinal));
@@ -78,12 +83,12 @@ TireForces MagicFormulaTire::evaluate(const TireInput& input, Axle) const {
   // Secant ratios against the slope B*C*D*Fz at the origin (1 at zero slip, by the force floor).
   constexpr double force_floor = 1e-6;  // N
   const double slope = c.stiffness_factor * c.shape_factor * limit;
-  const double linear_x = std::abs(slope * input.slip_ratio) + force_floor;
-  const double linear_y = std::abs(slope * input.lateral_slip) + force_floor;
+  const double linear_x = std::abs(slope * slip_ratio) + force_floor;
+  const double linear_y = std::abs(slope * lateral_slip) + force_floor;
   const double actual_x = std::abs(longitudinal) + force_floor;
   const double actual_y = std::abs(lateral) + force_floor;
-  const double inverse_product = 1.0 / (actual_x * actual_y);
-  return {longitudinal, lateral, linear_x * actual_y * inverse_product, linear_y * actual_x * inverse_product};
+  const double scale = input.reference_speed / (actual_x * actual_y);
+  return {longitudinal, lateral, linear_x * actual_y * scale, linear_y * actual_x * scale};
 }
 
 double MagicFormulaTire::cornering_stiffness(Axle, double vertical_force) const {

@@ -12,26 +12,40 @@
 
 namespace hilemu::emulator {
 
+// The kinematic slip, given as the slip velocities of the rim over the road and the speed they are
+// divided by (docs/model.md section 4): kappa = slip_velocity_longitudinal / reference_speed (SAE,
+// positive when driving), tan(alpha) = slip_velocity_lateral / reference_speed (positive produces a
+// positive, leftward force). Models that can work with the velocities directly skip the division.
 struct TireInput {
-  double slip_ratio = 0.0;      // kappa = (omega*R - vx_wheel)/|vx_wheel|, positive when driving
-  double lateral_slip = 0.0;    // tan(alpha), positive slip produces positive (leftward) force
-  double vertical_force = 0.0;  // N, >= 0
-  double friction = 1.0;        // peak road friction coefficient mu
+  double slip_velocity_longitudinal = 0.0;  // m/s, omega*R - vx_wheel
+  double slip_velocity_lateral = 0.0;       // m/s, -vy_wheel
+  double reference_speed = 1.0;             // m/s, > 0
+  double vertical_force = 0.0;              // N, >= 0
+  double friction = 1.0;                    // peak road friction coefficient mu
+
+  // An input with the slips themselves (reference speed 1 m/s).
+  static TireInput from_slip(double slip_ratio, double tan_slip_angle, double vertical_force, double friction) {
+    return {slip_ratio, tan_slip_angle, 1.0, vertical_force, friction};
+  }
+  double slip_ratio() const { return slip_velocity_longitudinal / reference_speed; }
+  double lateral_slip() const { return slip_velocity_lateral / reference_speed; }
 };
 
 struct TireForces {
   double longitudinal = 0.0;  // N, along the wheel heading
   double lateral = 0.0;       // N, to the wheel's left
-  // Secant ratios |C*slip| / |F| per direction, C the model's own slope at zero slip for this load
-  // and road: 1 in the linear range (and at zero slip), growing as the contact patch slides, very
-  // large (no_force_ratio) where a slip meets no force (no load, no friction). The carcass model
-  // shortens its relaxation length by this factor (docs/model.md section 4).
-  double longitudinal_ratio = 1.0;
-  double lateral_ratio = 1.0;
+  // Per direction the reference speed times the secant ratio |C*slip| / |F| (C the model's own slope
+  // at zero slip for this load and road): the speed at which the carcass deflection relaxes over one
+  // relaxation length. It equals the reference speed in the linear range (and at zero slip), grows as
+  // the contact patch slides, and is very large (no_force_relaxation_speed) where a slip meets no
+  // force (no load, no friction). See docs/model.md section 4.
+  double longitudinal_relaxation_speed = 0.0;  // m/s
+  double lateral_relaxation_speed = 0.0;       // m/s
 };
 
-// Secant ratio reported where the force vanishes under a non-zero slip (finite, so that 0 * ratio = 0).
-inline constexpr double no_force_ratio = 1e30;
+// Relaxation speed reported where the force vanishes under a non-zero slip (finite, so that products
+// with zero stay zero).
+inline constexpr double no_force_relaxation_speed = 1e30;
 
 class TireModel {
  public:

@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 
 # Vehicle model: ns per step and real-time factor.
 add_executable(model_bench model_bench.cpp)
-target_link_libraries(model_bench PRIVATE hilemu::emulator benchmark::benchmark)
+target_link_libraries(model_bench PRIVATE hilemu::manoeuvres benchmark::benchmark)
 target_compile_definitions(model_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Loop timing: the realtime layer's per-tick cost in virtual time (Google Benchmark), and

@@ -1,6 +1,7 @@
-// Speed of the vehicle models: one fixed step (ns/step and real-time factor at 1 kHz) and a whole
-// 180 s run with a scripted profile of acceleration, braking, cornering and a steering sweep (the
-// shape of seed 001's campaign; the real campaign with its PID driver is built on top of the model).
+// Speed of the vehicle models: one fixed step (ns/step and real-time factor at 1 kHz), and seed 001's
+// 180 s campaign twice: through the real manoeuvre runner (`hilemu scenario campaign_180s`: the PID
+// speed driver, the steering profile, the crosswind, the full-rate recording and the metrics, no
+// CSV), and as a scripted input profile of the same shape (the model alone with a trivial driver).
 //
 //   build/release/tests/bench/model_bench                 # all
 //   build/release/tests/bench/model_bench --benchmark_filter=Step
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/vehicle.hpp"
 
@@ -110,6 +112,24 @@ void BM_Campaign180s(benchmark::State& state, const std::string& name, ModelKind
       benchmark::Counter(static_cast<double>(state.iterations()) * 180.0, benchmark::Counter::kIsRate);
 }
 
+// The real campaign: hilemu scenario campaign_180s without the CSV writer.
+void BM_CampaignRunner180s(benchmark::State& state, const std::string& name, ModelKind kind) {
+  const VehicleParameters parameters = preset(name);
+  const manoeuvres::ScenarioDefinition* campaign = manoeuvres::find_scenario("campaign_180s");
+  manoeuvres::RunSettings settings;
+  settings.model = kind;
+  long long steps = 0;
+  for (auto _ : state) {
+    const manoeuvres::ScenarioResult result = manoeuvres::run_scenario(*campaign, parameters, settings, {});
+    steps = static_cast<long long>(result.recording.size()) - 1;
+    benchmark::DoNotOptimize(result.summary.metrics.data());
+  }
+  state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(state.iterations() * steps),
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * steps) * step_size, benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 BENCHMARK(BM_TwoTrackStep_Dugoff);
@@ -121,5 +141,9 @@ BENCHMARK(BM_BicycleStepAndOutputs);
 BENCHMARK_CAPTURE(BM_Campaign180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Campaign180s, b_segment_two_track, std::string{"b_segment"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Campaign180s, b_segment_bicycle, std::string{"b_segment"}, ModelKind::bicycle)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, b_segment_two_track, std::string{"b_segment"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, volvo_s90_two_track, std::string{"volvo_s90"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, b_segment_bicycle, std::string{"b_segment"}, ModelKind::bicycle)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

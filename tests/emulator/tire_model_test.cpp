@@ -24,10 +24,10 @@ TireParameters stiff_tire() {
 TEST(DugoffTire, SmallSlipIsLinearWithTheSeedOnePlusSigmaFactor) {
   // seed 000 eqs. (18)-(19) with f(lambda) = 1: Fx = C_s*s/(1+s), Fy = C_a*tan(a)/(1+s)
   const DugoffTire tire{stiff_tire()};
-  const TireForces f = tire.forces({0.01, 0.005, 4000.0, 1.0}, Axle::front);
+  const TireForces f = tire.forces(TireInput::from_slip(0.01, 0.005, 4000.0, 1.0), Axle::front);
   EXPECT_DOUBLE_EQ(f.longitudinal, 80000.0 * 0.01 / 1.01);
   EXPECT_DOUBLE_EQ(f.lateral, 60000.0 * 0.005 / 1.01);
-  const TireForces rear = tire.forces({0.0, 0.005, 4000.0, 1.0}, Axle::rear);
+  const TireForces rear = tire.forces(TireInput::from_slip(0.0, 0.005, 4000.0, 1.0), Axle::rear);
   EXPECT_DOUBLE_EQ(rear.lateral, 70000.0 * 0.005);
 }
 
@@ -35,25 +35,25 @@ TEST(DugoffTire, FullSlidingApproachesTheFrictionLimitAndNeverExceedsIt) {
   const DugoffTire tire{stiff_tire()};
   for (double slip : {-1.0, -0.5, 0.3, 2.0, 20.0}) {
     for (double tangent : {0.0, 0.2, -0.8, 3.0}) {
-      const TireForces f = tire.forces({slip, tangent, 5000.0, 0.8}, Axle::front);
+      const TireForces f = tire.forces(TireInput::from_slip(slip, tangent, 5000.0, 0.8), Axle::front);
       EXPECT_LE(std::hypot(f.longitudinal, f.lateral), 0.8 * 5000.0 * (1.0 + 1e-12)) << slip << " " << tangent;
     }
   }
   // Locked wheel (s = -1): lambda = 0, f = 0 * ... the resultant is mu*Fz along the slip direction.
-  const TireForces locked = tire.forces({-1.0, 0.0, 5000.0, 0.8}, Axle::front);
+  const TireForces locked = tire.forces(TireInput::from_slip(-1.0, 0.0, 5000.0, 0.8), Axle::front);
   EXPECT_NEAR(locked.longitudinal, -0.8 * 5000.0, 1e-9);
 }
 
 TEST(DugoffTire, CombinedSlipReducesLateralForce) {
   const DugoffTire tire{stiff_tire()};
-  const double pure = tire.forces({0.0, 0.1, 4000.0, 1.0}, Axle::front).lateral;
-  const double braking = tire.forces({-0.2, 0.1, 4000.0, 1.0}, Axle::front).lateral;
+  const double pure = tire.forces(TireInput::from_slip(0.0, 0.1, 4000.0, 1.0), Axle::front).lateral;
+  const double braking = tire.forces(TireInput::from_slip(-0.2, 0.1, 4000.0, 1.0), Axle::front).lateral;
   EXPECT_LT(braking, 0.6 * pure);
 }
 
 TEST(DugoffTire, LiftedWheelMakesNoForce) {
   const DugoffTire tire{stiff_tire()};
-  const TireForces f = tire.forces({0.3, 0.2, 0.0, 1.0}, Axle::rear);
+  const TireForces f = tire.forces(TireInput::from_slip(0.3, 0.2, 0.0, 1.0), Axle::rear);
   EXPECT_EQ(f.longitudinal, 0.0);
   EXPECT_EQ(f.lateral, 0.0);
 }
@@ -65,7 +65,8 @@ TEST(TireModels, LateralForceIsExactlyOddInSlipAngleForMirrorSymmetry) {
   const MagicFormulaTire magic{parameters};
   for (double tangent : {1e-4, 0.03, 0.2, 1.5}) {
     for (double slip : {0.0, -0.1, 0.05}) {
-      const TireInput left{slip, tangent, 3500.0, 0.9}, right{slip, -tangent, 3500.0, 0.9};
+      const TireInput left = TireInput::from_slip(slip, tangent, 3500.0, 0.9);
+      const TireInput right = TireInput::from_slip(slip, -tangent, 3500.0, 0.9);
       EXPECT_EQ(dugoff.forces(left, Axle::front).lateral, -dugoff.forces(right, Axle::front).lateral);
       EXPECT_EQ(saturating.forces(left, Axle::front).lateral, -saturating.forces(right, Axle::front).lateral);
       EXPECT_EQ(magic.forces(left, Axle::front).lateral, -magic.forces(right, Axle::front).lateral);
@@ -78,21 +79,21 @@ TEST(SaturatingTire, MatchesSeed001Equation25AndSaturatesAtMuFz) {
   // seed 001 eq. (2.5): F = C*a / (1 + C*|a|/(mu*Fz))
   const SaturatingTire tire{stiff_tire()};
   const double c = 60000.0, alpha = 0.05, mu_fz = 0.9 * 4000.0;
-  EXPECT_NEAR(tire.forces({0.0, alpha, 4000.0, 0.9}, Axle::front).lateral, c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
-  EXPECT_NEAR(tire.forces({0.0, -alpha, 4000.0, 0.9}, Axle::front).lateral, -c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
-  EXPECT_LT(tire.forces({0.0, 100.0, 4000.0, 0.9}, Axle::front).lateral, mu_fz);
-  EXPECT_GT(tire.forces({0.0, 100.0, 4000.0, 0.9}, Axle::front).lateral, 0.99 * mu_fz);
+  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, alpha, 4000.0, 0.9), Axle::front).lateral, c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
+  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, -alpha, 4000.0, 0.9), Axle::front).lateral, -c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
+  EXPECT_LT(tire.forces(TireInput::from_slip(0.0, 100.0, 4000.0, 0.9), Axle::front).lateral, mu_fz);
+  EXPECT_GT(tire.forces(TireInput::from_slip(0.0, 100.0, 4000.0, 0.9), Axle::front).lateral, 0.99 * mu_fz);
 }
 
 TEST(MagicFormulaTire, DryTarmacPeakIsDFzAndSlopeIsBCDFz) {
   const MagicFormulaTire tire{TireParameters{}};
   double peak = 0.0;
   for (double slip = 0.0; slip < 0.5; slip += 0.001) {
-    peak = std::max(peak, tire.forces({slip, 0.0, 4000.0, 1.0}, Axle::front).longitudinal);
+    peak = std::max(peak, tire.forces(TireInput::from_slip(slip, 0.0, 4000.0, 1.0), Axle::front).longitudinal);
   }
   EXPECT_NEAR(peak, 1.0 * 4000.0, 4000.0 * 1e-3);  // D = 1 on dry tarmac (seed 002 Table 2.2)
   const double small = 1e-6;
-  EXPECT_NEAR(tire.forces({0.0, small, 4000.0, 1.0}, Axle::front).lateral / small, 10.0 * 1.9 * 1.0 * 4000.0, 1.0);
+  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, small, 4000.0, 1.0), Axle::front).lateral / small, 10.0 * 1.9 * 1.0 * 4000.0, 1.0);
   EXPECT_DOUBLE_EQ(tire.cornering_stiffness(Axle::front, 4000.0), 10.0 * 1.9 * 1.0 * 4000.0);
 }
 
@@ -111,18 +112,19 @@ TEST(MagicFormulaTire, RoadFrictionSelectsTheSeedRoadConditionRows) {
 TEST(MagicFormulaTire, FrictionCircleLimitsLateralForceWhenBraking) {
   // seed 002 eq. (2.28): Fy <= sqrt((mu*Fz)^2 - Fx^2)
   const MagicFormulaTire tire{TireParameters{}};
-  const TireForces f = tire.forces({-0.1, 0.2, 4000.0, 1.0}, Axle::front);
+  const TireForces f = tire.forces(TireInput::from_slip(-0.1, 0.2, 4000.0, 1.0), Axle::front);
   EXPECT_LE(f.lateral * f.lateral + f.longitudinal * f.longitudinal, 4000.0 * 4000.0 * (1.0 + 1e-12));
-  EXPECT_LT(f.lateral, tire.forces({0.0, 0.2, 4000.0, 1.0}, Axle::front).lateral);
+  EXPECT_LT(f.lateral, tire.forces(TireInput::from_slip(0.0, 0.2, 4000.0, 1.0), Axle::front).lateral);
 }
 
 // The carcass model (docs/model.md section 4) reads the static friction at the peak slip and shortens
-// the relaxation length by the secant ratio |C*slip|/|F|; both come from the tire models.
+// the relaxation length by the secant ratio |C*slip|/|F|; both come from the tire models (the ratio as
+// the reference speed times it: with a reference speed of 1 m/s, the ratio itself).
 TEST(MagicFormulaTire, PeakSlipIsWhereTheForceStopsRising) {
   const MagicFormulaTire tire{TireParameters{}};
   const double peak = tire.peak_slip();
   EXPECT_NEAR(peak, 0.181, 0.001);  // B x = 1.81 for seed 002's dry row
-  auto force = [&](double slip) { return tire.forces({slip, 0.0, 4000.0, 1.0}, Axle::front).longitudinal; };
+  auto force = [&](double slip) { return tire.forces(TireInput::from_slip(slip, 0.0, 4000.0, 1.0), Axle::front).longitudinal; };
   EXPECT_NEAR(force(peak), 4000.0, 1e-6);
   EXPECT_GT(force(peak), force(0.98 * peak));
   EXPECT_GT(force(peak), force(1.02 * peak));
@@ -136,18 +138,39 @@ TEST(TireModels, SecantRatioIsOneAtTheOriginAndGrowsAsTheTireSlides) {
   const SaturatingTire saturating{parameters};
   const MagicFormulaTire magic{parameters};
   for (const TireModel* model : std::initializer_list<const TireModel*>{&dugoff, &saturating, &magic}) {
-    const TireForces origin = model->forces({0.0, 0.0, 4000.0, 1.0}, Axle::front);
-    EXPECT_DOUBLE_EQ(origin.longitudinal_ratio, 1.0) << model->name();
-    EXPECT_DOUBLE_EQ(origin.lateral_ratio, 1.0) << model->name();
+    const TireForces origin = model->forces(TireInput::from_slip(0.0, 0.0, 4000.0, 1.0), Axle::front);
+    EXPECT_DOUBLE_EQ(origin.longitudinal_relaxation_speed, 1.0) << model->name();
+    EXPECT_DOUBLE_EQ(origin.lateral_relaxation_speed, 1.0) << model->name();
     const double stiffness = model->longitudinal_stiffness(Axle::front, 4000.0);
     for (double slip : {0.001, 0.05, 0.3, -1.0}) {
-      const TireForces f = model->forces({slip, 0.0, 4000.0, 1.0}, Axle::front);
-      EXPECT_NEAR(f.longitudinal_ratio, std::abs(stiffness * slip) / std::abs(f.longitudinal),
-                  1e-9 * f.longitudinal_ratio) << model->name() << " slip " << slip;
+      const TireForces f = model->forces(TireInput::from_slip(slip, 0.0, 4000.0, 1.0), Axle::front);
+      EXPECT_NEAR(f.longitudinal_relaxation_speed, std::abs(stiffness * slip) / std::abs(f.longitudinal),
+                  1e-9 * f.longitudinal_relaxation_speed) << model->name() << " slip " << slip;
     }
-    EXPECT_GT(model->forces({-1.0, 0.0, 4000.0, 1.0}, Axle::front).longitudinal_ratio, 5.0) << model->name();
-    EXPECT_GE(model->forces({0.3, 0.0, 0.0, 1.0}, Axle::front).longitudinal_ratio, no_force_ratio)
+    EXPECT_GT(model->forces(TireInput::from_slip(-1.0, 0.0, 4000.0, 1.0), Axle::front).longitudinal_relaxation_speed, 5.0) << model->name();
+    EXPECT_GE(model->forces(TireInput::from_slip(0.3, 0.0, 0.0, 1.0), Axle::front).longitudinal_relaxation_speed, no_force_relaxation_speed)
         << model->name() << ": a lifted wheel holds no deflection";
+  }
+}
+
+// The models take the slip as velocities over a reference speed: the same slip formed at 0.3 m/s or
+// at 30 m/s gives the same force, and the relaxation speed scales with the reference speed.
+TEST(TireModels, ForcesDependOnTheSlipNotOnTheSpeedItIsFormedAt) {
+  const TireParameters parameters = stiff_tire();
+  const DugoffTire dugoff{parameters};
+  const SaturatingTire saturating{parameters};
+  const MagicFormulaTire magic{parameters};
+  for (const TireModel* model : std::initializer_list<const TireModel*>{&dugoff, &saturating, &magic}) {
+    for (double slip : {0.01, -0.3, -1.0}) {
+      const TireForces unit = model->forces(TireInput::from_slip(slip, 0.05, 4000.0, 0.9), Axle::rear);
+      for (double speed : {0.3, 30.0}) {
+        const TireForces f = model->forces({slip * speed, 0.05 * speed, speed, 4000.0, 0.9}, Axle::rear);
+        EXPECT_NEAR(f.longitudinal, unit.longitudinal, 1e-9 * std::abs(unit.longitudinal)) << model->name();
+        EXPECT_NEAR(f.lateral, unit.lateral, 1e-9 * std::abs(unit.lateral)) << model->name();
+        EXPECT_NEAR(f.lateral_relaxation_speed, speed * unit.lateral_relaxation_speed,
+                    1e-9 * speed * unit.lateral_relaxation_speed) << model->name();
+      }
+    }
   }
 }
 
