@@ -263,9 +263,12 @@ void TwoTrackModel::prepare_context(StageContext& context) const {
 }
 
 template <bool with_detail>
-void TwoTrackModel::derivative(const State& x, const StageContext& context, State& rate, Detail* detail) const {
+void TwoTrackModel::derivative(const State& x, const StageContext& context, State& result, Detail* detail) const {
   using namespace wheel;
   const Constants& c = *constants_;
+  // Rates are collected in a local (which nothing else can alias, so the compiler keeps constants
+  // and states in registers across the stores) and copied out at the end.
+  State rate;
   const double vx = x[longitudinal_velocity];
   const double vy = x[lateral_velocity];
   const double r = x[yaw_rate];
@@ -530,6 +533,7 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
   } else {
     (void)detail;
   }
+  result = rate;
 }
 
 void TwoTrackModel::step(const VehicleInputs& raw_inputs) {
