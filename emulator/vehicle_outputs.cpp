@@ -37,6 +37,7 @@ constexpr std::array signals{
     HILEMU_SCALAR(roll_rate, "rad/s"),
     HILEMU_SCALAR(pitch_angle, "rad"),
     HILEMU_SCALAR(pitch_rate, "rad/s"),
+    HILEMU_PER_WHEEL(suspension_travel, "m"),
     HILEMU_SCALAR(position_x, "m"),
     HILEMU_SCALAR(position_y, "m"),
     HILEMU_SCALAR(heading, "rad"),
@@ -55,6 +56,8 @@ constexpr std::array signals{
     HILEMU_PER_WHEEL(drive_torque, "N*m"),
     HILEMU_SCALAR(gear, "-"),
     HILEMU_SCALAR(engine_speed, "rad/s"),
+    HILEMU_SCALAR(aerodynamic_force_longitudinal, "N"),
+    HILEMU_SCALAR(aerodynamic_force_lateral, "N"),
 };
 
 #undef HILEMU_SCALAR

@@ -4,6 +4,8 @@
 // physically impossible values, so the models can rely on them being positive where it matters.
 
 #include <array>
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,13 @@ struct SuspensionParameters {
   double roll_centre_height_rear = 0.0;  // m
   double pitch_centre_height = 0.0;      // m
   double tire_vertical_stiffness = 0.0;  // N/m, per tire, in series with the suspension
+  // Wheel travel from the static position to the bump stop (compression) and to the rebound stop
+  // (extension), at the wheel; beyond them the stop spring (in series with the tire) takes over.
+  double bump_travel_front = 0.0;        // m
+  double bump_travel_rear = 0.0;         // m
+  double rebound_travel_front = 0.0;     // m
+  double rebound_travel_rear = 0.0;      // m
+  double travel_stop_stiffness = 0.0;    // N/m, per wheel, bump and rebound stops
 };
 
 struct WheelParameters {
@@ -68,6 +77,9 @@ struct TireParameters {
   double relaxation_length_lateral = 0.0;       // m
   double low_speed_damping_time = 0.0;          // s, carcass damping added near standstill
   double low_speed_damping_speed = 0.0;         // m/s, speed below which that damping acts
+  // m/s: below this rolling speed a tire with a falling force-slip curve (Magic Formula) slides on
+  // its peak, not its sliding friction: rubber friction rises to its static value as sliding slows.
+  double static_friction_speed = 0.0;
   // Road conditions ordered dry, wet, snow, ice; the wheel's friction coefficient selects (and
   // interpolates between) them by their peak factor D.
   std::array<MagicFormulaCoefficients, 4> magic_formula{{
@@ -83,6 +95,9 @@ struct AeroParameters {
   double frontal_area = 0.0;      // m^2
   double air_density = 1.225;     // kg/m^3
   double drag_height = 0.0;       // m, height at which the drag acts
+  double side_force_coefficient = 0.0;        // -, C_s: side force / (1/2 rho A_s |V_a| v_a)
+  double side_area = 0.0;                     // m^2, projected side area A_s
+  double centre_of_pressure_ahead_of_cg = 0.0;  // m, where the side force acts (negative = behind)
 };
 
 struct SteeringParameters {
@@ -157,6 +172,9 @@ struct VehicleParameters {
   std::string name;
   std::string description;
   std::string source_file;  // where it was loaded from (empty when built in code)
+  // "file:line:column" of every key and table the file gave ("tires", "tires.model", ...), so that
+  // checks made after loading (validate_vehicle_parameters, e.g. after a CLI override) can point at it.
+  std::map<std::string, std::string, std::less<>> key_locations;
   ModelKind model = ModelKind::two_track;
   ChassisParameters chassis;
   SuspensionParameters suspension;
