@@ -61,6 +61,23 @@ hilemu_cli_test(hilemu_dbc_encode_refuses_unselected_page_signal
 hilemu_cli_test(hilemu_dbc_encode_refuses_non_numbers
   ARGS dbc encode ${vehicle} DRIVER_PEDALS GearRequest=X
   CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=value 'X' for GearRequest is not a number nor one of P, R, N, D")
+# With the mapping, encode fills in the alive counter and the CRC (AUTOSAR CRC8H2F over data id 0x100,
+# low byte first, then bytes 1-7). The expected CRCs 0x58 and 0xAC were computed independently with
+# python3-crcmod (mkCrcFun(0x12F, initCrc=0, xorOut=0xFF)), as tools/example_ecu.py does: a frame
+# typed with cansend is then accepted by hilemu run, which rejects a CRC of 0.
+set(shipped_mapping "${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.mapping.toml")
+hilemu_cli_test(hilemu_dbc_encode_with_mapping_fills_counter_and_crc
+  ARGS dbc encode ${vehicle} DRIVER_STEERING SteeringWheelAngleCommand=90 --mapping ${shipped_mapping}
+  CHECKS "-DSTDOUT_REGEX=^100#5800840300000000\n$" -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_encode_with_mapping_next_counter_changes_crc
+  ARGS dbc encode ${vehicle} DRIVER_STEERING SteeringWheelAngleCommand=90 --mapping ${shipped_mapping} --counter 1
+  CHECKS "-DSTDOUT_REGEX=^100#AC01840300000000\n$" -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_encode_refuses_a_counter_the_signal_cannot_hold
+  ARGS dbc encode ${vehicle} DRIVER_STEERING --mapping ${shipped_mapping} --counter 16
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=--counter 16 does not fit DRIVER_STEERING_Counter \\(0..15\\)")
+hilemu_cli_test(hilemu_dbc_encode_counter_needs_a_mapping
+  ARGS dbc encode ${vehicle} DRIVER_STEERING --counter 3
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=--counter needs --mapping")
 
 add_test(NAME hilemu_dbc_info_prints_every_corpus_database
          COMMAND ${CMAKE_COMMAND} -DHILEMU=$<TARGET_FILE:hilemu> -DCORPUS=${PROJECT_SOURCE_DIR}/../shared/dbc

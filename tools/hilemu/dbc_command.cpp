@@ -2,6 +2,7 @@
 //   hilemu dbc info FILE                       messages and signals as tables
 //   hilemu dbc decode FILE [LOG]               candump output (file or stdin) with decoded signals
 //   hilemu dbc encode FILE MESSAGE sig=value   one frame as ID#DATA, ready for cansend
+//                     [--mapping M --counter N]   with the alive counter and CRC a receiver checks
 
 #include <fmt/format.h>
 
@@ -20,6 +21,7 @@
 #include "dbc/parser.hpp"
 #include "dbc/text_encoding.hpp"
 #include "tools/hilemu/commands.hpp"
+#include "tools/hilemu/mapping_file.hpp"
 
 namespace hilemu::app {
 
@@ -39,6 +41,8 @@ struct DbcOptions {
   std::vector<std::string> assignments;
   bool no_range_check = false;
   bool fill_ones = false;
+  std::string mapping;  // end-to-end protection (counter, CRC) from this signal mapping
+  std::optional<std::uint64_t> counter;
 };
 
 // Loads the database and reports its diagnostics on stderr; nullopt when it cannot be used.
@@ -298,6 +302,17 @@ const Message* find_message_argument(const Database& database, const std::string
   return database.find_message(id, true);
 }
 
+// The counter and CRC rules of `message` in the mapping (as input or output); null when it has none.
+const E2eRules* find_e2e_rules(const SignalMapping& mapping, const Message& message) {
+  for (const InputMapping& input : mapping.inputs) {
+    if (input.message == &message) return &input.e2e;
+  }
+  for (const OutputMapping& output : mapping.outputs) {
+    if (output.message == &message) return &output.e2e;
+  }
+  return nullptr;
+}
+
 int run_encode(const DbcOptions& options) {
   const auto database = load(options);
   if (!database) return 1;
@@ -345,6 +360,44 @@ int run_encode(const DbcOptions& options) {
       return 1;
     }
   }
+  std::optional<SignalMapping> mapping;
+  const E2eRules* e2e = nullptr;
+  if (!options.mapping.empty()) {
+    MappingLoadResult loaded = load_mapping(options.mapping, *database);
+    for (const std::string& error : loaded.errors) std::cerr << error << '\n';
+    if (!loaded.ok()) {
+      std::cerr << "hilemu dbc encode: " << options.mapping << ": mapping not loaded\n";
+      return 1;
+    }
+    mapping = std::move(loaded.mapping);
+    e2e = find_e2e_rules(*mapping, *message);
+    if (e2e == nullptr || (!e2e->counter && !e2e->crc)) {
+      std::cerr << "hilemu dbc encode: " << options.mapping << " protects " << message->name()
+                << " with neither an alive counter nor a CRC; the frame is sent as encoded\n";
+      e2e = nullptr;
+    }
+  } else if (options.counter) {
+    std::cerr << "hilemu dbc encode: --counter needs --mapping (the mapping names the counter signal)\n";
+    return 1;
+  }
+  if (e2e != nullptr && e2e->counter) {
+    std::optional<double>& counter = values[e2e->counter->signal_index];
+    if (counter && options.counter) {
+      std::cerr << "hilemu dbc encode: the counter is given twice (--counter and "
+                << message->signals()[e2e->counter->signal_index].name() << "=)\n";
+      return 1;
+    }
+    if (!counter) {
+      if (options.counter.value_or(0) >= e2e->counter->modulus) {
+        std::cerr << "hilemu dbc encode: --counter " << *options.counter << " does not fit "
+                  << message->signals()[e2e->counter->signal_index].name() << " (0.."
+                  << e2e->counter->modulus - 1 << ")\n";
+        return 1;
+      }
+      const Signal& signal = message->signals()[e2e->counter->signal_index];
+      counter = static_cast<double>(options.counter.value_or(0)) * signal.factor() + signal.offset();
+    }
+  }
   EncodeOptions encode_options;
   encode_options.check_range = !options.no_range_check;
   encode_options.fill_byte = options.fill_ones ? 0xFF : 0x00;
@@ -374,6 +427,9 @@ int run_encode(const DbcOptions& options) {
     }
     std::cerr << "hilemu dbc encode: " << message->name() << "." << signal.name() << ": " << detail << '\n';
     return 1;
+  }
+  if (e2e != nullptr && e2e->crc) {
+    message->signals()[e2e->crc_signal_index].insert_raw(protected_crc(*e2e->crc, frame.payload()), frame);
   }
   std::cout << can_io::format_cansend_frame(frame) << '\n';
   return 0;
@@ -409,6 +465,10 @@ void add_dbc_command(CLI::App& app) {
                      "SIGNAL=VALUE pairs (physical values or value-table names); others take their start value");
   encode->add_flag("--no-range-check", options->no_range_check, "Accept values outside [minimum, maximum]");
   encode->add_flag("--fill-ones", options->fill_ones, "Set unused bits to 1 instead of 0");
+  encode->add_option("--mapping", options->mapping,
+                     "Signal mapping (e.g. dbc/hilemu_vehicle.mapping.toml): fill in the message's alive counter and CRC "
+                     "as its receiver checks them");
+  encode->add_option("--counter", options->counter, "Alive counter value (with --mapping; default 0)");
   encode->callback([options] { command_exit_status() = run_encode(*options); });
 }
 
