@@ -48,7 +48,7 @@ int run(const LinearizeOptions& options) {
         << constants.cornering_rear << " N/rad (per tire)\n"
         << "# state x = [vy (m/s), vx (m/s), heading (rad), yaw_rate (rad/s), Y (m), X (m)], input u = [steer (rad)]\n"
         << "# operating point: steady cornering, steer = " << steer << " rad, x0 = ["
-        << model.operating_state.transpose() << "]\n\n";
+        << (model.operating_state.array() + 0.0).transpose() << "]\n\n";  // + 0.0: -0 prints as 0
     print_matrix(out, "A (continuous)", model.a);
     print_matrix(out, "B (continuous)", model.b);
     out << "# forward Euler, T = " << options.step << " s (seed 003 section 5): A_d = I + T*A, B_d = T*B\n";
