@@ -1,11 +1,15 @@
 #!/usr/bin/python3
 """A scripted driver for hilemu, as a canplayer log, and a summary of what the emulator answered.
 
-  tools/scripted_driver.py write [--manoeuvre sine|step] [--angle DEG] [--pedal PCT] > driver.log
+  tools/scripted_driver.py write [--manoeuvre sine|step|drive] [--angle DEG] [--pedal PCT] > driver.log
       DRIVER_STEERING and DRIVER_PEDALS every 10 ms (counters and CRCs as the shipped mapping
       wants them), in `candump -l` format: play it with `canplayer -I driver.log vcan0=vcan0`.
       sine: 1 s straight, one sine period of --angle over 2.5 s (a lane change), 3 s straight.
       step: 1 s straight, then --angle held for 5 s.
+      drive: 60 s from standstill (start hilemu at 0 km/h): launch, cruise, a lane change, a corner
+      with an ESC brake request on the outer front wheel, a hard stop, a slalom, a stop; an ESC
+      stub sends ESC_BRAKE_REQUEST every 10 ms throughout (--angle and --pedal are not used).
+      tests/hilemu/data/drive_60s.log is this output.
       Two deliberately broken frames ride along (a bad CRC at 0.5 s, an unknown id at 0.6 s) so
       that the emulator's receive-error counters have something to show.
   tools/scripted_driver.py summarize bus.log [--every 0.5]
@@ -41,7 +45,62 @@ def log_line(time, message):
     return f"({START + time:.6f}) vcan0 {message.arbitration_id:03X}#{bytes(message.data).hex().upper()}"
 
 
+def ramp(time, start, length, value):
+    """0 before start, `value` from start + length on, linear in between."""
+    return value * min(max((time - start) / length, 0.0), 1.0)
+
+
+def drive_inputs(time):
+    """(steering deg, accelerator %, master cylinder bar, ESC FR pressure bar or None) at `time`."""
+    steering = 0.0
+    if 20.5 <= time < 23.5:
+        steering = 60.0 * math.sin(2.0 * math.pi * (time - 20.5) / 3.0)
+    elif 24.0 <= time < 32.0:
+        steering = ramp(time, 24.0, 1.0, 90.0) - ramp(time, 31.0, 1.0, 90.0)
+    elif 44.0 <= time < 51.5:
+        steering = 120.0 * math.sin(2.0 * math.pi * (time - 44.0) / 2.5)
+    if time < 2.0:
+        accelerator, brake = 0.0, 20.0
+    elif time < 14.0:
+        accelerator, brake = ramp(time, 2.0, 0.5, 45.0), 0.0
+    elif time < 40.0:
+        accelerator, brake = (15.0 if time < 32.0 else 20.0), 0.0
+    elif time < 44.0:
+        accelerator, brake = 0.0, ramp(time, 40.0, 0.3, 80.0)
+    elif time < 53.0:
+        accelerator, brake = 25.0, 0.0
+    else:
+        accelerator, brake = 0.0, ramp(time, 53.0, 0.5, 40.0)
+    esc = 25.0 if 26.0 <= time < 30.0 else None
+    return steering, accelerator, brake, esc
+
+
+def micro_line(microseconds, message):
+    seconds, micro = divmod(int(START) * 1000000 + microseconds, 1000000)
+    return f"({seconds}.{micro:06d}) vcan0 {message.arbitration_id:03X}#{bytes(message.data).hex().upper()}"
+
+
+def write_drive():
+    for tick in range(6000):
+        time = tick / 100.0
+        steering, accelerator, brake, esc = drive_inputs(time)
+        microseconds = tick * 10000
+        print(micro_line(microseconds, ecu.encode("DRIVER_STEERING", tick, SteeringWheelAngleCommand=steering)))
+        print(micro_line(microseconds + 200, ecu.encode("DRIVER_PEDALS", tick, GearRequest=3, AcceleratorPedal=accelerator,
+                                                        BrakePedalPosition=min(brake / 1.5, 100.0),
+                                                        MasterCylinderPressure=brake)))
+        print(micro_line(microseconds + 400, ecu.encode("ESC_BRAKE_REQUEST", tick, BrakeRequestActive=int(esc is not None),
+                                                        BrakePressureRequestFR=esc or 0.0)))
+        if tick == 1000:
+            broken = bytearray(ecu.encode("DRIVER_STEERING", tick, SteeringWheelAngleCommand=300).data)
+            broken[0] ^= 0xFF
+            print(micro_line(microseconds + 600, can.Message(arbitration_id=0x100, is_extended_id=False, data=broken)))
+    return 0
+
+
 def write(arguments):
+    if arguments.manoeuvre == "drive":
+        return write_drive()
     duration = 6.5 if arguments.manoeuvre == "sine" else 6.0
     for tick in range(int(duration * 100)):
         time = tick / 100.0
@@ -142,7 +201,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True)
     writer = commands.add_parser("write")
-    writer.add_argument("--manoeuvre", choices=["sine", "step"], default="sine")
+    writer.add_argument("--manoeuvre", choices=["sine", "step", "drive"], default="sine")
     writer.add_argument("--angle", type=float, default=60.0, help="deg at the steering wheel")
     writer.add_argument("--pedal", type=float, default=12.0, help="accelerator pedal, %%")
     summary = commands.add_parser("summarize")

@@ -1,16 +1,276 @@
-// hilemu replay: placeholder until the work that owns this subcommand lands.
+// hilemu replay: a recording or a plain candump log through a fresh session, in virtual time.
+//
+//   hilemu replay drive1/ --check               the recording's outputs again, byte for byte?
+//   hilemu replay drive1/ --out replayed.log    the outputs of this build (e.g. a new model version)
+//   hilemu replay car.log --out out.log --vehicle volvo_s90 --speed 50     a plain candump -l log
+//
+// Exit status: 0 done (and identical with --check), 1 --check found differences, 2 could not
+// replay (bad usage, bad input: file:line:column messages on stderr).
 
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
 
+#include <fmt/format.h>
+
+#include "emulator/parameter_loader.hpp"
 #include "tools/hilemu/commands.hpp"
+#include "tools/hilemu/output_comparison.hpp"
+#include "tools/hilemu/recording.hpp"
+#include "tools/hilemu/replay.hpp"
+#include "tools/hilemu/replay_input.hpp"
+#include "tools/hilemu/session_setup.hpp"
+#include "tools/hilemu/sha256.hpp"
 
 namespace hilemu::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReplayArguments {
+  std::string source;
+  std::string out;
+  bool check = false;
+  bool lenient = false;
+  bool accept_invalid_frames = false;
+  std::string vehicle;
+  std::string dbc;
+  std::string mapping;
+  std::string model;
+  std::optional<double> step;
+  std::optional<double> speed_kmh;
+  std::optional<double> friction;
+  std::string steering_mode;
+  std::optional<double> duration;
+  std::string interface;
+  bool quiet = false;
+};
+
+struct ReplayUsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The file a recording names, if it still matches; an override with a warning; else a refusal.
+std::string resolve_recorded_file(const std::string& what, const std::string& option, const RecordedFile& recorded,
+                                  const std::string& override_path, const fs::path& config_file, bool is_preset) {
+  if (!override_path.empty()) {
+    fs::path path = override_path;
+    if (is_preset) path = emulator::find_preset(override_path);
+    const std::string digest = sha256_file(path);
+    if (digest != recorded.sha256) {
+      std::cerr << fmt::format("hilemu replay: warning: replaying with {} {} (sha256 {}) instead of the recorded {} "
+                               "(sha256 {}): differences from the recording are expected\n",
+                               what, path.string(), digest.substr(0, 12), recorded.path, recorded.sha256.substr(0, 12));
+    }
+    return override_path;
+  }
+  fs::path path = recorded.path;
+  if (!fs::exists(path) && is_preset) path = emulator::find_preset(recorded.name);
+  if (!fs::exists(path)) {
+    throw ReplayError(fmt::format("{}: error: the recorded {} {} does not exist here; give {} FILE (the file with "
+                                  "sha256 {})",
+                                  config_file.string(), what, recorded.path, option, recorded.sha256));
+  }
+  const std::string digest = sha256_file(path);
+  if (digest != recorded.sha256) {
+    throw ReplayError(fmt::format("{}: error: the {} {} has changed since the recording (sha256 {} recorded, {} now); "
+                                  "refusing to replay against it: restore it, or give {} {} to replay against the "
+                                  "new one anyway",
+                                  config_file.string(), what, path.string(), recorded.sha256, digest, option,
+                                  path.string()));
+  }
+  return path.string();
+}
+
+void print_lines(const std::vector<std::string>& lines, const std::string& heading) {
+  if (lines.empty()) return;
+  std::cerr << heading << '\n';
+  for (const std::string& line : lines) std::cerr << line << '\n';
+}
+
+int replay(const ReplayArguments& arguments) {
+  if (arguments.out.empty() && !arguments.check) {
+    throw ReplayUsageError("give --out FILE (or --out - for stdout) and/or, for a recording, --check");
+  }
+  const fs::path source = arguments.source;
+  const bool recording = fs::is_directory(source);
+  if (!recording && !fs::exists(source)) throw ReplayUsageError(source.string() + ": no such file or directory");
+  ReplayReadOptions read_options;
+  read_options.lenient = arguments.lenient;
+  read_options.accept_invalid_frames = arguments.accept_invalid_frames;
+
+  SetupOptions setup_options;
+  std::optional<RecordingConfig> config;
+  if (recording) {
+    for (const auto& [given, name] : {std::pair{arguments.step.has_value(), "--step"}, {arguments.speed_kmh.has_value(), "--speed"},
+                                      {arguments.friction.has_value(), "--friction"}, {!arguments.model.empty(), "--model"},
+                                      {!arguments.steering_mode.empty(), "--steering-mode"},
+                                      {arguments.duration.has_value(), "--duration"}}) {
+      if (given) throw ReplayUsageError(std::string(name) + " applies to plain logs: a recording replays with the options it was recorded with (config.toml)");
+    }
+    const fs::path config_file = source / recording_config_file;
+    config = read_config(config_file);
+    if (!config->outcome) {
+      std::cerr << fmt::format("hilemu replay: warning: {} has no [result]: the recording did not end cleanly\n",
+                               config_file.string());
+    } else if (config->outcome->dropped_ticks != 0 || config->outcome->dropped_frames != 0) {
+      std::cerr << fmt::format("hilemu replay: warning: {}: the recorder dropped {} ticks ({} frames)\n",
+                               config_file.string(), config->outcome->dropped_ticks, config->outcome->dropped_frames);
+    }
+    setup_options.dbc = resolve_recorded_file("DBC", "--dbc", config->dbc, arguments.dbc, config_file, false);
+    setup_options.mapping = resolve_recorded_file("mapping", "--mapping", config->mapping, arguments.mapping, config_file, false);
+    setup_options.vehicle = resolve_recorded_file("vehicle preset", "--vehicle", config->vehicle, arguments.vehicle, config_file, true);
+    setup_options.step = config->step_s;
+    setup_options.speed_kmh = config->speed_kmh;
+    setup_options.friction = config->friction;
+    setup_options.steering_mode = config->steering_mode;
+    setup_options.model = config->model_option;
+  } else {
+    if (arguments.check) {
+      throw ReplayUsageError("--check compares with a recording's output.log: " + source.string() +
+                             " is a plain log (compare two --out files with cmp or diff)");
+    }
+    if (!arguments.vehicle.empty()) setup_options.vehicle = arguments.vehicle;
+    setup_options.dbc = arguments.dbc;
+    setup_options.mapping = arguments.mapping;
+    setup_options.model = arguments.model;
+    if (arguments.step) setup_options.step = *arguments.step;
+    setup_options.speed_kmh = arguments.speed_kmh.value_or(0.0);
+    setup_options.friction = arguments.friction;
+    setup_options.steering_mode = arguments.steering_mode;
+  }
+
+  const Setup setup = load_setup(setup_options);
+  if (!arguments.quiet) {
+    for (const std::string& warning : setup.warnings) std::cerr << "hilemu replay: warning: " << warning << '\n';
+  }
+  std::unique_ptr<Session> session = setup.make_session();
+  const std::int64_t step_ns = session->step().count();
+  if (config && step_ns != config->step_ns) {
+    throw ReplayError(fmt::format("{}: error: options.step_s = {} gives a step of {} ns, but options.step_ns = {}",
+                                  (source / recording_config_file).string(), config->step_s, step_ns, config->step_ns));
+  }
+  if (!recording && arguments.duration) {
+    if (*arguments.duration <= 0) throw ReplayUsageError("--duration must be positive");
+    read_options.tick_count = static_cast<std::uint64_t>(std::llround(*arguments.duration * 1e9 / static_cast<double>(step_ns)));
+  }
+
+  ReplayInput input = recording ? read_recording_input(source, *config, read_options)
+                                : read_plain_log(source, *setup.database, step_ns, read_options);
+  if (!arguments.interface.empty()) input.interface = arguments.interface;
+  if (input.interface.empty()) input.interface = "can0";
+  print_lines(input.warnings, "hilemu replay: warnings:");
+
+  const auto started = std::chrono::steady_clock::now();
+  ReplayRun run = run_replay(*session, input);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double simulated = static_cast<double>(input.last_tick + 1) * static_cast<double>(step_ns) * 1e-9;
+
+  if (!arguments.out.empty()) {
+    const std::string text = format_output_log(run.outputs, input.start, step_ns, input.interface);
+    if (arguments.out == "-") {
+      std::cout << text << std::flush;
+    } else {
+      std::ofstream file(arguments.out, std::ios::binary);
+      file << text;
+      if (!file.flush()) throw ReplayError(arguments.out + ": error: cannot write the output log");
+    }
+  }
+  std::ostream& report = arguments.out == "-" ? std::cerr : std::cout;
+  report << fmt::format("hilemu replay: {} ticks of {:g} ms ({:.3f} s simulated) in {:.3f} s ({:.0f}x real time): "
+                        "{} frames applied, {} sent\n",
+                        run.ticks_run, static_cast<double>(step_ns) * 1e-6, simulated, elapsed,
+                        elapsed > 0 ? simulated / elapsed : 0.0, input.frames.size(), run.outputs.size());
+
+  int status = 0;
+  if (arguments.check) {
+    std::vector<std::string> skipped_outputs;
+    std::vector<OutputRecord> recorded = read_output_log(source / recording_output_file, input.start, step_ns,
+                                                         input.finish_frames, arguments.lenient, skipped_outputs);
+    for (std::string& line : skipped_outputs) input.skipped.push_back(std::move(line));
+    if (!input.ended) {
+      // A recording cut short: compare only the ticks every file has in full.
+      std::uint64_t until = input.last_tick;
+      if (!recorded.empty()) until = std::min(until, recorded.back().tick);
+      const auto before = [until](const OutputRecord& record) { return record.tick >= until; };
+      std::erase_if(recorded, before);
+      std::erase_if(run.outputs, before);
+      std::cerr << fmt::format("hilemu replay: the recording has no END: comparing ticks 0 to {} only\n",
+                               until == 0 ? 0 : until - 1);
+    }
+    const OutputComparison comparison = compare_outputs(recorded, run.outputs);
+    if (comparison.first) {
+      report << describe(*comparison.first, *setup.database, (source / recording_output_file).string(), step_ns);
+    }
+    report << fmt::format("check: {} frames compared, {} differing, {} missing, {} extra: {}\n", comparison.compared,
+                          comparison.differing, comparison.missing, comparison.extra,
+                          comparison.identical() ? "identical to the recording" : "DIFFERENT from the recording");
+    if (!comparison.identical()) status = 1;
+  }
+  if (!input.skipped.empty()) {
+    print_lines(input.skipped, "hilemu replay: --lenient: lines left out:");
+    std::cerr << fmt::format("hilemu replay: {} line{} left out (--lenient)\n", input.skipped.size(),
+                             input.skipped.size() == 1 ? "" : "s");
+  }
+  return status;
+}
+
+}  // namespace
 
 void add_replay_command(CLI::App& app) {
-  auto* command = app.add_subcommand("replay", "(not available yet in this build)");
-  command->callback([] {
-    std::cerr << "hilemu replay: not available yet in this build\n";
-    command_exit_status() = 2;
+  auto arguments = std::make_shared<ReplayArguments>();
+  auto* command = app.add_subcommand(
+      "replay", "re-run a recording (hilemu run --record DIR) or a plain candump -l log in virtual time");
+  command->add_option("source", arguments->source, "a recording directory, or a candump -l log of input frames")
+      ->required();
+  command->add_option("--out", arguments->out, "write the output frames here (candump -l, like output.log; - = stdout)");
+  command->add_flag("--check", arguments->check,
+                    "compare with the recording's output.log: first difference and a summary; exit 1 if any");
+  command->add_flag("--lenient", arguments->lenient,
+                    "skip bad lines (each reported with file:line, and counted) instead of stopping at the first");
+  command->add_flag("--accept-invalid-frames", arguments->accept_invalid_frames,
+                    "plain logs: feed ids the DBC lacks and wrong lengths to the session (which counts them) "
+                    "instead of refusing them");
+  command->add_option("--vehicle", arguments->vehicle, "preset name or TOML file (recording: override, with a warning)");
+  command->add_option("--dbc", arguments->dbc, "DBC database (recording: override, with a warning)");
+  command->add_option("--mapping", arguments->mapping, "signal mapping TOML (recording: override, with a warning)");
+  command->add_option("--model", arguments->model, "plain logs: two_track or bicycle (default: the preset's)");
+  command->add_option("--step", arguments->step, "plain logs: fixed step in s (default 0.001)");
+  command->add_option("--speed", arguments->speed_kmh, "plain logs: initial speed in km/h (default 0)");
+  command->add_option("--friction", arguments->friction, "plain logs: road friction coefficient, all wheels");
+  command->add_option("--steering-mode", arguments->steering_mode, "plain logs: wheel_angle or driver_torque");
+  command->add_option("--duration", arguments->duration,
+                      "plain logs: run this many seconds (default: up to the tick of the last frame)");
+  command->add_option("--iface", arguments->interface,
+                      "interface name in the output lines (default: the recording's, or the log's first)");
+  command->add_flag("--quiet", arguments->quiet, "do not print the DBC and mapping warnings");
+  command->callback([arguments] {
+    try {
+      command_exit_status() = replay(*arguments);
+    } catch (const ReplayUsageError& error) {
+      std::cerr << "hilemu replay: " << error.what() << '\n';
+      command_exit_status() = 2;
+    } catch (const SetupError& error) {
+      std::cerr << (error.exit_status() == 2 ? "hilemu replay: " : "") << error.what() << '\n';
+      command_exit_status() = 2;
+    } catch (const ReplayError& error) {
+      std::cerr << error.what() << '\n';
+      command_exit_status() = 2;
+    } catch (const RecordingError& error) {
+      std::cerr << error.what() << '\n';
+      command_exit_status() = 2;
+    } catch (const HashError& error) {
+      std::cerr << "hilemu replay: " << error.what() << '\n';
+      command_exit_status() = 2;
+    } catch (const emulator::ParameterError& error) {
+      std::cerr << error.what() << '\n';
+      command_exit_status() = 2;
+    }
   });
 }
 

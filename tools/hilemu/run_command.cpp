@@ -3,6 +3,7 @@
 //   hilemu run --iface vcan0                               shipped vehicle, DBC and mapping
 //   hilemu run --iface can0 --vehicle volvo_s90 --speed 80 --priority 80 --cpu 3 --mlock
 //   hilemu run --dbc my.dbc --mapping my.mapping.toml --check     resolve the mapping and exit
+//   hilemu run --iface vcan0 --record drive1/                     record for hilemu replay (recorder.hpp)
 //
 // Stops on SIGINT/SIGTERM (or after --duration) and prints the timing and health summary.
 
@@ -21,33 +22,24 @@
 #include <spdlog/spdlog.h>
 
 #include "can_io/transport_error.hpp"
-#include "dbc/diagnostic.hpp"
-#include "dbc/parser.hpp"
-#include "emulator/parameter_loader.hpp"
-#include "emulator/vehicle.hpp"
 #include "realtime/stop_flag.hpp"
 #include "tools/hilemu/commands.hpp"
 #include "tools/hilemu/live_runner.hpp"
 #include "tools/hilemu/mapping_file.hpp"
-#include "tools/hilemu/name_suggestions.hpp"
 #include "tools/hilemu/notice_log.hpp"
+#include "tools/hilemu/recorder.hpp"
+#include "tools/hilemu/recording.hpp"
 #include "tools/hilemu/session.hpp"
+#include "tools/hilemu/session_setup.hpp"
+#include "tools/hilemu/sha256.hpp"
 
 namespace hilemu::app {
 namespace {
 
-namespace fs = std::filesystem;
 
 struct RunArguments {
-  std::string vehicle = "semar_t";
-  std::string model;
-  double step = emulator::default_step_size;
+  SetupOptions setup;
   std::string interface = "vcan0";
-  std::string dbc;
-  std::string mapping;
-  double speed_kmh = 0.0;
-  std::optional<double> friction;
-  std::string steering_mode;
   std::optional<double> duration;
   std::string log_level = "info";
   std::optional<int> priority;
@@ -58,41 +50,13 @@ struct RunArguments {
   bool wait_for_interface = false;
   bool check = false;
   std::string summary_json;
+  std::string record;
+  std::size_t record_buffer = 1 << 16;
 };
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-// The shipped database: $HILEMU_DATA_DIR/dbc, the source tree, <exe>/../share/hilemu/dbc.
-fs::path default_dbc() {
-  std::vector<fs::path> candidates;
-  if (const char* data = std::getenv("HILEMU_DATA_DIR"); data != nullptr && *data != '\0') {
-    candidates.push_back(fs::path(data) / "dbc" / "hilemu_vehicle.dbc");
-  }
-  candidates.push_back(fs::path(HILEMU_SOURCE_DIR) / "dbc" / "hilemu_vehicle.dbc");
-  std::error_code error;
-  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error) candidates.push_back(executable.parent_path().parent_path() / "share" / "hilemu" / "dbc" / "hilemu_vehicle.dbc");
-  for (const fs::path& candidate : candidates) {
-    if (fs::exists(candidate)) return candidate;
-  }
-  std::string searched;
-  for (const fs::path& candidate : candidates) searched += "\n  " + candidate.string();
-  throw UsageError("the shipped database hilemu_vehicle.dbc was not found; give --dbc (searched:" + searched + ")");
-}
-
-fs::path mapping_next_to(const fs::path& dbc) {
-  fs::path mapping = dbc;
-  mapping.replace_extension(".mapping.toml");
-  return mapping;
-}
-
-emulator::ModelKind model_kind(const std::string& name) {
-  if (name == "two_track") return emulator::ModelKind::two_track;
-  if (name == "bicycle") return emulator::ModelKind::bicycle;
-  throw UsageError("--model: unknown model '" + name + "'" + did_you_mean(name, {"two_track", "bicycle"}));
-}
 
 std::string_view to_string(InputHealth health) {
   switch (health) {
@@ -217,77 +181,20 @@ int run(const RunArguments& arguments) {
   logger->set_level(level);
   spdlog::set_default_logger(logger);
 
-  const fs::path dbc_path = arguments.dbc.empty() ? default_dbc() : fs::path(arguments.dbc);
-  dbc::LoadResult database = dbc::load_file(dbc_path.string());
-  for (const auto& diagnostic : database.diagnostics) {
-    if (diagnostic.severity == dbc::Severity::error) {
-      std::cerr << dbc::to_string(diagnostic) << '\n';
-    } else {
-      logger->warn("{}", dbc::to_string(diagnostic));
-    }
-  }
-  if (!database.ok()) {
-    std::cerr << "hilemu run: " << dbc_path.string() << ": database not loaded\n";
-    return 1;
-  }
-
-  fs::path mapping_path = arguments.mapping;
-  if (mapping_path.empty()) {
-    mapping_path = mapping_next_to(dbc_path);
-    if (!fs::exists(mapping_path)) {
-      throw UsageError(fmt::format("no mapping for {}: give --mapping FILE (or put {} next to it; see docs/mapping.md)",
-                                   dbc_path.string(), mapping_path.filename().string()));
-    }
-  }
-  MappingLoadResult loaded = load_mapping(mapping_path, *database.database);
-  for (const std::string& warning : loaded.warnings) logger->warn("{}", warning);
-  if (!loaded.ok()) {
-    for (const std::string& error : loaded.errors) std::cerr << error << '\n';
-    std::cerr << fmt::format("hilemu run: {}: {} error{}; mapping not loaded\n", mapping_path.string(),
-                             loaded.errors.size(), loaded.errors.size() == 1 ? "" : "s");
-    return 1;
-  }
-  const SignalMapping& mapping = *loaded.mapping;
-
-  emulator::VehicleParameters parameters;
-  try {
-    parameters = emulator::load_preset(arguments.vehicle);
-  } catch (const emulator::ParameterError& error) {
-    std::cerr << error.what() << '\n';
-    return 1;
-  }
-  std::optional<emulator::ModelKind> kind;
-  if (!arguments.model.empty()) kind = model_kind(arguments.model);
-  std::optional<emulator::Vehicle> vehicle;
-  try {
-    vehicle.emplace(parameters, arguments.step, kind);
-  } catch (const std::invalid_argument& error) {
-    throw UsageError(std::string("--step: ") + error.what());
-  }
-
-  SessionOptions options;
-  options.initial_speed = arguments.speed_kmh / 3.6;
-  options.friction_coefficient = arguments.friction;
-  if (!arguments.steering_mode.empty()) {
-    if (arguments.steering_mode == "wheel_angle") {
-      options.steering_mode = emulator::SteeringInputMode::wheel_angle;
-    } else if (arguments.steering_mode == "driver_torque") {
-      options.steering_mode = emulator::SteeringInputMode::driver_torque;
-    } else {
-      throw UsageError("--steering-mode: '" + arguments.steering_mode + "' is not wheel_angle nor driver_torque" +
-                       did_you_mean(arguments.steering_mode, {"wheel_angle", "driver_torque"}));
-    }
-  }
+  const Setup setup = load_setup(arguments.setup);
+  for (const std::string& warning : setup.warnings) logger->warn("{}", warning);
+  const SignalMapping& mapping = *setup.mapping;
   NoticeLog notices(mapping, logger);
-  Session session(*database.database, mapping, std::move(*vehicle), options, &notices);
+  std::unique_ptr<Session> session_owner = setup.make_session(&notices);
+  Session& session = *session_owner;
   for (const std::string& warning : session.warnings()) logger->warn("{}", warning);
 
   if (arguments.check) {
-    std::cout << fmt::format("database {} ({} messages)\n", dbc_path.string(), database.database->messages().size());
+    std::cout << fmt::format("database {} ({} messages)\n", setup.dbc_path.string(), setup.database->messages().size());
     std::cout << describe(mapping);
-    std::cout << fmt::format("vehicle {} ({}), step {:g} ms\n", arguments.vehicle,
-                             kind.value_or(parameters.model) == emulator::ModelKind::bicycle ? "bicycle" : "two-track",
-                             arguments.step * 1e3);
+    std::cout << fmt::format("vehicle {} ({}), step {:g} ms\n", arguments.setup.vehicle,
+                             setup.model_kind() == emulator::ModelKind::bicycle ? "bicycle" : "two-track",
+                             arguments.setup.step * 1e3);
     for (std::size_t index = 0; index < mapping.outputs.size(); ++index) {
       std::cout << fmt::format("  {} every {} ticks, phase {}\n", mapping.outputs[index].name,
                                session.outputs().period_ticks(index), session.outputs().phase_ticks(index));
@@ -300,39 +207,81 @@ int run(const RunArguments& arguments) {
   live.bus.require_interface = !arguments.wait_for_interface;
   if (arguments.duration) {
     if (*arguments.duration <= 0) throw UsageError("--duration must be positive");
-    live.tick_limit = static_cast<std::uint64_t>(std::llround(*arguments.duration / arguments.step));
+    live.tick_limit = static_cast<std::uint64_t>(std::llround(*arguments.duration / arguments.setup.step));
   }
   live.tuning.lock_memory = arguments.mlock;
   live.tuning.fifo_priority = arguments.priority;
   live.tuning.cpus = arguments.cpus;
   live.tuning.cpu_latency_us = arguments.cpu_latency_us;
   if (arguments.timer_slack_ns > 0) live.tuning.timer_slack_ns = arguments.timer_slack_ns;
-  LiveRunner runner(session, live, logger);
+  std::unique_ptr<Recorder> recorder;
+  if (!arguments.record.empty()) {
+    RecorderOptions record;
+    record.directory = arguments.record;
+    record.step = session.step();
+    record.buffer_entries = arguments.record_buffer;
+    recorder = std::make_unique<Recorder>(record, make_recording_config(setup, arguments.interface));
+  }
+  LiveRunner runner(session, live, logger, recorder.get());
   realtime::StopOnSignals stop_on_signals(runner.stop_flag());
 
-  logger->info("hilemu run: {} on {}, step {:g} ms, {} inputs, {} outputs ({}, {}); Ctrl-C stops",
-               arguments.vehicle, arguments.interface, arguments.step * 1e3, mapping.inputs.size(),
-               mapping.outputs.size(), dbc_path.filename().string(), mapping_path.filename().string());
+  logger->info("hilemu run: {} on {}, step {:g} ms, {} inputs, {} outputs ({}, {}){}; Ctrl-C stops",
+               arguments.setup.vehicle, arguments.interface, arguments.setup.step * 1e3, mapping.inputs.size(),
+               mapping.outputs.size(), setup.dbc_path.filename().string(), setup.mapping_path.filename().string(),
+               recorder ? "; recording into " + arguments.record : std::string());
   notices.start();
   LiveResult result;
   try {
     result = runner.run();
   } catch (const can_io::TransportError& error) {
     notices.stop();
+    if (recorder && recorder->stop("error").ticks == 0) {
+      // Nothing ran: leave no half recording behind (the directory may be used again).
+      for (const std::string_view name : {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
+        std::filesystem::remove(std::filesystem::path(arguments.record) / name);
+      }
+    }
     std::cerr << "hilemu run: " << error.what() << '\n';
     return 1;
   }
   notices.stop();
+  std::optional<RecorderStatistics> recorded;
+  if (recorder) {
+    recorded = recorder->stop(result.loop.reason == realtime::StopReason::tick_limit_reached ? "duration" : "signal");
+  }
   std::cout << summary_text(session, result) << std::flush;
+  int status = 0;
+  if (recorded) {
+    std::cout << fmt::format("recorded into {}: {} frames received, {} sent, {} ticks\n", arguments.record,
+                             recorded->frames_received, recorded->frames_sent, recorded->ticks);
+    if (recorded->dropped_ticks != 0 || recorded->dropped_frames != 0 || recorded->write_errors != 0) {
+      std::cerr << fmt::format("hilemu run: THE RECORDING IS INCOMPLETE: {} ticks ({} frames) were not recorded "
+                               "(the recorder's buffer of {} entries was full; raise --record-buffer), {} write "
+                               "errors; a replay of {} will not match\n",
+                               recorded->dropped_ticks, recorded->dropped_frames, arguments.record_buffer,
+                               recorded->write_errors, arguments.record);
+      status = 1;
+    }
+  }
   if (!arguments.summary_json.empty()) {
+    nlohmann::json json = summary_json(session, result);
+    if (recorded) {
+      json["recording"] = {{"directory", arguments.record},
+                           {"frames_received", recorded->frames_received},
+                           {"frames_sent", recorded->frames_sent},
+                           {"ticks", recorded->ticks},
+                           {"dropped_ticks", recorded->dropped_ticks},
+                           {"dropped_frames", recorded->dropped_frames},
+                           {"write_errors", recorded->write_errors}};
+    }
     std::ofstream file(arguments.summary_json);
-    file << summary_json(session, result).dump(2) << '\n';
+    file << json.dump(2) << '\n';
     if (!file) {
       std::cerr << "hilemu run: cannot write " << arguments.summary_json << '\n';
       return 1;
     }
   }
-  return 0;
+  return status;
 }
 
 }  // namespace
@@ -340,16 +289,16 @@ int run(const RunArguments& arguments) {
 void add_run_command(CLI::App& app) {
   auto arguments = std::make_shared<RunArguments>();
   auto* command = app.add_subcommand("run", "run the live emulator on a SocketCAN interface (vcan0, can0, ...)");
-  command->add_option("--vehicle", arguments->vehicle, "preset name or TOML file")->capture_default_str();
-  command->add_option("--model", arguments->model, "override the preset's model: two_track or bicycle");
-  command->add_option("--step", arguments->step, "fixed step in s (0.0001 to 0.01)")->capture_default_str();
+  command->add_option("--vehicle", arguments->setup.vehicle, "preset name or TOML file")->capture_default_str();
+  command->add_option("--model", arguments->setup.model, "override the preset's model: two_track or bicycle");
+  command->add_option("--step", arguments->setup.step, "fixed step in s (0.0001 to 0.01)")->capture_default_str();
   command->add_option("--iface", arguments->interface, "SocketCAN interface")->capture_default_str();
-  command->add_option("--dbc", arguments->dbc, "DBC database (default: the shipped dbc/hilemu_vehicle.dbc)");
-  command->add_option("--mapping", arguments->mapping,
+  command->add_option("--dbc", arguments->setup.dbc, "DBC database (default: the shipped dbc/hilemu_vehicle.dbc)");
+  command->add_option("--mapping", arguments->setup.mapping,
                       "signal mapping TOML (default: <dbc name>.mapping.toml next to the DBC)");
-  command->add_option("--speed", arguments->speed_kmh, "initial speed in km/h")->capture_default_str();
-  command->add_option("--friction", arguments->friction, "road friction coefficient, all wheels (default: preset's 1.0)");
-  command->add_option("--steering-mode", arguments->steering_mode,
+  command->add_option("--speed", arguments->setup.speed_kmh, "initial speed in km/h")->capture_default_str();
+  command->add_option("--friction", arguments->setup.friction, "road friction coefficient, all wheels (default: preset's 1.0)");
+  command->add_option("--steering-mode", arguments->setup.steering_mode,
                       "wheel_angle or driver_torque (default: the mapping's)");
   command->add_option("--duration", arguments->duration, "stop after this many seconds");
   command->add_option("--log-level", arguments->log_level, "trace, debug, info, warn, error, off")->capture_default_str();
@@ -365,12 +314,28 @@ void add_run_command(CLI::App& app) {
                     "start even if the interface does not exist yet (attach when it appears)");
   command->add_flag("--check", arguments->check, "load the database, mapping and vehicle, print the mapping and exit");
   command->add_option("--summary-json", arguments->summary_json, "write the exit summary as JSON to this file");
+  command->add_option("--record", arguments->record,
+                      "record every frame received and sent, the ticks and the set-up into this new directory "
+                      "(replay it with hilemu replay DIR --check; docs/replay.md)");
+  command->add_option("--record-buffer", arguments->record_buffer,
+                      "entries of the recorder's ring between the loop and the writer thread (one per frame)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 26));
   command->callback([arguments] {
     try {
       command_exit_status() = run(*arguments);
     } catch (const UsageError& error) {
       std::cerr << "hilemu run: " << error.what() << '\n';
       command_exit_status() = 2;
+    } catch (const SetupError& error) {
+      std::cerr << (error.exit_status() == 2 ? "hilemu run: " : "") << error.what() << '\n';
+      command_exit_status() = error.exit_status();
+    } catch (const RecordingError& error) {
+      std::cerr << "hilemu run: " << error.what() << '\n';
+      command_exit_status() = 1;
+    } catch (const HashError& error) {
+      std::cerr << "hilemu run: " << error.what() << '\n';
+      command_exit_status() = 1;
     }
   });
 }
