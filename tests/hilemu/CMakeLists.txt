@@ -117,3 +117,18 @@ target_compile_definitions(hilemu_vcan_tests PRIVATE
   HILEMU_SYSTEM_PYTHON="${HILEMU_SYSTEM_PYTHON_FOR_APP}")
 add_dependencies(hilemu_vcan_tests hilemu)
 gtest_discover_tests(hilemu_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)
+
+# Record and replay (label unit): the recorder, the log readers, replay determinism and the pinned
+# output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
+add_executable(hilemu_replay_tests
+  core_support.cpp
+  recorder_test.cpp
+  replay_input_test.cpp
+  replay_support.cpp
+  replay_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/can_io/allocation_counter.cpp)
+target_link_libraries(hilemu_replay_tests PRIVATE hilemu::app GTest::gtest_main Threads::Threads)
+target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
+add_dependencies(hilemu_replay_tests hilemu)
+gtest_discover_tests(hilemu_replay_tests PROPERTIES LABELS unit TIMEOUT 120)

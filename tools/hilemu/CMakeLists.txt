@@ -7,6 +7,7 @@ add_library(hilemu_app STATIC
   live_runner.cpp
   mapping_file.cpp
   model_inputs.cpp
+  name_suggestions.cpp
   notice.cpp
   notice_log.cpp
   output_scheduler.cpp
@@ -41,7 +42,6 @@ add_executable(hilemu
   dbc_command.cpp
   scenario_command.cpp
   scenario_output.cpp
-  name_suggestions.cpp
   linearize_command.cpp
   run_command.cpp
   replay_command.cpp)

@@ -1,0 +1,139 @@
+#include "tests/hilemu/replay_support.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "can_io/candump_format.hpp"
+#include "tools/hilemu/recording.hpp"
+#include "tools/hilemu/replay_input.hpp"
+
+namespace hilemu::app::testing {
+
+namespace fs = std::filesystem;
+
+ScratchDirectory::ScratchDirectory(const std::string& name) {
+  std::string pattern = (fs::temp_directory_path() / ("hilemu-" + name + "-XXXXXX")).string();
+  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + pattern);
+  path_ = pattern;
+}
+
+ScratchDirectory::~ScratchDirectory() {
+  std::error_code error;
+  fs::remove_all(path_, error);
+}
+
+std::string read_file(const fs::path& file) {
+  std::ifstream input(file, std::ios::binary);
+  std::stringstream text;
+  text << input.rdbuf();
+  return text.str();
+}
+
+void write_file(const fs::path& file, const std::string& text) {
+  std::ofstream output(file, std::ios::binary);
+  output << text;
+}
+
+CommandResult run_hilemu(const std::string& arguments, const std::string& environment) {
+  const std::string command = environment + " '" HILEMU_EXECUTABLE "' " + arguments + " 2>&1";
+  CommandResult result;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+fs::path shipped_drive_log() { return fs::path(HILEMU_SOURCE_DIR) / "tests" / "hilemu" / "data" / "drive_60s.log"; }
+
+std::string replay_plain_log(const fs::path& log, const SetupOptions& options) {
+  const Setup setup = load_setup(options);
+  auto session = setup.make_session();
+  const ReplayInput input = read_plain_log(log, *setup.database, session->step().count(), {});
+  const ReplayRun run = run_replay(*session, input);
+  return format_output_log(run.outputs, input.start, input.step_ns, input.interface);
+}
+
+OutputComparison check_recording(const fs::path& directory, const ReplayReadOptions& options) {
+  const RecordingConfig config = read_config(directory / recording_config_file);
+  SetupOptions setup_options;
+  setup_options.vehicle = config.vehicle.path;
+  setup_options.dbc = config.dbc.path;
+  setup_options.mapping = config.mapping.path;
+  setup_options.step = config.step_s;
+  setup_options.speed_kmh = config.speed_kmh;
+  setup_options.friction = config.friction;
+  setup_options.steering_mode = config.steering_mode;
+  setup_options.model = config.model_option;
+  const Setup setup = load_setup(setup_options);
+  auto session = setup.make_session();
+  const ReplayInput input = read_recording_input(directory, config, options);
+  const ReplayRun run = run_replay(*session, input);
+  std::vector<std::string> skipped;
+  const std::vector<OutputRecord> recorded = read_output_log(directory / recording_output_file, input.start, input.step_ns,
+                                                             input.finish_frames, options.lenient, skipped);
+  return compare_outputs(recorded, run.outputs);
+}
+
+std::vector<ScheduledFrame> load_schedule(const fs::path& log, std::chrono::nanoseconds until) {
+  std::ifstream input(log);
+  can_io::CandumpReader reader(input);
+  can_io::CandumpReader::Line line;
+  std::vector<ScheduledFrame> schedule;
+  std::optional<std::int64_t> first;
+  while (reader.next(line)) {
+    if (line.blank || !line.parsed) continue;
+    const std::int64_t stamp = to_nanoseconds(*line.parsed.record->timestamp);
+    if (!first) first = stamp;
+    const std::chrono::nanoseconds at(stamp - *first);
+    if (at >= until) break;
+    schedule.push_back({at, line.parsed.record->frame});
+  }
+  return schedule;
+}
+
+std::size_t PlayingBus::receive(std::span<TimedFrame> frames) noexcept {
+  const auto now = std::chrono::steady_clock::now();
+  if (!start_) start_ = now;
+  timespec realtime{};
+  clock_gettime(CLOCK_REALTIME, &realtime);
+  const std::chrono::nanoseconds stamp(static_cast<std::int64_t>(realtime.tv_sec) * 1'000'000'000 + realtime.tv_nsec);
+  std::size_t count = 0;
+  while (count < frames.size() && next_ < schedule_.size() && now - *start_ >= schedule_[next_].at) {
+    frames[count].frame = schedule_[next_].frame;
+    frames[count].kernel_time = stamp;
+    ++count;
+    ++next_;
+  }
+  return count;
+}
+
+InProcessRun record_in_process(const fs::path& directory, std::vector<ScheduledFrame> schedule, std::uint64_t ticks,
+                               std::chrono::milliseconds timing_window, const SetupOptions& options) {
+  const Setup setup = load_setup(options);
+  auto session = setup.make_session();
+  RecorderOptions record;
+  record.directory = directory;
+  record.step = session->step();
+  Recorder recorder(record, make_recording_config(setup, "vcan0"));
+  LiveOptions live;
+  live.tick_limit = ticks;
+  live.timing_window = timing_window;
+  LiveRunner runner(*session, live, nullptr, &recorder);
+  PlayingBus bus(std::move(schedule));
+  InProcessRun run;
+  run.live = runner.run_with(bus);
+  run.recorded = recorder.stop("duration");
+  return run;
+}
+
+}  // namespace hilemu::app::testing

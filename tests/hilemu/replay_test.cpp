@@ -1,0 +1,178 @@
+// `hilemu replay` (label unit): byte-identical output run after run and on a loaded machine, the
+// pinned SHA-256 of the shipped drive's output, and the command line as a user meets it (refusals
+// of changed files, overrides, --check's report, --lenient).
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/hilemu/replay_support.hpp"
+#include "tools/hilemu/recording.hpp"
+#include "tools/hilemu/sha256.hpp"
+
+namespace hilemu::app {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::run_hilemu;
+using testing::ScratchDirectory;
+
+// The SHA-256 of `hilemu replay tests/hilemu/data/drive_60s.log --out OUT` (semar_t, two-track,
+// 1 ms, 0 km/h, the shipped DBC and mapping). It changes whenever the model's numerics, the
+// mapping, the DBC or the output scheduling change anything in the bytes sent. That may be right:
+// then update it deliberately, in the commit that changes the numbers, and say why there:
+//   build/release/tools/hilemu/hilemu replay tests/hilemu/data/drive_60s.log --out - | sha256sum
+constexpr const char* pinned_drive_output_sha256 = "a3228ab4b5b3511a2c2a8d8265dfd08072130215a1d5dc831ff071494906fe8d";
+constexpr const char* how_to_update =
+    "the replay output of tests/hilemu/data/drive_60s.log changed. If the change of the model numerics (or mapping, "
+    "DBC, scheduling) is intended, update pinned_drive_output_sha256 in tests/hilemu/replay_test.cpp to the value "
+    "of `build/release/tools/hilemu/hilemu replay tests/hilemu/data/drive_60s.log --out - | sha256sum` and say in "
+    "that commit why the output changed";
+
+TEST(Replay, TheShippedDriveGivesByteIdenticalOutputThreeTimesInARow) {
+  const std::string first = testing::replay_plain_log(testing::shipped_drive_log());
+  ASSERT_GT(first.size(), 1'000'000U) << "60 s of output frames";
+  for (int run = 2; run <= 3; ++run) {
+    EXPECT_TRUE(testing::replay_plain_log(testing::shipped_drive_log()) == first) << "run " << run << " differs";
+  }
+}
+
+TEST(Replay, ALoadedMachineChangesNothing) {
+  const std::string quiet = testing::replay_plain_log(testing::shipped_drive_log());
+  // Busy threads on every core (and then some) while the replay runs: preemption, cache and
+  // frequency effects must not reach the bytes (nothing reads a clock, nothing races).
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> burners;
+  const unsigned count = std::max(2U, std::thread::hardware_concurrency()) + 1;
+  for (unsigned index = 0; index < count; ++index) {
+    burners.emplace_back([&stop] {
+      volatile double sink = 1.0;
+      while (!stop.load(std::memory_order_relaxed)) sink = sink * 1.0000001 + 1e-9;
+    });
+  }
+  const std::string loaded = testing::replay_plain_log(testing::shipped_drive_log());
+  std::string concurrent;
+  std::thread other([&concurrent] { concurrent = testing::replay_plain_log(testing::shipped_drive_log()); });
+  other.join();
+  stop = true;
+  for (std::thread& burner : burners) burner.join();
+  EXPECT_TRUE(loaded == quiet) << "the replay under load differs";
+  EXPECT_TRUE(concurrent == quiet) << "the replay on another thread under load differs";
+}
+
+TEST(Replay, TheShippedDrivesOutputHasThePinnedSha256) {
+  EXPECT_EQ(sha256_hex(testing::replay_plain_log(testing::shipped_drive_log())), pinned_drive_output_sha256) << how_to_update;
+}
+
+// --- the command line ------------------------------------------------------------------------------
+
+class ReplayCommand : public ::testing::Test {
+ protected:
+  // A small recording made on the in-process bus (0.5 s of the shipped drive).
+  void SetUp() override {
+    const auto run = testing::record_in_process(recording_.path(), testing::load_schedule(testing::shipped_drive_log(), 500ms), 500);
+    ASSERT_EQ(run.recorded.dropped_ticks, 0U);
+  }
+  std::string dir() const { return "'" + recording_.path().string() + "'"; }
+
+  ScratchDirectory recording_{"replay-command"};
+  ScratchDirectory scratch_{"replay-scratch"};
+};
+
+TEST_F(ReplayCommand, CheckOfAnUntouchedRecordingFindsNoDifferenceAndExitsZero) {
+  const auto result = run_hilemu("replay " + dir() + " --check");
+  EXPECT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find(" 0 differing, 0 missing, 0 extra: identical to the recording"), std::string::npos)
+      << result.output;
+}
+
+TEST_F(ReplayCommand, OutWritesTheSameBytesAsTheRecordedOutputLog) {
+  const auto out = scratch_ / "out.log";
+  const auto result = run_hilemu("replay " + dir() + " --out '" + out.string() + "'");
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_TRUE(testing::read_file(out) == testing::read_file(recording_.path() / "output.log"));
+}
+
+TEST_F(ReplayCommand, CheckPrintsTheFirstDifferenceWithDecodedSignalsAndExitsOne) {
+  // Change one recorded yaw-rate frame (bytes 2..3: YawRate) as a different model version would.
+  const auto output = recording_.path() / "output.log";
+  std::string text = testing::read_file(output);
+  const std::size_t at = text.find(" 210#", text.find(" 210#") + 1);
+  ASSERT_NE(at, std::string::npos);
+  text[at + 9] = text[at + 9] == '7' ? '8' : '7';
+  testing::write_file(output, text);
+  const auto result = run_hilemu("replay " + dir() + " --check");
+  EXPECT_EQ(result.status, 1) << result.output;
+  EXPECT_NE(result.output.find("first difference: tick "), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("YAW_ACCEL (0x210)"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("output.log:"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("<- differs"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("YawRate"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("1 differing, 0 missing, 0 extra: DIFFERENT"), std::string::npos) << result.output;
+}
+
+TEST_F(ReplayCommand, RefusesAChangedMappingUnlessGivenExplicitlyThenWarns) {
+  // The recording points at the shipped mapping: record one with a copy, then change the copy.
+  ScratchDirectory copied("replay-copied");
+  const auto mapping = copied / "vehicle.mapping.toml";
+  testing::write_file(mapping, testing::read_file(std::filesystem::path(HILEMU_SOURCE_DIR) / "dbc/hilemu_vehicle.mapping.toml"));
+  SetupOptions options;
+  options.mapping = mapping.string();
+  const auto recording = copied / "recording";
+  testing::record_in_process(recording, testing::load_schedule(testing::shipped_drive_log(), 300ms), 300, 100ms, options);
+  testing::write_file(mapping, testing::read_file(mapping) + "\n# edited\n");
+  const auto refused = run_hilemu("replay '" + recording.string() + "' --check");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("config.toml: error: the mapping " + mapping.string() + " has changed since the recording"),
+            std::string::npos)
+      << refused.output;
+  const auto overridden = run_hilemu("replay '" + recording.string() + "' --check --mapping '" + mapping.string() + "'");
+  EXPECT_NE(overridden.output.find("warning: replaying with mapping"), std::string::npos) << overridden.output;
+  EXPECT_EQ(overridden.status, 0) << "a comment changes no output: " << overridden.output;
+}
+
+TEST_F(ReplayCommand, AGarbageLineInTheInputLogStopsTheReplayWithItsPositionOrIsSkippedWhenLenient) {
+  const auto input = recording_.path() / "input.log";
+  std::string text = testing::read_file(input);
+  const std::size_t second_line = text.find('\n') + 1;
+  text.insert(second_line, "this is no frame\n");
+  text.erase(text.find('\n', second_line + 17) + 1, text.find('\n', text.find('\n', second_line + 17) + 1) - text.find('\n', second_line + 17));
+  testing::write_file(input, text);
+  const auto strict = run_hilemu("replay " + dir() + " --check");
+  EXPECT_EQ(strict.status, 2) << strict.output;
+  EXPECT_NE(strict.output.find("input.log:2:"), std::string::npos) << strict.output;
+  const auto lenient = run_hilemu("replay " + dir() + " --check --lenient");
+  EXPECT_NE(lenient.output.find("1 line left out (--lenient)"), std::string::npos) << lenient.output;
+  EXPECT_NE(lenient.output.find("input.log:2:"), std::string::npos) << lenient.output;
+}
+
+TEST_F(ReplayCommand, ARecordingOptionIsNotOverriddenByPlainLogOptions) {
+  const auto result = run_hilemu("replay " + dir() + " --check --speed 50");
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("--speed applies to plain logs"), std::string::npos) << result.output;
+}
+
+TEST(ReplayPlainLogCommand, WritesThePinnedOutputAndTheSummary) {
+  ScratchDirectory scratch("replay-plain");
+  const auto out = scratch / "out.log";
+  const auto result = run_hilemu("replay '" + testing::shipped_drive_log().string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("18001 frames applied"), std::string::npos) << result.output;
+  EXPECT_EQ(sha256_file(out), pinned_drive_output_sha256) << how_to_update;
+}
+
+TEST(ReplayPlainLogCommand, TheOutputIsTheSameWithGlibcsNonFmaMathVariants) {
+  // glibc picks sin/cos/atan/exp/... variants by CPU (ifunc): with FMA, or without on older CPUs.
+  // They may differ in the last bit; here the whole output is the same either way (docs/replay.md).
+  ScratchDirectory scratch("replay-nofma");
+  const auto out = scratch / "out.log";
+  const auto result = run_hilemu("replay '" + testing::shipped_drive_log().string() + "' --out '" + out.string() + "'",
+                                 "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4,-AVX");
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(sha256_file(out), pinned_drive_output_sha256) << how_to_update;
+}
+
+}  // namespace
+}  // namespace hilemu::app
