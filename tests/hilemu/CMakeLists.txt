@@ -132,3 +132,16 @@ target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJ
                                                        HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_tests hilemu)
 gtest_discover_tests(hilemu_replay_tests PROPERTIES LABELS unit TIMEOUT 120)
+
+# Record and replay on a real kernel (label vcan, tools/vcan-vm): canplayer drives `hilemu run
+# --record`, `hilemu replay --check` finds zero differences, canplayer plays the recorded input.log.
+add_executable(hilemu_replay_vcan_tests
+  core_support.cpp
+  replay_support.cpp
+  replay_vcan_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/can_io/vcan_support.cpp)
+target_link_libraries(hilemu_replay_vcan_tests PRIVATE hilemu::app fmt::fmt GTest::gtest_main Threads::Threads)
+target_compile_definitions(hilemu_replay_vcan_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                            HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
+add_dependencies(hilemu_replay_vcan_tests hilemu)
+gtest_discover_tests(hilemu_replay_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)
