@@ -111,6 +111,7 @@ TEST_F(ReplayCommand, CheckPrintsTheFirstDifferenceWithDecodedSignalsAndExitsOne
   EXPECT_NE(result.output.find("<- differs"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("YawRate"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("1 differing, 0 missing, 0 extra: DIFFERENT"), std::string::npos) << result.output;
+  std::printf("%s", result.output.c_str());
 }
 
 TEST_F(ReplayCommand, RefusesAChangedMappingUnlessGivenExplicitlyThenWarns) {
