@@ -115,8 +115,10 @@ std::string describe(const OutputDifference& difference, const dbc::Database& da
   const Decoded replayed = difference.replayed ? decode(difference.replayed->frame, database) : Decoded{};
   const dbc::Message* message = recorded.message != nullptr ? recorded.message : replayed.message;
   if (message == nullptr) return text;
-  text += fmt::format("  {:<32} {:>16} {:>16}\n", "signal", difference.recorded ? "recorded" : "",
-                      difference.replayed ? "replayed" : "");
+  std::string heading = fmt::format("  {:<32} {:>16} {:>16}", "signal", difference.recorded ? "recorded" : "",
+                                    difference.replayed ? "replayed" : "");
+  heading.erase(heading.find_last_not_of(' ') + 1);
+  text += heading + '\n';
   const auto value = [](const Decoded& decoded, std::size_t index) -> std::string {
     if (decoded.message == nullptr) return "";
     if (decoded.states[index] == dbc::SignalState::inactive) return "(inactive)";
@@ -129,8 +131,10 @@ std::string describe(const OutputDifference& difference, const dbc::Database& da
     const std::string right = value(replayed, index);
     if (left == "(inactive)" && (right.empty() || right == "(inactive)")) continue;
     const bool differs = recorded.message != nullptr && replayed.message != nullptr && left != right;
-    text += fmt::format("  {:<32} {:>16} {:>16} {}{}\n", signals[index].name(), left, right, signals[index].unit(),
-                        differs ? "   <- differs" : "");
+    std::string row = fmt::format("  {:<32} {:>16} {:>16} {}{}", signals[index].name(), left, right,
+                                  signals[index].unit(), differs ? "   <- differs" : "");
+    row.erase(row.find_last_not_of(' ') + 1);
+    text += row + '\n';
   }
   return text;
 }
