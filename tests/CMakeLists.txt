@@ -2,6 +2,8 @@
 # `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm).
 include(GoogleTest)
 
+add_subdirectory(support)
+
 add_subdirectory(dbc)
 add_subdirectory(can_io)
 add_subdirectory(emulator)

@@ -13,12 +13,12 @@ gtest_discover_tests(can_io_unit_tests PROPERTIES LABELS unit)
 find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 add_executable(can_io_vcan_tests
-  allocation_counter.cpp
   socketcan_bus_backpressure_test.cpp
   socketcan_bus_interop_test.cpp
   socketcan_bus_link_test.cpp
   vcan_support.cpp)
-target_link_libraries(can_io_vcan_tests PRIVATE hilemu::can_io fmt::fmt GTest::gtest_main Threads::Threads)
+target_link_libraries(can_io_vcan_tests PRIVATE hilemu::can_io hilemu::test_support fmt::fmt GTest::gtest_main
+                      Threads::Threads)
 target_compile_definitions(can_io_vcan_tests PRIVATE
   HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HILEMU_SYSTEM_PYTHON="${HILEMU_SYSTEM_PYTHON}")

@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "can_io/transport_error.hpp"
-#include "tests/can_io/allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/can_io/bus_harness.hpp"
 
 namespace hilemu::can_io {
@@ -316,7 +316,7 @@ TEST(SocketCanBusWithPeers, RealTimeSideNeverAllocates) {
   ASSERT_TRUE(harness.receive_one());
   ASSERT_EQ(harness.bus->send(frame), SendStatus::sent);
   std::size_t frames_drained = 0;
-  AllocationCounter counter;
+  test_support::AllocationCounter counter;
   for (int tick = 0; tick < 500; ++tick) {
     peer.send(fd_frame);
     harness.bus->send(tick % 2 == 0 ? frame : fd_frame);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "dbc/parser.hpp"
-#include "tests/dbc/allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 #ifdef HILEMU_SHARED_DIR
 #include "tests/dbc/corpus.hpp"
@@ -39,7 +39,7 @@ std::size_t allocations_per_frame_work(const Database& database) {
     decoded.emplace_back(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(message->signals().size()));
   }
 
-  test::AllocationCounter counter;
+  test_support::AllocationCounter counter;
   EncodeOptions unchecked;
   unchecked.check_range = false;
   for (int pass = 0; pass < 10; ++pass) {
@@ -58,15 +58,15 @@ std::size_t allocations_per_frame_work(const Database& database) {
       }
     }
   }
-  return counter.count();
+  return counter.allocations();
 }
 
 TEST(NoAllocation, CounterSeesAllocations) {
   static int* volatile escaped = nullptr;  // the compiler may not elide an allocation that escapes
-  test::AllocationCounter counter;
+  test_support::AllocationCounter counter;
   escaped = new int(3);
   delete escaped;
-  EXPECT_EQ(counter.count(), 1U) << "the counter itself must work, or the tests below prove nothing";
+  EXPECT_EQ(counter.allocations(), 1U) << "the counter itself must work, or the tests below prove nothing";
 }
 
 TEST(NoAllocation, PerFrameWorkOnTheShippedDatabase) {

@@ -3,27 +3,11 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <cmath>
-#include <new>
 #include <vector>
 
 #include "tests/emulator/test_support.hpp"
-
-namespace {
-std::atomic<long> allocations{0};
-}
-
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
-  throw std::bad_alloc{};
-}
-// noinline: GCC 12 otherwise sees free() on memory from new at inlined call sites and warns
-// (-Wmismatched-new-delete); the pair malloc/free is exactly what these replacements do.
-__attribute__((noinline)) void operator delete(void* memory) noexcept { std::free(memory); }
-__attribute__((noinline)) void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+#include "tests/support/allocation_counter.hpp"
 
 namespace hilemu::emulator {
 namespace {
@@ -36,7 +20,7 @@ TEST(Allocation, ModelStepsAndOutputsNeverAllocate) {
       vehicle.reset(10.0);
       VehicleInputs inputs;
       double sink = 0.0;
-      const long before = allocations.load();
+      const test_support::AllocationCounter counter;
       for (int i = 0; i < 5000; ++i) {
         inputs.accelerator_pedal = i < 2500 ? 0.5 : 0.0;
         inputs.master_cylinder_pressure = i < 2500 ? 0.0 : 30e5;
@@ -46,16 +30,16 @@ TEST(Allocation, ModelStepsAndOutputsNeverAllocate) {
         vehicle.step(inputs);
         sink += vehicle.outputs().yaw_rate;
       }
-      EXPECT_EQ(allocations.load() - before, 0) << name;
+      EXPECT_EQ(counter.allocations(), 0U) << name;
       EXPECT_TRUE(std::isfinite(sink));
     }
   }
 }
 
 TEST(Allocation, CounterSeesAllocations) {
-  const long before = allocations.load();
+  const test_support::AllocationCounter counter;
   std::vector<int> values(16, 3);
-  EXPECT_EQ(allocations.load() - before, 1) << "the counting operator new is in effect";
+  EXPECT_EQ(counter.allocations(), 1U) << "the counting operator new is in effect";
   EXPECT_EQ(values[15], 3);
 }
 

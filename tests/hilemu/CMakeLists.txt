@@ -96,9 +96,8 @@ add_executable(hilemu_core_tests
   mapping_file_test.cpp
   notice_and_timing_test.cpp
   session_test.cpp
-  unit_conversion_test.cpp
-  ${PROJECT_SOURCE_DIR}/tests/can_io/allocation_counter.cpp)
-target_link_libraries(hilemu_core_tests PRIVATE hilemu::app GTest::gmock GTest::gtest_main)
+  unit_conversion_test.cpp)
+target_link_libraries(hilemu_core_tests PRIVATE hilemu::app hilemu::test_support GTest::gmock GTest::gtest_main)
 target_compile_definitions(hilemu_core_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hilemu_core_tests PROPERTIES LABELS unit)
 

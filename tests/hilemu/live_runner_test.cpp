@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/can_io/allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tools/hilemu/live_runner.hpp"
 
@@ -55,7 +55,7 @@ class AllocationProbe final : public TickObserver {
   }
   void on_finish(std::uint64_t, std::span<const Frame> sent) noexcept override { final_frames = sent.size(); }
 
-  std::optional<can_io::testing::AllocationCounter> counter;
+  std::optional<test_support::AllocationCounter> counter;
   std::optional<std::size_t> allocations;
   std::size_t frames_seen = 0;
   std::size_t timing_updates = 0;

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "emulator/parameter_loader.hpp"
-#include "tests/can_io/allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 
 namespace hilemu::app {
@@ -364,7 +364,7 @@ TEST(Session, ATickAllocatesNothingWhateverItReceives) {
   for (std::size_t tick = 0; tick < 10; ++tick) session->tick(tick, timed[tick]);  // first outputs() evaluation
   std::size_t allocations = 0;
   {
-    can_io::testing::AllocationCounter counter;
+    test_support::AllocationCounter counter;
     for (std::size_t tick = 10; tick < timed.size(); ++tick) session->tick(tick, timed[tick]);
     session->set_timing({1e-5, 2e-5, 1, 0});
     session->finish();
