@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "can_io/candump_format.hpp"
 #include "can_io/transport_error.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/can_io/bus_harness.hpp"
@@ -99,11 +100,12 @@ TEST(SocketCanBusWithPeers, SentClassicFdAndRemoteFramesReachCandumpUnchanged) {
 
   std::vector<Frame> dumped;
   while (auto line = candump.read_line()) {
-    const auto frame = parse_candump_line(*line);
-    ASSERT_TRUE(frame) << "unexpected candump line: " << *line;
-    if (*frame == marker) continue;
-    if (*frame == end) break;
-    dumped.push_back(*frame);
+    const CandumpParseResult parsed = parse_candump_line(*line);
+    ASSERT_TRUE(parsed) << "unexpected candump line: " << *line << " (" << parsed.error << ")";
+    const Frame& frame = parsed.record->frame;
+    if (frame == marker) continue;
+    if (frame == end) break;
+    dumped.push_back(frame);
   }
   EXPECT_EQ(dumped, sent);
 }

@@ -223,31 +223,4 @@ Frame make_frame(std::uint32_t id, std::vector<std::uint8_t> payload, bool exten
   return frame;
 }
 
-std::optional<Frame> parse_candump_line(const std::string& line) {
-  const auto space = line.rfind(' ');
-  if (space == std::string::npos) return std::nullopt;
-  const std::string text = line.substr(space + 1);
-  const auto hash = text.find('#');
-  if (hash == std::string::npos || (hash != 3 && hash != 8)) return std::nullopt;
-  Frame frame;
-  frame.extended = hash == 8;
-  frame.id = static_cast<std::uint32_t>(std::stoul(text.substr(0, hash), nullptr, 16));
-  std::size_t position = hash + 1;
-  if (position < text.size() && text[position] == 'R') {
-    frame.remote = true;
-    frame.length = position + 1 < text.size() ? static_cast<std::uint8_t>(std::stoul(text.substr(position + 1))) : 0;
-    return frame;
-  }
-  if (position < text.size() && text[position] == '#') {
-    frame.fd = true;
-    const auto flags = std::stoul(text.substr(position + 1, 1), nullptr, 16);
-    frame.bitrate_switch = (flags & CANFD_BRS) != 0;
-    position += 2;
-  }
-  for (; position + 2 <= text.size() && frame.length < Frame::max_fd_length; position += 2) {
-    frame.data[frame.length++] = static_cast<std::uint8_t>(std::stoul(text.substr(position, 2), nullptr, 16));
-  }
-  return frame;
-}
-
 }  // namespace hilemu::can_io::testing

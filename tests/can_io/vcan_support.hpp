@@ -105,8 +105,4 @@ class ChildProcess {
 Frame make_frame(std::uint32_t id, std::vector<std::uint8_t> payload, bool extended = false, bool fd = false,
                  bool bitrate_switch = false);
 
-// The frame of one `candump -L` line ("(1700000000.000000) vcan0 123##1AABB"); nullopt if it is not
-// one. Deliberately minimal (test-only): can_io/candump_format is the real parser.
-std::optional<Frame> parse_candump_line(const std::string& line);
-
 }  // namespace hilemu::can_io::testing
