@@ -2,30 +2,15 @@
 
 #include <algorithm>
 
-namespace hilemu::app {
+#include "dbc/name_suggestion.hpp"
 
-namespace {
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-}  // namespace
+namespace hilemu::app {
 
 std::vector<std::string> closest_names(std::string_view typed, const std::vector<std::string>& candidates) {
   const std::size_t limit = std::max<std::size_t>(2, typed.size() / 3);
   std::vector<std::pair<std::size_t, std::string>> scored;
   for (const std::string& candidate : candidates) {
-    std::size_t distance = edit_distance(typed, candidate);
+    std::size_t distance = dbc::edit_distance(typed, candidate);
     const bool prefix = typed.size() >= 3 && candidate.rfind(typed, 0) == 0;
     if (prefix) distance = std::min<std::size_t>(distance, 1);
     if (distance <= limit) scored.emplace_back(distance, candidate);
