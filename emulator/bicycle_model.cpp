@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "emulator/runge_kutta.hpp"
 #include "emulator/tires/tire_model.hpp"
 #include "emulator/vehicle_input_sanitizer.hpp"
 
@@ -127,13 +128,7 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
   rate[heading] = r;
 
   const double kingpin = (parameters_.tires.pneumatic_trail + parameters_.tires.mechanical_trail) * lateral_front;
-  const SteeringState steering_state{x[steering_wheel_angle], x[steering_wheel_rate], x[column_angle], x[column_rate]};
-  SteeringState steering_rate;
-  const SteeringTorques torques = steering_.derivative(steering_state, steering_command_, kingpin, steering_rate);
-  rate[steering_wheel_angle] = steering_rate.wheel_angle;
-  rate[steering_wheel_rate] = steering_rate.wheel_rate;
-  rate[column_angle] = steering_rate.column_angle;
-  rate[column_rate] = steering_rate.column_rate;
+  const SteeringTorques torques = steering_.derivative_in(x, steering_wheel_angle, steering_command_, kingpin, rate);
 
   if constexpr (with_detail) {
     detail->front_lateral = lateral_front;
@@ -160,38 +155,23 @@ void BicycleModel::step(const VehicleInputs& raw_inputs) {
   brakes_.update(inputs_);
   const double wheel = state_[longitudinal_velocity] / parameters_.wheels.radius;
   drive_ = powertrain_.update({wheel, wheel, wheel, wheel}, inputs_.accelerator_pedal, inputs_.direction, step_size_);
-  const SteeringState steering_state{state_[steering_wheel_angle], state_[steering_wheel_rate], state_[column_angle],
-                                     state_[column_rate]};
-  steering_command_ = steering_.command(inputs_, steering_state, step_size_, state_[longitudinal_velocity]);
-  if (steering_command_.mode == SteeringInputMode::wheel_angle) state_[steering_wheel_rate] = steering_command_.wheel_rate;
+  steering_command_ =
+      steering_.begin_step(inputs_, state_, steering_wheel_angle, step_size_, state_[longitudinal_velocity]);
 
-  State k1, k2, k3, k4, stage;
-  const double h = substep_;
+  RungeKuttaStages<State> k;
   Context context;
   for (int sub = 0; sub < substeps_; ++sub) {
     prepare_context(context);
-    derivative<false>(state_, context, k1, nullptr);
-    stage = state_ + (0.5 * h) * k1;
-    derivative<false>(stage, context, k2, nullptr);
-    stage = state_ + (0.5 * h) * k2;
-    derivative<false>(stage, context, k3, nullptr);
-    stage = state_ + h * k3;
-    derivative<false>(stage, context, k4, nullptr);
-    state_ += (h / 6.0) * (((k1 + 2.0 * k2) + 2.0 * k3) + k4);
+    runge_kutta_step(
+        state_, substep_, [&](const State& x, State& rate) { derivative<false>(x, context, rate, nullptr); }, k);
     const double hold_stiffness = 4.0 * parameters_.brakes.hold_stiffness / (parameters_.wheels.radius * parameters_.wheels.radius);
     const double limit = context.brake_force_capacity / hold_stiffness;
     state_[brake_deflection] = std::clamp(state_[brake_deflection], -limit, limit);
-    const double mean_x = (((k1[longitudinal_velocity] + 2.0 * k2[longitudinal_velocity]) + 2.0 * k3[longitudinal_velocity]) +
-                           k4[longitudinal_velocity]) / 6.0;
-    const double mean_y = (((k1[lateral_velocity] + 2.0 * k2[lateral_velocity]) + 2.0 * k3[lateral_velocity]) +
-                           k4[lateral_velocity]) / 6.0;
-    specific_force_x_ = mean_x - state_[yaw_rate] * state_[lateral_velocity] + standard_gravity * context.sin_grade;
-    specific_force_y_ = mean_y + state_[yaw_rate] * state_[longitudinal_velocity];
+    specific_force_x_ = k.mean_rate(longitudinal_velocity) - state_[yaw_rate] * state_[lateral_velocity] +
+                        standard_gravity * context.sin_grade;
+    specific_force_y_ = k.mean_rate(lateral_velocity) + state_[yaw_rate] * state_[longitudinal_velocity];
   }
-  if (steering_command_.mode == SteeringInputMode::wheel_angle) {
-    state_[steering_wheel_angle] =
-        std::isfinite(inputs_.steering_wheel_angle) ? inputs_.steering_wheel_angle : state_[steering_wheel_angle];
-  }
+  SteeringSystem::end_step(steering_command_, inputs_, state_, steering_wheel_angle);
   ++steps_;
   outputs_valid_ = false;
 }

@@ -41,7 +41,7 @@ class BicycleModel final : public VehicleModel {
     position_y,
     heading,
     brake_deflection,  // m, vehicle-level hold deflection
-    steering_wheel_angle,
+    steering_wheel_angle,  // the 4 column states in SteeringState order
     steering_wheel_rate,
     column_angle,
     column_rate,

@@ -47,6 +47,41 @@ class SteeringSystem {
   SteeringTorques derivative(const SteeringState& state, const SteeringCommand& command, double kingpin_torque,
                              SteeringState& rate) const;
 
+  // The column's four states stand in a model's state vector in SteeringState's order from index
+  // `first`: the same bookkeeping for both models.
+  template <typename Vector>
+  static SteeringState state_in(const Vector& x, int first) {
+    return {x[first], x[first + 1], x[first + 2], x[first + 3]};
+  }
+  // derivative() on the states of `x`, writing their rates into `rate` at the same indices.
+  template <typename Vector>
+  SteeringTorques derivative_in(const Vector& x, int first, const SteeringCommand& command, double kingpin_torque,
+                                Vector& rate) const {
+    SteeringState state_rate;
+    const SteeringTorques torques = derivative(state_in(x, first), command, kingpin_torque, state_rate);
+    rate[first] = state_rate.wheel_angle;
+    rate[first + 1] = state_rate.wheel_rate;
+    rate[first + 2] = state_rate.column_angle;
+    rate[first + 3] = state_rate.column_rate;
+    return torques;
+  }
+  // Before a step: its command; in wheel_angle mode the steering-wheel rate state is the ramp's rate.
+  template <typename Vector>
+  SteeringCommand begin_step(const VehicleInputs& inputs, Vector& x, int first, double step_size,
+                             double vehicle_speed) const {
+    const SteeringCommand step_command = command(inputs, state_in(x, first), step_size, vehicle_speed);
+    if (step_command.mode == SteeringInputMode::wheel_angle) x[first + 1] = step_command.wheel_rate;
+    return step_command;
+  }
+  // After a step in wheel_angle mode the steering-wheel angle is exactly the requested one (a
+  // non-finite request keeps the previous angle).
+  template <typename Vector>
+  static void end_step(const SteeringCommand& step_command, const VehicleInputs& inputs, Vector& x, int first) {
+    if (step_command.mode == SteeringInputMode::wheel_angle && std::isfinite(inputs.steering_wheel_angle)) {
+      x[first] = inputs.steering_wheel_angle;
+    }
+  }
+
   double road_wheel_angle(double column_angle) const { return column_angle * inverse_ratio_; }
   // Left and right road-wheel angles for the mean angle `angle`, with the Ackermann factor, and their
   // derivatives with respect to `angle`. Mirror-exact: left(-a) == -right(a).

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "emulator/aerodynamics.hpp"
+#include "emulator/runge_kutta.hpp"
 #include "emulator/vehicle_input_sanitizer.hpp"
 
 namespace hilemu::emulator {
@@ -86,7 +87,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
       step_size_(step_size),
       substeps_(std::max(1, static_cast<int>(std::ceil(step_size / parameters.integration.max_internal_step - 1e-9)))),
       substep_(step_size / substeps_),
-      tire_(make_tire_model(parameters.tires)),
+      tire_(make_tire(parameters.tires)),
       aerodynamics_(parameters.aero),
       brakes_(parameters.brakes, step_size),
       powertrain_(parameters.powertrain),
@@ -96,6 +97,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   const ChassisParameters& chassis = parameters.chassis;
   const SuspensionParameters& suspension = parameters.suspension;
   Constants& c = *constants_;
+  const TireModel& tire = std::visit([](const auto& model) -> const TireModel& { return model; }, tire_);
   c.mass = parameters.total_mass();
   c.inverse_mass = 1.0 / c.mass;
   c.gravity = standard_gravity;
@@ -170,13 +172,13 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
     // load on a dry road divided by the relaxation length (the relaxation length is quoted there).
     const Axle axle = axle_of(i);
     const double static_load = 0.5 * (wheel::is_front(i) ? c.static_load_front : c.static_load_rear);
-    c.carcass_stiffness_x[i] = tire_->longitudinal_stiffness(axle, static_load) * c.inverse_relaxation_x;
-    c.carcass_stiffness_y[i] = tire_->cornering_stiffness(axle, static_load) * c.inverse_relaxation_y;
+    c.carcass_stiffness_x[i] = tire.longitudinal_stiffness(axle, static_load) * c.inverse_relaxation_x;
+    c.carcass_stiffness_y[i] = tire.cornering_stiffness(axle, static_load) * c.inverse_relaxation_y;
     c.inverse_carcass_x[i] = 1.0 / c.carcass_stiffness_x[i];
     c.inverse_carcass_y[i] = 1.0 / c.carcass_stiffness_y[i];
   }
   c.max_relaxation_rate = 2.0 / substep_;
-  c.inverse_peak_slip = 1.0 / tire_->peak_slip();  // 0 for curves that never fall
+  c.inverse_peak_slip = 1.0 / tire.peak_slip();  // 0 for curves that never fall
   c.static_friction_speed = parameters.tires.static_friction_speed;
   c.damping_time = parameters.tires.low_speed_damping_time;
   c.inverse_damping_speed = 1.0 / parameters.tires.low_speed_damping_speed;
@@ -262,8 +264,9 @@ void TwoTrackModel::prepare_context(StageContext& context) const {
   context.wind_y = inputs_.wind.velocity_y;
 }
 
-template <bool with_detail>
-void TwoTrackModel::derivative(const State& x, const StageContext& context, State& result, Detail* detail) const {
+template <bool with_detail, typename Tire>
+void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageContext& context, State& result,
+                               Detail* detail) const {
   using namespace wheel;
   const Constants& c = *constants_;
   // Rates are collected in a local (which nothing else can alias, so the compiler keeps constants
@@ -362,8 +365,7 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
     tire_input[i] = {slip_velocity_longitudinal[i], slip_velocity_lateral[i], reference_speed[i], load[i],
                      context.friction[i]};
   }
-  PerWheel<TireForces> steady;
-  tire_->forces(tire_input, steady);
+  const PerWheel<TireForces> steady = tire.forces(tire_input);
 
   // Carcass: a massless contact point on a spring-damper (k, c = k*tau) that the road drags with the
   // steady-state force law. The deflection u relaxes towards F_ss/k at the rate |V_s| k/|F_ss|
@@ -496,13 +498,7 @@ void TwoTrackModel::derivative(const State& x, const StageContext& context, Stat
       if (limit_right > 0.0) kingpin = trail * right - c.pneumatic_trail * right * std::abs(right) / limit_right;
     }
   }
-  const SteeringState steering_state{x[steering_wheel_angle], x[steering_wheel_rate], x[column_angle], x[column_rate]};
-  SteeringState steering_rate;
-  const SteeringTorques torques = steering_.derivative(steering_state, steering_command_, kingpin, steering_rate);
-  rate[steering_wheel_angle] = steering_rate.wheel_angle;
-  rate[steering_wheel_rate] = steering_rate.wheel_rate;
-  rate[column_angle] = steering_rate.column_angle;
-  rate[column_rate] = steering_rate.column_rate;
+  const SteeringTorques torques = steering_.derivative_in(x, steering_wheel_angle, steering_command_, kingpin, rate);
 
   if constexpr (with_detail) {
     for (std::size_t i = 0; i < wheel::count; ++i) {
@@ -552,25 +548,24 @@ void TwoTrackModel::step(const VehicleInputs& raw_inputs) {
                                   share[rear_right] * share[rear_right] * inverse[rear_right]);
     driveline_coupling_ = 1.0 / (1.0 + drive_.driveline_inertia * share_squared);
   }
-  const SteeringState steering_state{state_[steering_wheel_angle], state_[steering_wheel_rate], state_[column_angle],
-                                     state_[column_rate]};
-  steering_command_ = steering_.command(inputs_, steering_state, step_size_, state_[longitudinal_velocity]);
-  if (steering_command_.mode == SteeringInputMode::wheel_angle) state_[steering_wheel_rate] = steering_command_.wheel_rate;
+  steering_command_ =
+      steering_.begin_step(inputs_, state_, steering_wheel_angle, step_size_, state_[longitudinal_velocity]);
 
-  State k1, k2, k3, k4, stage;
-  const double h = substep_;
+  std::visit([this](const auto& tire) { integrate(tire); }, tire_);
+  SteeringSystem::end_step(steering_command_, inputs_, state_, steering_wheel_angle);
+  ++steps_;
+  outputs_valid_ = false;
+}
+
+template <typename Tire>
+void TwoTrackModel::integrate(const Tire& tire) {
+  RungeKuttaStages<State> k;
   for (int sub = 0; sub < substeps_; ++sub) {
     update_anchors();
-    StageContext& context = *context_;
-    prepare_context(context);
-    derivative<false>(state_, context, k1, nullptr);
-    stage = state_ + (0.5 * h) * k1;
-    derivative<false>(stage, context, k2, nullptr);
-    stage = state_ + (0.5 * h) * k2;
-    derivative<false>(stage, context, k3, nullptr);
-    stage = state_ + h * k3;
-    derivative<false>(stage, context, k4, nullptr);
-    state_ += (h / 6.0) * (((k1 + 2.0 * k2) + 2.0 * k3) + k4);
+    const StageContext& context = *context_;
+    prepare_context(*context_);
+    runge_kutta_step(
+        state_, substep_, [&](const State& x, State& rate) { derivative<false>(tire, x, context, rate, nullptr); }, k);
 
     // Projection that keeps a discrete physical limit exact: a brake holds at most its capacity.
     for (int i = 0; i < 4; ++i) {
@@ -578,20 +573,10 @@ void TwoTrackModel::step(const VehicleInputs& raw_inputs) {
       state_[brake_deflection + i] = std::clamp(state_[brake_deflection + i], -limit, limit);
     }
     // Specific forces for the next sub-step's geometric load transfer: RK4-weighted mean over this one.
-    const double mean_rate_x = (((k1[longitudinal_velocity] + 2.0 * k2[longitudinal_velocity]) +
-                                 2.0 * k3[longitudinal_velocity]) + k4[longitudinal_velocity]) / 6.0;
-    const double mean_rate_y = (((k1[lateral_velocity] + 2.0 * k2[lateral_velocity]) + 2.0 * k3[lateral_velocity]) +
-                                k4[lateral_velocity]) / 6.0;
-    specific_force_x_ = mean_rate_x - state_[yaw_rate] * state_[lateral_velocity] +
+    specific_force_x_ = k.mean_rate(longitudinal_velocity) - state_[yaw_rate] * state_[lateral_velocity] +
                         constants_->gravity * context.sin_grade;
-    specific_force_y_ = mean_rate_y + state_[yaw_rate] * state_[longitudinal_velocity];
+    specific_force_y_ = k.mean_rate(lateral_velocity) + state_[yaw_rate] * state_[longitudinal_velocity];
   }
-  if (steering_command_.mode == SteeringInputMode::wheel_angle) {
-    state_[steering_wheel_angle] =
-        std::isfinite(inputs_.steering_wheel_angle) ? inputs_.steering_wheel_angle : state_[steering_wheel_angle];
-  }
-  ++steps_;
-  outputs_valid_ = false;
 }
 
 const VehicleOutputs& TwoTrackModel::outputs() const {
@@ -604,7 +589,7 @@ void TwoTrackModel::fill_outputs() const {
   prepare_context(context);
   State rate;
   Detail detail;
-  derivative<true>(state_, context, rate, &detail);
+  std::visit([&](const auto& tire) { derivative<true>(tire, state_, context, rate, &detail); }, tire_);
   const Constants& c = *constants_;
   VehicleOutputs& o = outputs_;
   o.time = time();

@@ -12,7 +12,7 @@
 #include "emulator/brake_system.hpp"
 #include "emulator/powertrain.hpp"
 #include "emulator/steering_system.hpp"
-#include "emulator/tires/tire_model.hpp"
+#include "emulator/tires/tire_model_variant.hpp"
 #include "emulator/vehicle_model.hpp"
 
 namespace hilemu::emulator {
@@ -35,7 +35,7 @@ class TwoTrackModel final : public VehicleModel {
     tire_deflection_longitudinal = wheel_speed + 4,           // 4 entries, m, carcass deflection
     tire_deflection_lateral = tire_deflection_longitudinal + 4,  // 4 entries, m
     brake_deflection = tire_deflection_lateral + 4,           // 4 entries, rad, hold deflection of each brake
-    steering_wheel_angle = brake_deflection + 4,
+    steering_wheel_angle = brake_deflection + 4,  // the 4 column states in SteeringState order
     steering_wheel_rate,
     column_angle,
     column_rate,
@@ -61,8 +61,12 @@ class TwoTrackModel final : public VehicleModel {
   struct Detail;
 
  private:
-  template <bool with_detail>
-  void derivative(const State& x, const StageContext& context, State& rate, Detail* detail) const;
+  // Templated on the concrete tire model (one std::visit per step, not a virtual call per stage), so
+  // that the four tire evaluations are inlined into the stage.
+  template <bool with_detail, typename Tire>
+  void derivative(const Tire& tire, const State& x, const StageContext& context, State& rate, Detail* detail) const;
+  template <typename Tire>
+  void integrate(const Tire& tire);  // the sub-steps of one step
   void prepare_context(StageContext& context) const;
   // Re-evaluates sin/cos of heading, road-wheel angles and grade only when they moved far enough
   // from the last anchor for the per-stage series correction to lose accuracy (|delta| > 0.02 rad).
@@ -73,7 +77,7 @@ class TwoTrackModel final : public VehicleModel {
   double step_size_;
   int substeps_;
   double substep_;
-  std::unique_ptr<TireModel> tire_;
+  TireModelVariant tire_;
   Aerodynamics aerodynamics_;
   BrakeSystem brakes_;
   Powertrain powertrain_;

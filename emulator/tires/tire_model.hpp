@@ -51,8 +51,9 @@ class TireModel {
  public:
   virtual ~TireModel() = default;
   virtual TireForces forces(const TireInput& input, Axle axle) const = 0;
-  // Wheels in front_left, front_right, rear_left, rear_right order.
-  virtual void forces(const PerWheel<TireInput>& inputs, PerWheel<TireForces>& outputs) const = 0;
+  // Wheels in front_left, front_right, rear_left, rear_right order. Returned by value: the callee
+  // builds the result in place (an output parameter would be zero-filled by every caller first).
+  virtual PerWheel<TireForces> forces(const PerWheel<TireInput>& inputs) const = 0;
   // Slopes at zero slip on a mu = 1 road, N/rad and N per unit slip (used by the bicycle model and tests).
   virtual double cornering_stiffness(Axle axle, double vertical_force) const = 0;
   virtual double longitudinal_stiffness(Axle axle, double vertical_force) const = 0;
@@ -71,12 +72,10 @@ class TireModelBase : public TireModel {
   TireForces forces(const TireInput& input, Axle axle) const final {
     return static_cast<const Derived*>(this)->evaluate(input, axle);
   }
-  void forces(const PerWheel<TireInput>& inputs, PerWheel<TireForces>& outputs) const final {
+  PerWheel<TireForces> forces(const PerWheel<TireInput>& inputs) const final {
     const Derived& self = *static_cast<const Derived*>(this);
-    outputs[wheel::front_left] = self.evaluate(inputs[wheel::front_left], Axle::front);
-    outputs[wheel::front_right] = self.evaluate(inputs[wheel::front_right], Axle::front);
-    outputs[wheel::rear_left] = self.evaluate(inputs[wheel::rear_left], Axle::rear);
-    outputs[wheel::rear_right] = self.evaluate(inputs[wheel::rear_right], Axle::rear);
+    return {self.evaluate(inputs[wheel::front_left], Axle::front), self.evaluate(inputs[wheel::front_right], Axle::front),
+            self.evaluate(inputs[wheel::rear_left], Axle::rear), self.evaluate(inputs[wheel::rear_right], Axle::rear)};
   }
 };
 
