@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <string>
 
 #include "emulator/vehicle.hpp"
 #include "tests/emulator/test_support.hpp"
@@ -66,6 +67,11 @@ TEST_P(LinearRangeSteadyState, YawRateAndLateralAccelerationMatchTheAnalyticBicy
     const double expected = s.speed * s.road_wheel_angle / (wheelbase + gradient * s.speed * s.speed);
     EXPECT_NEAR(s.yaw_rate, expected, 0.02 * std::abs(expected)) << name << " at " << speed << " m/s";
     EXPECT_NEAR(s.lateral_acceleration, expected * s.speed, 0.02 * std::abs(expected * s.speed)) << name;
+    // The deviations, in the test report (--gtest_output=json): the evidence for the acceptance list.
+    const std::string at = "_at_" + std::to_string(static_cast<int>(speed)) + "_m_s_percent";
+    RecordProperty("yaw_rate_error" + at, std::to_string(100.0 * (s.yaw_rate - expected) / expected));
+    RecordProperty("lateral_acceleration_error" + at,
+                   std::to_string(100.0 * (s.lateral_acceleration - expected * s.speed) / (expected * s.speed)));
   }
 }
 
@@ -119,6 +125,41 @@ TEST(TwoTrackModel, MirroredSteeringGivesExactlyMirroredOutputs) {
       ASSERT_TRUE(exactly(a.tire_lateral_force[wheel::rear_right], -b.tire_lateral_force[wheel::rear_left]));
       ASSERT_TRUE(exactly(a.slip_angle[wheel::front_left], -b.slip_angle[wheel::front_right]));
     }
+  }
+}
+
+// The same for both models with a crosswind gust mirrored too (the wind turns into the vehicle frame
+// through the mirrored heading, and the aerodynamic side force is odd in the air's sideslip).
+TEST(TwoTrackModel, MirroredSteeringAndCrosswindGiveExactlyMirroredOutputsInBothModels) {
+  for (ModelKind kind : {ModelKind::two_track, ModelKind::bicycle}) {
+    const VehicleParameters parameters = preset("b_segment");
+    Vehicle left{parameters, 0.001, kind}, right{parameters, 0.001, kind};
+    left.reset(25.0);
+    right.reset(25.0);
+    VehicleInputs to_left, to_right;
+    to_left.accelerator_pedal = to_right.accelerator_pedal = 0.3;
+    for (int i = 0; i < 5000; ++i) {
+      const double t = i * 0.001;
+      const double angle = 0.6 * std::sin(3.0 * t);
+      const double gust = t > 1.0 && t < 2.5 ? 12.0 : 0.0;  // m/s, from the right for the left-turning car
+      to_left.steering_wheel_angle = angle;
+      to_right.steering_wheel_angle = -angle;
+      to_left.wind.velocity_y = gust;
+      to_right.wind.velocity_y = -gust;
+      left.step(to_left);
+      right.step(to_right);
+      const VehicleOutputs& a = left.outputs();
+      const VehicleOutputs& b = right.outputs();
+      const char* model = kind == ModelKind::bicycle ? "bicycle" : "two_track";
+      ASSERT_TRUE(exactly(a.yaw_rate, -b.yaw_rate)) << model << " step " << i;
+      ASSERT_TRUE(exactly(a.lateral_velocity, -b.lateral_velocity)) << model << " step " << i;
+      ASSERT_TRUE(exactly(a.position_y, -b.position_y)) << model << " step " << i;
+      ASSERT_TRUE(exactly(a.vehicle_speed, b.vehicle_speed)) << model << " step " << i;
+      ASSERT_TRUE(exactly(a.aerodynamic_force_lateral, -b.aerodynamic_force_lateral)) << model << " step " << i;
+      ASSERT_TRUE(exactly(a.aerodynamic_force_longitudinal, b.aerodynamic_force_longitudinal)) << model << " step " << i;
+      ASSERT_TRUE(exactly(a.self_aligning_torque, -b.self_aligning_torque)) << model << " step " << i;
+    }
+    EXPECT_GT(std::abs(left.outputs().position_y), 0.5) << "the manoeuvre should move the car sideways";
   }
 }
 
@@ -183,6 +224,8 @@ TEST(TwoTrackModel, LockedWheelBrakingDeceleratesAtMuG) {
       }
       ASSERT_GT(samples, 100);
       EXPECT_NEAR(-sum / samples, mu * standard_gravity, 0.02 * mu * standard_gravity) << name << " mu " << mu;
+      RecordProperty(std::string{name} + "_mu_" + std::to_string(mu).substr(0, 3) + "_deceleration_over_mu_g",
+                     std::to_string(-sum / samples / (mu * standard_gravity)));
     }
   }
 }
@@ -214,6 +257,8 @@ TEST(TwoTrackModel, StandingSixtySecondsAtZeroSpeedStaysAtZero) {
     // The tire and brake compliance release the braking force's deflection: centimetres, once.
     EXPECT_GT(lowest, stop_position - 0.05) << name << ": rolled back after stopping";
     EXPECT_LT(highest, stop_position + 0.05) << name;
+    RecordProperty(std::string{name} + "_movement_after_stop_m", std::to_string(highest - lowest));
+    RecordProperty(std::string{name} + "_final_speed_m_s", std::to_string(o.vehicle_speed));
   }
 }
 
