@@ -261,14 +261,24 @@ class Reader {
     return text;
   }
 
-  void read_number(const NumberField& field, VehicleParameters& parameters) const {
-    const std::string path = join_path(field.table, field.key);
+  // The value of a number or array field: required where the field applies to this vehicle, refused
+  // where it does not (a key of another powertrain kind); nullptr then.
+  template <typename Field>
+  const toml::node* applicable_value(const Field& field, const VehicleParameters& parameters,
+                                     const std::string& path) const {
     const toml::node* value = node(field.table, field.key);
     if (!field.applies(parameters)) {
       if (value != nullptr) fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
-      return;
+      return nullptr;
     }
     if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
+    return value;
+  }
+
+  void read_number(const NumberField& field, VehicleParameters& parameters) const {
+    const std::string path = join_path(field.table, field.key);
+    const toml::node* value = applicable_value(field, parameters, path);
+    if (value == nullptr) return;
     if (!value->is_number()) fail(value, path + ": expected a number");
     const double number = value->value<double>().value_or(std::nan(""));
     check(value, path, number, field.constraint);
@@ -277,12 +287,8 @@ class Reader {
 
   void read_array(const ArrayField& field, VehicleParameters& parameters) const {
     const std::string path = join_path(field.table, field.key);
-    const toml::node* value = node(field.table, field.key);
-    if (!field.applies(parameters)) {
-      if (value != nullptr) fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
-      return;
-    }
-    if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
+    const toml::node* value = applicable_value(field, parameters, path);
+    if (value == nullptr) return;
     const toml::array* array = value->as_array();
     if (array == nullptr || array->empty()) fail(value, path + ": expected a non-empty array of numbers");
     std::vector<double>& target = field.target(parameters);

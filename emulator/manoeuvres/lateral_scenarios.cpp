@@ -232,6 +232,26 @@ void analyse_sine_sweep(const ScenarioContext& context, const Manoeuvre&, const 
 // ---------------------------------------------------------------------------------------------------
 // Double lane change (ISO 3888-1), path following
 
+// A manoeuvre of one cruise phase at `speed` whose driver follows the lateral profile of `track` (a
+// lane change, a slalom), for --duration or the track's length plus a second.
+template <typename Track>
+Manoeuvre follow_track(const ScenarioContext& context, const char* name, const char* phase_name, double speed,
+                       const Track& track) {
+  Manoeuvre manoeuvre;
+  manoeuvre.name = name;
+  manoeuvre.initial_speed = speed;
+  manoeuvre.road = context.road();
+  Phase phase = cruise(phase_name, speed,
+                       context.is_set("duration") ? context.option("duration") : track.total_length() / speed + 1.0);
+  require(phase.duration > 0.0 && phase.duration <= 600.0, "duration", "be within (0, 600] s");
+  PathFollowerSettings driver;
+  driver.preview_time = path_preview(context);
+  phase.steering = FollowPath{
+      PolylinePath::from_lateral_profile([track](double x) { return track.lateral(x); }, track.total_length()), driver};
+  manoeuvre.phases.push_back(std::move(phase));
+  return manoeuvre;
+}
+
 DoubleLaneChangeTrack lane_change_track(const ScenarioContext& context, double speed) {
   DoubleLaneChangeTrack track;
   track.approach = std::max(30.0, 2.0 * speed);
@@ -242,20 +262,8 @@ DoubleLaneChangeTrack lane_change_track(const ScenarioContext& context, double s
 
 Manoeuvre build_double_lane_change(const ScenarioContext& context) {
   const double speed = speed_option(context);
-  const DoubleLaneChangeTrack track = lane_change_track(context, speed);
-  Manoeuvre manoeuvre;
-  manoeuvre.name = "double lane change";
-  manoeuvre.initial_speed = speed;
-  manoeuvre.road = context.road();
-  Phase phase = cruise("lane change", speed,
-                       context.is_set("duration") ? context.option("duration") : track.total_length() / speed + 1.0);
-  require(phase.duration > 0.0 && phase.duration <= 600.0, "duration", "be within (0, 600] s");
-  PathFollowerSettings driver;
-  driver.preview_time = path_preview(context);
-  phase.steering = FollowPath{PolylinePath::from_lateral_profile([track](double x) { return track.lateral(x); },
-                                                                 track.total_length()),
-                              driver};
-  manoeuvre.phases.push_back(std::move(phase));
+  Manoeuvre manoeuvre =
+      follow_track(context, "double lane change", "lane change", speed, lane_change_track(context, speed));
   manoeuvre.notes.push_back(
       "ISO 3888-1 sections 15/30/25/25/15/15 m; the driver follows the centreline, shifted by --offset in section 3 "
       "with half-cosine transitions (the standard fixes cones, not a path); speed held by the speed controller");
@@ -320,18 +328,7 @@ SlalomTrack slalom_track(const ScenarioContext& context, double speed) {
 Manoeuvre build_slalom(const ScenarioContext& context) {
   const double speed = speed_option(context);
   const SlalomTrack track = slalom_track(context, speed);
-  Manoeuvre manoeuvre;
-  manoeuvre.name = "slalom";
-  manoeuvre.initial_speed = speed;
-  manoeuvre.road = context.road();
-  Phase phase = cruise("slalom", speed,
-                       context.is_set("duration") ? context.option("duration") : track.total_length() / speed + 1.0);
-  require(phase.duration > 0.0 && phase.duration <= 600.0, "duration", "be within (0, 600] s");
-  PathFollowerSettings driver;
-  driver.preview_time = path_preview(context);
-  phase.steering = FollowPath{
-      PolylinePath::from_lateral_profile([track](double x) { return track.lateral(x); }, track.total_length()), driver};
-  manoeuvre.phases.push_back(std::move(phase));
+  Manoeuvre manoeuvre = follow_track(context, "slalom", "slalom", speed, track);
   const double wave = std::numbers::pi / track.spacing;
   manoeuvre.notes.push_back("sine path y = A sin(pi x / spacing) with a smooth envelope over the first and last "
                             "half-wave; its kinematic peak lateral acceleration v^2 A (pi/spacing)^2 is " +

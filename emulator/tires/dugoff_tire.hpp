@@ -12,15 +12,13 @@
 
 namespace hilemu::emulator {
 
-class DugoffTire final : public TireModelBase<DugoffTire> {
+class DugoffTire final : public ConstantStiffnessTire<DugoffTire> {
  public:
-  explicit DugoffTire(const TireParameters& parameters)
-      : cornering_{parameters.cornering_stiffness_front, parameters.cornering_stiffness_rear},
-        longitudinal_{parameters.longitudinal_stiffness_front, parameters.longitudinal_stiffness_rear} {}
+  explicit DugoffTire(const TireParameters& parameters) : ConstantStiffnessTire(parameters) {}
 
   TireForces evaluate(const TireInput& input, Axle axle) const {
     const double limit = input.friction * input.vertical_force;  // mu*Fz
-    const std::size_t a = axle == Axle::front ? 0 : 1;
+    const std::size_t a = index(axle);
     const double v = input.reference_speed;
     const double linear_x = longitudinal_[a] * input.slip_velocity_longitudinal;  // v * C_sigma*sigma
     const double linear_y = cornering_[a] * input.slip_velocity_lateral;          // v * C_alpha*tan(alpha)
@@ -43,13 +41,7 @@ class DugoffTire final : public TireModelBase<DugoffTire> {
     return {linear_x * gain, linear_y * gain, relaxation_speed, relaxation_speed};
   }
 
-  double cornering_stiffness(Axle axle, double) const override { return cornering_[axle == Axle::front ? 0 : 1]; }
-  double longitudinal_stiffness(Axle axle, double) const override { return longitudinal_[axle == Axle::front ? 0 : 1]; }
   std::string_view name() const override { return "dugoff"; }
-
- private:
-  double cornering_[2];
-  double longitudinal_[2];
 };
 
 }  // namespace hilemu::emulator

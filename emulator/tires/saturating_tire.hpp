@@ -10,16 +10,14 @@
 
 namespace hilemu::emulator {
 
-class SaturatingTire final : public TireModelBase<SaturatingTire> {
+class SaturatingTire final : public ConstantStiffnessTire<SaturatingTire> {
  public:
-  explicit SaturatingTire(const TireParameters& parameters)
-      : cornering_{parameters.cornering_stiffness_front, parameters.cornering_stiffness_rear},
-        longitudinal_{parameters.longitudinal_stiffness_front, parameters.longitudinal_stiffness_rear} {}
+  explicit SaturatingTire(const TireParameters& parameters) : ConstantStiffnessTire(parameters) {}
 
   TireForces evaluate(const TireInput& input, Axle axle) const {
     const double limit = input.friction * input.vertical_force;
     if (!(limit > 0.0)) return {0.0, 0.0, no_force_relaxation_speed, no_force_relaxation_speed};
-    const std::size_t a = axle == Axle::front ? 0 : 1;
+    const std::size_t a = index(axle);
     const double linear_x = longitudinal_[a] * input.slip_velocity_longitudinal;  // v * C*kappa
     const double linear_y = cornering_[a] * input.slip_velocity_lateral;          // v * C*tan(alpha)
     // seed 001 eq. (2.5) with |C*alpha| in the denominator (the seed omits the absolute value, which
@@ -40,13 +38,7 @@ class SaturatingTire final : public TireModelBase<SaturatingTire> {
     return {x * scale, y * scale, speed_x * growth, speed_y * growth};
   }
 
-  double cornering_stiffness(Axle axle, double) const override { return cornering_[axle == Axle::front ? 0 : 1]; }
-  double longitudinal_stiffness(Axle axle, double) const override { return longitudinal_[axle == Axle::front ? 0 : 1]; }
   std::string_view name() const override { return "saturating"; }
-
- private:
-  double cornering_[2];
-  double longitudinal_[2];
 };
 
 }  // namespace hilemu::emulator

@@ -79,4 +79,22 @@ class TireModelBase : public TireModel {
   }
 };
 
+// Base of the tire models defined by constant per-axle slip stiffnesses (Dugoff, saturating): the
+// slopes at zero slip, whatever the load.
+template <typename Derived>
+class ConstantStiffnessTire : public TireModelBase<Derived> {
+ public:
+  explicit ConstantStiffnessTire(const TireParameters& parameters)
+      : cornering_{parameters.cornering_stiffness_front, parameters.cornering_stiffness_rear},
+        longitudinal_{parameters.longitudinal_stiffness_front, parameters.longitudinal_stiffness_rear} {}
+
+  double cornering_stiffness(Axle axle, double) const override { return cornering_[index(axle)]; }
+  double longitudinal_stiffness(Axle axle, double) const override { return longitudinal_[index(axle)]; }
+
+ protected:
+  static std::size_t index(Axle axle) { return axle == Axle::front ? 0 : 1; }
+  double cornering_[2];     // N/rad, front and rear
+  double longitudinal_[2];  // N per unit slip
+};
+
 }  // namespace hilemu::emulator
