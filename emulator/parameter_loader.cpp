@@ -188,6 +188,9 @@ const std::vector<StringField>& string_fields() {
 constexpr std::array<std::string_view, 4> magic_formula_conditions{"dry", "wet", "snow", "ice"};
 constexpr std::string_view magic_formula_table = "tires.magic_formula";
 
+// Levenshtein distance for the "did you mean" of an unknown preset key. The emulator keeps its own
+// (dbc::edit_distance is the application's): the model layer depends on nothing CAN-related, and eight
+// lines do not justify a shared text-utility layer.
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> previous(b.size() + 1), current(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
