@@ -2,6 +2,7 @@
 # time; depends on Eigen, toml++ (preset files) and the standard library only.
 add_library(hilemu_emulator
   vehicle.cpp
+  vehicle_input_sanitizer.cpp
   vehicle_outputs.cpp
   parameter_loader.cpp
   two_track_model.cpp
