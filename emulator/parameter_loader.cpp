@@ -188,6 +188,9 @@ const std::vector<StringField>& string_fields() {
 constexpr std::array<std::string_view, 4> magic_formula_conditions{"dry", "wet", "snow", "ice"};
 constexpr std::string_view magic_formula_table = "tires.magic_formula";
 
+// Levenshtein distance for the "did you mean" of an unknown preset key. The emulator keeps its own
+// (dbc::edit_distance is the application's): the model layer depends on nothing CAN-related, and eight
+// lines do not justify a shared text-utility layer.
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> previous(b.size() + 1), current(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
@@ -261,14 +264,24 @@ class Reader {
     return text;
   }
 
-  void read_number(const NumberField& field, VehicleParameters& parameters) const {
-    const std::string path = join_path(field.table, field.key);
+  // The value of a number or array field: required where the field applies to this vehicle, refused
+  // where it does not (a key of another powertrain kind); nullptr then.
+  template <typename Field>
+  const toml::node* applicable_value(const Field& field, const VehicleParameters& parameters,
+                                     const std::string& path) const {
     const toml::node* value = node(field.table, field.key);
     if (!field.applies(parameters)) {
       if (value != nullptr) fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
-      return;
+      return nullptr;
     }
     if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
+    return value;
+  }
+
+  void read_number(const NumberField& field, VehicleParameters& parameters) const {
+    const std::string path = join_path(field.table, field.key);
+    const toml::node* value = applicable_value(field, parameters, path);
+    if (value == nullptr) return;
     if (!value->is_number()) fail(value, path + ": expected a number");
     const double number = value->value<double>().value_or(std::nan(""));
     check(value, path, number, field.constraint);
@@ -277,12 +290,8 @@ class Reader {
 
   void read_array(const ArrayField& field, VehicleParameters& parameters) const {
     const std::string path = join_path(field.table, field.key);
-    const toml::node* value = node(field.table, field.key);
-    if (!field.applies(parameters)) {
-      if (value != nullptr) fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
-      return;
-    }
-    if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
+    const toml::node* value = applicable_value(field, parameters, path);
+    if (value == nullptr) return;
     const toml::array* array = value->as_array();
     if (array == nullptr || array->empty()) fail(value, path + ": expected a non-empty array of numbers");
     std::vector<double>& target = field.target(parameters);

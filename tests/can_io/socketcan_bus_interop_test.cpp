@@ -13,8 +13,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "can_io/candump_format.hpp"
 #include "can_io/transport_error.hpp"
-#include "tests/can_io/allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/can_io/bus_harness.hpp"
 
 namespace hilemu::can_io {
@@ -99,11 +100,12 @@ TEST(SocketCanBusWithPeers, SentClassicFdAndRemoteFramesReachCandumpUnchanged) {
 
   std::vector<Frame> dumped;
   while (auto line = candump.read_line()) {
-    const auto frame = parse_candump_line(*line);
-    ASSERT_TRUE(frame) << "unexpected candump line: " << *line;
-    if (*frame == marker) continue;
-    if (*frame == end) break;
-    dumped.push_back(*frame);
+    const CandumpParseResult parsed = parse_candump_line(*line);
+    ASSERT_TRUE(parsed) << "unexpected candump line: " << *line << " (" << parsed.error << ")";
+    const Frame& frame = parsed.record->frame;
+    if (frame == marker) continue;
+    if (frame == end) break;
+    dumped.push_back(frame);
   }
   EXPECT_EQ(dumped, sent);
 }
@@ -316,7 +318,7 @@ TEST(SocketCanBusWithPeers, RealTimeSideNeverAllocates) {
   ASSERT_TRUE(harness.receive_one());
   ASSERT_EQ(harness.bus->send(frame), SendStatus::sent);
   std::size_t frames_drained = 0;
-  AllocationCounter counter;
+  test_support::AllocationCounter counter;
   for (int tick = 0; tick < 500; ++tick) {
     peer.send(fd_frame);
     harness.bus->send(tick % 2 == 0 ? frame : fd_frame);
