@@ -141,9 +141,8 @@ add_executable(hilemu_replay_tests
   recorder_test.cpp
   replay_input_test.cpp
   replay_support.cpp
-  replay_test.cpp
-  ${PROJECT_SOURCE_DIR}/tests/can_io/allocation_counter.cpp)
-target_link_libraries(hilemu_replay_tests PRIVATE hilemu::app GTest::gtest_main Threads::Threads)
+  replay_test.cpp)
+target_link_libraries(hilemu_replay_tests PRIVATE hilemu::app hilemu::test_support GTest::gtest_main Threads::Threads)
 target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_tests hilemu)

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "can_io/candump_format.hpp"
-#include "tests/can_io/allocation_counter.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
 #include "tools/hilemu/recording.hpp"
@@ -105,7 +105,7 @@ TEST(Recorder, TheLoopThreadAllocatesNothingForTheRecording) {
   std::optional<std::size_t> allocations;
   for (std::uint64_t tick = 0; tick < 400; ++tick) {
     received[0] = steering(1.0, tick, 1'700'000'000'000'000'000 + static_cast<std::int64_t>(tick) * 1'000'000);
-    std::optional<can_io::testing::AllocationCounter> counter;
+    std::optional<test_support::AllocationCounter> counter;
     if (tick >= 10) counter.emplace();
     const auto sent = session->tick(tick, received);
     const TimingFigures timing{};
