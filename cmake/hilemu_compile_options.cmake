@@ -1,8 +1,8 @@
 # Compile options shared by every target of the project.
 #
 # Determinism comes first: replay tests demand byte-identical output for identical input, so the
-# compiler must not re-associate or fuse floating-point operations (-ffp-contract=off, never
-# -ffast-math) and we do not tune for the build machine's CPU (no -march=native).
+# compiler must not re-associate or fuse floating-point operations (-ffp-contract=off, and none of
+# the value-unsafe math options) and we do not tune for the build machine's CPU (no -march=native).
 
 add_library(hilemu_compile_options INTERFACE)
 add_library(hilemu::compile_options ALIAS hilemu_compile_options)
