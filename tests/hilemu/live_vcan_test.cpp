@@ -326,6 +326,45 @@ TEST(HilemuRun, SurvivesGarbageTimeoutsInterfaceDownUpDeleteAndAddWithoutEverSto
   std::printf("%s", output.c_str());
 }
 
+// The README's hand-typed frame: `cansend vcan0 $(hilemu dbc encode ... --mapping M --counter N)`.
+// hilemu run rejects input frames whose CRC or alive counter is wrong, so a frame that encode
+// fills in must be accepted and applied, one after the other with the counter advancing by one.
+TEST(HilemuRun, FramesFromDbcEncodeWithTheMappingSentByCansendAreApplied) {
+  HILEMU_REQUIRE_LINK_ADMIN();
+  ScratchInterface interface("hlm-enc");
+  const auto directory = scratch_directory("run-encode");
+  const auto summary = directory / "summary.json";
+  const std::string source = HILEMU_SOURCE_DIR;
+  std::vector<std::string> frames;
+  for (int counter = 0; counter < 20; ++counter) {
+    ChildProcess encode({HILEMU_EXECUTABLE, "dbc", "encode", source + "/dbc/hilemu_vehicle.dbc", "DRIVER_STEERING",
+                         "SteeringWheelAngleCommand=45", "--mapping", source + "/dbc/hilemu_vehicle.mapping.toml",
+                         "--counter", std::to_string(counter % 16)});
+    const auto line = encode.read_line(30s);
+    ASSERT_TRUE(line) << "hilemu dbc encode printed nothing";
+    ASSERT_EQ(encode.wait(), 0);
+    frames.push_back(*line);
+  }
+  ChildProcess emulator({HILEMU_EXECUTABLE, "run", "--iface", interface.name(), "--summary-json", summary.string()});
+  {
+    RawPeer listener(interface.name());
+    ASSERT_TRUE(wait_until([&] { return listener.receive(200ms).has_value(); }, 60s)) << "hilemu run is not broadcasting";
+  }
+  for (const std::string& frame : frames) {
+    ASSERT_EQ(shell(fmt::format("cansend {} {}", interface.name(), frame)), 0) << frame;
+  }
+  std::this_thread::sleep_for(200ms);
+  emulator.terminate();
+  EXPECT_EQ(emulator.wait(), 0);
+  const auto json = read_json(summary);
+  ASSERT_TRUE(json.is_object()) << "no summary JSON";
+  const auto& steering = json["inputs"]["DRIVER_STEERING"];
+  EXPECT_EQ(steering["applied"].get<int>(), 20) << json.dump(2);
+  EXPECT_EQ(steering["bad_crc"].get<int>(), 0);
+  EXPECT_EQ(steering["repeated_counter"].get<int>(), 0);
+  EXPECT_EQ(steering["skipped_counter"].get<int>(), 0);
+}
+
 TEST(HilemuRun, APythonCanEcuClosesTheLoopWithAnEscStubThatBrakesOneWheel) {
   HILEMU_REQUIRE_LINK_ADMIN();
   ScratchInterface interface("hlm-ecu");
