@@ -21,15 +21,8 @@ InputMonitor::InputMonitor(const dbc::Database& database, const SignalMapping& m
 void InputMonitor::reject(NoticeKind kind, std::int32_t input, const TimedFrame& received, std::uint64_t tick,
                           std::uint64_t expected, std::uint64_t actual, NoticeSink* notices) noexcept {
   if (notices == nullptr) return;
-  Notice notice;
-  notice.kind = kind;
-  notice.tick = tick;
-  notice.input = input;
-  notice.frame = received.frame;
-  notice.receive_time = received.receive_time;
-  notice.expected = expected;
-  notice.actual = actual;
-  notices->publish(notice);
+  notices->publish({.kind = kind, .tick = tick, .input = input, .frame = received.frame,
+                    .receive_time = received.receive_time, .expected = expected, .actual = actual});
 }
 
 void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept {
@@ -100,14 +93,8 @@ void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, Notic
       if (found == mapped.choices.end() || found->first != value) {
         ++state.statistics.invalid_values;
         if (notices != nullptr) {
-          Notice notice;
-          notice.kind = NoticeKind::invalid_value;
-          notice.tick = tick;
-          notice.input = input_index;
-          notice.signal_index = mapped.signal_index;
-          notice.frame = frame;
-          notice.actual = raw;
-          notices->publish(notice);
+          notices->publish({.kind = NoticeKind::invalid_value, .tick = tick, .input = input_index,
+                            .signal_index = mapped.signal_index, .frame = frame, .actual = raw});
         }
         continue;
       }
@@ -118,14 +105,8 @@ void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, Notic
     if (!std::isfinite(physical) || (mapped.has_range && (physical < mapped.minimum || physical > mapped.maximum))) {
       ++state.statistics.out_of_range_values;
       if (notices != nullptr) {
-        Notice notice;
-        notice.kind = NoticeKind::value_out_of_range;
-        notice.tick = tick;
-        notice.input = input_index;
-        notice.signal_index = mapped.signal_index;
-        notice.frame = frame;
-        notice.value = physical;
-        notices->publish(notice);
+        notices->publish({.kind = NoticeKind::value_out_of_range, .tick = tick, .input = input_index,
+                          .signal_index = mapped.signal_index, .frame = frame, .value = physical});
       }
       if (!std::isfinite(physical)) continue;
       physical = std::clamp(physical, mapped.minimum, mapped.maximum);
@@ -138,13 +119,8 @@ void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, Notic
   if (state.health != InputHealth::fresh) {
     state.health = InputHealth::fresh;
     if (notices != nullptr) {
-      Notice notice;
-      notice.kind = NoticeKind::input_received;
-      notice.tick = tick;
-      notice.input = input_index;
-      notice.frame = frame;
-      notice.receive_time = received.receive_time;
-      notices->publish(notice);
+      notices->publish({.kind = NoticeKind::input_received, .tick = tick, .input = input_index, .frame = frame,
+                        .receive_time = received.receive_time});
     }
   }
   state.last_tick = tick;
@@ -158,11 +134,7 @@ void InputMonitor::update_health(std::uint64_t tick, NoticeSink* notices) noexce
     ++state.statistics.timeouts;
     state.counter.reset();  // the first frame after the gap is taken whatever its counter
     if (notices != nullptr) {
-      Notice notice;
-      notice.kind = NoticeKind::input_timed_out;
-      notice.tick = tick;
-      notice.input = static_cast<std::int32_t>(index);
-      notices->publish(notice);
+      notices->publish({.kind = NoticeKind::input_timed_out, .tick = tick, .input = static_cast<std::int32_t>(index)});
     }
   }
 }

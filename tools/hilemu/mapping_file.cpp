@@ -189,6 +189,35 @@ class Resolver {
     return message;
   }
 
+  // The common start of an [inputs.NAME] or [outputs.NAME] entry: a table with only `allowed`
+  // keys, naming a message the database has. Both null when it is unusable (already reported).
+  struct MessageEntry {
+    const toml::table* table = nullptr;
+    const dbc::Message* message = nullptr;
+  };
+  MessageEntry open_message_entry(const std::string& name, const toml::source_region& where, const toml::node& node,
+                                  std::initializer_list<std::string_view> allowed, const std::string& context) {
+    const toml::table* table = expect_table(node, context);
+    if (table == nullptr) return {};
+    check_keys(*table, allowed, context);
+    const dbc::Message* message = find_message(name, where, context);
+    if (message == nullptr) return {};
+    return {table, message};
+  }
+
+  // The entry's `signals` table; null when it is missing (reported, with `hint` saying what to
+  // write), not a table (reported) or empty.
+  const toml::table* signals_of(const toml::table& table, const toml::source_region& where, const std::string& context,
+                                std::string_view hint) {
+    const toml::node* signals_node = table.get("signals");
+    if (signals_node == nullptr) {
+      error(where, context, fmt::format("no signals: give {}", hint));
+      return nullptr;
+    }
+    const toml::table* signals = expect_table(*signals_node, context + " signals");
+    return signals != nullptr && !signals->empty() ? signals : nullptr;
+  }
+
   std::optional<std::uint32_t> find_signal(const dbc::Message& message, const std::string& name,
                                            const toml::source_region& where, const std::string& context) {
     const auto index = message.signal_index(name);
@@ -398,10 +427,8 @@ class Resolver {
   // --- inputs ------------------------------------------------------------------------------------
   void resolve_input(const std::string& name, const toml::source_region& where, const toml::node& node) {
     const std::string context = "[inputs." + name + "]";
-    const toml::table* table = expect_table(node, context);
-    if (table == nullptr) return;
-    check_keys(*table, {"timeout_ms", "required", "counter", "crc", "signals"}, context);
-    const dbc::Message* message = find_message(name, where, context);
+    const auto [table, message] =
+        open_message_entry(name, where, node, {"timeout_ms", "required", "counter", "crc", "signals"}, context);
     if (message == nullptr) return;
     InputMapping input;
     input.name = name;
@@ -419,12 +446,8 @@ class Resolver {
     std::vector<std::uint32_t> reserved;
     resolve_e2e(*table, *message, context, input.e2e, reserved);
 
-    const toml::node* signals_node = table->get("signals");
-    const toml::table* signals = signals_node ? expect_table(*signals_node, context + " signals") : nullptr;
-    if (signals == nullptr || signals->empty()) {
-      if (signals_node == nullptr) error(where, context, "no signals: give signals.SIGNAL = { input = \"...\", fail_safe = ... }");
-      return;
-    }
+    const toml::table* signals = signals_of(*table, where, context, "signals.SIGNAL = { input = \"...\", fail_safe = ... }");
+    if (signals == nullptr) return;
     for (auto&& [key, entry] : *signals) {
       const std::string signal_name(key.str());
       const std::string signal_context = fmt::format("{} signal '{}'", context, signal_name);
@@ -595,10 +618,8 @@ class Resolver {
   // --- outputs -----------------------------------------------------------------------------------
   void resolve_output(const std::string& name, const toml::source_region& where, const toml::node& node) {
     const std::string context = "[outputs." + name + "]";
-    const toml::table* table = expect_table(node, context);
-    if (table == nullptr) return;
-    check_keys(*table, {"cycle_ms", "phase_ms", "counter", "crc", "signals"}, context);
-    const dbc::Message* message = find_message(name, where, context);
+    const auto [table, message] =
+        open_message_entry(name, where, node, {"cycle_ms", "phase_ms", "counter", "crc", "signals"}, context);
     if (message == nullptr) return;
     OutputMapping output;
     output.name = name;
@@ -630,12 +651,8 @@ class Resolver {
     std::vector<std::uint32_t> reserved;
     resolve_e2e(*table, *message, context, output.e2e, reserved);
 
-    const toml::node* signals_node = table->get("signals");
-    const toml::table* signals = signals_node ? expect_table(*signals_node, context + " signals") : nullptr;
-    if (signals == nullptr || signals->empty()) {
-      if (signals_node == nullptr) error(where, context, "no signals: give signals.SIGNAL = \"model output\"");
-      return;
-    }
+    const toml::table* signals = signals_of(*table, where, context, "signals.SIGNAL = \"model output\"");
+    if (signals == nullptr) return;
     std::vector<OutputSignalMapping> mapped_signals;
     for (auto&& [key, entry] : *signals) {
       const std::string signal_name(key.str());

@@ -45,7 +45,7 @@ struct Notice {
   std::int32_t input = -1;   // index into SignalMapping::inputs, or -1
   std::int32_t output = -1;  // index into SignalMapping::outputs, or -1
   std::uint32_t signal_index = 0;  // in the message, for value notices
-  Frame frame;                     // the received frame (receive notices)
+  Frame frame{};                   // the received frame (receive notices)
   std::chrono::nanoseconds receive_time{};
   double value = 0.0;
   std::uint64_t expected = 0;

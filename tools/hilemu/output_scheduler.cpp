@@ -85,13 +85,8 @@ void OutputScheduler::encode(std::size_t output_index, std::size_t page_index, s
   frame = page.template_frame;
   const auto notify = [&](NoticeKind kind, const OutputSignalMapping& mapped, double value) {
     if (notices == nullptr) return;
-    Notice notice;
-    notice.kind = kind;
-    notice.tick = tick;
-    notice.output = static_cast<std::int32_t>(output_index);
-    notice.signal_index = mapped.signal_index;
-    notice.value = value;
-    notices->publish(notice);
+    notices->publish({.kind = kind, .tick = tick, .output = static_cast<std::int32_t>(output_index),
+                      .signal_index = mapped.signal_index, .value = value});
   };
   for (const OutputSignalMapping& mapped : page.signals) {
     const dbc::Signal& signal = *mapped.signal;
