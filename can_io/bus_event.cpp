@@ -13,18 +13,30 @@ std::string frames(std::uint64_t count) { return fmt::format("{} frame{}", count
 
 const char* to_string(BusEventKind kind) {
   switch (kind) {
-    case BusEventKind::error_frame: return "error frame";
-    case BusEventKind::link_down: return "link down";
-    case BusEventKind::link_up: return "link up";
-    case BusEventKind::link_removed: return "link removed";
-    case BusEventKind::link_attached: return "link attached";
-    case BusEventKind::kernel_receive_drops: return "kernel receive drops";
-    case BusEventKind::receive_queue_overflow: return "receive queue overflow";
-    case BusEventKind::send_queue_overflow: return "send queue overflow";
-    case BusEventKind::send_dropped_link_down: return "send dropped, link down";
-    case BusEventKind::send_rejected: return "send rejected";
-    case BusEventKind::invalid_frames: return "invalid frames";
-    case BusEventKind::fd_frame_on_classic_bus: return "FD frame on a classic bus";
+    case BusEventKind::error_frame:
+      return "error frame";
+    case BusEventKind::link_down:
+      return "link down";
+    case BusEventKind::link_up:
+      return "link up";
+    case BusEventKind::link_removed:
+      return "link removed";
+    case BusEventKind::link_attached:
+      return "link attached";
+    case BusEventKind::kernel_receive_drops:
+      return "kernel receive drops";
+    case BusEventKind::receive_queue_overflow:
+      return "receive queue overflow";
+    case BusEventKind::send_queue_overflow:
+      return "send queue overflow";
+    case BusEventKind::send_dropped_link_down:
+      return "send dropped, link down";
+    case BusEventKind::send_rejected:
+      return "send rejected";
+    case BusEventKind::invalid_frames:
+      return "invalid frames";
+    case BusEventKind::fd_frame_on_classic_bus:
+      return "FD frame on a classic bus";
   }
   return "unknown event";
 }
@@ -34,9 +46,9 @@ std::string describe(const BusEvent& event, std::string_view interface_name) {
     case BusEventKind::error_frame:
       return fmt::format("{}: error frame: {}", interface_name, describe(event.error));
     case BusEventKind::link_down:
-      return fmt::format("{}: link down; frames to send are dropped until it is up again",
-                         interface_name);
-    case BusEventKind::link_up: return fmt::format("{}: link up", interface_name);
+      return fmt::format("{}: link down; frames to send are dropped until it is up again", interface_name);
+    case BusEventKind::link_up:
+      return fmt::format("{}: link up", interface_name);
     case BusEventKind::link_removed:
       return fmt::format("{}: interface removed; waiting for it to return", interface_name);
     case BusEventKind::link_attached:
@@ -45,25 +57,26 @@ std::string describe(const BusEvent& event, std::string_view interface_name) {
       return fmt::format("{}: {} received, lost in the kernel (socket receive buffer full)", interface_name,
                          frames(event.count));
     case BusEventKind::receive_queue_overflow:
-      return fmt::format("{}: {} received, dropped (receive queue full: drain it more often or make it "
-                         "larger)",
-                         interface_name, frames(event.count));
+      return fmt::format(
+          "{}: {} received, dropped (receive queue full: drain it more often or make it "
+          "larger)",
+          interface_name, frames(event.count));
     case BusEventKind::send_queue_overflow:
       return fmt::format("{}: {} to send, dropped (the kernel pushed back and the retry queue was full)",
                          interface_name, frames(event.count));
     case BusEventKind::send_dropped_link_down:
-      return fmt::format("{}: {} to send, dropped while the link was not up", interface_name,
-                         frames(event.count));
+      return fmt::format("{}: {} to send, dropped while the link was not up", interface_name, frames(event.count));
     case BusEventKind::send_rejected:
-      return fmt::format("{}: {} refused by the kernel (last: id 0x{:X}: {})", interface_name,
-                         frames(event.count), event.frame_id, std::strerror(event.error_number));
+      return fmt::format("{}: {} refused by the kernel (last: id 0x{:X}: {})", interface_name, frames(event.count),
+                         event.frame_id, std::strerror(event.error_number));
     case BusEventKind::invalid_frames:
-      return fmt::format("{}: {} to send not valid CAN (identifier, length or flags; last: id 0x{:X})",
-                         interface_name, frames(event.count), event.frame_id);
+      return fmt::format("{}: {} to send not valid CAN (identifier, length or flags; last: id 0x{:X})", interface_name,
+                         frames(event.count), event.frame_id);
     case BusEventKind::fd_frame_on_classic_bus:
-      return fmt::format("{}: {} CAN FD refused: the bus is classic CAN (BusOptions::fd off, or the "
-                         "interface MTU is 16; last: id 0x{:X})",
-                         interface_name, frames(event.count), event.frame_id);
+      return fmt::format(
+          "{}: {} CAN FD refused: the bus is classic CAN (BusOptions::fd off, or the "
+          "interface MTU is 16; last: id 0x{:X})",
+          interface_name, frames(event.count), event.frame_id);
   }
   return fmt::format("{}: unknown event", interface_name);
 }

@@ -13,18 +13,18 @@
 namespace hilemu::can_io {
 
 enum class BusEventKind : std::uint8_t {
-  error_frame,             // the controller reported an error (`error`)
-  link_down,               // the interface went down (ip link set down, or carrier lost: bus-off)
-  link_up,                 // the interface is up and running again; frames flow
-  link_removed,            // the interface disappeared (ip link del, adapter unplugged)
-  link_attached,           // an interface of that name (re)appeared and the bus bound to it
-  kernel_receive_drops,    // `count` frames lost in the kernel: the socket receive buffer was full
-  receive_queue_overflow,  // `count` received frames dropped: the receive queue was full
-  send_queue_overflow,     // `count` frames to send dropped: the retry queue was full
-  send_dropped_link_down,  // `count` frames to send dropped because the link was not up
-  send_rejected,           // `count` frames the kernel refused (`error_number`, last `frame_id`)
-  invalid_frames,          // `count` frames to send that were not valid CAN (id, length, flags)
-  fd_frame_on_classic_bus, // `count` FD frames refused: the bus or its interface is classic CAN
+  error_frame,              // the controller reported an error (`error`)
+  link_down,                // the interface went down (ip link set down, or carrier lost: bus-off)
+  link_up,                  // the interface is up and running again; frames flow
+  link_removed,             // the interface disappeared (ip link del, adapter unplugged)
+  link_attached,            // an interface of that name (re)appeared and the bus bound to it
+  kernel_receive_drops,     // `count` frames lost in the kernel: the socket receive buffer was full
+  receive_queue_overflow,   // `count` received frames dropped: the receive queue was full
+  send_queue_overflow,      // `count` frames to send dropped: the retry queue was full
+  send_dropped_link_down,   // `count` frames to send dropped because the link was not up
+  send_rejected,            // `count` frames the kernel refused (`error_number`, last `frame_id`)
+  invalid_frames,           // `count` frames to send that were not valid CAN (id, length, flags)
+  fd_frame_on_classic_bus,  // `count` FD frames refused: the bus or its interface is classic CAN
 };
 
 const char* to_string(BusEventKind kind);

@@ -35,7 +35,7 @@ struct BusStatistics {
   // The link
   std::uint64_t link_down_events = 0;
   std::uint64_t link_removed_events = 0;
-  std::uint64_t reattachments = 0;  // times the bus bound to a returned interface
+  std::uint64_t reattachments = 0;   // times the bus bound to a returned interface
   std::uint64_t events_dropped = 0;  // events lost because the event queue was full
   LinkState link_state = LinkState::absent;
 };

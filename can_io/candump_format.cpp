@@ -189,7 +189,8 @@ CandumpParseResult parse_listing(const std::vector<Token>& tokens, std::size_t f
       const std::string_view text = at(i);
       if (text.size() != 2 || hex_value(text[0]) < 0 || hex_value(text[1]) < 0) {
         return failure("expected " + std::to_string(length) + " data bytes after " + std::string(length_text) +
-                           ", byte " + std::to_string(byte + 1) + " is " + (text.empty() ? "missing" : "'" + std::string(text) + "'"),
+                           ", byte " + std::to_string(byte + 1) + " is " +
+                           (text.empty() ? "missing" : "'" + std::string(text) + "'"),
                        i < tokens.size() ? tokens[i].column : tokens.back().column + tokens.back().text.size());
       }
       record.frame.data[byte] = static_cast<std::uint8_t>(hex_value(text[0]) * 16 + hex_value(text[1]));
@@ -203,7 +204,8 @@ CandumpParseResult parse_listing(const std::vector<Token>& tokens, std::size_t f
     }
     return failure("unexpected '" + std::string(text) + "' after the data", tokens[i].column);
   }
-  if (record.frame.remote && record.frame.fd) return failure("remote request on a CAN FD frame", tokens[length_index].column);
+  if (record.frame.remote && record.frame.fd)
+    return failure("remote request on a CAN FD frame", tokens[length_index].column);
   if (record.error_frame && (record.frame.fd || record.frame.remote)) {
     return failure("an error frame (id with CAN_ERR_FLAG) is a classic data frame", tokens[length_index].column);
   }
@@ -226,7 +228,8 @@ CandumpParseResult parse_cansend_frame(std::string_view text) {
     frame.fd = true;
     limit = Frame::max_fd_length;
     ++i;
-    if (i >= text.size() || hex_value(text[i]) < 0) return failure("expected the CAN FD flags nibble after '##'", i + 1);
+    if (i >= text.size() || hex_value(text[i]) < 0)
+      return failure("expected the CAN FD flags nibble after '##'", i + 1);
     const int flags = hex_value(text[i]);
     frame.bitrate_switch = (flags & 0x1) != 0;
     record.error_state_indicator = (flags & 0x2) != 0;
@@ -325,7 +328,8 @@ CandumpParseResult parse_candump_line(std::string_view line) {
         result_record.direction = tokens[i].text == "R" ? CandumpDirection::receive : CandumpDirection::transmit;
         ++i;
       }
-      if (i < tokens.size()) return failure("unexpected '" + std::string(tokens[i].text) + "' after the frame", tokens[i].column);
+      if (i < tokens.size())
+        return failure("unexpected '" + std::string(tokens[i].text) + "' after the frame", tokens[i].column);
     }
     CandumpParseResult result;
     result.record = std::move(result_record);
@@ -374,7 +378,8 @@ std::string format_log_line(const CandumpRecord& record) {
   text += ' ';
   if (record.error_frame) {
     text += format_id(record.frame, true) + "#";
-    for (std::size_t i = 0; i < record.frame.length && i < Frame::max_classic_length; ++i) text += hex_byte(record.frame.data[i]);
+    for (std::size_t i = 0; i < record.frame.length && i < Frame::max_classic_length; ++i)
+      text += hex_byte(record.frame.data[i]);
   } else if (record.frame.remote && record.classic_dlc != 0) {
     text += format_id(record.frame, false) + "#R";
     text.push_back("0123456789ABCDEF"[record.classic_dlc & 0xF]);
@@ -385,7 +390,8 @@ std::string format_log_line(const CandumpRecord& record) {
     text += '_';
     text.push_back("0123456789ABCDEF"[record.classic_dlc & 0xF]);
   }
-  if (record.direction != CandumpDirection::unknown) text += record.direction == CandumpDirection::receive ? " R" : " T";
+  if (record.direction != CandumpDirection::unknown)
+    text += record.direction == CandumpDirection::receive ? " R" : " T";
   return text;
 }
 

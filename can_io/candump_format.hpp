@@ -67,10 +67,10 @@ std::string format_log_line(const CandumpRecord& record);
 class CandumpReader {
  public:
   struct Line {
-    std::size_t number = 0;   // 1-based
-    std::string text;         // without the line end
+    std::size_t number = 0;  // 1-based
+    std::string text;        // without the line end
     CandumpParseResult parsed;
-    bool blank = false;       // only whitespace: not an error, nothing to decode
+    bool blank = false;  // only whitespace: not an error, nothing to decode
   };
 
   explicit CandumpReader(std::istream& input) : input_(input) {}

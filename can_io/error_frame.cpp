@@ -16,12 +16,9 @@ struct BitName {
 };
 
 constexpr BitName controller_bits[] = {
-    {CAN_ERR_CRTL_RX_OVERFLOW, "rx buffer overflow"},
-    {CAN_ERR_CRTL_TX_OVERFLOW, "tx buffer overflow"},
-    {CAN_ERR_CRTL_RX_WARNING, "rx error warning"},
-    {CAN_ERR_CRTL_TX_WARNING, "tx error warning"},
-    {CAN_ERR_CRTL_RX_PASSIVE, "rx error passive"},
-    {CAN_ERR_CRTL_TX_PASSIVE, "tx error passive"},
+    {CAN_ERR_CRTL_RX_OVERFLOW, "rx buffer overflow"}, {CAN_ERR_CRTL_TX_OVERFLOW, "tx buffer overflow"},
+    {CAN_ERR_CRTL_RX_WARNING, "rx error warning"},    {CAN_ERR_CRTL_TX_WARNING, "tx error warning"},
+    {CAN_ERR_CRTL_RX_PASSIVE, "rx error passive"},    {CAN_ERR_CRTL_TX_PASSIVE, "tx error passive"},
     {CAN_ERR_CRTL_ACTIVE, "back to error active"},
 };
 
@@ -37,37 +34,63 @@ constexpr BitName protocol_type_bits[] = {
 
 std::string_view protocol_location(std::uint8_t location) {
   switch (location) {
-    case CAN_ERR_PROT_LOC_SOF: return "start of frame";
-    case CAN_ERR_PROT_LOC_ID28_21: return "ID bits 28-21 (standard: 10-3)";
-    case CAN_ERR_PROT_LOC_ID20_18: return "ID bits 20-18 (standard: 2-0)";
-    case CAN_ERR_PROT_LOC_SRTR: return "substitute RTR (standard: RTR)";
-    case CAN_ERR_PROT_LOC_IDE: return "identifier extension";
-    case CAN_ERR_PROT_LOC_ID17_13: return "ID bits 17-13";
-    case CAN_ERR_PROT_LOC_ID12_05: return "ID bits 12-5";
-    case CAN_ERR_PROT_LOC_ID04_00: return "ID bits 4-0";
-    case CAN_ERR_PROT_LOC_RTR: return "RTR";
-    case CAN_ERR_PROT_LOC_RES1: return "reserved bit 1";
-    case CAN_ERR_PROT_LOC_RES0: return "reserved bit 0";
-    case CAN_ERR_PROT_LOC_DLC: return "data length code";
-    case CAN_ERR_PROT_LOC_DATA: return "data section";
-    case CAN_ERR_PROT_LOC_CRC_SEQ: return "CRC sequence";
-    case CAN_ERR_PROT_LOC_CRC_DEL: return "CRC delimiter";
-    case CAN_ERR_PROT_LOC_ACK: return "ACK slot";
-    case CAN_ERR_PROT_LOC_ACK_DEL: return "ACK delimiter";
-    case CAN_ERR_PROT_LOC_EOF: return "end of frame";
-    case CAN_ERR_PROT_LOC_INTERM: return "intermission";
-    default: return {};
+    case CAN_ERR_PROT_LOC_SOF:
+      return "start of frame";
+    case CAN_ERR_PROT_LOC_ID28_21:
+      return "ID bits 28-21 (standard: 10-3)";
+    case CAN_ERR_PROT_LOC_ID20_18:
+      return "ID bits 20-18 (standard: 2-0)";
+    case CAN_ERR_PROT_LOC_SRTR:
+      return "substitute RTR (standard: RTR)";
+    case CAN_ERR_PROT_LOC_IDE:
+      return "identifier extension";
+    case CAN_ERR_PROT_LOC_ID17_13:
+      return "ID bits 17-13";
+    case CAN_ERR_PROT_LOC_ID12_05:
+      return "ID bits 12-5";
+    case CAN_ERR_PROT_LOC_ID04_00:
+      return "ID bits 4-0";
+    case CAN_ERR_PROT_LOC_RTR:
+      return "RTR";
+    case CAN_ERR_PROT_LOC_RES1:
+      return "reserved bit 1";
+    case CAN_ERR_PROT_LOC_RES0:
+      return "reserved bit 0";
+    case CAN_ERR_PROT_LOC_DLC:
+      return "data length code";
+    case CAN_ERR_PROT_LOC_DATA:
+      return "data section";
+    case CAN_ERR_PROT_LOC_CRC_SEQ:
+      return "CRC sequence";
+    case CAN_ERR_PROT_LOC_CRC_DEL:
+      return "CRC delimiter";
+    case CAN_ERR_PROT_LOC_ACK:
+      return "ACK slot";
+    case CAN_ERR_PROT_LOC_ACK_DEL:
+      return "ACK delimiter";
+    case CAN_ERR_PROT_LOC_EOF:
+      return "end of frame";
+    case CAN_ERR_PROT_LOC_INTERM:
+      return "intermission";
+    default:
+      return {};
   }
 }
 
 std::string_view wire_status(std::uint8_t status) {
   switch (status) {
-    case 0x4: return "no wire";
-    case 0x5: return "short to battery";
-    case 0x6: return "short to VCC";
-    case 0x7: return "short to ground";
-    case 0x8: return "short to CANH";
-    default: return {};
+    case 0x4:
+      return "no wire";
+    case 0x5:
+      return "short to battery";
+    case 0x6:
+      return "short to VCC";
+    case 0x7:
+      return "short to ground";
+    case 0x8:
+      return "short to CANH";
+    default:
+      return {};
   }
 }
 
@@ -95,11 +118,16 @@ void append_bits(std::string& text, std::uint8_t value, std::span<const BitName>
 
 const char* to_string(ControllerState state) {
   switch (state) {
-    case ControllerState::unknown: return "unknown";
-    case ControllerState::error_active: return "error active";
-    case ControllerState::error_warning: return "error warning";
-    case ControllerState::error_passive: return "error passive";
-    case ControllerState::bus_off: return "bus-off";
+    case ControllerState::unknown:
+      return "unknown";
+    case ControllerState::error_active:
+      return "error active";
+    case ControllerState::error_warning:
+      return "error warning";
+    case ControllerState::error_passive:
+      return "error passive";
+    case ControllerState::bus_off:
+      return "bus-off";
   }
   return "unknown";
 }
@@ -139,14 +167,22 @@ std::string describe(const ErrorFrame& error) {
   auto next = [&text] {
     if (!text.empty()) text += "; ";
   };
-  if (error.bus_off()) { next(); text += "bus-off"; }
-  if (error.restarted()) { next(); text += "controller restarted"; }
-  if (error.transmit_timeout()) { next(); text += "transmit timeout"; }
+  if (error.bus_off()) {
+    next();
+    text += "bus-off";
+  }
+  if (error.restarted()) {
+    next();
+    text += "controller restarted";
+  }
+  if (error.transmit_timeout()) {
+    next();
+    text += "transmit timeout";
+  }
   if (error.lost_arbitration()) {
     next();
-    text += error.lost_arbitration_bit() == 0
-                ? std::string("lost arbitration")
-                : fmt::format("lost arbitration at bit {}", error.lost_arbitration_bit());
+    text += error.lost_arbitration_bit() == 0 ? std::string("lost arbitration")
+                                              : fmt::format("lost arbitration at bit {}", error.lost_arbitration_bit());
   }
   if (error.controller_problem()) {
     next();
@@ -175,20 +211,25 @@ std::string describe(const ErrorFrame& error) {
     if (!high.empty()) text += fmt::format("CANH {}", high);
     if (!low.empty()) text += fmt::format("{}CANL {}", high.empty() ? "" : ", ", low);
     if (high.empty() && low.empty()) {
-      text += status == CAN_ERR_TRX_UNSPEC ? std::string("unspecified")
-                                           : fmt::format("unknown status 0x{:02x}", status);
+      text +=
+          status == CAN_ERR_TRX_UNSPEC ? std::string("unspecified") : fmt::format("unknown status 0x{:02x}", status);
     }
   }
-  if (error.no_acknowledgement()) { next(); text += "no acknowledgement on transmission"; }
-  if (error.bus_error()) { next(); text += "bus error"; }
+  if (error.no_acknowledgement()) {
+    next();
+    text += "no acknowledgement on transmission";
+  }
+  if (error.bus_error()) {
+    next();
+    text += "bus error";
+  }
   if (error.has_error_counters()) {
     next();
-    text += fmt::format("error counters tx {} rx {}", error.transmit_error_counter(),
-                        error.receive_error_counter());
+    text += fmt::format("error counters tx {} rx {}", error.transmit_error_counter(), error.receive_error_counter());
   }
-  constexpr std::uint32_t known_classes =
-      CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX | CAN_ERR_ACK |
-      CAN_ERR_BUSOFF | CAN_ERR_BUSERROR | CAN_ERR_RESTARTED | CAN_ERR_CNT;
+  constexpr std::uint32_t known_classes = CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_CRTL | CAN_ERR_PROT |
+                                          CAN_ERR_TRX | CAN_ERR_ACK | CAN_ERR_BUSOFF | CAN_ERR_BUSERROR |
+                                          CAN_ERR_RESTARTED | CAN_ERR_CNT;
   if (const std::uint32_t unknown = error.classes & ~known_classes; unknown != 0) {
     next();
     text += fmt::format("unknown error classes 0x{:x}", unknown);

@@ -7,11 +7,16 @@ namespace hilemu::can_io {
 
 const char* to_string(EncodeStatus status) {
   switch (status) {
-    case EncodeStatus::ok: return "ok";
-    case EncodeStatus::identifier_out_of_range: return "identifier out of range";
-    case EncodeStatus::invalid_length: return "invalid payload length";
-    case EncodeStatus::remote_fd_frame: return "CAN FD frames cannot be remote frames";
-    case EncodeStatus::bitrate_switch_without_fd: return "bit rate switch set on a classic frame";
+    case EncodeStatus::ok:
+      return "ok";
+    case EncodeStatus::identifier_out_of_range:
+      return "identifier out of range";
+    case EncodeStatus::invalid_length:
+      return "invalid payload length";
+    case EncodeStatus::remote_fd_frame:
+      return "CAN FD frames cannot be remote frames";
+    case EncodeStatus::bitrate_switch_without_fd:
+      return "bit rate switch set on a classic frame";
   }
   return "unknown";
 }

@@ -15,8 +15,7 @@ namespace hilemu::can_io {
 
 static_assert(IFF_UP == 0x1 && IFF_RUNNING == 0x40, "link_is_running() hard-codes these flags");
 
-bool parse_link_messages(std::span<const std::uint8_t> buffer,
-                         const std::function<void(const LinkMessage&)>& handler) {
+bool parse_link_messages(std::span<const std::uint8_t> buffer, const std::function<void(const LinkMessage&)>& handler) {
   std::size_t offset = 0;
   while (offset + sizeof(nlmsghdr) <= buffer.size()) {
     nlmsghdr header;

@@ -26,8 +26,7 @@ struct LinkMessage {
 // Calls `handler` for each link message in `buffer` (what one recv() on the netlink socket
 // returned). Returns false when the buffer is malformed; the messages before the fault are
 // delivered.
-bool parse_link_messages(std::span<const std::uint8_t> buffer,
-                         const std::function<void(const LinkMessage&)>& handler);
+bool parse_link_messages(std::span<const std::uint8_t> buffer, const std::function<void(const LinkMessage&)>& handler);
 
 // A NETLINK_ROUTE socket subscribed to link changes (non-blocking, close-on-exec), or -1 with errno
 // set when the kernel or sandbox refuses one.

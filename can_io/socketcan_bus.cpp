@@ -32,8 +32,8 @@
 namespace hilemu::can_io {
 namespace {
 
-using std::chrono::nanoseconds;
 using boost::asio::posix::stream_descriptor;
+using std::chrono::nanoseconds;
 
 constexpr std::uint16_t arphrd_can = 280;  // ARPHRD_CAN (linux/if_arp.h clashes with net/if.h)
 constexpr std::size_t max_receive_batch = 1024;
@@ -77,8 +77,7 @@ struct OutgoingFrame {
 
 // Room for the control messages of one received frame: the timestamps and the drop counter.
 struct alignas(cmsghdr) ControlBuffer {
-  std::array<std::uint8_t, CMSG_SPACE(sizeof(scm_timestamping)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64>
-      bytes;
+  std::array<std::uint8_t, CMSG_SPACE(sizeof(scm_timestamping)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64> bytes;
 };
 
 BusEvent make_event(BusEventKind kind, std::uint64_t count = 0) {
@@ -101,22 +100,32 @@ void set_option(int fd, int level, int name, const void* value, socklen_t size, 
 
 const char* to_string(SendStatus status) {
   switch (status) {
-    case SendStatus::sent: return "sent";
-    case SendStatus::queued: return "queued";
-    case SendStatus::dropped_queue_full: return "dropped: retry queue full";
-    case SendStatus::dropped_link_down: return "dropped: link down";
-    case SendStatus::invalid_frame: return "invalid frame";
-    case SendStatus::not_fd_capable: return "not FD capable";
-    case SendStatus::rejected: return "rejected by the kernel";
+    case SendStatus::sent:
+      return "sent";
+    case SendStatus::queued:
+      return "queued";
+    case SendStatus::dropped_queue_full:
+      return "dropped: retry queue full";
+    case SendStatus::dropped_link_down:
+      return "dropped: link down";
+    case SendStatus::invalid_frame:
+      return "invalid frame";
+    case SendStatus::not_fd_capable:
+      return "not FD capable";
+    case SendStatus::rejected:
+      return "rejected by the kernel";
   }
   return "unknown";
 }
 
 const char* to_string(LinkState state) {
   switch (state) {
-    case LinkState::up: return "up";
-    case LinkState::down: return "down";
-    case LinkState::absent: return "absent";
+    case LinkState::up:
+      return "up";
+    case LinkState::down:
+      return "down";
+    case LinkState::absent:
+      return "absent";
   }
   return "unknown";
 }
@@ -179,11 +188,10 @@ struct SocketCanBus::Impl : std::enable_shared_from_this<Impl> {
   std::atomic<std::uint32_t> last_problem_id{0};
   std::atomic<int> last_send_errno{0};
 
-  Counter frames_received, error_frames_received, kernel_receive_drops, receive_queue_overflows,
-      receive_batches, frames_sent, frames_sent_after_retry, send_no_buffer, send_would_block,
-      send_queue_overflows, send_dropped_link_down, send_rejected, send_invalid, send_not_fd_capable,
-      link_down_events,
-      link_removed_events, reattachments, events_dropped;
+  Counter frames_received, error_frames_received, kernel_receive_drops, receive_queue_overflows, receive_batches,
+      frames_sent, frames_sent_after_retry, send_no_buffer, send_would_block, send_queue_overflows,
+      send_dropped_link_down, send_rejected, send_invalid, send_not_fd_capable, link_down_events, link_removed_events,
+      reattachments, events_dropped;
   std::atomic<std::uint64_t> send_queue_high_water{0};
 
   // I/O thread state
@@ -196,8 +204,8 @@ struct SocketCanBus::Impl : std::enable_shared_from_this<Impl> {
   std::uint64_t error_frames_logged = 0;
   std::uint64_t error_frames_not_logged = 0;
   struct Reported {
-    std::uint64_t send_queue_overflows = 0, send_dropped_link_down = 0, send_rejected = 0,
-                  send_invalid = 0, send_not_fd_capable = 0;
+    std::uint64_t send_queue_overflows = 0, send_dropped_link_down = 0, send_rejected = 0, send_invalid = 0,
+                  send_not_fd_capable = 0;
   } reported;
   std::vector<mmsghdr> messages;
   std::vector<iovec> vectors;
@@ -219,11 +227,9 @@ SocketCanBus::Impl::Impl(boost::asio::io_context& io, BusOptions bus_options)
       event_queue(std::max<std::size_t>(options.event_queue_capacity, 1)) {
   const std::string& name = options.interface;
   if (name.empty() || name.size() >= IFNAMSIZ) {
-    throw TransportError(fmt::format("CAN interface name '{}': must be 1 to {} characters", name,
-                                     IFNAMSIZ - 1));
+    throw TransportError(fmt::format("CAN interface name '{}': must be 1 to {} characters", name, IFNAMSIZ - 1));
   }
-  if (options.receive_queue_capacity == 0 || options.send_queue_capacity == 0 ||
-      options.event_queue_capacity == 0) {
+  if (options.receive_queue_capacity == 0 || options.send_queue_capacity == 0 || options.event_queue_capacity == 0) {
     throw TransportError(fmt::format("{}: queue capacities must be at least 1", name));
   }
   if (options.receive_batch == 0 || options.receive_batch > max_receive_batch) {
@@ -246,10 +252,10 @@ SocketCanBus::Impl::Impl(boost::asio::io_context& io, BusOptions bus_options)
   if (can_fd < 0) {
     const int error = errno;
     if (error == EAFNOSUPPORT || error == EPROTONOSUPPORT) {
-      throw TransportError(fmt::format(
-          "{}: this kernel has no SocketCAN raw sockets (socket(PF_CAN, CAN_RAW): {}); load the "
-          "can and can_raw modules (modprobe can_raw), or run through tools/vcan-vm",
-          name, std::strerror(error)));
+      throw TransportError(
+          fmt::format("{}: this kernel has no SocketCAN raw sockets (socket(PF_CAN, CAN_RAW): {}); load the "
+                      "can and can_raw modules (modprobe can_raw), or run through tools/vcan-vm",
+                      name, std::strerror(error)));
     }
     throw TransportError(fmt::format("{}: cannot open a CAN raw socket: {}", name, std::strerror(error)));
   }
@@ -265,16 +271,16 @@ SocketCanBus::Impl::Impl(boost::asio::io_context& io, BusOptions bus_options)
   set_option(can_fd, SOL_CAN_RAW, CAN_RAW_LOOPBACK, &loopback, sizeof loopback, name + ": CAN_RAW_LOOPBACK");
   set_option(can_fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own, name + ": CAN_RAW_RECV_OWN_MSGS");
   const can_err_mask_t error_mask = options.error_mask & all_error_classes;
-  set_option(can_fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_mask, sizeof error_mask,
-             name + ": CAN_RAW_ERR_FILTER");
+  set_option(can_fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_mask, sizeof error_mask, name + ": CAN_RAW_ERR_FILTER");
   // SO_TIMESTAMPING rather than SO_TIMESTAMPNS: the same software receive time, plus the
   // controller's hardware timestamp in the same message on adapters that take one.
-  const int timestamping = SOF_TIMESTAMPING_RX_SOFTWARE | SOF_TIMESTAMPING_SOFTWARE |
-                           SOF_TIMESTAMPING_RX_HARDWARE | SOF_TIMESTAMPING_RAW_HARDWARE;
+  const int timestamping = SOF_TIMESTAMPING_RX_SOFTWARE | SOF_TIMESTAMPING_SOFTWARE | SOF_TIMESTAMPING_RX_HARDWARE |
+                           SOF_TIMESTAMPING_RAW_HARDWARE;
   if (::setsockopt(can_fd, SOL_SOCKET, SO_TIMESTAMPING, &timestamping, sizeof timestamping) != 0) {
-    logger->warn("{}: no kernel receive timestamps (SO_TIMESTAMPING: {}); frames carry the I/O "
-                 "thread's read time instead",
-                 name, std::strerror(errno));
+    logger->warn(
+        "{}: no kernel receive timestamps (SO_TIMESTAMPING: {}); frames carry the I/O "
+        "thread's read time instead",
+        name, std::strerror(errno));
   }
   set_option(can_fd, SOL_SOCKET, SO_RXQ_OVFL, &enable, sizeof enable, name + ": SO_RXQ_OVFL");
   if (options.receive_buffer_bytes > 0) {
@@ -294,8 +300,8 @@ SocketCanBus::Impl::Impl(boost::asio::io_context& io, BusOptions bus_options)
   if (netlink_fd >= 0) {
     netlink_descriptor.assign(netlink_fd);
   } else {
-    logger->warn("{}: no rtnetlink link notifications ({}); checking the interface every {} ms instead",
-                 name, std::strerror(errno), options.link_check_interval.count());
+    logger->warn("{}: no rtnetlink link notifications ({}); checking the interface every {} ms instead", name,
+                 std::strerror(errno), options.link_check_interval.count());
   }
   wakeup_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (wakeup_fd < 0) throw TransportError(fmt::format("{}: eventfd: {}", name, std::strerror(errno)));
@@ -304,20 +310,20 @@ SocketCanBus::Impl::Impl(boost::asio::io_context& io, BusOptions bus_options)
   const LinkSnapshot link = query_link(can_fd, name);
   if (!link.exists) {
     if (options.require_interface) {
-      throw TransportError(fmt::format(
-          "{}: no such network interface (a virtual one: ip link add dev {} type vcan && ip link set "
-          "{} up; or run through tools/vcan-vm)",
-          name, name, name));
+      throw TransportError(
+          fmt::format("{}: no such network interface (a virtual one: ip link add dev {} type vcan && ip link set "
+                      "{} up; or run through tools/vcan-vm)",
+                      name, name, name));
     }
     logger->warn("{}: no such interface yet; waiting for it to appear", name);
   } else {
     if (link.type != arphrd_can) {
-      throw TransportError(fmt::format("{}: not a CAN interface (link type {}, CAN is {})", name,
-                                       link.type, arphrd_can));
+      throw TransportError(
+          fmt::format("{}: not a CAN interface (link type {}, CAN is {})", name, link.type, arphrd_can));
     }
     if (!attach(link.index)) {
-      throw TransportError(fmt::format("{}: cannot set the filters and bind the CAN socket: {}", name,
-                                       std::strerror(errno)));
+      throw TransportError(
+          fmt::format("{}: cannot set the filters and bind the CAN socket: {}", name, std::strerror(errno)));
     }
     attached_once = true;
     interface_fd_capable.store(options.fd && link.mtu == CANFD_MTU, std::memory_order_relaxed);
@@ -466,8 +472,8 @@ void SocketCanBus::Impl::on_readable() {
       message.msg_hdr.msg_controllen = sizeof(ControlBuffer::bytes);
       message.msg_hdr.msg_flags = 0;
     }
-    const int count = ::recvmmsg(can_fd, messages.data(), static_cast<unsigned>(messages.size()),
-                                 MSG_DONTWAIT, nullptr);
+    const int count =
+        ::recvmmsg(can_fd, messages.data(), static_cast<unsigned>(messages.size()), MSG_DONTWAIT, nullptr);
     if (count < 0) {
       const int error = errno;
       if (error == EINTR) continue;
@@ -580,9 +586,9 @@ void SocketCanBus::Impl::on_link_messages() {
       return;
     }
     if (length == 0) break;
-    const bool well_formed = parse_link_messages(
-        std::span<const std::uint8_t>(netlink_buffer.data(), static_cast<std::size_t>(length)),
-        [this](const LinkMessage& message) { on_link_message(message); });
+    const bool well_formed =
+        parse_link_messages(std::span<const std::uint8_t>(netlink_buffer.data(), static_cast<std::size_t>(length)),
+                            [this](const LinkMessage& message) { on_link_message(message); });
     if (!well_formed) check_link_now();
   }
   flush_send_queue();
@@ -626,8 +632,7 @@ void SocketCanBus::Impl::update_link(int index, std::uint32_t flags, std::uint32
   wrong_type_reported = false;
   if (index != bound_index) {
     if (!attach(index)) {
-      logger->error("{}: cannot bind to the interface (index {}): {}", options.interface, index,
-                    std::strerror(errno));
+      logger->error("{}: cannot bind to the interface (index {}): {}", options.interface, index, std::strerror(errno));
       return;
     }
     if (attached_once) reattachments.add();
@@ -880,9 +885,7 @@ BusStatistics SocketCanBus::statistics() const noexcept {
 
 LinkState SocketCanBus::link_state() const noexcept { return impl_->link_state.load(std::memory_order_acquire); }
 
-bool SocketCanBus::fd_capable() const noexcept {
-  return impl_->interface_fd_capable.load(std::memory_order_relaxed);
-}
+bool SocketCanBus::fd_capable() const noexcept { return impl_->interface_fd_capable.load(std::memory_order_relaxed); }
 
 const std::string& SocketCanBus::interface_name() const noexcept { return impl_->options.interface; }
 

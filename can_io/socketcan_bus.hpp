@@ -61,23 +61,23 @@ inline constexpr std::uint32_t all_error_classes = 0x1FFFFFFFU;
 
 struct BusOptions {
   std::string interface = "vcan0";
-  bool fd = true;                    // CAN_RAW_FD_FRAMES: receive FD frames, allow sending them
-  std::vector<IdFilter> filters;     // kernel id filters; empty: receive every frame
-  bool receive = true;               // false: receive no data frames at all (send-only bus)
+  bool fd = true;                                // CAN_RAW_FD_FRAMES: receive FD frames, allow sending them
+  std::vector<IdFilter> filters;                 // kernel id filters; empty: receive every frame
+  bool receive = true;                           // false: receive no data frames at all (send-only bus)
   std::uint32_t error_mask = all_error_classes;  // error classes surfaced as events (0: none)
-  bool loopback = true;              // CAN_RAW_LOOPBACK: other sockets on this host see our frames
-  bool receive_own_messages = false;  // CAN_RAW_RECV_OWN_MSGS: our own frames come back (origin own)
+  bool loopback = true;                          // CAN_RAW_LOOPBACK: other sockets on this host see our frames
+  bool receive_own_messages = false;             // CAN_RAW_RECV_OWN_MSGS: our own frames come back (origin own)
 
   std::size_t receive_queue_capacity = 4096;  // frames the RT thread may leave undrained
   std::size_t send_queue_capacity = 1024;     // frames waiting for the kernel after a push-back
   std::size_t event_queue_capacity = 256;
-  std::size_t receive_batch = 32;             // frames per recvmmsg() call
-  int receive_buffer_bytes = 0;  // SO_RCVBUF (SO_RCVBUFFORCE when permitted); 0: kernel default
-  int send_buffer_bytes = 0;     // SO_SNDBUF; 0: kernel default
+  std::size_t receive_batch = 32;  // frames per recvmmsg() call
+  int receive_buffer_bytes = 0;    // SO_RCVBUF (SO_RCVBUFFORCE when permitted); 0: kernel default
+  int send_buffer_bytes = 0;       // SO_SNDBUF; 0: kernel default
 
-  std::chrono::microseconds retry_interval{1000};        // retry after ENOBUFS
-  std::chrono::milliseconds link_check_interval{1000};   // safety-net re-check besides rtnetlink
-  bool require_interface = true;  // at start: throw if absent (false: wait for it to appear)
+  std::chrono::microseconds retry_interval{1000};       // retry after ENOBUFS
+  std::chrono::milliseconds link_check_interval{1000};  // safety-net re-check besides rtnetlink
+  bool require_interface = true;                        // at start: throw if absent (false: wait for it to appear)
 
   std::function<void(const BusEvent&)> event_handler;  // runs on the I/O thread; may be empty
   std::shared_ptr<spdlog::logger> logger;              // empty: spdlog's default logger

@@ -18,25 +18,38 @@ double AttributeValue::as_number() const {
 
 std::string_view to_string(AttributeObjectType type) {
   switch (type) {
-    case AttributeObjectType::network: return "network";
-    case AttributeObjectType::node: return "node (BU_)";
-    case AttributeObjectType::message: return "message (BO_)";
-    case AttributeObjectType::signal: return "signal (SG_)";
-    case AttributeObjectType::environment_variable: return "environment variable (EV_)";
-    case AttributeObjectType::node_message: return "node-message relation (BU_BO_REL_)";
-    case AttributeObjectType::node_signal: return "node-signal relation (BU_SG_REL_)";
-    case AttributeObjectType::node_environment_variable: return "node-variable relation (BU_EV_REL_)";
+    case AttributeObjectType::network:
+      return "network";
+    case AttributeObjectType::node:
+      return "node (BU_)";
+    case AttributeObjectType::message:
+      return "message (BO_)";
+    case AttributeObjectType::signal:
+      return "signal (SG_)";
+    case AttributeObjectType::environment_variable:
+      return "environment variable (EV_)";
+    case AttributeObjectType::node_message:
+      return "node-message relation (BU_BO_REL_)";
+    case AttributeObjectType::node_signal:
+      return "node-signal relation (BU_SG_REL_)";
+    case AttributeObjectType::node_environment_variable:
+      return "node-variable relation (BU_EV_REL_)";
   }
   return "unknown";
 }
 
 std::string_view to_string(AttributeValueType type) {
   switch (type) {
-    case AttributeValueType::integer: return "INT";
-    case AttributeValueType::hex: return "HEX";
-    case AttributeValueType::floating_point: return "FLOAT";
-    case AttributeValueType::string: return "STRING";
-    case AttributeValueType::enumeration: return "ENUM";
+    case AttributeValueType::integer:
+      return "INT";
+    case AttributeValueType::hex:
+      return "HEX";
+    case AttributeValueType::floating_point:
+      return "FLOAT";
+    case AttributeValueType::string:
+      return "STRING";
+    case AttributeValueType::enumeration:
+      return "ENUM";
   }
   return "unknown";
 }

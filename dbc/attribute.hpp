@@ -45,7 +45,7 @@ struct AttributeDefinition {
   AttributeValueType value_type = AttributeValueType::integer;
   double minimum = 0.0;  // INT, HEX, FLOAT
   double maximum = 0.0;
-  std::vector<std::string> enum_labels;  // ENUM
+  std::vector<std::string> enum_labels;         // ENUM
   std::optional<AttributeValue> default_value;  // BA_DEF_DEF_ / BA_DEF_DEF_REL_
   SourceLocation location;
 };
@@ -62,9 +62,9 @@ struct RelationAttribute {
   std::string name;
   AttributeObjectType object_type = AttributeObjectType::node_signal;
   std::string node;
-  std::uint32_t message_dbc_id = 0;    // node_message, node_signal
-  std::string signal;                  // node_signal
-  std::string environment_variable;    // node_environment_variable
+  std::uint32_t message_dbc_id = 0;  // node_message, node_signal
+  std::string signal;                // node_signal
+  std::string environment_variable;  // node_environment_variable
   AttributeValue value;
   SourceLocation location;
 };

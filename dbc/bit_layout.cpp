@@ -46,8 +46,8 @@ BitLayout BitLayout::make(std::uint32_t start_bit, std::uint32_t length, ByteOrd
 }
 
 void BitLayout::store(std::uint8_t* data, std::uint64_t word) const noexcept {
-  const bool swap = (flags_ & big_endian_flag) ? std::endian::native == std::endian::little
-                                               : std::endian::native == std::endian::big;
+  const bool swap =
+      (flags_ & big_endian_flag) ? std::endian::native == std::endian::little : std::endian::native == std::endian::big;
   if (swap) word = __builtin_bswap64(word);
   std::memcpy(data + window_, &word, sizeof word);
 }

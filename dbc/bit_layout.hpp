@@ -25,7 +25,7 @@ enum class ByteOrder : std::uint8_t {
 
 class BitLayout {
  public:
-  static constexpr std::uint32_t buffer_size = 64;  // bytes every accessor may touch
+  static constexpr std::uint32_t buffer_size = 64;   // bytes every accessor may touch
   static constexpr std::uint32_t unusable = 0xFFFF;  // required_length() of a layout that cannot be used
 
   BitLayout() = default;
@@ -41,12 +41,14 @@ class BitLayout {
 
   // Raw field value, zero-extended. `data` must be a 64-byte buffer; the layout must be usable.
   std::uint64_t extract(const std::uint8_t* data) const noexcept {
-    if (flags_ & wide_flag) [[unlikely]] return extract_wide(data);
+    if (flags_ & wide_flag) [[unlikely]]
+      return extract_wide(data);
     return (load(data) << left_) >> right_;
   }
   // Raw field value sign-extended from its top bit (two's complement).
   std::int64_t extract_signed(const std::uint8_t* data) const noexcept {
-    if (flags_ & wide_flag) [[unlikely]] return sign_extend(extract_wide(data));
+    if (flags_ & wide_flag) [[unlikely]]
+      return sign_extend(extract_wide(data));
     return static_cast<std::int64_t>(load(data) << left_) >> right_;
   }
   // Writes the low `length()` bits of `raw`, leaving every other bit of the buffer unchanged.

@@ -18,10 +18,10 @@ enum class SignalState : std::uint8_t {
 };
 
 enum class DecodeStatus : std::uint8_t {
-  ok,               // every signal decoded (or inactive by multiplexing)
-  short_frame,      // frame shorter than the message: signals beyond its end are `missing`
-  unknown_message,  // no message with this id in the database (Database::decode only)
-  remote_frame,     // remote request: no payload to decode
+  ok,                 // every signal decoded (or inactive by multiplexing)
+  short_frame,        // frame shorter than the message: signals beyond its end are `missing`
+  unknown_message,    // no message with this id in the database (Database::decode only)
+  remote_frame,       // remote request: no payload to decode
   storage_too_small,  // the value or state span has fewer elements than the message has signals
 };
 
@@ -34,12 +34,12 @@ struct DecodeResult {
 
 enum class EncodeStatus : std::uint8_t {
   ok,
-  out_of_range,        // outside the signal's [minimum, maximum]
-  not_representable,   // raw value does not fit the signal's bits (or factor is 0)
-  not_finite,          // NaN or infinity for an integer signal
-  inactive_signal,     // value given for a signal the chosen multiplexer value does not select
-  signal_not_in_frame, // the signal does not fit the message (see the load warning)
-  too_few_values,      // fewer values than the message has signals
+  out_of_range,         // outside the signal's [minimum, maximum]
+  not_representable,    // raw value does not fit the signal's bits (or factor is 0)
+  not_finite,           // NaN or infinity for an integer signal
+  inactive_signal,      // value given for a signal the chosen multiplexer value does not select
+  signal_not_in_frame,  // the signal does not fit the message (see the load warning)
+  too_few_values,       // fewer values than the message has signals
 };
 
 struct EncodeOptions {

@@ -12,8 +12,9 @@ std::optional<std::uint32_t> Database::find_extended(std::uint32_t id) const noe
 }
 
 std::optional<std::uint32_t> Database::message_index(std::string_view name) const noexcept {
-  const auto it = std::lower_bound(names_index_.begin(), names_index_.end(), name,
-                                   [&](std::uint32_t index, std::string_view key) { return messages_[index].name() < key; });
+  const auto it =
+      std::lower_bound(names_index_.begin(), names_index_.end(), name,
+                       [&](std::uint32_t index, std::string_view key) { return messages_[index].name() < key; });
   if (it == names_index_.end() || messages_[*it].name() != name) return std::nullopt;
   return *it;
 }

@@ -128,9 +128,9 @@ class Database {
   std::string bus_type_;
   std::uint32_t max_signal_count_ = 0;
 
-  std::array<std::uint32_t, 0x800> standard_index_{};               // id -> message index + 1
+  std::array<std::uint32_t, 0x800> standard_index_{};                    // id -> message index + 1
   std::vector<std::pair<std::uint32_t, std::uint32_t>> extended_index_;  // sorted (id, message index)
-  std::vector<std::uint32_t> names_index_;                           // message indices sorted by name
+  std::vector<std::uint32_t> names_index_;                               // message indices sorted by name
 };
 
 }  // namespace hilemu::dbc

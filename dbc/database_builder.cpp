@@ -75,9 +75,9 @@ class BuildContext {
   }
 
   void unknown_message(SourceLocation location, std::string_view statement, std::uint32_t dbc_id) {
-    sink_.warning(DiagnosticCode::unknown_reference, location,
-                  std::string(statement) + " refers to message " + std::to_string(dbc_id) +
-                      ", which no BO_ defines; ignored");
+    sink_.warning(
+        DiagnosticCode::unknown_reference, location,
+        std::string(statement) + " refers to message " + std::to_string(dbc_id) + ", which no BO_ defines; ignored");
   }
   void unknown_signal(SourceLocation location, std::string_view statement, const Message& message,
                       std::string_view signal) {
@@ -152,8 +152,7 @@ void BuildContext::run(ParsedFile&& parsed) {
 
 void BuildContext::add_nodes(std::vector<Node>&& nodes) {
   for (Node& node : nodes) {
-    const auto [it, inserted] =
-        nodes_by_name_.emplace(node.name, static_cast<std::uint32_t>(database_.nodes_.size()));
+    const auto [it, inserted] = nodes_by_name_.emplace(node.name, static_cast<std::uint32_t>(database_.nodes_.size()));
     if (!inserted) {
       sink_.warning(DiagnosticCode::duplicate_name, node.location,
                     "node " + quote(node.name) + " is listed twice in BU_; the second is ignored");
@@ -191,15 +190,16 @@ Signal BuildContext::make_signal(RawSignal&& raw) {
   signal.receivers_ = std::move(raw.receivers);
   signal.location_ = raw.location;
   if (raw.length == 0 || raw.length > 64) {
-    sink_.error(DiagnosticCode::invalid_value, raw.length_location,
-                "signal " + quote(signal.name_) + " has length " + std::to_string(raw.length) +
-                    "; a signal has 1 to 64 bits");
+    sink_.error(
+        DiagnosticCode::invalid_value, raw.length_location,
+        "signal " + quote(signal.name_) + " has length " + std::to_string(raw.length) + "; a signal has 1 to 64 bits");
   }
   signal.codec_.layout = BitLayout::make(raw.start_bit, raw.length, raw.byte_order);
   if (raw.factor == 0.0) {
     sink_.warning(DiagnosticCode::questionable_signal, raw.location,
-                  "signal " + quote(signal.name_) + " has factor 0: every raw value decodes to the offset, "
-                  "and the signal cannot be encoded");
+                  "signal " + quote(signal.name_) +
+                      " has factor 0: every raw value decodes to the offset, "
+                      "and the signal cannot be encoded");
   }
   if (raw.minimum > raw.maximum) {
     sink_.warning(DiagnosticCode::questionable_signal, raw.location,
@@ -234,8 +234,7 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
       message.extended_ = true;
       sink_.warning(DiagnosticCode::standard_id_above_11_bits, raw.location,
                     "message " + quote(message.name_) + " has standard id " + hex_id(message.id_) +
-                        " above 0x7FF without the extended flag (bit 31); taken as 29-bit id " +
-                        hex_id(message.id_));
+                        " above 0x7FF without the extended flag (bit 31); taken as 29-bit id " + hex_id(message.id_));
     }
     if (message.length_ > Frame::max_fd_length) {
       sink_.warning(DiagnosticCode::questionable_message, raw.location,
@@ -256,9 +255,8 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
       for (std::size_t j = 0; j < i; ++j) {
         if (raw.signals[j].name == raw.signals[i].name) {
           sink_.warning(DiagnosticCode::duplicate_name, raw.signals[i].location,
-                        "signal " + quote(raw.signals[i].name) + " appears twice in message " +
-                            quote(message.name_) + " (first at " + line_of(raw.signals[j].location) +
-                            "); lookups by name find the first");
+                        "signal " + quote(raw.signals[i].name) + " appears twice in message " + quote(message.name_) +
+                            " (first at " + line_of(raw.signals[j].location) + "); lookups by name find the first");
           break;
         }
       }
@@ -271,18 +269,19 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
   }
   std::stable_sort(dbc_ids_.begin(), dbc_ids_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   // Keep the first message for each id (references by id go to it; the duplicate is reported with the index).
-  dbc_ids_.erase(std::unique(dbc_ids_.begin(), dbc_ids_.end(),
-                             [](const auto& a, const auto& b) { return a.first == b.first; }),
-                 dbc_ids_.end());
+  dbc_ids_.erase(
+      std::unique(dbc_ids_.begin(), dbc_ids_.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+      dbc_ids_.end());
 }
 
 void BuildContext::add_definitions(std::vector<AttributeDefinition>&& definitions,
                                    std::vector<RawAttributeDefault>&& defaults) {
   for (AttributeDefinition& definition : definitions) {
-    const auto same = std::find_if(database_.attribute_definitions_.begin(), database_.attribute_definitions_.end(),
-                                   [&](const AttributeDefinition& other) {
-                                     return other.name == definition.name && other.object_type == definition.object_type;
-                                   });
+    const auto same =
+        std::find_if(database_.attribute_definitions_.begin(), database_.attribute_definitions_.end(),
+                     [&](const AttributeDefinition& other) {
+                       return other.name == definition.name && other.object_type == definition.object_type;
+                     });
     if (same != database_.attribute_definitions_.end()) {
       sink_.warning(DiagnosticCode::duplicate_name, definition.location,
                     "attribute " + quote(definition.name) + " is defined twice (first at " + line_of(same->location) +
@@ -317,8 +316,7 @@ std::optional<AttributeValue> BuildContext::convert(const RawValue& raw, const A
                                                     std::string_view name, SourceLocation location) {
   AttributeValue value;
   const auto mismatch = [&](std::string_view what) {
-    sink_.warning(DiagnosticCode::attribute_mismatch, location,
-                  "attribute " + quote(name) + ": " + std::string(what));
+    sink_.warning(DiagnosticCode::attribute_mismatch, location, "attribute " + quote(name) + ": " + std::string(what));
   };
   if (definition == nullptr) {
     mismatch("no BA_DEF_ defines it; the value is kept as written");
@@ -480,12 +478,14 @@ void BuildContext::apply_relation_attributes(std::vector<RawRelationValue>&& val
         unknown_message(attribute.location, "BA_REL_ \"" + attribute.name + "\"", attribute.message_dbc_id);
         continue;
       }
-      if (attribute.object_type == AttributeObjectType::node_signal && signal_in(*message, attribute.signal) == nullptr) {
+      if (attribute.object_type == AttributeObjectType::node_signal &&
+          signal_in(*message, attribute.signal) == nullptr) {
         unknown_signal(attribute.location, "BA_REL_ \"" + attribute.name + "\"", *message, attribute.signal);
         continue;
       }
     }
-    auto value = convert(entry.raw, find_definition(attribute.name, attribute.object_type), attribute.name, entry.raw.location);
+    auto value =
+        convert(entry.raw, find_definition(attribute.name, attribute.object_type), attribute.name, entry.raw.location);
     if (!value) continue;
     attribute.value = std::move(*value);
     database_.relation_attributes_.push_back(std::move(attribute));
@@ -598,9 +598,9 @@ void BuildContext::apply_value_descriptions(std::vector<RawValueDescriptions>&& 
                           " twice; \"" + existing[i].description + "\" is ignored");
       }
     }
-    existing.erase(std::unique(existing.begin(), existing.end(),
-                               [](const auto& a, const auto& b) { return a.value == b.value; }),
-                   existing.end());
+    existing.erase(
+        std::unique(existing.begin(), existing.end(), [](const auto& a, const auto& b) { return a.value == b.value; }),
+        existing.end());
     *destination = ValueDescriptions(std::move(existing));
   }
 }
@@ -656,8 +656,8 @@ void BuildContext::apply_signal_groups(std::vector<RawSignalGroup>&& entries) {
     for (const std::string& name : entry.group.signal_names) {
       if (signal_in(*message, name) == nullptr) {
         sink_.warning(DiagnosticCode::unknown_reference, entry.group.location,
-                      "SIG_GROUP_ " + quote(entry.group.name) + " lists signal " + quote(name) +
-                          ", which message " + quote(message->name_) + " does not have; kept");
+                      "SIG_GROUP_ " + quote(entry.group.name) + " lists signal " + quote(name) + ", which message " +
+                          quote(message->name_) + " does not have; kept");
       }
     }
     message->signal_groups_.push_back(std::move(entry.group));
@@ -720,9 +720,10 @@ void BuildContext::derive_attributes(Message& message) {
     }
   }
   if (const AttributeValue* send_type = database_.attribute(message, "GenMsgSendType")) {
-    message.send_type_ = send_type->type == AttributeValueType::enumeration || send_type->type == AttributeValueType::string
-                             ? send_type->text
-                             : std::to_string(send_type->integer);
+    message.send_type_ =
+        send_type->type == AttributeValueType::enumeration || send_type->type == AttributeValueType::string
+            ? send_type->text
+            : std::to_string(send_type->integer);
   }
   if (const AttributeValue* format = database_.attribute(message, "VFrameFormat")) {
     // ENUM "StandardCAN","ExtendedCAN",...,"StandardCAN_FD","ExtendedCAN_FD": indices 14 and 15.
@@ -835,9 +836,8 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
     }
     if (candidates == 0) {
       sink_.warning(DiagnosticCode::undefined_multiplexer, raw.location,
-                    "signal " + quote(signal.name_) + " is multiplexed (m" + std::to_string(value) +
-                        ") but message " + quote(message.name_) +
-                        " has no multiplexer signal (M); it is decoded as a plain signal");
+                    "signal " + quote(signal.name_) + " is multiplexed (m" + std::to_string(value) + ") but message " +
+                        quote(message.name_) + " has no multiplexer signal (M); it is decoded as a plain signal");
       continue;
     }
     if (candidates > 1) {
@@ -873,14 +873,16 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
     const bool reachable = std::any_of(signal.multiplexer_values_.begin(), signal.multiplexer_values_.end(),
                                        [&](const MultiplexRange& range) { return range.first <= largest; });
     if (!reachable) {
-      sink_.warning(DiagnosticCode::undefined_multiplexer, raw_signals[i].location,
-                    "signal " + quote(signal.name_) + " is selected by multiplexer value " +
-                        std::to_string(signal.multiplexer_values_.empty() ? 0 : signal.multiplexer_values_.front().first) +
-                        ", which the " + std::to_string(multiplexer.length_) + "-bit multiplexer " +
-                        quote(multiplexer.name_) + " cannot hold; it is never decoded");
+      sink_.warning(
+          DiagnosticCode::undefined_multiplexer, raw_signals[i].location,
+          "signal " + quote(signal.name_) + " is selected by multiplexer value " +
+              std::to_string(signal.multiplexer_values_.empty() ? 0 : signal.multiplexer_values_.front().first) +
+              ", which the " + std::to_string(multiplexer.length_) + "-bit multiplexer " + quote(multiplexer.name_) +
+              " cannot hold; it is never decoded");
     }
   }
-  message.multiplexed_ = std::any_of(signals.begin(), signals.end(), [](const Signal& s) { return s.is_multiplexed(); });
+  message.multiplexed_ =
+      std::any_of(signals.begin(), signals.end(), [](const Signal& s) { return s.is_multiplexed(); });
 }
 
 void BuildContext::check_layout(Message& message) {
@@ -1054,9 +1056,9 @@ void BuildContext::build_indexes() {
                       quote(original.name_) + " (" + line_of(original.location_) + "); frames with this id decode as " +
                       quote(original.name_));
   }
-  extended.erase(std::unique(extended.begin(), extended.end(),
-                             [](const auto& a, const auto& b) { return a.first == b.first; }),
-                 extended.end());
+  extended.erase(
+      std::unique(extended.begin(), extended.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+      extended.end());
 
   auto& names = database_.names_index_;
   names.resize(messages.size());

@@ -37,7 +37,7 @@ class DiagnosticSink {
 // A number or string as written where the grammar allows either (attribute values).
 struct RawValue {
   bool is_string = false;
-  std::string text;         // the string, or the number's spelling
+  std::string text;  // the string, or the number's spelling
   double number = 0.0;
   bool is_integer = false;  // written without fraction or exponent and fits in int64
   std::int64_t integer = 0;

@@ -33,14 +33,14 @@ enum class DiagnosticCode : std::uint8_t {
   id_above_29_bits,              // an id that no CAN frame can carry
   duplicate_message_id,
   duplicate_name,
-  signal_outside_payload,        // a signal that does not fit its message
+  signal_outside_payload,  // a signal that does not fit its message
   overlapping_signals,
-  undefined_multiplexer,         // multiplexed signal without a usable multiplexer or value
-  unknown_reference,             // CM_/BA_/VAL_/... naming an object that does not exist
-  attribute_mismatch,            // BA_ value that does not fit its BA_DEF_, or no BA_DEF_
-  questionable_signal,           // factor 0, minimum above maximum, float of the wrong length
-  questionable_message,          // length not usable for CAN / CAN FD
-  unsupported_statement,         // statement understood but not modelled (skipped)
+  undefined_multiplexer,  // multiplexed signal without a usable multiplexer or value
+  unknown_reference,      // CM_/BA_/VAL_/... naming an object that does not exist
+  attribute_mismatch,     // BA_ value that does not fit its BA_DEF_, or no BA_DEF_
+  questionable_signal,    // factor 0, minimum above maximum, float of the wrong length
+  questionable_message,   // length not usable for CAN / CAN FD
+  unsupported_statement,  // statement understood but not modelled (skipped)
 };
 
 struct Diagnostic {

@@ -38,7 +38,7 @@ struct FieldLimits {
   bool checked = false;        // the DBC gives a range ([0|0] means none)
   double minimum = -INFINITY;  // physical range including a small slack
   double maximum = INFINITY;
-  double raw_lowest = 0.0;     // integer raw values: [raw_lowest, raw_limit)
+  double raw_lowest = 0.0;  // integer raw values: [raw_lowest, raw_limit)
   double raw_limit = 0.0;
   std::uint64_t start_raw = 0;  // written when the caller gives no value
 };
@@ -100,7 +100,8 @@ inline EncodeStatus physical_to_raw(const FieldCodec& codec, const FieldLimits& 
   }
   const double rounded = round_to_nearest(scaled);
   if (!(rounded >= limits.raw_lowest && rounded < limits.raw_limit)) return EncodeStatus::not_representable;
-  raw = rounded < 0.0 ? static_cast<std::uint64_t>(static_cast<std::int64_t>(rounded)) : static_cast<std::uint64_t>(rounded);
+  raw = rounded < 0.0 ? static_cast<std::uint64_t>(static_cast<std::int64_t>(rounded))
+                      : static_cast<std::uint64_t>(rounded);
   const std::uint32_t length = codec.layout.length();
   if (length < 64) raw &= (std::uint64_t{1} << length) - 1U;
   return EncodeStatus::ok;

@@ -15,12 +15,12 @@ struct Frame {
   static constexpr std::size_t max_classic_length = 8;
   static constexpr std::size_t max_fd_length = 64;
 
-  std::uint32_t id = 0;        // 11-bit or 29-bit identifier, without any flag bits
-  bool extended = false;       // 29-bit identifier (DBC: bit 31 of the id set)
-  bool fd = false;             // CAN FD frame (up to 64 payload bytes)
-  bool bitrate_switch = false; // CAN FD BRS flag
-  bool remote = false;         // classic remote transmission request
-  std::uint8_t length = 0;     // payload bytes in use (0..8 classic, 0..64 FD)
+  std::uint32_t id = 0;         // 11-bit or 29-bit identifier, without any flag bits
+  bool extended = false;        // 29-bit identifier (DBC: bit 31 of the id set)
+  bool fd = false;              // CAN FD frame (up to 64 payload bytes)
+  bool bitrate_switch = false;  // CAN FD BRS flag
+  bool remote = false;          // classic remote transmission request
+  std::uint8_t length = 0;      // payload bytes in use (0..8 classic, 0..64 FD)
   std::array<std::uint8_t, max_fd_length> data{};
 
   std::span<const std::uint8_t> payload() const { return {data.data(), length}; }
@@ -28,16 +28,16 @@ struct Frame {
 
   // Equal when the identity and the used payload bytes are equal; bytes beyond `length` are ignored.
   friend bool operator==(const Frame& a, const Frame& b) {
-    return a.id == b.id && a.extended == b.extended && a.fd == b.fd &&
-           a.bitrate_switch == b.bitrate_switch && a.remote == b.remote && a.length == b.length &&
+    return a.id == b.id && a.extended == b.extended && a.fd == b.fd && a.bitrate_switch == b.bitrate_switch &&
+           a.remote == b.remote && a.length == b.length &&
            std::equal(a.data.begin(), a.data.begin() + a.length, b.data.begin());
   }
 };
 
 // The CAN FD payload lengths: a DLC above 8 selects one of these.
 constexpr bool is_valid_fd_length(std::size_t length) {
-  return length <= 8 || length == 12 || length == 16 || length == 20 || length == 24 ||
-         length == 32 || length == 48 || length == 64;
+  return length <= 8 || length == 12 || length == 16 || length == 20 || length == 24 || length == 32 || length == 48 ||
+         length == 64;
 }
 
 }  // namespace hilemu

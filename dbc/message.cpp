@@ -5,7 +5,6 @@
 
 namespace hilemu::dbc {
 
-
 std::optional<std::chrono::milliseconds> Message::cycle_time() const noexcept {
   if (cycle_time_ms_ == 0) return std::nullopt;
   return std::chrono::milliseconds(cycle_time_ms_);
@@ -52,7 +51,8 @@ Message::Selection Message::selection(const detail::FieldCodec& codec, const std
   return Selection::selected;
 }
 
-DecodeResult Message::decode(const Frame& frame, std::span<double> values, std::span<SignalState> states) const noexcept {
+DecodeResult Message::decode(const Frame& frame, std::span<double> values,
+                             std::span<SignalState> states) const noexcept {
   const std::size_t count = codecs_.size();
   if (values.size() < count || states.size() < count) return {DecodeStatus::storage_too_small, this, 0};
   if (frame.remote) return {DecodeStatus::remote_frame, this, 0};
@@ -117,7 +117,8 @@ struct OptionalValues {
 }  // namespace
 
 template <class ValueSource>
-EncodeResult Message::encode_with(const ValueSource& source, Frame& frame, const EncodeOptions& options) const noexcept {
+EncodeResult Message::encode_with(const ValueSource& source, Frame& frame,
+                                  const EncodeOptions& options) const noexcept {
   frame = empty_frame(options.fill_byte);
   std::uint8_t* data = frame.data.data();
   const std::uint32_t length = frame.length;
@@ -142,7 +143,8 @@ EncodeResult Message::encode_with(const ValueSource& source, Frame& frame, const
   return {EncodeStatus::ok, 0};
 }
 
-EncodeResult Message::encode(std::span<const double> values, Frame& frame, const EncodeOptions& options) const noexcept {
+EncodeResult Message::encode(std::span<const double> values, Frame& frame,
+                             const EncodeOptions& options) const noexcept {
   if (values.size() < signals_.size()) return {EncodeStatus::too_few_values, static_cast<std::uint32_t>(values.size())};
   return encode_with(AllValues{values}, frame, options);
 }

@@ -33,7 +33,8 @@ class NameSuggester {
 // Optimal string alignment distance (Levenshtein plus adjacent transpositions), case-insensitive.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
-std::vector<std::string> suggest_message_names(const Database& database, std::string_view wanted, std::size_t count = 3);
+std::vector<std::string> suggest_message_names(const Database& database, std::string_view wanted,
+                                               std::size_t count = 3);
 std::vector<std::string> suggest_signal_names(const Message& message, std::string_view wanted, std::size_t count = 3);
 
 }  // namespace hilemu::dbc

@@ -24,12 +24,41 @@ namespace hilemu::dbc {
 namespace detail {
 namespace {
 
-constexpr std::string_view keywords[] = {
-    "VERSION", "NS_", "NS_DESC_", "BS_", "BU_", "BO_", "SG_", "BO_TX_BU_", "EV_", "ENVVAR_DATA_",
-    "EV_DATA_", "VAL_TABLE_", "VAL_", "CM_", "BA_DEF_", "BA_DEF_REL_", "BA_DEF_DEF_", "BA_DEF_DEF_REL_",
-    "BA_", "BA_REL_", "SIG_VALTYPE_", "SIG_GROUP_", "SG_MUL_VAL_", "SGTYPE_", "SGTYPE_VAL_",
-    "SIG_TYPE_REF_", "BA_DEF_SGTYPE_", "BA_SGTYPE_", "SIGTYPE_VALTYPE_", "CAT_DEF_", "CAT_", "FILTER",
-    "BU_SG_REL_", "BU_EV_REL_", "BU_BO_REL_"};
+constexpr std::string_view keywords[] = {"VERSION",
+                                         "NS_",
+                                         "NS_DESC_",
+                                         "BS_",
+                                         "BU_",
+                                         "BO_",
+                                         "SG_",
+                                         "BO_TX_BU_",
+                                         "EV_",
+                                         "ENVVAR_DATA_",
+                                         "EV_DATA_",
+                                         "VAL_TABLE_",
+                                         "VAL_",
+                                         "CM_",
+                                         "BA_DEF_",
+                                         "BA_DEF_REL_",
+                                         "BA_DEF_DEF_",
+                                         "BA_DEF_DEF_REL_",
+                                         "BA_",
+                                         "BA_REL_",
+                                         "SIG_VALTYPE_",
+                                         "SIG_GROUP_",
+                                         "SG_MUL_VAL_",
+                                         "SGTYPE_",
+                                         "SGTYPE_VAL_",
+                                         "SIG_TYPE_REF_",
+                                         "BA_DEF_SGTYPE_",
+                                         "BA_SGTYPE_",
+                                         "SIGTYPE_VALTYPE_",
+                                         "CAT_DEF_",
+                                         "CAT_",
+                                         "FILTER",
+                                         "BU_SG_REL_",
+                                         "BU_EV_REL_",
+                                         "BU_BO_REL_"};
 
 bool is_keyword(std::string_view word) {
   return std::find(std::begin(keywords), std::end(keywords), word) != std::end(keywords);
@@ -46,10 +75,10 @@ struct StatementFailed {};
 
 struct Number {
   double value = 0.0;
-  bool is_integer = false;     // no fraction, no exponent
+  bool is_integer = false;  // no fraction, no exponent
   bool negative = false;
-  std::uint64_t magnitude = 0; // valid when is_integer and !overflow
-  bool overflow = false;       // integer magnitude above 2^64 - 1
+  std::uint64_t magnitude = 0;  // valid when is_integer and !overflow
+  bool overflow = false;        // integer magnitude above 2^64 - 1
   std::string_view text;
   SourceLocation location;
 };
@@ -62,9 +91,7 @@ class Cursor {
   }
 
   bool at_end() const noexcept { return pos_ >= text_.size(); }
-  char peek(std::size_t ahead = 0) const noexcept {
-    return pos_ + ahead < text_.size() ? text_[pos_ + ahead] : '\0';
-  }
+  char peek(std::size_t ahead = 0) const noexcept { return pos_ + ahead < text_.size() ? text_[pos_ + ahead] : '\0'; }
   SourceLocation location() const noexcept {
     return {line_, static_cast<std::uint32_t>(std::min<std::size_t>(pos_ - line_start_ + 1, UINT32_MAX))};
   }
@@ -328,7 +355,8 @@ class StatementParser {
   std::uint64_t expect_unsigned(std::string_view what, std::uint64_t maximum) {
     const Number number = expect_number(what);
     if (!number.is_integer || number.negative) {
-      fail(number.location, "expected " + std::string(what) + " (a non-negative integer), found " + quote_text(number.text));
+      fail(number.location,
+           "expected " + std::string(what) + " (a non-negative integer), found " + quote_text(number.text));
     }
     if (number.overflow || number.magnitude > maximum) {
       fail(number.location, std::string(what) + " " + quote_text(number.text) + " is too large (at most " +
@@ -336,9 +364,7 @@ class StatementParser {
     }
     return number.magnitude;
   }
-  std::uint32_t expect_message_id() {
-    return static_cast<std::uint32_t>(expect_unsigned("message id", UINT32_MAX));
-  }
+  std::uint32_t expect_message_id() { return static_cast<std::uint32_t>(expect_unsigned("message id", UINT32_MAX)); }
   std::string expect_string(std::string_view what) {
     cursor_.skip_space();
     if (cursor_.peek() != '"' || cursor_.at_end()) fail_expected(what);
@@ -436,13 +462,11 @@ class StatementParser {
     if (keyword == "SIG_GROUP_") return signal_group(location);
     if (keyword == "SG_MUL_VAL_") return multiplex_values(location);
     if (is_keyword(keyword)) return skip_statement(keyword, location);
-    fail(location, "unknown statement " + quote_text(keyword) +
-                       "; expected a DBC keyword (BO_, SG_, CM_, BA_, VAL_, ...)");
+    fail(location,
+         "unknown statement " + quote_text(keyword) + "; expected a DBC keyword (BO_, SG_, CM_, BA_, VAL_, ...)");
   }
 
-  void version() {
-    file_.version = expect_string("version string after VERSION");
-  }
+  void version() { file_.version = expect_string("version string after VERSION"); }
 
   void symbols(SourceLocation location) {
     expect(':', "after NS_");
@@ -513,16 +537,17 @@ class StatementParser {
     entries.reserve(pairs.size());
     for (auto& [value, description] : pairs) {
       if (!value.is_integer) {
-        sink_.warning(DiagnosticCode::invalid_value, value.location,
-                      "value " + quote_text(value.text) + " in VAL_TABLE_ " + table.name + " is not an integer; entry ignored");
+        sink_.warning(
+            DiagnosticCode::invalid_value, value.location,
+            "value " + quote_text(value.text) + " in VAL_TABLE_ " + table.name + " is not an integer; entry ignored");
         continue;
       }
       entries.push_back({value.integer, std::move(description)});
     }
     std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
-    entries.erase(std::unique(entries.begin(), entries.end(),
-                              [](const auto& a, const auto& b) { return a.value == b.value; }),
-                  entries.end());
+    entries.erase(
+        std::unique(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.value == b.value; }),
+        entries.end());
     table.values = ValueDescriptions(std::move(entries));
     file_.value_tables.push_back(std::move(table));
   }
@@ -752,13 +777,20 @@ class StatementParser {
     if (cursor_.peek() != '"') {
       const SourceLocation object_location = cursor_.location();
       const std::string_view object = cursor_.word();
-      if (!relation && object == "BU_") definition.object_type = AttributeObjectType::node;
-      else if (!relation && object == "BO_") definition.object_type = AttributeObjectType::message;
-      else if (!relation && object == "SG_") definition.object_type = AttributeObjectType::signal;
-      else if (!relation && object == "EV_") definition.object_type = AttributeObjectType::environment_variable;
-      else if (relation && object == "BU_BO_REL_") definition.object_type = AttributeObjectType::node_message;
-      else if (relation && object == "BU_SG_REL_") definition.object_type = AttributeObjectType::node_signal;
-      else if (relation && object == "BU_EV_REL_") definition.object_type = AttributeObjectType::node_environment_variable;
+      if (!relation && object == "BU_")
+        definition.object_type = AttributeObjectType::node;
+      else if (!relation && object == "BO_")
+        definition.object_type = AttributeObjectType::message;
+      else if (!relation && object == "SG_")
+        definition.object_type = AttributeObjectType::signal;
+      else if (!relation && object == "EV_")
+        definition.object_type = AttributeObjectType::environment_variable;
+      else if (relation && object == "BU_BO_REL_")
+        definition.object_type = AttributeObjectType::node_message;
+      else if (relation && object == "BU_SG_REL_")
+        definition.object_type = AttributeObjectType::node_signal;
+      else if (relation && object == "BU_EV_REL_")
+        definition.object_type = AttributeObjectType::node_environment_variable;
       else {
         fail(object_location, std::string("expected ") +
                                   (relation ? "BU_BO_REL_, BU_SG_REL_ or BU_EV_REL_" : "BU_, BO_, SG_, EV_") +
@@ -932,9 +964,7 @@ class StatementParser {
 
 }  // namespace
 
-ParsedFile parse_statements(std::string_view text, DiagnosticSink& sink) {
-  return StatementParser(text, sink).run();
-}
+ParsedFile parse_statements(std::string_view text, DiagnosticSink& sink) { return StatementParser(text, sink).run(); }
 
 void DiagnosticSink::warning(DiagnosticCode code, SourceLocation location, std::string message) {
   diagnostics_.push_back({Severity::warning, code, file_, location, std::move(message)});
@@ -968,9 +998,7 @@ std::size_t LoadResult::error_count() const noexcept {
                                                 [](const Diagnostic& d) { return d.severity == Severity::error; }));
 }
 
-std::size_t LoadResult::warning_count() const noexcept {
-  return diagnostics.size() - error_count();
-}
+std::size_t LoadResult::warning_count() const noexcept { return diagnostics.size() - error_count(); }
 
 LoadResult parse(std::string_view text, std::string_view file_name, const LoadOptions& options) {
   detail::DiagnosticSink sink(file_name, options);

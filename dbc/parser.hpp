@@ -20,7 +20,7 @@ struct LoadOptions {
 };
 
 struct LoadResult {
-  std::optional<Database> database;  // present exactly when there is no error
+  std::optional<Database> database;     // present exactly when there is no error
   std::vector<Diagnostic> diagnostics;  // in file order
 
   bool ok() const noexcept { return database.has_value(); }

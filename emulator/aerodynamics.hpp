@@ -40,8 +40,8 @@ class Aerodynamics {
 };
 
 // The wind given in the earth frame (VehicleInputs::wind) in the vehicle frame at heading psi.
-inline void wind_in_vehicle_frame(double wind_x, double wind_y, double sin_heading, double cos_heading,
-                                  double& along, double& across) {
+inline void wind_in_vehicle_frame(double wind_x, double wind_y, double sin_heading, double cos_heading, double& along,
+                                  double& across) {
   along = wind_x * cos_heading + wind_y * sin_heading;
   across = wind_y * cos_heading - wind_x * sin_heading;
 }

@@ -99,10 +99,13 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
   // Longitudinal: driveline torque at the wheels, sticking brake at vehicle level, resistances.
   const double hold_stiffness = 4.0 * parameters_.brakes.hold_stiffness / (radius * radius);
   const double hold_damping = 4.0 * parameters_.brakes.hold_damping / (radius * radius);
-  const double brake = brake_torque(x[brake_deflection], vx, context.brake_force_capacity, hold_stiffness, hold_damping);
+  const double brake =
+      brake_torque(x[brake_deflection], vx, context.brake_force_capacity, hold_stiffness, hold_damping);
   rate[brake_deflection] = brake_deflection_rate(x[brake_deflection], vx, context.brake_force_capacity, hold_stiffness);
-  const double drive_front = drive_.wheel_torque * (drive_.share[wheel::front_left] + drive_.share[wheel::front_right]) / radius;
-  const double drive_rear = drive_.wheel_torque * (drive_.share[wheel::rear_left] + drive_.share[wheel::rear_right]) / radius;
+  const double drive_front =
+      drive_.wheel_torque * (drive_.share[wheel::front_left] + drive_.share[wheel::front_right]) / radius;
+  const double drive_rear =
+      drive_.wheel_torque * (drive_.share[wheel::rear_left] + drive_.share[wheel::rear_right]) / radius;
   const double longitudinal_front = drive_front + context.front_brake_fraction * brake;
   const double longitudinal_rear = drive_rear + (1.0 - context.front_brake_fraction) * brake;
   const double weight = c.mass * standard_gravity;
@@ -121,8 +124,8 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
   const double specific_y = sum_y / c.mass;
   rate[longitudinal_velocity] = vy * r + specific_x - standard_gravity * context.sin_grade;
   rate[lateral_velocity] = -vx * r + specific_y;
-  rate[yaw_rate] =
-      (c.front * (lateral_front + longitudinal_front * delta) - c.rear * lateral_rear + aero.yaw_moment) / c.yaw_inertia;
+  rate[yaw_rate] = (c.front * (lateral_front + longitudinal_front * delta) - c.rear * lateral_rear + aero.yaw_moment) /
+                   c.yaw_inertia;
   rate[position_x] = vx * cos_heading - vy * sin_heading;
   rate[position_y] = vx * sin_heading + vy * cos_heading;
   rate[heading] = r;
@@ -164,7 +167,8 @@ void BicycleModel::step(const VehicleInputs& raw_inputs) {
     prepare_context(context);
     runge_kutta_step(
         state_, substep_, [&](const State& x, State& rate) { derivative<false>(x, context, rate, nullptr); }, k);
-    const double hold_stiffness = 4.0 * parameters_.brakes.hold_stiffness / (parameters_.wheels.radius * parameters_.wheels.radius);
+    const double hold_stiffness =
+        4.0 * parameters_.brakes.hold_stiffness / (parameters_.wheels.radius * parameters_.wheels.radius);
     const double limit = context.brake_force_capacity / hold_stiffness;
     state_[brake_deflection] = std::clamp(state_[brake_deflection], -limit, limit);
     specific_force_x_ = k.mean_rate(longitudinal_velocity) - state_[yaw_rate] * state_[lateral_velocity] +
@@ -221,9 +225,10 @@ void BicycleModel::fill_outputs() const {
                             : -(state_[lateral_velocity] - c.rear * r) / speed;
     o.slip_ratio[i] = 0.0;
     o.brake_pressure[i] = brakes_.pressure()[i];
-    o.brake_torque[i] = brakes_.capacity(i) > 0.0 ? std::abs(detail.brake_force) * radius *
-                                                        (brakes_.capacity(i) / std::max(1e-9, context.brake_force_capacity * radius))
-                                                  : 0.0;
+    o.brake_torque[i] = brakes_.capacity(i) > 0.0
+                            ? std::abs(detail.brake_force) * radius *
+                                  (brakes_.capacity(i) / std::max(1e-9, context.brake_force_capacity * radius))
+                            : 0.0;
     o.drive_torque[i] = drive_.share[i] * drive_.wheel_torque;
   }
   o.vehicle_speed = vx;

@@ -19,12 +19,12 @@ namespace hilemu::emulator {
 
 // The linear single-track data of seed 003: per-tire cornering stiffness (the model uses 2*C per axle).
 struct BicycleConstants {
-  double mass = 0.0;                 // kg
-  double yaw_inertia = 0.0;          // kg·m^2
-  double front = 0.0;                // m, a
-  double rear = 0.0;                 // m, b
-  double cornering_front = 0.0;      // N/rad, per tire (cfc)
-  double cornering_rear = 0.0;       // N/rad, per tire (crc)
+  double mass = 0.0;             // kg
+  double yaw_inertia = 0.0;      // kg·m^2
+  double front = 0.0;            // m, a
+  double rear = 0.0;             // m, b
+  double cornering_front = 0.0;  // N/rad, per tire (cfc)
+  double cornering_rear = 0.0;   // N/rad, per tire (crc)
 };
 
 // From any preset: Dugoff/saturating use their stiffness, the Magic Formula its slope B*C*D*Fz at the
@@ -40,7 +40,7 @@ class BicycleModel final : public VehicleModel {
     position_x,
     position_y,
     heading,
-    brake_deflection,  // m, vehicle-level hold deflection
+    brake_deflection,      // m, vehicle-level hold deflection
     steering_wheel_angle,  // the 4 column states in SteeringState order
     steering_wheel_rate,
     column_angle,

@@ -72,8 +72,8 @@ LinearModel linearize_bicycle(const BicycleConstants& c, double speed, double st
   const double front = 2.0 * c.cornering_front, rear = 2.0 * c.cornering_rear;
   const double a = c.front, b = c.rear, m = c.mass, iz = c.yaw_inertia, v = speed;
   Eigen::Matrix2d M;
-  M << -(front + rear) / (m * v), -v - (a * front - b * rear) / (m * v),
-      (b * rear - a * front) / (iz * v), -(a * a * front + b * b * rear) / (iz * v);
+  M << -(front + rear) / (m * v), -v - (a * front - b * rear) / (m * v), (b * rear - a * front) / (iz * v),
+      -(a * a * front + b * b * rear) / (iz * v);
   const Eigen::Vector2d rhs{-front * steer / m, -a * front * steer / iz};
   const Eigen::Vector2d steady = M.partialPivLu().solve(rhs);
   BicycleStateVector x = BicycleStateVector::Zero();

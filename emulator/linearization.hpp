@@ -43,7 +43,7 @@ struct DiscreteModel {
 LinearModel linearize_bicycle(const BicycleConstants& constants, double speed, double steer);
 // Jacobians at an arbitrary point.
 LinearModel linearize_bicycle_at(const BicycleConstants& constants, const BicycleStateVector& state, double steer);
-DiscreteModel discretize_euler(const LinearModel& model, double step);             // seed 003 section 5
+DiscreteModel discretize_euler(const LinearModel& model, double step);            // seed 003 section 5
 DiscreteModel discretize_zero_order_hold(const LinearModel& model, double step);  // exact for piecewise-constant u
 
 }  // namespace hilemu::emulator

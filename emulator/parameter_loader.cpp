@@ -13,7 +13,7 @@ namespace hilemu::emulator {
 namespace {
 
 constexpr double rpm = 2.0 * std::numbers::pi / 60.0;  // rad/s per rpm
-constexpr double bar = 1.0e5;                           // Pa per bar
+constexpr double bar = 1.0e5;                          // Pa per bar
 
 enum class Constraint { positive, non_negative, fraction, at_least_one, any };
 
@@ -271,7 +271,8 @@ class Reader {
                                      const std::string& path) const {
     const toml::node* value = node(field.table, field.key);
     if (!field.applies(parameters)) {
-      if (value != nullptr) fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
+      if (value != nullptr)
+        fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
       return nullptr;
     }
     if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
@@ -433,13 +434,15 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
   parameters.source_file = source;
   parameters.name = reader.read_string("vehicle", "name", true);
   parameters.description = reader.read_string("vehicle", "description", false);
-  parameters.model = reader.read_string("vehicle", "model", true) == "bicycle" ? ModelKind::bicycle : ModelKind::two_track;
+  parameters.model =
+      reader.read_string("vehicle", "model", true) == "bicycle" ? ModelKind::bicycle : ModelKind::two_track;
   const std::string tire = reader.read_string("tires", "model", true);
   parameters.tires.model = tire == "magic_formula" ? TireModelKind::magic_formula
                            : tire == "saturating"  ? TireModelKind::saturating
                                                    : TireModelKind::dugoff;
-  parameters.powertrain.kind =
-      reader.read_string("powertrain", "type", true) == "combustion" ? PowertrainKind::combustion : PowertrainKind::electric;
+  parameters.powertrain.kind = reader.read_string("powertrain", "type", true) == "combustion"
+                                   ? PowertrainKind::combustion
+                                   : PowertrainKind::electric;
   const std::string layout = reader.read_string("powertrain", "layout", true);
   parameters.powertrain.layout = layout == "fwd"   ? DriveLayout::front_wheel_drive
                                  : layout == "awd" ? DriveLayout::all_wheel_drive
@@ -455,8 +458,11 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
   if (parameters.powertrain.kind == PowertrainKind::combustion) {
     const CombustionDriveParameters& engine = parameters.powertrain.combustion;
     const toml::node* speeds = reader.node("powertrain.combustion", "map_speed_rpm");
-    if (engine.full_load_torque.size() != engine.map_speed.size() || engine.drag_torque.size() != engine.map_speed.size()) {
-      reader.fail(speeds, "powertrain.combustion: map_speed_rpm, full_load_torque_n_m and drag_torque_n_m must have the same length");
+    if (engine.full_load_torque.size() != engine.map_speed.size() ||
+        engine.drag_torque.size() != engine.map_speed.size()) {
+      reader.fail(
+          speeds,
+          "powertrain.combustion: map_speed_rpm, full_load_torque_n_m and drag_torque_n_m must have the same length");
     }
     for (std::size_t i = 1; i < engine.map_speed.size(); ++i) {
       if (!(engine.map_speed[i] > engine.map_speed[i - 1])) {
@@ -508,22 +514,27 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   const double mass = p.total_mass();
   const double wheelbase = p.wheelbase();
   if (!(mass > 0.0)) fail("chassis.sprung_mass_kg", "the total mass must be > 0");
-  if (!(wheelbase > 0.0)) fail("chassis.cg_to_front_axle_m", "the wheelbase (cg_to_front_axle_m + cg_to_rear_axle_m) must be > 0");
+  if (!(wheelbase > 0.0))
+    fail("chassis.cg_to_front_axle_m", "the wheelbase (cg_to_front_axle_m + cg_to_rear_axle_m) must be > 0");
   const double unsprung = mass - p.chassis.sprung_mass;
   const double sprung_height = (mass * p.chassis.cg_height - unsprung * p.wheels.radius) / p.chassis.sprung_mass;
   if (!(sprung_height > 0.0)) {
-    fail("chassis.cg_height_m", "below the wheel centres once the unsprung masses are taken out; "
-                                "the sprung centre of gravity would be underground");
+    fail("chassis.cg_height_m",
+         "below the wheel centres once the unsprung masses are taken out; "
+         "the sprung centre of gravity would be underground");
   }
   const double roll_axis = (p.suspension.roll_centre_height_front * p.chassis.cg_to_rear_axle +
-                            p.suspension.roll_centre_height_rear * p.chassis.cg_to_front_axle) / wheelbase;
+                            p.suspension.roll_centre_height_rear * p.chassis.cg_to_front_axle) /
+                           wheelbase;
   const double roll_arm = sprung_height - roll_axis;
-  const double roll_stiffness =
-      p.suspension.spring_rate_front * p.chassis.track_front * p.chassis.track_front / 2.0 + p.suspension.anti_roll_bar_front +
-      p.suspension.spring_rate_rear * p.chassis.track_rear * p.chassis.track_rear / 2.0 + p.suspension.anti_roll_bar_rear;
+  const double roll_stiffness = p.suspension.spring_rate_front * p.chassis.track_front * p.chassis.track_front / 2.0 +
+                                p.suspension.anti_roll_bar_front +
+                                p.suspension.spring_rate_rear * p.chassis.track_rear * p.chassis.track_rear / 2.0 +
+                                p.suspension.anti_roll_bar_rear;
   if (p.model == ModelKind::two_track && !(roll_stiffness > p.chassis.sprung_mass * standard_gravity * roll_arm)) {
-    fail("suspension", "the roll stiffness of springs and anti-roll bars is below the sprung mass's gravity roll "
-                       "moment (m_s g h'); the body would fall over");
+    fail("suspension",
+         "the roll stiffness of springs and anti-roll bars is below the sprung mass's gravity roll "
+         "moment (m_s g h'); the body would fall over");
   }
   if (p.brakes.max_pressure <= 0.0) fail("brakes.max_pressure_bar", "must be > 0");
 
@@ -550,13 +561,15 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
     };
     std::string missing;
     for (const Stiffness& s : stiffnesses) {
-      if (!p.key_locations.empty() && !p.key_locations.contains(s.key)) missing += (missing.empty() ? "" : ", ") + std::string{s.key};
+      if (!p.key_locations.empty() && !p.key_locations.contains(s.key))
+        missing += (missing.empty() ? "" : ", ") + std::string{s.key};
     }
     if (!missing.empty()) {
       const auto chosen = p.key_locations.find("tires.model");
-      fail("tires", "the " + model + " tire model needs " + missing +
-                        " (N/rad and N per unit slip, per tire), which this table does not give" +
-                        (chosen != p.key_locations.end() ? " (the file names its tire model at " + chosen->second + ")" : ""));
+      fail("tires",
+           "the " + model + " tire model needs " + missing +
+               " (N/rad and N per unit slip, per tire), which this table does not give" +
+               (chosen != p.key_locations.end() ? " (the file names its tire model at " + chosen->second + ")" : ""));
     }
     for (const Stiffness& s : stiffnesses) {
       if (!(s.value >= 2.0 * s.load)) {
@@ -594,8 +607,10 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   if (p.powertrain.kind == PowertrainKind::combustion) {
     const CombustionDriveParameters& engine = p.powertrain.combustion;
     if (engine.map_speed.size() < 2) fail("powertrain.combustion.map_speed_rpm", "needs at least two breakpoints");
-    if (!(engine.max_speed > engine.idle_speed)) fail("powertrain.combustion.max_speed_rpm", "must exceed idle_speed_rpm");
-    if (!(engine.upshift_speed_light > engine.downshift_speed) || !(engine.upshift_speed_full > engine.downshift_speed)) {
+    if (!(engine.max_speed > engine.idle_speed))
+      fail("powertrain.combustion.max_speed_rpm", "must exceed idle_speed_rpm");
+    if (!(engine.upshift_speed_light > engine.downshift_speed) ||
+        !(engine.upshift_speed_full > engine.downshift_speed)) {
       fail("powertrain.combustion.downshift_speed_rpm", "must be below both upshift speeds (else the gearbox hunts)");
     }
     if (engine.gear_ratios.empty()) fail("powertrain.combustion.gear_ratios", "must not be empty");
@@ -675,6 +690,8 @@ std::filesystem::path find_preset(const std::string& name_or_path) {
   throw ParameterError(message);
 }
 
-VehicleParameters load_preset(const std::string& name_or_path) { return load_vehicle_parameters(find_preset(name_or_path)); }
+VehicleParameters load_preset(const std::string& name_or_path) {
+  return load_vehicle_parameters(find_preset(name_or_path));
+}
 
 }  // namespace hilemu::emulator

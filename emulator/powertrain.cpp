@@ -66,8 +66,8 @@ void Powertrain::select_gear(double speed, double pedal, double step_size) {
   time_since_shift_ += step_size;
   if (time_since_shift_ < engine.min_shift_interval) return;
   const int gears = static_cast<int>(engine.gear_ratios.size());
-  const double engine_speed = std::abs(speed) * engine.gear_ratios[static_cast<std::size_t>(gear_ - 1)] *
-                              engine.final_drive_ratio;
+  const double engine_speed =
+      std::abs(speed) * engine.gear_ratios[static_cast<std::size_t>(gear_ - 1)] * engine.final_drive_ratio;
   const double upshift = engine.upshift_speed_light + pedal * (engine.upshift_speed_full - engine.upshift_speed_light);
   if (engine_speed > upshift && gear_ < gears) {
     ++gear_;
@@ -91,7 +91,9 @@ DriveCommand Powertrain::update(const PerWheel<double>& wheel_speeds, double ped
     const double motor_speed = speed * motor.reduction_ratio;
     command.engine_speed = motor_speed;
     command.driveline_inertia = motor.rotor_inertia * motor.reduction_ratio * motor.reduction_ratio;
-    const double sign = direction == DirectionRequest::drive ? 1.0 : direction == DirectionRequest::reverse ? -1.0 : 0.0;
+    const double sign = direction == DirectionRequest::drive     ? 1.0
+                        : direction == DirectionRequest::reverse ? -1.0
+                                                                 : 0.0;
     command.gear = direction == DirectionRequest::drive ? 1 : direction == DirectionRequest::reverse ? -1 : 0;
     command.wheel_torque = sign * pedal * motor_torque_limit(motor_speed) * motor.reduction_ratio * efficiency;
     return command;
@@ -133,7 +135,8 @@ DriveCommand Powertrain::update(const PerWheel<double>& wheel_speeds, double ped
     engine_torque_value = std::max(0.0, engine_torque(engine.idle_speed, pedal));
   }
   // seed 002 section 6.2: first gear is limited to ~75 % of the engine's peak torque
-  if (command.gear == 1) engine_torque_value = std::min(engine_torque_value, engine.first_gear_torque_limit * peak_torque_);
+  if (command.gear == 1)
+    engine_torque_value = std::min(engine_torque_value, engine.first_gear_torque_limit * peak_torque_);
   command.wheel_torque = sign * engine_torque_value * ratio * efficiency;  // seed 002 eq. (2.10)
   return command;
 }

@@ -11,12 +11,12 @@
 namespace hilemu::emulator {
 
 struct DriveCommand {
-  double wheel_torque = 0.0;        // N·m, total torque the driveline delivers at wheel speed
-  double driveline_inertia = 0.0;   // kg·m^2, engine/motor + gearbox inertia reflected to wheel speed
-  PerWheel<double> share{};         // fraction of the driveline torque each wheel gets (sums to 1)
-  int gear = 0;                     // -1 reverse, 0 neutral/park, 1.. forward
-  double engine_speed = 0.0;        // rad/s, engine (idle when declutched) or motor
-  bool park_lock = false;           // the driven wheels are held by the park lock
+  double wheel_torque = 0.0;       // N·m, total torque the driveline delivers at wheel speed
+  double driveline_inertia = 0.0;  // kg·m^2, engine/motor + gearbox inertia reflected to wheel speed
+  PerWheel<double> share{};        // fraction of the driveline torque each wheel gets (sums to 1)
+  int gear = 0;                    // -1 reverse, 0 neutral/park, 1.. forward
+  double engine_speed = 0.0;       // rad/s, engine (idle when declutched) or motor
+  bool park_lock = false;          // the driven wheels are held by the park lock
 };
 
 class Powertrain {
@@ -40,9 +40,9 @@ class Powertrain {
 
   PowertrainParameters parameters_;
   PerWheel<double> share_{};
-  double peak_torque_ = 0.0;          // N·m, maximum of the full-load curve
-  int gear_ = 1;                      // current forward gear (1-based) in drive
-  double time_since_shift_ = 1.0e9;   // s
+  double peak_torque_ = 0.0;         // N·m, maximum of the full-load curve
+  int gear_ = 1;                     // current forward gear (1-based) in drive
+  double time_since_shift_ = 1.0e9;  // s
 };
 
 }  // namespace hilemu::emulator

@@ -96,7 +96,7 @@ class SteeringSystem {
 
 // Inline: called once per RK stage.
 inline SteeringTorques SteeringSystem::derivative(const SteeringState& state, const SteeringCommand& command,
-                                           double kingpin_torque, SteeringState& rate) const {
+                                                  double kingpin_torque, SteeringState& rate) const {
   SteeringTorques torques;
   const double wheel_rate = command.mode == SteeringInputMode::wheel_angle ? command.wheel_rate : state.wheel_rate;
   torques.torsion_bar = parameters_.torsion_bar_stiffness * (state.wheel_angle - state.column_angle) +
@@ -108,8 +108,8 @@ inline SteeringTorques SteeringSystem::derivative(const SteeringState& state, co
   torques.assist = command.external_assist
                        ? command.assist_torque
                        : command.assist_factor * torques.torsion_bar - parameters_.assist_damping * state.column_rate;
-  const double friction =
-      parameters_.column_friction * state.column_rate / (std::abs(state.column_rate) + steering_friction_smoothing_speed);
+  const double friction = parameters_.column_friction * state.column_rate /
+                          (std::abs(state.column_rate) + steering_friction_smoothing_speed);
   // seed 001 eq. (2.3) as the column's torque balance: T_driver + T_assist - T_fric - T_align
   rate.column_angle = state.column_rate;
   rate.column_rate = (torques.torsion_bar + torques.assist - friction - parameters_.column_damping * state.column_rate -
@@ -120,8 +120,9 @@ inline SteeringTorques SteeringSystem::derivative(const SteeringState& state, co
     rate.wheel_rate = 0.0;
   } else {
     rate.wheel_angle = state.wheel_rate;
-    rate.wheel_rate = (command.driver_torque - torques.torsion_bar - parameters_.steering_wheel_damping * state.wheel_rate) /
-                      parameters_.steering_wheel_inertia;
+    rate.wheel_rate =
+        (command.driver_torque - torques.torsion_bar - parameters_.steering_wheel_damping * state.wheel_rate) /
+        parameters_.steering_wheel_inertia;
   }
   return torques;
 }

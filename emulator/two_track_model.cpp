@@ -35,7 +35,7 @@ struct TwoTrackModel::Constants {
   double mass, inverse_mass, gravity;
   double front, rear, wheelbase, inverse_wheelbase, half_track_front, half_track_rear;
   double inverse_track_front, inverse_track_rear;
-  PerWheel<double> x, y;  // wheel positions relative to the CG
+  PerWheel<double> x, y;                       // wheel positions relative to the CG
   double static_load_front, static_load_rear;  // N per axle on level ground
   double sprung_mass, roll_arm, pitch_arm;
   double roll_stiffness_front, roll_stiffness_rear, roll_damping_front, roll_damping_rear;
@@ -46,7 +46,7 @@ struct TwoTrackModel::Constants {
   double travel_per_roll_front, travel_per_roll_rear, travel_per_pitch_front, travel_per_pitch_rear;
   PerWheel<double> bump_travel, rebound_travel;
   double free_travel_front, free_travel_rear;  // m, the smaller of bump and rebound travel
-  double stop_stiffness, stop_compliance;  // series(stop, tire) N/m; 1/stop m/N (the stop's own)
+  double stop_stiffness, stop_compliance;      // series(stop, tire) N/m; 1/stop m/N (the stop's own)
   double inverse_roll_inertia, inverse_pitch_inertia, inverse_yaw_inertia;
   double drag_height;
   double radius, rolling_resistance;
@@ -64,13 +64,13 @@ struct TwoTrackModel::Constants {
 // Held over one sub-step.
 struct TwoTrackModel::StageContext {
   double heading0, sin_heading0, cos_heading0;
-  double steer0;                                   // mean road-wheel angle at the sub-step start
+  double steer0;  // mean road-wheel angle at the sub-step start
   PerWheel<double> steer_angle0, sin_steer0, cos_steer0, steer_gain;
-  PerWheel<double> capacity;                       // N·m, brake + park lock
+  PerWheel<double> capacity;  // N·m, brake + park lock
   PerWheel<double> friction;
   double sin_grade, cos_grade;
-  double specific_force_x, specific_force_y;       // previous sub-step, for geometric load transfer
-  double wind_x, wind_y;                           // m/s, earth frame
+  double specific_force_x, specific_force_y;  // previous sub-step, for geometric load transfer
+  double wind_x, wind_y;                      // m/s, earth frame
 };
 
 // Everything the outputs need besides the state.
@@ -119,7 +119,8 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   const double radius = parameters.wheels.radius;
   const double sprung_height = (c.mass * chassis.cg_height - unsprung * radius) / c.sprung_mass;
   const double roll_axis_height =
-      (suspension.roll_centre_height_front * c.rear + suspension.roll_centre_height_rear * c.front) * c.inverse_wheelbase;
+      (suspension.roll_centre_height_front * c.rear + suspension.roll_centre_height_rear * c.front) *
+      c.inverse_wheelbase;
   c.roll_arm = sprung_height - roll_axis_height;
   c.pitch_arm = sprung_height - suspension.pitch_centre_height;
   // Roll stiffness per axle: springs (k t^2/2) + anti-roll bar, in series with the tires (k_t t^2/2).
@@ -133,8 +134,8 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   c.roll_stiffness = c.roll_stiffness_front + c.roll_stiffness_rear;
   c.roll_damping = c.roll_damping_front + c.roll_damping_rear;
   const double lf2 = c.front * c.front, lr2 = c.rear * c.rear;
-  c.pitch_stiffness = series(2.0 * (suspension.spring_rate_front * lf2 + suspension.spring_rate_rear * lr2),
-                             2.0 * kt * (lf2 + lr2));
+  c.pitch_stiffness =
+      series(2.0 * (suspension.spring_rate_front * lf2 + suspension.spring_rate_rear * lr2), 2.0 * kt * (lf2 + lr2));
   c.pitch_damping = 2.0 * (suspension.damping_front * lf2 + suspension.damping_rear * lr2);
   const double suspension_roll_front = suspension.spring_rate_front * tf2 + suspension.anti_roll_bar_front;
   const double suspension_roll_rear = suspension.spring_rate_rear * tr2 + suspension.anti_roll_bar_rear;
@@ -280,7 +281,8 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   const double steer_delta = steering_.road_wheel_angle(x[column_angle]) - context.steer0;
   PerWheel<double> sin_steer{0.0, 0.0, 0.0, 0.0}, cos_steer{1.0, 1.0, 1.0, 1.0};
   for (std::size_t i = 0; i < 2; ++i) {
-    rotate(context.sin_steer0[i], context.cos_steer0[i], context.steer_gain[i] * steer_delta, sin_steer[i], cos_steer[i]);
+    rotate(context.sin_steer0[i], context.cos_steer0[i], context.steer_gain[i] * steer_delta, sin_steer[i],
+           cos_steer[i]);
   }
 
   // Suspension travel at each wheel from body roll (positive = right side down) and pitch (nose
@@ -318,10 +320,11 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   // the lifted wheel carries exactly zero and the total stays m*g*cos(grade).
   const double static_front = c.static_load_front * context.cos_grade;
   const double static_rear = c.static_load_rear * context.cos_grade;
-  const double pitch_transfer = std::clamp(
-      ((c.pitch_stiffness * x[pitch] + c.pitch_damping * x[pitch_rate] + stop_pitch) -
-       (c.geometric_longitudinal * context.specific_force_x + c.drag_height * drag)) * c.inverse_wheelbase,
-      -static_front, static_rear);
+  const double pitch_transfer =
+      std::clamp(((c.pitch_stiffness * x[pitch] + c.pitch_damping * x[pitch_rate] + stop_pitch) -
+                  (c.geometric_longitudinal * context.specific_force_x + c.drag_height * drag)) *
+                     c.inverse_wheelbase,
+                 -static_front, static_rear);
   const double axle_front = static_front + pitch_transfer;
   const double axle_rear = static_rear - pitch_transfer;
   const double half_front = 0.5 * axle_front, half_rear = 0.5 * axle_rear;
@@ -426,11 +429,11 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   // Left/right pairs are summed first so that mirrored inputs give exactly mirrored results.
   const double sum_fx = (fx_body[front_left] + fx_body[front_right]) + (fx_body[rear_left] + fx_body[rear_right]);
   const double sum_fy = (fy_body[front_left] + fy_body[front_right]) + (fy_body[rear_left] + fy_body[rear_right]);
-  const double yaw_moment = ((c.front * (fy_body[front_left] + fy_body[front_right]) -
-                              c.rear * (fy_body[rear_left] + fy_body[rear_right])) +
-                             (c.half_track_front * (fx_body[front_right] - fx_body[front_left]) +
-                              c.half_track_rear * (fx_body[rear_right] - fx_body[rear_left]))) +
-                            aero.yaw_moment;
+  const double yaw_moment =
+      ((c.front * (fy_body[front_left] + fy_body[front_right]) - c.rear * (fy_body[rear_left] + fy_body[rear_right])) +
+       (c.half_track_front * (fx_body[front_right] - fx_body[front_left]) +
+        c.half_track_rear * (fx_body[rear_right] - fx_body[rear_left]))) +
+      aero.yaw_moment;
   const double specific_x = (sum_fx - drag) * c.inverse_mass;  // what an accelerometer reads
   const double specific_y = (sum_fy + aero.lateral) * c.inverse_mass;
 
@@ -447,10 +450,12 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   const double gravity_pitch = c.sprung_mass * c.pitch_arm;
   rate[roll] = x[roll_rate];
   rate[roll_rate] = (gravity_roll * (specific_y + c.gravity * x[roll]) - c.roll_stiffness * x[roll] -
-                     c.roll_damping * x[roll_rate] - (stop_roll_front + stop_roll_rear)) * c.inverse_roll_inertia;
+                     c.roll_damping * x[roll_rate] - (stop_roll_front + stop_roll_rear)) *
+                    c.inverse_roll_inertia;
   rate[pitch] = x[pitch_rate];
   rate[pitch_rate] = (gravity_pitch * (c.gravity * x[pitch] - specific_x) - c.pitch_stiffness * x[pitch] -
-                      c.pitch_damping * x[pitch_rate] - stop_pitch) * c.inverse_pitch_inertia;
+                      c.pitch_damping * x[pitch_rate] - stop_pitch) *
+                     c.inverse_pitch_inertia;
 
   // Wheels: external torque on each, then the driveline couples the driven wheels (seed 002 eq. 2.7
   // generalised to open differentials: the driveline inertia resists only the share-weighted speed).
@@ -459,7 +464,8 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
     const int s = static_cast<int>(i);
     const double omega = x[wheel_speed + s];
     brake[i] = brake_torque(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness, c.hold_damping);
-    rate[brake_deflection + s] = brake_deflection_rate(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness);
+    rate[brake_deflection + s] =
+        brake_deflection_rate(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness);
     // Rolling resistance opposes the rotation; its sign is regularised linearly near standstill.
     const double direction = std::clamp(omega * (1.0 / rolling_resistance_smoothing), -1.0, 1.0);
     const double rolling = -c.rolling_resistance * load[i] * c.radius * direction;
@@ -507,13 +513,15 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
       detail->vertical_force[i] = load[i];
       // Past a stop the linear share over-reads the travel (the tire takes the rest): report the
       // stop's position plus its compression.
-      detail->suspension_travel[i] = std::clamp(travel[i], -c.rebound_travel[i], c.bump_travel[i]) + stop[i] * c.stop_compliance;
+      detail->suspension_travel[i] =
+          std::clamp(travel[i], -c.rebound_travel[i], c.bump_travel[i]) + stop[i] * c.stop_compliance;
       detail->brake_torque[i] = std::abs(brake[i]);
       detail->drive_torque[i] = share[i] * shaft;
       detail->road_wheel_angle[i] = i < 2 ? context.steer_angle0[i] + context.steer_gain[i] * steer_delta : 0.0;
       // Kinematic slip (slip velocity over rolling speed), with the rolling speed floored for display.
       const double sliding = std::max(std::abs(slip_velocity_longitudinal[i]), std::abs(slip_velocity_lateral[i]));
-      const double display = 1.0 / std::max(std::max(rolling_speed[i], sliding * inverse_slip_limit), slip_display_speed);
+      const double display =
+          1.0 / std::max(std::max(rolling_speed[i], sliding * inverse_slip_limit), slip_display_speed);
       detail->slip_ratio[i] = slip_velocity_longitudinal[i] * display;
       detail->slip_angle[i] = std::atan(slip_velocity_lateral[i] * display);
     }

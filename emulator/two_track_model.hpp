@@ -2,7 +2,8 @@
 // The 7-DOF two-track model of seed 000 section II (vx, vy, yaw rate, four wheel spins) with roll and
 // pitch of the sprung mass (seed 000 eqs. 14-15, corrected), planar pose, tire carcass deflections
 // (a contact point on a carcass spring that sticks or slides, so forces stay finite and physical through
-// 0 km/h), sticking brakes, a coupled driveline and the steering column. Fixed-step RK4, allocation-free; see docs/model.md.
+// 0 km/h), sticking brakes, a coupled driveline and the steering column. Fixed-step RK4, allocation-free; see
+// docs/model.md.
 
 #include <memory>
 
@@ -31,11 +32,11 @@ class TwoTrackModel final : public VehicleModel {
     roll_rate,
     pitch,
     pitch_rate,
-    wheel_speed,                         // 4 entries
-    tire_deflection_longitudinal = wheel_speed + 4,           // 4 entries, m, carcass deflection
+    wheel_speed,                                                 // 4 entries
+    tire_deflection_longitudinal = wheel_speed + 4,              // 4 entries, m, carcass deflection
     tire_deflection_lateral = tire_deflection_longitudinal + 4,  // 4 entries, m
-    brake_deflection = tire_deflection_lateral + 4,           // 4 entries, rad, hold deflection of each brake
-    steering_wheel_angle = brake_deflection + 4,  // the 4 column states in SteeringState order
+    brake_deflection = tire_deflection_lateral + 4,              // 4 entries, rad, hold deflection of each brake
+    steering_wheel_angle = brake_deflection + 4,                 // the 4 column states in SteeringState order
     steering_wheel_rate,
     column_angle,
     column_rate,

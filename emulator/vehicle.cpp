@@ -8,7 +8,8 @@
 
 namespace hilemu::emulator {
 
-std::unique_ptr<VehicleModel> make_vehicle_model(const VehicleParameters& parameters, double step_size, ModelKind kind) {
+std::unique_ptr<VehicleModel> make_vehicle_model(const VehicleParameters& parameters, double step_size,
+                                                 ModelKind kind) {
   if (!(step_size >= min_step_size && step_size <= max_step_size)) {
     throw std::invalid_argument("vehicle step size " + std::to_string(step_size) + " s is outside [" +
                                 std::to_string(min_step_size) + ", " + std::to_string(max_step_size) + "] s");

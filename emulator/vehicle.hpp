@@ -40,7 +40,6 @@ class Vehicle {
 };
 
 // Builds the model directly (for callers that want the interface pointer).
-std::unique_ptr<VehicleModel> make_vehicle_model(const VehicleParameters& parameters, double step_size,
-                                                 ModelKind kind);
+std::unique_ptr<VehicleModel> make_vehicle_model(const VehicleParameters& parameters, double step_size, ModelKind kind);
 
 }  // namespace hilemu::emulator

@@ -45,9 +45,9 @@ struct RoadConditions {
 
 struct VehicleInputs {
   SteeringInputMode steering_mode = SteeringInputMode::wheel_angle;
-  double steering_wheel_angle = 0.0;    // rad, positive left (used in wheel_angle mode)
-  double driver_steering_torque = 0.0;  // N·m, positive left (used in driver_torque mode)
-  double accelerator_pedal = 0.0;       // 0..1
+  double steering_wheel_angle = 0.0;      // rad, positive left (used in wheel_angle mode)
+  double driver_steering_torque = 0.0;    // N·m, positive left (used in driver_torque mode)
+  double accelerator_pedal = 0.0;         // 0..1
   double master_cylinder_pressure = 0.0;  // Pa
   DirectionRequest direction = DirectionRequest::drive;
   EscRequest esc;

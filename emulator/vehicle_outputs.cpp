@@ -15,12 +15,14 @@ double per_wheel(const VehicleOutputs& outputs) {
   return (outputs.*member)[index];
 }
 
-#define HILEMU_SCALAR(field, unit) OutputSignal{#field, unit, &scalar<&VehicleOutputs::field>}
-#define HILEMU_PER_WHEEL(field, unit)                                                       \
-  OutputSignal{#field "_front_left", unit, &per_wheel<&VehicleOutputs::field, wheel::front_left>},   \
-      OutputSignal{#field "_front_right", unit, &per_wheel<&VehicleOutputs::field, wheel::front_right>}, \
-      OutputSignal{#field "_rear_left", unit, &per_wheel<&VehicleOutputs::field, wheel::rear_left>},     \
-      OutputSignal{#field "_rear_right", unit, &per_wheel<&VehicleOutputs::field, wheel::rear_right>}
+#define HILEMU_SCALAR(field, unit) \
+  OutputSignal { #field, unit, &scalar < &VehicleOutputs::field> }
+#define HILEMU_PER_WHEEL(field, unit)                                                                               \
+  OutputSignal{#field "_front_left", unit, &per_wheel<&VehicleOutputs::field, wheel::front_left>},                  \
+      OutputSignal{#field "_front_right", unit, &per_wheel<&VehicleOutputs::field, wheel::front_right>},            \
+      OutputSignal{#field "_rear_left", unit, &per_wheel<&VehicleOutputs::field, wheel::rear_left>}, OutputSignal { \
+#field "_rear_right", unit, &per_wheel < &VehicleOutputs::field, wheel::rear_right>                             \
+  }
 
 constexpr std::array signals{
     HILEMU_SCALAR(time, "s"),

@@ -17,43 +17,43 @@ enum class PowertrainKind { electric, combustion };
 enum class DriveLayout { front_wheel_drive, rear_wheel_drive, all_wheel_drive };
 
 struct ChassisParameters {
-  double sprung_mass = 0.0;            // kg
-  double unsprung_mass_front = 0.0;    // kg, per wheel
-  double unsprung_mass_rear = 0.0;     // kg, per wheel
-  double cg_to_front_axle = 0.0;       // m, l_f (centre of gravity of the whole vehicle)
-  double cg_to_rear_axle = 0.0;        // m, l_r
-  double track_front = 0.0;            // m
-  double track_rear = 0.0;             // m
-  double cg_height = 0.0;              // m, whole vehicle, above ground
-  double roll_inertia = 0.0;           // kg·m^2, sprung mass about its roll axis
-  double pitch_inertia = 0.0;          // kg·m^2, sprung mass about its pitch axis
-  double yaw_inertia = 0.0;            // kg·m^2, whole vehicle
+  double sprung_mass = 0.0;          // kg
+  double unsprung_mass_front = 0.0;  // kg, per wheel
+  double unsprung_mass_rear = 0.0;   // kg, per wheel
+  double cg_to_front_axle = 0.0;     // m, l_f (centre of gravity of the whole vehicle)
+  double cg_to_rear_axle = 0.0;      // m, l_r
+  double track_front = 0.0;          // m
+  double track_rear = 0.0;           // m
+  double cg_height = 0.0;            // m, whole vehicle, above ground
+  double roll_inertia = 0.0;         // kg·m^2, sprung mass about its roll axis
+  double pitch_inertia = 0.0;        // kg·m^2, sprung mass about its pitch axis
+  double yaw_inertia = 0.0;          // kg·m^2, whole vehicle
 };
 
 struct SuspensionParameters {
-  double spring_rate_front = 0.0;        // N/m, per wheel, at the wheel
-  double spring_rate_rear = 0.0;         // N/m
-  double damping_front = 0.0;            // N·s/m, per wheel, at the wheel
-  double damping_rear = 0.0;             // N·s/m
-  double anti_roll_bar_front = 0.0;      // N·m/rad, roll stiffness added by the bar
-  double anti_roll_bar_rear = 0.0;       // N·m/rad
-  double roll_centre_height_front = 0.0; // m
-  double roll_centre_height_rear = 0.0;  // m
-  double pitch_centre_height = 0.0;      // m
-  double tire_vertical_stiffness = 0.0;  // N/m, per tire, in series with the suspension
+  double spring_rate_front = 0.0;         // N/m, per wheel, at the wheel
+  double spring_rate_rear = 0.0;          // N/m
+  double damping_front = 0.0;             // N·s/m, per wheel, at the wheel
+  double damping_rear = 0.0;              // N·s/m
+  double anti_roll_bar_front = 0.0;       // N·m/rad, roll stiffness added by the bar
+  double anti_roll_bar_rear = 0.0;        // N·m/rad
+  double roll_centre_height_front = 0.0;  // m
+  double roll_centre_height_rear = 0.0;   // m
+  double pitch_centre_height = 0.0;       // m
+  double tire_vertical_stiffness = 0.0;   // N/m, per tire, in series with the suspension
   // Wheel travel from the static position to the bump stop (compression) and to the rebound stop
   // (extension), at the wheel; beyond them the stop spring (in series with the tire) takes over.
-  double bump_travel_front = 0.0;        // m
-  double bump_travel_rear = 0.0;         // m
-  double rebound_travel_front = 0.0;     // m
-  double rebound_travel_rear = 0.0;      // m
-  double travel_stop_stiffness = 0.0;    // N/m, per wheel, bump and rebound stops
+  double bump_travel_front = 0.0;      // m
+  double bump_travel_rear = 0.0;       // m
+  double rebound_travel_front = 0.0;   // m
+  double rebound_travel_rear = 0.0;    // m
+  double travel_stop_stiffness = 0.0;  // N/m, per wheel, bump and rebound stops
 };
 
 struct WheelParameters {
-  double radius = 0.0;                  // m, effective rolling radius
-  double inertia_front = 0.0;           // kg·m^2, per wheel (wheel, tire, hub, brake disc)
-  double inertia_rear = 0.0;            // kg·m^2
+  double radius = 0.0;                          // m, effective rolling radius
+  double inertia_front = 0.0;                   // kg·m^2, per wheel (wheel, tire, hub, brake disc)
+  double inertia_rear = 0.0;                    // kg·m^2
   double rolling_resistance_coefficient = 0.0;  // -
 };
 
@@ -71,8 +71,8 @@ struct TireParameters {
   double cornering_stiffness_rear = 0.0;      // N/rad
   double longitudinal_stiffness_front = 0.0;  // N per unit slip, per tire
   double longitudinal_stiffness_rear = 0.0;
-  double pneumatic_trail = 0.0;               // m, at zero lateral utilisation
-  double mechanical_trail = 0.0;              // m, caster trail
+  double pneumatic_trail = 0.0;                 // m, at zero lateral utilisation
+  double mechanical_trail = 0.0;                // m, caster trail
   double relaxation_length_longitudinal = 0.0;  // m
   double relaxation_length_lateral = 0.0;       // m
   double low_speed_damping_time = 0.0;          // s, carcass damping added near standstill
@@ -91,28 +91,28 @@ struct TireParameters {
 };
 
 struct AeroParameters {
-  double drag_coefficient = 0.0;  // -
-  double frontal_area = 0.0;      // m^2
-  double air_density = 1.225;     // kg/m^3
-  double drag_height = 0.0;       // m, height at which the drag acts
-  double side_force_coefficient = 0.0;        // -, C_s: side force / (1/2 rho A_s |V_a| v_a)
-  double side_area = 0.0;                     // m^2, projected side area A_s
+  double drag_coefficient = 0.0;                // -
+  double frontal_area = 0.0;                    // m^2
+  double air_density = 1.225;                   // kg/m^3
+  double drag_height = 0.0;                     // m, height at which the drag acts
+  double side_force_coefficient = 0.0;          // -, C_s: side force / (1/2 rho A_s |V_a| v_a)
+  double side_area = 0.0;                       // m^2, projected side area A_s
   double centre_of_pressure_ahead_of_cg = 0.0;  // m, where the side force acts (negative = behind)
 };
 
 struct SteeringParameters {
-  double ratio = 0.0;                  // steering-wheel angle / road-wheel angle
-  double ackermann_factor = 0.0;       // 0 = parallel steer, 1 = full Ackermann
-  double steering_wheel_inertia = 0.0; // kg·m^2
-  double column_inertia = 0.0;         // kg·m^2, lower column + EPS motor + rack + road wheels, at the column
-  double torsion_bar_stiffness = 0.0;  // N·m/rad
-  double torsion_bar_damping = 0.0;    // N·m·s/rad
-  double column_friction = 0.0;        // N·m, Coulomb friction at the column
-  double column_damping = 0.0;         // N·m·s/rad
-  double steering_wheel_damping = 0.0; // N·m·s/rad (driver_torque mode)
-  double assist_gain = 0.0;            // K_a of seed 001 eq. (2.1)
-  double assist_speed_decay = 0.0;     // s/m, alpha of seed 001 eq. (2.2)
-  double assist_damping = 0.0;         // N·m·s/rad, active column damping of the built-in assist law
+  double ratio = 0.0;                   // steering-wheel angle / road-wheel angle
+  double ackermann_factor = 0.0;        // 0 = parallel steer, 1 = full Ackermann
+  double steering_wheel_inertia = 0.0;  // kg·m^2
+  double column_inertia = 0.0;          // kg·m^2, lower column + EPS motor + rack + road wheels, at the column
+  double torsion_bar_stiffness = 0.0;   // N·m/rad
+  double torsion_bar_damping = 0.0;     // N·m·s/rad
+  double column_friction = 0.0;         // N·m, Coulomb friction at the column
+  double column_damping = 0.0;          // N·m·s/rad
+  double steering_wheel_damping = 0.0;  // N·m·s/rad (driver_torque mode)
+  double assist_gain = 0.0;             // K_a of seed 001 eq. (2.1)
+  double assist_speed_decay = 0.0;      // s/m, alpha of seed 001 eq. (2.2)
+  double assist_damping = 0.0;          // N·m·s/rad, active column damping of the built-in assist law
 };
 
 struct BrakeParameters {
@@ -126,36 +126,36 @@ struct BrakeParameters {
 };
 
 struct ElectricDriveParameters {
-  double max_torque = 0.0;        // N·m, motor
-  double max_power = 0.0;         // W, motor
-  double max_speed = 0.0;         // rad/s, motor
-  double reduction_ratio = 0.0;   // motor speed / wheel speed
-  double rotor_inertia = 0.0;     // kg·m^2
+  double max_torque = 0.0;       // N·m, motor
+  double max_power = 0.0;        // W, motor
+  double max_speed = 0.0;        // rad/s, motor
+  double reduction_ratio = 0.0;  // motor speed / wheel speed
+  double rotor_inertia = 0.0;    // kg·m^2
 };
 
 struct CombustionDriveParameters {
-  std::vector<double> map_speed;             // rad/s, engine speed breakpoints, ascending
-  std::vector<double> full_load_torque;      // N·m at full pedal
-  std::vector<double> drag_torque;           // N·m, friction torque (positive) at zero pedal
-  double idle_speed = 0.0;                   // rad/s
-  double max_speed = 0.0;                    // rad/s, fuel cut
-  double engine_inertia = 0.0;               // kg·m^2
-  double transmission_inertia = 0.0;         // kg·m^2
-  std::vector<double> gear_ratios;           // forward gears, first to last
-  double reverse_ratio = 0.0;                // magnitude
+  std::vector<double> map_speed;         // rad/s, engine speed breakpoints, ascending
+  std::vector<double> full_load_torque;  // N·m at full pedal
+  std::vector<double> drag_torque;       // N·m, friction torque (positive) at zero pedal
+  double idle_speed = 0.0;               // rad/s
+  double max_speed = 0.0;                // rad/s, fuel cut
+  double engine_inertia = 0.0;           // kg·m^2
+  double transmission_inertia = 0.0;     // kg·m^2
+  std::vector<double> gear_ratios;       // forward gears, first to last
+  double reverse_ratio = 0.0;            // magnitude
   double final_drive_ratio = 0.0;
-  double first_gear_torque_limit = 1.0;      // fraction of the engine torque allowed in first gear
-  double upshift_speed_light = 0.0;          // rad/s, engine speed to upshift at light pedal
-  double upshift_speed_full = 0.0;           // rad/s, at full pedal
-  double downshift_speed = 0.0;              // rad/s
-  double min_shift_interval = 0.0;           // s
+  double first_gear_torque_limit = 1.0;  // fraction of the engine torque allowed in first gear
+  double upshift_speed_light = 0.0;      // rad/s, engine speed to upshift at light pedal
+  double upshift_speed_full = 0.0;       // rad/s, at full pedal
+  double downshift_speed = 0.0;          // rad/s
+  double min_shift_interval = 0.0;       // s
 };
 
 struct PowertrainParameters {
   PowertrainKind kind = PowertrainKind::electric;
   DriveLayout layout = DriveLayout::rear_wheel_drive;
-  double front_torque_share = 0.0;     // all_wheel_drive: fraction of the torque sent to the front axle
-  double driveline_efficiency = 1.0;   // -
+  double front_torque_share = 0.0;    // all_wheel_drive: fraction of the torque sent to the front axle
+  double driveline_efficiency = 1.0;  // -
   ElectricDriveParameters electric;
   CombustionDriveParameters combustion;
 };

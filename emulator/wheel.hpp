@@ -18,8 +18,7 @@ inline constexpr std::size_t rear_left = 2;
 inline constexpr std::size_t rear_right = 3;
 inline constexpr std::size_t count = 4;
 
-inline constexpr std::array<std::string_view, count> names{"front_left", "front_right", "rear_left",
-                                                           "rear_right"};
+inline constexpr std::array<std::string_view, count> names{"front_left", "front_right", "rear_left", "rear_right"};
 
 constexpr bool is_front(std::size_t index) { return index < 2; }
 constexpr bool is_left(std::size_t index) { return index % 2 == 0; }

@@ -7,8 +7,8 @@ namespace hilemu::realtime {
 
 FixedStepLoop::FixedStepLoop(Clock& clock, LoopConfig config) : clock_(clock), config_(config) {
   if (config_.step.count() <= 0) {
-    throw std::invalid_argument("fixed-step loop: step must be positive, got " +
-                                std::to_string(config_.step.count()) + " ns");
+    throw std::invalid_argument("fixed-step loop: step must be positive, got " + std::to_string(config_.step.count()) +
+                                " ns");
   }
 }
 
@@ -16,9 +16,7 @@ LoopResult FixedStepLoop::run_ticks(FunctionRef<bool(const Tick&)> callback) {
   const Nanoseconds step = config_.step;
   const Nanoseconds origin = clock_.now() + step;
   const std::uint64_t max_catch_up = config_.overrun_policy.max_catch_up_ticks;
-  const auto deadline_of = [&](std::uint64_t index) {
-    return origin + step * static_cast<Nanoseconds::rep>(index);
-  };
+  const auto deadline_of = [&](std::uint64_t index) { return origin + step * static_cast<Nanoseconds::rep>(index); };
 
   LoopResult result;
   std::uint64_t index = 0;

@@ -46,30 +46,28 @@ struct OverrunPolicy {
   // Run only the newest passed deadline (late by less than one step), skip the older ones.
   static constexpr OverrunPolicy skip_missed() noexcept { return {1}; }
   // Run every tick, however late (what cyclictest does): never skips, may burst after a stall.
-  static constexpr OverrunPolicy catch_up_always() noexcept {
-    return {std::numeric_limits<std::uint64_t>::max()};
-  }
+  static constexpr OverrunPolicy catch_up_always() noexcept { return {std::numeric_limits<std::uint64_t>::max()}; }
 };
 
 struct LoopConfig {
-  Nanoseconds step{1'000'000};                // 1 ms
+  Nanoseconds step{1'000'000};  // 1 ms
   OverrunPolicy overrun_policy{};
   std::optional<std::uint64_t> tick_limit{};  // run ticks with index < tick_limit, then return
 };
 
 struct Tick {
-  std::uint64_t index = 0;          // grid slot
-  Nanoseconds deadline{0};          // origin + index * step, in the clock's time base
-  Nanoseconds simulated_time{0};    // index * step
-  std::uint64_t skipped_before = 0; // grid slots skipped right before this tick (overrun policy)
+  std::uint64_t index = 0;           // grid slot
+  Nanoseconds deadline{0};           // origin + index * step, in the clock's time base
+  Nanoseconds simulated_time{0};     // index * step
+  std::uint64_t skipped_before = 0;  // grid slots skipped right before this tick (overrun policy)
 };
 
 enum class StopReason { stop_requested, tick_limit_reached, callback_returned_false };
 
 struct LoopResult {
   StopReason reason = StopReason::stop_requested;
-  std::uint64_t ticks_run = 0;      // callbacks called by this run()
-  std::uint64_t next_index = 0;     // the grid slot the loop would have run next
+  std::uint64_t ticks_run = 0;   // callbacks called by this run()
+  std::uint64_t next_index = 0;  // the grid slot the loop would have run next
 };
 
 class FixedStepLoop {
@@ -80,8 +78,7 @@ class FixedStepLoop {
   // Calls callback(const Tick&) once per tick on the calling thread. The callback returns void, or
   // bool (false = stop after this tick). Exceptions from the callback end run() and propagate.
   template <typename Callback>
-    requires std::invocable<Callback&, const Tick&>
-  LoopResult run(Callback&& callback) {
+  requires std::invocable<Callback&, const Tick&> LoopResult run(Callback&& callback) {
     using Result = std::invoke_result_t<Callback&, const Tick&>;
     if constexpr (std::is_void_v<Result>) {
       auto continue_always = [&callback](const Tick& tick) {

@@ -29,7 +29,7 @@ std::size_t LogLinearHistogram::bucket_index(std::uint64_t value) noexcept {
   if (exponent >= range_bits) {
     return bucket_count - 1;
   }
-  const unsigned shift = exponent - precision_bits;  // keeps the top precision_bits + 1 bits
+  const unsigned shift = exponent - precision_bits;                 // keeps the top precision_bits + 1 bits
   const std::uint64_t sub_bucket = (value >> shift) - sub_buckets;  // 0 .. sub_buckets - 1
   return static_cast<std::size_t>(exact_below + (exponent - precision_bits - 1) * sub_buckets + sub_bucket);
 }
@@ -87,8 +87,8 @@ std::uint64_t HistogramSnapshot::representative_value(std::size_t index) const n
   if (index == LogLinearHistogram::bucket_count - 1) {
     return max_;  // the top bucket is open-ended: its only exact figure is the max
   }
-  const std::uint64_t midpoint = LogLinearHistogram::bucket_lower_bound(index) +
-                                 (LogLinearHistogram::bucket_width(index) - 1) / 2;
+  const std::uint64_t midpoint =
+      LogLinearHistogram::bucket_lower_bound(index) + (LogLinearHistogram::bucket_width(index) - 1) / 2;
   return std::clamp(midpoint, min_, max_);
 }
 

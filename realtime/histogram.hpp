@@ -25,20 +25,20 @@ namespace hilemu::realtime {
 
 struct HistogramSummary {
   std::uint64_t count = 0;
-  std::uint64_t min = 0;    // exact
-  std::uint64_t p50 = 0;    // nearest-rank percentiles, within 1/256 of a recorded value
+  std::uint64_t min = 0;  // exact
+  std::uint64_t p50 = 0;  // nearest-rank percentiles, within 1/256 of a recorded value
   std::uint64_t p90 = 0;
   std::uint64_t p99 = 0;
   std::uint64_t p999 = 0;
-  std::uint64_t max = 0;    // exact
-  double mean = 0.0;        // from the bucket counts, within 1/256
+  std::uint64_t max = 0;  // exact
+  double mean = 0.0;      // from the bucket counts, within 1/256
 };
 
 class HistogramSnapshot;
 
 class LogLinearHistogram {
  public:
-  static constexpr unsigned precision_bits = 7;  // 2^7 buckets per power of two
+  static constexpr unsigned precision_bits = 7;                                     // 2^7 buckets per power of two
   static constexpr std::uint64_t exact_below = std::uint64_t{2} << precision_bits;  // 256
   static constexpr unsigned range_bits = 40;  // values >= 2^40 land in the top bucket
   static constexpr std::size_t bucket_count =
@@ -60,8 +60,7 @@ class LogLinearHistogram {
   std::atomic<std::uint64_t> min_{std::numeric_limits<std::uint64_t>::max()};
   std::atomic<std::uint64_t> max_{0};
 
-  static_assert(std::atomic<std::uint64_t>::is_always_lock_free,
-                "histogram counters must be lock-free atomics");
+  static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "histogram counters must be lock-free atomics");
 };
 
 // A plain copy of a histogram's counts, to query at leisure (percentiles at any quantile).

@@ -17,10 +17,9 @@ void increment(std::atomic<std::uint64_t>& counter, std::uint64_t amount) noexce
 std::string format_histogram(const char* label, const HistogramSummary& histogram) {
   char line[256];
   const auto us = [](std::uint64_t nanoseconds) { return static_cast<double>(nanoseconds) / 1000.0; };
-  std::snprintf(line, sizeof line,
-                "%s min %.1f p50 %.1f p90 %.1f p99 %.1f p99.9 %.1f max %.1f mean %.1f\n", label,
-                us(histogram.min), us(histogram.p50), us(histogram.p90), us(histogram.p99),
-                us(histogram.p999), us(histogram.max), histogram.mean / 1000.0);
+  std::snprintf(line, sizeof line, "%s min %.1f p50 %.1f p90 %.1f p99 %.1f p99.9 %.1f max %.1f mean %.1f\n", label,
+                us(histogram.min), us(histogram.p50), us(histogram.p90), us(histogram.p99), us(histogram.p999),
+                us(histogram.max), histogram.mean / 1000.0);
   return line;
 }
 
@@ -54,8 +53,7 @@ TimingSummary LoopStatistics::summary() const noexcept {
 std::string format_timing_summary(const TimingSummary& summary) {
   char line[128];
   std::snprintf(line, sizeof line, "ticks %llu, overruns %llu, skipped %llu\n",
-                static_cast<unsigned long long>(summary.ticks),
-                static_cast<unsigned long long>(summary.overruns),
+                static_cast<unsigned long long>(summary.ticks), static_cast<unsigned long long>(summary.overruns),
                 static_cast<unsigned long long>(summary.skipped_ticks));
   return line + format_histogram("wake-up latency us:", summary.wake_latency) +
          format_histogram("start latency us:  ", summary.start_latency) +

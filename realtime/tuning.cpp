@@ -101,9 +101,11 @@ TuningResult set_fifo_priority(int priority, const SystemCalls& calls) {
   }
   std::string advice;
   if (error == EPERM) {
-    advice = "; run as root, grant CAP_SYS_NICE (setcap cap_sys_nice+ep), or raise the real-time priority "
-             "limit (currently " + limit_text(RLIMIT_RTPRIO) + "; ulimit -r " + std::to_string(priority) +
-             ", or rtprio in /etc/security/limits.conf)";
+    advice =
+        "; run as root, grant CAP_SYS_NICE (setcap cap_sys_nice+ep), or raise the real-time priority "
+        "limit (currently " +
+        limit_text(RLIMIT_RTPRIO) + "; ulimit -r " + std::to_string(priority) +
+        ", or rtprio in /etc/security/limits.conf)";
   }
   return {false, what + error_text(error) + cost + advice};
 }
@@ -171,8 +173,8 @@ CpuLatencyRequest& CpuLatencyRequest::operator=(CpuLatencyRequest&& other) noexc
 
 TuningResult CpuLatencyRequest::hold(int microseconds, CpuLatencyRequest& request, const char* path,
                                      const SystemCalls& calls) {
-  const std::string what = std::string("CPU latency request of ") + std::to_string(microseconds) + " us on " + path +
-                           " not held: ";
+  const std::string what =
+      std::string("CPU latency request of ") + std::to_string(microseconds) + " us on " + path + " not held: ";
   const std::string cost = "; idle CPUs may enter deep sleep states and wake the loop late";
   if (microseconds < 0) {
     return {false, what + "the latency must not be negative" + cost};

@@ -65,9 +65,9 @@ class CpuLatencyRequest {
 
 struct TuningOptions {
   bool lock_memory = false;
-  std::optional<int> fifo_priority;       // 1..99; none = stay SCHED_OTHER
-  std::vector<int> cpus;                  // empty = leave affinity alone
-  std::optional<int> cpu_latency_us;      // none = no PM QoS request
+  std::optional<int> fifo_priority;             // 1..99; none = stay SCHED_OTHER
+  std::vector<int> cpus;                        // empty = leave affinity alone
+  std::optional<int> cpu_latency_us;            // none = no PM QoS request
   std::optional<unsigned long> timer_slack_ns;  // none = keep the inherited slack (50 us by default)
 };
 

@@ -50,16 +50,16 @@ Manoeuvre build_campaign(const ScenarioContext& context) {
   phase.name = "campaign";
   phase.duration = end_time;
   phase.longitudinal = SpeedTracking{Profile::piecewise_linear({{0.0, 5.0},
-                                                                {15.0, 40.0},     // straight acceleration
-                                                                {20.0, 10.0},     // straight braking
-                                                                {31.0, 10.0},     // crosswind
-                                                                {86.0, 25.0},     // constant-steer cornering
+                                                                {15.0, 40.0},  // straight acceleration
+                                                                {20.0, 10.0},  // straight braking
+                                                                {31.0, 10.0},  // crosswind
+                                                                {86.0, 25.0},  // constant-steer cornering
                                                                 {87.0, 25.0},
-                                                                {90.0, 7.0},      // slow down for the tight turn
-                                                                {110.0, 7.0},     // tight turn
+                                                                {90.0, 7.0},           // slow down for the tight turn
+                                                                {110.0, 7.0},          // tight turn
                                                                 {stop_in_curve, 0.0},  // braking in curve
                                                                 {120.0, 0.0},
-                                                                {130.0, 40.0},    // acceleration in curve
+                                                                {130.0, 40.0},        // acceleration in curve
                                                                 {end_time, 40.0}})};  // sweep
   phase.steering = SteeringProfile{Profile::piecewise_linear({{0.0, 0.0},
                                                               {30.0, 0.0},
@@ -104,24 +104,27 @@ void analyse_campaign(const ScenarioContext& context, const Manoeuvre&, const Re
   const double x0 = recording.position_x[gust], y0 = recording.position_y[gust], heading0 = recording.heading[gust];
   std::vector<double> deviation(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    deviation[i] = (recording.position_y[i] - y0) * std::cos(heading0) - (recording.position_x[i] - x0) * std::sin(heading0);
+    deviation[i] =
+        (recording.position_y[i] - y0) * std::cos(heading0) - (recording.position_x[i] - x0) * std::sin(heading0);
   }
   const SampleRange crosswind = time_range(recording, 24.75, 30.0);
   summary.add("crosswind_lateral_deviation_peak", peak(recording.time, deviation, crosswind).value, "m",
               "largest offset from the line driven when the gust began (24.75-30 s), steering held straight");
   summary.add("crosswind_lateral_deviation_at_30_s", deviation[at(30.0)], "m", "");
-  summary.add("crosswind_heading_change", to_degrees(recording.heading[at(30.0)] - heading0), "deg", "heading(30 s) - heading(24.75 s)");
-  summary.add("crosswind_yaw_rate_peak", to_degrees(peak(recording.time, recording.yaw_rate, crosswind).value), "deg/s", "");
-  summary.add("crosswind_lateral_acceleration_peak", peak(recording.time, recording.lateral_acceleration, crosswind).value,
-              "m/s^2", "");
+  summary.add("crosswind_heading_change", to_degrees(recording.heading[at(30.0)] - heading0), "deg",
+              "heading(30 s) - heading(24.75 s)");
+  summary.add("crosswind_yaw_rate_peak", to_degrees(peak(recording.time, recording.yaw_rate, crosswind).value), "deg/s",
+              "");
+  summary.add("crosswind_lateral_acceleration_peak",
+              peak(recording.time, recording.lateral_acceleration, crosswind).value, "m/s^2", "");
 
   const SampleRange cornering = time_range(recording, 31.0, 86.0);
   const Extremum yaw = peak(recording.time, recording.yaw_rate, cornering);
   summary.add("cornering_yaw_rate_peak", to_degrees(yaw.value), "deg/s", "constant steer, speed 10 -> 25 m/s");
   summary.add("cornering_speed_at_yaw_rate_peak", recording.speed[yaw.index], "m/s",
               "seed 001's reading of the characteristic velocity (Fig. 10)");
-  summary.add("cornering_lateral_acceleration_peak", peak(recording.time, recording.lateral_acceleration, cornering).value,
-              "m/s^2", "");
+  summary.add("cornering_lateral_acceleration_peak",
+              peak(recording.time, recording.lateral_acceleration, cornering).value, "m/s^2", "");
 
   const SampleRange tight = time_range(recording, 100.0, 110.0);
   const double tight_speed = mean(recording.speed, tight);
@@ -133,7 +136,8 @@ void analyse_campaign(const ScenarioContext& context, const Manoeuvre&, const Re
 
   const SampleRange curve_braking = time_range(recording, 110.0, 118.0);
   summary.add("curve_braking_deceleration_peak",
-              minimum(recording.time, recording.longitudinal_acceleration, curve_braking).value, "m/s^2", "target 0.5 g");
+              minimum(recording.time, recording.longitudinal_acceleration, curve_braking).value, "m/s^2",
+              "target 0.5 g");
   const SampleRange curve_acceleration = time_range(recording, 120.0, 130.0);
   summary.add("curve_acceleration_speed_at_130_s", recording.speed[at(130.0)], "m/s", "target 40 m/s");
   summary.add("curve_acceleration_peak",
@@ -149,9 +153,9 @@ void analyse_campaign(const ScenarioContext& context, const Manoeuvre&, const Re
       ++count;
     }
   }
-  summary.add("steering_torque_at_5_m_s2", count > 0 ? torque / static_cast<double>(count)
-                                                     : std::numeric_limits<double>::quiet_NaN(),
-              "N*m", "mean |torsion-bar torque| at |ay| = 5 +- 0.25 m/s^2 in the sweep (seed 001 Fig. 14: 2.5 N*m)");
+  summary.add("steering_torque_at_5_m_s2",
+              count > 0 ? torque / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN(), "N*m",
+              "mean |torsion-bar torque| at |ay| = 5 +- 0.25 m/s^2 in the sweep (seed 001 Fig. 14: 2.5 N*m)");
   summary.add("sweep_lateral_acceleration_peak", peak(recording.time, recording.lateral_acceleration, sweep).value,
               "m/s^2", "");
   summary.add("speed_tracking_rms", root_mean_square(error, {0, n}), "m/s", "whole run");
@@ -160,7 +164,8 @@ void analyse_campaign(const ScenarioContext& context, const Manoeuvre&, const Re
 }  // namespace
 
 ScenarioDefinition campaign_180s() {
-  return {"campaign_180s", "seed 001's 180 s campaign: acceleration, braking, crosswind, cornering, sweep",
+  return {"campaign_180s",
+          "seed 001's 180 s campaign: acceleration, braking, crosswind, cornering, sweep",
           "seed 001 section 3, sections 4.1-4.6",
           {{"corner-steer", "deg", 100.0, "steering-wheel angle of the 30-90 s cornering"},
            {"tight-steer", "deg", 300.0, "steering-wheel angle of the 90-110 s tight turn"},

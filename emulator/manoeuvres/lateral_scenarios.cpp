@@ -42,9 +42,10 @@ double steering_amplitude(const ScenarioContext& context, double speed, Manoeuvr
 }
 
 std::vector<OptionSpec> amplitude_options(double lateral_acceleration) {
-  return {{"steer", "deg", unset, "steering-wheel angle amplitude (positive = left); default: from --lateral-acceleration"},
-          {"lateral-acceleration", "m/s^2", lateral_acceleration,
-           "steady-state lateral acceleration the amplitude is calibrated for when --steer is not given"}};
+  return {
+      {"steer", "deg", unset, "steering-wheel angle amplitude (positive = left); default: from --lateral-acceleration"},
+      {"lateral-acceleration", "m/s^2", lateral_acceleration,
+       "steady-state lateral acceleration the amplitude is calibrated for when --steer is not given"}};
 }
 
 double path_preview(const ScenarioContext& context) {
@@ -72,8 +73,7 @@ Manoeuvre build_step_steer(const ScenarioContext& context) {
   step.steering = SteeringProfile{Profile::ramp(0.0, rise, 0.0, steer)};
   manoeuvre.phases.push_back(std::move(step));
   if (0.8 * rise > 0.15) {
-    manoeuvre.notes.push_back("steering rise time (10-90 %) " + number(0.8 * rise) +
-                              " s exceeds ISO 7401's 0.15 s");
+    manoeuvre.notes.push_back("steering rise time (10-90 %) " + number(0.8 * rise) + " s exceeds ISO 7401's 0.15 s");
   }
   manoeuvre.notes.push_back("speed held by the speed controller during the step (ISO 7401 allows a fixed throttle)");
   return manoeuvre;
@@ -93,14 +93,17 @@ void add_step_response(Summary& summary, const std::string& name, const StepResp
 void analyse_step_steer(const ScenarioContext&, const Manoeuvre&, const Recording& recording, Summary& summary) {
   const SampleRange range = phase_range(recording, "step");
   const SampleRange steady = tail(recording, range, 1.0);
-  const StepResponse yaw = step_response(recording.time, recording.steering_wheel_angle, recording.yaw_rate, range, steady);
+  const StepResponse yaw =
+      step_response(recording.time, recording.steering_wheel_angle, recording.yaw_rate, range, steady);
   const StepResponse lateral =
       step_response(recording.time, recording.steering_wheel_angle, recording.lateral_acceleration, range, steady);
-  const StepResponse roll = step_response(recording.time, recording.steering_wheel_angle, recording.roll_angle, range, steady);
+  const StepResponse roll =
+      step_response(recording.time, recording.steering_wheel_angle, recording.roll_angle, range, steady);
   const double steer = yaw.input_steady_state;
   const double speed = mean(recording.speed, steady);
   summary.add("steering_wheel_angle", to_degrees(steer), "deg", "steady-state steering-wheel angle");
-  summary.add("steering_rise_time", yaw.input_rise_time, "s", "10 % -> 90 % of the steering input (ISO 7401: <= 0.15 s)");
+  summary.add("steering_rise_time", yaw.input_rise_time, "s",
+              "10 % -> 90 % of the steering input (ISO 7401: <= 0.15 s)");
   summary.add("speed", speed / km_per_h, "km/h", "mean over the last second");
   add_step_response(summary, "yaw_rate", yaw, 1.0 / degree, "deg/s");
   add_step_response(summary, "lateral_acceleration", lateral, 1.0, "m/s^2");
@@ -139,8 +142,10 @@ std::vector<SweepBlock> sweep_blocks(const ScenarioContext& context) {
   const double cycles = context.option("cycles");
   require(first > 0.0 && first <= 10.0, "frequency-start", "be within (0, 10] Hz");
   require(last >= first && last <= 10.0, "frequency-end", "be within [--frequency-start, 10] Hz");
-  require(count >= 1.0 && count <= 50.0 && count == std::floor(count), "frequencies", "be a whole number within [1, 50]");
-  require(cycles >= 1.0 && cycles <= 50.0 && cycles == std::floor(cycles), "cycles", "be a whole number within [1, 50]");
+  require(count >= 1.0 && count <= 50.0 && count == std::floor(count), "frequencies",
+          "be a whole number within [1, 50]");
+  require(cycles >= 1.0 && cycles <= 50.0 && cycles == std::floor(cycles), "cycles",
+          "be a whole number within [1, 50]");
   std::vector<SweepBlock> blocks;
   double start = 0.0;
   const int n = static_cast<int>(count);
@@ -187,15 +192,21 @@ double interpolate_log(const std::vector<double>& frequency, const std::vector<d
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-void analyse_sine_sweep(const ScenarioContext& context, const Manoeuvre&, const Recording& recording, Summary& summary) {
+void analyse_sine_sweep(const ScenarioContext& context, const Manoeuvre&, const Recording& recording,
+                        Summary& summary) {
   const std::vector<SweepBlock> blocks = sweep_blocks(context);
   const PhaseSpan* sweep = recording.find_phase("sweep");
   if (!sweep) return;
   SummaryTable table;
   table.name = "frequency_response";
-  table.columns = {"frequency[Hz]",           "steering_wheel_angle_amplitude[deg]", "yaw_rate_gain[1/s]",
-                   "yaw_rate_phase[deg]",     "lateral_acceleration_gain[(m/s^2)/deg]", "lateral_acceleration_phase[deg]",
-                   "roll_angle_gain[deg/deg]", "roll_angle_phase[deg]"};
+  table.columns = {"frequency[Hz]",
+                   "steering_wheel_angle_amplitude[deg]",
+                   "yaw_rate_gain[1/s]",
+                   "yaw_rate_phase[deg]",
+                   "lateral_acceleration_gain[(m/s^2)/deg]",
+                   "lateral_acceleration_phase[deg]",
+                   "roll_angle_gain[deg/deg]",
+                   "roll_angle_phase[deg]"};
   std::vector<double> frequencies, yaw_gain, yaw_phase, lateral_phase, lateral_gain;
   auto lag = [](const SineFit& output, const SineFit& input) {
     return to_degrees(std::remainder(output.phase - input.phase, 2.0 * std::numbers::pi));
@@ -220,7 +231,8 @@ void analyse_sine_sweep(const ScenarioContext& context, const Manoeuvre&, const 
   const auto peak = std::max_element(yaw_gain.begin(), yaw_gain.end());
   const std::size_t peak_index = static_cast<std::size_t>(peak - yaw_gain.begin());
   summary.add("yaw_rate_gain_lowest_frequency", yaw_gain.front(), "1/s", "at the first frequency of the sweep");
-  summary.add("yaw_rate_gain_peak_ratio", *peak / yaw_gain.front(), "-", "largest yaw-rate gain / gain at the first frequency");
+  summary.add("yaw_rate_gain_peak_ratio", *peak / yaw_gain.front(), "-",
+              "largest yaw-rate gain / gain at the first frequency");
   summary.add("yaw_rate_gain_peak_frequency", frequencies[peak_index], "Hz", "");
   summary.add("yaw_rate_phase_at_1_hz", interpolate_log(frequencies, yaw_phase, 1.0), "deg", "negative = lag");
   summary.add("lateral_acceleration_gain_lowest_frequency", lateral_gain.front(), "(m/s^2)/deg", "");
@@ -302,7 +314,8 @@ void analyse_double_lane_change(const ScenarioContext& context, const Manoeuvre&
   summary.add("lanes_kept", kept, "-", "of 3 (CG offset within the allowance; body yaw not checked)");
   const SampleRange all{0, recording.size()};
   summary.add("path_offset_rms", root_mean_square(recording.path_lateral_offset, all), "m", "");
-  summary.add("steering_wheel_angle_peak", to_degrees(peak(recording.time, recording.steering_wheel_angle, all).value), "deg");
+  summary.add("steering_wheel_angle_peak", to_degrees(peak(recording.time, recording.steering_wheel_angle, all).value),
+              "deg");
   summary.add("lateral_acceleration_peak", peak(recording.time, recording.lateral_acceleration, all).value, "m/s^2");
   summary.add("yaw_rate_peak", to_degrees(peak(recording.time, recording.yaw_rate, all).value), "deg/s");
   summary.add("roll_angle_peak", to_degrees(peak(recording.time, recording.roll_angle, all).value), "deg");
@@ -319,7 +332,8 @@ SlalomTrack slalom_track(const ScenarioContext& context, double speed) {
   track.amplitude = context.option("amplitude");
   const double cones = context.option("cones");
   require(track.spacing >= 5.0 && track.spacing <= 200.0, "spacing", "be within [5, 200] m");
-  require(std::abs(track.amplitude) > 0.0 && std::abs(track.amplitude) <= 10.0, "amplitude", "be non-zero and within +-10 m");
+  require(std::abs(track.amplitude) > 0.0 && std::abs(track.amplitude) <= 10.0, "amplitude",
+          "be non-zero and within +-10 m");
   require(cones >= 4.0 && cones <= 100.0 && cones == std::floor(cones), "cones", "be a whole number within [4, 100]");
   track.cones = static_cast<int>(cones);
   return track;
@@ -330,9 +344,10 @@ Manoeuvre build_slalom(const ScenarioContext& context) {
   const SlalomTrack track = slalom_track(context, speed);
   Manoeuvre manoeuvre = follow_track(context, "slalom", "slalom", speed, track);
   const double wave = std::numbers::pi / track.spacing;
-  manoeuvre.notes.push_back("sine path y = A sin(pi x / spacing) with a smooth envelope over the first and last "
-                            "half-wave; its kinematic peak lateral acceleration v^2 A (pi/spacing)^2 is " +
-                            number(speed * speed * std::abs(track.amplitude) * wave * wave) + " m/s^2");
+  manoeuvre.notes.push_back(
+      "sine path y = A sin(pi x / spacing) with a smooth envelope over the first and last "
+      "half-wave; its kinematic peak lateral acceleration v^2 A (pi/spacing)^2 is " +
+      number(speed * speed * std::abs(track.amplitude) * wave * wave) + " m/s^2");
   return manoeuvre;
 }
 
@@ -364,7 +379,8 @@ void analyse_slalom(const ScenarioContext& context, const Manoeuvre&, const Reco
   summary.add("steering_wheel_angle_amplitude", to_degrees(steer), "deg", "");
   summary.add("sideslip_angle_amplitude", to_degrees(amplitude(recording.sideslip_angle)), "deg", "");
   summary.add("roll_per_lateral_acceleration", to_degrees(roll) / lateral, "deg/(m/s^2)", "amplitude ratio");
-  summary.add("path_offset_max", peak(recording.time, recording.path_lateral_offset, {0, recording.size()}).value, "m", "");
+  summary.add("path_offset_max", peak(recording.time, recording.path_lateral_offset, {0, recording.size()}).value, "m",
+              "");
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -372,7 +388,8 @@ void analyse_slalom(const ScenarioContext& context, const Manoeuvre&, const Reco
 
 Manoeuvre build_steady_state_circular(const ScenarioContext& context) {
   const double radius = context.option("radius");
-  require(std::abs(radius) >= 5.0 && std::abs(radius) <= 1000.0, "radius", "be within 5..1000 m in magnitude (negative = right)");
+  require(std::abs(radius) >= 5.0 && std::abs(radius) <= 1000.0, "radius",
+          "be within 5..1000 m in magnitude (negative = right)");
   const double start = speed_option(context, "speed");
   const double end = speed_option(context, "speed-end");
   const double duration = context.option("duration");
@@ -395,8 +412,9 @@ Manoeuvre build_steady_state_circular(const ScenarioContext& context) {
   ramp.end.path_offset_above = 3.0;
   manoeuvre.phases.push_back(std::move(settle));
   manoeuvre.phases.push_back(std::move(ramp));
-  manoeuvre.notes.push_back("ISO 4138 constant-radius method: the path follower keeps the circle while the speed "
-                            "ramps slowly; the run stops early if the car leaves the circle by more than 3 m");
+  manoeuvre.notes.push_back(
+      "ISO 4138 constant-radius method: the path follower keeps the circle while the speed "
+      "ramps slowly; the run stops early if the car leaves the circle by more than 3 m");
   return manoeuvre;
 }
 
@@ -420,8 +438,8 @@ void analyse_steady_state_circular(const ScenarioContext& context, const Manoeuv
   summary.add("final_speed", reached / km_per_h, "km/h", "");
   const PhaseSpan* ramp = recording.find_phase("speed ramp");
   if (ramp && ramp->end_time - ramp->start_time < context.option("duration") - 1e-6) {
-    summary.notes.push_back("left the circle (offset > 3 m) at " + number(reached / km_per_h) + " km/h, t = " +
-                            number(ramp->end_time) + " s: the limit of the vehicle on this radius");
+    summary.notes.push_back("left the circle (offset > 3 m) at " + number(reached / km_per_h) +
+                            " km/h, t = " + number(ramp->end_time) + " s: the limit of the vehicle on this radius");
   }
 }
 
@@ -454,7 +472,8 @@ Manoeuvre build_constant_steer_ramp(const ScenarioContext& context) {
 void analyse_constant_steer_ramp(const ScenarioContext& context, const Manoeuvre&, const Recording& recording,
                                  Summary& summary) {
   const SampleRange range = phase_range(recording, "speed ramp");
-  const YawGainPeak gain = yaw_rate_gain_peak(recording.speed, recording.yaw_rate, recording.steering_wheel_angle, range);
+  const YawGainPeak gain =
+      yaw_rate_gain_peak(recording.speed, recording.yaw_rate, recording.steering_wheel_angle, range);
   summary.add("yaw_rate_gain_peak_speed", gain.found ? gain.speed : std::numeric_limits<double>::quiet_NaN(), "m/s",
               "speed of the largest steady yaw-rate gain: the characteristic speed measured directly");
   summary.add("yaw_rate_gain_peak", gain.gain, "1/s", "");
@@ -469,13 +488,21 @@ void analyse_constant_steer_ramp(const ScenarioContext& context, const Manoeuvre
 }  // namespace
 
 ScenarioDefinition step_steer() {
-  return {"step_steer", "ISO 7401 step steer at constant speed", "ISO 7401; seed 002 section 5.3",
-          step_steer_options(80.0, 4.0), &build_step_steer, &analyse_step_steer};
+  return {"step_steer",
+          "ISO 7401 step steer at constant speed",
+          "ISO 7401; seed 002 section 5.3",
+          step_steer_options(80.0, 4.0),
+          &build_step_steer,
+          &analyse_step_steer};
 }
 
 ScenarioDefinition seed000_step_steer() {
-  return {"seed000_step_steer", "step steer to the right at 50 km/h (seed 000 Fig. 2)", "seed 000 section IV.A, Fig. 2",
-          step_steer_options(50.0, -7.0), &build_step_steer, &analyse_step_steer};
+  return {"seed000_step_steer",
+          "step steer to the right at 50 km/h (seed 000 Fig. 2)",
+          "seed 000 section IV.A, Fig. 2",
+          step_steer_options(50.0, -7.0),
+          &build_step_steer,
+          &analyse_step_steer};
 }
 
 ScenarioDefinition sine_sweep() {
@@ -489,22 +516,26 @@ ScenarioDefinition sine_sweep() {
                  {"frequencies", "-", 8.0, "number of frequencies (geometric steps)"},
                  {"cycles", "-", 3.0, "whole cycles per frequency"}},
                 road_options()}),
-          &build_sine_sweep, &analyse_sine_sweep};
+          &build_sine_sweep,
+          &analyse_sine_sweep};
 }
 
 ScenarioDefinition double_lane_change() {
-  return {"double_lane_change", "ISO 3888-1 double lane change with the path-following driver (seed 000 Fig. 3)",
+  return {"double_lane_change",
+          "ISO 3888-1 double lane change with the path-following driver (seed 000 Fig. 3)",
           "ISO 3888-1; seed 000 section IV.A, Fig. 3",
           join({{{"speed", "km/h", 80.0, "test speed"},
                  {"offset", "m", 3.5, "lateral offset of the lane-3 centreline (negative = to the right)"},
                  {"preview", "s", 0.6, "driver preview time"},
                  {"duration", "s", unset, "run time; default: the track length at the test speed"}},
                 road_options()}),
-          &build_double_lane_change, &analyse_double_lane_change};
+          &build_double_lane_change,
+          &analyse_double_lane_change};
 }
 
 ScenarioDefinition slalom() {
-  return {"slalom", "slalom through evenly spaced cones with the path-following driver (seed 000 Fig. 4)",
+  return {"slalom",
+          "slalom through evenly spaced cones with the path-following driver (seed 000 Fig. 4)",
           "seed 000 section IV.A, Fig. 4; seed 002 section 5.1 (cones 20 m apart)",
           join({{{"speed", "km/h", 30.0, "test speed"},
                  {"spacing", "m", 20.0, "distance between cones"},
@@ -513,7 +544,8 @@ ScenarioDefinition slalom() {
                  {"preview", "s", 0.6, "driver preview time"},
                  {"duration", "s", unset, "run time; default: the course length at the test speed"}},
                 road_options()}),
-          &build_slalom, &analyse_slalom};
+          &build_slalom,
+          &analyse_slalom};
 }
 
 ScenarioDefinition steady_state_circular() {
@@ -525,8 +557,10 @@ ScenarioDefinition steady_state_circular() {
                  {"speed-end", "km/h", 79.2, "speed at the end of the ramp"},
                  {"duration", "s", 60.0, "ramp time"},
                  {"preview", "s", 0.6, "driver preview time"}},
-                gradient_window_options(), road_options()}),
-          &build_steady_state_circular, &analyse_steady_state_circular};
+                gradient_window_options(),
+                road_options()}),
+          &build_steady_state_circular,
+          &analyse_steady_state_circular};
 }
 
 ScenarioDefinition constant_steer_ramp() {
@@ -537,8 +571,10 @@ ScenarioDefinition constant_steer_ramp() {
                  {"speed", "km/h", 20.0, "speed at the start of the ramp"},
                  {"speed-end", "km/h", 150.0, "speed at the end of the ramp"},
                  {"duration", "s", 90.0, "ramp time"}},
-                gradient_window_options(), road_options()}),
-          &build_constant_steer_ramp, &analyse_constant_steer_ramp};
+                gradient_window_options(),
+                road_options()}),
+          &build_constant_steer_ramp,
+          &analyse_constant_steer_ramp};
 }
 
 }  // namespace hilemu::emulator::manoeuvres::definitions

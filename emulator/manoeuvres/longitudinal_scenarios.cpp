@@ -13,8 +13,8 @@ using namespace support;
 
 namespace {
 
-constexpr double lead_time = 1.0;     // s of cruising before the pedal input
-constexpr double standstill = 0.01;   // m/s
+constexpr double lead_time = 1.0;    // s of cruising before the pedal input
+constexpr double standstill = 0.01;  // m/s
 
 std::vector<OptionSpec> join(std::initializer_list<std::vector<OptionSpec>> parts) {
   std::vector<OptionSpec> all;
@@ -50,8 +50,9 @@ bool anti_lock(const ScenarioContext& context, Manoeuvre& manoeuvre) {
   const double value = context.option("abs");
   require(value == 0.0 || value == 1.0, "abs", "be 0 (no ABS) or 1 (the ideal ABS stand-in)");
   if (value == 1.0) {
-    manoeuvre.notes.push_back("ideal ABS stand-in active: each wheel's brake torque capped at 0.95 mu Fz R through the "
-                              "ESC pressure request (a best-case bound, not a model of the car's ABS)");
+    manoeuvre.notes.push_back(
+        "ideal ABS stand-in active: each wheel's brake torque capped at 0.95 mu Fz R through the "
+        "ESC pressure request (a best-case bound, not a model of the car's ABS)");
   }
   return value == 1.0;
 }
@@ -105,8 +106,8 @@ void analyse_sudden_braking(const ScenarioContext&, const Manoeuvre&, const Reco
   const SampleRange plateau = time_range(recording, start + 0.5, stop.stopped ? start + stop.time - 0.3 : start + 3.0);
   summary.add("longitudinal_acceleration_plateau", mean(recording.longitudinal_acceleration, plateau), "m/s^2",
               "mean while braking steadily");
-  summary.add("longitudinal_acceleration_peak", minimum(recording.time, recording.longitudinal_acceleration, range).value,
-              "m/s^2", "");
+  summary.add("longitudinal_acceleration_peak",
+              minimum(recording.time, recording.longitudinal_acceleration, range).value, "m/s^2", "");
   summary.add("pitch_rate_peak", to_degrees(maximum(recording.time, recording.pitch_rate, range).value), "deg/s",
               "positive = nose diving");
   summary.add("pitch_angle_plateau", to_degrees(mean(recording.pitch_angle, plateau)), "deg", "");
@@ -146,12 +147,13 @@ Manoeuvre build_sudden_acceleration(const ScenarioContext& context) {
   return manoeuvre;
 }
 
-void analyse_sudden_acceleration(const ScenarioContext&, const Manoeuvre&, const Recording& recording, Summary& summary) {
+void analyse_sudden_acceleration(const ScenarioContext&, const Manoeuvre&, const Recording& recording,
+                                 Summary& summary) {
   const SampleRange range = phase_range(recording, "acceleration");
   const double start = recording.time[range.first];
   const SampleRange early = time_range(recording, start + 0.5, start + 3.0);
-  summary.add("longitudinal_acceleration_peak", maximum(recording.time, recording.longitudinal_acceleration, range).value,
-              "m/s^2", "");
+  summary.add("longitudinal_acceleration_peak",
+              maximum(recording.time, recording.longitudinal_acceleration, range).value, "m/s^2", "");
   summary.add("longitudinal_acceleration_early", mean(recording.longitudinal_acceleration, early), "m/s^2",
               "mean from 0.5 s to 3 s after the pedal step");
   summary.add("pitch_rate_peak", to_degrees(minimum(recording.time, recording.pitch_rate, range).value), "deg/s",
@@ -186,8 +188,9 @@ Manoeuvre build_acceleration_0_100(const ScenarioContext& context) {
   launch.end.speed_at_least = target;
   manoeuvre.phases.push_back(std::move(launch));
   manoeuvre.phases.push_back(cruise("hold", target, 3.0));
-  manoeuvre.notes.push_back("accelerator pedal stepped from standstill (seed 002 section 6.2: pedal immediately at "
-                            "100 %), then the speed held for 3 s");
+  manoeuvre.notes.push_back(
+      "accelerator pedal stepped from standstill (seed 002 section 6.2: pedal immediately at "
+      "100 %), then the speed held for 3 s");
   return manoeuvre;
 }
 
@@ -199,10 +202,11 @@ void analyse_acceleration_0_100(const ScenarioContext& context, const Manoeuvre&
   summary.add("acceleration_time", reached, "s", "from the pedal step to --speed-end (default 0-100 km/h)");
   summary.add("time_0_60_km_h", time_to_speed(recording.time, recording.speed, 60.0 * km_per_h, range), "s", "");
   SampleRange until = range;
-  if (std::isfinite(reached)) until = time_range(recording, recording.time[range.first], recording.time[range.first] + reached);
+  if (std::isfinite(reached))
+    until = time_range(recording, recording.time[range.first], recording.time[range.first] + reached);
   summary.add("acceleration_distance", distance_travelled(recording.time, recording.speed, until), "m", "");
-  summary.add("longitudinal_acceleration_peak", maximum(recording.time, recording.longitudinal_acceleration, range).value,
-              "m/s^2", "");
+  summary.add("longitudinal_acceleration_peak",
+              maximum(recording.time, recording.longitudinal_acceleration, range).value, "m/s^2", "");
   summary.add("mean_acceleration", std::isfinite(reached) ? target / reached : std::numeric_limits<double>::quiet_NaN(),
               "m/s^2", "");
 }
@@ -214,7 +218,8 @@ Manoeuvre build_braking_100_0(const ScenarioContext& context) {
   const VehicleParameters& parameters = context.parameters();
   const double speed = context.option("speed") * km_per_h;
   require(speed > 0.0 && speed < 120.0, "speed", "be within (0, 432) km/h");
-  const double pressure = context.is_set("pressure") ? context.option("pressure") * bar : parameters.brakes.max_pressure;
+  const double pressure =
+      context.is_set("pressure") ? context.option("pressure") * bar : parameters.brakes.max_pressure;
   require(pressure > 0.0 && pressure <= parameters.brakes.max_pressure, "pressure",
           "be within (0, " + number(parameters.brakes.max_pressure / bar) + "] bar (the preset's maximum)");
   const double rise = context.option("rise");
@@ -226,16 +231,16 @@ Manoeuvre build_braking_100_0(const ScenarioContext& context) {
   manoeuvre.phases.push_back(cruise("cruise", speed, lead_time));
   const bool abs = anti_lock(context, manoeuvre);
   manoeuvre.phases.push_back(brake_phase("braking", pressure, rise, 60.0, 1.0, abs));
-  manoeuvre.notes.push_back("master-cylinder pressure " + number(pressure / bar) + " bar (default: the preset's maximum)" +
-                            (abs ? "" : ", no ABS: wheels may lock"));
+  manoeuvre.notes.push_back("master-cylinder pressure " + number(pressure / bar) +
+                            " bar (default: the preset's maximum)" + (abs ? "" : ", no ABS: wheels may lock"));
   return manoeuvre;
 }
 
 void analyse_braking_100_0(const ScenarioContext&, const Manoeuvre&, const Recording& recording, Summary& summary) {
   const SampleRange range = phase_range(recording, "braking");
   add_stopping(summary, recording, range);
-  summary.add("longitudinal_acceleration_peak", minimum(recording.time, recording.longitudinal_acceleration, range).value,
-              "m/s^2", "");
+  summary.add("longitudinal_acceleration_peak",
+              minimum(recording.time, recording.longitudinal_acceleration, range).value, "m/s^2", "");
   double locked = 0.0;  // s with a front wheel below -0.9 slip
   for (std::size_t i = range.first; i < range.last; ++i) {
     if (recording.slip_ratio[wheel::front_left][i] < -0.9 || recording.slip_ratio[wheel::front_right][i] < -0.9) {
@@ -248,7 +253,8 @@ void analyse_braking_100_0(const ScenarioContext&, const Manoeuvre&, const Recor
 }  // namespace
 
 ScenarioDefinition sudden_braking() {
-  return {"sudden_braking", "brake-pressure step from 60 km/h to standstill (seed 000 Fig. 5)",
+  return {"sudden_braking",
+          "brake-pressure step from 60 km/h to standstill (seed 000 Fig. 5)",
           "seed 000 section IV.B, Fig. 5",
           join({{{"speed", "km/h", 60.0, "initial speed"},
                  {"deceleration", "m/s^2", 4.0, "sets the brake pressure when --pressure is not given"},
@@ -257,38 +263,47 @@ ScenarioDefinition sudden_braking() {
                  {"abs", "-", 0.0, "1: brake through the ideal ABS stand-in (anti_lock_brake.hpp)"},
                  {"duration", "s", 9.0, "longest time after the brake application"}},
                 road_options()}),
-          &build_sudden_braking, &analyse_sudden_braking};
+          &build_sudden_braking,
+          &analyse_sudden_braking};
 }
 
 ScenarioDefinition sudden_acceleration() {
-  return {"sudden_acceleration", "accelerator-pedal step from 20 km/h (seed 000 Fig. 6)", "seed 000 section IV.B, Fig. 6",
+  return {"sudden_acceleration",
+          "accelerator-pedal step from 20 km/h (seed 000 Fig. 6)",
+          "seed 000 section IV.B, Fig. 6",
           join({{{"speed", "km/h", 20.0, "initial speed"},
                  {"pedal", "-", 1.0, "accelerator pedal after the step (0..1)"},
                  {"rise", "s", 0.2, "pedal ramp time"},
                  {"duration", "s", 10.0, "time after the pedal step"}},
                 road_options()}),
-          &build_sudden_acceleration, &analyse_sudden_acceleration};
+          &build_sudden_acceleration,
+          &analyse_sudden_acceleration};
 }
 
 ScenarioDefinition acceleration_0_100() {
-  return {"acceleration_0_100", "full-pedal acceleration from standstill to 100 km/h (seed 002 Fig. 6.8)",
+  return {"acceleration_0_100",
+          "full-pedal acceleration from standstill to 100 km/h (seed 002 Fig. 6.8)",
           "seed 002 sections 5.5, 6.2",
           join({{{"speed-end", "km/h", 100.0, "speed to reach"},
                  {"pedal", "-", 1.0, "accelerator pedal (0..1)"},
                  {"rise", "s", 0.05, "pedal ramp time"},
                  {"duration", "s", 60.0, "longest time allowed"}},
                 road_options()}),
-          &build_acceleration_0_100, &analyse_acceleration_0_100};
+          &build_acceleration_0_100,
+          &analyse_acceleration_0_100};
 }
 
 ScenarioDefinition braking_100_0() {
-  return {"braking_100_0", "full braking from 100 km/h to standstill (seed 002 Fig. 6.9)", "seed 002 sections 5.5, 6.2",
+  return {"braking_100_0",
+          "full braking from 100 km/h to standstill (seed 002 Fig. 6.9)",
+          "seed 002 sections 5.5, 6.2",
           join({{{"speed", "km/h", 100.0, "initial speed"},
                  {"pressure", "bar", unset, "master-cylinder pressure; default: the preset's maximum"},
                  {"rise", "s", 0.1, "pressure ramp time"},
                  {"abs", "-", 0.0, "1: brake through the ideal ABS stand-in (anti_lock_brake.hpp)"}},
                 road_options()}),
-          &build_braking_100_0, &analyse_braking_100_0};
+          &build_braking_100_0,
+          &analyse_braking_100_0};
 }
 
 }  // namespace hilemu::emulator::manoeuvres::definitions

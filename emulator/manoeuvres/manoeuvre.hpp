@@ -48,10 +48,10 @@ using SteeringControl = std::variant<SteeringProfile, FollowPath>;
 
 // Ends a phase early: once the condition holds, the phase goes on for `hold` seconds and stops.
 struct PhaseEnd {
-  std::optional<double> speed_at_least;  // m/s
-  std::optional<double> speed_at_most;   // m/s
+  std::optional<double> speed_at_least;     // m/s
+  std::optional<double> speed_at_most;      // m/s
   std::optional<double> path_offset_above;  // m, |lateral offset| from the followed path (lost the path)
-  double hold = 0.0;                     // s
+  double hold = 0.0;                        // s
 };
 
 struct Phase {

@@ -289,8 +289,8 @@ double distance_travelled(std::span<const double> time, std::span<const double> 
   return distance;
 }
 
-StoppingPerformance stopping_performance(std::span<const double> time, std::span<const double> speed,
-                                         SampleRange range, double threshold) {
+StoppingPerformance stopping_performance(std::span<const double> time, std::span<const double> speed, SampleRange range,
+                                         double threshold) {
   range = clamp_range(range, std::min(time.size(), speed.size()));
   StoppingPerformance result;
   if (range.last <= range.first) {
@@ -315,7 +315,8 @@ StoppingPerformance stopping_performance(std::span<const double> time, std::span
     }
   }
   result.distance = distance;
-  result.mean_deceleration = distance > 0.0 ? result.initial_speed * result.initial_speed / (2.0 * distance) : not_a_number;
+  result.mean_deceleration =
+      distance > 0.0 ? result.initial_speed * result.initial_speed / (2.0 * distance) : not_a_number;
   return result;
 }
 

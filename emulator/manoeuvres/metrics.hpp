@@ -72,8 +72,7 @@ struct YawGainPeak {
   bool found = false;
 };
 YawGainPeak yaw_rate_gain_peak(std::span<const double> speed, std::span<const double> yaw_rate,
-                               std::span<const double> steering_wheel_angle, SampleRange range,
-                               double bin_width = 0.5);
+                               std::span<const double> steering_wheel_angle, SampleRange range, double bin_width = 0.5);
 
 struct Extremum {
   double value = 0.0;
@@ -96,17 +95,17 @@ double crossing_time(std::span<const double> time, std::span<const double> y, do
 // steady value (ISO 7401's time reference).
 struct StepResponse {
   double input_steady_state = 0.0;
-  double input_rise_time = 0.0;   // s, input 10 % -> 90 % (ISO 7401 asks for <= 0.15 s)
-  double reference_time = 0.0;    // s, t0
+  double input_rise_time = 0.0;  // s, input 10 % -> 90 % (ISO 7401 asks for <= 0.15 s)
+  double reference_time = 0.0;   // s, t0
   double steady_state = 0.0;
-  double response_time = 0.0;     // s, t0 -> output first at 90 % of steady state
-  double rise_time = 0.0;         // s, output 10 % -> 90 %
+  double response_time = 0.0;  // s, t0 -> output first at 90 % of steady state
+  double rise_time = 0.0;      // s, output 10 % -> 90 %
   double peak_value = 0.0;
   double peak_response_time = 0.0;  // s, t0 -> peak
   double overshoot = 0.0;           // (peak - steady state) / steady state
 };
-StepResponse step_response(std::span<const double> time, std::span<const double> input,
-                           std::span<const double> output, SampleRange range, SampleRange steady);
+StepResponse step_response(std::span<const double> time, std::span<const double> input, std::span<const double> output,
+                           SampleRange range, SampleRange steady);
 
 // Least-squares y = amplitude*sin(2*pi*f*t + phase) + offset over the range.
 struct SineFit {
@@ -127,8 +126,8 @@ struct StoppingPerformance {
   double mean_deceleration = 0.0;  // m/s², initial_speed^2 / (2 distance)
   bool stopped = false;
 };
-StoppingPerformance stopping_performance(std::span<const double> time, std::span<const double> speed,
-                                         SampleRange range, double threshold = 0.05);
+StoppingPerformance stopping_performance(std::span<const double> time, std::span<const double> speed, SampleRange range,
+                                         double threshold = 0.05);
 
 // Distance covered, trapezoidal integral of |speed|.
 double distance_travelled(std::span<const double> time, std::span<const double> speed, SampleRange range);

@@ -112,7 +112,8 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
 }
 
 CirclePath::CirclePath(double radius) : radius_(radius) {
-  if (!(std::abs(radius) > 0.0) || !std::isfinite(radius)) throw std::invalid_argument("circle radius must be non-zero");
+  if (!(std::abs(radius) > 0.0) || !std::isfinite(radius))
+    throw std::invalid_argument("circle radius must be non-zero");
 }
 
 PathPoint CirclePath::point_at(double s) const {

@@ -33,8 +33,8 @@ class Path {
 class PolylinePath final : public Path {
  public:
   // Samples y = lateral(x) from x = 0 to x = length. Throws std::invalid_argument for length <= 0.
-  static std::shared_ptr<PolylinePath> from_lateral_profile(const std::function<double(double)>& lateral,
-                                                            double length, double spacing = 0.25);
+  static std::shared_ptr<PolylinePath> from_lateral_profile(const std::function<double(double)>& lateral, double length,
+                                                            double spacing = 0.25);
   explicit PolylinePath(std::vector<PathPoint> points);
 
   PathPoint point_at(double s) const override;
@@ -71,7 +71,7 @@ struct DoubleLaneChangeTrack {
   // Section boundaries along x, from the start of section 1 (ISO 3888-1 Table 1).
   static constexpr double section_length[6] = {15.0, 30.0, 25.0, 25.0, 15.0, 15.0};
   double total_length() const;
-  double lateral(double x) const;          // centreline y(x)
+  double lateral(double x) const;           // centreline y(x)
   double section_start(int section) const;  // x at the start of section 1..6
 };
 
@@ -82,7 +82,7 @@ struct SlalomTrack {
   double spacing = 20.0;   // m between cones
   double amplitude = 3.0;  // m, peak lateral offset of the path
   int cones = 8;
-  double run_out = 30.0;   // m
+  double run_out = 30.0;  // m
   double total_length() const;
   double lateral(double x) const;
 };

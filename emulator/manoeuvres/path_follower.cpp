@@ -12,7 +12,7 @@ namespace hilemu::emulator::manoeuvres {
 namespace {
 constexpr double integral_limit = 0.2;  // rad of road-wheel angle
 constexpr int feedforward_samples = 8;
-}
+}  // namespace
 
 PathFollower::PathFollower(std::shared_ptr<const Path> path, const VehicleParameters& parameters,
                            const PathFollowerSettings& settings)
@@ -28,8 +28,7 @@ PathFollower::PathFollower(std::shared_ptr<const Path> path, const VehicleParame
     const double front_axle = 2.0 * linear.cornering_front;
     const double rear_axle = 2.0 * linear.cornering_rear;
     if (front_axle > 0.0 && rear_axle > 0.0) {
-      understeer_gradient_ =
-          linear.mass / wheelbase_ * (linear.rear / front_axle - linear.front / rear_axle);
+      understeer_gradient_ = linear.mass / wheelbase_ * (linear.rear / front_axle - linear.front / rear_axle);
     }
   }
 }

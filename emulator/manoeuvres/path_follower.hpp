@@ -20,15 +20,15 @@
 namespace hilemu::emulator::manoeuvres {
 
 struct PathFollowerSettings {
-  double preview_time = 0.6;          // s, T_p of the feedback look-ahead
-  double minimum_preview = 4.0;       // m
-  double feedback_gain = 1.0;         // g (1 = linearised pure pursuit)
-  double feedforward_time = 0.15;     // s, curvature read from this far ahead of the front axle ...
-  double feedforward_window = 0.3;    // s, ... averaged over this much further road (at least 2 m)
+  double preview_time = 0.6;            // s, T_p of the feedback look-ahead
+  double minimum_preview = 4.0;         // m
+  double feedback_gain = 1.0;           // g (1 = linearised pure pursuit)
+  double feedforward_time = 0.15;       // s, curvature read from this far ahead of the front axle ...
+  double feedforward_window = 0.3;      // s, ... averaged over this much further road (at least 2 m)
   bool understeer_compensation = true;  // K v² term of the feed-forward
-  double offset_integral_gain = 0.0;  // rad of road-wheel angle per (m·s) of lateral offset
-  double max_steering_rate = 15.0;    // rad/s at the steering wheel (860 deg/s, an emergency rate)
-  double max_steering_angle = 12.0;   // rad at the steering wheel (about two turns)
+  double offset_integral_gain = 0.0;    // rad of road-wheel angle per (m·s) of lateral offset
+  double max_steering_rate = 15.0;      // rad/s at the steering wheel (860 deg/s, an emergency rate)
+  double max_steering_angle = 12.0;     // rad at the steering wheel (about two turns)
 };
 
 class PathFollower {
@@ -41,8 +41,8 @@ class PathFollower {
   // Steering-wheel angle (rad) for the next `dt` seconds.
   double update(const VehicleOutputs& outputs, double dt);
 
-  double lateral_offset() const { return lateral_offset_; }  // m, vehicle CG left of the path
-  double station() const { return station_; }                // m, of the CG along the path
+  double lateral_offset() const { return lateral_offset_; }            // m, vehicle CG left of the path
+  double station() const { return station_; }                          // m, of the CG along the path
   double understeer_gradient() const { return understeer_gradient_; }  // rad/(m/s²), feed-forward's K
   const Path& path() const { return *path_; }
 

@@ -12,13 +12,27 @@ namespace hilemu::emulator::manoeuvres {
 namespace {
 
 void reserve(Recording& recording, std::size_t samples) {
-  for (auto* series : {&recording.time, &recording.target_speed, &recording.accelerator_pedal,
-                       &recording.master_cylinder_pressure, &recording.crosswind_speed, &recording.path_lateral_offset,
-                       &recording.speed, &recording.lateral_velocity, &recording.yaw_rate,
-                       &recording.longitudinal_acceleration, &recording.lateral_acceleration, &recording.sideslip_angle,
-                       &recording.roll_angle, &recording.pitch_angle, &recording.pitch_rate, &recording.position_x,
-                       &recording.position_y, &recording.heading, &recording.steering_wheel_angle,
-                       &recording.road_wheel_angle, &recording.column_torque}) {
+  for (auto* series : {&recording.time,
+                       &recording.target_speed,
+                       &recording.accelerator_pedal,
+                       &recording.master_cylinder_pressure,
+                       &recording.crosswind_speed,
+                       &recording.path_lateral_offset,
+                       &recording.speed,
+                       &recording.lateral_velocity,
+                       &recording.yaw_rate,
+                       &recording.longitudinal_acceleration,
+                       &recording.lateral_acceleration,
+                       &recording.sideslip_angle,
+                       &recording.roll_angle,
+                       &recording.pitch_angle,
+                       &recording.pitch_rate,
+                       &recording.position_x,
+                       &recording.position_y,
+                       &recording.heading,
+                       &recording.steering_wheel_angle,
+                       &recording.road_wheel_angle,
+                       &recording.column_torque}) {
     series->reserve(samples);
   }
   for (std::size_t i = 0; i < wheel::count; ++i) {
@@ -49,8 +63,8 @@ void append(Recording& recording, const DriverCommand& command, const VehicleOut
   recording.position_y.push_back(outputs.position_y);
   recording.heading.push_back(outputs.heading);
   recording.steering_wheel_angle.push_back(outputs.steering_wheel_angle);
-  recording.road_wheel_angle.push_back(0.5 * (outputs.road_wheel_angle[wheel::front_left] +
-                                              outputs.road_wheel_angle[wheel::front_right]));
+  recording.road_wheel_angle.push_back(
+      0.5 * (outputs.road_wheel_angle[wheel::front_left] + outputs.road_wheel_angle[wheel::front_right]));
   recording.column_torque.push_back(outputs.column_torque);
   for (std::size_t i = 0; i < wheel::count; ++i) {
     recording.slip_ratio[i].push_back(outputs.slip_ratio[i]);
@@ -160,7 +174,8 @@ Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& par
       inputs.accelerator_pedal = command.accelerator_pedal;
       inputs.master_cylinder_pressure = command.master_cylinder_pressure;
       const auto* step = std::get_if<PedalStep>(&phase.longitudinal);
-      inputs.esc = step && step->anti_lock ? anti_lock.update(command.master_cylinder_pressure, outputs, manoeuvre.road) : EscRequest{};
+      inputs.esc = step && step->anti_lock ? anti_lock.update(command.master_cylinder_pressure, outputs, manoeuvre.road)
+                                           : EscRequest{};
       vehicle.step(inputs);
 
       if (condition_step < 0 && condition_holds(phase.end, vehicle.outputs(), follower.get())) condition_step = j;

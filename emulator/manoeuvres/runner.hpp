@@ -26,13 +26,13 @@ struct RunSettings {
 
 // What the drivers command for the step starting at a sample (NaN where not applicable).
 struct DriverCommand {
-  double target_speed = std::numeric_limits<double>::quiet_NaN();          // m/s, closed loop only
-  double steering_wheel_angle = 0.0;                                       // rad
-  double accelerator_pedal = 0.0;                                          // 0..1
-  double master_cylinder_pressure = 0.0;                                   // Pa
-  double crosswind_speed = std::numeric_limits<double>::quiet_NaN();       // m/s, earth-frame wind along Y
-  double path_lateral_offset = std::numeric_limits<double>::quiet_NaN();   // m, path following only
-  int phase = 0;                                                           // index into Manoeuvre::phases
+  double target_speed = std::numeric_limits<double>::quiet_NaN();         // m/s, closed loop only
+  double steering_wheel_angle = 0.0;                                      // rad
+  double accelerator_pedal = 0.0;                                         // 0..1
+  double master_cylinder_pressure = 0.0;                                  // Pa
+  double crosswind_speed = std::numeric_limits<double>::quiet_NaN();      // m/s, earth-frame wind along Y
+  double path_lateral_offset = std::numeric_limits<double>::quiet_NaN();  // m, path following only
+  int phase = 0;                                                          // index into Manoeuvre::phases
 };
 
 class RunObserver {

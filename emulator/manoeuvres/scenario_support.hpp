@@ -15,7 +15,7 @@ namespace hilemu::emulator::manoeuvres::support {
 
 inline constexpr double degree = std::numbers::pi / 180.0;  // rad
 inline constexpr double km_per_h = 1.0 / 3.6;               // m/s
-inline constexpr double bar = 1.0e5;                         // Pa
+inline constexpr double bar = 1.0e5;                        // Pa
 inline constexpr double unset = std::numeric_limits<double>::quiet_NaN();
 
 inline double to_degrees(double radians) { return radians / degree; }

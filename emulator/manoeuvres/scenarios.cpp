@@ -54,7 +54,8 @@ SampleRange phase_range(const Recording& recording, std::string_view phase) {
 SampleRange time_range(const Recording& recording, double start, double end) {
   const auto first = std::lower_bound(recording.time.begin(), recording.time.end(), start - 1e-9);
   const auto last = std::lower_bound(recording.time.begin(), recording.time.end(), end - 1e-9);
-  return {static_cast<std::size_t>(first - recording.time.begin()), static_cast<std::size_t>(last - recording.time.begin())};
+  return {static_cast<std::size_t>(first - recording.time.begin()),
+          static_cast<std::size_t>(last - recording.time.begin())};
 }
 
 SampleRange tail(const Recording& recording, SampleRange range, double seconds) {
@@ -81,7 +82,8 @@ void add_steady_state_gradients(const ScenarioContext& context, const Recording&
   const SteadyStateSignals vehicle{recording.speed, recording.lateral_acceleration,
                                    recording.longitudinal_acceleration};
   const LinearFit standard = understeer_fit(steer, recording.yaw_rate, vehicle, wheelbase, range, window);
-  const LinearFit road = understeer_fit(recording.road_wheel_angle, recording.yaw_rate, vehicle, wheelbase, range, window);
+  const LinearFit road =
+      understeer_fit(recording.road_wheel_angle, recording.yaw_rate, vehicle, wheelbase, range, window);
   const LinearFit steering_gradient = lateral_gradient_fit(recording.steering_wheel_angle, vehicle, range, window);
   const LinearFit roll = lateral_gradient_fit(recording.roll_angle, vehicle, range, window);
   const LinearFit sideslip = lateral_gradient_fit(recording.sideslip_angle, vehicle, range, window);
@@ -93,8 +95,8 @@ void add_steady_state_gradients(const ScenarioContext& context, const Recording&
   summary.add(p + "understeer_fit_r_squared", standard.r_squared, "-", "");
   summary.add(p + "understeer_fit_samples", static_cast<double>(standard.samples), "-",
               "samples with |ay| in [" + number(window.minimum_lateral_acceleration) + ", " +
-                  number(window.maximum_lateral_acceleration) + "] m/s^2 and |ax| <= " +
-                  number(window.maximum_longitudinal_acceleration) + " m/s^2");
+                  number(window.maximum_lateral_acceleration) +
+                  "] m/s^2 and |ax| <= " + number(window.maximum_longitudinal_acceleration) + " m/s^2");
   summary.add(p + "steering_wheel_angle_gradient", to_degrees(steering_gradient.slope), "deg/(m/s^2)",
               "slope of the steering-wheel angle against ay");
   summary.add(p + "characteristic_speed", characteristic_speed(standard.slope, wheelbase), "m/s",
@@ -110,9 +112,9 @@ void add_steady_state_gradients(const ScenarioContext& context, const Recording&
   origin.maximum_lateral_acceleration = 1.0;
   const LinearFit origin_standard = understeer_fit(steer, recording.yaw_rate, vehicle, wheelbase, range, origin);
   const LinearFit origin_roll = lateral_gradient_fit(recording.roll_angle, vehicle, range, origin);
-  summary.add(p + "understeer_gradient_at_origin", to_degrees(origin_standard.slope), "deg/(m/s^2)",
-              "as understeer_gradient, over 0.1 <= |ay| <= 1 m/s^2 (" + std::to_string(origin_standard.samples) +
-                  " samples)");
+  summary.add(
+      p + "understeer_gradient_at_origin", to_degrees(origin_standard.slope), "deg/(m/s^2)",
+      "as understeer_gradient, over 0.1 <= |ay| <= 1 m/s^2 (" + std::to_string(origin_standard.samples) + " samples)");
   summary.add(p + "characteristic_speed_at_origin", characteristic_speed(origin_standard.slope, wheelbase), "m/s",
               "sqrt(L/K) from understeer_gradient_at_origin");
   summary.add(p + "roll_gradient_at_origin", to_degrees(origin_roll.slope), "deg/(m/s^2)",
@@ -120,13 +122,13 @@ void add_steady_state_gradients(const ScenarioContext& context, const Recording&
 }
 
 double calibrated_steering(const ScenarioContext& context, double speed, double target, Manoeuvre& manoeuvre) {
-  const SteeringCalibration calibration = steering_for_lateral_acceleration(
-      context.parameters(), context.settings(), context.road(), speed, target);
+  const SteeringCalibration calibration =
+      steering_for_lateral_acceleration(context.parameters(), context.settings(), context.road(), speed, target);
   manoeuvre.notes.push_back("steering-wheel angle " + number(to_degrees(calibration.steering_wheel_angle)) +
-                            " deg found for a steady-state lateral acceleration of " + number(target) +
-                            " m/s^2 at " + number(speed / km_per_h) + " km/h (reached " +
-                            number(calibration.lateral_acceleration) + " m/s^2 in " + std::to_string(calibration.runs) +
-                            " runs" + (calibration.converged ? ")" : "; the target is out of reach)"));
+                            " deg found for a steady-state lateral acceleration of " + number(target) + " m/s^2 at " +
+                            number(speed / km_per_h) + " km/h (reached " + number(calibration.lateral_acceleration) +
+                            " m/s^2 in " + std::to_string(calibration.runs) + " runs" +
+                            (calibration.converged ? ")" : "; the target is out of reach)"));
   return calibration.steering_wheel_angle;
 }
 
@@ -153,12 +155,18 @@ RoadConditions ScenarioContext::road() const {
 std::span<const ScenarioDefinition> scenario_catalogue() {
   static const std::vector<ScenarioDefinition> catalogue = [] {
     std::vector<ScenarioDefinition> all{
-        definitions::step_steer(),         definitions::seed000_step_steer(),
-        definitions::sine_sweep(),         definitions::double_lane_change(),
-        definitions::slalom(),             definitions::steady_state_circular(),
-        definitions::constant_steer_ramp(), definitions::sudden_braking(),
-        definitions::sudden_acceleration(), definitions::acceleration_0_100(),
-        definitions::braking_100_0(),      definitions::campaign_180s(),
+        definitions::step_steer(),
+        definitions::seed000_step_steer(),
+        definitions::sine_sweep(),
+        definitions::double_lane_change(),
+        definitions::slalom(),
+        definitions::steady_state_circular(),
+        definitions::constant_steer_ramp(),
+        definitions::sudden_braking(),
+        definitions::sudden_acceleration(),
+        definitions::acceleration_0_100(),
+        definitions::braking_100_0(),
+        definitions::campaign_180s(),
     };
     std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
     return all;
@@ -191,7 +199,8 @@ std::vector<Metric> standard_peaks(const Recording& recording) {
   add_extremes("steering_wheel_angle", recording.steering_wheel_angle, 1.0 / support::degree, "deg");
   add_extremes("speed", recording.speed, 3.6, "km/h");
   double lowest_load = std::numeric_limits<double>::infinity();
-  for (const auto& load : recording.vertical_force) lowest_load = std::min(lowest_load, minimum(recording.time, load, all).value);
+  for (const auto& load : recording.vertical_force)
+    lowest_load = std::min(lowest_load, minimum(recording.time, load, all).value);
   peaks.push_back({"tire_vertical_force_min", lowest_load, "N", "lowest load of any tire (0 = a wheel lifted)"});
   auto axle_extremes = [&](const std::string& name, std::size_t left, std::size_t right) {
     const double high = std::max(maximum(recording.time, recording.slip_ratio[left], all).value,
@@ -215,7 +224,8 @@ ScenarioResult run_scenario(const ScenarioDefinition& definition, const VehicleP
     if (found == result.options.end()) {
       std::string accepted;
       for (const OptionSpec& spec : definition.options) accepted += " --" + spec.name;
-      throw ScenarioError("scenario " + definition.name + " has no option --" + name + " (its options:" + accepted + ")");
+      throw ScenarioError("scenario " + definition.name + " has no option --" + name + " (its options:" + accepted +
+                          ")");
     }
     if (!std::isfinite(value)) throw ScenarioError("--" + name + ": not a finite number");
     found->second = value;

@@ -25,8 +25,8 @@ class ScenarioError : public std::runtime_error {
 };
 
 struct OptionSpec {
-  std::string name;  // as on the command line without "--", e.g. "lateral-acceleration"
-  std::string unit;  // unit the user gives it in, e.g. "km/h", "deg", "m/s^2"
+  std::string name;            // as on the command line without "--", e.g. "lateral-acceleration"
+  std::string unit;            // unit the user gives it in, e.g. "km/h", "deg", "m/s^2"
   double default_value = 0.0;  // NaN: "not set" (the help says what happens then)
   std::string help;
 };

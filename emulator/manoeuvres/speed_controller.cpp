@@ -48,7 +48,8 @@ ActuatorRange actuator_range(const VehicleParameters& parameters, const Powertra
     // The model's reset rule: the highest gear that keeps the engine above 1.2 x the downshift speed.
     gear = 1;
     for (std::size_t g = engine.gear_ratios.size(); g >= 1; --g) {
-      if (std::abs(wheel_speed) * engine.gear_ratios[g - 1] * engine.final_drive_ratio >= 1.2 * engine.downshift_speed) {
+      if (std::abs(wheel_speed) * engine.gear_ratios[g - 1] * engine.final_drive_ratio >=
+          1.2 * engine.downshift_speed) {
         gear = g;
         break;
       }
@@ -100,8 +101,8 @@ double SpeedController::feedforward_torque(double target_speed, double target_ac
     const double ratio = engine.gear_ratios[static_cast<std::size_t>(outputs.gear - 1)] * final_drive;
     driveline = engine.engine_inertia * ratio * ratio + engine.transmission_inertia * final_drive * final_drive;
   }
-  const double resistance = drag_factor_ * target_speed * std::abs(target_speed) +
-                            (target_speed > 0.1 ? rolling_force_ : 0.0);
+  const double resistance =
+      drag_factor_ * target_speed * std::abs(target_speed) + (target_speed > 0.1 ? rolling_force_ : 0.0);
   return ((equivalent_mass_ + driveline / (radius * radius)) * target_acceleration + resistance) * radius;
 }
 
@@ -128,8 +129,8 @@ PedalCommand SpeedController::actuate(double demand, const ActuatorRange& range,
   }
   const double span = range.drive_at_full_pedal - range.drive_at_zero_pedal;
   if (demand >= range.drive_at_zero_pedal) {
-    command.accelerator_pedal = span > minimum_drive_span ? std::clamp((demand - range.drive_at_zero_pedal) / span, 0.0, 1.0)
-                                                          : 0.0;
+    command.accelerator_pedal =
+        span > minimum_drive_span ? std::clamp((demand - range.drive_at_zero_pedal) / span, 0.0, 1.0) : 0.0;
     applied = range.drive_at_zero_pedal + command.accelerator_pedal * std::max(span, 0.0);
   } else {
     const double pressure = range.brake_torque_per_pressure > 0.0
@@ -178,7 +179,8 @@ PedalCommand SpeedController::update(double target_speed, double target_accelera
   }
   const double measured_acceleration = (speed - previous_speed_) / dt;
   previous_speed_ = speed;
-  filtered_acceleration_ += dt / (settings_.derivative_filter_time + dt) * (measured_acceleration - filtered_acceleration_);
+  filtered_acceleration_ +=
+      dt / (settings_.derivative_filter_time + dt) * (measured_acceleration - filtered_acceleration_);
 
   const ActuatorRange range = actuator_range(parameters_, powertrain_, outputs);
   const double error = target_speed - speed;

@@ -84,10 +84,10 @@ class SpeedController {
 
   VehicleParameters parameters_;
   SpeedControllerSettings settings_;
-  Powertrain powertrain_;  // maps only (engine torque curve, motor limit); its gearbox state is unused
-  double equivalent_mass_ = 0.0;   // kg, vehicle + wheel inertias (driveline added per gear)
-  double drag_factor_ = 0.0;       // N/(m/s)²
-  double rolling_force_ = 0.0;     // N
+  Powertrain powertrain_;         // maps only (engine torque curve, motor limit); its gearbox state is unused
+  double equivalent_mass_ = 0.0;  // kg, vehicle + wheel inertias (driveline added per gear)
+  double drag_factor_ = 0.0;      // N/(m/s)²
+  double rolling_force_ = 0.0;    // N
   double integral_ = 0.0;
   double previous_speed_ = 0.0;
   double filtered_acceleration_ = 0.0;

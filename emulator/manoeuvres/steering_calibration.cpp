@@ -8,8 +8,8 @@
 namespace hilemu::emulator::manoeuvres {
 
 namespace {
-constexpr double settle_time = 5.0;    // s at constant steer before measuring
-constexpr double measure_time = 1.0;   // s averaged
+constexpr double settle_time = 5.0;   // s at constant steer before measuring
+constexpr double measure_time = 1.0;  // s averaged
 constexpr int max_runs = 10;
 constexpr double max_steering_wheel_angle = 10.0;  // rad, about 1.6 turns
 

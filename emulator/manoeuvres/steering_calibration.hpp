@@ -8,9 +8,9 @@
 namespace hilemu::emulator::manoeuvres {
 
 struct SteeringCalibration {
-  double steering_wheel_angle = 0.0;   // rad
-  double lateral_acceleration = 0.0;   // m/s², steady state reached with it
-  bool converged = false;              // within 1 % (or 0.02 m/s²) of the target
+  double steering_wheel_angle = 0.0;  // rad
+  double lateral_acceleration = 0.0;  // m/s², steady state reached with it
+  bool converged = false;             // within 1 % (or 0.02 m/s²) of the target
   int runs = 0;
 };
 

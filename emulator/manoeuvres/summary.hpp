@@ -10,9 +10,9 @@
 namespace hilemu::emulator::manoeuvres {
 
 struct Metric {
-  std::string name;  // snake_case, e.g. "understeer_gradient"
+  std::string name;    // snake_case, e.g. "understeer_gradient"
   double value = 0.0;  // NaN when it could not be computed
-  std::string unit;  // e.g. "deg/(m/s^2)"
+  std::string unit;    // e.g. "deg/(m/s^2)"
   std::string description;
 };
 

@@ -20,8 +20,8 @@ class DugoffTire final : public ConstantStiffnessTire<DugoffTire> {
     const double limit = input.friction * input.vertical_force;  // mu*Fz
     const std::size_t a = index(axle);
     const double v = input.reference_speed;
-    const double linear_x = longitudinal_[a] * input.slip_velocity_longitudinal;  // v * C_sigma*sigma
-    const double linear_y = cornering_[a] * input.slip_velocity_lateral;          // v * C_alpha*tan(alpha)
+    const double linear_x = longitudinal_[a] * input.slip_velocity_longitudinal;    // v * C_sigma*sigma
+    const double linear_y = cornering_[a] * input.slip_velocity_lateral;            // v * C_alpha*tan(alpha)
     const double resultant = std::sqrt(linear_x * linear_x + linear_y * linear_y);  // v * S
     if (!(limit > 0.0)) return {0.0, 0.0, no_force_relaxation_speed, no_force_relaxation_speed};
     if (resultant == 0.0) return {0.0, 0.0, v, v};
@@ -37,7 +37,7 @@ class DugoffTire final : public ConstantStiffnessTire<DugoffTire> {
     const double inverse = 0.5 / resultant;
     const double lambda = std::max(0.0, limit * one_plus_slip * inverse);
     const double gain = (2.0 - lambda) * limit * inverse;  // f(lambda)/(1+sigma) / v
-    const double relaxation_speed = 1.0 / gain;             // v / (f(lambda)/(1+sigma))
+    const double relaxation_speed = 1.0 / gain;            // v / (f(lambda)/(1+sigma))
     return {linear_x * gain, linear_y * gain, relaxation_speed, relaxation_speed};
   }
 

@@ -74,8 +74,9 @@ class TireModelBase : public TireModel {
   }
   PerWheel<TireForces> forces(const PerWheel<TireInput>& inputs) const final {
     const Derived& self = *static_cast<const Derived*>(this);
-    return {self.evaluate(inputs[wheel::front_left], Axle::front), self.evaluate(inputs[wheel::front_right], Axle::front),
-            self.evaluate(inputs[wheel::rear_left], Axle::rear), self.evaluate(inputs[wheel::rear_right], Axle::rear)};
+    return {self.evaluate(inputs[wheel::front_left], Axle::front),
+            self.evaluate(inputs[wheel::front_right], Axle::front), self.evaluate(inputs[wheel::rear_left], Axle::rear),
+            self.evaluate(inputs[wheel::rear_right], Axle::rear)};
   }
 };
 

@@ -28,9 +28,7 @@ const char* const databases[] = {
     "opendbc/vw_mqb.dbc",                             // multiplexed messages
 };
 
-std::filesystem::path corpus_path(const char* name) {
-  return std::filesystem::path(HILEMU_SHARED_DIR) / "dbc" / name;
-}
+std::filesystem::path corpus_path(const char* name) { return std::filesystem::path(HILEMU_SHARED_DIR) / "dbc" / name; }
 
 std::optional<std::string> read_text(const std::filesystem::path& path) {
   std::ifstream stream(path, std::ios::binary);
@@ -42,10 +40,10 @@ std::optional<std::string> read_text(const std::filesystem::path& path) {
 
 struct Workload {
   std::optional<Database> database;
-  std::vector<Frame> frames;                              // decode input
-  std::vector<const Message*> encode_messages;            // encode input ...
-  std::vector<std::vector<double>> encode_values;         // ... one value per signal, all in range
-  std::size_t signals_per_pass = 0;                       // valid signals when decoding `frames` once
+  std::vector<Frame> frames;                       // decode input
+  std::vector<const Message*> encode_messages;     // encode input ...
+  std::vector<std::vector<double>> encode_values;  // ... one value per signal, all in range
+  std::size_t signals_per_pass = 0;                // valid signals when decoding `frames` once
 };
 
 Workload make_workload(const char* name) {
@@ -56,7 +54,8 @@ Workload make_workload(const char* name) {
   const Database& database = *workload.database;
   std::mt19937_64 random(20261213);
   for (const Message& message : database.messages()) {
-    if (!message.has_frame_id() || message.signals().empty() || message.length() == 0 || message.length() > 64) continue;
+    if (!message.has_frame_id() || message.signals().empty() || message.length() == 0 || message.length() > 64)
+      continue;
     for (int copy = 0; copy < 16; ++copy) {
       Frame frame = message.empty_frame();
       for (std::size_t i = 0; i < frame.length; ++i) frame.data[i] = static_cast<std::uint8_t>(random());
@@ -151,9 +150,11 @@ void BM_Decode(benchmark::State& state, const char* name) {
     benchmark::ClobberMemory();
   }
   const auto passes = static_cast<double>(state.iterations());
-  state.counters["frames/s"] = benchmark::Counter(passes * static_cast<double>(work.frames.size()), benchmark::Counter::kIsRate);
+  state.counters["frames/s"] =
+      benchmark::Counter(passes * static_cast<double>(work.frames.size()), benchmark::Counter::kIsRate);
   state.counters["signals/s"] = benchmark::Counter(static_cast<double>(valid), benchmark::Counter::kIsRate);
-  state.counters["signals/frame"] = static_cast<double>(work.signals_per_pass) / static_cast<double>(work.frames.size());
+  state.counters["signals/frame"] =
+      static_cast<double>(work.signals_per_pass) / static_cast<double>(work.frames.size());
 }
 
 // Physical values -> payload with the range check on.

@@ -154,7 +154,7 @@ int run_latency(const LatencyRunOptions& options) {
   config.tick_limit = options.ticks;
   config.overrun_policy = options.overrun_policy == "skip"      ? OverrunPolicy::skip_missed()
                           : options.overrun_policy == "default" ? OverrunPolicy{}
-                                                                 : OverrunPolicy::catch_up_always();
+                                                                : OverrunPolicy::catch_up_always();
   FixedStepLoop loop(clock, config);
   StopOnSignals signals(loop.stop_flag());
 
@@ -182,20 +182,19 @@ int run_latency(const LatencyRunOptions& options) {
   const TimingSummary summary = loop.statistics().summary();
   const auto& latency = summary.wake_latency;
   std::printf(
-      "RESULT tool=ours ticks=%llu wakeups=%llu min_ns=%llu p50_ns=%llu p90_ns=%llu p99_ns=%llu p999_ns=%llu max_ns=%llu "
+      "RESULT tool=ours ticks=%llu wakeups=%llu min_ns=%llu p50_ns=%llu p90_ns=%llu p99_ns=%llu p999_ns=%llu "
+      "max_ns=%llu "
       "mean_ns=%.0f overruns=%llu skipped=%llu start_p99_ns=%llu start_max_ns=%llu compute_p99_ns=%llu "
       "compute_max_ns=%llu status_reads=%llu stopped_early=%d all_tuning_applied=%d\n",
       static_cast<unsigned long long>(summary.ticks), static_cast<unsigned long long>(latency.count),
-      static_cast<unsigned long long>(latency.min),
-      static_cast<unsigned long long>(latency.p50), static_cast<unsigned long long>(latency.p90),
-      static_cast<unsigned long long>(latency.p99), static_cast<unsigned long long>(latency.p999),
-      static_cast<unsigned long long>(latency.max), latency.mean,
+      static_cast<unsigned long long>(latency.min), static_cast<unsigned long long>(latency.p50),
+      static_cast<unsigned long long>(latency.p90), static_cast<unsigned long long>(latency.p99),
+      static_cast<unsigned long long>(latency.p999), static_cast<unsigned long long>(latency.max), latency.mean,
       static_cast<unsigned long long>(summary.overruns), static_cast<unsigned long long>(summary.skipped_ticks),
       static_cast<unsigned long long>(summary.start_latency.p99),
       static_cast<unsigned long long>(summary.start_latency.max),
       static_cast<unsigned long long>(summary.compute_time.p99),
-      static_cast<unsigned long long>(summary.compute_time.max),
-      static_cast<unsigned long long>(status_reads.load()),
+      static_cast<unsigned long long>(summary.compute_time.max), static_cast<unsigned long long>(status_reads.load()),
       result.reason == StopReason::stop_requested ? 1 : 0, report.all_applied() ? 1 : 0);
   std::printf("%s", format_timing_summary(summary).c_str());
   return result.reason == StopReason::tick_limit_reached ? 0 : 1;

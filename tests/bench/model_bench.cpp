@@ -52,37 +52,44 @@ void run_steps(benchmark::State& state, const std::string& name, ModelKind kind,
 }
 
 void BM_TwoTrackStep_Dugoff(benchmark::State& state) { run_steps(state, "semar_t", ModelKind::two_track, false); }
-void BM_TwoTrackStepAndOutputs_Dugoff(benchmark::State& state) { run_steps(state, "semar_t", ModelKind::two_track, true); }
+void BM_TwoTrackStepAndOutputs_Dugoff(benchmark::State& state) {
+  run_steps(state, "semar_t", ModelKind::two_track, true);
+}
 void BM_TwoTrackStep_Saturating(benchmark::State& state) { run_steps(state, "b_segment", ModelKind::two_track, false); }
-void BM_TwoTrackStep_MagicFormula(benchmark::State& state) { run_steps(state, "volvo_s90", ModelKind::two_track, false); }
+void BM_TwoTrackStep_MagicFormula(benchmark::State& state) {
+  run_steps(state, "volvo_s90", ModelKind::two_track, false);
+}
 void BM_BicycleStep(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, false); }
 void BM_BicycleStepAndOutputs(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, true); }
 
 // Seed 001 section 3 phases, open loop in steering, a proportional speed controller for pedal and brake.
 struct Profile {
-  double target_speed = 0.0;     // m/s
-  double wheel_angle = 0.0;      // rad
+  double target_speed = 0.0;  // m/s
+  double wheel_angle = 0.0;   // rad
 };
 
 Profile campaign_profile(double t) {
   constexpr double degree = std::numbers::pi / 180.0;
   Profile p;
-  if (t < 15.0) p.target_speed = 5.0 + 35.0 * t / 15.0;                     // straight-line acceleration
-  else if (t < 20.0) p.target_speed = 40.0 - 30.0 * (t - 15.0) / 5.0;       // braking to 10 m/s
-  else if (t < 30.0) p.target_speed = 10.0;                                 // straight (crosswind phase)
-  else if (t < 90.0) {                                                      // steady-state cornering
+  if (t < 15.0)
+    p.target_speed = 5.0 + 35.0 * t / 15.0;  // straight-line acceleration
+  else if (t < 20.0)
+    p.target_speed = 40.0 - 30.0 * (t - 15.0) / 5.0;  // braking to 10 m/s
+  else if (t < 30.0)
+    p.target_speed = 10.0;  // straight (crosswind phase)
+  else if (t < 90.0) {      // steady-state cornering
     p.target_speed = 10.0 + 12.0 * (t - 30.0) / 60.0;
     p.wheel_angle = 40.0 * degree;
-  } else if (t < 110.0) {                                                   // tight turn, ramp in 2 s
+  } else if (t < 110.0) {  // tight turn, ramp in 2 s
     p.target_speed = 8.0;
     p.wheel_angle = std::min(1.0, (t - 90.0) / 2.0) * 300.0 * degree;
-  } else if (t < 120.0) {                                                   // braking in the curve
+  } else if (t < 120.0) {  // braking in the curve
     p.target_speed = std::max(3.0, 8.0 - 4.9 * (t - 110.0));
     p.wheel_angle = 300.0 * degree;
-  } else if (t < 130.0) {                                                   // accelerating in the curve
+  } else if (t < 130.0) {  // accelerating in the curve
     p.target_speed = 3.0 + 1.2 * (t - 120.0);
     p.wheel_angle = 100.0 * degree;
-  } else {                                                                  // quasi-static sweep
+  } else {  // quasi-static sweep
     p.target_speed = 20.0;
     p.wheel_angle = (300.0 - 1500.0 * (t - 130.0) / 50.0) * degree * 0.1;
   }
@@ -138,12 +145,19 @@ BENCHMARK(BM_TwoTrackStep_Saturating);
 BENCHMARK(BM_TwoTrackStep_MagicFormula);
 BENCHMARK(BM_BicycleStep);
 BENCHMARK(BM_BicycleStepAndOutputs);
-BENCHMARK_CAPTURE(BM_Campaign180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Campaign180s, b_segment_two_track, std::string{"b_segment"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Campaign180s, b_segment_bicycle, std::string{"b_segment"}, ModelKind::bicycle)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CampaignRunner180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CampaignRunner180s, b_segment_two_track, std::string{"b_segment"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CampaignRunner180s, volvo_s90_two_track, std::string{"volvo_s90"}, ModelKind::two_track)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CampaignRunner180s, b_segment_bicycle, std::string{"b_segment"}, ModelKind::bicycle)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Campaign180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Campaign180s, b_segment_two_track, std::string{"b_segment"}, ModelKind::two_track)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Campaign180s, b_segment_bicycle, std::string{"b_segment"}, ModelKind::bicycle)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, b_segment_two_track, std::string{"b_segment"}, ModelKind::two_track)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, volvo_s90_two_track, std::string{"volvo_s90"}, ModelKind::two_track)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CampaignRunner180s, b_segment_bicycle, std::string{"b_segment"}, ModelKind::bicycle)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -21,7 +21,8 @@ namespace {
 using namespace hilemu::app;
 
 const std::filesystem::path& drive_log() {
-  static const std::filesystem::path path = std::filesystem::path(HILEMU_SOURCE_DIR) / "tests/hilemu/data/drive_60s.log";
+  static const std::filesystem::path path =
+      std::filesystem::path(HILEMU_SOURCE_DIR) / "tests/hilemu/data/drive_60s.log";
   return path;
 }
 
@@ -38,9 +39,8 @@ void report_real_time_factor(benchmark::State& state, const ReplayInput& input) 
   // Per iteration: simulated seconds / wall-clock seconds of one replay.
   state.counters["real_time_factor"] =
       benchmark::Counter(simulated * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["ticks_per_s"] =
-      benchmark::Counter(static_cast<double>(input.last_tick + 1) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["ticks_per_s"] = benchmark::Counter(
+      static_cast<double>(input.last_tick + 1) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_ReplayShippedDrive(benchmark::State& state) {

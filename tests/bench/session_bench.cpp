@@ -45,7 +45,8 @@ using namespace hilemu::app;
 using hilemu::app::testing::input_frame;
 
 std::int64_t monotonic_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 // --- Google Benchmark part ---------------------------------------------------------------------
@@ -104,7 +105,8 @@ void BM_InputCheckAndDecode(benchmark::State& state) {
     monitor.receive(frames[tick % 16], tick, nullptr);
     ++tick;
   }
-  if (monitor.statistics().applied != static_cast<std::uint64_t>(state.iterations())) state.SkipWithError("frames refused");
+  if (monitor.statistics().applied != static_cast<std::uint64_t>(state.iterations()))
+    state.SkipWithError("frames refused");
 }
 BENCHMARK(BM_InputCheckAndDecode);
 
@@ -161,7 +163,9 @@ class InProcessBus final : public BusPort {
  public:
   explicit InProcessBus(std::size_t expected_sends) { sends_.reserve(expected_sends); }
 
-  bool inject(const Frame& frame) { return incoming_.push(TimedFrame{frame, std::chrono::nanoseconds(monotonic_ns())}); }
+  bool inject(const Frame& frame) {
+    return incoming_.push(TimedFrame{frame, std::chrono::nanoseconds(monotonic_ns())});
+  }
 
   std::size_t receive(std::span<TimedFrame> frames) noexcept override {
     return incoming_.pop(frames.data(), frames.size());
@@ -287,14 +291,16 @@ int run_latency(const LatencyOptions& options) {
   const auto within = std::count_if(sorted.begin(), sorted.end(), [&](std::int64_t value) {
     return static_cast<double>(value) / 1000.0 <= cycle_us + (options.cycle == "tick" ? 0.0 : step_us);
   });
-  std::printf("end-to-end latency, steering frame handed to the bus -> first STEERING_ANGLE_SENSOR frame out of send()\n");
-  std::printf("  output cycle: %s; %zu injections over %llu ticks of 1 ms (%llu overruns, %llu skipped), priority %d%s\n",
-              options.cycle == "tick" ? "every tick" : "GenMsgCycleTime 10 ms", latencies.size(),
-              static_cast<unsigned long long>(result.loop.ticks_run),
-              static_cast<unsigned long long>(result.timing.overruns),
-              static_cast<unsigned long long>(result.timing.skipped_ticks), options.priority,
-              options.mlock ? ", mlockall" : "");
-  if (superseded > 0) std::printf("  %zu commands were replaced by the next before their output slot (not counted)\n", superseded);
+  std::printf(
+      "end-to-end latency, steering frame handed to the bus -> first STEERING_ANGLE_SENSOR frame out of send()\n");
+  std::printf(
+      "  output cycle: %s; %zu injections over %llu ticks of 1 ms (%llu overruns, %llu skipped), priority %d%s\n",
+      options.cycle == "tick" ? "every tick" : "GenMsgCycleTime 10 ms", latencies.size(),
+      static_cast<unsigned long long>(result.loop.ticks_run), static_cast<unsigned long long>(result.timing.overruns),
+      static_cast<unsigned long long>(result.timing.skipped_ticks), options.priority,
+      options.mlock ? ", mlockall" : "");
+  if (superseded > 0)
+    std::printf("  %zu commands were replaced by the next before their output slot (not counted)\n", superseded);
   std::printf("  latency us: min %.1f p50 %.1f p90 %.1f p99 %.1f p99.9 %.1f max %.1f\n", at(0.0), at(0.5), at(0.9),
               at(0.99), at(0.999), at(1.0));
   std::printf("  within %s: %.2f %% of injections\n",

@@ -39,8 +39,8 @@ class BusHarness {
   }
 
   std::size_t event_count(BusEventKind kind) const {
-    return static_cast<std::size_t>(std::count_if(events.begin(), events.end(),
-                                                  [kind](const BusEvent& event) { return event.kind == kind; }));
+    return static_cast<std::size_t>(
+        std::count_if(events.begin(), events.end(), [kind](const BusEvent& event) { return event.kind == kind; }));
   }
 
   std::uint64_t counted_in_events(BusEventKind kind) const {
@@ -84,12 +84,12 @@ class BusHarness {
 };
 
 // Skips a test that must create or change interfaces when this process may not.
-#define HILEMU_REQUIRE_LINK_ADMIN()                                                                  \
-  do {                                                                                               \
-    if (!::hilemu::can_io::testing::can_administer_links()) {                                        \
-      GTEST_SKIP() << "needs CAP_NET_ADMIN to create and change vcan interfaces (run as root, or "   \
-                      "through tools/vcan-vm)";                                                      \
-    }                                                                                                \
+#define HILEMU_REQUIRE_LINK_ADMIN()                                                                \
+  do {                                                                                             \
+    if (!::hilemu::can_io::testing::can_administer_links()) {                                      \
+      GTEST_SKIP() << "needs CAP_NET_ADMIN to create and change vcan interfaces (run as root, or " \
+                      "through tools/vcan-vm)";                                                    \
+    }                                                                                              \
   } while (false)
 
 }  // namespace hilemu::can_io::testing

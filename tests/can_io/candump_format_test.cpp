@@ -16,7 +16,9 @@ CandumpRecord parsed(std::string_view line) {
   return result.record.value_or(CandumpRecord{});
 }
 
-std::vector<std::uint8_t> payload(const Frame& frame) { return {frame.data.begin(), frame.data.begin() + frame.length}; }
+std::vector<std::uint8_t> payload(const Frame& frame) {
+  return {frame.data.begin(), frame.data.begin() + frame.length};
+}
 
 TEST(CandumpLog, ClassicFrameWithTimestampAndInterface) {
   const CandumpRecord record = parsed("(1700000000.123456) vcan0 123#DEADBEEF\n");
@@ -112,7 +114,8 @@ TEST(CandumpListing, TimestampsExtraInfoFdAsciiAndRemote) {
   const CandumpRecord remote = parsed("  vcan0  123   [4]  remote request");
   EXPECT_TRUE(remote.frame.remote);
   EXPECT_EQ(remote.frame.length, 4U);
-  EXPECT_EQ(format_log_line(parsed(" (1700000000.123456)  vcan0  123   [2]  01 02")), "(1700000000.123456) vcan0 123#0102");
+  EXPECT_EQ(format_log_line(parsed(" (1700000000.123456)  vcan0  123   [2]  01 02")),
+            "(1700000000.123456) vcan0 123#0102");
 }
 
 TEST(CandumpErrors, SayWhatIsWrongAndWhere) {

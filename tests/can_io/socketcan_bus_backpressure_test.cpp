@@ -31,8 +31,7 @@ unsigned sequence_of(const Frame& frame) { return frame.data[0] | (frame.data[1]
 
 // Adds a token-bucket qdisc: `rate` frames' worth of bytes per second leave; `limit_bytes` wait.
 void shape(const std::string& interface, const std::string& rate, unsigned limit_bytes) {
-  ASSERT_EQ(shell(fmt::format("tc qdisc add dev {} root tbf rate {} burst 200 limit {}", interface, rate,
-                              limit_bytes)),
+  ASSERT_EQ(shell(fmt::format("tc qdisc add dev {} root tbf rate {} burst 200 limit {}", interface, rate, limit_bytes)),
             0)
       << "tc (iproute2) and the sch_tbf module are needed";
 }
@@ -136,8 +135,8 @@ TEST(SocketCanBusBackPressure, FullRetryQueueDropsTheNewestFramesCountsAndReport
   ASSERT_TRUE(wait_until([&] {
     harness.drain_events();
     return harness.counted_in_events(BusEventKind::send_queue_overflow) == dropped;
-  })) << "the events account for " << harness.counted_in_events(BusEventKind::send_queue_overflow) << " of "
-      << dropped << " drops";
+  })) << "the events account for "
+      << harness.counted_in_events(BusEventKind::send_queue_overflow) << " of " << dropped << " drops";
   const auto statistics = harness.bus->statistics();
   EXPECT_EQ(statistics.send_queue_overflows, dropped);
   EXPECT_EQ(statistics.frames_sent, accepted.size());
@@ -147,7 +146,7 @@ TEST(SocketCanBusBackPressure, KernelReceiveDropsAreCountedExactlyAndReported) {
   HILEMU_REQUIRE_LINK_ADMIN();
   ScratchInterface interface("hlm-rx-drop");
   BusOptions options = options_for(interface.name());
-  options.receive_buffer_bytes = 1;  // the kernel's minimum: a few frames
+  options.receive_buffer_bytes = 1;    // the kernel's minimum: a few frames
   BusHarness harness(options, false);  // the I/O thread stalls, as it would behind a slow system
   RawPeer peer(interface.name());
   constexpr unsigned flood = 50;
@@ -158,8 +157,8 @@ TEST(SocketCanBusBackPressure, KernelReceiveDropsAreCountedExactlyAndReported) {
   ASSERT_TRUE(wait_until([&] {
     const auto statistics = harness.bus->statistics();
     return statistics.frames_received + statistics.kernel_receive_drops == flood + 1;
-  })) << "received " << harness.bus->statistics().frames_received << ", dropped "
-      << harness.bus->statistics().kernel_receive_drops;
+  })) << "received "
+      << harness.bus->statistics().frames_received << ", dropped " << harness.bus->statistics().kernel_receive_drops;
   const auto statistics = harness.bus->statistics();
   EXPECT_GT(statistics.kernel_receive_drops, 0U);
   ASSERT_TRUE(wait_until([&] {

@@ -38,9 +38,8 @@ Frame sequence_frame(std::uint32_t id, unsigned sequence, bool fd = false) {
 TEST(SocketCanBusWithPeers, ClassicStandardExtendedAndRemoteFramesFromCansendArriveIntact) {
   BusHarness harness(options_for(test_interface()));
   const std::string interface = test_interface();
-  ASSERT_EQ(shell(fmt::format("cansend {0} 123#DEADBEEF && cansend {0} 1ABCDE01#0102 && cansend {0} 321#R4",
-                              interface)),
-            0);
+  ASSERT_EQ(
+      shell(fmt::format("cansend {0} 123#DEADBEEF && cansend {0} 1ABCDE01#0102 && cansend {0} 321#R4", interface)), 0);
   const auto frames = harness.receive(3);
   ASSERT_EQ(frames.size(), 3U);
 
@@ -116,16 +115,16 @@ TEST(SocketCanBusWithPeers, PythonCanEcuAnswersClassicAndFdRequestsAndItsErrorFr
   BusHarness harness(options);
   ChildProcess ecu({HILEMU_SYSTEM_PYTHON, HILEMU_SOURCE_DIR "/tests/can_io/python_can_peer.py", test_interface()});
   const auto ready = ecu.read_line(process_start_timeout);
-  ASSERT_TRUE(ready && *ready == "ready") << "the python-can peer did not start (is python3-can installed for "
-                                          << HILEMU_SYSTEM_PYTHON << "?)";
+  ASSERT_TRUE(ready && *ready == "ready")
+      << "the python-can peer did not start (is python3-can installed for " << HILEMU_SYSTEM_PYTHON << "?)";
 
   constexpr unsigned requests = 20;
   for (unsigned index = 0; index < requests; ++index) {
     if (index % 2 == 0) {
       ASSERT_EQ(harness.bus->send(make_frame(0x100, {static_cast<std::uint8_t>(index), 1, 2, 3})), SendStatus::sent);
     } else {
-      ASSERT_EQ(harness.bus->send(make_frame(0x101, std::vector<std::uint8_t>(16, static_cast<std::uint8_t>(index)),
-                                             false, true)),
+      ASSERT_EQ(harness.bus->send(
+                    make_frame(0x101, std::vector<std::uint8_t>(16, static_cast<std::uint8_t>(index)), false, true)),
                 SendStatus::sent);
     }
     // One request at a time, like a tester: the answer to each is checked before the next.
@@ -188,12 +187,12 @@ TEST(SocketCanBusWithPeers, KernelFiltersPassOnlyMatchingIdentifiersInTheirForma
   options.filters = {IdFilter::exact(0x100), IdFilter{0x18FEF100, 0x1FFFFF00, true, false}};
   BusHarness harness(options);
   RawPeer peer(test_interface());
-  peer.send(make_frame(0x101, {1}));               // other standard id
-  peer.send(make_frame(0x100, {2}, true));         // same number, extended: another message
-  peer.send(make_frame(0x18FEF2AB, {3}, true));    // other parameter group
-  peer.send(make_frame(0x18FEF1AB, {4}, true));    // passes
-  peer.send(make_frame(0x100, {5}));               // passes
-  peer.send(make_frame(0x18FEF100, {6}, true));    // passes
+  peer.send(make_frame(0x101, {1}));             // other standard id
+  peer.send(make_frame(0x100, {2}, true));       // same number, extended: another message
+  peer.send(make_frame(0x18FEF2AB, {3}, true));  // other parameter group
+  peer.send(make_frame(0x18FEF1AB, {4}, true));  // passes
+  peer.send(make_frame(0x100, {5}));             // passes
+  peer.send(make_frame(0x18FEF100, {6}, true));  // passes
   const auto frames = harness.receive(3);
   ASSERT_EQ(frames.size(), 3U);
   EXPECT_EQ(frames[0].frame, make_frame(0x18FEF1AB, {4}, true));

@@ -75,8 +75,8 @@ ScratchInterface::ScratchInterface(std::string name, unsigned mtu) : name_(std::
 }
 
 void ScratchInterface::create(unsigned mtu) {
-  if (shell(fmt::format("ip link add dev {0} type vcan && ip link set dev {0} mtu {1} && ip link set dev {0} up",
-                        name_, mtu)) != 0) {
+  if (shell(fmt::format("ip link add dev {0} type vcan && ip link set dev {0} mtu {1} && ip link set dev {0} up", name_,
+                        mtu)) != 0) {
     throw std::runtime_error("cannot create the vcan interface " + name_);
   }
 }
@@ -181,7 +181,8 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
       buffered_.erase(0, end + 1);
       return line;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return std::nullopt;
     pollfd wait{stdout_fd_, POLLIN, 0};
     if (::poll(&wait, 1, static_cast<int>(left.count())) <= 0) continue;

@@ -23,8 +23,7 @@ inline constexpr std::chrono::seconds generous_timeout{20};
 inline constexpr std::chrono::seconds process_start_timeout{120};
 
 // Polls `condition` every millisecond until it holds or `timeout` passes; returns the last result.
-bool wait_until(const std::function<bool()>& condition,
-                std::chrono::milliseconds timeout = generous_timeout);
+bool wait_until(const std::function<bool()>& condition, std::chrono::milliseconds timeout = generous_timeout);
 
 // Runs a shell command; returns its exit status (127 when it could not run).
 int shell(const std::string& command);

@@ -90,8 +90,8 @@ TEST(NoAllocation, PerFrameWorkWithMultiplexingExtendedIdsAndCanFd) {
 TEST(NoAllocationCorpus, PerFrameWorkOnTheBenchmarkDatabases) {
   if (!test::shared_corpus_present()) GTEST_SKIP() << test::missing_corpus_message();
   for (const char* name : {"opendbc_generated/honda_civic_hatchback_ex_2017_can_generated.dbc",
-                           "opendbc_generated/toyota_nodsu_pt_generated.dbc", "opendbc_generated/hyundai_canfd_generated.dbc",
-                           "opendbc/vw_mqb.dbc"}) {
+                           "opendbc_generated/toyota_nodsu_pt_generated.dbc",
+                           "opendbc_generated/hyundai_canfd_generated.dbc", "opendbc/vw_mqb.dbc"}) {
     const LoadResult result = load_file(test::shared_directory() / "dbc" / name);
     ASSERT_TRUE(result.ok()) << name;
     EXPECT_EQ(allocations_per_frame_work(*result.database), 0U) << name;

@@ -90,7 +90,8 @@ TEST(BitLayout, MatchesTheBitByBitDefinitionEverywhereInA64BytePayload) {
         ASSERT_EQ(layout.usable(), fits) << start << "|" << length;
         if (!fits) continue;
         for (std::uint32_t bytes = 1; bytes <= 64; bytes *= 2) {
-          ASSERT_EQ(layout.required_length() <= bytes, reference_fits(start, length, order, bytes)) << start << "|" << length;
+          ASSERT_EQ(layout.required_length() <= bytes, reference_fits(start, length, order, bytes))
+              << start << "|" << length;
         }
         std::uint8_t data[64];
         for (auto& byte : data) byte = static_cast<std::uint8_t>(random());
@@ -105,7 +106,8 @@ TEST(BitLayout, MatchesTheBitByBitDefinitionEverywhereInA64BytePayload) {
         std::uint8_t expected[64];
         std::copy(std::begin(before), std::end(before), expected);
         for (const std::uint32_t bit : bits_lsb_first(start, length, order)) {
-          expected[bit / 8] = static_cast<std::uint8_t>((expected[bit / 8] & ~(1U << (bit % 8))) | (data[bit / 8] & (1U << (bit % 8))));
+          expected[bit / 8] =
+              static_cast<std::uint8_t>((expected[bit / 8] & ~(1U << (bit % 8))) | (data[bit / 8] & (1U << (bit % 8))));
         }
         ASSERT_TRUE(std::equal(std::begin(data), std::end(data), std::begin(expected))) << start << "|" << length;
         std::array<std::uint64_t, 8> occupancy{};

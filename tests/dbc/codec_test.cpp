@@ -63,7 +63,9 @@ Frame frame_of(const Message& message, std::vector<std::uint8_t> bytes) {
   return frame;
 }
 
-std::vector<std::uint8_t> bytes_of(const Frame& frame) { return {frame.data.begin(), frame.data.begin() + frame.length}; }
+std::vector<std::uint8_t> bytes_of(const Frame& frame) {
+  return {frame.data.begin(), frame.data.begin() + frame.length};
+}
 
 class Codec : public ::testing::Test {
  protected:
@@ -146,10 +148,10 @@ TEST_F(Codec, EncodingRoundsToTheNearestRawValue) {
     EXPECT_EQ(torque.physical_to_raw(value, raw), EncodeStatus::ok) << value;
     return torque.raw_to_integer(raw);
   };
-  EXPECT_EQ(raw_of(1.1), 4);     // 4.4
-  EXPECT_EQ(raw_of(1.13), 5);    // 4.52
-  EXPECT_EQ(raw_of(-1.13), -5);  // -4.52
-  EXPECT_EQ(raw_of(-0.125), -1); // exactly -0.5: halves go away from zero
+  EXPECT_EQ(raw_of(1.1), 4);      // 4.4
+  EXPECT_EQ(raw_of(1.13), 5);     // 4.52
+  EXPECT_EQ(raw_of(-1.13), -5);   // -4.52
+  EXPECT_EQ(raw_of(-0.125), -1);  // exactly -0.5: halves go away from zero
   EXPECT_EQ(raw_of(0.125), 1);
 }
 
@@ -170,7 +172,8 @@ TEST_F(Codec, ValuesOutsideTheRangeOrTheBitsAreRefusedWithTheSignalNamed) {
   EncodeOptions unchecked;
   unchecked.check_range = false;
   EXPECT_TRUE(intel.encode(std::vector<double>{0, 0, 0, 0, 0}, frame, unchecked));
-  EXPECT_EQ(intel.encode(std::vector<double>{0, 0, 0, 300, 0}, frame, unchecked).status, EncodeStatus::not_representable);
+  EXPECT_EQ(intel.encode(std::vector<double>{0, 0, 0, 300, 0}, frame, unchecked).status,
+            EncodeStatus::not_representable);
   EXPECT_EQ(intel.encode(std::vector<double>{0, 0}, frame).status, EncodeStatus::too_few_values);
 }
 
@@ -220,7 +223,7 @@ TEST_F(Codec, MultiplexedSignalsDecodeOnlyForTheirMultiplexerValue) {
   const DecodeResult deep = decode(frame_of(mux, {2, 4, 0x77, 0, 0, 0, 0, 0}));
   EXPECT_EQ(states_[5], SignalState::valid) << "extended multiplexing: Page 2 -> Sub 4 -> Deep";
   EXPECT_EQ(values_[5], 0x77);
-  EXPECT_EQ(deep.valid_signals, 4U);  // Page, Always, Sub, Deep
+  EXPECT_EQ(deep.valid_signals, 4U);                   // Page, Always, Sub, Deep
   decode(frame_of(mux, {1, 4, 0x77, 0, 0, 0, 0, 0}));  // Page 1: Sub absent, so Deep too
   EXPECT_EQ(states_[3], SignalState::valid);
   EXPECT_EQ(states_[5], SignalState::inactive);

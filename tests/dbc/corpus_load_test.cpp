@@ -49,7 +49,8 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 std::pair<unsigned long long, std::string_view> leading_number(std::string_view text) {
   unsigned long long value = 0;
   std::size_t i = 0;
-  while (i < text.size() && is_digit(text[i]) && value < (1ULL << 40)) value = value * 10 + static_cast<unsigned>(text[i++] - '0');
+  while (i < text.size() && is_digit(text[i]) && value < (1ULL << 40))
+    value = value * 10 + static_cast<unsigned>(text[i++] - '0');
   return {i == 0 ? 0 : value, text.substr(i)};
 }
 
@@ -75,7 +76,8 @@ bool defines_name_with_digit(std::string_view line) {
 
 bool has_number_without_leading_digit(std::string_view line) {
   for (std::size_t i = 1; i + 1 < line.size(); ++i) {
-    if (line[i] == '.' && is_digit(line[i + 1]) && std::string_view("(|,[-").find(line[i - 1]) != std::string_view::npos) {
+    if (line[i] == '.' && is_digit(line[i + 1]) &&
+        std::string_view("(|,[-").find(line[i - 1]) != std::string_view::npos) {
       return true;
     }
   }
@@ -128,7 +130,8 @@ class Corpus : public ::testing::Test {
     const auto lines = lines_matching(corpus_file(relative), pattern);
     EXPECT_FALSE(lines.empty()) << relative << ": the quirk is no longer in the file";
     for (const std::uint32_t line : lines) {
-      EXPECT_TRUE(warned_at(result, code, line)) << relative << ":" << line << ": " << line_text(corpus_file(relative), line);
+      EXPECT_TRUE(warned_at(result, code, line))
+          << relative << ":" << line << ": " << line_text(corpus_file(relative), line);
     }
   }
 };
@@ -160,9 +163,10 @@ TEST_F(Corpus, EveryFileLoadsWithoutErrors) {
 TEST_F(Corpus, StandardIdsAbove0x7FFWithoutBit31AreWarningsAndBecome29BitIds) {
   // BO_ ids 2048 .. 2^29-1 written without bit 31.
   const LinePattern pattern = message_with_id(2048, 0x1FFFFFFF);
-  for (const std::string file : {"opendbc/chrysler_cusw.dbc", "opendbc/fca_giorgio.dbc", "opendbc/gm_global_a_lowspeed.dbc",
-                                 "opendbc/vw_mqbevo.dbc", "opendbc_generated/vw_meb_generated.dbc",
-                                 "opendbc_generated/honda_crv_ex_2017_body_generated.dbc"}) {
+  for (const std::string file :
+       {"opendbc/chrysler_cusw.dbc", "opendbc/fca_giorgio.dbc", "opendbc/gm_global_a_lowspeed.dbc",
+        "opendbc/vw_mqbevo.dbc", "opendbc_generated/vw_meb_generated.dbc",
+        "opendbc_generated/honda_crv_ex_2017_body_generated.dbc"}) {
     const LoadResult result = load(file);
     for (const std::uint32_t line : lines_matching(corpus_file(file), pattern)) {
       EXPECT_TRUE(warned_at(result, DiagnosticCode::standard_id_above_11_bits, line)) << file << ":" << line;
@@ -182,7 +186,8 @@ TEST_F(Corpus, IdWithBit30SetIsAWarning) {
 }
 
 TEST_F(Corpus, NamesStartingWithADigitAreWarnings) {
-  for (const char* file : {"opendbc/mazda_2017.dbc", "opendbc/psa_aee2010_r3.dbc", "opendbc/opendbc_can_tests_test.dbc"}) {
+  for (const char* file :
+       {"opendbc/mazda_2017.dbc", "opendbc/psa_aee2010_r3.dbc", "opendbc/opendbc_can_tests_test.dbc"}) {
     expect_warning_on_lines(file, defines_name_with_digit, DiagnosticCode::name_starts_with_digit);
   }
 }
@@ -193,8 +198,9 @@ TEST_F(Corpus, MissingSemicolonsAfterCommentsAndValueTablesAreWarnings) {
     std::uint32_t line;
     const char* statement;
   };
-  for (const Known& known : {Known{"opendbc/toyota_radar_dsu_tssp.dbc", 138, "CM_ \"Front target\""},
-                             Known{"opendbc_generated/chrysler_pacifica_2017_hybrid_generated.dbc", 182, "VAL_ 320 ACC_OFF_REQ"}}) {
+  for (const Known& known :
+       {Known{"opendbc/toyota_radar_dsu_tssp.dbc", 138, "CM_ \"Front target\""},
+        Known{"opendbc_generated/chrysler_pacifica_2017_hybrid_generated.dbc", 182, "VAL_ 320 ACC_OFF_REQ"}}) {
     const std::string text = line_text(corpus_file(known.file), known.line);
     ASSERT_EQ(text.rfind(known.statement, 0), 0U) << known.file << ":" << known.line << " is now: " << text;
     ASSERT_EQ(text.find(';'), std::string::npos) << known.file << ":" << known.line << " has its ';' now";
@@ -204,13 +210,14 @@ TEST_F(Corpus, MissingSemicolonsAfterCommentsAndValueTablesAreWarnings) {
 }
 
 TEST_F(Corpus, NumbersWithoutLeadingDigitAreWarnings) {
-  expect_warning_on_lines("opendbc_generated/chrysler_pacifica_2017_hybrid_generated.dbc", has_number_without_leading_digit,
-                          DiagnosticCode::number_without_leading_digit);
+  expect_warning_on_lines("opendbc_generated/chrysler_pacifica_2017_hybrid_generated.dbc",
+                          has_number_without_leading_digit, DiagnosticCode::number_without_leading_digit);
 }
 
 TEST_F(Corpus, SignalCommentsWithoutSignalNameAreWarnings) {
   const LinePattern pattern = number_then_string("CM_ SG_ ");
-  expect_warning_on_lines("opendbc_generated/acura_ilx_2016_can_generated.dbc", pattern, DiagnosticCode::comment_without_signal_name);
+  expect_warning_on_lines("opendbc_generated/acura_ilx_2016_can_generated.dbc", pattern,
+                          DiagnosticCode::comment_without_signal_name);
   expect_warning_on_lines("opendbc_generated/honda_civic_hatchback_ex_2017_can_generated.dbc", pattern,
                           DiagnosticCode::comment_without_signal_name);
 }
@@ -229,7 +236,8 @@ TEST_F(Corpus, OverlappingSignalsAreWarningsOnSignalLines) {
       if (diagnostic.code != DiagnosticCode::overlapping_signals) continue;
       ++found;
       EXPECT_EQ(diagnostic.severity, Severity::warning);
-      EXPECT_NE(line_text(corpus_file(file), diagnostic.location.line).find("SG_ "), std::string::npos) << to_string(diagnostic);
+      EXPECT_NE(line_text(corpus_file(file), diagnostic.location.line).find("SG_ "), std::string::npos)
+          << to_string(diagnostic);
     }
     EXPECT_GT(found, 0U) << file;
   }
@@ -242,7 +250,8 @@ TEST_F(Corpus, SignalsThatDoNotFitTheirMessageAreWarningsOnSignalLines) {
     for (const Diagnostic& diagnostic : result.diagnostics) {
       if (diagnostic.code != DiagnosticCode::signal_outside_payload) continue;
       ++found;
-      EXPECT_NE(line_text(corpus_file(file), diagnostic.location.line).find("SG_ "), std::string::npos) << to_string(diagnostic);
+      EXPECT_NE(line_text(corpus_file(file), diagnostic.location.line).find("SG_ "), std::string::npos)
+          << to_string(diagnostic);
     }
     EXPECT_GT(found, 0U) << file;
   }
@@ -250,7 +259,8 @@ TEST_F(Corpus, SignalsThatDoNotFitTheirMessageAreWarningsOnSignalLines) {
 
 TEST_F(Corpus, WhitespaceAndEncodingVariantsLoadSilently) {
   // CRLF line ends (ESR, mazda_rx8), UTF-8 strings (vw_pq, psa, hyundai_canfd): no syntax warnings.
-  for (const std::string file : {"opendbc/ESR.dbc", "opendbc/mazda_rx8.dbc", "opendbc_generated/hyundai_canfd_generated.dbc"}) {
+  for (const std::string file :
+       {"opendbc/ESR.dbc", "opendbc/mazda_rx8.dbc", "opendbc_generated/hyundai_canfd_generated.dbc"}) {
     const LoadResult result = load(file);
     EXPECT_EQ(warnings_with(result, DiagnosticCode::syntax), 0U) << file;
   }

@@ -166,12 +166,14 @@ TEST_P(VectorFile, MatchesReference) {
           EXPECT_EQ(signal.minimum(), expected.at("minimum").get<double>()) << where;
           EXPECT_EQ(signal.maximum(), expected.at("maximum").get<double>()) << where;
         }
-        EXPECT_TRUE(same_text(signal.unit(), expected.at("unit").is_null() ? "" : expected.at("unit").get<std::string>()))
+        EXPECT_TRUE(
+            same_text(signal.unit(), expected.at("unit").is_null() ? "" : expected.at("unit").get<std::string>()))
             << where << ": " << signal.unit();
         if (!expected.at("multiplexer_signal").is_null()) {
           ASSERT_TRUE(signal.multiplexer_index().has_value()) << where;
           EXPECT_EQ(message->signals()[*signal.multiplexer_index()].name(),
-                    expected.at("multiplexer_signal").get<std::string>()) << where;
+                    expected.at("multiplexer_signal").get<std::string>())
+              << where;
           for (const json& value : expected.at("multiplexer_ids")) {
             EXPECT_TRUE(signal.selected_by(value.get<std::uint64_t>())) << where << " mux " << value;
           }
@@ -228,9 +230,10 @@ TEST_P(VectorFile, MatchesReference) {
         if (signal.value_type() == ValueType::integer) {
           EXPECT_EQ(raw_text(signal, bits), expected_raw.dump()) << where;
         } else {
-          EXPECT_TRUE(close_enough(to_double(expected_raw), signal.value_type() == ValueType::ieee_float
-                                                                 ? static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(bits)))
-                                                                 : std::bit_cast<double>(bits)))
+          EXPECT_TRUE(close_enough(to_double(expected_raw),
+                                   signal.value_type() == ValueType::ieee_float
+                                       ? static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(bits)))
+                                       : std::bit_cast<double>(bits)))
               << where;
         }
         const json& expected = physical.at(signal.name());
@@ -261,9 +264,9 @@ TEST_P(VectorFile, MatchesReference) {
         ASSERT_TRUE(index.has_value()) << context << " signal " << name;
         const json& raw = record.at("raw").at(name);
         if (big && raw.is_number_integer() && std::fabs(raw.get<double>()) > 9007199254740992.0) {
-          exact_raw.emplace_back(&message->signals()[*index], raw.is_number_unsigned()
-                                                                  ? raw.get<std::uint64_t>()
-                                                                  : static_cast<std::uint64_t>(raw.get<std::int64_t>()));
+          exact_raw.emplace_back(&message->signals()[*index],
+                                 raw.is_number_unsigned() ? raw.get<std::uint64_t>()
+                                                          : static_cast<std::uint64_t>(raw.get<std::int64_t>()));
           continue;
         }
         given[*index] = to_double(value);

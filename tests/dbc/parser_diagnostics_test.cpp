@@ -63,8 +63,8 @@ TEST(SyntaxError, SignalFieldsEachSayWhatWasExpected) {
     EXPECT_FALSE(result.ok()) << test_case.line;
     EXPECT_TRUE(has_diagnostic(result, error, DiagnosticCode::syntax, 2, test_case.column)) << test_case.line;
     ASSERT_FALSE(result.diagnostics.empty());
-    EXPECT_NE(result.diagnostics[0].message.find(test_case.expected), std::string::npos)
-        << test_case.line << "\n" << describe(result);
+    EXPECT_NE(result.diagnostics[0].message.find(test_case.expected), std::string::npos) << test_case.line << "\n"
+                                                                                         << describe(result);
   }
 }
 
@@ -125,7 +125,8 @@ TEST(SyntaxError, UnreadableFileIsReportedWithItsName) {
 // --- semantic errors: content that cannot be used --------------------------------------------------
 
 TEST(SemanticError, SignalOfZeroOrMoreThan64Bits) {
-  const LoadResult result = load_text("BO_ 1 M: 8 A\n SG_ S : 0|0@1+ (1,0) [0|1] \"\" B\n SG_ T : 0|65@1+ (1,0) [0|1] \"\" B\n");
+  const LoadResult result =
+      load_text("BO_ 1 M: 8 A\n SG_ S : 0|0@1+ (1,0) [0|1] \"\" B\n SG_ T : 0|65@1+ (1,0) [0|1] \"\" B\n");
   EXPECT_FALSE(result.ok());
   EXPECT_TRUE(has_diagnostic(result, error, DiagnosticCode::invalid_value, 2, 12));
   EXPECT_TRUE(has_diagnostic(result, error, DiagnosticCode::invalid_value, 3, 12));
@@ -134,7 +135,8 @@ TEST(SemanticError, SignalOfZeroOrMoreThan64Bits) {
 // --- warnings: questionable content real databases contain; the database is usable ---------------
 
 TEST(Warning, MissingSemicolonBeforeTheNextStatement) {
-  const LoadResult result = load_text("BO_ 1 M: 1 A\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\nCM_ \"net\"\nVAL_ 1 S 0 \"Zero\"\nBO_ 2 N: 1 A\n");
+  const LoadResult result =
+      load_text("BO_ 1 M: 1 A\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" B\nCM_ \"net\"\nVAL_ 1 S 0 \"Zero\"\nBO_ 2 N: 1 A\n");
   ASSERT_TRUE(result.ok()) << describe(result);
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::missing_semicolon, 3, 10));
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::missing_semicolon, 4, 18));
@@ -174,7 +176,8 @@ TEST(Warning, CommentWithoutObjectKeywordGoesToTheMessage) {
 }
 
 TEST(Warning, OverlappingSignalsNameBothAndTheFirstOnesLine) {
-  const LoadResult result = load_text("BO_ 1 M: 8 A\n SG_ A : 0|8@1+ (1,0) [0|1] \"\" B\n SG_ B : 4|8@1+ (1,0) [0|1] \"\" B\n");
+  const LoadResult result =
+      load_text("BO_ 1 M: 8 A\n SG_ A : 0|8@1+ (1,0) [0|1] \"\" B\n SG_ B : 4|8@1+ (1,0) [0|1] \"\" B\n");
   ASSERT_TRUE(result.ok()) << describe(result);
   ASSERT_TRUE(has_diagnostic(result, warning, DiagnosticCode::overlapping_signals, 3, 2));
   EXPECT_NE(result.diagnostics[0].message.find("'B' overlaps 'A' (line 2)"), std::string::npos) << describe(result);
@@ -185,13 +188,15 @@ TEST(Warning, SignalsOfDifferentMultiplexerValuesMayShareBits) {
       "BO_ 1 M: 8 A\n SG_ Mux M : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ A m0 : 8|8@1+ (1,0) [0|0] \"\" B\n"
       " SG_ B m1 : 8|8@1+ (1,0) [0|0] \"\" B\n SG_ C : 12|8@1+ (1,0) [0|0] \"\" B\n");
   ASSERT_TRUE(result.ok()) << describe(result);
-  EXPECT_EQ(count(result, DiagnosticCode::overlapping_signals), 1U) << "only C, present with A and B\n" << describe(result);
+  EXPECT_EQ(count(result, DiagnosticCode::overlapping_signals), 1U) << "only C, present with A and B\n"
+                                                                    << describe(result);
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::overlapping_signals, 5, 2));
 }
 
 TEST(Warning, SignalOutsideThePayloadIsDecodedOnlyFromLongEnoughFrames) {
-  const LoadResult result = load_text("BO_ 1 M: 2 A\n SG_ In : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ Out : 16|8@1+ (1,0) [0|0] \"\" B\n"
-                                      " SG_ Never : 511|8@0+ (1,0) [0|0] \"\" B\n");
+  const LoadResult result = load_text(
+      "BO_ 1 M: 2 A\n SG_ In : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ Out : 16|8@1+ (1,0) [0|0] \"\" B\n"
+      " SG_ Never : 511|8@0+ (1,0) [0|0] \"\" B\n");
   ASSERT_TRUE(result.ok()) << describe(result);
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::signal_outside_payload, 3, 2));
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::signal_outside_payload, 4, 2));
@@ -199,7 +204,8 @@ TEST(Warning, SignalOutsideThePayloadIsDecodedOnlyFromLongEnoughFrames) {
 }
 
 TEST(Warning, DuplicateMessageIdKeepsTheFirstForLookups) {
-  const LoadResult result = load_text("BO_ 100 First: 8 A\nBO_ 100 Second: 8 A\nBO_ 2147483748 Third: 8 A\nBO_ 2147483748 Fourth: 8 A\n");
+  const LoadResult result =
+      load_text("BO_ 100 First: 8 A\nBO_ 100 Second: 8 A\nBO_ 2147483748 Third: 8 A\nBO_ 2147483748 Fourth: 8 A\n");
   ASSERT_TRUE(result.ok()) << describe(result);
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::duplicate_message_id, 2, 1));
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::duplicate_message_id, 4, 1));
@@ -214,17 +220,21 @@ TEST(Warning, MultiplexedSignalWithoutAUsableMultiplexer) {
   EXPECT_TRUE(has_diagnostic(no_switch, warning, DiagnosticCode::undefined_multiplexer, 2, 2));
   EXPECT_FALSE(no_switch.database->messages()[0].signals()[0].is_multiplexed()) << "decoded as a plain signal";
 
-  const LoadResult unreachable = load_text("BO_ 1 M: 8 A\n SG_ Mux M : 0|2@1+ (1,0) [0|0] \"\" B\n SG_ A m4 : 8|8@1+ (1,0) [0|0] \"\" B\n");
+  const LoadResult unreachable =
+      load_text("BO_ 1 M: 8 A\n SG_ Mux M : 0|2@1+ (1,0) [0|0] \"\" B\n SG_ A m4 : 8|8@1+ (1,0) [0|0] \"\" B\n");
   ASSERT_TRUE(unreachable.ok());
-  EXPECT_TRUE(has_diagnostic(unreachable, warning, DiagnosticCode::undefined_multiplexer, 3, 2)) << "2 bits cannot hold 4";
+  EXPECT_TRUE(has_diagnostic(unreachable, warning, DiagnosticCode::undefined_multiplexer, 3, 2))
+      << "2 bits cannot hold 4";
 
   const LoadResult unknown_switch = load_text(
-      "BO_ 1 M: 8 A\n SG_ Mux M : 0|2@1+ (1,0) [0|0] \"\" B\n SG_ A m1 : 8|8@1+ (1,0) [0|0] \"\" B\nSG_MUL_VAL_ 1 A Nope 1-1;\n");
+      "BO_ 1 M: 8 A\n SG_ Mux M : 0|2@1+ (1,0) [0|0] \"\" B\n SG_ A m1 : 8|8@1+ (1,0) [0|0] \"\" B\nSG_MUL_VAL_ 1 A "
+      "Nope 1-1;\n");
   ASSERT_TRUE(unknown_switch.ok());
   EXPECT_TRUE(has_diagnostic(unknown_switch, warning, DiagnosticCode::undefined_multiplexer, 4, 1));
 
   const LoadResult no_value = load_text(
-      "BO_ 1 M: 8 A\n SG_ Mux m : 0|2@1+ (1,0) [0|0] \"\" B\n SG_ A m1 : 8|8@1+ (1,0) [0|0] \"\" B\nSG_MUL_VAL_ 1 A Mux 1-1;\n");
+      "BO_ 1 M: 8 A\n SG_ Mux m : 0|2@1+ (1,0) [0|0] \"\" B\n SG_ A m1 : 8|8@1+ (1,0) [0|0] \"\" B\nSG_MUL_VAL_ 1 A "
+      "Mux 1-1;\n");
   ASSERT_TRUE(no_value.ok()) << describe(no_value);
   EXPECT_TRUE(has_diagnostic(no_value, warning, DiagnosticCode::undefined_multiplexer, 2, 10)) << "'m' without a value";
   EXPECT_EQ(no_value.database->messages()[0].signals()[1].multiplexer_index(), 0U) << "SG_MUL_VAL_ still applies";
@@ -265,7 +275,8 @@ TEST(Warning, VectorIndependentSignalsPseudoMessageIsQuiet) {
 TEST(Warning, ReferencesToObjectsThatDoNotExist) {
   const LoadResult result = load_text(
       "BO_ 1 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\n"
-      "CM_ BO_ 999 \"x\";\nCM_ SG_ 1 Nope \"y\";\nVAL_ 1 Other 0 \"a\" ;\nBA_DEF_ BU_ \"N\" INT 0 1;\nBA_ \"N\" BU_ Ghost 1;\n");
+      "CM_ BO_ 999 \"x\";\nCM_ SG_ 1 Nope \"y\";\nVAL_ 1 Other 0 \"a\" ;\nBA_DEF_ BU_ \"N\" INT 0 1;\nBA_ \"N\" BU_ "
+      "Ghost 1;\n");
   ASSERT_TRUE(result.ok()) << describe(result);
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::unknown_reference, 3, 1));
   EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::unknown_reference, 4, 1));
@@ -308,9 +319,42 @@ TEST(Warning, StrictModeTurnsWarningsIntoErrors) {
 TEST(Robustness, RandomMixturesOfDbcTokensNeverCrashOrHang) {
   // The fuzzers do this at scale; this keeps a quick deterministic sample in every test run
   // (and under ASan/UBSan in the asan preset).
-  const char* pieces[] = {"BO_ ", "SG_ ", "CM_ ", "BA_DEF_ ", "BA_ ", "VAL_ ", "SG_MUL_VAL_ ", "EV_ ", "\"", "\\\"",
-                          ":", "|", "@", "0", "1", "+", "-", "(", ")", "[", "]", ",", ";", "\n", " ", "M", "m1",
-                          "m2M", "4294967295", "99999999999999999999", "1e999", ".5", "x", "\xFF", "\t", "BU_:"};
+  const char* pieces[] = {"BO_ ",
+                          "SG_ ",
+                          "CM_ ",
+                          "BA_DEF_ ",
+                          "BA_ ",
+                          "VAL_ ",
+                          "SG_MUL_VAL_ ",
+                          "EV_ ",
+                          "\"",
+                          "\\\"",
+                          ":",
+                          "|",
+                          "@",
+                          "0",
+                          "1",
+                          "+",
+                          "-",
+                          "(",
+                          ")",
+                          "[",
+                          "]",
+                          ",",
+                          ";",
+                          "\n",
+                          " ",
+                          "M",
+                          "m1",
+                          "m2M",
+                          "4294967295",
+                          "99999999999999999999",
+                          "1e999",
+                          ".5",
+                          "x",
+                          "\xFF",
+                          "\t",
+                          "BU_:"};
   std::mt19937 random(3);
   for (int run = 0; run < 3000; ++run) {
     std::string text;

@@ -157,7 +157,10 @@ TEST_F(FullFile, SignalDefinitionsAreReadCompletely) {
   EXPECT_EQ(torque.unit(), "Nm");
   EXPECT_TRUE(torque.receivers().empty()) << "Vector__XXX means no receiver";
   EXPECT_EQ(standard.signals()[0].receivers(), (std::vector<std::string>{"ECU2", "Gateway"}));
-  EXPECT_EQ(message("Extended").signals()[0].unit(), "\xC2\xB0" "C") << "UTF-8 bytes kept as written";
+  EXPECT_EQ(message("Extended").signals()[0].unit(),
+            "\xC2\xB0"
+            "C")
+      << "UTF-8 bytes kept as written";
 }
 
 TEST_F(FullFile, TransmittersComeFromBoAndBoTxBu) {
@@ -325,12 +328,22 @@ TEST(Grammar, NumbersInEveryWrittenForm) {
 }
 
 TEST(Grammar, Windows1252BytesAreKeptAndPrintableAsUtf8) {
-  const LoadResult result = load_text("BO_ 1 M: 1 A\n SG_ T : 0|8@1+ (1,0) [0|0] \"\xB0" "C\" B\nCM_ BO_ 1 \"Gr\xFC\xDF" "e\";\n");
+  const LoadResult result = load_text(
+      "BO_ 1 M: 1 A\n SG_ T : 0|8@1+ (1,0) [0|0] \"\xB0"
+      "C\" B\nCM_ BO_ 1 \"Gr\xFC\xDF"
+      "e\";\n");
   ASSERT_TRUE(result.ok()) << describe(result);
   const Message& message = result.database->messages()[0];
-  EXPECT_EQ(message.signals()[0].unit(), "\xB0" "C") << "stored as the file's bytes";
-  EXPECT_EQ(to_utf8(message.signals()[0].unit()), "\xC2\xB0" "C");
-  EXPECT_EQ(to_utf8(message.comment()), "Gr\xC3\xBC\xC3\x9F" "e");
+  EXPECT_EQ(message.signals()[0].unit(),
+            "\xB0"
+            "C")
+      << "stored as the file's bytes";
+  EXPECT_EQ(to_utf8(message.signals()[0].unit()),
+            "\xC2\xB0"
+            "C");
+  EXPECT_EQ(to_utf8(message.comment()),
+            "Gr\xC3\xBC\xC3\x9F"
+            "e");
   EXPECT_EQ(to_utf8("valid \xC3\xBC"), "valid \xC3\xBC") << "valid UTF-8 is not re-encoded";
 }
 

@@ -10,7 +10,9 @@
 
 namespace hilemu::dbc::test {
 
-inline LoadResult load_text(std::string_view text, LoadOptions options = {}) { return parse(text, "test.dbc", options); }
+inline LoadResult load_text(std::string_view text, LoadOptions options = {}) {
+  return parse(text, "test.dbc", options);
+}
 
 inline std::string describe(const LoadResult& result) {
   std::string text;

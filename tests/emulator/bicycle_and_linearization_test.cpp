@@ -44,7 +44,8 @@ TEST(Linearization, AnalyticJacobiansMatchCentralFiniteDifferencesOfTheNonlinear
         BicycleStateVector plus = x, minus = x;
         plus[j] += h;
         minus[j] -= h;
-        const BicycleStateVector column = (bicycle_dynamics(c, plus, steer) - bicycle_dynamics(c, minus, steer)) / (2.0 * h);
+        const BicycleStateVector column =
+            (bicycle_dynamics(c, plus, steer) - bicycle_dynamics(c, minus, steer)) / (2.0 * h);
         for (int i = 0; i < 6; ++i) {
           EXPECT_NEAR(model.a(i, j), column[i], 1e-5 * std::max(1.0, std::abs(column[i])))
               << "A(" << i << "," << j << ") at " << speed << " m/s";
@@ -52,7 +53,8 @@ TEST(Linearization, AnalyticJacobiansMatchCentralFiniteDifferencesOfTheNonlinear
       }
       const double h = 1e-7;
       const BicycleStateVector b = (bicycle_dynamics(c, x, steer + h) - bicycle_dynamics(c, x, steer - h)) / (2.0 * h);
-      for (int i = 0; i < 6; ++i) EXPECT_NEAR(model.b[i], b[i], 1e-5 * std::max(1.0, std::abs(b[i]))) << "B(" << i << ")";
+      for (int i = 0; i < 6; ++i)
+        EXPECT_NEAR(model.b[i], b[i], 1e-5 * std::max(1.0, std::abs(b[i]))) << "B(" << i << ")";
     }
   }
 }

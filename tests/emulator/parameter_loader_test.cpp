@@ -46,7 +46,7 @@ TEST(ParameterLoader, EverySeedPresetLoadsWithSiUnits) {
     EXPECT_GT(p.brakes.torque_per_pressure_front, 1e-5) << "bar converted to Pa for " << name;
   }
   const VehicleParameters s90 = testing::preset("volvo_s90");
-  EXPECT_DOUBLE_EQ(s90.total_mass(), 1995.0);                                       // seed 002 Table A.1
+  EXPECT_DOUBLE_EQ(s90.total_mass(), 1995.0);                                                      // seed 002 Table A.1
   EXPECT_NEAR(s90.powertrain.combustion.max_speed, 5000.0 * 2.0 * std::numbers::pi / 60.0, 1e-9);  // rpm -> rad/s
   EXPECT_EQ(s90.powertrain.layout, DriveLayout::all_wheel_drive);
 }
@@ -90,8 +90,9 @@ TEST(ParameterLoader, ZeroWheelbaseAndZeroFrictionAreRefused) {
 }
 
 TEST(ParameterLoader, MissingKeyWrongTypeAndSyntaxErrorsNameTheProblem) {
-  EXPECT_NE(error_of(replace(preset_text("semar_t"), "track_rear_m = 1.3 ", "")).find("missing key 'chassis.track_rear_m'"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(replace(preset_text("semar_t"), "track_rear_m = 1.3 ", "")).find("missing key 'chassis.track_rear_m'"),
+      std::string::npos);
   EXPECT_NE(error_of(replace(preset_text("semar_t"), "track_rear_m = 1.3 ", "track_rear_m = \"wide\" "))
                 .find("chassis.track_rear_m: expected a number"),
             std::string::npos);
@@ -108,7 +109,8 @@ TEST(ParameterLoader, KeysOfAnotherPowertrainTypeAreRejected) {
 
 TEST(ParameterLoader, PhysicallyUnstableBodyIsRefused) {
   // Springs far too soft for the sprung mass's gravity roll moment: the body would fall over.
-  std::string text = replace(preset_text("semar_t"), "spring_rate_front_n_per_m = 18000.0", "spring_rate_front_n_per_m = 100.0");
+  std::string text =
+      replace(preset_text("semar_t"), "spring_rate_front_n_per_m = 18000.0", "spring_rate_front_n_per_m = 100.0");
   text = replace(text, "spring_rate_rear_n_per_m = 18000.0", "spring_rate_rear_n_per_m = 100.0");
   text = replace(text, "anti_roll_bar_front_n_m_per_rad = 60000.0", "anti_roll_bar_front_n_m_per_rad = 0.0");
   text = replace(text, "anti_roll_bar_rear_n_m_per_rad = 46000.0", "anti_roll_bar_rear_n_m_per_rad = 0.0");
@@ -139,7 +141,8 @@ TEST(ParameterValidation, TireStiffnessesTheTireModelNeedsMustBeInTheFile) {
   const std::string message = validation_error_of(volvo);
   EXPECT_NE(message.find("volvo_s90.toml:45:1: error: tires: the dugoff tire model needs "
                          "tires.cornering_stiffness_front_n_per_rad"),
-            std::string::npos) << message;
+            std::string::npos)
+      << message;
   EXPECT_NE(message.find("tires.longitudinal_stiffness_rear_n"), std::string::npos) << message;
   volvo.tires.model = TireModelKind::saturating;
   EXPECT_NE(validation_error_of(volvo).find("the saturating tire model needs"), std::string::npos);
@@ -151,7 +154,8 @@ TEST(ParameterValidation, TireStiffnessesTheTireModelNeedsMustBeInTheFile) {
   in_code.source_file.clear();
   in_code.tires.model = TireModelKind::dugoff;
   EXPECT_NE(validation_error_of(in_code).find("parameters: error: tires.cornering_stiffness_front_n_per_rad: 0 N/rad"),
-            std::string::npos) << validation_error_of(in_code);
+            std::string::npos)
+      << validation_error_of(in_code);
 }
 
 // A slip stiffness below twice the wheel load could not reach the friction limit before 50 % slip.
@@ -163,16 +167,18 @@ TEST(ParameterValidation, ATireStiffnessNoRoadTireHasIsRefusedAtItsLine) {
   EXPECT_NE(message.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << message;
   EXPECT_NE(message.find("tires.cornering_stiffness_front_n_per_rad: 500 N/rad is not physically possible with the "
                          "dugoff tire model: it must be at least twice the static wheel load, 7600 N/rad"),
-            std::string::npos) << message;
+            std::string::npos)
+      << message;
 }
 
 // Checks across keys point at a key too, not only at the file.
 TEST(ParameterValidation, CrossFieldProblemsCarryTheLineOfTheirKey) {
-  const std::string text = replace(preset_text("volvo_s90"), "max_internal_step_s = 0.001", "max_internal_step_s = 0.005");
+  const std::string text =
+      replace(preset_text("volvo_s90"), "max_internal_step_s = 0.001", "max_internal_step_s = 0.005");
   const std::size_t line = 1 + std::count(text.begin(), text.begin() + text.find("max_internal_step_s"), '\n');
   EXPECT_NE(error_of(text).find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << error_of(text);
-  EXPECT_NE(error_of(text).find(": error: integration.max_internal_step_s: 0.005 s is too long"),
-            std::string::npos) << error_of(text);
+  EXPECT_NE(error_of(text).find(": error: integration.max_internal_step_s: 0.005 s is too long"), std::string::npos)
+      << error_of(text);
 }
 
 TEST(PresetLookup, FindsByNameByPathAndThroughTheDataDirectory) {
@@ -190,7 +196,8 @@ TEST(PresetLookup, FindsByNameByPathAndThroughTheDataDirectory) {
     find_preset("no_such_car");
     FAIL() << "expected an error";
   } catch (const ParameterError& error) {
-    EXPECT_NE(std::string{error.what()}.find("available: b_segment bicycle_carsim semar_t volvo_s90"), std::string::npos)
+    EXPECT_NE(std::string{error.what()}.find("available: b_segment bicycle_carsim semar_t volvo_s90"),
+              std::string::npos)
         << error.what();
   }
 }

@@ -23,11 +23,11 @@ enum class Braking { locked, pulsing };
 struct Stand {
   bool stopped = false;
   bool finite = true;
-  double moved = 0.0;                  // m, largest distance from where the car stopped, while standing
-  double late_moved = 0.0;             // m, largest distance from its position 10 s after the stop
-  double late_speed = 0.0;             // m/s, largest |speed| over the last 50 s
-  double late_acceleration = 0.0;      // m/s^2, largest |longitudinal acceleration| over the last 50 s
-  double late_yaw_rate = 0.0;          // rad/s, largest |yaw rate| over the last 50 s
+  double moved = 0.0;              // m, largest distance from where the car stopped, while standing
+  double late_moved = 0.0;         // m, largest distance from its position 10 s after the stop
+  double late_speed = 0.0;         // m/s, largest |speed| over the last 50 s
+  double late_acceleration = 0.0;  // m/s^2, largest |longitudinal acceleration| over the last 50 s
+  double late_yaw_rate = 0.0;      // rad/s, largest |yaw rate| over the last 50 s
   VehicleOutputs final;
 };
 
@@ -40,7 +40,9 @@ bool all_finite(const VehicleOutputs& outputs) {
 
 double planar_speed(const VehicleOutputs& o) { return std::hypot(o.vehicle_speed, o.lateral_velocity); }
 
-double distance(double x0, double y0, const VehicleOutputs& o) { return std::hypot(o.position_x - x0, o.position_y - y0); }
+double distance(double x0, double y0, const VehicleOutputs& o) {
+  return std::hypot(o.position_x - x0, o.position_y - y0);
+}
 
 // Brakes from `speed` with the preset's full master pressure (constant, or switched on and off every
 // 50 ms as an ABS pump does) until the car stops (below 1 cm/s: a car spinning on split mu has

@@ -78,8 +78,9 @@ TEST(Steering, AckermannTurnsTheInnerWheelMore) {
   const VehicleOutputs& o = vehicle.outputs();
   EXPECT_GT(o.road_wheel_angle[wheel::front_left], o.road_wheel_angle[wheel::front_right]);
   // full Ackermann: cot(outer) - cot(inner) = track / wheelbase
-  EXPECT_NEAR(1.0 / std::tan(o.road_wheel_angle[wheel::front_right]) - 1.0 / std::tan(o.road_wheel_angle[wheel::front_left]),
-              parameters.chassis.track_front / parameters.wheelbase(), 1e-3);
+  EXPECT_NEAR(
+      1.0 / std::tan(o.road_wheel_angle[wheel::front_right]) - 1.0 / std::tan(o.road_wheel_angle[wheel::front_left]),
+      parameters.chassis.track_front / parameters.wheelbase(), 1e-3);
 }
 
 }  // namespace

@@ -79,8 +79,10 @@ TEST(SaturatingTire, MatchesSeed001Equation25AndSaturatesAtMuFz) {
   // seed 001 eq. (2.5): F = C*a / (1 + C*|a|/(mu*Fz))
   const SaturatingTire tire{stiff_tire()};
   const double c = 60000.0, alpha = 0.05, mu_fz = 0.9 * 4000.0;
-  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, alpha, 4000.0, 0.9), Axle::front).lateral, c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
-  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, -alpha, 4000.0, 0.9), Axle::front).lateral, -c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
+  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, alpha, 4000.0, 0.9), Axle::front).lateral,
+              c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
+  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, -alpha, 4000.0, 0.9), Axle::front).lateral,
+              -c * alpha / (1.0 + c * alpha / mu_fz), 1e-9);
   EXPECT_LT(tire.forces(TireInput::from_slip(0.0, 100.0, 4000.0, 0.9), Axle::front).lateral, mu_fz);
   EXPECT_GT(tire.forces(TireInput::from_slip(0.0, 100.0, 4000.0, 0.9), Axle::front).lateral, 0.99 * mu_fz);
 }
@@ -93,7 +95,8 @@ TEST(MagicFormulaTire, DryTarmacPeakIsDFzAndSlopeIsBCDFz) {
   }
   EXPECT_NEAR(peak, 1.0 * 4000.0, 4000.0 * 1e-3);  // D = 1 on dry tarmac (seed 002 Table 2.2)
   const double small = 1e-6;
-  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, small, 4000.0, 1.0), Axle::front).lateral / small, 10.0 * 1.9 * 1.0 * 4000.0, 1.0);
+  EXPECT_NEAR(tire.forces(TireInput::from_slip(0.0, small, 4000.0, 1.0), Axle::front).lateral / small,
+              10.0 * 1.9 * 1.0 * 4000.0, 1.0);
   EXPECT_DOUBLE_EQ(tire.cornering_stiffness(Axle::front, 4000.0), 10.0 * 1.9 * 1.0 * 4000.0);
 }
 
@@ -124,7 +127,9 @@ TEST(MagicFormulaTire, PeakSlipIsWhereTheForceStopsRising) {
   const MagicFormulaTire tire{TireParameters{}};
   const double peak = tire.peak_slip();
   EXPECT_NEAR(peak, 0.181, 0.001);  // B x = 1.81 for seed 002's dry row
-  auto force = [&](double slip) { return tire.forces(TireInput::from_slip(slip, 0.0, 4000.0, 1.0), Axle::front).longitudinal; };
+  auto force = [&](double slip) {
+    return tire.forces(TireInput::from_slip(slip, 0.0, 4000.0, 1.0), Axle::front).longitudinal;
+  };
   EXPECT_NEAR(force(peak), 4000.0, 1e-6);
   EXPECT_GT(force(peak), force(0.98 * peak));
   EXPECT_GT(force(peak), force(1.02 * peak));
@@ -145,10 +150,14 @@ TEST(TireModels, SecantRatioIsOneAtTheOriginAndGrowsAsTheTireSlides) {
     for (double slip : {0.001, 0.05, 0.3, -1.0}) {
       const TireForces f = model->forces(TireInput::from_slip(slip, 0.0, 4000.0, 1.0), Axle::front);
       EXPECT_NEAR(f.longitudinal_relaxation_speed, std::abs(stiffness * slip) / std::abs(f.longitudinal),
-                  1e-9 * f.longitudinal_relaxation_speed) << model->name() << " slip " << slip;
+                  1e-9 * f.longitudinal_relaxation_speed)
+          << model->name() << " slip " << slip;
     }
-    EXPECT_GT(model->forces(TireInput::from_slip(-1.0, 0.0, 4000.0, 1.0), Axle::front).longitudinal_relaxation_speed, 5.0) << model->name();
-    EXPECT_GE(model->forces(TireInput::from_slip(0.3, 0.0, 0.0, 1.0), Axle::front).longitudinal_relaxation_speed, no_force_relaxation_speed)
+    EXPECT_GT(model->forces(TireInput::from_slip(-1.0, 0.0, 4000.0, 1.0), Axle::front).longitudinal_relaxation_speed,
+              5.0)
+        << model->name();
+    EXPECT_GE(model->forces(TireInput::from_slip(0.3, 0.0, 0.0, 1.0), Axle::front).longitudinal_relaxation_speed,
+              no_force_relaxation_speed)
         << model->name() << ": a lifted wheel holds no deflection";
   }
 }
@@ -168,7 +177,8 @@ TEST(TireModels, ForcesDependOnTheSlipNotOnTheSpeedItIsFormedAt) {
         EXPECT_NEAR(f.longitudinal, unit.longitudinal, 1e-9 * std::abs(unit.longitudinal)) << model->name();
         EXPECT_NEAR(f.lateral, unit.lateral, 1e-9 * std::abs(unit.lateral)) << model->name();
         EXPECT_NEAR(f.lateral_relaxation_speed, speed * unit.lateral_relaxation_speed,
-                    1e-9 * speed * unit.lateral_relaxation_speed) << model->name();
+                    1e-9 * speed * unit.lateral_relaxation_speed)
+            << model->name();
       }
     }
   }

@@ -38,7 +38,8 @@ SteadyState steady_cornering(const VehicleParameters& parameters, ModelKind kind
       const VehicleOutputs& o = vehicle.outputs();
       mean.yaw_rate += o.yaw_rate / averaged;
       mean.lateral_acceleration += o.lateral_acceleration / averaged;
-      mean.road_wheel_angle += 0.5 * (o.road_wheel_angle[wheel::front_left] + o.road_wheel_angle[wheel::front_right]) / averaged;
+      mean.road_wheel_angle +=
+          0.5 * (o.road_wheel_angle[wheel::front_left] + o.road_wheel_angle[wheel::front_right]) / averaged;
       mean.speed += o.vehicle_speed / averaged;
     }
   }
@@ -75,17 +76,19 @@ TEST_P(LinearRangeSteadyState, YawRateAndLateralAccelerationMatchTheAnalyticBicy
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Presets, LinearRangeSteadyState,
-    ::testing::Values(std::make_tuple("semar_t", ModelKind::two_track), std::make_tuple("b_segment", ModelKind::two_track),
-                      std::make_tuple("volvo_s90", ModelKind::two_track),
-                      std::make_tuple("bicycle_carsim", ModelKind::two_track),
-                      std::make_tuple("semar_t", ModelKind::bicycle), std::make_tuple("b_segment", ModelKind::bicycle),
-                      std::make_tuple("volvo_s90", ModelKind::bicycle),
-                      std::make_tuple("bicycle_carsim", ModelKind::bicycle)),
-    [](const auto& test_info) {
-      return std::get<0>(test_info.param) + (std::get<1>(test_info.param) == ModelKind::bicycle ? "_bicycle" : "_two_track");
-    });
+INSTANTIATE_TEST_SUITE_P(Presets, LinearRangeSteadyState,
+                         ::testing::Values(std::make_tuple("semar_t", ModelKind::two_track),
+                                           std::make_tuple("b_segment", ModelKind::two_track),
+                                           std::make_tuple("volvo_s90", ModelKind::two_track),
+                                           std::make_tuple("bicycle_carsim", ModelKind::two_track),
+                                           std::make_tuple("semar_t", ModelKind::bicycle),
+                                           std::make_tuple("b_segment", ModelKind::bicycle),
+                                           std::make_tuple("volvo_s90", ModelKind::bicycle),
+                                           std::make_tuple("bicycle_carsim", ModelKind::bicycle)),
+                         [](const auto& test_info) {
+                           return std::get<0>(test_info.param) +
+                                  (std::get<1>(test_info.param) == ModelKind::bicycle ? "_bicycle" : "_two_track");
+                         });
 
 bool bits_equal(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 // Exact equality that treats +0 and -0 as the same number (mirroring 0 gives -0).
@@ -156,7 +159,8 @@ TEST(TwoTrackModel, MirroredSteeringAndCrosswindGiveExactlyMirroredOutputsInBoth
       ASSERT_TRUE(exactly(a.position_y, -b.position_y)) << model << " step " << i;
       ASSERT_TRUE(exactly(a.vehicle_speed, b.vehicle_speed)) << model << " step " << i;
       ASSERT_TRUE(exactly(a.aerodynamic_force_lateral, -b.aerodynamic_force_lateral)) << model << " step " << i;
-      ASSERT_TRUE(exactly(a.aerodynamic_force_longitudinal, b.aerodynamic_force_longitudinal)) << model << " step " << i;
+      ASSERT_TRUE(exactly(a.aerodynamic_force_longitudinal, b.aerodynamic_force_longitudinal))
+          << model << " step " << i;
       ASSERT_TRUE(exactly(a.self_aligning_torque, -b.self_aligning_torque)) << model << " step " << i;
     }
     EXPECT_GT(std::abs(left.outputs().position_y), 0.5) << "the manoeuvre should move the car sideways";
@@ -363,7 +367,7 @@ TEST(TwoTrackModel, BumpAndReboundStopsBoundTheRollPastLiftOff) {
   EXPECT_LT(stopped.roll, 16.0 * std::numbers::pi / 180.0);
   // The stop (250 kN/m) compresses at most under the whole car's weight: 6 cm beyond its 8 cm.
   EXPECT_LT(stopped.travel, parameters.suspension.bump_travel_front + parameters.total_mass() * standard_gravity /
-                                                                         parameters.suspension.travel_stop_stiffness);
+                                                                          parameters.suspension.travel_stop_stiffness);
   EXPECT_EQ(stopped.lowest_load, 0.0) << "the manoeuvre must lift a wheel";
   EXPECT_FALSE(stopped.lifted_wheel_made_force);
 }
@@ -465,7 +469,8 @@ TEST(TwoTrackModel, NonFiniteInputsDoNotReachTheStates) {
   inputs.road.friction_coefficient[0] = std::nan("");
   inputs.road.grade = std::nan("");
   for (int i = 0; i < 1000; ++i) vehicle.step(inputs);
-  for (const OutputSignal& signal : output_signals()) EXPECT_TRUE(std::isfinite(signal.value(vehicle.outputs()))) << signal.name;
+  for (const OutputSignal& signal : output_signals())
+    EXPECT_TRUE(std::isfinite(signal.value(vehicle.outputs()))) << signal.name;
 }
 
 TEST(TwoTrackModel, LongStepsAreSplitIntoStableSubsteps) {
@@ -531,7 +536,8 @@ TEST(TwoTrackModel, StableFromStandstillTo250KilometresPerHourAtEveryStepSize) {
         peak_yaw_rate = std::max(peak_yaw_rate, std::abs(vehicle.outputs().yaw_rate));
       }
       const VehicleOutputs& o = vehicle.outputs();
-      for (const OutputSignal& signal : output_signals()) ASSERT_TRUE(std::isfinite(signal.value(o))) << name << " " << signal.name;
+      for (const OutputSignal& signal : output_signals())
+        ASSERT_TRUE(std::isfinite(signal.value(o))) << name << " " << signal.name;
       EXPECT_LT(std::abs(o.yaw_rate), 0.005) << name << " dt " << step << ": the lane change must settle";
       EXPECT_GT(peak_yaw_rate, 0.01) << name << " dt " << step;
       EXPECT_GT(o.vehicle_speed, 50.0) << name << " dt " << step;

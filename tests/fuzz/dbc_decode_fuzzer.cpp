@@ -54,7 +54,8 @@ const Databases& databases() {
     if (!vehicle.ok() || !extra.ok()) __builtin_trap();
     result.all.push_back(std::move(*vehicle.database));
     result.all.push_back(std::move(*extra.database));
-    for (const Database& database : result.all) result.max_signals = std::max<std::size_t>(result.max_signals, database.max_signal_count());
+    for (const Database& database : result.all)
+      result.max_signals = std::max<std::size_t>(result.max_signals, database.max_signal_count());
     return result;
   }();
   return loaded;
@@ -123,14 +124,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Frame encoded;
     if (!message.encode(given, encoded, options)) __builtin_trap();
     for (std::size_t i = 0; i < message.signals().size(); ++i) {
-      if (states[i] == SignalState::valid && !given[i]) message.signals()[i].insert_raw(message.signals()[i].extract_raw(frame), encoded);
+      if (states[i] == SignalState::valid && !given[i])
+        message.signals()[i].insert_raw(message.signals()[i].extract_raw(frame), encoded);
     }
     encoded.length = frame.length;
     if (message.decode(encoded, again, again_states).status != DecodeStatus::ok) __builtin_trap();
     for (std::size_t i = 0; i < message.signals().size(); ++i) {
       if (states[i] != again_states[i]) __builtin_trap();
       const Signal& signal = message.signals()[i];
-      if (states[i] == SignalState::valid && !same_raw(signal, signal.extract_raw(frame), signal.extract_raw(encoded))) {
+      if (states[i] == SignalState::valid &&
+          !same_raw(signal, signal.extract_raw(frame), signal.extract_raw(encoded))) {
         __builtin_trap();
       }
     }

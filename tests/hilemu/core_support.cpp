@@ -28,8 +28,8 @@ const SignalMapping& vehicle_mapping() {
   return mapping;
 }
 
-std::unique_ptr<Session> make_session(double initial_speed, double step, NoticeSink* notices, const SignalMapping* mapping,
-                                      const std::string& preset) {
+std::unique_ptr<Session> make_session(double initial_speed, double step, NoticeSink* notices,
+                                      const SignalMapping* mapping, const std::string& preset) {
   static const auto parameters = emulator::load_preset(preset);
   const auto& chosen = preset == "semar_t" ? parameters : emulator::load_preset(preset);
   SessionOptions options;

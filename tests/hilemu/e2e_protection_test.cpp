@@ -19,7 +19,9 @@ TEST(Crc, SaeJ1850MatchesItsPublishedCheckValue) {
   EXPECT_EQ(crc8(CrcAlgorithm::crc8_sae_j1850, bytes("123456789")), 0x4B);
 }
 
-TEST(Crc, Autosar8h2fMatchesItsPublishedCheckValue) { EXPECT_EQ(crc8(CrcAlgorithm::crc8_h2f, bytes("123456789")), 0xDF); }
+TEST(Crc, Autosar8h2fMatchesItsPublishedCheckValue) {
+  EXPECT_EQ(crc8(CrcAlgorithm::crc8_h2f, bytes("123456789")), 0xDF);
+}
 
 TEST(Crc, AutosarSpecificationExamplesOf8h2f) {
   // AUTOSAR SWS CRC Library, CRC8H2F examples.

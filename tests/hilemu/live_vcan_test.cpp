@@ -64,7 +64,9 @@ class Recorder final : public TickObserver {
     if (timing != nullptr) entry.timing = *timing;
     entries.push_back(std::move(entry));
   }
-  void on_finish(std::uint64_t, std::span<const Frame> sent) noexcept override { final_frames.assign(sent.begin(), sent.end()); }
+  void on_finish(std::uint64_t, std::span<const Frame> sent) noexcept override {
+    final_frames.assign(sent.begin(), sent.end());
+  }
   std::vector<Entry> entries;
   std::vector<Frame> final_frames;
 };
@@ -134,8 +136,10 @@ TEST(LiveSession, AStepSteerOverVcanBroadcastsExactlyWhatTheOfflineModelComputes
   double peak_yaw = 0.0;
   for (const auto& entry : recorder.entries) {
     for (const TimedFrame& received : entry.received) {
-      if (received.frame.id == 0x100) inputs.steering_wheel_angle = decoded(received.frame, "DRIVER_STEERING", "SteeringWheelAngleCommand") * degree;
-      if (received.frame.id == 0x101) inputs.accelerator_pedal = decoded(received.frame, "DRIVER_PEDALS", "AcceleratorPedal") / 100.0;
+      if (received.frame.id == 0x100)
+        inputs.steering_wheel_angle = decoded(received.frame, "DRIVER_STEERING", "SteeringWheelAngleCommand") * degree;
+      if (received.frame.id == 0x101)
+        inputs.accelerator_pedal = decoded(received.frame, "DRIVER_PEDALS", "AcceleratorPedal") / 100.0;
     }
     const std::uint64_t steps = last_tick ? entry.tick - *last_tick : 1;
     last_tick = entry.tick;
@@ -149,8 +153,10 @@ TEST(LiveSession, AStepSteerOverVcanBroadcastsExactlyWhatTheOfflineModelComputes
         ++yaw_frames;
       }
       if (frame.id == 0x200) {
-        ASSERT_NEAR(decoded(frame, "WHEEL_SPEEDS", "WheelSpeedFL"), std::fabs(model.wheel_circumferential_speed[0]) * 3.6, 0.0251);
-        ASSERT_NEAR(decoded(frame, "WHEEL_SPEEDS", "WheelSpeedRR"), std::fabs(model.wheel_circumferential_speed[3]) * 3.6, 0.0251);
+        ASSERT_NEAR(decoded(frame, "WHEEL_SPEEDS", "WheelSpeedFL"),
+                    std::fabs(model.wheel_circumferential_speed[0]) * 3.6, 0.0251);
+        ASSERT_NEAR(decoded(frame, "WHEEL_SPEEDS", "WheelSpeedRR"),
+                    std::fabs(model.wheel_circumferential_speed[3]) * 3.6, 0.0251);
       }
     }
   }
@@ -159,9 +165,11 @@ TEST(LiveSession, AStepSteerOverVcanBroadcastsExactlyWhatTheOfflineModelComputes
   // r ~ v delta / L = 13.9 * 0.065 / 1.9 = 27 deg/s for a neutral car, less with understeer.
   EXPECT_GT(peak_yaw, 8.0);
   EXPECT_LT(peak_yaw, 30.0);
-  std::printf("live run: %llu ticks, %llu overruns, %llu skipped; %zu frames compared byte for byte; peak yaw rate %.2f deg/s\n",
-              static_cast<unsigned long long>(result.loop.ticks_run), static_cast<unsigned long long>(result.timing.overruns),
-              static_cast<unsigned long long>(result.timing.skipped_ticks), compared, peak_yaw);
+  std::printf(
+      "live run: %llu ticks, %llu overruns, %llu skipped; %zu frames compared byte for byte; peak yaw rate %.2f "
+      "deg/s\n",
+      static_cast<unsigned long long>(result.loop.ticks_run), static_cast<unsigned long long>(result.timing.overruns),
+      static_cast<unsigned long long>(result.timing.skipped_ticks), compared, peak_yaw);
 }
 
 // --- `hilemu run` as a user runs it -----------------------------------------------------------------
@@ -260,23 +268,27 @@ TEST(HilemuRun, SurvivesGarbageTimeoutsInterfaceDownUpDeleteAndAddWithoutEverSto
   // counted as a bus event, never a reason to stop.
   peer->send_raw(0x20000000U | 0x40U, {0, 0, 0, 0, 0, 0, 0, 0});
 
-  const auto errors = wait_for_status(*peer, 1, [](const Frame& frame) { return status_value(frame, "UnknownIdCount") >= 1; });
+  const auto errors =
+      wait_for_status(*peer, 1, [](const Frame& frame) { return status_value(frame, "UnknownIdCount") >= 1; });
   ASSERT_TRUE(errors) << "no receive-error page with the injected unknown id";
   EXPECT_EQ(status_value(*errors, "BadCrcCount"), 1.0);
   EXPECT_EQ(status_value(*errors, "WrongLengthCount"), 1.0);
   EXPECT_EQ(status_value(*errors, "UnknownIdCount"), 1.0);
   EXPECT_EQ(status_value(*errors, "BadCounterCount"), 0.0);
-  const auto health = wait_for_status(*peer, 2, [](const Frame& frame) { return status_value(frame, "InputTimeoutDriverSteering") == 1.0; });
+  const auto health = wait_for_status(
+      *peer, 2, [](const Frame& frame) { return status_value(frame, "InputTimeoutDriverSteering") == 1.0; });
   ASSERT_TRUE(health) << "the steering input did not time out after its frames stopped";
   EXPECT_EQ(status_value(*health, "EmulatorState"), 2.0) << "Degraded";
   EXPECT_GE(status_value(*health, "InputsInFailSafe"), 1.0);
   const auto sensor_frame = [&](RawPeer& listener) {
     std::optional<Frame> found;
-    wait_until([&] {
-      const auto frame = listener.receive(200ms);
-      if (frame && frame->id == 0x220) found = frame;
-      return found.has_value();
-    }, 30s);
+    wait_until(
+        [&] {
+          const auto frame = listener.receive(200ms);
+          if (frame && frame->id == 0x220) found = frame;
+          return found.has_value();
+        },
+        30s);
     return found;
   };
   const auto fail_safe = sensor_frame(*peer);
@@ -302,7 +314,8 @@ TEST(HilemuRun, SurvivesGarbageTimeoutsInterfaceDownUpDeleteAndAddWithoutEverSto
     peer->send(steering(-12.0, counter + 7));
     std::this_thread::sleep_for(10ms);
   }
-  const auto recovered = wait_for_status(*peer, 2, [](const Frame& frame) { return status_value(frame, "InputTimeoutDriverSteering") == 0.0; });
+  const auto recovered = wait_for_status(
+      *peer, 2, [](const Frame& frame) { return status_value(frame, "InputTimeoutDriverSteering") == 0.0; });
   EXPECT_TRUE(recovered) << "the steering input did not come back";
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -348,7 +361,8 @@ TEST(HilemuRun, FramesFromDbcEncodeWithTheMappingSentByCansendAreApplied) {
   ChildProcess emulator({HILEMU_EXECUTABLE, "run", "--iface", interface.name(), "--summary-json", summary.string()});
   {
     RawPeer listener(interface.name());
-    ASSERT_TRUE(wait_until([&] { return listener.receive(200ms).has_value(); }, 60s)) << "hilemu run is not broadcasting";
+    ASSERT_TRUE(wait_until([&] { return listener.receive(200ms).has_value(); }, 60s))
+        << "hilemu run is not broadcasting";
   }
   for (const std::string& frame : frames) {
     ASSERT_EQ(shell(fmt::format("cansend {} {}", interface.name(), frame)), 0) << frame;
@@ -401,7 +415,8 @@ TEST(HilemuRun, APythonCanEcuClosesTheLoopWithAnEscStubThatBrakesOneWheel) {
     yaw_samples = 0;
     for (int tick = 0; tick < static_cast<int>(seconds * 1000); ++tick) {
       if (tick % 10 == 0) {
-        inputs.accelerator_pedal = std::clamp(8.0 * (60.0 - offline.outputs().vehicle_speed * 3.6) + 8.0, 0.0, 100.0) / 100.0;
+        inputs.accelerator_pedal =
+            std::clamp(8.0 * (60.0 - offline.outputs().vehicle_speed * 3.6) + 8.0, 0.0, 100.0) / 100.0;
       }
       offline.step(inputs);
       if (tick >= static_cast<int>(average_from * 1000) && tick % 10 == 0) {

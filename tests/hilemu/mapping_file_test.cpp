@@ -12,10 +12,12 @@
 namespace hilemu::app {
 namespace {
 
-using testing::vehicle_database;
 using ::testing::HasSubstr;
+using testing::vehicle_database;
 
-MappingLoadResult parse(const std::string& text) { return parse_mapping(text, "test.mapping.toml", vehicle_database()); }
+MappingLoadResult parse(const std::string& text) {
+  return parse_mapping(text, "test.mapping.toml", vehicle_database());
+}
 
 std::string all_errors(const MappingLoadResult& result) {
   std::string text;
@@ -51,10 +53,12 @@ TEST(MappingFile, AMinimalMappingResolvesUnitsAutomatically) {
 }
 
 TEST(MappingFile, UnknownMessageIsReportedAtItsLineWithTheClosestNames) {
-  const auto result = parse("[inputs.DRIVER_STERING]\nsignals.X = { input = \"steering_wheel_angle\", fail_safe = 0 }\n");
+  const auto result =
+      parse("[inputs.DRIVER_STERING]\nsignals.X = { input = \"steering_wheel_angle\", fail_safe = 0 }\n");
   ASSERT_FALSE(result.ok());
   EXPECT_THAT(all_errors(result), HasSubstr("test.mapping.toml:1:"));
-  EXPECT_THAT(all_errors(result), HasSubstr("no message 'DRIVER_STERING' in the database (did you mean 'DRIVER_STEERING'"));
+  EXPECT_THAT(all_errors(result),
+              HasSubstr("no message 'DRIVER_STERING' in the database (did you mean 'DRIVER_STEERING'"));
 }
 
 TEST(MappingFile, UnknownSignalNamesTheMessageAndSuggests) {
@@ -141,8 +145,9 @@ TEST(MappingFile, OneModelInputFedTwiceIsRefusedNamingTheFirst) {
 signals.AssistTorqueRequest = { input = "steering_wheel_angle", fail_safe = 0, scale = 1 }
 )");
   ASSERT_FALSE(result.ok());
-  EXPECT_THAT(all_errors(result), HasSubstr("model input 'steering_wheel_angle' is already fed by [inputs.DRIVER_STEERING] "
-                                            "signal 'SteeringWheelAngleCommand' (test.mapping.toml:6:"));
+  EXPECT_THAT(all_errors(result),
+              HasSubstr("model input 'steering_wheel_angle' is already fed by [inputs.DRIVER_STEERING] "
+                        "signal 'SteeringWheelAngleCommand' (test.mapping.toml:6:"));
 }
 
 TEST(MappingFile, ChoiceInputsNeedValuesUnlessTheNamesMatch) {
@@ -155,8 +160,9 @@ signals.GearRequest = { input = "direction", fail_safe = "hold", initial = "D" }
 signals.GearRequest = { input = "direction", fail_safe = "P", values = { P = "park", R = "revers", Q = "drive" } }
 )");
   ASSERT_FALSE(wrong.ok());
-  EXPECT_THAT(all_errors(wrong), HasSubstr("values.R must be one of 'park', 'reverse', 'neutral', 'drive' (did you mean "
-                                           "'reverse'"));
+  EXPECT_THAT(all_errors(wrong),
+              HasSubstr("values.R must be one of 'park', 'reverse', 'neutral', 'drive' (did you mean "
+                        "'reverse'"));
   EXPECT_THAT(all_errors(wrong), HasSubstr("'Q' is not a value name of signal 'GearRequest' nor an integer"));
 }
 

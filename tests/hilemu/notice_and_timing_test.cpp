@@ -62,8 +62,8 @@ TEST(TimingWindow, FiguresOfTheLastWindowOnlyNotSinceStart) {
   static realtime::LogLinearHistogram histogram;
   for (int index = 0; index < 1000; ++index) histogram.record(900'000);  // a bad first second: 900 us
   const auto earlier = std::make_unique<realtime::HistogramSnapshot>(histogram.snapshot());
-  for (int index = 0; index < 990; ++index) histogram.record(40'000);   // then 40 us ...
-  for (int index = 0; index < 10; ++index) histogram.record(120'000);   // ... with 1 % at 120 us
+  for (int index = 0; index < 990; ++index) histogram.record(40'000);  // then 40 us ...
+  for (int index = 0; index < 10; ++index) histogram.record(120'000);  // ... with 1 % at 120 us
   const auto later = std::make_unique<realtime::HistogramSnapshot>(histogram.snapshot());
   const WindowFigures window = window_figures(*earlier, *later);
   EXPECT_EQ(window.samples, 1000U);
@@ -86,12 +86,13 @@ TEST(StatusFrame, TheTimingPageShowsTheFiguresInMicroseconds) {
 
 TEST(ExampleEcu, ItsFramesPassTheCoresCrcAndCounterChecks) {
   // tools/example_ecu.py computes CRC8H2F with python3-crcmod, independently of Boost.CRC.
-  const std::string command = std::string("/usr/bin/python3 -c \"import sys; sys.path.insert(0, '") + HILEMU_SOURCE_DIR +
-                              "/tools'); import example_ecu as e\n"
-                              "for i in range(20): m = e.encode('DRIVER_STEERING', i, SteeringWheelAngleCommand=12.5); "
-                              "print('%03X#%s' % (m.arbitration_id, bytes(m.data).hex().upper()))\n"
-                              "m = e.encode('ESC_BRAKE_REQUEST', 0, BrakeRequestActive=1, BrakePressureRequestRL=12.3); "
-                              "print('%03X#%s' % (m.arbitration_id, bytes(m.data).hex().upper()))\" 2>&1";
+  const std::string command =
+      std::string("/usr/bin/python3 -c \"import sys; sys.path.insert(0, '") + HILEMU_SOURCE_DIR +
+      "/tools'); import example_ecu as e\n"
+      "for i in range(20): m = e.encode('DRIVER_STEERING', i, SteeringWheelAngleCommand=12.5); "
+      "print('%03X#%s' % (m.arbitration_id, bytes(m.data).hex().upper()))\n"
+      "m = e.encode('ESC_BRAKE_REQUEST', 0, BrakeRequestActive=1, BrakePressureRequestRL=12.3); "
+      "print('%03X#%s' % (m.arbitration_id, bytes(m.data).hex().upper()))\" 2>&1";
   std::FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::vector<TimedFrame> frames;
@@ -104,7 +105,8 @@ TEST(ExampleEcu, ItsFramesPassTheCoresCrcAndCounterChecks) {
     const auto parsed = can_io::parse_cansend_frame(text);
     if (parsed) frames.push_back({parsed.record->frame, {}});
   }
-  if (pclose(pipe) != 0 && frames.empty()) GTEST_SKIP() << "python3-can or python3-crcmod missing (tools/setup): " << output;
+  if (pclose(pipe) != 0 && frames.empty())
+    GTEST_SKIP() << "python3-can or python3-crcmod missing (tools/setup): " << output;
   ASSERT_EQ(frames.size(), 21U) << output;
   auto session = make_session();
   session->tick(0, frames);

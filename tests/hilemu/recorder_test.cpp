@@ -36,7 +36,9 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 TimedFrame steering(double angle, std::uint64_t counter, std::int64_t kernel_ns) {
-  return {input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", angle}}, counter), {}, std::chrono::nanoseconds(kernel_ns)};
+  return {input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", angle}}, counter),
+          {},
+          std::chrono::nanoseconds(kernel_ns)};
 }
 
 TEST(Recorder, WritesCanplayerLinesTheTicksTheyWereAppliedInSkippedTicksTimingAndTheEnd) {
@@ -46,7 +48,8 @@ TEST(Recorder, WritesCanplayerLinesTheTicksTheyWereAppliedInSkippedTicksTimingAn
   Recorder recorder(options, shipped_config());
   auto session = testing::make_session();
   const std::vector<TimedFrame> first{steering(10.0, 0, 1'700'000'000'000'400'000)};
-  const std::vector<TimedFrame> second{steering(11.0, 1, 1'700'000'000'010'300'000), steering(12.0, 2, 1'700'000'000'010'900'000)};
+  const std::vector<TimedFrame> second{steering(11.0, 1, 1'700'000'000'010'300'000),
+                                       steering(12.0, 2, 1'700'000'000'010'900'000)};
   const TimingFigures timing{12e-6, 34e-6, 2, 4};
   for (std::uint64_t tick : {0, 1, 2, 7, 8}) {
     std::span<const TimedFrame> received;
@@ -129,7 +132,8 @@ TEST(Recorder, AFullRingDropsWholeTicksCountsThemAndTheRecordingSaysItIsIncomple
   std::vector<TimedFrame> received(4);
   for (std::uint64_t tick = 0; tick < 100; ++tick) {
     for (std::size_t index = 0; index < received.size(); ++index) {
-      received[index] = steering(1.0, tick * 4 + index, 1'700'000'000'000'000'000 + static_cast<std::int64_t>(tick) * 1'000'000);
+      received[index] =
+          steering(1.0, tick * 4 + index, 1'700'000'000'000'000'000 + static_cast<std::int64_t>(tick) * 1'000'000);
     }
     recorder.on_tick(tick, received, session->tick(tick, received), nullptr);
   }
@@ -171,7 +175,8 @@ TEST(Recorder, ALiveLoopRecordedOnAnInProcessBusReplaysToIdenticalBytes) {
   // 3 s of the shipped drive played in real time into the live loop (monotonic clock), with timing
   // figures every 100 ms: whatever the wall clock did (late ticks, overruns on a loaded machine),
   // the recording holds what the session consumed.
-  const auto run = testing::record_in_process(directory.path(), testing::load_schedule(testing::shipped_drive_log(), 3s), 3000);
+  const auto run =
+      testing::record_in_process(directory.path(), testing::load_schedule(testing::shipped_drive_log(), 3s), 3000);
   EXPECT_EQ(run.live.loop.ticks_run, run.recorded.ticks);
   EXPECT_EQ(run.live.frames_received, run.recorded.frames_received);
   EXPECT_GT(run.recorded.frames_received, 800U);

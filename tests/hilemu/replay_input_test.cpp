@@ -22,7 +22,9 @@ std::string line(const std::string& stamp, const Frame& frame) {
   return "(" + stamp + ") vcan0 " + can_io::format_cansend_frame(frame) + "\n";
 }
 
-Frame steering(std::uint64_t counter) { return testing::input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", 3.0}}, counter); }
+Frame steering(std::uint64_t counter) {
+  return testing::input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", 3.0}}, counter);
+}
 
 std::string error_of(const std::filesystem::path& log, const ReplayReadOptions& options = {}) {
   try {
@@ -90,8 +92,9 @@ TEST(PlainLog, TimestampsGoingBackwardsAreAnError) {
   ScratchDirectory directory("plain-backwards");
   const auto log = directory / "in.log";
   testing::write_file(log, line("1700000000.005000", steering(0)) + line("1700000000.004000", steering(1)));
-  EXPECT_NE(error_of(log).find("in.log:2:2: error: timestamp 1700000000.004000 is earlier than line 1's 1700000000.005000"),
-            std::string::npos)
+  EXPECT_NE(
+      error_of(log).find("in.log:2:2: error: timestamp 1700000000.004000 is earlier than line 1's 1700000000.005000"),
+      std::string::npos)
       << error_of(log);
 }
 
@@ -140,9 +143,11 @@ TEST(RecordingConfigFile, MissingMalformedOrIncompleteConfigsAreErrorsWithTheirP
   std::string wrong_type = valid;
   wrong_type.replace(wrong_type.find("step_ns = 1000000"), 17, "step_ns = \"1 ms\"");
   testing::write_file(file, wrong_type);
-  EXPECT_NE(error_of_config().find("error: 'options.step_ns' must be an integer"), std::string::npos) << error_of_config();
+  EXPECT_NE(error_of_config().find("error: 'options.step_ns' must be an integer"), std::string::npos)
+      << error_of_config();
   std::string missing = valid;
-  missing.erase(missing.find("speed_kmh"), missing.find('\n', missing.find("speed_kmh")) - missing.find("speed_kmh") + 1);
+  missing.erase(missing.find("speed_kmh"),
+                missing.find('\n', missing.find("speed_kmh")) - missing.find("speed_kmh") + 1);
   testing::write_file(file, missing);
   EXPECT_NE(error_of_config().find("config.toml: error: missing key 'options.speed_kmh'"), std::string::npos)
       << error_of_config();
@@ -166,7 +171,8 @@ TEST(RecordingInput, ATicksLogThatDoesNotMatchItsInputLogIsAnErrorNamingBothFile
     read_recording_input(directory.path(), config, {});
     ADD_FAILURE() << "no error";
   } catch (const ReplayError& error) {
-    EXPECT_NE(std::string(error.what()).find("ticks.log:3:1: error: unknown record 'X'"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("ticks.log:3:1: error: unknown record 'X'"), std::string::npos)
+        << error.what();
   }
   testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\n");
   try {

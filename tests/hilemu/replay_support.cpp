@@ -79,8 +79,8 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
   const ReplayInput input = read_recording_input(directory, config, options);
   const ReplayRun run = run_replay(*session, input);
   std::vector<std::string> skipped;
-  const std::vector<OutputRecord> recorded = read_output_log(directory / recording_output_file, input.start, input.step_ns,
-                                                             input.finish_frames, options.lenient, skipped);
+  const std::vector<OutputRecord> recorded = read_output_log(
+      directory / recording_output_file, input.start, input.step_ns, input.finish_frames, options.lenient, skipped);
   return compare_outputs(recorded, run.outputs);
 }
 

@@ -77,7 +77,8 @@ struct InProcessRun {
 };
 // `hilemu run --record directory` on a PlayingBus for `ticks` ticks, the shipped set-up.
 InProcessRun record_in_process(const std::filesystem::path& directory, std::vector<ScheduledFrame> schedule,
-                               std::uint64_t ticks, std::chrono::milliseconds timing_window = std::chrono::milliseconds(100),
+                               std::uint64_t ticks,
+                               std::chrono::milliseconds timing_window = std::chrono::milliseconds(100),
                                const SetupOptions& options = {});
 
 }  // namespace hilemu::app::testing

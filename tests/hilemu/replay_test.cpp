@@ -63,7 +63,8 @@ TEST(Replay, ALoadedMachineChangesNothing) {
 }
 
 TEST(Replay, TheShippedDrivesOutputHasThePinnedSha256) {
-  EXPECT_EQ(sha256_hex(testing::replay_plain_log(testing::shipped_drive_log())), pinned_drive_output_sha256) << how_to_update;
+  EXPECT_EQ(sha256_hex(testing::replay_plain_log(testing::shipped_drive_log())), pinned_drive_output_sha256)
+      << how_to_update;
 }
 
 // --- the command line ------------------------------------------------------------------------------
@@ -72,7 +73,8 @@ class ReplayCommand : public ::testing::Test {
  protected:
   // A small recording made on the in-process bus (0.5 s of the shipped drive).
   void SetUp() override {
-    const auto run = testing::record_in_process(recording_.path(), testing::load_schedule(testing::shipped_drive_log(), 500ms), 500);
+    const auto run =
+        testing::record_in_process(recording_.path(), testing::load_schedule(testing::shipped_drive_log(), 500ms), 500);
     ASSERT_EQ(run.recorded.dropped_ticks, 0U);
   }
   std::string dir() const { return "'" + recording_.path().string() + "'"; }
@@ -118,18 +120,22 @@ TEST_F(ReplayCommand, RefusesAChangedMappingUnlessGivenExplicitlyThenWarns) {
   // The recording points at the shipped mapping: record one with a copy, then change the copy.
   ScratchDirectory copied("replay-copied");
   const auto mapping = copied / "vehicle.mapping.toml";
-  testing::write_file(mapping, testing::read_file(std::filesystem::path(HILEMU_SOURCE_DIR) / "dbc/hilemu_vehicle.mapping.toml"));
+  testing::write_file(mapping,
+                      testing::read_file(std::filesystem::path(HILEMU_SOURCE_DIR) / "dbc/hilemu_vehicle.mapping.toml"));
   SetupOptions options;
   options.mapping = mapping.string();
   const auto recording = copied / "recording";
-  testing::record_in_process(recording, testing::load_schedule(testing::shipped_drive_log(), 300ms), 300, 100ms, options);
+  testing::record_in_process(recording, testing::load_schedule(testing::shipped_drive_log(), 300ms), 300, 100ms,
+                             options);
   testing::write_file(mapping, testing::read_file(mapping) + "\n# edited\n");
   const auto refused = run_hilemu("replay '" + recording.string() + "' --check");
   EXPECT_EQ(refused.status, 2) << refused.output;
-  EXPECT_NE(refused.output.find("config.toml: error: the mapping " + mapping.string() + " has changed since the recording"),
-            std::string::npos)
+  EXPECT_NE(
+      refused.output.find("config.toml: error: the mapping " + mapping.string() + " has changed since the recording"),
+      std::string::npos)
       << refused.output;
-  const auto overridden = run_hilemu("replay '" + recording.string() + "' --check --mapping '" + mapping.string() + "'");
+  const auto overridden =
+      run_hilemu("replay '" + recording.string() + "' --check --mapping '" + mapping.string() + "'");
   EXPECT_NE(overridden.output.find("warning: replaying with mapping"), std::string::npos) << overridden.output;
   EXPECT_EQ(overridden.status, 0) << "a comment changes no output: " << overridden.output;
 }
@@ -139,7 +145,8 @@ TEST_F(ReplayCommand, AGarbageLineInTheInputLogStopsTheReplayWithItsPositionOrIs
   std::string text = testing::read_file(input);
   const std::size_t second_line = text.find('\n') + 1;
   text.insert(second_line, "this is no frame\n");
-  text.erase(text.find('\n', second_line + 17) + 1, text.find('\n', text.find('\n', second_line + 17) + 1) - text.find('\n', second_line + 17));
+  text.erase(text.find('\n', second_line + 17) + 1,
+             text.find('\n', text.find('\n', second_line + 17) + 1) - text.find('\n', second_line + 17));
   testing::write_file(input, text);
   const auto strict = run_hilemu("replay " + dir() + " --check");
   EXPECT_EQ(strict.status, 2) << strict.output;

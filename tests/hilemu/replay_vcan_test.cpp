@@ -90,8 +90,8 @@ TEST(RecordOnVcan, CanplayerPlaysTheRecordedInputLogUnchanged) {
   const fs::path driver = drive_excerpt(directory.path(), 40.0, 42.0);
   const fs::path recording = directory / "recording";
   {
-    ChildProcess emulator({HILEMU_EXECUTABLE, "run", "--iface", interface.name(), "--duration", "5", "--record",
-                           recording.string()});
+    ChildProcess emulator(
+        {HILEMU_EXECUTABLE, "run", "--iface", interface.name(), "--duration", "5", "--record", recording.string()});
     wait_for_broadcast(interface.name());
     ASSERT_EQ(shell(fmt::format("canplayer -I '{}' {}=vcan0", driver.string(), interface.name())), 0);
     ASSERT_EQ(emulator.wait(), 0);

@@ -100,8 +100,9 @@ TEST_F(ScenarioCommand, IdenticalRunsWriteIdenticalBytes) {
 TEST_F(ScenarioCommand, ListNamesEveryScenarioAndOneScenariosOptions) {
   const Result all = hilemu("scenario --list");
   ASSERT_EQ(all.status, 0) << all.output;
-  for (const char* name : {"step_steer", "double_lane_change", "slalom", "sudden_braking", "sudden_acceleration",
-                           "steady_state_circular", "sine_sweep", "acceleration_0_100", "braking_100_0", "campaign_180s"}) {
+  for (const char* name :
+       {"step_steer", "double_lane_change", "slalom", "sudden_braking", "sudden_acceleration", "steady_state_circular",
+        "sine_sweep", "acceleration_0_100", "braking_100_0", "campaign_180s"}) {
     EXPECT_NE(all.output.find(name), std::string::npos) << name;
   }
   const Result one = hilemu("scenario steady_state_circular --list");
@@ -139,8 +140,9 @@ TEST_F(ScenarioCommand, MistakesGetAnErrorWithASuggestionAndExitStatusTwo) {
   const Result tire = hilemu("scenario step_steer --vehicle volvo_s90 --tire dugoff --out x.csv");
   EXPECT_EQ(tire.status, 2) << "the Volvo preset has Magic Formula data only";
   EXPECT_NE(tire.output.find("volvo_s90.toml:45:1: error: tires: the dugoff tire model needs "
-                            "tires.cornering_stiffness_front_n_per_rad"),
-            std::string::npos) << tire.output;
+                             "tires.cornering_stiffness_front_n_per_rad"),
+            std::string::npos)
+      << tire.output;
   EXPECT_NE(tire.output.find("chosen by --tire dugoff"), std::string::npos) << tire.output;
 
   const Result missing = hilemu("scenario step_steer --out x.csv");

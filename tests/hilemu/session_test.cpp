@@ -266,8 +266,8 @@ TEST(Session, EpsAssistActsOnTheColumnWhileActive) {
 }
 
 TEST(Session, OutputValuesBeyondTheSignalRangeAreSaturatedAndCounted) {
-  const SignalMapping mapping =
-      shipped_mapping_with("signals.YawRate = \"yaw_rate\"", "signals.YawRate = { output = \"yaw_rate\", offset = 500 }");
+  const SignalMapping mapping = shipped_mapping_with("signals.YawRate = \"yaw_rate\"",
+                                                     "signals.YawRate = { output = \"yaw_rate\", offset = 500 }");
   NoticeCollector notices;
   auto session = make_session(0.0, 0.001, &notices, &mapping);
   std::vector<Frame> yaw;
@@ -291,8 +291,10 @@ TEST(Session, WrappedHeadingNeverReaches360EvenWhenRoundingWould) {
     return decoded(frames_with_id(sent, 0x300).at(0), "GROUND_TRUTH_ATTITUDE", "Heading");
   };
   EXPECT_EQ(heading_of("signals.Heading = { output = \"heading\", scale = 0, offset = 359.996, wrap = 360 }"), 0.0);
-  EXPECT_NEAR(heading_of("signals.Heading = { output = \"heading\", scale = 0, offset = -10, wrap = 360 }"), 350.0, 1e-9);
-  EXPECT_NEAR(heading_of("signals.Heading = { output = \"heading\", scale = 0, offset = 725.5, wrap = 360 }"), 5.5, 1e-9);
+  EXPECT_NEAR(heading_of("signals.Heading = { output = \"heading\", scale = 0, offset = -10, wrap = 360 }"), 350.0,
+              1e-9);
+  EXPECT_NEAR(heading_of("signals.Heading = { output = \"heading\", scale = 0, offset = 725.5, wrap = 360 }"), 5.5,
+              1e-9);
 }
 
 // A pseudo-random but reproducible drive: steering, pedals, ESC requests, bad frames, gaps.
@@ -313,7 +315,8 @@ std::vector<std::vector<Frame>> scripted_inputs(std::size_t ticks) {
     }
     if (tick > 1000) {
       schedule[tick].push_back(input_frame(
-          "ESC_BRAKE_REQUEST", {{"BrakeRequestActive", 1}, {"BrakePressureRequestRR", static_cast<double>((tick / 10) % 30)}}, counter));
+          "ESC_BRAKE_REQUEST",
+          {{"BrakeRequestActive", 1}, {"BrakePressureRequestRR", static_cast<double>((tick / 10) % 30)}}, counter));
     }
     ++counter;
   }
@@ -346,7 +349,8 @@ TEST(Session, TheSameFramesInTheSameTicksGiveByteIdenticalOutput) {
   }
   // And the drive did something: the yaw rate moved.
   bool yawed = false;
-  for (const Frame& frame : frames_with_id(first, yaw_accel)) yawed = yawed || std::fabs(decoded(frame, "YAW_ACCEL", "YawRate")) > 1.0;
+  for (const Frame& frame : frames_with_id(first, yaw_accel))
+    yawed = yawed || std::fabs(decoded(frame, "YAW_ACCEL", "YawRate")) > 1.0;
   EXPECT_TRUE(yawed);
 }
 

@@ -54,8 +54,10 @@ TEST(UndersteerFit, RecoversTheGradientOfALinearBicycleFromMixedSpeedsAndRadii) 
     }
   }
   // Outside the window (saturated) and accelerating samples that would spoil the slope.
-  speed.push_back(20.0), lateral.push_back(7.0), yaw_rate.push_back(0.35), steer.push_back(1.0), longitudinal.push_back(0.0);
-  speed.push_back(20.0), lateral.push_back(2.0), yaw_rate.push_back(0.1), steer.push_back(1.0), longitudinal.push_back(2.0);
+  speed.push_back(20.0), lateral.push_back(7.0), yaw_rate.push_back(0.35), steer.push_back(1.0),
+      longitudinal.push_back(0.0);
+  speed.push_back(20.0), lateral.push_back(2.0), yaw_rate.push_back(0.1), steer.push_back(1.0),
+      longitudinal.push_back(2.0);
   const GradientWindow window{0.5, 4.0, 2.0, 0.5};
   const LinearFit fit = understeer_fit(steer, yaw_rate, {speed, lateral, longitudinal}, wheelbase, all(speed), window);
   EXPECT_NEAR(fit.slope, gradient, 1e-12);
@@ -145,8 +147,8 @@ TEST(StepResponse, SecondOrderOvershootAndPeakTimeMatchTheTextbook) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double s = t[i] - t0;
     input[i] = s >= 0.0 ? 1.0 : 0.0;
-    output[i] = s >= 0.0 ? 1.0 - std::exp(-zeta * omega * s) * (std::cos(damped * s) +
-                                                                  zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(damped * s))
+    output[i] = s >= 0.0 ? 1.0 - std::exp(-zeta * omega * s) *
+                                     (std::cos(damped * s) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(damped * s))
                          : 0.0;
   }
   const StepResponse response = step_response(t, input, output, all(t), {t.size() - 1000, t.size()});

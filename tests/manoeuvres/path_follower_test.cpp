@@ -46,10 +46,10 @@ TEST(CirclePath, PointsLieOnTheCircleAndProjectBack) {
 TEST(DoubleLaneChangeTrack, FollowsTheIso3888Sections) {
   DoubleLaneChangeTrack track;
   track.approach = 10.0;
-  EXPECT_EQ(track.lateral(10.0 + 10.0), 0.0);                 // section 1
+  EXPECT_EQ(track.lateral(10.0 + 10.0), 0.0);                   // section 1
   EXPECT_NEAR(track.lateral(10.0 + 15.0 + 15.0), 1.75, 1e-12);  // half-way through section 2
-  EXPECT_EQ(track.lateral(10.0 + 50.0), 3.5);                 // section 3
-  EXPECT_EQ(track.lateral(10.0 + 100.0), 0.0);                // section 5
+  EXPECT_EQ(track.lateral(10.0 + 50.0), 3.5);                   // section 3
+  EXPECT_EQ(track.lateral(10.0 + 100.0), 0.0);                  // section 5
   EXPECT_NEAR(track.total_length(), 10.0 + 125.0 + 30.0, 1e-12);
 }
 

@@ -139,7 +139,8 @@ TEST(ScenarioEndToEnd, TheCampaignRunsAllPhasesAndItsCrosswindPushesTheCarDownwi
   for (double value : result.recording.yaw_rate) ASSERT_TRUE(std::isfinite(value));
   EXPECT_GT(metric(result, "cornering_yaw_rate_peak"), 5.0);
   const double speed = metric(result, "tight_turn_speed");
-  EXPECT_NEAR(metric(result, "tight_turn_lateral_acceleration"), speed * speed / metric(result, "tight_turn_radius"), 0.1);
+  EXPECT_NEAR(metric(result, "tight_turn_lateral_acceleration"), speed * speed / metric(result, "tight_turn_radius"),
+              0.1);
   EXPECT_GT(metric(result, "understeer_gradient"), 0.0);
 
   const double deviation = metric(result, "crosswind_lateral_deviation_peak");

@@ -115,7 +115,8 @@ TEST(SpeedController, ResetIsBumpless) {
   vehicle.step(inputs);
   SpeedController controller{parameters, SpeedControllerSettings::seed001()};
   controller.reset(vehicle.outputs(), {0.3, 0.0});
-  const PedalCommand next = controller.update(vehicle.outputs().vehicle_speed, 0.0, vehicle.outputs(), vehicle.step_size());
+  const PedalCommand next =
+      controller.update(vehicle.outputs().vehicle_speed, 0.0, vehicle.outputs(), vehicle.step_size());
   EXPECT_NEAR(next.accelerator_pedal, 0.3, 0.01);
 }
 

@@ -140,7 +140,7 @@ TEST(FixedStepLoop, CatchUpRunsEveryMissedTickLateSoSimulatedTimeCatchesUpWithTh
   EXPECT_EQ(summary.overruns, 3u);  // ticks 3, 4 and 5 ended after their successor's deadline
   EXPECT_EQ(summary.skipped_ticks, 0u);
   EXPECT_EQ(summary.start_latency.max, 2'500'000u);  // tick 4 started 2.5 ms after its deadline
-  EXPECT_EQ(summary.wake_latency.count, 7u);          // ticks 4, 5, 6 never slept: not wake-ups
+  EXPECT_EQ(summary.wake_latency.count, 7u);         // ticks 4, 5, 6 never slept: not wake-ups
   EXPECT_EQ(summary.start_latency.count, 10u);
   EXPECT_EQ(summary.compute_time.max, 3'500'000u);
 }
@@ -153,12 +153,12 @@ TEST(FixedStepLoop, SkipMissedRejoinsTheGridAtTheNewestPassedDeadline) {
     indices.push_back(tick.index);
   }
   EXPECT_EQ(indices, (std::vector<std::uint64_t>{0, 1, 2, 3, 6, 7, 8, 9}));
-  EXPECT_EQ(ticks[4].skipped_before, 2u);  // slots 4 and 5
+  EXPECT_EQ(ticks[4].skipped_before, 2u);   // slots 4 and 5
   EXPECT_EQ(ticks[4].simulated_time, 6ms);  // still index * step: locked to wall time
   EXPECT_EQ(summary.overruns, 1u);
   EXPECT_EQ(summary.skipped_ticks, 2u);
   EXPECT_EQ(summary.start_latency.max, 500'000u);  // tick 6 ran 0.5 ms after its deadline
-  EXPECT_EQ(summary.wake_latency.count, 7u);        // tick 6 ran without sleeping
+  EXPECT_EQ(summary.wake_latency.count, 7u);       // tick 6 ran without sleeping
 }
 
 TEST(FixedStepLoop, CatchUpWithinItsLimitSkipsNothing) {
@@ -340,7 +340,8 @@ TEST(FixedStepLoop, SignalInterruptsTheSleepAndStopsTheLoopBeforeTheNextDeadline
   config.step = std::chrono::hours(1);
   FixedStepLoop loop(clock, config);
   signalled_loop.store(&loop);
-  struct sigaction action {}, previous {};
+  struct sigaction action {
+  }, previous{};
   action.sa_handler = request_stop_of_signalled_loop;
   sigemptyset(&action.sa_mask);
   ASSERT_EQ(sigaction(SIGUSR1, &action, &previous), 0);

@@ -35,9 +35,9 @@ TEST(LogLinearHistogram, BucketsTileTheRangeWithoutGapsOrOverlap) {
     ASSERT_EQ(Histogram::bucket_index(lower), index);
     ASSERT_EQ(Histogram::bucket_index(lower + width - 1), index);
   }
-  EXPECT_EQ(Histogram::bucket_lower_bound(Histogram::bucket_count - 1) +
-                Histogram::bucket_width(Histogram::bucket_count - 1),
-            std::uint64_t{1} << Histogram::range_bits);
+  EXPECT_EQ(
+      Histogram::bucket_lower_bound(Histogram::bucket_count - 1) + Histogram::bucket_width(Histogram::bucket_count - 1),
+      std::uint64_t{1} << Histogram::range_bits);
 }
 
 TEST(LogLinearHistogram, BucketWidthIsAtMostOne128thOfItsValues) {
@@ -86,8 +86,8 @@ void expect_percentiles_match_sorted_data(std::vector<std::uint64_t> values) {
     std::uint64_t numerator;
     std::uint64_t denominator;
   };
-  for (const Quantile q : {Quantile{1, 1000}, Quantile{1, 2}, Quantile{9, 10}, Quantile{99, 100},
-                           Quantile{999, 1000}, Quantile{9999, 10000}}) {
+  for (const Quantile q : {Quantile{1, 1000}, Quantile{1, 2}, Quantile{9, 10}, Quantile{99, 100}, Quantile{999, 1000},
+                           Quantile{9999, 10000}}) {
     const std::uint64_t exact = values[nearest_rank(q.numerator, q.denominator, n) - 1];
     const std::uint64_t reported =
         snapshot.value_at_quantile(static_cast<double>(q.numerator) / static_cast<double>(q.denominator));
@@ -163,12 +163,11 @@ TEST(LogLinearHistogram, ConcurrentSnapshotsAreConsistentWhileTheWriterRecords) 
     while (!writer_done.load(std::memory_order_acquire)) {
       const std::uint64_t recorded_before = recorded.load(std::memory_order_acquire);
       const HistogramSummary summary = histogram.summary();
-      const bool consistent = summary.count >= recorded_before && summary.count >= previous_count &&
-                              summary.count <= sample_count &&
-                              (summary.count == 0 ||
-                               (summary.min == 1 && summary.min <= summary.p50 && summary.p50 <= summary.p90 &&
-                                summary.p90 <= summary.p99 && summary.p99 <= summary.p999 &&
-                                summary.p999 <= summary.max && summary.max <= sample_count));
+      const bool consistent =
+          summary.count >= recorded_before && summary.count >= previous_count && summary.count <= sample_count &&
+          (summary.count == 0 || (summary.min == 1 && summary.min <= summary.p50 && summary.p50 <= summary.p90 &&
+                                  summary.p90 <= summary.p99 && summary.p99 <= summary.p999 &&
+                                  summary.p999 <= summary.max && summary.max <= sample_count));
       if (!consistent) {
         failures.fetch_add(1);
       }

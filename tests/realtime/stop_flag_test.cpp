@@ -38,7 +38,8 @@ TEST(StopOnSignals, SignalDuringATickStopsTheLoopAfterThatTick) {
 }
 
 TEST(StopOnSignals, RestoresThePreviousHandlersWhenDestroyed) {
-  struct sigaction mine {}, saved {}, now {};
+  struct sigaction mine {
+  }, saved{}, now{};
   mine.sa_handler = previous_test_handler;
   sigemptyset(&mine.sa_mask);
   ASSERT_EQ(sigaction(SIGINT, &mine, &saved), 0);

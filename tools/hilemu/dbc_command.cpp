@@ -70,9 +70,8 @@ std::string number(double value) { return fmt::format("{}", value); }
 
 // Terminal columns of UTF-8 text (code points; the units and names in DBC files are not wide).
 std::size_t display_width(std::string_view text) {
-  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
-    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  }));
+  return static_cast<std::size_t>(
+      std::count_if(text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
 }
 
 std::string pad(const std::string& text, std::size_t width, bool right) {
@@ -169,13 +168,13 @@ int run_info(const DbcOptions& options) {
                          : signal.value_type() == ValueType::ieee_double ? "double"
                          : signal.is_signed()                            ? "signed"
                                                                          : "unsigned";
-      rows.push_back({{signal.name(), multiplex_text(message, signal), std::to_string(signal.start_bit()),
-                       std::to_string(signal.length()),
-                       signal.byte_order() == ByteOrder::little_endian ? "Intel" : "Motorola", type,
-                       number(signal.factor()), number(signal.offset()),
-                       signal.has_range() ? fmt::format("[{}, {}]", number(signal.minimum()), number(signal.maximum()))
-                                          : std::string("-"),
-                       to_utf8(signal.unit())}});
+      rows.push_back(
+          {{signal.name(), multiplex_text(message, signal), std::to_string(signal.start_bit()),
+            std::to_string(signal.length()), signal.byte_order() == ByteOrder::little_endian ? "Intel" : "Motorola",
+            type, number(signal.factor()), number(signal.offset()),
+            signal.has_range() ? fmt::format("[{}, {}]", number(signal.minimum()), number(signal.maximum()))
+                               : std::string("-"),
+            to_utf8(signal.unit())}});
     }
     std::size_t widths[10] = {};
     for (const Row& row : rows) {
@@ -252,9 +251,10 @@ int run_decode(const DbcOptions& options) {
             std::string names;
             for (const std::string& name : missing) names += (names.empty() ? "" : ", ") + name;
             std::cerr << source << ':' << line.number << ": warning: frame " << can_io::format_cansend_frame(frame)
-                      << " has " << int(frame.length) << " bytes, " << message->name() << " has "
-                      << message->length() << (missing.empty() ? "" : "; not decoded: " + names) << '\n';
-            if (!missing.empty()) out += options.single_line ? " [missing: " + names + "]" : "\n    [missing: " + names + "]";
+                      << " has " << int(frame.length) << " bytes, " << message->name() << " has " << message->length()
+                      << (missing.empty() ? "" : "; not decoded: " + names) << '\n';
+            if (!missing.empty())
+              out += options.single_line ? " [missing: " + names + "]" : "\n    [missing: " + names + "]";
           }
         }
       }
@@ -390,8 +390,8 @@ int run_encode(const DbcOptions& options) {
     if (!counter) {
       if (options.counter.value_or(0) >= e2e->counter->modulus) {
         std::cerr << "hilemu dbc encode: --counter " << *options.counter << " does not fit "
-                  << message->signals()[e2e->counter->signal_index].name() << " (0.."
-                  << e2e->counter->modulus - 1 << ")\n";
+                  << message->signals()[e2e->counter->signal_index].name() << " (0.." << e2e->counter->modulus - 1
+                  << ")\n";
         return 1;
       }
       const Signal& signal = message->signals()[e2e->counter->signal_index];
@@ -409,17 +409,18 @@ int run_encode(const DbcOptions& options) {
     const double value = values[result.signal_index].value_or(0.0);
     switch (result.status) {
       case EncodeStatus::out_of_range:
-        detail = fmt::format("{} is outside [{}, {}]{}", number(value), number(signal.minimum()), number(signal.maximum()),
-                             signal.unit().empty() ? "" : " " + to_utf8(signal.unit()));
+        detail = fmt::format("{} is outside [{}, {}]{}", number(value), number(signal.minimum()),
+                             number(signal.maximum()), signal.unit().empty() ? "" : " " + to_utf8(signal.unit()));
         break;
       case EncodeStatus::not_representable:
-        detail = fmt::format("{} does not fit {} {} bits with factor {} and offset {}", number(value), signal.length(),
-                             signal.is_signed() ? "signed" : "unsigned", number(signal.factor()), number(signal.offset()));
+        detail =
+            fmt::format("{} does not fit {} {} bits with factor {} and offset {}", number(value), signal.length(),
+                        signal.is_signed() ? "signed" : "unsigned", number(signal.factor()), number(signal.offset()));
         break;
       case EncodeStatus::inactive_signal: {
         const Signal& multiplexer = message->signals()[*signal.multiplexer_index()];
-        detail = "it is not selected by the multiplexer value of " + multiplexer.name() + " (set " + multiplexer.name() +
-                 "=" + multiplex_text(*message, signal).substr(1) + ")";
+        detail = "it is not selected by the multiplexer value of " + multiplexer.name() + " (set " +
+                 multiplexer.name() + "=" + multiplex_text(*message, signal).substr(1) + ")";
         break;
       }
       default:
@@ -465,9 +466,10 @@ void add_dbc_command(CLI::App& app) {
                      "SIGNAL=VALUE pairs (physical values or value-table names); others take their start value");
   encode->add_flag("--no-range-check", options->no_range_check, "Accept values outside [minimum, maximum]");
   encode->add_flag("--fill-ones", options->fill_ones, "Set unused bits to 1 instead of 0");
-  encode->add_option("--mapping", options->mapping,
-                     "Signal mapping (e.g. dbc/hilemu_vehicle.mapping.toml): fill in the message's alive counter and CRC "
-                     "as its receiver checks them");
+  encode->add_option(
+      "--mapping", options->mapping,
+      "Signal mapping (e.g. dbc/hilemu_vehicle.mapping.toml): fill in the message's alive counter and CRC "
+      "as its receiver checks them");
   encode->add_option("--counter", options->counter, "Alive counter value (with --mapping; default 0)");
   encode->callback([options] { command_exit_status() = run_encode(*options); });
 }

@@ -26,17 +26,22 @@ std::uint8_t compute(const CrcRule& rule, std::span<const std::uint8_t> payload)
 
 std::string_view to_string(CrcAlgorithm algorithm) {
   switch (algorithm) {
-    case CrcAlgorithm::crc8_sae_j1850: return "crc8_sae_j1850";
-    case CrcAlgorithm::crc8_h2f: return "crc8_h2f";
+    case CrcAlgorithm::crc8_sae_j1850:
+      return "crc8_sae_j1850";
+    case CrcAlgorithm::crc8_h2f:
+      return "crc8_h2f";
   }
   return "?";
 }
 
 std::string_view to_string(DataIdMode mode) {
   switch (mode) {
-    case DataIdMode::none: return "none";
-    case DataIdMode::both: return "both";
-    case DataIdMode::low: return "low";
+    case DataIdMode::none:
+      return "none";
+    case DataIdMode::both:
+      return "both";
+    case DataIdMode::low:
+      return "low";
   }
   return "?";
 }
@@ -62,8 +67,10 @@ std::uint8_t crc8(CrcAlgorithm algorithm, std::span<const std::uint8_t> bytes) n
 
 std::uint8_t protected_crc(const CrcRule& rule, std::span<const std::uint8_t> payload) noexcept {
   switch (rule.algorithm) {
-    case CrcAlgorithm::crc8_sae_j1850: return compute<SaeJ1850>(rule, payload);
-    case CrcAlgorithm::crc8_h2f: return compute<H2f>(rule, payload);
+    case CrcAlgorithm::crc8_sae_j1850:
+      return compute<SaeJ1850>(rule, payload);
+    case CrcAlgorithm::crc8_h2f:
+      return compute<H2f>(rule, payload);
   }
   return 0;
 }

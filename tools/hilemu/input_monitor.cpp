@@ -21,8 +21,13 @@ InputMonitor::InputMonitor(const dbc::Database& database, const SignalMapping& m
 void InputMonitor::reject(NoticeKind kind, std::int32_t input, const TimedFrame& received, std::uint64_t tick,
                           std::uint64_t expected, std::uint64_t actual, NoticeSink* notices) noexcept {
   if (notices == nullptr) return;
-  notices->publish({.kind = kind, .tick = tick, .input = input, .frame = received.frame,
-                    .receive_time = received.receive_time, .expected = expected, .actual = actual});
+  notices->publish({.kind = kind,
+                    .tick = tick,
+                    .input = input,
+                    .frame = received.frame,
+                    .receive_time = received.receive_time,
+                    .expected = expected,
+                    .actual = actual});
 }
 
 void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept {
@@ -93,8 +98,12 @@ void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, Notic
       if (found == mapped.choices.end() || found->first != value) {
         ++state.statistics.invalid_values;
         if (notices != nullptr) {
-          notices->publish({.kind = NoticeKind::invalid_value, .tick = tick, .input = input_index,
-                            .signal_index = mapped.signal_index, .frame = frame, .actual = raw});
+          notices->publish({.kind = NoticeKind::invalid_value,
+                            .tick = tick,
+                            .input = input_index,
+                            .signal_index = mapped.signal_index,
+                            .frame = frame,
+                            .actual = raw});
         }
         continue;
       }
@@ -105,21 +114,28 @@ void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, Notic
     if (!std::isfinite(physical) || (mapped.has_range && (physical < mapped.minimum || physical > mapped.maximum))) {
       ++state.statistics.out_of_range_values;
       if (notices != nullptr) {
-        notices->publish({.kind = NoticeKind::value_out_of_range, .tick = tick, .input = input_index,
-                          .signal_index = mapped.signal_index, .frame = frame, .value = physical});
+        notices->publish({.kind = NoticeKind::value_out_of_range,
+                          .tick = tick,
+                          .input = input_index,
+                          .signal_index = mapped.signal_index,
+                          .frame = frame,
+                          .value = physical});
       }
       if (!std::isfinite(physical)) continue;
       physical = std::clamp(physical, mapped.minimum, mapped.maximum);
     }
-    state.values[index] = mapped.input->kind == InputKind::flag ? (physical != 0.0 ? 1.0 : 0.0)
-                                                                : mapped.conversion.apply(physical);
+    state.values[index] =
+        mapped.input->kind == InputKind::flag ? (physical != 0.0 ? 1.0 : 0.0) : mapped.conversion.apply(physical);
   }
   ++totals_.applied;
   ++state.statistics.applied;
   if (state.health != InputHealth::fresh) {
     state.health = InputHealth::fresh;
     if (notices != nullptr) {
-      notices->publish({.kind = NoticeKind::input_received, .tick = tick, .input = input_index, .frame = frame,
+      notices->publish({.kind = NoticeKind::input_received,
+                        .tick = tick,
+                        .input = input_index,
+                        .frame = frame,
                         .receive_time = received.receive_time});
     }
   }

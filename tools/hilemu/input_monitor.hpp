@@ -44,7 +44,7 @@ struct InputStatistics {
 };
 
 struct ReceiveStatistics {
-  std::uint64_t frames = 0;       // every frame handed to the monitor
+  std::uint64_t frames = 0;  // every frame handed to the monitor
   std::uint64_t applied = 0;
   std::uint64_t bad_crc = 0;
   std::uint64_t bad_counter = 0;  // repeated + skipped
@@ -80,8 +80,8 @@ class InputMonitor {
     InputStatistics statistics;
   };
 
-  void reject(NoticeKind kind, std::int32_t input, const TimedFrame& received, std::uint64_t tick, std::uint64_t expected,
-              std::uint64_t actual, NoticeSink* notices) noexcept;
+  void reject(NoticeKind kind, std::int32_t input, const TimedFrame& received, std::uint64_t tick,
+              std::uint64_t expected, std::uint64_t actual, NoticeSink* notices) noexcept;
 
   const dbc::Database& database_;
   const SignalMapping& mapping_;

@@ -20,9 +20,9 @@ namespace {
 
 struct LinearizeOptions {
   std::string vehicle;
-  double speed = 0.0;       // m/s
-  double steer_deg = 0.0;   // deg, road-wheel angle
-  double step = 0.05;       // s (seed 003 samples at 0.05 s)
+  double speed = 0.0;      // m/s
+  double steer_deg = 0.0;  // deg, road-wheel angle
+  double step = 0.05;      // s (seed 003 samples at 0.05 s)
 };
 
 template <typename Matrix>
@@ -44,8 +44,8 @@ int run(const LinearizeOptions& options) {
     std::ostream& out = std::cout;
     out << "# seed 003 dynamic bicycle model, vehicle " << parameters.name << " (" << parameters.source_file << ")\n"
         << "# m = " << constants.mass << " kg, Iz = " << constants.yaw_inertia << " kg*m^2, a = " << constants.front
-        << " m, b = " << constants.rear << " m, Cf = " << constants.cornering_front << " N/rad, Cr = "
-        << constants.cornering_rear << " N/rad (per tire)\n"
+        << " m, b = " << constants.rear << " m, Cf = " << constants.cornering_front
+        << " N/rad, Cr = " << constants.cornering_rear << " N/rad (per tire)\n"
         << "# state x = [vy (m/s), vx (m/s), heading (rad), yaw_rate (rad/s), Y (m), X (m)], input u = [steer (rad)]\n"
         << "# operating point: steady cornering, steer = " << steer << " rad, x0 = ["
         << (model.operating_state.array() + 0.0).transpose() << "]\n\n";  // + 0.0: -0 prints as 0
@@ -69,7 +69,8 @@ int run(const LinearizeOptions& options) {
 void add_linearize_command(CLI::App& app) {
   auto options = std::make_shared<LinearizeOptions>();
   auto* command = app.add_subcommand(
-      "linearize", "Print continuous and discretised A, B of the dynamic bicycle model (seed 003) at an operating point");
+      "linearize",
+      "Print continuous and discretised A, B of the dynamic bicycle model (seed 003) at an operating point");
   command->add_option("--vehicle", options->vehicle, "preset name (e.g. bicycle_carsim) or path to a .toml file")
       ->required();
   command->add_option("--speed", options->speed, "longitudinal speed at the operating point [m/s]")

@@ -152,18 +152,21 @@ std::string describe(const LiveResult& result) {
   line(fmt::format("bus: {} frames received, {} sent", result.frames_received, result.frames_sent));
   for (std::size_t status = 1; status < result.send_results.size(); ++status) {
     if (result.send_results[status] == 0) continue;
-    line(fmt::format("  send {}: {}", can_io::to_string(static_cast<can_io::SendStatus>(status)), result.send_results[status]));
+    line(fmt::format("  send {}: {}", can_io::to_string(static_cast<can_io::SendStatus>(status)),
+                     result.send_results[status]));
   }
   for (std::size_t kind = 0; kind < result.events.size(); ++kind) {
     if (result.events[kind] == 0) continue;
-    line(fmt::format("  event {}: {}", can_io::to_string(static_cast<can_io::BusEventKind>(kind)), result.events[kind]));
+    line(
+        fmt::format("  event {}: {}", can_io::to_string(static_cast<can_io::BusEventKind>(kind)), result.events[kind]));
   }
   if (result.bus) {
     const can_io::BusStatistics& bus = *result.bus;
-    line(fmt::format("  link {}, down {} times, removed {} times, reattached {} times; kernel receive drops {}, "
-                     "receive queue overflows {}, retried sends {}",
-                     can_io::to_string(bus.link_state), bus.link_down_events, bus.link_removed_events, bus.reattachments,
-                     bus.kernel_receive_drops, bus.receive_queue_overflows, bus.frames_sent_after_retry));
+    line(
+        fmt::format("  link {}, down {} times, removed {} times, reattached {} times; kernel receive drops {}, "
+                    "receive queue overflows {}, retried sends {}",
+                    can_io::to_string(bus.link_state), bus.link_down_events, bus.link_removed_events, bus.reattachments,
+                    bus.kernel_receive_drops, bus.receive_queue_overflows, bus.frames_sent_after_retry));
   }
   return text;
 }

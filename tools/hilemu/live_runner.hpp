@@ -56,12 +56,12 @@ class TickObserver {
 };
 
 struct LiveOptions {
-  can_io::BusOptions bus;                        // interface, queues, ... (its logger: the runner's)
-  std::optional<std::uint64_t> tick_limit;       // stop after this many ticks (--duration)
+  can_io::BusOptions bus;                   // interface, queues, ... (its logger: the runner's)
+  std::optional<std::uint64_t> tick_limit;  // stop after this many ticks (--duration)
   realtime::OverrunPolicy overrun_policy{};
-  realtime::TuningOptions tuning;                // applied to the loop thread after set-up
+  realtime::TuningOptions tuning;                                   // applied to the loop thread after set-up
   std::chrono::nanoseconds timing_window{std::chrono::seconds(1)};  // status frame latency window
-  std::size_t receive_capacity = 4096;           // frames drained per tick at most
+  std::size_t receive_capacity = 4096;                              // frames drained per tick at most
 };
 
 inline constexpr std::size_t bus_event_kinds = 12;
@@ -71,9 +71,9 @@ struct LiveResult {
   realtime::TimingSummary timing;
   std::optional<can_io::BusStatistics> bus;  // SocketCAN only
   std::uint64_t frames_received = 0;
-  std::uint64_t frames_sent = 0;                          // accepted by the bus (sent or queued)
-  std::array<std::uint64_t, 7> send_results{};            // by can_io::SendStatus
-  std::array<std::uint64_t, bus_event_kinds> events{};    // by can_io::BusEventKind
+  std::uint64_t frames_sent = 0;                        // accepted by the bus (sent or queued)
+  std::array<std::uint64_t, 7> send_results{};          // by can_io::SendStatus
+  std::array<std::uint64_t, bus_event_kinds> events{};  // by can_io::BusEventKind
   std::vector<realtime::TuningResult> tuning;
 };
 

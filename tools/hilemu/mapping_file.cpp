@@ -125,7 +125,8 @@ class Resolver {
   }
 
   void error(const toml::source_region& where, const std::string& context, const std::string& text) {
-    errors_.push_back({where.begin.line, where.begin.column, fmt::format("{}: error: {}: {}", location(where), context, text)});
+    errors_.push_back(
+        {where.begin.line, where.begin.column, fmt::format("{}: error: {}: {}", location(where), context, text)});
   }
 
   void warning(const toml::source_region& where, const std::string& context, const std::string& text) {
@@ -138,7 +139,8 @@ class Resolver {
     return table;
   }
 
-  void check_keys(const toml::table& table, std::initializer_list<std::string_view> allowed, const std::string& context) {
+  void check_keys(const toml::table& table, std::initializer_list<std::string_view> allowed,
+                  const std::string& context) {
     for (auto&& [key, node] : table) {
       if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
       std::vector<std::string> names(allowed.begin(), allowed.end());
@@ -175,11 +177,13 @@ class Resolver {
     return std::nullopt;
   }
 
-  const dbc::Message* find_message(const std::string& name, const toml::source_region& where, const std::string& context) {
+  const dbc::Message* find_message(const std::string& name, const toml::source_region& where,
+                                   const std::string& context) {
     const dbc::Message* message = database_.find_message(name);
     if (message == nullptr) {
       error(where, context,
-            fmt::format("no message '{}' in the database{}", name, suggested(dbc::suggest_message_names(database_, name))));
+            fmt::format("no message '{}' in the database{}", name,
+                        suggested(dbc::suggest_message_names(database_, name))));
       return nullptr;
     }
     if (!message->has_frame_id()) {
@@ -246,7 +250,8 @@ class Resolver {
       }
     }
     if (auto speed = read_number(*table, "standstill_speed_kmh", "[model]")) {
-      if (*speed < 0.0) error(table->get("standstill_speed_kmh")->source(), "[model]", "standstill_speed_kmh must be >= 0");
+      if (*speed < 0.0)
+        error(table->get("standstill_speed_kmh")->source(), "[model]", "standstill_speed_kmh must be >= 0");
       mapping_.standstill_speed = *speed / 3.6;
     }
   }
@@ -274,7 +279,9 @@ class Resolver {
           if (signal.value_type() != dbc::ValueType::integer || signal.is_signed() || signal.length() > 16 ||
               signal.is_multiplexed()) {
             error(node->source(), context,
-                  fmt::format("counter signal '{}' must be an unsigned integer of at most 16 bits outside any multiplexing", name));
+                  fmt::format(
+                      "counter signal '{}' must be an unsigned integer of at most 16 bits outside any multiplexing",
+                      name));
           } else {
             CounterRule rule;
             rule.signal_index = *index;
@@ -339,11 +346,13 @@ class Resolver {
       if (!index) return;
       const dbc::Signal& signal = message.signals()[*index];
       const bool aligned = signal.byte_order() == dbc::ByteOrder::little_endian ? signal.start_bit() % 8 == 0
-                                                                                 : signal.start_bit() % 8 == 7;
-      if (signal.length() != 8 || !aligned || signal.is_multiplexed() || signal.value_type() != dbc::ValueType::integer) {
+                                                                                : signal.start_bit() % 8 == 7;
+      if (signal.length() != 8 || !aligned || signal.is_multiplexed() ||
+          signal.value_type() != dbc::ValueType::integer) {
         error(crc_table->get("signal")->source(), crc_context,
               fmt::format("CRC signal '{}' must be 8 bits filling one payload byte, outside any multiplexing "
-                          "(it is {} bits from bit {})", *name, signal.length(), signal.start_bit()));
+                          "(it is {} bits from bit {})",
+                          *name, signal.length(), signal.start_bit()));
         return;
       }
       rule.crc_byte = signal.start_bit() / 8;
@@ -386,9 +395,10 @@ class Resolver {
       }
       if (result.size() < choices.size()) {
         error(where, context,
-              fmt::format("signal '{}' has no value name for every one of {}; give values = {{ DBC_NAME = \"choice\", ... }} "
-                          "(its value names: {})",
-                          signal.name(), quoted_list(choice_names), quoted_list(labels_of(signal))));
+              fmt::format(
+                  "signal '{}' has no value name for every one of {}; give values = {{ DBC_NAME = \"choice\", ... }} "
+                  "(its value names: {})",
+                  signal.name(), quoted_list(choice_names), quoted_list(labels_of(signal))));
         return std::nullopt;
       }
       return result;
@@ -410,7 +420,8 @@ class Resolver {
         continue;
       }
       const auto* name = node.as_string();
-      const auto found = name ? std::find(choices.begin(), choices.end(), std::string_view(name->get())) : choices.end();
+      const auto found =
+          name ? std::find(choices.begin(), choices.end(), std::string_view(name->get())) : choices.end();
       if (found == choices.end()) {
         error(node.source(), context,
               fmt::format("values.{} must be one of {}{}", label, quoted_list(choice_names),
@@ -446,7 +457,8 @@ class Resolver {
     std::vector<std::uint32_t> reserved;
     resolve_e2e(*table, *message, context, input.e2e, reserved);
 
-    const toml::table* signals = signals_of(*table, where, context, "signals.SIGNAL = { input = \"...\", fail_safe = ... }");
+    const toml::table* signals =
+        signals_of(*table, where, context, "signals.SIGNAL = { input = \"...\", fail_safe = ... }");
     if (signals == nullptr) return;
     for (auto&& [key, entry] : *signals) {
       const std::string signal_name(key.str());
@@ -507,8 +519,9 @@ class Resolver {
     const auto offset = read_number(*table, "offset", context);
     const toml::node* values = table->get("values");
     if (input->kind != InputKind::choice && values != nullptr) {
-      error(values->source(), context, fmt::format("'values' is only for choice inputs; '{}' is a {}", input->name,
-                                                   input->kind == InputKind::flag ? "flag" : "number"));
+      error(values->source(), context,
+            fmt::format("'values' is only for choice inputs; '{}' is a {}", input->name,
+                        input->kind == InputKind::flag ? "flag" : "number"));
     }
     if (input->kind == InputKind::number) {
       if (scale || offset) {
@@ -520,8 +533,9 @@ class Resolver {
         return std::nullopt;
       }
     } else if (scale || offset) {
-      error(where, context, fmt::format("scale/offset do not apply to the {} input '{}'",
-                                        input->kind == InputKind::flag ? "flag" : "choice", input->name));
+      error(where, context,
+            fmt::format("scale/offset do not apply to the {} input '{}'",
+                        input->kind == InputKind::flag ? "flag" : "choice", input->name));
     }
     if (input->kind == InputKind::choice) {
       const auto choices = resolve_choices(values, signal, input->choices, where, context);
@@ -582,7 +596,8 @@ class Resolver {
     return mapped.conversion.apply(physical);
   }
 
-  std::optional<double> model_value(const InputSignalMapping& mapped, const toml::node& node, const std::string& context) {
+  std::optional<double> model_value(const InputSignalMapping& mapped, const toml::node& node,
+                                    const std::string& context) {
     const dbc::Signal& signal = *mapped.signal;
     if (const auto* text = node.as_string()) {
       const auto raw = signal.value_descriptions().find_value(text->get());
@@ -593,7 +608,8 @@ class Resolver {
         return std::nullopt;
       }
       const auto value = model_value_of_raw(mapped, *raw);
-      if (!value) error(node.source(), context, fmt::format("'{}' is not one of the signal's mapped values", text->get()));
+      if (!value)
+        error(node.source(), context, fmt::format("'{}' is not one of the signal's mapped values", text->get()));
       return value;
     }
     const auto number = number_of(node);
@@ -767,7 +783,8 @@ class Resolver {
       for (const OutputSignalMapping& mapped : signals) {
         if (!mapped.signal->is_multiplexed()) continue;
         const std::uint64_t value = mapped.signal->multiplexer_values().front().first;
-        if (std::find(pages.begin(), pages.end(), std::optional<std::uint64_t>(value)) == pages.end()) pages.emplace_back(value);
+        if (std::find(pages.begin(), pages.end(), std::optional<std::uint64_t>(value)) == pages.end())
+          pages.emplace_back(value);
       }
       std::sort(pages.begin(), pages.end());
       if (pages.empty()) pages.emplace_back(message.signals()[*multiplexer].start_raw());
@@ -783,8 +800,8 @@ class Resolver {
       const auto encoded = message.encode(values, page.template_frame, options);
       if (!encoded) {
         error(where, context,
-              fmt::format("cannot build the frame template: signal '{}': {}", message.signals()[encoded.signal_index].name(),
-                          dbc::to_string(encoded.status)));
+              fmt::format("cannot build the frame template: signal '{}': {}",
+                          message.signals()[encoded.signal_index].name(), dbc::to_string(encoded.status)));
         return false;
       }
       for (const OutputSignalMapping& mapped : signals) {
@@ -854,9 +871,10 @@ MappingLoadResult load_mapping(const std::filesystem::path& file, const dbc::Dat
 
 std::string describe(const SignalMapping& mapping) {
   std::string text = fmt::format("mapping {}\n", mapping.source_name);
-  text += fmt::format("  steering mode {}, standstill below {:g} km/h\n",
-                      mapping.steering_mode == emulator::SteeringInputMode::wheel_angle ? "wheel_angle" : "driver_torque",
-                      mapping.standstill_speed * 3.6);
+  text +=
+      fmt::format("  steering mode {}, standstill below {:g} km/h\n",
+                  mapping.steering_mode == emulator::SteeringInputMode::wheel_angle ? "wheel_angle" : "driver_torque",
+                  mapping.standstill_speed * 3.6);
   const auto e2e_text = [](const E2eRules& rules) {
     std::string part;
     if (rules.counter) part += fmt::format(", counter mod {}", rules.counter->modulus);
@@ -874,8 +892,8 @@ std::string describe(const SignalMapping& mapping) {
                         static_cast<double>(input.timeout.count()) / 1e6, input.required ? ", required" : "",
                         e2e_text(input.e2e));
     for (const InputSignalMapping& signal : input.signals) {
-      std::string fail_safe = signal.fail_safe == FailSafe::hold ? std::string("hold")
-                                                                 : fmt::format("{:g}", signal.fail_safe_value);
+      std::string fail_safe =
+          signal.fail_safe == FailSafe::hold ? std::string("hold") : fmt::format("{:g}", signal.fail_safe_value);
       text += fmt::format("    {:<28} -> {:<34} x {:<12.6g} + {:<6g} fail-safe {} {}\n", signal.signal->name(),
                           signal.input->name, signal.conversion.scale, signal.conversion.offset, fail_safe,
                           signal.input->unit);
@@ -884,8 +902,9 @@ std::string describe(const SignalMapping& mapping) {
   text += "outputs:\n";
   for (const OutputMapping& output : mapping.outputs) {
     text += fmt::format("  {} (0x{:X}): every {:g} ms from {:g} ms{}{}\n", output.name, output.message->id(),
-                        static_cast<double>(output.cycle.count()) / 1e6, static_cast<double>(output.phase.count()) / 1e6,
-                        e2e_text(output.e2e), output.pages.size() > 1 ? fmt::format(", {} pages", output.pages.size()) : "");
+                        static_cast<double>(output.cycle.count()) / 1e6,
+                        static_cast<double>(output.phase.count()) / 1e6, e2e_text(output.e2e),
+                        output.pages.size() > 1 ? fmt::format(", {} pages", output.pages.size()) : "");
     for (const OutputPage& page : output.pages) {
       for (const OutputSignalMapping& signal : page.signals) {
         text += fmt::format("    {:<28} <- {:<40} x {:<12.6g}{}{}\n", signal.signal->name(), signal.source_name,

@@ -9,18 +9,30 @@ namespace hilemu::app {
 
 std::string_view to_string(NoticeKind kind) {
   switch (kind) {
-    case NoticeKind::bad_crc: return "bad CRC";
-    case NoticeKind::repeated_counter: return "repeated alive counter";
-    case NoticeKind::skipped_counter: return "skipped alive counter";
-    case NoticeKind::wrong_length: return "wrong length";
-    case NoticeKind::unknown_id: return "unknown id";
-    case NoticeKind::output_id_received: return "frame with an id the emulator sends";
-    case NoticeKind::value_out_of_range: return "received value out of range";
-    case NoticeKind::invalid_value: return "received value without a mapped choice";
-    case NoticeKind::input_received: return "input received";
-    case NoticeKind::input_timed_out: return "input timed out";
-    case NoticeKind::output_saturated: return "output saturated";
-    case NoticeKind::output_not_finite: return "output not finite";
+    case NoticeKind::bad_crc:
+      return "bad CRC";
+    case NoticeKind::repeated_counter:
+      return "repeated alive counter";
+    case NoticeKind::skipped_counter:
+      return "skipped alive counter";
+    case NoticeKind::wrong_length:
+      return "wrong length";
+    case NoticeKind::unknown_id:
+      return "unknown id";
+    case NoticeKind::output_id_received:
+      return "frame with an id the emulator sends";
+    case NoticeKind::value_out_of_range:
+      return "received value out of range";
+    case NoticeKind::invalid_value:
+      return "received value without a mapped choice";
+    case NoticeKind::input_received:
+      return "input received";
+    case NoticeKind::input_timed_out:
+      return "input timed out";
+    case NoticeKind::output_saturated:
+      return "output saturated";
+    case NoticeKind::output_not_finite:
+      return "output not finite";
   }
   return "?";
 }
@@ -31,8 +43,9 @@ bool is_receive_error(NoticeKind kind) {
 }
 
 std::string describe(const Notice& notice, const SignalMapping& mapping) {
-  const InputMapping* input =
-      notice.input >= 0 && static_cast<std::size_t>(notice.input) < mapping.inputs.size() ? &mapping.inputs[notice.input] : nullptr;
+  const InputMapping* input = notice.input >= 0 && static_cast<std::size_t>(notice.input) < mapping.inputs.size()
+                                  ? &mapping.inputs[notice.input]
+                                  : nullptr;
   const OutputMapping* output = notice.output >= 0 && static_cast<std::size_t>(notice.output) < mapping.outputs.size()
                                     ? &mapping.outputs[notice.output]
                                     : nullptr;
@@ -76,7 +89,8 @@ std::string describe(const Notice& notice, const SignalMapping& mapping) {
       return fmt::format("{}: {} = {:g} is outside the signal's range; sent saturated", who,
                          signal_name(output ? output->message : nullptr), notice.value);
     case NoticeKind::output_not_finite:
-      return fmt::format("{}: {} is not finite; sent its start value", who, signal_name(output ? output->message : nullptr));
+      return fmt::format("{}: {} is not finite; sent its start value", who,
+                         signal_name(output ? output->message : nullptr));
   }
   return "?";
 }

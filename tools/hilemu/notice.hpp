@@ -29,11 +29,11 @@ enum class NoticeKind : std::uint8_t {
   value_out_of_range,  // value (DBC units) limited to the signal's range
   invalid_value,       // a raw value no choice is mapped to: the input keeps its previous value
   // input health
-  input_received,      // first valid frame, or the first after a timeout
-  input_timed_out,     // the input now runs on its fail-safe values
+  input_received,   // first valid frame, or the first after a timeout
+  input_timed_out,  // the input now runs on its fail-safe values
   // sent frames
-  output_saturated,    // value (DBC units) limited to the signal's range
-  output_not_finite,   // NaN or infinity: the signal's start value was sent
+  output_saturated,   // value (DBC units) limited to the signal's range
+  output_not_finite,  // NaN or infinity: the signal's start value was sent
 };
 
 std::string_view to_string(NoticeKind kind);
@@ -42,8 +42,8 @@ bool is_receive_error(NoticeKind kind);
 struct Notice {
   NoticeKind kind = NoticeKind::bad_crc;
   std::uint64_t tick = 0;
-  std::int32_t input = -1;   // index into SignalMapping::inputs, or -1
-  std::int32_t output = -1;  // index into SignalMapping::outputs, or -1
+  std::int32_t input = -1;         // index into SignalMapping::inputs, or -1
+  std::int32_t output = -1;        // index into SignalMapping::outputs, or -1
   std::uint32_t signal_index = 0;  // in the message, for value notices
   Frame frame{};                   // the received frame (receive notices)
   std::chrono::nanoseconds receive_time{};

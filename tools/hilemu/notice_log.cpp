@@ -9,9 +9,12 @@ namespace {
 
 spdlog::level::level_enum level_of(NoticeKind kind) {
   switch (kind) {
-    case NoticeKind::input_received: return spdlog::level::info;
-    case NoticeKind::unknown_id: return spdlog::level::info;  // other traffic on a shared bus is normal
-    default: return spdlog::level::warn;
+    case NoticeKind::input_received:
+      return spdlog::level::info;
+    case NoticeKind::unknown_id:
+      return spdlog::level::info;  // other traffic on a shared bus is normal
+    default:
+      return spdlog::level::warn;
   }
 }
 
@@ -97,7 +100,10 @@ void NoticeLog::summarise(const Key& key, Window& window) {
     const OutputMapping* output = example.output >= 0 ? &mapping_.outputs[example.output] : nullptr;
     logger_->log(level_of(example.kind), "... and {} more '{}' for {} in the last {:.1f} s (not logged one by one)",
                  window.suppressed, to_string(example.kind),
-                 input ? input->name : output ? output->name : std::string("any id"), seconds);
+                 input    ? input->name
+                 : output ? output->name
+                          : std::string("any id"),
+                 seconds);
   }
   window = Window{std::chrono::steady_clock::now(), 0, 0};
 }

@@ -44,11 +44,11 @@ OutputComparison compare_outputs(const std::vector<OutputRecord>& recorded, cons
   std::size_t replayed_index = 0;
   std::vector<bool> used;
   while (recorded_index < recorded.size() || replayed_index < replayed.size()) {
-    const auto group = recorded_index < recorded.size() &&
-                               (replayed_index >= replayed.size() ||
-                                group_of(recorded[recorded_index]) <= group_of(replayed[replayed_index]))
-                           ? group_of(recorded[recorded_index])
-                           : group_of(replayed[replayed_index]);
+    const auto group =
+        recorded_index < recorded.size() && (replayed_index >= replayed.size() ||
+                                             group_of(recorded[recorded_index]) <= group_of(replayed[replayed_index]))
+            ? group_of(recorded[recorded_index])
+            : group_of(replayed[replayed_index]);
     std::size_t recorded_end = recorded_index;
     while (recorded_end < recorded.size() && group_of(recorded[recorded_end]) == group) ++recorded_end;
     std::size_t replayed_end = replayed_index;
@@ -86,12 +86,13 @@ OutputComparison compare_outputs(const std::vector<OutputRecord>& recorded, cons
   return result;
 }
 
-std::string describe(const OutputDifference& difference, const dbc::Database& database, const std::string& recorded_file,
-                     std::int64_t step_ns) {
+std::string describe(const OutputDifference& difference, const dbc::Database& database,
+                     const std::string& recorded_file, std::int64_t step_ns) {
   const OutputRecord& any = difference.recorded ? *difference.recorded : *difference.replayed;
   std::string text;
   const double seconds = static_cast<double>(any.tick) * static_cast<double>(step_ns) * 1e-9;
-  std::string where = fmt::format("tick {} (simulated time {:.6f} s{})", any.tick, seconds, any.final ? ", finish()" : "");
+  std::string where =
+      fmt::format("tick {} (simulated time {:.6f} s{})", any.tick, seconds, any.final ? ", finish()" : "");
   if (difference.recorded && difference.recorded->line != 0) {
     where += fmt::format(", {}:{}", recorded_file, difference.recorded->line);
   }

@@ -22,7 +22,7 @@ struct OutputDifference {
 };
 
 struct OutputComparison {
-  std::uint64_t compared = 0;   // matched pairs
+  std::uint64_t compared = 0;  // matched pairs
   std::uint64_t differing = 0;
   std::uint64_t missing = 0;
   std::uint64_t extra = 0;
@@ -34,7 +34,7 @@ OutputComparison compare_outputs(const std::vector<OutputRecord>& recorded, cons
 
 // Several lines: where (tick, simulated time, output.log line), what (message, both frames) and every
 // signal decoded by name with both values, the differing ones marked.
-std::string describe(const OutputDifference& difference, const dbc::Database& database, const std::string& recorded_file,
-                     std::int64_t step_ns);
+std::string describe(const OutputDifference& difference, const dbc::Database& database,
+                     const std::string& recorded_file, std::int64_t step_ns);
 
 }  // namespace hilemu::app

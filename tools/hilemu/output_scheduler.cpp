@@ -24,9 +24,10 @@ OutputScheduler::OutputScheduler(const SignalMapping& mapping, std::chrono::nano
     state.phase = to_ticks(output.phase, step) % state.period;
     const auto milliseconds = [](std::chrono::nanoseconds time) { return static_cast<double>(time.count()) / 1e6; };
     if (output.cycle.count() % step.count() != 0) {
-      warnings.push_back(fmt::format("{}: cycle {:g} ms is not a multiple of the step {:g} ms; sent every {} ticks ({:g} ms)",
-                                     output.name, milliseconds(output.cycle), milliseconds(step), state.period,
-                                     milliseconds(step * static_cast<std::int64_t>(state.period))));
+      warnings.push_back(
+          fmt::format("{}: cycle {:g} ms is not a multiple of the step {:g} ms; sent every {} ticks ({:g} ms)",
+                      output.name, milliseconds(output.cycle), milliseconds(step), state.period,
+                      milliseconds(step * static_cast<std::int64_t>(state.period))));
     }
     if (output.phase.count() % step.count() != 0) {
       warnings.push_back(fmt::format("{}: phase {:g} ms is not a multiple of the step {:g} ms; rounded to {} ticks",
@@ -45,8 +46,7 @@ OutputScheduler::OutputScheduler(const SignalMapping& mapping, std::chrono::nano
 
 bool OutputScheduler::State::due_in(std::uint64_t first, std::uint64_t last) const noexcept {
   // The first due tick at or after `first`.
-  const std::uint64_t next =
-      first <= phase ? phase : phase + (first - phase + period - 1) / period * period;
+  const std::uint64_t next = first <= phase ? phase : phase + (first - phase + period - 1) / period * period;
   return next <= last;
 }
 
@@ -85,8 +85,11 @@ void OutputScheduler::encode(std::size_t output_index, std::size_t page_index, s
   frame = page.template_frame;
   const auto notify = [&](NoticeKind kind, const OutputSignalMapping& mapped, double value) {
     if (notices == nullptr) return;
-    notices->publish({.kind = kind, .tick = tick, .output = static_cast<std::int32_t>(output_index),
-                      .signal_index = mapped.signal_index, .value = value});
+    notices->publish({.kind = kind,
+                      .tick = tick,
+                      .output = static_cast<std::int32_t>(output_index),
+                      .signal_index = mapped.signal_index,
+                      .value = value});
   };
   for (const OutputSignalMapping& mapped : page.signals) {
     const dbc::Signal& signal = *mapped.signal;

@@ -14,7 +14,8 @@ constexpr std::string_view status_prefix = "status.";
 std::optional<OutputSource> find_output_source(std::string_view name, std::span<const std::string> input_names) {
   const auto signals = emulator::output_signals();
   for (std::size_t index = 0; index < signals.size(); ++index) {
-    if (signals[index].name == name) return OutputSource{SourceKind::model_output, static_cast<std::uint32_t>(index), 0};
+    if (signals[index].name == name)
+      return OutputSource{SourceKind::model_output, static_cast<std::uint32_t>(index), 0};
   }
   if (name == "driving_direction") {
     return OutputSource{SourceKind::derived, static_cast<std::uint32_t>(DerivedQuantity::driving_direction), 0};
@@ -59,9 +60,12 @@ std::vector<std::string> output_source_names(std::span<const std::string> input_
 
 std::string_view unit_of(const OutputSource& source) {
   switch (source.kind) {
-    case SourceKind::model_output: return emulator::output_signals()[source.index].unit;
-    case SourceKind::derived: return "-";
-    case SourceKind::status: return status_quantities()[source.index].unit;
+    case SourceKind::model_output:
+      return emulator::output_signals()[source.index].unit;
+    case SourceKind::derived:
+      return "-";
+    case SourceKind::status:
+      return status_quantities()[source.index].unit;
   }
   return "-";
 }
@@ -76,7 +80,8 @@ std::span<const std::string_view> choices_of(const OutputSource& source) {
 
 double read_source(const OutputSource& source, const SourceContext& context) noexcept {
   switch (source.kind) {
-    case SourceKind::model_output: return emulator::output_signals()[source.index].value(context.outputs);
+    case SourceKind::model_output:
+      return emulator::output_signals()[source.index].value(context.outputs);
     case SourceKind::derived: {
       const double speed = context.outputs.vehicle_speed;
       if (std::fabs(speed) < context.standstill_speed) return 0.0;

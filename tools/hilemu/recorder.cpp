@@ -29,12 +29,16 @@ std::FILE* open_for_writing(const fs::path& path) {
 }  // namespace
 
 Recorder::Recorder(RecorderOptions options, RecordingConfig config)
-    : options_(std::move(options)), config_(std::move(config)), ring_(std::max<std::size_t>(options_.buffer_entries, 16)) {
+    : options_(std::move(options)),
+      config_(std::move(config)),
+      ring_(std::max<std::size_t>(options_.buffer_entries, 16)) {
   std::error_code error;
   fs::create_directories(options_.directory, error);
-  if (error) throw RecordingError(options_.directory.string() + ": error: cannot create the directory: " + error.message());
+  if (error)
+    throw RecordingError(options_.directory.string() + ": error: cannot create the directory: " + error.message());
   if (!options_.overwrite) {
-    for (const std::string_view name : {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
+    for (const std::string_view name :
+         {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
       if (fs::exists(options_.directory / name)) {
         throw RecordingError(fmt::format("{}: error: already holds a recording ({}); record into a new directory",
                                          options_.directory.string(), name));

@@ -30,11 +30,11 @@
 namespace hilemu::app {
 
 struct RecorderOptions {
-  std::filesystem::path directory;   // created if missing; must not hold a recording already
+  std::filesystem::path directory;  // created if missing; must not hold a recording already
   std::chrono::nanoseconds step{1'000'000};
   std::size_t buffer_entries = 1 << 16;  // one entry per frame plus one per tick that has frames
   std::chrono::milliseconds flush_interval{20};
-  bool overwrite = false;            // replace the files of an existing recording in `directory`
+  bool overwrite = false;  // replace the files of an existing recording in `directory`
 };
 
 struct RecorderStatistics {
@@ -75,13 +75,13 @@ class Recorder final : public TickObserver {
   struct Entry {
     EntryKind kind = EntryKind::tick;
     bool has_timing = false;
-    std::uint32_t received = 0;          // tick: received frames that follow
-    std::uint32_t sent = 0;              // tick, finish: sent frames that follow
+    std::uint32_t received = 0;  // tick: received frames that follow
+    std::uint32_t sent = 0;      // tick, finish: sent frames that follow
     std::uint64_t tick = 0;
-    std::uint64_t skipped_before = 0;    // tick: ticks that never ran right before it
-    std::uint64_t dropped_ticks = 0;     // tick: ticks not recorded since the previous entry
+    std::uint64_t skipped_before = 0;  // tick: ticks that never ran right before it
+    std::uint64_t dropped_ticks = 0;   // tick: ticks not recorded since the previous entry
     std::uint64_t dropped_frames = 0;
-    std::int64_t time_ns = 0;            // received: kernel stamp; first tick: CLOCK_REALTIME now
+    std::int64_t time_ns = 0;  // received: kernel stamp; first tick: CLOCK_REALTIME now
     TimingFigures timing;
     Frame frame;
   };

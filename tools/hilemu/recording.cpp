@@ -81,7 +81,8 @@ class ConfigReader {
   [[noreturn]] void fail_type(const toml::node& value, std::string_view table, std::string_view key,
                               std::string_view wanted) const {
     const toml::source_position at = value.source().begin;
-    throw RecordingError(fmt::format("{}:{}:{}: error: '{}' must be {}", file_, at.line, at.column, dotted(table, key), wanted));
+    throw RecordingError(
+        fmt::format("{}:{}:{}: error: '{}' must be {}", file_, at.line, at.column, dotted(table, key), wanted));
   }
 
   const toml::table& root_;
@@ -124,9 +125,11 @@ RecordingConfig make_recording_config(const Setup& setup, const std::string& int
   config.vehicle = recorded(setup.options.vehicle, setup.vehicle_path);
   config.model = std::string(to_string(setup.model_kind()));
   config.model_option = setup.options.model;
-  config.dbc = recorded(setup.options.dbc.empty() ? setup.dbc_path.filename().string() : setup.options.dbc, setup.dbc_path);
-  config.mapping = recorded(setup.options.mapping.empty() ? setup.mapping_path.filename().string() : setup.options.mapping,
-                            setup.mapping_path);
+  config.dbc =
+      recorded(setup.options.dbc.empty() ? setup.dbc_path.filename().string() : setup.options.dbc, setup.dbc_path);
+  config.mapping =
+      recorded(setup.options.mapping.empty() ? setup.mapping_path.filename().string() : setup.options.mapping,
+               setup.mapping_path);
   config.step_s = setup.options.step;
   config.step_ns = static_cast<std::int64_t>(std::llround(setup.options.step * 1e9));
   config.speed_kmh = setup.options.speed_kmh;
@@ -197,8 +200,8 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   config.format = static_cast<int>(reader.integer("", "format"));
   if (config.format != recording_format_version) {
     const toml::source_position at = reader.node("", "format").source().begin;
-    throw RecordingError(fmt::format("{}:{}:{}: error: recording format {} is not the format {} this hilemu reads", name,
-                                     at.line, at.column, config.format, recording_format_version));
+    throw RecordingError(fmt::format("{}:{}:{}: error: recording format {} is not the format {} this hilemu reads",
+                                     name, at.line, at.column, config.format, recording_format_version));
   }
   config.hilemu_version = reader.string("", "hilemu_version");
   config.git_describe = reader.string("", "git_describe");
@@ -239,13 +242,18 @@ std::string format_tick_record(const TickRecord& record) {
   switch (record.kind) {
     case TickRecordKind::start:
       return fmt::format("START {} {}", can_io::format_timestamp(record.start), record.step_ns);
-    case TickRecordKind::dropped: return fmt::format("D {} {} {}", record.tick, record.count, record.frames);
-    case TickRecordKind::skipped: return fmt::format("S {} {}", record.tick, record.count);
+    case TickRecordKind::dropped:
+      return fmt::format("D {} {} {}", record.tick, record.count, record.frames);
+    case TickRecordKind::skipped:
+      return fmt::format("S {} {}", record.tick, record.count);
     case TickRecordKind::timing:
       return fmt::format("T {} {} {} {} {}", record.tick, shortest(record.timing.wakeup_latency_p99),
-                         shortest(record.timing.wakeup_latency_max), record.timing.overruns, record.timing.skipped_ticks);
-    case TickRecordKind::received: return fmt::format("R {} {}", record.tick, record.count);
-    case TickRecordKind::end: return fmt::format("END {} {}", record.tick, record.count);
+                         shortest(record.timing.wakeup_latency_max), record.timing.overruns,
+                         record.timing.skipped_ticks);
+    case TickRecordKind::received:
+      return fmt::format("R {} {}", record.tick, record.count);
+    case TickRecordKind::end:
+      return fmt::format("END {} {}", record.tick, record.count);
   }
   return {};
 }
@@ -303,7 +311,8 @@ TickRecordParse parse_tick_record(std::string_view line) {
   };
   if (record.kind == TickRecordKind::start) {
     std::uint64_t step = 0;
-    if (!parse_timestamp(fields[1].text, record.start)) return fail("expected the start time as sec.usec", fields[1].column);
+    if (!parse_timestamp(fields[1].text, record.start))
+      return fail("expected the start time as sec.usec", fields[1].column);
     if (!number(2, step) || step == 0) return fail("expected the step in ns (a positive integer)", fields[2].column);
     record.step_ns = static_cast<std::int64_t>(step);
     result.record = record;
@@ -311,13 +320,16 @@ TickRecordParse parse_tick_record(std::string_view line) {
   }
   if (!number(1, record.tick)) return fail("expected a tick number", fields[1].column);
   if (record.kind == TickRecordKind::timing) {
-    if (!parse_double(fields[2].text, record.timing.wakeup_latency_p99)) return fail("expected a number of seconds", fields[2].column);
-    if (!parse_double(fields[3].text, record.timing.wakeup_latency_max)) return fail("expected a number of seconds", fields[3].column);
+    if (!parse_double(fields[2].text, record.timing.wakeup_latency_p99))
+      return fail("expected a number of seconds", fields[2].column);
+    if (!parse_double(fields[3].text, record.timing.wakeup_latency_max))
+      return fail("expected a number of seconds", fields[3].column);
     if (!number(4, record.timing.overruns)) return fail("expected an overrun count", fields[4].column);
     if (!number(5, record.timing.skipped_ticks)) return fail("expected a skipped-tick count", fields[5].column);
   } else {
     if (!number(2, record.count)) return fail("expected a count", fields[2].column);
-    if (record.kind == TickRecordKind::dropped && !number(3, record.frames)) return fail("expected a frame count", fields[3].column);
+    if (record.kind == TickRecordKind::dropped && !number(3, record.frames))
+      return fail("expected a frame count", fields[3].column);
   }
   result.record = record;
   return result;
@@ -339,7 +351,8 @@ can_io::CandumpTimestamp from_nanoseconds(std::int64_t nanoseconds) {
   return stamp;
 }
 
-can_io::CandumpTimestamp tick_timestamp(const can_io::CandumpTimestamp& start, std::int64_t step_ns, std::uint64_t tick) {
+can_io::CandumpTimestamp tick_timestamp(const can_io::CandumpTimestamp& start, std::int64_t step_ns,
+                                        std::uint64_t tick) {
   return from_nanoseconds(to_nanoseconds(start) + static_cast<std::int64_t>(tick) * step_ns);
 }
 

@@ -56,14 +56,14 @@ struct RecordedFile {
 };
 
 struct RecordingOutcome {
-  bool complete = false;               // the recorder stopped cleanly (END written, files closed)
-  std::string start_time;              // sec.usec of tick 0 (CLOCK_REALTIME)
-  std::string stop_reason;             // "signal", "duration"
+  bool complete = false;    // the recorder stopped cleanly (END written, files closed)
+  std::string start_time;   // sec.usec of tick 0 (CLOCK_REALTIME)
+  std::string stop_reason;  // "signal", "duration"
   std::uint64_t ticks_run = 0;
   std::uint64_t last_tick = 0;
-  std::uint64_t frames_received = 0;   // lines of input.log
-  std::uint64_t frames_sent = 0;       // lines of output.log
-  std::uint64_t dropped_ticks = 0;     // not recorded: the buffer was full
+  std::uint64_t frames_received = 0;  // lines of input.log
+  std::uint64_t frames_sent = 0;      // lines of output.log
+  std::uint64_t dropped_ticks = 0;    // not recorded: the buffer was full
   std::uint64_t dropped_frames = 0;
   std::uint64_t write_errors = 0;
 };
@@ -74,15 +74,15 @@ struct RecordingConfig {
   std::string git_describe;
   std::string interface;
   RecordedFile vehicle;
-  std::string model;                 // "two_track", "bicycle" (resolved)
-  std::string model_option;          // --model as given ("" = the preset's)
+  std::string model;         // "two_track", "bicycle" (resolved)
+  std::string model_option;  // --model as given ("" = the preset's)
   RecordedFile dbc;
   RecordedFile mapping;
   double step_s = 0.001;
   std::int64_t step_ns = 1'000'000;
   double speed_kmh = 0.0;
   std::optional<double> friction;
-  std::string steering_mode;         // --steering-mode as given ("" = the mapping's)
+  std::string steering_mode;  // --steering-mode as given ("" = the mapping's)
   std::uint64_t buffer_entries = 0;
   std::optional<RecordingOutcome> outcome;  // absent until the recording ends
 };
@@ -101,11 +101,11 @@ enum class TickRecordKind : std::uint8_t { start, dropped, skipped, timing, rece
 struct TickRecord {
   TickRecordKind kind = TickRecordKind::received;
   std::uint64_t tick = 0;
-  std::uint64_t count = 0;          // D: ticks; S: skipped ticks; R: input lines; END: finish frames
-  std::uint64_t frames = 0;         // D: frames dropped
-  TimingFigures timing;             // T
-  can_io::CandumpTimestamp start;   // START
-  std::int64_t step_ns = 0;         // START
+  std::uint64_t count = 0;         // D: ticks; S: skipped ticks; R: input lines; END: finish frames
+  std::uint64_t frames = 0;        // D: frames dropped
+  TimingFigures timing;            // T
+  can_io::CandumpTimestamp start;  // START
+  std::int64_t step_ns = 0;        // START
 };
 
 std::string format_tick_record(const TickRecord& record);  // without the line end
@@ -118,7 +118,8 @@ struct TickRecordParse {
 TickRecordParse parse_tick_record(std::string_view line);
 
 // Simulated time of `tick` as a candump timestamp: start + tick * step, truncated to microseconds.
-can_io::CandumpTimestamp tick_timestamp(const can_io::CandumpTimestamp& start, std::int64_t step_ns, std::uint64_t tick);
+can_io::CandumpTimestamp tick_timestamp(const can_io::CandumpTimestamp& start, std::int64_t step_ns,
+                                        std::uint64_t tick);
 // The tick whose simulated time a timestamp of output.log is (the nearest), nullopt before start.
 std::optional<std::uint64_t> tick_of_timestamp(const can_io::CandumpTimestamp& start, std::int64_t step_ns,
                                                const can_io::CandumpTimestamp& stamp);

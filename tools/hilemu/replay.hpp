@@ -22,8 +22,8 @@ namespace hilemu::app {
 struct OutputRecord {
   std::uint64_t tick = 0;
   Frame frame;
-  bool final = false;     // sent by finish()
-  std::size_t line = 0;   // in the log it was read from (0: computed)
+  bool final = false;    // sent by finish()
+  std::size_t line = 0;  // in the log it was read from (0: computed)
 };
 
 struct ReplayRun {

@@ -63,26 +63,28 @@ std::string resolve_recorded_file(const std::string& what, const std::string& op
     if (is_preset) path = emulator::find_preset(override_path);
     const std::string digest = sha256_file(path);
     if (digest != recorded.sha256) {
-      std::cerr << fmt::format("hilemu replay: warning: replaying with {} {} (sha256 {}) instead of the recorded {} "
-                               "(sha256 {}): differences from the recording are expected\n",
-                               what, path.string(), digest.substr(0, 12), recorded.path, recorded.sha256.substr(0, 12));
+      std::cerr << fmt::format(
+          "hilemu replay: warning: replaying with {} {} (sha256 {}) instead of the recorded {} "
+          "(sha256 {}): differences from the recording are expected\n",
+          what, path.string(), digest.substr(0, 12), recorded.path, recorded.sha256.substr(0, 12));
     }
     return override_path;
   }
   fs::path path = recorded.path;
   if (!fs::exists(path) && is_preset) path = emulator::find_preset(recorded.name);
   if (!fs::exists(path)) {
-    throw ReplayError(fmt::format("{}: error: the recorded {} {} does not exist here; give {} FILE (the file with "
-                                  "sha256 {})",
-                                  config_file.string(), what, recorded.path, option, recorded.sha256));
+    throw ReplayError(
+        fmt::format("{}: error: the recorded {} {} does not exist here; give {} FILE (the file with "
+                    "sha256 {})",
+                    config_file.string(), what, recorded.path, option, recorded.sha256));
   }
   const std::string digest = sha256_file(path);
   if (digest != recorded.sha256) {
-    throw ReplayError(fmt::format("{}: error: the {} {} has changed since the recording (sha256 {} recorded, {} now); "
-                                  "refusing to replay against it: restore it, or give {} {} to replay against the "
-                                  "new one anyway",
-                                  config_file.string(), what, path.string(), recorded.sha256, digest, option,
-                                  path.string()));
+    throw ReplayError(
+        fmt::format("{}: error: the {} {} has changed since the recording (sha256 {} recorded, {} now); "
+                    "refusing to replay against it: restore it, or give {} {} to replay against the "
+                    "new one anyway",
+                    config_file.string(), what, path.string(), recorded.sha256, digest, option, path.string()));
   }
   return path.string();
 }
@@ -107,11 +109,16 @@ int replay(const ReplayArguments& arguments) {
   SetupOptions setup_options;
   std::optional<RecordingConfig> config;
   if (recording) {
-    for (const auto& [given, name] : {std::pair{arguments.step.has_value(), "--step"}, {arguments.speed_kmh.has_value(), "--speed"},
-                                      {arguments.friction.has_value(), "--friction"}, {!arguments.model.empty(), "--model"},
+    for (const auto& [given, name] : {std::pair{arguments.step.has_value(), "--step"},
+                                      {arguments.speed_kmh.has_value(), "--speed"},
+                                      {arguments.friction.has_value(), "--friction"},
+                                      {!arguments.model.empty(), "--model"},
                                       {!arguments.steering_mode.empty(), "--steering-mode"},
                                       {arguments.duration.has_value(), "--duration"}}) {
-      if (given) throw ReplayUsageError(std::string(name) + " applies to plain logs: a recording replays with the options it was recorded with (config.toml)");
+      if (given)
+        throw ReplayUsageError(
+            std::string(name) +
+            " applies to plain logs: a recording replays with the options it was recorded with (config.toml)");
     }
     const fs::path config_file = source / recording_config_file;
     config = read_config(config_file);
@@ -123,8 +130,10 @@ int replay(const ReplayArguments& arguments) {
                                config_file.string(), config->outcome->dropped_ticks, config->outcome->dropped_frames);
     }
     setup_options.dbc = resolve_recorded_file("DBC", "--dbc", config->dbc, arguments.dbc, config_file, false);
-    setup_options.mapping = resolve_recorded_file("mapping", "--mapping", config->mapping, arguments.mapping, config_file, false);
-    setup_options.vehicle = resolve_recorded_file("vehicle preset", "--vehicle", config->vehicle, arguments.vehicle, config_file, true);
+    setup_options.mapping =
+        resolve_recorded_file("mapping", "--mapping", config->mapping, arguments.mapping, config_file, false);
+    setup_options.vehicle =
+        resolve_recorded_file("vehicle preset", "--vehicle", config->vehicle, arguments.vehicle, config_file, true);
     setup_options.step = config->step_s;
     setup_options.speed_kmh = config->speed_kmh;
     setup_options.friction = config->friction;
@@ -157,7 +166,8 @@ int replay(const ReplayArguments& arguments) {
   }
   if (!recording && arguments.duration) {
     if (*arguments.duration <= 0) throw ReplayUsageError("--duration must be positive");
-    read_options.tick_count = static_cast<std::uint64_t>(std::llround(*arguments.duration * 1e9 / static_cast<double>(step_ns)));
+    read_options.tick_count =
+        static_cast<std::uint64_t>(std::llround(*arguments.duration * 1e9 / static_cast<double>(step_ns)));
   }
 
   ReplayInput input = recording ? read_recording_input(source, *config, read_options)
@@ -182,10 +192,11 @@ int replay(const ReplayArguments& arguments) {
     }
   }
   std::ostream& report = arguments.out == "-" ? std::cerr : std::cout;
-  report << fmt::format("hilemu replay: {} ticks of {:g} ms ({:.3f} s simulated) in {:.3f} s ({:.0f}x real time): "
-                        "{} frames applied, {} sent\n",
-                        run.ticks_run, static_cast<double>(step_ns) * 1e-6, simulated, elapsed,
-                        elapsed > 0 ? simulated / elapsed : 0.0, input.frames.size(), run.outputs.size());
+  report << fmt::format(
+      "hilemu replay: {} ticks of {:g} ms ({:.3f} s simulated) in {:.3f} s ({:.0f}x real time): "
+      "{} frames applied, {} sent\n",
+      run.ticks_run, static_cast<double>(step_ns) * 1e-6, simulated, elapsed, elapsed > 0 ? simulated / elapsed : 0.0,
+      input.frames.size(), run.outputs.size());
 
   int status = 0;
   if (arguments.check) {
@@ -228,7 +239,8 @@ void add_replay_command(CLI::App& app) {
       "replay", "re-run a recording (hilemu run --record DIR) or a plain candump -l log in virtual time");
   command->add_option("source", arguments->source, "a recording directory, or a candump -l log of input frames")
       ->required();
-  command->add_option("--out", arguments->out, "write the output frames here (candump -l, like output.log; - = stdout)");
+  command->add_option("--out", arguments->out,
+                      "write the output frames here (candump -l, like output.log; - = stdout)");
   command->add_flag("--check", arguments->check,
                     "compare with the recording's output.log: first difference and a summary; exit 1 if any");
   command->add_flag("--lenient", arguments->lenient,
@@ -236,7 +248,8 @@ void add_replay_command(CLI::App& app) {
   command->add_flag("--accept-invalid-frames", arguments->accept_invalid_frames,
                     "plain logs: feed ids the DBC lacks and wrong lengths to the session (which counts them) "
                     "instead of refusing them");
-  command->add_option("--vehicle", arguments->vehicle, "preset name or TOML file (recording: override, with a warning)");
+  command->add_option("--vehicle", arguments->vehicle,
+                      "preset name or TOML file (recording: override, with a warning)");
   command->add_option("--dbc", arguments->dbc, "DBC database (recording: override, with a warning)");
   command->add_option("--mapping", arguments->mapping, "signal mapping TOML (recording: override, with a warning)");
   command->add_option("--model", arguments->model, "plain logs: two_track or bicycle (default: the preset's)");

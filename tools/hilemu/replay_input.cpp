@@ -25,13 +25,17 @@ class Problems {
 };
 
 std::string at(const TextLines& file, const TextLines::Line& line, std::size_t column = 0) {
-  return column == 0 ? fmt::format("{}:{}", file.path, line.number) : fmt::format("{}:{}:{}", file.path, line.number, column);
+  return column == 0 ? fmt::format("{}:{}", file.path, line.number)
+                     : fmt::format("{}:{}:{}", file.path, line.number, column);
 }
 
-std::string hex_id(const Frame& frame) { return frame.extended ? fmt::format("0x{:08X}", frame.id) : fmt::format("0x{:03X}", frame.id); }
+std::string hex_id(const Frame& frame) {
+  return frame.extended ? fmt::format("0x{:08X}", frame.id) : fmt::format("0x{:03X}", frame.id);
+}
 
 // The candump line of an input log, or a problem reported (nullopt).
-std::optional<can_io::CandumpRecord> parse_input_line(const TextLines& file, const TextLines::Line& line, Problems& problems) {
+std::optional<can_io::CandumpRecord> parse_input_line(const TextLines& file, const TextLines::Line& line,
+                                                      Problems& problems) {
   const std::string_view text = file.view(line);
   can_io::CandumpParseResult parsed = can_io::parse_candump_line(text);
   if (!parsed) {
@@ -49,7 +53,8 @@ TextLines read_text_lines(const fs::path& file) {
   lines.path = file.string();
   std::ifstream input(file, std::ios::binary);
   if (!input) {
-    throw ReplayError(fmt::format("{}: error: {}", lines.path, fs::exists(file) ? "cannot read the file" : "no such file"));
+    throw ReplayError(
+        fmt::format("{}: error: {}", lines.path, fs::exists(file) ? "cannot read the file" : "no such file"));
   }
   std::ostringstream content;
   content << input.rdbuf();
@@ -70,7 +75,8 @@ TextLines read_text_lines(const fs::path& file) {
   return lines;
 }
 
-ReplayInput read_recording_input(const fs::path& directory, const RecordingConfig& config, const ReplayReadOptions& options) {
+ReplayInput read_recording_input(const fs::path& directory, const RecordingConfig& config,
+                                 const ReplayReadOptions& options) {
   ReplayInput input;
   Problems problems(options.lenient, input.skipped);
   const TextLines ticks = read_text_lines(directory / recording_ticks_file);
@@ -113,8 +119,8 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
         throw ReplayError(fmt::format("{}: error: ticks.log must start with its START record", at(ticks, line)));
       }
       if (record.step_ns != config.step_ns) {
-        throw ReplayError(fmt::format("{}: error: step {} ns, but config.toml says options.step_ns = {}", at(ticks, line),
-                                      record.step_ns, config.step_ns));
+        throw ReplayError(fmt::format("{}: error: step {} ns, but config.toml says options.step_ns = {}",
+                                      at(ticks, line), record.step_ns, config.step_ns));
       }
       input.start = record.start;
       started = true;
@@ -125,13 +131,14 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
       continue;
     }
     if (previous_tick && record.tick < *previous_tick) {
-      problems.report(fmt::format("{}: error: tick {} after tick {}: ticks.log goes backwards", at(ticks, line), record.tick,
-                                  *previous_tick));
+      problems.report(fmt::format("{}: error: tick {} after tick {}: ticks.log goes backwards", at(ticks, line),
+                                  record.tick, *previous_tick));
       continue;
     }
     previous_tick = record.tick;
     switch (record.kind) {
-      case TickRecordKind::start: break;
+      case TickRecordKind::start:
+        break;
       case TickRecordKind::dropped:
         problems.report(fmt::format(
             "{}: error: the recorder dropped {} ticks ({} frames) before tick {} (its buffer was full): this recording "
@@ -140,23 +147,27 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
             options.lenient ? "" : "; --lenient replays it anyway, without them"));
         break;
       case TickRecordKind::skipped: {
-        if (record.count > record.tick || (!input.ticks.empty() && input.ticks.back().tick >= record.tick - record.count &&
-                                           input.ticks.back().tick != record.tick)) {
-          problems.report(fmt::format("{}: error: {} skipped ticks before tick {} overlap ticks that ran", at(ticks, line),
-                                      record.count, record.tick));
+        if (record.count > record.tick ||
+            (!input.ticks.empty() && input.ticks.back().tick >= record.tick - record.count &&
+             input.ticks.back().tick != record.tick)) {
+          problems.report(fmt::format("{}: error: {} skipped ticks before tick {} overlap ticks that ran",
+                                      at(ticks, line), record.count, record.tick));
           break;
         }
         tick_entry(record.tick).skipped_before = record.count;
         break;
       }
-      case TickRecordKind::timing: tick_entry(record.tick).timing = record.timing; break;
+      case TickRecordKind::timing:
+        tick_entry(record.tick).timing = record.timing;
+        break;
       case TickRecordKind::received: {
         ReplayTick& entry = tick_entry(record.tick);
         for (std::uint64_t count = 0; count < record.count; ++count) {
           if (next_input >= received.lines.size()) {
-            problems.report(fmt::format("{}: error: input.log ends after {} lines, but this record applies {} more "
-                                        "(input.log truncated?)",
-                                        at(ticks, line), received.lines.size(), record.count - count));
+            problems.report(
+                fmt::format("{}: error: input.log ends after {} lines, but this record applies {} more "
+                            "(input.log truncated?)",
+                            at(ticks, line), received.lines.size(), record.count - count));
             break;
           }
           const TextLines::Line& input_line = received.lines[next_input++];
@@ -181,15 +192,17 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
   }
   if (!started) throw ReplayError(fmt::format("{}: error: no START record (an empty ticks.log?)", ticks.path));
   if (!input.ended) {
-    problems.report(fmt::format("{}: error: no END record: the recording did not end cleanly (hilemu run was killed or "
-                                "crashed; what its writer had not flushed, at most the last buffer, is lost){}",
-                                ticks.path, options.lenient ? "" : "; --lenient replays what was recorded"));
+    problems.report(
+        fmt::format("{}: error: no END record: the recording did not end cleanly (hilemu run was killed or "
+                    "crashed; what its writer had not flushed, at most the last buffer, is lost){}",
+                    ticks.path, options.lenient ? "" : "; --lenient replays what was recorded"));
     input.last_tick = previous_tick.value_or(0);
   }
   if (next_input < received.lines.size()) {
     const std::size_t extra = received.lines.size() - next_input;
-    const std::string message = fmt::format("{}:{}: error: {} line{} of input.log that no R record of ticks.log applies",
-                                            received.path, received.lines[next_input].number, extra, extra == 1 ? "" : "s");
+    const std::string message =
+        fmt::format("{}:{}: error: {} line{} of input.log that no R record of ticks.log applies", received.path,
+                    received.lines[next_input].number, extra, extra == 1 ? "" : "s");
     if (input.ended) {
       problems.report(message);
     } else {
@@ -221,20 +234,21 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
     std::optional<can_io::CandumpRecord> record = parse_input_line(file, line, problems);
     if (!record) continue;
     if (!record->timestamp) {
-      problems.report(fmt::format("{}:1: error: no numeric timestamp '(seconds.microseconds)': replay needs "
-                                  "`candump -l` lines (or candump -ta)",
-                                  at(file, line)));
+      problems.report(
+          fmt::format("{}:1: error: no numeric timestamp '(seconds.microseconds)': replay needs "
+                      "`candump -l` lines (or candump -ta)",
+                      at(file, line)));
       continue;
     }
     if (!line.terminated) {
-      input.warnings.push_back(fmt::format("{}: warning: the last line has no line end (the file may be truncated)",
-                                           at(file, line)));
+      input.warnings.push_back(
+          fmt::format("{}: warning: the last line has no line end (the file may be truncated)", at(file, line)));
     }
     const std::int64_t stamp = to_nanoseconds(*record->timestamp);
     if (first_ns && stamp < previous_ns) {
-      problems.report(fmt::format("{}:2: error: timestamp {} is earlier than line {}'s {}: the log goes backwards in time",
-                                  at(file, line), record->timestamp_text, previous_line,
-                                  can_io::format_timestamp(from_nanoseconds(previous_ns))));
+      problems.report(fmt::format(
+          "{}:2: error: timestamp {} is earlier than line {}'s {}: the log goes backwards in time", at(file, line),
+          record->timestamp_text, previous_line, can_io::format_timestamp(from_nanoseconds(previous_ns))));
       continue;
     }
     if (record->error_frame) {
@@ -245,9 +259,10 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
     if (!options.accept_invalid_frames) {
       const dbc::Message* message = database.find_message(frame);
       if (message == nullptr) {
-        problems.report(fmt::format("{}: error: id {} is not in the database (give the DBC the log was made with, or "
-                                    "--accept-invalid-frames to feed it as a live bus would)",
-                                    at(file, line), hex_id(frame)));
+        problems.report(
+            fmt::format("{}: error: id {} is not in the database (give the DBC the log was made with, or "
+                        "--accept-invalid-frames to feed it as a live bus would)",
+                        at(file, line), hex_id(frame)));
         continue;
       }
       if (frame.remote || frame.length != message->length()) {

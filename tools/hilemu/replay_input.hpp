@@ -44,26 +44,26 @@ struct ReplayReadOptions {
 
 struct ReplayTick {
   std::uint64_t tick = 0;
-  std::uint64_t skipped_before = 0;   // ticks tick-skipped_before .. tick-1 never ran
-  std::uint32_t first_frame = 0;      // into ReplayInput::frames
+  std::uint64_t skipped_before = 0;  // ticks tick-skipped_before .. tick-1 never ran
+  std::uint32_t first_frame = 0;     // into ReplayInput::frames
   std::uint32_t frame_count = 0;
   std::optional<TimingFigures> timing;  // set_timing() before this tick
 };
 
 struct ReplayInput {
-  std::vector<TimedFrame> frames;    // every frame applied, in order
-  std::vector<ReplayTick> ticks;     // the ticks with something to apply, strictly ascending
-  std::uint64_t last_tick = 0;       // ticks 0 .. last_tick run (except the skipped ones)
-  bool finish = true;                // finish() after the last tick (the recording has its frames)
-  std::uint64_t finish_frames = 0;   // recordings: how many lines at the end of output.log finish() sent
-  bool ended = true;                 // recordings: ticks.log has its END record
-  can_io::CandumpTimestamp start;    // simulated time 0 (output stamps: start + tick * step)
+  std::vector<TimedFrame> frames;   // every frame applied, in order
+  std::vector<ReplayTick> ticks;    // the ticks with something to apply, strictly ascending
+  std::uint64_t last_tick = 0;      // ticks 0 .. last_tick run (except the skipped ones)
+  bool finish = true;               // finish() after the last tick (the recording has its frames)
+  std::uint64_t finish_frames = 0;  // recordings: how many lines at the end of output.log finish() sent
+  bool ended = true;                // recordings: ticks.log has its END record
+  can_io::CandumpTimestamp start;   // simulated time 0 (output stamps: start + tick * step)
   std::int64_t step_ns = 0;
   std::string interface;             // for the output log lines
   std::vector<std::string> skipped;  // lenient: every line left out, with its file:line and why
   std::vector<std::string> warnings;
   std::uint64_t lines_read = 0;
-  std::uint64_t error_frames = 0;    // plain logs: CAN error frames (bus events live, not inputs)
+  std::uint64_t error_frames = 0;  // plain logs: CAN error frames (bus events live, not inputs)
 };
 
 // The whole text of a file, split in lines (throws ReplayError when it cannot be read).

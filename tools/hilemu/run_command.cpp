@@ -36,7 +36,6 @@
 namespace hilemu::app {
 namespace {
 
-
 struct RunArguments {
   SetupOptions setup;
   std::string interface = "vcan0";
@@ -60,9 +59,12 @@ struct UsageError : std::runtime_error {
 
 std::string_view to_string(InputHealth health) {
   switch (health) {
-    case InputHealth::waiting: return "never received";
-    case InputHealth::fresh: return "fresh";
-    case InputHealth::timed_out: return "timed out";
+    case InputHealth::waiting:
+      return "never received";
+    case InputHealth::fresh:
+      return "fresh";
+    case InputHealth::timed_out:
+      return "timed out";
   }
   return "?";
 }
@@ -72,26 +74,29 @@ std::string summary_text(const Session& session, const LiveResult& result) {
   const double step = static_cast<double>(session.step().count()) * 1e-9;
   std::string text;
   const auto line = [&text](const std::string& part) { text += part + "\n"; };
-  const char* reason = result.loop.reason == realtime::StopReason::tick_limit_reached ? "after --duration"
-                                                                                       : "stopped by a signal";
+  const char* reason =
+      result.loop.reason == realtime::StopReason::tick_limit_reached ? "after --duration" : "stopped by a signal";
   line(fmt::format("hilemu run: {} ticks of {:g} ms ({:.3f} s simulated, {} model steps), {}", result.loop.ticks_run,
                    step * 1e3, static_cast<double>(session.model_steps()) * step, session.model_steps(), reason));
   text += realtime::format_timing_summary(result.timing);
   const ReceiveStatistics& received = session.inputs().statistics();
-  line(fmt::format("received: {} frames, {} applied; rejected: {} bad CRC, {} bad alive counter, {} wrong length, "
-                   "{} unknown id; {} of other messages ignored",
-                   received.frames, received.applied, received.bad_crc, received.bad_counter, received.wrong_length,
-                   received.unknown_id, received.not_an_input));
+  line(
+      fmt::format("received: {} frames, {} applied; rejected: {} bad CRC, {} bad alive counter, {} wrong length, "
+                  "{} unknown id; {} of other messages ignored",
+                  received.frames, received.applied, received.bad_crc, received.bad_counter, received.wrong_length,
+                  received.unknown_id, received.not_an_input));
   for (std::size_t index = 0; index < mapping.inputs.size(); ++index) {
     const InputStatistics& input = session.inputs().statistics(index);
-    line(fmt::format("  {:<22} {:<14} applied {}, timeouts {}, bad CRC {}, repeated counter {}, skipped counter {}, "
-                     "wrong length {}, values limited {}, invalid values {}",
-                     mapping.inputs[index].name, to_string(session.inputs().health(index)), input.applied, input.timeouts,
-                     input.bad_crc, input.repeated_counter, input.skipped_counter, input.wrong_length,
-                     input.out_of_range_values, input.invalid_values));
+    line(
+        fmt::format("  {:<22} {:<14} applied {}, timeouts {}, bad CRC {}, repeated counter {}, skipped counter {}, "
+                    "wrong length {}, values limited {}, invalid values {}",
+                    mapping.inputs[index].name, to_string(session.inputs().health(index)), input.applied,
+                    input.timeouts, input.bad_crc, input.repeated_counter, input.skipped_counter, input.wrong_length,
+                    input.out_of_range_values, input.invalid_values));
   }
   std::uint64_t sent = 0;
-  for (std::size_t index = 0; index < mapping.outputs.size(); ++index) sent += session.outputs().statistics(index).frames;
+  for (std::size_t index = 0; index < mapping.outputs.size(); ++index)
+    sent += session.outputs().statistics(index).frames;
   line(fmt::format("encoded: {} frames, {} values saturated to their signal's range", sent,
                    session.outputs().saturated_values()));
   for (std::size_t index = 0; index < mapping.outputs.size(); ++index) {
@@ -102,10 +107,11 @@ std::string summary_text(const Session& session, const LiveResult& result) {
   }
   text += describe(result);
   const emulator::VehicleOutputs& vehicle = session.vehicle_outputs();
-  line(fmt::format("vehicle at the end: speed {:.2f} km/h, yaw rate {:.2f} deg/s, lateral acceleration {:.2f} m/s^2, "
-                   "steering wheel {:.1f} deg, position ({:.1f}, {:.1f}) m",
-                   vehicle.vehicle_speed * 3.6, vehicle.yaw_rate * 180.0 / M_PI, vehicle.lateral_acceleration,
-                   vehicle.steering_wheel_angle * 180.0 / M_PI, vehicle.position_x, vehicle.position_y));
+  line(
+      fmt::format("vehicle at the end: speed {:.2f} km/h, yaw rate {:.2f} deg/s, lateral acceleration {:.2f} m/s^2, "
+                  "steering wheel {:.1f} deg, position ({:.1f}, {:.1f}) m",
+                  vehicle.vehicle_speed * 3.6, vehicle.yaw_rate * 180.0 / M_PI, vehicle.lateral_acceleration,
+                  vehicle.steering_wheel_angle * 180.0 / M_PI, vehicle.position_x, vehicle.position_y));
   return text;
 }
 
@@ -118,17 +124,20 @@ nlohmann::json summary_json(const Session& session, const LiveResult& result) {
   json["stop_reason"] = result.loop.reason == realtime::StopReason::tick_limit_reached ? "duration" : "signal";
   json["emulator_state"] = to_string(session.status().state);
   const auto histogram = [](const realtime::HistogramSummary& summary) {
-    return nlohmann::json{{"count", summary.count}, {"p50_ns", summary.p50}, {"p99_ns", summary.p99},
-                          {"max_ns", summary.max}};
+    return nlohmann::json{
+        {"count", summary.count}, {"p50_ns", summary.p50}, {"p99_ns", summary.p99}, {"max_ns", summary.max}};
   };
   json["timing"] = {{"overruns", result.timing.overruns},
                     {"skipped_ticks", result.timing.skipped_ticks},
                     {"wake_latency", histogram(result.timing.wake_latency)},
                     {"compute_time", histogram(result.timing.compute_time)}};
   const ReceiveStatistics& received = session.inputs().statistics();
-  json["received"] = {{"frames", received.frames},           {"applied", received.applied},
-                      {"bad_crc", received.bad_crc},         {"bad_counter", received.bad_counter},
-                      {"wrong_length", received.wrong_length}, {"unknown_id", received.unknown_id},
+  json["received"] = {{"frames", received.frames},
+                      {"applied", received.applied},
+                      {"bad_crc", received.bad_crc},
+                      {"bad_counter", received.bad_counter},
+                      {"wrong_length", received.wrong_length},
+                      {"unknown_id", received.unknown_id},
                       {"not_an_input", received.not_an_input}};
   for (std::size_t index = 0; index < mapping.inputs.size(); ++index) {
     const InputStatistics& input = session.inputs().statistics(index);
@@ -176,7 +185,8 @@ int run(const RunArguments& arguments) {
   logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   const auto level = spdlog::level::from_str(arguments.log_level);
   if (level == spdlog::level::off && arguments.log_level != "off") {
-    throw UsageError("--log-level: '" + arguments.log_level + "' is not one of trace, debug, info, warn, error, critical, off");
+    throw UsageError("--log-level: '" + arguments.log_level +
+                     "' is not one of trace, debug, info, warn, error, critical, off");
   }
   logger->set_level(level);
   spdlog::set_default_logger(logger);
@@ -237,7 +247,8 @@ int run(const RunArguments& arguments) {
     notices.stop();
     if (recorder && recorder->stop("error").ticks == 0) {
       // Nothing ran: leave no half recording behind (the directory may be used again).
-      for (const std::string_view name : {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
+      for (const std::string_view name :
+           {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
         std::filesystem::remove(std::filesystem::path(arguments.record) / name);
       }
     }
@@ -255,11 +266,12 @@ int run(const RunArguments& arguments) {
     std::cout << fmt::format("recorded into {}: {} frames received, {} sent, {} ticks\n", arguments.record,
                              recorded->frames_received, recorded->frames_sent, recorded->ticks);
     if (recorded->dropped_ticks != 0 || recorded->dropped_frames != 0 || recorded->write_errors != 0) {
-      std::cerr << fmt::format("hilemu run: THE RECORDING IS INCOMPLETE: {} ticks ({} frames) were not recorded "
-                               "(the recorder's buffer of {} entries was full; raise --record-buffer), {} write "
-                               "errors; a replay of {} will not match\n",
-                               recorded->dropped_ticks, recorded->dropped_frames, arguments.record_buffer,
-                               recorded->write_errors, arguments.record);
+      std::cerr << fmt::format(
+          "hilemu run: THE RECORDING IS INCOMPLETE: {} ticks ({} frames) were not recorded "
+          "(the recorder's buffer of {} entries was full; raise --record-buffer), {} write "
+          "errors; a replay of {} will not match\n",
+          recorded->dropped_ticks, recorded->dropped_frames, arguments.record_buffer, recorded->write_errors,
+          arguments.record);
       status = 1;
     }
   }
@@ -297,19 +309,23 @@ void add_run_command(CLI::App& app) {
   command->add_option("--mapping", arguments->setup.mapping,
                       "signal mapping TOML (default: <dbc name>.mapping.toml next to the DBC)");
   command->add_option("--speed", arguments->setup.speed_kmh, "initial speed in km/h")->capture_default_str();
-  command->add_option("--friction", arguments->setup.friction, "road friction coefficient, all wheels (default: preset's 1.0)");
+  command->add_option("--friction", arguments->setup.friction,
+                      "road friction coefficient, all wheels (default: preset's 1.0)");
   command->add_option("--steering-mode", arguments->setup.steering_mode,
                       "wheel_angle or driver_torque (default: the mapping's)");
   command->add_option("--duration", arguments->duration, "stop after this many seconds");
-  command->add_option("--log-level", arguments->log_level, "trace, debug, info, warn, error, off")->capture_default_str();
+  command->add_option("--log-level", arguments->log_level, "trace, debug, info, warn, error, off")
+      ->capture_default_str();
   command->add_option("--priority", arguments->priority, "SCHED_FIFO priority 1..99 for the loop thread")
       ->check(CLI::Range(1, 99));
   command->add_option("--cpu", arguments->cpus, "pin the loop thread to these CPUs")->delimiter(',');
   command->add_flag("--mlock", arguments->mlock, "lock all memory (mlockall) before the loop starts");
   command->add_option("--cpu-latency-us", arguments->cpu_latency_us,
                       "hold a PM QoS CPU latency request (e.g. 0) while running");
-  command->add_option("--timer-slack-ns", arguments->timer_slack_ns,
-                      "timer slack of the loop thread (0: keep the kernel's 50 us)")->capture_default_str();
+  command
+      ->add_option("--timer-slack-ns", arguments->timer_slack_ns,
+                   "timer slack of the loop thread (0: keep the kernel's 50 us)")
+      ->capture_default_str();
   command->add_flag("--wait-for-interface", arguments->wait_for_interface,
                     "start even if the interface does not exist yet (attach when it appears)");
   command->add_flag("--check", arguments->check, "load the database, mapping and vehicle, print the mapping and exit");
@@ -317,8 +333,9 @@ void add_run_command(CLI::App& app) {
   command->add_option("--record", arguments->record,
                       "record every frame received and sent, the ticks and the set-up into this new directory "
                       "(replay it with hilemu replay DIR --check; docs/replay.md)");
-  command->add_option("--record-buffer", arguments->record_buffer,
-                      "entries of the recorder's ring between the loop and the writer thread (one per frame)")
+  command
+      ->add_option("--record-buffer", arguments->record_buffer,
+                   "entries of the recorder's ring between the loop and the writer thread (one per frame)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 26));
   command->callback([arguments] {

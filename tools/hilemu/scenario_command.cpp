@@ -68,12 +68,14 @@ std::string format_default(const manoeuvres::OptionSpec& spec) {
 void print_catalogue() {
   std::cout << "Scenarios (hilemu scenario NAME --list shows the options of one):\n";
   for (const auto& definition : manoeuvres::scenario_catalogue()) {
-    std::cout << fmt::format("  {:<22} {}\n  {:<22} [{}]\n", definition.name, definition.title, "", definition.reference);
+    std::cout << fmt::format("  {:<22} {}\n  {:<22} [{}]\n", definition.name, definition.title, "",
+                             definition.reference);
   }
 }
 
 void print_scenario(const manoeuvres::ScenarioDefinition& definition) {
-  std::cout << definition.name << ": " << definition.title << "\n  reference: " << definition.reference << "\n  options:\n";
+  std::cout << definition.name << ": " << definition.title << "\n  reference: " << definition.reference
+            << "\n  options:\n";
   for (const auto& spec : definition.options) {
     std::cout << fmt::format("    --{:<22} {:>8} {:<8} {}\n", spec.name, format_default(spec), spec.unit, spec.help);
   }
@@ -177,8 +179,8 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   manoeuvres::RunSettings settings;
   settings.step_size = arguments.step;
   if (!(settings.step_size >= emulator::min_step_size && settings.step_size <= emulator::max_step_size)) {
-    throw UsageError(fmt::format("--step: {:g} s is outside [{:g}, {:g}] s", settings.step_size, emulator::min_step_size,
-                                 emulator::max_step_size));
+    throw UsageError(fmt::format("--step: {:g} s is outside [{:g}, {:g}] s", settings.step_size,
+                                 emulator::min_step_size, emulator::max_step_size));
   }
   if (!arguments.model.empty()) settings.model = model_kind(arguments.model);
   settings.speed_controller = driver_settings(arguments.driver);
@@ -193,7 +195,8 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   if (arguments.every < 1) throw UsageError("--every: must be at least 1");
 
   const std::filesystem::path csv = arguments.out;
-  const std::filesystem::path summary = arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
+  const std::filesystem::path summary =
+      arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
   manoeuvres::ScenarioResult result;
   long long rows = 0;
   const auto started = std::chrono::steady_clock::now();
@@ -219,10 +222,11 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   write_json(summary, summary_json(description, result));
 
   const double simulated = result.recording.time.empty() ? 0.0 : result.recording.time.back();
-  std::cerr << fmt::format("hilemu scenario: {} on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock = {:.0f}x real "
-                           "time; wrote {} ({} rows) and {}\n",
-                           definition->name, parameters.name, simulated, result.recording.size() - 1, elapsed,
-                           elapsed > 0.0 ? simulated / elapsed : 0.0, csv.string(), rows, summary.string());
+  std::cerr << fmt::format(
+      "hilemu scenario: {} on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock = {:.0f}x real "
+      "time; wrote {} ({} rows) and {}\n",
+      definition->name, parameters.name, simulated, result.recording.size() - 1, elapsed,
+      elapsed > 0.0 ? simulated / elapsed : 0.0, csv.string(), rows, summary.string());
   for (const std::string& note : result.summary.notes) std::cerr << "  note: " << note << "\n";
   return 0;
 }
@@ -231,7 +235,8 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
 
 void add_scenario_command(CLI::App& app) {
   auto arguments = std::make_shared<ScenarioArguments>();
-  auto* command = app.add_subcommand("scenario", "run an offline manoeuvre in simulated time, write CSV + JSON metrics");
+  auto* command =
+      app.add_subcommand("scenario", "run an offline manoeuvre in simulated time, write CSV + JSON metrics");
   command->add_option("name", arguments->name, "scenario (hilemu scenario --list)");
   command->add_flag("--list", arguments->list, "list the scenarios, or the options of the named one");
   command->add_option("--vehicle", arguments->vehicle, "preset name (e.g. semar_t) or path to a .toml preset");

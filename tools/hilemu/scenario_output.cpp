@@ -28,13 +28,18 @@ nlohmann::ordered_json rounded(double value) {
   return parsed;
 }
 
-const char* model_name(emulator::ModelKind kind) { return kind == emulator::ModelKind::bicycle ? "bicycle" : "two_track"; }
+const char* model_name(emulator::ModelKind kind) {
+  return kind == emulator::ModelKind::bicycle ? "bicycle" : "two_track";
+}
 
 const char* tire_name(emulator::TireModelKind kind) {
   switch (kind) {
-    case emulator::TireModelKind::dugoff: return "dugoff";
-    case emulator::TireModelKind::magic_formula: return "magic_formula";
-    case emulator::TireModelKind::saturating: return "saturating";
+    case emulator::TireModelKind::dugoff:
+      return "dugoff";
+    case emulator::TireModelKind::magic_formula:
+      return "magic_formula";
+    case emulator::TireModelKind::saturating:
+      return "saturating";
   }
   return "unknown";
 }
@@ -57,8 +62,9 @@ CsvRunWriter::CsvRunWriter(const std::filesystem::path& file, long long every) :
   file_ = std::fopen(file.c_str(), "wb");
   if (!file_) throw std::runtime_error(file.string() + ": error: cannot open for writing: " + std::strerror(errno));
   buffer_.reserve(flush_size + 65536);
-  buffer_ += "time[s],target_speed[m/s],input_steering_wheel_angle[rad],input_accelerator_pedal[-],"
-             "input_master_cylinder_pressure[Pa],crosswind_speed[m/s],path_lateral_offset[m],phase[-]";
+  buffer_ +=
+      "time[s],target_speed[m/s],input_steering_wheel_angle[rad],input_accelerator_pedal[-],"
+      "input_master_cylinder_pressure[Pa],crosswind_speed[m/s],path_lateral_offset[m],phase[-]";
   for (const emulator::OutputSignal& signal : emulator::output_signals()) {
     if (signal.name == "time") continue;  // the first column
     buffer_ += ',';
@@ -83,9 +89,9 @@ void CsvRunWriter::sample(long long index, const emulator::manoeuvres::DriverCom
                           const emulator::VehicleOutputs& outputs, bool last) {
   if (index % every_ != 0 && !last) return;
   append_number(buffer_, outputs.time);
-  for (double value : {command.target_speed, command.steering_wheel_angle, command.accelerator_pedal,
-                       command.master_cylinder_pressure, command.crosswind_speed, command.path_lateral_offset,
-                       static_cast<double>(command.phase)}) {
+  for (double value :
+       {command.target_speed, command.steering_wheel_angle, command.accelerator_pedal, command.master_cylinder_pressure,
+        command.crosswind_speed, command.path_lateral_offset, static_cast<double>(command.phase)}) {
     buffer_ += ',';
     append_number(buffer_, value);
   }
@@ -112,10 +118,12 @@ void CsvRunWriter::close() {
   flush();
   std::FILE* file = file_;
   file_ = nullptr;
-  if (std::fclose(file) != 0) throw std::runtime_error(path_.string() + ": error: write failed: " + std::strerror(errno));
+  if (std::fclose(file) != 0)
+    throw std::runtime_error(path_.string() + ": error: write failed: " + std::strerror(errno));
 }
 
-nlohmann::ordered_json summary_json(const RunDescription& description, const emulator::manoeuvres::ScenarioResult& result) {
+nlohmann::ordered_json summary_json(const RunDescription& description,
+                                    const emulator::manoeuvres::ScenarioResult& result) {
   using nlohmann::ordered_json;
   const auto& definition = *description.definition;
   const auto& parameters = *description.parameters;
@@ -131,7 +139,8 @@ nlohmann::ordered_json summary_json(const RunDescription& description, const emu
   const auto& controller = settings.speed_controller;
   ordered_json driver;
   driver["speed_controller"] = description.driver_name;
-  driver["units"] = controller.units == emulator::manoeuvres::SpeedControllerUnits::percent ? "percent" : "wheel_torque";
+  driver["units"] =
+      controller.units == emulator::manoeuvres::SpeedControllerUnits::percent ? "percent" : "wheel_torque";
   driver["proportional_gain"] = rounded(controller.proportional_gain);
   driver["integral_gain"] = rounded(controller.integral_gain);
   driver["derivative_gain"] = rounded(controller.derivative_gain);

@@ -50,7 +50,8 @@ struct RunDescription {
   long long csv_every = 1;
 };
 
-nlohmann::ordered_json summary_json(const RunDescription& description, const emulator::manoeuvres::ScenarioResult& result);
+nlohmann::ordered_json summary_json(const RunDescription& description,
+                                    const emulator::manoeuvres::ScenarioResult& result);
 
 // Writes `json` with two-space indentation and a final newline. Throws std::runtime_error on failure.
 void write_json(const std::filesystem::path& file, const nlohmann::ordered_json& json);

@@ -96,7 +96,7 @@ void Session::update_status(std::uint64_t index) noexcept {
     waiting_for_required = waiting_for_required || (health == InputHealth::waiting && mapping_.inputs[input].required);
   }
   status_.inputs_in_fail_safe = in_fail_safe;
-  status_.state = timed_out ? EmulatorState::degraded
+  status_.state = timed_out              ? EmulatorState::degraded
                   : waiting_for_required ? EmulatorState::starting
                                          : EmulatorState::running;
 }

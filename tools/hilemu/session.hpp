@@ -34,8 +34,8 @@
 namespace hilemu::app {
 
 struct SessionOptions {
-  double initial_speed = 0.0;                     // m/s, the vehicle's speed at tick 0
-  std::optional<double> friction_coefficient;     // all wheels, unless the mapping feeds it
+  double initial_speed = 0.0;                                // m/s, the vehicle's speed at tick 0
+  std::optional<double> friction_coefficient;                // all wheels, unless the mapping feeds it
   std::optional<emulator::SteeringInputMode> steering_mode;  // overrides the mapping's
 };
 

@@ -53,7 +53,8 @@ fs::path default_dbc() {
   candidates.push_back(fs::path(HILEMU_SOURCE_DIR) / "dbc" / "hilemu_vehicle.dbc");
   std::error_code error;
   const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error) candidates.push_back(executable.parent_path().parent_path() / "share" / "hilemu" / "dbc" / "hilemu_vehicle.dbc");
+  if (!error)
+    candidates.push_back(executable.parent_path().parent_path() / "share" / "hilemu" / "dbc" / "hilemu_vehicle.dbc");
   for (const fs::path& candidate : candidates) {
     if (fs::exists(candidate)) return candidate;
   }

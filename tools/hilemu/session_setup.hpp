@@ -23,11 +23,11 @@ struct SetupOptions {
   std::string vehicle = "semar_t";  // preset name or TOML file
   std::string model;                // "", "two_track" or "bicycle"
   double step = emulator::default_step_size;
-  std::string dbc;                  // "": the shipped database
-  std::string mapping;              // "": <dbc name>.mapping.toml next to the DBC
+  std::string dbc;      // "": the shipped database
+  std::string mapping;  // "": <dbc name>.mapping.toml next to the DBC
   double speed_kmh = 0.0;
   std::optional<double> friction;
-  std::string steering_mode;        // "", "wheel_angle" or "driver_torque"
+  std::string steering_mode;  // "", "wheel_angle" or "driver_torque"
 };
 
 // `exit_status` 2: bad usage (an option's value); 1: a file that does not load. The message may
@@ -51,7 +51,7 @@ struct Setup {
   emulator::VehicleParameters parameters;
   std::optional<emulator::ModelKind> model;  // the --model override
   SessionOptions session_options;
-  std::vector<std::string> warnings;   // DBC and mapping warnings, for the log
+  std::vector<std::string> warnings;  // DBC and mapping warnings, for the log
 
   emulator::ModelKind model_kind() const noexcept { return model.value_or(parameters.model); }
   // A fresh session at tick 0 (throws SetupError for a step the model or the session refuses).
@@ -65,7 +65,7 @@ Setup load_setup(const SetupOptions& options);
 // Throws SetupError (usage) listing the places searched.
 std::filesystem::path default_dbc();
 
-std::string_view to_string(emulator::ModelKind kind);  // "two_track", "bicycle"
+std::string_view to_string(emulator::ModelKind kind);          // "two_track", "bicycle"
 std::string_view to_string(emulator::SteeringInputMode mode);  // "wheel_angle", "driver_torque"
 
 }  // namespace hilemu::app

@@ -40,7 +40,8 @@ std::string finish_digest(EVP_MD_CTX* context) {
 
 std::string sha256_hex(std::string_view bytes) {
   DigestContext context = start_digest();
-  if (EVP_DigestUpdate(context.get(), bytes.data(), bytes.size()) != 1) throw HashError("OpenSSL: SHA-256 digest failed");
+  if (EVP_DigestUpdate(context.get(), bytes.data(), bytes.size()) != 1)
+    throw HashError("OpenSSL: SHA-256 digest failed");
   return finish_digest(context.get());
 }
 

@@ -33,20 +33,34 @@ std::span<const std::string_view> emulator_state_names() { return state_names; }
 
 double StatusValues::value(StatusQuantity quantity, std::uint32_t input) const noexcept {
   switch (quantity) {
-    case StatusQuantity::wakeup_latency_p99: return timing.wakeup_latency_p99;
-    case StatusQuantity::wakeup_latency_max: return timing.wakeup_latency_max;
-    case StatusQuantity::overrun_count: return static_cast<double>(timing.overruns);
-    case StatusQuantity::skipped_tick_count: return static_cast<double>(timing.skipped_ticks);
-    case StatusQuantity::tick_count: return static_cast<double>(tick);
-    case StatusQuantity::bad_crc_count: return static_cast<double>(bad_crc);
-    case StatusQuantity::bad_counter_count: return static_cast<double>(bad_counter);
-    case StatusQuantity::wrong_length_count: return static_cast<double>(wrong_length);
-    case StatusQuantity::unknown_id_count: return static_cast<double>(unknown_id);
-    case StatusQuantity::inputs_in_fail_safe: return static_cast<double>(inputs_in_fail_safe);
-    case StatusQuantity::saturated_value_count: return static_cast<double>(saturated_values);
-    case StatusQuantity::emulator_state: return static_cast<double>(state);
-    case StatusQuantity::input_timeout: return input < input_timed_out.size() ? input_timed_out[input] : 0.0;
-    case StatusQuantity::input_fail_safe: return input < input_in_fail_safe.size() ? input_in_fail_safe[input] : 0.0;
+    case StatusQuantity::wakeup_latency_p99:
+      return timing.wakeup_latency_p99;
+    case StatusQuantity::wakeup_latency_max:
+      return timing.wakeup_latency_max;
+    case StatusQuantity::overrun_count:
+      return static_cast<double>(timing.overruns);
+    case StatusQuantity::skipped_tick_count:
+      return static_cast<double>(timing.skipped_ticks);
+    case StatusQuantity::tick_count:
+      return static_cast<double>(tick);
+    case StatusQuantity::bad_crc_count:
+      return static_cast<double>(bad_crc);
+    case StatusQuantity::bad_counter_count:
+      return static_cast<double>(bad_counter);
+    case StatusQuantity::wrong_length_count:
+      return static_cast<double>(wrong_length);
+    case StatusQuantity::unknown_id_count:
+      return static_cast<double>(unknown_id);
+    case StatusQuantity::inputs_in_fail_safe:
+      return static_cast<double>(inputs_in_fail_safe);
+    case StatusQuantity::saturated_value_count:
+      return static_cast<double>(saturated_values);
+    case StatusQuantity::emulator_state:
+      return static_cast<double>(state);
+    case StatusQuantity::input_timeout:
+      return input < input_timed_out.size() ? input_timed_out[input] : 0.0;
+    case StatusQuantity::input_fail_safe:
+      return input < input_in_fail_safe.size() ? input_in_fail_safe[input] : 0.0;
   }
   return 0.0;
 }

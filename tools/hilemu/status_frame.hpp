@@ -32,20 +32,20 @@ struct TimingFigures {
 // The status quantities a mapping can send, by name `status.<name>` (per-input ones as
 // `status.<name>.<INPUT MESSAGE>`).
 enum class StatusQuantity : std::uint8_t {
-  wakeup_latency_p99,   // s
-  wakeup_latency_max,   // s
+  wakeup_latency_p99,  // s
+  wakeup_latency_max,  // s
   overrun_count,
   skipped_tick_count,
-  tick_count,           // the tick index (use `wrap` for a rolling low part)
+  tick_count,  // the tick index (use `wrap` for a rolling low part)
   bad_crc_count,
-  bad_counter_count,    // repeated + skipped alive counters
-  wrong_length_count,   // wrong length, FD/classic mismatch, remote frames
-  unknown_id_count,     // ids the database does not define
-  inputs_in_fail_safe,  // inputs whose values are their fail-safe ones now
+  bad_counter_count,      // repeated + skipped alive counters
+  wrong_length_count,     // wrong length, FD/classic mismatch, remote frames
+  unknown_id_count,       // ids the database does not define
+  inputs_in_fail_safe,    // inputs whose values are their fail-safe ones now
   saturated_value_count,  // output values limited to their signal's range
-  emulator_state,       // choice: starting, running, degraded, stopping
-  input_timeout,        // per input: 1 while it is overdue
-  input_fail_safe,      // per input: 1 while it uses its fail-safe values (overdue or never received)
+  emulator_state,         // choice: starting, running, degraded, stopping
+  input_timeout,          // per input: 1 while it is overdue
+  input_fail_safe,        // per input: 1 while it uses its fail-safe values (overdue or never received)
 };
 
 struct StatusQuantityInfo {

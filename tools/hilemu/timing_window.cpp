@@ -4,7 +4,8 @@
 
 namespace hilemu::app {
 
-WindowFigures window_figures(const realtime::HistogramSnapshot& earlier, const realtime::HistogramSnapshot& later) noexcept {
+WindowFigures window_figures(const realtime::HistogramSnapshot& earlier,
+                             const realtime::HistogramSnapshot& later) noexcept {
   using Histogram = realtime::LogLinearHistogram;
   const auto count_in_window = [&](std::size_t bucket) {
     const std::uint64_t now = later.bucket_count_at(bucket);

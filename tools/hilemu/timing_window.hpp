@@ -16,6 +16,7 @@ struct WindowFigures {
   std::uint64_t max = 0;  // ns, upper edge of the highest bucket used, at most the overall max
 };
 
-WindowFigures window_figures(const realtime::HistogramSnapshot& earlier, const realtime::HistogramSnapshot& later) noexcept;
+WindowFigures window_figures(const realtime::HistogramSnapshot& earlier,
+                             const realtime::HistogramSnapshot& later) noexcept;
 
 }  // namespace hilemu::app

@@ -6,7 +6,18 @@
 namespace hilemu::app {
 namespace {
 
-enum class Dimension { dimensionless, angle, angular_speed, speed, acceleration, pressure, torque, force, length, time };
+enum class Dimension {
+  dimensionless,
+  angle,
+  angular_speed,
+  speed,
+  acceleration,
+  pressure,
+  torque,
+  force,
+  length,
+  time
+};
 
 struct Unit {
   std::string_view text;
