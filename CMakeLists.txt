@@ -34,11 +34,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(can)
 add_subdirectory(dbc)
 add_subdirectory(can_io)
 add_subdirectory(realtime)
 add_subdirectory(emulator)
 add_subdirectory(emulator/manoeuvres)  # offline manoeuvres: part of the emulator layer, on top of the model
+add_subdirectory(hil)
 add_subdirectory(tools)
 
 if(HILEMU_BUILD_TESTS)

@@ -8,7 +8,7 @@
 
 #include <linux/can.h>
 
-#include "dbc/frame.hpp"
+#include "can/frame.hpp"
 
 namespace hilemu::can_io {
 

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdint>
 
-#include "dbc/frame.hpp"
+#include "can/frame.hpp"
 
 namespace hilemu::can_io {
 

@@ -48,7 +48,7 @@
 #include "can_io/bus_statistics.hpp"
 #include "can_io/id_filter.hpp"
 #include "can_io/received_frame.hpp"
-#include "dbc/frame.hpp"
+#include "can/frame.hpp"
 
 namespace spdlog {
 class logger;

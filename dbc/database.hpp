@@ -14,7 +14,7 @@
 
 #include "dbc/attribute.hpp"
 #include "dbc/codec.hpp"
-#include "dbc/frame.hpp"
+#include "can/frame.hpp"
 #include "dbc/message.hpp"
 #include "dbc/signal.hpp"
 #include "dbc/value_table.hpp"

@@ -13,7 +13,7 @@
 
 #include "dbc/attribute.hpp"
 #include "dbc/codec.hpp"
-#include "dbc/frame.hpp"
+#include "can/frame.hpp"
 #include "dbc/signal.hpp"
 
 namespace hilemu::dbc {

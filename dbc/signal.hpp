@@ -13,7 +13,7 @@
 #include "dbc/bit_layout.hpp"
 #include "dbc/codec.hpp"
 #include "dbc/field_codec.hpp"
-#include "dbc/frame.hpp"
+#include "can/frame.hpp"
 #include "dbc/value_table.hpp"
 
 namespace hilemu::dbc {

@@ -20,10 +20,10 @@ target_link_libraries(loop_latency_bench PRIVATE hilemu::realtime benchmark::ben
 # The application core: per-tick cost of the deterministic session, and `session_bench latency`,
 # the end-to-end latency through the live loop on an in-process bus (docs/realtime.md).
 add_executable(session_bench session_bench.cpp ${PROJECT_SOURCE_DIR}/tests/hilemu/core_support.cpp)
-target_link_libraries(session_bench PRIVATE hilemu::app benchmark::benchmark CLI11::CLI11 Boost::headers Threads::Threads)
+target_link_libraries(session_bench PRIVATE hilemu::hil benchmark::benchmark CLI11::CLI11 Boost::headers Threads::Threads)
 target_compile_definitions(session_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Replay speed: the shipped 60 s drive at 1 ms steps, as real-time factor (goal >= 500x).
 add_executable(replay_bench replay_bench.cpp)
-target_link_libraries(replay_bench PRIVATE hilemu::app benchmark::benchmark)
+target_link_libraries(replay_bench PRIVATE hilemu::hil benchmark::benchmark)
 target_compile_definitions(replay_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

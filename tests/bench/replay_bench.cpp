@@ -12,13 +12,13 @@
 
 #include <filesystem>
 
-#include "tools/hilemu/replay.hpp"
-#include "tools/hilemu/replay_input.hpp"
-#include "tools/hilemu/session_setup.hpp"
+#include "hil/replay/replay.hpp"
+#include "hil/replay/replay_input.hpp"
+#include "hil/session_setup.hpp"
 
 namespace {
 
-using namespace hilemu::app;
+using namespace hilemu::hil;
 
 const std::filesystem::path& drive_log() {
   static const std::filesystem::path path =

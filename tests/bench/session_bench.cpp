@@ -36,13 +36,13 @@
 
 #include "emulator/parameter_loader.hpp"
 #include "tests/hilemu/core_support.hpp"
-#include "tools/hilemu/live_runner.hpp"
+#include "hil/live/live_runner.hpp"
 
 namespace {
 
 using namespace hilemu;
-using namespace hilemu::app;
-using hilemu::app::testing::input_frame;
+using namespace hilemu::hil;
+using hilemu::hil::testing::input_frame;
 
 std::int64_t monotonic_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())

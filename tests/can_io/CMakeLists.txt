@@ -1,7 +1,6 @@
 # can_io tests. `unit`: no kernel needed. `vcan`: need a SocketCAN kernel with vcan; tools/test runs
 # them through tools/vcan-vm (they fail with a clear message elsewhere).
 add_executable(can_io_unit_tests
-  candump_format_test.cpp
   error_frame_test.cpp
   id_filter_test.cpp
   kernel_frame_test.cpp

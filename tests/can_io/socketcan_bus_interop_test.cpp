@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 #include "can_io/transport_error.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/can_io/bus_harness.hpp"
@@ -99,7 +99,7 @@ TEST(SocketCanBusWithPeers, SentClassicFdAndRemoteFramesReachCandumpUnchanged) {
 
   std::vector<Frame> dumped;
   while (auto line = candump.read_line()) {
-    const CandumpParseResult parsed = parse_candump_line(*line);
+    const can::CandumpParseResult parsed = can::parse_candump_line(*line);
     ASSERT_TRUE(parsed) << "unexpected candump line: " << *line << " (" << parsed.error << ")";
     const Frame& frame = parsed.record->frame;
     if (frame == marker) continue;

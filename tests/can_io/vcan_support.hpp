@@ -14,7 +14,7 @@
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 
-#include "dbc/frame.hpp"
+#include "can/frame.hpp"
 
 namespace hilemu::can_io::testing {
 

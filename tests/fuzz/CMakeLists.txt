@@ -13,4 +13,4 @@ endfunction()
 
 hilemu_fuzzer(dbc_parser_fuzzer hilemu::dbc)
 hilemu_fuzzer(dbc_decode_fuzzer hilemu::dbc)
-hilemu_fuzzer(candump_line_fuzzer hilemu::can_io)
+hilemu_fuzzer(candump_line_fuzzer hilemu::can)

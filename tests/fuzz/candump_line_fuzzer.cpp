@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 
-using namespace hilemu::can_io;
+using namespace hilemu::can;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view line(reinterpret_cast<const char*>(data), size);

@@ -104,7 +104,7 @@ hilemu_cli_test(hilemu_run_refuses_a_dbc_without_a_mapping
   ARGS run --check --dbc ${data}/duplicate_id.dbc
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no mapping for .*duplicate_id.dbc: give --mapping FILE")
 
-# The application core (tools/hilemu, target hilemu::app): mapping files, E2E protection, unit
+# The application core (tools/hilemu, target hilemu::hil): mapping files, E2E protection, unit
 # conversion, the deterministic session. Natively, no CAN needed.
 add_executable(hilemu_core_tests
   core_support.cpp
@@ -114,7 +114,7 @@ add_executable(hilemu_core_tests
   notice_and_timing_test.cpp
   session_test.cpp
   unit_conversion_test.cpp)
-target_link_libraries(hilemu_core_tests PRIVATE hilemu::app hilemu::test_support GTest::gmock GTest::gtest_main)
+target_link_libraries(hilemu_core_tests PRIVATE hilemu::hil hilemu::test_support GTest::gmock GTest::gtest_main)
 target_compile_definitions(hilemu_core_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hilemu_core_tests PROPERTIES LABELS unit)
 
@@ -125,7 +125,7 @@ add_executable(hilemu_vcan_tests
   core_support.cpp
   live_vcan_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/can_io/vcan_support.cpp)
-target_link_libraries(hilemu_vcan_tests PRIVATE hilemu::app fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main
+target_link_libraries(hilemu_vcan_tests PRIVATE hilemu::hil fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main
                                                 Threads::Threads)
 target_compile_definitions(hilemu_vcan_tests PRIVATE
   HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -142,7 +142,7 @@ add_executable(hilemu_replay_tests
   replay_input_test.cpp
   replay_support.cpp
   replay_test.cpp)
-target_link_libraries(hilemu_replay_tests PRIVATE hilemu::app hilemu::test_support GTest::gtest_main Threads::Threads)
+target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main Threads::Threads)
 target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_tests hilemu)
@@ -155,7 +155,7 @@ add_executable(hilemu_replay_vcan_tests
   replay_support.cpp
   replay_vcan_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/can_io/vcan_support.cpp)
-target_link_libraries(hilemu_replay_vcan_tests PRIVATE hilemu::app fmt::fmt GTest::gtest_main Threads::Threads)
+target_link_libraries(hilemu_replay_vcan_tests PRIVATE hilemu::hil fmt::fmt GTest::gtest_main Threads::Threads)
 target_compile_definitions(hilemu_replay_vcan_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                             HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_vcan_tests hilemu)

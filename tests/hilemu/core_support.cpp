@@ -6,7 +6,7 @@
 #include "dbc/parser.hpp"
 #include "emulator/parameter_loader.hpp"
 
-namespace hilemu::app::testing {
+namespace hilemu::hil::testing {
 
 std::string source_path(const std::string& relative) { return std::string(HILEMU_SOURCE_DIR) + "/" + relative; }
 
@@ -71,4 +71,4 @@ std::size_t NoticeCollector::count(NoticeKind kind) const {
       std::count_if(notices.begin(), notices.end(), [kind](const Notice& notice) { return notice.kind == kind; }));
 }
 
-}  // namespace hilemu::app::testing
+}  // namespace hilemu::hil::testing

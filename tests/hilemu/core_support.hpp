@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "dbc/database.hpp"
-#include "tools/hilemu/mapping_file.hpp"
-#include "tools/hilemu/notice.hpp"
-#include "tools/hilemu/session.hpp"
+#include "hil/mapping_file.hpp"
+#include "hil/notice.hpp"
+#include "hil/session.hpp"
 
-namespace hilemu::app::testing {
+namespace hilemu::hil::testing {
 
 const dbc::Database& vehicle_database();
 const SignalMapping& vehicle_mapping();
@@ -49,4 +49,4 @@ class CountingSink final : public NoticeSink {
   std::uint64_t count = 0;
 };
 
-}  // namespace hilemu::app::testing
+}  // namespace hilemu::hil::testing

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "tools/hilemu/e2e_protection.hpp"
+#include "hil/e2e_protection.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 std::span<const std::uint8_t> bytes(std::string_view text) {
@@ -99,4 +99,4 @@ TEST(AliveCounter, ResetAcceptsAnyValueAgain) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

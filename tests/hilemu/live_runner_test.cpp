@@ -11,9 +11,9 @@
 
 #include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
-#include "tools/hilemu/live_runner.hpp"
+#include "hil/live/live_runner.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using namespace testing;
@@ -89,4 +89,4 @@ TEST(LiveRunner, TheTickPathAllocatesNothingAndEveryFrameGetsThrough) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -19,15 +19,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/vehicle.hpp"
 #include "tests/can_io/bus_harness.hpp"
 #include "tests/can_io/vcan_support.hpp"
 #include "tests/hilemu/core_support.hpp"
-#include "tools/hilemu/live_runner.hpp"
+#include "hil/live/live_runner.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using namespace std::chrono_literals;
@@ -238,7 +238,7 @@ TEST(HilemuRun, SurvivesGarbageTimeoutsInterfaceDownUpDeleteAndAddWithoutEverSto
     for (int line = 0; line < 40; ++line) {
       const auto text = candump.read_line(60s);
       ASSERT_TRUE(text) << "candump heard nothing from hilemu run";
-      const auto parsed = can_io::parse_candump_line(*text);
+      const auto parsed = can::parse_candump_line(*text);
       ASSERT_TRUE(parsed) << *text;
       by_id[parsed.record->frame.id].push_back(parsed.record->frame);
     }
@@ -261,7 +261,7 @@ TEST(HilemuRun, SurvivesGarbageTimeoutsInterfaceDownUpDeleteAndAddWithoutEverSto
   }
   Frame bad_crc = steering(70.0, 50);
   bad_crc.data[0] ^= 0xFF;
-  ASSERT_EQ(shell(fmt::format("cansend {} {}", interface.name(), can_io::format_cansend_frame(bad_crc))), 0);
+  ASSERT_EQ(shell(fmt::format("cansend {} {}", interface.name(), can::format_cansend_frame(bad_crc))), 0);
   ASSERT_EQ(shell(fmt::format("cansend {} 100#0011", interface.name())), 0);
   ASSERT_EQ(shell(fmt::format("cansend {} 7FF#01", interface.name())), 0);
   // A controller's error report (bus-off), as a failing node's driver would send it: logged and
@@ -464,4 +464,4 @@ TEST(HilemuRun, APythonCanEcuClosesTheLoopWithAnEscStubThatBrakesOneWheel) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

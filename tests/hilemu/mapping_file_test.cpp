@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "tests/hilemu/core_support.hpp"
-#include "tools/hilemu/mapping_file.hpp"
+#include "hil/mapping_file.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using ::testing::HasSubstr;
@@ -224,4 +224,4 @@ signals.C = "yaw_rate"
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -11,13 +11,13 @@
 #include <spdlog/logger.h>
 #include <spdlog/sinks/ostream_sink.h>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 #include "realtime/histogram.hpp"
 #include "tests/hilemu/core_support.hpp"
-#include "tools/hilemu/notice_log.hpp"
-#include "tools/hilemu/timing_window.hpp"
+#include "hil/live/notice_log.hpp"
+#include "hil/live/timing_window.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using namespace testing;
@@ -102,7 +102,7 @@ TEST(ExampleEcu, ItsFramesPassTheCoresCrcAndCounterChecks) {
     output += line.data();
     std::string text(line.data());
     while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-    const auto parsed = can_io::parse_cansend_frame(text);
+    const auto parsed = can::parse_cansend_frame(text);
     if (parsed) frames.push_back({parsed.record->frame, {}});
   }
   if (pclose(pipe) != 0 && frames.empty())
@@ -119,4 +119,4 @@ TEST(ExampleEcu, ItsFramesPassTheCoresCrcAndCounterChecks) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

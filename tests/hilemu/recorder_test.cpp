@@ -8,14 +8,14 @@
 
 #include <gtest/gtest.h>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
-#include "tools/hilemu/recording.hpp"
-#include "tools/hilemu/replay_input.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay_input.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using namespace std::chrono_literals;
@@ -68,8 +68,8 @@ TEST(Recorder, WritesCanplayerLinesTheTicksTheyWereAppliedInSkippedTicksTimingAn
   // input.log: exactly candump -l, the kernel stamps to the microsecond, nothing canplayer would not read.
   const auto input = lines_of(testing::read_file(directory / "input.log"));
   ASSERT_EQ(input.size(), 3U);
-  EXPECT_EQ(input[0], "(1700000000.000400) vcan0 " + can_io::format_cansend_frame(first[0].frame));
-  EXPECT_EQ(input[2], "(1700000000.010900) vcan0 " + can_io::format_cansend_frame(second[1].frame));
+  EXPECT_EQ(input[0], "(1700000000.000400) vcan0 " + can::format_cansend_frame(first[0].frame));
+  EXPECT_EQ(input[2], "(1700000000.010900) vcan0 " + can::format_cansend_frame(second[1].frame));
   // ticks.log: ticks 3..6 never ran (an overrun), the timing figures before tick 7 read back exactly.
   const auto ticks = lines_of(testing::read_file(directory / "ticks.log"));
   ASSERT_GE(ticks.size(), 5U);
@@ -195,4 +195,4 @@ TEST(Recorder, ALiveLoopRecordedOnAnInProcessBusReplaysToIdenticalBytes) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -6,20 +6,20 @@
 
 #include <gtest/gtest.h>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
-#include "tools/hilemu/recording.hpp"
-#include "tools/hilemu/replay_input.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay_input.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using testing::ScratchDirectory;
 using testing::vehicle_database;
 
 std::string line(const std::string& stamp, const Frame& frame) {
-  return "(" + stamp + ") vcan0 " + can_io::format_cansend_frame(frame) + "\n";
+  return "(" + stamp + ") vcan0 " + can::format_cansend_frame(frame) + "\n";
 }
 
 Frame steering(std::uint64_t counter) {
@@ -51,7 +51,7 @@ TEST(PlainLog, AFrameStampedInTheStepBeforeTickNsDeadlineIsAppliedInTickN) {
   EXPECT_EQ(input.ticks[2].tick, 2U);  // 1.001 ms: (t(1), t(2)]
   EXPECT_EQ(input.ticks[3].tick, 4U);  // 3.999 ms: (t(3), t(4)]
   EXPECT_EQ(input.last_tick, 4U) << "the replay ends with the tick of the last frame";
-  EXPECT_EQ(can_io::format_timestamp(input.start), "1700000000.250000");
+  EXPECT_EQ(can::format_timestamp(input.start), "1700000000.250000");
   EXPECT_EQ(input.interface, "vcan0");
 }
 
@@ -190,4 +190,4 @@ TEST(RecordingInput, ATicksLogThatDoesNotMatchItsInputLogIsAnErrorNamingBothFile
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

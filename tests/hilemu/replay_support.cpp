@@ -10,11 +10,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "can_io/candump_format.hpp"
-#include "tools/hilemu/recording.hpp"
-#include "tools/hilemu/replay_input.hpp"
+#include "can/candump_format.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay_input.hpp"
 
-namespace hilemu::app::testing {
+namespace hilemu::hil::testing {
 
 namespace fs = std::filesystem;
 
@@ -86,8 +86,8 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
 
 std::vector<ScheduledFrame> load_schedule(const fs::path& log, std::chrono::nanoseconds until) {
   std::ifstream input(log);
-  can_io::CandumpReader reader(input);
-  can_io::CandumpReader::Line line;
+  can::CandumpReader reader(input);
+  can::CandumpReader::Line line;
   std::vector<ScheduledFrame> schedule;
   std::optional<std::int64_t> first;
   while (reader.next(line)) {
@@ -136,4 +136,4 @@ InProcessRun record_in_process(const fs::path& directory, std::vector<ScheduledF
   return run;
 }
 
-}  // namespace hilemu::app::testing
+}  // namespace hilemu::hil::testing

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "tools/hilemu/live_runner.hpp"
-#include "tools/hilemu/output_comparison.hpp"
-#include "tools/hilemu/recorder.hpp"
-#include "tools/hilemu/replay.hpp"
-#include "tools/hilemu/session_setup.hpp"
+#include "hil/live/live_runner.hpp"
+#include "hil/replay/output_comparison.hpp"
+#include "hil/replay/recorder.hpp"
+#include "hil/replay/replay.hpp"
+#include "hil/session_setup.hpp"
 
-namespace hilemu::app::testing {
+namespace hilemu::hil::testing {
 
 // A fresh, empty directory under the temporary directory, removed on destruction.
 class ScratchDirectory {
@@ -81,4 +81,4 @@ InProcessRun record_in_process(const std::filesystem::path& directory, std::vect
                                std::chrono::milliseconds timing_window = std::chrono::milliseconds(100),
                                const SetupOptions& options = {});
 
-}  // namespace hilemu::app::testing
+}  // namespace hilemu::hil::testing

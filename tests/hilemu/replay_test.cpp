@@ -9,10 +9,10 @@
 #include <gtest/gtest.h>
 
 #include "tests/hilemu/replay_support.hpp"
-#include "tools/hilemu/recording.hpp"
-#include "tools/hilemu/sha256.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/sha256.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using namespace std::chrono_literals;
@@ -183,4 +183,4 @@ TEST(ReplayPlainLogCommand, TheOutputIsTheSameWithGlibcsNonFmaMathVariants) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -13,13 +13,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 #include "tests/can_io/bus_harness.hpp"
 #include "tests/can_io/vcan_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
-#include "tools/hilemu/recording.hpp"
+#include "hil/replay/recording.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using namespace std::chrono_literals;
@@ -109,8 +109,8 @@ TEST(RecordOnVcan, CanplayerPlaysTheRecordedInputLogUnchanged) {
     const auto heard = candump.read_line(60s);
     ASSERT_TRUE(heard) << "candump heard " << index << " of " << expected << " frames";
     const std::size_t end = recorded.find('\n', start);
-    const auto played = can_io::parse_candump_line(*heard);
-    const auto original = can_io::parse_candump_line(recorded.substr(start, end - start));
+    const auto played = can::parse_candump_line(*heard);
+    const auto original = can::parse_candump_line(recorded.substr(start, end - start));
     start = end + 1;
     ASSERT_TRUE(played && original) << *heard;
     ASSERT_EQ(played.record->frame, original.record->frame) << "frame " << index;
@@ -143,4 +143,4 @@ TEST(RecordOnVcan, ASigtermMidRunLeavesACompleteReplayableRecording) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

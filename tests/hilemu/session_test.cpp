@@ -12,7 +12,7 @@
 #include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 using namespace testing;
@@ -379,4 +379,4 @@ TEST(Session, ATickAllocatesNothingWhateverItReceives) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

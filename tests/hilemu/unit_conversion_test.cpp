@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "tools/hilemu/unit_conversion.hpp"
+#include "hil/unit_conversion.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 double convert(std::string_view from, std::string_view to, double value) {
@@ -49,4 +49,4 @@ TEST(UnitConversion, SiUnitOfADimension) {
 }
 
 }  // namespace
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

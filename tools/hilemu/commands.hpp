@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-namespace hilemu::app {
+namespace hilemu::hil {
 
 // Exit status of the subcommand that ran; 0 unless a callback set it.
 int& command_exit_status();
@@ -16,4 +16,4 @@ void add_linearize_command(CLI::App& app);  // hilemu linearize --vehicle PRESET
 void add_run_command(CLI::App& app);        // hilemu run --iface vcan0
 void add_replay_command(CLI::App& app);     // hilemu replay DIR --check
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

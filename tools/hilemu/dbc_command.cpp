@@ -16,14 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "can_io/candump_format.hpp"
+#include "can/candump_format.hpp"
 #include "dbc/name_suggestion.hpp"
 #include "dbc/parser.hpp"
 #include "dbc/text_encoding.hpp"
 #include "tools/hilemu/commands.hpp"
-#include "tools/hilemu/mapping_file.hpp"
+#include "hil/mapping_file.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 
 namespace {
 
@@ -212,8 +212,8 @@ int run_decode(const DbcOptions& options) {
   std::vector<double> values(database->max_signal_count());
   std::vector<SignalState> states(database->max_signal_count());
   std::size_t bad_lines = 0;
-  can_io::CandumpReader reader(*input);
-  can_io::CandumpReader::Line line;
+  can::CandumpReader reader(*input);
+  can::CandumpReader::Line line;
   std::string out;
   while (reader.next(line)) {
     out = line.text;
@@ -222,7 +222,7 @@ int run_decode(const DbcOptions& options) {
       std::cerr << source << ':' << line.number << ':' << line.parsed.column << ": error: " << line.parsed.error
                 << " (line passed through)\n";
     } else if (!line.blank && !line.parsed.record->error_frame) {
-      const can_io::CandumpRecord& record = *line.parsed.record;
+      const can::CandumpRecord& record = *line.parsed.record;
       const Frame& frame = record.frame;
       if (const Message* message = database->find_message(frame)) {
         const DecodeResult result = message->decode(frame, values, states);
@@ -250,7 +250,7 @@ int run_decode(const DbcOptions& options) {
           if (result.status == DecodeStatus::short_frame) {
             std::string names;
             for (const std::string& name : missing) names += (names.empty() ? "" : ", ") + name;
-            std::cerr << source << ':' << line.number << ": warning: frame " << can_io::format_cansend_frame(frame)
+            std::cerr << source << ':' << line.number << ": warning: frame " << can::format_cansend_frame(frame)
                       << " has " << int(frame.length) << " bytes, " << message->name() << " has " << message->length()
                       << (missing.empty() ? "" : "; not decoded: " + names) << '\n';
             if (!missing.empty())
@@ -432,7 +432,7 @@ int run_encode(const DbcOptions& options) {
   if (e2e != nullptr && e2e->crc) {
     message->signals()[e2e->crc_signal_index].insert_raw(protected_crc(*e2e->crc, frame.payload()), frame);
   }
-  std::cout << can_io::format_cansend_frame(frame) << '\n';
+  std::cout << can::format_cansend_frame(frame) << '\n';
   return 0;
 }
 
@@ -474,4 +474,4 @@ void add_dbc_command(CLI::App& app) {
   encode->callback([options] { command_exit_status() = run_encode(*options); });
 }
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -15,7 +15,7 @@
 #include "emulator/parameter_loader.hpp"
 #include "tools/hilemu/commands.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 struct LinearizeOptions {
@@ -83,4 +83,4 @@ void add_linearize_command(CLI::App& app) {
   command->callback([options] { command_exit_status() = run(*options); });
 }
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

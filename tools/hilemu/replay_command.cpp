@@ -20,14 +20,14 @@
 
 #include "emulator/parameter_loader.hpp"
 #include "tools/hilemu/commands.hpp"
-#include "tools/hilemu/output_comparison.hpp"
-#include "tools/hilemu/recording.hpp"
-#include "tools/hilemu/replay.hpp"
-#include "tools/hilemu/replay_input.hpp"
-#include "tools/hilemu/session_setup.hpp"
-#include "tools/hilemu/sha256.hpp"
+#include "hil/replay/output_comparison.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay.hpp"
+#include "hil/replay/replay_input.hpp"
+#include "hil/session_setup.hpp"
+#include "hil/replay/sha256.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 namespace fs = std::filesystem;
@@ -287,4 +287,4 @@ void add_replay_command(CLI::App& app) {
   });
 }
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -24,16 +24,16 @@
 #include "can_io/transport_error.hpp"
 #include "realtime/stop_flag.hpp"
 #include "tools/hilemu/commands.hpp"
-#include "tools/hilemu/live_runner.hpp"
-#include "tools/hilemu/mapping_file.hpp"
-#include "tools/hilemu/notice_log.hpp"
-#include "tools/hilemu/recorder.hpp"
-#include "tools/hilemu/recording.hpp"
-#include "tools/hilemu/session.hpp"
-#include "tools/hilemu/session_setup.hpp"
-#include "tools/hilemu/sha256.hpp"
+#include "hil/live/live_runner.hpp"
+#include "hil/mapping_file.hpp"
+#include "hil/live/notice_log.hpp"
+#include "hil/replay/recorder.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/session.hpp"
+#include "hil/session_setup.hpp"
+#include "hil/replay/sha256.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 namespace {
 
 struct RunArguments {
@@ -357,4 +357,4 @@ void add_run_command(CLI::App& app) {
   });
 }
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

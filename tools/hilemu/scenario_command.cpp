@@ -22,10 +22,10 @@
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "tools/hilemu/commands.hpp"
-#include "tools/hilemu/name_suggestions.hpp"
+#include "hil/name_suggestions.hpp"
 #include "tools/hilemu/scenario_output.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 
 namespace {
 
@@ -298,4 +298,4 @@ void add_scenario_command(CLI::App& app) {
   });
 }
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -10,7 +10,7 @@
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
-namespace hilemu::app {
+namespace hilemu::hil {
 
 namespace {
 constexpr std::size_t flush_size = 1 << 20;
@@ -200,4 +200,4 @@ void write_json(const std::filesystem::path& file, const nlohmann::ordered_json&
   if (!written || !closed) throw std::runtime_error(file.string() + ": error: write failed: " + std::strerror(errno));
 }
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

@@ -13,7 +13,7 @@
 #include "emulator/manoeuvres/runner.hpp"
 #include "emulator/manoeuvres/scenarios.hpp"
 
-namespace hilemu::app {
+namespace hilemu::hil {
 
 class CsvRunWriter final : public emulator::manoeuvres::RunObserver {
  public:
@@ -56,4 +56,4 @@ nlohmann::ordered_json summary_json(const RunDescription& description,
 // Writes `json` with two-space indentation and a final newline. Throws std::runtime_error on failure.
 void write_json(const std::filesystem::path& file, const nlohmann::ordered_json& json);
 
-}  // namespace hilemu::app
+}  // namespace hilemu::hil

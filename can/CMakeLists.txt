@@ -1,0 +1,7 @@
+# The can layer: the CAN vocabulary every other layer shares. The Frame value type, the frame with its
+# channel and time, the candump/cansend text forms and the frame-log reader/writer interface. Knows
+# nothing of DBC databases, SocketCAN or vehicles.
+add_library(hilemu_can
+  candump_format.cpp)
+add_library(hilemu::can ALIAS hilemu_can)
+target_link_libraries(hilemu_can PUBLIC hilemu::compile_options)

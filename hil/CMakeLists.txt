@@ -1,0 +1,39 @@
+# The HIL core: everything between the bus and the vehicle model. The deterministic session (mapping,
+# end-to-end protection, input monitor, output scheduler, status), the live runner that drives it on
+# SocketCAN in real time (live/), and record and replay (replay/). A library so that the CLI, tests and
+# benchmarks run exactly the same code. Layer rules inside it (tests/layers): the core files in hil/
+# know no SocketCAN, no clock and no log format; live/ and replay/ build on the core.
+add_library(hilemu_hil STATIC
+  e2e_protection.cpp
+  input_monitor.cpp
+  mapping_file.cpp
+  model_inputs.cpp
+  name_suggestions.cpp
+  notice.cpp
+  output_scheduler.cpp
+  output_source.cpp
+  session.cpp
+  session_setup.cpp
+  status_frame.cpp
+  unit_conversion.cpp
+  live/live_runner.cpp
+  live/notice_log.cpp
+  live/timing_window.cpp
+  replay/output_comparison.cpp
+  replay/recorder.cpp
+  replay/recording.cpp
+  replay/replay.cpp
+  replay/replay_input.cpp
+  replay/sha256.cpp)
+add_library(hilemu::hil ALIAS hilemu_hil)
+target_link_libraries(hilemu_hil
+  PUBLIC hilemu::compile_options hilemu::can hilemu::dbc hilemu::can_io hilemu::realtime hilemu::emulator spdlog::spdlog
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads OpenSSL::Crypto)
+# The build's identity goes into every recording (config.toml); git describe as of configure time.
+execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE HILEMU_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HILEMU_GIT_DESCRIBE)
+  set(HILEMU_GIT_DESCRIBE "unknown")
+endif()
+target_compile_definitions(hilemu_hil PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
+  HILEMU_GIT_DESCRIBE="${HILEMU_GIT_DESCRIBE}" HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,92 @@
+#pragma once
+// The receiving side of a session: checks every received frame (known id, length and format, CRC,
+// alive counter) before any of its values is used, decodes and converts the mapped signals of the
+// frames that pass, and keeps each input's health: an input whose frames stop for longer than its
+// timeout runs on its fail-safe values until a valid frame arrives again. Time is the tick index
+// only (never a clock), so a replay of the same frames in the same ticks gives the same inputs.
+
+#include <chrono>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "dbc/database.hpp"
+#include "emulator/vehicle_inputs.hpp"
+#include "hil/e2e_protection.hpp"
+#include "hil/notice.hpp"
+#include "hil/signal_mapping.hpp"
+
+namespace hilemu::hil {
+
+// A received frame as the session sees it. The times are metadata (logs, recordings): no decision
+// depends on them.
+struct TimedFrame {
+  Frame frame;
+  std::chrono::nanoseconds receive_time{};  // CLOCK_MONOTONIC, the loop's clock (0: unknown)
+  std::chrono::nanoseconds kernel_time{};   // CLOCK_REALTIME as the kernel stamped it (0: unknown)
+};
+
+enum class InputHealth : std::uint8_t {
+  waiting,    // never received: initial values (counts as fail-safe)
+  fresh,      // a valid frame within the timeout
+  timed_out,  // overdue: fail-safe values
+};
+
+struct InputStatistics {
+  std::uint64_t applied = 0;
+  std::uint64_t bad_crc = 0;
+  std::uint64_t repeated_counter = 0;
+  std::uint64_t skipped_counter = 0;
+  std::uint64_t wrong_length = 0;
+  std::uint64_t out_of_range_values = 0;
+  std::uint64_t invalid_values = 0;
+  std::uint64_t timeouts = 0;  // times it went from fresh to timed out
+};
+
+struct ReceiveStatistics {
+  std::uint64_t frames = 0;  // every frame handed to the monitor
+  std::uint64_t applied = 0;
+  std::uint64_t bad_crc = 0;
+  std::uint64_t bad_counter = 0;  // repeated + skipped
+  std::uint64_t wrong_length = 0;
+  std::uint64_t unknown_id = 0;
+  std::uint64_t not_an_input = 0;  // messages of the database the mapping does not read (incl. output ids)
+};
+
+class InputMonitor {
+ public:
+  InputMonitor(const dbc::Database& database, const SignalMapping& mapping, std::chrono::nanoseconds step);
+
+  // One received frame, in the tick that takes it.
+  void receive(const TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept;
+  // After the tick's frames: which inputs are overdue as of `tick`.
+  void update_health(std::uint64_t tick, NoticeSink* notices) noexcept;
+  // Writes every mapped model input (current or fail-safe value) into `inputs`.
+  void apply(emulator::VehicleInputs& inputs) const noexcept;
+
+  InputHealth health(std::size_t input) const noexcept { return states_[input].health; }
+  bool in_fail_safe(std::size_t input) const noexcept { return states_[input].health != InputHealth::fresh; }
+  const InputStatistics& statistics(std::size_t input) const noexcept { return states_[input].statistics; }
+  const ReceiveStatistics& statistics() const noexcept { return totals_; }
+  std::uint64_t timeout_ticks(std::size_t input) const noexcept { return states_[input].timeout_ticks; }
+
+ private:
+  struct State {
+    InputHealth health = InputHealth::waiting;
+    std::uint64_t last_tick = 0;
+    std::uint64_t timeout_ticks = 0;
+    AliveCounterCheck counter;
+    std::vector<double> values;  // model units, per mapped signal: last valid (or initial)
+    InputStatistics statistics;
+  };
+
+  void reject(NoticeKind kind, std::int32_t input, const TimedFrame& received, std::uint64_t tick,
+              std::uint64_t expected, std::uint64_t actual, NoticeSink* notices) noexcept;
+
+  const dbc::Database& database_;
+  const SignalMapping& mapping_;
+  std::vector<State> states_;
+  ReceiveStatistics totals_;
+};
+
+}  // namespace hilemu::hil

@@ -1,0 +1,33 @@
+#pragma once
+// Reading a signal mapping file (TOML, docs/mapping.md) and resolving it against a DBC database.
+// Every problem is reported, not just the first, as
+//   file:line:column: error: [inputs.DRIVER_STEERING] signal 'SteeringAngle': no such signal in
+//   DRIVER_STEERING (0x100) (did you mean 'SteeringWheelAngleCommand'?)
+// naming the message and signal, with the closest existing names (dbc::NameSuggester).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dbc/database.hpp"
+#include "hil/signal_mapping.hpp"
+
+namespace hilemu::hil {
+
+struct MappingLoadResult {
+  std::optional<SignalMapping> mapping;  // empty when there are errors
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+  bool ok() const noexcept { return mapping.has_value(); }
+};
+
+MappingLoadResult load_mapping(const std::filesystem::path& file, const dbc::Database& database);
+// The same from text; `source_name` stands for the file name in messages.
+MappingLoadResult parse_mapping(std::string_view text, const std::string& source_name, const dbc::Database& database);
+
+// A human-readable table of a resolved mapping (hilemu run --check).
+std::string describe(const SignalMapping& mapping);
+
+}  // namespace hilemu::hil

@@ -1,0 +1,127 @@
+#pragma once
+// `hilemu run --record DIR`: a TickObserver that writes the recording (recording.hpp) without ever
+// blocking the loop. On the loop thread, on_tick() only copies the tick's received and sent frames
+// into a preallocated single-producer/single-consumer ring (boost::lockfree::spsc_queue), all or
+// nothing per tick; a writer thread wakes every `flush_interval`, formats what the ring holds and
+// writes and flushes the files. When the ring cannot take a whole tick, the tick is dropped and
+// counted, and the next recorded tick carries a `D` record: the recording says it is incomplete
+// (and so do stop(), config.toml and the exit summary) instead of silently missing frames.
+//
+// What a crash can lose: the ring's content and the writer's unflushed text, at most one
+// flush_interval of ticks (plus whatever the kernel had not written to disk on a power loss).
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <boost/lockfree/spsc_queue.hpp>
+
+#include "hil/live/live_runner.hpp"
+#include "hil/replay/recording.hpp"
+
+namespace hilemu::hil {
+
+struct RecorderOptions {
+  std::filesystem::path directory;  // created if missing; must not hold a recording already
+  std::chrono::nanoseconds step{1'000'000};
+  std::size_t buffer_entries = 1 << 16;  // one entry per frame plus one per tick that has frames
+  std::chrono::milliseconds flush_interval{20};
+  bool overwrite = false;  // replace the files of an existing recording in `directory`
+};
+
+struct RecorderStatistics {
+  std::uint64_t ticks = 0;            // ticks run (seen by on_tick)
+  std::uint64_t frames_received = 0;  // written to input.log
+  std::uint64_t frames_sent = 0;      // written to output.log
+  std::uint64_t dropped_ticks = 0;
+  std::uint64_t dropped_frames = 0;
+  std::uint64_t write_errors = 0;
+  std::optional<can::CandumpTimestamp> start_time;
+  std::optional<std::uint64_t> last_tick;
+};
+
+class Recorder final : public TickObserver {
+ public:
+  // Creates the directory and the files, writes config.toml (without [result]) and starts the
+  // writer thread. `interface` names the bus in the log lines. Throws RecordingError.
+  Recorder(RecorderOptions options, RecordingConfig config);
+  ~Recorder() override;
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  // The loop thread (one only): no blocking, no allocation.
+  void on_tick(std::uint64_t tick, std::span<const TimedFrame> received, std::span<const Frame> sent,
+               const TimingFigures* timing) noexcept override;
+  void on_finish(std::uint64_t tick, std::span<const Frame> sent) noexcept override;
+
+  // Drains the ring, closes the files and rewrites config.toml with its [result]. Call after the
+  // loop has returned; idempotent. `stop_reason`: "signal", "duration".
+  RecorderStatistics stop(const std::string& stop_reason);
+
+  // Readable from any thread while recording.
+  std::uint64_t dropped_ticks() const noexcept { return dropped_ticks_total_.load(std::memory_order_relaxed); }
+  std::uint64_t dropped_frames() const noexcept { return dropped_frames_total_.load(std::memory_order_relaxed); }
+
+ private:
+  enum class EntryKind : std::uint8_t { tick, received, sent, finish };
+  struct Entry {
+    EntryKind kind = EntryKind::tick;
+    bool has_timing = false;
+    std::uint32_t received = 0;  // tick: received frames that follow
+    std::uint32_t sent = 0;      // tick, finish: sent frames that follow
+    std::uint64_t tick = 0;
+    std::uint64_t skipped_before = 0;  // tick: ticks that never ran right before it
+    std::uint64_t dropped_ticks = 0;   // tick: ticks not recorded since the previous entry
+    std::uint64_t dropped_frames = 0;
+    std::int64_t time_ns = 0;  // received: kernel stamp; first tick: CLOCK_REALTIME now
+    TimingFigures timing;
+    Frame frame;
+  };
+
+  void write_loop();
+  void drain();
+  void consume(const Entry& entry);
+  void write_line(std::FILE* file, const std::string& line);
+  void write_config(const std::optional<RecordingOutcome>& outcome);
+
+  RecorderOptions options_;
+  RecordingConfig config_;
+  boost::lockfree::spsc_queue<Entry> ring_;
+  std::vector<Entry> batch_;  // the writer's
+
+  // loop thread
+  std::optional<std::uint64_t> last_tick_seen_;
+  std::uint64_t ticks_seen_ = 0;
+  std::uint64_t pending_dropped_ticks_ = 0;
+  std::uint64_t pending_dropped_frames_ = 0;
+  bool started_ = false;
+  std::atomic<std::uint64_t> dropped_ticks_total_{0};
+  std::atomic<std::uint64_t> dropped_frames_total_{0};
+
+  // writer thread (and stop() after it ended)
+  std::FILE* input_ = nullptr;
+  std::FILE* output_ = nullptr;
+  std::FILE* ticks_ = nullptr;
+  std::uint32_t received_left_ = 0;  // frames of the current tick still to come
+  std::uint32_t sent_left_ = 0;
+  std::uint64_t current_tick_ = 0;
+  can::CandumpTimestamp start_{};
+  RecorderStatistics statistics_;
+  bool final_written_ = false;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  bool stopped_ = false;
+  std::thread writer_;
+};
+
+}  // namespace hilemu::hil

@@ -1,0 +1,365 @@
+#include "hil/replay/recording.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "hil/replay/sha256.hpp"
+
+namespace hilemu::hil {
+namespace {
+
+template <typename T>
+std::string toml_value(const T& value) {
+  std::ostringstream text;
+  text << toml::value<T>(value);
+  return text.str();
+}
+
+std::string toml_string(const std::string& value) { return toml_value<std::string>(value); }
+
+// The shortest decimal that reads back to the same double (fmt's default).
+std::string shortest(double value) { return fmt::format("{}", value); }
+
+class ConfigReader {
+ public:
+  ConfigReader(const toml::table& root, std::string file) : root_(root), file_(std::move(file)) {}
+
+  const toml::node& node(std::string_view table, std::string_view key) const {
+    const toml::node* section = table.empty() ? &static_cast<const toml::node&>(root_) : root_.get(table);
+    if (section == nullptr || !section->is_table()) fail_missing(table, key);
+    const toml::node* value = section->as_table()->get(key);
+    if (value == nullptr) fail_missing(table, key);
+    return *value;
+  }
+  bool has(std::string_view table, std::string_view key) const {
+    const toml::node* section = root_.get(table);
+    return section != nullptr && section->is_table() && section->as_table()->get(key) != nullptr;
+  }
+  std::string string(std::string_view table, std::string_view key) const {
+    const toml::node& value = node(table, key);
+    if (!value.is_string()) fail_type(value, table, key, "a string");
+    return *value.value<std::string>();
+  }
+  double number(std::string_view table, std::string_view key) const {
+    const toml::node& value = node(table, key);
+    if (!value.is_number()) fail_type(value, table, key, "a number");
+    return *value.value<double>();
+  }
+  std::int64_t integer(std::string_view table, std::string_view key) const {
+    const toml::node& value = node(table, key);
+    if (!value.is_integer()) fail_type(value, table, key, "an integer");
+    return *value.value<std::int64_t>();
+  }
+  std::uint64_t count(std::string_view table, std::string_view key) const {
+    const toml::node& value = node(table, key);
+    const std::int64_t number = integer(table, key);
+    if (number < 0) fail_type(value, table, key, "a count (0 or more)");
+    return static_cast<std::uint64_t>(number);
+  }
+  bool boolean(std::string_view table, std::string_view key) const {
+    const toml::node& value = node(table, key);
+    if (!value.is_boolean()) fail_type(value, table, key, "true or false");
+    return *value.value<bool>();
+  }
+  RecordedFile file(std::string_view table) const {
+    return {string(table, "name"), string(table, "path"), string(table, "sha256")};
+  }
+
+ private:
+  static std::string dotted(std::string_view table, std::string_view key) {
+    return table.empty() ? std::string(key) : fmt::format("{}.{}", table, key);
+  }
+  [[noreturn]] void fail_missing(std::string_view table, std::string_view key) const {
+    throw RecordingError(fmt::format("{}: error: missing key '{}' (a recording of another version, or edited?)", file_,
+                                     dotted(table, key)));
+  }
+  [[noreturn]] void fail_type(const toml::node& value, std::string_view table, std::string_view key,
+                              std::string_view wanted) const {
+    const toml::source_position at = value.source().begin;
+    throw RecordingError(
+        fmt::format("{}:{}:{}: error: '{}' must be {}", file_, at.line, at.column, dotted(table, key), wanted));
+  }
+
+  const toml::table& root_;
+  std::string file_;
+};
+
+bool parse_unsigned(std::string_view text, std::uint64_t& value) {
+  if (text.empty()) return false;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc{} && end == text.data() + text.size();
+}
+
+bool parse_double(std::string_view text, double& value) {
+  if (text.empty()) return false;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc{} && end == text.data() + text.size();
+}
+
+bool parse_timestamp(std::string_view text, can::CandumpTimestamp& stamp) {
+  const std::size_t dot = text.find('.');
+  if (dot == std::string_view::npos || text.size() - dot - 1 != 6) return false;
+  std::uint64_t seconds = 0;
+  std::uint64_t micro = 0;
+  if (!parse_unsigned(text.substr(0, dot), seconds) || !parse_unsigned(text.substr(dot + 1), micro)) return false;
+  stamp.seconds = static_cast<std::int64_t>(seconds);
+  stamp.microseconds = static_cast<std::uint32_t>(micro);
+  return true;
+}
+
+}  // namespace
+
+RecordingConfig make_recording_config(const Setup& setup, const std::string& interface) {
+  RecordingConfig config;
+  config.hilemu_version = HILEMU_VERSION;
+  config.git_describe = HILEMU_GIT_DESCRIBE;
+  config.interface = interface;
+  const auto recorded = [](const std::string& name, const std::filesystem::path& path) {
+    return RecordedFile{name, path.string(), sha256_file(path)};
+  };
+  config.vehicle = recorded(setup.options.vehicle, setup.vehicle_path);
+  config.model = std::string(to_string(setup.model_kind()));
+  config.model_option = setup.options.model;
+  config.dbc =
+      recorded(setup.options.dbc.empty() ? setup.dbc_path.filename().string() : setup.options.dbc, setup.dbc_path);
+  config.mapping =
+      recorded(setup.options.mapping.empty() ? setup.mapping_path.filename().string() : setup.options.mapping,
+               setup.mapping_path);
+  config.step_s = setup.options.step;
+  config.step_ns = static_cast<std::int64_t>(std::llround(setup.options.step * 1e9));
+  config.speed_kmh = setup.options.speed_kmh;
+  config.friction = setup.options.friction;
+  config.steering_mode = setup.options.steering_mode;
+  return config;
+}
+
+std::string format_config(const RecordingConfig& config) {
+  std::string text;
+  const auto line = [&text](std::string_view key, const std::string& value) {
+    text += fmt::format("{} = {}\n", key, value);
+  };
+  text += "# A recording of `hilemu run --record` (formats: docs/replay.md). Replay: hilemu replay DIR --check\n";
+  line("format", std::to_string(config.format));
+  line("hilemu_version", toml_string(config.hilemu_version));
+  line("git_describe", toml_string(config.git_describe));
+  line("interface", toml_string(config.interface));
+  const auto file = [&](std::string_view table, const RecordedFile& recorded, std::string_view what) {
+    text += fmt::format("\n[{}]  # {}\n", table, what);
+    line("name", toml_string(recorded.name));
+    line("path", toml_string(recorded.path));
+    line("sha256", toml_string(recorded.sha256));
+  };
+  file("vehicle", config.vehicle, "the preset as given to --vehicle, the file it resolved to");
+  line("model", toml_string(config.model));
+  file("dbc", config.dbc, "the database");
+  file("mapping", config.mapping, "the signal mapping");
+  text += "\n[options]  # as given to hilemu run (km/h, s); absent keys: the default\n";
+  line("step_s", toml_value<double>(config.step_s));
+  line("step_ns", std::to_string(config.step_ns));
+  line("speed_kmh", toml_value<double>(config.speed_kmh));
+  if (config.friction) line("friction", toml_value<double>(*config.friction));
+  if (!config.steering_mode.empty()) line("steering_mode", toml_string(config.steering_mode));
+  if (!config.model_option.empty()) line("model", toml_string(config.model_option));
+  line("buffer_entries", std::to_string(config.buffer_entries));
+  if (config.outcome) {
+    const RecordingOutcome& outcome = *config.outcome;
+    text += "\n[result]  # written when the recording ended\n";
+    line("complete", outcome.complete ? "true" : "false");
+    line("start_time", toml_string(outcome.start_time));
+    line("stop_reason", toml_string(outcome.stop_reason));
+    line("ticks_run", std::to_string(outcome.ticks_run));
+    line("last_tick", std::to_string(outcome.last_tick));
+    line("frames_received", std::to_string(outcome.frames_received));
+    line("frames_sent", std::to_string(outcome.frames_sent));
+    line("dropped_ticks", std::to_string(outcome.dropped_ticks));
+    line("dropped_frames", std::to_string(outcome.dropped_frames));
+    line("write_errors", std::to_string(outcome.write_errors));
+  }
+  return text;
+}
+
+RecordingConfig read_config(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  toml::table root;
+  try {
+    root = toml::parse_file(name);
+  } catch (const toml::parse_error& error) {
+    const toml::source_position at = error.source().begin;
+    if (!std::filesystem::exists(file)) {
+      throw RecordingError(name + ": error: no such file (is the directory a recording of `hilemu run --record`?)");
+    }
+    throw RecordingError(fmt::format("{}:{}:{}: error: {}", name, at.line, at.column, error.description()));
+  }
+  const ConfigReader reader(root, name);
+  RecordingConfig config;
+  config.format = static_cast<int>(reader.integer("", "format"));
+  if (config.format != recording_format_version) {
+    const toml::source_position at = reader.node("", "format").source().begin;
+    throw RecordingError(fmt::format("{}:{}:{}: error: recording format {} is not the format {} this hilemu reads",
+                                     name, at.line, at.column, config.format, recording_format_version));
+  }
+  config.hilemu_version = reader.string("", "hilemu_version");
+  config.git_describe = reader.string("", "git_describe");
+  config.interface = reader.string("", "interface");
+  config.vehicle = reader.file("vehicle");
+  config.model = reader.string("vehicle", "model");
+  config.dbc = reader.file("dbc");
+  config.mapping = reader.file("mapping");
+  config.step_s = reader.number("options", "step_s");
+  config.step_ns = reader.integer("options", "step_ns");
+  if (config.step_ns <= 0) {
+    const toml::source_position at = reader.node("options", "step_ns").source().begin;
+    throw RecordingError(fmt::format("{}:{}:{}: error: options.step_ns must be positive", name, at.line, at.column));
+  }
+  config.speed_kmh = reader.number("options", "speed_kmh");
+  if (reader.has("options", "friction")) config.friction = reader.number("options", "friction");
+  if (reader.has("options", "steering_mode")) config.steering_mode = reader.string("options", "steering_mode");
+  if (reader.has("options", "model")) config.model_option = reader.string("options", "model");
+  config.buffer_entries = reader.count("options", "buffer_entries");
+  if (root.get("result") != nullptr) {
+    RecordingOutcome outcome;
+    outcome.complete = reader.boolean("result", "complete");
+    outcome.start_time = reader.string("result", "start_time");
+    outcome.stop_reason = reader.string("result", "stop_reason");
+    outcome.ticks_run = reader.count("result", "ticks_run");
+    outcome.last_tick = reader.count("result", "last_tick");
+    outcome.frames_received = reader.count("result", "frames_received");
+    outcome.frames_sent = reader.count("result", "frames_sent");
+    outcome.dropped_ticks = reader.count("result", "dropped_ticks");
+    outcome.dropped_frames = reader.count("result", "dropped_frames");
+    outcome.write_errors = reader.count("result", "write_errors");
+    config.outcome = outcome;
+  }
+  return config;
+}
+
+std::string format_tick_record(const TickRecord& record) {
+  switch (record.kind) {
+    case TickRecordKind::start:
+      return fmt::format("START {} {}", can::format_timestamp(record.start), record.step_ns);
+    case TickRecordKind::dropped:
+      return fmt::format("D {} {} {}", record.tick, record.count, record.frames);
+    case TickRecordKind::skipped:
+      return fmt::format("S {} {}", record.tick, record.count);
+    case TickRecordKind::timing:
+      return fmt::format("T {} {} {} {} {}", record.tick, shortest(record.timing.wakeup_latency_p99),
+                         shortest(record.timing.wakeup_latency_max), record.timing.overruns,
+                         record.timing.skipped_ticks);
+    case TickRecordKind::received:
+      return fmt::format("R {} {}", record.tick, record.count);
+    case TickRecordKind::end:
+      return fmt::format("END {} {}", record.tick, record.count);
+  }
+  return {};
+}
+
+TickRecordParse parse_tick_record(std::string_view line) {
+  struct Field {
+    std::string_view text;
+    std::size_t column;
+  };
+  std::vector<Field> fields;
+  for (std::size_t index = 0; index < line.size();) {
+    while (index < line.size() && line[index] == ' ') ++index;
+    if (index >= line.size()) break;
+    const std::size_t start = index;
+    while (index < line.size() && line[index] != ' ') ++index;
+    fields.push_back({line.substr(start, index - start), start + 1});
+  }
+  TickRecordParse result;
+  const auto fail = [&result](std::string message, std::size_t column) {
+    result.error = std::move(message);
+    result.column = column;
+    return result;
+  };
+  if (fields.empty()) return fail("empty line", 1);
+  const std::string_view kind = fields[0].text;
+  TickRecord record;
+  std::size_t expected = 0;
+  if (kind == "START") {
+    record.kind = TickRecordKind::start;
+    expected = 3;
+  } else if (kind == "D") {
+    record.kind = TickRecordKind::dropped;
+    expected = 4;
+  } else if (kind == "S") {
+    record.kind = TickRecordKind::skipped;
+    expected = 3;
+  } else if (kind == "T") {
+    record.kind = TickRecordKind::timing;
+    expected = 6;
+  } else if (kind == "R") {
+    record.kind = TickRecordKind::received;
+    expected = 3;
+  } else if (kind == "END") {
+    record.kind = TickRecordKind::end;
+    expected = 3;
+  } else {
+    return fail("unknown record '" + std::string(kind) + "' (START, D, S, T, R, END)", 1);
+  }
+  if (fields.size() != expected) {
+    const std::size_t column = fields.size() > expected ? fields[expected].column : line.size() + 1;
+    return fail(fmt::format("a {} record has {} fields, this line {}", kind, expected, fields.size()), column);
+  }
+  const auto number = [&](std::size_t index, std::uint64_t& value) {
+    return parse_unsigned(fields[index].text, value);
+  };
+  if (record.kind == TickRecordKind::start) {
+    std::uint64_t step = 0;
+    if (!parse_timestamp(fields[1].text, record.start))
+      return fail("expected the start time as sec.usec", fields[1].column);
+    if (!number(2, step) || step == 0) return fail("expected the step in ns (a positive integer)", fields[2].column);
+    record.step_ns = static_cast<std::int64_t>(step);
+    result.record = record;
+    return result;
+  }
+  if (!number(1, record.tick)) return fail("expected a tick number", fields[1].column);
+  if (record.kind == TickRecordKind::timing) {
+    if (!parse_double(fields[2].text, record.timing.wakeup_latency_p99))
+      return fail("expected a number of seconds", fields[2].column);
+    if (!parse_double(fields[3].text, record.timing.wakeup_latency_max))
+      return fail("expected a number of seconds", fields[3].column);
+    if (!number(4, record.timing.overruns)) return fail("expected an overrun count", fields[4].column);
+    if (!number(5, record.timing.skipped_ticks)) return fail("expected a skipped-tick count", fields[5].column);
+  } else {
+    if (!number(2, record.count)) return fail("expected a count", fields[2].column);
+    if (record.kind == TickRecordKind::dropped && !number(3, record.frames))
+      return fail("expected a frame count", fields[3].column);
+  }
+  result.record = record;
+  return result;
+}
+
+std::int64_t to_nanoseconds(const can::CandumpTimestamp& stamp) {
+  return stamp.seconds * 1'000'000'000 + static_cast<std::int64_t>(stamp.microseconds) * 1000;
+}
+
+can::CandumpTimestamp from_nanoseconds(std::int64_t nanoseconds) {
+  can::CandumpTimestamp stamp;
+  stamp.seconds = nanoseconds / 1'000'000'000;
+  std::int64_t rest = nanoseconds % 1'000'000'000;
+  if (rest < 0) {
+    rest += 1'000'000'000;
+    --stamp.seconds;
+  }
+  stamp.microseconds = static_cast<std::uint32_t>(rest / 1000);
+  return stamp;
+}
+
+can::CandumpTimestamp tick_timestamp(const can::CandumpTimestamp& start, std::int64_t step_ns, std::uint64_t tick) {
+  return from_nanoseconds(to_nanoseconds(start) + static_cast<std::int64_t>(tick) * step_ns);
+}
+
+std::optional<std::uint64_t> tick_of_timestamp(const can::CandumpTimestamp& start, std::int64_t step_ns,
+                                               const can::CandumpTimestamp& stamp) {
+  const std::int64_t since = to_nanoseconds(stamp) - to_nanoseconds(start);
+  if (since < 0) return std::nullopt;
+  return static_cast<std::uint64_t>((since + step_ns / 2) / step_ns);
+}
+
+}  // namespace hilemu::hil

@@ -1,0 +1,128 @@
+#pragma once
+// The files of a recording directory (`hilemu run --record DIR`) and their text formats, shared by
+// the recorder that writes them and the replay that reads them (docs/replay.md has the full story):
+//
+//   input.log    every received frame, `candump -l` with the kernel's CLOCK_REALTIME stamp: exactly
+//                what `canplayer -I` plays (no extra fields)
+//   output.log   every frame the session sent, `candump -l`, stamped with the simulated time of its
+//                tick: start_time + tick * step; the finish() frames last
+//   ticks.log    how the session consumed input.log: which tick applied which lines, skipped ticks,
+//                the timing figures fed by set_timing(), the end (one record per line, below)
+//   config.toml  the set-up: version, DBC / mapping / preset files and their SHA-256, step, options,
+//                and the outcome (ticks, frames, drops)
+//
+// ticks.log records (fields separated by one space; ticks ascending; for one tick in this order):
+//   START <sec.usec> <step_ns>           first line: the time base of output.log
+//   D <tick> <ticks> <frames>            the recorder's buffer was full: that many ticks (and frames)
+//                                        before <tick> are NOT recorded (the recording is incomplete)
+//   S <tick> <count>                     ticks <tick>-<count> .. <tick>-1 never ran (loop overrun)
+//   T <tick> <p99_s> <max_s> <overruns> <skipped>   set_timing() before <tick>
+//   R <tick> <count>                     tick <tick> applied the next <count> lines of input.log
+//   END <tick> <count>                   the last tick run; finish() sent the last <count> lines of
+//                                        output.log. Missing: the run was killed or crashed.
+// Every tick from 0 to the END tick ran, except the skipped ones; ticks without a record ran with no
+// received frame. Numbers are decimal; seconds are written in the shortest form that reads back to
+// the same double.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "can/candump_format.hpp"
+#include "hil/session_setup.hpp"
+#include "hil/status_frame.hpp"
+
+namespace hilemu::hil {
+
+inline constexpr std::string_view recording_input_file = "input.log";
+inline constexpr std::string_view recording_output_file = "output.log";
+inline constexpr std::string_view recording_ticks_file = "ticks.log";
+inline constexpr std::string_view recording_config_file = "config.toml";
+inline constexpr int recording_format_version = 1;
+
+// A problem with a recording's files; the message starts with `file:line[:column]: error:`.
+class RecordingError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RecordedFile {
+  std::string name;    // as given (a preset name, a path)
+  std::string path;    // absolute path when recorded
+  std::string sha256;  // of the file's bytes
+};
+
+struct RecordingOutcome {
+  bool complete = false;    // the recorder stopped cleanly (END written, files closed)
+  std::string start_time;   // sec.usec of tick 0 (CLOCK_REALTIME)
+  std::string stop_reason;  // "signal", "duration"
+  std::uint64_t ticks_run = 0;
+  std::uint64_t last_tick = 0;
+  std::uint64_t frames_received = 0;  // lines of input.log
+  std::uint64_t frames_sent = 0;      // lines of output.log
+  std::uint64_t dropped_ticks = 0;    // not recorded: the buffer was full
+  std::uint64_t dropped_frames = 0;
+  std::uint64_t write_errors = 0;
+};
+
+struct RecordingConfig {
+  int format = recording_format_version;
+  std::string hilemu_version;
+  std::string git_describe;
+  std::string interface;
+  RecordedFile vehicle;
+  std::string model;         // "two_track", "bicycle" (resolved)
+  std::string model_option;  // --model as given ("" = the preset's)
+  RecordedFile dbc;
+  RecordedFile mapping;
+  double step_s = 0.001;
+  std::int64_t step_ns = 1'000'000;
+  double speed_kmh = 0.0;
+  std::optional<double> friction;
+  std::string steering_mode;  // --steering-mode as given ("" = the mapping's)
+  std::uint64_t buffer_entries = 0;
+  std::optional<RecordingOutcome> outcome;  // absent until the recording ends
+};
+
+// The configuration of a run about to be recorded: this build's version, the set-up's files with
+// their SHA-256 (throws HashError when one cannot be read), the options.
+RecordingConfig make_recording_config(const Setup& setup, const std::string& interface);
+
+std::string format_config(const RecordingConfig& config);
+// Throws RecordingError (`config.toml:line:column: error: ...`) for a missing file, bad TOML,
+// missing keys or wrong types.
+RecordingConfig read_config(const std::filesystem::path& file);
+
+enum class TickRecordKind : std::uint8_t { start, dropped, skipped, timing, received, end };
+
+struct TickRecord {
+  TickRecordKind kind = TickRecordKind::received;
+  std::uint64_t tick = 0;
+  std::uint64_t count = 0;      // D: ticks; S: skipped ticks; R: input lines; END: finish frames
+  std::uint64_t frames = 0;     // D: frames dropped
+  TimingFigures timing;         // T
+  can::CandumpTimestamp start;  // START
+  std::int64_t step_ns = 0;     // START
+};
+
+std::string format_tick_record(const TickRecord& record);  // without the line end
+
+struct TickRecordParse {
+  std::optional<TickRecord> record;
+  std::string error;
+  std::size_t column = 0;  // 1-based
+};
+TickRecordParse parse_tick_record(std::string_view line);
+
+// Simulated time of `tick` as a candump timestamp: start + tick * step, truncated to microseconds.
+can::CandumpTimestamp tick_timestamp(const can::CandumpTimestamp& start, std::int64_t step_ns, std::uint64_t tick);
+// The tick whose simulated time a timestamp of output.log is (the nearest), nullopt before start.
+std::optional<std::uint64_t> tick_of_timestamp(const can::CandumpTimestamp& start, std::int64_t step_ns,
+                                               const can::CandumpTimestamp& stamp);
+std::int64_t to_nanoseconds(const can::CandumpTimestamp& stamp);
+can::CandumpTimestamp from_nanoseconds(std::int64_t nanoseconds);  // truncated to microseconds
+
+}  // namespace hilemu::hil

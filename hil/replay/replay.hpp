@@ -1,0 +1,47 @@
+#pragma once
+// The replay itself: a fresh Session fed with a ReplayInput (replay_input.hpp) tick by tick in
+// virtual time, as fast as the machine goes. The tick indices, the frames of each tick, the skipped
+// ticks and the timing figures are the live run's, so the session computes the same bytes
+// (session.hpp: its only notion of time is the tick index). No clock is read: a FixedStepLoop
+// on a VirtualClock would add nothing but the same indices.
+//
+// The output log has the format of a recording's output.log: `candump -l` lines stamped
+// start + tick * step, finish() frames last.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "can/frame.hpp"
+#include "hil/replay/replay_input.hpp"
+#include "hil/session.hpp"
+
+namespace hilemu::hil {
+
+struct OutputRecord {
+  std::uint64_t tick = 0;
+  Frame frame;
+  bool final = false;    // sent by finish()
+  std::size_t line = 0;  // in the log it was read from (0: computed)
+};
+
+struct ReplayRun {
+  std::vector<OutputRecord> outputs;
+  std::uint64_t ticks_run = 0;
+};
+
+// Runs `session` (fresh, at tick 0) through every tick of `input`.
+ReplayRun run_replay(Session& session, const ReplayInput& input);
+
+// The text of an output log: one `candump -l` line per record.
+std::string format_output_log(const std::vector<OutputRecord>& outputs, const can::CandumpTimestamp& start,
+                              std::int64_t step_ns, const std::string& interface);
+
+// A recording's output.log (the last `final_frames` lines are the finish() frames). Problems as
+// file:line:column errors (ReplayError), or skipped and listed when lenient.
+std::vector<OutputRecord> read_output_log(const std::filesystem::path& file, const can::CandumpTimestamp& start,
+                                          std::int64_t step_ns, std::uint64_t final_frames, bool lenient,
+                                          std::vector<std::string>& skipped);
+
+}  // namespace hilemu::hil

@@ -1,0 +1,89 @@
+#pragma once
+// What a replay feeds the session, read in full before the first tick: the received frames, the
+// ticks they are applied in, skipped ticks, timing figures and where to stop. Two sources:
+//
+//   a recording (`hilemu run --record DIR`): exactly what the live session consumed, tick by tick,
+//     from ticks.log and input.log (recording.hpp);
+//   a plain `candump -l` log of input frames (a real car, a script, by hand): a frame stamped t is
+//     applied in tick n = ceil((t - t_first) / step), the tick whose deadline t_first + n * step is
+//     the first at or after it, i.e. a frame stamped in (t(n-1), t(n)] goes into tick n; this is what
+//     the live loop does (it drains, at each deadline, what arrived since the previous one).
+//
+// Bad input is reported as `file:line[:column]: error: ...`: the first problem stops the read, or,
+// when lenient, every line in error is skipped and listed (ReplayInput::skipped).
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "can/candump_format.hpp"
+#include "dbc/database.hpp"
+#include "hil/input_monitor.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/status_frame.hpp"
+
+namespace hilemu::hil {
+
+class ReplayError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ReplayReadOptions {
+  bool lenient = false;
+  // Plain logs: frames whose id the database does not define, or whose length is not the
+  // message's, are errors (the log does not match the DBC) unless this is set; then they reach the
+  // session like on a live bus, which rejects and counts them (status frame, summary).
+  bool accept_invalid_frames = false;
+  std::optional<std::uint64_t> tick_count;  // plain logs: run ticks 0 .. tick_count-1 (--duration)
+};
+
+struct ReplayTick {
+  std::uint64_t tick = 0;
+  std::uint64_t skipped_before = 0;  // ticks tick-skipped_before .. tick-1 never ran
+  std::uint32_t first_frame = 0;     // into ReplayInput::frames
+  std::uint32_t frame_count = 0;
+  std::optional<TimingFigures> timing;  // set_timing() before this tick
+};
+
+struct ReplayInput {
+  std::vector<TimedFrame> frames;   // every frame applied, in order
+  std::vector<ReplayTick> ticks;    // the ticks with something to apply, strictly ascending
+  std::uint64_t last_tick = 0;      // ticks 0 .. last_tick run (except the skipped ones)
+  bool finish = true;               // finish() after the last tick (the recording has its frames)
+  std::uint64_t finish_frames = 0;  // recordings: how many lines at the end of output.log finish() sent
+  bool ended = true;                // recordings: ticks.log has its END record
+  can::CandumpTimestamp start;      // simulated time 0 (output stamps: start + tick * step)
+  std::int64_t step_ns = 0;
+  std::string interface;             // for the output log lines
+  std::vector<std::string> skipped;  // lenient: every line left out, with its file:line and why
+  std::vector<std::string> warnings;
+  std::uint64_t lines_read = 0;
+  std::uint64_t error_frames = 0;  // plain logs: CAN error frames (bus events live, not inputs)
+};
+
+// The whole text of a file, split in lines (throws ReplayError when it cannot be read).
+struct TextLines {
+  struct Line {
+    std::size_t number = 0;  // 1-based
+    std::size_t offset = 0;  // into text
+    std::size_t length = 0;  // without the line end
+    bool terminated = true;  // false for a last line without '\n' (a truncated file?)
+  };
+  std::string path;
+  std::string text;
+  std::vector<Line> lines;
+  std::string_view view(const Line& line) const { return std::string_view(text).substr(line.offset, line.length); }
+};
+TextLines read_text_lines(const std::filesystem::path& file);
+
+ReplayInput read_recording_input(const std::filesystem::path& directory, const RecordingConfig& config,
+                                 const ReplayReadOptions& options);
+ReplayInput read_plain_log(const std::filesystem::path& log, const dbc::Database& database, std::int64_t step_ns,
+                           const ReplayReadOptions& options);
+
+}  // namespace hilemu::hil

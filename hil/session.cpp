@@ -1,0 +1,104 @@
+#include "hil/session.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace hilemu::hil {
+namespace {
+
+std::chrono::nanoseconds step_of(const emulator::Vehicle& vehicle) {
+  const double nanoseconds = vehicle.step_size() * 1e9;
+  const double rounded = std::round(nanoseconds);
+  if (rounded < 1.0 || std::fabs(nanoseconds - rounded) > 1e-3) {
+    throw std::invalid_argument("the model step must be a whole number of nanoseconds");
+  }
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(rounded));
+}
+
+}  // namespace
+
+Session::Session(const dbc::Database& database, const SignalMapping& mapping, emulator::Vehicle vehicle,
+                 SessionOptions options, NoticeSink* notices)
+    : database_(database),
+      mapping_(mapping),
+      vehicle_(std::move(vehicle)),
+      options_(options),
+      notices_(notices),
+      step_(step_of(vehicle_)),
+      monitor_(database, mapping, step_),
+      scheduler_(mapping, step_, warnings_) {
+  vehicle_.reset(options_.initial_speed);
+  base_inputs_.steering_mode = options_.steering_mode.value_or(mapping.steering_mode);
+  if (options_.friction_coefficient) {
+    const double mu = *options_.friction_coefficient;
+    base_inputs_.road.friction_coefficient = {mu, mu, mu, mu};
+  }
+  inputs_ = base_inputs_;
+  monitor_.apply(inputs_);
+  status_.input_timed_out.assign(mapping.inputs.size(), 0);
+  status_.input_in_fail_safe.assign(mapping.inputs.size(), 1);
+  std::size_t pages = 0;
+  for (const OutputMapping& output : mapping.outputs) pages += output.pages.size();
+  frames_.reserve(mapping.outputs.size() + pages);
+  update_status(0);
+}
+
+std::span<const Frame> Session::tick(std::uint64_t index, std::span<const TimedFrame> received) {
+  frames_.clear();
+  if (last_tick_ && index <= *last_tick_) return {};
+  const std::uint64_t steps = last_tick_ ? index - *last_tick_ : 1;
+  const std::uint64_t first = last_tick_ ? *last_tick_ + 1 : index;
+  last_tick_ = index;
+
+  for (const TimedFrame& frame : received) monitor_.receive(frame, index, notices_);
+  monitor_.update_health(index, notices_);
+  inputs_ = base_inputs_;
+  monitor_.apply(inputs_);
+  for (std::uint64_t step = 0; step < steps; ++step) vehicle_.step(inputs_);
+  model_steps_ += steps;
+  update_status(index);
+
+  if (scheduler_.any_due(first, index)) {
+    const SourceContext context{vehicle_.outputs(), status_, mapping_.standstill_speed};
+    scheduler_.emit_due(first, index, context, frames_, notices_);
+  }
+  status_.saturated_values = scheduler_.saturated_values();
+  return frames_;
+}
+
+std::span<const Frame> Session::finish() {
+  frames_.clear();
+  const std::uint64_t index = last_tick_.value_or(0);
+  update_status(index);
+  status_.state = EmulatorState::stopping;
+  const SourceContext context{vehicle_.outputs(), status_, mapping_.standstill_speed};
+  scheduler_.emit_final_status(index, context, frames_, notices_);
+  return frames_;
+}
+
+void Session::update_status(std::uint64_t index) noexcept {
+  const ReceiveStatistics& received = monitor_.statistics();
+  status_.tick = index;
+  status_.bad_crc = received.bad_crc;
+  status_.bad_counter = received.bad_counter;
+  status_.wrong_length = received.wrong_length;
+  status_.unknown_id = received.unknown_id;
+  status_.saturated_values = scheduler_.saturated_values();
+  std::uint32_t in_fail_safe = 0;
+  bool waiting_for_required = false;
+  bool timed_out = false;
+  for (std::size_t input = 0; input < mapping_.inputs.size(); ++input) {
+    const InputHealth health = monitor_.health(input);
+    status_.input_timed_out[input] = health == InputHealth::timed_out ? 1 : 0;
+    status_.input_in_fail_safe[input] = health != InputHealth::fresh ? 1 : 0;
+    in_fail_safe += status_.input_in_fail_safe[input];
+    timed_out = timed_out || health == InputHealth::timed_out;
+    waiting_for_required = waiting_for_required || (health == InputHealth::waiting && mapping_.inputs[input].required);
+  }
+  status_.inputs_in_fail_safe = in_fail_safe;
+  status_.state = timed_out              ? EmulatorState::degraded
+                  : waiting_for_required ? EmulatorState::starting
+                                         : EmulatorState::running;
+}
+
+}  // namespace hilemu::hil

@@ -1,0 +1,93 @@
+#pragma once
+// The deterministic core of the emulator: one tick in, the frames to send out. It knows nothing of
+// sockets, clocks or threads; its only notion of time is the tick index (simulated time =
+// index * step). The same received frames in the same ticks (and the same timing figures) give the
+// same output bytes, on any machine, live or replayed:
+//
+//   hilemu run     = Session + SocketCanBus + FixedStepLoop on the monotonic clock (live_runner.hpp)
+//   hilemu replay  = Session + a log reader + the loop on a virtual clock
+//
+// Per tick: every received frame is checked and, if valid, decoded into the model inputs
+// (input_monitor.hpp); inputs overdue as of this tick fall back to their fail-safe values; the model
+// steps (once per tick, or once per tick index skipped since the previous call, with the same
+// inputs); the output messages due at this tick (or during the skipped ticks before it) are
+// encoded (output_scheduler.hpp). A frame
+// received before tick n is applied in tick n, and the frames tick n returns already reflect it.
+//
+// Nothing on the tick path allocates or formats text; notices go to a NoticeSink.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dbc/database.hpp"
+#include "emulator/vehicle.hpp"
+#include "hil/input_monitor.hpp"
+#include "hil/notice.hpp"
+#include "hil/output_scheduler.hpp"
+#include "hil/signal_mapping.hpp"
+#include "hil/status_frame.hpp"
+
+namespace hilemu::hil {
+
+struct SessionOptions {
+  double initial_speed = 0.0;                                // m/s, the vehicle's speed at tick 0
+  std::optional<double> friction_coefficient;                // all wheels, unless the mapping feeds it
+  std::optional<emulator::SteeringInputMode> steering_mode;  // overrides the mapping's
+};
+
+class Session {
+ public:
+  // The database and mapping must outlive the session. Throws std::invalid_argument when the
+  // vehicle's step is not a whole number of nanoseconds.
+  Session(const dbc::Database& database, const SignalMapping& mapping, emulator::Vehicle vehicle,
+          SessionOptions options = {}, NoticeSink* notices = nullptr);
+
+  // Runs tick `index` (strictly increasing from call to call; gaps are skipped ticks) with the
+  // frames received since the previous tick, in reception order. The span stays valid until the
+  // next call.
+  std::span<const Frame> tick(std::uint64_t index, std::span<const TimedFrame> received);
+  // The frames to send when the emulator stops: each status message once more, with
+  // EmulatorState = stopping. The tick index is the last one run.
+  std::span<const Frame> finish();
+
+  // Timing of the loop that drives this session, shown in the status frame from the next tick on.
+  // An input like the frames: a recording must store it to reproduce the status frames.
+  void set_timing(const TimingFigures& timing) noexcept { status_.timing = timing; }
+
+  std::chrono::nanoseconds step() const noexcept { return step_; }
+  std::optional<std::uint64_t> last_tick() const noexcept { return last_tick_; }
+  std::uint64_t model_steps() const noexcept { return model_steps_; }
+  const emulator::VehicleOutputs& vehicle_outputs() const { return vehicle_.outputs(); }
+  const emulator::VehicleInputs& vehicle_inputs() const noexcept { return inputs_; }
+  const StatusValues& status() const noexcept { return status_; }
+  const InputMonitor& inputs() const noexcept { return monitor_; }
+  const OutputScheduler& outputs() const noexcept { return scheduler_; }
+  const SignalMapping& mapping() const noexcept { return mapping_; }
+  // Set-up remarks (rounded cycles, ...), for the log.
+  const std::vector<std::string>& warnings() const noexcept { return warnings_; }
+
+ private:
+  void update_status(std::uint64_t index) noexcept;
+
+  const dbc::Database& database_;
+  const SignalMapping& mapping_;
+  emulator::Vehicle vehicle_;
+  SessionOptions options_;
+  NoticeSink* notices_;
+  std::chrono::nanoseconds step_;
+  std::vector<std::string> warnings_;
+  InputMonitor monitor_;
+  OutputScheduler scheduler_;
+  emulator::VehicleInputs base_inputs_;
+  emulator::VehicleInputs inputs_;
+  StatusValues status_;
+  std::vector<Frame> frames_;
+  std::optional<std::uint64_t> last_tick_;
+  std::uint64_t model_steps_ = 0;
+};
+
+}  // namespace hilemu::hil

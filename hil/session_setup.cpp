@@ -1,0 +1,136 @@
+#include "hil/session_setup.hpp"
+
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+#include "dbc/diagnostic.hpp"
+#include "dbc/parser.hpp"
+#include "emulator/parameter_loader.hpp"
+#include "hil/mapping_file.hpp"
+#include "hil/name_suggestions.hpp"
+
+namespace hilemu::hil {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path mapping_next_to(const fs::path& dbc) {
+  fs::path mapping = dbc;
+  mapping.replace_extension(".mapping.toml");
+  return mapping;
+}
+
+std::optional<emulator::ModelKind> model_override(const std::string& name) {
+  if (name.empty()) return std::nullopt;
+  if (name == "two_track") return emulator::ModelKind::two_track;
+  if (name == "bicycle") return emulator::ModelKind::bicycle;
+  throw SetupError("--model: unknown model '" + name + "'" + did_you_mean(name, {"two_track", "bicycle"}), 2);
+}
+
+std::optional<emulator::SteeringInputMode> steering_override(const std::string& name) {
+  if (name.empty()) return std::nullopt;
+  if (name == "wheel_angle") return emulator::SteeringInputMode::wheel_angle;
+  if (name == "driver_torque") return emulator::SteeringInputMode::driver_torque;
+  throw SetupError("--steering-mode: '" + name + "' is not wheel_angle nor driver_torque" +
+                       did_you_mean(name, {"wheel_angle", "driver_torque"}),
+                   2);
+}
+
+fs::path absolute_path(const fs::path& path) {
+  std::error_code error;
+  fs::path result = fs::weakly_canonical(path, error);
+  return error ? fs::absolute(path) : result;
+}
+
+}  // namespace
+
+fs::path default_dbc() {
+  std::vector<fs::path> candidates;
+  if (const char* data = std::getenv("HILEMU_DATA_DIR"); data != nullptr && *data != '\0') {
+    candidates.push_back(fs::path(data) / "dbc" / "hilemu_vehicle.dbc");
+  }
+  candidates.push_back(fs::path(HILEMU_SOURCE_DIR) / "dbc" / "hilemu_vehicle.dbc");
+  std::error_code error;
+  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
+  if (!error)
+    candidates.push_back(executable.parent_path().parent_path() / "share" / "hilemu" / "dbc" / "hilemu_vehicle.dbc");
+  for (const fs::path& candidate : candidates) {
+    if (fs::exists(candidate)) return candidate;
+  }
+  std::string searched;
+  for (const fs::path& candidate : candidates) searched += "\n  " + candidate.string();
+  throw SetupError("the shipped database hilemu_vehicle.dbc was not found; give --dbc (searched:" + searched + ")", 2);
+}
+
+std::string_view to_string(emulator::ModelKind kind) {
+  return kind == emulator::ModelKind::bicycle ? "bicycle" : "two_track";
+}
+
+std::string_view to_string(emulator::SteeringInputMode mode) {
+  return mode == emulator::SteeringInputMode::driver_torque ? "driver_torque" : "wheel_angle";
+}
+
+Setup load_setup(const SetupOptions& options) {
+  Setup setup;
+  setup.options = options;
+  setup.model = model_override(options.model);
+  setup.session_options.initial_speed = options.speed_kmh / 3.6;
+  setup.session_options.friction_coefficient = options.friction;
+  setup.session_options.steering_mode = steering_override(options.steering_mode);
+
+  setup.dbc_path = absolute_path(options.dbc.empty() ? default_dbc() : fs::path(options.dbc));
+  dbc::LoadResult database = dbc::load_file(setup.dbc_path);
+  std::string errors;
+  for (const auto& diagnostic : database.diagnostics) {
+    if (diagnostic.severity == dbc::Severity::error) {
+      errors += dbc::to_string(diagnostic) + "\n";
+    } else {
+      setup.warnings.push_back(dbc::to_string(diagnostic));
+    }
+  }
+  if (!database.ok()) throw SetupError(errors + setup.dbc_path.string() + ": database not loaded", 1);
+  setup.database = std::make_unique<dbc::Database>(std::move(*database.database));
+
+  fs::path mapping_path = options.mapping;
+  if (mapping_path.empty()) {
+    mapping_path = mapping_next_to(setup.dbc_path);
+    if (!fs::exists(mapping_path)) {
+      throw SetupError(fmt::format("no mapping for {}: give --mapping FILE (or put {} next to it; see docs/mapping.md)",
+                                   setup.dbc_path.string(), mapping_path.filename().string()),
+                       2);
+    }
+  }
+  setup.mapping_path = absolute_path(mapping_path);
+  MappingLoadResult loaded = load_mapping(setup.mapping_path, *setup.database);
+  for (std::string& warning : loaded.warnings) setup.warnings.push_back(std::move(warning));
+  if (!loaded.ok()) {
+    errors.clear();
+    for (const std::string& error : loaded.errors) errors += error + "\n";
+    throw SetupError(errors + fmt::format("{}: {} error{}; mapping not loaded", setup.mapping_path.string(),
+                                          loaded.errors.size(), loaded.errors.size() == 1 ? "" : "s"),
+                     1);
+  }
+  setup.mapping = std::make_unique<SignalMapping>(std::move(*loaded.mapping));
+
+  try {
+    setup.vehicle_path = absolute_path(emulator::find_preset(options.vehicle));
+    setup.parameters = emulator::load_vehicle_parameters(setup.vehicle_path);
+  } catch (const emulator::ParameterError& error) {
+    throw SetupError(error.what(), 1);
+  }
+  // Builds the model once, so that a bad --step is reported before anything starts.
+  setup.make_session();
+  return setup;
+}
+
+std::unique_ptr<Session> Setup::make_session(NoticeSink* notices) const {
+  try {
+    emulator::Vehicle vehicle(parameters, options.step, model);
+    return std::make_unique<Session>(*database, *mapping, std::move(vehicle), session_options, notices);
+  } catch (const std::invalid_argument& error) {
+    throw SetupError(std::string("--step: ") + error.what(), 2);
+  }
+}
+
+}  // namespace hilemu::hil

@@ -1,0 +1,71 @@
+#pragma once
+// What `hilemu run` and `hilemu replay` both do before the first tick: find and load the DBC, the
+// signal mapping and the vehicle preset, resolve the command-line options into SessionOptions and
+// build the Session. One place, so that a replay sets the session up exactly as the run did.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dbc/database.hpp"
+#include "emulator/vehicle.hpp"
+#include "emulator/vehicle_parameters.hpp"
+#include "hil/session.hpp"
+#include "hil/signal_mapping.hpp"
+
+namespace hilemu::hil {
+
+// The options as the user gives them (CLI units: km/h, s).
+struct SetupOptions {
+  std::string vehicle = "semar_t";  // preset name or TOML file
+  std::string model;                // "", "two_track" or "bicycle"
+  double step = emulator::default_step_size;
+  std::string dbc;      // "": the shipped database
+  std::string mapping;  // "": <dbc name>.mapping.toml next to the DBC
+  double speed_kmh = 0.0;
+  std::optional<double> friction;
+  std::string steering_mode;  // "", "wheel_angle" or "driver_torque"
+};
+
+// `exit_status` 2: bad usage (an option's value); 1: a file that does not load. The message may
+// span lines (every diagnostic of a DBC or mapping, with file:line:column).
+class SetupError : public std::runtime_error {
+ public:
+  SetupError(const std::string& message, int exit_status) : std::runtime_error(message), exit_status_(exit_status) {}
+  int exit_status() const noexcept { return exit_status_; }
+
+ private:
+  int exit_status_;
+};
+
+struct Setup {
+  SetupOptions options;
+  std::filesystem::path dbc_path;      // absolute
+  std::filesystem::path mapping_path;  // absolute
+  std::filesystem::path vehicle_path;  // absolute: the preset file found for options.vehicle
+  std::unique_ptr<dbc::Database> database;
+  std::unique_ptr<SignalMapping> mapping;  // refers to *database
+  emulator::VehicleParameters parameters;
+  std::optional<emulator::ModelKind> model;  // the --model override
+  SessionOptions session_options;
+  std::vector<std::string> warnings;  // DBC and mapping warnings, for the log
+
+  emulator::ModelKind model_kind() const noexcept { return model.value_or(parameters.model); }
+  // A fresh session at tick 0 (throws SetupError for a step the model or the session refuses).
+  std::unique_ptr<Session> make_session(NoticeSink* notices = nullptr) const;
+};
+
+// Throws SetupError.
+Setup load_setup(const SetupOptions& options);
+
+// The shipped database: $HILEMU_DATA_DIR/dbc, the source tree, <exe>/../share/hilemu/dbc.
+// Throws SetupError (usage) listing the places searched.
+std::filesystem::path default_dbc();
+
+std::string_view to_string(emulator::ModelKind kind);          // "two_track", "bicycle"
+std::string_view to_string(emulator::SteeringInputMode mode);  // "wheel_angle", "driver_torque"
+
+}  // namespace hilemu::hil
