@@ -176,7 +176,7 @@ struct SocketCanBus::Impl : std::enable_shared_from_this<Impl> {
   bool closed = false;
 
   // Queues: receive (I/O -> RT), send retries (RT -> I/O), events (I/O -> RT).
-  boost::lockfree::spsc_queue<ReceivedFrame> receive_queue;
+  boost::lockfree::spsc_queue<can::TimedFrame> receive_queue;
   boost::lockfree::spsc_queue<OutgoingFrame> send_queue;
   boost::lockfree::spsc_queue<BusEvent> event_queue;
 
@@ -505,8 +505,8 @@ void SocketCanBus::Impl::on_readable() {
 void SocketCanBus::Impl::handle_message(const canfd_frame& kernel, std::size_t size, msghdr& header,
                                         nanoseconds realtime_minus_monotonic) {
   const DecodedKernelFrame decoded = decode_kernel_frame(kernel, size);
-  ReceivedFrame received;
-  received.timestamp_source = TimestampSource::user_space;
+  can::TimedFrame received;
+  received.timestamp_source = can::TimestampSource::user_space;
   for (cmsghdr* control = CMSG_FIRSTHDR(&header); control != nullptr; control = CMSG_NXTHDR(&header, control)) {
     if (control->cmsg_level != SOL_SOCKET) continue;
     if (control->cmsg_type == SCM_TIMESTAMPING && control->cmsg_len >= CMSG_LEN(sizeof(scm_timestamping))) {
@@ -514,8 +514,8 @@ void SocketCanBus::Impl::handle_message(const canfd_frame& kernel, std::size_t s
       std::memcpy(&stamps, CMSG_DATA(control), sizeof stamps);
       const nanoseconds software = to_nanoseconds(stamps.ts[0]);
       if (software.count() != 0) {
-        received.kernel_time = software;
-        received.timestamp_source = TimestampSource::kernel;
+        received.time = software;
+        received.timestamp_source = can::TimestampSource::kernel;
       }
       received.hardware_time = to_nanoseconds(stamps.ts[2]);
     } else if (control->cmsg_type == SO_RXQ_OVFL && control->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
@@ -525,10 +525,10 @@ void SocketCanBus::Impl::handle_message(const canfd_frame& kernel, std::size_t s
     }
   }
   if (!decoded.valid) return;  // neither classic nor FD (CAN XL is not enabled on this socket)
-  if (received.timestamp_source == TimestampSource::user_space) {
-    received.kernel_time = clock_now(CLOCK_REALTIME);
+  if (received.timestamp_source == can::TimestampSource::user_space) {
+    received.time = clock_now(CLOCK_REALTIME);
   }
-  received.monotonic_time = received.kernel_time - realtime_minus_monotonic;
+  received.monotonic_time = received.time - realtime_minus_monotonic;
 
   if (decoded.error_frame) {
     error_frames_received.add();
@@ -541,9 +541,9 @@ void SocketCanBus::Impl::handle_message(const canfd_frame& kernel, std::size_t s
   }
   received.frame = decoded.frame;
   received.error_state_indicator = decoded.error_state_indicator;
-  received.origin = (header.msg_flags & MSG_CONFIRM)     ? FrameOrigin::own
-                    : (header.msg_flags & MSG_DONTROUTE) ? FrameOrigin::local
-                                                         : FrameOrigin::bus;
+  received.origin = (header.msg_flags & MSG_CONFIRM)     ? can::FrameOrigin::own
+                    : (header.msg_flags & MSG_DONTROUTE) ? can::FrameOrigin::local
+                                                         : can::FrameOrigin::bus;
   if (receive_queue.push(received)) {
     frames_received.add();
   } else {
@@ -849,9 +849,9 @@ SocketCanBus::~SocketCanBus() { impl_->close(); }
 
 SendStatus SocketCanBus::send(const Frame& frame) noexcept { return impl_->send(frame); }
 
-bool SocketCanBus::try_receive(ReceivedFrame& frame) noexcept { return impl_->receive_queue.pop(frame); }
+bool SocketCanBus::try_receive(can::TimedFrame& frame) noexcept { return impl_->receive_queue.pop(frame); }
 
-std::size_t SocketCanBus::receive(std::span<ReceivedFrame> frames) noexcept {
+std::size_t SocketCanBus::receive(std::span<can::TimedFrame> frames) noexcept {
   return impl_->receive_queue.pop(frames.data(), frames.size());
 }
 

@@ -47,7 +47,7 @@
 #include "can_io/bus_event.hpp"
 #include "can_io/bus_statistics.hpp"
 #include "can_io/id_filter.hpp"
-#include "can_io/received_frame.hpp"
+#include "can/timed_frame.hpp"
 #include "can/frame.hpp"
 
 namespace spdlog {
@@ -107,8 +107,8 @@ class SocketCanBus {
 
   // RT thread -----------------------------------------------------------------------------------
   SendStatus send(const Frame& frame) noexcept;
-  bool try_receive(ReceivedFrame& frame) noexcept;
-  std::size_t receive(std::span<ReceivedFrame> frames) noexcept;  // returns how many were filled
+  bool try_receive(can::TimedFrame& frame) noexcept;
+  std::size_t receive(std::span<can::TimedFrame> frames) noexcept;  // returns how many were filled
   bool try_pop_event(BusEvent& event) noexcept;
 
   // Any thread ----------------------------------------------------------------------------------

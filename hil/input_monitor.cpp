@@ -18,19 +18,19 @@ InputMonitor::InputMonitor(const dbc::Database& database, const SignalMapping& m
   }
 }
 
-void InputMonitor::reject(NoticeKind kind, std::int32_t input, const TimedFrame& received, std::uint64_t tick,
+void InputMonitor::reject(NoticeKind kind, std::int32_t input, const can::TimedFrame& received, std::uint64_t tick,
                           std::uint64_t expected, std::uint64_t actual, NoticeSink* notices) noexcept {
   if (notices == nullptr) return;
   notices->publish({.kind = kind,
                     .tick = tick,
                     .input = input,
                     .frame = received.frame,
-                    .receive_time = received.receive_time,
+                    .monotonic_time = received.monotonic_time,
                     .expected = expected,
                     .actual = actual});
 }
 
-void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept {
+void InputMonitor::receive(const can::TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept {
   const Frame& frame = received.frame;
   ++totals_.frames;
   const auto message_index = database_.message_index(frame.id, frame.extended);
@@ -136,7 +136,7 @@ void InputMonitor::receive(const TimedFrame& received, std::uint64_t tick, Notic
                         .tick = tick,
                         .input = input_index,
                         .frame = frame,
-                        .receive_time = received.receive_time});
+                        .monotonic_time = received.monotonic_time});
     }
   }
   state.last_tick = tick;

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "can/timed_frame.hpp"
 #include "dbc/database.hpp"
 #include "emulator/vehicle_inputs.hpp"
 #include "hil/e2e_protection.hpp"
@@ -17,14 +18,6 @@
 #include "hil/signal_mapping.hpp"
 
 namespace hilemu::hil {
-
-// A received frame as the session sees it. The times are metadata (logs, recordings): no decision
-// depends on them.
-struct TimedFrame {
-  Frame frame;
-  std::chrono::nanoseconds receive_time{};  // CLOCK_MONOTONIC, the loop's clock (0: unknown)
-  std::chrono::nanoseconds kernel_time{};   // CLOCK_REALTIME as the kernel stamped it (0: unknown)
-};
 
 enum class InputHealth : std::uint8_t {
   waiting,    // never received: initial values (counts as fail-safe)
@@ -58,7 +51,7 @@ class InputMonitor {
   InputMonitor(const dbc::Database& database, const SignalMapping& mapping, std::chrono::nanoseconds step);
 
   // One received frame, in the tick that takes it.
-  void receive(const TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept;
+  void receive(const can::TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept;
   // After the tick's frames: which inputs are overdue as of `tick`.
   void update_health(std::uint64_t tick, NoticeSink* notices) noexcept;
   // Writes every mapped model input (current or fail-safe value) into `inputs`.
@@ -80,7 +73,7 @@ class InputMonitor {
     InputStatistics statistics;
   };
 
-  void reject(NoticeKind kind, std::int32_t input, const TimedFrame& received, std::uint64_t tick,
+  void reject(NoticeKind kind, std::int32_t input, const can::TimedFrame& received, std::uint64_t tick,
               std::uint64_t expected, std::uint64_t actual, NoticeSink* notices) noexcept;
 
   const dbc::Database& database_;

@@ -82,6 +82,9 @@ class Resolver {
 
   MappingLoadResult run(const toml::table& root) {
     mapping_.source_name = source_;
+    BusMapping implicit_bus;
+    implicit_bus.name = default_bus_name;
+    mapping_.buses.push_back(std::move(implicit_bus));
     mapping_.input_of_message.assign(database_.messages().size(), -1);
     mapping_.is_output_message.assign(database_.messages().size(), 0);
     check_keys(root, {"model", "inputs", "outputs"}, "the mapping");
@@ -842,6 +845,13 @@ const OutputMapping* SignalMapping::find_output(std::string_view name) const {
     if (output.name == name) return &output;
   }
   return nullptr;
+}
+
+std::optional<can::Channel> SignalMapping::find_bus(std::string_view name) const {
+  for (std::size_t index = 0; index < buses.size(); ++index) {
+    if (buses[index].name == name) return static_cast<can::Channel>(index);
+  }
+  return std::nullopt;
 }
 
 MappingLoadResult parse_mapping(std::string_view text, const std::string& source_name, const dbc::Database& database) {

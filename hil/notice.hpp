@@ -42,11 +42,11 @@ bool is_receive_error(NoticeKind kind);
 struct Notice {
   NoticeKind kind = NoticeKind::bad_crc;
   std::uint64_t tick = 0;
-  std::int32_t input = -1;         // index into SignalMapping::inputs, or -1
-  std::int32_t output = -1;        // index into SignalMapping::outputs, or -1
-  std::uint32_t signal_index = 0;  // in the message, for value notices
-  Frame frame{};                   // the received frame (receive notices)
-  std::chrono::nanoseconds receive_time{};
+  std::int32_t input = -1;                    // index into SignalMapping::inputs, or -1
+  std::int32_t output = -1;                   // index into SignalMapping::outputs, or -1
+  std::uint32_t signal_index = 0;             // in the message, for value notices
+  Frame frame{};                              // the received frame (receive notices)
+  std::chrono::nanoseconds monotonic_time{};  // when the frame was received (the loop clock)
   double value = 0.0;
   std::uint64_t expected = 0;
   std::uint64_t actual = 0;

@@ -43,14 +43,14 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
   update_status(0);
 }
 
-std::span<const Frame> Session::tick(std::uint64_t index, std::span<const TimedFrame> received) {
+std::span<const Frame> Session::tick(std::uint64_t index, std::span<const can::TimedFrame> received) {
   frames_.clear();
   if (last_tick_ && index <= *last_tick_) return {};
   const std::uint64_t steps = last_tick_ ? index - *last_tick_ : 1;
   const std::uint64_t first = last_tick_ ? *last_tick_ + 1 : index;
   last_tick_ = index;
 
-  for (const TimedFrame& frame : received) monitor_.receive(frame, index, notices_);
+  for (const can::TimedFrame& frame : received) monitor_.receive(frame, index, notices_);
   monitor_.update_health(index, notices_);
   inputs_ = base_inputs_;
   monitor_.apply(inputs_);

@@ -49,7 +49,7 @@ class Session {
   // Runs tick `index` (strictly increasing from call to call; gaps are skipped ticks) with the
   // frames received since the previous tick, in reception order. The span stays valid until the
   // next call.
-  std::span<const Frame> tick(std::uint64_t index, std::span<const TimedFrame> received);
+  std::span<const Frame> tick(std::uint64_t index, std::span<const can::TimedFrame> received);
   // The frames to send when the emulator stops: each status message once more, with
   // EmulatorState = stopping. The tick index is the last one run.
   std::span<const Frame> finish();

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "can/timed_frame.hpp"
 #include "dbc/database.hpp"
 #include "emulator/vehicle_inputs.hpp"
 #include "hil/e2e_protection.hpp"
@@ -58,8 +59,20 @@ struct InputSignalMapping {
   std::string location;          // "file:line" of its mapping entry, for messages
 };
 
+// One CAN bus of the run: the mapping's [buses] table in file order (can::Channel = index), or one
+// bus named `default_bus_name` when the mapping has no such table, so that one-bus mappings keep
+// working unchanged.
+struct BusMapping {
+  std::string name;                 // how messages name it: `bus = "sensor"`
+  std::string interface = "vcan0";  // SocketCAN interface unless `hilemu run --iface NAME=IFACE` says otherwise
+  bool fd = false;                  // CAN FD bus: FD frames may be sent and received on it
+  std::string location;             // "file:line" of its entry ("" for the implicit bus)
+};
+inline constexpr std::string_view default_bus_name = "vehicle";
+
 struct InputMapping {
-  std::string name;  // the message name
+  std::string name;      // the message name
+  can::Channel bus = 0;  // index into SignalMapping::buses: frames of this message count only there
   const dbc::Message* message = nullptr;
   std::uint32_t message_index = 0;  // in Database::messages()
   std::chrono::nanoseconds timeout{};
@@ -96,6 +109,7 @@ struct OutputPage {
 
 struct OutputMapping {
   std::string name;
+  can::Channel bus = 0;  // index into SignalMapping::buses: sent there
   const dbc::Message* message = nullptr;
   std::uint32_t message_index = 0;
   std::chrono::nanoseconds cycle{};  // GenMsgCycleTime unless the mapping overrides it
@@ -105,7 +119,8 @@ struct OutputMapping {
 };
 
 struct SignalMapping {
-  std::string source_name;  // the mapping file
+  std::string source_name;        // the mapping file
+  std::vector<BusMapping> buses;  // never empty once loaded
   emulator::SteeringInputMode steering_mode = emulator::SteeringInputMode::wheel_angle;
   double standstill_speed = 0.1 / 3.6;  // m/s: below it driving_direction is standstill
   std::vector<InputMapping> inputs;
@@ -116,6 +131,8 @@ struct SignalMapping {
 
   const InputMapping* find_input(std::string_view name) const;
   const OutputMapping* find_output(std::string_view name) const;
+  // The bus named `name`, or nullopt.
+  std::optional<can::Channel> find_bus(std::string_view name) const;
 };
 
 }  // namespace hilemu::hil

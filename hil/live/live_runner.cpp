@@ -15,13 +15,13 @@ class SocketCanPort final : public BusPort {
  public:
   SocketCanPort(can_io::SocketCanBus& bus, std::size_t capacity) : bus_(bus), scratch_(capacity) {}
 
-  std::size_t receive(std::span<TimedFrame> frames) noexcept override {
+  std::size_t receive(std::span<can::TimedFrame> frames) noexcept override {
     const std::size_t wanted = std::min(frames.size(), scratch_.size());
     const std::size_t count = bus_.receive(std::span(scratch_.data(), wanted));
     for (std::size_t index = 0; index < count; ++index) {
       frames[index].frame = scratch_[index].frame;
-      frames[index].receive_time = scratch_[index].monotonic_time;
-      frames[index].kernel_time = scratch_[index].kernel_time;
+      frames[index].monotonic_time = scratch_[index].monotonic_time;
+      frames[index].time = scratch_[index].time;
     }
     return count;
   }
@@ -30,7 +30,7 @@ class SocketCanPort final : public BusPort {
 
  private:
   can_io::SocketCanBus& bus_;
-  std::vector<can_io::ReceivedFrame> scratch_;
+  std::vector<can::TimedFrame> scratch_;
 };
 
 realtime::LoopConfig loop_config(const Session& session, const LiveOptions& options) {
@@ -89,7 +89,7 @@ LiveResult LiveRunner::run_with(BusPort& bus) {
   }
   result.tuning = tuning.results;
 
-  std::vector<TimedFrame> received(std::max<std::size_t>(options_.receive_capacity, 1));
+  std::vector<can::TimedFrame> received(std::max<std::size_t>(options_.receive_capacity, 1));
   const std::uint64_t window_ticks =
       std::max<std::int64_t>(1, options_.timing_window.count() / session_.step().count());
   auto earlier = std::make_unique<realtime::HistogramSnapshot>();
@@ -127,7 +127,7 @@ LiveResult LiveRunner::run_with(BusPort& bus) {
       count += got;
     }
     result.frames_received += count;
-    const std::span<const TimedFrame> frames(received.data(), count);
+    const std::span<const can::TimedFrame> frames(received.data(), count);
     const std::span<const Frame> sent = session_.tick(tick.index, frames);
     send_all(sent);
     can_io::BusEvent event;

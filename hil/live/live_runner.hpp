@@ -38,7 +38,7 @@ class BusPort {
  public:
   virtual ~BusPort() = default;
   // Fills `frames` with frames received since the last call (oldest first); returns how many.
-  virtual std::size_t receive(std::span<TimedFrame> frames) noexcept = 0;
+  virtual std::size_t receive(std::span<can::TimedFrame> frames) noexcept = 0;
   virtual can_io::SendStatus send(const Frame& frame) noexcept = 0;
   // Bus events since the last call (one at a time); false when there are none.
   virtual bool poll_event(can_io::BusEvent& event) noexcept = 0;
@@ -49,7 +49,7 @@ class TickObserver {
   virtual ~TickObserver() = default;
   // After each tick, on the loop thread; must not block. `timing` is set when the session got new
   // timing figures before this tick (set_timing), else null.
-  virtual void on_tick(std::uint64_t tick, std::span<const TimedFrame> received, std::span<const Frame> sent,
+  virtual void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
                        const TimingFigures* timing) noexcept = 0;
   // The frames of Session::finish(), after the last tick.
   virtual void on_finish(std::uint64_t tick, std::span<const Frame> sent) noexcept = 0;

@@ -65,7 +65,7 @@ Recorder::~Recorder() {
   if (!stopped_) stop("aborted");
 }
 
-void Recorder::on_tick(std::uint64_t tick, std::span<const TimedFrame> received, std::span<const Frame> sent,
+void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
                        const TimingFigures* timing) noexcept {
   const std::uint64_t skipped = last_tick_seen_ ? tick - *last_tick_seen_ - 1 : tick;
   last_tick_seen_ = tick;
@@ -100,9 +100,9 @@ void Recorder::on_tick(std::uint64_t tick, std::span<const TimedFrame> received,
   pending_dropped_frames_ = 0;
   Entry entry;
   entry.kind = EntryKind::received;
-  for (const TimedFrame& frame : received) {
+  for (const can::TimedFrame& frame : received) {
     entry.frame = frame.frame;
-    entry.time_ns = frame.kernel_time.count() != 0 ? frame.kernel_time.count() : realtime_now_ns();
+    entry.time_ns = frame.time.count() != 0 ? frame.time.count() : realtime_now_ns();
     ring_.push(entry);
   }
   entry.kind = EntryKind::sent;

@@ -58,7 +58,7 @@ class Recorder final : public TickObserver {
   Recorder& operator=(const Recorder&) = delete;
 
   // The loop thread (one only): no blocking, no allocation.
-  void on_tick(std::uint64_t tick, std::span<const TimedFrame> received, std::span<const Frame> sent,
+  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
                const TimingFigures* timing) noexcept override;
   void on_finish(std::uint64_t tick, std::span<const Frame> sent) noexcept override;
 

@@ -10,7 +10,7 @@ ReplayRun run_replay(Session& session, const ReplayInput& input) {
   std::size_t next = 0;
   std::uint64_t tick = 0;
   while (tick <= input.last_tick) {
-    std::span<const TimedFrame> frames;
+    std::span<const can::TimedFrame> frames;
     if (next < input.ticks.size()) {
       const ReplayTick& entry = input.ticks[next];
       if (entry.skipped_before != 0 && tick + entry.skipped_before == entry.tick) tick = entry.tick;

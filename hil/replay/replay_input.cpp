@@ -174,9 +174,9 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
           ++input.lines_read;
           std::optional<can::CandumpRecord> frame = parse_input_line(received, input_line, problems);
           if (!frame) continue;
-          TimedFrame timed;
+          can::TimedFrame timed;
           timed.frame = frame->frame;
-          if (frame->timestamp) timed.kernel_time = std::chrono::nanoseconds(to_nanoseconds(*frame->timestamp));
+          if (frame->timestamp) timed.time = std::chrono::nanoseconds(to_nanoseconds(*frame->timestamp));
           input.frames.push_back(timed);
           ++entry.frame_count;
         }
@@ -291,9 +291,9 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
       entry.first_frame = static_cast<std::uint32_t>(input.frames.size());
       input.ticks.push_back(entry);
     }
-    TimedFrame timed;
+    can::TimedFrame timed;
     timed.frame = frame;
-    timed.kernel_time = std::chrono::nanoseconds(stamp);
+    timed.time = std::chrono::nanoseconds(stamp);
     input.frames.push_back(timed);
     ++input.ticks.back().frame_count;
   }

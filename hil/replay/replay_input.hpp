@@ -51,13 +51,13 @@ struct ReplayTick {
 };
 
 struct ReplayInput {
-  std::vector<TimedFrame> frames;   // every frame applied, in order
-  std::vector<ReplayTick> ticks;    // the ticks with something to apply, strictly ascending
-  std::uint64_t last_tick = 0;      // ticks 0 .. last_tick run (except the skipped ones)
-  bool finish = true;               // finish() after the last tick (the recording has its frames)
-  std::uint64_t finish_frames = 0;  // recordings: how many lines at the end of output.log finish() sent
-  bool ended = true;                // recordings: ticks.log has its END record
-  can::CandumpTimestamp start;      // simulated time 0 (output stamps: start + tick * step)
+  std::vector<can::TimedFrame> frames;  // every frame applied, in order
+  std::vector<ReplayTick> ticks;        // the ticks with something to apply, strictly ascending
+  std::uint64_t last_tick = 0;          // ticks 0 .. last_tick run (except the skipped ones)
+  bool finish = true;                   // finish() after the last tick (the recording has its frames)
+  std::uint64_t finish_frames = 0;      // recordings: how many lines at the end of output.log finish() sent
+  bool ended = true;                    // recordings: ticks.log has its END record
+  can::CandumpTimestamp start;          // simulated time 0 (output stamps: start + tick * step)
   std::int64_t step_ns = 0;
   std::string interface;             // for the output log lines
   std::vector<std::string> skipped;  // lenient: every line left out, with its file:line and why

@@ -52,8 +52,8 @@ std::int64_t monotonic_ns() {
 // --- Google Benchmark part ---------------------------------------------------------------------
 
 // A 10 ms cycle of traffic as a bench sees it: steering and pedals every 10 ticks.
-std::vector<std::vector<TimedFrame>> traffic(std::size_t cycles) {
-  std::vector<std::vector<TimedFrame>> ticks(cycles * 10);
+std::vector<std::vector<can::TimedFrame>> traffic(std::size_t cycles) {
+  std::vector<std::vector<can::TimedFrame>> ticks(cycles * 10);
   for (std::size_t cycle = 0; cycle < cycles; ++cycle) {
     const double angle = 30.0 * std::sin(static_cast<double>(cycle) * 0.05);
     ticks[cycle * 10].push_back({input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", angle}}, cycle), {}});
@@ -96,7 +96,7 @@ void BM_InputCheckAndDecode(benchmark::State& state) {
   // One received DRIVER_STEERING frame: id lookup, length, CRC, alive counter, decode, convert.
   const auto& mapping = testing::vehicle_mapping();
   InputMonitor monitor(testing::vehicle_database(), mapping, std::chrono::milliseconds(1));
-  std::vector<TimedFrame> frames;
+  std::vector<can::TimedFrame> frames;
   for (std::uint64_t counter = 0; counter < 16; ++counter) {
     frames.push_back({input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", 10.0}}, counter), {}});
   }
@@ -164,10 +164,10 @@ class InProcessBus final : public BusPort {
   explicit InProcessBus(std::size_t expected_sends) { sends_.reserve(expected_sends); }
 
   bool inject(const Frame& frame) {
-    return incoming_.push(TimedFrame{frame, std::chrono::nanoseconds(monotonic_ns())});
+    return incoming_.push(can::TimedFrame{.frame = frame, .monotonic_time = std::chrono::nanoseconds(monotonic_ns())});
   }
 
-  std::size_t receive(std::span<TimedFrame> frames) noexcept override {
+  std::size_t receive(std::span<can::TimedFrame> frames) noexcept override {
     return incoming_.pop(frames.data(), frames.size());
   }
   can_io::SendStatus send(const Frame& frame) noexcept override {
@@ -186,7 +186,7 @@ class InProcessBus final : public BusPort {
   const std::vector<Sent>& sends() const { return sends_; }
 
  private:
-  boost::lockfree::spsc_queue<TimedFrame> incoming_{4096};
+  boost::lockfree::spsc_queue<can::TimedFrame> incoming_{4096};
   std::vector<Sent> sends_;
 };
 

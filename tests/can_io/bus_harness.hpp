@@ -59,11 +59,11 @@ class BusHarness {
   }
 
   // Drains received frames until `count` have arrived (or the timeout passes).
-  std::vector<ReceivedFrame> receive(std::size_t count, std::chrono::milliseconds timeout = generous_timeout) {
-    std::vector<ReceivedFrame> frames;
+  std::vector<can::TimedFrame> receive(std::size_t count, std::chrono::milliseconds timeout = generous_timeout) {
+    std::vector<can::TimedFrame> frames;
     wait_until(
         [&] {
-          ReceivedFrame frame;
+          can::TimedFrame frame;
           while (frames.size() < count && bus->try_receive(frame)) frames.push_back(frame);
           return frames.size() >= count;
         },
@@ -71,7 +71,7 @@ class BusHarness {
     return frames;
   }
 
-  std::optional<ReceivedFrame> receive_one(std::chrono::milliseconds timeout = generous_timeout) {
+  std::optional<can::TimedFrame> receive_one(std::chrono::milliseconds timeout = generous_timeout) {
     auto frames = receive(1, timeout);
     if (frames.empty()) return std::nullopt;
     return frames.front();

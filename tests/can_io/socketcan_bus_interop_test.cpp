@@ -48,9 +48,9 @@ TEST(SocketCanBusWithPeers, ClassicStandardExtendedAndRemoteFramesFromCansendArr
   EXPECT_TRUE(frames[2].frame.remote);
   EXPECT_EQ(frames[2].frame.id, 0x321U);
   EXPECT_EQ(frames[2].frame.length, 4) << "a remote frame keeps the length it asks for";
-  for (const ReceivedFrame& frame : frames) {
-    EXPECT_EQ(frame.timestamp_source, TimestampSource::kernel);
-    EXPECT_EQ(frame.origin, FrameOrigin::local) << "cansend is another socket on this host";
+  for (const can::TimedFrame& frame : frames) {
+    EXPECT_EQ(frame.timestamp_source, can::TimestampSource::kernel);
+    EXPECT_EQ(frame.origin, can::FrameOrigin::local) << "cansend is another socket on this host";
     EXPECT_FALSE(frame.frame.fd);
   }
 }
@@ -169,15 +169,15 @@ TEST(SocketCanBusWithPeers, KernelTimestampsAreOrderedAndInsideTheSendReceiveWin
   // about the clock and the unit, not about how fast qemu runs.
   constexpr auto conversion_slack = std::chrono::seconds(1);
   for (unsigned index = 0; index < count; ++index) {
-    const ReceivedFrame& frame = frames[index];
-    ASSERT_EQ(frame.timestamp_source, TimestampSource::kernel);
-    EXPECT_GE(frame.kernel_time, realtime_before) << "frame " << index;
-    EXPECT_LE(frame.kernel_time, realtime_after) << "frame " << index;
+    const can::TimedFrame& frame = frames[index];
+    ASSERT_EQ(frame.timestamp_source, can::TimestampSource::kernel);
+    EXPECT_GE(frame.time, realtime_before) << "frame " << index;
+    EXPECT_LE(frame.time, realtime_after) << "frame " << index;
     EXPECT_GE(frame.monotonic_time, monotonic_before - conversion_slack) << "frame " << index;
     EXPECT_LE(frame.monotonic_time, monotonic_after + conversion_slack) << "frame " << index;
     EXPECT_EQ(frame.hardware_time.count(), 0) << "vcan has no hardware clock";
     if (index > 0) {
-      EXPECT_GE(frame.kernel_time, frames[index - 1].kernel_time) << "frame " << index;
+      EXPECT_GE(frame.time, frames[index - 1].time) << "frame " << index;
     }
   }
 }
@@ -198,7 +198,7 @@ TEST(SocketCanBusWithPeers, KernelFiltersPassOnlyMatchingIdentifiersInTheirForma
   EXPECT_EQ(frames[0].frame, make_frame(0x18FEF1AB, {4}, true));
   EXPECT_EQ(frames[1].frame, make_frame(0x100, {5}));
   EXPECT_EQ(frames[2].frame, make_frame(0x18FEF100, {6}, true));
-  ReceivedFrame extra;
+  can::TimedFrame extra;
   EXPECT_FALSE(harness.bus->try_receive(extra)) << "frames arrive in order, so nothing can follow the last";
 }
 
@@ -291,10 +291,10 @@ TEST(SocketCanBusWithPeers, OwnFramesReturnOnlyWhenAskedAndLoopbackReachesOtherL
   const auto echoed = own.receive_one();
   ASSERT_TRUE(echoed);
   EXPECT_EQ(echoed->frame, make_frame(0x222, {1}));
-  EXPECT_EQ(echoed->origin, FrameOrigin::own);
+  EXPECT_EQ(echoed->origin, can::FrameOrigin::own);
   const auto seen = other.receive_one();
   ASSERT_TRUE(seen);
-  EXPECT_EQ(seen->origin, FrameOrigin::local);
+  EXPECT_EQ(seen->origin, can::FrameOrigin::local);
 
   // Without loopback, local sockets never see the frame; the marker after it shows the wait is over.
   ASSERT_EQ(unlooped.bus->send(make_frame(0x333, {2})), SendStatus::sent);
@@ -309,7 +309,7 @@ TEST(SocketCanBusWithPeers, RealTimeSideNeverAllocates) {
   RawPeer peer(test_interface());
   const Frame frame = make_frame(0x600, {1, 2, 3, 4, 5, 6, 7, 8});
   const Frame fd_frame = make_frame(0x601, std::vector<std::uint8_t>(64, 7), false, true, true);
-  ReceivedFrame received[8];
+  can::TimedFrame received[8];
   BusEvent event;
   // Warm up, then count this thread's allocations over many ticks' worth of calls while a peer
   // keeps frames coming in.

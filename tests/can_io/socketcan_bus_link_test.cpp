@@ -142,7 +142,7 @@ TEST(SocketCanBusLink, RepeatedDropsAndReturnsNeverStopTheBus) {
       round_trip = harness.receive_one(200ms).has_value();
     }
     ASSERT_TRUE(round_trip) << "no frame received after cycle " << cycle;
-    ReceivedFrame extra;
+    can::TimedFrame extra;
     while (harness.bus->try_receive(extra)) {
     }
   }

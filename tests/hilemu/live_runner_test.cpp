@@ -21,12 +21,12 @@ using namespace testing;
 // Frames queued before the run arrive in the first tick; sends are counted, not stored.
 class FakeBus final : public BusPort {
  public:
-  std::vector<TimedFrame> pending;
+  std::vector<can::TimedFrame> pending;
   std::size_t next = 0;
   std::uint64_t sent = 0;
   std::uint64_t sent_status = 0;
 
-  std::size_t receive(std::span<TimedFrame> frames) noexcept override {
+  std::size_t receive(std::span<can::TimedFrame> frames) noexcept override {
     std::size_t count = 0;
     while (count < frames.size() && next < pending.size()) frames[count++] = pending[next++];
     return count;
@@ -43,7 +43,7 @@ class FakeBus final : public BusPort {
 // on_tick runs inside the tick, on that thread).
 class AllocationProbe final : public TickObserver {
  public:
-  void on_tick(std::uint64_t tick, std::span<const TimedFrame> received, std::span<const Frame>,
+  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame>,
                const TimingFigures* timing) noexcept override {
     frames_seen += received.size();
     if (timing != nullptr) ++timing_updates;

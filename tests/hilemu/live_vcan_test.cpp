@@ -54,11 +54,11 @@ class Recorder final : public TickObserver {
  public:
   struct Entry {
     std::uint64_t tick = 0;
-    std::vector<TimedFrame> received;
+    std::vector<can::TimedFrame> received;
     std::vector<Frame> sent;
     std::optional<TimingFigures> timing;
   };
-  void on_tick(std::uint64_t tick, std::span<const TimedFrame> received, std::span<const Frame> sent,
+  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
                const TimingFigures* timing) noexcept override {
     Entry entry{tick, {received.begin(), received.end()}, {sent.begin(), sent.end()}, {}};
     if (timing != nullptr) entry.timing = *timing;
@@ -135,7 +135,7 @@ TEST(LiveSession, AStepSteerOverVcanBroadcastsExactlyWhatTheOfflineModelComputes
   std::size_t yaw_frames = 0;
   double peak_yaw = 0.0;
   for (const auto& entry : recorder.entries) {
-    for (const TimedFrame& received : entry.received) {
+    for (const can::TimedFrame& received : entry.received) {
       if (received.frame.id == 0x100)
         inputs.steering_wheel_angle = decoded(received.frame, "DRIVER_STEERING", "SteeringWheelAngleCommand") * degree;
       if (received.frame.id == 0x101)

@@ -95,7 +95,7 @@ TEST(ExampleEcu, ItsFramesPassTheCoresCrcAndCounterChecks) {
       "print('%03X#%s' % (m.arbitration_id, bytes(m.data).hex().upper()))\" 2>&1";
   std::FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
-  std::vector<TimedFrame> frames;
+  std::vector<can::TimedFrame> frames;
   std::array<char, 256> line{};
   std::string output;
   while (std::fgets(line.data(), line.size(), pipe)) {

@@ -35,7 +35,7 @@ std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
-TimedFrame steering(double angle, std::uint64_t counter, std::int64_t kernel_ns) {
+can::TimedFrame steering(double angle, std::uint64_t counter, std::int64_t kernel_ns) {
   return {input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", angle}}, counter),
           {},
           std::chrono::nanoseconds(kernel_ns)};
@@ -47,12 +47,12 @@ TEST(Recorder, WritesCanplayerLinesTheTicksTheyWereAppliedInSkippedTicksTimingAn
   options.directory = directory.path();
   Recorder recorder(options, shipped_config());
   auto session = testing::make_session();
-  const std::vector<TimedFrame> first{steering(10.0, 0, 1'700'000'000'000'400'000)};
-  const std::vector<TimedFrame> second{steering(11.0, 1, 1'700'000'000'010'300'000),
-                                       steering(12.0, 2, 1'700'000'000'010'900'000)};
+  const std::vector<can::TimedFrame> first{steering(10.0, 0, 1'700'000'000'000'400'000)};
+  const std::vector<can::TimedFrame> second{steering(11.0, 1, 1'700'000'000'010'300'000),
+                                            steering(12.0, 2, 1'700'000'000'010'900'000)};
   const TimingFigures timing{12e-6, 34e-6, 2, 4};
   for (std::uint64_t tick : {0, 1, 2, 7, 8}) {
-    std::span<const TimedFrame> received;
+    std::span<const can::TimedFrame> received;
     if (tick == 0) received = first;
     if (tick == 7) received = second;
     if (tick == 7) session->set_timing(timing);
@@ -104,7 +104,7 @@ TEST(Recorder, TheLoopThreadAllocatesNothingForTheRecording) {
   options.directory = directory.path();
   Recorder recorder(options, shipped_config());
   auto session = testing::make_session();
-  std::vector<TimedFrame> received{steering(1.0, 0, 1)};
+  std::vector<can::TimedFrame> received{steering(1.0, 0, 1)};
   std::optional<std::size_t> allocations;
   for (std::uint64_t tick = 0; tick < 400; ++tick) {
     received[0] = steering(1.0, tick, 1'700'000'000'000'000'000 + static_cast<std::int64_t>(tick) * 1'000'000);
@@ -129,7 +129,7 @@ TEST(Recorder, AFullRingDropsWholeTicksCountsThemAndTheRecordingSaysItIsIncomple
   options.flush_interval = 10s;  // the writer sleeps through the burst: the ring must fill
   Recorder recorder(options, shipped_config());
   auto session = testing::make_session();
-  std::vector<TimedFrame> received(4);
+  std::vector<can::TimedFrame> received(4);
   for (std::uint64_t tick = 0; tick < 100; ++tick) {
     for (std::size_t index = 0; index < received.size(); ++index) {
       received[index] =

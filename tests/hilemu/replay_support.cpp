@@ -101,7 +101,7 @@ std::vector<ScheduledFrame> load_schedule(const fs::path& log, std::chrono::nano
   return schedule;
 }
 
-std::size_t PlayingBus::receive(std::span<TimedFrame> frames) noexcept {
+std::size_t PlayingBus::receive(std::span<can::TimedFrame> frames) noexcept {
   const auto now = std::chrono::steady_clock::now();
   if (!start_) start_ = now;
   timespec realtime{};
@@ -110,7 +110,7 @@ std::size_t PlayingBus::receive(std::span<TimedFrame> frames) noexcept {
   std::size_t count = 0;
   while (count < frames.size() && next_ < schedule_.size() && now - *start_ >= schedule_[next_].at) {
     frames[count].frame = schedule_[next_].frame;
-    frames[count].kernel_time = stamp;
+    frames[count].time = stamp;
     ++count;
     ++next_;
   }

@@ -61,7 +61,7 @@ std::vector<ScheduledFrame> load_schedule(const std::filesystem::path& log, std:
 class PlayingBus final : public BusPort {
  public:
   explicit PlayingBus(std::vector<ScheduledFrame> schedule) : schedule_(std::move(schedule)) {}
-  std::size_t receive(std::span<TimedFrame> frames) noexcept override;
+  std::size_t receive(std::span<can::TimedFrame> frames) noexcept override;
   can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
   bool poll_event(can_io::BusEvent&) noexcept override { return false; }
 

@@ -24,7 +24,7 @@ constexpr std::uint32_t wheel_speeds = 0x200;
 constexpr std::uint32_t status_id = 0x3F0;
 
 std::vector<Frame> run_tick(Session& session, std::uint64_t index, std::vector<Frame> frames = {}) {
-  std::vector<TimedFrame> received;
+  std::vector<can::TimedFrame> received;
   for (const Frame& frame : frames) received.push_back({frame, {}});
   const auto sent = session.tick(index, received);
   return {sent.begin(), sent.end()};
@@ -356,7 +356,7 @@ TEST(Session, TheSameFramesInTheSameTicksGiveByteIdenticalOutput) {
 
 TEST(Session, ATickAllocatesNothingWhateverItReceives) {
   const auto schedule = scripted_inputs(3000);
-  std::vector<std::vector<TimedFrame>> timed(schedule.size());
+  std::vector<std::vector<can::TimedFrame>> timed(schedule.size());
   for (std::size_t tick = 0; tick < schedule.size(); ++tick) {
     for (const Frame& frame : schedule[tick]) timed[tick].push_back({frame, {}});
     Frame unknown = steering(1.0, 0);
