@@ -4,6 +4,7 @@
 # benchmarks run exactly the same code. Layer rules inside it (tests/layers): the core files in hil/
 # know no SocketCAN, no clock and no log format; live/ and replay/ build on the core.
 add_library(hilemu_hil STATIC
+  bus_interfaces.cpp
   e2e_protection.cpp
   input_monitor.cpp
   mapping_file.cpp
@@ -18,6 +19,7 @@ add_library(hilemu_hil STATIC
   unit_conversion.cpp
   live/live_runner.cpp
   live/notice_log.cpp
+  live/socketcan_ports.cpp
   live/timing_window.cpp
   replay/output_comparison.cpp
   replay/recorder.cpp

@@ -6,7 +6,10 @@
 namespace hilemu::hil {
 
 InputMonitor::InputMonitor(const dbc::Database& database, const SignalMapping& mapping, std::chrono::nanoseconds step)
-    : database_(database), mapping_(mapping), states_(mapping.inputs.size()) {
+    : database_(database),
+      mapping_(mapping),
+      states_(mapping.inputs.size()),
+      bus_totals_(std::max<std::size_t>(mapping.buses.size(), 1)) {
   for (std::size_t index = 0; index < mapping.inputs.size(); ++index) {
     const InputMapping& input = mapping.inputs[index];
     State& state = states_[index];
@@ -25,23 +28,29 @@ void InputMonitor::reject(NoticeKind kind, std::int32_t input, const can::TimedF
                     .tick = tick,
                     .input = input,
                     .frame = received.frame,
+                    .channel = received.channel,
                     .monotonic_time = received.monotonic_time,
                     .expected = expected,
                     .actual = actual});
 }
 
+void InputMonitor::count(std::uint64_t ReceiveStatistics::*field, can::Channel bus) noexcept {
+  ++(totals_.*field);
+  ++(bus_totals_[std::min<std::size_t>(bus, bus_totals_.size() - 1)].*field);
+}
+
 void InputMonitor::receive(const can::TimedFrame& received, std::uint64_t tick, NoticeSink* notices) noexcept {
   const Frame& frame = received.frame;
-  ++totals_.frames;
+  count(&ReceiveStatistics::frames, received.channel);
   const auto message_index = database_.message_index(frame.id, frame.extended);
   if (!message_index) {
-    ++totals_.unknown_id;
+    count(&ReceiveStatistics::unknown_id, received.channel);
     reject(NoticeKind::unknown_id, -1, received, tick, 0, frame.id, notices);
     return;
   }
   const std::int32_t input_index = mapping_.input_of_message[*message_index];
   if (input_index < 0) {
-    ++totals_.not_an_input;
+    count(&ReceiveStatistics::not_an_input, received.channel);
     if (mapping_.is_output_message[*message_index]) {
       reject(NoticeKind::output_id_received, -1, received, tick, 0, frame.id, notices);
     }
@@ -50,9 +59,14 @@ void InputMonitor::receive(const can::TimedFrame& received, std::uint64_t tick, 
   const InputMapping& input = mapping_.inputs[static_cast<std::size_t>(input_index)];
   State& state = states_[static_cast<std::size_t>(input_index)];
   const dbc::Message& message = *input.message;
+  if (received.channel != input.bus) {
+    count(&ReceiveStatistics::wrong_bus, received.channel);
+    reject(NoticeKind::wrong_bus, input_index, received, tick, input.bus, received.channel, notices);
+    return;
+  }
 
   if (frame.remote || frame.length != message.length() || frame.fd != message.is_fd()) {
-    ++totals_.wrong_length;
+    count(&ReceiveStatistics::wrong_length, received.channel);
     ++state.statistics.wrong_length;
     reject(NoticeKind::wrong_length, input_index, received, tick, message.length(), frame.length, notices);
     return;
@@ -61,7 +75,7 @@ void InputMonitor::receive(const can::TimedFrame& received, std::uint64_t tick, 
     const std::uint8_t expected = protected_crc(*input.e2e.crc, frame.payload());
     const std::uint8_t actual = frame.data[input.e2e.crc->crc_byte];
     if (expected != actual) {
-      ++totals_.bad_crc;
+      count(&ReceiveStatistics::bad_crc, received.channel);
       ++state.statistics.bad_crc;
       reject(NoticeKind::bad_crc, input_index, received, tick, expected, actual, notices);
       return;
@@ -72,7 +86,7 @@ void InputMonitor::receive(const can::TimedFrame& received, std::uint64_t tick, 
     const std::uint64_t value = message.signals()[input.e2e.counter->signal_index].extract_raw(frame);
     const CounterVerdict verdict = state.counter.check(value);
     if (verdict == CounterVerdict::repeated || verdict == CounterVerdict::skipped) {
-      ++totals_.bad_counter;
+      count(&ReceiveStatistics::bad_counter, received.channel);
       if (verdict == CounterVerdict::repeated) {
         ++state.statistics.repeated_counter;
       } else {
@@ -127,7 +141,7 @@ void InputMonitor::receive(const can::TimedFrame& received, std::uint64_t tick, 
     state.values[index] =
         mapped.input->kind == InputKind::flag ? (physical != 0.0 ? 1.0 : 0.0) : mapped.conversion.apply(physical);
   }
-  ++totals_.applied;
+  count(&ReceiveStatistics::applied, received.channel);
   ++state.statistics.applied;
   if (state.health != InputHealth::fresh) {
     state.health = InputHealth::fresh;

@@ -44,6 +44,7 @@ struct ReceiveStatistics {
   std::uint64_t wrong_length = 0;
   std::uint64_t unknown_id = 0;
   std::uint64_t not_an_input = 0;  // messages of the database the mapping does not read (incl. output ids)
+  std::uint64_t wrong_bus = 0;     // an input's frame on another bus than the one the mapping reads it on
 };
 
 class InputMonitor {
@@ -61,6 +62,8 @@ class InputMonitor {
   bool in_fail_safe(std::size_t input) const noexcept { return states_[input].health != InputHealth::fresh; }
   const InputStatistics& statistics(std::size_t input) const noexcept { return states_[input].statistics; }
   const ReceiveStatistics& statistics() const noexcept { return totals_; }
+  // The same counts for the frames received on one bus (index into SignalMapping::buses).
+  const ReceiveStatistics& bus_statistics(can::Channel bus) const noexcept { return bus_totals_[bus]; }
   std::uint64_t timeout_ticks(std::size_t input) const noexcept { return states_[input].timeout_ticks; }
 
  private:
@@ -79,7 +82,11 @@ class InputMonitor {
   const dbc::Database& database_;
   const SignalMapping& mapping_;
   std::vector<State> states_;
+  // Adds one to a count of the totals and of the frame's bus.
+  void count(std::uint64_t ReceiveStatistics::*field, can::Channel bus) noexcept;
+
   ReceiveStatistics totals_;
+  std::vector<ReceiveStatistics> bus_totals_;  // per bus; frames on a channel past the mapping's go to the last
 };
 
 }  // namespace hilemu::hil

@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "dbc/database.hpp"
-#include "can/frame.hpp"
+#include "can/timed_frame.hpp"
 
 namespace hilemu::hil {
 
@@ -25,6 +25,7 @@ enum class NoticeKind : std::uint8_t {
   wrong_length,        // expected/actual: the length (also a remote frame, or FD vs classic)
   unknown_id,          // an id the database does not define
   output_id_received,  // another node sends an id this emulator sends
+  wrong_bus,           // an input's frame on another bus than the mapping binds it to (channel: where)
   // values of applied frames
   value_out_of_range,  // value (DBC units) limited to the signal's range
   invalid_value,       // a raw value no choice is mapped to: the input keeps its previous value
@@ -46,6 +47,7 @@ struct Notice {
   std::int32_t output = -1;                   // index into SignalMapping::outputs, or -1
   std::uint32_t signal_index = 0;             // in the message, for value notices
   Frame frame{};                              // the received frame (receive notices)
+  can::Channel channel = 0;                   // the bus it was received on
   std::chrono::nanoseconds monotonic_time{};  // when the frame was received (the loop clock)
   double value = 0.0;
   std::uint64_t expected = 0;
@@ -58,8 +60,5 @@ class NoticeSink {
   // Called on the session's thread; must not block. Implementations may drop (and count).
   virtual void publish(const Notice& notice) noexcept = 0;
 };
-
-// One log line, e.g. "DRIVER_STEERING (0x100): bad CRC 0x12, expected 0x9C: frame 100#12... not applied".
-std::string describe(const Notice& notice, const SignalMapping& mapping);
 
 }  // namespace hilemu::hil

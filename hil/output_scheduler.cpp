@@ -44,6 +44,14 @@ OutputScheduler::OutputScheduler(const SignalMapping& mapping, std::chrono::nano
   }
 }
 
+Frame& OutputScheduler::next_frame(std::size_t output, std::vector<can::TimedFrame>& frames) const noexcept {
+  can::TimedFrame& sent = frames.emplace_back();
+  sent.channel = mapping_.outputs[output].bus;
+  sent.timestamp_source = can::TimestampSource::simulated;
+  sent.direction = can::Direction::transmit;
+  return sent.frame;
+}
+
 bool OutputScheduler::State::due_in(std::uint64_t first, std::uint64_t last) const noexcept {
   // The first due tick at or after `first`.
   const std::uint64_t next = first <= phase ? phase : phase + (first - phase + period - 1) / period * period;
@@ -56,24 +64,22 @@ bool OutputScheduler::any_due(std::uint64_t first, std::uint64_t last) const noe
 }
 
 void OutputScheduler::emit_due(std::uint64_t first, std::uint64_t tick, const SourceContext& context,
-                               std::vector<Frame>& frames, NoticeSink* notices) noexcept {
+                               std::vector<can::TimedFrame>& frames, NoticeSink* notices) noexcept {
   for (std::size_t index = 0; index < states_.size(); ++index) {
     State& state = states_[index];
     if (!state.due_in(first, tick)) continue;
     if (frames.size() == frames.capacity()) return;  // cannot happen: sized for every output
     const std::size_t page = state.next_page;
     state.next_page = (page + 1) % mapping_.outputs[index].pages.size();
-    frames.emplace_back();
-    encode(index, page, tick, context, frames.back(), notices);
+    encode(index, page, tick, context, next_frame(index, frames), notices);
   }
 }
 
-void OutputScheduler::emit_final_status(std::uint64_t tick, const SourceContext& context, std::vector<Frame>& frames,
-                                        NoticeSink* notices) noexcept {
+void OutputScheduler::emit_final_status(std::uint64_t tick, const SourceContext& context,
+                                        std::vector<can::TimedFrame>& frames, NoticeSink* notices) noexcept {
   for (std::size_t index = 0; index < states_.size(); ++index) {
     if (!states_[index].status_page || frames.size() == frames.capacity()) continue;
-    frames.emplace_back();
-    encode(index, *states_[index].status_page, tick, context, frames.back(), notices);
+    encode(index, *states_[index].status_page, tick, context, next_frame(index, frames), notices);
   }
 }
 

@@ -35,10 +35,10 @@ class OutputScheduler {
   bool any_due(std::uint64_t first, std::uint64_t last) const noexcept;
   // Appends one frame of each output due at a tick in [first, last] to `frames` (whose capacity
   // must hold every output); `last` is the tick being run.
-  void emit_due(std::uint64_t first, std::uint64_t last, const SourceContext& context, std::vector<Frame>& frames,
-                NoticeSink* notices) noexcept;
+  void emit_due(std::uint64_t first, std::uint64_t last, const SourceContext& context,
+                std::vector<can::TimedFrame>& frames, NoticeSink* notices) noexcept;
   // Appends one frame of each output that carries status.emulator_state (the page holding it).
-  void emit_final_status(std::uint64_t tick, const SourceContext& context, std::vector<Frame>& frames,
+  void emit_final_status(std::uint64_t tick, const SourceContext& context, std::vector<can::TimedFrame>& frames,
                          NoticeSink* notices) noexcept;
 
   const OutputStatistics& statistics(std::size_t output) const noexcept { return states_[output].statistics; }
@@ -58,6 +58,8 @@ class OutputScheduler {
     OutputStatistics statistics;
   };
 
+  // Appends a frame on the output's bus to `frames` and returns it for encode().
+  Frame& next_frame(std::size_t output, std::vector<can::TimedFrame>& frames) const noexcept;
   void encode(std::size_t output, std::size_t page, std::uint64_t tick, const SourceContext& context, Frame& frame,
               NoticeSink* notices) noexcept;
 

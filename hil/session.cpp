@@ -43,7 +43,7 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
   update_status(0);
 }
 
-std::span<const Frame> Session::tick(std::uint64_t index, std::span<const can::TimedFrame> received) {
+std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<const can::TimedFrame> received) {
   frames_.clear();
   if (last_tick_ && index <= *last_tick_) return {};
   const std::uint64_t steps = last_tick_ ? index - *last_tick_ : 1;
@@ -61,12 +61,13 @@ std::span<const Frame> Session::tick(std::uint64_t index, std::span<const can::T
   if (scheduler_.any_due(first, index)) {
     const SourceContext context{vehicle_.outputs(), status_, mapping_.standstill_speed};
     scheduler_.emit_due(first, index, context, frames_, notices_);
+    for (can::TimedFrame& frame : frames_) frame.time = step_ * static_cast<std::int64_t>(index);
   }
   status_.saturated_values = scheduler_.saturated_values();
   return frames_;
 }
 
-std::span<const Frame> Session::finish() {
+std::span<const can::TimedFrame> Session::finish() {
   frames_.clear();
   const std::uint64_t index = last_tick_.value_or(0);
   update_status(index);

@@ -47,12 +47,13 @@ class Session {
           SessionOptions options = {}, NoticeSink* notices = nullptr);
 
   // Runs tick `index` (strictly increasing from call to call; gaps are skipped ticks) with the
-  // frames received since the previous tick, in reception order. The span stays valid until the
-  // next call.
-  std::span<const Frame> tick(std::uint64_t index, std::span<const can::TimedFrame> received);
+  // frames received since the previous tick, in reception order, each tagged with the bus it came
+  // from. Returns the frames to send, each tagged with its bus (the output message's) and stamped
+  // with the tick's simulated time; the span stays valid until the next call.
+  std::span<const can::TimedFrame> tick(std::uint64_t index, std::span<const can::TimedFrame> received);
   // The frames to send when the emulator stops: each status message once more, with
   // EmulatorState = stopping. The tick index is the last one run.
-  std::span<const Frame> finish();
+  std::span<const can::TimedFrame> finish();
 
   // Timing of the loop that drives this session, shown in the status frame from the next tick on.
   // An input like the frames: a recording must store it to reproduce the status frames.
@@ -85,7 +86,7 @@ class Session {
   emulator::VehicleInputs base_inputs_;
   emulator::VehicleInputs inputs_;
   StatusValues status_;
-  std::vector<Frame> frames_;
+  std::vector<can::TimedFrame> frames_;
   std::optional<std::uint64_t> last_tick_;
   std::uint64_t model_steps_ = 0;
 };

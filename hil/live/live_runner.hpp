@@ -1,17 +1,19 @@
 #pragma once
 // `hilemu run` without the command line: a Session driven by the fixed-step loop on
-// CLOCK_MONOTONIC, talking to a bus. Threads:
+// CLOCK_MONOTONIC, talking to one or more buses. Threads:
 //   the calling thread   runs the loop (and may get SCHED_FIFO, affinity, mlockall): per tick it
-//                        drains the received frames, runs Session::tick, sends what it returns and
-//                        pops the bus events; nothing on that path blocks or allocates;
-//   an I/O thread        runs the io_context of the SocketCanBus (receive, reattach, retries);
+//                        drains the received frames of every bus (bus 0 first), runs Session::tick,
+//                        sends each frame it returns on its bus and pops the bus events; nothing on
+//                        that path blocks or allocates;
+//   an I/O thread        runs the io_context of the SocketCAN buses (socketcan_ports.hpp);
 //   the notice log       formats log lines (notice_log.hpp), when the caller gives one.
 // The bus never stops the loop: link down, removal, error frames and send drops are counted,
 // logged by the bus (rate-limited) and reported in the result; the model keeps running.
 //
-// BusPort is what the loop needs of a bus, so that the same loop runs on SocketCAN (run()) or on
-// an in-process substitute (run_with(), benchmarks). TickObserver sees every tick's received and
-// sent frames on the loop thread: the hook for recording (issue 5).
+// BusPort is what the loop needs of one bus, so that the same loop runs on SocketCAN
+// (socketcan_ports.hpp) or on an in-process substitute (tests, benchmarks). The caller builds one
+// port per bus of the mapping, in the order of SignalMapping::buses: port i is can::Channel i.
+// TickObserver sees every tick's received and sent frames on the loop thread: the recording hook.
 
 #include <array>
 #include <chrono>
@@ -22,7 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "can/timed_frame.hpp"
 #include "can_io/bus_event.hpp"
+#include "can_io/bus_statistics.hpp"
 #include "can_io/socketcan_bus.hpp"
 #include "realtime/fixed_step_loop.hpp"
 #include "realtime/tuning.hpp"
@@ -37,7 +41,8 @@ namespace hilemu::hil {
 class BusPort {
  public:
   virtual ~BusPort() = default;
-  // Fills `frames` with frames received since the last call (oldest first); returns how many.
+  // Fills `frames` with frames received since the last call (oldest first); returns how many. The
+  // runner sets their channel.
   virtual std::size_t receive(std::span<can::TimedFrame> frames) noexcept = 0;
   virtual can_io::SendStatus send(const Frame& frame) noexcept = 0;
   // Bus events since the last call (one at a time); false when there are none.
@@ -48,32 +53,40 @@ class TickObserver {
  public:
   virtual ~TickObserver() = default;
   // After each tick, on the loop thread; must not block. `timing` is set when the session got new
-  // timing figures before this tick (set_timing), else null.
-  virtual void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
-                       const TimingFigures* timing) noexcept = 0;
+  // timing figures before this tick (set_timing), else null. Frames carry their bus (channel).
+  virtual void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received,
+                       std::span<const can::TimedFrame> sent, const TimingFigures* timing) noexcept = 0;
   // The frames of Session::finish(), after the last tick.
-  virtual void on_finish(std::uint64_t tick, std::span<const Frame> sent) noexcept = 0;
+  virtual void on_finish(std::uint64_t tick, std::span<const can::TimedFrame> sent) noexcept = 0;
 };
 
 struct LiveOptions {
-  can_io::BusOptions bus;                   // interface, queues, ... (its logger: the runner's)
   std::optional<std::uint64_t> tick_limit;  // stop after this many ticks (--duration)
   realtime::OverrunPolicy overrun_policy{};
   realtime::TuningOptions tuning;                                   // applied to the loop thread after set-up
   std::chrono::nanoseconds timing_window{std::chrono::seconds(1)};  // status frame latency window
-  std::size_t receive_capacity = 4096;                              // frames drained per tick at most
+  std::size_t receive_capacity = 4096;                              // frames drained per tick at most (all buses)
 };
 
-inline constexpr std::size_t bus_event_kinds = 12;
+inline constexpr std::size_t send_status_count = static_cast<std::size_t>(can_io::SendStatus::rejected) + 1;
+inline constexpr std::size_t bus_event_kind_count =
+    static_cast<std::size_t>(can_io::BusEventKind::fd_frame_on_classic_bus) + 1;
+
+// What one bus saw during a run.
+struct BusResult {
+  std::uint64_t frames_received = 0;
+  std::uint64_t frames_sent = 0;                                // accepted by the bus (sent or queued)
+  std::array<std::uint64_t, send_status_count> send_results{};  // by can_io::SendStatus
+  std::array<std::uint64_t, bus_event_kind_count> events{};     // by can_io::BusEventKind
+  std::optional<can_io::BusStatistics> statistics;              // SocketCAN only (filled by its owner)
+};
 
 struct LiveResult {
   realtime::LoopResult loop;
   realtime::TimingSummary timing;
-  std::optional<can_io::BusStatistics> bus;  // SocketCAN only
-  std::uint64_t frames_received = 0;
-  std::uint64_t frames_sent = 0;                        // accepted by the bus (sent or queued)
-  std::array<std::uint64_t, 7> send_results{};          // by can_io::SendStatus
-  std::array<std::uint64_t, bus_event_kinds> events{};  // by can_io::BusEventKind
+  std::vector<BusResult> buses;       // per port, in channel order
+  std::uint64_t frames_received = 0;  // all buses
+  std::uint64_t frames_sent = 0;
   std::vector<realtime::TuningResult> tuning;
 };
 
@@ -82,11 +95,10 @@ class LiveRunner {
   LiveRunner(Session& session, LiveOptions options, std::shared_ptr<spdlog::logger> logger,
              TickObserver* observer = nullptr);
 
-  // Opens the SocketCAN bus (throws can_io::TransportError), runs its I/O thread and the loop until
-  // a stop request or the tick limit, sends the session's final frames, and stops the I/O thread.
-  LiveResult run();
-  // The same loop on another bus (the caller runs whatever threads it needs).
-  LiveResult run_with(BusPort& bus);
+  // Runs the loop on these buses (ports[i] is channel i; the caller runs whatever threads they need)
+  // until a stop request or the tick limit, then sends the session's final frames.
+  LiveResult run(std::span<BusPort* const> ports);
+  LiveResult run(BusPort& port);  // one bus
 
   // For StopOnSignals (async-signal-safe) or another thread.
   realtime::StopFlag& stop_flag() noexcept { return loop_.stop_flag(); }
@@ -102,7 +114,7 @@ class LiveRunner {
   realtime::FixedStepLoop loop_;
 };
 
-// One line per non-zero counter, for the exit summary.
-std::string describe(const LiveResult& result);
+// One line per non-zero counter, for the exit summary; `names` labels the buses (by channel).
+std::string describe(const LiveResult& result, std::span<const std::string> names = {});
 
 }  // namespace hilemu::hil

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <tuple>
 
@@ -25,6 +26,9 @@ class logger;
 }
 
 namespace hilemu::hil {
+
+// The log text of a notice (the mapping gives the names of messages, signals and buses).
+std::string describe(const Notice& notice, const SignalMapping& mapping);
 
 class NoticeLog final : public NoticeSink {
  public:

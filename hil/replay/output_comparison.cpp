@@ -58,7 +58,8 @@ OutputComparison compare_outputs(const std::vector<OutputRecord>& recorded, cons
       const OutputRecord& expected = recorded[index];
       std::optional<std::size_t> match;
       for (std::size_t candidate = replayed_index; candidate < replayed_end; ++candidate) {
-        if (!used[candidate - replayed_index] && same_identity(replayed[candidate].frame, expected.frame)) {
+        if (!used[candidate - replayed_index] && replayed[candidate].channel == expected.channel &&
+            same_identity(replayed[candidate].frame, expected.frame)) {
           match = candidate;
           break;
         }

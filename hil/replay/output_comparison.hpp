@@ -1,6 +1,6 @@
 #pragma once
 // `hilemu replay DIR --check`: the replayed output frames against the recorded ones. Frames are
-// matched tick by tick (the finish() frames as a group of their own), by CAN id in the order sent;
+// matched tick by tick (the finish() frames as a group of their own), by bus and CAN id in the order sent;
 // a matched pair whose bytes differ is `differing`, a recorded frame the replay did not send is
 // `missing`, a replayed frame the recording does not have is `extra`.
 

@@ -32,6 +32,7 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
     : options_(std::move(options)),
       config_(std::move(config)),
       ring_(std::max<std::size_t>(options_.buffer_entries, 16)) {
+  if (config_.buses.empty()) throw RecordingError("the recording's configuration names no bus");
   std::error_code error;
   fs::create_directories(options_.directory, error);
   if (error)
@@ -65,8 +66,8 @@ Recorder::~Recorder() {
   if (!stopped_) stop("aborted");
 }
 
-void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
-                       const TimingFigures* timing) noexcept {
+void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received,
+                       std::span<const can::TimedFrame> sent, const TimingFigures* timing) noexcept {
   const std::uint64_t skipped = last_tick_seen_ ? tick - *last_tick_seen_ - 1 : tick;
   last_tick_seen_ = tick;
   ++ticks_seen_;
@@ -102,17 +103,19 @@ void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> rece
   entry.kind = EntryKind::received;
   for (const can::TimedFrame& frame : received) {
     entry.frame = frame.frame;
+    entry.channel = frame.channel;
     entry.time_ns = frame.time.count() != 0 ? frame.time.count() : realtime_now_ns();
     ring_.push(entry);
   }
   entry.kind = EntryKind::sent;
-  for (const Frame& frame : sent) {
-    entry.frame = frame;
+  for (const can::TimedFrame& frame : sent) {
+    entry.frame = frame.frame;
+    entry.channel = frame.channel;
     ring_.push(entry);
   }
 }
 
-void Recorder::on_finish(std::uint64_t tick, std::span<const Frame> sent) noexcept {
+void Recorder::on_finish(std::uint64_t tick, std::span<const can::TimedFrame> sent) noexcept {
   if (!last_tick_seen_) return;  // no tick ran: nothing to replay
   // The finish frames must not be lost: wait for the writer to make room (the loop has ended).
   const std::size_t needed = 1 + sent.size();
@@ -133,8 +136,9 @@ void Recorder::on_finish(std::uint64_t tick, std::span<const Frame> sent) noexce
   ring_.push(header);
   Entry entry;
   entry.kind = EntryKind::sent;
-  for (const Frame& frame : sent) {
-    entry.frame = frame;
+  for (const can::TimedFrame& frame : sent) {
+    entry.frame = frame.frame;
+    entry.channel = frame.channel;
     ring_.push(entry);
   }
 }
@@ -225,7 +229,7 @@ void Recorder::consume(const Entry& entry) {
     case EntryKind::received: {
       can::CandumpRecord record;
       record.timestamp = from_nanoseconds(entry.time_ns);
-      record.interface = config_.interface;
+      record.interface = interface_of(entry.channel);
       record.frame = entry.frame;
       write_line(input_, can::format_log_line(record));
       ++statistics_.frames_received;
@@ -234,13 +238,17 @@ void Recorder::consume(const Entry& entry) {
     case EntryKind::sent: {
       can::CandumpRecord record;
       record.timestamp = tick_timestamp(start_, options_.step.count(), current_tick_);
-      record.interface = config_.interface;
+      record.interface = interface_of(entry.channel);
       record.frame = entry.frame;
       write_line(output_, can::format_log_line(record));
       ++statistics_.frames_sent;
       break;
     }
   }
+}
+
+const std::string& Recorder::interface_of(can::Channel channel) const noexcept {
+  return config_.buses[std::min<std::size_t>(channel, config_.buses.size() - 1)].interface;
 }
 
 void Recorder::write_line(std::FILE* file, const std::string& line) {

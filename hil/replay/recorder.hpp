@@ -51,16 +51,16 @@ struct RecorderStatistics {
 class Recorder final : public TickObserver {
  public:
   // Creates the directory and the files, writes config.toml (without [result]) and starts the
-  // writer thread. `interface` names the bus in the log lines. Throws RecordingError.
+  // writer thread. `config.buses` name each channel's interface in the log lines. Throws RecordingError.
   Recorder(RecorderOptions options, RecordingConfig config);
   ~Recorder() override;
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
   // The loop thread (one only): no blocking, no allocation.
-  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
+  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const can::TimedFrame> sent,
                const TimingFigures* timing) noexcept override;
-  void on_finish(std::uint64_t tick, std::span<const Frame> sent) noexcept override;
+  void on_finish(std::uint64_t tick, std::span<const can::TimedFrame> sent) noexcept override;
 
   // Drains the ring, closes the files and rewrites config.toml with its [result]. Call after the
   // loop has returned; idempotent. `stop_reason`: "signal", "duration".
@@ -84,11 +84,13 @@ class Recorder final : public TickObserver {
     std::int64_t time_ns = 0;  // received: kernel stamp; first tick: CLOCK_REALTIME now
     TimingFigures timing;
     Frame frame;
+    can::Channel channel = 0;  // received, sent: the frame's bus
   };
 
   void write_loop();
   void drain();
   void consume(const Entry& entry);
+  const std::string& interface_of(can::Channel channel) const noexcept;
   void write_line(std::FILE* file, const std::string& line);
   void write_config(const std::optional<RecordingOutcome>& outcome);
 

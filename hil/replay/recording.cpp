@@ -69,6 +69,34 @@ class ConfigReader {
   RecordedFile file(std::string_view table) const {
     return {string(table, "name"), string(table, "path"), string(table, "sha256")};
   }
+  // [[buses]]: at least one, each with a name and an interface (strings), names and interfaces unique.
+  std::vector<RecordedBus> buses() const {
+    const toml::node* node = root_.get("buses");
+    if (node == nullptr) fail_missing("", "buses");
+    const toml::array* array = node->as_array();
+    if (array == nullptr || array->empty()) fail_type(*node, "", "buses", "a non-empty array of tables [[buses]]");
+    std::vector<RecordedBus> buses;
+    for (const toml::node& element : *array) {
+      const toml::table* table = element.as_table();
+      if (table == nullptr) fail_type(element, "", "buses", "an array of tables [[buses]]");
+      RecordedBus bus;
+      for (const auto& [key, field] : {std::pair{"name", &bus.name}, std::pair{"interface", &bus.interface}}) {
+        const toml::node* value = table->get(key);
+        if (value == nullptr) fail_missing("buses", key);
+        if (!value->is_string() || value->as_string()->get().empty()) {
+          fail_type(*value, "buses", key, "a non-empty string");
+        }
+        *field = value->as_string()->get();
+      }
+      for (const RecordedBus& earlier : buses) {
+        if (earlier.name == bus.name || earlier.interface == bus.interface) {
+          fail_type(element, "", "buses", "buses with unique names and interfaces");
+        }
+      }
+      buses.push_back(std::move(bus));
+    }
+    return buses;
+  }
 
  private:
   static std::string dotted(std::string_view table, std::string_view key) {
@@ -114,11 +142,15 @@ bool parse_timestamp(std::string_view text, can::CandumpTimestamp& stamp) {
 
 }  // namespace
 
-RecordingConfig make_recording_config(const Setup& setup, const std::string& interface) {
+RecordingConfig make_recording_config(const Setup& setup, const std::vector<std::string>& interfaces) {
   RecordingConfig config;
   config.hilemu_version = HILEMU_VERSION;
   config.git_describe = HILEMU_GIT_DESCRIBE;
-  config.interface = interface;
+  const std::vector<BusMapping>& buses = setup.mapping->buses;
+  for (std::size_t channel = 0; channel < buses.size(); ++channel) {
+    config.buses.push_back(
+        {buses[channel].name, channel < interfaces.size() ? interfaces[channel] : buses[channel].interface});
+  }
   const auto recorded = [](const std::string& name, const std::filesystem::path& path) {
     return RecordedFile{name, path.string(), sha256_file(path)};
   };
@@ -147,7 +179,12 @@ std::string format_config(const RecordingConfig& config) {
   line("format", std::to_string(config.format));
   line("hilemu_version", toml_string(config.hilemu_version));
   line("git_describe", toml_string(config.git_describe));
-  line("interface", toml_string(config.interface));
+  text += "\n# the run's buses in channel order: name in the mapping, interface in input.log and output.log\n";
+  for (const RecordedBus& bus : config.buses) {
+    text += "[[buses]]\n";
+    line("name", toml_string(bus.name));
+    line("interface", toml_string(bus.interface));
+  }
   const auto file = [&](std::string_view table, const RecordedFile& recorded, std::string_view what) {
     text += fmt::format("\n[{}]  # {}\n", table, what);
     line("name", toml_string(recorded.name));
@@ -198,14 +235,18 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   const ConfigReader reader(root, name);
   RecordingConfig config;
   config.format = static_cast<int>(reader.integer("", "format"));
-  if (config.format != recording_format_version) {
+  if (config.format != recording_format_version && config.format != 1) {
     const toml::source_position at = reader.node("", "format").source().begin;
-    throw RecordingError(fmt::format("{}:{}:{}: error: recording format {} is not the format {} this hilemu reads",
+    throw RecordingError(fmt::format("{}:{}:{}: error: recording format {} is not a format this hilemu reads (1, {})",
                                      name, at.line, at.column, config.format, recording_format_version));
   }
   config.hilemu_version = reader.string("", "hilemu_version");
   config.git_describe = reader.string("", "git_describe");
-  config.interface = reader.string("", "interface");
+  if (config.format == 1) {
+    config.buses.push_back({std::string(default_bus_name), reader.string("", "interface")});
+  } else {
+    config.buses = reader.buses();
+  }
   config.vehicle = reader.file("vehicle");
   config.model = reader.string("vehicle", "model");
   config.dbc = reader.file("dbc");

@@ -30,6 +30,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "can/candump_format.hpp"
 #include "hil/session_setup.hpp"
@@ -41,7 +42,8 @@ inline constexpr std::string_view recording_input_file = "input.log";
 inline constexpr std::string_view recording_output_file = "output.log";
 inline constexpr std::string_view recording_ticks_file = "ticks.log";
 inline constexpr std::string_view recording_config_file = "config.toml";
-inline constexpr int recording_format_version = 1;
+// 2: the run's buses as [[buses]] (name, interface); 1 (read, no longer written): one `interface`.
+inline constexpr int recording_format_version = 2;
 
 // A problem with a recording's files; the message starts with `file:line[:column]: error:`.
 class RecordingError : public std::runtime_error {
@@ -53,6 +55,13 @@ struct RecordedFile {
   std::string name;    // as given (a preset name, a path)
   std::string path;    // absolute path when recorded
   std::string sha256;  // of the file's bytes
+};
+
+// One bus of the recorded run, in channel order: its name in the mapping and the interface its frames
+// name in input.log and output.log.
+struct RecordedBus {
+  std::string name;
+  std::string interface;
 };
 
 struct RecordingOutcome {
@@ -72,7 +81,7 @@ struct RecordingConfig {
   int format = recording_format_version;
   std::string hilemu_version;
   std::string git_describe;
-  std::string interface;
+  std::vector<RecordedBus> buses;  // never empty once read
   RecordedFile vehicle;
   std::string model;         // "two_track", "bicycle" (resolved)
   std::string model_option;  // --model as given ("" = the preset's)
@@ -88,8 +97,9 @@ struct RecordingConfig {
 };
 
 // The configuration of a run about to be recorded: this build's version, the set-up's files with
-// their SHA-256 (throws HashError when one cannot be read), the options.
-RecordingConfig make_recording_config(const Setup& setup, const std::string& interface);
+// their SHA-256 (throws HashError when one cannot be read), the options; `interfaces` by channel
+// (one per bus of the mapping).
+RecordingConfig make_recording_config(const Setup& setup, const std::vector<std::string>& interfaces);
 
 std::string format_config(const RecordingConfig& config);
 // Throws RecordingError (`config.toml:line:column: error: ...`) for a missing file, bad TOML,

@@ -1,6 +1,7 @@
 #include "hil/replay/replay.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace hilemu::hil {
 
@@ -20,24 +21,28 @@ ReplayRun run_replay(Session& session, const ReplayInput& input) {
         ++next;
       }
     }
-    for (const Frame& frame : session.tick(tick, frames)) run.outputs.push_back({tick, frame, false, 0});
+    for (const can::TimedFrame& sent : session.tick(tick, frames)) {
+      run.outputs.push_back({tick, sent.frame, sent.channel, false, 0});
+    }
     ++run.ticks_run;
     ++tick;
   }
   if (input.finish) {
     const std::uint64_t last = session.last_tick().value_or(0);
-    for (const Frame& frame : session.finish()) run.outputs.push_back({last, frame, true, 0});
+    for (const can::TimedFrame& sent : session.finish())
+      run.outputs.push_back({last, sent.frame, sent.channel, true, 0});
   }
   return run;
 }
 
 std::string format_output_log(const std::vector<OutputRecord>& outputs, const can::CandumpTimestamp& start,
-                              std::int64_t step_ns, const std::string& interface) {
+                              std::int64_t step_ns, std::span<const std::string> interfaces) {
   std::string text;
   text.reserve(outputs.size() * 48);
   can::CandumpRecord record;
-  record.interface = interface;
   for (const OutputRecord& output : outputs) {
+    record.interface =
+        interfaces.empty() ? std::string() : interfaces[std::min<std::size_t>(output.channel, interfaces.size() - 1)];
     record.timestamp = tick_timestamp(start, step_ns, output.tick);
     record.frame = output.frame;
     text += can::format_log_line(record);
@@ -47,7 +52,8 @@ std::string format_output_log(const std::vector<OutputRecord>& outputs, const ca
 }
 
 std::vector<OutputRecord> read_output_log(const std::filesystem::path& file, const can::CandumpTimestamp& start,
-                                          std::int64_t step_ns, std::uint64_t final_frames, bool lenient,
+                                          std::int64_t step_ns, std::uint64_t final_frames,
+                                          std::span<const std::string> interfaces, bool lenient,
                                           std::vector<std::string>& skipped) {
   const TextLines lines = read_text_lines(file);
   std::vector<OutputRecord> outputs;
@@ -72,7 +78,13 @@ std::vector<OutputRecord> read_output_log(const std::filesystem::path& file, con
                          lines.path, line.number));
       continue;
     }
-    outputs.push_back({*tick, parsed.record->frame, false, line.number});
+    const std::optional<can::Channel> channel = channel_of_interface(interfaces, parsed.record->interface);
+    if (!channel) {
+      report(fmt::format("{}:{}: error: interface '{}' is none of the recording's buses ({})", lines.path, line.number,
+                         parsed.record->interface, fmt::join(interfaces, ", ")));
+      continue;
+    }
+    outputs.push_back({*tick, parsed.record->frame, *channel, false, line.number});
   }
   const std::size_t finals = std::min<std::size_t>(final_frames, outputs.size());
   for (std::size_t index = outputs.size() - finals; index < outputs.size(); ++index) outputs[index].final = true;

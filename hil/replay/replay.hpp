@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,9 @@ namespace hilemu::hil {
 struct OutputRecord {
   std::uint64_t tick = 0;
   Frame frame;
-  bool final = false;    // sent by finish()
-  std::size_t line = 0;  // in the log it was read from (0: computed)
+  can::Channel channel = 0;  // its bus
+  bool final = false;        // sent by finish()
+  std::size_t line = 0;      // in the log it was read from (0: computed)
 };
 
 struct ReplayRun {
@@ -34,14 +36,17 @@ struct ReplayRun {
 // Runs `session` (fresh, at tick 0) through every tick of `input`.
 ReplayRun run_replay(Session& session, const ReplayInput& input);
 
-// The text of an output log: one `candump -l` line per record.
+// The text of an output log: one `candump -l` line per record, naming its bus's interface
+// (`interfaces` by channel).
 std::string format_output_log(const std::vector<OutputRecord>& outputs, const can::CandumpTimestamp& start,
-                              std::int64_t step_ns, const std::string& interface);
+                              std::int64_t step_ns, std::span<const std::string> interfaces);
 
 // A recording's output.log (the last `final_frames` lines are the finish() frames). Problems as
 // file:line:column errors (ReplayError), or skipped and listed when lenient.
+// Each line's interface gives its channel (channel_of_interface).
 std::vector<OutputRecord> read_output_log(const std::filesystem::path& file, const can::CandumpTimestamp& start,
-                                          std::int64_t step_ns, std::uint64_t final_frames, bool lenient,
+                                          std::int64_t step_ns, std::uint64_t final_frames,
+                                          std::span<const std::string> interfaces, bool lenient,
                                           std::vector<std::string>& skipped);
 
 }  // namespace hilemu::hil

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace hilemu::hil {
 namespace {
@@ -48,6 +49,14 @@ std::optional<can::CandumpRecord> parse_input_line(const TextLines& file, const 
 
 }  // namespace
 
+std::optional<can::Channel> channel_of_interface(std::span<const std::string> interfaces, std::string_view interface) {
+  if (interfaces.size() <= 1) return can::Channel{0};
+  for (std::size_t channel = 0; channel < interfaces.size(); ++channel) {
+    if (interfaces[channel] == interface) return static_cast<can::Channel>(channel);
+  }
+  return std::nullopt;
+}
+
 TextLines read_text_lines(const fs::path& file) {
   TextLines lines;
   lines.path = file.string();
@@ -81,7 +90,7 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
   Problems problems(options.lenient, input.skipped);
   const TextLines ticks = read_text_lines(directory / recording_ticks_file);
   const TextLines received = read_text_lines(directory / recording_input_file);
-  input.interface = config.interface;
+  for (const RecordedBus& bus : config.buses) input.interfaces.push_back(bus.interface);
   input.step_ns = config.step_ns;
   input.ended = false;
   input.finish = false;
@@ -174,8 +183,16 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
           ++input.lines_read;
           std::optional<can::CandumpRecord> frame = parse_input_line(received, input_line, problems);
           if (!frame) continue;
+          const std::optional<can::Channel> channel = channel_of_interface(input.interfaces, frame->interface);
+          if (!channel) {
+            problems.report(fmt::format("{}: error: interface '{}' is none of the recording's buses ({})",
+                                        at(received, input_line), frame->interface, fmt::join(input.interfaces, ", ")));
+            continue;
+          }
           can::TimedFrame timed;
           timed.frame = frame->frame;
+          timed.channel = *channel;
+          timed.timestamp_source = can::TimestampSource::log;
           if (frame->timestamp) timed.time = std::chrono::nanoseconds(to_nanoseconds(*frame->timestamp));
           input.frames.push_back(timed);
           ++entry.frame_count;
@@ -255,6 +272,12 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
       ++input.error_frames;  // live, the bus turns these into events; the session never sees them
       continue;
     }
+    const std::optional<can::Channel> channel = channel_of_interface(options.interfaces, record->interface);
+    if (!channel) {
+      problems.report(fmt::format("{}: error: interface '{}' is none of the buses' ({}): give --iface BUS=IFACE",
+                                  at(file, line), record->interface, fmt::join(options.interfaces, ", ")));
+      continue;
+    }
     const Frame& frame = record->frame;
     if (!options.accept_invalid_frames) {
       const dbc::Message* message = database.find_message(frame);
@@ -275,7 +298,7 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
     if (!first_ns) {
       first_ns = stamp;
       input.start = *record->timestamp;
-      input.interface = record->interface;
+      input.interfaces = options.interfaces.size() > 1 ? options.interfaces : std::vector{record->interface};
     }
     previous_ns = stamp;
     previous_line = line.number;
@@ -293,6 +316,8 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
     }
     can::TimedFrame timed;
     timed.frame = frame;
+    timed.channel = *channel;
+    timed.timestamp_source = can::TimestampSource::log;
     timed.time = std::chrono::nanoseconds(stamp);
     input.frames.push_back(timed);
     ++input.ticks.back().frame_count;

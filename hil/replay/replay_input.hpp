@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -40,6 +41,9 @@ struct ReplayReadOptions {
   // session like on a live bus, which rejects and counts them (status frame, summary).
   bool accept_invalid_frames = false;
   std::optional<std::uint64_t> tick_count;  // plain logs: run ticks 0 .. tick_count-1 (--duration)
+  // Plain logs of several buses: the interface of each bus (by channel); a frame goes to the bus
+  // whose interface its line names. With one bus (or none given) every frame is on bus 0.
+  std::vector<std::string> interfaces;
 };
 
 struct ReplayTick {
@@ -59,8 +63,8 @@ struct ReplayInput {
   bool ended = true;                    // recordings: ticks.log has its END record
   can::CandumpTimestamp start;          // simulated time 0 (output stamps: start + tick * step)
   std::int64_t step_ns = 0;
-  std::string interface;             // for the output log lines
-  std::vector<std::string> skipped;  // lenient: every line left out, with its file:line and why
+  std::vector<std::string> interfaces;  // by channel, for the output log lines
+  std::vector<std::string> skipped;     // lenient: every line left out, with its file:line and why
   std::vector<std::string> warnings;
   std::uint64_t lines_read = 0;
   std::uint64_t error_frames = 0;  // plain logs: CAN error frames (bus events live, not inputs)
@@ -80,6 +84,10 @@ struct TextLines {
   std::string_view view(const Line& line) const { return std::string_view(text).substr(line.offset, line.length); }
 };
 TextLines read_text_lines(const std::filesystem::path& file);
+
+// The channel of a log line's interface: the only bus when there is one (whatever the name), else
+// the bus with that interface; nullopt when none has it.
+std::optional<can::Channel> channel_of_interface(std::span<const std::string> interfaces, std::string_view interface);
 
 ReplayInput read_recording_input(const std::filesystem::path& directory, const RecordingConfig& config,
                                  const ReplayReadOptions& options);

@@ -50,7 +50,7 @@ void BM_ReplayShippedDrive(benchmark::State& state) {
     auto session = setup.make_session();
     ReplayInput input = read_plain_log(drive_log(), *setup.database, step_ns, {});
     const ReplayRun run = run_replay(*session, input);
-    std::string text = format_output_log(run.outputs, input.start, step_ns, input.interface);
+    std::string text = format_output_log(run.outputs, input.start, step_ns, input.interfaces);
     benchmark::DoNotOptimize(text.data());
     last = std::move(input);
   }
@@ -85,7 +85,7 @@ void BM_FormatOutputLog(benchmark::State& state) {
   auto session = setup.make_session();
   const ReplayRun run = run_replay(*session, input);
   for (auto _ : state) {
-    std::string text = format_output_log(run.outputs, input.start, step_ns, input.interface);
+    std::string text = format_output_log(run.outputs, input.start, step_ns, input.interfaces);
     benchmark::DoNotOptimize(text.data());
   }
   state.counters["lines"] = static_cast<double>(run.outputs.size());

@@ -122,7 +122,7 @@ void BM_OutputEncodeAllDue(benchmark::State& state) {
   status.input_timed_out.assign(mapping.inputs.size(), 0);
   status.input_in_fail_safe.assign(mapping.inputs.size(), 0);
   const SourceContext context{vehicle.outputs(), status, mapping.standstill_speed};
-  std::vector<Frame> frames;
+  std::vector<can::TimedFrame> frames;
   frames.reserve(16);
   for (auto _ : state) {
     frames.clear();
@@ -245,7 +245,7 @@ int run_latency(const LatencyOptions& options) {
       std::this_thread::sleep_for(std::chrono::microseconds(gap_us(random)));
     }
   });
-  const LiveResult result = runner.run_with(bus);
+  const LiveResult result = runner.run(bus);
   done = true;
   peer.join();
 

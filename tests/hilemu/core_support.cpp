@@ -60,6 +60,12 @@ double decoded(const Frame& frame, const std::string& message, const std::string
   return vehicle_database().find_message(message)->find_signal(signal)->decode(frame);
 }
 
+std::vector<Frame> frames_of(std::span<const can::TimedFrame> sent) {
+  std::vector<Frame> frames;
+  for (const can::TimedFrame& frame : sent) frames.push_back(frame.frame);
+  return frames;
+}
+
 std::vector<Frame> frames_with_id(const std::vector<Frame>& frames, std::uint32_t id) {
   std::vector<Frame> selected;
   std::copy_if(frames.begin(), frames.end(), std::back_inserter(selected), [id](const Frame& f) { return f.id == id; });

@@ -33,6 +33,8 @@ double decoded(const Frame& frame, const std::string& message, const std::string
 
 // Every output frame with this id among `frames`.
 std::vector<Frame> frames_with_id(const std::vector<Frame>& frames, std::uint32_t id);
+// The frames of sent frames, without their bus and time.
+std::vector<Frame> frames_of(std::span<const can::TimedFrame> sent);
 
 // Collects notices (tests only: allocates).
 class NoticeCollector final : public NoticeSink {

@@ -43,7 +43,7 @@ class FakeBus final : public BusPort {
 // on_tick runs inside the tick, on that thread).
 class AllocationProbe final : public TickObserver {
  public:
-  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame>,
+  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const can::TimedFrame>,
                const TimingFigures* timing) noexcept override {
     frames_seen += received.size();
     if (timing != nullptr) ++timing_updates;
@@ -53,7 +53,7 @@ class AllocationProbe final : public TickObserver {
       counter.reset();
     }
   }
-  void on_finish(std::uint64_t, std::span<const Frame> sent) noexcept override { final_frames = sent.size(); }
+  void on_finish(std::uint64_t, std::span<const can::TimedFrame> sent) noexcept override { final_frames = sent.size(); }
 
   std::optional<test_support::AllocationCounter> counter;
   std::optional<std::size_t> allocations;
@@ -73,7 +73,7 @@ TEST(LiveRunner, TheTickPathAllocatesNothingAndEveryFrameGetsThrough) {
   options.timing_window = std::chrono::milliseconds(100);
   AllocationProbe probe;
   LiveRunner runner(*session, options, nullptr, &probe);
-  const LiveResult result = runner.run_with(bus);
+  const LiveResult result = runner.run(bus);
 
   EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
   ASSERT_TRUE(probe.allocations.has_value());

@@ -26,6 +26,8 @@
 #include "tests/can_io/vcan_support.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "hil/live/live_runner.hpp"
+#include "hil/live/socketcan_ports.hpp"
+#include "hil/live/socketcan_ports.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -58,14 +60,14 @@ class Recorder final : public TickObserver {
     std::vector<Frame> sent;
     std::optional<TimingFigures> timing;
   };
-  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const Frame> sent,
+  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const can::TimedFrame> sent,
                const TimingFigures* timing) noexcept override {
-    Entry entry{tick, {received.begin(), received.end()}, {sent.begin(), sent.end()}, {}};
+    Entry entry{tick, {received.begin(), received.end()}, testing::frames_of(sent), {}};
     if (timing != nullptr) entry.timing = *timing;
     entries.push_back(std::move(entry));
   }
-  void on_finish(std::uint64_t, std::span<const Frame> sent) noexcept override {
-    final_frames.assign(sent.begin(), sent.end());
+  void on_finish(std::uint64_t, std::span<const can::TimedFrame> sent) noexcept override {
+    final_frames = testing::frames_of(sent);
   }
   std::vector<Entry> entries;
   std::vector<Frame> final_frames;
@@ -80,7 +82,8 @@ TEST(LiveSession, AStepSteerOverVcanBroadcastsExactlyWhatTheOfflineModelComputes
 
   auto session = testing::make_session(50.0 / 3.6);
   LiveOptions options;
-  options.bus.interface = interface.name();
+  can_io::BusOptions bus;
+  bus.interface = interface.name();
   options.tick_limit = 3500;
   options.timing_window = 500ms;
   Recorder recorder;
@@ -88,7 +91,9 @@ TEST(LiveSession, AStepSteerOverVcanBroadcastsExactlyWhatTheOfflineModelComputes
   std::atomic<bool> finished{false};
   LiveResult result;
   std::thread loop([&] {
-    result = runner.run();
+    SocketCanPorts ports({bus}, options.receive_capacity);
+    result = runner.run(ports.ports());
+    ports.add_statistics(result);
     finished = true;
   });
   // The driver: straight for 0.5 s, then a 60 deg step, every 10 ms until the emulator stops.
@@ -120,7 +125,8 @@ TEST(LiveSession, AStepSteerOverVcanBroadcastsExactlyWhatTheOfflineModelComputes
     if (entry.timing) replayed->set_timing(*entry.timing);
     const auto sent = replayed->tick(entry.tick, entry.received);
     ASSERT_EQ(sent.size(), entry.sent.size()) << "tick " << entry.tick;
-    for (std::size_t index = 0; index < sent.size(); ++index) ASSERT_EQ(sent[index], entry.sent[index]) << entry.tick;
+    for (std::size_t index = 0; index < sent.size(); ++index)
+      ASSERT_EQ(sent[index].frame, entry.sent[index]) << entry.tick;
     compared += sent.size();
   }
   EXPECT_GT(compared, 2000U);

@@ -75,7 +75,7 @@ TEST(StatusFrame, TheTimingPageShowsTheFiguresInMicroseconds) {
   auto session = make_session();
   session->set_timing({42e-6, 80e-6, 3, 1});
   for (std::uint64_t tick = 0; tick < 7; ++tick) session->tick(tick, {});
-  const auto sent = session->tick(7, {});
+  const auto sent = testing::frames_of(session->tick(7, {}));
   const auto status = frames_with_id({sent.begin(), sent.end()}, 0x3F0);
   ASSERT_EQ(status.size(), 1U);
   EXPECT_EQ(decoded(status[0], "EMULATOR_STATUS", "StatusPage"), 0.0);

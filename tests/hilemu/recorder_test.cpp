@@ -22,7 +22,7 @@ using namespace std::chrono_literals;
 using testing::input_frame;
 using testing::ScratchDirectory;
 
-RecordingConfig shipped_config() { return make_recording_config(load_setup({}), "vcan0"); }
+RecordingConfig shipped_config() { return make_recording_config(load_setup({}), {"vcan0"}); }
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;

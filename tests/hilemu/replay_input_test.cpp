@@ -52,7 +52,7 @@ TEST(PlainLog, AFrameStampedInTheStepBeforeTickNsDeadlineIsAppliedInTickN) {
   EXPECT_EQ(input.ticks[3].tick, 4U);  // 3.999 ms: (t(3), t(4)]
   EXPECT_EQ(input.last_tick, 4U) << "the replay ends with the tick of the last frame";
   EXPECT_EQ(can::format_timestamp(input.start), "1700000000.250000");
-  EXPECT_EQ(input.interface, "vcan0");
+  EXPECT_EQ(input.interfaces, std::vector<std::string>{"vcan0"});
 }
 
 TEST(PlainLog, AGarbageLineIsAnErrorWithItsLineAndColumn) {
@@ -137,7 +137,7 @@ TEST(RecordingConfigFile, MissingMalformedOrIncompleteConfigsAreErrorsWithTheirP
   EXPECT_NE(error_of_config().find("config.toml: error: no such file"), std::string::npos) << error_of_config();
   testing::write_file(file, "format = 1\nhilemu_version = \"0.1.0\n");
   EXPECT_NE(error_of_config().find("config.toml:2:"), std::string::npos) << error_of_config();
-  const std::string valid = format_config(make_recording_config(load_setup({}), "vcan0"));
+  const std::string valid = format_config(make_recording_config(load_setup({}), {"vcan0"}));
   testing::write_file(file, valid);
   EXPECT_EQ(error_of_config(), "(no error)");
   std::string wrong_type = valid;
@@ -155,7 +155,7 @@ TEST(RecordingConfigFile, MissingMalformedOrIncompleteConfigsAreErrorsWithTheirP
 
 TEST(RecordingInput, ATicksLogThatDoesNotMatchItsInputLogIsAnErrorNamingBothFiles) {
   ScratchDirectory directory("recording-mismatch");
-  const RecordingConfig config = make_recording_config(load_setup({}), "vcan0");
+  const RecordingConfig config = make_recording_config(load_setup({}), {"vcan0"});
   testing::write_file(directory / "config.toml", format_config(config));
   testing::write_file(directory / "input.log", line("1700000000.000000", steering(0)));
   testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\nR 5 2\nEND 9 1\n");

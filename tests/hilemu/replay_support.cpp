@@ -60,7 +60,7 @@ std::string replay_plain_log(const fs::path& log, const SetupOptions& options) {
   auto session = setup.make_session();
   const ReplayInput input = read_plain_log(log, *setup.database, session->step().count(), {});
   const ReplayRun run = run_replay(*session, input);
-  return format_output_log(run.outputs, input.start, input.step_ns, input.interface);
+  return format_output_log(run.outputs, input.start, input.step_ns, input.interfaces);
 }
 
 OutputComparison check_recording(const fs::path& directory, const ReplayReadOptions& options) {
@@ -79,8 +79,9 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
   const ReplayInput input = read_recording_input(directory, config, options);
   const ReplayRun run = run_replay(*session, input);
   std::vector<std::string> skipped;
-  const std::vector<OutputRecord> recorded = read_output_log(
-      directory / recording_output_file, input.start, input.step_ns, input.finish_frames, options.lenient, skipped);
+  const std::vector<OutputRecord> recorded =
+      read_output_log(directory / recording_output_file, input.start, input.step_ns, input.finish_frames,
+                      input.interfaces, options.lenient, skipped);
   return compare_outputs(recorded, run.outputs);
 }
 
@@ -124,14 +125,14 @@ InProcessRun record_in_process(const fs::path& directory, std::vector<ScheduledF
   RecorderOptions record;
   record.directory = directory;
   record.step = session->step();
-  Recorder recorder(record, make_recording_config(setup, "vcan0"));
+  Recorder recorder(record, make_recording_config(setup, {"vcan0"}));
   LiveOptions live;
   live.tick_limit = ticks;
   live.timing_window = timing_window;
   LiveRunner runner(*session, live, nullptr, &recorder);
   PlayingBus bus(std::move(schedule));
   InProcessRun run;
-  run.live = runner.run_with(bus);
+  run.live = runner.run(bus);
   run.recorded = recorder.stop("duration");
   return run;
 }

@@ -26,8 +26,7 @@ constexpr std::uint32_t status_id = 0x3F0;
 std::vector<Frame> run_tick(Session& session, std::uint64_t index, std::vector<Frame> frames = {}) {
   std::vector<can::TimedFrame> received;
   for (const Frame& frame : frames) received.push_back({frame, {}});
-  const auto sent = session.tick(index, received);
-  return {sent.begin(), sent.end()};
+  return testing::frames_of(session.tick(index, received));
 }
 
 Frame steering(double angle_deg, std::uint64_t counter) {
@@ -222,7 +221,7 @@ TEST(Session, SkippedTickIndicesStepTheModelOncePerIndex) {
 TEST(Session, FinishSendsTheStatusPageWithStopping) {
   auto session = make_session();
   for (std::uint64_t tick = 0; tick < 20; ++tick) run_tick(*session, tick);
-  const auto final_frames = session->finish();
+  const auto final_frames = testing::frames_of(session->finish());
   ASSERT_EQ(final_frames.size(), 1U);
   EXPECT_EQ(final_frames[0].id, status_id);
   EXPECT_EQ(decoded(final_frames[0], "EMULATOR_STATUS", "StatusPage"), 2.0);
@@ -332,7 +331,7 @@ std::vector<Frame> run_schedule(const std::vector<std::vector<Frame>>& schedule,
     const auto sent = run_tick(*session, tick, schedule[tick]);
     all.insert(all.end(), sent.begin(), sent.end());
   }
-  const auto final_frames = session->finish();
+  const auto final_frames = testing::frames_of(session->finish());
   all.insert(all.end(), final_frames.begin(), final_frames.end());
   return all;
 }

@@ -24,6 +24,7 @@
 #include "hil/replay/recording.hpp"
 #include "hil/replay/replay.hpp"
 #include "hil/replay/replay_input.hpp"
+#include "hil/bus_interfaces.hpp"
 #include "hil/session_setup.hpp"
 #include "hil/replay/sha256.hpp"
 
@@ -47,7 +48,7 @@ struct ReplayArguments {
   std::optional<double> friction;
   std::string steering_mode;
   std::optional<double> duration;
-  std::string interface;
+  std::vector<std::string> interfaces;  // --iface [BUS=]IFACE
   bool quiet = false;
 };
 
@@ -170,10 +171,22 @@ int replay(const ReplayArguments& arguments) {
         static_cast<std::uint64_t>(std::llround(*arguments.duration * 1e9 / static_cast<double>(step_ns)));
   }
 
+  if (!recording && setup.mapping->buses.size() > 1) {
+    read_options.interfaces = resolve_interfaces(setup.mapping->buses, arguments.interfaces);
+  }
   ReplayInput input = recording ? read_recording_input(source, *config, read_options)
                                 : read_plain_log(source, *setup.database, step_ns, read_options);
-  if (!arguments.interface.empty()) input.interface = arguments.interface;
-  if (input.interface.empty()) input.interface = "can0";
+  // The names the recording's output.log uses (for --check), and those of the output written.
+  const std::vector<std::string> recorded_interfaces = input.interfaces;
+  std::vector<std::string> output_interfaces = input.interfaces;
+  if (!arguments.interfaces.empty()) {
+    std::vector<BusMapping> buses = setup.mapping->buses;
+    for (std::size_t channel = 0; channel < buses.size() && channel < input.interfaces.size(); ++channel) {
+      buses[channel].interface = input.interfaces[channel];
+    }
+    output_interfaces = resolve_interfaces(buses, arguments.interfaces);
+  }
+  if (output_interfaces.empty() || output_interfaces.front().empty()) output_interfaces = {"can0"};
   print_lines(input.warnings, "hilemu replay: warnings:");
 
   const auto started = std::chrono::steady_clock::now();
@@ -182,7 +195,7 @@ int replay(const ReplayArguments& arguments) {
   const double simulated = static_cast<double>(input.last_tick + 1) * static_cast<double>(step_ns) * 1e-9;
 
   if (!arguments.out.empty()) {
-    const std::string text = format_output_log(run.outputs, input.start, step_ns, input.interface);
+    const std::string text = format_output_log(run.outputs, input.start, step_ns, output_interfaces);
     if (arguments.out == "-") {
       std::cout << text << std::flush;
     } else {
@@ -201,8 +214,9 @@ int replay(const ReplayArguments& arguments) {
   int status = 0;
   if (arguments.check) {
     std::vector<std::string> skipped_outputs;
-    std::vector<OutputRecord> recorded = read_output_log(source / recording_output_file, input.start, step_ns,
-                                                         input.finish_frames, arguments.lenient, skipped_outputs);
+    std::vector<OutputRecord> recorded =
+        read_output_log(source / recording_output_file, input.start, step_ns, input.finish_frames, recorded_interfaces,
+                        arguments.lenient, skipped_outputs);
     for (std::string& line : skipped_outputs) input.skipped.push_back(std::move(line));
     if (!input.ended) {
       // A recording cut short: compare only the ticks every file has in full.
@@ -259,8 +273,10 @@ void add_replay_command(CLI::App& app) {
   command->add_option("--steering-mode", arguments->steering_mode, "plain logs: wheel_angle or driver_torque");
   command->add_option("--duration", arguments->duration,
                       "plain logs: run this many seconds (default: up to the tick of the last frame)");
-  command->add_option("--iface", arguments->interface,
-                      "interface name in the output lines (default: the recording's, or the log's first)");
+  command->add_option("--iface", arguments->interfaces,
+                      "interface of a bus, as BUS=IFACE (repeatable), or IFACE for a one-bus mapping: plain logs of "
+                      "several buses route each line to the bus with its interface; the output lines name it "
+                      "(default: the recording's, the mapping's, or a one-bus log's first)");
   command->add_flag("--quiet", arguments->quiet, "do not print the DBC and mapping warnings");
   command->callback([arguments] {
     try {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -29,6 +30,8 @@
 #include "hil/live/notice_log.hpp"
 #include "hil/replay/recorder.hpp"
 #include "hil/replay/recording.hpp"
+#include "hil/bus_interfaces.hpp"
+#include "hil/live/socketcan_ports.hpp"
 #include "hil/session.hpp"
 #include "hil/session_setup.hpp"
 #include "hil/replay/sha256.hpp"
@@ -38,7 +41,7 @@ namespace {
 
 struct RunArguments {
   SetupOptions setup;
-  std::string interface = "vcan0";
+  std::vector<std::string> interfaces;  // --iface [BUS=]IFACE
   std::optional<double> duration;
   std::string log_level = "info";
   std::optional<int> priority;
@@ -105,7 +108,9 @@ std::string summary_text(const Session& session, const LiveResult& result) {
     line(fmt::format("  {:<22} saturated {}, not finite {}", mapping.outputs[index].name, output.saturated_values,
                      output.not_finite_values));
   }
-  text += describe(result);
+  std::vector<std::string> bus_names;
+  for (const BusMapping& bus : mapping.buses) bus_names.push_back(bus.name);
+  text += describe(result, bus_names);
   const emulator::VehicleOutputs& vehicle = session.vehicle_outputs();
   line(
       fmt::format("vehicle at the end: speed {:.2f} km/h, yaw rate {:.2f} deg/s, lateral acceleration {:.2f} m/s^2, "
@@ -157,18 +162,33 @@ nlohmann::json summary_json(const Session& session, const LiveResult& result) {
                                                     {"saturated_values", output.saturated_values},
                                                     {"not_finite_values", output.not_finite_values}};
   }
-  json["bus"] = {{"frames_received", result.frames_received}, {"frames_sent", result.frames_sent}};
-  for (std::size_t status = 0; status < result.send_results.size(); ++status) {
-    json["bus"]["send"][can_io::to_string(static_cast<can_io::SendStatus>(status))] = result.send_results[status];
-  }
-  for (std::size_t kind = 0; kind < result.events.size(); ++kind) {
-    json["bus"]["events"][can_io::to_string(static_cast<can_io::BusEventKind>(kind))] = result.events[kind];
-  }
-  if (result.bus) {
-    json["bus"]["link_state"] = can_io::to_string(result.bus->link_state);
-    json["bus"]["link_down_events"] = result.bus->link_down_events;
-    json["bus"]["link_removed_events"] = result.bus->link_removed_events;
-    json["bus"]["reattachments"] = result.bus->reattachments;
+  const auto bus_json = [](const BusResult& bus) {
+    nlohmann::json object{{"frames_received", bus.frames_received}, {"frames_sent", bus.frames_sent}};
+    for (std::size_t status = 0; status < bus.send_results.size(); ++status) {
+      object["send"][can_io::to_string(static_cast<can_io::SendStatus>(status))] = bus.send_results[status];
+    }
+    for (std::size_t kind = 0; kind < bus.events.size(); ++kind) {
+      object["events"][can_io::to_string(static_cast<can_io::BusEventKind>(kind))] = bus.events[kind];
+    }
+    if (bus.statistics) {
+      object["link_state"] = can_io::to_string(bus.statistics->link_state);
+      object["link_down_events"] = bus.statistics->link_down_events;
+      object["link_removed_events"] = bus.statistics->link_removed_events;
+      object["reattachments"] = bus.statistics->reattachments;
+    }
+    return object;
+  };
+  json["bus"] = result.buses.size() == 1
+                    ? bus_json(result.buses.front())
+                    : nlohmann::json{{"frames_received", result.frames_received}, {"frames_sent", result.frames_sent}};
+  for (std::size_t channel = 0; channel < result.buses.size() && channel < mapping.buses.size(); ++channel) {
+    const ReceiveStatistics& bus_received = session.inputs().bus_statistics(static_cast<can::Channel>(channel));
+    nlohmann::json bus = bus_json(result.buses[channel]);
+    bus["name"] = mapping.buses[channel].name;
+    bus["applied"] = bus_received.applied;
+    bus["rejected"] = bus_received.bad_crc + bus_received.bad_counter + bus_received.wrong_length +
+                      bus_received.unknown_id + bus_received.wrong_bus;
+    json["buses"].push_back(std::move(bus));
   }
   const emulator::VehicleOutputs& vehicle = session.vehicle_outputs();
   json["vehicle"] = {{"speed_m_per_s", vehicle.vehicle_speed},
@@ -212,9 +232,15 @@ int run(const RunArguments& arguments) {
     return 0;
   }
 
+  const std::vector<std::string> interfaces = resolve_interfaces(mapping.buses, arguments.interfaces);
+  std::vector<can_io::BusOptions> buses;
+  for (const std::string& interface : interfaces) {
+    can_io::BusOptions& bus = buses.emplace_back();
+    bus.interface = interface;
+    bus.require_interface = !arguments.wait_for_interface;
+    bus.logger = logger;
+  }
   LiveOptions live;
-  live.bus.interface = arguments.interface;
-  live.bus.require_interface = !arguments.wait_for_interface;
   if (arguments.duration) {
     if (*arguments.duration <= 0) throw UsageError("--duration must be positive");
     live.tick_limit = static_cast<std::uint64_t>(std::llround(*arguments.duration / arguments.setup.step));
@@ -230,19 +256,27 @@ int run(const RunArguments& arguments) {
     record.directory = arguments.record;
     record.step = session.step();
     record.buffer_entries = arguments.record_buffer;
-    recorder = std::make_unique<Recorder>(record, make_recording_config(setup, arguments.interface));
+    recorder = std::make_unique<Recorder>(record, make_recording_config(setup, interfaces));
   }
   LiveRunner runner(session, live, logger, recorder.get());
   realtime::StopOnSignals stop_on_signals(runner.stop_flag());
 
+  std::vector<std::string> bound;
+  for (std::size_t channel = 0; channel < interfaces.size(); ++channel) {
+    bound.push_back(mapping.buses.size() == 1
+                        ? interfaces[channel]
+                        : fmt::format("{} ({})", interfaces[channel], mapping.buses[channel].name));
+  }
   logger->info("hilemu run: {} on {}, step {:g} ms, {} inputs, {} outputs ({}, {}){}; Ctrl-C stops",
-               arguments.setup.vehicle, arguments.interface, arguments.setup.step * 1e3, mapping.inputs.size(),
+               arguments.setup.vehicle, fmt::join(bound, ", "), arguments.setup.step * 1e3, mapping.inputs.size(),
                mapping.outputs.size(), setup.dbc_path.filename().string(), setup.mapping_path.filename().string(),
                recorder ? "; recording into " + arguments.record : std::string());
   notices.start();
   LiveResult result;
   try {
-    result = runner.run();
+    SocketCanPorts ports(std::move(buses), live.receive_capacity);
+    result = runner.run(ports.ports());
+    ports.add_statistics(result);
   } catch (const can_io::TransportError& error) {
     notices.stop();
     if (recorder && recorder->stop("error").ticks == 0) {
@@ -304,7 +338,9 @@ void add_run_command(CLI::App& app) {
   command->add_option("--vehicle", arguments->setup.vehicle, "preset name or TOML file")->capture_default_str();
   command->add_option("--model", arguments->setup.model, "override the preset's model: two_track or bicycle");
   command->add_option("--step", arguments->setup.step, "fixed step in s (0.0001 to 0.01)")->capture_default_str();
-  command->add_option("--iface", arguments->interface, "SocketCAN interface")->capture_default_str();
+  command->add_option("--iface", arguments->interfaces,
+                      "SocketCAN interface of a bus, as BUS=IFACE (repeatable; default: the mapping's [buses], vcan0 "
+                      "for a one-bus mapping), or IFACE for a one-bus mapping");
   command->add_option("--dbc", arguments->setup.dbc, "DBC database (default: the shipped dbc/hilemu_vehicle.dbc)");
   command->add_option("--mapping", arguments->setup.mapping,
                       "signal mapping TOML (default: <dbc name>.mapping.toml next to the DBC)");
