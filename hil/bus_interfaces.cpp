@@ -10,7 +10,8 @@
 
 namespace hilemu::hil {
 
-std::vector<std::string> resolve_interfaces(const std::vector<BusMapping>& buses, std::span<const std::string> options) {
+std::vector<std::string> resolve_interfaces(const std::vector<BusMapping>& buses,
+                                            std::span<const std::string> options) {
   std::vector<std::string> interfaces;
   std::vector<std::string> names;
   for (const BusMapping& bus : buses) {
@@ -33,10 +34,9 @@ std::vector<std::string> resolve_interfaces(const std::vector<BusMapping>& buses
       interface = option.substr(equals + 1);
       const auto found = std::find(names.begin(), names.end(), name);
       if (found == names.end()) {
-        throw SetupError(
-            fmt::format("--iface {}: the mapping has no bus '{}'{}; its buses: {}", option, name,
-                        did_you_mean(name, names), fmt::join(names, ", ")),
-            2);
+        throw SetupError(fmt::format("--iface {}: the mapping has no bus '{}'{}; its buses: {}", option, name,
+                                     did_you_mean(name, names), fmt::join(names, ", ")),
+                         2);
       }
       channel = static_cast<std::size_t>(found - names.begin());
     }
@@ -48,9 +48,10 @@ std::vector<std::string> resolve_interfaces(const std::vector<BusMapping>& buses
   for (std::size_t channel = 0; channel < interfaces.size(); ++channel) {
     for (std::size_t other = 0; other < channel; ++other) {
       if (interfaces[other] == interfaces[channel]) {
-        throw SetupError(fmt::format("buses '{}' and '{}' are both on interface {}: give each its own (--iface BUS=IFACE)",
-                                     names[other], names[channel], interfaces[channel]),
-                         2);
+        throw SetupError(
+            fmt::format("buses '{}' and '{}' are both on interface {}: give each its own (--iface BUS=IFACE)",
+                        names[other], names[channel], interfaces[channel]),
+            2);
       }
     }
   }

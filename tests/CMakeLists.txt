@@ -1,8 +1,11 @@
 # Test suite. Labels: `unit` (always), `corpus` (reads ../shared; skips when absent),
 # `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm).
 include(GoogleTest)
+# Debian's interpreter: it has python3-can and pytest (a `python3` earlier on PATH may not).
+find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 add_subdirectory(support)
+add_subdirectory(layers)
 
 add_subdirectory(can)
 add_subdirectory(dbc)

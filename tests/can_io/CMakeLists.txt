@@ -8,8 +8,6 @@ add_executable(can_io_unit_tests
 target_link_libraries(can_io_unit_tests PRIVATE hilemu::can_io GTest::gtest_main)
 gtest_discover_tests(can_io_unit_tests PROPERTIES LABELS unit)
 
-# Debian's interpreter: it has python3-can (a `python3` earlier on PATH may not).
-find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 add_executable(can_io_vcan_tests
   socketcan_bus_backpressure_test.cpp

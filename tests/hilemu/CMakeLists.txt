@@ -138,6 +138,7 @@ gtest_discover_tests(hilemu_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)
 # output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
 add_executable(hilemu_replay_tests
   core_support.cpp
+  multi_bus_test.cpp
   recorder_test.cpp
   replay_input_test.cpp
   replay_support.cpp

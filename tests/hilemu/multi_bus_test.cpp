@@ -1,0 +1,160 @@
+// Several buses in one run (label unit, no kernel CAN): a vehicle bus and a private sensor bus, as a
+// real EPS/ESC bench has. Each output goes out on its message's bus only, an input counts only on
+// the bus the mapping reads it on (the same id on the other bus is another node's frame, not the
+// driver's), and a recording of both buses replays to identical bytes on the same buses.
+
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "tests/hilemu/core_support.hpp"
+#include "tests/hilemu/replay_support.hpp"
+#include "hil/replay/output_comparison.hpp"
+#include "hil/replay/recorder.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay.hpp"
+#include "hil/replay/replay_input.hpp"
+#include "hil/session_setup.hpp"
+
+namespace hilemu::hil {
+namespace {
+
+using testing::input_frame;
+using testing::ScratchDirectory;
+
+constexpr can::Channel vehicle_bus = 0;
+constexpr can::Channel sensor_bus = 1;
+
+// The shipped mapping on two buses: wheel speeds and yaw/acceleration on the sensor bus, the rest
+// (driver inputs, ECU requests, steering angle, status) on the vehicle bus.
+void split_onto_two_buses(SignalMapping& mapping) {
+  BusMapping vehicle;
+  vehicle.name = "vehicle";
+  vehicle.interface = "vcan0";
+  BusMapping sensor;
+  sensor.name = "sensor";
+  sensor.interface = "vcan1";
+  mapping.buses = {vehicle, sensor};
+  for (OutputMapping& output : mapping.outputs) {
+    output.bus = output.name == "WHEEL_SPEEDS" || output.name == "YAW_ACCEL" ? sensor_bus : vehicle_bus;
+  }
+}
+
+SignalMapping two_bus_mapping() {
+  SignalMapping mapping = testing::vehicle_mapping();
+  split_onto_two_buses(mapping);
+  return mapping;
+}
+
+can::TimedFrame on_bus(const Frame& frame, can::Channel channel, std::int64_t time_ns = 0) {
+  can::TimedFrame timed;
+  timed.frame = frame;
+  timed.channel = channel;
+  timed.time = std::chrono::nanoseconds(time_ns);
+  return timed;
+}
+
+Frame steering(double angle, std::uint64_t counter) {
+  return input_frame("DRIVER_STEERING", {{"SteeringWheelAngleCommand", angle}}, counter);
+}
+
+TEST(MultiBus, EachOutputGoesOutOnItsMessagesBusOnly) {
+  const SignalMapping mapping = two_bus_mapping();
+  auto session = testing::make_session(0.0, 0.001, nullptr, &mapping);
+  const std::uint32_t wheel_speeds = mapping.find_output("WHEEL_SPEEDS")->message->id();
+  const std::uint32_t yaw = mapping.find_output("YAW_ACCEL")->message->id();
+  std::size_t on_sensor = 0;
+  std::size_t on_vehicle = 0;
+  for (std::uint64_t tick = 0; tick < 100; ++tick) {
+    for (const can::TimedFrame& sent : session->tick(tick, {})) {
+      const bool sensor_message = sent.frame.id == wheel_speeds || sent.frame.id == yaw;
+      EXPECT_EQ(sent.channel, sensor_message ? sensor_bus : vehicle_bus) << "id 0x" << std::hex << sent.frame.id;
+      EXPECT_EQ(sent.direction, can::Direction::transmit);
+      ++(sent.channel == sensor_bus ? on_sensor : on_vehicle);
+    }
+  }
+  EXPECT_GT(on_sensor, 0U);
+  EXPECT_GT(on_vehicle, 0U);
+}
+
+TEST(MultiBus, AnInputIsAppliedOnlyFromTheBusTheMappingReadsItOn) {
+  const SignalMapping mapping = two_bus_mapping();
+  testing::NoticeCollector notices;
+  auto session = testing::make_session(0.0, 0.001, &notices, &mapping);
+  const std::vector<can::TimedFrame> wrong{on_bus(steering(90.0, 0), sensor_bus)};
+  session->tick(0, wrong);
+  EXPECT_EQ(session->inputs().statistics().wrong_bus, 1U);
+  EXPECT_EQ(session->inputs().bus_statistics(sensor_bus).wrong_bus, 1U);
+  EXPECT_EQ(session->inputs().statistics().applied, 0U) << "a steering frame on the sensor bus is not the driver's";
+  EXPECT_EQ(notices.count(NoticeKind::wrong_bus), 1U);
+  EXPECT_EQ(session->vehicle_inputs().steering_wheel_angle, 0.0);
+
+  const std::vector<can::TimedFrame> right{on_bus(steering(90.0, 1), vehicle_bus)};
+  session->tick(1, right);
+  EXPECT_EQ(session->inputs().bus_statistics(vehicle_bus).applied, 1U);
+  EXPECT_EQ(session->inputs().bus_statistics(sensor_bus).applied, 0U);
+  EXPECT_NEAR(session->vehicle_inputs().steering_wheel_angle, 90.0 * M_PI / 180.0, 1e-9);
+}
+
+TEST(MultiBus, ARecordingOfTwoBusesNamesEachInterfaceAndReplaysIdentically) {
+  ScratchDirectory directory("two-bus-recording");
+  hil::Setup setup = load_setup({});
+  split_onto_two_buses(*setup.mapping);
+  const SignalMapping& mapping = *setup.mapping;
+  RecorderOptions options;
+  options.directory = directory.path();
+  Recorder recorder(options, make_recording_config(setup, {"vcan0", "vcan1"}));
+  auto session = setup.make_session();
+  for (std::uint64_t tick = 0; tick < 300; ++tick) {
+    std::vector<can::TimedFrame> received;
+    if (tick % 10 == 0) {
+      received.push_back(on_bus(steering(static_cast<double>(tick) / 10.0, tick / 10), vehicle_bus,
+                                1'700'000'000'000'000'000 + static_cast<std::int64_t>(tick) * 1'000'000));
+    }
+    if (tick == 150) received.push_back(on_bus(steering(45.0, 3), sensor_bus, 1'700'000'000'150'000'000));
+    recorder.on_tick(tick, received, session->tick(tick, received), nullptr);
+  }
+  recorder.on_finish(299, session->finish());
+  recorder.stop("duration");
+
+  const RecordingConfig config = read_config(directory / "config.toml");
+  ASSERT_EQ(config.buses.size(), 2U);
+  EXPECT_EQ(config.buses[1].name, "sensor");
+  EXPECT_EQ(config.buses[1].interface, "vcan1");
+  const std::string input_log = testing::read_file(directory / "input.log");
+  EXPECT_NE(input_log.find(") vcan1 100#"), std::string::npos) << "the steering frame seen on the sensor bus";
+  const std::string output_log = testing::read_file(directory / "output.log");
+  const std::uint32_t wheel_speeds = mapping.find_output("WHEEL_SPEEDS")->message->id();
+  EXPECT_NE(output_log.find(fmt::format(") vcan1 {:03X}#", wheel_speeds)), std::string::npos);
+  EXPECT_EQ(output_log.find(fmt::format(") vcan0 {:03X}#", wheel_speeds)), std::string::npos)
+      << "wheel speeds never go out on the vehicle bus";
+
+  ReplayReadOptions read;
+  const ReplayInput input = read_recording_input(directory.path(), config, read);
+  auto replayed = setup.make_session();
+  const ReplayRun run = run_replay(*replayed, input);
+  std::vector<std::string> skipped;
+  const std::vector<OutputRecord> recorded = read_output_log(directory / "output.log", input.start, input.step_ns,
+                                                             input.finish_frames, input.interfaces, false, skipped);
+  const OutputComparison comparison = compare_outputs(recorded, run.outputs);
+  EXPECT_TRUE(comparison.identical()) << comparison.differing << " differing, " << comparison.missing << " missing";
+  EXPECT_GT(comparison.compared, 150U) << "300 ms of every output message";
+  EXPECT_EQ(replayed->inputs().statistics().wrong_bus, 1U) << "the sensor-bus frame is refused in replay too";
+}
+
+TEST(MultiBus, ACheckAgainstARecordingComparesTheBusesToo) {
+  // The same frame on another bus is a difference: a sensor frame that leaks onto the vehicle bus
+  // would confuse a real ECU.
+  OutputRecord recorded{5, steering(1.0, 0), sensor_bus, false, 1};
+  OutputRecord replayed = recorded;
+  replayed.channel = vehicle_bus;
+  const OutputComparison comparison = compare_outputs({recorded}, {replayed});
+  EXPECT_FALSE(comparison.identical());
+  EXPECT_EQ(comparison.missing, 1U);
+  EXPECT_EQ(comparison.extra, 1U);
+}
+
+}  // namespace
+}  // namespace hilemu::hil
