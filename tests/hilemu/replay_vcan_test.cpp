@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "tests/can_io/vcan_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
 #include "hil/replay/recording.hpp"
+#include "hil/session_setup.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -139,6 +142,81 @@ TEST(RecordOnVcan, ASigtermMidRunLeavesACompleteReplayableRecording) {
   EXPECT_GT(config.outcome->frames_received, 50U);
   const std::string ticks = testing::read_file(recording / "ticks.log");
   EXPECT_NE(ticks.rfind("\nEND "), std::string::npos) << "ticks.log has its END record";
+  expect_replay_identical(recording);
+}
+
+// Two buses, as a bench wires them: the vehicle bus (driver, ECU requests, steering angle, status)
+// and a private sensor bus (wheel speeds, yaw rate, accelerations), per the shipped two-bus mapping.
+// candump on each bus sees only that bus's messages, and the recording of both replays identically.
+TEST(RecordOnVcan, ATwoBusRunSendsEachMessageOnItsOwnBusAndReplaysWithZeroDifferences) {
+  HILEMU_REQUIRE_LINK_ADMIN();
+  ScratchInterface vehicle("hlm-veh");
+  ScratchInterface sensor("hlm-sen");
+  ScratchDirectory directory("vcan-two-bus");
+  const fs::path mapping_file = fs::path(HILEMU_SOURCE_DIR) / "dbc" / "hilemu_vehicle_two_bus.mapping.toml";
+  SetupOptions options;
+  options.mapping = mapping_file.string();
+  const hil::Setup setup = load_setup(options);
+  ASSERT_EQ(setup.mapping->buses.size(), 2U);
+  std::set<std::uint32_t> vehicle_ids;  // what may appear on the vehicle bus: its outputs, the inputs
+  std::set<std::uint32_t> sensor_ids;
+  for (const OutputMapping& output : setup.mapping->outputs) {
+    (setup.mapping->buses[output.bus].name == "sensor" ? sensor_ids : vehicle_ids).insert(output.message->id());
+  }
+  for (const InputMapping& input : setup.mapping->inputs) vehicle_ids.insert(input.message->id());
+  ASSERT_FALSE(sensor_ids.empty());
+
+  const fs::path driver = drive_excerpt(directory.path(), 20.0, 24.0);
+  const fs::path recording = directory / "recording";
+  const fs::path vehicle_dump = directory / "vehicle.candump";
+  const fs::path sensor_dump = directory / "sensor.candump";
+  ChildProcess vehicle_listener(
+      {"sh", "-c", fmt::format("exec candump -L {} > '{}'", vehicle.name(), vehicle_dump.string())});
+  ChildProcess sensor_listener(
+      {"sh", "-c", fmt::format("exec candump -L {} > '{}'", sensor.name(), sensor_dump.string())});
+  ChildProcess emulator({HILEMU_EXECUTABLE, "run", "--mapping", mapping_file.string(), "--iface",
+                         "vehicle=" + vehicle.name(), "--iface", "sensor=" + sensor.name(), "--speed", "45",
+                         "--duration", "7", "--record", recording.string()});
+  wait_for_broadcast(sensor.name());
+  ASSERT_EQ(shell(fmt::format("canplayer -I '{}' {}=vcan0", driver.string(), vehicle.name())), 0);
+  EXPECT_EQ(emulator.wait(), 0);
+  std::this_thread::sleep_for(300ms);
+  vehicle_listener.terminate();
+  sensor_listener.terminate();
+  vehicle_listener.wait();
+  sensor_listener.wait();
+
+  const auto ids_in = [](const fs::path& dump) {
+    std::map<std::uint32_t, std::size_t> ids;
+    const std::string text = testing::read_file(dump);
+    std::size_t start = 0;
+    while (start < text.size()) {
+      const std::size_t end = text.find('\n', start);
+      const auto parsed = can::parse_candump_line(text.substr(start, end - start));
+      if (parsed) ++ids[parsed.record->frame.id];
+      start = end == std::string::npos ? text.size() : end + 1;
+    }
+    return ids;
+  };
+  const auto on_vehicle = ids_in(vehicle_dump);
+  const auto on_sensor = ids_in(sensor_dump);
+  for (const auto& [id, count] : on_sensor) {
+    EXPECT_TRUE(sensor_ids.count(id)) << fmt::format("0x{:X} ({} frames) on the sensor bus", id, count);
+  }
+  for (const std::uint32_t id : sensor_ids) {
+    EXPECT_TRUE(on_sensor.count(id)) << fmt::format("sensor message 0x{:X} never reached the sensor bus", id);
+  }
+  for (const auto& [id, count] : on_vehicle) {
+    EXPECT_TRUE(vehicle_ids.count(id)) << fmt::format("0x{:X} ({} frames) on the vehicle bus", id, count);
+  }
+  EXPECT_GT(on_vehicle.size(), 2U);
+
+  const RecordingConfig config = read_config(recording / "config.toml");
+  ASSERT_EQ(config.buses.size(), 2U);
+  EXPECT_EQ(config.buses[0].interface, vehicle.name());
+  EXPECT_EQ(config.buses[1].interface, sensor.name());
+  ASSERT_TRUE(config.outcome);
+  EXPECT_EQ(config.outcome->frames_received, line_count(driver)) << "every frame canplayer sent was recorded";
   expect_replay_identical(recording);
 }
 
