@@ -7,6 +7,19 @@ add_library(hilemu_hil STATIC
   e2e_protection.cpp
   input_monitor.cpp
   mapping_file.cpp
+  mapping/database_names.cpp
+  mapping/description.cpp
+  mapping/diagnostics.cpp
+  mapping/e2e_rules.cpp
+  mapping/input_messages.cpp
+  mapping/input_signals.cpp
+  mapping/message_entry.cpp
+  mapping/model_section.cpp
+  mapping/output_messages.cpp
+  mapping/output_pages.cpp
+  mapping/output_signals.cpp
+  mapping/signal_values.cpp
+  mapping/table_fields.cpp
   model_inputs.cpp
   name_suggestions.cpp
   notice.cpp

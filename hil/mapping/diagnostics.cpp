@@ -1,0 +1,54 @@
+#include "hil/mapping/diagnostics.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "dbc/name_suggestion.hpp"
+
+namespace hilemu::hil::mapping {
+
+std::string Diagnostics::location(const toml::source_region& where) const {
+  if (where.begin.line == 0) return source_;
+  return fmt::format("{}:{}:{}", source_, where.begin.line, where.begin.column);
+}
+
+void Diagnostics::error(const toml::source_region& where, std::string_view context, std::string_view text) {
+  errors_.push_back(
+      {where.begin.line, where.begin.column, fmt::format("{}: error: {}: {}", location(where), context, text)});
+}
+
+void Diagnostics::warning(const toml::source_region& where, std::string_view context, std::string_view text) {
+  warnings_.push_back(fmt::format("{}: warning: {}: {}", location(where), context, text));
+}
+
+std::vector<std::string> Diagnostics::take_errors() {
+  std::stable_sort(errors_.begin(), errors_.end(), [](const Located& a, const Located& b) {
+    return a.line != b.line ? a.line < b.line : a.column < b.column;
+  });
+  std::vector<std::string> texts;
+  for (Located& located : errors_) texts.push_back(std::move(located.text));
+  errors_.clear();
+  return texts;
+}
+
+std::vector<std::string> Diagnostics::take_warnings() { return std::move(warnings_); }
+
+std::string quoted_list(const std::vector<std::string>& names) {
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) text += fmt::format("{}'{}'", i ? ", " : "", names[i]);
+  return text;
+}
+
+std::string did_you_mean(std::string_view wanted, const std::vector<std::string>& candidates) {
+  dbc::NameSuggester suggester(wanted);
+  for (const std::string& candidate : candidates) suggester.consider(candidate);
+  return suggested(suggester.best());
+}
+
+std::string suggested(const std::vector<std::string>& best) {
+  if (best.empty()) return {};
+  return " (did you mean " + quoted_list(best) + "?)";
+}
+
+}  // namespace hilemu::hil::mapping

@@ -1,0 +1,36 @@
+#include "hil/mapping/model_section.hpp"
+
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "hil/mapping/table_fields.hpp"
+
+namespace hilemu::hil::mapping {
+
+void resolve_model(Resolution& resolution, const toml::node& node) {
+  Diagnostics& diagnostics = resolution.diagnostics;
+  const toml::table* table = expect_table(diagnostics, node, "[model]");
+  if (table == nullptr) return;
+  check_keys(diagnostics, *table, {"steering_mode", "standstill_speed_kmh"}, "[model]");
+  if (auto mode = read_string(diagnostics, *table, "steering_mode", "[model]")) {
+    if (*mode == "wheel_angle") {
+      resolution.mapping.steering_mode = emulator::SteeringInputMode::wheel_angle;
+    } else if (*mode == "driver_torque") {
+      resolution.mapping.steering_mode = emulator::SteeringInputMode::driver_torque;
+    } else {
+      diagnostics.error(table->get("steering_mode")->source(), "[model]",
+                        fmt::format("steering_mode '{}' is not 'wheel_angle' nor 'driver_torque'{}", *mode,
+                                    did_you_mean(*mode, std::vector<std::string>{"wheel_angle", "driver_torque"})));
+    }
+  }
+  if (auto speed = read_number(diagnostics, *table, "standstill_speed_kmh", "[model]")) {
+    if (*speed < 0.0) {
+      diagnostics.error(table->get("standstill_speed_kmh")->source(), "[model]", "standstill_speed_kmh must be >= 0");
+    }
+    resolution.mapping.standstill_speed = *speed / 3.6;
+  }
+}
+
+}  // namespace hilemu::hil::mapping

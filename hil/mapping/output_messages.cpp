@@ -1,0 +1,93 @@
+#include "hil/mapping/output_messages.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "hil/mapping/database_names.hpp"
+#include "hil/mapping/e2e_rules.hpp"
+#include "hil/mapping/message_entry.hpp"
+#include "hil/mapping/output_pages.hpp"
+#include "hil/mapping/output_signals.hpp"
+#include "hil/mapping/table_fields.hpp"
+
+namespace hilemu::hil::mapping {
+namespace {
+
+using std::chrono::nanoseconds;
+
+void resolve_output(Resolution& resolution, const std::vector<std::string>& input_names, const toml::key& name,
+                    const toml::node& node) {
+  Diagnostics& diagnostics = resolution.diagnostics;
+  const auto entry =
+      open_message_entry(resolution, "outputs", name, node, {"cycle_ms", "phase_ms", "counter", "crc", "signals"});
+  if (!entry) return;
+  const toml::table& table = *entry->table;
+  const dbc::Message& message = *entry->message;
+  const std::string& context = entry->context;
+  OutputMapping output;
+  take_message(*entry, output);
+  if (resolution.mapping.input_of_message[output.message_index] != -1) {
+    diagnostics.error(entry->where, context, fmt::format("{} is already mapped as an input", message_label(message)));
+    return;
+  }
+  if (message.is_fd() && message.length() > 64) {
+    diagnostics.error(entry->where, context, "payload longer than 64 bytes");
+    return;
+  }
+  if (const auto cycle = read_number(diagnostics, table, "cycle_ms", context)) {
+    if (*cycle <= 0.0) diagnostics.error(table.get("cycle_ms")->source(), context, "cycle_ms must be positive");
+    output.cycle = nanoseconds(static_cast<std::int64_t>(std::llround(*cycle * 1e6)));
+  } else if (const auto dbc_cycle = message.cycle_time()) {
+    output.cycle = std::chrono::duration_cast<nanoseconds>(*dbc_cycle);
+  } else {
+    diagnostics.error(entry->where, context,
+                      fmt::format("{} has no GenMsgCycleTime: give cycle_ms", message_label(message)));
+    return;
+  }
+  if (const auto phase = read_number(diagnostics, table, "phase_ms", context)) {
+    output.phase = nanoseconds(static_cast<std::int64_t>(std::llround(*phase * 1e6)));
+    if (output.phase.count() < 0 || output.phase >= output.cycle) {
+      diagnostics.error(table.get("phase_ms")->source(), context,
+                        "phase_ms must be at least 0 and less than the cycle");
+    }
+  }
+  std::vector<std::uint32_t> reserved;
+  resolve_e2e(diagnostics, table, message, context, output.e2e, reserved);
+
+  std::vector<OutputSignalMapping> mapped_signals;
+  const bool has_signals =
+      for_each_signal(resolution, *entry, "signals.SIGNAL = \"model output\"", reserved,
+                      "it is the message's counter or CRC, which the emulator fills itself",
+                      [&](std::uint32_t index, const toml::source_region& where, const toml::node& value,
+                          const std::string& signal_context) {
+                        if (message.signals()[index].is_multiplexer()) {
+                          diagnostics.error(where, signal_context,
+                                            "it is the multiplexer; the emulator sends the pages in turn by itself");
+                          return;
+                        }
+                        if (auto resolved = resolve_output_signal(diagnostics, input_names, message, index, where,
+                                                                  value, signal_context)) {
+                          mapped_signals.push_back(std::move(*resolved));
+                        }
+                      });
+  if (!has_signals) return;
+  if (!build_pages(diagnostics, message, std::move(mapped_signals), output, entry->where, context)) return;
+  resolution.mapping.is_output_message[output.message_index] = 1;
+  resolution.mapping.outputs.push_back(std::move(output));
+}
+
+}  // namespace
+
+void resolve_outputs(Resolution& resolution, const toml::node& outputs) {
+  const toml::table* table = expect_table(resolution.diagnostics, outputs, "[outputs]");
+  if (table == nullptr) return;
+  std::vector<std::string> input_names;
+  for (const InputMapping& input : resolution.mapping.inputs) input_names.push_back(input.name);
+  for (auto&& [key, node] : *table) resolve_output(resolution, input_names, key, node);
+  std::stable_sort(resolution.mapping.outputs.begin(), resolution.mapping.outputs.end(),
+                   [](const OutputMapping& a, const OutputMapping& b) { return a.message_index < b.message_index; });
+}
+
+}  // namespace hilemu::hil::mapping

@@ -1,0 +1,26 @@
+#pragma once
+// One sent signal of an [outputs.NAME] entry: its source (a model output, a derived quantity, a
+// status quantity), the conversion into the signal's unit, magnitude and wrap, the choices, and the
+// values the signal can carry, beyond which the scheduler saturates.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "dbc/message.hpp"
+#include "hil/mapping/diagnostics.hpp"
+#include "hil/signal_mapping.hpp"
+
+namespace hilemu::hil::mapping {
+
+// `input_names`: the mapped input messages, whose status (status.input_timeout.NAME) may be sent.
+std::optional<OutputSignalMapping> resolve_output_signal(Diagnostics& diagnostics,
+                                                         const std::vector<std::string>& input_names,
+                                                         const dbc::Message& message, std::uint32_t index,
+                                                         const toml::source_region& where, const toml::node& entry,
+                                                         const std::string& context);
+
+}  // namespace hilemu::hil::mapping
