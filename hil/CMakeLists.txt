@@ -7,6 +7,7 @@ add_library(hilemu_hil STATIC
   e2e_protection.cpp
   input_monitor.cpp
   mapping_file.cpp
+  mapping/bus_section.cpp
   mapping/database_names.cpp
   mapping/description.cpp
   mapping/diagnostics.cpp

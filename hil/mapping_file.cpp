@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "hil/mapping/bus_section.hpp"
 #include "hil/mapping/input_messages.hpp"
 #include "hil/mapping/model_section.hpp"
 #include "hil/mapping/output_messages.hpp"
@@ -22,16 +23,15 @@ MappingLoadResult resolve(const toml::table& root, const std::string& source_nam
   mapping::Resolution resolution(source_name, database);
   SignalMapping& result_mapping = resolution.mapping;
   result_mapping.source_name = source_name;
-  BusMapping implicit_bus;
-  implicit_bus.name = default_bus_name;
-  result_mapping.buses.push_back(std::move(implicit_bus));
   result_mapping.input_of_message.assign(database.messages().size(), -1);
   result_mapping.is_output_message.assign(database.messages().size(), 0);
   mapping::Diagnostics& diagnostics = resolution.diagnostics;
-  mapping::check_keys(diagnostics, root, {"model", "inputs", "outputs"}, "the mapping");
+  mapping::check_keys(diagnostics, root, {"model", "buses", "inputs", "outputs"}, "the mapping");
   if (const toml::node* model = root.get("model")) mapping::resolve_model(resolution, *model);
+  mapping::resolve_buses(resolution, root.get("buses"));
   if (const toml::node* inputs = root.get("inputs")) mapping::resolve_inputs(resolution, *inputs);
   if (const toml::node* outputs = root.get("outputs")) mapping::resolve_outputs(resolution, *outputs);
+  mapping::check_bus_use(resolution);
   if (result_mapping.inputs.empty() && result_mapping.outputs.empty() && !diagnostics.has_errors()) {
     diagnostics.error(root.source(), "the mapping",
                       "maps no message: give [inputs.MESSAGE] and [outputs.MESSAGE] tables");

@@ -24,11 +24,16 @@ std::string describe(const SignalMapping& mapping) {
     }
     return part;
   };
+  text += "buses:\n";
+  for (const BusMapping& bus : mapping.buses) {
+    text += fmt::format("  {} on {}{}\n", bus.name, bus.interface, bus.fd ? ", CAN FD" : "");
+  }
+  const auto bus_text = [&mapping](can::Channel bus) { return ", bus " + mapping.buses.at(bus).name; };
   text += "inputs:\n";
   for (const InputMapping& input : mapping.inputs) {
-    text += fmt::format("  {} (0x{:X}): timeout {:g} ms{}{}\n", input.name, input.message->id(),
+    text += fmt::format("  {} (0x{:X}): timeout {:g} ms{}{}{}\n", input.name, input.message->id(),
                         static_cast<double>(input.timeout.count()) / 1e6, input.required ? ", required" : "",
-                        e2e_text(input.e2e));
+                        e2e_text(input.e2e), bus_text(input.bus));
     for (const InputSignalMapping& signal : input.signals) {
       std::string fail_safe =
           signal.fail_safe == FailSafe::hold ? std::string("hold") : fmt::format("{:g}", signal.fail_safe_value);
@@ -39,10 +44,11 @@ std::string describe(const SignalMapping& mapping) {
   }
   text += "outputs:\n";
   for (const OutputMapping& output : mapping.outputs) {
-    text += fmt::format("  {} (0x{:X}): every {:g} ms from {:g} ms{}{}\n", output.name, output.message->id(),
-                        static_cast<double>(output.cycle.count()) / 1e6,
-                        static_cast<double>(output.phase.count()) / 1e6, e2e_text(output.e2e),
-                        output.pages.size() > 1 ? fmt::format(", {} pages", output.pages.size()) : "");
+    text +=
+        fmt::format("  {} (0x{:X}): every {:g} ms from {:g} ms{}{}{}\n", output.name, output.message->id(),
+                    static_cast<double>(output.cycle.count()) / 1e6, static_cast<double>(output.phase.count()) / 1e6,
+                    e2e_text(output.e2e), output.pages.size() > 1 ? fmt::format(", {} pages", output.pages.size()) : "",
+                    bus_text(output.bus));
     for (const OutputPage& page : output.pages) {
       for (const OutputSignalMapping& signal : page.signals) {
         text += fmt::format("    {:<28} <- {:<40} x {:<12.6g}{}{}\n", signal.signal->name(), signal.source_name,

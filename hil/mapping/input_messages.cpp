@@ -18,8 +18,8 @@ using std::chrono::nanoseconds;
 
 void resolve_input(Resolution& resolution, FedInputs& fed_inputs, const toml::key& name, const toml::node& node) {
   Diagnostics& diagnostics = resolution.diagnostics;
-  const auto entry =
-      open_message_entry(resolution, "inputs", name, node, {"timeout_ms", "required", "counter", "crc", "signals"});
+  const auto entry = open_message_entry(resolution, "inputs", name, node,
+                                        {"timeout_ms", "required", "counter", "crc", "signals", "bus"});
   if (!entry) return;
   const toml::table& table = *entry->table;
   const dbc::Message& message = *entry->message;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "hil/mapping/bus_section.hpp"
 #include "hil/mapping/database_names.hpp"
 #include "hil/mapping/table_fields.hpp"
 
@@ -23,6 +24,7 @@ std::optional<MessageEntry> open_message_entry(Resolution& resolution, std::stri
   entry.message = find_message(diagnostics, resolution.database, entry.name, entry.where, entry.context);
   if (entry.message == nullptr) return std::nullopt;
   entry.message_index = *resolution.database.message_index(entry.name);
+  entry.bus = resolve_message_bus(resolution, *entry.table, *entry.message, entry.where, entry.context);
   return entry;
 }
 

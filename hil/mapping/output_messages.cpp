@@ -20,8 +20,8 @@ using std::chrono::nanoseconds;
 void resolve_output(Resolution& resolution, const std::vector<std::string>& input_names, const toml::key& name,
                     const toml::node& node) {
   Diagnostics& diagnostics = resolution.diagnostics;
-  const auto entry =
-      open_message_entry(resolution, "outputs", name, node, {"cycle_ms", "phase_ms", "counter", "crc", "signals"});
+  const auto entry = open_message_entry(resolution, "outputs", name, node,
+                                        {"cycle_ms", "phase_ms", "counter", "crc", "signals", "bus"});
   if (!entry) return;
   const toml::table& table = *entry->table;
   const dbc::Message& message = *entry->message;

@@ -110,6 +110,7 @@ add_executable(hilemu_core_tests
   core_support.cpp
   e2e_protection_test.cpp
   live_runner_test.cpp
+  mapping_buses_test.cpp
   mapping_file_test.cpp
   notice_and_timing_test.cpp
   session_test.cpp

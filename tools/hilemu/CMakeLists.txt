@@ -13,4 +13,5 @@ target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::hil hilemu:
                                      CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 install(FILES ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.dbc ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.mapping.toml
+        ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle_two_bus.mapping.toml
         DESTINATION share/hilemu/dbc)
