@@ -1,5 +1,5 @@
 # The DBC library: parser, database model, signal codec. Depends on the standard library and
-# the CAN vocabulary (hilemu::can) only.
+# the CAN vocabulary (hilemu::can) and the common helpers (hilemu::common) only.
 add_library(hilemu_dbc
   attribute.cpp
   bit_layout.cpp
@@ -14,4 +14,4 @@ add_library(hilemu_dbc
   text_encoding.cpp
   value_table.cpp)
 add_library(hilemu::dbc ALIAS hilemu_dbc)
-target_link_libraries(hilemu_dbc PUBLIC hilemu::can PRIVATE hilemu::compile_options)
+target_link_libraries(hilemu_dbc PUBLIC hilemu::can PRIVATE hilemu::common hilemu::compile_options)

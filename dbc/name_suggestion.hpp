@@ -1,6 +1,6 @@
 #pragma once
-// "Did you mean ...?" for names typed by people (mapping files, the command line): the closest
-// existing names by edit distance, ignoring case. Setup-time only; it allocates.
+// "Did you mean ...?" for message and signal names of a database (mapping files, `hilemu dbc
+// encode`): the closest names it has, by the one rule of common/name_suggestion.hpp.
 
 #include <cstddef>
 #include <string>
@@ -11,27 +11,6 @@ namespace hilemu::dbc {
 
 class Database;
 class Message;
-
-class NameSuggester {
- public:
-  explicit NameSuggester(std::string_view wanted);
-  void consider(std::string_view candidate);
-  // Up to `count` candidates close enough to be a plausible typo, best first (ties in the order
-  // they were considered).
-  std::vector<std::string> best(std::size_t count = 3) const;
-
- private:
-  struct Scored {
-    std::size_t distance;
-    std::size_t order;
-    std::string name;
-  };
-  std::string wanted_;
-  std::vector<Scored> scored_;
-};
-
-// Optimal string alignment distance (Levenshtein plus adjacent transpositions), case-insensitive.
-std::size_t edit_distance(std::string_view a, std::string_view b);
 
 std::vector<std::string> suggest_message_names(const Database& database, std::string_view wanted,
                                                std::size_t count = 3);

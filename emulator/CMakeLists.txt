@@ -1,5 +1,6 @@
 # The emulator layer: vehicle models, tires, powertrain, presets. Knows nothing of CAN or wall-clock
-# time; depends on Eigen, toml++ (preset files) and the standard library only.
+# time; depends on Eigen, toml++ (preset files), the common helpers (hilemu::common) and the standard
+# library only.
 add_library(hilemu_emulator
   vehicle.cpp
   vehicle_input_sanitizer.cpp
@@ -15,7 +16,7 @@ add_library(hilemu_emulator
 add_library(hilemu::emulator ALIAS hilemu_emulator)
 target_link_libraries(hilemu_emulator
   PUBLIC hilemu::compile_options Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE hilemu::common tomlplusplus::tomlplusplus)
 # Eigen's SIMD paths may reorder reductions differently on other CPUs; the model is scalar code with
 # fixed-size vectors, so vectorisation buys little (measured in docs/model.md) and is switched off for
 # bit-identical results everywhere.

@@ -9,6 +9,8 @@
 
 #include <toml++/toml.h>
 
+#include "common/name_suggestion.hpp"
+
 namespace hilemu::emulator {
 namespace {
 
@@ -187,23 +189,6 @@ const std::vector<StringField>& string_fields() {
 // Optional Magic Formula rows [B, C, D, E] (default: seed 002 Table 2.2).
 constexpr std::array<std::string_view, 4> magic_formula_conditions{"dry", "wet", "snow", "ice"};
 constexpr std::string_view magic_formula_table = "tires.magic_formula";
-
-// Levenshtein distance for the "did you mean" of an unknown preset key. The emulator keeps its own
-// (dbc::edit_distance is the application's): the model layer depends on nothing CAN-related, and eight
-// lines do not justify a shared text-utility layer.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> previous(b.size() + 1), current(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    current[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t substitution = previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, substitution});
-    }
-    std::swap(previous, current);
-  }
-  return previous[b.size()];
-}
 
 std::string join_path(std::string_view table, std::string_view key) {
   return table.empty() ? std::string{key} : std::string{table} + "." + std::string{key};
@@ -403,19 +388,10 @@ class Reader {
       const std::string name{key.str()};
       const std::string full = join_path(path, name);
       if (keys.count(name) == 0) {
-        std::string best;
-        std::size_t best_distance = 1000;
-        for (const std::string& candidate : keys) {
-          const std::size_t distance = edit_distance(name, candidate);
-          if (distance < best_distance) {
-            best_distance = distance;
-            best = candidate;
-          }
-        }
+        const std::vector<std::string> best =
+            common::closest_names(name, std::vector<std::string>(keys.begin(), keys.end()), 1);
         std::string message = "unknown key '" + full + "'";
-        if (!best.empty() && best_distance <= std::max<std::size_t>(3, name.size() / 3)) {
-          message += "; did you mean '" + join_path(path, best) + "'?";
-        }
+        if (!best.empty()) message += "; did you mean '" + join_path(path, best.front()) + "'?";
         fail(&value, message);
       }
       if (const toml::table* child = value.as_table()) check_table(*child, full);

@@ -3,7 +3,7 @@
 // Every problem is reported, not just the first, as
 //   file:line:column: error: [inputs.DRIVER_STEERING] signal 'SteeringAngle': no such signal in
 //   DRIVER_STEERING (0x100) (did you mean 'SteeringWheelAngleCommand'?)
-// naming the message and signal, with the closest existing names (dbc::NameSuggester).
+// naming the message and signal, with the closest existing names (common/name_suggestion.hpp).
 
 #include <filesystem>
 #include <optional>

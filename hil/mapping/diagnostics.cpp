@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "dbc/name_suggestion.hpp"
+#include "common/name_suggestion.hpp"
 
 namespace hilemu::hil::mapping {
 
@@ -41,9 +41,7 @@ std::string quoted_list(const std::vector<std::string>& names) {
 }
 
 std::string did_you_mean(std::string_view wanted, const std::vector<std::string>& candidates) {
-  dbc::NameSuggester suggester(wanted);
-  for (const std::string& candidate : candidates) suggester.consider(candidate);
-  return suggested(suggester.best());
+  return suggested(common::closest_names(wanted, candidates));
 }
 
 std::string suggested(const std::vector<std::string>& best) {

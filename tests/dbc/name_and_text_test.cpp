@@ -9,26 +9,6 @@
 namespace hilemu::dbc {
 namespace {
 
-TEST(NameSuggestion, EditDistanceCountsTranspositionsAsOneAndIgnoresCase) {
-  EXPECT_EQ(edit_distance("WheelSpeed", "WheelSpeed"), 0U);
-  EXPECT_EQ(edit_distance("wheelspeed", "WheelSpeed"), 0U);
-  EXPECT_EQ(edit_distance("WheelSpede", "WheelSpeed"), 1U);
-  EXPECT_EQ(edit_distance("WheelSped", "WheelSpeed"), 1U);
-  EXPECT_EQ(edit_distance("", "abc"), 3U);
-}
-
-TEST(NameSuggestion, ClosestNamesFirstAndUnrelatedNamesNot) {
-  NameSuggester suggester("WheelSpeedFl");
-  for (const char* name : {"WheelSpeedFL", "WheelSpeedFR", "YawRate", "WheelSpeedRL"}) suggester.consider(name);
-  const auto best = suggester.best(2);
-  ASSERT_EQ(best.size(), 2U);
-  EXPECT_EQ(best[0], "WheelSpeedFL");
-  EXPECT_EQ(best[1], "WheelSpeedFR");
-  NameSuggester nothing("Brake");
-  nothing.consider("LateralAcceleration");
-  EXPECT_TRUE(nothing.best().empty());
-}
-
 TEST(NameSuggestion, ForMessagesAndSignalsOfADatabase) {
   const LoadResult result = parse("BO_ 1 DRIVER_PEDALS: 8 A\n SG_ GearRequest : 0|4@1+ (1,0) [0|3] \"\" B\n");
   ASSERT_TRUE(result.ok());
