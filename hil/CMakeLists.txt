@@ -8,6 +8,20 @@ add_library(hilemu_hil STATIC
   e2e_protection.cpp
   input_monitor.cpp
   mapping_file.cpp
+  mapping/bus_section.cpp
+  mapping/database_names.cpp
+  mapping/description.cpp
+  mapping/diagnostics.cpp
+  mapping/e2e_rules.cpp
+  mapping/input_messages.cpp
+  mapping/input_signals.cpp
+  mapping/message_entry.cpp
+  mapping/model_section.cpp
+  mapping/output_messages.cpp
+  mapping/output_pages.cpp
+  mapping/output_signals.cpp
+  mapping/signal_values.cpp
+  mapping/table_fields.cpp
   model_inputs.cpp
   name_suggestions.cpp
   notice.cpp
@@ -29,7 +43,7 @@ add_library(hilemu_hil STATIC
   replay/sha256.cpp)
 add_library(hilemu::hil ALIAS hilemu_hil)
 target_link_libraries(hilemu_hil
-  PUBLIC hilemu::compile_options hilemu::can hilemu::dbc hilemu::can_io hilemu::realtime hilemu::emulator spdlog::spdlog
+  PUBLIC hilemu::compile_options hilemu::common hilemu::can hilemu::dbc hilemu::can_io hilemu::realtime hilemu::emulator spdlog::spdlog
   PRIVATE fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads OpenSSL::Crypto)
 # The build's identity goes into every recording (config.toml); git describe as of configure time.
 execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

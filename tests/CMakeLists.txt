@@ -7,6 +7,7 @@ find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRE
 add_subdirectory(support)
 add_subdirectory(layers)
 
+add_subdirectory(common)
 add_subdirectory(can)
 add_subdirectory(dbc)
 add_subdirectory(can_io)
