@@ -1,13 +1,16 @@
 cmake_minimum_required(VERSION 3.25)
 project(hilemu VERSION 0.1.0 DESCRIPTION "Hardware-in-the-loop CAN bus vehicle emulator" LANGUAGES CXX)
 
-# Layers, in dependency order (each may use only those listed before it):
-#   common     small helpers for every layer (name suggestions); knows nothing of CAN or vehicles
-#   dbc        CAN frames and DBC databases; knows nothing of vehicles
-#   can_io     SocketCAN transport and candump logs; knows nothing of vehicles
+# Layers, in dependency order (each may use only those listed before it; tests/layers checks it and
+# docs/design.md explains it):
+#   common     name suggestions, the error base with its exit status; knows nothing
+#   can        the CAN vocabulary: frames with their bus and time, candump text, frame logs
+#   dbc        DBC databases and the signal codec; knows nothing of vehicles or sockets
+#   can_io     SocketCAN transport; knows nothing of vehicles or DBC
 #   realtime   fixed-step loop and clocks; knows nothing of CAN or vehicles
-#   emulator   vehicle models; knows nothing of CAN or wall-clock time
-#   tools      the `hilemu` application, the only place that wires the layers together
+#   emulator   vehicle models and manoeuvres; knows nothing of CAN or wall-clock time
+#   hil        the HIL core: session, mapping, E2E, live runner (hil/live), record/replay (hil/replay)
+#   tools      the `hilemu` program: thin verbs over the layers
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
