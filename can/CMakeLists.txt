@@ -2,6 +2,10 @@
 # channel and time, the candump/cansend text forms and the frame-log reader/writer interface. Knows
 # nothing of DBC databases, SocketCAN or vehicles.
 add_library(hilemu_can
-  candump_format.cpp)
+  candump_format.cpp
+  candump_log.cpp
+  frame_log.cpp
+  frame_log_formats.cpp
+  text_line_reader.cpp)
 add_library(hilemu::can ALIAS hilemu_can)
 target_link_libraries(hilemu_can PUBLIC hilemu::compile_options)

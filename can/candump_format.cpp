@@ -74,6 +74,10 @@ std::optional<std::string> parse_id(std::string_view text, Frame& frame, bool& e
     return std::nullopt;
   }
   frame.extended = true;
+  if (value > (error_flag | extended_mask)) {
+    return "CAN id " + std::string(text) +
+           " has bits above 29 set (only 20000000, CAN_ERR_FLAG, may be: an error frame)";
+  }
   if (value & error_flag) {
     error_frame = true;
     frame.id = value & extended_mask;
@@ -393,18 +397,6 @@ std::string format_log_line(const CandumpRecord& record) {
   if (record.direction != CandumpDirection::unknown)
     text += record.direction == CandumpDirection::receive ? " R" : " T";
   return text;
-}
-
-bool CandumpReader::next(Line& line) {
-  std::string text;
-  if (!std::getline(input_, text)) return false;
-  ++line_number_;
-  if (!text.empty() && text.back() == '\r') text.pop_back();
-  line.number = line_number_;
-  line.blank = text.find_first_not_of(" \t") == std::string::npos;
-  line.parsed = line.blank ? CandumpParseResult{} : parse_candump_line(text);
-  line.text = std::move(text);
-  return true;
 }
 
 }  // namespace hilemu::can

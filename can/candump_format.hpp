@@ -5,10 +5,11 @@
 //   candump -l / -L    (1700000000.123456) vcan0 123#DEADBEEF [R|T]
 //   candump (listing)  [(timestamp)]  vcan0  [RX|TX B|- E|-]  123   [4]  DE AD BE EF   ['....']
 // Replay depends on this being exact: timestamps stay integers (seconds, microseconds) and never
-// pass through a double; the interface and direction fields are kept.
+// pass through a double; the interface and direction fields are kept. An 8-digit id with bit 29 set
+// (CAN_ERR_FLAG) is an error frame (error_frame, id = the error classes); higher bits are an error.
+// Reading a whole log, line by line in bounded memory: can/candump_log.hpp (the frame-log reader).
 
 #include <cstdint>
-#include <istream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -62,24 +63,5 @@ std::string format_cansend_frame(const Frame& frame, bool error_state_indicator 
 std::string format_timestamp(const CandumpTimestamp& timestamp);  // 1700000000.123456
 // `(1700000000.123456) vcan0 123#DEADBEEF` (+ ` R`/` T` when the direction is known).
 std::string format_log_line(const CandumpRecord& record);
-
-// Reads candump text line by line, counting lines for error messages ("file:line: ...").
-class CandumpReader {
- public:
-  struct Line {
-    std::size_t number = 0;  // 1-based
-    std::string text;        // without the line end
-    CandumpParseResult parsed;
-    bool blank = false;  // only whitespace: not an error, nothing to decode
-  };
-
-  explicit CandumpReader(std::istream& input) : input_(input) {}
-  // False at the end of the input.
-  bool next(Line& line);
-
- private:
-  std::istream& input_;
-  std::size_t line_number_ = 0;
-};
 
 }  // namespace hilemu::can

@@ -139,6 +139,7 @@ TEST(CandumpErrors, SayWhatIsWrongAndWhere) {
       {"(1.000000) vcan0 123#00 X", 25, "unexpected 'X'"},
       {"vcan0", 6, "missing frame"},
       {"(1.000000) vcan0 20000080##1EE", 18, "error frame"},
+      {"(1.000000) vcan0 60000080#00", 18, "bits above 29"},
   };
   for (const Case& test_case : cases) {
     const CandumpParseResult result = parse_candump_line(test_case.line);
@@ -164,26 +165,6 @@ TEST(CansendFormat, IdsPayloadsAndFlagsAsCansendExpects) {
   const CandumpParseResult back = parse_cansend_frame("00000100##1AB01");
   ASSERT_TRUE(back);
   EXPECT_EQ(back.record->frame, frame);
-}
-
-TEST(CandumpReader, CountsLinesAndKeepsEveryLine) {
-  std::istringstream input("(1.000000) can0 123#00\r\n\nnot a frame\n  can0  124   [1]  01");
-  CandumpReader reader(input);
-  CandumpReader::Line line;
-  ASSERT_TRUE(reader.next(line));
-  EXPECT_EQ(line.number, 1U);
-  EXPECT_TRUE(line.parsed);
-  EXPECT_EQ(line.text, "(1.000000) can0 123#00") << "line end removed";
-  ASSERT_TRUE(reader.next(line));
-  EXPECT_TRUE(line.blank);
-  ASSERT_TRUE(reader.next(line));
-  EXPECT_EQ(line.number, 3U);
-  EXPECT_FALSE(line.parsed);
-  EXPECT_EQ(line.text, "not a frame");
-  ASSERT_TRUE(reader.next(line));
-  EXPECT_EQ(line.number, 4U) << "no final newline";
-  EXPECT_EQ(line.parsed.record->frame.id, 0x124U);
-  EXPECT_FALSE(reader.next(line));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "can/candump_format.hpp"
+#include "can/frame_log_formats.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/replay/replay_input.hpp"
 
@@ -85,18 +86,19 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
 }
 
 std::vector<ScheduledFrame> load_schedule(const fs::path& log, std::chrono::nanoseconds until) {
-  std::ifstream input(log);
-  can::CandumpReader reader(input);
-  can::CandumpReader::Line line;
+  can::FrameLogReadOptions options;
+  options.lenient = true;
+  const std::unique_ptr<can::FrameLogReader> reader = can::open_frame_log_reader(log, std::move(options));
+  can::FrameLogRecord record;
   std::vector<ScheduledFrame> schedule;
-  std::optional<std::int64_t> first;
-  while (reader.next(line)) {
-    if (line.blank || !line.parsed) continue;
-    const std::int64_t stamp = to_nanoseconds(*line.parsed.record->timestamp);
+  std::optional<std::chrono::nanoseconds> first;
+  while (reader->next_frame(record)) {
+    if (!record.entry.time_known) continue;
+    const std::chrono::nanoseconds stamp = record.entry.timed_frame.time;
     if (!first) first = stamp;
-    const std::chrono::nanoseconds at(stamp - *first);
+    const std::chrono::nanoseconds at = stamp - *first;
     if (at >= until) break;
-    schedule.push_back({at, line.parsed.record->frame});
+    schedule.push_back({at, record.entry.timed_frame.frame});
   }
   return schedule;
 }

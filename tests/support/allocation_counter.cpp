@@ -8,9 +8,15 @@ namespace {
 // Per thread: a test counts the thread it drives, not a helper thread (I/O, logging) beside it.
 thread_local bool counting = false;
 thread_local std::size_t counted = 0;
+thread_local std::size_t counted_bytes = 0;
+thread_local std::size_t largest = 0;
 
 void* allocate(std::size_t size, std::size_t alignment = 0) noexcept {
-  if (counting) ++counted;
+  if (counting) {
+    ++counted;
+    counted_bytes += size;
+    if (size > largest) largest = size;
+  }
   if (size == 0) size = 1;
   if (alignment > alignof(std::max_align_t)) {
     return std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
@@ -29,12 +35,16 @@ namespace hilemu::test_support {
 
 AllocationCounter::AllocationCounter() {
   counted = 0;
+  counted_bytes = 0;
+  largest = 0;
   counting = true;
 }
 
 AllocationCounter::~AllocationCounter() { counting = false; }
 
 std::size_t AllocationCounter::allocations() const { return counted; }
+std::size_t AllocationCounter::bytes() const { return counted_bytes; }
+std::size_t AllocationCounter::largest_allocation() const { return largest; }
 
 }  // namespace hilemu::test_support
 

@@ -16,6 +16,9 @@ class AllocationCounter {
   AllocationCounter& operator=(const AllocationCounter&) = delete;
   // Allocations by this thread since construction.
   std::size_t allocations() const;
+  // Bytes requested by them, in all and by the largest one (a bound on what a reader holds at once).
+  std::size_t bytes() const;
+  std::size_t largest_allocation() const;
 };
 
 }  // namespace hilemu::test_support

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "can/candump_format.hpp"
+#include "can/candump_log.hpp"
+#include "can/frame_log_formats.hpp"
 #include "dbc/name_suggestion.hpp"
 #include "dbc/parser.hpp"
 #include "dbc/text_encoding.hpp"
@@ -209,58 +211,79 @@ int run_decode(const DbcOptions& options) {
     }
     input = &file;
   }
+  std::unique_ptr<can::FrameLogReader> reader;
+  try {
+    can::FrameLogReadOptions read_options;
+    read_options.lenient = true;  // every bad line is reported, passed through and counted
+    reader = can::open_frame_log_reader(*input, source, std::move(read_options));
+  } catch (const can::FrameLogError& error) {
+    std::cerr << "hilemu dbc decode: " << error.what() << '\n';
+    return 1;
+  }
   std::vector<double> values(database->max_signal_count());
   std::vector<SignalState> states(database->max_signal_count());
   std::size_t bad_lines = 0;
-  can::CandumpReader reader(*input);
-  can::CandumpReader::Line line;
+  can::FrameLogRecord record;
   std::string out;
-  while (reader.next(line)) {
-    out = line.text;
-    if (!line.blank && !line.parsed) {
-      ++bad_lines;
-      std::cerr << source << ':' << line.number << ':' << line.parsed.column << ": error: " << line.parsed.error
-                << " (line passed through)\n";
-    } else if (!line.blank && !line.parsed.record->error_frame) {
-      const can::CandumpRecord& record = *line.parsed.record;
-      const Frame& frame = record.frame;
-      if (const Message* message = database->find_message(frame)) {
-        const DecodeResult result = message->decode(frame, values, states);
-        out += " ::";
-        if (result.status == DecodeStatus::remote_frame) {
-          out += " " + message->name() + " (remote request)";
-        } else {
-          std::vector<std::string> fields;
-          std::vector<std::string> missing;
-          for (std::size_t i = 0; i < message->signals().size(); ++i) {
-            const Signal& signal = message->signals()[i];
-            if (states[i] == SignalState::missing) missing.push_back(signal.name());
-            if (states[i] != SignalState::valid) continue;
-            fields.push_back(signal.name() + ": " + format_value(signal, values[i], signal.extract_raw(frame)));
-          }
-          if (options.single_line) {
-            out += " " + message->name() + "(";
-            for (std::size_t i = 0; i < fields.size(); ++i) out += (i == 0 ? "" : ", ") + fields[i];
-            out += ")";
+  try {
+    while (reader->next(record)) {
+      // Text logs pass every line through as written; a binary log shows each frame as candump -l.
+      if (!record.text.empty() || record.kind != can::FrameLogRecordKind::frame) {
+        out = record.text;
+      } else {
+        out = can::format_candump_log_line(record.entry, record.entry.channel_name);
+      }
+      if (record.kind == can::FrameLogRecordKind::skipped) {
+        ++bad_lines;
+        // A line over the length limit was not kept: it cannot be passed through.
+        const bool kept = !record.text.empty();
+        std::cerr << can::format_location(source, record.location) << ": error: " << record.problem
+                  << (kept ? " (line passed through)\n" : " (left out)\n");
+        if (!kept) continue;
+      } else if (record.kind == can::FrameLogRecordKind::frame && !record.entry.timed_frame.error_frame) {
+        const Frame& frame = record.entry.timed_frame.frame;
+        if (const Message* message = database->find_message(frame)) {
+          const DecodeResult result = message->decode(frame, values, states);
+          out += " ::";
+          if (result.status == DecodeStatus::remote_frame) {
+            out += " " + message->name() + " (remote request)";
           } else {
-            out += "\n" + message->name() + "(\n";
-            for (const std::string& field : fields) out += "    " + field + ",\n";
-            out += ")";
-          }
-          if (result.status == DecodeStatus::short_frame) {
-            std::string names;
-            for (const std::string& name : missing) names += (names.empty() ? "" : ", ") + name;
-            std::cerr << source << ':' << line.number << ": warning: frame " << can::format_cansend_frame(frame)
-                      << " has " << int(frame.length) << " bytes, " << message->name() << " has " << message->length()
-                      << (missing.empty() ? "" : "; not decoded: " + names) << '\n';
-            if (!missing.empty())
-              out += options.single_line ? " [missing: " + names + "]" : "\n    [missing: " + names + "]";
+            std::vector<std::string> fields;
+            std::vector<std::string> missing;
+            for (std::size_t i = 0; i < message->signals().size(); ++i) {
+              const Signal& signal = message->signals()[i];
+              if (states[i] == SignalState::missing) missing.push_back(signal.name());
+              if (states[i] != SignalState::valid) continue;
+              fields.push_back(signal.name() + ": " + format_value(signal, values[i], signal.extract_raw(frame)));
+            }
+            if (options.single_line) {
+              out += " " + message->name() + "(";
+              for (std::size_t i = 0; i < fields.size(); ++i) out += (i == 0 ? "" : ", ") + fields[i];
+              out += ")";
+            } else {
+              out += "\n" + message->name() + "(\n";
+              for (const std::string& field : fields) out += "    " + field + ",\n";
+              out += ")";
+            }
+            if (result.status == DecodeStatus::short_frame) {
+              std::string names;
+              for (const std::string& name : missing) names += (names.empty() ? "" : ", ") + name;
+              std::cerr << can::format_location(source, {.line = record.location.line}) << ": warning: frame "
+                        << can::format_cansend_frame(frame) << " has " << int(frame.length) << " bytes, "
+                        << message->name() << " has " << message->length()
+                        << (missing.empty() ? "" : "; not decoded: " + names) << '\n';
+              if (!missing.empty())
+                out += options.single_line ? " [missing: " + names + "]" : "\n    [missing: " + names + "]";
+            }
           }
         }
       }
+      out += '\n';
+      std::cout << out << std::flush;  // line by line, so that `candump | hilemu dbc decode` streams
     }
-    out += '\n';
-    std::cout << out << std::flush;  // line by line, so that `candump | hilemu dbc decode` streams
+  } catch (const can::FrameLogError& error) {  // an input that cannot be read any further
+    std::cerr << "hilemu dbc decode: " << error.what() << '\n';
+    return 1;
   }
   if (bad_lines != 0) {
     std::cerr << "hilemu dbc decode: " << bad_lines << " line(s) could not be read as candump output\n";
