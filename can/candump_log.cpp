@@ -196,7 +196,8 @@ std::string format_candump_log_line(const FrameLogEntry& entry, std::string_view
   const auto refuse = [&](std::string reason) {
     return FrameLogError(std::string(destination), {}, std::move(reason));
   };
-  if (channel_name.empty() || channel_name.find_first_of(" \t\r\n#") != std::string_view::npos) {
+  if (channel_name.empty() || channel_name.front() == '(' ||
+      channel_name.find_first_of(" \t\r\n#") != std::string_view::npos) {
     throw refuse("channel name '" + std::string(channel_name) + "' cannot be a candump interface field");
   }
   if (const std::string invalid = invalid_frame(entry); !invalid.empty()) throw refuse(invalid);

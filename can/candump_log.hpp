@@ -30,8 +30,8 @@ namespace hilemu::can {
 const FrameLogFormat& candump_frame_log_format();
 
 // The `candump -l` line of an entry (no line end). Throws FrameLogError naming `destination` when
-// the entry cannot be written: a negative time, a channel name that is empty or holds a space or
-// '#', a frame CAN cannot carry (remote CAN FD, a classic frame over 8 bytes, ...).
+// the entry cannot be written: a negative time, a channel name that is empty, starts with '(' or
+// holds a space or '#', a frame CAN cannot carry (remote CAN FD, a classic frame over 8 bytes, ...).
 std::string format_candump_log_line(const FrameLogEntry& entry, std::string_view channel_name,
                                     std::string_view destination = "candump log");
 
