@@ -2,6 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(hilemu VERSION 0.1.0 DESCRIPTION "Hardware-in-the-loop CAN bus vehicle emulator" LANGUAGES CXX)
 
 # Layers, in dependency order (each may use only those listed before it):
+#   common     the error base with its exit status; knows nothing
 #   dbc        CAN frames and DBC databases; knows nothing of vehicles
 #   can_io     SocketCAN transport and candump logs; knows nothing of vehicles
 #   realtime   fixed-step loop and clocks; knows nothing of CAN or vehicles
@@ -34,6 +35,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(common)
 add_subdirectory(can)
 add_subdirectory(dbc)
 add_subdirectory(can_io)

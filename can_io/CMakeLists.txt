@@ -9,5 +9,5 @@ add_library(hilemu_can_io
   socketcan_bus.cpp)
 add_library(hilemu::can_io ALIAS hilemu_can_io)
 target_link_libraries(hilemu_can_io
-  PUBLIC hilemu::compile_options hilemu::can Boost::headers spdlog::spdlog
+  PUBLIC hilemu::compile_options hilemu::common hilemu::can Boost::headers spdlog::spdlog
   PRIVATE fmt::fmt Threads::Threads)

@@ -9,9 +9,7 @@ namespace {
 
 std::string frames(std::uint64_t count) { return fmt::format("{} frame{}", count, count == 1 ? "" : "s"); }
 
-}  // namespace
-
-const char* to_string(BusEventKind kind) {
+constexpr const char* name_of(BusEventKind kind) {
   switch (kind) {
     case BusEventKind::error_frame:
       return "error frame";
@@ -38,7 +36,18 @@ const char* to_string(BusEventKind kind) {
     case BusEventKind::fd_frame_on_classic_bus:
       return "FD frame on a classic bus";
   }
-  return "unknown event";
+  return nullptr;
+}
+
+// bus_event_kind_count follows the last kind: every kind below it has a name, the value at it none.
+static_assert(name_of(static_cast<BusEventKind>(bus_event_kind_count - 1)) != nullptr);
+static_assert(name_of(static_cast<BusEventKind>(bus_event_kind_count)) == nullptr);
+
+}  // namespace
+
+const char* to_string(BusEventKind kind) {
+  const char* name = name_of(kind);
+  return name != nullptr ? name : "unknown event";
 }
 
 std::string describe(const BusEvent& event, std::string_view interface_name) {

@@ -4,6 +4,7 @@
 // loss is also counted in BusStatistics, so a full event queue loses detail, never the count.
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -26,6 +27,10 @@ enum class BusEventKind : std::uint8_t {
   invalid_frames,           // `count` frames to send that were not valid CAN (id, length, flags)
   fd_frame_on_classic_bus,  // `count` FD frames refused: the bus or its interface is classic CAN
 };
+
+// How many kinds there are, for arrays indexed by kind; it follows the last enumerator (a new kind
+// goes before this line and moves it; bus_event.cpp checks every kind below it has a name).
+inline constexpr std::size_t bus_event_kind_count = static_cast<std::size_t>(BusEventKind::fd_frame_on_classic_bus) + 1;
 
 const char* to_string(BusEventKind kind);
 

@@ -96,9 +96,7 @@ void set_option(int fd, int level, int name, const void* value, socklen_t size, 
   }
 }
 
-}  // namespace
-
-const char* to_string(SendStatus status) {
+constexpr const char* name_of(SendStatus status) {
   switch (status) {
     case SendStatus::sent:
       return "sent";
@@ -115,7 +113,18 @@ const char* to_string(SendStatus status) {
     case SendStatus::rejected:
       return "rejected by the kernel";
   }
-  return "unknown";
+  return nullptr;
+}
+
+// send_status_count follows the last status: every status below it has a name, the value at it none.
+static_assert(name_of(static_cast<SendStatus>(send_status_count - 1)) != nullptr);
+static_assert(name_of(static_cast<SendStatus>(send_status_count)) == nullptr);
+
+}  // namespace
+
+const char* to_string(SendStatus status) {
+  const char* name = name_of(status);
+  return name != nullptr ? name : "unknown";
 }
 
 const char* to_string(LinkState state) {

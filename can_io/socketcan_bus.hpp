@@ -93,6 +93,11 @@ enum class SendStatus : std::uint8_t {
   rejected,            // the kernel refused it for another reason: counted, reported with errno
 };
 
+// How many statuses there are, for arrays indexed by status; it follows the last enumerator (a new
+// status goes before this line and moves it; socketcan_bus.cpp checks every status below it has a
+// name).
+inline constexpr std::size_t send_status_count = static_cast<std::size_t>(SendStatus::rejected) + 1;
+
 const char* to_string(SendStatus status);
 
 class SocketCanBus {

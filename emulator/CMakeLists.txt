@@ -14,7 +14,7 @@ add_library(hilemu_emulator
   tires/tire_model.cpp)
 add_library(hilemu::emulator ALIAS hilemu_emulator)
 target_link_libraries(hilemu_emulator
-  PUBLIC hilemu::compile_options Eigen3::Eigen
+  PUBLIC hilemu::compile_options hilemu::common Eigen3::Eigen
   PRIVATE tomlplusplus::tomlplusplus)
 # Eigen's SIMD paths may reorder reductions differently on other CPUs; the model is scalar code with
 # fixed-size vectors, so vectorisation buys little (measured in docs/model.md) and is switched off for

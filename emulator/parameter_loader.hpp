@@ -4,18 +4,19 @@
 // (with the closest valid key suggested), missing keys, wrong types and physically impossible values.
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "common/error.hpp"
 #include "emulator/vehicle_parameters.hpp"
 
 namespace hilemu::emulator {
 
-class ParameterError : public std::runtime_error {
+// A preset that does not load or is physically impossible: exit status 2.
+class ParameterError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 // Parses one preset file. Throws ParameterError.

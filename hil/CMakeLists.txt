@@ -15,9 +15,11 @@ add_library(hilemu_hil STATIC
   session.cpp
   session_setup.cpp
   status_frame.cpp
+  summary.cpp
   unit_conversion.cpp
   live/live_runner.cpp
   live/notice_log.cpp
+  live/run_summary.cpp
   live/timing_window.cpp
   replay/output_comparison.cpp
   replay/recorder.cpp
@@ -27,8 +29,8 @@ add_library(hilemu_hil STATIC
   replay/sha256.cpp)
 add_library(hilemu::hil ALIAS hilemu_hil)
 target_link_libraries(hilemu_hil
-  PUBLIC hilemu::compile_options hilemu::can hilemu::dbc hilemu::can_io hilemu::realtime hilemu::emulator spdlog::spdlog
-  PRIVATE fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads OpenSSL::Crypto)
+  PUBLIC hilemu::compile_options hilemu::common hilemu::can hilemu::dbc hilemu::can_io hilemu::realtime hilemu::emulator spdlog::spdlog
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Boost::headers Threads::Threads OpenSSL::Crypto)
 # The build's identity goes into every recording (config.toml); git describe as of configure time.
 execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE HILEMU_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

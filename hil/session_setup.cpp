@@ -25,7 +25,7 @@ std::optional<emulator::ModelKind> model_override(const std::string& name) {
   if (name.empty()) return std::nullopt;
   if (name == "two_track") return emulator::ModelKind::two_track;
   if (name == "bicycle") return emulator::ModelKind::bicycle;
-  throw SetupError("--model: unknown model '" + name + "'" + did_you_mean(name, {"two_track", "bicycle"}), 2);
+  throw SetupError("--model: unknown model '" + name + "'" + did_you_mean(name, {"two_track", "bicycle"}));
 }
 
 std::optional<emulator::SteeringInputMode> steering_override(const std::string& name) {
@@ -33,8 +33,7 @@ std::optional<emulator::SteeringInputMode> steering_override(const std::string& 
   if (name == "wheel_angle") return emulator::SteeringInputMode::wheel_angle;
   if (name == "driver_torque") return emulator::SteeringInputMode::driver_torque;
   throw SetupError("--steering-mode: '" + name + "' is not wheel_angle nor driver_torque" +
-                       did_you_mean(name, {"wheel_angle", "driver_torque"}),
-                   2);
+                   did_you_mean(name, {"wheel_angle", "driver_torque"}));
 }
 
 fs::path absolute_path(const fs::path& path) {
@@ -60,7 +59,7 @@ fs::path default_dbc() {
   }
   std::string searched;
   for (const fs::path& candidate : candidates) searched += "\n  " + candidate.string();
-  throw SetupError("the shipped database hilemu_vehicle.dbc was not found; give --dbc (searched:" + searched + ")", 2);
+  throw SetupError("the shipped database hilemu_vehicle.dbc was not found; give --dbc (searched:" + searched + ")");
 }
 
 std::string_view to_string(emulator::ModelKind kind) {
@@ -89,7 +88,7 @@ Setup load_setup(const SetupOptions& options) {
       setup.warnings.push_back(dbc::to_string(diagnostic));
     }
   }
-  if (!database.ok()) throw SetupError(errors + setup.dbc_path.string() + ": database not loaded", 1);
+  if (!database.ok()) throw SetupError(errors + setup.dbc_path.string() + ": database not loaded");
   setup.database = std::make_unique<dbc::Database>(std::move(*database.database));
 
   fs::path mapping_path = options.mapping;
@@ -97,8 +96,7 @@ Setup load_setup(const SetupOptions& options) {
     mapping_path = mapping_next_to(setup.dbc_path);
     if (!fs::exists(mapping_path)) {
       throw SetupError(fmt::format("no mapping for {}: give --mapping FILE (or put {} next to it; see docs/mapping.md)",
-                                   setup.dbc_path.string(), mapping_path.filename().string()),
-                       2);
+                                   setup.dbc_path.string(), mapping_path.filename().string()));
     }
   }
   setup.mapping_path = absolute_path(mapping_path);
@@ -108,17 +106,12 @@ Setup load_setup(const SetupOptions& options) {
     errors.clear();
     for (const std::string& error : loaded.errors) errors += error + "\n";
     throw SetupError(errors + fmt::format("{}: {} error{}; mapping not loaded", setup.mapping_path.string(),
-                                          loaded.errors.size(), loaded.errors.size() == 1 ? "" : "s"),
-                     1);
+                                          loaded.errors.size(), loaded.errors.size() == 1 ? "" : "s"));
   }
   setup.mapping = std::make_unique<SignalMapping>(std::move(*loaded.mapping));
 
-  try {
-    setup.vehicle_path = absolute_path(emulator::find_preset(options.vehicle));
-    setup.parameters = emulator::load_vehicle_parameters(setup.vehicle_path);
-  } catch (const emulator::ParameterError& error) {
-    throw SetupError(error.what(), 1);
-  }
+  setup.vehicle_path = absolute_path(emulator::find_preset(options.vehicle));
+  setup.parameters = emulator::load_vehicle_parameters(setup.vehicle_path);
   // Builds the model once, so that a bad --step is reported before anything starts.
   setup.make_session();
   return setup;
@@ -129,7 +122,7 @@ std::unique_ptr<Session> Setup::make_session(NoticeSink* notices) const {
     emulator::Vehicle vehicle(parameters, options.step, model);
     return std::make_unique<Session>(*database, *mapping, std::move(vehicle), session_options, notices);
   } catch (const std::invalid_argument& error) {
-    throw SetupError(std::string("--step: ") + error.what(), 2);
+    throw SetupError(std::string("--step: ") + error.what());
   }
 }
 

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/error.hpp"
 #include "dbc/database.hpp"
 #include "emulator/vehicle.hpp"
 #include "emulator/vehicle_parameters.hpp"
@@ -30,15 +30,11 @@ struct SetupOptions {
   std::string steering_mode;  // "", "wheel_angle" or "driver_torque"
 };
 
-// `exit_status` 2: bad usage (an option's value); 1: a file that does not load. The message may
-// span lines (every diagnostic of a DBC or mapping, with file:line:column).
-class SetupError : public std::runtime_error {
+// Bad usage (an option's value) or a file that does not load: exit status 2. The message may span
+// lines (every diagnostic of a DBC or mapping, with file:line:column).
+class SetupError : public Error {
  public:
-  SetupError(const std::string& message, int exit_status) : std::runtime_error(message), exit_status_(exit_status) {}
-  int exit_status() const noexcept { return exit_status_; }
-
- private:
-  int exit_status_;
+  using Error::Error;
 };
 
 struct Setup {

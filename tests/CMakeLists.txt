@@ -4,6 +4,7 @@ include(GoogleTest)
 
 add_subdirectory(support)
 
+add_subdirectory(common)
 add_subdirectory(can)
 add_subdirectory(dbc)
 add_subdirectory(can_io)

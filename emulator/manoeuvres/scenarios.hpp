@@ -7,21 +7,21 @@
 
 #include <map>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "common/error.hpp"
 #include "emulator/manoeuvres/manoeuvre.hpp"
 #include "emulator/manoeuvres/runner.hpp"
 #include "emulator/manoeuvres/summary.hpp"
 
 namespace hilemu::emulator::manoeuvres {
 
-// Bad scenario input (unknown option, impossible value); the message names the option.
-class ScenarioError : public std::runtime_error {
+// Bad scenario input (unknown option, impossible value); the message names the option. Exit status 2.
+class ScenarioError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 struct OptionSpec {

@@ -64,16 +64,14 @@ struct LiveOptions {
   std::size_t receive_capacity = 4096;                              // frames drained per tick at most
 };
 
-inline constexpr std::size_t bus_event_kinds = 12;
-
 struct LiveResult {
   realtime::LoopResult loop;
   realtime::TimingSummary timing;
   std::optional<can_io::BusStatistics> bus;  // SocketCAN only
   std::uint64_t frames_received = 0;
-  std::uint64_t frames_sent = 0;                        // accepted by the bus (sent or queued)
-  std::array<std::uint64_t, 7> send_results{};          // by can_io::SendStatus
-  std::array<std::uint64_t, bus_event_kinds> events{};  // by can_io::BusEventKind
+  std::uint64_t frames_sent = 0;                                        // accepted by the bus (sent or queued)
+  std::array<std::uint64_t, can_io::send_status_count> send_results{};  // by can_io::SendStatus
+  std::array<std::uint64_t, can_io::bus_event_kind_count> events{};     // by can_io::BusEventKind
   std::vector<realtime::TuningResult> tuning;
 };
 

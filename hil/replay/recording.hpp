@@ -27,11 +27,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
 #include "can/candump_format.hpp"
+#include "common/error.hpp"
 #include "hil/session_setup.hpp"
 #include "hil/status_frame.hpp"
 
@@ -43,10 +43,11 @@ inline constexpr std::string_view recording_ticks_file = "ticks.log";
 inline constexpr std::string_view recording_config_file = "config.toml";
 inline constexpr int recording_format_version = 1;
 
-// A problem with a recording's files; the message starts with `file:line[:column]: error:`.
-class RecordingError : public std::runtime_error {
+// A problem with a recording's files (reading one, or creating one): exit status 2. Reading, the
+// message starts with `file:line[:column]: error:`.
+class RecordingError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 struct RecordedFile {

@@ -15,12 +15,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "can/candump_format.hpp"
+#include "common/error.hpp"
 #include "dbc/database.hpp"
 #include "hil/input_monitor.hpp"
 #include "hil/replay/recording.hpp"
@@ -28,9 +28,11 @@
 
 namespace hilemu::hil {
 
-class ReplayError : public std::runtime_error {
+// An input replay cannot use (a log that does not parse, a recording that does not match): exit
+// status 2; the message starts with `file[:line]: error:`.
+class ReplayError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 struct ReplayReadOptions {

@@ -4,15 +4,17 @@
 // digest of an output log.
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "common/error.hpp"
+
 namespace hilemu::hil {
 
-class HashError : public std::runtime_error {
+// A file that cannot be read to hash it: exit status 2.
+class HashError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 std::string sha256_hex(std::string_view bytes);

@@ -22,19 +22,19 @@ hilemu_cli_test(hilemu_dbc_info_quiet_hides_warnings
   CHECKS -DEMPTY_STDERR=ON)
 hilemu_cli_test(hilemu_dbc_info_strict_refuses_warnings
   ARGS dbc info --strict ${data}/duplicate_id.dbc
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=duplicate_id.dbc:5:1: error: .*database not loaded")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=duplicate_id.dbc:5:1: error: .*database not loaded")
 hilemu_cli_test(hilemu_dbc_info_missing_file
   ARGS dbc info ${data}/no_such.dbc
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=no_such.dbc: error: no such file")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no_such.dbc: error: no such file")
 
 # decode: the expected outputs were checked by hand against the bit layouts of hilemu_vehicle.dbc.
 hilemu_cli_test(hilemu_dbc_decode_log_file
   ARGS dbc decode ${vehicle} ${data}/vehicle.log
-  CHECKS -DEXPECTED_EXIT=1 -DEXPECTED_STDOUT=${data}/vehicle.decoded
+  CHECKS -DEXPECTED_EXIT=2 -DEXPECTED_STDOUT=${data}/vehicle.decoded
          "-DSTDERR_REGEX=vehicle.log:7: warning: frame 230#55E120 has 3 bytes.*vehicle.log:9:27: error: expected a CAN id")
 hilemu_cli_test(hilemu_dbc_decode_stdin_single_line
   ARGS dbc decode --single-line ${vehicle}
-  CHECKS -DINPUT=${data}/vehicle.log -DEXPECTED_EXIT=1 -DEXPECTED_STDOUT=${data}/vehicle.decoded-single-line
+  CHECKS -DINPUT=${data}/vehicle.log -DEXPECTED_EXIT=2 -DEXPECTED_STDOUT=${data}/vehicle.decoded-single-line
          "-DSTDERR_REGEX=<stdin>:9:27: error")
 add_test(NAME hilemu_dbc_decode_streams_line_by_line
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decode_streams.py $<TARGET_FILE:hilemu> ${vehicle})
@@ -48,19 +48,19 @@ hilemu_cli_test(hilemu_dbc_encode_accepts_value_names_and_ids
   CHECKS "-DSTDOUT_REGEX=^3F0#0020020001000000\n$")
 hilemu_cli_test(hilemu_dbc_encode_suggests_close_signal_names
   ARGS dbc encode ${vehicle} DRIVER_PEDALS GearReqest=D
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=no signal 'GearReqest'; did you mean 'GearRequest'\\?")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no signal 'GearReqest'; did you mean 'GearRequest'\\?")
 hilemu_cli_test(hilemu_dbc_encode_suggests_close_message_names
   ARGS dbc encode ${vehicle} DRIVR_PEDALS
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=no message 'DRIVR_PEDALS'.*did you mean 'DRIVER_PEDALS'\\?")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no message 'DRIVR_PEDALS'.*did you mean 'DRIVER_PEDALS'\\?")
 hilemu_cli_test(hilemu_dbc_encode_refuses_out_of_range
   ARGS dbc encode ${vehicle} DRIVER_PEDALS AcceleratorPedal=130
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=AcceleratorPedal: 130 is outside \\[0, 100\\] %")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=AcceleratorPedal: 130 is outside \\[0, 100\\] %")
 hilemu_cli_test(hilemu_dbc_encode_refuses_unselected_page_signal
   ARGS dbc encode ${vehicle} EMULATOR_STATUS StatusPage=1 WakeupLatencyMax=3
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=WakeupLatencyMax: it is not selected by the multiplexer value of StatusPage \\(set StatusPage=0\\)")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=WakeupLatencyMax: it is not selected by the multiplexer value of StatusPage \\(set StatusPage=0\\)")
 hilemu_cli_test(hilemu_dbc_encode_refuses_non_numbers
   ARGS dbc encode ${vehicle} DRIVER_PEDALS GearRequest=X
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=value 'X' for GearRequest is not a number nor one of P, R, N, D")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=value 'X' for GearRequest is not a number nor one of P, R, N, D")
 # With the mapping, encode fills in the alive counter and the CRC (AUTOSAR CRC8H2F over data id 0x100,
 # low byte first, then bytes 1-7). The expected CRCs 0x58 and 0xAC were computed independently with
 # python3-crcmod (mkCrcFun(0x12F, initCrc=0, xorOut=0xFF)), as tools/example_ecu.py does: a frame
@@ -74,10 +74,10 @@ hilemu_cli_test(hilemu_dbc_encode_with_mapping_next_counter_changes_crc
   CHECKS "-DSTDOUT_REGEX=^100#AC01840300000000\n$" -DEMPTY_STDERR=ON)
 hilemu_cli_test(hilemu_dbc_encode_refuses_a_counter_the_signal_cannot_hold
   ARGS dbc encode ${vehicle} DRIVER_STEERING --mapping ${shipped_mapping} --counter 16
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=--counter 16 does not fit DRIVER_STEERING_Counter \\(0..15\\)")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--counter 16 does not fit DRIVER_STEERING_Counter \\(0..15\\)")
 hilemu_cli_test(hilemu_dbc_encode_counter_needs_a_mapping
   ARGS dbc encode ${vehicle} DRIVER_STEERING --counter 3
-  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=--counter needs --mapping")
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--counter needs --mapping")
 
 add_test(NAME hilemu_dbc_info_prints_every_corpus_database
          COMMAND ${CMAKE_COMMAND} -DHILEMU=$<TARGET_FILE:hilemu> -DCORPUS=${PROJECT_SOURCE_DIR}/../shared/dbc
@@ -98,8 +98,21 @@ hilemu_cli_test(hilemu_run_check_prints_the_resolved_shipped_mapping
          -DEMPTY_STDERR=ON)
 hilemu_cli_test(hilemu_run_reports_every_mapping_error_with_its_position
   ARGS run --check --mapping ${data}/typos.mapping.toml
-  CHECKS -DEXPECTED_EXIT=1
+  CHECKS -DEXPECTED_EXIT=2
          "-DSTDERR_REGEX=typos.mapping.toml:3:9: error: \\[inputs.DRIVER_STEERING\\]: no signal 'SteeringWheelAngleComand' in DRIVER_STEERING \\(0x100\\) \\(did you mean 'SteeringWheelAngleCommand'.*typos.mapping.toml:6:19: error: .*no output 'yaw_rat' \\(did you mean 'yaw_rate'.*2 errors; mapping not loaded")
+# The exit-status contract (README "Exit status"): 2 for usage and input errors in every command.
+hilemu_cli_test(hilemu_exit_status_two_for_an_unknown_option
+  ARGS run --no-such-option
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--no-such-option")
+hilemu_cli_test(hilemu_exit_status_two_for_a_missing_replay_source
+  ARGS replay ${data}/no_such_recording --check
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu replay: error: .*no_such_recording: no such file or directory")
+hilemu_cli_test(hilemu_exit_status_two_for_a_missing_preset
+  ARGS linearize --vehicle no_such_preset --speed 10
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu linearize: error: no vehicle preset named 'no_such_preset'")
+hilemu_cli_test(hilemu_exit_status_two_for_a_bad_value
+  ARGS run --check --duration 1 --model no_such_model
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu run: error: --model: unknown model 'no_such_model'")
 hilemu_cli_test(hilemu_run_refuses_a_dbc_without_a_mapping
   ARGS run --check --dbc ${data}/duplicate_id.dbc
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no mapping for .*duplicate_id.dbc: give --mapping FILE")
@@ -113,8 +126,10 @@ add_executable(hilemu_core_tests
   mapping_file_test.cpp
   notice_and_timing_test.cpp
   session_test.cpp
+  summary_test.cpp
   unit_conversion_test.cpp)
-target_link_libraries(hilemu_core_tests PRIVATE hilemu::hil hilemu::test_support GTest::gmock GTest::gtest_main)
+target_link_libraries(hilemu_core_tests PRIVATE hilemu::hil hilemu::test_support GTest::gmock GTest::gtest_main
+                                                nlohmann_json::nlohmann_json)
 target_compile_definitions(hilemu_core_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hilemu_core_tests PROPERTIES LABELS unit)
 

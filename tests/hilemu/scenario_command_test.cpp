@@ -150,9 +150,9 @@ TEST_F(ScenarioCommand, MistakesGetAnErrorWithASuggestionAndExitStatusTwo) {
   EXPECT_NE(missing.output.find("--vehicle"), std::string::npos);
 }
 
-TEST_F(ScenarioCommand, UnwritableOutputIsARuntimeError) {
+TEST_F(ScenarioCommand, UnwritableOutputIsAnInputErrorWithExitStatusTwo) {
   const Result result = hilemu("scenario sudden_braking --vehicle semar_t --out no/such/dir/run.csv");
-  EXPECT_EQ(result.status, 1);
+  EXPECT_EQ(result.status, 2);
   EXPECT_NE(result.output.find("no/such/dir/run.csv"), std::string::npos) << result.output;
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "can/candump_format.hpp"
+#include "common/error.hpp"
 #include "dbc/name_suggestion.hpp"
 #include "dbc/parser.hpp"
 #include "dbc/text_encoding.hpp"
@@ -26,6 +27,10 @@
 namespace hilemu::hil {
 
 namespace {
+
+// Every refusal of this command is a usage or input error (README "Exit status"); the messages are
+// printed where the problem is found, since a decode goes on past bad lines.
+constexpr int input_error = exit_code(ExitStatus::usage_or_input_error);
 
 using namespace hilemu::dbc;
 
@@ -135,7 +140,7 @@ std::string multiplex_text(const Message& message, const Signal& signal) {
 
 int run_info(const DbcOptions& options) {
   const auto database = load(options);
-  if (!database) return 1;
+  if (!database) return input_error;
   std::size_t signal_count = 0;
   for (const Message& message : database->messages()) signal_count += message.signals().size();
   fmt::print("{}\n", options.file);
@@ -197,7 +202,7 @@ int run_info(const DbcOptions& options) {
 
 int run_decode(const DbcOptions& options) {
   const auto database = load(options);
-  if (!database) return 1;
+  if (!database) return input_error;
   std::ifstream file;
   std::istream* input = &std::cin;
   const std::string source = options.log.empty() ? std::string("<stdin>") : options.log;
@@ -205,7 +210,7 @@ int run_decode(const DbcOptions& options) {
     file.open(options.log, std::ios::binary);
     if (!file) {
       std::cerr << "hilemu dbc decode: " << options.log << ": cannot open\n";
-      return 1;
+      return input_error;
     }
     input = &file;
   }
@@ -264,7 +269,7 @@ int run_decode(const DbcOptions& options) {
   }
   if (bad_lines != 0) {
     std::cerr << "hilemu dbc decode: " << bad_lines << " line(s) could not be read as candump output\n";
-    return 1;
+    return input_error;
   }
   return 0;
 }
@@ -315,23 +320,23 @@ const E2eRules* find_e2e_rules(const SignalMapping& mapping, const Message& mess
 
 int run_encode(const DbcOptions& options) {
   const auto database = load(options);
-  if (!database) return 1;
+  if (!database) return input_error;
   const Message* message = find_message_argument(*database, options.message);
   if (message == nullptr) {
     std::cerr << "hilemu dbc encode: no message '" << options.message << "' in " << options.file
               << suggestion_text(suggest_message_names(*database, options.message)) << '\n';
-    return 1;
+    return input_error;
   }
   if (!message->has_frame_id()) {
     std::cerr << "hilemu dbc encode: message " << message->name() << " has no CAN id a frame can carry\n";
-    return 1;
+    return input_error;
   }
   std::vector<std::optional<double>> values(message->signals().size());
   for (const std::string& assignment : options.assignments) {
     const std::size_t equals = assignment.find('=');
     if (equals == std::string::npos || equals == 0) {
       std::cerr << "hilemu dbc encode: '" << assignment << "' is not SIGNAL=VALUE\n";
-      return 1;
+      return input_error;
     }
     const std::string name = assignment.substr(0, equals);
     const std::string text = assignment.substr(equals + 1);
@@ -339,11 +344,11 @@ int run_encode(const DbcOptions& options) {
     if (!index) {
       std::cerr << "hilemu dbc encode: message " << message->name() << " has no signal '" << name << "'"
                 << suggestion_text(suggest_signal_names(*message, name)) << '\n';
-      return 1;
+      return input_error;
     }
     if (values[*index]) {
       std::cerr << "hilemu dbc encode: signal " << name << " is given twice\n";
-      return 1;
+      return input_error;
     }
     const Signal& signal = message->signals()[*index];
     if (const auto value = parse_number(text)) {
@@ -357,7 +362,7 @@ int run_encode(const DbcOptions& options) {
       }
       std::cerr << "hilemu dbc encode: value '" << text << "' for " << name << " is not a number"
                 << (names.empty() ? std::string() : " nor one of " + names) << '\n';
-      return 1;
+      return input_error;
     }
   }
   std::optional<SignalMapping> mapping;
@@ -367,7 +372,7 @@ int run_encode(const DbcOptions& options) {
     for (const std::string& error : loaded.errors) std::cerr << error << '\n';
     if (!loaded.ok()) {
       std::cerr << "hilemu dbc encode: " << options.mapping << ": mapping not loaded\n";
-      return 1;
+      return input_error;
     }
     mapping = std::move(loaded.mapping);
     e2e = find_e2e_rules(*mapping, *message);
@@ -378,21 +383,21 @@ int run_encode(const DbcOptions& options) {
     }
   } else if (options.counter) {
     std::cerr << "hilemu dbc encode: --counter needs --mapping (the mapping names the counter signal)\n";
-    return 1;
+    return input_error;
   }
   if (e2e != nullptr && e2e->counter) {
     std::optional<double>& counter = values[e2e->counter->signal_index];
     if (counter && options.counter) {
       std::cerr << "hilemu dbc encode: the counter is given twice (--counter and "
                 << message->signals()[e2e->counter->signal_index].name() << "=)\n";
-      return 1;
+      return input_error;
     }
     if (!counter) {
       if (options.counter.value_or(0) >= e2e->counter->modulus) {
         std::cerr << "hilemu dbc encode: --counter " << *options.counter << " does not fit "
                   << message->signals()[e2e->counter->signal_index].name() << " (0.." << e2e->counter->modulus - 1
                   << ")\n";
-        return 1;
+        return input_error;
       }
       const Signal& signal = message->signals()[e2e->counter->signal_index];
       counter = static_cast<double>(options.counter.value_or(0)) * signal.factor() + signal.offset();
@@ -427,7 +432,7 @@ int run_encode(const DbcOptions& options) {
         detail = std::string(to_string(result.status));
     }
     std::cerr << "hilemu dbc encode: " << message->name() << "." << signal.name() << ": " << detail << '\n';
-    return 1;
+    return input_error;
   }
   if (e2e != nullptr && e2e->crc) {
     message->signals()[e2e->crc_signal_index].insert_raw(protected_crc(*e2e->crc, frame.payload()), frame);

@@ -34,34 +34,29 @@ void print_matrix(std::ostream& out, const std::string& name, const Matrix& matr
 
 int run(const LinearizeOptions& options) {
   using namespace hilemu::emulator;
-  try {
-    const VehicleParameters parameters = load_preset(options.vehicle);
-    const BicycleConstants constants = bicycle_constants(parameters);
-    const double steer = options.steer_deg * std::numbers::pi / 180.0;
-    const LinearModel model = linearize_bicycle(constants, options.speed, steer);
-    const DiscreteModel euler = discretize_euler(model, options.step);
-    const DiscreteModel exact = discretize_zero_order_hold(model, options.step);
-    std::ostream& out = std::cout;
-    out << "# seed 003 dynamic bicycle model, vehicle " << parameters.name << " (" << parameters.source_file << ")\n"
-        << "# m = " << constants.mass << " kg, Iz = " << constants.yaw_inertia << " kg*m^2, a = " << constants.front
-        << " m, b = " << constants.rear << " m, Cf = " << constants.cornering_front
-        << " N/rad, Cr = " << constants.cornering_rear << " N/rad (per tire)\n"
-        << "# state x = [vy (m/s), vx (m/s), heading (rad), yaw_rate (rad/s), Y (m), X (m)], input u = [steer (rad)]\n"
-        << "# operating point: steady cornering, steer = " << steer << " rad, x0 = ["
-        << (model.operating_state.array() + 0.0).transpose() << "]\n\n";  // + 0.0: -0 prints as 0
-    print_matrix(out, "A (continuous)", model.a);
-    print_matrix(out, "B (continuous)", model.b);
-    out << "# forward Euler, T = " << options.step << " s (seed 003 section 5): A_d = I + T*A, B_d = T*B\n";
-    print_matrix(out, "A_d (euler)", euler.a);
-    print_matrix(out, "B_d (euler)", euler.b);
-    out << "# zero-order hold, T = " << options.step << " s: exact for piecewise-constant steer\n";
-    print_matrix(out, "A_d (zoh)", exact.a);
-    print_matrix(out, "B_d (zoh)", exact.b);
-    return 0;
-  } catch (const std::exception& error) {
-    std::cerr << "hilemu linearize: " << error.what() << "\n";
-    return 1;
-  }
+  const VehicleParameters parameters = load_preset(options.vehicle);
+  const BicycleConstants constants = bicycle_constants(parameters);
+  const double steer = options.steer_deg * std::numbers::pi / 180.0;
+  const LinearModel model = linearize_bicycle(constants, options.speed, steer);
+  const DiscreteModel euler = discretize_euler(model, options.step);
+  const DiscreteModel exact = discretize_zero_order_hold(model, options.step);
+  std::ostream& out = std::cout;
+  out << "# seed 003 dynamic bicycle model, vehicle " << parameters.name << " (" << parameters.source_file << ")\n"
+      << "# m = " << constants.mass << " kg, Iz = " << constants.yaw_inertia << " kg*m^2, a = " << constants.front
+      << " m, b = " << constants.rear << " m, Cf = " << constants.cornering_front
+      << " N/rad, Cr = " << constants.cornering_rear << " N/rad (per tire)\n"
+      << "# state x = [vy (m/s), vx (m/s), heading (rad), yaw_rate (rad/s), Y (m), X (m)], input u = [steer (rad)]\n"
+      << "# operating point: steady cornering, steer = " << steer << " rad, x0 = ["
+      << (model.operating_state.array() + 0.0).transpose() << "]\n\n";  // + 0.0: -0 prints as 0
+  print_matrix(out, "A (continuous)", model.a);
+  print_matrix(out, "B (continuous)", model.b);
+  out << "# forward Euler, T = " << options.step << " s (seed 003 section 5): A_d = I + T*A, B_d = T*B\n";
+  print_matrix(out, "A_d (euler)", euler.a);
+  print_matrix(out, "B_d (euler)", euler.b);
+  out << "# zero-order hold, T = " << options.step << " s: exact for piecewise-constant steer\n";
+  print_matrix(out, "A_d (zoh)", exact.a);
+  print_matrix(out, "B_d (zoh)", exact.b);
+  return 0;
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "tools/hilemu/commands.hpp"
 #include "hil/replay/output_comparison.hpp"
@@ -25,6 +26,7 @@
 #include "hil/replay/replay.hpp"
 #include "hil/replay/replay_input.hpp"
 #include "hil/session_setup.hpp"
+#include "hil/summary.hpp"
 #include "hil/replay/sha256.hpp"
 
 namespace hilemu::hil {
@@ -48,11 +50,8 @@ struct ReplayArguments {
   std::string steering_mode;
   std::optional<double> duration;
   std::string interface;
+  std::string summary_json;
   bool quiet = false;
-};
-
-struct ReplayUsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
 };
 
 // The file a recording names, if it still matches; an override with a warning; else a refusal.
@@ -97,11 +96,11 @@ void print_lines(const std::vector<std::string>& lines, const std::string& headi
 
 int replay(const ReplayArguments& arguments) {
   if (arguments.out.empty() && !arguments.check) {
-    throw ReplayUsageError("give --out FILE (or --out - for stdout) and/or, for a recording, --check");
+    throw UsageError("give --out FILE (or --out - for stdout) and/or, for a recording, --check");
   }
   const fs::path source = arguments.source;
   const bool recording = fs::is_directory(source);
-  if (!recording && !fs::exists(source)) throw ReplayUsageError(source.string() + ": no such file or directory");
+  if (!recording && !fs::exists(source)) throw UsageError(source.string() + ": no such file or directory");
   ReplayReadOptions read_options;
   read_options.lenient = arguments.lenient;
   read_options.accept_invalid_frames = arguments.accept_invalid_frames;
@@ -116,7 +115,7 @@ int replay(const ReplayArguments& arguments) {
                                       {!arguments.steering_mode.empty(), "--steering-mode"},
                                       {arguments.duration.has_value(), "--duration"}}) {
       if (given)
-        throw ReplayUsageError(
+        throw UsageError(
             std::string(name) +
             " applies to plain logs: a recording replays with the options it was recorded with (config.toml)");
     }
@@ -141,8 +140,8 @@ int replay(const ReplayArguments& arguments) {
     setup_options.model = config->model_option;
   } else {
     if (arguments.check) {
-      throw ReplayUsageError("--check compares with a recording's output.log: " + source.string() +
-                             " is a plain log (compare two --out files with cmp or diff)");
+      throw UsageError("--check compares with a recording's output.log: " + source.string() +
+                       " is a plain log (compare two --out files with cmp or diff)");
     }
     if (!arguments.vehicle.empty()) setup_options.vehicle = arguments.vehicle;
     setup_options.dbc = arguments.dbc;
@@ -165,7 +164,7 @@ int replay(const ReplayArguments& arguments) {
                                   (source / recording_config_file).string(), config->step_s, step_ns, config->step_ns));
   }
   if (!recording && arguments.duration) {
-    if (*arguments.duration <= 0) throw ReplayUsageError("--duration must be positive");
+    if (*arguments.duration <= 0) throw UsageError("--duration must be positive");
     read_options.tick_count =
         static_cast<std::uint64_t>(std::llround(*arguments.duration * 1e9 / static_cast<double>(step_ns)));
   }
@@ -192,13 +191,16 @@ int replay(const ReplayArguments& arguments) {
     }
   }
   std::ostream& report = arguments.out == "-" ? std::cerr : std::cout;
-  report << fmt::format(
-      "hilemu replay: {} ticks of {:g} ms ({:.3f} s simulated) in {:.3f} s ({:.0f}x real time): "
-      "{} frames applied, {} sent\n",
-      run.ticks_run, static_cast<double>(step_ns) * 1e-6, simulated, elapsed, elapsed > 0 ? simulated / elapsed : 0.0,
-      input.frames.size(), run.outputs.size());
+  Summary summary("", "hilemu replay");
+  summary.count("ticks", "ticks", run.ticks_run)
+      .quantity("step_ms", "step", static_cast<double>(step_ns) * 1e-6, "ms")
+      .quantity("simulated_s", "simulated", simulated, "s", 3)
+      .quantity("elapsed_s", "wall clock", elapsed, "s", 3)
+      .quantity("real_time_factor", "real-time factor", elapsed > 0 ? simulated / elapsed : 0.0, "", 0)
+      .count("frames_applied", "frames applied", input.frames.size())
+      .count("frames_sent", "sent", run.outputs.size());
 
-  int status = 0;
+  int status = exit_code(ExitStatus::success);
   if (arguments.check) {
     std::vector<std::string> skipped_outputs;
     std::vector<OutputRecord> recorded = read_output_log(source / recording_output_file, input.start, step_ns,
@@ -218,10 +220,19 @@ int replay(const ReplayArguments& arguments) {
     if (comparison.first) {
       report << describe(*comparison.first, *setup.database, (source / recording_output_file).string(), step_ns);
     }
-    report << fmt::format("check: {} frames compared, {} differing, {} missing, {} extra: {}\n", comparison.compared,
-                          comparison.differing, comparison.missing, comparison.extra,
-                          comparison.identical() ? "identical to the recording" : "DIFFERENT from the recording");
-    if (!comparison.identical()) status = 1;
+    summary.section("check", "check")
+        .count("compared", "frames compared", comparison.compared)
+        .count("differing", "differing", comparison.differing)
+        .count("missing", "missing", comparison.missing)
+        .count("extra", "extra", comparison.extra)
+        .verdict("verdict", comparison.identical() ? "identical to the recording" : "DIFFERENT from the recording");
+    if (!comparison.identical()) status = exit_code(ExitStatus::check_failed);
+  }
+  report << summary.render_text() << std::flush;
+  if (!arguments.summary_json.empty()) {
+    std::ofstream file(arguments.summary_json);
+    file << summary.render_json();
+    if (!file.flush()) throw Error(arguments.summary_json + ": cannot write the summary");
   }
   if (!input.skipped.empty()) {
     print_lines(input.skipped, "hilemu replay: --lenient: lines left out:");
@@ -261,30 +272,10 @@ void add_replay_command(CLI::App& app) {
                       "plain logs: run this many seconds (default: up to the tick of the last frame)");
   command->add_option("--iface", arguments->interface,
                       "interface name in the output lines (default: the recording's, or the log's first)");
+  command->add_option("--summary-json", arguments->summary_json,
+                      "write the summary (and the --check verdict) as JSON to this file");
   command->add_flag("--quiet", arguments->quiet, "do not print the DBC and mapping warnings");
-  command->callback([arguments] {
-    try {
-      command_exit_status() = replay(*arguments);
-    } catch (const ReplayUsageError& error) {
-      std::cerr << "hilemu replay: " << error.what() << '\n';
-      command_exit_status() = 2;
-    } catch (const SetupError& error) {
-      std::cerr << (error.exit_status() == 2 ? "hilemu replay: " : "") << error.what() << '\n';
-      command_exit_status() = 2;
-    } catch (const ReplayError& error) {
-      std::cerr << error.what() << '\n';
-      command_exit_status() = 2;
-    } catch (const RecordingError& error) {
-      std::cerr << error.what() << '\n';
-      command_exit_status() = 2;
-    } catch (const HashError& error) {
-      std::cerr << "hilemu replay: " << error.what() << '\n';
-      command_exit_status() = 2;
-    } catch (const emulator::ParameterError& error) {
-      std::cerr << error.what() << '\n';
-      command_exit_status() = 2;
-    }
-  });
+  command->callback([arguments] { command_exit_status() = replay(*arguments); });
 }
 
 }  // namespace hilemu::hil

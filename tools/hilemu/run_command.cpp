@@ -8,7 +8,6 @@
 // Stops on SIGINT/SIGTERM (or after --duration) and prints the timing and health summary.
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -17,21 +16,21 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "can_io/transport_error.hpp"
+#include "common/error.hpp"
 #include "realtime/stop_flag.hpp"
 #include "tools/hilemu/commands.hpp"
 #include "hil/live/live_runner.hpp"
+#include "hil/live/run_summary.hpp"
 #include "hil/mapping_file.hpp"
 #include "hil/live/notice_log.hpp"
 #include "hil/replay/recorder.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/session.hpp"
 #include "hil/session_setup.hpp"
-#include "hil/replay/sha256.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -52,133 +51,6 @@ struct RunArguments {
   std::string record;
   std::size_t record_buffer = 1 << 16;
 };
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string_view to_string(InputHealth health) {
-  switch (health) {
-    case InputHealth::waiting:
-      return "never received";
-    case InputHealth::fresh:
-      return "fresh";
-    case InputHealth::timed_out:
-      return "timed out";
-  }
-  return "?";
-}
-
-std::string summary_text(const Session& session, const LiveResult& result) {
-  const SignalMapping& mapping = session.mapping();
-  const double step = static_cast<double>(session.step().count()) * 1e-9;
-  std::string text;
-  const auto line = [&text](const std::string& part) { text += part + "\n"; };
-  const char* reason =
-      result.loop.reason == realtime::StopReason::tick_limit_reached ? "after --duration" : "stopped by a signal";
-  line(fmt::format("hilemu run: {} ticks of {:g} ms ({:.3f} s simulated, {} model steps), {}", result.loop.ticks_run,
-                   step * 1e3, static_cast<double>(session.model_steps()) * step, session.model_steps(), reason));
-  text += realtime::format_timing_summary(result.timing);
-  const ReceiveStatistics& received = session.inputs().statistics();
-  line(
-      fmt::format("received: {} frames, {} applied; rejected: {} bad CRC, {} bad alive counter, {} wrong length, "
-                  "{} unknown id; {} of other messages ignored",
-                  received.frames, received.applied, received.bad_crc, received.bad_counter, received.wrong_length,
-                  received.unknown_id, received.not_an_input));
-  for (std::size_t index = 0; index < mapping.inputs.size(); ++index) {
-    const InputStatistics& input = session.inputs().statistics(index);
-    line(
-        fmt::format("  {:<22} {:<14} applied {}, timeouts {}, bad CRC {}, repeated counter {}, skipped counter {}, "
-                    "wrong length {}, values limited {}, invalid values {}",
-                    mapping.inputs[index].name, to_string(session.inputs().health(index)), input.applied,
-                    input.timeouts, input.bad_crc, input.repeated_counter, input.skipped_counter, input.wrong_length,
-                    input.out_of_range_values, input.invalid_values));
-  }
-  std::uint64_t sent = 0;
-  for (std::size_t index = 0; index < mapping.outputs.size(); ++index)
-    sent += session.outputs().statistics(index).frames;
-  line(fmt::format("encoded: {} frames, {} values saturated to their signal's range", sent,
-                   session.outputs().saturated_values()));
-  for (std::size_t index = 0; index < mapping.outputs.size(); ++index) {
-    const OutputStatistics& output = session.outputs().statistics(index);
-    if (output.saturated_values == 0 && output.not_finite_values == 0) continue;
-    line(fmt::format("  {:<22} saturated {}, not finite {}", mapping.outputs[index].name, output.saturated_values,
-                     output.not_finite_values));
-  }
-  text += describe(result);
-  const emulator::VehicleOutputs& vehicle = session.vehicle_outputs();
-  line(
-      fmt::format("vehicle at the end: speed {:.2f} km/h, yaw rate {:.2f} deg/s, lateral acceleration {:.2f} m/s^2, "
-                  "steering wheel {:.1f} deg, position ({:.1f}, {:.1f}) m",
-                  vehicle.vehicle_speed * 3.6, vehicle.yaw_rate * 180.0 / M_PI, vehicle.lateral_acceleration,
-                  vehicle.steering_wheel_angle * 180.0 / M_PI, vehicle.position_x, vehicle.position_y));
-  return text;
-}
-
-nlohmann::json summary_json(const Session& session, const LiveResult& result) {
-  const SignalMapping& mapping = session.mapping();
-  nlohmann::json json;
-  json["ticks"] = result.loop.ticks_run;
-  json["model_steps"] = session.model_steps();
-  json["step_s"] = static_cast<double>(session.step().count()) * 1e-9;
-  json["stop_reason"] = result.loop.reason == realtime::StopReason::tick_limit_reached ? "duration" : "signal";
-  json["emulator_state"] = to_string(session.status().state);
-  const auto histogram = [](const realtime::HistogramSummary& summary) {
-    return nlohmann::json{
-        {"count", summary.count}, {"p50_ns", summary.p50}, {"p99_ns", summary.p99}, {"max_ns", summary.max}};
-  };
-  json["timing"] = {{"overruns", result.timing.overruns},
-                    {"skipped_ticks", result.timing.skipped_ticks},
-                    {"wake_latency", histogram(result.timing.wake_latency)},
-                    {"compute_time", histogram(result.timing.compute_time)}};
-  const ReceiveStatistics& received = session.inputs().statistics();
-  json["received"] = {{"frames", received.frames},
-                      {"applied", received.applied},
-                      {"bad_crc", received.bad_crc},
-                      {"bad_counter", received.bad_counter},
-                      {"wrong_length", received.wrong_length},
-                      {"unknown_id", received.unknown_id},
-                      {"not_an_input", received.not_an_input}};
-  for (std::size_t index = 0; index < mapping.inputs.size(); ++index) {
-    const InputStatistics& input = session.inputs().statistics(index);
-    json["inputs"][mapping.inputs[index].name] = {{"health", to_string(session.inputs().health(index))},
-                                                  {"applied", input.applied},
-                                                  {"timeouts", input.timeouts},
-                                                  {"bad_crc", input.bad_crc},
-                                                  {"repeated_counter", input.repeated_counter},
-                                                  {"skipped_counter", input.skipped_counter},
-                                                  {"wrong_length", input.wrong_length},
-                                                  {"out_of_range_values", input.out_of_range_values},
-                                                  {"invalid_values", input.invalid_values}};
-  }
-  for (std::size_t index = 0; index < mapping.outputs.size(); ++index) {
-    const OutputStatistics& output = session.outputs().statistics(index);
-    json["outputs"][mapping.outputs[index].name] = {{"frames", output.frames},
-                                                    {"saturated_values", output.saturated_values},
-                                                    {"not_finite_values", output.not_finite_values}};
-  }
-  json["bus"] = {{"frames_received", result.frames_received}, {"frames_sent", result.frames_sent}};
-  for (std::size_t status = 0; status < result.send_results.size(); ++status) {
-    json["bus"]["send"][can_io::to_string(static_cast<can_io::SendStatus>(status))] = result.send_results[status];
-  }
-  for (std::size_t kind = 0; kind < result.events.size(); ++kind) {
-    json["bus"]["events"][can_io::to_string(static_cast<can_io::BusEventKind>(kind))] = result.events[kind];
-  }
-  if (result.bus) {
-    json["bus"]["link_state"] = can_io::to_string(result.bus->link_state);
-    json["bus"]["link_down_events"] = result.bus->link_down_events;
-    json["bus"]["link_removed_events"] = result.bus->link_removed_events;
-    json["bus"]["reattachments"] = result.bus->reattachments;
-  }
-  const emulator::VehicleOutputs& vehicle = session.vehicle_outputs();
-  json["vehicle"] = {{"speed_m_per_s", vehicle.vehicle_speed},
-                     {"yaw_rate_rad_per_s", vehicle.yaw_rate},
-                     {"lateral_acceleration_m_per_s2", vehicle.lateral_acceleration},
-                     {"steering_wheel_angle_rad", vehicle.steering_wheel_angle},
-                     {"position_x_m", vehicle.position_x},
-                     {"position_y_m", vehicle.position_y}};
-  return json;
-}
 
 int run(const RunArguments& arguments) {
   auto logger = spdlog::stderr_color_mt("hilemu-run");
@@ -243,7 +115,7 @@ int run(const RunArguments& arguments) {
   LiveResult result;
   try {
     result = runner.run();
-  } catch (const can_io::TransportError& error) {
+  } catch (const can_io::TransportError&) {
     notices.stop();
     if (recorder && recorder->stop("error").ticks == 0) {
       // Nothing ran: leave no half recording behind (the directory may be used again).
@@ -252,19 +124,24 @@ int run(const RunArguments& arguments) {
         std::filesystem::remove(std::filesystem::path(arguments.record) / name);
       }
     }
-    std::cerr << "hilemu run: " << error.what() << '\n';
-    return 1;
+    throw;
   }
   notices.stop();
   std::optional<RecorderStatistics> recorded;
   if (recorder) {
     recorded = recorder->stop(result.loop.reason == realtime::StopReason::tick_limit_reached ? "duration" : "signal");
   }
-  std::cout << summary_text(session, result) << std::flush;
-  int status = 0;
+  Summary summary = run_summary(session, result);
+  int status = exit_code(ExitStatus::success);
   if (recorded) {
-    std::cout << fmt::format("recorded into {}: {} frames received, {} sent, {} ticks\n", arguments.record,
-                             recorded->frames_received, recorded->frames_sent, recorded->ticks);
+    summary.section("recording", "recorded into " + arguments.record)
+        .text("directory", "directory", arguments.record)
+        .count("frames_received", "frames received", recorded->frames_received)
+        .count("frames_sent", "frames sent", recorded->frames_sent)
+        .count("ticks", "ticks", recorded->ticks)
+        .count("dropped_ticks", "ticks dropped", recorded->dropped_ticks)
+        .count("dropped_frames", "frames dropped", recorded->dropped_frames)
+        .count("write_errors", "write errors", recorded->write_errors);
     if (recorded->dropped_ticks != 0 || recorded->dropped_frames != 0 || recorded->write_errors != 0) {
       std::cerr << fmt::format(
           "hilemu run: THE RECORDING IS INCOMPLETE: {} ticks ({} frames) were not recorded "
@@ -272,26 +149,14 @@ int run(const RunArguments& arguments) {
           "errors; a replay of {} will not match\n",
           recorded->dropped_ticks, recorded->dropped_frames, arguments.record_buffer, recorded->write_errors,
           arguments.record);
-      status = 1;
+      status = exit_code(ExitStatus::check_failed);
     }
   }
+  std::cout << summary.render_text() << std::flush;
   if (!arguments.summary_json.empty()) {
-    nlohmann::json json = summary_json(session, result);
-    if (recorded) {
-      json["recording"] = {{"directory", arguments.record},
-                           {"frames_received", recorded->frames_received},
-                           {"frames_sent", recorded->frames_sent},
-                           {"ticks", recorded->ticks},
-                           {"dropped_ticks", recorded->dropped_ticks},
-                           {"dropped_frames", recorded->dropped_frames},
-                           {"write_errors", recorded->write_errors}};
-    }
     std::ofstream file(arguments.summary_json);
-    file << json.dump(2) << '\n';
-    if (!file) {
-      std::cerr << "hilemu run: cannot write " << arguments.summary_json << '\n';
-      return 1;
-    }
+    file << summary.render_json();
+    if (!file.flush()) throw Error(arguments.summary_json + ": cannot write the summary");
   }
   return status;
 }
@@ -338,23 +203,7 @@ void add_run_command(CLI::App& app) {
                    "entries of the recorder's ring between the loop and the writer thread (one per frame)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 26));
-  command->callback([arguments] {
-    try {
-      command_exit_status() = run(*arguments);
-    } catch (const UsageError& error) {
-      std::cerr << "hilemu run: " << error.what() << '\n';
-      command_exit_status() = 2;
-    } catch (const SetupError& error) {
-      std::cerr << (error.exit_status() == 2 ? "hilemu run: " : "") << error.what() << '\n';
-      command_exit_status() = error.exit_status();
-    } catch (const RecordingError& error) {
-      std::cerr << "hilemu run: " << error.what() << '\n';
-      command_exit_status() = 1;
-    } catch (const HashError& error) {
-      std::cerr << "hilemu run: " << error.what() << '\n';
-      command_exit_status() = 1;
-    }
-  });
+  command->callback([arguments] { command_exit_status() = run(*arguments); });
 }
 
 }  // namespace hilemu::hil

@@ -19,6 +19,7 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "tools/hilemu/commands.hpp"
@@ -48,11 +49,6 @@ struct ScenarioArguments {
   double kd = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, double> values;  // scenario options, by name
   std::map<std::string, CLI::Option*> options;
-};
-
-// A usage problem: message printed, exit status 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
 };
 
 std::vector<std::string> scenario_names() {
@@ -279,23 +275,7 @@ void add_scenario_command(CLI::App& app) {
     arguments->options[name] = option;
   }
   command->allow_extras();
-  command->callback([arguments, command] {
-    try {
-      command_exit_status() = run(*arguments, *command);
-    } catch (const UsageError& error) {
-      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
-      command_exit_status() = 2;
-    } catch (const manoeuvres::ScenarioError& error) {
-      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
-      command_exit_status() = 2;
-    } catch (const emulator::ParameterError& error) {
-      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
-      command_exit_status() = 2;
-    } catch (const std::exception& error) {
-      std::cerr << "hilemu scenario: error: " << error.what() << "\n";
-      command_exit_status() = 1;
-    }
-  });
+  command->callback([arguments, command] { command_exit_status() = run(*arguments, *command); });
 }
 
 }  // namespace hilemu::hil

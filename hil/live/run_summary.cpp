@@ -1,0 +1,123 @@
+#include "hil/live/run_summary.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace hilemu::hil {
+namespace {
+
+std::string health_name(InputHealth health) {
+  switch (health) {
+    case InputHealth::waiting:
+      return "never received";
+    case InputHealth::fresh:
+      return "fresh";
+    case InputHealth::timed_out:
+      return "timed out";
+  }
+  return "?";
+}
+
+void add_histogram(SummarySection& parent, std::string key, std::string title,
+                   const realtime::HistogramSummary& histogram) {
+  const auto us = [](double nanoseconds) { return nanoseconds / 1000.0; };
+  parent.section(std::move(key), std::move(title))
+      .quantity("min", "min", us(static_cast<double>(histogram.min)), "", 1)
+      .quantity("p50", "p50", us(static_cast<double>(histogram.p50)), "", 1)
+      .quantity("p90", "p90", us(static_cast<double>(histogram.p90)), "", 1)
+      .quantity("p99", "p99", us(static_cast<double>(histogram.p99)), "", 1)
+      .quantity("p99.9", "p99.9", us(static_cast<double>(histogram.p999)), "", 1)
+      .quantity("max", "max", us(static_cast<double>(histogram.max)), "", 1)
+      .quantity("mean", "mean", us(histogram.mean), "", 1)
+      .count("count", "samples", histogram.count);
+}
+
+}  // namespace
+
+Summary run_summary(const Session& session, const LiveResult& result) {
+  const SignalMapping& mapping = session.mapping();
+  const double step = static_cast<double>(session.step().count()) * 1e-9;
+  Summary summary("", "hilemu run");
+  summary.count("ticks", "ticks", result.loop.ticks_run)
+      .quantity("step_s", "step", step, "s")
+      .quantity("simulated_s", "simulated", static_cast<double>(session.model_steps()) * step, "s", 3)
+      .count("model_steps", "model steps", session.model_steps())
+      .text("stop_reason", "stopped by",
+            result.loop.reason == realtime::StopReason::tick_limit_reached ? "duration" : "signal")
+      .text("emulator_state", "emulator state", std::string(to_string(session.status().state)));
+
+  SummarySection& timing = summary.section("timing", "timing");
+  timing.count("ticks", "ticks", result.timing.ticks)
+      .count("overruns", "overruns", result.timing.overruns)
+      .count("skipped_ticks", "skipped", result.timing.skipped_ticks);
+  add_histogram(timing, "wake_latency_us", "wake-up latency us", result.timing.wake_latency);
+  add_histogram(timing, "start_latency_us", "start latency us", result.timing.start_latency);
+  add_histogram(timing, "compute_time_us", "compute time us", result.timing.compute_time);
+
+  const ReceiveStatistics& received = session.inputs().statistics();
+  summary.section("received", "received")
+      .count("frames", "frames", received.frames)
+      .count("applied", "applied", received.applied)
+      .count("bad_crc", "bad CRC", received.bad_crc)
+      .count("bad_counter", "bad alive counter", received.bad_counter)
+      .count("wrong_length", "wrong length", received.wrong_length)
+      .count("unknown_id", "unknown id", received.unknown_id)
+      .count("not_an_input", "of other messages ignored", received.not_an_input);
+  SummarySection& inputs = summary.section("inputs", "inputs");
+  for (std::size_t index = 0; index < mapping.inputs.size(); ++index) {
+    const InputStatistics& input = session.inputs().statistics(index);
+    inputs.section(mapping.inputs[index].name, mapping.inputs[index].name)
+        .text("health", "", health_name(session.inputs().health(index)))
+        .count("applied", "applied", input.applied)
+        .count("timeouts", "timeouts", input.timeouts)
+        .count("bad_crc", "bad CRC", input.bad_crc)
+        .count("repeated_counter", "repeated counter", input.repeated_counter)
+        .count("skipped_counter", "skipped counter", input.skipped_counter)
+        .count("wrong_length", "wrong length", input.wrong_length)
+        .count("out_of_range_values", "values limited", input.out_of_range_values)
+        .count("invalid_values", "invalid values", input.invalid_values);
+  }
+  SummarySection& outputs = summary.section("outputs", "outputs");
+  for (std::size_t index = 0; index < mapping.outputs.size(); ++index) {
+    const OutputStatistics& output = session.outputs().statistics(index);
+    outputs.section(mapping.outputs[index].name, mapping.outputs[index].name)
+        .count("frames", "frames", output.frames)
+        .count("saturated_values", "values saturated", output.saturated_values)
+        .count("not_finite_values", "values not finite", output.not_finite_values);
+  }
+
+  SummarySection& bus = summary.section("bus", "bus");
+  bus.count("frames_received", "frames received", result.frames_received)
+      .count("frames_sent", "frames sent", result.frames_sent);
+  if (result.bus) {
+    bus.text("link_state", "link", can_io::to_string(result.bus->link_state))
+        .count("link_down_events", "times down", result.bus->link_down_events)
+        .count("link_removed_events", "times removed", result.bus->link_removed_events)
+        .count("reattachments", "reattachments", result.bus->reattachments)
+        .count("kernel_receive_drops", "kernel receive drops", result.bus->kernel_receive_drops)
+        .count("receive_queue_overflows", "receive queue overflows", result.bus->receive_queue_overflows)
+        .count("frames_sent_after_retry", "sent after a retry", result.bus->frames_sent_after_retry);
+  }
+  SummarySection& send = bus.section("send", "send");
+  for (std::size_t status = 0; status < result.send_results.size(); ++status) {
+    const char* name = can_io::to_string(static_cast<can_io::SendStatus>(status));
+    send.count(name, name, result.send_results[status]);
+  }
+  SummarySection& events = bus.section("events", "events");
+  for (std::size_t kind = 0; kind < result.events.size(); ++kind) {
+    const char* name = can_io::to_string(static_cast<can_io::BusEventKind>(kind));
+    events.count(name, name, result.events[kind]);
+  }
+
+  const emulator::VehicleOutputs& vehicle = session.vehicle_outputs();
+  summary.section("vehicle", "vehicle at the end")
+      .quantity("speed_m_per_s", "speed", vehicle.vehicle_speed, "m/s", 2)
+      .quantity("yaw_rate_rad_per_s", "yaw rate", vehicle.yaw_rate, "rad/s", 4)
+      .quantity("lateral_acceleration_m_per_s2", "lateral acceleration", vehicle.lateral_acceleration, "m/s^2", 2)
+      .quantity("steering_wheel_angle_rad", "steering wheel", vehicle.steering_wheel_angle, "rad", 4)
+      .quantity("position_x_m", "x", vehicle.position_x, "m", 1)
+      .quantity("position_y_m", "y", vehicle.position_y, "m", 1);
+  return summary;
+}
+
+}  // namespace hilemu::hil
