@@ -24,8 +24,7 @@ Report report(const Exception& exception) {
 TEST(ReportError, AnErrorExitsWithItsOwnStatus) {
   EXPECT_EQ(report(UsageError("--duration must be positive")).status, 2);
   EXPECT_EQ(report(Error("differences found", ExitStatus::check_failed)).status, 1);
-  EXPECT_EQ(report(UsageError("--duration must be positive")).text,
-            "hilemu run: error: --duration must be positive\n");
+  EXPECT_EQ(report(UsageError("--duration must be positive")).text, "hilemu run: error: --duration must be positive\n");
 }
 
 TEST(ReportError, ADiagnosticThatNamesItsPlaceIsPrintedAsIs) {

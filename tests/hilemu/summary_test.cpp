@@ -12,8 +12,9 @@ namespace {
 
 Summary example() {
   Summary summary("", "hilemu replay");
-  summary.count("ticks", "ticks", 60001).quantity("step_ms", "step", 1.0, "ms").count("frames_applied",
-                                                                                          "frames applied", 18001);
+  summary.count("ticks", "ticks", 60001)
+      .quantity("step_ms", "step", 1.0, "ms")
+      .count("frames_applied", "frames applied", 18001);
   SummarySection& bus = summary.section("bus", "bus");
   bus.count("frames_sent", "frames sent", 12).text("link_state", "link", "up");
   bus.section("events", "events").count("error frame", "error frame", 3);
