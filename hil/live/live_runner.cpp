@@ -101,7 +101,7 @@ LiveResult LiveRunner::run(std::span<BusPort* const> ports) {
       can_io::BusEvent event;
       while (ports[channel]->poll_event(event)) {
         const auto kind = static_cast<std::size_t>(event.kind);
-        if (kind < bus_event_kind_count) ++result.buses[channel].events[kind];
+        if (kind < can_io::bus_event_kind_count) ++result.buses[channel].events[kind];
       }
     }
     if (observer_ != nullptr) observer_->on_tick(tick.index, frames, sent, new_timing);
@@ -113,41 +113,6 @@ LiveResult LiveRunner::run(std::span<BusPort* const> ports) {
   if (observer_ != nullptr) observer_->on_finish(session_.last_tick().value_or(0), final_frames);
   result.timing = loop_.statistics().summary();
   return result;
-}
-
-std::string describe(const LiveResult& result, std::span<const std::string> names) {
-  std::string text;
-  const auto line = [&text](const std::string& part) { text += part + "\n"; };
-  line(fmt::format("bus: {} frames received, {} sent", result.frames_received, result.frames_sent));
-  for (std::size_t channel = 0; channel < result.buses.size(); ++channel) {
-    const BusResult& bus = result.buses[channel];
-    std::string indent = "  ";
-    if (result.buses.size() > 1) {
-      const std::string name = channel < names.size() ? names[channel] : fmt::format("#{}", channel);
-      line(fmt::format("  bus {}: {} frames received, {} sent", name, bus.frames_received, bus.frames_sent));
-      indent = "    ";
-    }
-    for (std::size_t status = 1; status < bus.send_results.size(); ++status) {
-      if (bus.send_results[status] == 0) continue;
-      line(fmt::format("{}send {}: {}", indent, can_io::to_string(static_cast<can_io::SendStatus>(status)),
-                       bus.send_results[status]));
-    }
-    for (std::size_t kind = 0; kind < bus.events.size(); ++kind) {
-      if (bus.events[kind] == 0) continue;
-      line(fmt::format("{}event {}: {}", indent, can_io::to_string(static_cast<can_io::BusEventKind>(kind)),
-                       bus.events[kind]));
-    }
-    if (bus.statistics) {
-      const can_io::BusStatistics& statistics = *bus.statistics;
-      line(
-          fmt::format("{}link {}, down {} times, removed {} times, reattached {} times; kernel receive drops {}, "
-                      "receive queue overflows {}, retried sends {}",
-                      indent, can_io::to_string(statistics.link_state), statistics.link_down_events,
-                      statistics.link_removed_events, statistics.reattachments, statistics.kernel_receive_drops,
-                      statistics.receive_queue_overflows, statistics.frames_sent_after_retry));
-    }
-  }
-  return text;
 }
 
 }  // namespace hilemu::hil

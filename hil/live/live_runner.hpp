@@ -68,17 +68,13 @@ struct LiveOptions {
   std::size_t receive_capacity = 4096;                              // frames drained per tick at most (all buses)
 };
 
-inline constexpr std::size_t send_status_count = static_cast<std::size_t>(can_io::SendStatus::rejected) + 1;
-inline constexpr std::size_t bus_event_kind_count =
-    static_cast<std::size_t>(can_io::BusEventKind::fd_frame_on_classic_bus) + 1;
-
 // What one bus saw during a run.
 struct BusResult {
   std::uint64_t frames_received = 0;
-  std::uint64_t frames_sent = 0;                                // accepted by the bus (sent or queued)
-  std::array<std::uint64_t, send_status_count> send_results{};  // by can_io::SendStatus
-  std::array<std::uint64_t, bus_event_kind_count> events{};     // by can_io::BusEventKind
-  std::optional<can_io::BusStatistics> statistics;              // SocketCAN only (filled by its owner)
+  std::uint64_t frames_sent = 0;                                        // accepted by the bus (sent or queued)
+  std::array<std::uint64_t, can_io::send_status_count> send_results{};  // by can_io::SendStatus
+  std::array<std::uint64_t, can_io::bus_event_kind_count> events{};     // by can_io::BusEventKind
+  std::optional<can_io::BusStatistics> statistics;                      // SocketCAN only (filled by its owner)
 };
 
 struct LiveResult {
@@ -113,8 +109,5 @@ class LiveRunner {
   realtime::MonotonicClock clock_;
   realtime::FixedStepLoop loop_;
 };
-
-// One line per non-zero counter, for the exit summary; `names` labels the buses (by channel).
-std::string describe(const LiveResult& result, std::span<const std::string> names = {});
 
 }  // namespace hilemu::hil
