@@ -1,5 +1,6 @@
 # Test suite. Labels: `unit` (always), `corpus` (reads ../shared; skips when absent),
-# `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm).
+# `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm), `vm` (boot
+# tools/vcan-vm themselves; tools/test runs them on the host).
 include(GoogleTest)
 
 add_subdirectory(support)
@@ -11,6 +12,7 @@ add_subdirectory(emulator)
 add_subdirectory(manoeuvres)
 add_subdirectory(realtime)
 add_subdirectory(hilemu)
+add_subdirectory(tools)
 if(HILEMU_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
