@@ -1,7 +1,11 @@
-# Test suite. Labels: `unit` (always), `corpus` (reads ../shared; skips when absent),
+# Test suite. Labels: `unit` (always), `corpus` (reads HILEMU_SHARED_DIR, ../shared; skips when absent),
 # `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm), `vm` (boot
 # tools/vcan-vm themselves; tools/test runs them on the host).
 include(GoogleTest)
+
+# The shared real-world material (DBC corpus, reference vectors) beside the checkout; the `corpus` tests
+# skip when it is absent. Point it elsewhere (or at a missing folder, to check the skips) at configure time.
+set(HILEMU_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared DBC corpus and vectors")
 
 add_subdirectory(support)
 

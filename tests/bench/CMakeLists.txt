@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 
 # DBC: load time, decode and encode throughput on real databases.
 add_executable(dbc_bench dbc_bench.cpp)
-target_compile_definitions(dbc_bench PRIVATE HILEMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_compile_definitions(dbc_bench PRIVATE HILEMU_SHARED_DIR="${HILEMU_SHARED_DIR}")
 target_link_libraries(dbc_bench PRIVATE hilemu::dbc hilemu::compile_options benchmark::benchmark)
 
 # Vehicle model: ns per step and real-time factor.

@@ -21,7 +21,7 @@ add_executable(dbc_corpus_tests
   corpus_load_test.cpp
   dbc_vectors_test.cpp)
 target_compile_definitions(dbc_corpus_tests PRIVATE
-  HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HILEMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HILEMU_SHARED_DIR="${HILEMU_SHARED_DIR}")
 target_link_libraries(dbc_corpus_tests PRIVATE hilemu::dbc hilemu::compile_options hilemu::test_support
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(dbc_corpus_tests TEST_FILTER "-NoAllocation.*" PROPERTIES LABELS corpus)

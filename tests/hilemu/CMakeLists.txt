@@ -79,10 +79,62 @@ hilemu_cli_test(hilemu_dbc_encode_counter_needs_a_mapping
   ARGS dbc encode ${vehicle} DRIVER_STEERING --counter 3
   CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=--counter needs --mapping")
 
+# The repository's own hand-written DBC files (tests/dbc/data/README.md), always: `dbc info` reads each
+# without a warning and shows what its grammar declares; `dbc encode` gives the bytes worked out by hand
+# (the frames in NAME.log) and `dbc decode` of NAME.log gives back the values (NAME.decoded).
+set(own "${PROJECT_SOURCE_DIR}/tests/dbc/data")
+hilemu_cli_test(hilemu_dbc_info_own_chassis
+  ARGS dbc info ${own}/chassis.dbc
+  CHECKS "-DSTDOUT_REGEX=version   chassis 2.1\n  bus type  CAN\n  nodes     GATEWAY BRAKES STEERING\n  3 messages, 9 signals.*0x200  WHEEL_SPEEDS  dlc 8  cycle 10 ms  Cyclic.*YawRate +39 +16  Motorola  signed +0.01.*Temperature +55 +8  Motorola  unsigned  1 +-40.*0x18FF1234  BODY_STATUS  dlc 4  cycle -  Event.*0x750  STEERING_TORQUE  dlc 3  cycle 20 ms"
+         -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_info_own_multiplexed
+  ARGS dbc info ${own}/multiplexed.dbc
+  CHECKS "-DSTDOUT_REGEX=2 messages, 11 signals.*DIAGNOSTICS  dlc 8 .* multiplexed.*Page +M +0 +8.*Group +m2\\(Page\\)M +8 +8.*SensorB +m1-3,7\\(Group\\) +16 +16.*SIMPLE_MUX .*Low +m0 +1 +7"
+         -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_info_own_fd_and_float
+  ARGS dbc info ${own}/fd_and_float.dbc
+  CHECKS "-DSTDOUT_REGEX=3 messages, 7 signals.*0x400  RADAR_OBJECT  dlc 64 .*CAN FD \\(BRS\\)\n.*Distance +0 +32  Intel  float.*RelativeSpeed +32 +64  Intel  double.*0x00000800  RADAR_STATUS  dlc 12 .*  CAN FD\n.*0x401  RADAR_CLASSIC  dlc 8  cycle -  -  senders RADAR\n"
+         -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_dbc_info_own_crlf_quirks
+  ARGS dbc info ${own}/crlf_quirks.dbc
+  CHECKS "-DSTDOUT_REGEX=version   quirks\n  nodes     PANEL\n  1 messages, 2 signals.*0x0F0  STEERING_PANEL  dlc 2 .*Angle +7 +12  Motorola  signed +0.1 .*Flags +11 +4  Motorola  unsigned"
+         -DEMPTY_STDERR=ON)
+foreach(case IN ITEMS
+    "chassis|WHEEL_SPEEDS|WheelSpeedFL=50.25|WheelSpeedFR=100|YawRate=-12.5|Temperature=25|^200#A1131027FB1E4100\n$"
+    "chassis|BODY_STATUS|Door=Ajar|Lights=On|Odometer=12345.6|^18FF1234#0640E201\n$"
+    "chassis|STEERING_TORQUE|Torque=-1.5|Angle=-6|^750#203EFD\n$"
+    "multiplexed|DIAGNOSTICS|Page=0|Voltage=12.5|Current=-3.2|Sequence=9|^300#00D430C0FE000009\n$"
+    "multiplexed|DIAGNOSTICS|Page=2|Group=0|SensorA=-5|^300#0200CEFF00000000\n$"
+    "multiplexed|DIAGNOSTICS|Page=2|Group=7|SensorB=20|^300#0207F00000000000\n$"
+    "multiplexed|SIMPLE_MUX|Selector=1|High=200|^301#01C8\n$"
+    "fd_and_float|RADAR_OBJECT|Distance=12.5|RelativeSpeed=-2.25|ObjectClass=3|Checksum=171|^400##10000484100000000000002C0030000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000AB\n$"
+    "fd_and_float|RADAR_STATUS|Temperature=-1.5|Blocked=1|^00000800##0F10F00000000000000000001\n$"
+    "crlf_quirks|STEERING_PANEL|Angle=-10|Flags=All|^0F0#F9CF\n$")
+  string(REPLACE "|" ";" fields "${case}")
+  list(POP_FRONT fields file message)
+  list(POP_BACK fields frame)
+  list(GET fields -1 last_signal)
+  string(REGEX REPLACE "=.*" "" last_signal "${last_signal}")
+  hilemu_cli_test(hilemu_dbc_encode_own_${file}_${message}_up_to_${last_signal}
+    ARGS dbc encode ${own}/${file}.dbc ${message} ${fields}
+    CHECKS "-DSTDOUT_REGEX=${frame}" -DEMPTY_STDERR=ON)
+endforeach()
+foreach(file IN ITEMS chassis multiplexed fd_and_float crlf_quirks)
+  hilemu_cli_test(hilemu_dbc_decode_own_${file}
+    ARGS dbc decode --single-line ${own}/${file}.dbc ${own}/${file}.log
+    CHECKS -DEXPECTED_STDOUT=${own}/${file}.decoded -DEMPTY_STDERR=ON)
+endforeach()
+hilemu_cli_test(hilemu_dbc_encode_own_refuses_a_signal_of_another_group
+  ARGS dbc encode ${own}/multiplexed.dbc DIAGNOSTICS Page=2 Group=1 SensorA=1
+  CHECKS -DEXPECTED_EXIT=1 "-DSTDERR_REGEX=SensorA: it is not selected by the multiplexer value of Group \\(set Group=0\\)")
+
+# The shared corpus (tests/CMakeLists.txt: HILEMU_SHARED_DIR). Without it the script prints the skip
+# marker, which SKIP_REGULAR_EXPRESSION turns into a skip (CMake 3.25 has no cmake_language(EXIT)).
 add_test(NAME hilemu_dbc_info_prints_every_corpus_database
-         COMMAND ${CMAKE_COMMAND} -DHILEMU=$<TARGET_FILE:hilemu> -DCORPUS=${PROJECT_SOURCE_DIR}/../shared/dbc
+         COMMAND ${CMAKE_COMMAND} -DHILEMU=$<TARGET_FILE:hilemu> -DCORPUS=${HILEMU_SHARED_DIR}/dbc
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/info_corpus.cmake)
-set_tests_properties(hilemu_dbc_info_prints_every_corpus_database PROPERTIES LABELS corpus SKIP_RETURN_CODE 77)
+set_tests_properties(hilemu_dbc_info_prints_every_corpus_database PROPERTIES LABELS corpus
+                     SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
 # hilemu scenario: CSV header, summary JSON, errors (GoogleTest driving the real program).
 add_executable(hilemu_scenario_tests scenario_command_test.cpp)

@@ -1,8 +1,9 @@
-# `hilemu dbc info` prints every database of the shared corpus (exit 77 = skipped when it is absent).
+# `hilemu dbc info` prints every database of the shared corpus. When it is absent the script prints
+# "hilemu-test-skipped: ...", the test's SKIP_REGULAR_EXPRESSION, and stops.
 #   -DHILEMU=path/to/hilemu -DCORPUS=path/to/shared/dbc
 if(NOT IS_DIRECTORY "${CORPUS}")
-  message("the shared DBC corpus is not available at ${CORPUS}; skipped")
-  cmake_language(EXIT 77)
+  message("hilemu-test-skipped: the shared DBC corpus is not available at ${CORPUS}")
+  return()
 endif()
 file(GLOB files "${CORPUS}/opendbc/*.dbc" "${CORPUS}/opendbc_generated/*.dbc")
 list(LENGTH files count)
