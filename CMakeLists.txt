@@ -23,6 +23,9 @@ option(HILEMU_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 set(HILEMU_SANITIZERS "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
 
 include(cmake/hilemu_compile_options.cmake)
+# Installed layout: bin/hilemu, share/hilemu/{dbc,presets}, share/doc/hilemu (tools/hilemu/CMakeLists.txt).
+include(GNUInstallDirs)
+set(HILEMU_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/hilemu")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
@@ -48,3 +51,20 @@ if(HILEMU_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# `cpack -G DEB` in the build tree: a Debian package of what `cmake --install` puts in place, under /usr.
+# Its dependencies are the runtime libraries hilemu links, found by dpkg-shlibdeps (dpkg-dev).
+set(HILEMU_PACKAGE_MAINTAINER "hilemu developers <hilemu@invalid>"
+    CACHE STRING "Maintainer field of the Debian package (Name <email>)")
+set(CPACK_PACKAGE_NAME hilemu)
+set(CPACK_PACKAGE_VENDOR "hilemu developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${HILEMU_PACKAGE_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_SECTION electronics)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "can-utils")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_GENERATOR DEB)
+include(CPack)

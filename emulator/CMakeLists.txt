@@ -21,5 +21,3 @@ target_link_libraries(hilemu_emulator
 # bit-identical results everywhere.
 target_compile_definitions(hilemu_emulator PUBLIC EIGEN_DONT_VECTORIZE
   PRIVATE HILEMU_SOURCE_PRESETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/presets")
-
-install(DIRECTORY presets/ DESTINATION share/hilemu/presets FILES_MATCHING PATTERN "*.toml")

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -645,23 +644,11 @@ VehicleParameters load_vehicle_parameters(const std::filesystem::path& file) {
   }
 }
 
-std::vector<std::filesystem::path> preset_search_path() {
-  std::vector<std::filesystem::path> directories;
-  if (const char* data = std::getenv("HILEMU_DATA_DIR"); data != nullptr && *data != '\0') {
-    directories.emplace_back(std::filesystem::path{data} / "presets");
-  }
-#ifdef HILEMU_SOURCE_PRESETS_DIR
-  directories.emplace_back(HILEMU_SOURCE_PRESETS_DIR);
-#endif
-  std::error_code error;
-  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) directories.emplace_back(executable.parent_path().parent_path() / "share" / "hilemu" / "presets");
-  return directories;
-}
+std::vector<std::filesystem::path> source_preset_directories() { return {HILEMU_SOURCE_PRESETS_DIR}; }
 
-std::vector<std::string> available_presets() {
+std::vector<std::string> available_presets(const std::vector<std::filesystem::path>& directories) {
   std::set<std::string> names;
-  for (const std::filesystem::path& directory : preset_search_path()) {
+  for (const std::filesystem::path& directory : directories) {
     std::error_code error;
     for (std::filesystem::directory_iterator it{directory, error}, end; !error && it != end; it.increment(error)) {
       if (it->path().extension() == ".toml") names.insert(it->path().stem().string());
@@ -670,7 +657,8 @@ std::vector<std::string> available_presets() {
   return {names.begin(), names.end()};
 }
 
-std::filesystem::path find_preset(const std::string& name_or_path) {
+std::filesystem::path find_preset(const std::string& name_or_path,
+                                  const std::vector<std::filesystem::path>& directories) {
   std::error_code error;
   const std::filesystem::path given{name_or_path};
   const bool looks_like_path = name_or_path.find('/') != std::string::npos || given.extension() == ".toml";
@@ -678,7 +666,6 @@ std::filesystem::path find_preset(const std::string& name_or_path) {
     if (std::filesystem::is_regular_file(given, error)) return given;
     throw ParameterError(name_or_path + ": error: no such preset file");
   }
-  const std::vector<std::filesystem::path> directories = preset_search_path();
   for (const std::filesystem::path& directory : directories) {
     const std::filesystem::path candidate = directory / (name_or_path + ".toml");
     if (std::filesystem::is_regular_file(candidate, error)) return candidate;
@@ -686,12 +673,12 @@ std::filesystem::path find_preset(const std::string& name_or_path) {
   std::string message = "error: no vehicle preset named '" + name_or_path + "'; searched:";
   for (const std::filesystem::path& directory : directories) message.append(" ").append(directory.string());
   message += "; available:";
-  for (const std::string& name : available_presets()) message.append(" ").append(name);
+  for (const std::string& name : available_presets(directories)) message.append(" ").append(name);
   throw ParameterError(message);
 }
 
-VehicleParameters load_preset(const std::string& name_or_path) {
-  return load_vehicle_parameters(find_preset(name_or_path));
+VehicleParameters load_preset(const std::string& name_or_path, const std::vector<std::filesystem::path>& directories) {
+  return load_vehicle_parameters(find_preset(name_or_path, directories));
 }
 
 }  // namespace hilemu::emulator

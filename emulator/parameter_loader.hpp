@@ -26,15 +26,20 @@ VehicleParameters parse_vehicle_parameters(std::string_view text, const std::str
 // Checks cross-field physics (static stability, loads, ...). Throws ParameterError naming `source`.
 void validate_vehicle_parameters(const VehicleParameters& parameters);
 
-// Directories searched for presets by name, in order: $HILEMU_DATA_DIR/presets, the source tree's
-// emulator/presets (compiled in), <directory of the executable>/../share/hilemu/presets.
-std::vector<std::filesystem::path> preset_search_path();
-// Names (file stems) of every preset found on the search path, sorted, without duplicates.
-std::vector<std::string> available_presets();
+// Presets by name are looked up in directories the caller gives, in order. The emulator does not decide
+// where a program's data lives (installed, in a build tree, $HILEMU_DATA_DIR: hil/data_directories.hpp
+// does, for hilemu); without directories it uses this one: the source tree's emulator/presets as of
+// configure time, which serves tests, benchmarks and library users working in the build tree.
+std::vector<std::filesystem::path> source_preset_directories();
+// Names (file stems) of every preset in `directories`, sorted, without duplicates.
+std::vector<std::string> available_presets(
+    const std::vector<std::filesystem::path>& directories = source_preset_directories());
 // `name_or_path` is a preset name (e.g. "semar_t") or a path to a .toml file. Throws ParameterError
 // listing the directories searched and the presets available when nothing matches.
-std::filesystem::path find_preset(const std::string& name_or_path);
+std::filesystem::path find_preset(const std::string& name_or_path,
+                                  const std::vector<std::filesystem::path>& directories = source_preset_directories());
 // find_preset + load_vehicle_parameters.
-VehicleParameters load_preset(const std::string& name_or_path);
+VehicleParameters load_preset(const std::string& name_or_path,
+                              const std::vector<std::filesystem::path>& directories = source_preset_directories());
 
 }  // namespace hilemu::emulator

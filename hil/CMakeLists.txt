@@ -4,6 +4,7 @@
 # benchmarks run exactly the same code. Layer rules inside it (tests/layers): the core files in hil/
 # know no SocketCAN, no clock and no log format; live/ and replay/ build on the core.
 add_library(hilemu_hil STATIC
+  data_directories.cpp
   e2e_protection.cpp
   input_monitor.cpp
   mapping_file.cpp
@@ -35,5 +36,12 @@ execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY $
 if(NOT HILEMU_GIT_DESCRIBE)
   set(HILEMU_GIT_DESCRIBE "unknown")
 endif()
+# Where data_directories.cpp looks for the shipped data: relative to the executable, as installed
+# (bin/ -> share/hilemu), relative to the build tree's top (-> the source tree), and the configure-time
+# source tree as the last resort.
+file(RELATIVE_PATH data_from_binary_dir "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${HILEMU_INSTALL_DATADIR}")
+file(RELATIVE_PATH source_from_build_dir "${CMAKE_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(hilemu_hil PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
-  HILEMU_GIT_DESCRIBE="${HILEMU_GIT_DESCRIBE}" HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  HILEMU_GIT_DESCRIBE="${HILEMU_GIT_DESCRIBE}" HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HILEMU_DATA_DIR_FROM_BINARY_DIR="${data_from_binary_dir}" HILEMU_SOURCE_DIR_FROM_BUILD_DIR="${source_from_build_dir}")

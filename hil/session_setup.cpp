@@ -1,12 +1,11 @@
 #include "hil/session_setup.hpp"
 
-#include <cstdlib>
-
 #include <fmt/format.h>
 
 #include "dbc/diagnostic.hpp"
 #include "dbc/parser.hpp"
 #include "emulator/parameter_loader.hpp"
+#include "hil/data_directories.hpp"
 #include "hil/mapping_file.hpp"
 #include "hil/name_suggestions.hpp"
 
@@ -46,21 +45,19 @@ fs::path absolute_path(const fs::path& path) {
 }  // namespace
 
 fs::path default_dbc() {
-  std::vector<fs::path> candidates;
-  if (const char* data = std::getenv("HILEMU_DATA_DIR"); data != nullptr && *data != '\0') {
-    candidates.push_back(fs::path(data) / "dbc" / "hilemu_vehicle.dbc");
-  }
-  candidates.push_back(fs::path(HILEMU_SOURCE_DIR) / "dbc" / "hilemu_vehicle.dbc");
+  const std::vector<DataDirectory> places = data_directories();
   std::error_code error;
-  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error)
-    candidates.push_back(executable.parent_path().parent_path() / "share" / "hilemu" / "dbc" / "hilemu_vehicle.dbc");
-  for (const fs::path& candidate : candidates) {
-    if (fs::exists(candidate)) return candidate;
+  for (const DataDirectory& place : places) {
+    const fs::path candidate = place.dbc / "hilemu_vehicle.dbc";
+    if (fs::is_regular_file(candidate, error)) return candidate;
   }
   std::string searched;
-  for (const fs::path& candidate : candidates) searched += "\n  " + candidate.string();
-  throw SetupError("the shipped database hilemu_vehicle.dbc was not found; give --dbc (searched:" + searched + ")", 2);
+  for (const DataDirectory& place : places) searched += "\n  " + (place.dbc / "hilemu_vehicle.dbc").string();
+  throw SetupError(
+      "the shipped database hilemu_vehicle.dbc was not found; give --dbc, or set HILEMU_DATA_DIR to "
+      "the folder holding dbc/ and presets/ (searched:" +
+          searched + ")",
+      2);
 }
 
 std::string_view to_string(emulator::ModelKind kind) {
@@ -114,7 +111,7 @@ Setup load_setup(const SetupOptions& options) {
   setup.mapping = std::make_unique<SignalMapping>(std::move(*loaded.mapping));
 
   try {
-    setup.vehicle_path = absolute_path(emulator::find_preset(options.vehicle));
+    setup.vehicle_path = absolute_path(emulator::find_preset(options.vehicle, preset_directories()));
     setup.parameters = emulator::load_vehicle_parameters(setup.vehicle_path);
   } catch (const emulator::ParameterError& error) {
     throw SetupError(error.what(), 1);

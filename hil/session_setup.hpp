@@ -61,7 +61,7 @@ struct Setup {
 // Throws SetupError.
 Setup load_setup(const SetupOptions& options);
 
-// The shipped database: $HILEMU_DATA_DIR/dbc, the source tree, <exe>/../share/hilemu/dbc.
+// The shipped database, hilemu_vehicle.dbc, in the first of data_directories() that has it.
 // Throws SetupError (usage) listing the places searched.
 std::filesystem::path default_dbc();
 

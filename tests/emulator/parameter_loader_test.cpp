@@ -181,16 +181,21 @@ TEST(ParameterValidation, CrossFieldProblemsCarryTheLineOfTheirKey) {
       << error_of(text);
 }
 
-TEST(PresetLookup, FindsByNameByPathAndThroughTheDataDirectory) {
+TEST(PresetLookup, FindsByNameByPathAndInTheGivenDirectoriesInOrder) {
   EXPECT_EQ(find_preset("semar_t").filename(), "semar_t.toml");
   const std::string path = std::string{HILEMU_SOURCE_DIR} + "/emulator/presets/b_segment.toml";
   EXPECT_EQ(find_preset(path), std::filesystem::path{path});
   const std::filesystem::path data = std::filesystem::temp_directory_path() / "hilemu_data_test";
-  std::filesystem::create_directories(data / "presets");
-  std::filesystem::copy_file(path, data / "presets" / "my_car.toml", std::filesystem::copy_options::overwrite_existing);
-  setenv("HILEMU_DATA_DIR", data.c_str(), 1);
-  EXPECT_EQ(find_preset("my_car"), data / "presets" / "my_car.toml");
-  unsetenv("HILEMU_DATA_DIR");
+  std::filesystem::create_directories(data);
+  std::filesystem::copy_file(path, data / "my_car.toml", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(path, data / "semar_t.toml", std::filesystem::copy_options::overwrite_existing);
+  const std::vector<std::filesystem::path> directories{data, HILEMU_SOURCE_DIR "/emulator/presets"};
+  EXPECT_EQ(find_preset("my_car", directories), data / "my_car.toml");
+  EXPECT_EQ(find_preset("semar_t", directories), data / "semar_t.toml");  // the first directory wins
+  EXPECT_EQ(find_preset("volvo_s90", directories).filename(), "volvo_s90.toml");
+  EXPECT_EQ(available_presets(directories),
+            (std::vector<std::string>{"b_segment", "bicycle_carsim", "my_car", "semar_t", "volvo_s90"}));
+  EXPECT_THROW(find_preset("my_car"), ParameterError);  // not in the source tree's presets
   std::filesystem::remove_all(data);
   try {
     find_preset("no_such_car");

@@ -1,5 +1,12 @@
-# Tests of the scripts in tools/. Label `vm`: they boot tools/vcan-vm's VM themselves (when this kernel
-# lacks vcan), so tools/test runs them on the host, never inside the VM.
+# Tests of the scripts in tools/ and of the installation. Label `vm`: they boot tools/vcan-vm's VM
+# themselves (when this kernel lacks vcan), so tools/test runs them on the host, never inside the VM.
 add_test(NAME vcan_vm_works_from_a_folder_under_tmp
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_vm_from_tmp_test.sh ${PROJECT_SOURCE_DIR}/tools/vcan-vm)
 set_tests_properties(vcan_vm_works_from_a_folder_under_tmp PROPERTIES LABELS vm TIMEOUT 180)
+
+# Installation (label unit): cmake --install into a fresh prefix, moved, and run from there; the
+# Debian package through CPack. Needs the built hilemu (the install step copies it).
+add_test(NAME hilemu_installs_and_finds_its_data_relative_to_itself
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCPACK=${CMAKE_CPACK_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(hilemu_installs_and_finds_its_data_relative_to_itself PROPERTIES LABELS unit TIMEOUT 120)

@@ -12,5 +12,12 @@ target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
 target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::hil hilemu::dbc hilemu::can_io hilemu::manoeuvres
                                      CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
-install(FILES ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.dbc ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.mapping.toml
-        DESTINATION share/hilemu/dbc)
+# What `cmake --install` and the Debian package (CPack, top-level CMakeLists.txt) hold: the program and
+# its data, laid out as hil/data_directories.hpp looks for them (bin/hilemu -> share/hilemu/...).
+file(GLOB shipped_mappings CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/dbc/*.mapping.toml")
+file(GLOB shipped_presets CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/emulator/presets/*.toml")
+install(TARGETS hilemu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.dbc ${shipped_mappings} DESTINATION ${HILEMU_INSTALL_DATADIR}/dbc)
+install(FILES ${shipped_presets} DESTINATION ${HILEMU_INSTALL_DATADIR}/presets)
+file(GLOB shipped_documents CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${shipped_documents} DESTINATION ${CMAKE_INSTALL_DOCDIR})

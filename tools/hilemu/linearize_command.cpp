@@ -13,6 +13,7 @@
 
 #include "emulator/linearization.hpp"
 #include "emulator/parameter_loader.hpp"
+#include "hil/data_directories.hpp"
 #include "tools/hilemu/commands.hpp"
 
 namespace hilemu::hil {
@@ -35,7 +36,7 @@ void print_matrix(std::ostream& out, const std::string& name, const Matrix& matr
 int run(const LinearizeOptions& options) {
   using namespace hilemu::emulator;
   try {
-    const VehicleParameters parameters = load_preset(options.vehicle);
+    const VehicleParameters parameters = load_preset(options.vehicle, hil::preset_directories());
     const BicycleConstants constants = bicycle_constants(parameters);
     const double steer = options.steer_deg * std::numbers::pi / 180.0;
     const LinearModel model = linearize_bicycle(constants, options.speed, steer);

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "emulator/parameter_loader.hpp"
+#include "hil/data_directories.hpp"
 #include "tools/hilemu/commands.hpp"
 #include "hil/replay/output_comparison.hpp"
 #include "hil/replay/recording.hpp"
@@ -60,7 +61,7 @@ std::string resolve_recorded_file(const std::string& what, const std::string& op
                                   const std::string& override_path, const fs::path& config_file, bool is_preset) {
   if (!override_path.empty()) {
     fs::path path = override_path;
-    if (is_preset) path = emulator::find_preset(override_path);
+    if (is_preset) path = emulator::find_preset(override_path, hil::preset_directories());
     const std::string digest = sha256_file(path);
     if (digest != recorded.sha256) {
       std::cerr << fmt::format(
@@ -71,7 +72,7 @@ std::string resolve_recorded_file(const std::string& what, const std::string& op
     return override_path;
   }
   fs::path path = recorded.path;
-  if (!fs::exists(path) && is_preset) path = emulator::find_preset(recorded.name);
+  if (!fs::exists(path) && is_preset) path = emulator::find_preset(recorded.name, hil::preset_directories());
   if (!fs::exists(path)) {
     throw ReplayError(
         fmt::format("{}: error: the recorded {} {} does not exist here; give {} FILE (the file with "

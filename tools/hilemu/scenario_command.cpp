@@ -21,6 +21,7 @@
 
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
+#include "hil/data_directories.hpp"
 #include "tools/hilemu/commands.hpp"
 #include "hil/name_suggestions.hpp"
 #include "tools/hilemu/scenario_output.hpp"
@@ -162,9 +163,10 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   if (arguments.out.empty()) throw UsageError("missing --out FILE.csv");
   emulator::VehicleParameters parameters;
   try {
-    parameters = emulator::load_preset(arguments.vehicle);
+    parameters = emulator::load_preset(arguments.vehicle, hil::preset_directories());
   } catch (const emulator::ParameterError& error) {
-    throw UsageError(std::string{error.what()} + did_you_mean(arguments.vehicle, emulator::available_presets()));
+    throw UsageError(std::string{error.what()} +
+                     did_you_mean(arguments.vehicle, emulator::available_presets(hil::preset_directories())));
   }
   if (!arguments.tire.empty()) {
     // The override is checked like a preset value (stiffnesses the model needs, integrator stability);
