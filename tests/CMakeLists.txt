@@ -1,8 +1,13 @@
-# Test suite. Labels: `unit` (always), `corpus` (reads ../shared; skips when absent),
-# `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm).
+# Test suite. Labels: `unit` (always), `corpus` (reads HILEMU_SHARED_DIR, ../shared; skips when absent),
+# `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm), `vm` (boot
+# tools/vcan-vm themselves; tools/test runs them on the host).
 include(GoogleTest)
 # Debian's interpreter: it has python3-can and pytest (a `python3` earlier on PATH may not).
 find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
+# The shared real-world material (DBC corpus, reference vectors) beside the checkout; the `corpus` tests
+# skip when it is absent. Point it elsewhere (or at a missing folder, to check the skips) at configure time.
+set(HILEMU_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared DBC corpus and vectors")
 
 add_subdirectory(support)
 add_subdirectory(layers)
@@ -15,6 +20,7 @@ add_subdirectory(emulator)
 add_subdirectory(manoeuvres)
 add_subdirectory(realtime)
 add_subdirectory(hilemu)
+add_subdirectory(tools)
 if(HILEMU_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
