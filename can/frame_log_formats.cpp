@@ -44,17 +44,6 @@ std::string lower_extension(const fs::path& name) {
   return extension;
 }
 
-const FrameLogFormat* format_of_extension(const fs::path& name) {
-  const std::string extension = lower_extension(name);
-  if (extension.empty()) return nullptr;
-  for (const FrameLogFormat* format : frame_log_formats()) {
-    if (std::find(format->extensions.begin(), format->extensions.end(), extension) != format->extensions.end()) {
-      return format;
-    }
-  }
-  return nullptr;
-}
-
 const FrameLogFormat& named_format(std::string_view format, const std::string& source) {
   if (const FrameLogFormat* found = find_frame_log_format(format)) return *found;
   throw FrameLogError(
@@ -136,7 +125,7 @@ std::unique_ptr<FrameLogReader> open_sniffed(std::streambuf& source, std::unique
 
 const FrameLogFormat& writer_format(std::string_view format, const std::string& destination) {
   if (!format.empty()) return named_format(format, destination);
-  if (const FrameLogFormat* found = format_of_extension(destination)) return *found;
+  if (const FrameLogFormat* found = find_frame_log_format_by_extension(destination)) return *found;
   throw FrameLogError(
       destination, {},
       "cannot tell the format to write from the name: give one (formats: " + frame_log_format_names() + ")");
@@ -146,6 +135,17 @@ std::string system_reason(int error) { return std::error_code(error, std::generi
 
 }  // namespace
 
+const FrameLogFormat* find_frame_log_format_by_extension(const std::filesystem::path& name) {
+  const std::string extension = lower_extension(name);
+  if (extension.empty()) return nullptr;
+  for (const FrameLogFormat* format : frame_log_formats()) {
+    if (std::find(format->extensions.begin(), format->extensions.end(), extension) != format->extensions.end()) {
+      return format;
+    }
+  }
+  return nullptr;
+}
+
 const FrameLogFormat& detect_frame_log_format(std::string_view head, const fs::path& name) {
   const FrameLogFormat* plausible = nullptr;
   for (const FrameLogFormat* format : frame_log_formats()) {
@@ -153,7 +153,7 @@ const FrameLogFormat& detect_frame_log_format(std::string_view head, const fs::p
     if (match == FrameLogMatch::certain) return *format;
     if (match == FrameLogMatch::plausible && plausible == nullptr) plausible = format;
   }
-  if (const FrameLogFormat* format = format_of_extension(name)) return *format;
+  if (const FrameLogFormat* format = find_frame_log_format_by_extension(name)) return *format;
   if (plausible != nullptr) return *plausible;
   throw FrameLogError(name.string(), {},
                       "not a frame log this build reads, by its content nor by its extension (formats: " +

@@ -36,6 +36,8 @@ constexpr std::size_t sniff_limit = 4096;
 
 std::span<const FrameLogFormat* const> frame_log_formats();
 const FrameLogFormat* find_frame_log_format(std::string_view name);
+// The format whose extension `name` has (case-insensitive), or nullptr.
+const FrameLogFormat* find_frame_log_format_by_extension(const std::filesystem::path& name);
 std::string frame_log_format_names();  // "candump" / "candump, asc, blf"
 
 // The format of an input whose first bytes are `head` (see above); `name` gives the extension.

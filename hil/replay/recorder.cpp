@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "can/frame_log_formats.hpp"
+
 namespace hilemu::hil {
 namespace {
 
@@ -17,6 +19,15 @@ std::int64_t realtime_now_ns() noexcept {
   timespec now{};
   clock_gettime(CLOCK_REALTIME, &now);
   return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
+
+// input.log and output.log through the frame-log seam, in candump format: what canplayer plays.
+std::unique_ptr<can::FrameLogWriter> open_log(const fs::path& path) {
+  try {
+    return can::open_frame_log_writer(path, "candump");
+  } catch (const can::FrameLogError& error) {
+    throw RecordingError(error.what());
+  }
 }
 
 std::FILE* open_for_writing(const fs::path& path) {
@@ -50,13 +61,11 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
   batch_.resize(batch_entries);
   write_config(std::nullopt);
   try {
-    input_ = open_for_writing(options_.directory / recording_input_file);
-    output_ = open_for_writing(options_.directory / recording_output_file);
+    input_log_ = open_log(options_.directory / recording_input_file);
+    output_log_ = open_log(options_.directory / recording_output_file);
     ticks_ = open_for_writing(options_.directory / recording_ticks_file);
   } catch (...) {
-    for (std::FILE* file : {input_, output_, ticks_}) {
-      if (file != nullptr) std::fclose(file);
-    }
+    if (ticks_ != nullptr) std::fclose(ticks_);
     throw;
   }
   writer_ = std::thread([this] { write_loop(); });
@@ -161,9 +170,14 @@ void Recorder::drain() {
     if (count == 0) break;
     for (std::size_t index = 0; index < count; ++index) consume(batch_[index]);
   }
-  for (std::FILE* file : {input_, output_, ticks_}) {
-    if (std::fflush(file) != 0) ++statistics_.write_errors;
+  for (can::FrameLogWriter* log : {input_log_.get(), output_log_.get()}) {
+    try {
+      log->flush();
+    } catch (const can::FrameLogError&) {
+      ++statistics_.write_errors;
+    }
   }
+  if (std::fflush(ticks_) != 0) ++statistics_.write_errors;
 }
 
 void Recorder::consume(const Entry& entry) {
@@ -226,24 +240,30 @@ void Recorder::consume(const Entry& entry) {
       }
       break;
     }
-    case EntryKind::received: {
-      can::CandumpRecord record;
-      record.timestamp = from_nanoseconds(entry.time_ns);
-      record.interface = interface_of(entry.channel);
-      record.frame = entry.frame;
-      write_line(input_, can::format_log_line(record));
+    case EntryKind::received:
+      write_entry(*input_log_, entry, std::chrono::nanoseconds(to_nanoseconds(from_nanoseconds(entry.time_ns))));
       ++statistics_.frames_received;
       break;
-    }
-    case EntryKind::sent: {
-      can::CandumpRecord record;
-      record.timestamp = tick_timestamp(start_, options_.step.count(), current_tick_);
-      record.interface = interface_of(entry.channel);
-      record.frame = entry.frame;
-      write_line(output_, can::format_log_line(record));
+    case EntryKind::sent:
+      write_entry(
+          *output_log_, entry,
+          std::chrono::nanoseconds(to_nanoseconds(tick_timestamp(start_, options_.step.count(), current_tick_))));
       ++statistics_.frames_sent;
       break;
-    }
+  }
+}
+
+void Recorder::write_entry(can::FrameLogWriter& log, const Entry& entry, std::chrono::nanoseconds time) {
+  can::FrameLogEntry written;
+  written.timed_frame.frame = entry.frame;
+  written.timed_frame.channel = entry.channel;
+  written.timed_frame.time = time;
+  written.time_known = true;
+  written.channel_name = interface_of(entry.channel);
+  try {
+    log.write(written);
+  } catch (const can::FrameLogError&) {
+    ++statistics_.write_errors;
   }
 }
 
@@ -281,10 +301,15 @@ RecorderStatistics Recorder::stop(const std::string& stop_reason) {
   wake_.notify_one();
   writer_.join();
   stopped_ = true;
-  for (std::FILE** file : {&input_, &output_, &ticks_}) {
-    if (std::fclose(*file) != 0) ++statistics_.write_errors;
-    *file = nullptr;
+  for (can::FrameLogWriter* log : {input_log_.get(), output_log_.get()}) {
+    try {
+      log->close();
+    } catch (const can::FrameLogError&) {
+      ++statistics_.write_errors;
+    }
   }
+  if (std::fclose(ticks_) != 0) ++statistics_.write_errors;
+  ticks_ = nullptr;
   // Ticks dropped at the very end (after the last recorded one) have no later entry to carry them.
   statistics_.dropped_ticks = dropped_ticks();
   statistics_.dropped_frames = dropped_frames();

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -24,6 +25,7 @@
 
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include "can/frame_log.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/replay/recording.hpp"
 
@@ -90,6 +92,7 @@ class Recorder final : public TickObserver {
   void write_loop();
   void drain();
   void consume(const Entry& entry);
+  void write_entry(can::FrameLogWriter& log, const Entry& entry, std::chrono::nanoseconds time);
   const std::string& interface_of(can::Channel channel) const noexcept;
   void write_line(std::FILE* file, const std::string& line);
   void write_config(const std::optional<RecordingOutcome>& outcome);
@@ -109,8 +112,8 @@ class Recorder final : public TickObserver {
   std::atomic<std::uint64_t> dropped_frames_total_{0};
 
   // writer thread (and stop() after it ended)
-  std::FILE* input_ = nullptr;
-  std::FILE* output_ = nullptr;
+  std::unique_ptr<can::FrameLogWriter> input_log_;
+  std::unique_ptr<can::FrameLogWriter> output_log_;
   std::FILE* ticks_ = nullptr;
   std::uint32_t received_left_ = 0;  // frames of the current tick still to come
   std::uint32_t sent_left_ = 0;

@@ -1,7 +1,11 @@
 #include "hil/replay/replay.hpp"
 
+#include <sstream>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include "can/frame_log_formats.hpp"
 
 namespace hilemu::hil {
 
@@ -35,56 +39,73 @@ ReplayRun run_replay(Session& session, const ReplayInput& input) {
   return run;
 }
 
+void write_output_log(can::FrameLogWriter& writer, const std::vector<OutputRecord>& outputs,
+                      const can::CandumpTimestamp& start, std::int64_t step_ns,
+                      std::span<const std::string> interfaces) {
+  can::FrameLogEntry entry;
+  entry.time_known = true;
+  entry.timed_frame.direction = can::Direction::unknown;  // candump -l as canplayer reads it: no R/T
+  for (const OutputRecord& output : outputs) {
+    entry.timed_frame.frame = output.frame;
+    entry.timed_frame.channel = output.channel;
+    entry.timed_frame.time = std::chrono::nanoseconds(to_nanoseconds(tick_timestamp(start, step_ns, output.tick)));
+    entry.channel_name =
+        interfaces.empty() ? std::string() : interfaces[std::min<std::size_t>(output.channel, interfaces.size() - 1)];
+    writer.write(entry);
+  }
+}
+
 std::string format_output_log(const std::vector<OutputRecord>& outputs, const can::CandumpTimestamp& start,
                               std::int64_t step_ns, std::span<const std::string> interfaces) {
-  std::string text;
-  text.reserve(outputs.size() * 48);
-  can::CandumpRecord record;
-  for (const OutputRecord& output : outputs) {
-    record.interface =
-        interfaces.empty() ? std::string() : interfaces[std::min<std::size_t>(output.channel, interfaces.size() - 1)];
-    record.timestamp = tick_timestamp(start, step_ns, output.tick);
-    record.frame = output.frame;
-    text += can::format_log_line(record);
-    text += '\n';
-  }
-  return text;
+  std::ostringstream text;
+  const auto writer = can::open_frame_log_writer(text, "output log", "candump");
+  write_output_log(*writer, outputs, start, step_ns, interfaces);
+  writer->close();
+  return std::move(text).str();
 }
 
 std::vector<OutputRecord> read_output_log(const std::filesystem::path& file, const can::CandumpTimestamp& start,
                                           std::int64_t step_ns, std::uint64_t final_frames,
                                           std::span<const std::string> interfaces, bool lenient,
                                           std::vector<std::string>& skipped) {
-  const TextLines lines = read_text_lines(file);
-  std::vector<OutputRecord> outputs;
-  outputs.reserve(lines.lines.size());
+  const std::string path = file.string();
+  if (!std::filesystem::exists(file)) throw ReplayError(path + ": error: no such file");
   const auto report = [&](std::string message) {
     if (!lenient) throw ReplayError(message);
     skipped.push_back(std::move(message));
   };
-  for (const TextLines::Line& line : lines.lines) {
-    const std::string_view text = lines.view(line);
-    if (text.find_first_not_of(" \t") == std::string_view::npos) continue;
-    const can::CandumpParseResult parsed = can::parse_candump_line(text);
-    if (!parsed) {
-      report(fmt::format("{}:{}:{}: error: {}{}", lines.path, line.number, parsed.column,
-                         line.terminated ? "" : "truncated last line (no line end): ", parsed.error));
-      continue;
+  can::FrameLogReadOptions options;
+  options.lenient = true;  // every bad line comes back as a record; `report` decides
+  std::unique_ptr<can::FrameLogReader> reader;
+  std::vector<OutputRecord> outputs;
+  try {
+    reader = can::open_frame_log_reader(file, std::move(options), "candump");
+    can::FrameLogRecord record;
+    while (reader->next(record)) {
+      if (record.kind == can::FrameLogRecordKind::skipped) {
+        report(fmt::format("{}: error: {}", can::format_location(path, record.location), record.problem));
+        continue;
+      }
+      if (record.kind != can::FrameLogRecordKind::frame) continue;
+      const can::FrameLogEntry& entry = record.entry;
+      const std::optional<std::uint64_t> tick =
+          entry.time_known ? tick_of_timestamp(start, step_ns, from_nanoseconds(entry.timed_frame.time.count()))
+                           : std::nullopt;
+      if (!tick) {
+        report(fmt::format("{}:{}:1: error: the timestamp is not a simulated time of this recording (before its START)",
+                           path, record.location.line));
+        continue;
+      }
+      const std::optional<can::Channel> channel = channel_of_interface(interfaces, entry.channel_name);
+      if (!channel) {
+        report(fmt::format("{}:{}: error: interface '{}' is none of the recording's buses ({})", path,
+                           record.location.line, entry.channel_name, fmt::join(interfaces, ", ")));
+        continue;
+      }
+      outputs.push_back({*tick, entry.timed_frame.frame, *channel, false, record.location.line});
     }
-    const std::optional<std::uint64_t> tick =
-        parsed.record->timestamp ? tick_of_timestamp(start, step_ns, *parsed.record->timestamp) : std::nullopt;
-    if (!tick) {
-      report(fmt::format("{}:{}:1: error: the timestamp is not a simulated time of this recording (before its START)",
-                         lines.path, line.number));
-      continue;
-    }
-    const std::optional<can::Channel> channel = channel_of_interface(interfaces, parsed.record->interface);
-    if (!channel) {
-      report(fmt::format("{}:{}: error: interface '{}' is none of the recording's buses ({})", lines.path, line.number,
-                         parsed.record->interface, fmt::join(interfaces, ", ")));
-      continue;
-    }
-    outputs.push_back({*tick, parsed.record->frame, *channel, false, line.number});
+  } catch (const can::FrameLogError& error) {
+    throw ReplayError(error.what());
   }
   const std::size_t finals = std::min<std::size_t>(final_frames, outputs.size());
   for (std::size_t index = outputs.size() - finals; index < outputs.size(); ++index) outputs[index].final = true;

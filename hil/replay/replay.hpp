@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "can/frame.hpp"
+#include "can/frame_log.hpp"
 #include "hil/replay/replay_input.hpp"
 #include "hil/session.hpp"
 
@@ -36,8 +37,12 @@ struct ReplayRun {
 // Runs `session` (fresh, at tick 0) through every tick of `input`.
 ReplayRun run_replay(Session& session, const ReplayInput& input);
 
-// The text of an output log: one `candump -l` line per record, naming its bus's interface
-// (`interfaces` by channel).
+// An output log through the frame-log seam: one entry per record, stamped start + tick * step,
+// naming its bus's interface (`interfaces` by channel).
+void write_output_log(can::FrameLogWriter& writer, const std::vector<OutputRecord>& outputs,
+                      const can::CandumpTimestamp& start, std::int64_t step_ns,
+                      std::span<const std::string> interfaces);
+// The same as candump text (what output.log holds).
 std::string format_output_log(const std::vector<OutputRecord>& outputs, const can::CandumpTimestamp& start,
                               std::int64_t step_ns, std::span<const std::string> interfaces);
 

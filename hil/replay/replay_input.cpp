@@ -1,5 +1,7 @@
 #include "hil/replay/replay_input.hpp"
 
+#include "can/frame_log_formats.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -34,18 +36,58 @@ std::string hex_id(const Frame& frame) {
   return frame.extended ? fmt::format("0x{:08X}", frame.id) : fmt::format("0x{:03X}", frame.id);
 }
 
-// The candump line of an input log, or a problem reported (nullopt).
-std::optional<can::CandumpRecord> parse_input_line(const TextLines& file, const TextLines::Line& line,
-                                                   Problems& problems) {
-  const std::string_view text = file.view(line);
-  can::CandumpParseResult parsed = can::parse_candump_line(text);
-  if (!parsed) {
-    const std::string truncated = line.terminated ? "" : "truncated last line (no line end): ";
-    problems.report(fmt::format("{}: error: {}{}", at(file, line, parsed.column), truncated, parsed.error));
-    return std::nullopt;
+// input.log of a recording, read through the frame-log seam one frame at a time, as ticks.log's R
+// records ask for them. Problems of a line come back as skipped records (the caller reports them).
+class RecordedInputLog {
+ public:
+  RecordedInputLog(const fs::path& file, bool lenient) : path_(file.string()) {
+    if (!fs::exists(file)) throw ReplayError(fmt::format("{}: error: no such file", path_));
+    can::FrameLogReadOptions options;
+    options.lenient = true;  // every bad line becomes a record; the caller decides (Problems)
+    options.max_listed_problems = lenient ? options.max_listed_problems : 1;
+    try {
+      reader_ = can::open_frame_log_reader(file, std::move(options), "candump");
+    } catch (const can::FrameLogError& error) {
+      throw ReplayError(error.what());
+    }
   }
-  return std::move(*parsed.record);
-}
+
+  // The next frame (or bad line); nullptr at the end.
+  const can::FrameLogRecord* next() {
+    while (read()) {
+      if (record_.kind == can::FrameLogRecordKind::other) continue;
+      ++records_read_;
+      return &record_;
+    }
+    return nullptr;
+  }
+  // How many frames (or bad lines) are left, and the line of the first.
+  std::pair<std::uint64_t, std::uint64_t> count_rest() {
+    std::uint64_t count = 0;
+    std::uint64_t first_line = 0;
+    while (const can::FrameLogRecord* left = next()) {
+      if (count++ == 0) first_line = left->location.line;
+    }
+    return {count, first_line};
+  }
+  std::string location(const can::FrameLogRecord& record) const { return can::format_location(path_, record.location); }
+  std::uint64_t records_read() const noexcept { return records_read_; }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  bool read() {
+    try {
+      return reader_->next(record_);
+    } catch (const can::FrameLogError& error) {
+      throw ReplayError(error.what());
+    }
+  }
+
+  std::string path_;
+  std::unique_ptr<can::FrameLogReader> reader_;
+  can::FrameLogRecord record_;
+  std::uint64_t records_read_ = 0;
+};
 
 }  // namespace
 
@@ -89,13 +131,12 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
   ReplayInput input;
   Problems problems(options.lenient, input.skipped);
   const TextLines ticks = read_text_lines(directory / recording_ticks_file);
-  const TextLines received = read_text_lines(directory / recording_input_file);
+  RecordedInputLog received(directory / recording_input_file, options.lenient);
   for (const RecordedBus& bus : config.buses) input.interfaces.push_back(bus.interface);
   input.step_ns = config.step_ns;
   input.ended = false;
   input.finish = false;
 
-  std::size_t next_input = 0;
   bool started = false;
   std::optional<std::uint64_t> previous_tick;
   const auto tick_entry = [&input](std::uint64_t tick) -> ReplayTick& {
@@ -172,28 +213,31 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
       case TickRecordKind::received: {
         ReplayTick& entry = tick_entry(record.tick);
         for (std::uint64_t count = 0; count < record.count; ++count) {
-          if (next_input >= received.lines.size()) {
+          const can::FrameLogRecord* frame = received.next();
+          if (frame == nullptr) {
             problems.report(
                 fmt::format("{}: error: input.log ends after {} lines, but this record applies {} more "
                             "(input.log truncated?)",
-                            at(ticks, line), received.lines.size(), record.count - count));
+                            at(ticks, line), received.records_read(), record.count - count));
             break;
           }
-          const TextLines::Line& input_line = received.lines[next_input++];
           ++input.lines_read;
-          std::optional<can::CandumpRecord> frame = parse_input_line(received, input_line, problems);
-          if (!frame) continue;
-          const std::optional<can::Channel> channel = channel_of_interface(input.interfaces, frame->interface);
+          if (frame->kind == can::FrameLogRecordKind::skipped) {
+            problems.report(fmt::format("{}: error: {}", received.location(*frame), frame->problem));
+            continue;
+          }
+          const std::optional<can::Channel> channel = channel_of_interface(input.interfaces, frame->entry.channel_name);
           if (!channel) {
             problems.report(fmt::format("{}: error: interface '{}' is none of the recording's buses ({})",
-                                        at(received, input_line), frame->interface, fmt::join(input.interfaces, ", ")));
+                                        received.location(*frame), frame->entry.channel_name,
+                                        fmt::join(input.interfaces, ", ")));
             continue;
           }
           can::TimedFrame timed;
-          timed.frame = frame->frame;
+          timed.frame = frame->entry.timed_frame.frame;
           timed.channel = *channel;
           timed.timestamp_source = can::TimestampSource::log;
-          if (frame->timestamp) timed.time = std::chrono::nanoseconds(to_nanoseconds(*frame->timestamp));
+          if (frame->entry.time_known) timed.time = frame->entry.timed_frame.time;
           input.frames.push_back(timed);
           ++entry.frame_count;
         }
@@ -215,11 +259,10 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
                     ticks.path, options.lenient ? "" : "; --lenient replays what was recorded"));
     input.last_tick = previous_tick.value_or(0);
   }
-  if (next_input < received.lines.size()) {
-    const std::size_t extra = received.lines.size() - next_input;
+  if (const auto [extra, first_line] = received.count_rest(); extra != 0) {
     const std::string message =
-        fmt::format("{}:{}: error: {} line{} of input.log that no R record of ticks.log applies", received.path,
-                    received.lines[next_input].number, extra, extra == 1 ? "" : "s");
+        fmt::format("{}:{}: error: {} line{} of input.log that no R record of ticks.log applies", received.path(),
+                    first_line, extra, extra == 1 ? "" : "s");
     if (input.ended) {
       problems.report(message);
     } else {
@@ -237,59 +280,83 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
                            const ReplayReadOptions& options) {
   ReplayInput input;
   Problems problems(options.lenient, input.skipped);
-  const TextLines file = read_text_lines(log);
+  const std::string path = log.string();
+  if (!fs::exists(log)) throw ReplayError(fmt::format("{}: error: no such file", path));
   input.step_ns = step_ns;
   std::optional<std::int64_t> first_ns;
   std::int64_t previous_ns = 0;
-  std::size_t previous_line = 0;
+  std::uint64_t previous_line = 0;
   std::uint64_t beyond_duration = 0;
 
-  for (const TextLines::Line& line : file.lines) {
+  // Any format of the frame-log seam (chosen by content, then extension); its own problems (a bad
+  // line) come back located, or, when lenient, as skipped records with the reason.
+  can::FrameLogReadOptions read_options;
+  read_options.lenient = options.lenient;
+  std::unique_ptr<can::FrameLogReader> reader;
+  try {
+    reader = can::open_frame_log_reader(log, std::move(read_options));
+  } catch (const can::FrameLogError& error) {
+    throw ReplayError(error.what());
+  }
+  can::FrameLogRecord record;
+  const auto here = [&path](const can::FrameLogRecord& at) {
+    return can::format_location(path, {.line = at.location.line, .byte_offset = at.location.byte_offset});
+  };
+  for (;;) {
+    try {
+      if (!reader->next(record)) break;
+    } catch (const can::FrameLogError& error) {
+      throw ReplayError(error.what());
+    }
     ++input.lines_read;
-    const std::string_view text = file.view(line);
-    if (text.find_first_not_of(" \t") == std::string_view::npos) continue;
-    std::optional<can::CandumpRecord> record = parse_input_line(file, line, problems);
-    if (!record) continue;
-    if (!record->timestamp) {
+    if (record.kind == can::FrameLogRecordKind::skipped) {
+      input.skipped.push_back(
+          fmt::format("{}: error: {}", can::format_location(path, record.location), record.problem));
+      continue;
+    }
+    if (record.kind != can::FrameLogRecordKind::frame) continue;
+    const can::FrameLogEntry& entry = record.entry;
+    if (!entry.time_known) {
       problems.report(
           fmt::format("{}:1: error: no numeric timestamp '(seconds.microseconds)': replay needs "
                       "`candump -l` lines (or candump -ta)",
-                      at(file, line)));
+                      here(record)));
       continue;
     }
-    if (!line.terminated) {
+    if (record.unterminated) {
       input.warnings.push_back(
-          fmt::format("{}: warning: the last line has no line end (the file may be truncated)", at(file, line)));
+          fmt::format("{}: warning: the last line has no line end (the file may be truncated)", here(record)));
     }
-    const std::int64_t stamp = to_nanoseconds(*record->timestamp);
+    const std::int64_t stamp = entry.timed_frame.time.count();
     if (first_ns && stamp < previous_ns) {
-      problems.report(fmt::format(
-          "{}:2: error: timestamp {} is earlier than line {}'s {}: the log goes backwards in time", at(file, line),
-          record->timestamp_text, previous_line, can::format_timestamp(from_nanoseconds(previous_ns))));
+      problems.report(
+          fmt::format("{}:2: error: timestamp {} is earlier than line {}'s {}: the log goes backwards in time",
+                      here(record), can::format_timestamp(from_nanoseconds(stamp)), previous_line,
+                      can::format_timestamp(from_nanoseconds(previous_ns))));
       continue;
     }
-    if (record->error_frame) {
+    if (entry.timed_frame.error_frame) {
       ++input.error_frames;  // live, the bus turns these into events; the session never sees them
       continue;
     }
-    const std::optional<can::Channel> channel = channel_of_interface(options.interfaces, record->interface);
+    const std::optional<can::Channel> channel = channel_of_interface(options.interfaces, entry.channel_name);
     if (!channel) {
       problems.report(fmt::format("{}: error: interface '{}' is none of the buses' ({}): give --iface BUS=IFACE",
-                                  at(file, line), record->interface, fmt::join(options.interfaces, ", ")));
+                                  here(record), entry.channel_name, fmt::join(options.interfaces, ", ")));
       continue;
     }
-    const Frame& frame = record->frame;
+    const Frame& frame = entry.timed_frame.frame;
     if (!options.accept_invalid_frames) {
       const dbc::Message* message = database.find_message(frame);
       if (message == nullptr) {
         problems.report(
             fmt::format("{}: error: id {} is not in the database (give the DBC the log was made with, or "
                         "--accept-invalid-frames to feed it as a live bus would)",
-                        at(file, line), hex_id(frame)));
+                        here(record), hex_id(frame)));
         continue;
       }
       if (frame.remote || frame.length != message->length()) {
-        problems.report(fmt::format("{}: error: {} ({}) has {} bytes, the database says {}{}", at(file, line),
+        problems.report(fmt::format("{}: error: {} ({}) has {} bytes, the database says {}{}", here(record),
                                     message->name(), hex_id(frame), frame.length, message->length(),
                                     frame.remote ? " (a remote request)" : ""));
         continue;
@@ -297,11 +364,11 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
     }
     if (!first_ns) {
       first_ns = stamp;
-      input.start = *record->timestamp;
-      input.interfaces = options.interfaces.size() > 1 ? options.interfaces : std::vector{record->interface};
+      input.start = from_nanoseconds(stamp);
+      input.interfaces = options.interfaces.size() > 1 ? options.interfaces : std::vector{entry.channel_name};
     }
     previous_ns = stamp;
-    previous_line = line.number;
+    previous_line = record.location.line;
     const std::int64_t since = stamp - *first_ns;
     const auto tick = static_cast<std::uint64_t>((since + step_ns - 1) / step_ns);
     if (options.tick_count && tick >= *options.tick_count) {
@@ -309,10 +376,10 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
       continue;
     }
     if (input.ticks.empty() || input.ticks.back().tick != tick) {
-      ReplayTick entry;
-      entry.tick = tick;
-      entry.first_frame = static_cast<std::uint32_t>(input.frames.size());
-      input.ticks.push_back(entry);
+      ReplayTick tick_entry;
+      tick_entry.tick = tick;
+      tick_entry.first_frame = static_cast<std::uint32_t>(input.frames.size());
+      input.ticks.push_back(tick_entry);
     }
     can::TimedFrame timed;
     timed.frame = frame;
@@ -322,18 +389,18 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
     input.frames.push_back(timed);
     ++input.ticks.back().frame_count;
   }
-  if (!first_ns) throw ReplayError(fmt::format("{}: error: no frame to replay", file.path));
+  if (!first_ns) throw ReplayError(fmt::format("{}: error: no frame to replay", path));
   if (options.tick_count) {
     input.last_tick = *options.tick_count == 0 ? 0 : *options.tick_count - 1;
   } else {
     input.last_tick = input.ticks.empty() ? 0 : input.ticks.back().tick;
   }
   if (beyond_duration != 0) {
-    input.warnings.push_back(fmt::format("{}: {} frames after --duration not replayed", file.path, beyond_duration));
+    input.warnings.push_back(fmt::format("{}: {} frames after --duration not replayed", path, beyond_duration));
   }
   if (input.error_frames != 0) {
     input.warnings.push_back(fmt::format("{}: {} CAN error frames skipped (live, they are bus events, not inputs)",
-                                         file.path, input.error_frames));
+                                         path, input.error_frames));
   }
   return input;
 }

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "can/frame_log_formats.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "hil/data_directories.hpp"
 #include "tools/hilemu/commands.hpp"
@@ -195,13 +196,14 @@ int replay(const ReplayArguments& arguments) {
   const double simulated = static_cast<double>(input.last_tick + 1) * static_cast<double>(step_ns) * 1e-9;
 
   if (!arguments.out.empty()) {
-    const std::string text = format_output_log(run.outputs, input.start, step_ns, output_interfaces);
-    if (arguments.out == "-") {
-      std::cout << text << std::flush;
-    } else {
-      std::ofstream file(arguments.out, std::ios::binary);
-      file << text;
-      if (!file.flush()) throw ReplayError(arguments.out + ": error: cannot write the output log");
+    try {
+      // candump -l unless the file's extension names another format of the frame-log seam.
+      const can::FrameLogFormat* format = can::find_frame_log_format_by_extension(arguments.out);
+      const auto writer = can::open_frame_log_writer(arguments.out, format != nullptr ? format->name : "candump");
+      write_output_log(*writer, run.outputs, input.start, step_ns, output_interfaces);
+      writer->close();
+    } catch (const can::FrameLogError& error) {
+      throw ReplayError(error.what());
     }
   }
   std::ostream& report = arguments.out == "-" ? std::cerr : std::cout;
