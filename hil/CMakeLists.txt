@@ -33,6 +33,7 @@ add_library(hilemu_hil STATIC
   status_frame.cpp
   summary.cpp
   unit_conversion.cpp
+  live/live_run.cpp
   live/live_runner.cpp
   live/notice_log.cpp
   live/run_summary.cpp

@@ -1,0 +1,46 @@
+#pragma once
+// `hilemu run` without the command line: load the set-up, bind the mapping's buses to SocketCAN
+// interfaces, optionally record, run the live loop until a signal or the duration, and build the
+// exit summary. The CLI verb only parses options into a LiveRunRequest and renders the outcome, so
+// the orchestration has one home that a test or another front end can call.
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hil/session_setup.hpp"
+#include "hil/summary.hpp"
+#include "realtime/tuning.hpp"
+
+namespace spdlog {
+class logger;
+}
+
+namespace hilemu::hil {
+
+struct LiveRunRequest {
+  SetupOptions setup;
+  std::vector<std::string> interfaces;  // --iface [BUS=]IFACE (bus_interfaces.hpp)
+  std::optional<double> duration;       // s; none: until SIGINT/SIGTERM
+  realtime::TuningOptions tuning;
+  bool wait_for_interface = false;  // start even if an interface is absent (attach when it appears)
+  std::string record;               // recording directory; empty: no recording
+  std::size_t record_buffer = 1 << 16;
+};
+
+struct LiveRunOutcome {
+  Summary summary{"", "hilemu run"};
+  int exit_status = 0;  // 0, or 1 when the recording is incomplete (the summary says why)
+};
+
+// The set-up as `hilemu run --check` prints it: database, mapping (buses, messages), vehicle, the
+// output schedule; the set-up's warnings go to `logger`. Throws like load_setup.
+std::string describe_setup(const SetupOptions& options, const std::shared_ptr<spdlog::logger>& logger);
+
+// Runs the emulator; throws hilemu::Error (exit status 2) for a set-up, interface or recording
+// problem. `logger` gets the start line, warnings and notices.
+LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spdlog::logger>& logger);
+
+}  // namespace hilemu::hil
