@@ -44,6 +44,7 @@ add_library(hilemu_hil STATIC
   replay/recording.cpp
   replay/replay.cpp
   replay/replay_input.cpp
+  replay/replay_run.cpp
   replay/sha256.cpp)
 add_library(hilemu::hil ALIAS hilemu_hil)
 target_link_libraries(hilemu_hil

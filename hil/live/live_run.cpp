@@ -28,7 +28,8 @@ std::string describe_setup(const SetupOptions& options, const std::shared_ptr<sp
   const SignalMapping& mapping = *setup.mapping;
   const std::unique_ptr<Session> session = setup.make_session();
   for (const std::string& warning : session->warnings()) logger->warn("{}", warning);
-  std::string text = fmt::format("database {} ({} messages)\n", setup.dbc_path.string(), setup.database->messages().size());
+  std::string text =
+      fmt::format("database {} ({} messages)\n", setup.dbc_path.string(), setup.database->messages().size());
   text += describe(mapping);
   text += fmt::format("vehicle {} ({}), step {:g} ms\n", options.vehicle,
                       setup.model_kind() == emulator::ModelKind::bicycle ? "bicycle" : "two-track", options.step * 1e3);

@@ -1,0 +1,218 @@
+#include "hil/replay/replay_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "can/frame_log_formats.hpp"
+#include "common/error.hpp"
+#include "emulator/parameter_loader.hpp"
+#include "hil/bus_interfaces.hpp"
+#include "hil/data_directories.hpp"
+#include "hil/replay/output_comparison.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay.hpp"
+#include "hil/replay/replay_input.hpp"
+#include "hil/replay/sha256.hpp"
+#include "hil/session_setup.hpp"
+
+namespace hilemu::hil {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The file a recording names, if it still matches; an override with a warning; else a refusal.
+std::string resolve_recorded_file(const std::string& what, const std::string& option, const RecordedFile& recorded,
+                                  const std::string& override_path, const fs::path& config_file, bool is_preset,
+                                  std::vector<std::string>& warnings) {
+  if (!override_path.empty()) {
+    fs::path path = override_path;
+    if (is_preset) path = emulator::find_preset(override_path, hil::preset_directories());
+    const std::string digest = sha256_file(path);
+    if (digest != recorded.sha256) {
+      warnings.push_back(fmt::format(
+          "hilemu replay: warning: replaying with {} {} (sha256 {}) instead of the recorded {} "
+          "(sha256 {}): differences from the recording are expected",
+          what, path.string(), digest.substr(0, 12), recorded.path, recorded.sha256.substr(0, 12)));
+    }
+    return override_path;
+  }
+  fs::path path = recorded.path;
+  if (!fs::exists(path) && is_preset) path = emulator::find_preset(recorded.name, hil::preset_directories());
+  if (!fs::exists(path)) {
+    throw ReplayError(
+        fmt::format("{}: error: the recorded {} {} does not exist here; give {} FILE (the file with "
+                    "sha256 {})",
+                    config_file.string(), what, recorded.path, option, recorded.sha256));
+  }
+  const std::string digest = sha256_file(path);
+  if (digest != recorded.sha256) {
+    throw ReplayError(
+        fmt::format("{}: error: the {} {} has changed since the recording (sha256 {} recorded, {} now); "
+                    "refusing to replay against it: restore it, or give {} {} to replay against the "
+                    "new one anyway",
+                    config_file.string(), what, path.string(), recorded.sha256, digest, option, path.string()));
+  }
+  return path.string();
+}
+
+}  // namespace
+
+ReplayOutcome run_replay_request(const ReplayRequest& request) {
+  ReplayOutcome outcome;
+  if (request.out.empty() && !request.check) {
+    throw UsageError("give --out FILE (or --out - for stdout) and/or, for a recording, --check");
+  }
+  const fs::path source = request.source;
+  const bool recording = fs::is_directory(source);
+  if (!recording && !fs::exists(source)) throw UsageError(source.string() + ": no such file or directory");
+  ReplayReadOptions read_options;
+  read_options.lenient = request.lenient;
+  read_options.accept_invalid_frames = request.accept_invalid_frames;
+
+  SetupOptions setup_options;
+  std::optional<RecordingConfig> config;
+  if (recording) {
+    for (const auto& [given, name] : {std::pair{request.step.has_value(), "--step"},
+                                      {request.speed_kmh.has_value(), "--speed"},
+                                      {request.friction.has_value(), "--friction"},
+                                      {!request.model.empty(), "--model"},
+                                      {!request.steering_mode.empty(), "--steering-mode"},
+                                      {request.duration.has_value(), "--duration"}}) {
+      if (given)
+        throw UsageError(
+            std::string(name) +
+            " applies to plain logs: a recording replays with the options it was recorded with (config.toml)");
+    }
+    const fs::path config_file = source / recording_config_file;
+    config = read_config(config_file);
+    if (!config->outcome) {
+      outcome.warnings.push_back(fmt::format(
+          "hilemu replay: warning: {} has no [result]: the recording did not end cleanly", config_file.string()));
+    } else if (config->outcome->dropped_ticks != 0 || config->outcome->dropped_frames != 0) {
+      outcome.warnings.push_back(fmt::format("hilemu replay: warning: {}: the recorder dropped {} ticks ({} frames)",
+                                             config_file.string(), config->outcome->dropped_ticks,
+                                             config->outcome->dropped_frames));
+    }
+    setup_options.dbc = resolve_recorded_file("DBC", "--dbc", config->dbc, request.dbc, config_file, false, outcome.warnings);
+    setup_options.mapping =
+        resolve_recorded_file("mapping", "--mapping", config->mapping, request.mapping, config_file, false, outcome.warnings);
+    setup_options.vehicle =
+        resolve_recorded_file("vehicle preset", "--vehicle", config->vehicle, request.vehicle, config_file, true, outcome.warnings);
+    setup_options.step = config->step_s;
+    setup_options.speed_kmh = config->speed_kmh;
+    setup_options.friction = config->friction;
+    setup_options.steering_mode = config->steering_mode;
+    setup_options.model = config->model_option;
+  } else {
+    if (request.check) {
+      throw UsageError("--check compares with a recording's output.log: " + source.string() +
+                       " is a plain log (compare two --out files with cmp or diff)");
+    }
+    if (!request.vehicle.empty()) setup_options.vehicle = request.vehicle;
+    setup_options.dbc = request.dbc;
+    setup_options.mapping = request.mapping;
+    setup_options.model = request.model;
+    if (request.step) setup_options.step = *request.step;
+    setup_options.speed_kmh = request.speed_kmh.value_or(0.0);
+    setup_options.friction = request.friction;
+    setup_options.steering_mode = request.steering_mode;
+  }
+
+  const Setup setup = load_setup(setup_options);
+  if (!request.quiet) {
+    for (const std::string& warning : setup.warnings) outcome.warnings.push_back("hilemu replay: warning: " + warning);
+  }
+  std::unique_ptr<Session> session = setup.make_session();
+  const std::int64_t step_ns = session->step().count();
+  if (config && step_ns != config->step_ns) {
+    throw ReplayError(fmt::format("{}: error: options.step_s = {} gives a step of {} ns, but options.step_ns = {}",
+                                  (source / recording_config_file).string(), config->step_s, step_ns, config->step_ns));
+  }
+  if (!recording && request.duration) {
+    if (*request.duration <= 0) throw UsageError("--duration must be positive");
+    read_options.tick_count =
+        static_cast<std::uint64_t>(std::llround(*request.duration * 1e9 / static_cast<double>(step_ns)));
+  }
+
+  if (!recording && setup.mapping->buses.size() > 1) {
+    read_options.interfaces = resolve_interfaces(setup.mapping->buses, request.interfaces);
+  }
+  ReplayInput input = recording ? read_recording_input(source, *config, read_options)
+                                : read_plain_log(source, *setup.database, step_ns, read_options);
+  // The names the recording's output.log uses (for --check), and those of the output written.
+  const std::vector<std::string> recorded_interfaces = input.interfaces;
+  std::vector<std::string> output_interfaces = input.interfaces;
+  if (!request.interfaces.empty()) {
+    std::vector<BusMapping> buses = setup.mapping->buses;
+    for (std::size_t channel = 0; channel < buses.size() && channel < input.interfaces.size(); ++channel) {
+      buses[channel].interface = input.interfaces[channel];
+    }
+    output_interfaces = resolve_interfaces(buses, request.interfaces);
+  }
+  if (output_interfaces.empty() || output_interfaces.front().empty()) output_interfaces = {"can0"};
+  if (!input.warnings.empty()) outcome.warnings.push_back("hilemu replay: warnings:");
+  for (const std::string& warning : input.warnings) outcome.warnings.push_back(warning);
+
+  const auto started = std::chrono::steady_clock::now();
+  ReplayRun run = run_replay(*session, input);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double simulated = static_cast<double>(input.last_tick + 1) * static_cast<double>(step_ns) * 1e-9;
+
+  if (!request.out.empty()) {
+    try {
+      // candump -l unless the file's extension names another format of the frame-log seam.
+      const can::FrameLogFormat* format = can::find_frame_log_format_by_extension(request.out);
+      const auto writer = can::open_frame_log_writer(request.out, format != nullptr ? format->name : "candump");
+      write_output_log(*writer, run.outputs, input.start, step_ns, output_interfaces);
+      writer->close();
+    } catch (const can::FrameLogError& error) {
+      throw ReplayError(error.what());
+    }
+  }
+  Summary& summary = outcome.summary;
+  summary.count("ticks", "ticks", run.ticks_run)
+      .quantity("step_ms", "step", static_cast<double>(step_ns) * 1e-6, "ms")
+      .quantity("simulated_s", "simulated", simulated, "s", 3)
+      .quantity("elapsed_s", "wall clock", elapsed, "s", 3)
+      .quantity("real_time_factor", "real-time factor", elapsed > 0 ? simulated / elapsed : 0.0, "", 0)
+      .count("frames_applied", "frames applied", input.frames.size())
+      .count("frames_sent", "sent", run.outputs.size());
+
+  if (request.check) {
+    std::vector<std::string> skipped_outputs;
+    std::vector<OutputRecord> recorded =
+        read_output_log(source / recording_output_file, input.start, step_ns, input.finish_frames, recorded_interfaces,
+                        request.lenient, skipped_outputs);
+    for (std::string& line : skipped_outputs) input.skipped.push_back(std::move(line));
+    if (!input.ended) {
+      // A recording cut short: compare only the ticks every file has in full.
+      std::uint64_t until = input.last_tick;
+      if (!recorded.empty()) until = std::min(until, recorded.back().tick);
+      const auto before = [until](const OutputRecord& record) { return record.tick >= until; };
+      std::erase_if(recorded, before);
+      std::erase_if(run.outputs, before);
+      outcome.warnings.push_back(fmt::format("hilemu replay: the recording has no END: comparing ticks 0 to {} only",
+                                             until == 0 ? 0 : until - 1));
+    }
+    const OutputComparison comparison = compare_outputs(recorded, run.outputs);
+    if (comparison.first) {
+      outcome.difference =
+          describe(*comparison.first, *setup.database, (source / recording_output_file).string(), step_ns);
+    }
+    summary.section("check", "check")
+        .count("compared", "frames compared", comparison.compared)
+        .count("differing", "differing", comparison.differing)
+        .count("missing", "missing", comparison.missing)
+        .count("extra", "extra", comparison.extra)
+        .verdict("verdict", comparison.identical() ? "identical to the recording" : "DIFFERENT from the recording");
+    if (!comparison.identical()) outcome.exit_status = exit_code(ExitStatus::check_failed);
+  }
+  outcome.skipped = std::move(input.skipped);
+  return outcome;
+}
+
+}  // namespace hilemu::hil

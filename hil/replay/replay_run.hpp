@@ -1,0 +1,46 @@
+#pragma once
+// `hilemu replay` without the command line: set a session up as the recording (or the options, for
+// a plain log) says, refuse a recording whose files have changed, read the input, replay it in
+// virtual time, write the output log, compare with the recording (--check), and build the summary.
+// The verb only parses options into a ReplayRequest and prints the outcome.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hil/summary.hpp"
+
+namespace hilemu::hil {
+
+struct ReplayRequest {
+  std::string source;  // a recording directory or a frame log of input frames
+  std::string out;     // output log ("-": stdout; the extension picks the format, candump by default)
+  bool check = false;  // compare with the recording's output.log
+  bool lenient = false;
+  bool accept_invalid_frames = false;
+  // Plain logs (recordings replay with what they recorded; these override with a warning).
+  std::string vehicle;
+  std::string dbc;
+  std::string mapping;
+  std::string model;
+  std::optional<double> step;
+  std::optional<double> speed_kmh;
+  std::optional<double> friction;
+  std::string steering_mode;
+  std::optional<double> duration;
+  std::vector<std::string> interfaces;  // --iface [BUS=]IFACE
+  bool quiet = false;                   // leave out the DBC and mapping warnings
+};
+
+struct ReplayOutcome {
+  Summary summary{"", "hilemu replay"};
+  std::vector<std::string> warnings;  // for stderr, in order
+  std::string difference;             // --check: the first difference, decoded (empty when identical)
+  std::vector<std::string> skipped;   // --lenient: every line left out, with where and why
+  int exit_status = 0;                // 0, or 1 when --check found differences
+};
+
+// Throws hilemu::Error (exit status 2) for bad usage and bad input.
+ReplayOutcome run_replay_request(const ReplayRequest& request);
+
+}  // namespace hilemu::hil
