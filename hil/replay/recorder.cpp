@@ -170,13 +170,7 @@ void Recorder::drain() {
     if (count == 0) break;
     for (std::size_t index = 0; index < count; ++index) consume(batch_[index]);
   }
-  for (can::FrameLogWriter* log : {input_log_.get(), output_log_.get()}) {
-    try {
-      log->flush();
-    } catch (const can::FrameLogError&) {
-      ++statistics_.write_errors;
-    }
-  }
+  on_logs(&can::FrameLogWriter::flush);
   if (std::fflush(ticks_) != 0) ++statistics_.write_errors;
 }
 
@@ -253,6 +247,16 @@ void Recorder::consume(const Entry& entry) {
   }
 }
 
+void Recorder::on_logs(void (can::FrameLogWriter::*action)()) {
+  for (can::FrameLogWriter* log : {input_log_.get(), output_log_.get()}) {
+    try {
+      (log->*action)();
+    } catch (const can::FrameLogError&) {
+      ++statistics_.write_errors;
+    }
+  }
+}
+
 void Recorder::write_entry(can::FrameLogWriter& log, const Entry& entry, std::chrono::nanoseconds time) {
   can::FrameLogEntry written;
   written.timed_frame.frame = entry.frame;
@@ -301,13 +305,7 @@ RecorderStatistics Recorder::stop(const std::string& stop_reason) {
   wake_.notify_one();
   writer_.join();
   stopped_ = true;
-  for (can::FrameLogWriter* log : {input_log_.get(), output_log_.get()}) {
-    try {
-      log->close();
-    } catch (const can::FrameLogError&) {
-      ++statistics_.write_errors;
-    }
-  }
+  on_logs(&can::FrameLogWriter::close);
   if (std::fclose(ticks_) != 0) ++statistics_.write_errors;
   ticks_ = nullptr;
   // Ticks dropped at the very end (after the last recorded one) have no later entry to carry them.

@@ -92,6 +92,8 @@ class Recorder final : public TickObserver {
   void write_loop();
   void drain();
   void consume(const Entry& entry);
+  // flush() or close() on input.log and output.log; a failure counts as a write error.
+  void on_logs(void (can::FrameLogWriter::*action)());
   void write_entry(can::FrameLogWriter& log, const Entry& entry, std::chrono::nanoseconds time);
   const std::string& interface_of(can::Channel channel) const noexcept;
   void write_line(std::FILE* file, const std::string& line);

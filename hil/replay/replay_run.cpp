@@ -33,10 +33,10 @@ std::string resolve_recorded_file(const std::string& what, const std::string& op
     if (is_preset) path = emulator::find_preset(override_path, hil::preset_directories());
     const std::string digest = sha256_file(path);
     if (digest != recorded.sha256) {
-      warnings.push_back(fmt::format(
-          "hilemu replay: warning: replaying with {} {} (sha256 {}) instead of the recorded {} "
-          "(sha256 {}): differences from the recording are expected",
-          what, path.string(), digest.substr(0, 12), recorded.path, recorded.sha256.substr(0, 12)));
+      warnings.push_back(
+          fmt::format("hilemu replay: warning: replaying with {} {} (sha256 {}) instead of the recorded {} "
+                      "(sha256 {}): differences from the recording are expected",
+                      what, path.string(), digest.substr(0, 12), recorded.path, recorded.sha256.substr(0, 12)));
     }
     return override_path;
   }
@@ -97,11 +97,12 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
                                              config_file.string(), config->outcome->dropped_ticks,
                                              config->outcome->dropped_frames));
     }
-    setup_options.dbc = resolve_recorded_file("DBC", "--dbc", config->dbc, request.dbc, config_file, false, outcome.warnings);
-    setup_options.mapping =
-        resolve_recorded_file("mapping", "--mapping", config->mapping, request.mapping, config_file, false, outcome.warnings);
-    setup_options.vehicle =
-        resolve_recorded_file("vehicle preset", "--vehicle", config->vehicle, request.vehicle, config_file, true, outcome.warnings);
+    setup_options.dbc =
+        resolve_recorded_file("DBC", "--dbc", config->dbc, request.dbc, config_file, false, outcome.warnings);
+    setup_options.mapping = resolve_recorded_file("mapping", "--mapping", config->mapping, request.mapping, config_file,
+                                                  false, outcome.warnings);
+    setup_options.vehicle = resolve_recorded_file("vehicle preset", "--vehicle", config->vehicle, request.vehicle,
+                                                  config_file, true, outcome.warnings);
     setup_options.step = config->step_s;
     setup_options.speed_kmh = config->speed_kmh;
     setup_options.friction = config->friction;
