@@ -11,7 +11,7 @@ constexpr std::string_view status_prefix = "status.";
 
 }  // namespace
 
-std::optional<OutputSource> find_output_source(std::string_view name, std::span<const std::string> input_names) {
+std::optional<OutputSource> find_output_source(std::string_view name, const SourceNames& names) {
   const auto signals = emulator::output_signals();
   for (std::size_t index = 0; index < signals.size(); ++index) {
     if (signals[index].name == name)
@@ -24,7 +24,7 @@ std::optional<OutputSource> find_output_source(std::string_view name, std::span<
   const std::string_view rest = name.substr(status_prefix.size());
   for (const StatusQuantityInfo& info : status_quantities()) {
     const auto index = static_cast<std::uint32_t>(info.quantity);
-    if (!info.per_input) {
+    if (!info.per_input && !info.per_bus) {
       if (rest == info.name) return OutputSource{SourceKind::status, index, 0};
       continue;
     }
@@ -32,27 +32,28 @@ std::optional<OutputSource> find_output_source(std::string_view name, std::span<
         rest[info.name.size()] != '.') {
       continue;
     }
-    const std::string_view input = rest.substr(info.name.size() + 1);
-    for (std::size_t input_index = 0; input_index < input_names.size(); ++input_index) {
-      if (input_names[input_index] == input) {
-        return OutputSource{SourceKind::status, index, static_cast<std::uint32_t>(input_index)};
+    const std::string_view qualifier = rest.substr(info.name.size() + 1);
+    const std::vector<std::string>& qualifiers = info.per_bus ? names.buses : names.inputs;
+    for (std::size_t qualifier_index = 0; qualifier_index < qualifiers.size(); ++qualifier_index) {
+      if (qualifiers[qualifier_index] == qualifier) {
+        return OutputSource{SourceKind::status, index, static_cast<std::uint32_t>(qualifier_index)};
       }
     }
   }
   return std::nullopt;
 }
 
-std::vector<std::string> output_source_names(std::span<const std::string> input_names) {
+std::vector<std::string> output_source_names(const SourceNames& source_names) {
   std::vector<std::string> names;
   for (const auto& signal : emulator::output_signals()) names.emplace_back(signal.name);
   names.emplace_back("driving_direction");
   for (const StatusQuantityInfo& info : status_quantities()) {
-    if (!info.per_input) {
+    if (!info.per_input && !info.per_bus) {
       names.push_back(std::string(status_prefix) + std::string(info.name));
       continue;
     }
-    for (const std::string& input : input_names) {
-      names.push_back(std::string(status_prefix) + std::string(info.name) + "." + input);
+    for (const std::string& qualifier : info.per_bus ? source_names.buses : source_names.inputs) {
+      names.push_back(std::string(status_prefix) + std::string(info.name) + "." + qualifier);
     }
   }
   return names;

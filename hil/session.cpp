@@ -1,5 +1,6 @@
 #include "hil/session.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -37,6 +38,10 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
   monitor_.apply(inputs_);
   status_.input_timed_out.assign(mapping.inputs.size(), 0);
   status_.input_in_fail_safe.assign(mapping.inputs.size(), 1);
+  const std::size_t buses = std::max<std::size_t>(mapping.buses.size(), 1);
+  status_.bus_frames_received.assign(buses, 0);
+  status_.bus_frames_rejected.assign(buses, 0);
+  status_.bus_frames_sent.assign(buses, 0);
   std::size_t pages = 0;
   for (const OutputMapping& output : mapping.outputs) pages += output.pages.size();
   frames_.reserve(mapping.outputs.size() + pages);
@@ -61,7 +66,10 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
   if (scheduler_.any_due(first, index)) {
     const SourceContext context{vehicle_.outputs(), status_, mapping_.standstill_speed};
     scheduler_.emit_due(first, index, context, frames_, notices_);
-    for (can::TimedFrame& frame : frames_) frame.time = step_ * static_cast<std::int64_t>(index);
+    for (can::TimedFrame& frame : frames_) {
+      frame.time = step_ * static_cast<std::int64_t>(index);
+      if (frame.channel < status_.bus_frames_sent.size()) ++status_.bus_frames_sent[frame.channel];
+    }
   }
   status_.saturated_values = scheduler_.saturated_values();
   return frames_;
@@ -85,6 +93,12 @@ void Session::update_status(std::uint64_t index) noexcept {
   status_.wrong_length = received.wrong_length;
   status_.unknown_id = received.unknown_id;
   status_.saturated_values = scheduler_.saturated_values();
+  for (std::size_t bus = 0; bus < status_.bus_frames_received.size(); ++bus) {
+    const ReceiveStatistics& on_bus = monitor_.bus_statistics(static_cast<can::Channel>(bus));
+    status_.bus_frames_received[bus] = on_bus.frames;
+    status_.bus_frames_rejected[bus] =
+        on_bus.bad_crc + on_bus.bad_counter + on_bus.wrong_length + on_bus.unknown_id + on_bus.wrong_bus;
+  }
   std::uint32_t in_fail_safe = 0;
   bool waiting_for_required = false;
   bool timed_out = false;

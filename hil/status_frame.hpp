@@ -46,13 +46,17 @@ enum class StatusQuantity : std::uint8_t {
   emulator_state,         // choice: starting, running, degraded, stopping
   input_timeout,          // per input: 1 while it is overdue
   input_fail_safe,        // per input: 1 while it uses its fail-safe values (overdue or never received)
+  bus_frames_received,    // per bus: frames received on it
+  bus_frames_rejected,    // per bus: received frames not applied for an error (CRC, counter, length, id, bus)
+  bus_frames_sent,        // per bus: frames the emulator sent on it (encoded; the bus may still drop some)
 };
 
 struct StatusQuantityInfo {
   StatusQuantity quantity;
   std::string_view name;
   std::string_view unit;
-  bool per_input;
+  bool per_input;  // qualified by an input message: status.NAME.MESSAGE
+  bool per_bus;    // qualified by a bus of the mapping: status.NAME.BUS
 };
 std::span<const StatusQuantityInfo> status_quantities();
 std::span<const std::string_view> emulator_state_names();
@@ -69,8 +73,12 @@ struct StatusValues {
   EmulatorState state = EmulatorState::starting;
   std::vector<std::uint8_t> input_timed_out;  // per input, sized at setup
   std::vector<std::uint8_t> input_in_fail_safe;
+  std::vector<std::uint64_t> bus_frames_received;  // per bus, sized at setup
+  std::vector<std::uint64_t> bus_frames_rejected;
+  std::vector<std::uint64_t> bus_frames_sent;
 
-  double value(StatusQuantity quantity, std::uint32_t input) const noexcept;
+  // `qualifier`: the input's or bus's index for per-input and per-bus quantities.
+  double value(StatusQuantity quantity, std::uint32_t qualifier) const noexcept;
 };
 
 }  // namespace hilemu::hil

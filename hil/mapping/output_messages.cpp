@@ -17,8 +17,7 @@ namespace {
 
 using std::chrono::nanoseconds;
 
-void resolve_output(Resolution& resolution, const std::vector<std::string>& input_names, const toml::key& name,
-                    const toml::node& node) {
+void resolve_output(Resolution& resolution, const SourceNames& names, const toml::key& name, const toml::node& node) {
   Diagnostics& diagnostics = resolution.diagnostics;
   const auto entry = open_message_entry(resolution, "outputs", name, node,
                                         {"cycle_ms", "phase_ms", "counter", "crc", "signals", "bus"});
@@ -57,21 +56,20 @@ void resolve_output(Resolution& resolution, const std::vector<std::string>& inpu
   resolve_e2e(diagnostics, table, message, context, output.e2e, reserved);
 
   std::vector<OutputSignalMapping> mapped_signals;
-  const bool has_signals =
-      for_each_signal(resolution, *entry, "signals.SIGNAL = \"model output\"", reserved,
-                      "it is the message's counter or CRC, which the emulator fills itself",
-                      [&](std::uint32_t index, const toml::source_region& where, const toml::node& value,
-                          const std::string& signal_context) {
-                        if (message.signals()[index].is_multiplexer()) {
-                          diagnostics.error(where, signal_context,
-                                            "it is the multiplexer; the emulator sends the pages in turn by itself");
-                          return;
-                        }
-                        if (auto resolved = resolve_output_signal(diagnostics, input_names, message, index, where,
-                                                                  value, signal_context)) {
-                          mapped_signals.push_back(std::move(*resolved));
-                        }
-                      });
+  const bool has_signals = for_each_signal(
+      resolution, *entry, "signals.SIGNAL = \"model output\"", reserved,
+      "it is the message's counter or CRC, which the emulator fills itself",
+      [&](std::uint32_t index, const toml::source_region& where, const toml::node& value,
+          const std::string& signal_context) {
+        if (message.signals()[index].is_multiplexer()) {
+          diagnostics.error(where, signal_context,
+                            "it is the multiplexer; the emulator sends the pages in turn by itself");
+          return;
+        }
+        if (auto resolved = resolve_output_signal(diagnostics, names, message, index, where, value, signal_context)) {
+          mapped_signals.push_back(std::move(*resolved));
+        }
+      });
   if (!has_signals) return;
   if (!build_pages(diagnostics, message, std::move(mapped_signals), output, entry->where, context)) return;
   resolution.mapping.is_output_message[output.message_index] = 1;
@@ -83,9 +81,10 @@ void resolve_output(Resolution& resolution, const std::vector<std::string>& inpu
 void resolve_outputs(Resolution& resolution, const toml::node& outputs) {
   const toml::table* table = expect_table(resolution.diagnostics, outputs, "[outputs]");
   if (table == nullptr) return;
-  std::vector<std::string> input_names;
-  for (const InputMapping& input : resolution.mapping.inputs) input_names.push_back(input.name);
-  for (auto&& [key, node] : *table) resolve_output(resolution, input_names, key, node);
+  SourceNames names;
+  for (const InputMapping& input : resolution.mapping.inputs) names.inputs.push_back(input.name);
+  for (const BusMapping& bus : resolution.mapping.buses) names.buses.push_back(bus.name);
+  for (auto&& [key, node] : *table) resolve_output(resolution, names, key, node);
   std::stable_sort(resolution.mapping.outputs.begin(), resolution.mapping.outputs.end(),
                    [](const OutputMapping& a, const OutputMapping& b) { return a.message_index < b.message_index; });
 }

@@ -11,8 +11,7 @@
 
 namespace hilemu::hil::mapping {
 
-std::optional<OutputSignalMapping> resolve_output_signal(Diagnostics& diagnostics,
-                                                         const std::vector<std::string>& input_names,
+std::optional<OutputSignalMapping> resolve_output_signal(Diagnostics& diagnostics, const SourceNames& names,
                                                          const dbc::Message& message, std::uint32_t index,
                                                          const toml::source_region& where, const toml::node& entry,
                                                          const std::string& context) {
@@ -48,11 +47,11 @@ std::optional<OutputSignalMapping> resolve_output_signal(Diagnostics& diagnostic
     return std::nullopt;
   }
   const toml::source_region& name_where = table ? table->get("output")->source() : entry.source();
-  const auto source = find_output_source(mapped.source_name, input_names);
+  const auto source = find_output_source(mapped.source_name, names);
   if (!source) {
     diagnostics.error(name_where, context,
                       fmt::format("no output '{}'{}", mapped.source_name,
-                                  did_you_mean(mapped.source_name, output_source_names(input_names))));
+                                  did_you_mean(mapped.source_name, output_source_names(names))));
     return std::nullopt;
   }
   mapped.source = *source;

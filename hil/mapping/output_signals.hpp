@@ -16,9 +16,9 @@
 
 namespace hilemu::hil::mapping {
 
-// `input_names`: the mapped input messages, whose status (status.input_timeout.NAME) may be sent.
-std::optional<OutputSignalMapping> resolve_output_signal(Diagnostics& diagnostics,
-                                                         const std::vector<std::string>& input_names,
+// `names`: the mapped input messages and the buses, whose status (status.input_timeout.NAME,
+// status.bus_frames_sent.BUS) may be sent.
+std::optional<OutputSignalMapping> resolve_output_signal(Diagnostics& diagnostics, const SourceNames& names,
                                                          const dbc::Message& message, std::uint32_t index,
                                                          const toml::source_region& where, const toml::node& entry,
                                                          const std::string& context);

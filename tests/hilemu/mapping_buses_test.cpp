@@ -240,7 +240,9 @@ TEST(MappingBuses, TheTwoBusExampleMapsEveryMessageAsTheOneBusDefaultDoes) {
     EXPECT_EQ(a.name, b.name);
     EXPECT_EQ(a.cycle, b.cycle) << a.name;
     EXPECT_EQ(a.phase, b.phase) << a.name;
-    EXPECT_EQ(a.pages.size(), b.pages.size()) << a.name;
+    // The two-bus status message adds the per-bus pages (3, 4) after the one-bus mapping's pages.
+    const std::size_t extra_pages = a.name == "EMULATOR_STATUS" ? 2 : 0;
+    EXPECT_EQ(a.pages.size() + extra_pages, b.pages.size()) << a.name;
     for (std::size_t page = 0; page < a.pages.size() && page < b.pages.size(); ++page) {
       EXPECT_EQ(a.pages[page].signals.size(), b.pages[page].signals.size()) << a.name;
     }

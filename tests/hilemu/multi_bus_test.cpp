@@ -3,6 +3,7 @@
 // the bus the mapping reads it on (the same id on the other bus is another node's frame, not the
 // driver's), and a recording of both buses replays to identical bytes on the same buses.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -154,6 +155,41 @@ TEST(MultiBus, ACheckAgainstARecordingComparesTheBusesToo) {
   EXPECT_FALSE(comparison.identical());
   EXPECT_EQ(comparison.missing, 1U);
   EXPECT_EQ(comparison.extra, 1U);
+}
+
+TEST(MultiBus, TheStatusFrameOfTheTwoBusExampleCountsWhatEachBusCarried) {
+  // Pages 3 and 4 of EMULATOR_STATUS (the two-bus example maps them): received, rejected and sent
+  // frames per bus, so an ECU or a bench script sees a bus that went quiet or noisy.
+  SetupOptions options;
+  options.mapping = testing::source_path("dbc/hilemu_vehicle_two_bus.mapping.toml");
+  const hil::Setup setup = load_setup(options);
+  auto session = setup.make_session();
+  const can::Channel vehicle = *setup.mapping->find_bus("vehicle");
+  const can::Channel sensor = *setup.mapping->find_bus("sensor");
+  std::uint64_t sent_on_sensor = 0;
+  std::optional<Frame> vehicle_page;
+  std::optional<Frame> sensor_page;
+  for (std::uint64_t tick = 0; tick < 1000; ++tick) {
+    std::vector<can::TimedFrame> received;
+    if (tick % 10 == 0 && tick < 500) received.push_back(on_bus(steering(0.0, tick / 10), vehicle));
+    if (tick == 100) received.push_back(on_bus(steering(0.0, 99), sensor));  // not the driver's bus: rejected
+    for (const can::TimedFrame& frame : session->tick(tick, received)) {
+      if (frame.channel == sensor) ++sent_on_sensor;
+      if (frame.frame.id != 0x3F0) continue;
+      const double page = testing::decoded(frame.frame, "EMULATOR_STATUS", "StatusPage");
+      if (page == 3.0) vehicle_page = frame.frame;
+      if (page == 4.0) sensor_page = frame.frame;
+    }
+  }
+  ASSERT_TRUE(vehicle_page && sensor_page) << "pages 3 and 4 are sent in turn with the others";
+  EXPECT_EQ(testing::decoded(*vehicle_page, "EMULATOR_STATUS", "Bus0FramesReceived"), 50.0);
+  EXPECT_EQ(testing::decoded(*vehicle_page, "EMULATOR_STATUS", "Bus0FramesRejected"), 0.0);
+  EXPECT_GT(testing::decoded(*vehicle_page, "EMULATOR_STATUS", "Bus0FramesSent"), 0.0);
+  EXPECT_EQ(testing::decoded(*sensor_page, "EMULATOR_STATUS", "Bus1FramesReceived"), 1.0);
+  EXPECT_EQ(testing::decoded(*sensor_page, "EMULATOR_STATUS", "Bus1FramesRejected"), 1.0);
+  const double reported = testing::decoded(*sensor_page, "EMULATOR_STATUS", "Bus1FramesSent");
+  EXPECT_GT(reported, 0.8 * static_cast<double>(sent_on_sensor)) << "the count lags by at most the status cycle";
+  EXPECT_LE(reported, static_cast<double>(sent_on_sensor));
 }
 
 }  // namespace
