@@ -16,7 +16,19 @@ namespace {
 constexpr double rpm = 2.0 * std::numbers::pi / 60.0;  // rad/s per rpm
 constexpr double bar = 1.0e5;                          // Pa per bar
 
-enum class Constraint { positive, non_negative, fraction, at_least_one, any };
+// The physical range a key's value must lie in, in the unit of the file. Wide enough for every real
+// road vehicle from a kart to a loaded truck, narrow enough to refuse the degenerate values (1e-300 m
+// wheels, 1e300 m roll centres) that the model would integrate into NaN. docs/model.md §14 gives the
+// reason for every bound; a test keeps that table and this one equal.
+struct Range {
+  std::string_view unit;  // as in the key name; "-" for a pure number
+  double minimum;
+  double maximum;
+  bool minimum_excluded = false;  // (minimum, maximum]: the bound itself is meaningless (zero friction)
+};
+
+constexpr Range within(std::string_view unit, double minimum, double maximum) { return {unit, minimum, maximum}; }
+constexpr Range above(std::string_view unit, double minimum, double maximum) { return {unit, minimum, maximum, true}; }
 
 using Applies = bool (*)(const VehicleParameters&);
 
@@ -31,7 +43,7 @@ struct NumberField {
   std::string_view table;
   std::string_view key;
   double& (*target)(VehicleParameters&);
-  Constraint constraint;
+  Range range;
   double scale = 1.0;  // file unit -> SI
   Applies applies = always;
 };
@@ -40,131 +52,140 @@ struct ArrayField {
   std::string_view table;
   std::string_view key;
   std::vector<double>& (*target)(VehicleParameters&);
-  Constraint constraint;
+  Range range;  // of every element
   double scale = 1.0;
   Applies applies = always;
 };
 
 // clang-format off
-#define HILEMU_FIELD(table, key, member, constraint, ...) \
-  NumberField{table, key, [](VehicleParameters& p) -> double& { return p.member; }, Constraint::constraint, __VA_ARGS__}
+#define HILEMU_FIELD(table, key, member, range, ...) \
+  NumberField{table, key, [](VehicleParameters& p) -> double& { return p.member; }, range, __VA_ARGS__}
 const std::vector<NumberField>& number_fields() {
   static const std::vector<NumberField> fields{
-      HILEMU_FIELD("chassis", "sprung_mass_kg", chassis.sprung_mass, positive),
-      HILEMU_FIELD("chassis", "unsprung_mass_front_kg", chassis.unsprung_mass_front, non_negative),
-      HILEMU_FIELD("chassis", "unsprung_mass_rear_kg", chassis.unsprung_mass_rear, non_negative),
-      HILEMU_FIELD("chassis", "cg_to_front_axle_m", chassis.cg_to_front_axle, positive),
-      HILEMU_FIELD("chassis", "cg_to_rear_axle_m", chassis.cg_to_rear_axle, positive),
-      HILEMU_FIELD("chassis", "track_front_m", chassis.track_front, positive),
-      HILEMU_FIELD("chassis", "track_rear_m", chassis.track_rear, positive),
-      HILEMU_FIELD("chassis", "cg_height_m", chassis.cg_height, positive),
-      HILEMU_FIELD("chassis", "roll_inertia_kg_m2", chassis.roll_inertia, positive),
-      HILEMU_FIELD("chassis", "pitch_inertia_kg_m2", chassis.pitch_inertia, positive),
-      HILEMU_FIELD("chassis", "yaw_inertia_kg_m2", chassis.yaw_inertia, positive),
+      HILEMU_FIELD("chassis", "sprung_mass_kg", chassis.sprung_mass, within("kg", 50.0, 60000.0)),
+      HILEMU_FIELD("chassis", "unsprung_mass_front_kg", chassis.unsprung_mass_front, within("kg", 0.0, 1500.0)),
+      HILEMU_FIELD("chassis", "unsprung_mass_rear_kg", chassis.unsprung_mass_rear, within("kg", 0.0, 1500.0)),
+      HILEMU_FIELD("chassis", "cg_to_front_axle_m", chassis.cg_to_front_axle, within("m", 0.1, 10.0)),
+      HILEMU_FIELD("chassis", "cg_to_rear_axle_m", chassis.cg_to_rear_axle, within("m", 0.1, 10.0)),
+      HILEMU_FIELD("chassis", "track_front_m", chassis.track_front, within("m", 0.5, 3.0)),
+      HILEMU_FIELD("chassis", "track_rear_m", chassis.track_rear, within("m", 0.5, 3.0)),
+      HILEMU_FIELD("chassis", "cg_height_m", chassis.cg_height, within("m", 0.1, 4.0)),
+      HILEMU_FIELD("chassis", "roll_inertia_kg_m2", chassis.roll_inertia, within("kg m^2", 1.0, 1e7)),
+      HILEMU_FIELD("chassis", "pitch_inertia_kg_m2", chassis.pitch_inertia, within("kg m^2", 1.0, 1e7)),
+      HILEMU_FIELD("chassis", "yaw_inertia_kg_m2", chassis.yaw_inertia, within("kg m^2", 1.0, 1e7)),
 
-      HILEMU_FIELD("suspension", "spring_rate_front_n_per_m", suspension.spring_rate_front, positive),
-      HILEMU_FIELD("suspension", "spring_rate_rear_n_per_m", suspension.spring_rate_rear, positive),
-      HILEMU_FIELD("suspension", "damping_front_n_s_per_m", suspension.damping_front, non_negative),
-      HILEMU_FIELD("suspension", "damping_rear_n_s_per_m", suspension.damping_rear, non_negative),
-      HILEMU_FIELD("suspension", "anti_roll_bar_front_n_m_per_rad", suspension.anti_roll_bar_front, non_negative),
-      HILEMU_FIELD("suspension", "anti_roll_bar_rear_n_m_per_rad", suspension.anti_roll_bar_rear, non_negative),
-      HILEMU_FIELD("suspension", "roll_centre_height_front_m", suspension.roll_centre_height_front, any),
-      HILEMU_FIELD("suspension", "roll_centre_height_rear_m", suspension.roll_centre_height_rear, any),
-      HILEMU_FIELD("suspension", "pitch_centre_height_m", suspension.pitch_centre_height, any),
-      HILEMU_FIELD("suspension", "tire_vertical_stiffness_n_per_m", suspension.tire_vertical_stiffness, positive),
-      HILEMU_FIELD("suspension", "bump_travel_front_m", suspension.bump_travel_front, positive),
-      HILEMU_FIELD("suspension", "bump_travel_rear_m", suspension.bump_travel_rear, positive),
-      HILEMU_FIELD("suspension", "rebound_travel_front_m", suspension.rebound_travel_front, positive),
-      HILEMU_FIELD("suspension", "rebound_travel_rear_m", suspension.rebound_travel_rear, positive),
-      HILEMU_FIELD("suspension", "travel_stop_stiffness_n_per_m", suspension.travel_stop_stiffness, positive),
+      HILEMU_FIELD("suspension", "spring_rate_front_n_per_m", suspension.spring_rate_front, within("N/m", 1e3, 1e7)),
+      HILEMU_FIELD("suspension", "spring_rate_rear_n_per_m", suspension.spring_rate_rear, within("N/m", 1e3, 1e7)),
+      HILEMU_FIELD("suspension", "damping_front_n_s_per_m", suspension.damping_front, within("N s/m", 0.0, 1e6)),
+      HILEMU_FIELD("suspension", "damping_rear_n_s_per_m", suspension.damping_rear, within("N s/m", 0.0, 1e6)),
+      HILEMU_FIELD("suspension", "anti_roll_bar_front_n_m_per_rad", suspension.anti_roll_bar_front, within("N m/rad", 0.0, 1e8)),
+      HILEMU_FIELD("suspension", "anti_roll_bar_rear_n_m_per_rad", suspension.anti_roll_bar_rear, within("N m/rad", 0.0, 1e8)),
+      HILEMU_FIELD("suspension", "roll_centre_height_front_m", suspension.roll_centre_height_front, within("m", -1.0, 5.0)),
+      HILEMU_FIELD("suspension", "roll_centre_height_rear_m", suspension.roll_centre_height_rear, within("m", -1.0, 5.0)),
+      HILEMU_FIELD("suspension", "pitch_centre_height_m", suspension.pitch_centre_height, within("m", -1.0, 5.0)),
+      HILEMU_FIELD("suspension", "tire_vertical_stiffness_n_per_m", suspension.tire_vertical_stiffness, within("N/m", 1e4, 1e8)),
+      HILEMU_FIELD("suspension", "bump_travel_front_m", suspension.bump_travel_front, within("m", 0.005, 1.0)),
+      HILEMU_FIELD("suspension", "bump_travel_rear_m", suspension.bump_travel_rear, within("m", 0.005, 1.0)),
+      HILEMU_FIELD("suspension", "rebound_travel_front_m", suspension.rebound_travel_front, within("m", 0.005, 1.0)),
+      HILEMU_FIELD("suspension", "rebound_travel_rear_m", suspension.rebound_travel_rear, within("m", 0.005, 1.0)),
+      HILEMU_FIELD("suspension", "travel_stop_stiffness_n_per_m", suspension.travel_stop_stiffness, within("N/m", 1e3, 1e9)),
 
-      HILEMU_FIELD("wheels", "radius_m", wheels.radius, positive),
-      HILEMU_FIELD("wheels", "inertia_front_kg_m2", wheels.inertia_front, positive),
-      HILEMU_FIELD("wheels", "inertia_rear_kg_m2", wheels.inertia_rear, positive),
-      HILEMU_FIELD("wheels", "rolling_resistance_coefficient", wheels.rolling_resistance_coefficient, non_negative),
+      HILEMU_FIELD("wheels", "radius_m", wheels.radius, within("m", 0.1, 1.5)),
+      HILEMU_FIELD("wheels", "inertia_front_kg_m2", wheels.inertia_front, within("kg m^2", 0.01, 500.0)),
+      HILEMU_FIELD("wheels", "inertia_rear_kg_m2", wheels.inertia_rear, within("kg m^2", 0.01, 500.0)),
+      HILEMU_FIELD("wheels", "rolling_resistance_coefficient", wheels.rolling_resistance_coefficient, within("-", 0.0, 0.1)),
 
-      HILEMU_FIELD("tires", "cornering_stiffness_front_n_per_rad", tires.cornering_stiffness_front, positive, 1.0, explicit_tire_stiffness),
-      HILEMU_FIELD("tires", "cornering_stiffness_rear_n_per_rad", tires.cornering_stiffness_rear, positive, 1.0, explicit_tire_stiffness),
-      HILEMU_FIELD("tires", "longitudinal_stiffness_front_n", tires.longitudinal_stiffness_front, positive, 1.0, explicit_tire_stiffness),
-      HILEMU_FIELD("tires", "longitudinal_stiffness_rear_n", tires.longitudinal_stiffness_rear, positive, 1.0, explicit_tire_stiffness),
-      HILEMU_FIELD("tires", "pneumatic_trail_m", tires.pneumatic_trail, non_negative),
-      HILEMU_FIELD("tires", "mechanical_trail_m", tires.mechanical_trail, any),
-      HILEMU_FIELD("tires", "relaxation_length_longitudinal_m", tires.relaxation_length_longitudinal, positive),
-      HILEMU_FIELD("tires", "relaxation_length_lateral_m", tires.relaxation_length_lateral, positive),
-      HILEMU_FIELD("tires", "low_speed_damping_time_s", tires.low_speed_damping_time, non_negative),
-      HILEMU_FIELD("tires", "low_speed_damping_speed_m_per_s", tires.low_speed_damping_speed, positive),
-      HILEMU_FIELD("tires", "static_friction_speed_m_per_s", tires.static_friction_speed, positive),
+      HILEMU_FIELD("tires", "cornering_stiffness_front_n_per_rad", tires.cornering_stiffness_front, within("N/rad", 1e3, 1e7), 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "cornering_stiffness_rear_n_per_rad", tires.cornering_stiffness_rear, within("N/rad", 1e3, 1e7), 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "longitudinal_stiffness_front_n", tires.longitudinal_stiffness_front, within("N", 1e3, 1e7), 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "longitudinal_stiffness_rear_n", tires.longitudinal_stiffness_rear, within("N", 1e3, 1e7), 1.0, explicit_tire_stiffness),
+      HILEMU_FIELD("tires", "pneumatic_trail_m", tires.pneumatic_trail, within("m", 0.0, 0.5)),
+      HILEMU_FIELD("tires", "mechanical_trail_m", tires.mechanical_trail, within("m", -0.5, 0.5)),
+      HILEMU_FIELD("tires", "relaxation_length_longitudinal_m", tires.relaxation_length_longitudinal, within("m", 0.01, 5.0)),
+      HILEMU_FIELD("tires", "relaxation_length_lateral_m", tires.relaxation_length_lateral, within("m", 0.01, 5.0)),
+      HILEMU_FIELD("tires", "low_speed_damping_time_s", tires.low_speed_damping_time, within("s", 0.0, 1.0)),
+      HILEMU_FIELD("tires", "low_speed_damping_speed_m_per_s", tires.low_speed_damping_speed, within("m/s", 0.01, 10.0)),
+      HILEMU_FIELD("tires", "static_friction_speed_m_per_s", tires.static_friction_speed, within("m/s", 0.01, 10.0)),
 
-      HILEMU_FIELD("aero", "drag_coefficient", aero.drag_coefficient, non_negative),
-      HILEMU_FIELD("aero", "frontal_area_m2", aero.frontal_area, non_negative),
-      HILEMU_FIELD("aero", "air_density_kg_per_m3", aero.air_density, non_negative),
-      HILEMU_FIELD("aero", "drag_height_m", aero.drag_height, non_negative),
-      HILEMU_FIELD("aero", "side_force_coefficient", aero.side_force_coefficient, non_negative),
-      HILEMU_FIELD("aero", "side_area_m2", aero.side_area, non_negative),
-      HILEMU_FIELD("aero", "centre_of_pressure_ahead_of_cg_m", aero.centre_of_pressure_ahead_of_cg, any),
+      HILEMU_FIELD("aero", "drag_coefficient", aero.drag_coefficient, within("-", 0.0, 2.0)),
+      HILEMU_FIELD("aero", "frontal_area_m2", aero.frontal_area, within("m^2", 0.0, 20.0)),
+      HILEMU_FIELD("aero", "air_density_kg_per_m3", aero.air_density, within("kg/m^3", 0.0, 2.0)),
+      HILEMU_FIELD("aero", "drag_height_m", aero.drag_height, within("m", 0.0, 5.0)),
+      HILEMU_FIELD("aero", "side_force_coefficient", aero.side_force_coefficient, within("-", 0.0, 3.0)),
+      HILEMU_FIELD("aero", "side_area_m2", aero.side_area, within("m^2", 0.0, 100.0)),
+      HILEMU_FIELD("aero", "centre_of_pressure_ahead_of_cg_m", aero.centre_of_pressure_ahead_of_cg, within("m", -10.0, 10.0)),
 
-      HILEMU_FIELD("steering", "ratio", steering.ratio, positive),
-      HILEMU_FIELD("steering", "ackermann_factor", steering.ackermann_factor, fraction),
-      HILEMU_FIELD("steering", "steering_wheel_inertia_kg_m2", steering.steering_wheel_inertia, positive),
-      HILEMU_FIELD("steering", "column_inertia_kg_m2", steering.column_inertia, positive),
-      HILEMU_FIELD("steering", "torsion_bar_stiffness_n_m_per_rad", steering.torsion_bar_stiffness, positive),
-      HILEMU_FIELD("steering", "torsion_bar_damping_n_m_s_per_rad", steering.torsion_bar_damping, non_negative),
-      HILEMU_FIELD("steering", "column_friction_n_m", steering.column_friction, non_negative),
-      HILEMU_FIELD("steering", "column_damping_n_m_s_per_rad", steering.column_damping, non_negative),
-      HILEMU_FIELD("steering", "steering_wheel_damping_n_m_s_per_rad", steering.steering_wheel_damping, non_negative),
-      HILEMU_FIELD("steering", "assist_gain", steering.assist_gain, non_negative),
-      HILEMU_FIELD("steering", "assist_speed_decay_s_per_m", steering.assist_speed_decay, non_negative),
-      HILEMU_FIELD("steering", "assist_damping_n_m_s_per_rad", steering.assist_damping, non_negative),
+      HILEMU_FIELD("steering", "ratio", steering.ratio, within("-", 0.5, 50.0)),
+      HILEMU_FIELD("steering", "ackermann_factor", steering.ackermann_factor, within("-", 0.0, 1.0)),
+      HILEMU_FIELD("steering", "steering_wheel_inertia_kg_m2", steering.steering_wheel_inertia, within("kg m^2", 0.005, 1.0)),
+      HILEMU_FIELD("steering", "column_inertia_kg_m2", steering.column_inertia, within("kg m^2", 0.005, 5.0)),
+      HILEMU_FIELD("steering", "torsion_bar_stiffness_n_m_per_rad", steering.torsion_bar_stiffness, within("N m/rad", 1.0, 5000.0)),
+      HILEMU_FIELD("steering", "torsion_bar_damping_n_m_s_per_rad", steering.torsion_bar_damping, within("N m s/rad", 0.0, 100.0)),
+      HILEMU_FIELD("steering", "column_friction_n_m", steering.column_friction, within("N m", 0.0, 100.0)),
+      HILEMU_FIELD("steering", "column_damping_n_m_s_per_rad", steering.column_damping, within("N m s/rad", 0.0, 100.0)),
+      HILEMU_FIELD("steering", "steering_wheel_damping_n_m_s_per_rad", steering.steering_wheel_damping, within("N m s/rad", 0.0, 100.0)),
+      HILEMU_FIELD("steering", "assist_gain", steering.assist_gain, within("-", 0.0, 100.0)),
+      HILEMU_FIELD("steering", "assist_speed_decay_s_per_m", steering.assist_speed_decay, within("s/m", 0.0, 1.0)),
+      HILEMU_FIELD("steering", "assist_damping_n_m_s_per_rad", steering.assist_damping, within("N m s/rad", 0.0, 100.0)),
 
-      HILEMU_FIELD("brakes", "torque_per_pressure_front_n_m_per_bar", brakes.torque_per_pressure_front, positive, 1.0 / bar),
-      HILEMU_FIELD("brakes", "torque_per_pressure_rear_n_m_per_bar", brakes.torque_per_pressure_rear, positive, 1.0 / bar),
-      HILEMU_FIELD("brakes", "max_pressure_bar", brakes.max_pressure, positive, bar),
-      HILEMU_FIELD("brakes", "hydraulic_time_constant_s", brakes.hydraulic_time_constant, non_negative),
-      HILEMU_FIELD("brakes", "hold_stiffness_n_m_per_rad", brakes.hold_stiffness, positive),
-      HILEMU_FIELD("brakes", "hold_damping_n_m_s_per_rad", brakes.hold_damping, non_negative),
-      HILEMU_FIELD("brakes", "park_holding_torque_n_m", brakes.park_holding_torque, non_negative),
+      HILEMU_FIELD("brakes", "torque_per_pressure_front_n_m_per_bar", brakes.torque_per_pressure_front, within("N m/bar", 0.1, 5000.0), 1.0 / bar),
+      HILEMU_FIELD("brakes", "torque_per_pressure_rear_n_m_per_bar", brakes.torque_per_pressure_rear, within("N m/bar", 0.1, 5000.0), 1.0 / bar),
+      HILEMU_FIELD("brakes", "max_pressure_bar", brakes.max_pressure, within("bar", 1.0, 500.0), bar),
+      HILEMU_FIELD("brakes", "hydraulic_time_constant_s", brakes.hydraulic_time_constant, within("s", 0.0, 2.0)),
+      HILEMU_FIELD("brakes", "hold_stiffness_n_m_per_rad", brakes.hold_stiffness, within("N m/rad", 100.0, 1e8)),
+      HILEMU_FIELD("brakes", "hold_damping_n_m_s_per_rad", brakes.hold_damping, within("N m s/rad", 0.0, 1e6)),
+      HILEMU_FIELD("brakes", "park_holding_torque_n_m", brakes.park_holding_torque, within("N m", 0.0, 1e6)),
 
-      HILEMU_FIELD("powertrain", "front_torque_share", powertrain.front_torque_share, fraction, 1.0, all_wheel_drive),
-      HILEMU_FIELD("powertrain", "driveline_efficiency", powertrain.driveline_efficiency, fraction),
+      HILEMU_FIELD("powertrain", "front_torque_share", powertrain.front_torque_share, within("-", 0.0, 1.0), 1.0, all_wheel_drive),
+      HILEMU_FIELD("powertrain", "driveline_efficiency", powertrain.driveline_efficiency, within("-", 0.3, 1.0)),
 
-      HILEMU_FIELD("powertrain.electric", "max_torque_n_m", powertrain.electric.max_torque, positive, 1.0, electric),
-      HILEMU_FIELD("powertrain.electric", "max_power_kw", powertrain.electric.max_power, positive, 1000.0, electric),
-      HILEMU_FIELD("powertrain.electric", "max_speed_rpm", powertrain.electric.max_speed, positive, rpm, electric),
-      HILEMU_FIELD("powertrain.electric", "reduction_ratio", powertrain.electric.reduction_ratio, positive, 1.0, electric),
-      HILEMU_FIELD("powertrain.electric", "rotor_inertia_kg_m2", powertrain.electric.rotor_inertia, non_negative, 1.0, electric),
+      HILEMU_FIELD("powertrain.electric", "max_torque_n_m", powertrain.electric.max_torque, within("N m", 1.0, 50000.0), 1.0, electric),
+      HILEMU_FIELD("powertrain.electric", "max_power_kw", powertrain.electric.max_power, within("kW", 0.1, 5000.0), 1000.0, electric),
+      HILEMU_FIELD("powertrain.electric", "max_speed_rpm", powertrain.electric.max_speed, within("rpm", 100.0, 50000.0), rpm, electric),
+      HILEMU_FIELD("powertrain.electric", "reduction_ratio", powertrain.electric.reduction_ratio, within("-", 0.5, 50.0), 1.0, electric),
+      HILEMU_FIELD("powertrain.electric", "rotor_inertia_kg_m2", powertrain.electric.rotor_inertia, within("kg m^2", 0.0, 10.0), 1.0, electric),
 
-      HILEMU_FIELD("powertrain.combustion", "idle_speed_rpm", powertrain.combustion.idle_speed, positive, rpm, combustion),
-      HILEMU_FIELD("powertrain.combustion", "max_speed_rpm", powertrain.combustion.max_speed, positive, rpm, combustion),
-      HILEMU_FIELD("powertrain.combustion", "engine_inertia_kg_m2", powertrain.combustion.engine_inertia, non_negative, 1.0, combustion),
-      HILEMU_FIELD("powertrain.combustion", "transmission_inertia_kg_m2", powertrain.combustion.transmission_inertia, non_negative, 1.0, combustion),
-      HILEMU_FIELD("powertrain.combustion", "reverse_ratio", powertrain.combustion.reverse_ratio, positive, 1.0, combustion),
-      HILEMU_FIELD("powertrain.combustion", "final_drive_ratio", powertrain.combustion.final_drive_ratio, positive, 1.0, combustion),
-      HILEMU_FIELD("powertrain.combustion", "first_gear_torque_limit", powertrain.combustion.first_gear_torque_limit, fraction, 1.0, combustion),
-      HILEMU_FIELD("powertrain.combustion", "upshift_speed_light_rpm", powertrain.combustion.upshift_speed_light, positive, rpm, combustion),
-      HILEMU_FIELD("powertrain.combustion", "upshift_speed_full_rpm", powertrain.combustion.upshift_speed_full, positive, rpm, combustion),
-      HILEMU_FIELD("powertrain.combustion", "downshift_speed_rpm", powertrain.combustion.downshift_speed, positive, rpm, combustion),
-      HILEMU_FIELD("powertrain.combustion", "min_shift_interval_s", powertrain.combustion.min_shift_interval, non_negative, 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "idle_speed_rpm", powertrain.combustion.idle_speed, within("rpm", 100.0, 3000.0), rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "max_speed_rpm", powertrain.combustion.max_speed, within("rpm", 500.0, 20000.0), rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "engine_inertia_kg_m2", powertrain.combustion.engine_inertia, within("kg m^2", 0.0, 50.0), 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "transmission_inertia_kg_m2", powertrain.combustion.transmission_inertia, within("kg m^2", 0.0, 50.0), 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "reverse_ratio", powertrain.combustion.reverse_ratio, within("-", 0.1, 30.0), 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "final_drive_ratio", powertrain.combustion.final_drive_ratio, within("-", 0.5, 20.0), 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "first_gear_torque_limit", powertrain.combustion.first_gear_torque_limit, above("-", 0.0, 1.0), 1.0, combustion),
+      HILEMU_FIELD("powertrain.combustion", "upshift_speed_light_rpm", powertrain.combustion.upshift_speed_light, within("rpm", 100.0, 20000.0), rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "upshift_speed_full_rpm", powertrain.combustion.upshift_speed_full, within("rpm", 100.0, 20000.0), rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "downshift_speed_rpm", powertrain.combustion.downshift_speed, within("rpm", 100.0, 20000.0), rpm, combustion),
+      HILEMU_FIELD("powertrain.combustion", "min_shift_interval_s", powertrain.combustion.min_shift_interval, within("s", 0.0, 10.0), 1.0, combustion),
 
-      HILEMU_FIELD("bicycle", "min_speed_m_per_s", bicycle.min_speed, positive),
-      HILEMU_FIELD("integration", "max_internal_step_s", integration.max_internal_step, positive),
+      HILEMU_FIELD("bicycle", "min_speed_m_per_s", bicycle.min_speed, within("m/s", 0.1, 10.0)),
+      HILEMU_FIELD("integration", "max_internal_step_s", integration.max_internal_step, within("s", 1e-5, 0.01)),
   };
   return fields;
 }
 #undef HILEMU_FIELD
 
-#define HILEMU_ARRAY(table, key, member, constraint, ...) \
-  ArrayField{table, key, [](VehicleParameters& p) -> std::vector<double>& { return p.member; }, Constraint::constraint, __VA_ARGS__}
+#define HILEMU_ARRAY(table, key, member, range, ...) \
+  ArrayField{table, key, [](VehicleParameters& p) -> std::vector<double>& { return p.member; }, range, __VA_ARGS__}
 const std::vector<ArrayField>& array_fields() {
   static const std::vector<ArrayField> fields{
-      HILEMU_ARRAY("powertrain.combustion", "map_speed_rpm", powertrain.combustion.map_speed, non_negative, rpm, combustion),
-      HILEMU_ARRAY("powertrain.combustion", "full_load_torque_n_m", powertrain.combustion.full_load_torque, non_negative, 1.0, combustion),
-      HILEMU_ARRAY("powertrain.combustion", "drag_torque_n_m", powertrain.combustion.drag_torque, non_negative, 1.0, combustion),
-      HILEMU_ARRAY("powertrain.combustion", "gear_ratios", powertrain.combustion.gear_ratios, positive, 1.0, combustion),
+      HILEMU_ARRAY("powertrain.combustion", "map_speed_rpm", powertrain.combustion.map_speed, within("rpm", 0.0, 20000.0), rpm, combustion),
+      HILEMU_ARRAY("powertrain.combustion", "full_load_torque_n_m", powertrain.combustion.full_load_torque, within("N m", 0.0, 10000.0), 1.0, combustion),
+      HILEMU_ARRAY("powertrain.combustion", "drag_torque_n_m", powertrain.combustion.drag_torque, within("N m", 0.0, 5000.0), 1.0, combustion),
+      HILEMU_ARRAY("powertrain.combustion", "gear_ratios", powertrain.combustion.gear_ratios, within("-", 0.1, 30.0), 1.0, combustion),
   };
   return fields;
 }
 #undef HILEMU_ARRAY
 // clang-format on
+
+// The Magic Formula rows [B, C, D, E]: D is the peak friction coefficient of its road condition.
+constexpr std::array<std::string_view, 4> magic_formula_coefficients{"B", "C", "D", "E"};
+constexpr std::array<Range, 4> magic_formula_ranges{
+    within("-", 0.1, 100.0),
+    within("-", 0.1, 3.0),
+    above("-", 0.0, max_friction_coefficient),
+    within("-", -10.0, 1.0),
+};
 
 // Keys whose value is a string (an enumeration or free text), with their allowed values.
 struct StringField {
@@ -188,6 +209,19 @@ const std::vector<StringField>& string_fields() {
 // Optional Magic Formula rows [B, C, D, E] (default: seed 002 Table 2.2).
 constexpr std::array<std::string_view, 4> magic_formula_conditions{"dry", "wet", "snow", "ice"};
 constexpr std::string_view magic_formula_table = "tires.magic_formula";
+
+bool contains(const Range& range, double number) {
+  const bool above_minimum = range.minimum_excluded ? number > range.minimum : number >= range.minimum;
+  return above_minimum && number <= range.maximum;
+}
+
+// "[0.1, 1.5] m", "(0, 2]": the interval notation docs/model.md uses.
+std::string describe(const Range& range) {
+  std::ostringstream text;
+  text << (range.minimum_excluded ? '(' : '[') << range.minimum << ", " << range.maximum << ']';
+  if (range.unit != "-") text << ' ' << range.unit;
+  return text.str();
+}
 
 std::string join_path(std::string_view table, std::string_view key) {
   return table.empty() ? std::string{key} : std::string{table} + "." + std::string{key};
@@ -269,7 +303,7 @@ class Reader {
     if (value == nullptr) return;
     if (!value->is_number()) fail(value, path + ": expected a number");
     const double number = value->value<double>().value_or(std::nan(""));
-    check(value, path, number, field.constraint);
+    check(value, path, number, field.range);
     field.target(parameters) = number * field.scale;
   }
 
@@ -284,7 +318,7 @@ class Reader {
     for (const toml::node& element : *array) {
       if (!element.is_number()) fail(&element, path + ": expected a number");
       const double number = element.value<double>().value_or(std::nan(""));
-      check(&element, path, number, field.constraint);
+      check(&element, path, number, field.range);
       target.push_back(number * field.scale);
     }
   }
@@ -301,8 +335,7 @@ class Reader {
         const toml::node& element = *array->get(i);
         if (!element.is_number()) fail(&element, path + ": expected a number");
         numbers[i] = element.value<double>().value_or(std::nan(""));
-        check(&element, path, numbers[i], i == 3 ? Constraint::any : Constraint::positive);
-        if (i == 3 && numbers[i] > 1.0) fail(&element, path + ": curvature factor E must be <= 1");
+        check(&element, path + " " + std::string{magic_formula_coefficients[i]}, numbers[i], magic_formula_ranges[i]);
       }
       parameters.tires.magic_formula[index] = {numbers[0], numbers[1], numbers[2], numbers[3]};
     }
@@ -315,26 +348,13 @@ class Reader {
     return "powertrain.layout";
   }
 
-  void check(const toml::node* where, const std::string& path, double number, Constraint constraint) const {
-    std::ostringstream value_text;
-    value_text << number;
-    const std::string prefix = path + " = " + value_text.str() + " is not physically possible: ";
+  void check(const toml::node* where, const std::string& path, double number, const Range& range) const {
     if (!std::isfinite(number)) fail(where, path + ": value must be finite");
-    switch (constraint) {
-      case Constraint::positive:
-        if (!(number > 0.0)) fail(where, prefix + "must be > 0");
-        break;
-      case Constraint::non_negative:
-        if (number < 0.0) fail(where, prefix + "must be >= 0");
-        break;
-      case Constraint::fraction:
-        if (number < 0.0 || number > 1.0) fail(where, prefix + "must be within [0, 1]");
-        break;
-      case Constraint::at_least_one:
-        if (number < 1.0) fail(where, prefix + "must be >= 1");
-        break;
-      case Constraint::any:
-        break;
+    if (!contains(range, number)) {
+      std::ostringstream message;
+      message.precision(12);  // 499.9995 rpm must not read as the bound 500 it misses
+      message << path << " = " << number << " is not physically possible: must be within " << describe(range);
+      fail(where, message.str());
     }
   }
 
@@ -618,6 +638,18 @@ VehicleParameters load_vehicle_parameters(const std::filesystem::path& file) {
             << ": error: " << parse_error.description();
     throw ParameterError(message.str());
   }
+}
+
+std::vector<ParameterRange> parameter_ranges() {
+  std::vector<ParameterRange> ranges;
+  auto add = [&](std::string key, const Range& range) {
+    ranges.push_back({std::move(key), std::string{range.unit}, range.minimum, range.maximum, range.minimum_excluded});
+  };
+  for (const NumberField& field : number_fields()) add(join_path(field.table, field.key), field.range);
+  for (const ArrayField& field : array_fields()) add(join_path(field.table, field.key), field.range);
+  for (std::size_t i = 0; i < magic_formula_coefficients.size(); ++i)
+    add(std::string{magic_formula_table} + " " + std::string{magic_formula_coefficients[i]}, magic_formula_ranges[i]);
+  return ranges;
 }
 
 std::vector<std::filesystem::path> source_preset_directories() { return {HILEMU_SOURCE_PRESETS_DIR}; }

@@ -19,6 +19,21 @@ class ParameterError : public Error {
   using Error::Error;
 };
 
+// The highest friction coefficient a preset (Magic Formula peak factor D) or the command line may give:
+// racing slicks reach about 1.8; more is no tire on any road.
+inline constexpr double max_friction_coefficient = 2.0;
+
+// The range a numeric preset key must lie in, in the unit of the file (docs/model.md §14 gives the
+// reason for each). Values outside it, NaN and infinities are refused with the key's file:line:column.
+struct ParameterRange {
+  std::string key;   // "chassis.sprung_mass_kg"; the Magic Formula rows' coefficients: "tires.magic_formula B"
+  std::string unit;  // "-" for a pure number
+  double minimum = 0.0;
+  double maximum = 0.0;
+  bool minimum_excluded = false;  // (minimum, maximum]
+};
+std::vector<ParameterRange> parameter_ranges();
+
 // Parses one preset file. Throws ParameterError.
 VehicleParameters load_vehicle_parameters(const std::filesystem::path& file);
 // Parses preset text; `source_name` is used in messages in place of a file name. Throws ParameterError.

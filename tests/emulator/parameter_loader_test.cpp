@@ -1,12 +1,18 @@
-// Preset files: all four seed presets load; every kind of bad file is refused with file:line and the key.
+// Preset files: all four seed presets load; every kind of bad file is refused with file:line and the key,
+// every numeric key outside its documented physical range too.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
+#include <utility>
+#include <vector>
 #include <sstream>
 
 #include "emulator/parameter_loader.hpp"
@@ -75,7 +81,7 @@ TEST(ParameterLoader, NegativeMassIsRefusedWithItsLocation) {
   // the key is on line 12 of semar_t.toml
   EXPECT_NE(message.find("bad.toml:12:"), std::string::npos) << message;
   EXPECT_NE(message.find("chassis.sprung_mass_kg"), std::string::npos) << message;
-  EXPECT_NE(message.find("must be > 0"), std::string::npos) << message;
+  EXPECT_NE(message.find("must be within [50, 60000] kg"), std::string::npos) << message;
 }
 
 TEST(ParameterLoader, ZeroWheelbaseAndZeroFrictionAreRefused) {
@@ -108,10 +114,11 @@ TEST(ParameterLoader, KeysOfAnotherPowertrainTypeAreRejected) {
 }
 
 TEST(ParameterLoader, PhysicallyUnstableBodyIsRefused) {
-  // Springs far too soft for the sprung mass's gravity roll moment: the body would fall over.
+  // Springs at the softest a preset may have, too soft for the sprung mass's gravity roll moment
+  // without anti-roll bars: the body would fall over.
   std::string text =
-      replace(preset_text("semar_t"), "spring_rate_front_n_per_m = 18000.0", "spring_rate_front_n_per_m = 100.0");
-  text = replace(text, "spring_rate_rear_n_per_m = 18000.0", "spring_rate_rear_n_per_m = 100.0");
+      replace(preset_text("semar_t"), "spring_rate_front_n_per_m = 18000.0", "spring_rate_front_n_per_m = 1000.0");
+  text = replace(text, "spring_rate_rear_n_per_m = 18000.0", "spring_rate_rear_n_per_m = 1000.0");
   text = replace(text, "anti_roll_bar_front_n_m_per_rad = 60000.0", "anti_roll_bar_front_n_m_per_rad = 0.0");
   text = replace(text, "anti_roll_bar_rear_n_m_per_rad = 46000.0", "anti_roll_bar_rear_n_m_per_rad = 0.0");
   EXPECT_NE(error_of(text).find("fall over"), std::string::npos) << error_of(text);
@@ -121,6 +128,159 @@ TEST(ParameterLoader, InternalStepTooLongForTheWheelDynamicsIsRefused) {
   const std::string message =
       error_of(replace(preset_text("volvo_s90"), "max_internal_step_s = 0.001", "max_internal_step_s = 0.005"));
   EXPECT_NE(message.find("too long for this tire/wheel combination"), std::string::npos) << message;
+}
+
+// The 1-based line of the first occurrence of `needle` in `text`.
+std::size_t line_of(const std::string& text, const std::string& needle) {
+  return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find(needle)), '\n');
+}
+
+// Issue 10 point 6: finite but degenerate values that the model integrated into NaN while the bench
+// kept broadcasting zeros. Each is refused at its own line, naming the key and the accepted range.
+TEST(ParameterRanges, TheDegenerateValuesOfIssueTenAreRefusedAtTheirKey) {
+  struct Case {
+    std::string from;
+    std::string to;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {"cg_to_front_axle_m = 0.95", "cg_to_front_axle_m = 1e-300",
+       "chassis.cg_to_front_axle_m = 1e-300 is not physically possible: must be within [0.1, 10] m"},
+      {"cg_to_rear_axle_m = 0.95", "cg_to_rear_axle_m = 1e-300",
+       "chassis.cg_to_rear_axle_m = 1e-300 is not physically possible: must be within [0.1, 10] m"},
+      {"radius_m = 0.28", "radius_m = 1e-300",
+       "wheels.radius_m = 1e-300 is not physically possible: must be within [0.1, 1.5] m"},
+      {"roll_centre_height_front_m = 0.0", "roll_centre_height_front_m = 1e300",
+       "suspension.roll_centre_height_front_m = 1e+300 is not physically possible: must be within [-1, 5] m"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = replace(preset_text("semar_t"), c.from, c.to);
+    const std::string message = error_of(text);
+    EXPECT_EQ(message.find("bad.toml:" + std::to_string(line_of(text, c.to)) + ":"), 0U) << message;
+    EXPECT_NE(message.find(": error: " + c.expected), std::string::npos) << message;
+  }
+}
+
+// Where a key's value starts in `text` and how long it is: the number after `key =` in the key's
+// table, or the first element of an array there. npos when the table does not have the key.
+std::pair<std::size_t, std::size_t> value_of(const std::string& text, const std::string& table,
+                                             const std::string& key) {
+  const std::size_t header = text.find("\n[" + table + "]\n");
+  if (header == std::string::npos) return {std::string::npos, 0};
+  const std::size_t end = text.find("\n[", header + 1);
+  for (std::size_t at = text.find('\n' + key, header); at < end; at = text.find('\n' + key, at + 1)) {
+    std::size_t position = at + 1 + key.size();
+    while (text[position] == ' ') ++position;
+    if (text[position] != '=') continue;
+    position = text.find_first_not_of(" [", position + 1);
+    return {position, text.find_first_of(" ,]#\n", position) - position};
+  }
+  return {std::string::npos, 0};
+}
+
+struct EditedPreset {
+  std::string text;
+  std::size_t line = 0;  // of the edited value
+};
+
+// The shipped preset that has `key` (the electric, Dugoff semar_t first; volvo_s90 has the engine,
+// the all-wheel drive and the Magic Formula), with its value replaced by `value`.
+EditedPreset preset_with(const std::string& key, const std::string& value) {
+  const std::size_t dot = key.rfind('.');
+  for (const char* name : {"semar_t", "volvo_s90", "b_segment"}) {
+    std::string text = preset_text(name);
+    const auto [position, length] = value_of(text, key.substr(0, dot), key.substr(dot + 1));
+    if (position == std::string::npos) continue;
+    const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
+    return {text.replace(position, length, value), line};
+  }
+  ADD_FAILURE() << "no shipped preset has " << key;
+  return {};
+}
+
+// volvo_s90 with a dry Magic Formula row whose coefficient `index` (B, C, D, E) is `value`.
+EditedPreset magic_formula_with(std::size_t index, const std::string& value) {
+  std::array<std::string, 4> row{"10.0", "1.9", "1.0", "0.97"};
+  row[index] = value;
+  std::string text = preset_text("volvo_s90") + "\n[tires.magic_formula]\ndry = [" + row[0] + ", " + row[1] + ", " +
+                     row[2] + ", " + row[3] + "]\n";
+  const std::size_t line = line_of(text, "dry = [");
+  return {std::move(text), line};
+}
+
+std::string toml_number(double value) {
+  std::ostringstream text;
+  text.precision(17);
+  text << value;
+  const std::string written = text.str();
+  return written.find_first_of(".en") == std::string::npos ? written + ".0" : written;
+}
+
+// Every numeric key refuses NaN, both infinities and a value just outside each end of its range, at
+// the key's own line; a key whose lower bound is excluded refuses the bound itself.
+TEST(ParameterRanges, EveryKeyRefusesNonFiniteValuesAndValuesOutsideItsRange) {
+  const std::vector<ParameterRange> ranges = parameter_ranges();
+  ASSERT_GT(ranges.size(), 90U);
+  for (const ParameterRange& range : ranges) {
+    const double margin = 1e-6 * std::max(1.0, std::abs(range.minimum));
+    const double below = range.minimum_excluded ? range.minimum : range.minimum - margin;
+    const double above = range.maximum + 1e-6 * std::max(1.0, std::abs(range.maximum));
+    const bool magic_formula = range.key.starts_with("tires.magic_formula ");
+    const std::size_t coefficient = magic_formula ? std::string{"BCDE"}.find(range.key.back()) : 0;
+    for (const std::string& value :
+         {toml_number(below), toml_number(above), std::string{"nan"}, std::string{"inf"}, std::string{"-inf"}}) {
+      const EditedPreset edited =
+          magic_formula ? magic_formula_with(coefficient, value) : preset_with(range.key, value);
+      if (edited.text.empty()) continue;
+      const std::string message = error_of(edited.text);
+      const std::string named = magic_formula ? "tires.magic_formula.dry " + std::string{range.key.back()} : range.key;
+      const bool finite = !value.ends_with("nan") && !value.ends_with("inf");
+      EXPECT_EQ(message.find("bad.toml:" + std::to_string(edited.line) + ":"), 0U) << message;
+      EXPECT_NE(message.find(": error: " + named + (finite ? " = " + value.substr(0, 1) : ": value must be finite")),
+                std::string::npos)
+          << value << ": " << message;
+      EXPECT_EQ(message.find("is not physically possible: must be within") != std::string::npos, finite) << message;
+    }
+  }
+}
+
+// Every shipped preset lies inside every range (a range too narrow for a real car would refuse it).
+TEST(ParameterRanges, EveryShippedPresetValueIsInsideItsRange) {
+  for (const char* name : testing::all_presets) {
+    EXPECT_NO_THROW(load_preset(name)) << name;
+  }
+}
+
+// docs/model.md lists every range the loader checks, with the same unit and bounds.
+TEST(ParameterRanges, DocumentationListsEveryRangeWithItsBounds) {
+  std::ifstream file{std::string{HILEMU_SOURCE_DIR} + "/docs/model.md"};
+  std::map<std::string, std::vector<std::string>> rows;
+  for (std::string line; std::getline(file, line);) {
+    if (!line.starts_with("| `")) continue;
+    std::vector<std::string> cells;
+    std::stringstream row{line.substr(1)};
+    for (std::string cell; std::getline(row, cell, '|');) {
+      std::erase(cell, '`');
+      cell.erase(0, cell.find_first_not_of(' '));
+      cell.erase(cell.find_last_not_of(' ') + 1);
+      cells.push_back(cell);
+    }
+    if (cells.size() >= 4) rows[cells[0]] = cells;
+  }
+  for (const ParameterRange& range : parameter_ranges()) {
+    const auto found = rows.find(range.key);
+    ASSERT_NE(found, rows.end()) << range.key << " has no row in docs/model.md";
+    const std::vector<std::string>& cells = found->second;
+    EXPECT_EQ(cells[1], range.unit) << range.key;
+    const std::string& interval = cells[2];
+    ASSERT_GE(interval.size(), 5U) << range.key;
+    EXPECT_EQ(interval.front(), range.minimum_excluded ? '(' : '[') << range.key << ": " << interval;
+    EXPECT_EQ(interval.back(), ']') << range.key << ": " << interval;
+    const std::size_t comma = interval.find(',');
+    EXPECT_EQ(std::strtod(interval.substr(1, comma - 1).c_str(), nullptr), range.minimum) << range.key;
+    EXPECT_EQ(std::strtod(interval.substr(comma + 1).c_str(), nullptr), range.maximum) << range.key;
+    EXPECT_FALSE(cells[3].empty()) << range.key << " has no reason";
+  }
 }
 
 std::string validation_error_of(const VehicleParameters& parameters) {
@@ -161,11 +321,11 @@ TEST(ParameterValidation, TireStiffnessesTheTireModelNeedsMustBeInTheFile) {
 // A slip stiffness below twice the wheel load could not reach the friction limit before 50 % slip.
 TEST(ParameterValidation, ATireStiffnessNoRoadTireHasIsRefusedAtItsLine) {
   const std::string text = replace(preset_text("semar_t"), "cornering_stiffness_front_n_per_rad = 40000.0",
-                                   "cornering_stiffness_front_n_per_rad = 500.0");
+                                   "cornering_stiffness_front_n_per_rad = 5000.0");
   const std::string message = error_of(text);
   const std::size_t line = 1 + std::count(text.begin(), text.begin() + text.find("cornering_stiffness_front"), '\n');
   EXPECT_NE(message.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << message;
-  EXPECT_NE(message.find("tires.cornering_stiffness_front_n_per_rad: 500 N/rad is not physically possible with the "
+  EXPECT_NE(message.find("tires.cornering_stiffness_front_n_per_rad: 5000 N/rad is not physically possible with the "
                          "dugoff tire model: it must be at least twice the static wheel load, 7600 N/rad"),
             std::string::npos)
       << message;
