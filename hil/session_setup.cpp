@@ -35,6 +35,26 @@ std::optional<emulator::SteeringInputMode> steering_override(const std::string& 
                    did_you_mean(name, {"wheel_angle", "driver_torque"}));
 }
 
+// The initial speed a run may start at: above any road vehicle's top speed, far below the speeds at
+// which the model's forces overflow (1e308 km/h gave NaN outputs broadcast as zeros).
+constexpr double max_initial_speed_kmh = 400.0;
+
+// Values the model would integrate into NaN, or that are no road and no car, are usage errors:
+// refused before anything is loaded, with the option's name.
+void check_numeric_options(const SetupOptions& options) {
+  if (!(options.step >= emulator::min_step_size && options.step <= emulator::max_step_size)) {
+    throw SetupError(fmt::format("--step: {} s is outside [{}, {}] s", options.step, emulator::min_step_size,
+                                 emulator::max_step_size));
+  }
+  if (!(options.speed_kmh >= 0.0 && options.speed_kmh <= max_initial_speed_kmh)) {
+    throw SetupError(fmt::format("--speed: {} km/h is outside [0, {}] km/h", options.speed_kmh, max_initial_speed_kmh));
+  }
+  if (options.friction && !(*options.friction > 0.0 && *options.friction <= emulator::max_friction_coefficient)) {
+    throw SetupError(fmt::format("--friction: {} is outside (0, {}], the friction coefficients of a road",
+                                 *options.friction, emulator::max_friction_coefficient));
+  }
+}
+
 fs::path absolute_path(const fs::path& path) {
   std::error_code error;
   fs::path result = fs::weakly_canonical(path, error);
@@ -67,6 +87,7 @@ std::string_view to_string(emulator::SteeringInputMode mode) {
 }
 
 Setup load_setup(const SetupOptions& options) {
+  check_numeric_options(options);
   Setup setup;
   setup.options = options;
   setup.model = model_override(options.model);

@@ -168,6 +168,32 @@ hilemu_cli_test(hilemu_exit_status_two_for_a_bad_value
 hilemu_cli_test(hilemu_run_refuses_a_dbc_without_a_mapping
   ARGS run --check --dbc ${data}/duplicate_id.dbc
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no mapping for .*duplicate_id.dbc: give --mapping FILE")
+# Issue 10 point 6: numbers the model integrates into NaN (the bench then broadcast zeros as if
+# running) are usage errors naming the option and its range (docs/model.md section 14).
+foreach(bad -1 nan 0 inf 2.5)
+  hilemu_cli_test(hilemu_run_refuses_friction_${bad}
+    ARGS run --check --friction ${bad}
+    CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu run: error: --friction: ${bad} is outside \\(0, 2\\]")
+endforeach()
+foreach(bad nan 1e308 -1 inf)
+  hilemu_cli_test(hilemu_run_refuses_speed_${bad}
+    ARGS run --check --speed ${bad}
+    CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu run: error: --speed: .* km/h is outside \\[0, 400\\] km/h")
+endforeach()
+foreach(bad nan 1e308 0 -0.001)
+  hilemu_cli_test(hilemu_run_refuses_step_${bad}
+    ARGS run --check --step ${bad}
+    CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu run: error: --step: .* s is outside \\[0.0001, 0.01\\] s")
+endforeach()
+hilemu_cli_test(hilemu_run_accepts_friction_and_speed_at_their_bounds
+  ARGS run --check --friction 2 --speed 400 --step 0.01
+  CHECKS "-DSTDOUT_REGEX=EMULATOR_STATUS")
+hilemu_cli_test(hilemu_replay_refuses_friction_nan
+  ARGS replay ${data}/drive_60s.log --out - --duration 0.01 --friction nan
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu replay: error: --friction: nan is outside \\(0, 2\\]")
+hilemu_cli_test(hilemu_replay_refuses_speed_1e308
+  ARGS replay ${data}/drive_60s.log --out - --duration 0.01 --speed 1e308
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu replay: error: --speed: 1e\\+308 km/h is outside")
 
 # The application core (tools/hilemu, target hilemu::hil): mapping files, E2E protection, unit
 # conversion, the deterministic session. Natively, no CAN needed.
