@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "common/name_suggestion.hpp"
+#include "emulator/steering_system.hpp"
 
 namespace hilemu::emulator {
 namespace {
@@ -599,6 +600,29 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
     fail("integration.max_internal_step_s", message.str());
   }
   if (h > 0.01) fail("integration.max_internal_step_s", "must be <= 0.01 s");
+
+  // The steering column is integrated with the same internal step. Each key within its range can
+  // still combine into a mode RK4 cannot follow (heavy damping on a light column: NaN within a
+  // second). Bound its fastest eigenvalue by the torsion-bar oscillation of the two inertias plus
+  // every damping rate, the friction's slope near standstill included, and refuse what diverges.
+  const SteeringParameters& steering = p.steering;
+  const double wheel_mobility = 1.0 / steering.steering_wheel_inertia;
+  const double column_mobility = 1.0 / steering.column_inertia;
+  const double oscillation = std::sqrt(steering.torsion_bar_stiffness * (wheel_mobility + column_mobility));
+  const double damping = steering.torsion_bar_damping * (wheel_mobility + column_mobility) +
+                         (steering.column_damping + steering.assist_damping +
+                          steering.column_friction / steering_friction_smoothing_speed) *
+                             column_mobility +
+                         steering.steering_wheel_damping * wheel_mobility;
+  if (h * (oscillation + damping) > 2.5) {
+    std::ostringstream message;
+    message << "the steering column's fastest mode (" << std::llround(oscillation + damping)
+            << " 1/s) is too fast for an internal step of " << h << " s (explicit RK4 would diverge); "
+            << "use heavier steering_wheel_inertia_kg_m2 / column_inertia_kg_m2 or less stiffness, damping and "
+               "friction, or at most max_internal_step_s = "
+            << 2.5 / (oscillation + damping) << " s";
+    fail("steering", message.str());
+  }
   if (p.powertrain.kind == PowertrainKind::combustion) {
     const CombustionDriveParameters& engine = p.powertrain.combustion;
     if (engine.map_speed.size() < 2) fail("powertrain.combustion.map_speed_rpm", "needs at least two breakpoints");

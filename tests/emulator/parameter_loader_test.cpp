@@ -244,6 +244,23 @@ TEST(ParameterRanges, EveryKeyRefusesNonFiniteValuesAndValuesOutsideItsRange) {
   }
 }
 
+// Each steering key within its range, yet together (a light column under heavy active damping) a
+// mode explicit RK4 cannot follow at 1 ms: semar_t's outputs were NaN within a second. Refused at the
+// [steering] table; the same column with the shipped damping is accepted.
+TEST(ParameterValidation, ASteeringColumnTooFastForTheInternalStepIsRefused) {
+  const std::string light =
+      replace(preset_text("semar_t"), "column_inertia_kg_m2 = 0.05", "column_inertia_kg_m2 = 0.005");
+  EXPECT_EQ(error_of(light), "no error");
+  const std::string text = replace(light, "assist_damping_n_m_s_per_rad = 3.0", "assist_damping_n_m_s_per_rad = 100.0");
+  const std::string message = error_of(text);
+  EXPECT_EQ(message.find("bad.toml:" + std::to_string(line_of(text, "[steering]")) +
+                         ":1: error: steering: the "
+                         "steering column's fastest mode"),
+            0U)
+      << message;
+  EXPECT_NE(message.find("too fast for an internal step of 0.001 s"), std::string::npos) << message;
+}
+
 // Every shipped preset lies inside every range (a range too narrow for a real car would refuse it).
 TEST(ParameterRanges, EveryShippedPresetValueIsInsideItsRange) {
   for (const char* name : testing::all_presets) {
