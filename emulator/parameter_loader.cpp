@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "common/name_suggestion.hpp"
+#include "emulator/bicycle_model.hpp"
 #include "emulator/steering_system.hpp"
 
 namespace hilemu::emulator {
@@ -600,6 +601,67 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
     fail("integration.max_internal_step_s", message.str());
   }
   if (h > 0.01) fail("integration.max_internal_step_s", "must be <= 0.01 s");
+
+  // The body's roll and pitch on springs, tires and (at the ends of travel) stops: each inertia and
+  // stiffness within its range can still make a mode RK4 cannot follow (a 1 kg m^2 pitch inertia on
+  // a car). Bound each by its oscillation with the stops engaged plus its damping rate.
+  const SuspensionParameters& suspension = p.suspension;
+  const double tire = suspension.tire_vertical_stiffness;
+  auto in_series = [](double first, double second) { return first * second / (first + second); };
+  const double stop = in_series(suspension.travel_stop_stiffness, tire);
+  const double half_track_front2 = p.chassis.track_front * p.chassis.track_front / 2.0;
+  const double half_track_rear2 = p.chassis.track_rear * p.chassis.track_rear / 2.0;
+  const double front2 = p.chassis.cg_to_front_axle * p.chassis.cg_to_front_axle;
+  const double rear2 = p.chassis.cg_to_rear_axle * p.chassis.cg_to_rear_axle;
+  const double roll_spring =
+      in_series(suspension.spring_rate_front * half_track_front2 + suspension.anti_roll_bar_front,
+                tire * half_track_front2) +
+      in_series(suspension.spring_rate_rear * half_track_rear2 + suspension.anti_roll_bar_rear,
+                tire * half_track_rear2) +
+      stop * (half_track_front2 + half_track_rear2);
+  const double roll_damping = suspension.damping_front * half_track_front2 + suspension.damping_rear * half_track_rear2;
+  const double pitch_spring = 2.0 * (suspension.spring_rate_front * front2 + suspension.spring_rate_rear * rear2) +
+                              2.0 * stop * (front2 + rear2);
+  const double pitch_damping = 2.0 * (suspension.damping_front * front2 + suspension.damping_rear * rear2);
+  struct BodyMode {
+    std::string_view key;
+    std::string_view name;
+    double rate;  // 1/s
+  };
+  const BodyMode body_modes[] = {
+      {"chassis.roll_inertia_kg_m2", "roll",
+       std::sqrt(roll_spring / p.chassis.roll_inertia) + roll_damping / p.chassis.roll_inertia},
+      {"chassis.pitch_inertia_kg_m2", "pitch",
+       std::sqrt(pitch_spring / p.chassis.pitch_inertia) + pitch_damping / p.chassis.pitch_inertia},
+  };
+  for (const BodyMode& mode : body_modes) {
+    if (h * mode.rate > 2.5) {
+      std::ostringstream message;
+      message << "the body's " << mode.name << " mode on springs, dampers and stops (" << std::llround(mode.rate)
+              << " 1/s) is too fast for an internal step of " << h
+              << " s (explicit RK4 would diverge); use a larger inertia, softer springs or less damping";
+      fail(mode.key, message.str());
+    }
+  }
+
+  // The bicycle model's lateral and yaw modes are fastest at its speed floor: (2 C_f + 2 C_r)/(m v)
+  // and 2 (C_f a^2 + C_r b^2)/(I_z v). Checked for every preset, since --model can switch to it.
+  const BicycleConstants bicycle = bicycle_constants(p);
+  const double floor_speed = p.bicycle.min_speed;
+  const double bicycle_rate = 2.0 * (bicycle.cornering_front + bicycle.cornering_rear) / (bicycle.mass * floor_speed) +
+                              2.0 *
+                                  (bicycle.cornering_front * bicycle.front * bicycle.front +
+                                   bicycle.cornering_rear * bicycle.rear * bicycle.rear) /
+                                  (bicycle.yaw_inertia * floor_speed);
+  if (h * bicycle_rate > 2.5) {
+    std::ostringstream message;
+    message << "with these tire stiffnesses and chassis.yaw_inertia_kg_m2 the bicycle model's lateral and yaw "
+               "modes at this floor speed ("
+            << std::llround(bicycle_rate) << " 1/s) are too fast for an internal step of " << h
+            << " s (explicit RK4 would diverge); raise the floor to at least " << floor_speed * h * bicycle_rate / 2.5
+            << " m/s";
+    fail("bicycle.min_speed_m_per_s", message.str());
+  }
 
   // The steering column is integrated with the same internal step. Each key within its range can
   // still combine into a mode RK4 cannot follow (heavy damping on a light column: NaN within a

@@ -261,6 +261,28 @@ TEST(ParameterValidation, ASteeringColumnTooFastForTheInternalStepIsRefused) {
   EXPECT_NE(message.find("too fast for an internal step of 0.001 s"), std::string::npos) << message;
 }
 
+// Single keys at an end of their range that still combine into a mode the internal step cannot
+// follow (each made NaN outputs in a step steer): a car's body on a 1 kg m^2 pitch inertia, and the
+// bicycle model's yaw on a 1 kg m^2 yaw inertia at its 2 m/s speed floor.
+TEST(ParameterValidation, BodyAndBicycleModesTooFastForTheInternalStepAreRefused) {
+  const std::string pitch =
+      replace(preset_text("semar_t"), "pitch_inertia_kg_m2 = 1263.5", "pitch_inertia_kg_m2 = 1.0");
+  const std::string pitch_message = error_of(pitch);
+  EXPECT_EQ(pitch_message.find("bad.toml:" + std::to_string(line_of(pitch, "pitch_inertia_kg_m2")) + ":"), 0U)
+      << pitch_message;
+  EXPECT_NE(pitch_message.find("error: chassis.pitch_inertia_kg_m2: the body's pitch mode on springs, dampers and "
+                               "stops (6098 1/s) is too fast for an internal step of 0.001 s"),
+            std::string::npos)
+      << pitch_message;
+
+  const std::string yaw =
+      replace(preset_text("bicycle_carsim"), "yaw_inertia_kg_m2 = 1536.7", "yaw_inertia_kg_m2 = 1.0");
+  const std::string yaw_message = error_of(yaw);
+  EXPECT_EQ(yaw_message.find("bad.toml:" + std::to_string(line_of(yaw, "min_speed_m_per_s")) + ":"), 0U) << yaw_message;
+  EXPECT_NE(yaw_message.find("the bicycle model's lateral and yaw modes at this floor speed"), std::string::npos)
+      << yaw_message;
+}
+
 // Every shipped preset lies inside every range (a range too narrow for a real car would refuse it).
 TEST(ParameterRanges, EveryShippedPresetValueIsInsideItsRange) {
   for (const char* name : testing::all_presets) {
