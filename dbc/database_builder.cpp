@@ -252,8 +252,9 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
       copy_for_multiplexing.multiplexer_value = raw.signals[i].multiplexer_value;
       copy_for_multiplexing.is_multiplexer = raw.signals[i].is_multiplexer;
       copy_for_multiplexing.location = raw.signals[i].location;
+      // The earlier signals' names are in message.signals_: raw.signals[j] keeps only their locations.
       for (std::size_t j = 0; j < i; ++j) {
-        if (raw.signals[j].name == raw.signals[i].name) {
+        if (message.signals_[j].name_ == raw.signals[i].name) {
           sink_.warning(DiagnosticCode::duplicate_name, raw.signals[i].location,
                         "signal " + quote(raw.signals[i].name) + " appears twice in message " + quote(message.name_) +
                             " (first at " + line_of(raw.signals[j].location) + "); lookups by name find the first");

@@ -183,6 +183,17 @@ TEST(Warning, OverlappingSignalsNameBothAndTheFirstOnesLine) {
   EXPECT_NE(result.diagnostics[0].message.find("'B' overlaps 'A' (line 2)"), std::string::npos) << describe(result);
 }
 
+TEST(Warning, SignalNameTwiceInAMessageNamesTheFirstAndLookupsFindIt) {
+  const LoadResult result = load_text(
+      "BO_ 1 M: 8 A\n SG_ Speed : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ Other : 8|8@1+ (1,0) [0|0] \"\" B\n"
+      " SG_ Speed : 16|8@1+ (1,0) [0|0] \"\" B\n");
+  ASSERT_TRUE(result.ok()) << describe(result);
+  ASSERT_TRUE(has_diagnostic(result, warning, DiagnosticCode::duplicate_name, 4, 2));
+  EXPECT_EQ(result.diagnostics[0].message,
+            "signal 'Speed' appears twice in message 'M' (first at line 2); lookups by name find the first");
+  EXPECT_EQ(result.database->messages()[0].find_signal("Speed")->start_bit(), 0U);
+}
+
 TEST(Warning, SignalsOfDifferentMultiplexerValuesMayShareBits) {
   const LoadResult result = load_text(
       "BO_ 1 M: 8 A\n SG_ Mux M : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ A m0 : 8|8@1+ (1,0) [0|0] \"\" B\n"
