@@ -6,6 +6,7 @@ add_library(hilemu_dbc
   codec.cpp
   database.cpp
   database_builder.cpp
+  overlap_check.cpp
   diagnostic.cpp
   message.cpp
   name_suggestion.cpp

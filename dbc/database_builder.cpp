@@ -3,15 +3,21 @@
 // statement that causes them, and the per-message decode plans and the id index are built.
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "dbc/database_builder.hpp"
+#include "dbc/overlap_check.hpp"
 
 namespace hilemu::dbc::detail {
 
@@ -47,10 +53,9 @@ class BuildContext {
     return &database_.messages_[it->second];
   }
   Signal* signal_in(Message& message, std::string_view name) {
-    for (Signal& signal : message.signals_) {
-      if (signal.name_ == name) return &signal;
-    }
-    return nullptr;
+    const auto& names = signals_by_name_[static_cast<std::size_t>(&message - database_.messages_.data())];
+    const auto it = names.find(name);
+    return it == names.end() ? nullptr : &message.signals_[it->second];
   }
   Node* node_by_name(std::string_view name) {
     const auto it = nodes_by_name_.find(std::string(name));
@@ -116,6 +121,8 @@ class BuildContext {
   std::map<std::string, std::uint32_t> nodes_by_name_;
   std::multimap<std::string, std::uint32_t> definitions_by_name_;
   std::vector<std::vector<RawSignal>> raw_signals_;  // per message, for multiplexing details
+  // Per message: signal name -> index of the first signal of that name (statements refer by name).
+  std::vector<std::map<std::string, std::uint32_t, std::less<>>> signals_by_name_;
   struct MultiplexEntry {
     std::string multiplexer;
     std::vector<MultiplexRange> ranges;
@@ -247,19 +254,18 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
     }
 
     message.signals_.reserve(raw.signals.size());
+    auto& names = signals_by_name_.emplace_back();
     for (std::size_t i = 0; i < raw.signals.size(); ++i) {
       RawSignal copy_for_multiplexing;
       copy_for_multiplexing.multiplexer_value = raw.signals[i].multiplexer_value;
       copy_for_multiplexing.is_multiplexer = raw.signals[i].is_multiplexer;
       copy_for_multiplexing.location = raw.signals[i].location;
-      // The earlier signals' names are in message.signals_: raw.signals[j] keeps only their locations.
-      for (std::size_t j = 0; j < i; ++j) {
-        if (message.signals_[j].name_ == raw.signals[i].name) {
-          sink_.warning(DiagnosticCode::duplicate_name, raw.signals[i].location,
-                        "signal " + quote(raw.signals[i].name) + " appears twice in message " + quote(message.name_) +
-                            " (first at " + line_of(raw.signals[j].location) + "); lookups by name find the first");
-          break;
-        }
+      const auto [first, inserted] = names.try_emplace(raw.signals[i].name, static_cast<std::uint32_t>(i));
+      if (!inserted) {
+        sink_.warning(DiagnosticCode::duplicate_name, raw.signals[i].location,
+                      "signal " + quote(raw.signals[i].name) + " appears twice in message " + quote(message.name_) +
+                          " (first at " + line_of(raw.signals[first->second].location) +
+                          "); lookups by name find the first");
       }
       message.signals_.push_back(make_signal(std::move(raw.signals[i])));
       raw.signals[i] = std::move(copy_for_multiplexing);
@@ -796,6 +802,18 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
   for (std::uint32_t i = 0; i < count; ++i) {
     if (raw_signals[i].is_multiplexer && !raw_signals[i].multiplexer_value) plain_switches.push_back(i);
   }
+  // SG_MUL_VAL_ names its multiplexer: the first signal of that name other than the signal itself,
+  // looked up by name rather than by a scan per signal (which made long chains quadratic).
+  std::map<std::string_view, std::array<std::int32_t, 2>> first_named;
+  for (std::uint32_t j = 0; j < count; ++j) {
+    auto [entry, inserted] = first_named.try_emplace(signals[j].name_, std::array<std::int32_t, 2>{-1, -1});
+    auto& firsts = entry->second;
+    if (firsts[0] < 0) {
+      firsts[0] = static_cast<std::int32_t>(j);
+    } else if (firsts[1] < 0) {
+      firsts[1] = static_cast<std::int32_t>(j);
+    }
+  }
   for (std::uint32_t i = 0; i < count; ++i) {
     Signal& signal = signals[i];
     const RawSignal& raw = raw_signals[i];
@@ -803,11 +821,8 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
     if (entry != multiplex_entries_.end()) {
       const MultiplexEntry& values = entry->second;
       std::int32_t multiplexer = -1;
-      for (std::uint32_t j = 0; j < count; ++j) {
-        if (j != i && signals[j].name_ == values.multiplexer) {
-          multiplexer = static_cast<std::int32_t>(j);
-          break;
-        }
+      if (const auto named = first_named.find(values.multiplexer); named != first_named.end()) {
+        multiplexer = named->second[0] == static_cast<std::int32_t>(i) ? named->second[1] : named->second[0];
       }
       if (multiplexer < 0) {
         sink_.warning(DiagnosticCode::undefined_multiplexer, values.location,
@@ -828,13 +843,9 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
     }
     if (!raw.multiplexer_value) continue;
     const std::uint64_t value = *raw.multiplexer_value;
-    std::int32_t multiplexer = -1;
-    std::size_t candidates = 0;
-    for (std::uint32_t j : plain_switches) {
-      if (j == i) continue;
-      if (multiplexer < 0) multiplexer = static_cast<std::int32_t>(j);
-      ++candidates;
-    }
+    // A signal with a multiplexer value is never itself a plain switch: every plain switch is a candidate.
+    const std::int32_t multiplexer = plain_switches.empty() ? -1 : static_cast<std::int32_t>(plain_switches.front());
+    const std::size_t candidates = plain_switches.size();
     if (candidates == 0) {
       sink_.warning(DiagnosticCode::undefined_multiplexer, raw.location,
                     "signal " + quote(signal.name_) + " is multiplexed (m" + std::to_string(value) + ") but message " +
@@ -851,16 +862,32 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
   }
 
   // Values the multiplexer's bits cannot hold can never select a signal; cycles cannot be decoded.
+  // Each signal has one multiplexer, so the cycles are disjoint; taking the signals in file order,
+  // the first signal of each cycle is found on it and cut out, which breaks that cycle for the rest.
+  // The cycles are found in one pass (each signal visited once), not by a walk per signal.
+  std::vector<char> cut(count, 0);
+  {
+    std::vector<std::uint32_t> visit(count, 0);  // 0 unseen, else 1 + the start of the walk that saw it
+    for (std::uint32_t start = 0; start < count; ++start) {
+      std::uint32_t current = start;
+      while (visit[current] == 0) {
+        visit[current] = start + 1;
+        if (signals[current].multiplexer_index_ < 0) break;
+        current = static_cast<std::uint32_t>(signals[current].multiplexer_index_);
+      }
+      if (visit[current] != start + 1 || signals[current].multiplexer_index_ < 0) continue;
+      std::uint32_t first = current;
+      for (auto member = static_cast<std::uint32_t>(signals[current].multiplexer_index_); member != current;
+           member = static_cast<std::uint32_t>(signals[member].multiplexer_index_)) {
+        first = std::min(first, member);
+      }
+      cut[first] = 1;
+    }
+  }
   for (std::uint32_t i = 0; i < count; ++i) {
     Signal& signal = signals[i];
     if (signal.multiplexer_index_ < 0) continue;
-    std::uint32_t steps = 0;
-    std::int32_t current = signal.multiplexer_index_;
-    while (current >= 0 && static_cast<std::uint32_t>(current) != i && steps <= count) {
-      current = signals[static_cast<std::size_t>(current)].multiplexer_index_;
-      ++steps;
-    }
-    if (current >= 0 && static_cast<std::uint32_t>(current) == i) {
+    if (cut[i] != 0) {
       sink_.warning(DiagnosticCode::undefined_multiplexer, raw_signals[i].location,
                     "multiplexing of signal " + quote(signal.name_) +
                         " is circular (it selects its own multiplexer); it is decoded as a plain signal");
@@ -891,11 +918,13 @@ void BuildContext::check_layout(Message& message) {
   if (!message.has_frame_id_ && message.name_ == "VECTOR__INDEPENDENT_SIG_MSG") return;
   const auto& signals = message.signals_;
   const std::size_t count = signals.size();
-  std::vector<std::array<std::uint64_t, 8>> occupancy(count);
+  std::vector<OverlapCandidate> candidates(count);
   for (std::size_t i = 0; i < count; ++i) {
     const Signal& signal = signals[i];
+    candidates[i].multiplexer = signal.multiplexer_index_;
+    candidates[i].selection = signal.multiplexer_values_;
     if (signal.length_ == 0 || signal.length_ > 64) continue;  // already an error
-    signal.codec_.layout.mark(occupancy[i]);
+    signal.codec_.layout.mark(candidates[i].bits);
     if (!signal.codec_.layout.usable()) {
       sink_.warning(DiagnosticCode::signal_outside_payload, signal.location_,
                     "signal " + quote(signal.name_) + " (" + std::to_string(signal.start_bit_) + "|" +
@@ -910,59 +939,19 @@ void BuildContext::check_layout(Message& message) {
                         "; it is decoded only from frames that long");
     }
   }
-  // Two signals conflict when their bits overlap and some frame can carry both: unless a common
-  // multiplexer selects them by disjoint values.
-  const auto constraints = [&](std::size_t index) {
-    std::vector<std::pair<std::int32_t, const std::vector<MultiplexRange>*>> chain;
-    std::int32_t current = static_cast<std::int32_t>(index);
-    while (signals[static_cast<std::size_t>(current)].multiplexer_index_ >= 0 && chain.size() <= count) {
-      const Signal& signal = signals[static_cast<std::size_t>(current)];
-      chain.emplace_back(signal.multiplexer_index_, &signal.multiplexer_values_);
-      current = signal.multiplexer_index_;
-    }
-    return chain;
-  };
-  const auto disjoint = [](const std::vector<MultiplexRange>& a, const std::vector<MultiplexRange>& b) {
-    for (const MultiplexRange& x : a) {
-      for (const MultiplexRange& y : b) {
-        if (x.first <= y.last && y.first <= x.last) return false;
-      }
-    }
-    return true;
-  };
+  // Two signals conflict when their bits overlap and some frame can carry both (dbc/overlap_check.hpp).
+  const OverlapReport report = find_overlaps(candidates);
+  // One warning per signal, in file order, naming the earlier signals it overlaps.
   for (std::size_t j = 1; j < count; ++j) {
-    bool any_bits = false;
-    for (std::uint64_t word : occupancy[j]) any_bits |= word != 0;
-    if (!any_bits) continue;
-    std::vector<std::pair<std::int32_t, const std::vector<MultiplexRange>*>> chain_j;
-    bool chain_j_ready = false;
-    std::vector<std::size_t> overlapped;
-    for (std::size_t i = 0; i < j; ++i) {
-      bool overlap = false;
-      for (std::size_t w = 0; w < 8 && !overlap; ++w) overlap = (occupancy[i][w] & occupancy[j][w]) != 0;
-      if (!overlap) continue;
-      if (!chain_j_ready) {
-        chain_j = constraints(j);
-        chain_j_ready = true;
-      }
-      const auto chain_i = constraints(i);
-      bool exclusive = false;
-      for (const auto& [switch_i, ranges_i] : chain_i) {
-        for (const auto& [switch_j, ranges_j] : chain_j) {
-          if (switch_i == switch_j && disjoint(*ranges_i, *ranges_j)) exclusive = true;
-        }
-      }
-      if (!exclusive) overlapped.push_back(i);
-    }
-    if (overlapped.empty()) continue;
-    // One warning per signal, naming the earlier signals it overlaps.
+    const SignalOverlaps& overlaps = report.signals[j];
+    if (overlaps.count == 0) continue;
     std::string names;
-    constexpr std::size_t listed = 4;
-    for (std::size_t k = 0; k < overlapped.size() && k < listed; ++k) {
+    for (std::uint32_t k = 0; k < std::min(overlaps.count, overlap_listed); ++k) {
       if (k != 0) names += ", ";
-      names += quote(signals[overlapped[k]].name_) + " (" + line_of(signals[overlapped[k]].location_) + ")";
+      const Signal& earlier = signals[overlaps.earliest[k]];
+      names += quote(earlier.name_) + " (" + line_of(earlier.location_) + ")";
     }
-    if (overlapped.size() > listed) names += " and " + std::to_string(overlapped.size() - listed) + " more";
+    if (overlaps.count > overlap_listed) names += " and " + std::to_string(overlaps.count - overlap_listed) + " more";
     sink_.warning(DiagnosticCode::overlapping_signals, signals[j].location_,
                   "signal " + quote(signals[j].name_) + " overlaps " + names + " in message " + quote(message.name_));
   }
@@ -1006,12 +995,20 @@ void BuildContext::build_codecs(Message& message) {
   message.encode_order_.resize(signals.size());
   std::iota(message.encode_order_.begin(), message.encode_order_.end(), 0U);
   if (message.multiplexed_) {
-    std::vector<std::uint32_t> depth(signals.size(), 0);
+    // Depth in the multiplexer forest (cycles are broken by now), each signal resolved once after
+    // its multiplexer: a walk per signal was quadratic for long chains.
+    constexpr std::uint32_t unknown = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> depth(signals.size(), unknown);
+    std::vector<std::uint32_t> path;
     for (std::size_t i = 0; i < signals.size(); ++i) {
-      std::int32_t current = signals[i].multiplexer_index_;
-      while (current >= 0 && depth[i] <= signals.size()) {
-        ++depth[i];
-        current = signals[static_cast<std::size_t>(current)].multiplexer_index_;
+      auto current = static_cast<std::uint32_t>(i);
+      while (depth[current] == unknown && signals[current].multiplexer_index_ >= 0) {
+        path.push_back(current);
+        current = static_cast<std::uint32_t>(signals[current].multiplexer_index_);
+      }
+      if (depth[current] == unknown) depth[current] = 0;
+      for (; !path.empty(); path.pop_back()) {
+        depth[path.back()] = depth[static_cast<std::uint32_t>(signals[path.back()].multiplexer_index_)] + 1;
       }
     }
     std::stable_sort(message.encode_order_.begin(), message.encode_order_.end(),

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dbc/parser.hpp"
+#include "tests/dbc/chained_multiplex_dbc.hpp"
 
 namespace {
 
@@ -131,6 +132,20 @@ void BM_LoadFile(benchmark::State& state, const char* name) {
   state.counters["loads/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// Load time of one message whose signals form a multiplexer chain as long as the file (issue 10):
+// the time per signal must stay flat from 1000 to 5000 signals (it grew with n^3 before).
+void BM_LoadChainedMultiplexing(benchmark::State& state) {
+  const auto signals = static_cast<std::size_t>(state.range(0));
+  const std::string text = test::chained_multiplex_dbc(signals);
+  for (auto _ : state) {
+    LoadResult result = parse(text, "chained.dbc");
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["bytes"] = static_cast<double>(text.size());
+  state.counters["s/signal"] = benchmark::Counter(
+      static_cast<double>(signals), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 // Id lookup + decode of every signal, into storage allocated once.
 void BM_Decode(benchmark::State& state, const char* name) {
   const Workload& work = workload(name);
@@ -189,6 +204,11 @@ void register_all() {
     benchmark::RegisterBenchmark(("decode/" + label).c_str(), BM_Decode, name)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("encode/" + label).c_str(), BM_Encode, name)->Unit(benchmark::kMicrosecond);
   }
+  benchmark::RegisterBenchmark("load/chained_multiplexing", BM_LoadChainedMultiplexing)
+      ->Arg(1000)
+      ->Arg(3000)
+      ->Arg(5000)
+      ->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace

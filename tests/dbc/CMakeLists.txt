@@ -8,6 +8,7 @@ add_executable(dbc_tests
   bit_layout_test.cpp
   codec_test.cpp
   name_and_text_test.cpp
+  overlap_check_test.cpp
   parser_diagnostics_test.cpp
   parser_grammar_test.cpp
   vehicle_database_test.cpp)
