@@ -41,6 +41,7 @@ enum class DiagnosticCode : std::uint8_t {
   questionable_signal,    // factor 0, minimum above maximum, float of the wrong length
   questionable_message,   // length not usable for CAN / CAN FD
   unsupported_statement,  // statement understood but not modelled (skipped)
+  empty_database,         // a file without any message (BO_): nothing to decode or encode
 };
 
 struct Diagnostic {

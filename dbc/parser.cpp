@@ -1003,6 +1003,11 @@ std::size_t LoadResult::warning_count() const noexcept { return diagnostics.size
 LoadResult parse(std::string_view text, std::string_view file_name, const LoadOptions& options) {
   detail::DiagnosticSink sink(file_name, options);
   detail::ParsedFile parsed = detail::parse_statements(text, sink);
+  // An empty file (or a wrong one that happens to parse) would otherwise load silently as a
+  // database that decodes nothing.
+  if (parsed.messages.empty() && sink.error_count() == 0) {
+    sink.warning(DiagnosticCode::empty_database, {1, 1}, "the file defines no message (BO_); the database is empty");
+  }
   Database database;
   if (sink.error_count() == 0) database = detail::DatabaseBuilder(sink).build(std::move(parsed));
   LoadResult result;

@@ -266,6 +266,22 @@ TEST(Warning, StandardIdAbove11BitsIsTakenAsExtended) {
   EXPECT_EQ(result.database->find_message(0x62CC033, true), &message);
 }
 
+// Issue 10, point 9: a file without messages loads, but not silently.
+TEST(Warning, FileWithoutMessagesSaysTheDatabaseIsEmpty) {
+  for (const char* text : {"", "\n  \r\n\t\n", "\xEF\xBB\xBF", "VERSION \"\"\nNS_ :\nBS_:\nBU_: A B\n"}) {
+    const LoadResult result = load_text(text);
+    ASSERT_TRUE(result.ok()) << describe(result);
+    ASSERT_EQ(result.diagnostics.size(), 1U) << describe(result);
+    EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::empty_database, 1, 1));
+    EXPECT_EQ(to_string(result.diagnostics[0]),
+              "test.dbc:1:1: warning: the file defines no message (BO_); the database is empty");
+  }
+  LoadOptions strict;
+  strict.warnings_as_errors = true;
+  EXPECT_FALSE(load_text("", strict).ok());
+  EXPECT_EQ(count(load_text("BO_ 1 M: 8 A\n"), DiagnosticCode::empty_database), 0U);
+}
+
 TEST(Warning, IdBeyond29BitsCannotBeMatchedOrEncoded) {
   const LoadResult result = load_text("BO_ 1075054137 BDB1F01_14: 8 CGW\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\n");
   ASSERT_TRUE(result.ok()) << describe(result);
