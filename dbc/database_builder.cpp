@@ -23,9 +23,11 @@ namespace hilemu::dbc::detail {
 
 namespace {
 
-std::string hex_id(std::uint32_t id) {
+// Extended (29-bit) ids with all 8 hex digits, as candump and cansend write them, so that 0x00000100
+// is not mistaken for the standard id 0x100.
+std::string hex_id(std::uint32_t id, bool extended) {
   char buffer[16];
-  std::snprintf(buffer, sizeof buffer, "0x%X", static_cast<unsigned>(id));
+  std::snprintf(buffer, sizeof buffer, extended ? "0x%08X" : "0x%X", static_cast<unsigned>(id));
   return buffer;
 }
 
@@ -234,14 +236,15 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
     } else if (message.id_ > 0x1FFFFFFFU) {
       message.has_frame_id_ = false;
       sink_.warning(DiagnosticCode::id_above_29_bits, raw.location,
-                    "message " + quote(message.name_) + " has id " + hex_id(message.id_) + " (BO_ " +
+                    "message " + quote(message.name_) + " has id " + hex_id(message.id_, message.extended_) + " (BO_ " +
                         std::to_string(raw.dbc_id) +
                         "), above the 29-bit range; it cannot be matched to frames or encoded into them");
     } else if (!message.extended_ && message.id_ > 0x7FFU) {
       message.extended_ = true;
       sink_.warning(DiagnosticCode::standard_id_above_11_bits, raw.location,
-                    "message " + quote(message.name_) + " has standard id " + hex_id(message.id_) +
-                        " above 0x7FF without the extended flag (bit 31); taken as 29-bit id " + hex_id(message.id_));
+                    "message " + quote(message.name_) + " has standard id " + hex_id(message.id_, false) +
+                        " above 0x7FF without the extended flag (bit 31); taken as 29-bit id " +
+                        hex_id(message.id_, true));
     }
     if (message.length_ > Frame::max_fd_length) {
       sink_.warning(DiagnosticCode::questionable_message, raw.location,
@@ -1036,9 +1039,9 @@ void BuildContext::build_indexes() {
     }
     if (first != nullptr) {
       sink_.warning(DiagnosticCode::duplicate_message_id, message.location_,
-                    "message " + quote(message.name_) + " has the same id " + hex_id(message.id_) + " as " +
-                        quote(first->name_) + " (" + line_of(first->location_) + "); frames with this id decode as " +
-                        quote(first->name_));
+                    "message " + quote(message.name_) + " has the same id " + hex_id(message.id_, message.extended_) +
+                        " as " + quote(first->name_) + " (" + line_of(first->location_) +
+                        "); frames with this id decode as " + quote(first->name_));
     }
   }
   auto& extended = database_.extended_index_;
@@ -1050,9 +1053,9 @@ void BuildContext::build_indexes() {
     const Message& original = messages[extended[first].second];
     const Message& duplicate = messages[extended[i].second];
     sink_.warning(DiagnosticCode::duplicate_message_id, duplicate.location_,
-                  "message " + quote(duplicate.name_) + " has the same id " + hex_id(duplicate.id_) + " as " +
-                      quote(original.name_) + " (" + line_of(original.location_) + "); frames with this id decode as " +
-                      quote(original.name_));
+                  "message " + quote(duplicate.name_) + " has the same id " +
+                      hex_id(duplicate.id_, duplicate.extended_) + " as " + quote(original.name_) + " (" +
+                      line_of(original.location_) + "); frames with this id decode as " + quote(original.name_));
   }
   extended.erase(
       std::unique(extended.begin(), extended.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),

@@ -266,6 +266,23 @@ TEST(Warning, StandardIdAbove11BitsIsTakenAsExtended) {
   EXPECT_EQ(result.database->find_message(0x62CC033, true), &message);
 }
 
+// Issue 10, point 9: an extended id is printed with its 8 hex digits, never as the standard id it
+// would read as.
+TEST(Warning, ExtendedIdsArePrintedWithEightHexDigits) {
+  const LoadResult result = load_text(
+      "BO_ 2147483904 First: 8 A\nBO_ 2147483904 Second: 8 A\nBO_ 256 Third: 8 A\nBO_ 256 Fourth: 8 A\n"
+      "BO_ 103596083 BSM_LEFT: 8 A\n");
+  ASSERT_TRUE(result.ok()) << describe(result);
+  ASSERT_EQ(result.diagnostics.size(), 3U) << describe(result);
+  EXPECT_EQ(result.diagnostics[0].message,
+            "message 'Second' has the same id 0x00000100 as 'First' (line 1); frames with this id decode as 'First'");
+  EXPECT_EQ(result.diagnostics[1].message,
+            "message 'Fourth' has the same id 0x100 as 'Third' (line 3); frames with this id decode as 'Third'");
+  EXPECT_EQ(result.diagnostics[2].message,
+            "message 'BSM_LEFT' has standard id 0x62CC033 above 0x7FF without the extended flag (bit 31); taken as "
+            "29-bit id 0x062CC033");
+}
+
 // Issue 10, point 9: a file without messages loads, but not silently.
 TEST(Warning, FileWithoutMessagesSaysTheDatabaseIsEmpty) {
   for (const char* text : {"", "\n  \r\n\t\n", "\xEF\xBB\xBF", "VERSION \"\"\nNS_ :\nBS_:\nBU_: A B\n"}) {
