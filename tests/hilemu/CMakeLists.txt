@@ -78,6 +78,10 @@ hilemu_cli_test(hilemu_dbc_encode_refuses_a_counter_the_signal_cannot_hold
 hilemu_cli_test(hilemu_dbc_encode_counter_needs_a_mapping
   ARGS dbc encode ${vehicle} DRIVER_STEERING --counter 3
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--counter needs --mapping")
+# Issue 10, point 9: -1 used to wrap to 18446744073709551615.
+hilemu_cli_test(hilemu_dbc_encode_refuses_a_negative_counter
+  ARGS dbc encode ${vehicle} DRIVER_STEERING --mapping ${shipped_mapping} --counter -1
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^--counter: -1 is negative; an alive counter is 0 or more\n")
 
 # The repository's own hand-written DBC files (tests/dbc/data/README.md), always: `dbc info` reads each
 # without a warning and shows what its grammar declares; `dbc encode` gives the bytes worked out by hand

@@ -498,7 +498,15 @@ void add_dbc_command(CLI::App& app) {
       "--mapping", options->mapping,
       "Signal mapping (e.g. dbc/hilemu_vehicle.mapping.toml): fill in the message's alive counter and CRC "
       "as its receiver checks them");
-  encode->add_option("--counter", options->counter, "Alive counter value (with --mapping; default 0)");
+  // Checked as text: converted to the unsigned counter, -1 would silently become 2^64 - 1.
+  encode->add_option("--counter", options->counter, "Alive counter value (with --mapping; default 0)")
+      ->check(
+          [](const std::string& text) {
+            const auto first = text.find_first_not_of(" \t");
+            if (first == std::string::npos || text[first] != '-') return std::string{};
+            return text + " is negative; an alive counter is 0 or more";
+          },
+          "NON-NEGATIVE");
   encode->callback([options] { command_exit_status() = run_encode(*options); });
 }
 
