@@ -160,6 +160,15 @@ hilemu_cli_test(hilemu_run_reports_every_mapping_error_with_its_position
 hilemu_cli_test(hilemu_exit_status_two_for_an_unknown_option
   ARGS run --no-such-option
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--no-such-option")
+# Issue 10, point 9: an unknown command is an error, also with --help (CLI11 printed the main help, exit 0).
+hilemu_cli_test(hilemu_unknown_command_with_help_is_an_error
+  ARGS sweep --help
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"
+         "-DSTDERR_REGEX=^hilemu: error: unknown command 'sweep'; the commands of hilemu are dbc, scenario, linearize, run, replay \\(hilemu --help\\)\n$")
+hilemu_cli_test(hilemu_unknown_dbc_command_names_the_closest
+  ARGS dbc infp --help
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"
+         "-DSTDERR_REGEX=^hilemu: error: unknown command 'infp' \\(did you mean 'info'\\?\\); the commands of hilemu dbc are info, decode, encode")
 hilemu_cli_test(hilemu_exit_status_two_for_a_missing_replay_source
   ARGS replay ${data}/no_such_recording --check
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu replay: error: .*no_such_recording: no such file or directory")
