@@ -183,6 +183,17 @@ TEST(Warning, OverlappingSignalsNameBothAndTheFirstOnesLine) {
   EXPECT_NE(result.diagnostics[0].message.find("'B' overlaps 'A' (line 2)"), std::string::npos) << describe(result);
 }
 
+TEST(Warning, SignalNameTwiceInAMessageNamesTheFirstAndLookupsFindIt) {
+  const LoadResult result = load_text(
+      "BO_ 1 M: 8 A\n SG_ Speed : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ Other : 8|8@1+ (1,0) [0|0] \"\" B\n"
+      " SG_ Speed : 16|8@1+ (1,0) [0|0] \"\" B\n");
+  ASSERT_TRUE(result.ok()) << describe(result);
+  ASSERT_TRUE(has_diagnostic(result, warning, DiagnosticCode::duplicate_name, 4, 2));
+  EXPECT_EQ(result.diagnostics[0].message,
+            "signal 'Speed' appears twice in message 'M' (first at line 2); lookups by name find the first");
+  EXPECT_EQ(result.database->messages()[0].find_signal("Speed")->start_bit(), 0U);
+}
+
 TEST(Warning, SignalsOfDifferentMultiplexerValuesMayShareBits) {
   const LoadResult result = load_text(
       "BO_ 1 M: 8 A\n SG_ Mux M : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ A m0 : 8|8@1+ (1,0) [0|0] \"\" B\n"
@@ -253,6 +264,39 @@ TEST(Warning, StandardIdAbove11BitsIsTakenAsExtended) {
   const Message& message = result.database->messages()[0];
   EXPECT_TRUE(message.is_extended());
   EXPECT_EQ(result.database->find_message(0x62CC033, true), &message);
+}
+
+// Issue 10, point 9: an extended id is printed with its 8 hex digits, never as the standard id it
+// would read as.
+TEST(Warning, ExtendedIdsArePrintedWithEightHexDigits) {
+  const LoadResult result = load_text(
+      "BO_ 2147483904 First: 8 A\nBO_ 2147483904 Second: 8 A\nBO_ 256 Third: 8 A\nBO_ 256 Fourth: 8 A\n"
+      "BO_ 103596083 BSM_LEFT: 8 A\n");
+  ASSERT_TRUE(result.ok()) << describe(result);
+  ASSERT_EQ(result.diagnostics.size(), 3U) << describe(result);
+  EXPECT_EQ(result.diagnostics[0].message,
+            "message 'Second' has the same id 0x00000100 as 'First' (line 1); frames with this id decode as 'First'");
+  EXPECT_EQ(result.diagnostics[1].message,
+            "message 'Fourth' has the same id 0x100 as 'Third' (line 3); frames with this id decode as 'Third'");
+  EXPECT_EQ(result.diagnostics[2].message,
+            "message 'BSM_LEFT' has standard id 0x62CC033 above 0x7FF without the extended flag (bit 31); taken as "
+            "29-bit id 0x062CC033");
+}
+
+// Issue 10, point 9: a file without messages loads, but not silently.
+TEST(Warning, FileWithoutMessagesSaysTheDatabaseIsEmpty) {
+  for (const char* text : {"", "\n  \r\n\t\n", "\xEF\xBB\xBF", "VERSION \"\"\nNS_ :\nBS_:\nBU_: A B\n"}) {
+    const LoadResult result = load_text(text);
+    ASSERT_TRUE(result.ok()) << describe(result);
+    ASSERT_EQ(result.diagnostics.size(), 1U) << describe(result);
+    EXPECT_TRUE(has_diagnostic(result, warning, DiagnosticCode::empty_database, 1, 1));
+    EXPECT_EQ(to_string(result.diagnostics[0]),
+              "test.dbc:1:1: warning: the file defines no message (BO_); the database is empty");
+  }
+  LoadOptions strict;
+  strict.warnings_as_errors = true;
+  EXPECT_FALSE(load_text("", strict).ok());
+  EXPECT_EQ(count(load_text("BO_ 1 M: 8 A\n"), DiagnosticCode::empty_database), 0U);
 }
 
 TEST(Warning, IdBeyond29BitsCannotBeMatchedOrEncoded) {
