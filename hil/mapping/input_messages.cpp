@@ -25,10 +25,9 @@ void resolve_input(Resolution& resolution, FedInputs& fed_inputs, const toml::ke
   const dbc::Message& message = *entry->message;
   InputMapping input;
   take_message(*entry, input);
-  if (const auto timeout = read_number(diagnostics, table, "timeout_ms", entry->context)) {
-    if (*timeout <= 0.0)
-      diagnostics.error(table.get("timeout_ms")->source(), entry->context, "timeout_ms must be positive");
-    input.timeout = nanoseconds(static_cast<std::int64_t>(std::llround(*timeout * 1e6)));
+  if (table.contains("timeout_ms")) {
+    if (const auto timeout = read_duration_ms(diagnostics, table, "timeout_ms", entry->context, false))
+      input.timeout = *timeout;
   } else if (const auto cycle = message.cycle_time()) {
     input.timeout = std::chrono::duration_cast<nanoseconds>(*cycle) * 10;
   } else {

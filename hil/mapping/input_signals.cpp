@@ -1,6 +1,7 @@
 #include "hil/mapping/input_signals.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -25,7 +26,7 @@ std::optional<double> model_value_of_raw(const InputSignalMapping& mapped, std::
 }
 
 std::optional<double> model_value(Diagnostics& diagnostics, const InputSignalMapping& mapped, const toml::node& node,
-                                  const std::string& context) {
+                                  std::string_view key, const std::string& context) {
   const dbc::Signal& signal = *mapped.signal;
   if (const auto* text = node.as_string()) {
     const auto raw = signal.value_descriptions().find_value(text->get());
@@ -46,6 +47,10 @@ std::optional<double> model_value(Diagnostics& diagnostics, const InputSignalMap
     diagnostics.error(node.source(), context, "expected a number in the signal's unit or a value name");
     return std::nullopt;
   }
+  if (!std::isfinite(*number)) {
+    diagnostics.error(node.source(), context, fmt::format("'{}' must be finite, not {}", key, *number));
+    return std::nullopt;
+  }
   if (mapped.input->kind == InputKind::choice) {
     const auto value = model_value_of_raw(mapped, static_cast<std::int64_t>(*number));
     if (!value)
@@ -59,7 +64,13 @@ std::optional<double> model_value(Diagnostics& diagnostics, const InputSignalMap
     return std::nullopt;
   }
   if (mapped.input->kind == InputKind::flag) return *number != 0.0 ? 1.0 : 0.0;
-  return mapped.conversion.apply(*number);
+  const double value = mapped.conversion.apply(*number);
+  if (!std::isfinite(value)) {
+    diagnostics.error(node.source(), context,
+                      fmt::format("'{}' = {:g} is not finite once converted to the model's unit", key, *number));
+    return std::nullopt;
+  }
+  return value;
 }
 
 }  // namespace
@@ -141,13 +152,13 @@ std::optional<InputSignalMapping> resolve_input_signal(Diagnostics& diagnostics,
   }
   if (const auto* text = fail_safe->as_string(); text != nullptr && text->get() == "hold") {
     mapped.fail_safe = FailSafe::hold;
-  } else if (const auto value = model_value(diagnostics, mapped, *fail_safe, context + " fail_safe")) {
+  } else if (const auto value = model_value(diagnostics, mapped, *fail_safe, "fail_safe", context + " fail_safe")) {
     mapped.fail_safe_value = *value;
   } else {
     return std::nullopt;
   }
   if (const toml::node* initial = table->get("initial")) {
-    const auto value = model_value(diagnostics, mapped, *initial, context + " initial");
+    const auto value = model_value(diagnostics, mapped, *initial, "initial", context + " initial");
     if (!value) return std::nullopt;
     mapped.initial_value = *value;
   } else if (mapped.fail_safe == FailSafe::value) {

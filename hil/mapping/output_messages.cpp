@@ -35,9 +35,10 @@ void resolve_output(Resolution& resolution, const SourceNames& names, const toml
     diagnostics.error(entry->where, context, "payload longer than 64 bytes");
     return;
   }
-  if (const auto cycle = read_number(diagnostics, table, "cycle_ms", context)) {
-    if (*cycle <= 0.0) diagnostics.error(table.get("cycle_ms")->source(), context, "cycle_ms must be positive");
-    output.cycle = nanoseconds(static_cast<std::int64_t>(std::llround(*cycle * 1e6)));
+  if (table.contains("cycle_ms")) {
+    const auto cycle = read_duration_ms(diagnostics, table, "cycle_ms", context, false);
+    if (!cycle) return;
+    output.cycle = *cycle;
   } else if (const auto dbc_cycle = message.cycle_time()) {
     output.cycle = std::chrono::duration_cast<nanoseconds>(*dbc_cycle);
   } else {
@@ -45,11 +46,13 @@ void resolve_output(Resolution& resolution, const SourceNames& names, const toml
                       fmt::format("{} has no GenMsgCycleTime: give cycle_ms", message_label(message)));
     return;
   }
-  if (const auto phase = read_number(diagnostics, table, "phase_ms", context)) {
-    output.phase = nanoseconds(static_cast<std::int64_t>(std::llround(*phase * 1e6)));
-    if (output.phase.count() < 0 || output.phase >= output.cycle) {
-      diagnostics.error(table.get("phase_ms")->source(), context,
-                        "phase_ms must be at least 0 and less than the cycle");
+  if (const auto phase = read_duration_ms(diagnostics, table, "phase_ms", context, true)) {
+    output.phase = *phase;
+    if (output.phase >= output.cycle) {
+      diagnostics.error(
+          table.get("phase_ms")->source(), context,
+          fmt::format("'phase_ms' = {:g} must be less than the cycle ({:g} ms)",
+                      static_cast<double>(phase->count()) / 1e6, static_cast<double>(output.cycle.count()) / 1e6));
     }
   }
   std::vector<std::uint32_t> reserved;

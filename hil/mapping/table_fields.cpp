@@ -36,11 +36,35 @@ std::optional<double> read_number(Diagnostics& diagnostics, const toml::table& t
   const toml::node* node = table.get(key);
   if (node == nullptr) return std::nullopt;
   const auto value = number_of(*node);
-  if (!value || !std::isfinite(*value)) {
+  if (!value) {
     diagnostics.error(node->source(), context, fmt::format("'{}' must be a number", key));
     return std::nullopt;
   }
+  if (!std::isfinite(*value)) {
+    diagnostics.error(node->source(), context, fmt::format("'{}' must be finite, not {}", key, *value));
+    return std::nullopt;
+  }
   return value;
+}
+
+std::optional<std::chrono::nanoseconds> read_duration_ms(Diagnostics& diagnostics, const toml::table& table,
+                                                         std::string_view key, std::string_view context,
+                                                         bool zero_allowed) {
+  const auto value = read_number(diagnostics, table, key, context);
+  if (!value) return std::nullopt;
+  const toml::node* node = table.get(key);
+  if (zero_allowed ? *value < 0.0 : *value <= 0.0) {
+    diagnostics.error(node->source(), context,
+                      fmt::format("'{}' = {:g} must be {}", key, *value, zero_allowed ? "at least 0" : "positive"));
+    return std::nullopt;
+  }
+  if (*value > max_duration_ms) {
+    diagnostics.error(node->source(), context,
+                      fmt::format("'{}' = {:g} is over the limit of {:g} ms (1 hour)", key, *value, max_duration_ms));
+    return std::nullopt;
+  }
+  // Bounded above, so the product fits an int64 of nanoseconds with a wide margin.
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(*value * 1e6)));
 }
 
 std::optional<bool> read_bool(Diagnostics& diagnostics, const toml::table& table, std::string_view key,

@@ -223,5 +223,64 @@ signals.C = "yaw_rate"
   EXPECT_EQ(result.errors.size(), 3U) << all_errors(result);
 }
 
+TEST(MappingFile, AFailSafeOrInitialValueMustBeFinite) {
+  for (const std::string value : {"nan", "+nan", "inf", "-inf"}) {
+    const auto fail_safe = parse(
+        "[inputs.DRIVER_STEERING]\ntimeout_ms = 100\n"
+        "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = " +
+        value + " }\n");
+    ASSERT_FALSE(fail_safe.ok()) << value;
+    EXPECT_THAT(all_errors(fail_safe), HasSubstr("test.mapping.toml:3:83: error: [inputs.DRIVER_STEERING] signal "
+                                                 "'SteeringWheelAngleCommand' fail_safe: 'fail_safe' must be finite"))
+        << value;
+    const auto initial = parse(
+        "[inputs.DRIVER_STEERING]\ntimeout_ms = 100\n"
+        "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = "
+        "\"hold\", initial = " +
+        value + " }\n");
+    ASSERT_FALSE(initial.ok()) << value;
+    EXPECT_THAT(all_errors(initial), HasSubstr("test.mapping.toml:3:101: error: [inputs.DRIVER_STEERING] signal "
+                                               "'SteeringWheelAngleCommand' initial: 'initial' must be finite"))
+        << value;
+  }
+}
+
+std::string output_with(const std::string& keys) {
+  return "[outputs.YAW_ACCEL]\n" + keys + "\nsignals.YawRate = \"yaw_rate\"\n";
+}
+
+TEST(MappingFile, DurationsAreCheckedBeforeTheyBecomeNanoseconds) {
+  const auto timeout = parse(
+      "[inputs.DRIVER_STEERING]\ntimeout_ms = 1e13\n"
+      "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = 0 }\n");
+  ASSERT_FALSE(timeout.ok());
+  EXPECT_THAT(all_errors(timeout), HasSubstr("test.mapping.toml:2:14: error: [inputs.DRIVER_STEERING]: 'timeout_ms' = "
+                                             "1e+13 is over the limit of 3.6e+06 ms (1 hour)"));
+  const auto cycle = parse(output_with("cycle_ms = 1e13"));
+  ASSERT_FALSE(cycle.ok());
+  EXPECT_THAT(all_errors(cycle), HasSubstr("test.mapping.toml:2:12: error: [outputs.YAW_ACCEL]: 'cycle_ms' = 1e+13 is "
+                                           "over the limit of 3.6e+06 ms (1 hour)"));
+  EXPECT_THAT(all_errors(parse(output_with("cycle_ms = nan"))), HasSubstr("'cycle_ms' must be finite, not nan"));
+  EXPECT_THAT(all_errors(parse(output_with("cycle_ms = 0"))), HasSubstr("'cycle_ms' = 0 must be positive"));
+  EXPECT_THAT(all_errors(parse(output_with("cycle_ms = 10\nphase_ms = -1"))),
+              HasSubstr("test.mapping.toml:3:12: error: [outputs.YAW_ACCEL]: 'phase_ms' = -1 must be at least 0"));
+  EXPECT_THAT(all_errors(parse(output_with("cycle_ms = 10\nphase_ms = 1e300"))),
+              HasSubstr("'phase_ms' = 1e+300 is over the limit of 3.6e+06 ms (1 hour)"));
+  EXPECT_THAT(all_errors(parse(output_with("cycle_ms = 10\nphase_ms = 10"))),
+              HasSubstr("'phase_ms' = 10 must be less than the cycle (10 ms)"));
+  EXPECT_THAT(
+      all_errors(parse("[inputs.DRIVER_STEERING]\ntimeout_ms = -inf\n"
+                       "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = 0 }\n")),
+      HasSubstr("'timeout_ms' must be finite, not -inf"));
+
+  const auto longest = parse(
+      "[inputs.DRIVER_STEERING]\ntimeout_ms = 3600000\n"
+      "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = 0 }\n" +
+      output_with("cycle_ms = 3.6e6\nphase_ms = 0"));
+  ASSERT_TRUE(longest.ok()) << all_errors(longest);
+  EXPECT_EQ(longest.mapping->inputs.at(0).timeout, std::chrono::hours(1));
+  EXPECT_EQ(longest.mapping->outputs.at(0).cycle, std::chrono::hours(1));
+}
+
 }  // namespace
 }  // namespace hilemu::hil
