@@ -37,9 +37,20 @@ std::string describe(const Notice& notice, const SignalMapping& mapping) {
     case NoticeKind::skipped_counter:
       return fmt::format("{}: alive counter jumped to {} (expected {}): frames were lost; frame {} not applied", who,
                          notice.actual, notice.expected, frame);
-    case NoticeKind::wrong_length:
-      return fmt::format("{}: {} bytes{}, expected {}: frame {} not applied", who, notice.actual,
-                         notice.frame.remote ? " (remote frame)" : "", notice.expected, frame);
+    case NoticeKind::wrong_length: {
+      // Say what is wrong: a remote frame, the other kind of frame (FD or classic), or the length.
+      std::string problem;
+      if (notice.frame.remote) {
+        problem = "a remote frame";
+      } else if (input != nullptr && notice.frame.fd != input->message->is_fd()) {
+        problem =
+            fmt::format("a {} frame, the database says a {} frame of {} bytes", notice.frame.fd ? "CAN FD" : "classic",
+                        input->message->is_fd() ? "CAN FD" : "classic", notice.expected);
+      } else {
+        problem = fmt::format("{} bytes, expected {}", notice.actual, notice.expected);
+      }
+      return fmt::format("{}: {}: frame {} not applied", who, problem, frame);
+    }
     case NoticeKind::unknown_id:
       return fmt::format("frame {}: id 0x{:X} is not in the database; ignored", frame, notice.frame.id);
     case NoticeKind::output_id_received:

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <spdlog/logger.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -21,6 +22,7 @@ namespace hilemu::hil {
 namespace {
 
 using namespace testing;
+using ::testing::HasSubstr;
 
 std::size_t count_lines(const std::string& text, const std::string& needle) {
   std::size_t count = 0;
@@ -56,6 +58,31 @@ TEST(NoticeLog, AFullQueueDropsAndSaysSo) {
   EXPECT_GE(log.dropped(), 10U);
   log.stop();
   EXPECT_NE(text.str().find("notices were not logged (the log queue was full)"), std::string::npos) << text.str();
+}
+
+TEST(NoticeLog, AWrongLengthNoticeSaysWhatIsWrongWithTheFrame) {
+  Notice notice;
+  notice.kind = NoticeKind::wrong_length;
+  notice.input = 0;
+  notice.expected = 8;
+  notice.frame = input_frame("DRIVER_STEERING", {}, 0);
+  ASSERT_EQ(vehicle_mapping().inputs.at(0).name, "DRIVER_STEERING");
+  ASSERT_FALSE(vehicle_mapping().inputs.at(0).message->is_fd());
+
+  notice.frame.fd = true;
+  notice.actual = 8;
+  EXPECT_THAT(
+      describe(notice, vehicle_mapping()),
+      HasSubstr("DRIVER_STEERING (0x100): a CAN FD frame, the database says a classic frame of 8 bytes: frame "))
+      << "not '8 bytes, expected 8'";
+  notice.frame.fd = false;
+  notice.frame.remote = true;
+  EXPECT_THAT(describe(notice, vehicle_mapping()), HasSubstr("DRIVER_STEERING (0x100): a remote frame: frame "));
+  notice.frame.remote = false;
+  notice.frame.length = 4;
+  notice.actual = 4;
+  EXPECT_THAT(describe(notice, vehicle_mapping()), HasSubstr("DRIVER_STEERING (0x100): 4 bytes, expected 8: frame "));
+  EXPECT_THAT(describe(notice, vehicle_mapping()), HasSubstr(" not applied"));
 }
 
 TEST(TimingWindow, FiguresOfTheLastWindowOnlyNotSinceStart) {
