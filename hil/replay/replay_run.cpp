@@ -180,7 +180,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
       .quantity("simulated_s", "simulated", simulated, "s", 3)
       .quantity("elapsed_s", "wall clock", elapsed, "s", 3)
       .quantity("real_time_factor", "real-time factor", elapsed > 0 ? simulated / elapsed : 0.0, "", 0)
-      .count("frames_applied", "frames applied", input.frames.size())
+      .count("frames_received", "frames received", input.frames.size())
       .count("frames_sent", "sent", run.outputs.size());
 
   if (request.check) {

@@ -167,7 +167,7 @@ TEST(ReplayPlainLogCommand, WritesThePinnedOutputAndTheSummary) {
   const auto out = scratch / "out.log";
   const auto result = run_hilemu("replay '" + testing::shipped_drive_log().string() + "' --out '" + out.string() + "'");
   ASSERT_EQ(result.status, 0) << result.output;
-  EXPECT_NE(result.output.find("18001 frames applied"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("18001 frames received"), std::string::npos) << result.output;
   EXPECT_EQ(sha256_file(out), pinned_drive_output_sha256) << how_to_update;
 }
 

@@ -14,7 +14,7 @@ Summary example() {
   Summary summary("", "hilemu replay");
   summary.count("ticks", "ticks", 60001)
       .quantity("step_ms", "step", 1.0, "ms")
-      .count("frames_applied", "frames applied", 18001);
+      .count("frames_received", "frames received", 18001);
   SummarySection& bus = summary.section("bus", "bus");
   bus.count("frames_sent", "frames sent", 12).text("link_state", "link", "up");
   bus.section("events", "events").count("error frame", "error frame", 3);
@@ -50,7 +50,7 @@ TEST(Summary, TextAndJsonCarryTheSameFields) {
 
 TEST(Summary, TextIsOneLinePerSectionCountsBeforeTheirWordsAndTheVerdictLast) {
   EXPECT_EQ(example().render_text(),
-            "hilemu replay: 60001 ticks, step 1 ms, 18001 frames applied\n"
+            "hilemu replay: 60001 ticks, step 1 ms, 18001 frames received\n"
             "bus: 12 frames sent, link up\n"
             "  events: 3 error frame\n"
             "check: 6000 frames compared, 0 differing: identical to the recording\n");
