@@ -1,7 +1,14 @@
 #include "hil/replay/recorder.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <ctime>
-#include <fstream>
+#include <ostream>
+
+#include <ext/stdio_filebuf.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -21,20 +28,44 @@ std::int64_t realtime_now_ns() noexcept {
   return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
 }
 
+constexpr std::string_view temporary_config_file = "config.toml.tmp";
+
+std::string reason(int error) { return std::strerror(error); }
+
+// An output stream on a file descriptor it owns (closed with the stream).
+class FdStream final : public std::ostream {
+ public:
+  explicit FdStream(int fd) : std::ostream(nullptr), buffer_(fd, std::ios::out | std::ios::binary, file_buffer_bytes) {
+    rdbuf(&buffer_);
+  }
+
+ private:
+  __gnu_cxx::stdio_filebuf<char> buffer_;
+};
+
 // input.log and output.log through the frame-log seam, in candump format: what canplayer plays.
-std::unique_ptr<can::FrameLogWriter> open_log(const fs::path& path) {
+// Takes the descriptor (closed on failure too).
+std::unique_ptr<can::FrameLogWriter> open_log(int fd, const fs::path& path) {
+  auto stream = std::make_unique<FdStream>(fd);
   try {
-    return can::open_frame_log_writer(path, "candump");
+    std::unique_ptr<can::FrameLogWriter> writer = can::open_frame_log_writer(*stream, path.string(), "candump");
+    writer->own_output(std::move(stream));
+    return writer;
   } catch (const can::FrameLogError& error) {
     throw RecordingError(error.what());
   }
 }
 
-std::FILE* open_for_writing(const fs::path& path) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr) throw RecordingError(path.string() + ": error: cannot create the file");
-  std::setvbuf(file, nullptr, _IOFBF, file_buffer_bytes);
-  return file;
+bool write_all(int fd, std::string_view text) {
+  while (!text.empty()) {
+    const ssize_t written = ::write(fd, text.data(), text.size());
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    text.remove_prefix(static_cast<std::size_t>(written));
+  }
+  return true;
 }
 
 }  // namespace
@@ -44,28 +75,58 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
       config_(std::move(config)),
       ring_(std::max<std::size_t>(options_.buffer_entries, 16)) {
   if (config_.buses.empty()) throw RecordingError("the recording's configuration names no bus");
+  const std::string directory = options_.directory.string();
   std::error_code error;
   fs::create_directories(options_.directory, error);
-  if (error)
-    throw RecordingError(options_.directory.string() + ": error: cannot create the directory: " + error.message());
-  if (!options_.overwrite) {
-    for (const std::string_view name :
-         {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
-      if (fs::exists(options_.directory / name)) {
-        throw RecordingError(fmt::format("{}: error: already holds a recording ({}); record into a new directory",
-                                         options_.directory.string(), name));
+  if (error) throw RecordingError(directory + ": error: cannot create the directory: " + error.message());
+  directory_fd_ = ::open(options_.directory.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (directory_fd_ < 0) {
+    const int open_error = errno;
+    throw RecordingError(directory + ": error: cannot open the directory" +
+                         (open_error == ELOOP || open_error == ENOTDIR ? " (it must be a directory, not a link)" : "") +
+                         ": " + reason(open_error));
+  }
+  try {
+    for (const std::string_view name : {recording_config_file, temporary_config_file, recording_input_file,
+                                        recording_output_file, recording_ticks_file}) {
+      struct stat status {};
+      if (::fstatat(directory_fd_, std::string(name).c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
+        if (errno == ENOENT) continue;
+        throw RecordingError(fmt::format("{}: error: cannot inspect {}: {}", directory, name, reason(errno)));
+      }
+      const bool link = S_ISLNK(status.st_mode);
+      if (!options_.overwrite || !(link || S_ISREG(status.st_mode))) {
+        throw RecordingError(fmt::format("{}: error: already holds {} ({}); record into a new directory", directory,
+                                         link ? "a link named " + std::string(name) : std::string(name),
+                                         link ? "never followed" : "a recording"));
+      }
+      if (::unlinkat(directory_fd_, std::string(name).c_str(), 0) != 0) {
+        throw RecordingError(fmt::format("{}/{}: error: cannot remove: {}", directory, name, reason(errno)));
       }
     }
-  }
-  config_.buffer_entries = ring_.write_available();
-  batch_.resize(batch_entries);
-  write_config(std::nullopt);
-  try {
-    input_log_ = open_log(options_.directory / recording_input_file);
-    output_log_ = open_log(options_.directory / recording_output_file);
-    ticks_ = open_for_writing(options_.directory / recording_ticks_file);
+    config_.buffer_entries = ring_.write_available();
+    batch_.resize(batch_entries);
+    write_config(std::nullopt);
+    input_fd_ = create_file(recording_input_file);
+    input_log_ = open_log(input_fd_, options_.directory / recording_input_file);
+    output_fd_ = create_file(recording_output_file);
+    output_log_ = open_log(output_fd_, options_.directory / recording_output_file);
+    const int ticks_fd = create_file(recording_ticks_file);
+    ticks_ = ::fdopen(ticks_fd, "w");
+    if (ticks_ == nullptr) {
+      const int open_error = errno;
+      ::close(ticks_fd);
+      throw RecordingError(fmt::format("{}: error: cannot open the file: {}",
+                                       (options_.directory / recording_ticks_file).string(), reason(open_error)));
+    }
+    std::setvbuf(ticks_, nullptr, _IOFBF, file_buffer_bytes);
   } catch (...) {
     if (ticks_ != nullptr) std::fclose(ticks_);
+    ticks_ = nullptr;
+    input_log_.reset();
+    output_log_.reset();
+    ::close(directory_fd_);
+    directory_fd_ = -1;
     throw;
   }
   writer_ = std::thread([this] { write_loop(); });
@@ -73,6 +134,23 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
 
 Recorder::~Recorder() {
   if (!stopped_) stop("aborted");
+  if (directory_fd_ >= 0) ::close(directory_fd_);
+}
+
+int Recorder::create_file(std::string_view name) const {
+  const int fd =
+      ::openat(directory_fd_, std::string(name).c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int error = errno;
+    throw RecordingError(fmt::format(
+        "{}: error: cannot create the file{}: {}", (options_.directory / name).string(),
+        error == EEXIST || error == ELOOP ? " (it exists, or is a link: never followed)" : "", reason(error)));
+  }
+  return fd;
+}
+
+void Recorder::sync(int fd) {
+  if (fd >= 0 && ::fsync(fd) != 0) ++statistics_.write_errors;
 }
 
 void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received,
@@ -285,15 +363,20 @@ void Recorder::write_config(const std::optional<RecordingOutcome>& outcome) {
   RecordingConfig config = config_;
   config.outcome = outcome;
   const fs::path path = options_.directory / recording_config_file;
-  const fs::path temporary = options_.directory / (std::string(recording_config_file) + ".tmp");
-  {
-    std::ofstream file(temporary);
-    file << format_config(config);
-    if (!file.flush()) throw RecordingError(temporary.string() + ": error: cannot write the file");
+  const fs::path temporary = options_.directory / temporary_config_file;
+  const std::string text = format_config(config);
+  const int fd = create_file(temporary_config_file);
+  int error = 0;
+  if (!write_all(fd, text) || ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) throw RecordingError(temporary.string() + ": error: cannot write the file: " + reason(error));
+  if (::renameat(directory_fd_, std::string(temporary_config_file).c_str(), directory_fd_,
+                 std::string(recording_config_file).c_str()) != 0) {
+    throw RecordingError(path.string() + ": error: cannot write the file: " + reason(errno));
   }
-  std::error_code error;
-  fs::rename(temporary, path, error);
-  if (error) throw RecordingError(path.string() + ": error: cannot write the file: " + error.message());
+  if (::fsync(directory_fd_) != 0) {
+    throw RecordingError(options_.directory.string() + ": error: cannot sync the directory: " + reason(errno));
+  }
 }
 
 RecorderStatistics Recorder::stop(const std::string& stop_reason) {
@@ -306,6 +389,13 @@ RecorderStatistics Recorder::stop(const std::string& stop_reason) {
   writer_.join();
   stopped_ = true;
   on_logs(&can::FrameLogWriter::close);
+  sync(input_fd_);
+  sync(output_fd_);
+  input_log_.reset();  // closes the descriptors
+  output_log_.reset();
+  input_fd_ = output_fd_ = -1;
+  if (std::fflush(ticks_) != 0) ++statistics_.write_errors;
+  sync(::fileno(ticks_));
   if (std::fclose(ticks_) != 0) ++statistics_.write_errors;
   ticks_ = nullptr;
   // Ticks dropped at the very end (after the last recorded one) have no later entry to carry them.

@@ -8,7 +8,12 @@
 // (and so do stop(), config.toml and the exit summary) instead of silently missing frames.
 //
 // What a crash can lose: the ring's content and the writer's unflushed text, at most one
-// flush_interval of ticks (plus whatever the kernel had not written to disk on a power loss).
+// flush_interval of ticks; on a power loss, also what the kernel had not yet written to disk (each
+// file is fsynced when it is closed, and the directory after config.toml is renamed into place).
+//
+// The files are created, never followed: the directory is opened with O_DIRECTORY|O_NOFOLLOW and
+// each file with openat(O_CREAT|O_EXCL|O_NOFOLLOW) on it, so a link (even a dangling one) named
+// like a file of the recording makes the recorder refuse instead of writing outside the directory.
 
 #include <atomic>
 #include <chrono>
@@ -20,6 +25,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -32,11 +38,12 @@
 namespace hilemu::hil {
 
 struct RecorderOptions {
-  std::filesystem::path directory;  // created if missing; must not hold a recording already
+  std::filesystem::path directory;  // created if missing; must not be a link, nor hold any file (or
+                                    // link) named like one of the recording's (config.toml.tmp too)
   std::chrono::nanoseconds step{1'000'000};
   std::size_t buffer_entries = 1 << 16;  // one entry per frame plus one per tick that has frames
   std::chrono::milliseconds flush_interval{20};
-  bool overwrite = false;  // replace the files of an existing recording in `directory`
+  bool overwrite = false;  // remove (unlink, never follow) those names first instead of refusing
 };
 
 struct RecorderStatistics {
@@ -98,9 +105,14 @@ class Recorder final : public TickObserver {
   const std::string& interface_of(can::Channel channel) const noexcept;
   void write_line(std::FILE* file, const std::string& line);
   void write_config(const std::optional<RecordingOutcome>& outcome);
+  // The file `name` created in the directory (O_CREAT|O_EXCL|O_NOFOLLOW); throws RecordingError.
+  int create_file(std::string_view name) const;
+  // fsync of a file; a failure counts as a write error.
+  void sync(int fd);
 
   RecorderOptions options_;
   RecordingConfig config_;
+  int directory_fd_ = -1;  // the recording's directory, opened once; every file is made through it
   boost::lockfree::spsc_queue<Entry> ring_;
   std::vector<Entry> batch_;  // the writer's
 
@@ -117,6 +129,8 @@ class Recorder final : public TickObserver {
   std::unique_ptr<can::FrameLogWriter> input_log_;
   std::unique_ptr<can::FrameLogWriter> output_log_;
   std::FILE* ticks_ = nullptr;
+  int input_fd_ = -1;  // owned by input_log_'s stream, kept for fsync
+  int output_fd_ = -1;
   std::uint32_t received_left_ = 0;  // frames of the current tick still to come
   std::uint32_t sent_left_ = 0;
   std::uint64_t current_tick_ = 0;

@@ -170,6 +170,47 @@ TEST(Recorder, RefusesADirectoryThatHoldsARecordingAlready) {
   EXPECT_EQ(testing::read_file(directory / "config.toml"), "format = 1\n") << "the old recording was touched";
 }
 
+// A link named like a file of the recording, dangling or to a file outside, is never followed
+// (issue 10.1): the recorder refuses and the target is neither created nor changed.
+TEST(Recorder, RefusesALinkNamedLikeAnyOfItsFilesAndLeavesTheTargetUntouched) {
+  for (const std::string name : {"config.toml", "config.toml.tmp", "input.log", "output.log", "ticks.log"}) {
+    for (const bool dangling : {true, false}) {
+      SCOPED_TRACE(name + (dangling ? " (dangling link)" : " (link to an existing file)"));
+      ScratchDirectory scratch("recorder-link");
+      const std::filesystem::path recording = scratch / "r";
+      const std::filesystem::path target = scratch / "victim";
+      std::filesystem::create_directory(recording);
+      if (!dangling) testing::write_file(target, "precious\n");
+      std::filesystem::create_symlink("../victim", recording / name);
+      RecorderOptions options;
+      options.directory = recording;
+      try {
+        Recorder recorder(options, shipped_config());
+        recorder.stop("duration");
+        ADD_FAILURE() << "the recorder followed the link";
+      } catch (const RecordingError& error) {
+        EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+      }
+      if (dangling) {
+        EXPECT_FALSE(std::filesystem::exists(target)) << "a file was created through the link";
+      } else {
+        EXPECT_EQ(testing::read_file(target), "precious\n") << "the file outside was overwritten";
+      }
+      EXPECT_TRUE(std::filesystem::is_symlink(recording / name)) << "the link itself is left as it was";
+    }
+  }
+}
+
+TEST(Recorder, RefusesADirectoryThatIsALink) {
+  ScratchDirectory scratch("recorder-directory-link");
+  std::filesystem::create_directory(scratch / "elsewhere");
+  std::filesystem::create_directory_symlink("elsewhere", scratch / "r");
+  RecorderOptions options;
+  options.directory = scratch / "r";
+  EXPECT_THROW(Recorder(options, shipped_config()), RecordingError);
+  EXPECT_TRUE(std::filesystem::is_empty(scratch / "elsewhere")) << "a file was written through the link";
+}
+
 TEST(Recorder, ALiveLoopRecordedOnAnInProcessBusReplaysToIdenticalBytes) {
   ScratchDirectory directory("recorder-live");
   // 3 s of the shipped drive played in real time into the live loop (monotonic clock), with timing
