@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <memory>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -59,6 +61,24 @@ std::string resolve_recorded_file(const std::string& what, const std::string& op
   return path.string();
 }
 
+// Refuses an --out that is, or resolves (through links or `..`) to, one of `files`: replaying would
+// destroy it (a recording's output.log is the reference --check compares with).
+void refuse_out_onto(const fs::path& out, std::string_view what, std::initializer_list<fs::path> files) {
+  if (out.empty() || out == "-") return;
+  std::error_code error;  // a path that cannot be resolved is compared by fs::equivalent only
+  const fs::path resolved_out = fs::weakly_canonical(fs::absolute(out, error), error);
+  for (const fs::path& file : files) {
+    std::error_code file_error;
+    const bool same =
+        fs::equivalent(out, file, file_error) ||
+        (!resolved_out.empty() && resolved_out == fs::weakly_canonical(fs::absolute(file, file_error), file_error));
+    if (same) {
+      throw UsageError(fmt::format("--out {} is {}, {} being replayed: it would be overwritten; write it elsewhere",
+                                   out.string(), file.string(), what));
+    }
+  }
+}
+
 }  // namespace
 
 ReplayOutcome run_replay_request(const ReplayRequest& request) {
@@ -69,6 +89,13 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   const fs::path source = request.source;
   const bool recording = fs::is_directory(source);
   if (!recording && !fs::exists(source)) throw UsageError(source.string() + ": no such file or directory");
+  if (recording) {
+    refuse_out_onto(request.out, "a file of the recording",
+                    {source / recording_output_file, source / recording_input_file, source / recording_ticks_file,
+                     source / recording_config_file});
+  } else {
+    refuse_out_onto(request.out, "the log", {source});
+  }
   ReplayReadOptions read_options;
   read_options.lenient = request.lenient;
   read_options.accept_invalid_frames = request.accept_invalid_frames;

@@ -162,6 +162,46 @@ TEST_F(ReplayCommand, ARecordingOptionIsNotOverriddenByPlainLogOptions) {
   EXPECT_NE(result.output.find("--speed applies to plain logs"), std::string::npos) << result.output;
 }
 
+// --out onto a file of the recording would destroy it (issue 10.2: --check --out DIR/output.log
+// overwrote the reference and reported it identical): refused, directly, through `..` or a link.
+TEST_F(ReplayCommand, RefusesAnOutThatIsOrResolvesToAFileOfTheRecording) {
+  const auto& directory = recording_.path();
+  const std::string reference = testing::read_file(directory / "output.log");
+  const std::string input = testing::read_file(directory / "input.log");
+  const std::string ticks = testing::read_file(directory / "ticks.log");
+  const std::string config = testing::read_file(directory / "config.toml");
+  ScratchDirectory elsewhere("replay-out-link");
+  std::filesystem::create_symlink(directory / "output.log", elsewhere / "link.log");
+  const std::vector<std::string> outs{
+      (directory / "output.log").string(), (directory / ".." / directory.filename() / "output.log").string(),
+      (elsewhere / "link.log").string(),   (directory / "input.log").string(),
+      (directory / "ticks.log").string(),  (directory / "config.toml").string()};
+  for (const std::string& out : outs) {
+    for (const std::string check : {" --check", ""}) {
+      SCOPED_TRACE(out + check);
+      const auto result = run_hilemu("replay " + dir() + check + " --out '" + out + "'");
+      EXPECT_EQ(result.status, 2) << result.output;
+      EXPECT_NE(result.output.find("of the recording being replayed: it would be overwritten"), std::string::npos)
+          << result.output;
+    }
+  }
+  EXPECT_TRUE(testing::read_file(directory / "output.log") == reference) << "the reference was overwritten";
+  EXPECT_TRUE(testing::read_file(directory / "input.log") == input);
+  EXPECT_TRUE(testing::read_file(directory / "ticks.log") == ticks);
+  EXPECT_TRUE(testing::read_file(directory / "config.toml") == config);
+}
+
+TEST(ReplayPlainLogCommand, RefusesAnOutThatIsTheLogItself) {
+  ScratchDirectory directory("replay-out-self");
+  const auto log = directory / "drive.log";
+  std::filesystem::copy_file(testing::shipped_drive_log(), log);
+  const std::string before = testing::read_file(log);
+  const auto result = run_hilemu("replay '" + log.string() + "' --duration 0.01 --out '" + log.string() + "'");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("the log being replayed"), std::string::npos) << result.output;
+  EXPECT_TRUE(testing::read_file(log) == before);
+}
+
 TEST(ReplayPlainLogCommand, WritesThePinnedOutputAndTheSummary) {
   ScratchDirectory scratch("replay-plain");
   const auto out = scratch / "out.log";
