@@ -11,7 +11,7 @@ namespace hilemu::hil {
 
 ReplayRun run_replay(Session& session, const ReplayInput& input) {
   ReplayRun run;
-  run.outputs.reserve(static_cast<std::size_t>(input.last_tick + 1));
+  // No reserve from last_tick: the simulated span is not the input's size (ReplayReadOptions::max_ticks).
   std::size_t next = 0;
   std::uint64_t tick = 0;
   while (tick <= input.last_tick) {

@@ -2,7 +2,9 @@
 
 #include "can/frame_log_formats.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -89,7 +91,39 @@ class RecordedInputLog {
   std::uint64_t records_read_ = 0;
 };
 
+// Seconds of simulated time, as short as exact: 10000, 0.5, 100000000000.
+std::string simulated_seconds(std::uint64_t ticks, std::int64_t step_ns) {
+  return fmt::format("{}", static_cast<double>(ticks) * static_cast<double>(step_ns) / 1e9);
+}
+
+// "spans N s of simulated time, more than the limit of L s (--max-duration S to allow more)"
+std::string beyond_limit(std::uint64_t tick, std::uint64_t max_ticks, std::int64_t step_ns) {
+  return fmt::format("spans {} s of simulated time, more than the limit of {} s (--max-duration S to allow more)",
+                     simulated_seconds(tick, step_ns), simulated_seconds(max_ticks, step_ns));
+}
+
+// The 1-based column of the tick of a ticks.log record (the field after the record's letter).
+std::size_t tick_column(std::string_view text) {
+  const std::size_t kind = text.find_first_not_of(" \t");
+  const std::size_t gap = text.find_first_of(" \t", kind);
+  const std::size_t field = gap == std::string_view::npos ? gap : text.find_first_not_of(" \t", gap);
+  return field == std::string_view::npos ? 1 : field + 1;
+}
+
 }  // namespace
+
+std::uint64_t max_ticks_of_seconds(double seconds, std::int64_t step_ns) {
+  if (!std::isfinite(seconds) || seconds <= 0) {
+    throw UsageError(fmt::format("--max-duration must be a positive number of seconds, not {}", seconds));
+  }
+  const double ticks = std::floor(seconds * 1e9 / static_cast<double>(step_ns));
+  if (ticks >= 1.8e19) return std::numeric_limits<std::uint64_t>::max();
+  return static_cast<std::uint64_t>(ticks);
+}
+
+std::uint64_t max_replay_ticks(const ReplayReadOptions& options, std::int64_t step_ns) {
+  return options.max_ticks ? *options.max_ticks : max_ticks_of_seconds(default_max_replay_seconds, step_ns);
+}
 
 std::optional<can::Channel> channel_of_interface(std::span<const std::string> interfaces, std::string_view interface) {
   if (interfaces.size() <= 1) return can::Channel{0};
@@ -134,6 +168,7 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
   RecordedInputLog received(directory / recording_input_file, options.lenient);
   for (const RecordedBus& bus : config.buses) input.interfaces.push_back(bus.interface);
   input.step_ns = config.step_ns;
+  const std::uint64_t max_ticks = max_replay_ticks(options, config.step_ns);
   input.ended = false;
   input.finish = false;
 
@@ -183,6 +218,11 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
     if (previous_tick && record.tick < *previous_tick) {
       problems.report(fmt::format("{}: error: tick {} after tick {}: ticks.log goes backwards", at(ticks, line),
                                   record.tick, *previous_tick));
+      continue;
+    }
+    if (record.tick > max_ticks) {
+      problems.report(fmt::format("{}: error: tick {} {}", at(ticks, line, tick_column(text)), record.tick,
+                                  beyond_limit(record.tick, max_ticks, config.step_ns)));
       continue;
     }
     previous_tick = record.tick;
@@ -283,9 +323,17 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
   const std::string path = log.string();
   if (!fs::exists(log)) throw ReplayError(fmt::format("{}: error: no such file", path));
   input.step_ns = step_ns;
+  const std::uint64_t max_ticks = max_replay_ticks(options, step_ns);
+  if (options.tick_count && *options.tick_count > 0 && *options.tick_count - 1 > max_ticks) {
+    throw UsageError(
+        fmt::format("--duration: {} s of simulated time, more than the limit of {} s (--max-duration S "
+                    "to allow more)",
+                    simulated_seconds(*options.tick_count, step_ns), simulated_seconds(max_ticks, step_ns)));
+  }
   std::optional<std::int64_t> first_ns;
   std::int64_t previous_ns = 0;
   std::uint64_t previous_line = 0;
+  std::uint64_t first_line = 0;
   std::uint64_t beyond_duration = 0;
 
   // Any format of the frame-log seam (chosen by content, then extension); its own problems (a bad
@@ -363,18 +411,26 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
       }
     }
     if (!first_ns) {
+      first_line = record.location.line;
       first_ns = stamp;
       input.start = from_nanoseconds(stamp);
       input.interfaces = options.interfaces.size() > 1 ? options.interfaces : std::vector{entry.channel_name};
     }
-    previous_ns = stamp;
-    previous_line = record.location.line;
     const std::int64_t since = stamp - *first_ns;
     const auto tick = static_cast<std::uint64_t>((since + step_ns - 1) / step_ns);
     if (options.tick_count && tick >= *options.tick_count) {
+      previous_ns = stamp;
+      previous_line = record.location.line;
       ++beyond_duration;
       continue;
     }
+    if (tick > max_ticks) {
+      problems.report(fmt::format("{}:2: error: this frame is at tick {}: the log (from line {}) {}", here(record),
+                                  tick, first_line, beyond_limit(tick, max_ticks, step_ns)));
+      continue;
+    }
+    previous_ns = stamp;
+    previous_line = record.location.line;
     if (input.ticks.empty() || input.ticks.back().tick != tick) {
       ReplayTick tick_entry;
       tick_entry.tick = tick;

@@ -46,7 +46,23 @@ struct ReplayReadOptions {
   // Plain logs of several buses: the interface of each bus (by channel); a frame goes to the bus
   // whose interface its line names. With one bus (or none given) every frame is on bus 0.
   std::vector<std::string> interfaces;
+  // The limit on the simulated span of a replay: the last tick run may be at most this (tick x step
+  // of simulated time); nullopt: default_max_replay_seconds at the step. A plain log whose frames
+  // span more, a recording with an END/R/S/T/D tick beyond it, are refused with a located error
+  // (lenient: the line is skipped). The session steps the model through every tick, idle or not,
+  // and the outputs of every tick are kept (for --check), so time and memory grow with the span,
+  // not the input: two frames a year apart would otherwise run 3e10 ticks.
+  std::optional<std::uint64_t> max_ticks;
 };
+
+// The default limit on the simulated span of a replay (hilemu replay --max-duration raises it): one
+// hour, 3.6e6 ticks at 1 kHz, about 3 s of CPU and 300 MB of kept outputs for the shipped mapping.
+inline constexpr double default_max_replay_seconds = 3600.0;
+
+// The limit in ticks: options.max_ticks, or default_max_replay_seconds at the step.
+std::uint64_t max_replay_ticks(const ReplayReadOptions& options, std::int64_t step_ns);
+// `seconds` (positive, finite: a UsageError otherwise) of simulated time in whole ticks of the step.
+std::uint64_t max_ticks_of_seconds(double seconds, std::int64_t step_ns);
 
 struct ReplayTick {
   std::uint64_t tick = 0;

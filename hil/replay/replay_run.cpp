@@ -133,6 +133,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     throw ReplayError(fmt::format("{}: error: options.step_s = {} gives a step of {} ns, but options.step_ns = {}",
                                   (source / recording_config_file).string(), config->step_s, step_ns, config->step_ns));
   }
+  if (request.max_duration) read_options.max_ticks = max_ticks_of_seconds(*request.max_duration, step_ns);
   if (!recording && request.duration) {
     if (*request.duration <= 0) throw UsageError("--duration must be positive");
     read_options.tick_count =

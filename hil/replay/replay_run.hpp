@@ -29,7 +29,9 @@ struct ReplayRequest {
   std::string steering_mode;
   std::optional<double> duration;
   std::vector<std::string> interfaces;  // --iface [BUS=]IFACE
-  bool quiet = false;                   // leave out the DBC and mapping warnings
+  // --max-duration: the longest simulated span replayed, in s (default_max_replay_seconds).
+  std::optional<double> max_duration;
+  bool quiet = false;  // leave out the DBC and mapping warnings
 };
 
 struct ReplayOutcome {

@@ -2,6 +2,8 @@
 // and every kind of bad input reported with file:line[:column], stopping at the first problem or,
 // lenient, skipping and listing each one.
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -115,6 +117,47 @@ TEST(PlainLog, LenientSkipsEveryBadLineReportsEachWithItsNumberAndReplaysTheRest
   EXPECT_EQ(input.last_tick, 3U);
 }
 
+TEST(PlainLog, FramesSpanningMoreThanTheLimitAreALocatedErrorFoundWithoutAllocatingPerTick) {
+  ScratchDirectory directory("plain-jump");
+  const auto log = directory / "in.log";
+  // A time jump of 1.7e9 s: 1.7e12 ticks at 1 ms, 54 years of simulated time for two frames.
+  testing::write_file(log, line("1000000000.000000", steering(0)) + line("2700000000.000000", steering(1)));
+  const std::string error = error_of(log);
+  EXPECT_NE(error.find("in.log:2:2: error: this frame is at tick 1700000000000: the log (from line 1) spans "
+                       "1700000000 s of simulated time, more than the limit of 3600 s (--max-duration S to allow "
+                       "more)"),
+            std::string::npos)
+      << error;
+  ReplayReadOptions lenient;
+  lenient.lenient = true;
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
+  EXPECT_EQ(input.frames.size(), 1U);
+  EXPECT_EQ(input.last_tick, 0U);
+  ASSERT_EQ(input.skipped.size(), 1U);
+  EXPECT_NE(input.skipped[0].find("in.log:2:2: error: this frame is at tick"), std::string::npos) << input.skipped[0];
+}
+
+TEST(PlainLog, TheSpanLimitRefusesOneTickMoreAndAcceptsItsOwnSpan) {
+  ScratchDirectory directory("plain-limit");
+  const auto log = directory / "in.log";
+  testing::write_file(log, line("1700000000.000000", steering(0)) + line("1700000002.000000", steering(1)));
+  ReplayReadOptions options;
+  options.max_ticks = 1999;
+  const std::string error = error_of(log, options);
+  EXPECT_NE(error.find("in.log:2:2: error: this frame is at tick 2000: the log (from line 1) spans 2 s of simulated "
+                       "time, more than the limit of 1.999 s"),
+            std::string::npos)
+      << error;
+  options.max_ticks = 2000;
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, options);
+  EXPECT_EQ(input.last_tick, 2000U);
+  EXPECT_EQ(max_replay_ticks({}, 1'000'000), 3'600'000U) << "the default: one hour at the step";
+  EXPECT_EQ(max_ticks_of_seconds(20000, 1'000'000), 20'000'000U);
+  EXPECT_THROW(max_ticks_of_seconds(std::nan(""), 1'000'000), UsageError);
+  EXPECT_THROW(max_ticks_of_seconds(0, 1'000'000), UsageError);
+  EXPECT_EQ(max_ticks_of_seconds(1e300, 1'000'000), std::numeric_limits<std::uint64_t>::max());
+}
+
 TEST(PlainLog, AnEmptyLogIsAnError) {
   ScratchDirectory directory("plain-empty");
   const auto log = directory / "in.log";
@@ -187,6 +230,37 @@ TEST(RecordingInput, ATicksLogThatDoesNotMatchItsInputLogIsAnErrorNamingBothFile
   const ReplayInput input = read_recording_input(directory.path(), config, lenient);
   EXPECT_FALSE(input.ended);
   EXPECT_EQ(input.frames.size(), 1U);
+}
+
+TEST(RecordingInput, ATickBeyondTheSpanLimitIsALocatedError) {
+  ScratchDirectory directory("recording-span");
+  const RecordingConfig config = make_recording_config(load_setup({}), {"vcan0"});
+  testing::write_file(directory / "config.toml", format_config(config));
+  testing::write_file(directory / "input.log", line("1700000000.000000", steering(0)));
+  testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\nEND 100000000000000 0\n");
+  try {
+    read_recording_input(directory.path(), config, {});
+    ADD_FAILURE() << "no error";
+  } catch (const ReplayError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("ticks.log:3:5: error: tick 100000000000000 spans 100000000000 s of simulated time, more "
+                        "than the limit of 3600 s (--max-duration S to allow more)"),
+              std::string::npos)
+        << error.what();
+  }
+  for (const std::string record : {"S 5000000 10", "R 3600001 0", "T 9000000 0 0 0 0"}) {
+    testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\n" + record + "\nEND 9 0\n");
+    try {
+      read_recording_input(directory.path(), config, {});
+      ADD_FAILURE() << "no error for " << record;
+    } catch (const ReplayError& error) {
+      EXPECT_NE(std::string(error.what()).find("ticks.log:3:3: error: tick "), std::string::npos) << error.what();
+    }
+  }
+  ReplayReadOptions options;
+  options.max_ticks = 100'000'000'000'000;
+  testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\nEND 100000000000000 0\n");
+  EXPECT_EQ(read_recording_input(directory.path(), config, options).last_tick, 100'000'000'000'000U);
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 // pinned SHA-256 of the shipped drive's output, and the command line as a user meets it (refusals
 // of changed files, overrides, --check's report, --lenient).
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -156,6 +159,22 @@ TEST_F(ReplayCommand, AGarbageLineInTheInputLogStopsTheReplayWithItsPositionOrIs
   EXPECT_NE(lenient.output.find("input.log:2:"), std::string::npos) << lenient.output;
 }
 
+TEST_F(ReplayCommand, AnEndTickBeyondTheSpanLimitIsALocatedErrorWithExitTwo) {
+  const auto ticks = recording_.path() / "ticks.log";
+  std::string text = testing::read_file(ticks);
+  const std::size_t end = text.rfind("END ");
+  ASSERT_NE(end, std::string::npos);
+  const auto line_number = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n') + 1;
+  text.replace(end, std::string::npos, "END 100000000000000 0\n");
+  testing::write_file(ticks, text);
+  const auto result = run_hilemu("replay " + dir() + " --check", "ulimit -v 2000000;");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("ticks.log:" + std::to_string(line_number) +
+                               ":5: error: tick 100000000000000 spans 100000000000 s of simulated time"),
+            std::string::npos)
+      << result.output;
+}
+
 TEST_F(ReplayCommand, ARecordingOptionIsNotOverriddenByPlainLogOptions) {
   const auto result = run_hilemu("replay " + dir() + " --check --speed 50");
   EXPECT_EQ(result.status, 2);
@@ -169,6 +188,55 @@ TEST(ReplayPlainLogCommand, WritesThePinnedOutputAndTheSummary) {
   ASSERT_EQ(result.status, 0) << result.output;
   EXPECT_NE(result.output.find("18001 frames applied"), std::string::npos) << result.output;
   EXPECT_EQ(sha256_file(out), pinned_drive_output_sha256) << how_to_update;
+}
+
+TEST(ReplayPlainLogCommand, ATimeJumpOf1_7e9SecondsIsALocatedErrorWithExitTwoFastAndInLittleMemory) {
+  ScratchDirectory scratch("replay-jump");
+  const auto log = scratch / "jump.log";
+  testing::write_file(
+      log, "(1000000000.000000) vcan0 100#8500000000000000\n(2700000000.000000) vcan0 100#8500000000000000\n");
+  const auto started = std::chrono::steady_clock::now();
+  // 2 GB of address space: a replay that allocated per simulated tick would fail (or abort).
+  const auto result = run_hilemu("replay '" + log.string() + "' --out /dev/null", "ulimit -v 2000000;");
+  EXPECT_LT(std::chrono::steady_clock::now() - started, 5s);
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("jump.log:2:2: error: this frame is at tick 1700000000000: the log (from line 1) "
+                               "spans 1700000000 s of simulated time, more than the limit of 3600 s (--max-duration S "
+                               "to allow more)"),
+            std::string::npos)
+      << result.output;
+}
+
+TEST(ReplayPlainLogCommand, MaxDurationRaisesTheSpanLimitAndLowersIt) {
+  ScratchDirectory scratch("replay-max-duration");
+  const auto log = scratch / "gap.log";
+  const std::string frame = " vcan0 100#8500000000000000\n";
+  // A gap of 1e4 s is refused by default (one hour), at once.
+  testing::write_file(log, "(1000000000.000000)" + frame + "(1000010000.000000)" + frame);
+  const auto refused = run_hilemu("replay '" + log.string() + "' --out /dev/null");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("gap.log:2:2: error: this frame is at tick 10000000: the log (from line 1) spans "
+                                "10000 s of simulated time, more than the limit of 3600 s"),
+            std::string::npos)
+      << refused.output;
+  // Both ways on a 2 s gap (accepting the 1e4 s gap with --max-duration 20000 takes seconds).
+  testing::write_file(log, "(1000000000.000000)" + frame + "(1000000002.000000)" + frame);
+  const auto below = run_hilemu("replay '" + log.string() + "' --out /dev/null --max-duration 1.5");
+  EXPECT_EQ(below.status, 2) << below.output;
+  EXPECT_NE(below.output.find("gap.log:2:2: error: this frame is at tick 2000: the log (from line 1) spans 2 s of "
+                              "simulated time, more than the limit of 1.5 s (--max-duration S to allow more)"),
+            std::string::npos)
+      << below.output;
+  const auto above = run_hilemu("replay '" + log.string() + "' --out /dev/null --max-duration 2");
+  EXPECT_EQ(above.status, 0) << above.output;
+  EXPECT_NE(above.output.find("2001 ticks"), std::string::npos) << above.output;
+  const auto duration = run_hilemu("replay '" + log.string() + "' --out /dev/null --duration 5 --max-duration 2");
+  EXPECT_EQ(duration.status, 2) << duration.output;
+  EXPECT_NE(duration.output.find("--duration: 5 s of simulated time, more than the limit of 2 s"), std::string::npos)
+      << duration.output;
+  const auto bad = run_hilemu("replay '" + log.string() + "' --out /dev/null --max-duration -1");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--max-duration must be a positive number of seconds"), std::string::npos) << bad.output;
 }
 
 TEST(ReplayPlainLogCommand, TheOutputIsTheSameWithGlibcsNonFmaMathVariants) {

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "hil/replay/replay_input.hpp"
 #include "hil/replay/replay_run.hpp"
 #include "tools/hilemu/commands.hpp"
 
@@ -79,6 +80,10 @@ void add_replay_command(CLI::App& app) {
   command->add_option("--steering-mode", arguments->request.steering_mode, "plain logs: wheel_angle or driver_torque");
   command->add_option("--duration", arguments->request.duration,
                       "plain logs: run this many seconds (default: up to the tick of the last frame)");
+  command->add_option("--max-duration", arguments->request.max_duration,
+                      fmt::format("refuse an input whose simulated time spans more than this many seconds (default "
+                                  "{:g}: every tick is stepped, however idle; docs/replay.md)",
+                                  default_max_replay_seconds));
   command->add_option("--iface", arguments->request.interfaces,
                       "interface of a bus, as BUS=IFACE (repeatable), or IFACE for a one-bus mapping: plain logs of "
                       "several buses route each line to the bus with its interface; the output lines name it "
