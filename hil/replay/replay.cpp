@@ -10,8 +10,15 @@
 namespace hilemu::hil {
 
 ReplayRun run_replay(Session& session, const ReplayInput& input) {
-  ReplayRun run;
   // No reserve from last_tick: the simulated span is not the input's size (ReplayReadOptions::max_ticks).
+  std::vector<OutputRecord> outputs;
+  ReplayRun run = run_replay(session, input, [&outputs](const OutputRecord& output) { outputs.push_back(output); });
+  run.outputs = std::move(outputs);
+  return run;
+}
+
+ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink) {
+  ReplayRun run;
   std::size_t next = 0;
   std::uint64_t tick = 0;
   while (tick <= input.last_tick) {
@@ -26,33 +33,39 @@ ReplayRun run_replay(Session& session, const ReplayInput& input) {
       }
     }
     for (const can::TimedFrame& sent : session.tick(tick, frames)) {
-      run.outputs.push_back({tick, sent.frame, sent.channel, false, 0});
+      sink({tick, sent.frame, sent.channel, false, 0});
+      ++run.frames_sent;
     }
     ++run.ticks_run;
     ++tick;
   }
   if (input.finish) {
     const std::uint64_t last = session.last_tick().value_or(0);
-    for (const can::TimedFrame& sent : session.finish())
-      run.outputs.push_back({last, sent.frame, sent.channel, true, 0});
+    for (const can::TimedFrame& sent : session.finish()) {
+      sink({last, sent.frame, sent.channel, true, 0});
+      ++run.frames_sent;
+    }
   }
   return run;
+}
+
+void write_output_record(can::FrameLogWriter& writer, const OutputRecord& output, const can::CandumpTimestamp& start,
+                         std::int64_t step_ns, std::span<const std::string> interfaces) {
+  can::FrameLogEntry entry;
+  entry.time_known = true;
+  entry.timed_frame.direction = can::Direction::unknown;  // candump -l as canplayer reads it: no R/T
+  entry.timed_frame.frame = output.frame;
+  entry.timed_frame.channel = output.channel;
+  entry.timed_frame.time = std::chrono::nanoseconds(to_nanoseconds(tick_timestamp(start, step_ns, output.tick)));
+  entry.channel_name =
+      interfaces.empty() ? std::string() : interfaces[std::min<std::size_t>(output.channel, interfaces.size() - 1)];
+  writer.write(entry);
 }
 
 void write_output_log(can::FrameLogWriter& writer, const std::vector<OutputRecord>& outputs,
                       const can::CandumpTimestamp& start, std::int64_t step_ns,
                       std::span<const std::string> interfaces) {
-  can::FrameLogEntry entry;
-  entry.time_known = true;
-  entry.timed_frame.direction = can::Direction::unknown;  // candump -l as canplayer reads it: no R/T
-  for (const OutputRecord& output : outputs) {
-    entry.timed_frame.frame = output.frame;
-    entry.timed_frame.channel = output.channel;
-    entry.timed_frame.time = std::chrono::nanoseconds(to_nanoseconds(tick_timestamp(start, step_ns, output.tick)));
-    entry.channel_name =
-        interfaces.empty() ? std::string() : interfaces[std::min<std::size_t>(output.channel, interfaces.size() - 1)];
-    writer.write(entry);
-  }
+  for (const OutputRecord& output : outputs) write_output_record(writer, output, start, step_ns, interfaces);
 }
 
 std::string format_output_log(const std::vector<OutputRecord>& outputs, const can::CandumpTimestamp& start,

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,13 +31,21 @@ struct OutputRecord {
 };
 
 struct ReplayRun {
-  std::vector<OutputRecord> outputs;
+  std::vector<OutputRecord> outputs;  // empty when they went to a sink
   std::uint64_t ticks_run = 0;
+  std::uint64_t frames_sent = 0;
 };
 
-// Runs `session` (fresh, at tick 0) through every tick of `input`.
+// Runs `session` (fresh, at tick 0) through every tick of `input`, keeping every output.
 ReplayRun run_replay(Session& session, const ReplayInput& input);
+// The same, handing each output to `sink` as it is sent and keeping none: memory follows the input,
+// not the simulated span (hilemu replay --out without --check).
+using OutputSink = std::function<void(const OutputRecord&)>;
+ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink);
 
+// One record of an output log through the frame-log seam (as write_output_log writes each).
+void write_output_record(can::FrameLogWriter& writer, const OutputRecord& output, const can::CandumpTimestamp& start,
+                         std::int64_t step_ns, std::span<const std::string> interfaces);
 // An output log through the frame-log seam: one entry per record, stamped start + tick * step,
 // naming its bus's interface (`interfaces` by channel).
 void write_output_log(can::FrameLogWriter& writer, const std::vector<OutputRecord>& outputs,

@@ -159,16 +159,34 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   if (!input.warnings.empty()) outcome.warnings.push_back("hilemu replay: warnings:");
   for (const std::string& warning : input.warnings) outcome.warnings.push_back(warning);
 
+  // Without --check the outputs go to the output log as they are sent, none kept: memory follows
+  // the input, not the simulated span. With --check they are kept for the comparison.
+  const auto open_output = [&request] {
+    // candump -l unless the file's extension names another format of the frame-log seam.
+    const can::FrameLogFormat* format = can::find_frame_log_format_by_extension(request.out);
+    return can::open_frame_log_writer(request.out, format != nullptr ? format->name : "candump");
+  };
   const auto started = std::chrono::steady_clock::now();
-  ReplayRun run = run_replay(*session, input);
+  ReplayRun run;
+  try {
+    if (request.check || request.out.empty()) {
+      run = run_replay(*session, input);
+    } else {
+      const auto writer = open_output();
+      run = run_replay(*session, input, [&](const OutputRecord& output) {
+        write_output_record(*writer, output, input.start, step_ns, output_interfaces);
+      });
+      writer->close();
+    }
+  } catch (const can::FrameLogError& error) {
+    throw ReplayError(error.what());
+  }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const double simulated = static_cast<double>(input.last_tick + 1) * static_cast<double>(step_ns) * 1e-9;
 
-  if (!request.out.empty()) {
+  if (request.check && !request.out.empty()) {
     try {
-      // candump -l unless the file's extension names another format of the frame-log seam.
-      const can::FrameLogFormat* format = can::find_frame_log_format_by_extension(request.out);
-      const auto writer = can::open_frame_log_writer(request.out, format != nullptr ? format->name : "candump");
+      const auto writer = open_output();
       write_output_log(*writer, run.outputs, input.start, step_ns, output_interfaces);
       writer->close();
     } catch (const can::FrameLogError& error) {
@@ -182,7 +200,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
       .quantity("elapsed_s", "wall clock", elapsed, "s", 3)
       .quantity("real_time_factor", "real-time factor", elapsed > 0 ? simulated / elapsed : 0.0, "", 0)
       .count("frames_applied", "frames applied", input.frames.size())
-      .count("frames_sent", "sent", run.outputs.size());
+      .count("frames_sent", "sent", run.frames_sent);
 
   if (request.check) {
     std::vector<std::string> skipped_outputs;

@@ -70,6 +70,25 @@ TEST(Replay, TheShippedDrivesOutputHasThePinnedSha256) {
       << how_to_update;
 }
 
+TEST(Replay, ASinkGetsEveryOutputAsItIsSentAndNothingIsKept) {
+  const hil::Setup setup = load_setup({});
+  auto kept_session = setup.make_session();
+  const ReplayInput input =
+      read_plain_log(testing::shipped_drive_log(), *setup.database, kept_session->step().count(), {});
+  const ReplayRun kept = run_replay(*kept_session, input);
+  auto streamed_session = setup.make_session();
+  std::vector<OutputRecord> seen;
+  const ReplayRun streamed =
+      run_replay(*streamed_session, input, [&seen](const OutputRecord& output) { seen.push_back(output); });
+  EXPECT_TRUE(streamed.outputs.empty()) << "a sink's outputs are not kept (memory follows the input)";
+  EXPECT_EQ(streamed.frames_sent, kept.outputs.size());
+  EXPECT_EQ(kept.frames_sent, kept.outputs.size());
+  EXPECT_EQ(streamed.ticks_run, kept.ticks_run);
+  EXPECT_EQ(sha256_hex(format_output_log(seen, input.start, input.step_ns, input.interfaces)),
+            pinned_drive_output_sha256)
+      << how_to_update;
+}
+
 // --- the command line ------------------------------------------------------------------------------
 
 class ReplayCommand : public ::testing::Test {
