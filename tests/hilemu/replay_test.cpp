@@ -18,6 +18,17 @@
 namespace hilemu::hil {
 namespace {
 
+// A 2 GB address-space limit for the child process: a replay that allocated per simulated tick would
+// fail under it. AddressSanitizer reserves terabytes of shadow address space at start, so its builds
+// run the same command without the limit (the exit status and message are still checked).
+std::string address_space_limit() {
+#if defined(__SANITIZE_ADDRESS__)
+  return "";
+#else
+  return "ulimit -v 2000000;";
+#endif
+}
+
 using namespace std::chrono_literals;
 using testing::run_hilemu;
 using testing::ScratchDirectory;
@@ -186,7 +197,7 @@ TEST_F(ReplayCommand, AnEndTickBeyondTheSpanLimitIsALocatedErrorWithExitTwo) {
   const auto line_number = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n') + 1;
   text.replace(end, std::string::npos, "END 100000000000000 0\n");
   testing::write_file(ticks, text);
-  const auto result = run_hilemu("replay " + dir() + " --check", "ulimit -v 2000000;");
+  const auto result = run_hilemu("replay " + dir() + " --check", address_space_limit());
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("ticks.log:" + std::to_string(line_number) +
                                ":5: error: tick 100000000000000 spans 100000000000 s of simulated time"),
@@ -255,8 +266,7 @@ TEST(ReplayPlainLogCommand, ATimeJumpOf1_7e9SecondsIsALocatedErrorWithExitTwoFas
   testing::write_file(
       log, "(1000000000.000000) vcan0 100#8500000000000000\n(2700000000.000000) vcan0 100#8500000000000000\n");
   const auto started = std::chrono::steady_clock::now();
-  // 2 GB of address space: a replay that allocated per simulated tick would fail (or abort).
-  const auto result = run_hilemu("replay '" + log.string() + "' --out /dev/null", "ulimit -v 2000000;");
+  const auto result = run_hilemu("replay '" + log.string() + "' --out /dev/null", address_space_limit());
   EXPECT_LT(std::chrono::steady_clock::now() - started, 5s);
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("jump.log:2:2: error: this frame is at tick 1700000000000: the log (from line 1) "
