@@ -807,8 +807,11 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
   }
   // SG_MUL_VAL_ names its multiplexer: the first signal of that name other than the signal itself,
   // looked up by name rather than by a scan per signal (which made long chains quadratic).
+  // Built only for a message with SG_MUL_VAL_ entries (most have none: no allocation for them).
   std::map<std::string_view, std::array<std::int32_t, 2>> first_named;
-  for (std::uint32_t j = 0; j < count; ++j) {
+  const auto first_entry = multiplex_entries_.lower_bound({message_index, 0});
+  const bool has_entries = first_entry != multiplex_entries_.end() && first_entry->first.first == message_index;
+  for (std::uint32_t j = 0; has_entries && j < count; ++j) {
     auto [entry, inserted] = first_named.try_emplace(signals[j].name_, std::array<std::int32_t, 2>{-1, -1});
     auto& firsts = entry->second;
     if (firsts[0] < 0) {
