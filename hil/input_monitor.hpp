@@ -45,6 +45,9 @@ struct ReceiveStatistics {
   std::uint64_t unknown_id = 0;
   std::uint64_t not_an_input = 0;  // messages of the database the mapping does not read (incl. output ids)
   std::uint64_t wrong_bus = 0;     // an input's frame on another bus than the one the mapping reads it on
+
+  // Frames refused for an error (what the status frame and the summary call rejected).
+  std::uint64_t rejected() const noexcept { return bad_crc + bad_counter + wrong_length + unknown_id + wrong_bus; }
 };
 
 class InputMonitor {

@@ -96,8 +96,7 @@ void Session::update_status(std::uint64_t index) noexcept {
   for (std::size_t bus = 0; bus < status_.bus_frames_received.size(); ++bus) {
     const ReceiveStatistics& on_bus = monitor_.bus_statistics(static_cast<can::Channel>(bus));
     status_.bus_frames_received[bus] = on_bus.frames;
-    status_.bus_frames_rejected[bus] =
-        on_bus.bad_crc + on_bus.bad_counter + on_bus.wrong_length + on_bus.unknown_id + on_bus.wrong_bus;
+    status_.bus_frames_rejected[bus] = on_bus.rejected();
   }
   std::uint32_t in_fail_safe = 0;
   bool waiting_for_required = false;

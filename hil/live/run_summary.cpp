@@ -124,8 +124,7 @@ Summary run_summary(const Session& session, const LiveResult& result) {
     SummarySection& one = buses.section(mapping.buses[channel].name, mapping.buses[channel].name);
     one.count("frames_received", "frames received", bus_result.frames_received)
         .count("applied", "applied", on_bus.applied)
-        .count("rejected", "rejected",
-               on_bus.bad_crc + on_bus.bad_counter + on_bus.wrong_length + on_bus.unknown_id + on_bus.wrong_bus)
+        .count("rejected", "rejected", on_bus.rejected())
         .count("wrong_bus", "inputs of another bus", on_bus.wrong_bus)
         .count("frames_sent", "frames sent", bus_result.frames_sent);
     if (result.buses.size() > 1) add_bus_details(one, bus_result);
