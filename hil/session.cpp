@@ -46,7 +46,7 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
       step_(step_of(vehicle_)),
       monitor_(database, mapping, step_),
       scheduler_(mapping, step_, warnings_) {
-  vehicle_.reset(options_.scenario ? options_.scenario->manoeuvre.initial_speed : options_.initial_speed);
+  vehicle_.reset(options_.initial_speed);
   base_inputs_.steering_mode = options_.steering_mode.value_or(mapping.steering_mode);
   if (options_.friction_coefficient) {
     const double mu = *options_.friction_coefficient;
@@ -54,10 +54,9 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
   }
   if (options_.scenario) {
     const ScenarioDrive& drive = *options_.scenario;
-    base_inputs_.road = drive.manoeuvre.road;
-    driver_.emplace(drive.manoeuvre, drive.parameters, drive.speed_controller, nullptr, vehicle_.step_size());
-    driver_->reset(vehicle_.outputs());
-    driver_finished_ = !driver_->next_step(vehicle_.outputs());
+    series_ = emulator::manoeuvres::make_series(*drive.definition, drive.parameters, drive.settings, drive.options);
+    base_inputs_.road = drive.first_run.road;
+    begin_runs(0);
   }
   inputs_ = base_inputs_;
   monitor_.apply(inputs_);
@@ -86,7 +85,7 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
   monitor_.apply(inputs_);
   if (!model_fault_tick_) {
     if (driver_) {
-      for (std::uint64_t step = 0; step < steps; ++step) drive_one_step();
+      for (std::uint64_t step = 0; step < steps; ++step) drive_one_step(first + step);
     } else {
       for (std::uint64_t step = 0; step < steps; ++step) vehicle_.step(inputs_);
     }
@@ -119,7 +118,7 @@ std::span<const can::TimedFrame> Session::finish() {
   return frames_;
 }
 
-void Session::drive_one_step() {
+void Session::drive_one_step(std::uint64_t index) {
   // keep_active_esc: an ECU's active brake request from the bus acts as without a scenario.
   driver_inputs_ = inputs_;
   if (driver_finished_) {
@@ -128,11 +127,38 @@ void Session::drive_one_step() {
     vehicle_.step(driver_inputs_);
     return;
   }
-  driver_->command(vehicle_.outputs(), driver_inputs_, true);
+  recorder_.sample(driver_->command(vehicle_.outputs(), driver_inputs_, true), vehicle_.outputs());
   if (options_.driver_override) monitor_.apply_fresh(driver_inputs_);
   vehicle_.step(driver_inputs_);
   driver_->stepped(vehicle_.outputs());
-  driver_finished_ = !driver_->next_step(vehicle_.outputs());
+  if (!driver_->next_step(vehicle_.outputs())) end_run(index + 1);
+}
+
+void Session::end_run(std::uint64_t index) {
+  recorder_.finish(driver_->final_command(), vehicle_.outputs());
+  series_->finished(recorder_.recording());
+  begin_runs(index);
+}
+
+void Session::begin_runs(std::uint64_t index) {
+  // The series' analysis of a finished run and this reset happen between two model steps: the run's
+  // recording buffers are reused (no allocation once the longest run has been seen).
+  const ScenarioDrive& drive = *options_.scenario;
+  while (const emulator::manoeuvres::SeriesRun* run = series_->next()) {
+    run_ticks_.push_back(index);
+    vehicle_.reset(run->manoeuvre.initial_speed);
+    driver_.emplace(run->manoeuvre, drive.parameters, drive.settings.speed_controller, drive.settings.road,
+                    vehicle_.step_size());
+    driver_->reset(vehicle_.outputs());
+    recorder_.begin(run->manoeuvre, vehicle_.step_size(), drive.settings.max_recorded_samples);
+    if (driver_->next_step(vehicle_.outputs())) {
+      driver_finished_ = false;
+      return;
+    }
+    recorder_.finish(driver_->final_command(), vehicle_.outputs());
+    series_->finished(recorder_.recording());
+  }
+  driver_finished_ = true;
 }
 
 void Session::update_status(std::uint64_t index) noexcept {

@@ -37,6 +37,8 @@
 
 #include "dbc/database.hpp"
 #include "emulator/manoeuvres/manoeuvre_driver.hpp"
+#include "emulator/manoeuvres/scenarios.hpp"
+#include "emulator/manoeuvres/series.hpp"
 #include "emulator/vehicle.hpp"
 #include "hil/input_monitor.hpp"
 #include "hil/notice.hpp"
@@ -46,13 +48,18 @@
 
 namespace hilemu::hil {
 
-// A manoeuvre driven inside the session (`hilemu run --scenario`): its built-in driver
-// (emulator/manoeuvres/manoeuvre_driver.hpp, the code `hilemu scenario` runs) with what it needs.
+// A scenario driven inside the session (`hilemu run --scenario`): its series of runs
+// (emulator/manoeuvres/series.hpp: one run, or several like FMVSS 126) and the built-in driver of each
+// (manoeuvre_driver.hpp), the code `hilemu scenario` runs, with what they need. Each session makes
+// its own series from this.
 struct ScenarioDrive {
   std::string name;  // the scenario's, for the log and the recording
-  emulator::manoeuvres::Manoeuvre manoeuvre;
+  const emulator::manoeuvres::ScenarioDefinition* definition = nullptr;
+  emulator::manoeuvres::OptionValues options;  // every option of the scenario, as used
   emulator::VehicleParameters parameters;
-  emulator::manoeuvres::SpeedControllerSettings speed_controller;
+  emulator::manoeuvres::RunSettings settings;  // step, model, speed controller (road: the run's)
+  emulator::manoeuvres::Manoeuvre first_run;   // for the log: what the first run drives
+  bool series = false;                         // several runs, the vehicle reset between them
 };
 
 struct SessionOptions {
@@ -62,8 +69,10 @@ struct SessionOptions {
   // Set: the manoeuvre's driver produces the driver inputs each model step, after the mapping's
   // inputs are applied (they replace the bus's steering angle, pedals and master-cylinder pressure;
   // an active ESC request from the bus wins over the manoeuvre's ABS stand-in or example ESC); the
-  // vehicle starts at the manoeuvre's speed on its road. Once the manoeuvre is over the last command
-  // is held.
+  // vehicle starts at the manoeuvre's speed on its road. When a run ends, the session records it
+  // into its series (which analyses it) and, if the series has another run, resets the vehicle to
+  // that run's start within the same tick (a series: position, speed and attitude jump, the counters
+  // and E2E of the bus go on). Once the last run is over its last command is held.
   std::shared_ptr<const ScenarioDrive> scenario;
   // With a scenario: every input whose message is fresh (a valid frame within its timeout) overrides
   // what the built-in driver commands; when the message times out the driver takes over again.
@@ -92,8 +101,16 @@ class Session {
 
   std::chrono::nanoseconds step() const noexcept { return step_; }
   std::optional<std::uint64_t> last_tick() const noexcept { return last_tick_; }
-  // With a scenario: its manoeuvre has run its last step (the run may end).
-  bool manoeuvre_finished() const noexcept { return driver_ && driver_finished_; }
+  // With a scenario: the last run of its series has run its last step (the run may end).
+  bool manoeuvre_finished() const noexcept { return series_ && driver_finished_; }
+  // With a scenario: its name ("" without) and its series (runs finished, error, summarise()); null without.
+  const std::string& scenario_name() const noexcept {
+    static const std::string none;
+    return options_.scenario ? options_.scenario->name : none;
+  }
+  const emulator::manoeuvres::Series* scenario_series() const noexcept { return series_.get(); }
+  // With a scenario: the runs begun so far and the tick at whose start each began (the first: 0).
+  const std::vector<std::uint64_t>& scenario_run_ticks() const noexcept { return run_ticks_; }
   std::uint64_t model_steps() const noexcept { return model_steps_; }
   // The tick at which the model's state became non-finite, if it did (it latches).
   std::optional<std::uint64_t> model_fault_tick() const noexcept { return model_fault_tick_; }
@@ -108,7 +125,10 @@ class Session {
 
  private:
   void update_status(std::uint64_t index) noexcept;
-  void drive_one_step();
+  void drive_one_step(std::uint64_t index);
+  // Ends the current run (its recording into the series) and begins the next with a step left, if any.
+  void end_run(std::uint64_t index);
+  void begin_runs(std::uint64_t index);
   // Out of line: the tick path stays as small as without the check.
   [[gnu::noinline, gnu::cold]] void latch_model_fault(std::uint64_t index) noexcept;
 
@@ -129,6 +149,9 @@ class Session {
   std::optional<std::uint64_t> last_tick_;
   std::uint64_t model_steps_ = 0;
   std::optional<std::uint64_t> model_fault_tick_;
+  std::unique_ptr<emulator::manoeuvres::Series> series_;
+  emulator::manoeuvres::RunRecorder recorder_;
+  std::vector<std::uint64_t> run_ticks_;
   std::optional<emulator::manoeuvres::ManoeuvreDriver> driver_;
   bool driver_finished_ = false;
 };

@@ -74,11 +74,6 @@ std::shared_ptr<const ScenarioDrive> make_scenario_drive(const Setup& setup) {
     throw SetupError("--scenario: unknown scenario '" + options.scenario + "'" + did_you_mean(options.scenario, names) +
                      " (hilemu scenario --list)");
   }
-  if (definition->run_series != nullptr) {
-    throw SetupError("--scenario " + definition->name +
-                     ": a series of runs does not run live yet (run it offline: hilemu scenario " + definition->name +
-                     ")");
-  }
   manoeuvres::RunSettings settings;
   settings.step_size = options.step;
   settings.model = setup.model;
@@ -92,13 +87,17 @@ std::shared_ptr<const ScenarioDrive> make_scenario_drive(const Setup& setup) {
   }
   auto drive = std::make_shared<ScenarioDrive>();
   drive->name = definition->name;
+  drive->definition = definition;
   drive->parameters = setup.parameters;
-  drive->speed_controller = settings.speed_controller;
+  drive->settings = settings;
+  drive->series = definition->make_series != nullptr;
   try {
     manoeuvres::OptionValues given(options.scenario_options.begin(), options.scenario_options.end());
-    const manoeuvres::ScenarioContext context(drive->parameters, settings,
-                                              manoeuvres::scenario_options(*definition, given));
-    drive->manoeuvre = definition->build(context);
+    drive->options = manoeuvres::scenario_options(*definition, given);
+    // Made once here so that a bad option fails at set-up, with the option's name, and the log can
+    // say what the first run drives; each session makes its own.
+    const auto series = manoeuvres::make_series(*definition, drive->parameters, drive->settings, drive->options);
+    if (const manoeuvres::SeriesRun* first = series->next()) drive->first_run = first->manoeuvre;
   } catch (const manoeuvres::ScenarioError& error) {
     throw SetupError(std::string("--scenario-option: ") + error.what());
   }

@@ -394,60 +394,72 @@ SineWithDwellResult analyse_sine_with_dwell(const Recording& recording, const Te
 
 namespace {
 
-Recording observed_run(const Manoeuvre& manoeuvre, const VehicleParameters& parameters, const RunSettings& settings,
-                       const std::string& name, SeriesObserver* observer) {
-  RunObserver* run_observer = observer ? observer->begin_run(name) : nullptr;
-  Recording recording = run_manoeuvre(manoeuvre, parameters, settings, run_observer);
-  if (observer) observer->end_run();
-  return recording;
+std::string two_digits(std::size_t value) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%02zu", value);
+  return text;
 }
-
-std::string two_digits(std::size_t value) { return (value < 10 ? "0" : "") + std::to_string(value); }
 
 }  // namespace
 
-TestResult run_test(const VehicleParameters& parameters, const RunSettings& run_settings, const TestSettings& settings,
-                    SeriesObserver* observer) {
-  TestResult result;
-  for (int direction : {1, -1}) {
-    for (int run = 1; run <= settings.procedure.sis_runs_per_direction; ++run) {
-      const std::string name = std::string{"sis_"} + (direction > 0 ? "ccw_" : "cw_") + std::to_string(run);
-      const Manoeuvre manoeuvre = slowly_increasing_steer(settings, direction);
-      Recording recording = observed_run(manoeuvre, parameters, run_settings, name, observer);
-      const SlowlyIncreasingSteerResult sis = analyse_slowly_increasing_steer(recording, direction);
-      if (!std::isfinite(sis.a)) {
-        throw ScenarioError("fmvss126: slowly increasing steer " + name + " reached only " +
-                            format("%.3f", sis.peak_lateral_acceleration / standard_gravity) +
-                            " g; A needs 0.375 g (more friction, --mu)");
-      }
-      result.sis_names.push_back(name);
-      result.sis.push_back(sis);
-      result.last_manoeuvre = manoeuvre;
-      result.last_recording = std::move(recording);
-    }
+TestSequence::TestSequence(TestSettings settings) : settings_(std::move(settings)) {}
+
+bool TestSequence::complete() const noexcept {
+  return error_.empty() && !amplitudes_.empty() && result_.swd.size() == 2 * amplitudes_.size();
+}
+
+const SeriesRun* TestSequence::next() {
+  if (!error_.empty()) return nullptr;
+  const int sis_runs = 2 * settings_.procedure.sis_runs_per_direction;
+  if (sis_index_ < sis_runs) {
+    const int per_direction = settings_.procedure.sis_runs_per_direction;
+    const int direction = sis_index_ < per_direction ? 1 : -1;
+    const int run = sis_index_ % per_direction + 1;
+    run_.name = direction > 0 ? "sis_ccw_" : "sis_cw_";
+    run_.name += std::to_string(run);
+    run_.manoeuvre = slowly_increasing_steer(settings_, direction);
+    ++sis_index_;
+    return &run_;
   }
-  result.a = combine_a(result.sis);
-  const std::vector<double> series = amplitudes(settings.procedure, result.a);
-  result.passed = true;
-  for (int number : {1, 2}) {
-    // One series steers counter-clockwise first, the other clockwise first [S7.9]; running the
-    // counter-clockwise series first is our choice (the regulation sets no order).
-    const double direction = number == 1 ? 1.0 : -1.0;
-    for (std::size_t k = 0; k < series.size(); ++k) {
-      const std::string name = "swd_" + std::string{number == 1 ? "ccw_" : "cw_"} + two_digits(k + 1);
-      const double amplitude = direction * series[k];
-      const Manoeuvre manoeuvre = sine_with_dwell(settings, amplitude);
-      Recording recording = observed_run(manoeuvre, parameters, run_settings, name, observer);
-      SineWithDwellResult swd = analyse_sine_with_dwell(recording, settings, amplitude, result.a);
-      result.passed = result.passed && swd.passed;
-      result.swd_names.push_back(name);
-      result.swd_series.push_back(number);
-      result.swd.push_back(std::move(swd));
-      result.last_manoeuvre = manoeuvre;
-      result.last_recording = std::move(recording);
-    }
+  if (amplitudes_.empty()) {
+    result_.a = combine_a(result_.sis);
+    amplitudes_ = amplitudes(settings_.procedure, result_.a);
+    result_.passed = true;
   }
-  return result;
+  if (swd_index_ >= 2 * amplitudes_.size()) return nullptr;
+  // One series steers counter-clockwise first, the other clockwise first [S7.9]; running the
+  // counter-clockwise series first is our choice (the regulation sets no order).
+  const int number = swd_index_ < amplitudes_.size() ? 1 : 2;
+  const std::size_t k = swd_index_ % amplitudes_.size();
+  const double direction = number == 1 ? 1.0 : -1.0;
+  run_.name = number == 1 ? "swd_ccw_" : "swd_cw_";
+  run_.name += two_digits(k + 1);
+  run_.manoeuvre = sine_with_dwell(settings_, direction * amplitudes_[k]);
+  ++swd_index_;
+  return &run_;
+}
+
+void TestSequence::finished(const Recording& recording) {
+  if (amplitudes_.empty()) {
+    const int direction = sis_index_ <= settings_.procedure.sis_runs_per_direction ? 1 : -1;
+    const SlowlyIncreasingSteerResult sis = analyse_slowly_increasing_steer(recording, direction);
+    if (!std::isfinite(sis.a)) {
+      error_ = "fmvss126: slowly increasing steer " + run_.name + " reached only " +
+               format("%.3f", sis.peak_lateral_acceleration / standard_gravity) +
+               " g; A needs 0.375 g (more friction, --mu)";
+      return;
+    }
+    result_.sis_names.push_back(run_.name);
+    result_.sis.push_back(sis);
+    return;
+  }
+  const std::size_t k = (swd_index_ - 1) % amplitudes_.size();
+  const double amplitude = (swd_index_ <= amplitudes_.size() ? 1.0 : -1.0) * amplitudes_[k];
+  SineWithDwellResult swd = analyse_sine_with_dwell(recording, settings_, amplitude, result_.a);
+  result_.passed = result_.passed && swd.passed;
+  result_.swd_names.push_back(run_.name);
+  result_.swd_series.push_back(swd_index_ <= amplitudes_.size() ? 1 : 2);
+  result_.swd.push_back(std::move(swd));
 }
 
 }  // namespace hilemu::emulator::manoeuvres::fmvss126

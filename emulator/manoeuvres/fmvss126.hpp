@@ -20,6 +20,7 @@
 
 #include "emulator/manoeuvres/manoeuvre.hpp"
 #include "emulator/manoeuvres/runner.hpp"
+#include "emulator/manoeuvres/series.hpp"
 #include "emulator/manoeuvres/stability_control.hpp"
 
 namespace hilemu::emulator::manoeuvres::fmvss126 {
@@ -118,14 +119,33 @@ struct TestResult {
   std::vector<std::string> swd_names;
   std::vector<int> swd_series;  // 1: counter-clockwise first, 2: clockwise first
   std::vector<SineWithDwellResult> swd;
-  bool passed = false;
-  Manoeuvre last_manoeuvre;
-  Recording last_recording;
+  bool passed = false;  // every SWD run finished so far passed (the verdict once the test is complete)
 };
 
-// Runs the six SIS runs, A, and both SWD series. Throws ScenarioError (scenarios.hpp) when a SIS run
-// does not reach the 0.375 g its regression needs.
-TestResult run_test(const VehicleParameters& parameters, const RunSettings& run_settings, const TestSettings& settings,
-                    SeriesObserver* observer = nullptr);
+// The test run by run (a Series, series.hpp, drives it offline and live): the six SIS runs, A, then
+// both SWD series. Each run's recording is analysed as it finishes, and only the results are kept.
+class TestSequence {
+ public:
+  explicit TestSequence(TestSettings settings);
+  // The next run, or nullptr when the test is complete or stopped: a SIS run that does not reach the
+  // 0.375 g its regression needs stops it (error() says so).
+  const SeriesRun* next();
+  void finished(const Recording& recording);
+  const std::string& error() const noexcept { return error_; }
+  const TestResult& result() const noexcept { return result_; }
+  const TestSettings& settings() const noexcept { return settings_; }
+  std::size_t runs_finished() const noexcept { return result_.sis.size() + result_.swd.size(); }
+  // Every run of both series has finished (result().passed is the verdict only then).
+  bool complete() const noexcept;
+
+ private:
+  TestSettings settings_;
+  TestResult result_;
+  SeriesRun run_;
+  std::vector<double> amplitudes_;  // of one series, once A is known
+  int sis_index_ = 0;               // SIS runs begun
+  std::size_t swd_index_ = 0;       // SWD runs begun
+  std::string error_;
+};
 
 }  // namespace hilemu::emulator::manoeuvres::fmvss126

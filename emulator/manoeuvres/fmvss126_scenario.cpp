@@ -2,6 +2,7 @@
 // series scenario, with its options, tables and verdict.
 
 #include <cmath>
+#include <memory>
 
 #include "emulator/manoeuvres/fmvss126.hpp"
 #include "emulator/manoeuvres/linear_handling.hpp"
@@ -33,29 +34,46 @@ fmvss126::TestSettings test_settings(const ScenarioContext& context) {
   return settings;
 }
 
-void run_fmvss126(const ScenarioContext& context, SeriesObserver* observer, ScenarioResult& result) {
-  const fmvss126::TestSettings settings = test_settings(context);
+// The test as a Series: fmvss126::TestSequence runs it, summarise() turns its results into the tables
+// and the verdict.
+class Fmvss126Series final : public Series {
+ public:
+  Fmvss126Series(const ScenarioContext& context, bool gvwr_given)
+      : parameters_(context.parameters()), sequence_(test_settings(context)), gvwr_given_(gvwr_given) {}
+  const SeriesRun* next() override { return sequence_.next(); }
+  void finished(const Recording& recording) override { sequence_.finished(recording); }
+  const std::string& error() const override { return sequence_.error(); }
+  std::size_t runs_finished() const override { return sequence_.runs_finished(); }
+  void summarise(Summary& summary) const override;
+
+ private:
+  VehicleParameters parameters_;
+  fmvss126::TestSequence sequence_;
+  bool gvwr_given_;
+};
+
+void Fmvss126Series::summarise(Summary& summary) const {
+  const fmvss126::TestSettings& settings = sequence_.settings();
   const fmvss126::Procedure& procedure = settings.procedure;
-  fmvss126::TestResult test = fmvss126::run_test(context.parameters(), context.settings(), settings, observer);
-  Summary& summary = result.summary;
+  const fmvss126::TestResult& test = sequence_.result();
+  const VehicleParameters& parameters = parameters_;
 
   const double speed = procedure.speed;
   const double ay = procedure.sis_lateral_acceleration * standard_gravity;
-  const UndersteerGradient origin =
-      understeer_gradient(context.parameters(), speed, 0.0, settings.road.friction_coefficient[0]);
+  const UndersteerGradient origin = understeer_gradient(parameters, speed, 0.0, settings.road.friction_coefficient[0]);
   const UndersteerGradient operating =
-      understeer_gradient(context.parameters(), speed, ay, settings.road.friction_coefficient[0]);
+      understeer_gradient(parameters, speed, ay, settings.road.friction_coefficient[0]);
   summary.add("a", to_degrees(test.a), "deg",
               "S7.6.1: steering-wheel angle of 0.3 g, mean of the six SIS regressions, to 0.1 deg");
   summary.add("a_predicted_linear",
-              to_degrees(steady_state_steering_wheel_angle(context.parameters(), origin.total(), speed, ay)), "deg",
+              to_degrees(steady_state_steering_wheel_angle(parameters, origin.total(), speed, ay)), "deg",
               "i_s (L + K v^2) a_y / v^2 with the preset's understeer gradient at the origin (linear_handling.hpp)");
   summary.add("a_predicted_at_0_3_g",
-              to_degrees(steady_state_steering_wheel_angle(context.parameters(), operating.total(), speed, ay)), "deg",
+              to_degrees(steady_state_steering_wheel_angle(parameters, operating.total(), speed, ay)), "deg",
               "the same with the tires' secant stiffness and trail at 0.3 g (the linear car equivalent there)");
-  const double lag = ramp_lag(context.parameters(), operating, speed);
+  const double lag = ramp_lag(parameters, operating, speed);
   summary.add("a_predicted_ramp",
-              to_degrees(steady_state_steering_wheel_angle(context.parameters(), operating.total(), speed, ay) +
+              to_degrees(steady_state_steering_wheel_angle(parameters, operating.total(), speed, ay) +
                          procedure.sis_steering_rate * lag),
               "deg",
               "a_predicted_at_0_3_g + 13.5 deg/s x the ramp lag " + number(lag) +
@@ -69,7 +87,7 @@ void run_fmvss126(const ScenarioContext& context, SeriesObserver* observer, Scen
   const double required = settings.gross_vehicle_weight_rating > procedure.heavy_gvwr ? procedure.displacement_heavy
                                                                                       : procedure.displacement_light;
   summary.add("gvwr", settings.gross_vehicle_weight_rating, "kg",
-              context.is_set("gvwr") ? "--gvwr" : "not given: the preset's total mass is taken as GVWR");
+              gvwr_given_ ? "--gvwr" : "not given: the preset's total mass is taken as GVWR");
   summary.add("lateral_displacement_required", required, "m", "S5.2.3, at BOS + 1.07 s; S5.2: runs from 5 A");
 
   SummaryTable sis;
@@ -125,21 +143,24 @@ void run_fmvss126(const ScenarioContext& context, SeriesObserver* observer, Scen
   summary.add("yaw_ratio_1750ms_max", 100.0 * worst_1750, "%", "S5.2.2: <= 20 %");
   summary.add("lateral_displacement_min", checked ? least_displacement : NAN, "m",
               "S5.2.3: smallest over the " + std::to_string(checked) + " runs from 5 A");
-  summary.passed = test.passed;
-  summary.verdict = std::string{test.passed ? "PASS" : "FAIL"} + ": " + std::to_string(test.swd.size() - failed) +
-                    " of " + std::to_string(test.swd.size()) +
-                    " sine-with-dwell runs meet the criteria (A = " + number(to_degrees(test.a)) + " deg, " +
-                    (settings.stability_control ? "with the example ESC stand-in" : "without ESC") + ")";
+  const bool complete = sequence_.complete();
+  summary.passed = complete && test.passed;
+  const std::string counted = std::to_string(test.swd.size() - failed) + " of " + std::to_string(test.swd.size()) +
+                              " sine-with-dwell runs meet the criteria (A = " + number(to_degrees(test.a)) + " deg, " +
+                              (settings.stability_control ? "with the example ESC stand-in" : "without ESC") + ")";
+  summary.verdict = complete ? std::string{test.passed ? "PASS" : "FAIL"} + ": " + counted
+                             : "INCOMPLETE: the test stopped after " + std::to_string(sequence_.runs_finished()) +
+                                   " runs (" + (sequence_.error().empty() ? "the run ended" : sequence_.error()) +
+                                   "); " + counted;
   summary.notes.push_back(
       "FMVSS 126 S7.6/S7.9/S7.11; the simulation's deviations from the track procedure are listed in "
       "docs/manoeuvres.md (fmvss126): ideal sensors at the CG, no cool-down or tire conditioning, the SIS ramp "
       "runs to 135 deg, the SWD coasts from 82 km/h and steers on reaching 80 km/h");
-  result.manoeuvre = std::move(test.last_manoeuvre);
-  result.recording = std::move(test.last_recording);
 }
 
-Manoeuvre no_build(const ScenarioContext&) { return {}; }
-void no_analysis(const ScenarioContext&, const Manoeuvre&, const Recording&, Summary&) {}
+std::unique_ptr<Series> make_fmvss126(const ScenarioContext& context) {
+  return std::make_unique<Fmvss126Series>(context, context.is_set("gvwr"));
+}
 
 }  // namespace
 
@@ -153,9 +174,9 @@ ScenarioDefinition fmvss126() {
                       "gross vehicle weight rating (S5.2.3: > 3500 kg needs 1.52 m, else 1.83 m); "
                       "default: the preset's total mass"}},
                     road_options()}),
-      &no_build,
-      &no_analysis};
-  definition.run_series = &run_fmvss126;
+      nullptr,
+      nullptr};
+  definition.make_series = &make_fmvss126;
   return definition;
 }
 

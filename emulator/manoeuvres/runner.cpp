@@ -11,31 +11,33 @@ namespace hilemu::emulator::manoeuvres {
 
 namespace {
 
+std::array<std::vector<double>*, 22> all_series(Recording& recording) {
+  return {&recording.time,
+          &recording.target_speed,
+          &recording.accelerator_pedal,
+          &recording.master_cylinder_pressure,
+          &recording.crosswind_speed,
+          &recording.path_lateral_offset,
+          &recording.road_distance,
+          &recording.speed,
+          &recording.lateral_velocity,
+          &recording.yaw_rate,
+          &recording.longitudinal_acceleration,
+          &recording.lateral_acceleration,
+          &recording.sideslip_angle,
+          &recording.roll_angle,
+          &recording.pitch_angle,
+          &recording.pitch_rate,
+          &recording.position_x,
+          &recording.position_y,
+          &recording.heading,
+          &recording.steering_wheel_angle,
+          &recording.road_wheel_angle,
+          &recording.column_torque};
+}
+
 void reserve(Recording& recording, std::size_t samples) {
-  for (auto* series : {&recording.time,
-                       &recording.target_speed,
-                       &recording.accelerator_pedal,
-                       &recording.master_cylinder_pressure,
-                       &recording.crosswind_speed,
-                       &recording.path_lateral_offset,
-                       &recording.road_distance,
-                       &recording.speed,
-                       &recording.lateral_velocity,
-                       &recording.yaw_rate,
-                       &recording.longitudinal_acceleration,
-                       &recording.lateral_acceleration,
-                       &recording.sideslip_angle,
-                       &recording.roll_angle,
-                       &recording.pitch_angle,
-                       &recording.pitch_rate,
-                       &recording.position_x,
-                       &recording.position_y,
-                       &recording.heading,
-                       &recording.steering_wheel_angle,
-                       &recording.road_wheel_angle,
-                       &recording.column_torque}) {
-    series->reserve(samples);
-  }
+  for (auto* series : all_series(recording)) series->reserve(samples);
   for (std::size_t i = 0; i < wheel::count; ++i) {
     recording.slip_ratio[i].reserve(samples);
     recording.vertical_force[i].reserve(samples);
@@ -43,6 +45,18 @@ void reserve(Recording& recording, std::size_t samples) {
     recording.friction_coefficient[i].reserve(samples);
   }
   recording.phase.reserve(samples);
+}
+
+void clear(Recording& recording) {
+  for (auto* series : all_series(recording)) series->clear();
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    recording.slip_ratio[i].clear();
+    recording.vertical_force[i].clear();
+    recording.longitudinal_force[i].clear();
+    recording.friction_coefficient[i].clear();
+  }
+  recording.phase.clear();
+  recording.phases.clear();
 }
 
 void append(Recording& recording, const DriverCommand& command, const VehicleOutputs& outputs) {
@@ -87,46 +101,76 @@ const PhaseSpan* Recording::find_phase(const std::string& name) const {
   return nullptr;
 }
 
+void RunRecorder::begin(const Manoeuvre& manoeuvre, double dt, std::size_t max_recorded_samples) {
+  manoeuvre_ = &manoeuvre;
+  const auto longest = static_cast<std::size_t>(std::ceil(manoeuvre.longest_duration() / dt)) + 2;
+  const std::size_t limit = std::max<std::size_t>(max_recorded_samples, 1000);
+  every_ = static_cast<long long>((longest + limit - 1) / limit);
+  clear(recording_);
+  recording_.step_size = dt * static_cast<double>(every_);
+  reserve(recording_, longest / static_cast<std::size_t>(every_) + 2);
+  // Every phase's span exists from the start (names copied now, not on the step path); each is
+  // filled in when the run enters and leaves the phase.
+  for (const Phase& phase : manoeuvre.phases) recording_.phases.push_back({phase.name, 0, 0, 0.0, 0.0});
+  index_ = 0;
+  phase_ = -1;
+}
+
+void RunRecorder::enter_phases_up_to(int phase, double time) {
+  while (phase_ < phase) {
+    if (phase_ >= 0) close_phase(time);
+    PhaseSpan& span = recording_.phases[static_cast<std::size_t>(++phase_)];
+    span.first = span.last = recording_.size();
+    span.start_time = span.end_time = time;
+  }
+}
+
+void RunRecorder::close_phase(double time) {
+  PhaseSpan& span = recording_.phases[static_cast<std::size_t>(phase_)];
+  span.last = recording_.size();
+  span.end_time = time;
+}
+
+void RunRecorder::sample(const DriverCommand& command, const VehicleOutputs& outputs) {
+  enter_phases_up_to(command.phase, outputs.time);
+  if (index_ % every_ == 0) append(recording_, command, outputs);
+  ++index_;
+}
+
+void RunRecorder::finish(const DriverCommand& command, const VehicleOutputs& outputs) {
+  // Every phase gets its span, those the manoeuvre ended before too (offline: one per phase).
+  enter_phases_up_to(static_cast<int>(manoeuvre_->phases.size()) - 1, outputs.time);
+  if (phase_ >= 0) close_phase(outputs.time);
+  append(recording_, command, outputs);
+}
+
 Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& parameters, const RunSettings& settings,
                         RunObserver* observer) {
   Vehicle vehicle{parameters, settings.step_size, settings.model};
   vehicle.reset(manoeuvre.initial_speed);
   const double dt = vehicle.step_size();
-
-  const auto longest = static_cast<std::size_t>(std::ceil(manoeuvre.longest_duration() / dt)) + 2;
-  const std::size_t limit = std::max<std::size_t>(settings.max_recorded_samples, 1000);
-  const long long every = static_cast<long long>((longest + limit - 1) / limit);
-  Recording recording;
-  recording.step_size = dt * static_cast<double>(every);
-  reserve(recording, longest / static_cast<std::size_t>(every) + 2);
+  RunRecorder recorder;
+  recorder.begin(manoeuvre, dt, settings.max_recorded_samples);
 
   ManoeuvreDriver driver(manoeuvre, parameters, settings.speed_controller, settings.road, dt);
   driver.reset(vehicle.outputs());
   VehicleInputs inputs;
   inputs.road = manoeuvre.road;
   long long index = 0;
-
-  while (driver.begin_next_phase(vehicle.outputs())) {
-    const Phase& phase = manoeuvre.phases[static_cast<std::size_t>(driver.phase())];
-    PhaseSpan span{phase.name, recording.size(), recording.size(), vehicle.time(), vehicle.time()};
-    while (driver.phase_running()) {
-      const VehicleOutputs& outputs = vehicle.outputs();
-      const DriverCommand& command = driver.command(outputs, inputs);
-      if (index % every == 0) append(recording, command, outputs);
-      if (observer) observer->sample(index, command, outputs, false);
-      ++index;
-      vehicle.step(inputs);
-      driver.stepped(vehicle.outputs());
-    }
-    span.last = recording.size();
-    span.end_time = vehicle.time();
-    recording.phases.push_back(span);
+  while (driver.next_step(vehicle.outputs())) {
+    const VehicleOutputs& outputs = vehicle.outputs();
+    const DriverCommand& command = driver.command(outputs, inputs);
+    recorder.sample(command, outputs);
+    if (observer) observer->sample(index, command, outputs, false);
+    ++index;
+    vehicle.step(inputs);
+    driver.stepped(vehicle.outputs());
   }
   const VehicleOutputs& final_outputs = vehicle.outputs();
   const DriverCommand& command = driver.final_command();
-  append(recording, command, final_outputs);
+  recorder.finish(command, final_outputs);
   if (observer) observer->sample(index, command, final_outputs, true);
-  return recording;
+  return recorder.take();
 }
 
 }  // namespace hilemu::emulator::manoeuvres

@@ -83,6 +83,33 @@ struct Recording {
   const PhaseSpan* find_phase(const std::string& name) const;
 };
 
+// Builds the Recording of one run sample by sample, for whoever steps the model: run_manoeuvre here,
+// and the live session (hil/session.hpp) that drives a scenario tick by tick. One home so that the
+// metrics of a live run are computed from exactly what an offline run would keep.
+//   recorder.begin(manoeuvre, dt, limit);           // before the first step (reserves: no allocation after)
+//   recorder.sample(command, outputs);              // each step, with the outputs at its start
+//   recorder.finish(final_command, final_outputs);  // the state after the last step
+// Phases are told by the commands' phase index; a phase the driver passed without a step gets an
+// empty span, as offline.
+class RunRecorder {
+ public:
+  void begin(const Manoeuvre& manoeuvre, double dt, std::size_t max_recorded_samples);
+  void sample(const DriverCommand& command, const VehicleOutputs& outputs);
+  void finish(const DriverCommand& command, const VehicleOutputs& outputs);
+  // The run as recorded; begin() clears it, keeping its buffers.
+  const Recording& recording() const noexcept { return recording_; }
+  Recording take() { return std::move(recording_); }
+
+ private:
+  void enter_phases_up_to(int phase, double time);
+  void close_phase(double time);
+  const Manoeuvre* manoeuvre_ = nullptr;
+  Recording recording_;
+  long long every_ = 1;
+  long long index_ = 0;
+  int phase_ = -1;  // whose span is open
+};
+
 // Runs `manoeuvre` to its end. Throws std::invalid_argument for a bad step size (see Vehicle).
 Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& parameters, const RunSettings& settings,
                         RunObserver* observer = nullptr);

@@ -236,21 +236,71 @@ OptionValues scenario_options(const ScenarioDefinition& definition, const Option
   return options;
 }
 
+namespace {
+
+// A scenario of one run: built when the series is made (bad options fail then), analysed when it finishes.
+class SingleRunSeries final : public Series {
+ public:
+  SingleRunSeries(const ScenarioDefinition& definition, const VehicleParameters& parameters,
+                  const RunSettings& settings, OptionValues options)
+      : definition_(definition), parameters_(parameters), settings_(settings), options_(std::move(options)) {
+    run_.name = definition.name;
+    run_.manoeuvre = definition.build(context());
+  }
+  const SeriesRun* next() override {
+    if (begun_) return nullptr;
+    begun_ = true;
+    return &run_;
+  }
+  void finished(const Recording& recording) override {
+    summary_ = Summary{};
+    summary_.notes = run_.manoeuvre.notes;
+    definition_.analyse(context(), run_.manoeuvre, recording, summary_);
+    summary_.peaks = standard_peaks(recording);
+    finished_ = true;
+  }
+  const std::string& error() const override { return error_; }
+  void summarise(Summary& summary) const override {
+    if (finished_) summary = summary_;
+  }
+  std::size_t runs_finished() const override { return finished_ ? 1 : 0; }
+
+ private:
+  ScenarioContext context() const { return ScenarioContext{parameters_, settings_, options_}; }
+  const ScenarioDefinition& definition_;
+  VehicleParameters parameters_;
+  RunSettings settings_;
+  OptionValues options_;
+  SeriesRun run_;
+  Summary summary_;
+  std::string error_;
+  bool begun_ = false;
+  bool finished_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Series> make_series(const ScenarioDefinition& definition, const VehicleParameters& parameters,
+                                    const RunSettings& settings, const OptionValues& options) {
+  if (definition.make_series) return definition.make_series(ScenarioContext{parameters, settings, options});
+  return std::make_unique<SingleRunSeries>(definition, parameters, settings, options);
+}
+
 ScenarioResult run_scenario(const ScenarioDefinition& definition, const VehicleParameters& parameters,
                             const RunSettings& settings, const OptionValues& given, RunObserver* observer,
                             SeriesObserver* series_observer) {
   ScenarioResult result;
   result.options = scenario_options(definition, given);
-  const ScenarioContext context{parameters, settings, result.options};
-  if (definition.run_series) {
-    definition.run_series(context, series_observer, result);
-    return result;
+  const std::unique_ptr<Series> series = make_series(definition, parameters, settings, result.options);
+  while (const SeriesRun* run = series->next()) {
+    RunObserver* run_observer = series_observer ? series_observer->begin_run(run->name) : observer;
+    result.recording = run_manoeuvre(run->manoeuvre, parameters, settings, run_observer);
+    if (series_observer) series_observer->end_run();
+    result.manoeuvre = run->manoeuvre;
+    series->finished(result.recording);
   }
-  result.manoeuvre = definition.build(context);
-  result.recording = run_manoeuvre(result.manoeuvre, parameters, settings, observer);
-  result.summary.notes = result.manoeuvre.notes;
-  definition.analyse(context, result.manoeuvre, result.recording, result.summary);
-  result.summary.peaks = standard_peaks(result.recording);
+  if (!series->error().empty()) throw ScenarioError(series->error());
+  series->summarise(result.summary);
   return result;
 }
 

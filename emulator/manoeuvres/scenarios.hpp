@@ -7,6 +7,7 @@
 // turns the Recording into a Summary of the metrics that scenario exists to measure.
 
 #include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,6 +16,7 @@
 #include "common/error.hpp"
 #include "emulator/manoeuvres/manoeuvre.hpp"
 #include "emulator/manoeuvres/runner.hpp"
+#include "emulator/manoeuvres/series.hpp"
 #include "emulator/manoeuvres/summary.hpp"
 
 namespace hilemu::emulator::manoeuvres {
@@ -53,19 +55,17 @@ class ScenarioContext {
   OptionValues options_;
 };
 
-struct ScenarioResult;
-
 struct ScenarioDefinition {
   std::string name;
   std::string title;      // one line for `--list`
   std::string reference;  // seed section / standard it reproduces
   std::vector<OptionSpec> options;
+  // One run: the manoeuvre, and its metrics from the run's recording.
   Manoeuvre (*build)(const ScenarioContext& context);
   void (*analyse)(const ScenarioContext& context, const Manoeuvre& manoeuvre, const Recording& recording,
                   Summary& summary);
-  // A series of runs (FMVSS 126): when set, run_scenario calls it instead of build, run and analyse. It
-  // fills result.summary and leaves the last run in result.manoeuvre and result.recording.
-  void (*run_series)(const ScenarioContext& context, SeriesObserver* observer, ScenarioResult& result) = nullptr;
+  // A series of runs (FMVSS 126), instead of build and analyse: it may throw ScenarioError for bad options.
+  std::unique_ptr<Series> (*make_series)(const ScenarioContext& context) = nullptr;
 };
 
 std::span<const ScenarioDefinition> scenario_catalogue();
@@ -73,8 +73,8 @@ const ScenarioDefinition* find_scenario(std::string_view name);
 
 struct ScenarioResult {
   OptionValues options;  // every option of the scenario with the value used
-  Manoeuvre manoeuvre;
-  Recording recording;
+  Manoeuvre manoeuvre;   // of the last run
+  Recording recording;   // of the last run
   Summary summary;
 };
 
@@ -82,9 +82,15 @@ struct ScenarioResult {
 // fills in the defaults: every option of the scenario with the value to use.
 OptionValues scenario_options(const ScenarioDefinition& definition, const OptionValues& given);
 
+// The scenario as a Series (series.hpp): the definition's own, or a series of one run (build, then
+// analyse and the standard peaks when it finishes). `options` as scenario_options returns them. Throws
+// ScenarioError for an impossible option value.
+std::unique_ptr<Series> make_series(const ScenarioDefinition& definition, const VehicleParameters& parameters,
+                                    const RunSettings& settings, const OptionValues& options);
+
 // Checks `given` against the definition (unknown names, non-finite values -> ScenarioError), fills in
-// defaults, builds, runs and analyses. The observer sees every sample (e.g. a CSV writer); a series
-// reports its runs to `series_observer` instead.
+// defaults, builds, runs and analyses: every run of its series (make_series) from a reset vehicle. The observer sees
+// every sample (e.g. a CSV writer); a series reports its runs to `series_observer` instead.
 ScenarioResult run_scenario(const ScenarioDefinition& definition, const VehicleParameters& parameters,
                             const RunSettings& settings, const OptionValues& given, RunObserver* observer = nullptr,
                             SeriesObserver* series_observer = nullptr);

@@ -16,6 +16,7 @@
 #include "hil/live/socketcan_ports.hpp"
 #include "hil/mapping_file.hpp"
 #include "hil/model_fault_report.hpp"
+#include "hil/scenario_report.hpp"
 #include "hil/replay/recorder.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/session.hpp"
@@ -42,9 +43,11 @@ std::string describe_setup(const LiveRunRequest& request, const std::shared_ptr<
   text += fmt::format("vehicle {} ({}), step {:g} ms\n", options.vehicle,
                       setup.model_kind() == emulator::ModelKind::bicycle ? "bicycle" : "two-track", options.step * 1e3);
   if (const auto& scenario = setup.session_options.scenario) {
-    text += fmt::format("scenario {} ({} phases, at most {:g} s, from {:g} km/h), speed controller {}\n",
-                        scenario->name, scenario->manoeuvre.phases.size(), scenario->manoeuvre.longest_duration(),
-                        scenario->manoeuvre.initial_speed * 3.6, options.scenario_driver);
+    text +=
+        fmt::format("scenario {} ({}{} phases, at most {:g} s, from {:g} km/h), speed controller {}\n", scenario->name,
+                    scenario->series ? "a series of runs, the vehicle reset between them; first: " : "",
+                    scenario->first_run.phases.size(), scenario->first_run.longest_duration(),
+                    scenario->first_run.initial_speed * 3.6, options.scenario_driver);
   }
   for (std::size_t index = 0; index < mapping.outputs.size(); ++index) {
     text += fmt::format("  {} every {} ticks, phase {}\n", mapping.outputs[index].name,
@@ -153,6 +156,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
   }
   outcome.model_fault = model_fault_message("run", session);
   outcome.exit_status = exit_status_after_model(outcome.exit_status, session);
+  outcome.exit_status = exit_status_after_scenario(outcome.exit_status, session);
   return outcome;
 }
 

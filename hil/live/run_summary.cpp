@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hil/model_fault_report.hpp"
+#include "hil/scenario_report.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -77,6 +78,7 @@ Summary run_summary(const Session& session, const LiveResult& result) {
       .text("emulator_state", "emulator state", std::string(to_string(session.status().state)));
 
   add_model_section(summary, session);
+  add_scenario_section(summary, session);
 
   if (result.lock_step) {
     // Lock-step runs on a virtual clock: the timing section below is all zeros by construction.

@@ -17,6 +17,7 @@
 #include "hil/bus_interfaces.hpp"
 #include "hil/data_directories.hpp"
 #include "hil/model_fault_report.hpp"
+#include "hil/scenario_report.hpp"
 #include "hil/replay/output_comparison.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/replay/replay.hpp"
@@ -329,6 +330,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
       .count("frames_received", "frames received", input.frames.size())
       .count("frames_sent", "sent", run.frames_sent);
   add_model_section(summary, *session);
+  add_scenario_section(summary, *session);
 
   if (request.check) {
     for (std::string& line : skipped_outputs) input.skipped.push_back(std::move(line));
@@ -354,6 +356,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     outcome.warnings.push_back(fault);
   }
   outcome.exit_status = exit_status_after_model(outcome.exit_status, *session);
+  outcome.exit_status = exit_status_after_scenario(outcome.exit_status, *session);
   outcome.skipped = std::move(input.skipped);
   return outcome;
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "emulator/manoeuvres/runner.hpp"
+#include "emulator/manoeuvres/scenarios.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
@@ -46,10 +47,10 @@ void expect_same_trajectory(const std::string& name, std::map<std::string, doubl
   emulator::manoeuvres::RunSettings settings;
   settings.step_size = setup.options.step;
   settings.model = setup.model;
-  settings.speed_controller = drive.speed_controller;
+  settings.speed_controller = drive.settings.speed_controller;
   settings.max_recorded_samples = 10'000'000;
   const emulator::manoeuvres::Recording offline =
-      emulator::manoeuvres::run_manoeuvre(drive.manoeuvre, setup.parameters, settings);
+      emulator::manoeuvres::run_manoeuvre(drive.first_run, setup.parameters, settings);
   ASSERT_GT(offline.size(), 100U);
 
   auto session = setup.make_session();
@@ -85,7 +86,7 @@ TEST(LiveScenario, AbsBrakingOnSplitMuFollowsTheOfflineTrajectoryToTheBit) {
 TEST(LiveScenario, ScenarioOptionsChangeTheManoeuvre) {
   expect_same_trajectory("step_steer", {{"speed", 60.0}});
   const hil::Setup slow = load_setup(scenario_setup("step_steer", {{"speed", 60.0}}));
-  EXPECT_NEAR(slow.session_options.scenario->manoeuvre.initial_speed, 60.0 / 3.6, 1e-12);
+  EXPECT_NEAR(slow.session_options.scenario->first_run.initial_speed, 60.0 / 3.6, 1e-12);
 }
 
 // A driver frame on the bus: ignored by default (the built-in driver steers), obeyed with
@@ -169,6 +170,92 @@ TEST(LiveScenario, ARecordedLiveScenarioRunEndsWithTheManoeuvreAndReplaysToZeroD
   std::string stripped = config.substr(0, config.find("\n[scenario]")) + config.substr(config.find("\n[result]"));
   write_file(directory.path() / "run" / recording_config_file, stripped);
   EXPECT_FALSE(check_recording(directory.path() / "run").identical());
+}
+
+// A series live (FMVSS 126, six SIS runs, A, both SWD series): the session resets the vehicle between
+// runs within the process and analyses each run as it ends, with the same series code as offline.
+// With no ECU on the bus the live runs are the offline runs to the bit, so every table entry, A and
+// the verdict must be equal exactly, not nearly.
+emulator::manoeuvres::Summary expect_series_as_offline(double esc) {
+  const hil::Setup setup = load_setup(scenario_setup("fmvss126", {{"esc", esc}}));
+  EXPECT_TRUE(setup.session_options.scenario->series);
+  const ScenarioDrive& drive = *setup.session_options.scenario;
+  const emulator::manoeuvres::ScenarioResult offline =
+      emulator::manoeuvres::run_scenario(*drive.definition, setup.parameters, drive.settings, {{"esc", esc}});
+
+  auto session = setup.make_session();
+  std::uint64_t tick = 0;
+  while (!session->manoeuvre_finished() && tick < 2'000'000) session->tick(tick++, {});
+  EXPECT_TRUE(session->manoeuvre_finished()) << "the series ended";
+  emulator::manoeuvres::Summary live;
+  session->scenario_series()->summarise(live);
+  EXPECT_EQ(live.verdict, offline.summary.verdict);
+  EXPECT_EQ(live.passed, offline.summary.passed);
+  EXPECT_EQ(live.tables.size(), offline.summary.tables.size());
+  for (std::size_t t = 0; t < std::min(live.tables.size(), offline.summary.tables.size()); ++t) {
+    EXPECT_EQ(live.tables[t].labels, offline.summary.tables[t].labels);
+    EXPECT_EQ(live.tables[t].rows, offline.summary.tables[t].rows) << live.tables[t].name;
+  }
+  EXPECT_EQ(live.find("a")->value, offline.summary.find("a")->value);
+  // One reset per run: 6 SIS runs and both SWD series; each run begins at a later tick.
+  const auto& starts = session->scenario_run_ticks();
+  EXPECT_EQ(starts.size(), session->scenario_series()->runs_finished());
+  EXPECT_EQ(starts.size(), 6 + live.tables[1].rows.size());
+  for (std::size_t run = 1; run < starts.size(); ++run) EXPECT_GT(starts[run], starts[run - 1] + 1000) << run;
+  return live;
+}
+
+TEST(LiveScenario, TheFmvss126SeriesWithTheEscStandInRunsLiveAndPassesAsOffline) {
+  const emulator::manoeuvres::Summary live = expect_series_as_offline(1.0);
+  EXPECT_EQ(live.passed, std::optional<bool>(true)) << live.verdict;
+}
+
+TEST(LiveScenario, TheFmvss126SeriesWithoutEscRunsLiveAndFailsAsOffline) {
+  // semar_t (the default vehicle) spins in the large sine-with-dwell runs without ESC (docs/validation.md).
+  const emulator::manoeuvres::Summary live = expect_series_as_offline(0.0);
+  EXPECT_EQ(live.passed, std::optional<bool>(false)) << live.verdict;
+}
+
+TEST(LiveScenario, ASeriesCutShortIsIncompleteNotPassed) {
+  // --duration shorter than the series: the verdict must not claim a pass from the runs so far.
+  const hil::Setup setup = load_setup(scenario_setup("fmvss126", {{"esc", 1.0}}));
+  auto session = setup.make_session();
+  for (std::uint64_t tick = 0; tick < 60'000; ++tick) session->tick(tick, {});
+  EXPECT_FALSE(session->manoeuvre_finished());
+  emulator::manoeuvres::Summary live;
+  session->scenario_series()->summarise(live);
+  EXPECT_EQ(live.passed, std::optional<bool>(false));
+  EXPECT_EQ(live.verdict.rfind("INCOMPLETE", 0), 0U) << live.verdict;
+}
+
+TEST(LiveScenario, ARecordedFmvss126SeriesReplaysToZeroDifferencesWithTheSameVerdict) {
+  // The resets between runs are decided by the series code from the model's state, which replay
+  // reproduces from the recorded ticks and frames: the replay resets at the same ticks, sends the same
+  // bytes and reports the same verdict (exit status 1 without ESC: the negative verdict, as the run).
+  for (const double esc : {1.0, 0.0}) {
+    ScratchDirectory directory("live-series");
+    const hil::Setup setup = load_setup(scenario_setup("fmvss126", {{"esc", esc}}));
+    auto session = setup.make_session();
+    RecorderOptions record;
+    record.directory = directory.path() / "run";
+    record.step = session->step();
+    Recorder recorder(record, make_recording_config(setup, {"vcan0"}));
+    LiveOptions live;
+    live.lock_step_timeout = std::chrono::milliseconds(20);
+    LiveRunner runner(*session, live, nullptr, &recorder);
+    SilentBus bus;
+    const LiveResult result = runner.run(bus);
+    recorder.stop("manoeuvre");
+    EXPECT_EQ(result.loop.reason, realtime::StopReason::callback_returned_false) << "ended with the series";
+    ASSERT_TRUE(session->manoeuvre_finished());
+
+    const OutputComparison comparison = check_recording(directory.path() / "run");
+    EXPECT_TRUE(comparison.identical()) << comparison.differing << " differing, " << comparison.missing << " missing";
+    const CommandResult replay = run_hilemu("replay '" + (directory.path() / "run").string() + "' --check");
+    EXPECT_EQ(replay.status, esc == 1.0 ? 0 : 1) << replay.output;
+    EXPECT_NE(replay.output.find(esc == 1.0 ? ": PASS: 52 of 52" : ": FAIL: "), std::string::npos) << replay.output;
+    EXPECT_NE(replay.output.find("identical"), std::string::npos) << replay.output;
+  }
 }
 
 }  // namespace

@@ -221,7 +221,7 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
 
   if (arguments.vehicle.empty()) throw UsageError("missing --vehicle PRESET (a preset name or a .toml file)");
   if (arguments.out.empty()) {
-    throw UsageError(definition->run_series
+    throw UsageError(definition->make_series
                          ? "missing --out DIRECTORY (scenario " + definition->name + " writes one CSV per run)"
                          : "missing --out FILE.csv");
   }
@@ -273,7 +273,7 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   }
   if (arguments.every < 1) throw UsageError("--every: must be at least 1");
 
-  if (definition->run_series) return run_series(*definition, parameters, settings, given, arguments, road);
+  if (definition->make_series) return run_series(*definition, parameters, settings, given, arguments, road);
 
   const std::filesystem::path csv = arguments.out;
   const std::filesystem::path summary =

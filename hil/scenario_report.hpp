@@ -1,0 +1,20 @@
+#pragma once
+// How `hilemu run --scenario` and `hilemu replay` of such a recording report the scenario the session
+// drove: one "scenario" section in the exit summary (its runs, its metrics, its tables one row per
+// line, its verdict) and exit status 1 when the scenario has a criterion that is not met, or its series
+// stopped before its end (FMVSS 126 cut short by --duration or a signal is not a pass). Shared by both
+// commands so that a replay reports exactly what the run did.
+
+#include "hil/session.hpp"
+#include "hil/summary.hpp"
+
+namespace hilemu::hil {
+
+// Appends the section "scenario" when the session drove one; nothing otherwise.
+void add_scenario_section(Summary& summary, const Session& session);
+
+// `status`, or 1 (ExitStatus::check_failed) when `status` is 0 and the session's scenario has a
+// negative or incomplete verdict.
+int exit_status_after_scenario(int status, const Session& session);
+
+}  // namespace hilemu::hil
