@@ -55,9 +55,13 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
   if (options_.scenario) {
     const ScenarioDrive& drive = *options_.scenario;
     base_inputs_.road = drive.manoeuvre.road;
-    driver_.emplace(drive.manoeuvre, drive.parameters, drive.speed_controller, nullptr, vehicle_.step_size());
+    driver_.emplace(drive.manoeuvre, drive.parameters, drive.speed_controller, options_.road, vehicle_.step_size());
     driver_->reset(vehicle_.outputs());
     driver_finished_ = !driver_->next_step(vehicle_.outputs());
+  } else if (options_.road) {
+    road_.emplace(options_.road, vehicle_.parameters());
+    road_->reset(vehicle_.outputs());
+    base_inputs_.road = road_->conditions();
   }
   inputs_ = base_inputs_;
   monitor_.apply(inputs_);
@@ -87,6 +91,13 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
   if (!model_fault_tick_) {
     if (driver_) {
       for (std::uint64_t step = 0; step < steps; ++step) drive_one_step();
+    } else if (road_) {
+      // As the offline runner: the conditions under the wheels before the step, the distance after.
+      for (std::uint64_t step = 0; step < steps; ++step) {
+        inputs_.road = road_->conditions();
+        vehicle_.step(inputs_);
+        road_->advance(vehicle_.outputs(), vehicle_.step_size());
+      }
     } else {
       for (std::uint64_t step = 0; step < steps; ++step) vehicle_.step(inputs_);
     }

@@ -37,6 +37,7 @@
 
 #include "dbc/database.hpp"
 #include "emulator/manoeuvres/manoeuvre_driver.hpp"
+#include "emulator/road.hpp"
 #include "emulator/vehicle.hpp"
 #include "hil/input_monitor.hpp"
 #include "hil/notice.hpp"
@@ -68,6 +69,11 @@ struct SessionOptions {
   // With a scenario: every input whose message is fresh (a valid frame within its timeout) overrides
   // what the built-in driver commands; when the message times out the driver takes over again.
   bool driver_override = false;
+  // A road file (`hilemu run --road`, docs/road.md "Live"): with a scenario it replaces the
+  // manoeuvre's road as offline; without one the session looks it up under the wheels before every
+  // model step. Nothing else may set the road then (load_setup refuses --friction and a mapping
+  // that feeds road.* inputs).
+  std::shared_ptr<const emulator::Road> road;
 };
 
 class Session {
@@ -131,6 +137,7 @@ class Session {
   std::optional<std::uint64_t> model_fault_tick_;
   std::optional<emulator::manoeuvres::ManoeuvreDriver> driver_;
   bool driver_finished_ = false;
+  std::optional<emulator::RoadTracker> road_;  // options_.road without a scenario
 };
 
 }  // namespace hilemu::hil

@@ -7,6 +7,7 @@
 #include "dbc/parser.hpp"
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
+#include "emulator/road_loader.hpp"
 #include "hil/data_directories.hpp"
 #include "hil/mapping_file.hpp"
 #include "hil/name_suggestions.hpp"
@@ -105,6 +106,49 @@ std::shared_ptr<const ScenarioDrive> make_scenario_drive(const Setup& setup) {
   return drive;
 }
 
+// The road of --road (or the replay's file): read within the road files' own limit, parsed with
+// file:line:column errors (RoadError), and refused with what else would set the road. Precedence is
+// not guessed: a road file, --friction and a mapping's road.* inputs each claim the whole road, so
+// only one of them may be given (docs/road.md, Live).
+void load_road_file(Setup& setup, const std::optional<SetupFile>& given) {
+  const SetupOptions& options = setup.options;
+  if (options.friction) {
+    throw SetupError(
+        "--friction and --road both set the road's friction: give one (a road of one friction is a road file "
+        "with one segment; docs/road.md, Live)");
+  }
+  for (const InputMapping& input : setup.mapping->inputs) {
+    for (const InputSignalMapping& signal : input.signals) {
+      if (signal.input != nullptr && signal.input->name.starts_with("road.")) {
+        throw SetupError(fmt::format(
+            "{}: error: the mapping feeds {} from message {} (signal {}), and --road {} sets the whole road: "
+            "give one of them (a road file, or the road from the bus; docs/road.md, Live)",
+            signal.location, signal.input->name, input.name, signal.signal ? signal.signal->name() : "?",
+            options.road));
+      }
+    }
+  }
+  SetupFile file;
+  if (given) {
+    file = *given;
+  } else {
+    file.path = absolute_path(emulator::find_road(options.road, road_directories()));
+    try {
+      file.bytes = read_regular_file(file.path, emulator::max_road_file_bytes);
+    } catch (const FileReadError& error) {
+      throw emulator::RoadError(file.path.string() + ": error: " + error.reason() + " (a road file: docs/road.md)");
+    }
+  }
+  if (file.bytes.size() > emulator::max_road_file_bytes) {
+    throw emulator::RoadError(fmt::format("{}: error: larger than {} bytes (a road file: docs/road.md)",
+                                          file.path.string(), emulator::max_road_file_bytes));
+  }
+  const emulator::RoadFile road = emulator::parse_road(file.bytes, file.path.string());
+  setup.road_path = file.path;
+  setup.road_bytes = std::move(file.bytes);
+  setup.session_options.road = road.road;
+}
+
 }  // namespace
 
 SetupFile read_setup_file(const fs::path& path) {
@@ -186,6 +230,7 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
   setup.vehicle_path = vehicle_file.path;
   setup.vehicle_bytes = std::move(vehicle_file.bytes);
   setup.parameters = emulator::parse_vehicle_parameters(setup.vehicle_bytes, setup.vehicle_path.string());
+  if (!options.road.empty() || files.road) load_road_file(setup, files.road);
   if (!options.scenario.empty()) setup.session_options.scenario = make_scenario_drive(setup);
   if (options.driver_override && options.scenario.empty()) throw SetupError("--driver-override needs --scenario NAME");
   setup.session_options.driver_override = options.driver_override;

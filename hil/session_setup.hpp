@@ -37,6 +37,8 @@ struct SetupOptions {
   std::map<std::string, double, std::less<>> scenario_options;  // as given (the rest: defaults)
   std::string scenario_driver = "seed001";                      // speed controller gains: seed001 or seed002
   bool driver_override = false;  // --driver-override: fresh bus inputs win over the scenario's driver
+  // --road FILE|NAME: a road file or a shipped road's name (docs/road.md, Live); "" for none.
+  std::string road;
 };
 
 // The initial speed a run may start at: above any road vehicle's top speed, far below the speeds at
@@ -67,6 +69,7 @@ struct SetupFiles {
   std::optional<SetupFile> dbc;
   std::optional<SetupFile> mapping;
   std::optional<SetupFile> vehicle;
+  std::optional<SetupFile> road;
 };
 
 // Reads `path` (made absolute) as a set-up file. Throws common's FileReadError (not a regular file,
@@ -78,10 +81,12 @@ struct Setup {
   std::filesystem::path dbc_path;      // absolute
   std::filesystem::path mapping_path;  // absolute
   std::filesystem::path vehicle_path;  // absolute: the preset file found for options.vehicle
+  std::filesystem::path road_path;     // absolute: the road file found for options.road ("" without)
   // The bytes loaded from each, for the SHA-256 a recording pins (the file is not read twice).
   std::string dbc_bytes;
   std::string mapping_bytes;
   std::string vehicle_bytes;
+  std::string road_bytes;
   std::unique_ptr<dbc::Database> database;
   std::unique_ptr<SignalMapping> mapping;  // refers to *database
   emulator::VehicleParameters parameters;

@@ -46,6 +46,7 @@ std::string describe_setup(const LiveRunRequest& request, const std::shared_ptr<
                         scenario->name, scenario->manoeuvre.phases.size(), scenario->manoeuvre.longest_duration(),
                         scenario->manoeuvre.initial_speed * 3.6, options.scenario_driver);
   }
+  if (!setup.road_path.empty()) text += fmt::format("road {}\n", setup.road_path.string());
   for (std::size_t index = 0; index < mapping.outputs.size(); ++index) {
     text += fmt::format("  {} every {} ticks, phase {}\n", mapping.outputs[index].name,
                         session->outputs().period_ticks(index), session->outputs().phase_ticks(index));
@@ -103,6 +104,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
       fmt::join(bound, ", "), request.setup.step * 1e3, mapping.inputs.size(), mapping.outputs.size(),
       setup.dbc_path.filename().string(), setup.mapping_path.filename().string(),
       (setup.session_options.scenario ? "; scenario " + setup.session_options.scenario->name : std::string()) +
+          (setup.road_path.empty() ? std::string() : "; road " + setup.road_path.filename().string()) +
           (live.lock_step_timeout ? fmt::format("; lock-step (timeout {} ms)", request.lock_step_timeout->count())
                                   : std::string()),
       recorder ? "; recording into " + request.record : std::string());

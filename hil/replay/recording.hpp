@@ -8,7 +8,7 @@
 //                tick: start_time + tick * step; the finish() frames last
 //   ticks.log    how the session consumed input.log: which tick applied which lines, skipped ticks,
 //                the timing figures fed by set_timing(), the end (one record per line, below)
-//   config.toml  the set-up: version, DBC / mapping / preset files and their SHA-256, step, options,
+//   config.toml  the set-up: version, DBC / mapping / preset (and road) files and their SHA-256, step, options,
 //                and the outcome (ticks, frames, drops)
 //
 // ticks.log records (fields separated by one space; ticks ascending; for one tick in this order):
@@ -104,6 +104,7 @@ struct RecordingConfig {
   std::string model_option;  // --model as given ("" = the preset's)
   RecordedFile dbc;
   RecordedFile mapping;
+  std::optional<RecordedFile> road;  // [road] (hilemu run --road): absent for a run without one
   double step_s = 0.001;
   std::int64_t step_ns = 1'000'000;
   double speed_kmh = 0.0;

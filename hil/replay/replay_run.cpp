@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "common/regular_file.hpp"
 #include "emulator/parameter_loader.hpp"
+#include "emulator/road_loader.hpp"
 #include "hil/bus_interfaces.hpp"
 #include "hil/data_directories.hpp"
 #include "hil/model_fault_report.hpp"
@@ -37,13 +38,23 @@ struct ReplayFile {
   bool changed = false;  // the recorded file (no override) whose digest is not the recorded one
 };
 
-// The file a recording names (relative paths against the recording's directory; a preset by name
-// only in the data directories), or the override given on the command line (with a warning when it
-// is not the recorded file). The refusal of a changed recorded file waits until it is known whether
-// the file loads at all (run_replay_request).
+// Where a recorded file may also be found by its name: the DBC and mapping nowhere (their path
+// only), a preset or a road in the data directories.
+enum class NamedIn { nowhere, presets, roads };
+
+fs::path find_named(NamedIn where, const std::string& name) {
+  return where == NamedIn::presets ? emulator::find_preset(name, hil::preset_directories())
+                                   : emulator::find_road(name, hil::road_directories());
+}
+
+// The file a recording names (relative paths against the recording's directory; a preset or road
+// by name only in the data directories), or the override given on the command line (with a warning
+// when it is not the recorded file). The refusal of a changed recorded file waits until it is known
+// whether the file loads at all (run_replay_request).
 ReplayFile resolve_recorded_file(const std::string& what, const std::string& table, const std::string& option,
                                  const RecordedFile& recorded, const std::string& override_path,
-                                 const fs::path& config_file, bool is_preset, std::vector<std::string>& warnings) {
+                                 const fs::path& config_file, NamedIn named_in, std::vector<std::string>& warnings) {
+  const bool found_by_name = named_in != NamedIn::nowhere;
   // `prefix`: where the name came from ("config.toml:12:8: error: ", "--dbc: ").
   const auto read = [&](const fs::path& path, const std::string& prefix) {
     try {
@@ -56,7 +67,7 @@ ReplayFile resolve_recorded_file(const std::string& what, const std::string& tab
   };
   if (!override_path.empty()) {
     fs::path path = override_path;
-    if (is_preset) path = emulator::find_preset(override_path, hil::preset_directories());
+    if (found_by_name) path = find_named(named_in, override_path);
     ReplayFile given = read(path, option + ": ");
     if (given.digest != recorded.sha256) {
       warnings.push_back(
@@ -70,22 +81,22 @@ ReplayFile resolve_recorded_file(const std::string& what, const std::string& tab
   fs::path path = recorded.path;
   if (path.is_relative()) path = config_file.parent_path() / path;
   std::error_code error;
-  if (!fs::exists(path, error) && is_preset) {
+  if (!fs::exists(path, error) && found_by_name) {
     const std::string name_at = located(config_file, recorded.name_at);
     if (const std::string problem = preset_name_problem(recorded.name); !problem.empty()) {
-      throw ReplayError(
-          fmt::format("{}: error: {}.name '{}' is not a preset name ({}), and {}.path {} does not "
-                      "exist here: a recording's preset is looked up by name only in the data "
-                      "directories; give {} FILE (the file with sha256 {})",
-                      name_at, table, recorded.name, problem, table, recorded.path, option, recorded.sha256));
+      throw ReplayError(fmt::format(
+          "{}: error: {}.name '{}' is not a {} name ({}), and {}.path {} does not "
+          "exist here: a recording's {} is looked up by name only in the data "
+          "directories; give {} FILE (the file with sha256 {})",
+          name_at, table, recorded.name, table, problem, table, recorded.path, table, option, recorded.sha256));
     }
     try {
-      path = emulator::find_preset(recorded.name, hil::preset_directories());
-    } catch (const emulator::ParameterError&) {
+      path = find_named(named_in, recorded.name);
+    } catch (const Error&) {
       throw ReplayError(
-          fmt::format("{}: error: the recorded {} {} does not exist here, nor a preset named '{}' "
+          fmt::format("{}: error: the recorded {} {} does not exist here, nor a {} named '{}' "
                       "in the data directories; give {} FILE (the file with sha256 {})",
-                      name_at, what, recorded.path, recorded.name, option, recorded.sha256));
+                      name_at, what, recorded.path, table, recorded.name, option, recorded.sha256));
     }
   }
   if (!fs::exists(path, error)) {
@@ -185,16 +196,27 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
                                              config_file.string(), config->outcome->dropped_ticks,
                                              config->outcome->dropped_frames));
     }
-    const ReplayFile dbc =
-        resolve_recorded_file("DBC", "dbc", "--dbc", config->dbc, request.dbc, config_file, false, outcome.warnings);
+    const ReplayFile dbc = resolve_recorded_file("DBC", "dbc", "--dbc", config->dbc, request.dbc, config_file,
+                                                 NamedIn::nowhere, outcome.warnings);
     const ReplayFile mapping = resolve_recorded_file("mapping", "mapping", "--mapping", config->mapping,
-                                                     request.mapping, config_file, false, outcome.warnings);
+                                                     request.mapping, config_file, NamedIn::nowhere, outcome.warnings);
     const ReplayFile vehicle = resolve_recorded_file("vehicle preset", "vehicle", "--vehicle", config->vehicle,
-                                                     request.vehicle, config_file, true, outcome.warnings);
+                                                     request.vehicle, config_file, NamedIn::presets, outcome.warnings);
+    if (!config->road && !request.road.empty()) {
+      throw UsageError(
+          "--road: the recording was made without a road (config.toml has no [road]); replaying on one "
+          "would be another run");
+    }
+    std::optional<ReplayFile> road;
+    if (config->road) {
+      road = resolve_recorded_file("road", "road", "--road", *config->road, request.road, config_file, NamedIn::roads,
+                                   outcome.warnings);
+      setup_options.road = road->file.path.string();
+    }
     setup_options.dbc = dbc.file.path.string();
     setup_options.mapping = mapping.file.path.string();
     setup_options.vehicle = vehicle.file.path.string();
-    files = SetupFiles{dbc.file, mapping.file, vehicle.file};
+    files = SetupFiles{dbc.file, mapping.file, vehicle.file, road ? std::optional(road->file) : std::nullopt};
     setup_options.step = config->step_s;
     setup_options.speed_kmh = config->speed_kmh;
     setup_options.friction = config->friction;
@@ -204,13 +226,15 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     if (!config->scenario.empty()) setup_options.scenario_driver = config->scenario_driver;
     setup_options.driver_override = config->driver_override;
     setup_options.model = config->model_option;
-    if (dbc.changed || mapping.changed || vehicle.changed) {
+    const bool road_changed = road && road->changed;
+    if (dbc.changed || mapping.changed || vehicle.changed || road_changed) {
       // A changed file that does not load is reported by its load error, without its digest: a
       // recording naming /etc/shadow must not print a digest of it. One that loads is refused here.
       load_setup(setup_options, files);
       if (dbc.changed) refuse_changed("DBC", "--dbc", config->dbc, dbc, config_file);
       if (mapping.changed) refuse_changed("mapping", "--mapping", config->mapping, mapping, config_file);
-      refuse_changed("vehicle preset", "--vehicle", config->vehicle, vehicle, config_file);
+      if (vehicle.changed) refuse_changed("vehicle preset", "--vehicle", config->vehicle, vehicle, config_file);
+      refuse_changed("road", "--road", *config->road, *road, config_file);
     }
   } else {
     if (request.check) {
@@ -225,6 +249,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     setup_options.speed_kmh = request.speed_kmh.value_or(0.0);
     setup_options.friction = request.friction;
     setup_options.steering_mode = request.steering_mode;
+    setup_options.road = request.road;
   }
 
   const Setup setup = load_setup(setup_options, files);

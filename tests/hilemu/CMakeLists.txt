@@ -307,6 +307,7 @@ add_executable(hilemu_replay_tests
   multi_bus_test.cpp
   output_comparison_test.cpp
   recorder_test.cpp
+  live_road_test.cpp
   live_scenario_test.cpp
   lock_step_test.cpp
   recording_trust_test.cpp

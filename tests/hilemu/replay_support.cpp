@@ -79,6 +79,7 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
   setup_options.scenario_options = config.scenario_options;
   if (!config.scenario.empty()) setup_options.scenario_driver = config.scenario_driver;
   setup_options.driver_override = config.driver_override;
+  if (config.road) setup_options.road = config.road->path;
   const Setup setup = load_setup(setup_options);
   auto session = setup.make_session();
   const ReplayInput input = read_recording_input(directory, config, options);

@@ -5,6 +5,7 @@
 //   hilemu run --dbc my.dbc --mapping my.mapping.toml --check     resolve the mapping and exit
 //   hilemu run --iface vcan0 --record drive1/                     record for hilemu replay (recorder.hpp)
 //   hilemu run --iface vcan0 --lock-step --lock-step-timeout 5000  software in the loop (virtual clock)
+//   hilemu run --iface vcan0 --scenario split_mu_braking --road split_mu   a manoeuvre on a road file
 //
 // Stops on SIGINT/SIGTERM (or after --duration) and prints the timing and health summary.
 
@@ -110,6 +111,9 @@ void add_run_command(CLI::App& app) {
   command->add_option("--speed", arguments->request.setup.speed_kmh, "initial speed in km/h")->capture_default_str();
   command->add_option("--friction", arguments->request.setup.friction,
                       "road friction coefficient, all wheels (default: preset's 1.0)");
+  command->add_option("--road", arguments->request.setup.road,
+                      "road file or shipped road name: friction per wheel path, grade and bank by distance "
+                      "(docs/road.md, Live); excludes --friction");
   command->add_option("--steering-mode", arguments->request.setup.steering_mode,
                       "wheel_angle or driver_torque (default: the mapping's)");
   command->add_option("--duration", arguments->request.duration, "stop after this many seconds");
