@@ -42,6 +42,8 @@ struct ReplayFile {
 // only), a preset or a road in the data directories.
 enum class NamedIn { nowhere, presets, roads };
 
+std::string_view kind_of(NamedIn where) { return where == NamedIn::presets ? "preset" : "road"; }
+
 fs::path find_named(NamedIn where, const std::string& name) {
   return where == NamedIn::presets ? emulator::find_preset(name, hil::preset_directories())
                                    : emulator::find_road(name, hil::road_directories());
@@ -84,11 +86,12 @@ ReplayFile resolve_recorded_file(const std::string& what, const std::string& tab
   if (!fs::exists(path, error) && found_by_name) {
     const std::string name_at = located(config_file, recorded.name_at);
     if (const std::string problem = preset_name_problem(recorded.name); !problem.empty()) {
-      throw ReplayError(fmt::format(
-          "{}: error: {}.name '{}' is not a {} name ({}), and {}.path {} does not "
-          "exist here: a recording's {} is looked up by name only in the data "
-          "directories; give {} FILE (the file with sha256 {})",
-          name_at, table, recorded.name, table, problem, table, recorded.path, table, option, recorded.sha256));
+      throw ReplayError(
+          fmt::format("{}: error: {}.name '{}' is not a {} name ({}), and {}.path {} does not "
+                      "exist here: a recording's {} is looked up by name only in the data "
+                      "directories; give {} FILE (the file with sha256 {})",
+                      name_at, table, recorded.name, kind_of(named_in), problem, table, recorded.path,
+                      kind_of(named_in), option, recorded.sha256));
     }
     try {
       path = find_named(named_in, recorded.name);
@@ -96,7 +99,7 @@ ReplayFile resolve_recorded_file(const std::string& what, const std::string& tab
       throw ReplayError(
           fmt::format("{}: error: the recorded {} {} does not exist here, nor a {} named '{}' "
                       "in the data directories; give {} FILE (the file with sha256 {})",
-                      name_at, what, recorded.path, table, recorded.name, option, recorded.sha256));
+                      name_at, what, recorded.path, kind_of(named_in), recorded.name, option, recorded.sha256));
     }
   }
   if (!fs::exists(path, error)) {

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ namespace hilemu::hil {
 namespace {
 
 using namespace testing;
+namespace fs = std::filesystem;
 
 class SilentBus final : public BusPort {
  public:
@@ -335,6 +337,34 @@ TEST(LiveRoad, ARecordedRunOnARoadReplaysToZeroDifferencesAndAChangedRoadIsRefus
       run_hilemu("replay " + run + " --check --road '" + (directory / "split.toml").string() + "'");
   EXPECT_EQ(anyway.status, 1) << anyway.output;
   EXPECT_NE(anyway.output.find("warning: replaying with road"), std::string::npos) << anyway.output;
+}
+
+TEST(LiveRoad, AShippedRoadWhosePathIsGoneIsFoundAgainByNameAndAPathForANameIsRefused) {
+  // A recording moved to another machine: the shipped road is found by its name in the data
+  // directories (as a preset is); a name that is a path is never opened as one.
+  ScratchDirectory directory("live-road-name");
+  SetupOptions options;
+  options.road = "checkerboard";
+  options.speed_kmh = 60.0;
+  record_in_process(directory / "run", load_schedule(shipped_drive_log(), std::chrono::seconds(2)), 2000,
+                    std::chrono::milliseconds(100), options);
+  const fs::path config_file = directory / "run" / std::string(recording_config_file);
+  const std::string config = read_file(config_file);
+  const RecordingConfig read = read_config(config_file);
+  ASSERT_TRUE(read.road);
+  EXPECT_EQ(read.road->name, "checkerboard");
+  const std::string moved = std::regex_replace(config, std::regex("path = '[^']*checkerboard.toml'"),
+                                               "path = '/nonexistent/roads/checkerboard.toml'");
+  ASSERT_NE(moved, config);
+  write_file(config_file, moved);
+  const std::string run = "'" + (directory / "run").string() + "'";
+  const CommandResult by_name = run_hilemu("replay " + run + " --check");
+  EXPECT_EQ(by_name.status, 0) << by_name.output;
+
+  write_file(config_file, std::regex_replace(moved, std::regex("name = 'checkerboard'"), "name = '../etc/passwd'"));
+  const CommandResult refused = run_hilemu("replay " + run + " --check");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("road.name '../etc/passwd' is not a road name"), std::string::npos) << refused.output;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // (late ticks, overruns, skipped ticks), the recording holds what the session consumed.
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -18,7 +19,10 @@
 #include "can/candump_format.hpp"
 #include "tests/can_io/bus_harness.hpp"
 #include "tests/can_io/vcan_support.hpp"
+#include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
+#include "emulator/manoeuvres/scenarios.hpp"
+#include "emulator/road_loader.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/session_setup.hpp"
 
@@ -143,6 +147,57 @@ TEST(RecordOnVcan, ASigtermMidRunLeavesACompleteReplayableRecording) {
   const std::string ticks = testing::read_file(recording / "ticks.log");
   EXPECT_NE(ticks.rfind("\nEND "), std::string::npos) << "ticks.log has its END record";
   expect_replay_identical(recording);
+}
+
+// Issue 11's split-mu braking live over a kernel interface: `hilemu run --scenario split_mu_braking
+// --road FILE --lock-step` (no ECU on the bus: one lock-step timeout, then the virtual clock runs
+// free, so no tick is skipped however slow the VM is) ends with the manoeuvre, sends the same final
+// heading and lateral position as the offline run on the same road (within the frames' resolution),
+// pins the road in config.toml and replays to zero differences.
+TEST(RecordOnVcan, SplitMuBrakingOnARoadFileRunsLiveAndReplaysWithZeroDifferences) {
+  HILEMU_REQUIRE_LINK_ADMIN();
+  ScratchInterface interface("hlm-road");
+  ScratchDirectory directory("vcan-road");
+  const fs::path road = directory / "split.toml";
+  testing::write_file(road, "[[segment]]\nfrom_m = 0\nleft_friction = 0.9\nright_friction = 0.2\n");
+  const fs::path recording = directory / "recording";
+  ChildProcess emulator({HILEMU_EXECUTABLE, "run", "--iface", interface.name(), "--scenario", "split_mu_braking",
+                         "--scenario-option", "speed=100", "--scenario-option", "abs=1", "--road", road.string(),
+                         "--lock-step", "--lock-step-timeout", "2000", "--record", recording.string()});
+  EXPECT_EQ(emulator.wait(), 0);
+
+  const RecordingConfig config = read_config(recording / "config.toml");
+  ASSERT_TRUE(config.outcome);
+  EXPECT_TRUE(config.outcome->complete);
+  ASSERT_TRUE(config.road);
+  EXPECT_EQ(config.road->path, road.string());
+  expect_replay_identical(recording);
+
+  // The last heading and lateral position the emulator broadcast, against the offline run.
+  double heading_deg = std::nan(""), position_y = std::nan("");
+  const std::string output = testing::read_file(recording / "output.log");
+  for (std::size_t start = 0; start < output.size();) {
+    const std::size_t end = output.find('\n', start);
+    const auto parsed = can::parse_candump_line(output.substr(start, end - start));
+    start = end + 1;
+    ASSERT_TRUE(parsed.record);
+    const Frame& frame = parsed.record->frame;
+    if (frame.id == 0x300) heading_deg = testing::decoded(frame, "GROUND_TRUTH_ATTITUDE", "Heading");
+    if (frame.id == 0x301) position_y = testing::decoded(frame, "GROUND_TRUTH_POSITION", "PositionY");
+  }
+  namespace manoeuvres = emulator::manoeuvres;
+  const hil::Setup setup = load_setup({});
+  manoeuvres::RunSettings settings;
+  settings.road = emulator::load_road(road).road;
+  const manoeuvres::ScenarioResult offline = manoeuvres::run_scenario(
+      *manoeuvres::find_scenario("split_mu_braking"), setup.parameters, settings, {{"speed", 100.0}, {"abs", 1.0}});
+  double expected_heading = offline.recording.heading.back() * 180.0 / M_PI;
+  if (expected_heading < 0.0) expected_heading += 360.0;  // the frame's 0 .. 360 deg
+  EXPECT_NEAR(heading_deg, expected_heading, 0.011) << "deg (resolution 0.01)";
+  EXPECT_NEAR(position_y, offline.recording.position_y.back(), 0.0011) << "m (resolution 0.001)";
+  EXPECT_GT(expected_heading, 1.0) << "deg: the car turned towards the high-mu side (left)";
+  std::printf("split mu live: heading %.2f deg (offline %.4f), y %.3f m (offline %.4f)\n", heading_deg,
+              expected_heading, position_y, offline.recording.position_y.back());
 }
 
 // Two buses, as a bench wires them: the vehicle bus (driver, ECU requests, steering angle, status)
