@@ -104,6 +104,25 @@ void BM_SessionTickWithScenario(benchmark::State& state) {
 }
 BENCHMARK(BM_SessionTickWithScenario)->Arg(0)->Arg(1);
 
+void BM_SessionTickWithRoad(benchmark::State& state) {
+  // hilemu run --road without a scenario (docs/road.md, Live): the BM_SessionTick traffic, the road
+  // looked up under the wheels before every model step (Arg 1: the shipped checkerboard, 21
+  // breakpoints per path) or not (Arg 0: the same set-up without --road).
+  const auto schedule = traffic(1000);
+  SetupOptions options;
+  options.speed_kmh = 60.0;
+  if (state.range(0) == 1) options.road = "checkerboard";
+  const Setup setup = load_setup(options);
+  auto session = setup.make_session();
+  std::uint64_t tick = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(session->tick(tick, schedule[tick % schedule.size()]));
+    ++tick;
+  }
+  state.SetLabel(options.road.empty() ? "no road" : options.road);
+}
+BENCHMARK(BM_SessionTickWithRoad)->Arg(0)->Arg(1);
+
 void BM_ModelStepOnly(benchmark::State& state) {
   // For comparison: the same vehicle's step() and outputs() without any CAN work.
   emulator::Vehicle vehicle(emulator::load_preset("semar_t"), 0.001);
