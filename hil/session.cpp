@@ -57,6 +57,10 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
     series_ = emulator::manoeuvres::make_series(*drive.definition, drive.parameters, drive.settings, drive.options);
     base_inputs_.road = drive.first_run.road;
     begin_runs(0);
+  } else if (options_.road) {
+    road_.emplace(options_.road, vehicle_.parameters());
+    road_->reset(vehicle_.outputs());
+    base_inputs_.road = road_->conditions();
   }
   inputs_ = base_inputs_;
   monitor_.apply(inputs_);
@@ -86,6 +90,13 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
   if (!model_fault_tick_) {
     if (driver_) {
       for (std::uint64_t step = 0; step < steps; ++step) drive_one_step(first + step);
+    } else if (road_) {
+      // As the offline runner: the conditions under the wheels before the step, the distance after.
+      for (std::uint64_t step = 0; step < steps; ++step) {
+        inputs_.road = road_->conditions();
+        vehicle_.step(inputs_);
+        road_->advance(vehicle_.outputs(), vehicle_.step_size());
+      }
     } else {
       for (std::uint64_t step = 0; step < steps; ++step) vehicle_.step(inputs_);
     }
@@ -147,7 +158,8 @@ void Session::begin_runs(std::uint64_t index) {
   while (const emulator::manoeuvres::SeriesRun* run = series_->next()) {
     run_ticks_.push_back(index);
     vehicle_.reset(run->manoeuvre.initial_speed);
-    driver_.emplace(run->manoeuvre, drive.parameters, drive.settings.speed_controller, drive.settings.road,
+    // The run's road (--road) replaces each run's own, from distance 0 at every reset.
+    driver_.emplace(run->manoeuvre, drive.parameters, drive.settings.speed_controller, options_.road,
                     vehicle_.step_size());
     driver_->reset(vehicle_.outputs());
     recorder_.begin(run->manoeuvre, vehicle_.step_size(), drive.settings.max_recorded_samples);
