@@ -86,6 +86,8 @@ void run_fmvss126(const ScenarioContext& context, SeriesObserver* observer, Scen
 
   SummaryTable swd;
   swd.name = "sine_with_dwell";
+  // The last four: the instants the criteria are read at (s from the run's start, NaN when not found),
+  // appended for tools/plot, which marks them on each run's figure instead of recomputing them.
   swd.columns = {"series[-]",
                  "direction[-]",
                  "amplitude[deg]",
@@ -97,7 +99,11 @@ void run_fmvss126(const ScenarioContext& context, SeriesObserver* observer, Scen
                  "lateral_displacement[m]",
                  "lateral_displacement_path[m]",
                  "displacement_checked[-]",
-                 "passed[-]"};
+                 "passed[-]",
+                 "zeroing_end[s]",
+                 "beginning_of_steer[s]",
+                 "completion_of_steer[s]",
+                 "yaw_rate_peak_time[s]"};
   std::size_t failed = 0, checked = 0;
   double worst_1000 = -INFINITY, worst_1750 = -INFINITY, least_displacement = INFINITY;
   for (std::size_t i = 0; i < test.swd.size(); ++i) {
@@ -107,7 +113,8 @@ void run_fmvss126(const ScenarioContext& context, SeriesObserver* observer, Scen
                         to_degrees(std::abs(run.amplitude)), run.amplitude_in_a, run.speed_at_beginning / km_per_h,
                         to_degrees(run.yaw_rate_peak), 100.0 * run.yaw_ratio_1000, 100.0 * run.yaw_ratio_1750,
                         run.lateral_displacement, run.path_lateral_displacement, run.displacement_checked ? 1.0 : 0.0,
-                        run.passed ? 1.0 : 0.0});
+                        run.passed ? 1.0 : 0.0, run.zeroing_end, run.beginning_of_steer, run.completion_of_steer,
+                        run.yaw_rate_peak_time});
     swd.remarks.push_back(run.passed ? (run.reason.empty() ? "pass" : "pass (" + run.reason + ")")
                                      : "FAIL: " + run.reason);
     if (!run.passed) ++failed;

@@ -230,6 +230,12 @@ TEST_F(Fmvss126Command, WritesEveryRunAndTheTableAndExitsOneWhenTheCarFails) {
   EXPECT_EQ(swd["labels"].size(), swd["rows"].size());
   const std::string table = read("plain/sine_with_dwell.csv");
   EXPECT_EQ(table.rfind("run,series[-],direction[-],amplitude[deg],amplitude[A],", 0), 0u) << table.substr(0, 200);
+  // The instants of the analysis, appended after the original columns: tools/plot marks them on each
+  // run's figure instead of recomputing them (tests/tools/fmvss126_plot_test.py).
+  EXPECT_NE(table.find(",passed[-],zeroing_end[s],beginning_of_steer[s],completion_of_steer[s],"
+                       "yaw_rate_peak_time[s],remark\n"),
+            std::string::npos)
+      << table.substr(0, 400);
   EXPECT_NE(table.find(",\"FAIL: yaw rate at COS + 1.000 s"), std::string::npos);
   EXPECT_TRUE(fs::exists(directory_ / "plain" / "slowly_increasing_steer.csv"));
 
