@@ -25,3 +25,11 @@ set_tests_properties(fuzz_help_prints_the_usage_comment_and_nothing_else PROPERT
 add_test(NAME example_esc_brakes_the_outer_front_wheel_and_matches_the_offline_stand_in
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/example_esc_test.py)
 set_tests_properties(example_esc_brakes_the_outer_front_wheel_and_matches_the_offline_stand_in PROPERTIES LABELS unit TIMEOUT 60)
+
+# tools/plot on an fmvss126 directory (label unit, no bus): runs `hilemu scenario fmvss126` on semar_t to
+# a temporary directory, plots two runs, and checks the PNGs and that every criterion mark (BOS, COS,
+# COS + 1.000/1.750 s, the yaw peak, the 35 %/20 % limits, BOS + 1.07 s, the displacement requirement)
+# sits at the instant and value of hilemu's sine_with_dwell.csv.
+add_test(NAME plot_marks_the_fmvss126_criteria_where_hilemus_analysis_found_them
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126_plot_test.py $<TARGET_FILE:hilemu>)
+set_tests_properties(plot_marks_the_fmvss126_criteria_where_hilemus_analysis_found_them PROPERTIES LABELS unit TIMEOUT 120)
