@@ -75,6 +75,18 @@ std::shared_ptr<const ScenarioDrive> make_scenario_drive(const Setup& setup) {
     throw SetupError("--scenario: unknown scenario '" + options.scenario + "'" + did_you_mean(options.scenario, names) +
                      " (hilemu scenario --list)");
   }
+  // The scenario sets the start speed and the road: a --speed or --friction beside it would be
+  // silently overridden, so it is refused with what to give instead.
+  if (options.speed_kmh != 0.0) {
+    throw SetupError("--speed: the scenario " + definition->name +
+                     " sets the start speed; give it as --scenario-option speed=KMH where the scenario has that option "
+                     "(hilemu scenario " +
+                     definition->name + " --help)");
+  }
+  if (options.friction) {
+    throw SetupError("--friction: the scenario " + definition->name +
+                     " sets the road; give --scenario-option mu=MU (and mu-right=MU) or --road FILE|NAME");
+  }
   manoeuvres::RunSettings settings;
   settings.step_size = options.step;
   settings.model = setup.model;

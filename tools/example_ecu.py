@@ -5,6 +5,7 @@
   tools/example_ecu.py --iface vcan0 --mode esc --esc-law tracking --vehicle semar_t --understeer-gradient 0.1209
                                                                     # ESC example: yaw-rate tracking
   tools/example_ecu.py --iface vcan0 --mode eps --assist-gain 2.0   # EPS stub: boost on column torque
+  tools/example_ecu.py --iface vcan0 --clock bus ...                # lock-step with `hilemu run --lock-step`
 
 It reads the emulator's sensor frames (dbc/hilemu_vehicle.dbc), checks their CRC and alive counter
 the way the emulator checks ours, and sends its request every 10 ms:
@@ -16,6 +17,12 @@ the way the emulator checks ours, and sends its request every 10 ms:
   EPS  (EPS_ASSIST_REQUEST) assist torque = --assist-gain x the torsion-bar torque the emulator
        reports (ColumnTorque), i.e. a plain boost curve; run hilemu with --steering-mode
        driver_torque and send DriverTorque to feel it.
+
+--clock bus (software in the loop, for `hilemu run --lock-step`): the emulator's frames are the clock.
+The ECU sends each request once when it starts (announcing itself: the emulator's tick 0 waits for
+it), then one per YAW_ACCEL frame it receives (10 ms of simulated time), after the frames that came
+before it; it stops when the emulator reports Stopping or Fault, or after --idle-timeout seconds
+without a frame. However slow the machine, the emulator waits for each request, and every run is the same.
 
 Run it with Debian's /usr/bin/python3 (python3-can, python3-crcmod; tools/setup installs both).
 Debian 12 has no python3-cantools, so the few signals are packed and unpacked by hand below; all
@@ -293,6 +300,27 @@ class Boost:
         return {"AssistActive": 1, "AssistTorqueRequest": assist}
 
 
+# The emulator's frames this ECU reads (the kernel filters out the rest: fewer wake-ups in a slow VM).
+INPUT_NAMES = ("WHEEL_SPEEDS", "YAW_ACCEL", "STEERING_ANGLE_SENSOR", "VEHICLE_SPEED", "EMULATOR_STATUS")
+BUS_CLOCK_TRIGGER = "YAW_ACCEL"
+STOPPING_STATES = (3, 4)  # EmulatorState Stopping, Fault
+
+
+def run_on_bus_clock(bus, vehicle, send_requests, idle_timeout):
+    """Lock-step: announce, then one request per trigger frame, until the emulator stops."""
+    send_requests()
+    while True:
+        message = bus.recv(timeout=idle_timeout)
+        if message is None:
+            print(f"example_ecu: no frame for {idle_timeout:g} s, stopping", flush=True)
+            return
+        name = vehicle.take(message)
+        if name == "EMULATOR_STATUS" and vehicle.status.get("EmulatorState") in STOPPING_STATES:
+            return
+        if name == BUS_CLOCK_TRIGGER:
+            send_requests()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iface", default="vcan0")
@@ -307,11 +335,17 @@ def main():
                              "(required with --esc-law tracking)")
     parser.add_argument("--assist-gain", type=float, default=2.0, help="EPS: assist per Nm of column torque")
     parser.add_argument("--duration", type=float, default=0.0, help="stop after S seconds (0: run until Ctrl-C)")
+    parser.add_argument("--clock", choices=["wall", "bus"], default="wall",
+                        help="wall: a request every 10 ms of wall time; bus: one per YAW_ACCEL frame received, for "
+                             "hilemu run --lock-step (announced once at start)")
+    parser.add_argument("--idle-timeout", type=float, default=60.0,
+                        help="--clock bus: stop after S seconds without a frame from the emulator")
     arguments = parser.parse_args()
     if arguments.esc_law == "tracking" and arguments.understeer_gradient is None:
         parser.error("--esc-law tracking needs --understeer-gradient (deg/(m/s^2)): run "
                      f"`hilemu scenario fmvss126 --vehicle {arguments.vehicle}` and take understeer_gradient_origin")
-    with can.Bus(interface="socketcan", channel=arguments.iface) as bus:
+    filters = [{"can_id": MESSAGES[name][0], "can_mask": 0x7FF, "extended": False} for name in INPUT_NAMES]
+    with can.Bus(interface="socketcan", channel=arguments.iface, can_filters=filters) as bus:
         vehicle = Vehicle()
         esc, eps = Sender(bus, "ESC_BRAKE_REQUEST"), Sender(bus, "EPS_ASSIST_REQUEST")
         limiter, boost = YawLimiter(arguments.yaw_limit), Boost(arguments.assist_gain)
@@ -319,20 +353,29 @@ def main():
         if arguments.esc_law == "tracking":
             tracking = StabilityControl(StabilityControlSettings.from_preset(
                 arguments.vehicle, math.radians(arguments.understeer_gradient)))
-        start = next_send = time.monotonic()
-        print(f"example_ecu: {arguments.mode} on {arguments.iface}", flush=True)
+
+        def send_requests():
+            if arguments.mode in ("esc", "both"):
+                if tracking is not None:
+                    known = all(name in vehicle.values for name in tracking.SIGNALS)
+                    esc.send(**(tracking.request(vehicle.values) if known else {"BrakeRequestActive": 0}))
+                else:
+                    esc.send(**limiter.request(vehicle.values.get("YawRate", 0.0), 0.01))
+            if arguments.mode in ("eps", "both"):
+                known = "ColumnTorque" in vehicle.values
+                eps.send(**(boost.request(vehicle.values["ColumnTorque"]) if known else {"AssistActive": 0}))
+
+        print(f"example_ecu: {arguments.mode} on {arguments.iface}, {arguments.clock} clock", flush=True)
         try:
-            while arguments.duration <= 0 or time.monotonic() - start < arguments.duration:
-                vehicle.drain(bus)
-                if arguments.mode in ("esc", "both"):
-                    if tracking is not None and all(name in vehicle.values for name in tracking.SIGNALS):
-                        esc.send(**tracking.request(vehicle.values))
-                    elif tracking is None and "YawRate" in vehicle.values:
-                        esc.send(**limiter.request(vehicle.values["YawRate"], 0.01))
-                if "ColumnTorque" in vehicle.values and arguments.mode in ("eps", "both"):
-                    eps.send(**boost.request(vehicle.values["ColumnTorque"]))
-                next_send += 0.01
-                time.sleep(max(0.0, next_send - time.monotonic()))
+            if arguments.clock == "bus":
+                run_on_bus_clock(bus, vehicle, send_requests, arguments.idle_timeout)
+            else:
+                start = next_send = time.monotonic()
+                while arguments.duration <= 0 or time.monotonic() - start < arguments.duration:
+                    vehicle.drain(bus)
+                    send_requests()
+                    next_send += 0.01
+                    time.sleep(max(0.0, next_send - time.monotonic()))
         except KeyboardInterrupt:
             pass
         print(f"example_ecu: stopped; yaw rate {vehicle.values.get('YawRate', 0.0):.2f} deg/s, "

@@ -300,6 +300,13 @@ add_test(NAME hilemu_run_example_esc_settles_a_sine_with_dwell_over_can
 set_tests_properties(hilemu_run_example_esc_settles_a_sine_with_dwell_over_can PROPERTIES LABELS vcan TIMEOUT 600
                      SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
+# The whole FMVSS 126 test live (hilemu run --scenario fmvss126 --lock-step) with the example ESC over CAN
+# (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (label vcan).
+add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can
+         COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126_lock_step_vcan.py $<TARGET_FILE:hilemu>)
+set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can PROPERTIES LABELS vcan
+                     TIMEOUT 2400 SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
+
 # Record and replay (label unit): the recorder, the log readers, replay determinism and the pinned
 # output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
 add_executable(hilemu_replay_tests

@@ -130,6 +130,17 @@ TEST(LiveScenario, TheDrivenTickAllocatesNothing) {
   }
 }
 
+TEST(LiveScenario, SpeedAndFrictionBesideAScenarioAreRefusedNotSilentlyOverridden) {
+  // The scenario sets its start speed and road; a --speed or --friction the run would ignore must
+  // not look as if it acted.
+  SetupOptions speed = scenario_setup("step_steer");
+  speed.speed_kmh = 50.0;
+  EXPECT_THROW(load_setup(speed), SetupError);
+  SetupOptions friction = scenario_setup("step_steer");
+  friction.friction = 0.5;
+  EXPECT_THROW(load_setup(friction), SetupError);
+}
+
 TEST(LiveScenario, DriverOverrideWithoutAScenarioIsRefused) {
   SetupOptions options;
   options.driver_override = true;
