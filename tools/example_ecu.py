@@ -301,7 +301,7 @@ class Boost:
 
 
 # The emulator's frames this ECU reads (the kernel filters out the rest: fewer wake-ups in a slow VM).
-INPUT_NAMES = ("WHEEL_SPEEDS", "YAW_ACCEL", "STEERING_ANGLE_SENSOR", "VEHICLE_SPEED", "EMULATOR_STATUS")
+INPUT_NAMES = ("WHEEL_SPEEDS", "YAW_ACCEL", "STEERING_ANGLE_SENSOR", "EMULATOR_STATUS")
 BUS_CLOCK_TRIGGER = "YAW_ACCEL"
 STOPPING_STATES = (3, 4)  # EmulatorState Stopping, Fault
 

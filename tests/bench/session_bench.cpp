@@ -14,6 +14,13 @@
 //       send); --cycle dbc keeps its GenMsgCycleTime of 10 ms (adds the wait for the next slot).
 //       Not included: the kernel and wire time of the frame on a real bus, the I/O thread's wake-up
 //       and recvmmsg() (SocketCAN is absent on this build machine); see docs/realtime.md.
+//
+//   session_bench realtime-scenario [--scenario fmvss126] [--option NAME=VALUE ...] [--priority 80] [--mlock]
+//       A whole scenario live in real time, natively, without CAN: the real LiveRunner on
+//       CLOCK_MONOTONIC with the real Session and its scenario (default: the FMVSS 126 series with the
+//       in-process ESC stand-in, esc=1), on a silent in-process bus, until the scenario ends. Prints
+//       the exit summary of `hilemu run` (timing: wake-up latency, compute time, overruns; the
+//       scenario's verdict): real-time behaviour where the VM can only show lock-step.
 
 #include <benchmark/benchmark.h>
 
@@ -37,6 +44,7 @@
 #include "emulator/parameter_loader.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "hil/live/live_runner.hpp"
+#include "hil/live/run_summary.hpp"
 #include "hil/session_setup.hpp"
 
 namespace {
@@ -363,9 +371,72 @@ int run_latency(const LatencyOptions& options) {
   return 0;
 }
 
+struct RealtimeScenarioOptions {
+  std::string scenario = "fmvss126";
+  std::vector<std::string> options{"esc=1"};
+  int priority = 0;
+  bool mlock = false;
+};
+
+class SilentBus final : public BusPort {
+ public:
+  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
+  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
+  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
+};
+
+int run_realtime_scenario(const RealtimeScenarioOptions& options) {
+  SetupOptions setup_options;
+  setup_options.scenario = options.scenario;
+  for (const std::string& option : options.options) {
+    const auto equals = option.find('=');
+    if (equals == std::string::npos) throw std::runtime_error("--option " + option + ": NAME=VALUE expected");
+    setup_options.scenario_options[option.substr(0, equals)] = std::stod(option.substr(equals + 1));
+  }
+  const Setup setup = load_setup(setup_options);
+  auto session = setup.make_session();
+  LiveOptions live;
+  live.tuning.lock_memory = options.mlock;
+  if (options.priority > 0) live.tuning.fifo_priority = options.priority;
+  live.tuning.timer_slack_ns = 1;
+  auto logger = spdlog::default_logger();
+  logger->set_level(spdlog::level::warn);
+  LiveRunner runner(*session, live, logger);
+  SilentBus bus;
+  const auto started = std::chrono::steady_clock::now();
+  const LiveResult result = runner.run(bus);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf("%s", run_summary(*session, result).render_text().c_str());
+  std::printf(
+      "RESULT scenario=%s wall_s=%.1f simulated_s=%.3f overruns=%llu skipped=%llu wake_p99_us=%.1f "
+      "wake_max_us=%.1f compute_p99_us=%.1f compute_max_us=%.1f\n",
+      options.scenario.c_str(), wall, static_cast<double>(session->model_steps()) * 1e-3,
+      static_cast<unsigned long long>(result.timing.overruns),
+      static_cast<unsigned long long>(result.timing.skipped_ticks),
+      static_cast<double>(result.timing.wake_latency.p99) / 1000.0,
+      static_cast<double>(result.timing.wake_latency.max) / 1000.0,
+      static_cast<double>(result.timing.compute_time.p99) / 1000.0,
+      static_cast<double>(result.timing.compute_time.max) / 1000.0);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "realtime-scenario") == 0) {
+    RealtimeScenarioOptions options;
+    CLI::App app{"session_bench realtime-scenario: a whole scenario live in real time (no CAN)"};
+    app.add_option("--scenario", options.scenario, "a scenario of hilemu scenario --list")->capture_default_str();
+    app.add_option("--option", options.options, "NAME=VALUE, as hilemu run --scenario-option");
+    app.add_option("--priority", options.priority, "SCHED_FIFO priority (0: SCHED_OTHER)");
+    app.add_flag("--mlock", options.mlock, "mlockall before the loop");
+    try {
+      app.parse(argc - 1, argv + 1);
+    } catch (const CLI::ParseError& error) {
+      return app.exit(error);
+    }
+    return run_realtime_scenario(options);
+  }
   if (argc >= 2 && std::strcmp(argv[1], "latency") == 0) {
     LatencyOptions options;
     CLI::App app{"session_bench latency: end-to-end latency through the live loop (no CAN)"};

@@ -177,9 +177,14 @@ hilemu_cli_test(hilemu_run_refuses_an_option_the_scenario_does_not_have
 hilemu_cli_test(hilemu_run_refuses_a_scenario_option_without_a_scenario
   ARGS run --scenario-option speed=60 --check
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--scenario-option needs --scenario NAME")
-hilemu_cli_test(hilemu_run_refuses_a_series_scenario_for_now
+# A series runs live (the vehicle reset between runs): --check describes it.
+hilemu_cli_test(hilemu_run_check_describes_a_series_scenario
   ARGS run --scenario fmvss126 --check
-  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=a series of runs does not run live yet")
+  CHECKS -DEXPECTED_EXIT=0 "-DSTDOUT_REGEX=scenario fmvss126 \\(a series of runs, the vehicle reset between them")
+# The scenario sets the start speed: --speed beside it is refused, not silently overridden.
+hilemu_cli_test(hilemu_run_refuses_speed_beside_a_scenario
+  ARGS run --scenario step_steer --speed 50 --check
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--speed: the scenario step_steer sets the start speed")
 # Issue 10, point 9: an unknown command is an error, also with --help (CLI11 printed the main help, exit 0).
 hilemu_cli_test(hilemu_unknown_command_with_help_is_an_error
   ARGS sweep --help

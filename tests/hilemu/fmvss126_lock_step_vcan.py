@@ -2,17 +2,19 @@
 """The whole FMVSS 126 test live over CAN with the example ESC in the loop, in lock-step (label vcan: run it in
 tools/vcan-vm).
 
-  fmvss126_lock_step_vcan.py HILEMU
+  fmvss126_lock_step_vcan.py HILEMU [--vehicle PRESET --understeer-gradient K]
 
-Creates its own vcan interface and runs, on semar_t (the default vehicle):
+Creates its own vcan interface and runs, on the vehicle (default b_segment, K = 0.272 deg/(m/s^2), the
+understeer_gradient_origin of `hilemu scenario fmvss126 --vehicle b_segment`; its A of 34.5 deg makes 28
+sine-with-dwell runs, semar_t's 19.3 deg 52):
   1. `hilemu run --scenario fmvss126 --lock-step --record DIR` with tools/example_ecu.py --clock bus
      --esc-law tracking closing the loop over CAN: the six slowly-increasing-steer runs, A, and both
      sine-with-dwell series, the vehicle reset between runs inside the one hilemu process; the ESC reads
      WHEEL_SPEEDS, YAW_ACCEL, STEERING_ANGLE_SENSOR and sends ESC_BRAKE_REQUEST once per 10 ms of simulated
      time. Must exit 0 with the verdict PASS, with no lock-step timeout after the ECU announced itself;
   2. `hilemu replay DIR --check`: zero differences (exit 0, the same PASS);
-  3. the same series without an ECU on the bus: must exit 1 with FAIL (semar_t spins without ESC,
-     docs/validation.md), shown beside the first.
+  3. the same series without an ECU on the bus: must exit 1 with FAIL (b_segment, semar_t and volvo_s90
+     spin without ESC, docs/validation.md), shown beside the first.
 Timing inside the TCG VM is meaningless, which is what lock-step is for: hilemu waits for each of the
 ECU's frames (python-can alone takes some 20 s to import there), so the result does not depend on how
 slow the machine is.
@@ -21,6 +23,7 @@ Prints `RESULT name=value` lines; exit status 0 when the checks pass, 1 when one
 not run. Prints `hilemu-test-skipped: ...` (exit 0) where no vcan interface can be created.
 """
 
+import argparse
 import json
 import os
 import subprocess
@@ -31,7 +34,6 @@ import time
 
 SOURCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 IFACE = "hlm-f126"
-SEMAR_T_UNDERSTEER_GRADIENT = 0.1209  # deg/(m/s^2), `hilemu scenario fmvss126 --vehicle semar_t`
 RUN_TIMEOUT = 1800  # s of wall time for the whole series under TCG
 
 
@@ -68,10 +70,14 @@ def scenario_verdict(summary):
 
 
 def main():
-    if len(sys.argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    hilemu = sys.argv[1]
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("hilemu")
+    parser.add_argument("--vehicle", default="b_segment")
+    parser.add_argument("--understeer-gradient", type=float, default=0.272,
+                        help="deg/(m/s^2): understeer_gradient_origin of hilemu scenario fmvss126 --vehicle PRESET")
+    arguments = parser.parse_args()
+    hilemu = arguments.hilemu
+    vehicle = ["--vehicle", arguments.vehicle]
     created = subprocess.run(["ip", "link", "add", "dev", IFACE, "type", "vcan"], capture_output=True, text=True)
     if created.returncode != 0:
         print(f"hilemu-test-skipped: cannot create vcan interface {IFACE}: {created.stderr.strip()}", flush=True)
@@ -84,14 +90,14 @@ def main():
         recording = os.path.join(directory, "with_esc")
         with_esc_json = os.path.join(directory, "with_esc.json")
         began = time.monotonic()
-        emulator, started, _ = start_hilemu(hilemu, "--scenario", "fmvss126", "--lock-step", "--lock-step-timeout",
-                                            "120000", "--record", recording, "--summary-json", with_esc_json)
+        emulator, started, _ = start_hilemu(hilemu, *vehicle, "--scenario", "fmvss126", "--lock-step",
+                                            "--lock-step-timeout", "120000", "--record", recording, "--summary-json", with_esc_json)
         if not started.wait(60) or emulator.poll() is not None:
             print("hilemu run did not start", file=sys.stderr)
             return 2
         ecu = subprocess.Popen(["/usr/bin/python3", os.path.join(SOURCE, "tools", "example_ecu.py"), "--iface", IFACE,
-                                "--mode", "esc", "--esc-law", "tracking", "--vehicle", "semar_t",
-                                "--understeer-gradient", str(SEMAR_T_UNDERSTEER_GRADIENT), "--clock", "bus",
+                                "--mode", "esc", "--esc-law", "tracking", *vehicle,
+                                "--understeer-gradient", str(arguments.understeer_gradient), "--clock", "bus",
                                 "--idle-timeout", "300"])
         try:
             emulator_output, _ = emulator.communicate(timeout=RUN_TIMEOUT)
@@ -101,6 +107,7 @@ def main():
         with_esc_status = emulator.returncode
         emulator = None
         ecu.wait(timeout=300)
+        result("vehicle", arguments.vehicle)
         result("wall_time_with_esc_s", f"{time.monotonic() - began:.0f}")
         print(emulator_output, flush=True)
         summary = summary_of(with_esc_json)
@@ -132,8 +139,8 @@ def main():
                             f"{replay.stderr}")
 
         without_json = os.path.join(directory, "without_esc.json")
-        emulator, started, _ = start_hilemu(hilemu, "--scenario", "fmvss126", "--lock-step", "--lock-step-timeout",
-                                            "200", "--summary-json", without_json)
+        emulator, started, _ = start_hilemu(hilemu, *vehicle, "--scenario", "fmvss126", "--lock-step",
+                                            "--lock-step-timeout", "200", "--summary-json", without_json)
         emulator.communicate(timeout=RUN_TIMEOUT)
         without_status = emulator.returncode
         emulator = None
@@ -141,7 +148,8 @@ def main():
         result("exit_status_without_esc", without_status)
         result("verdict_without_esc", verdict_without)
         if without_status != 1 or not verdict_without.startswith("FAIL"):
-            failures.append(f"without an ESC: exit {without_status}, {verdict_without} (semar_t should fail)")
+            failures.append(f"without an ESC: exit {without_status}, {verdict_without} ({arguments.vehicle} should "
+                            "fail: docs/validation.md)")
     finally:
         for process in (emulator, ecu):
             if process is not None and process.poll() is None:
