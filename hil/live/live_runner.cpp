@@ -134,7 +134,7 @@ LiveResult LiveRunner::run(std::span<BusPort* const> ports) {
   send_all(final_frames);
   if (observer_ != nullptr) observer_->on_finish(session_.last_tick().value_or(0), final_frames);
   result.timing = loop_.statistics().summary();
-  if (gate_) result.lock_step = LockStepResult{gate_->waits(), gate_->timeouts()};
+  if (gate_) result.lock_step = LockStepResult{gate_->waits(), gate_->timeouts(), gate_->dropped()};
   return result;
 }
 

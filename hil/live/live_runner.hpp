@@ -79,6 +79,9 @@ struct LiveOptions {
 struct LockStepResult {
   std::uint64_t waits = 0;     // ticks that had to wait for the ECU
   std::uint64_t timeouts = 0;  // waits that ran out of time: the tick ran without the ECU's frames
+  // Frames dropped because more arrived ahead of their tick than the stage holds (receive_capacity):
+  // a flooding peer; the run is no longer deterministic.
+  std::uint64_t dropped_frames = 0;
 };
 
 // What one bus saw during a run.

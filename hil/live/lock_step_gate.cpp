@@ -40,7 +40,10 @@ LockStepGate::Expected* LockStepGate::expected_of(const can::TimedFrame& frame) 
 }
 
 bool LockStepGate::stage(const can::TimedFrame& frame) noexcept {
-  if (staged_.size() >= capacity_) return false;
+  if (staged_.size() >= capacity_) {
+    ++dropped_;
+    return false;
+  }
   staged_.push_back(frame);
   return true;
 }

@@ -47,7 +47,8 @@ class LockStepGate final : public realtime::StepGate {
     drain_ = drain;
     stop_ = &stop;
   }
-  // A frame from the buses, with its channel. False when the stage is full (the frame is dropped).
+  // A frame from the buses, with its channel. False when the stage is full: the frame is dropped and
+  // counted (dropped()); the run is then no longer deterministic, which the summary says.
   bool stage(const can::TimedFrame& frame) noexcept;
   // Moves the frames that tick `tick` applies into `frames` (in arrival order); returns how many.
   std::size_t release(std::uint64_t tick, std::span<can::TimedFrame> frames) noexcept;
@@ -58,6 +59,7 @@ class LockStepGate final : public realtime::StepGate {
 
   std::uint64_t timeouts() const noexcept { return timeouts_; }
   std::uint64_t waits() const noexcept { return waits_; }
+  std::uint64_t dropped() const noexcept { return dropped_; }
 
  private:
   struct Expected {
@@ -83,6 +85,7 @@ class LockStepGate final : public realtime::StepGate {
   bool peer_seen_ = false;
   std::uint64_t timeouts_ = 0;
   std::uint64_t waits_ = 0;
+  std::uint64_t dropped_ = 0;
 };
 
 }  // namespace hilemu::hil

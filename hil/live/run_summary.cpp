@@ -84,7 +84,9 @@ Summary run_summary(const Session& session, const LiveResult& result) {
     // Lock-step runs on a virtual clock: the timing section below is all zeros by construction.
     summary.section("lock_step", "lock-step (virtual clock: the timing figures are zero)")
         .count("waits", "ticks that waited for the ECU", result.lock_step->waits)
-        .count("timeouts", "waits timed out", result.lock_step->timeouts);
+        .count("timeouts", "waits timed out", result.lock_step->timeouts)
+        .count("dropped_frames", "frames dropped (more ahead of their tick than the stage holds)",
+               result.lock_step->dropped_frames);
   }
 
   SummarySection& timing = summary.section("timing", "timing");

@@ -16,6 +16,7 @@
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
 #include "hil/live/live_runner.hpp"
+#include "hil/live/run_summary.hpp"
 #include "hil/replay/recording.hpp"
 
 namespace hilemu::hil {
@@ -158,6 +159,39 @@ TEST(LockStep, WithoutAnEcuTheFirstWaitTimesOutAndTheRestRunFreely) {
   ASSERT_TRUE(run.result.lock_step.has_value());
   EXPECT_EQ(run.result.lock_step->timeouts, 1U) << "tick 0 waited for the ECU's first frame";
   EXPECT_EQ(run.result.loop.ticks_run, 200U);
+}
+
+// A peer that sends its cyclic message far faster than its cycle: every frame ahead of its tick is held
+// in the stage, which holds receive_capacity frames; the rest must be counted, not vanish.
+class FloodingEcu final : public BusPort {
+ public:
+  std::size_t receive(std::span<can::TimedFrame> frames) noexcept override {
+    std::size_t count = 0;
+    for (; count < frames.size() && count < 3; ++count) {
+      frames[count] = {input_frame("ESC_BRAKE_REQUEST", {{"BrakeRequestActive", 0.0}}, counter_++), {}};
+    }
+    return count;
+  }
+  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
+  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
+
+ private:
+  std::uint64_t counter_ = 0;
+};
+
+TEST(LockStep, FramesDroppedBecauseTheStageIsFullAreCounted) {
+  auto session = make_session(60.0 / 3.6);
+  LiveOptions options;
+  options.tick_limit = 50;
+  options.lock_step_timeout = std::chrono::milliseconds(100);
+  options.receive_capacity = 8;
+  LiveRunner runner(*session, options, nullptr);
+  FloodingEcu ecu;
+  const LiveResult result = runner.run(ecu);
+  ASSERT_TRUE(result.lock_step);
+  // 3 frames per drain, one applied per 10 ticks: the stage of 8 fills within the first ticks.
+  EXPECT_GT(result.lock_step->dropped_frames, 50U);
+  EXPECT_NE(run_summary(*session, result).render_text().find("frames dropped"), std::string::npos);
 }
 
 TEST(LockStep, ARecordedLockStepRunReplaysToZeroDifferences) {
