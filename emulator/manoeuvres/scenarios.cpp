@@ -297,6 +297,9 @@ ScenarioResult run_scenario(const ScenarioDefinition& definition, const VehicleP
     result.recording = run_manoeuvre(run->manoeuvre, parameters, settings, run_observer);
     if (series_observer) series_observer->end_run();
     result.manoeuvre = run->manoeuvre;
+    ++result.runs;
+    result.samples += result.recording.size();
+    if (!result.recording.time.empty()) result.simulated_time += result.recording.time.back();
     series->finished(result.recording);
   }
   if (!series->error().empty()) throw ScenarioError(series->error());

@@ -72,9 +72,12 @@ std::span<const ScenarioDefinition> scenario_catalogue();
 const ScenarioDefinition* find_scenario(std::string_view name);
 
 struct ScenarioResult {
-  OptionValues options;  // every option of the scenario with the value used
-  Manoeuvre manoeuvre;   // of the last run
-  Recording recording;   // of the last run
+  OptionValues options;         // every option of the scenario with the value used
+  Manoeuvre manoeuvre;          // of the last run
+  Recording recording;          // of the last run
+  std::size_t runs = 0;         // runs of the series (1 for a single-run scenario)
+  double simulated_time = 0.0;  // s, over every run
+  std::size_t samples = 0;      // recorded samples, over every run
   Summary summary;
 };
 

@@ -211,12 +211,15 @@ nlohmann::ordered_json summary_json(const RunDescription& description,
   json["options"] = std::move(options);
 
   const auto& recording = result.recording;
-  json["simulated_time_s"] = rounded(recording.time.empty() ? 0.0 : recording.time.back());
-  json["samples"] = recording.size();
-  if (description.csv_files.empty()) {
-    json["csv"] = description.csv_name;
+  const bool series = !description.csv_files.empty();
+  // A series: the time and samples of all its runs; its phases are each run's, so none here.
+  json["simulated_time_s"] = rounded(result.simulated_time);
+  json["samples"] = result.samples;
+  if (series) {
+    json["runs"] = result.runs;
+    json["csv"] = description.csv_files;
   } else {
-    json["csv"] = description.csv_files;  // a series: the time and sample counts are those of its last run
+    json["csv"] = description.csv_name;
   }
   json["csv_every"] = description.csv_every;
   if (description.road.given) {
@@ -231,7 +234,7 @@ nlohmann::ordered_json summary_json(const RunDescription& description,
     json["road"] = nullptr;  // the scenario's own road (its --mu options, or its built-in layout)
   }
   ordered_json phases = ordered_json::array();
-  for (const auto& span : recording.phases) {
+  for (const auto& span : series ? std::vector<emulator::manoeuvres::PhaseSpan>{} : recording.phases) {
     ordered_json entry;
     entry["name"] = span.name;
     entry["start_s"] = rounded(span.start_time);
