@@ -24,6 +24,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -34,6 +37,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "hil/live/live_runner.hpp"
@@ -80,29 +84,69 @@ void BM_SessionTick(benchmark::State& state) {
 }
 BENCHMARK(BM_SessionTick);
 
-void BM_SessionTickWithScenario(benchmark::State& state) {
+// A session driving scenario `name` (hilemu run --scenario NAME), or driven over CAN for "".
+struct ScenarioBench {
+  explicit ScenarioBench(const std::string& name) : schedule(traffic(1000)) {
+    if (name.empty()) {
+      make = [] { return testing::make_session(60.0 / 3.6); };
+    } else {
+      SetupOptions options;
+      options.scenario = name;
+      setup.emplace(load_setup(options));
+      make = [this] { return setup->make_session(); };
+    }
+    session = make();
+  }
+  // One tick with the bench's bus traffic (received by both; the scenario's driver ignores it).
+  // Returns false when the manoeuvre has ended and the session must be made again.
+  bool tick() {
+    benchmark::DoNotOptimize(session->tick(index, schedule[index % schedule.size()]));
+    ++index;
+    return !session->manoeuvre_finished();
+  }
+  void restart() {
+    session = make();
+    index = 0;
+  }
+
+  std::vector<std::vector<can::TimedFrame>> schedule;
+  std::optional<Setup> setup;
+  std::function<std::unique_ptr<Session>()> make;
+  std::unique_ptr<Session> session;
+  std::uint64_t index = 0;
+};
+
+void BM_SessionTickWithScenario(benchmark::State& state, const std::string& name) {
   // hilemu run --scenario (issue 11, acceptance 4): the same core per tick with the built-in driver
   // of a manoeuvre as a stage before the model step (path follower, speed controller), the same bus
   // traffic received (ignored by the driver). Compare with BM_SessionTick: the driver-over-CAN run.
-  const auto schedule = traffic(1000);
-  SetupOptions options;
-  options.scenario = state.range(0) == 0 ? "double_lane_change" : "sine_sweep";
-  const Setup setup = load_setup(options);
-  auto session = setup.make_session();
-  std::uint64_t tick = 0;
+  // When the manoeuvre ends the session starts again (untimed), so the average covers all its phases.
+  std::optional<ScenarioBench> made;
+  try {
+    made.emplace(name);
+  } catch (const SetupError& error) {  // a scenario that does not run live (yet)
+    state.SkipWithError(error.what());
+    return;
+  }
+  ScenarioBench& bench = *made;
   for (auto _ : state) {
-    if (session->manoeuvre_finished()) {
+    if (!bench.tick()) {
       state.PauseTiming();
-      session = setup.make_session();
-      tick = 0;
+      bench.restart();
       state.ResumeTiming();
     }
-    benchmark::DoNotOptimize(session->tick(tick, schedule[tick % schedule.size()]));
-    ++tick;
   }
-  state.SetLabel(options.scenario);
+  state.SetLabel(name);
 }
-BENCHMARK(BM_SessionTickWithScenario)->Arg(0)->Arg(1);
+
+// One benchmark per scenario of `hilemu scenario --list`.
+[[maybe_unused]] const bool scenario_benchmarks_registered = [] {
+  for (const auto& definition : emulator::manoeuvres::scenario_catalogue()) {
+    benchmark::RegisterBenchmark(("BM_SessionTickWithScenario/" + definition.name).c_str(), BM_SessionTickWithScenario,
+                                 definition.name);
+  }
+  return true;
+}();
 
 void BM_ModelStepOnly(benchmark::State& state) {
   // For comparison: the same vehicle's step() and outputs() without any CAN work.
@@ -346,7 +390,42 @@ int run_latency(const LatencyOptions& options) {
 
 }  // namespace
 
+// `session_bench ticks [NAME] [--ticks N]`: N ticks of the session driving scenario NAME (none:
+// driven over CAN, as BM_SessionTick), restarted when the manoeuvre ends, for instruction counts that
+// do not depend on the machine's load:
+//   valgrind --tool=callgrind --toggle-collect='hilemu::hil::Session::tick*' session_bench ticks NAME
+// gives the instructions of Session::tick alone; divide by N.
+int run_ticks(const std::string& name, std::uint64_t ticks) {
+  std::optional<ScenarioBench> made;
+  try {
+    made.emplace(name);
+  } catch (const SetupError& error) {
+    std::fprintf(stderr, "%s\n", error.what());
+    return 2;
+  }
+  ScenarioBench& bench = *made;
+  for (std::uint64_t tick = 0; tick < ticks; ++tick) {
+    if (!bench.tick()) bench.restart();
+  }
+  std::printf("RESULT scenario=%s ticks=%llu\n", name.empty() ? "(driver over CAN)" : name.c_str(),
+              static_cast<unsigned long long>(ticks));
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "ticks") == 0) {
+    std::string name;
+    std::uint64_t ticks = 100000;
+    CLI::App app{"session_bench ticks: run the session for instruction counts (valgrind --tool=callgrind)"};
+    app.add_option("name", name, "scenario of hilemu scenario --list (none: driver over CAN)");
+    app.add_option("--ticks", ticks, "ticks of 1 ms to run")->capture_default_str();
+    try {
+      app.parse(argc - 1, argv + 1);
+    } catch (const CLI::ParseError& error) {
+      return app.exit(error);
+    }
+    return run_ticks(name, ticks);
+  }
   if (argc >= 2 && std::strcmp(argv[1], "latency") == 0) {
     LatencyOptions options;
     CLI::App app{"session_bench latency: end-to-end latency through the live loop (no CAN)"};
