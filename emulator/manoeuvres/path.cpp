@@ -10,6 +10,10 @@ namespace hilemu::emulator::manoeuvres {
 
 namespace {
 constexpr double projection_window = 40.0;  // m either side of the hint searched by project()
+// Of project()'s leaps: far above the rounding of the stations and distances (relative 1e-16 per
+// operation), so that no candidate is leapt over by it.
+constexpr double skip_margin = 1e-6;           // m
+constexpr double relative_skip_margin = 1e-9;  // of the coordinates and length
 
 double smoothstep(double u) {
   const double t = std::clamp(u, 0.0, 1.0);
@@ -74,6 +78,19 @@ PathPoint PolylinePath::point_at(double s) const {
           p.curvature + w * (q.curvature - p.curvature)};
 }
 
+PolylinePath::Candidate PolylinePath::nearest_on_segment(std::size_t i, double x, double y) const {
+  const PathPoint& p = points_[i];
+  const PathPoint& q = points_[i + 1];
+  const double dx = q.x - p.x, dy = q.y - p.y;
+  const double length_squared = dx * dx + dy * dy;
+  double t = length_squared > 0.0 ? ((x - p.x) * dx + (y - p.y) * dy) / length_squared : 0.0;
+  // Before the first and after the last point the path extends straight.
+  if (i != 0) t = std::max(t, 0.0);
+  if (i + 2 != points_.size()) t = std::min(t, 1.0);
+  const double px = p.x + t * dx, py = p.y + t * dy;
+  return {std::hypot(x - px, y - py), i, t};
+}
+
 double PolylinePath::project(double x, double y, double hint, double& lateral_offset) const {
   const auto first = std::lower_bound(stations_.begin(), stations_.end(), hint - projection_window);
   const auto last = std::upper_bound(stations_.begin(), stations_.end(), hint + projection_window);
@@ -85,30 +102,50 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
     begin = 0;
     end = points_.size() - 1;
   }
-  double best_distance = std::numeric_limits<double>::infinity();
-  double best_station = 0.0;
-  double best_offset = 0.0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const PathPoint& p = points_[i];
-    const PathPoint& q = points_[i + 1];
-    const double dx = q.x - p.x, dy = q.y - p.y;
-    const double length_squared = dx * dx + dy * dy;
-    double t = length_squared > 0.0 ? ((x - p.x) * dx + (y - p.y) * dy) / length_squared : 0.0;
-    // Before the first and after the last point the path extends straight.
-    if (i != 0) t = std::max(t, 0.0);
-    if (i + 2 != points_.size()) t = std::min(t, 1.0);
-    const double px = p.x + t * dx, py = p.y + t * dy;
-    const double distance = std::hypot(x - px, y - py);
-    if (distance < best_distance) {
-      best_distance = distance;
-      const double segment = std::sqrt(length_squared);
-      best_station = stations_[i] + t * segment;
-      const double cross = segment > 0.0 ? (dx * (y - p.y) - dy * (x - p.x)) / segment : 0.0;
-      best_offset = cross;
+  // The nearest of the segments [begin, end), the first one of equal distances, without testing them
+  // all: the distance to the path changes at most as fast as the station (a point of segment j is no
+  // further than stations_[j + 1] - stations_[i] from point i, j >= i, chord <= arc), so from a point
+  // at distance d, no segment ending before d - best further along can be nearer than the best
+  // found. Starting from the segment of the hint (near the answer while driving), the best is small
+  // at once and the scan leaps over the stretches that curve away; it visits a few segments where
+  // the path passes near (x, y) and a logarithmic number elsewhere. The extensions of the end
+  // segments beyond the end points are outside this bound: those two are always tested.
+  const auto better = [](const Candidate& a, const Candidate& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.segment < b.segment);
+  };
+  const auto hint_point = std::upper_bound(stations_.begin() + static_cast<std::ptrdiff_t>(begin),
+                                           stations_.begin() + static_cast<std::ptrdiff_t>(end), hint);
+  const std::size_t hint_segment =
+      std::clamp(static_cast<std::size_t>(hint_point - stations_.begin()), begin + 1, end) - 1;
+  Candidate best = nearest_on_segment(hint_segment, x, y);
+  if (begin == 0) best = std::min(best, nearest_on_segment(0, x, y), better);
+  if (end == points_.size() - 1) best = std::min(best, nearest_on_segment(end - 1, x, y), better);
+  const double margin = skip_margin + relative_skip_margin * (std::abs(x) + std::abs(y) + stations_.back());
+  std::size_t i = begin;
+  while (i < end) {
+    const double point_distance = std::hypot(x - points_[i].x, y - points_[i].y);
+    // Segments j >= i with stations_[j + 1] < reach are all further than the best.
+    const double reach = stations_[i] + (point_distance - best.distance - margin);
+    if (stations_[i + 1] < reach) {
+      const auto next = std::lower_bound(stations_.begin() + static_cast<std::ptrdiff_t>(i + 1),
+                                         stations_.begin() + static_cast<std::ptrdiff_t>(end), reach);
+      i = static_cast<std::size_t>(next - stations_.begin()) - 1;  // the first segment reaching `reach`
+      if (stations_[i + 1] < reach) break;                         // none in the window
+      continue;
     }
+    best = std::min(best, nearest_on_segment(i, x, y), better);
+    ++i;
   }
-  lateral_offset = best_offset;
-  return best_station;
+  if (!(best.distance < std::numeric_limits<double>::infinity())) {  // (x, y) not finite
+    lateral_offset = 0.0;
+    return 0.0;
+  }
+  const PathPoint& p = points_[best.segment];
+  const PathPoint& q = points_[best.segment + 1];
+  const double dx = q.x - p.x, dy = q.y - p.y;
+  const double segment = std::sqrt(dx * dx + dy * dy);
+  lateral_offset = segment > 0.0 ? (dx * (y - p.y) - dy * (x - p.x)) / segment : 0.0;
+  return stations_[best.segment] + best.t * segment;
 }
 
 CirclePath::CirclePath(double radius) : radius_(radius) {

@@ -42,6 +42,14 @@ class PolylinePath final : public Path {
   double length() const override { return stations_.back(); }
 
  private:
+  // The point of segment i (from point i to i + 1) nearest to (x, y), as its parameter t.
+  struct Candidate {
+    double distance = 0.0;
+    std::size_t segment = 0;
+    double t = 0.0;
+  };
+  Candidate nearest_on_segment(std::size_t i, double x, double y) const;
+
   std::vector<PathPoint> points_;
   std::vector<double> stations_;
 };

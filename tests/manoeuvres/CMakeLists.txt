@@ -4,6 +4,7 @@ add_executable(manoeuvres_tests
   metrics_test.cpp
   speed_controller_test.cpp
   path_follower_test.cpp
+  path_projection_test.cpp
   scenario_end_to_end_test.cpp
   butterworth_filter_test.cpp
   fmvss126_test.cpp
