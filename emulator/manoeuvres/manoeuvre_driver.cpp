@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "emulator/manoeuvres/anti_lock_brake.hpp"
-
 namespace hilemu::emulator::manoeuvres {
 namespace {
 
@@ -34,6 +32,8 @@ void ManoeuvreDriver::reset(const VehicleOutputs& outputs) {
   speed_controller_ = SpeedController(parameters_, speed_settings_);
   follower_.reset();
   stability_.reset();
+  anti_lock_.reset();
+  target_samples_ = {};
   if (manoeuvre_.stability_control) stability_.emplace(*manoeuvre_.stability_control);
   road_conditions_ = manoeuvre_.road;
   road_.reset();
@@ -82,6 +82,11 @@ bool ManoeuvreDriver::begin_next_phase(const VehicleOutputs& entry) {
       follower_->reset(entry);
     }
   }
+  anti_lock_.reset();
+  if (const auto* step = std::get_if<PedalStep>(&phase.longitudinal); step && step->anti_lock) {
+    anti_lock_.emplace(parameters_, step->anti_lock_settings);
+  }
+  target_samples_ = {};
   steps_ = std::max(0LL, std::llround(phase.duration / dt_));
   step_ = 0;
   condition_step_ = -1;
@@ -107,8 +112,8 @@ const DriverCommand& ManoeuvreDriver::command(const VehicleOutputs& outputs, Veh
   command_ = DriverCommand{};
   command_.phase = phase_;
   if (const auto* tracking = std::get_if<SpeedTracking>(&phase.longitudinal)) {
-    const double target = tracking->target_speed(phase_time);
-    const double target_acceleration = tracking->target_speed.derivative(phase_time, dt_);
+    double target_acceleration = 0.0;
+    const double target = target_speed(tracking->target_speed, phase_time, target_acceleration);
     pedals_ = speed_controller_.update(target, target_acceleration, outputs, dt_);
     command_.target_speed = target;
   } else {
@@ -135,16 +140,27 @@ const DriverCommand& ManoeuvreDriver::command(const VehicleOutputs& outputs, Veh
   }
   command_.road = road_conditions_;
 
-  const auto* step = std::get_if<PedalStep>(&phase.longitudinal);
-  esc_ = step && step->anti_lock ? AntiLockBrake{parameters_, step->anti_lock_settings}.update(
-                                       command_.master_cylinder_pressure, outputs, road_conditions_)
-                                 : EscRequest{};
+  esc_ = anti_lock_ ? anti_lock_->update(command_.master_cylinder_pressure, outputs, road_conditions_) : EscRequest{};
   if (stability_) {
     const EscRequest intervention = stability_->update(outputs, command_.master_cylinder_pressure);
     if (intervention.active) esc_ = intervention;
   }
   apply(inputs, keep_active_esc);
   return command_;
+}
+
+double ManoeuvreDriver::target_speed(const Profile& profile, double time, double& acceleration) {
+  const std::array<ProfileSample, 3> before = target_samples_;
+  const auto at = [&](double t) {
+    for (const ProfileSample& sample : before) {
+      if (sample.time == t) return sample.value;
+    }
+    return profile(t);
+  };
+  const double ahead = time + dt_, behind = time - dt_;  // as Profile::derivative(time, dt)
+  target_samples_ = {ProfileSample{time, at(time)}, ProfileSample{ahead, at(ahead)}, ProfileSample{behind, at(behind)}};
+  acceleration = (target_samples_[1].value - target_samples_[2].value) / (2.0 * dt_);
+  return target_samples_[0].value;
 }
 
 void ManoeuvreDriver::apply(VehicleInputs& inputs, bool keep_active_esc) const {

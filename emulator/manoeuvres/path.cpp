@@ -91,6 +91,33 @@ PolylinePath::Candidate PolylinePath::nearest_on_segment(std::size_t i, double x
   return {std::hypot(x - px, y - py), i, t};
 }
 
+double PolylinePath::mean_curvature(double from, double length, int samples) const {
+  // As point_at for each station; the stations ascend, so the segment of one is searched from the
+  // segment of the one before (the first point beyond s: as std::upper_bound from there).
+  double sum = 0.0;
+  std::size_t i = 1;
+  for (int k = 0; k < samples; ++k) {
+    const double s = from + length * k / (samples - 1);
+    if (std::isnan(s)) return std::numeric_limits<double>::quiet_NaN();
+    if (s <= 0.0) {
+      sum += points_.front().curvature;
+      continue;
+    }
+    if (s >= stations_.back()) {
+      sum += 0.0;
+      continue;
+    }
+    if (k == 0 || stations_[i - 1] > s) {
+      i = static_cast<std::size_t>(std::upper_bound(stations_.begin(), stations_.end(), s) - stations_.begin());
+    } else {
+      while (stations_[i] <= s) ++i;
+    }
+    const double w = (s - stations_[i - 1]) / (stations_[i] - stations_[i - 1]);
+    sum += points_[i - 1].curvature + w * (points_[i].curvature - points_[i - 1].curvature);
+  }
+  return sum / samples;
+}
+
 double PolylinePath::project(double x, double y, double hint, double& lateral_offset) const {
   const auto first = std::lower_bound(stations_.begin(), stations_.end(), hint - projection_window);
   const auto last = std::upper_bound(stations_.begin(), stations_.end(), hint + projection_window);
@@ -123,12 +150,23 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
   const double margin = skip_margin + relative_skip_margin * (std::abs(x) + std::abs(y) + stations_.back());
   std::size_t i = begin;
   while (i < end) {
-    const double point_distance = std::hypot(x - points_[i].x, y - points_[i].y);
+    const double ex = x - points_[i].x, ey = y - points_[i].y;
+    double point_distance = std::sqrt(ex * ex + ey * ey);  // the margin covers its rounding
+    if (!(point_distance < std::numeric_limits<double>::infinity())) point_distance = std::hypot(ex, ey);
     // Segments j >= i with stations_[j + 1] < reach are all further than the best.
     const double reach = stations_[i] + (point_distance - best.distance - margin);
     if (stations_[i + 1] < reach) {
-      const auto next = std::lower_bound(stations_.begin() + static_cast<std::ptrdiff_t>(i + 1),
-                                         stations_.begin() + static_cast<std::ptrdiff_t>(end), reach);
+      if (i + 1 == end) break;  // segment i was the last of the window
+      // The first point at or beyond `reach`, galloping from i + 1: most leaps are short.
+      std::size_t below = i + 1;  // stations_[below] < reach
+      std::size_t stride = 1;
+      while (below + stride < end && stations_[below + stride] < reach) {
+        below += stride;
+        stride *= 2;
+      }
+      const auto next =
+          std::lower_bound(stations_.begin() + static_cast<std::ptrdiff_t>(below + 1),
+                           stations_.begin() + static_cast<std::ptrdiff_t>(std::min(below + stride, end)), reach);
       i = static_cast<std::size_t>(next - stations_.begin()) - 1;  // the first segment reaching `reach`
       if (stations_[i + 1] < reach) break;                         // none in the window
       continue;
@@ -156,6 +194,12 @@ CirclePath::CirclePath(double radius) : radius_(radius) {
 PathPoint CirclePath::point_at(double s) const {
   const double angle = s / radius_;
   return {radius_ * std::sin(angle), radius_ * (1.0 - std::cos(angle)), angle, 1.0 / radius_};
+}
+
+double CirclePath::mean_curvature(double, double, int samples) const {
+  double sum = 0.0;
+  for (int k = 0; k < samples; ++k) sum += 1.0 / radius_;  // as point_at(s).curvature, summed alike
+  return sum / samples;
 }
 
 double CirclePath::project(double x, double y, double hint, double& lateral_offset) const {

@@ -21,6 +21,10 @@ class Path {
   virtual ~Path() = default;
   // The point at station `s` (clamped to the path; a closed path repeats).
   virtual PathPoint point_at(double s) const = 0;
+  // The mean of point_at(s).curvature over `samples` (>= 2) stations evenly spread from `from` to
+  // `from + length` (length >= 0), summed in that order: the curvature of the road ahead that the
+  // driver's feed-forward reads each step, without the rest of each point.
+  virtual double mean_curvature(double from, double length, int samples) const = 0;
   // Station of the point of the path nearest to (x, y), searched near `hint` (the previous answer), so
   // self-approaching paths (circles, slaloms) stay unambiguous. `lateral_offset` receives the signed
   // distance of (x, y) from the path, positive to the left of it.
@@ -38,6 +42,7 @@ class PolylinePath final : public Path {
   explicit PolylinePath(std::vector<PathPoint> points);
 
   PathPoint point_at(double s) const override;
+  double mean_curvature(double from, double length, int samples) const override;
   double project(double x, double y, double hint, double& lateral_offset) const override;
   double length() const override { return stations_.back(); }
 
@@ -60,6 +65,7 @@ class CirclePath final : public Path {
  public:
   explicit CirclePath(double radius);
   PathPoint point_at(double s) const override;
+  double mean_curvature(double from, double length, int samples) const override;
   double project(double x, double y, double hint, double& lateral_offset) const override;
   double length() const override;
   double radius() const { return radius_; }

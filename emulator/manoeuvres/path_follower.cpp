@@ -55,11 +55,7 @@ double PathFollower::update(const VehicleOutputs& outputs, double dt) {
 
   const double ahead = station_ + front_ + settings_.feedforward_time * speed;
   const double window = std::max(2.0, settings_.feedforward_window * speed);
-  double curvature = 0.0;
-  for (int k = 0; k < feedforward_samples; ++k) {
-    curvature += path_->point_at(ahead + window * k / (feedforward_samples - 1)).curvature;
-  }
-  curvature /= feedforward_samples;
+  const double curvature = path_->mean_curvature(ahead, window, feedforward_samples);
   const double feedforward = (wheelbase_ + understeer_gradient_ * speed * speed) * curvature;
 
   double road_wheel = feedforward + feedback;

@@ -167,3 +167,28 @@ TEST(PolylinePathProjection, PointsBeyondTheEndsProjectOntoTheStraightExtensions
 
 }  // namespace
 }  // namespace hilemu::emulator::manoeuvres
+
+namespace hilemu::emulator::manoeuvres {
+namespace {
+
+// The feed-forward's look-ahead reads the curvature of a stretch of road each step; the walk from
+// sample to sample must give the mean of point_at's curvatures, to the bit, also where the stretch
+// starts before the path or runs beyond its end (curvature 0 there: straight on).
+TEST(PolylinePathCurvature, MeanCurvatureEqualsTheMeanOfThePointsCurvatures) {
+  const PolylinePath path(uneven_wave());
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> start(-10.0, path.length() + 5.0);
+  std::uniform_real_distribution<double> stretch(0.0, 30.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double from = start(random), length = stretch(random);
+    double expected = 0.0;
+    for (int k = 0; k < 8; ++k) expected += path.point_at(from + length * k / 7).curvature;
+    expected /= 8;
+    ASSERT_EQ(path.mean_curvature(from, length, 8), expected) << "from " << from << " over " << length;
+  }
+  const CirclePath circle(-25.0);
+  EXPECT_EQ(circle.mean_curvature(3.0, 10.0, 8), circle.point_at(3.0).curvature);
+}
+
+}  // namespace
+}  // namespace hilemu::emulator::manoeuvres
