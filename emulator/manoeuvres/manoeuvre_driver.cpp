@@ -33,7 +33,7 @@ void ManoeuvreDriver::reset(const VehicleOutputs& outputs) {
   follower_.reset();
   stability_.reset();
   anti_lock_.reset();
-  target_samples_ = {};
+  target_now_ = target_ahead_ = ProfileSample{};
   if (manoeuvre_.stability_control) stability_.emplace(*manoeuvre_.stability_control);
   road_conditions_ = manoeuvre_.road;
   road_.reset();
@@ -86,7 +86,7 @@ bool ManoeuvreDriver::begin_next_phase(const VehicleOutputs& entry) {
   if (const auto* step = std::get_if<PedalStep>(&phase.longitudinal); step && step->anti_lock) {
     anti_lock_.emplace(parameters_, step->anti_lock_settings);
   }
-  target_samples_ = {};
+  target_now_ = target_ahead_ = ProfileSample{};
   steps_ = std::max(0LL, std::llround(phase.duration / dt_));
   step_ = 0;
   condition_step_ = -1;
@@ -150,17 +150,13 @@ const DriverCommand& ManoeuvreDriver::command(const VehicleOutputs& outputs, Veh
 }
 
 double ManoeuvreDriver::target_speed(const Profile& profile, double time, double& acceleration) {
-  const std::array<ProfileSample, 3> before = target_samples_;
-  const auto at = [&](double t) {
-    for (const ProfileSample& sample : before) {
-      if (sample.time == t) return sample.value;
-    }
-    return profile(t);
-  };
   const double ahead = time + dt_, behind = time - dt_;  // as Profile::derivative(time, dt)
-  target_samples_ = {ProfileSample{time, at(time)}, ProfileSample{ahead, at(ahead)}, ProfileSample{behind, at(behind)}};
-  acceleration = (target_samples_[1].value - target_samples_[2].value) / (2.0 * dt_);
-  return target_samples_[0].value;
+  const double now = time == target_ahead_.time ? target_ahead_.value : profile(time);
+  const double before = behind == target_now_.time ? target_now_.value : profile(behind);
+  target_now_ = {time, now};
+  target_ahead_ = {ahead, profile(ahead)};
+  acceleration = (target_ahead_.value - before) / (2.0 * dt_);
+  return now;
 }
 
 void ManoeuvreDriver::apply(VehicleInputs& inputs, bool keep_active_esc) const {

@@ -17,7 +17,6 @@
 // under the wheels), and esc (the ABS stand-in's or the example ESC's request, when the manoeuvre has
 // one; EscRequest{} otherwise, unless told to keep an active ECU request).
 
-#include <array>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -64,9 +63,9 @@ class ManoeuvreDriver {
  private:
   void apply(VehicleInputs& inputs, bool keep_active_esc) const;
   // The target speed at the phase time and its derivative (Profile::derivative over +-dt, the
-  // speed controller's feed-forward). The three times of a step are mostly those of the step before
-  // shifted by one (its t + dt is this t, its t is this t - dt): values at the same time are taken
-  // from the step before instead of evaluating the profile again (a profile is a pure function).
+  // speed controller's feed-forward). The times of a step are mostly those of the step before
+  // shifted by one (its t + dt is this t, its t is this t - dt): a value at the very same time is
+  // taken from the step before instead of evaluating the profile again (a profile is a pure function).
   double target_speed(const Profile& profile, double time, double& acceleration);
 
   struct ProfileSample {
@@ -82,8 +81,9 @@ class ManoeuvreDriver {
   SpeedController speed_controller_;
   std::unique_ptr<PathFollower> follower_;
   std::optional<StabilityControl> stability_;
-  std::optional<AntiLockBrake> anti_lock_;         // of the current phase, when it brakes with the ABS stand-in
-  std::array<ProfileSample, 3> target_samples_{};  // of the current phase: t, t + dt, t - dt
+  std::optional<AntiLockBrake> anti_lock_;  // of the current phase, when it brakes with the ABS stand-in
+  ProfileSample target_now_;                // of the current phase, at the last step's t ...
+  ProfileSample target_ahead_;              // ... and t + dt
   std::optional<RoadTracker> road_;
   RoadConditions road_conditions_;
   DriverCommand command_;

@@ -6,7 +6,9 @@
 namespace hilemu::emulator::manoeuvres {
 
 Profile Profile::constant(double value) {
-  return Profile{std::function<double(double)>{[value](double) { return value; }}};
+  Profile profile;
+  profile.constant_ = value;
+  return profile;
 }
 
 Profile Profile::piecewise_linear(std::vector<std::pair<double, double>> points) {
@@ -16,16 +18,21 @@ Profile Profile::piecewise_linear(std::vector<std::pair<double, double>> points)
       throw std::invalid_argument("piecewise-linear profile: breakpoint times must ascend");
     }
   }
-  return Profile{std::function<double(double)>{[points = std::move(points)](double time) {
-    if (time <= points.front().first) return points.front().second;
-    if (time >= points.back().first) return points.back().second;
-    const auto upper = std::upper_bound(points.begin(), points.end(), time,
-                                        [](double t, const std::pair<double, double>& p) { return t < p.first; });
-    const auto& [t1, v1] = *upper;
-    const auto& [t0, v0] = *(upper - 1);
-    if (t1 == t0) return v1;
-    return v0 + (v1 - v0) * ((time - t0) / (t1 - t0));
-  }}};
+  Profile profile;
+  profile.kind_ = Kind::table;
+  profile.points_ = std::move(points);
+  return profile;
+}
+
+double Profile::interpolate(double time) const {
+  if (time <= points_.front().first) return points_.front().second;
+  if (time >= points_.back().first) return points_.back().second;
+  const auto upper = std::upper_bound(points_.begin(), points_.end(), time,
+                                      [](double t, const std::pair<double, double>& p) { return t < p.first; });
+  const auto& [t1, v1] = *upper;
+  const auto& [t0, v0] = *(upper - 1);
+  if (t1 == t0) return v1;
+  return v0 + (v1 - v0) * ((time - t0) / (t1 - t0));
 }
 
 Profile Profile::ramp(double start, double rise, double from, double to) {
@@ -33,10 +40,16 @@ Profile Profile::ramp(double start, double rise, double from, double to) {
   return piecewise_linear({{start, from}, {start + rise, to}});
 }
 
-Profile Profile::function(std::function<double(double)> value) { return Profile{std::move(value)}; }
+Profile Profile::function(std::function<double(double)> value) {
+  Profile profile;
+  profile.kind_ = Kind::function;
+  profile.value_ = std::move(value);
+  return profile;
+}
 
 double Profile::derivative(double time, double half_width) const {
-  return (value_(time + half_width) - value_(time - half_width)) / (2.0 * half_width);
+  const Profile& value = *this;
+  return (value(time + half_width) - value(time - half_width)) / (2.0 * half_width);
 }
 
 }  // namespace hilemu::emulator::manoeuvres

@@ -11,7 +11,7 @@ namespace hilemu::emulator::manoeuvres {
 
 class Profile {
  public:
-  Profile() : Profile(constant(0.0)) {}
+  Profile() = default;  // constant 0
 
   static Profile constant(double value);
   // Linear interpolation between (time, value) breakpoints; times must ascend; held beyond the ends.
@@ -22,13 +22,24 @@ class Profile {
   // Any closed form of time.
   static Profile function(std::function<double(double)> value);
 
-  double operator()(double time) const { return value_(time); }
+  // Constants and tables are evaluated here, without a call through std::function: the driver
+  // evaluates its profiles several times every step.
+  double operator()(double time) const {
+    if (kind_ == Kind::constant) return constant_;
+    if (kind_ == Kind::table) return interpolate(time);
+    return value_(time);
+  }
   // Central difference over +-half_width seconds (the target acceleration of a speed profile).
   double derivative(double time, double half_width) const;
 
  private:
-  explicit Profile(std::function<double(double)> value) : value_(std::move(value)) {}
-  std::function<double(double)> value_;
+  enum class Kind { constant, table, function };
+  double interpolate(double time) const;
+
+  Kind kind_ = Kind::constant;
+  double constant_ = 0.0;
+  std::vector<std::pair<double, double>> points_;  // Kind::table
+  std::function<double(double)> value_;            // Kind::function
 };
 
 }  // namespace hilemu::emulator::manoeuvres
