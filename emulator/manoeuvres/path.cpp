@@ -55,6 +55,21 @@ PolylinePath::PolylinePath(std::vector<PathPoint> points) : points_(std::move(po
     turn = std::remainder(turn, 2.0 * std::numbers::pi);
     points_[i].curvature = ds > 0.0 ? turn / ds : 0.0;
   }
+  // A disc around each chunk of segments (centre of the points' bounding box, radius to the furthest
+  // point): its segments lie inside, being the chords between those points.
+  for (std::size_t first = 0; first + 1 < n; first += chunk_segments) {
+    const std::size_t last = std::min(first + chunk_segments, n - 1);  // the chunk's last point
+    double min_x = points_[first].x, max_x = min_x, min_y = points_[first].y, max_y = min_y;
+    for (std::size_t i = first; i <= last; ++i) {
+      min_x = std::min(min_x, points_[i].x), max_x = std::max(max_x, points_[i].x);
+      min_y = std::min(min_y, points_[i].y), max_y = std::max(max_y, points_[i].y);
+    }
+    Disc disc{0.5 * (min_x + max_x), 0.5 * (min_y + max_y), 0.0};
+    for (std::size_t i = first; i <= last; ++i) {
+      disc.radius = std::max(disc.radius, std::hypot(points_[i].x - disc.x, points_[i].y - disc.y));
+    }
+    discs_.push_back(disc);
+  }
 }
 
 PathPoint PolylinePath::point_at(double s) const {
@@ -118,6 +133,43 @@ double PolylinePath::mean_curvature(double from, double length, int samples) con
   return sum / samples;
 }
 
+bool PolylinePath::better(const Candidate& a, const Candidate& b) {
+  return a.distance < b.distance || (a.distance == b.distance && a.segment < b.segment);
+}
+
+void PolylinePath::scan(std::size_t begin, std::size_t end, double x, double y, double margin, Candidate& best) const {
+  // The distance to the path changes at most as fast as the station: a point of segment j is no
+  // further than stations_[j + 1] - stations_[i] from point i (j >= i, chord <= arc). So from point
+  // i at distance d, the segments ending before stations_[i] + d - best cannot be nearer than the
+  // best found: the scan leaps over them. It visits a few segments where the path passes near
+  // (x, y) and a logarithmic number elsewhere.
+  std::size_t i = begin;
+  while (i < end) {
+    const double ex = x - points_[i].x, ey = y - points_[i].y;
+    double point_distance = std::sqrt(ex * ex + ey * ey);  // the margin covers its rounding
+    if (!(point_distance < std::numeric_limits<double>::infinity())) point_distance = std::hypot(ex, ey);
+    const double reach = stations_[i] + (point_distance - best.distance - margin);
+    if (stations_[i + 1] < reach) {
+      if (i + 1 == end) return;  // segment i was the last
+      // The first point at or beyond `reach`, galloping from i + 1: most leaps are short.
+      std::size_t below = i + 1;  // stations_[below] < reach
+      std::size_t stride = 1;
+      while (below + stride < end && stations_[below + stride] < reach) {
+        below += stride;
+        stride *= 2;
+      }
+      const auto next =
+          std::lower_bound(stations_.begin() + static_cast<std::ptrdiff_t>(below + 1),
+                           stations_.begin() + static_cast<std::ptrdiff_t>(std::min(below + stride, end)), reach);
+      i = static_cast<std::size_t>(next - stations_.begin()) - 1;  // the first segment reaching `reach`
+      if (stations_[i + 1] < reach) return;                        // none left
+      continue;
+    }
+    best = std::min(best, nearest_on_segment(i, x, y), better);
+    ++i;
+  }
+}
+
 double PolylinePath::project(double x, double y, double hint, double& lateral_offset) const {
   const auto first = std::lower_bound(stations_.begin(), stations_.end(), hint - projection_window);
   const auto last = std::upper_bound(stations_.begin(), stations_.end(), hint + projection_window);
@@ -130,16 +182,11 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
     end = points_.size() - 1;
   }
   // The nearest of the segments [begin, end), the first one of equal distances, without testing them
-  // all: the distance to the path changes at most as fast as the station (a point of segment j is no
-  // further than stations_[j + 1] - stations_[i] from point i, j >= i, chord <= arc), so from a point
-  // at distance d, no segment ending before d - best further along can be nearer than the best
-  // found. Starting from the segment of the hint (near the answer while driving), the best is small
-  // at once and the scan leaps over the stretches that curve away; it visits a few segments where
-  // the path passes near (x, y) and a logarithmic number elsewhere. The extensions of the end
-  // segments beyond the end points are outside this bound: those two are always tested.
-  const auto better = [](const Candidate& a, const Candidate& b) {
-    return a.distance < b.distance || (a.distance == b.distance && a.segment < b.segment);
-  };
+  // all. Starting from the segment of the hint (near the answer while driving), the best is small at
+  // once; a stretch of path is then passed over whole when it cannot hold a nearer point: a chunk
+  // when (x, y) is further from its disc than the best, within a chunk the segments up to where the
+  // station has grown by the distance to a point less the best (scan()). The extensions of the end
+  // segments beyond the end points are outside these bounds: those two are always tested.
   const auto hint_point = std::upper_bound(stations_.begin() + static_cast<std::ptrdiff_t>(begin),
                                            stations_.begin() + static_cast<std::ptrdiff_t>(end), hint);
   const std::size_t hint_segment =
@@ -148,31 +195,18 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
   if (begin == 0) best = std::min(best, nearest_on_segment(0, x, y), better);
   if (end == points_.size() - 1) best = std::min(best, nearest_on_segment(end - 1, x, y), better);
   const double margin = skip_margin + relative_skip_margin * (std::abs(x) + std::abs(y) + stations_.back());
-  std::size_t i = begin;
-  while (i < end) {
-    const double ex = x - points_[i].x, ey = y - points_[i].y;
-    double point_distance = std::sqrt(ex * ex + ey * ey);  // the margin covers its rounding
-    if (!(point_distance < std::numeric_limits<double>::infinity())) point_distance = std::hypot(ex, ey);
-    // Segments j >= i with stations_[j + 1] < reach are all further than the best.
-    const double reach = stations_[i] + (point_distance - best.distance - margin);
-    if (stations_[i + 1] < reach) {
-      if (i + 1 == end) break;  // segment i was the last of the window
-      // The first point at or beyond `reach`, galloping from i + 1: most leaps are short.
-      std::size_t below = i + 1;  // stations_[below] < reach
-      std::size_t stride = 1;
-      while (below + stride < end && stations_[below + stride] < reach) {
-        below += stride;
-        stride *= 2;
-      }
-      const auto next =
-          std::lower_bound(stations_.begin() + static_cast<std::ptrdiff_t>(below + 1),
-                           stations_.begin() + static_cast<std::ptrdiff_t>(std::min(below + stride, end)), reach);
-      i = static_cast<std::size_t>(next - stations_.begin()) - 1;  // the first segment reaching `reach`
-      if (stations_[i + 1] < reach) break;                         // none in the window
-      continue;
-    }
-    best = std::min(best, nearest_on_segment(i, x, y), better);
-    ++i;
+  const std::size_t hint_chunk = hint_segment / chunk_segments;
+  const auto scan_chunk = [&](std::size_t chunk) {
+    const std::size_t from = std::max(begin, chunk * chunk_segments);
+    const std::size_t to = std::min(end, (chunk + 1) * chunk_segments);
+    const Disc& disc = discs_[chunk];
+    const double cx = x - disc.x, cy = y - disc.y;
+    if (std::sqrt(cx * cx + cy * cy) - disc.radius > best.distance + margin) return;
+    scan(from, to, x, y, margin, best);
+  };
+  scan_chunk(hint_chunk);
+  for (std::size_t chunk = begin / chunk_segments; chunk * chunk_segments < end; ++chunk) {
+    if (chunk != hint_chunk) scan_chunk(chunk);
   }
   if (!(best.distance < std::numeric_limits<double>::infinity())) {  // (x, y) not finite
     lateral_offset = 0.0;

@@ -54,9 +54,22 @@ class PolylinePath final : public Path {
     double t = 0.0;
   };
   Candidate nearest_on_segment(std::size_t i, double x, double y) const;
+  static bool better(const Candidate& a, const Candidate& b);  // nearer, or as near and first
+  // Improves `best` with the segments [begin, end) that may be nearer (see path.cpp).
+  void scan(std::size_t begin, std::size_t end, double x, double y, double margin, Candidate& best) const;
+
+  // Segments [k * chunk_segments, (k + 1) * chunk_segments) lie in discs_[k]: project() passes over a
+  // chunk further than the best point found with one distance.
+  static constexpr std::size_t chunk_segments = 32;
+  struct Disc {
+    double x = 0.0;
+    double y = 0.0;
+    double radius = 0.0;
+  };
 
   std::vector<PathPoint> points_;
   std::vector<double> stations_;
+  std::vector<Disc> discs_;
 };
 
 // A circle of `radius` metres entered at the origin with heading 0, turning left for a positive radius
