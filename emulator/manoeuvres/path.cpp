@@ -55,6 +55,10 @@ PolylinePath::PolylinePath(std::vector<PathPoint> points) : points_(std::move(po
     turn = std::remainder(turn, 2.0 * std::numbers::pi);
     points_[i].curvature = ds > 0.0 ? turn / ds : 0.0;
   }
+  turns_.resize(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    turns_[i] = std::remainder(points_[i + 1].heading - points_[i].heading, 2.0 * std::numbers::pi);
+  }
   // A disc around each chunk of segments (centre of the points' bounding box, radius to the furthest
   // point): its segments lie inside, being the chords between those points.
   for (std::size_t first = 0; first + 1 < n; first += chunk_segments) {
@@ -88,9 +92,17 @@ PathPoint PolylinePath::point_at(double s) const {
   const double w = (s - stations_[i - 1]) / (stations_[i] - stations_[i - 1]);
   const PathPoint& p = points_[i - 1];
   const PathPoint& q = points_[i];
-  return {p.x + w * (q.x - p.x), p.y + w * (q.y - p.y),
-          p.heading + w * std::remainder(q.heading - p.heading, 2.0 * std::numbers::pi),
+  return {p.x + w * (q.x - p.x), p.y + w * (q.y - p.y), p.heading + w * turns_[i - 1],
           p.curvature + w * (q.curvature - p.curvature)};
+}
+
+double PolylinePath::heading_at(double s) const {
+  if (s <= 0.0) return points_.front().heading;
+  if (s >= stations_.back()) return points_.back().heading;
+  const auto upper = std::upper_bound(stations_.begin(), stations_.end(), s);
+  const std::size_t i = static_cast<std::size_t>(upper - stations_.begin());
+  const double w = (s - stations_[i - 1]) / (stations_[i] - stations_[i - 1]);
+  return points_[i - 1].heading + w * turns_[i - 1];
 }
 
 PolylinePath::Candidate PolylinePath::nearest_on_segment(std::size_t i, double x, double y) const {

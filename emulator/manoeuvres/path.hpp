@@ -21,6 +21,8 @@ class Path {
   virtual ~Path() = default;
   // The point at station `s` (clamped to the path; a closed path repeats).
   virtual PathPoint point_at(double s) const = 0;
+  // point_at(s).heading alone (the path follower's heading error).
+  virtual double heading_at(double s) const = 0;
   // The mean of point_at(s).curvature over `samples` (>= 2) stations evenly spread from `from` to
   // `from + length` (length >= 0), summed in that order: the curvature of the road ahead that the
   // driver's feed-forward reads each step, without the rest of each point.
@@ -42,6 +44,7 @@ class PolylinePath final : public Path {
   explicit PolylinePath(std::vector<PathPoint> points);
 
   PathPoint point_at(double s) const override;
+  double heading_at(double s) const override;
   double mean_curvature(double from, double length, int samples) const override;
   double project(double x, double y, double hint, double& lateral_offset) const override;
   double length() const override { return stations_.back(); }
@@ -69,6 +72,7 @@ class PolylinePath final : public Path {
 
   std::vector<PathPoint> points_;
   std::vector<double> stations_;
+  std::vector<double> turns_;  // heading change along segment i, within +-pi
   std::vector<Disc> discs_;
 };
 
@@ -78,6 +82,7 @@ class CirclePath final : public Path {
  public:
   explicit CirclePath(double radius);
   PathPoint point_at(double s) const override;
+  double heading_at(double s) const override { return s / radius_; }
   double mean_curvature(double from, double length, int samples) const override;
   double project(double x, double y, double hint, double& lateral_offset) const override;
   double length() const override;

@@ -47,8 +47,7 @@ double PathFollower::update(const VehicleOutputs& outputs, double dt) {
   lateral_offset_ = offset;
   const double speed = std::abs(outputs.vehicle_speed);
 
-  const PathPoint here = path_->point_at(station_);
-  const double heading_error = std::remainder(outputs.heading - here.heading, 2.0 * std::numbers::pi);
+  const double heading_error = std::remainder(outputs.heading - path_->heading_at(station_), 2.0 * std::numbers::pi);
   const double preview = std::max(settings_.minimum_preview, settings_.preview_time * speed);
   const double preview_offset = offset + preview * std::sin(heading_error);
   const double feedback = -settings_.feedback_gain * 2.0 * wheelbase_ / (preview * preview) * preview_offset;

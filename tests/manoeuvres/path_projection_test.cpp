@@ -190,5 +190,15 @@ TEST(PolylinePathCurvature, MeanCurvatureEqualsTheMeanOfThePointsCurvatures) {
   EXPECT_EQ(circle.mean_curvature(3.0, 10.0, 8), circle.point_at(3.0).curvature);
 }
 
+// The heading error is read by heading_at: it must be point_at's heading, to the bit, on and off the
+// path's ends.
+TEST(PolylinePathHeading, HeadingAtEqualsThePointsHeading) {
+  const PolylinePath path(hairpin());
+  for (double s = -5.0; s < path.length() + 5.0; s += 0.0371)
+    ASSERT_EQ(path.heading_at(s), path.point_at(s).heading) << s;
+  const CirclePath circle(12.0);
+  for (double s = -5.0; s < 200.0; s += 0.37) ASSERT_EQ(circle.heading_at(s), circle.point_at(s).heading) << s;
+}
+
 }  // namespace
 }  // namespace hilemu::emulator::manoeuvres
