@@ -5,6 +5,12 @@
 //       of the received frames, fail-safe, model step, encode with counter and CRC of the frames
 //       due), of its parts, and of the model step alone for comparison.
 //
+//       BM_SessionTickWithScenario/NAME: the same with scenario NAME's built-in driver (hilemu run
+//       --scenario), one per scenario of `hilemu scenario --list` (docs/manoeuvres.md, "Cost per tick").
+//
+//   session_bench ticks [NAME] [--ticks 100000]
+//       Runs the session (driving NAME, or over CAN) for instruction counts under callgrind.
+//
 //   session_bench latency [--ticks 20000] [--cycle tick|dbc] [--priority 80] [--mlock]
 //       End-to-end latency, natively, without CAN: the real LiveRunner loop on CLOCK_MONOTONIC with
 //       the real Session, on an in-process bus. A peer thread injects DRIVER_STEERING frames at
