@@ -152,9 +152,10 @@ void Fmvss126Series::summarise(Summary& summary) const {
               "S5.2.3: smallest over the " + std::to_string(checked) + " runs from 5 A");
   const bool complete = sequence_.complete();
   summary.passed = complete && test.passed;
-  const std::string counted = std::to_string(test.swd.size() - failed) + " of " + std::to_string(test.swd.size()) +
-                              " sine-with-dwell runs meet the criteria (A = " + number(to_degrees(test.a)) + " deg, " +
-                              (settings.stability_control ? "with the example ESC stand-in" : "without ESC") + ")";
+  const std::string counted =
+      std::to_string(test.swd.size() - failed) + " of " + std::to_string(test.swd.size()) +
+      " sine-with-dwell runs meet the criteria (A = " + number(to_degrees(test.a)) + " deg, " +
+      (settings.stability_control ? "with the example ESC stand-in" : "without the built-in ESC stand-in") + ")";
   summary.verdict = complete ? std::string{test.passed ? "PASS" : "FAIL"} + ": " + counted
                              : "INCOMPLETE: the test stopped after " + std::to_string(sequence_.runs_finished()) +
                                    " runs (" + (sequence_.error().empty() ? "the run ended" : sequence_.error()) +

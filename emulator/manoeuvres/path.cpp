@@ -10,6 +10,10 @@ namespace hilemu::emulator::manoeuvres {
 
 namespace {
 constexpr double projection_window = 40.0;  // m either side of the hint searched by project()
+// Of project()'s leaps: far above the rounding of the stations and distances (relative 1e-16 per
+// operation), so that no candidate is leapt over by it.
+constexpr double skip_margin = 1e-6;           // m
+constexpr double relative_skip_margin = 1e-9;  // of the coordinates and length
 
 double smoothstep(double u) {
   const double t = std::clamp(u, 0.0, 1.0);
@@ -51,6 +55,25 @@ PolylinePath::PolylinePath(std::vector<PathPoint> points) : points_(std::move(po
     turn = std::remainder(turn, 2.0 * std::numbers::pi);
     points_[i].curvature = ds > 0.0 ? turn / ds : 0.0;
   }
+  turns_.resize(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    turns_[i] = std::remainder(points_[i + 1].heading - points_[i].heading, 2.0 * std::numbers::pi);
+  }
+  // A disc around each chunk of segments (centre of the points' bounding box, radius to the furthest
+  // point): its segments lie inside, being the chords between those points.
+  for (std::size_t first = 0; first + 1 < n; first += chunk_segments) {
+    const std::size_t last = std::min(first + chunk_segments, n - 1);  // the chunk's last point
+    double min_x = points_[first].x, max_x = min_x, min_y = points_[first].y, max_y = min_y;
+    for (std::size_t i = first; i <= last; ++i) {
+      min_x = std::min(min_x, points_[i].x), max_x = std::max(max_x, points_[i].x);
+      min_y = std::min(min_y, points_[i].y), max_y = std::max(max_y, points_[i].y);
+    }
+    Disc disc{0.5 * (min_x + max_x), 0.5 * (min_y + max_y), 0.0};
+    for (std::size_t i = first; i <= last; ++i) {
+      disc.radius = std::max(disc.radius, std::hypot(points_[i].x - disc.x, points_[i].y - disc.y));
+    }
+    discs_.push_back(disc);
+  }
 }
 
 PathPoint PolylinePath::point_at(double s) const {
@@ -69,9 +92,94 @@ PathPoint PolylinePath::point_at(double s) const {
   const double w = (s - stations_[i - 1]) / (stations_[i] - stations_[i - 1]);
   const PathPoint& p = points_[i - 1];
   const PathPoint& q = points_[i];
-  return {p.x + w * (q.x - p.x), p.y + w * (q.y - p.y),
-          p.heading + w * std::remainder(q.heading - p.heading, 2.0 * std::numbers::pi),
+  return {p.x + w * (q.x - p.x), p.y + w * (q.y - p.y), p.heading + w * turns_[i - 1],
           p.curvature + w * (q.curvature - p.curvature)};
+}
+
+double PolylinePath::heading_at(double s) const {
+  if (s <= 0.0) return points_.front().heading;
+  if (s >= stations_.back()) return points_.back().heading;
+  const auto upper = std::upper_bound(stations_.begin(), stations_.end(), s);
+  const std::size_t i = static_cast<std::size_t>(upper - stations_.begin());
+  const double w = (s - stations_[i - 1]) / (stations_[i] - stations_[i - 1]);
+  return points_[i - 1].heading + w * turns_[i - 1];
+}
+
+PolylinePath::Candidate PolylinePath::nearest_on_segment(std::size_t i, double x, double y) const {
+  const PathPoint& p = points_[i];
+  const PathPoint& q = points_[i + 1];
+  const double dx = q.x - p.x, dy = q.y - p.y;
+  const double length_squared = dx * dx + dy * dy;
+  double t = length_squared > 0.0 ? ((x - p.x) * dx + (y - p.y) * dy) / length_squared : 0.0;
+  // Before the first and after the last point the path extends straight.
+  if (i != 0) t = std::max(t, 0.0);
+  if (i + 2 != points_.size()) t = std::min(t, 1.0);
+  const double px = p.x + t * dx, py = p.y + t * dy;
+  return {std::hypot(x - px, y - py), i, t};
+}
+
+double PolylinePath::mean_curvature(double from, double length, int samples) const {
+  // As point_at for each station; the stations ascend, so the segment of one is searched from the
+  // segment of the one before (the first point beyond s: as std::upper_bound from there).
+  double sum = 0.0;
+  std::size_t i = 1;
+  for (int k = 0; k < samples; ++k) {
+    const double s = from + length * k / (samples - 1);
+    if (std::isnan(s)) return std::numeric_limits<double>::quiet_NaN();
+    if (s <= 0.0) {
+      sum += points_.front().curvature;
+      continue;
+    }
+    if (s >= stations_.back()) {
+      sum += 0.0;
+      continue;
+    }
+    if (k == 0 || stations_[i - 1] > s) {
+      i = static_cast<std::size_t>(std::upper_bound(stations_.begin(), stations_.end(), s) - stations_.begin());
+    } else {
+      while (stations_[i] <= s) ++i;
+    }
+    const double w = (s - stations_[i - 1]) / (stations_[i] - stations_[i - 1]);
+    sum += points_[i - 1].curvature + w * (points_[i].curvature - points_[i - 1].curvature);
+  }
+  return sum / samples;
+}
+
+bool PolylinePath::better(const Candidate& a, const Candidate& b) {
+  return a.distance < b.distance || (a.distance == b.distance && a.segment < b.segment);
+}
+
+void PolylinePath::scan(std::size_t begin, std::size_t end, double x, double y, double margin, Candidate& best) const {
+  // The distance to the path changes at most as fast as the station: a point of segment j is no
+  // further than stations_[j + 1] - stations_[i] from point i (j >= i, chord <= arc). So from point
+  // i at distance d, the segments ending before stations_[i] + d - best cannot be nearer than the
+  // best found: the scan leaps over them. It visits a few segments where the path passes near
+  // (x, y) and a logarithmic number elsewhere.
+  std::size_t i = begin;
+  while (i < end) {
+    const double ex = x - points_[i].x, ey = y - points_[i].y;
+    double point_distance = std::sqrt(ex * ex + ey * ey);  // the margin covers its rounding
+    if (!(point_distance < std::numeric_limits<double>::infinity())) point_distance = std::hypot(ex, ey);
+    const double reach = stations_[i] + (point_distance - best.distance - margin);
+    if (stations_[i + 1] < reach) {
+      if (i + 1 == end) return;  // segment i was the last
+      // The first point at or beyond `reach`, galloping from i + 1: most leaps are short.
+      std::size_t below = i + 1;  // stations_[below] < reach
+      std::size_t stride = 1;
+      while (below + stride < end && stations_[below + stride] < reach) {
+        below += stride;
+        stride *= 2;
+      }
+      const auto next =
+          std::lower_bound(stations_.begin() + static_cast<std::ptrdiff_t>(below + 1),
+                           stations_.begin() + static_cast<std::ptrdiff_t>(std::min(below + stride, end)), reach);
+      i = static_cast<std::size_t>(next - stations_.begin()) - 1;  // the first segment reaching `reach`
+      if (stations_[i + 1] < reach) return;                        // none left
+      continue;
+    }
+    best = std::min(best, nearest_on_segment(i, x, y), better);
+    ++i;
+  }
 }
 
 double PolylinePath::project(double x, double y, double hint, double& lateral_offset) const {
@@ -85,30 +193,43 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
     begin = 0;
     end = points_.size() - 1;
   }
-  double best_distance = std::numeric_limits<double>::infinity();
-  double best_station = 0.0;
-  double best_offset = 0.0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const PathPoint& p = points_[i];
-    const PathPoint& q = points_[i + 1];
-    const double dx = q.x - p.x, dy = q.y - p.y;
-    const double length_squared = dx * dx + dy * dy;
-    double t = length_squared > 0.0 ? ((x - p.x) * dx + (y - p.y) * dy) / length_squared : 0.0;
-    // Before the first and after the last point the path extends straight.
-    if (i != 0) t = std::max(t, 0.0);
-    if (i + 2 != points_.size()) t = std::min(t, 1.0);
-    const double px = p.x + t * dx, py = p.y + t * dy;
-    const double distance = std::hypot(x - px, y - py);
-    if (distance < best_distance) {
-      best_distance = distance;
-      const double segment = std::sqrt(length_squared);
-      best_station = stations_[i] + t * segment;
-      const double cross = segment > 0.0 ? (dx * (y - p.y) - dy * (x - p.x)) / segment : 0.0;
-      best_offset = cross;
-    }
+  // The nearest of the segments [begin, end), the first one of equal distances, without testing them
+  // all. Starting from the segment of the hint (near the answer while driving), the best is small at
+  // once; a stretch of path is then passed over whole when it cannot hold a nearer point: a chunk
+  // when (x, y) is further from its disc than the best, within a chunk the segments up to where the
+  // station has grown by the distance to a point less the best (scan()). The extensions of the end
+  // segments beyond the end points are outside these bounds: those two are always tested.
+  const auto hint_point = std::upper_bound(stations_.begin() + static_cast<std::ptrdiff_t>(begin),
+                                           stations_.begin() + static_cast<std::ptrdiff_t>(end), hint);
+  const std::size_t hint_segment =
+      std::clamp(static_cast<std::size_t>(hint_point - stations_.begin()), begin + 1, end) - 1;
+  Candidate best = nearest_on_segment(hint_segment, x, y);
+  if (begin == 0) best = std::min(best, nearest_on_segment(0, x, y), better);
+  if (end == points_.size() - 1) best = std::min(best, nearest_on_segment(end - 1, x, y), better);
+  const double margin = skip_margin + relative_skip_margin * (std::abs(x) + std::abs(y) + stations_.back());
+  const std::size_t hint_chunk = hint_segment / chunk_segments;
+  const auto scan_chunk = [&](std::size_t chunk) {
+    const std::size_t from = std::max(begin, chunk * chunk_segments);
+    const std::size_t to = std::min(end, (chunk + 1) * chunk_segments);
+    const Disc& disc = discs_[chunk];
+    const double cx = x - disc.x, cy = y - disc.y;
+    if (std::sqrt(cx * cx + cy * cy) - disc.radius > best.distance + margin) return;
+    scan(from, to, x, y, margin, best);
+  };
+  scan_chunk(hint_chunk);
+  for (std::size_t chunk = begin / chunk_segments; chunk * chunk_segments < end; ++chunk) {
+    if (chunk != hint_chunk) scan_chunk(chunk);
   }
-  lateral_offset = best_offset;
-  return best_station;
+  if (!(best.distance < std::numeric_limits<double>::infinity())) {  // (x, y) not finite
+    lateral_offset = 0.0;
+    return 0.0;
+  }
+  const PathPoint& p = points_[best.segment];
+  const PathPoint& q = points_[best.segment + 1];
+  const double dx = q.x - p.x, dy = q.y - p.y;
+  const double segment = std::sqrt(dx * dx + dy * dy);
+  lateral_offset = segment > 0.0 ? (dx * (y - p.y) - dy * (x - p.x)) / segment : 0.0;
+  return stations_[best.segment] + best.t * segment;
 }
 
 CirclePath::CirclePath(double radius) : radius_(radius) {
@@ -119,6 +240,12 @@ CirclePath::CirclePath(double radius) : radius_(radius) {
 PathPoint CirclePath::point_at(double s) const {
   const double angle = s / radius_;
   return {radius_ * std::sin(angle), radius_ * (1.0 - std::cos(angle)), angle, 1.0 / radius_};
+}
+
+double CirclePath::mean_curvature(double, double, int samples) const {
+  double sum = 0.0;
+  for (int k = 0; k < samples; ++k) sum += 1.0 / radius_;  // as point_at(s).curvature, summed alike
+  return sum / samples;
 }
 
 double CirclePath::project(double x, double y, double hint, double& lateral_offset) const {

@@ -21,6 +21,12 @@ class Path {
   virtual ~Path() = default;
   // The point at station `s` (clamped to the path; a closed path repeats).
   virtual PathPoint point_at(double s) const = 0;
+  // point_at(s).heading alone (the path follower's heading error).
+  virtual double heading_at(double s) const = 0;
+  // The mean of point_at(s).curvature over `samples` (>= 2) stations evenly spread from `from` to
+  // `from + length` (length >= 0), summed in that order: the curvature of the road ahead that the
+  // driver's feed-forward reads each step, without the rest of each point.
+  virtual double mean_curvature(double from, double length, int samples) const = 0;
   // Station of the point of the path nearest to (x, y), searched near `hint` (the previous answer), so
   // self-approaching paths (circles, slaloms) stay unambiguous. `lateral_offset` receives the signed
   // distance of (x, y) from the path, positive to the left of it.
@@ -38,12 +44,36 @@ class PolylinePath final : public Path {
   explicit PolylinePath(std::vector<PathPoint> points);
 
   PathPoint point_at(double s) const override;
+  double heading_at(double s) const override;
+  double mean_curvature(double from, double length, int samples) const override;
   double project(double x, double y, double hint, double& lateral_offset) const override;
   double length() const override { return stations_.back(); }
 
  private:
+  // The point of segment i (from point i to i + 1) nearest to (x, y), as its parameter t.
+  struct Candidate {
+    double distance = 0.0;
+    std::size_t segment = 0;
+    double t = 0.0;
+  };
+  Candidate nearest_on_segment(std::size_t i, double x, double y) const;
+  static bool better(const Candidate& a, const Candidate& b);  // nearer, or as near and first
+  // Improves `best` with the segments [begin, end) that may be nearer (see path.cpp).
+  void scan(std::size_t begin, std::size_t end, double x, double y, double margin, Candidate& best) const;
+
+  // Segments [k * chunk_segments, (k + 1) * chunk_segments) lie in discs_[k]: project() passes over a
+  // chunk further than the best point found with one distance.
+  static constexpr std::size_t chunk_segments = 32;
+  struct Disc {
+    double x = 0.0;
+    double y = 0.0;
+    double radius = 0.0;
+  };
+
   std::vector<PathPoint> points_;
   std::vector<double> stations_;
+  std::vector<double> turns_;  // heading change along segment i, within +-pi
+  std::vector<Disc> discs_;
 };
 
 // A circle of `radius` metres entered at the origin with heading 0, turning left for a positive radius
@@ -52,6 +82,8 @@ class CirclePath final : public Path {
  public:
   explicit CirclePath(double radius);
   PathPoint point_at(double s) const override;
+  double heading_at(double s) const override { return s / radius_; }
+  double mean_curvature(double from, double length, int samples) const override;
   double project(double x, double y, double hint, double& lateral_offset) const override;
   double length() const override;
   double radius() const { return radius_; }

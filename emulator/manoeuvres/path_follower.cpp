@@ -47,19 +47,14 @@ double PathFollower::update(const VehicleOutputs& outputs, double dt) {
   lateral_offset_ = offset;
   const double speed = std::abs(outputs.vehicle_speed);
 
-  const PathPoint here = path_->point_at(station_);
-  const double heading_error = std::remainder(outputs.heading - here.heading, 2.0 * std::numbers::pi);
+  const double heading_error = std::remainder(outputs.heading - path_->heading_at(station_), 2.0 * std::numbers::pi);
   const double preview = std::max(settings_.minimum_preview, settings_.preview_time * speed);
   const double preview_offset = offset + preview * std::sin(heading_error);
   const double feedback = -settings_.feedback_gain * 2.0 * wheelbase_ / (preview * preview) * preview_offset;
 
   const double ahead = station_ + front_ + settings_.feedforward_time * speed;
   const double window = std::max(2.0, settings_.feedforward_window * speed);
-  double curvature = 0.0;
-  for (int k = 0; k < feedforward_samples; ++k) {
-    curvature += path_->point_at(ahead + window * k / (feedforward_samples - 1)).curvature;
-  }
-  curvature /= feedforward_samples;
+  const double curvature = path_->mean_curvature(ahead, window, feedforward_samples);
   const double feedforward = (wheelbase_ + understeer_gradient_ * speed * speed) * curvature;
 
   double road_wheel = feedforward + feedback;
