@@ -36,59 +36,49 @@ std::array<std::vector<double>*, 22> all_series(Recording& recording) {
           &recording.column_torque};
 }
 
-void reserve(Recording& recording, std::size_t samples) {
-  for (auto* series : all_series(recording)) series->reserve(samples);
+// Every series of the recording at `samples` entries: resize() to make room before a run (the step
+// path then writes by index, with no capacity check per value), and to cut to what was recorded after it.
+void resize(Recording& recording, std::size_t samples) {
+  for (auto* series : all_series(recording)) series->resize(samples);
   for (std::size_t i = 0; i < wheel::count; ++i) {
-    recording.slip_ratio[i].reserve(samples);
-    recording.vertical_force[i].reserve(samples);
-    recording.longitudinal_force[i].reserve(samples);
-    recording.friction_coefficient[i].reserve(samples);
+    recording.slip_ratio[i].resize(samples);
+    recording.vertical_force[i].resize(samples);
+    recording.longitudinal_force[i].resize(samples);
+    recording.friction_coefficient[i].resize(samples);
   }
-  recording.phase.reserve(samples);
+  recording.phase.resize(samples);
 }
 
-void clear(Recording& recording) {
-  for (auto* series : all_series(recording)) series->clear();
+void store(Recording& recording, std::size_t at, const DriverCommand& command, const VehicleOutputs& outputs) {
+  recording.time[at] = outputs.time;
+  recording.target_speed[at] = command.target_speed;
+  recording.accelerator_pedal[at] = command.accelerator_pedal;
+  recording.master_cylinder_pressure[at] = command.master_cylinder_pressure;
+  recording.crosswind_speed[at] = command.crosswind_speed;
+  recording.path_lateral_offset[at] = command.path_lateral_offset;
+  recording.road_distance[at] = command.road_distance;
+  recording.phase[at] = command.phase;
+  recording.speed[at] = outputs.vehicle_speed;
+  recording.lateral_velocity[at] = outputs.lateral_velocity;
+  recording.yaw_rate[at] = outputs.yaw_rate;
+  recording.longitudinal_acceleration[at] = outputs.longitudinal_acceleration;
+  recording.lateral_acceleration[at] = outputs.lateral_acceleration;
+  recording.sideslip_angle[at] = outputs.sideslip_angle;
+  recording.roll_angle[at] = outputs.roll_angle;
+  recording.pitch_angle[at] = outputs.pitch_angle;
+  recording.pitch_rate[at] = outputs.pitch_rate;
+  recording.position_x[at] = outputs.position_x;
+  recording.position_y[at] = outputs.position_y;
+  recording.heading[at] = outputs.heading;
+  recording.steering_wheel_angle[at] = outputs.steering_wheel_angle;
+  recording.road_wheel_angle[at] =
+      0.5 * (outputs.road_wheel_angle[wheel::front_left] + outputs.road_wheel_angle[wheel::front_right]);
+  recording.column_torque[at] = outputs.column_torque;
   for (std::size_t i = 0; i < wheel::count; ++i) {
-    recording.slip_ratio[i].clear();
-    recording.vertical_force[i].clear();
-    recording.longitudinal_force[i].clear();
-    recording.friction_coefficient[i].clear();
-  }
-  recording.phase.clear();
-  recording.phases.clear();
-}
-
-void append(Recording& recording, const DriverCommand& command, const VehicleOutputs& outputs) {
-  recording.time.push_back(outputs.time);
-  recording.target_speed.push_back(command.target_speed);
-  recording.accelerator_pedal.push_back(command.accelerator_pedal);
-  recording.master_cylinder_pressure.push_back(command.master_cylinder_pressure);
-  recording.crosswind_speed.push_back(command.crosswind_speed);
-  recording.path_lateral_offset.push_back(command.path_lateral_offset);
-  recording.road_distance.push_back(command.road_distance);
-  recording.phase.push_back(command.phase);
-  recording.speed.push_back(outputs.vehicle_speed);
-  recording.lateral_velocity.push_back(outputs.lateral_velocity);
-  recording.yaw_rate.push_back(outputs.yaw_rate);
-  recording.longitudinal_acceleration.push_back(outputs.longitudinal_acceleration);
-  recording.lateral_acceleration.push_back(outputs.lateral_acceleration);
-  recording.sideslip_angle.push_back(outputs.sideslip_angle);
-  recording.roll_angle.push_back(outputs.roll_angle);
-  recording.pitch_angle.push_back(outputs.pitch_angle);
-  recording.pitch_rate.push_back(outputs.pitch_rate);
-  recording.position_x.push_back(outputs.position_x);
-  recording.position_y.push_back(outputs.position_y);
-  recording.heading.push_back(outputs.heading);
-  recording.steering_wheel_angle.push_back(outputs.steering_wheel_angle);
-  recording.road_wheel_angle.push_back(
-      0.5 * (outputs.road_wheel_angle[wheel::front_left] + outputs.road_wheel_angle[wheel::front_right]));
-  recording.column_torque.push_back(outputs.column_torque);
-  for (std::size_t i = 0; i < wheel::count; ++i) {
-    recording.slip_ratio[i].push_back(outputs.slip_ratio[i]);
-    recording.vertical_force[i].push_back(outputs.tire_vertical_force[i]);
-    recording.longitudinal_force[i].push_back(outputs.tire_longitudinal_force[i]);
-    recording.friction_coefficient[i].push_back(command.road.friction_coefficient[i]);
+    recording.slip_ratio[i][at] = outputs.slip_ratio[i];
+    recording.vertical_force[i][at] = outputs.tire_vertical_force[i];
+    recording.longitudinal_force[i][at] = outputs.tire_longitudinal_force[i];
+    recording.friction_coefficient[i][at] = command.road.friction_coefficient[i];
   }
 }
 
@@ -106,13 +96,14 @@ void RunRecorder::begin(const Manoeuvre& manoeuvre, double dt, std::size_t max_r
   const auto longest = static_cast<std::size_t>(std::ceil(manoeuvre.longest_duration() / dt)) + 2;
   const std::size_t limit = std::max<std::size_t>(max_recorded_samples, 1000);
   every_ = static_cast<long long>((longest + limit - 1) / limit);
-  clear(recording_);
+  recording_.phases.clear();
   recording_.step_size = dt * static_cast<double>(every_);
-  reserve(recording_, longest / static_cast<std::size_t>(every_) + 2);
+  samples_ = 0;
+  until_next_ = 0;
+  resize(recording_, longest / static_cast<std::size_t>(every_) + 2);
   // Every phase's span exists from the start (names copied now, not on the step path); each is
   // filled in when the run enters and leaves the phase.
   for (const Phase& phase : manoeuvre.phases) recording_.phases.push_back({phase.name, 0, 0, 0.0, 0.0});
-  index_ = 0;
   phase_ = -1;
 }
 
@@ -120,28 +111,39 @@ void RunRecorder::enter_phases_up_to(int phase, double time) {
   while (phase_ < phase) {
     if (phase_ >= 0) close_phase(time);
     PhaseSpan& span = recording_.phases[static_cast<std::size_t>(++phase_)];
-    span.first = span.last = recording_.size();
+    span.first = span.last = samples_;
     span.start_time = span.end_time = time;
   }
 }
 
 void RunRecorder::close_phase(double time) {
   PhaseSpan& span = recording_.phases[static_cast<std::size_t>(phase_)];
-  span.last = recording_.size();
+  span.last = samples_;
   span.end_time = time;
 }
 
 void RunRecorder::sample(const DriverCommand& command, const VehicleOutputs& outputs) {
   enter_phases_up_to(command.phase, outputs.time);
-  if (index_ % every_ == 0) append(recording_, command, outputs);
-  ++index_;
+  if (until_next_ == 0) {
+    append(command, outputs);
+    until_next_ = every_;
+  }
+  --until_next_;
+}
+
+void RunRecorder::append(const DriverCommand& command, const VehicleOutputs& outputs) {
+  // A run longer than its manoeuvre's longest duration (it cannot be, but its end conditions are
+  // floating point): more room, once.
+  if (samples_ == recording_.time.size()) resize(recording_, 2 * samples_ + 2);
+  store(recording_, samples_++, command, outputs);
 }
 
 void RunRecorder::finish(const DriverCommand& command, const VehicleOutputs& outputs) {
   // Every phase gets its span, those the manoeuvre ended before too (offline: one per phase).
   enter_phases_up_to(static_cast<int>(manoeuvre_->phases.size()) - 1, outputs.time);
   if (phase_ >= 0) close_phase(outputs.time);
-  append(recording_, command, outputs);
+  append(command, outputs);
+  resize(recording_, samples_);
 }
 
 Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& parameters, const RunSettings& settings,

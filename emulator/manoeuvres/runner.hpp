@@ -86,7 +86,7 @@ struct Recording {
 // Builds the Recording of one run sample by sample, for whoever steps the model: run_manoeuvre here,
 // and the live session (hil/session.hpp) that drives a scenario tick by tick. One home so that the
 // metrics of a live run are computed from exactly what an offline run would keep.
-//   recorder.begin(manoeuvre, dt, limit);           // before the first step (reserves: no allocation after)
+//   recorder.begin(manoeuvre, dt, limit);           // before the first step (sizes the buffers: no allocation after)
 //   recorder.sample(command, outputs);              // each step, with the outputs at its start
 //   recorder.finish(final_command, final_outputs);  // the state after the last step
 // Phases are told by the commands' phase index; a phase the driver passed without a step gets an
@@ -103,11 +103,13 @@ class RunRecorder {
  private:
   void enter_phases_up_to(int phase, double time);
   void close_phase(double time);
+  void append(const DriverCommand& command, const VehicleOutputs& outputs);
   const Manoeuvre* manoeuvre_ = nullptr;
-  Recording recording_;
+  Recording recording_;  // its series are sized ahead during a run; samples_ of them are recorded
+  std::size_t samples_ = 0;
   long long every_ = 1;
-  long long index_ = 0;
-  int phase_ = -1;  // whose span is open
+  long long until_next_ = 0;  // steps until the next recorded one
+  int phase_ = -1;            // whose span is open
 };
 
 // Runs `manoeuvre` to its end. Throws std::invalid_argument for a bad step size (see Vehicle).
