@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -353,15 +352,24 @@ TEST(LiveRoad, AShippedRoadWhosePathIsGoneIsFoundAgainByNameAndAPathForANameIsRe
   const RecordingConfig read = read_config(config_file);
   ASSERT_TRUE(read.road);
   EXPECT_EQ(read.road->name, "checkerboard");
-  const std::string moved = std::regex_replace(config, std::regex("path = '[^']*checkerboard.toml'"),
-                                               "path = '/nonexistent/roads/checkerboard.toml'");
+  // The recorded road path moved away (std::regex is avoided: GCC 12's -O2 -Werror trips over it).
+  std::string moved = config;
+  const std::size_t path = moved.find("path = '", moved.find("[road]"));
+  ASSERT_NE(path, std::string::npos) << config;
+  const std::size_t end = moved.find('\'', path + 8);
+  ASSERT_NE(moved.substr(path, end - path).find("checkerboard.toml"), std::string::npos) << config;
+  moved.replace(path, end + 1 - path, "path = '/nonexistent/roads/checkerboard.toml'");
   ASSERT_NE(moved, config);
   write_file(config_file, moved);
   const std::string run = "'" + (directory / "run").string() + "'";
   const CommandResult by_name = run_hilemu("replay " + run + " --check");
   EXPECT_EQ(by_name.status, 0) << by_name.output;
 
-  write_file(config_file, std::regex_replace(moved, std::regex("name = 'checkerboard'"), "name = '../etc/passwd'"));
+  std::string renamed = moved;
+  const std::size_t name = renamed.find("name = 'checkerboard'");
+  ASSERT_NE(name, std::string::npos) << moved;
+  renamed.replace(name, std::string("name = 'checkerboard'").size(), "name = '../etc/passwd'");
+  write_file(config_file, renamed);
   const CommandResult refused = run_hilemu("replay " + run + " --check");
   EXPECT_EQ(refused.status, 2) << refused.output;
   EXPECT_NE(refused.output.find("road.name '../etc/passwd' is not a road name"), std::string::npos) << refused.output;
