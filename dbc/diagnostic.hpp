@@ -42,6 +42,8 @@ enum class DiagnosticCode : std::uint8_t {
   questionable_message,   // length not usable for CAN / CAN FD
   unsupported_statement,  // statement understood but not modelled (skipped)
   empty_database,         // a file without any message (BO_): nothing to decode or encode
+  line_comment,           // `// ...` outside a string: skipped (not DBC syntax, but written by some tools)
+  long_name,              // System...LongSymbol: a long name that cannot replace the short one
 };
 
 struct Diagnostic {

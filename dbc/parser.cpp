@@ -109,19 +109,30 @@ class Cursor {
     }
     ++pos_;
   }
-  void skip_space() noexcept {
+  // Spaces, and `//` comments to the end of their line (not DBC syntax, but some writers and hand
+  // editors add them and other parsers skip them); each comment's position is kept for a warning.
+  // Strings are read by string(), never here, so a `//` inside quotes stays text.
+  void skip_space() {
     while (!at_end()) {
       const char c = text_[pos_];
       if (c == '\n' || is_inline_space(c)) {
         advance();
-      } else {
+      } else if (!skip_comment()) {
         break;
       }
     }
   }
-  void skip_inline_space() noexcept {
-    while (!at_end() && is_inline_space(text_[pos_])) ++pos_;
+  void skip_inline_space() {
+    while (!at_end()) {
+      if (is_inline_space(text_[pos_])) {
+        ++pos_;
+      } else if (!skip_comment()) {
+        break;
+      }
+    }
   }
+  // Where each skipped `//` comment started, in file order.
+  const std::vector<SourceLocation>& comments() const noexcept { return comments_; }
   bool at_line_end() const noexcept { return at_end() || text_[pos_] == '\n'; }
   bool accept(char c) noexcept {
     if (at_end() || text_[pos_] != c) return false;
@@ -230,11 +241,20 @@ class Cursor {
   }
 
  private:
+  // A `//` comment at the cursor: skipped up to (not including) the line end.
+  bool skip_comment() {
+    if (text_[pos_] != '/' || pos_ + 1 >= text_.size() || text_[pos_ + 1] != '/') return false;
+    comments_.push_back(location());
+    while (!at_end() && text_[pos_] != '\n') ++pos_;
+    return true;
+  }
+
   std::string_view text_;
   std::size_t pos_ = 0;
   std::uint32_t line_ = 1;
   std::size_t line_start_ = 0;
   SourceLocation token_end_{1, 1};
+  std::vector<SourceLocation> comments_;
 };
 
 std::string quote_text(std::string_view text, std::size_t limit = 24) {
@@ -270,6 +290,10 @@ class StatementParser {
         previous_ = keyword;  // a broken SG_ still belongs to its BO_
         recover();
       }
+    }
+    for (const SourceLocation comment : cursor_.comments()) {
+      sink_.warning(DiagnosticCode::line_comment, comment,
+                    "'//' comment is not DBC syntax; skipped to the end of the line");
     }
     return std::move(file_);
   }
