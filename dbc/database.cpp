@@ -15,8 +15,11 @@ std::optional<std::uint32_t> Database::message_index(std::string_view name) cons
   const auto it =
       std::lower_bound(names_index_.begin(), names_index_.end(), name,
                        [&](std::uint32_t index, std::string_view key) { return messages_[index].name() < key; });
-  if (it == names_index_.end() || messages_[*it].name() != name) return std::nullopt;
-  return *it;
+  if (it != names_index_.end() && messages_[*it].name() == name) return *it;
+  for (std::uint32_t index = 0; index < messages_.size(); ++index) {
+    if (messages_[index].short_name() == name) return index;
+  }
+  return std::nullopt;
 }
 
 const Message* Database::find_message(std::string_view name) const noexcept {
@@ -25,7 +28,10 @@ const Message* Database::find_message(std::string_view name) const noexcept {
 }
 
 const Node* Database::find_node(std::string_view name) const noexcept {
-  const auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const Node& node) { return node.name == name; });
+  auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const Node& node) { return node.name == name; });
+  if (it == nodes_.end()) {
+    it = std::find_if(nodes_.begin(), nodes_.end(), [&](const Node& node) { return node.short_name == name; });
+  }
   return it == nodes_.end() ? nullptr : &*it;
 }
 

@@ -27,7 +27,8 @@ class BuildContext;
 
 // BU_
 struct Node {
-  std::string name;
+  std::string name;        // the SystemNodeLongSymbol long name when there is one, else as in BU_
+  std::string short_name;  // as written in BU_ (and in BO_, SG_ and BO_TX_BU_)
   std::string comment;
   std::vector<Attribute> attributes;
   SourceLocation location;
@@ -36,7 +37,8 @@ struct Node {
 // EV_ (with ENVVAR_DATA_ and VAL_ for environment variables)
 struct EnvironmentVariable {
   enum class Type : std::uint8_t { integer = 0, floating_point = 1, string = 2, data = 3 };
-  std::string name;
+  std::string name;        // the SystemEnvVarLongSymbol long name when there is one, else as in EV_
+  std::string short_name;  // as written in EV_
   Type type = Type::integer;
   double minimum = 0.0;
   double maximum = 0.0;
@@ -94,6 +96,8 @@ class Database {
   }
 
   // --- setup-time lookup --------------------------------------------------------------------------
+  // By name(), else by the short name as written in the file (long names: docs/dbc.md); a caller
+  // that wants to say so compares the found object's name() with what it asked for.
   const Message* find_message(std::string_view name) const noexcept;
   std::optional<std::uint32_t> message_index(std::string_view name) const noexcept;
   const Node* find_node(std::string_view name) const noexcept;

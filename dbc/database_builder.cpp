@@ -69,6 +69,12 @@ class BuildContext {
     }
     return nullptr;
   }
+  const EnvironmentVariable* variable_by_short_name(std::string_view name) const {
+    for (const EnvironmentVariable& variable : database_.environment_variables_) {
+      if (variable.short_name == name) return &variable;
+    }
+    return nullptr;
+  }
   // A definition of `name` for objects of `type`, else one for another kind of object, else nullptr.
   const AttributeDefinition* find_definition(const std::string& name, AttributeObjectType type) const {
     const auto [first, last] = definitions_by_name_.equal_range(name);
@@ -116,6 +122,7 @@ class BuildContext {
   void build_codecs(Message& message);
   void derive_attributes(Message& message);
   void build_indexes();
+  void apply_long_names();
 
   DiagnosticSink& sink_;
   Database& database_;
@@ -140,6 +147,7 @@ void BuildContext::run(ParsedFile&& parsed) {
   add_nodes(std::move(parsed.nodes));
   add_value_tables(std::move(parsed.value_tables));
   database_.environment_variables_ = std::move(parsed.environment_variables);
+  for (EnvironmentVariable& variable : database_.environment_variables_) variable.short_name = variable.name;
   add_messages(std::move(parsed.messages));
   add_definitions(std::move(parsed.attribute_definitions), std::move(parsed.attribute_defaults));
   apply_attributes(std::move(parsed.attribute_values));
@@ -151,6 +159,9 @@ void BuildContext::run(ParsedFile&& parsed) {
   apply_signal_groups(std::move(parsed.signal_groups));
   apply_environment_data(std::move(parsed.environment_data));
   collect_multiplex_values(std::move(parsed.multiplex_values));
+  // Every statement has found its objects by the names as written; from here on objects go by
+  // their long names (multiplexing still resolves SG_MUL_VAL_ by the short ones).
+  apply_long_names();
 
   for (std::size_t index = 0; index < database_.messages_.size(); ++index) {
     finish_message(database_.messages_[index], raw_signals_[index]);
@@ -161,6 +172,7 @@ void BuildContext::run(ParsedFile&& parsed) {
 
 void BuildContext::add_nodes(std::vector<Node>&& nodes) {
   for (Node& node : nodes) {
+    node.short_name = node.name;
     const auto [it, inserted] = nodes_by_name_.emplace(node.name, static_cast<std::uint32_t>(database_.nodes_.size()));
     if (!inserted) {
       sink_.warning(DiagnosticCode::duplicate_name, node.location,
@@ -186,6 +198,7 @@ void BuildContext::add_value_tables(std::vector<ValueTable>&& tables) {
 Signal BuildContext::make_signal(RawSignal&& raw) {
   Signal signal;
   signal.name_ = std::move(raw.name);
+  signal.short_name_ = signal.name_;
   signal.start_bit_ = raw.start_bit;
   signal.length_ = raw.length;
   signal.byte_order_ = raw.byte_order;
@@ -223,6 +236,7 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
   for (RawMessage& raw : messages) {
     Message message;
     message.name_ = std::move(raw.name);
+    message.short_name_ = message.name_;
     message.dbc_id_ = raw.dbc_id;
     message.length_ = raw.length;
     message.location_ = raw.location;
@@ -812,7 +826,7 @@ void BuildContext::resolve_multiplexing(Message& message, const std::vector<RawS
   const auto first_entry = multiplex_entries_.lower_bound({message_index, 0});
   const bool has_entries = first_entry != multiplex_entries_.end() && first_entry->first.first == message_index;
   for (std::uint32_t j = 0; has_entries && j < count; ++j) {
-    auto [entry, inserted] = first_named.try_emplace(signals[j].name_, std::array<std::int32_t, 2>{-1, -1});
+    auto [entry, inserted] = first_named.try_emplace(signals[j].short_name_, std::array<std::int32_t, 2>{-1, -1});
     auto& firsts = entry->second;
     if (firsts[0] < 0) {
       firsts[0] = static_cast<std::int32_t>(j);
@@ -1076,6 +1090,129 @@ void BuildContext::build_indexes() {
       sink_.warning(DiagnosticCode::duplicate_name, current.location_,
                     "message name " + quote(current.name_) + " is used twice (first at " + line_of(previous.location_) +
                         "); lookups by name find the first");
+    }
+  }
+}
+
+namespace {
+
+// An object that may carry a long name: where its names are and its attributes.
+struct NamedObject {
+  std::string* name;
+  const std::string* short_name;
+  const std::vector<Attribute>* attributes;
+  SourceLocation location;
+};
+
+// CANdb++ keeps names over 32 characters in full only in an attribute (BO_, SG_, BU_ and EV_ hold
+// them truncated, and every other statement refers to the truncated name). The long name becomes
+// the name; a long name that another object of the scope already answers to (by its name or its
+// short name) would make lookups ambiguous: an error at the BA_ statement.
+void adopt_long_names(DiagnosticSink& sink, std::vector<NamedObject>& objects, std::string_view attribute_name,
+                      std::string_view kind, std::string_view scope) {
+  bool any = false;
+  for (const NamedObject& object : objects) {
+    any = any || std::any_of(object.attributes->begin(), object.attributes->end(),
+                             [&](const Attribute& attribute) { return attribute.name == attribute_name; });
+  }
+  if (!any) return;  // the common case: no long names, nothing to index
+  std::map<std::string_view, std::size_t> short_names;
+  for (std::size_t i = 0; i < objects.size(); ++i) short_names.emplace(*objects[i].short_name, i);
+  std::map<std::string, std::pair<std::size_t, SourceLocation>> long_names;
+  std::vector<std::pair<std::size_t, std::string>> renames;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const NamedObject& object = objects[i];
+    const auto attribute = std::find_if(object.attributes->begin(), object.attributes->end(),
+                                        [&](const Attribute& entry) { return entry.name == attribute_name; });
+    if (attribute == object.attributes->end()) continue;
+    const AttributeValue& value = attribute->value;
+    if (value.type != AttributeValueType::string) {
+      sink.warning(DiagnosticCode::long_name, attribute->location,
+                   std::string(attribute_name) + " of " + std::string(kind) + " " + quote(*object.short_name) +
+                       " is not a string; the name stays " + quote(*object.short_name));
+      continue;
+    }
+    const std::string& long_name = value.text;
+    if (long_name.empty() || long_name == *object.short_name) continue;
+    const std::string what = "long name " + quote(long_name) + " of " + std::string(kind) + " " +
+                             quote(*object.short_name) + " (" + std::string(attribute_name) + ")";
+    if (const auto other = short_names.find(long_name); other != short_names.end() && other->second != i) {
+      const NamedObject& owner = objects[other->second];
+      sink.error(DiagnosticCode::long_name, attribute->location,
+                 what + " is the name of another " + std::string(kind) + " " + std::string(scope) + " (" +
+                     line_of(owner.location) + "); names must be unique");
+      continue;
+    }
+    const auto [previous, inserted] = long_names.try_emplace(long_name, i, attribute->location);
+    if (!inserted) {
+      sink.error(DiagnosticCode::long_name, attribute->location,
+                 what + " is also the long name of " + std::string(kind) + " " +
+                     quote(*objects[previous->second.first].short_name) + " (" + line_of(previous->second.second) +
+                     "); names must be unique");
+      continue;
+    }
+    renames.emplace_back(i, long_name);
+  }
+  for (auto& [index, long_name] : renames) *objects[index].name = std::move(long_name);
+}
+
+}  // namespace
+
+void BuildContext::apply_long_names() {
+  std::vector<NamedObject> objects;
+  for (Node& node : database_.nodes_)
+    objects.push_back({&node.name, &node.short_name, &node.attributes, node.location});
+  adopt_long_names(sink_, objects, "SystemNodeLongSymbol", "node", "in BU_");
+  objects.clear();
+  for (EnvironmentVariable& variable : database_.environment_variables_) {
+    objects.push_back({&variable.name, &variable.short_name, &variable.attributes, variable.location});
+  }
+  adopt_long_names(sink_, objects, "SystemEnvVarLongSymbol", "environment variable", "of the database");
+  objects.clear();
+  for (Message& message : database_.messages_) {
+    objects.push_back({&message.name_, &message.short_name_, &message.attributes_, message.location_});
+  }
+  adopt_long_names(sink_, objects, "SystemMessageLongSymbol", "message", "of the database");
+  for (Message& message : database_.messages_) {
+    objects.clear();
+    for (Signal& signal : message.signals_) {
+      objects.push_back({&signal.name_, &signal.short_name_, &signal.attributes_, signal.location_});
+    }
+    adopt_long_names(sink_, objects, "SystemSignalLongSymbol", "signal", "of message " + quote(message.name_));
+  }
+
+  // References by name now say the long names.
+  std::map<std::string_view, std::string_view> nodes;
+  for (const Node& node : database_.nodes_) {
+    if (node.name != node.short_name) nodes.emplace(node.short_name, node.name);
+  }
+  const auto rename_node = [&](std::string& name) {
+    if (const auto it = nodes.find(name); it != nodes.end()) name = std::string(it->second);
+  };
+  for (Message& message : database_.messages_) {
+    for (std::string& sender : message.senders_) rename_node(sender);
+    for (Signal& signal : message.signals_) {
+      for (std::string& receiver : signal.receivers_) rename_node(receiver);
+    }
+    for (SignalGroup& group : message.signal_groups_) {
+      for (std::string& name : group.signal_names) {
+        if (const Signal* signal = signal_in(message, name)) name = signal->name_;
+      }
+    }
+  }
+  for (EnvironmentVariable& variable : database_.environment_variables_) {
+    for (std::string& node : variable.access_nodes) rename_node(node);
+  }
+  for (RelationAttribute& attribute : database_.relation_attributes_) {
+    rename_node(attribute.node);
+    if (Message* message = message_by_dbc_id(attribute.message_dbc_id);
+        message != nullptr && attribute.object_type == AttributeObjectType::node_signal) {
+      if (const Signal* signal = signal_in(*message, attribute.signal)) attribute.signal = signal->name_;
+    }
+    if (attribute.object_type == AttributeObjectType::node_environment_variable) {
+      if (const EnvironmentVariable* variable = variable_by_short_name(attribute.environment_variable)) {
+        attribute.environment_variable = variable->name;
+      }
     }
   }
 }

@@ -19,6 +19,9 @@ std::optional<std::uint32_t> Message::signal_index(std::string_view name) const 
   for (std::size_t i = 0; i < signals_.size(); ++i) {
     if (signals_[i].name() == name) return static_cast<std::uint32_t>(i);
   }
+  for (std::size_t i = 0; i < signals_.size(); ++i) {
+    if (signals_[i].short_name() == name) return static_cast<std::uint32_t>(i);
+  }
   return std::nullopt;
 }
 

@@ -33,7 +33,11 @@ struct SignalGroup {
 
 class Message {
  public:
+  // The name: the long name of CANdb++'s SystemMessageLongSymbol attribute when it has one (BO_
+  // holds at most 32 characters), else the BO_ name.
   const std::string& name() const noexcept { return name_; }
+  // The name as written after BO_ (differs from name() only for a long name); lookups accept it too.
+  const std::string& short_name() const noexcept { return short_name_; }
   // The identifier on the bus, without flag bits (11 or 29 bits).
   std::uint32_t id() const noexcept { return id_; }
   bool is_extended() const noexcept { return extended_; }
@@ -63,7 +67,7 @@ class Message {
   // GenMsgSendType label ("Cyclic", "Event", ...; explicit or default); empty when absent.
   const std::string& send_type() const noexcept { return send_type_; }
 
-  // By-name lookup, for setup code (linear in the number of signals).
+  // By-name lookup, for setup code (linear in the number of signals): name(), else short_name().
   const Signal* find_signal(std::string_view name) const noexcept;
   std::optional<std::uint32_t> signal_index(std::string_view name) const noexcept;
 
@@ -94,6 +98,7 @@ class Message {
   EncodeResult encode_with(const ValueSource& source, Frame& frame, const EncodeOptions& options) const noexcept;
 
   std::string name_;
+  std::string short_name_;
   std::uint32_t id_ = 0;
   std::uint32_t dbc_id_ = 0;
   bool extended_ = false;

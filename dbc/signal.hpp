@@ -30,7 +30,10 @@ struct MultiplexRange {
 
 class Signal {
  public:
+  // The name: the long name of SystemSignalLongSymbol when it has one, else the SG_ name.
   const std::string& name() const noexcept { return name_; }
+  // The name as written after SG_ (differs from name() only for a long name); lookups accept it too.
+  const std::string& short_name() const noexcept { return short_name_; }
   std::uint32_t start_bit() const noexcept { return start_bit_; }  // as written in the DBC
   std::uint32_t length() const noexcept { return length_; }        // bits
   ByteOrder byte_order() const noexcept { return byte_order_; }
@@ -99,6 +102,7 @@ class Signal {
   friend class detail::BuildContext;
 
   std::string name_;
+  std::string short_name_;
   std::uint32_t start_bit_ = 0;
   std::uint32_t length_ = 0;
   ByteOrder byte_order_ = ByteOrder::little_endian;

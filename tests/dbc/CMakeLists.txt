@@ -48,3 +48,49 @@ dbc_details_cli_test(hilemu_dbc_decode_with_line_comments
   ARGS dbc decode --quiet --single-line ${details}/line_comments.dbc ${details}/line_comments.log
   CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000000\\) vcan0 200#C802 :: DASH_STATUS\\(Brightness: 100.0 %, Mode: 'Night'\\)\n$"
          -DEMPTY_STDERR=ON)
+
+# Long names (SystemMessageLongSymbol, SystemSignalLongSymbol, SystemNodeLongSymbol). Before: info and
+# decode printed the truncated names and encode by the real name failed ("no message ...").
+dbc_details_cli_test(hilemu_dbc_info_shows_long_names
+  ARGS dbc info ${details}/long_names.dbc
+  CHECKS "-DSTDOUT_REGEX=nodes     FrontLeftDoorControlModuleForBodyDomain GATEWAY\n.*0x400  DoorStatusFrontLeftDoorModuleExtendedInfo \\(BO_ DoorStatusFrontLeftDoorModule_0\\)  dlc 2  cycle -  -  senders FrontLeftDoorControlModuleForBodyDomain,GATEWAY\n.*WindowPositionFrontLeftPercentOpen +0 +8"
+         -DEMPTY_STDERR=ON)
+dbc_details_cli_test(hilemu_dbc_decode_prints_long_names
+  ARGS dbc decode --single-line ${details}/long_names.dbc ${details}/long_names.log
+  CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000000\\) vcan0 400#C801 :: DoorStatusFrontLeftDoorModuleExtendedInfo\\(WindowPositionFrontLeftPercentOpen: 100.0 %, LockState: 'Locked'\\)\n$"
+         -DEMPTY_STDERR=ON)
+dbc_details_cli_test(hilemu_dbc_encode_by_long_names
+  ARGS dbc encode ${details}/long_names.dbc DoorStatusFrontLeftDoorModuleExtendedInfo WindowPositionFrontLeftPercentOpen=100 LockState=Locked
+  CHECKS "-DSTDOUT_REGEX=^400#C801\n$" -DEMPTY_STDERR=ON)
+dbc_details_cli_test(hilemu_dbc_encode_by_short_names_with_a_note
+  ARGS dbc encode ${details}/long_names.dbc DoorStatusFrontLeftDoorModule_0 WindowPositionFrontLeftPercent_0=100 LockState=Locked
+  CHECKS "-DSTDOUT_REGEX=^400#C801\n$"
+         "-DSTDERR_REGEX=^hilemu dbc encode: note: 'DoorStatusFrontLeftDoorModule_0' is the short name of message 'DoorStatusFrontLeftDoorModuleExtendedInfo' \\(SystemMessageLongSymbol\\)\nhilemu dbc encode: note: 'WindowPositionFrontLeftPercent_0' is the short name of signal 'WindowPositionFrontLeftPercentOpen' \\(SystemSignalLongSymbol\\)\n$")
+
+# Integers beyond 2^53 (factor 1, offset 0: the raw integer is the value) and a factor finer than 12
+# decimals. Before: 18446744073709551616 for 2^64 - 1, -9223372036854775808 for -(2^63 - 1),
+# -0.000000003662 for -3.6622e-09, and encode refused 2^64 - 1 and any 0x value.
+dbc_details_cli_test(hilemu_dbc_decode_wide_integers_and_fine_factors_exactly
+  ARGS dbc decode --single-line ${details}/wide_values.dbc ${details}/wide_values.log
+  CHECKS -DEXPECTED_STDOUT=${details}/wide_values.decoded -DEMPTY_STDERR=ON)
+foreach(case IN ITEMS
+    "unsigned_maximum|TIMESTAMP|Nanoseconds=18446744073709551615|^620#FFFFFFFFFFFFFFFF\n$"
+    "unsigned_hex|TIMESTAMP|Nanoseconds=0xFFFFFFFFFFFFFFFE|^620#FEFFFFFFFFFFFFFF\n$"
+    "two_to_53_plus_one|TIMESTAMP|Nanoseconds=9007199254740993|^620#0100000000002000\n$"
+    "signed_minimum_plus_one|POSITION|Offset=-9223372036854775807|^621#8000000000000001\n$"
+    "signed_minimum_hex|POSITION|Offset=-0x8000000000000000|^621#8000000000000000\n$"
+    "signed_maximum|POSITION|Offset=9223372036854775807|^621#7FFFFFFFFFFFFFFF\n$"
+    "fine_factor|CURRENT_SENSE|Current=-3.6622e-09|Voltage=12.345|Scaled=6|^622#FFFFFFFF39300300\n$")
+  string(REPLACE "|" ";" fields "${case}")
+  list(POP_FRONT fields label message)
+  list(POP_BACK fields frame)
+  dbc_details_cli_test(hilemu_dbc_encode_exactly_${label}
+    ARGS dbc encode ${details}/wide_values.dbc ${message} ${fields}
+    CHECKS "-DSTDOUT_REGEX=${frame}" -DEMPTY_STDERR=ON)
+endforeach()
+dbc_details_cli_test(hilemu_dbc_encode_refuses_two_to_the_64
+  ARGS dbc encode ${details}/wide_values.dbc TIMESTAMP Nanoseconds=18446744073709551616
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu dbc encode: TIMESTAMP.Nanoseconds: 18446744073709551616 does not fit 64 unsigned bits\n$")
+dbc_details_cli_test(hilemu_dbc_encode_refuses_two_to_the_63_for_a_signed_signal
+  ARGS dbc encode ${details}/wide_values.dbc POSITION Offset=9223372036854775808
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu dbc encode: POSITION.Offset: 9223372036854775808 does not fit 64 signed bits\n$")

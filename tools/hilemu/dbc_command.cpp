@@ -87,21 +87,45 @@ std::string pad(const std::string& text, std::size_t width, bool right) {
   return right ? fill + text : text + fill;
 }
 
-// Decimals a signal's resolution needs (0.1 -> 1, 0.05 -> 2, 0.25 -> 2, 1 -> 0), so that decoded values
-// print as 12.3 and not as 12.300000000000001.
+// Decimals a signal's resolution needs (0.1 -> 1, 0.05 -> 2, 0.25 -> 2, 1 -> 0, 3.6622e-09 -> 13), so
+// that decoded values print as 12.3 and not as 12.300000000000001, and a fine factor keeps all its
+// digits. The search runs to the 17 significant digits a double holds (for factors and offsets above
+// 1e-12 it ends at 12 decimals, as it always did).
 int decimals_for(const Signal& signal) {
   int decimals = 0;
   for (const double value : {signal.factor(), signal.offset()}) {
-    for (int d = 0; d <= 12; ++d) {
-      const double scaled = std::fabs(value) * std::pow(10.0, d);
+    const double magnitude = std::fabs(value);
+    const int leading = magnitude > 0 ? static_cast<int>(std::floor(std::log10(magnitude))) : 0;
+    const int limit = std::clamp(16 - leading, 12, 340);
+    for (int d = 0; d <= limit; ++d) {
+      const double scaled = magnitude * std::pow(10.0, d);
       if (std::fabs(scaled - std::round(scaled)) <= 1e-9 * std::max(1.0, scaled)) {
         decimals = std::max(decimals, d);
         break;
       }
-      if (d == 12) decimals = 12;
+      if (d == limit) decimals = std::max(decimals, limit);
     }
   }
   return decimals;
+}
+
+// Decimals for one value: those of the resolution, but beyond the 12 of ordinary factors no more
+// than the 15 significant digits the double computation raw * factor + offset keeps.
+int decimals_for(const Signal& signal, double physical) {
+  const int decimals = decimals_for(signal);
+  if (decimals <= 12 || physical == 0.0) return std::min(decimals, 12);
+  const int leading = static_cast<int>(std::floor(std::log10(std::fabs(physical))));
+  return std::clamp(14 - leading, 12, decimals);
+}
+
+// Factor 1 and offset 0: the physical value is the raw integer, exact in all 64 bits (a double
+// holds 53).
+bool is_exact_integer(const Signal& signal) {
+  return signal.value_type() == ValueType::integer && signal.factor() == 1.0 && signal.offset() == 0.0;
+}
+
+std::string integer_text(const Signal& signal, std::uint64_t raw) {
+  return signal.is_signed() ? std::to_string(signal.raw_to_integer(raw)) : std::to_string(raw);
 }
 
 std::string format_value(const Signal& signal, double physical, std::uint64_t raw) {
@@ -111,10 +135,12 @@ std::string format_value(const Signal& signal, double physical, std::uint64_t ra
     }
   }
   std::string text;
-  if (signal.value_type() != ValueType::integer || !std::isfinite(physical)) {
+  if (is_exact_integer(signal)) {
+    text = integer_text(signal, raw);
+  } else if (signal.value_type() != ValueType::integer || !std::isfinite(physical)) {
     text = number(physical);
   } else {
-    text = fmt::format("{:.{}f}", physical, decimals_for(signal));
+    text = fmt::format("{:.{}f}", physical, decimals_for(signal, physical));
     if (text.front() == '-' && text.find_first_not_of("0.", 1) == std::string::npos) text.erase(0, 1);  // no "-0.0"
   }
   if (!signal.unit().empty()) text += " " + to_utf8(signal.unit());
@@ -160,7 +186,10 @@ int run_info(const DbcOptions& options) {
     std::string flags;
     if (message.is_fd()) flags += message.bitrate_switch() ? "  CAN FD (BRS)" : "  CAN FD";
     if (message.is_multiplexed()) flags += "  multiplexed";
-    fmt::print("\n{}  {}  dlc {}  cycle {}  {}  senders {}{}\n", id_text(message), message.name(), message.length(),
+    const std::string name = message.name() == message.short_name()
+                                 ? message.name()
+                                 : fmt::format("{} (BO_ {})", message.name(), message.short_name());
+    fmt::print("\n{}  {}  dlc {}  cycle {}  {}  senders {}{}\n", id_text(message), name, message.length(),
                message.cycle_time() ? fmt::format("{} ms", message.cycle_time()->count()) : std::string("-"),
                message.send_type().empty() ? std::string("-") : to_utf8(message.send_type()),
                senders.empty() ? "-" : senders, flags);
@@ -314,6 +343,77 @@ std::optional<double> parse_number(std::string_view text) {
   return value;
 }
 
+// An integer as typed: decimal or 0x hex, with an optional sign; nullopt when it is not one.
+struct TypedInteger {
+  bool negative = false;
+  std::uint64_t magnitude = 0;
+  bool overflow = false;  // more than 64 bits of magnitude
+};
+std::optional<TypedInteger> parse_integer(std::string_view text) {
+  TypedInteger result;
+  if (!text.empty() && (text.front() == '+' || text.front() == '-')) {
+    result.negative = text.front() == '-';
+    text.remove_prefix(1);
+  }
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  if (hex) text.remove_prefix(2);
+  if (text.empty() || text.front() == '+' || text.front() == '-') return std::nullopt;
+  const auto [ptr, error] = std::from_chars(text.data(), text.data() + text.size(), result.magnitude, hex ? 16 : 10);
+  if (ptr != text.data() + text.size() || (error != std::errc{} && error != std::errc::result_out_of_range)) {
+    return std::nullopt;
+  }
+  result.overflow = error == std::errc::result_out_of_range;
+  return result;
+}
+
+// The raw bits of an exact integer value for a factor-1 signal, or why it has none.
+std::optional<std::uint64_t> exact_raw(const Signal& signal, const TypedInteger& value, std::string_view typed,
+                                       bool check_range, std::string& problem) {
+  const std::uint32_t bits = signal.length();
+  const std::uint64_t mask = bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1U;
+  if (value.overflow) {
+    problem = fmt::format("{} does not fit {} {} bits", typed, bits, signal.is_signed() ? "signed" : "unsigned");
+    return std::nullopt;
+  }
+  const std::string text = (value.negative && value.magnitude != 0 ? "-" : "") + std::to_string(value.magnitude);
+  // long double holds 64 mantissa bits here (x86-64): the comparisons with the DBC's range are exact.
+  const long double exact =
+      value.negative ? -static_cast<long double>(value.magnitude) : static_cast<long double>(value.magnitude);
+  if (check_range && signal.has_range() && signal.minimum() <= signal.maximum() &&
+      (exact < static_cast<long double>(signal.minimum()) || exact > static_cast<long double>(signal.maximum()))) {
+    problem = fmt::format("{} is outside [{}, {}]{}", text, number(signal.minimum()), number(signal.maximum()),
+                          signal.unit().empty() ? "" : " " + to_utf8(signal.unit()));
+    return std::nullopt;
+  }
+  bool fits = false;
+  std::uint64_t raw = 0;
+  if (!signal.is_signed()) {
+    fits = (!value.negative || value.magnitude == 0) && (value.magnitude & ~mask) == 0;
+    raw = value.magnitude;
+  } else {
+    const std::uint64_t negative_limit = std::uint64_t{1} << (bits - 1);  // |lowest|
+    fits = value.negative ? value.magnitude <= negative_limit : value.magnitude < negative_limit;
+    raw = (value.negative ? 0U - value.magnitude : value.magnitude) & mask;
+  }
+  if (!fits) {
+    problem = fmt::format("{} does not fit {} {} bits", text, bits, signal.is_signed() ? "signed" : "unsigned");
+    return std::nullopt;
+  }
+  return raw;
+}
+
+// A double the codec accepts for the signal, next to the exact value (2^64 - 1 rounds to 2^64, which
+// 64 bits cannot hold): it decides range and multiplexing in Message::encode; the exact raw value is
+// written after.
+double encodable_approximation(const Signal& signal, const TypedInteger& value) {
+  double approximation = value.negative ? -static_cast<double>(value.magnitude) : static_cast<double>(value.magnitude);
+  std::uint64_t unused = 0;
+  for (int step = 0; step < 4 && signal.physical_to_raw(approximation, unused, false) != EncodeStatus::ok; ++step) {
+    approximation = std::nextafter(approximation, 0.0);
+  }
+  return approximation;
+}
+
 std::string suggestion_text(const std::vector<std::string>& names) {
   if (names.empty()) return {};
   std::string text = "; did you mean ";
@@ -355,11 +455,16 @@ int run_encode(const DbcOptions& options) {
               << suggestion_text(suggest_message_names(*database, options.message)) << '\n';
     return input_error;
   }
+  if (message->name() != options.message && message->short_name() == options.message && !options.quiet) {
+    std::cerr << "hilemu dbc encode: note: '" << options.message << "' is the short name of message '"
+              << message->name() << "' (SystemMessageLongSymbol)\n";
+  }
   if (!message->has_frame_id()) {
     std::cerr << "hilemu dbc encode: message " << message->name() << " has no CAN id a frame can carry\n";
     return input_error;
   }
   std::vector<std::optional<double>> values(message->signals().size());
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> exact_values;  // signal index, raw bits
   for (const std::string& assignment : options.assignments) {
     const std::size_t equals = assignment.find('=');
     if (equals == std::string::npos || equals == 0) {
@@ -379,7 +484,21 @@ int run_encode(const DbcOptions& options) {
       return input_error;
     }
     const Signal& signal = message->signals()[*index];
-    if (const auto value = parse_number(text)) {
+    if (signal.name() != name && signal.short_name() == name && !options.quiet) {
+      std::cerr << "hilemu dbc encode: note: '" << name << "' is the short name of signal '" << signal.name()
+                << "' (SystemSignalLongSymbol)\n";
+    }
+    const auto integer = is_exact_integer(signal) ? parse_integer(text) : std::nullopt;
+    if (integer) {
+      std::string problem;
+      const auto raw = exact_raw(signal, *integer, text, !options.no_range_check, problem);
+      if (!raw) {
+        std::cerr << "hilemu dbc encode: " << message->name() << "." << signal.name() << ": " << problem << '\n';
+        return input_error;
+      }
+      exact_values.emplace_back(*index, *raw);
+      values[*index] = encodable_approximation(signal, *integer);
+    } else if (const auto value = parse_number(text)) {
       values[*index] = *value;
     } else if (const auto raw = signal.value_descriptions().find_value(text)) {
       values[*index] = static_cast<double>(*raw) * signal.factor() + signal.offset();  // a value-table name
@@ -462,6 +581,7 @@ int run_encode(const DbcOptions& options) {
     std::cerr << "hilemu dbc encode: " << message->name() << "." << signal.name() << ": " << detail << '\n';
     return input_error;
   }
+  for (const auto& [index, raw] : exact_values) message->signals()[index].insert_raw(raw, frame);
   if (e2e != nullptr && e2e->crc) {
     message->signals()[e2e->crc_signal_index].insert_raw(protected_crc(*e2e->crc, frame.payload()), frame);
   }
