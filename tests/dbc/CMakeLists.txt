@@ -94,3 +94,16 @@ dbc_details_cli_test(hilemu_dbc_encode_refuses_two_to_the_64
 dbc_details_cli_test(hilemu_dbc_encode_refuses_two_to_the_63_for_a_signed_signal
   ARGS dbc encode ${details}/wide_values.dbc POSITION Offset=9223372036854775808
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=^hilemu dbc encode: POSITION.Offset: 9223372036854775808 does not fit 64 signed bits\n$")
+# The JSON output: 64-bit integers as number tokens with all their digits (a reader that keeps
+# integers, like Python's json or nlohmann, gets them exactly).
+dbc_details_cli_test(hilemu_dbc_decode_json_keeps_64_bit_integers_exact
+  ARGS dbc decode --json ${details}/wide_values.dbc ${details}/wide_values.log
+  CHECKS -DEXPECTED_STDOUT=${details}/wide_values.json -DEMPTY_STDERR=ON)
+dbc_details_cli_test(hilemu_dbc_encode_json_reads_the_frame_back
+  ARGS dbc encode --json ${details}/wide_values.dbc TIMESTAMP Nanoseconds=0xFFFFFFFFFFFFFFFF
+  CHECKS "-DSTDOUT_REGEX=^\\{\"frame\":\"620#FFFFFFFFFFFFFFFF\",\"message\":\"TIMESTAMP\",\"signals\":\\{\"Nanoseconds\":18446744073709551615\\}\\}\n$"
+         -DEMPTY_STDERR=ON)
+dbc_details_cli_test(hilemu_dbc_decode_json_uses_long_names_and_labels
+  ARGS dbc decode --json ${details}/long_names.dbc ${details}/long_names.log
+  CHECKS "-DSTDOUT_REGEX=\"message\":\"DoorStatusFrontLeftDoorModuleExtendedInfo\",\"signals\":\\{\"WindowPositionFrontLeftPercentOpen\":100.0,\"LockState\":1\\},\"labels\":\\{\"LockState\":\"Locked\"\\}\\}\n$"
+         -DEMPTY_STDERR=ON)

@@ -6,9 +6,12 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -44,6 +47,7 @@ struct DbcOptions {
   // decode
   std::string log;
   bool single_line = false;
+  bool json = false;  // decode and encode: one JSON object per frame (JSON Lines)
   // encode
   std::string message;
   std::vector<std::string> assignments;
@@ -145,6 +149,52 @@ std::string format_value(const Signal& signal, double physical, std::uint64_t ra
   }
   if (!signal.unit().empty()) text += " " + to_utf8(signal.unit());
   return text;
+}
+
+// A decoded value for JSON: factor-1 integers as exact integer numbers (nlohmann keeps all 64 bits),
+// others as the number the text output shows (so 12.3 and not 12.300000000000001), non-finite
+// floats as "nan", "inf", "-inf" (JSON has no such numbers).
+nlohmann::ordered_json json_value(const Signal& signal, double physical, std::uint64_t raw) {
+  if (is_exact_integer(signal)) {
+    if (signal.is_signed()) return signal.raw_to_integer(raw);
+    return raw;
+  }
+  if (std::isnan(physical)) return "nan";
+  if (std::isinf(physical)) return physical > 0 ? "inf" : "-inf";
+  if (signal.value_type() != ValueType::integer) return physical;
+  const std::string text = fmt::format("{:.{}f}", physical, decimals_for(signal, physical));
+  return std::strtod(text.c_str(), nullptr) + 0.0;  // + 0.0: no -0.0
+}
+
+// The decoded content of one frame: message, signals (by name, in the DBC's order), value-table
+// labels, and the signals a short frame does not hold.
+nlohmann::ordered_json decoded_json(const Message& message, const Frame& frame, DecodeStatus status,
+                                    std::span<const double> values, std::span<const SignalState> states) {
+  nlohmann::ordered_json json;
+  json["message"] = to_utf8(message.name());
+  if (status == DecodeStatus::remote_frame) {
+    json["remote_request"] = true;
+    return json;
+  }
+  nlohmann::ordered_json signals = nlohmann::ordered_json::object();
+  nlohmann::ordered_json labels = nlohmann::ordered_json::object();
+  nlohmann::ordered_json missing = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < message.signals().size(); ++i) {
+    const Signal& signal = message.signals()[i];
+    if (states[i] == SignalState::missing) missing.push_back(to_utf8(signal.name()));
+    if (states[i] != SignalState::valid) continue;
+    const std::uint64_t raw = signal.extract_raw(frame);
+    signals[to_utf8(signal.name())] = json_value(signal, values[i], raw);
+    if (signal.value_type() == ValueType::integer) {
+      if (const std::string* name = signal.value_descriptions().find(signal.raw_to_integer(raw))) {
+        labels[to_utf8(signal.name())] = to_utf8(*name);
+      }
+    }
+  }
+  json["signals"] = std::move(signals);
+  if (!labels.empty()) json["labels"] = std::move(labels);
+  if (!missing.empty()) json["missing"] = std::move(missing);
+  return json;
 }
 
 std::string multiplex_text(const Message& message, const Signal& signal) {
@@ -273,7 +323,7 @@ int run_decode(const DbcOptions& options) {
         // A line over the length limit was not kept: it cannot be passed through.
         const bool kept = !record.text.empty();
         std::cerr << can::format_location(source, record.location) << ": error: " << record.problem
-                  << (kept ? " (line passed through)\n" : " (left out)\n");
+                  << (kept && !options.json ? " (line passed through)\n" : " (left out)\n");
         if (!kept) continue;
       } else if (record.kind == can::FrameLogRecordKind::frame && record.entry.timed_frame.error_frame) {
         const Frame& frame = record.entry.timed_frame.frame;
@@ -318,6 +368,26 @@ int run_decode(const DbcOptions& options) {
         }
       }
       out += '\n';
+      if (options.json) {
+        if (record.kind != can::FrameLogRecordKind::frame) continue;
+        const Frame& frame = record.entry.timed_frame.frame;
+        nlohmann::ordered_json json;
+        if (record.location.line != 0) json["line"] = record.location.line;
+        if (record.entry.time_known) json["time_ns"] = record.entry.timed_frame.time.count();
+        json["channel"] = record.entry.channel_name;
+        json["frame"] = can::format_cansend_frame(frame);
+        if (record.entry.timed_frame.error_frame) {
+          json["error_frame"] =
+              can_io::describe(can_io::decode_error_frame(frame.id, std::span(frame.data.data(), frame.length)));
+        } else if (const Message* message = database->find_message(frame)) {
+          const DecodeResult result = message->decode(frame, values, states);
+          json.update(decoded_json(*message, frame, result.status, values, states));
+        } else {
+          json["message"] = nullptr;
+        }
+        std::cout << json.dump() << '\n' << std::flush;
+        continue;
+      }
       std::cout << out << std::flush;  // line by line, so that `candump | hilemu dbc decode` streams
     }
   } catch (const can::FrameLogError& error) {  // an input that cannot be read any further
@@ -585,6 +655,17 @@ int run_encode(const DbcOptions& options) {
   if (e2e != nullptr && e2e->crc) {
     message->signals()[e2e->crc_signal_index].insert_raw(protected_crc(*e2e->crc, frame.payload()), frame);
   }
+  if (options.json) {
+    // What the frame holds, read back: the values as the receiver will see them.
+    std::vector<double> decoded(message->signals().size());
+    std::vector<SignalState> states(message->signals().size());
+    const DecodeResult read_back = message->decode(frame, decoded, states);
+    nlohmann::ordered_json json;
+    json["frame"] = can::format_cansend_frame(frame);
+    json.update(decoded_json(*message, frame, read_back.status, decoded, states));
+    std::cout << json.dump() << '\n';
+    return 0;
+  }
   std::cout << can::format_cansend_frame(frame) << '\n';
   return 0;
 }
@@ -610,6 +691,8 @@ void add_dbc_command(CLI::App& app) {
   common(decode);
   decode->add_option("LOG", options->log, "candump output file (default: standard input)");
   decode->add_flag("-s,--single-line", options->single_line, "Print each decoded frame on one line");
+  decode->add_flag("--json", options->json,
+                   "Print one JSON object per frame instead (JSON Lines; 64-bit integers exact)");
   decode->callback([options] { command_exit_status() = run_decode(*options); });
 
   auto* encode = dbc->add_subcommand("encode", "Encode one frame and print it as ID#DATA for cansend");
@@ -619,6 +702,7 @@ void add_dbc_command(CLI::App& app) {
                      "SIGNAL=VALUE pairs (physical values or value-table names); others take their start value");
   encode->add_flag("--no-range-check", options->no_range_check, "Accept values outside [minimum, maximum]");
   encode->add_flag("--fill-ones", options->fill_ones, "Set unused bits to 1 instead of 0");
+  encode->add_flag("--json", options->json, "Print the frame and the values it holds as one JSON object");
   encode->add_option(
       "--mapping", options->mapping,
       "Signal mapping (e.g. dbc/hilemu_vehicle.mapping.toml): fill in the message's alive counter and CRC "
