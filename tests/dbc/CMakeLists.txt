@@ -107,3 +107,13 @@ dbc_details_cli_test(hilemu_dbc_decode_json_uses_long_names_and_labels
   ARGS dbc decode --json ${details}/long_names.dbc ${details}/long_names.log
   CHECKS "-DSTDOUT_REGEX=\"message\":\"DoorStatusFrontLeftDoorModuleExtendedInfo\",\"signals\":\\{\"WindowPositionFrontLeftPercentOpen\":100.0,\"LockState\":1\\},\"labels\":\\{\"LockState\":\"Locked\"\\}\\}\n$"
          -DEMPTY_STDERR=ON)
+
+# Issue 13's acceptance: `hilemu dbc info` loads every database the reference reader (Debian's
+# python3-canmatrix) loads, here and in the shared corpus when present, and refuses the files of
+# data/refused (each would be a wrong database) with a located reason. Skipped without python3-canmatrix.
+add_test(NAME hilemu_dbc_info_loads_what_the_reference_loads
+         COMMAND ${HILEMU_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference_loads.py $<TARGET_FILE:hilemu>
+                 --refused ${details}/refused ${details} ${HILEMU_SHARED_DIR}/dbc/opendbc
+                 ${HILEMU_SHARED_DIR}/dbc/opendbc_generated)
+set_tests_properties(hilemu_dbc_info_loads_what_the_reference_loads PROPERTIES LABELS unit SKIP_RETURN_CODE 77
+                     TIMEOUT 300)
