@@ -19,6 +19,11 @@ const dbc::Message* find_message(Diagnostics& diagnostics, const dbc::Database& 
         fmt::format("no message '{}' in the database{}", name, suggested(dbc::suggest_message_names(database, name))));
     return nullptr;
   }
+  if (message->name() != name) {  // found by the name the DBC abbreviates (docs/dbc.md, long names)
+    diagnostics.warning(
+        where, context,
+        fmt::format("'{}' is the short name of message '{}' (SystemMessageLongSymbol)", name, message->name()));
+  }
   if (!message->has_frame_id()) {
     diagnostics.error(where, context, fmt::format("message '{}' has no CAN id a frame can carry", name));
     return nullptr;
@@ -33,6 +38,9 @@ std::optional<std::uint32_t> find_signal(Diagnostics& diagnostics, const dbc::Me
     diagnostics.error(where, context,
                       fmt::format("no signal '{}' in {}{}", name, message_label(message),
                                   suggested(dbc::suggest_signal_names(message, name))));
+  } else if (const std::string& found = message.signals()[*index].name(); found != name) {
+    diagnostics.warning(where, context,
+                        fmt::format("'{}' is the short name of signal '{}' (SystemSignalLongSymbol)", name, found));
   }
   return index;
 }

@@ -272,6 +272,7 @@ add_executable(hilemu_core_tests
   live_runner_test.cpp
   mapping_buses_test.cpp
   mapping_file_test.cpp
+  mapping_long_names_test.cpp
   model_fault_test.cpp
   model_inputs_test.cpp
   notice_and_timing_test.cpp

@@ -587,6 +587,9 @@ int run_encode(const DbcOptions& options) {
   if (!options.mapping.empty()) {
     MappingLoadResult loaded = load_mapping(options.mapping, *database);
     for (const std::string& error : loaded.errors) std::cerr << error << '\n';
+    if (!options.quiet) {
+      for (const std::string& warning : loaded.warnings) std::cerr << warning << '\n';
+    }
     if (!loaded.ok()) {
       std::cerr << "hilemu dbc encode: " << options.mapping << ": mapping not loaded\n";
       return input_error;
