@@ -117,8 +117,8 @@ int decimals_for(const Signal& signal) {
 // than the 15 significant digits the double computation raw * factor + offset keeps.
 int decimals_for(const Signal& signal, double physical) {
   const int decimals = decimals_for(signal);
-  if (decimals <= 12 || physical == 0.0) return std::min(decimals, 12);
-  const int leading = static_cast<int>(std::floor(std::log10(std::fabs(physical))));
+  if (decimals <= 12) return decimals;
+  const int leading = physical == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(std::fabs(physical))));
   return std::clamp(14 - leading, 12, decimals);
 }
 
