@@ -2,8 +2,10 @@
 # channel and time, the candump/cansend text forms, interface names and the frame-log reader/writer interface. Knows
 # nothing of DBC databases, SocketCAN or vehicles.
 add_library(hilemu_can
+  asc_log.cpp
   candump_format.cpp
   candump_log.cpp
+  civil_time.cpp
   frame_log.cpp
   frame_log_formats.cpp
   interface_name.cpp

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <system_error>
 
+#include "can/asc_log.hpp"
 #include "can/candump_log.hpp"
 
 namespace hilemu::can {
@@ -15,7 +16,7 @@ namespace hilemu::can {
 namespace fs = std::filesystem;
 
 std::span<const FrameLogFormat* const> frame_log_formats() {
-  static const std::array<const FrameLogFormat*, 1> formats = {&candump_frame_log_format()};
+  static const std::array<const FrameLogFormat*, 2> formats = {&candump_frame_log_format(), &asc_frame_log_format()};
   return formats;
 }
 

@@ -5,6 +5,7 @@ add_executable(hilemu
   scenario_command.cpp
   scenario_output.cpp
   linearize_command.cpp
+  log_command.cpp
   run_command.cpp
   replay_command.cpp)
 target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
