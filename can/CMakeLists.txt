@@ -3,12 +3,16 @@
 # nothing of DBC databases, SocketCAN or vehicles.
 add_library(hilemu_can
   asc_log.cpp
+  blf_log.cpp
   candump_format.cpp
   candump_log.cpp
   civil_time.cpp
   frame_log.cpp
   frame_log_formats.cpp
   interface_name.cpp
-  text_line_reader.cpp)
+  text_line_reader.cpp
+  vector_channels.cpp)
 add_library(hilemu::can ALIAS hilemu_can)
-target_link_libraries(hilemu_can PUBLIC hilemu::compile_options)
+# BLF's LOG_CONTAINER objects are zlib streams (Debian zlib1g-dev).
+find_package(ZLIB REQUIRED)
+target_link_libraries(hilemu_can PUBLIC hilemu::compile_options PRIVATE ZLIB::ZLIB)

@@ -11,6 +11,7 @@
 #include "can/candump_format.hpp"
 #include "can/civil_time.hpp"
 #include "can/text_line_reader.hpp"
+#include "can/vector_channels.hpp"
 
 namespace hilemu::can {
 
@@ -481,14 +482,6 @@ class AscLogReader final : public FrameLogReader {
   std::map<unsigned, std::string> channel_names_;
 };
 
-bool is_decimal_channel(std::string_view name, unsigned& number) {
-  if (name.empty() || name.front() == '0' || name.size() > 5) return false;
-  const auto value = parse_number(name, 10, max_channel_number);
-  if (!value) return false;
-  number = static_cast<unsigned>(*value);
-  return true;
-}
-
 class AscLogWriter final : public FrameLogWriter {
  public:
   AscLogWriter(std::ostream& output, std::string destination, FrameLogWriteOptions options)
@@ -599,34 +592,17 @@ class AscLogWriter final : public FrameLogWriter {
     }
   }
 
-  // The number of a channel name: a number as written, else the entry's channel + 1 (or the next
-  // free), declared in a comment the first time.
+  // The number of a channel name (can/vector_channels.hpp), declared in a comment the first time.
   unsigned channel_number(std::string_view name, Channel index) {
-    for (const auto& [known, number] : numbers_) {
-      if (known == name) return number;
-    }
-    if (numbers_.size() >= ChannelNames::max_channels) {
-      throw output_error("more than " + std::to_string(ChannelNames::max_channels) + " channels");
-    }
-    const auto taken = [&](unsigned number) {
-      for (const auto& each : numbers_) {
-        if (each.second == number) return true;
-      }
-      return false;
-    };
-    unsigned number = 0;
-    if (is_decimal_channel(name, number) && !taken(number)) {
-      numbers_.emplace_back(std::string(name), number);
-      return number;
-    }
     if (name.find_first_of(" \t\r\n") != std::string_view::npos) {
       throw output_error("channel name '" + std::string(name) + "' holds a space: an ASC comment cannot carry it");
     }
-    number = unsigned{index} + 1;
-    while (taken(number) || number > max_channel_number) number = number > max_channel_number ? 1 : number + 1;
-    numbers_.emplace_back(std::string(name), number);
-    text_ += "// hilemu: channel " + std::to_string(number) + " is " + std::string(name) + "\n";
-    return number;
+    const auto assigned = numbers_.assign(name, index);
+    if (!assigned) throw output_error("more than " + std::to_string(ChannelNames::max_channels) + " channels");
+    if (assigned->declare) {
+      text_ += "// hilemu: channel " + std::to_string(assigned->number) + " is " + std::string(name) + "\n";
+    }
+    return assigned->number;
   }
 
   void start(std::int64_t date) {
@@ -648,7 +624,7 @@ class AscLogWriter final : public FrameLogWriter {
 
   std::ostream& output_;
   std::string text_;
-  std::vector<std::pair<std::string, unsigned>> numbers_;
+  VectorChannelNumbers numbers_{max_channel_number};
   std::int64_t date_ = 0;
   bool started_ = false;
   bool closed_ = false;

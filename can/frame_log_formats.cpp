@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "can/asc_log.hpp"
+#include "can/blf_log.hpp"
 #include "can/candump_log.hpp"
 
 namespace hilemu::can {
@@ -16,7 +17,8 @@ namespace hilemu::can {
 namespace fs = std::filesystem;
 
 std::span<const FrameLogFormat* const> frame_log_formats() {
-  static const std::array<const FrameLogFormat*, 2> formats = {&candump_frame_log_format(), &asc_frame_log_format()};
+  static const std::array<const FrameLogFormat*, 3> formats = {&candump_frame_log_format(), &asc_frame_log_format(),
+                                                               &blf_frame_log_format()};
   return formats;
 }
 

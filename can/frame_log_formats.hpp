@@ -1,5 +1,5 @@
 #pragma once
-// The frame-log formats this build reads and writes, by name ("candump"; "asc", "blf" next), and the
+// The frame-log formats this build reads and writes, by name ("candump", "asc", "blf"), and the
 // choice of a format for an input: by content first (each format sniffs the first bytes), then by
 // the file's extension. A new format adds its FrameLogFormat to the list in frame_log_formats.cpp.
 //
