@@ -86,7 +86,7 @@ std::optional<std::int64_t> parse_seconds(std::string_view text) {
   const std::size_t dot = text.find('.');
   const std::string_view whole = text.substr(0, dot);
   const std::string_view fraction = dot == std::string_view::npos ? std::string_view{} : text.substr(dot + 1);
-  if (whole.empty() || whole.size() > 10 || fraction.size() > 9) return std::nullopt;
+  if (whole.empty() || whole.size() > 9 || fraction.size() > 9) return std::nullopt;  // 31 years at most
   for (const char c : whole) {
     if (!is_digit(c)) return std::nullopt;
   }
@@ -299,11 +299,12 @@ class AscLogReader final : public FrameLogReader {
     entry = FrameLogEntry{};
     entry.timed_frame.timestamp_source = TimestampSource::log;
     const std::int64_t base_time = relative_ ? previous_ : date_;
-    if (*offset > std::numeric_limits<std::int64_t>::max() - base_time) {
+    std::int64_t time = 0;
+    if (__builtin_add_overflow(base_time, *offset, &time)) {
       return skip(record, time_word.column, "time stamp past 2262-04-11, beyond 64-bit nanoseconds");
     }
-    entry.timed_frame.time = std::chrono::nanoseconds(base_time + *offset);
-    previous_ = base_time + *offset;
+    entry.timed_frame.time = std::chrono::nanoseconds(time);
+    previous_ = time;
     entry.time_known = true;
     if (equal_ignoring_case(second.text, "CANFD")) return fd_frame(record, words);
     if (second.text.empty() || !is_digit(second.text.front())) return true;  // `Start of measurement`, ...
@@ -403,6 +404,10 @@ class AscLogReader final : public FrameLogReader {
     frame.id = bus_error_class;
     frame.extended = true;  // as candump's reader gives an error frame (an 8-digit id)
     frame.length = 8;
+    // A classic ErrorFrame line has no direction: received, unless hilemu's detail says Tx.
+    if (entry.timed_frame.direction == Direction::unknown && !direction_unknown_) {
+      entry.timed_frame.direction = Direction::receive;
+    }
     if (words.peek().text == "SocketCAN") {
       words.next();
       const Words::Word detail = words.next();
@@ -411,6 +416,7 @@ class AscLogReader final : public FrameLogReader {
         return skip(record, detail.column, "expected the SocketCAN error frame after 'SocketCAN' (20000004#00...)");
       }
       frame = parsed.record->frame;
+      if (words.peek().text == "Tx") entry.timed_frame.direction = Direction::transmit;
     }
     record.kind = FrameLogRecordKind::frame;
     return true;
@@ -538,10 +544,12 @@ class AscLogWriter final : public FrameLogWriter {
       text_ += buffer;
       const bool bare = frame.id == bus_error_class && frame.length == 8 &&
                         std::all_of(frame.data.begin(), frame.data.begin() + 8, [](std::uint8_t b) { return b == 0; });
-      if (!bare) {
+      const bool transmit = timed.direction == Direction::transmit;
+      if (!bare || transmit) {
         std::snprintf(buffer, sizeof buffer, "  SocketCAN %08X#", frame.id | 0x20000000U);
         text_ += buffer;
         append_bytes(frame, false);
+        if (transmit) text_ += " Tx";
       }
     } else if (frame.fd) {
       std::snprintf(buffer, sizeof buffer, "CANFD %3u %-4s %8X%s %32s %d %d %x %2u", channel, direction, frame.id,

@@ -39,7 +39,7 @@ constexpr std::size_t container_target = 128 * 1024;
 constexpr std::uint32_t time_ten_microseconds = 1;
 constexpr std::uint32_t time_nanoseconds = 2;
 constexpr std::uint32_t extended_id_flag = 0x80000000U;
-constexpr std::uint32_t error_flag = 0x20000000U;
+constexpr std::uint16_t error_ext_transmit = 0x40;  // CAN_ERROR_EXT flagsExt bit 6: a transmit error
 constexpr unsigned max_channel_number = 65535;
 constexpr unsigned max_fd_channel_number = 255;  // CAN_FD_MESSAGE_64's channel is one byte
 constexpr std::string_view hilemu_prefix = "hilemu: ";
@@ -395,6 +395,7 @@ class BlfLogReader final : public FrameLogReader {
         const unsigned valid = body[14];
         if (!id(record, u32(body + 4)) || !payload(record, dlc, valid, (fd_flags & 0x01) != 0, body + 20)) return;
         frame.remote = !frame.fd && (message_flags & 0x80) != 0;
+        if (frame.remote) frame.data = {};  // a remote request carries no data
         frame.bitrate_switch = frame.fd && (fd_flags & 0x02) != 0;
         timed.error_state_indicator = frame.fd && (fd_flags & 0x04) != 0;
         timed.direction = (message_flags & 0x01) != 0 ? Direction::transmit : Direction::receive;
@@ -409,6 +410,7 @@ class BlfLogReader final : public FrameLogReader {
         if (too_short(40 + valid)) return;
         if (!id(record, u32(body + 4)) || !payload(record, dlc, valid, (fd_flags & 0x1000) != 0, body + 40)) return;
         frame.remote = !frame.fd && (fd_flags & 0x0010) != 0;
+        if (frame.remote) frame.data = {};
         frame.bitrate_switch = frame.fd && (fd_flags & 0x2000) != 0;
         timed.error_state_indicator = frame.fd && (fd_flags & 0x4000) != 0;
         timed.direction = body[34] != 0 ? Direction::transmit : Direction::receive;
@@ -418,12 +420,14 @@ class BlfLogReader final : public FrameLogReader {
         if (too_short(4)) return;
         channel = u16(body);
         error_frame(entry, 0x80, nullptr);
+        timed.direction = Direction::receive;
         break;
       }
       case can_error_ext: {
         if (too_short(32)) return;
         channel = u16(body);
         error_frame(entry, u32(body + 16) & 0x1FFFFFFFU, body + 24);
+        timed.direction = (u16(body + 20) & error_ext_transmit) != 0 ? Direction::transmit : Direction::receive;
         break;
       }
       default:
@@ -595,6 +599,7 @@ class BlfLogWriter final : public FrameLogWriter {
       put16(body, channel);
       body[10] = 8;  // DLC
       put32(body + 16, frame.id | extended_id_flag);
+      put16(body + 20, transmit ? error_ext_transmit : 0U);
       std::memcpy(body + 24, frame.data.data(), 8);
     } else if (frame.fd) {
       std::uint8_t* body = add_object(can_fd_message_64, 40 + frame.length, offset);

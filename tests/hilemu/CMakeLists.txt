@@ -357,3 +357,19 @@ hilemu_cli_test(hilemu_dbc_decode_names_error_frames_and_their_classes
 hilemu_cli_test(hilemu_replay_of_error_frames_only_says_they_are_no_inputs
   ARGS replay ${data}/error_frames_only.log --out -
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no frame to replay: its 2 frames are all CAN error frames \\(id with CAN_ERR_FLAG 0x20000000\\)")
+
+# hilemu log (issue 13): info tells the frames per channel and id and the error frames; convert renames
+# channels and stops at the first bad line with its line:column (exit 2), or skips and counts it.
+set(can_data ${PROJECT_SOURCE_DIR}/tests/can/data)
+hilemu_cli_test(hilemu_log_info_counts_frames_per_channel_and_id_and_error_frames
+  ARGS log info ${can_data}/fd_and_errors.blf
+  CHECKS "-DSTDOUT_REGEX=\\(blf\\)\nrecords: 21: 12 frames \\(3 error frames\\), 9 other records, 0 skipped\ntime: 1700000000.000100000 \\.\\. 1700000001.000000000 \\(0.999900000 s\\)\nchannel can1: 3 frames, 2 error frames\n  0AB  1\n  321  1\n  7FF  1\nchannel vcan0: 6 frames, 1 error frames\n")
+hilemu_cli_test(hilemu_log_convert_renames_channels
+  ARGS log convert ${can_data}/fd_and_errors.asc - --format candump --channel can1=vcan1
+  CHECKS "-DSTDOUT_REGEX=\\(1700000000.000300\\) vcan1 321##1000102030405060708090A0B T\n")
+hilemu_cli_test(hilemu_log_convert_stops_at_a_bad_asc_line_with_its_line_and_column
+  ARGS log convert ${can_data}/bad_line.asc - --format candump
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=bad_line.asc:3:49: error: expected data byte 4 of 4 \\(hex\\)")
+hilemu_cli_test(hilemu_log_convert_lenient_skips_and_counts_a_bad_asc_line
+  ARGS log convert ${can_data}/bad_line.asc - --format candump --lenient
+  CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000200\\) 1 124#01 R\n$" "-DSTDERR_REGEX=warning: skipped: expected data byte.*1 skipped")

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "can/frame_log_formats.hpp"
+
 #include "tests/hilemu/replay_support.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/replay/sha256.hpp"
@@ -249,6 +251,27 @@ TEST(ReplayPlainLogCommand, RefusesAnOutThatIsTheLogItself) {
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("the log being replayed"), std::string::npos) << result.output;
   EXPECT_TRUE(testing::read_file(log) == before);
+}
+
+// The drive as the ECU team's tools exchange it, Vector BLF and ASC written by hilemu, replays to
+// the same pinned output: the formats carry every frame, time and channel name the replay uses.
+TEST(ReplayPlainLogCommand, TheDriveAsVectorBlfAndAscGivesThePinnedOutput) {
+  ScratchDirectory scratch("replay-vector");
+  for (const std::string extension : {"blf", "asc"}) {
+    const auto log = scratch / ("drive." + extension);
+    {
+      const auto reader = can::open_frame_log_reader(testing::shipped_drive_log());
+      const auto writer = can::open_frame_log_writer(log);
+      can::FrameLogRecord record;
+      while (reader->next_frame(record)) writer->write(record.entry);
+      writer->close();
+    }
+    const auto out = scratch / ("out-" + extension + ".log");
+    const auto result = run_hilemu("replay '" + log.string() + "' --out '" + out.string() + "'");
+    ASSERT_EQ(result.status, 0) << result.output;
+    EXPECT_NE(result.output.find("18001 frames received"), std::string::npos) << result.output;
+    EXPECT_EQ(sha256_file(out), pinned_drive_output_sha256) << extension << ": " << how_to_update;
+  }
 }
 
 TEST(ReplayPlainLogCommand, WritesThePinnedOutputAndTheSummary) {

@@ -1,0 +1,210 @@
+// Vector BLF (can/blf_log.hpp): candump -> BLF -> candump is byte-identical on the shipped drive and
+// on the CAN FD + error-frame sample; objects written by other tools' layouts (CAN_MESSAGE2,
+// CAN_FD_MESSAGE, 10 us times, uncompressed containers, an object split between two containers,
+// top-level objects) read; every broken structure is located by byte offset, and what can be
+// skipped is skipped and counted when lenient; unknown object types are counted, never fatal.
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstring>
+#include <sstream>
+
+#include "can/blf_log.hpp"
+#include "can/candump_log.hpp"
+#include "tests/can/vector_log_support.hpp"
+
+namespace hilemu::can {
+namespace {
+
+using testing::convert;
+using testing::read_error;
+using testing::source_file;
+
+void put(std::string& bytes, std::uint64_t value, int size) {
+  for (int i = 0; i < size; ++i) bytes.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
+}
+
+// A BLF built by hand: header (start 2023-11-14 22:13:20.000 UTC), then the given top-level bytes.
+std::string file_header() {
+  std::string bytes = "LOGG";
+  put(bytes, 144, 4);
+  bytes.append(8, '\0');
+  put(bytes, 0, 8);
+  put(bytes, 0, 8);
+  put(bytes, 0, 8);
+  for (const int field : {2023, 11, 2, 14, 22, 13, 20, 0}) put(bytes, static_cast<std::uint64_t>(field), 2);
+  bytes.append(144 - bytes.size(), '\0');
+  return bytes;
+}
+
+// One object with a version 1 header; time in `unit` (2: ns, 1: 10 us); padded by size % 4.
+std::string object(std::uint32_t type, const std::string& body, std::uint64_t time, std::uint32_t unit = 2) {
+  std::string bytes = "LOBJ";
+  put(bytes, 32, 2);
+  put(bytes, 1, 2);
+  put(bytes, 32 + body.size(), 4);
+  put(bytes, type, 4);
+  put(bytes, unit, 4);
+  put(bytes, 0, 4);
+  put(bytes, time, 8);
+  bytes += body;
+  bytes.append((32 + body.size()) % 4, '\0');
+  return bytes;
+}
+
+std::string can_message(std::uint16_t channel, std::uint32_t id, const std::string& data, std::uint8_t flags = 0) {
+  std::string body;
+  put(body, channel, 2);
+  put(body, flags, 1);
+  put(body, data.size(), 1);
+  put(body, id, 4);
+  body += data;
+  body.append(16 - body.size(), '\0');
+  return body;
+}
+
+std::string container(const std::string& objects, bool compress = true) {
+  std::string data = objects;
+  if (compress) {
+    uLongf size = compressBound(static_cast<uLong>(objects.size()));
+    data.resize(size);
+    compress2(reinterpret_cast<Bytef*>(data.data()), &size, reinterpret_cast<const Bytef*>(objects.data()),
+              static_cast<uLong>(objects.size()), 6);
+    data.resize(size);
+  }
+  std::string bytes = "LOBJ";
+  put(bytes, 16, 2);
+  put(bytes, 1, 2);
+  put(bytes, 32 + data.size(), 4);
+  put(bytes, 10, 4);
+  put(bytes, compress ? 2 : 0, 2);
+  bytes.append(6, '\0');
+  put(bytes, objects.size(), 4);
+  bytes.append(4, '\0');
+  bytes += data;
+  bytes.append((32 + data.size()) % 4, '\0');
+  return bytes;
+}
+
+std::vector<std::string> candump_lines(const std::string& blf, FrameLogReadOptions options = {},
+                                       FrameLogStatistics* statistics = nullptr) {
+  std::istringstream input(blf);
+  const auto reader = open_frame_log_reader(input, "test.blf", std::move(options));
+  std::vector<std::string> lines;
+  FrameLogRecord record;
+  while (reader->next_frame(record)) lines.push_back(format_candump_log_line(record.entry, record.entry.channel_name));
+  if (statistics != nullptr) *statistics = reader->statistics();
+  return lines;
+}
+
+TEST(BlfFrameLog, ShippedDriveRoundTripsThroughBlfByteForByte) {
+  const std::string drive = source_file("tests/hilemu/data/drive_60s.log");
+  const std::string blf = convert(drive, "blf");
+  EXPECT_TRUE(blf.starts_with("LOGG"));
+  EXPECT_LT(blf.size(), drive.size() / 4) << "zlib containers";
+  EXPECT_TRUE(convert(blf, "candump") == drive) << "candump -> BLF -> candump differs";
+}
+
+TEST(BlfFrameLog, FdRemoteErrorFramesDirectionsAndChannelNamesRoundTrip) {
+  const std::string sample = source_file("tests/can/data/fd_and_errors.log");
+  EXPECT_EQ(convert(convert(sample, "blf"), "candump"), sample);
+}
+
+TEST(BlfFrameLog, ReadsOtherToolsLayouts) {
+  // CAN_MESSAGE2 in 10 us units in an uncompressed container, CAN_FD_MESSAGE (python-can's), a
+  // CAN_MESSAGE split over two compressed containers, and a top-level CAN_MESSAGE.
+  std::string message2 = can_message(2, 0x80000000U | 0x1234567U, std::string("\x01\x02", 2), 0x01);
+  message2.append(8, '\0');  // frame length, bit count, reserved
+  std::string fd;
+  put(fd, 1, 2);
+  put(fd, 0, 1);
+  put(fd, 9, 1);  // DLC 9: 12 bytes
+  put(fd, 0x321, 4);
+  put(fd, 0, 4);
+  put(fd, 0, 1);
+  put(fd, 0x03, 1);  // EDL, BRS
+  put(fd, 12, 1);
+  fd.append(5, '\0');
+  fd += std::string("ABCDEFGHIJKL");
+  fd.append(64 - 12, '\0');
+  const std::string split = object(1, can_message(1, 0x7FF, "xyz"), 3'000'000);
+  const std::string blf = file_header() + container(object(86, message2, 100, 1), false) +
+                          container(object(100, fd, 2'000'000) + split.substr(0, 20)) + container(split.substr(20)) +
+                          object(1, can_message(1, 0x10, ""), 4'000'000);
+  FrameLogStatistics statistics;
+  const std::vector<std::string> lines = candump_lines(blf, {}, &statistics);
+  const std::vector<std::string> expected = {
+      "(1700000000.001000) 2 01234567#0102 T",
+      "(1700000000.002000) 1 321##14142434445464748494A4B4C R",
+      "(1700000000.003000) 1 7FF#78797A R",
+      "(1700000000.004000) 1 010# R",
+  };
+  EXPECT_EQ(lines, expected);
+  EXPECT_EQ(statistics.skipped, 0U);
+}
+
+TEST(BlfFrameLog, UnknownObjectTypesAreCountedNotFatal) {
+  const std::string blf = file_header() + container(object(999, "unknown", 0) + object(1, can_message(1, 1, "a"), 5) +
+                                                    object(20, std::string(40, 'e'), 6));
+  FrameLogStatistics statistics;
+  EXPECT_EQ(candump_lines(blf, {}, &statistics).size(), 1U);
+  EXPECT_EQ(statistics.other, 2U);
+}
+
+TEST(BlfFrameLog, BrokenStructuresAreErrorsAtTheirByteOffset) {
+  const std::string good = file_header() + container(object(1, can_message(1, 1, "a"), 5));
+  EXPECT_EQ(read_error("LOGX" + good.substr(4), {}, "blf"),
+            "test: byte offset 0: error: wrong signature: a BLF file starts with 'LOGG'");
+  EXPECT_EQ(read_error(good.substr(0, 50)), "test: byte offset 0: error: truncated file header: 50 of 72 bytes");
+  std::string wrong_object = good;
+  wrong_object[144] = 'X';
+  EXPECT_EQ(read_error(wrong_object), "test: byte offset 144: error: wrong signature: an object starts with 'LOBJ'");
+  EXPECT_EQ(read_error(good.substr(0, good.size() - 8)),
+            "test: byte offset 144: error: object size past the end: a container of " +
+                std::to_string(good.size() - 144 - (good.size() - 144) % 4 + 0) + " bytes declared, the file ends " +
+                std::to_string(good.size() - 8 - 144) + " bytes into it");
+  EXPECT_EQ(read_error(good.substr(0, 150)),
+            "test: byte offset 144: error: truncated object: 6 bytes of its 16-byte header");
+  std::string small = good;
+  small[152] = 8;  // object size 8 < 16
+  small[153] = small[154] = small[155] = 0;
+  EXPECT_EQ(read_error(small), "test: byte offset 144: error: object size 8 is smaller than its header");
+}
+
+TEST(BlfFrameLog, BadZlibAndTimeGoingBackwardsAreSkippedAndCountedWhenLenient) {
+  std::string bad = container(object(1, can_message(1, 2, "b"), 10));
+  bad[40] ^= 0x55;  // inside the deflate stream
+  const std::string blf = file_header() + container(object(1, can_message(1, 1, "a"), 20)) + bad +
+                          container(object(1, can_message(1, 3, "c"), 5) + object(1, can_message(1, 4, "d"), 30));
+  EXPECT_NE(read_error(blf).find("test: byte offset "), std::string::npos);
+  EXPECT_NE(read_error(blf).find(": error: bad zlib stream"), std::string::npos) << read_error(blf);
+  FrameLogReadOptions lenient;
+  lenient.lenient = true;
+  FrameLogStatistics statistics;
+  const std::vector<std::string> lines = candump_lines(blf, lenient, &statistics);
+  const std::vector<std::string> expected = {"(1700000000.000000) 1 001#61 R", "(1700000000.000000) 1 004#64 R"};
+  EXPECT_EQ(lines, expected) << "the bad container and the frame earlier than the one before are left out";
+  EXPECT_EQ(statistics.skipped, 2U);
+  std::string backwards =
+      file_header() + container(object(1, can_message(1, 1, "a"), 20) + object(1, can_message(1, 3, "c"), 5));
+  EXPECT_NE(read_error(backwards).find("error: time goes backwards: 1700000000000000005 ns, the frame before "
+                                       "1700000000000000020 ns"),
+            std::string::npos)
+      << read_error(backwards);
+}
+
+TEST(BlfFrameLog, WriterRefusesTimesGoingBackwards) {
+  FrameLogEntry entry;
+  entry.channel_name = "vcan0";
+  entry.time_known = true;
+  entry.timed_frame.time = std::chrono::seconds(100);
+  std::ostringstream output;
+  const auto writer = open_frame_log_writer(output, "out.blf");
+  writer->write(entry);
+  entry.timed_frame.time = std::chrono::seconds(99);
+  EXPECT_THROW(writer->write(entry), FrameLogError);
+}
+
+}  // namespace
+}  // namespace hilemu::can
