@@ -27,3 +27,8 @@ target_compile_definitions(session_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SO
 add_executable(replay_bench replay_bench.cpp)
 target_link_libraries(replay_bench PRIVATE hilemu::hil benchmark::benchmark)
 target_compile_definitions(replay_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Frame logs: frames/s read, written and converted per format (candump, Vector ASC and BLF), docs/logs.md.
+add_executable(frame_log_bench frame_log_bench.cpp)
+target_link_libraries(frame_log_bench PRIVATE hilemu::can benchmark::benchmark)
+target_compile_definitions(frame_log_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -373,3 +373,8 @@ hilemu_cli_test(hilemu_log_convert_stops_at_a_bad_asc_line_with_its_line_and_col
 hilemu_cli_test(hilemu_log_convert_lenient_skips_and_counts_a_bad_asc_line
   ARGS log convert ${can_data}/bad_line.asc - --format candump --lenient
   CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000200\\) 1 124#01 R\n$" "-DSTDERR_REGEX=warning: skipped: expected data byte.*1 skipped")
+# A binary log (BLF) decodes as candump -l lines, one per frame: its objects without a frame (hilemu's
+# APP_TEXT declarations, other buses' objects) print nothing (they printed empty lines).
+hilemu_cli_test(hilemu_dbc_decode_of_a_blf_prints_one_line_per_frame
+  ARGS dbc decode ${vehicle} ${can_data}/fd_and_errors.blf
+  CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000100\\) vcan0 123#DEADBEEF\n\\(1700000000.000250\\) vcan0 18DAF110#0102030405060708 R\n")

@@ -233,6 +233,8 @@ int run_decode(const DbcOptions& options) {
   std::string out;
   try {
     while (reader->next(record)) {
+      // A binary log's objects without a frame (line 0: no text to pass through) print nothing.
+      if (record.kind == can::FrameLogRecordKind::other && record.location.line == 0) continue;
       // Text logs pass every line through as written; a binary log shows each frame as candump -l.
       if (!record.text.empty() || record.kind != can::FrameLogRecordKind::frame) {
         out = record.text;
