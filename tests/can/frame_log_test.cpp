@@ -350,20 +350,26 @@ TEST(FrameLogFormats, ChosenByContentThenByExtension) {
   EXPECT_EQ(detect_frame_log_format("", "<stdin>").name, "candump") << "an empty input is an empty log";
   EXPECT_EQ(detect_frame_log_format(std::string_view("\x00\x01\x02", 3), "drive.LOG").name, "candump")
       << "by extension (any case) when the content says nothing";
+  EXPECT_EQ(detect_frame_log_format(std::string_view("LOGG\x90\x00", 6), "drive.dat").name, "blf") << "signature";
+  EXPECT_EQ(detect_frame_log_format("date Tue Nov 14 22:13:20.000 2023\n", "drive.log").name, "asc")
+      << "an ASC header wins over the extension";
   try {
-    detect_frame_log_format(std::string_view("LOGG\x00\x01", 6), "drive.dat");
+    detect_frame_log_format(std::string_view("\x7f"
+                                             "ELF\x00\x01",
+                                             6),
+                            "drive.dat");
     ADD_FAILURE() << "binary content without a known extension was taken";
   } catch (const FrameLogError& error) {
     EXPECT_EQ(std::string(error.what()),
               "drive.dat: error: not a frame log this build reads, by its content nor by its extension (formats: "
-              "candump)");
+              "candump, asc, blf)");
   }
   std::istringstream input("(1.000000) vcan0 123#00\n");
-  EXPECT_THROW(open_frame_log_reader(input, "x.log", {}, "blf"), FrameLogError) << "unknown format by name";
+  EXPECT_THROW(open_frame_log_reader(input, "x.log", {}, "mdf4"), FrameLogError) << "unknown format by name";
   std::ostringstream output;
   EXPECT_THROW(open_frame_log_writer(output, "drive.dat"), FrameLogError) << "no format for the extension";
   EXPECT_NO_THROW(open_frame_log_writer(output, "drive.dat", "candump"));
-  EXPECT_EQ(frame_log_format_names(), "candump");
+  EXPECT_EQ(frame_log_format_names(), "candump, asc, blf");
 }
 
 TEST(FrameLogFormats, TheSniffedHeadIsReadAgainByTheReader) {
