@@ -306,10 +306,9 @@ class BlfLogReader final : public FrameLogReader {
     return Pulled::skipped;
   }
 
-  bool skip(FrameLogRecord& record, std::string problem) {
+  static void skip(FrameLogRecord& record, std::string problem) {
     record.kind = FrameLogRecordKind::skipped;
     record.problem = std::move(problem);
-    return true;
   }
 
   // One whole object of `size` bytes at `at`.
@@ -377,7 +376,10 @@ class BlfLogReader final : public FrameLogReader {
         channel = u16(body);
         const std::uint8_t message_flags = body[2];
         const unsigned dlc = body[3];
-        if (dlc > 15) return void(skip(record, "DLC " + std::to_string(dlc) + " is over 15"));
+        if (dlc > 15) {
+          skip(record, "DLC " + std::to_string(dlc) + " is over 15");
+          return;
+        }
         if (!id(record, u32(body + 4))) return;
         frame.remote = (message_flags & 0x80) != 0;
         frame.length = static_cast<std::uint8_t>(length_of_dlc(dlc, false));
@@ -459,13 +461,16 @@ class BlfLogReader final : public FrameLogReader {
   bool payload(FrameLogRecord& record, unsigned dlc, unsigned valid, bool fd, const std::uint8_t* data) {
     FrameLogEntry& entry = record.entry;
     Frame& frame = entry.timed_frame.frame;
-    if (dlc > 15) return skip(record, "DLC " + std::to_string(dlc) + " is over 15"), false;
+    if (dlc > 15) {
+      skip(record, "DLC " + std::to_string(dlc) + " is over 15");
+      return false;
+    }
     frame.fd = fd;
     const std::size_t length = length_of_dlc(dlc, fd);
     if (valid < length && !(!fd && valid == 0)) {
-      return skip(record, "DLC " + std::to_string(dlc) + " gives " + std::to_string(length) + " bytes, only " +
-                              std::to_string(valid) + " are valid"),
-             false;
+      skip(record, "DLC " + std::to_string(dlc) + " gives " + std::to_string(length) + " bytes, only " +
+                       std::to_string(valid) + " are valid");
+      return false;
     }
     frame.length = static_cast<std::uint8_t>(length);
     if (!fd && dlc > 8) entry.classic_dlc = static_cast<std::uint8_t>(dlc);
@@ -486,7 +491,10 @@ class BlfLogReader final : public FrameLogReader {
   void text(FrameLogRecord& record, const std::uint8_t* body, std::size_t length) {
     if (length < 16) return;
     const std::uint32_t text_length = u32(body + 8);
-    if (text_length > length - 16) return void(skip(record, "APP_TEXT text length past the object's end"));
+    if (text_length > length - 16) {
+      skip(record, "APP_TEXT text length past the object's end");
+      return;
+    }
     std::string_view text(reinterpret_cast<const char*>(body + 16), text_length);
     if (!text.starts_with(hilemu_prefix)) return;
     text.remove_prefix(hilemu_prefix.size());
@@ -500,10 +508,16 @@ class BlfLogReader final : public FrameLogReader {
       const auto number = plain_channel_number(text.substr(0, is), max_channel_number);
       const std::string_view name = is == std::string_view::npos ? std::string_view{} : text.substr(is + 4);
       if (!number || name.empty() || name.find_first_of(" \t\r\n") != std::string_view::npos) {
-        return void(skip(record, "expected 'hilemu: channel N is NAME' (N 1..65535, NAME one word)"));
+        {
+          skip(record, "expected 'hilemu: channel N is NAME' (N 1..65535, NAME one word)");
+          return;
+        }
       }
       if (names_.size() >= ChannelNames::max_channels && !names_.contains(*number)) {
-        return void(skip(record, "more than " + std::to_string(ChannelNames::max_channels) + " channel names"));
+        {
+          skip(record, "more than " + std::to_string(ChannelNames::max_channels) + " channel names");
+          return;
+        }
       }
       names_[*number] = std::string(name);
     }
