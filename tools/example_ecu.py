@@ -55,6 +55,9 @@ MESSAGES = {
                                      "BrakePressureRequestRR": (52, 12, False, 0.1)}),
     "EPS_ASSIST_REQUEST": (0x121, 8, {"Counter": (8, 4, False, 1), "AssistActive": (12, 1, False, 1),
                                       "AssistTorqueRequest": (16, 16, True, 0.01)}),
+    "ESC_STATUS": (0x122, 8, {"Counter": (8, 4, False, 1), "SafeState": (12, 1, False, 1),
+                              "FaultReason": (16, 4, False, 1), "FaultWheel": (20, 2, False, 1),
+                              "FaultMessageId": (24, 11, False, 1)}),
     "WHEEL_SPEEDS": (0x200, 8, {"Counter": (8, 4, False, 1), "WheelSpeedFL": (12, 13, False, 0.05),
                                 "WheelSpeedFR": (25, 13, False, 0.05), "WheelSpeedRL": (38, 13, False, 0.05),
                                 "WheelSpeedRR": (51, 13, False, 0.05)}),
@@ -170,6 +173,181 @@ class Vehicle:
             if message is None:
                 return
             self.take(message)
+
+
+# --- plausibility checks: what a real ESC checks on what it receives -----------------------------------
+# The cycle of each message, as the DBC's GenMsgCycleTime (s); tests/tools/example_ecu_checks_test.py
+# compares them with the DBC.
+CYCLES = {"WHEEL_SPEEDS": 0.01, "YAW_ACCEL": 0.01, "STEERING_ANGLE_SENSOR": 0.01, "VEHICLE_SPEED": 0.01,
+          "EMULATOR_STATUS": 0.1, "ESC_BRAKE_REQUEST": 0.01, "EPS_ASSIST_REQUEST": 0.01, "ESC_STATUS": 0.1}
+CHECKS = ("counter", "crc", "timeout", "wheel_speed")
+# ESC_STATUS.FaultReason (the DBC's VAL_ table)
+FAULT_REASONS = {"None": 0, "AliveCounter": 1, "Crc": 2, "Timeout": 3, "WheelSpeedAtZero": 4, "WheelSpeedFrozen": 5}
+WHEELS = ("FL", "FR", "RL", "RR")
+
+
+class Debounce:
+    """Counter-based debouncing of a check, as AUTOSAR's Dem does it: +`increment` per failed check,
+    -`decrement` per passed one (never below 0); the fault is qualified when the count reaches
+    `threshold`. So `threshold / increment` failures in a row qualify it, a single bad frame among good
+    ones never does, and a failure rate above decrement / (increment + decrement) does in the end."""
+
+    def __init__(self, threshold, increment=1, decrement=1):
+        self.threshold, self.increment, self.decrement = threshold, increment, decrement
+        self.count = 0
+
+    def report(self, failed):
+        """True when this report qualifies the fault."""
+        if failed:
+            self.count = min(self.count + self.increment, self.threshold)
+        else:
+            self.count = max(self.count - self.decrement, 0)
+        return self.count >= self.threshold
+
+
+@dataclasses.dataclass
+class PlausibilitySettings:
+    """The figures of the checks (docs/example_ecu.md "Plausibility checks" says why these)."""
+
+    # Alive counter: a step of 1 .. counter_max_delta (mod 16) is good: 2 tolerates one lost frame
+    # (AUTOSAR E2E's MaxDeltaCounter; lost frames are the timeout check's business); 0 is a frozen
+    # (stale) counter, more a skip. Qualified after counter_threshold bad frames in a row (50 ms).
+    counter_max_delta: int = 2
+    counter_threshold: int = 5
+    # CRC: qualified after crc_threshold bad frames in a row (30 ms): a corrupted frame is worse news
+    # than a stale one, whose data was at least right once.
+    crc_threshold: int = 3
+    # Timeout: no frame at all of a message for timeout_cycles of its cycles (50 ms at 10 ms), from its
+    # first frame on (the emulator may start after the ECU).
+    timeout_cycles: int = 5
+    # Wheel-speed sensor stuck at zero: one wheel at 0 km/h while the three others show more than
+    # zero_others_above, for zero_time s, while this ECU does not brake that wheel (a wheel locked by
+    # its own request is a real state, not a broken sensor).
+    zero_others_above: float = 10.0  # km/h
+    zero_time: float = 0.5  # s
+    # Frozen wheel-speed value: one wheel's value unchanged for frozen_time s while every other wheel's
+    # changed by at least frozen_others_change (the car's wheels turn together: all four cannot stay
+    # still at speed while three change), and this ECU does not brake it.
+    frozen_time: float = 1.0  # s
+    frozen_others_change: float = 2.0  # km/h
+
+
+class Plausibility:
+    """The checks of one ECU on the frames it receives, and its latched safe state.
+
+    receive(message, now) checks a frame (CRC, counter; wheel speeds) and returns (name, values) when
+    its data may be used, None otherwise; tick(now) runs the time-based checks (timeouts). `now` is s on
+    the ECU's clock: wall time (the frames' kernel timestamps) or, with --clock bus, the bus cycles. The
+    first qualified fault latches the safe state (`fault`: reason, message id, wheel); nothing clears
+    it but a restart, as in a real ECU, whose fault memory then holds it.
+    """
+
+    def __init__(self, watched, checks=CHECKS, settings=None, log=None):
+        self.settings = settings or PlausibilitySettings()
+        self.checks = set(checks)
+        self.watched = tuple(watched)  # names of the messages whose timeout is watched
+        self.log = log or (lambda text: None)
+        s = self.settings
+        self.counter_debounce = {name: Debounce(s.counter_threshold) for name in MESSAGES}
+        self.crc_debounce = {name: Debounce(s.crc_threshold) for name in MESSAGES}
+        self.last_counter = {}
+        self.last_seen = {}  # name: now of its last frame, good or bad
+        self.braked = set()  # wheels this ECU requests pressure on (set by the ECU each cycle)
+        self.zero_since = {}
+        self.unchanged = {}  # wheel: (since, its value, the others' values then)
+        self.fault = None  # None, or {"reason", "message", "message_id", "wheel"}
+        self.counts = {"bad_crc": 0, "bad_counter": 0}
+
+    @property
+    def safe_state(self):
+        return self.fault is not None
+
+    def enter_safe_state(self, reason, name, wheel=None, detail=""):
+        if self.fault is not None:
+            return
+        self.fault = {"reason": reason, "message": name, "message_id": MESSAGES[name][0], "wheel": wheel}
+        where = f"{name} (0x{MESSAGES[name][0]:03X})" + (f" wheel {wheel}" if wheel else "")
+        self.log(f"example_ecu: SAFE STATE: {reason} on {where}{': ' + detail if detail else ''}; "
+                 "no brake intervention from now on (latched)")
+
+    def receive(self, message, now):
+        name = BY_ID.get(message.arbitration_id)
+        if name is None or message.is_error_frame or message.is_remote_frame:
+            return None
+        frame_id, length, signals = MESSAGES[name]
+        payload = bytes(message.data)
+        if len(payload) != length:
+            return None
+        self.last_seen[name] = now
+        # Only the sensor frames the laws use can put the ECU into its safe state; the others (the
+        # emulator's status) are checked too, and a bad one is dropped.
+        watched = name in self.watched
+        if payload[0] != frame_crc(frame_id, payload):
+            self.counts["bad_crc"] += 1
+            if "crc" in self.checks and watched:
+                if self.crc_debounce[name].report(True):
+                    self.enter_safe_state("Crc", name, detail=f"{self.settings.crc_threshold} bad CRCs in a row")
+            if "crc" in self.checks:
+                return None
+        elif "crc" in self.checks:
+            self.crc_debounce[name].report(False)
+        counter = get_bits(payload, 8, 4)
+        previous = self.last_counter.get(name)
+        self.last_counter[name] = counter
+        if previous is not None:
+            delta = (counter - previous) % 16
+            good = 1 <= delta <= self.settings.counter_max_delta
+            if not good:
+                self.counts["bad_counter"] += 1
+            if "counter" in self.checks:
+                if self.counter_debounce[name].report(not good) and watched:
+                    self.enter_safe_state("AliveCounter", name, detail=(
+                        f"{'frozen' if delta == 0 else 'skipping'} alive counter ({previous} -> {counter}), "
+                        f"{self.settings.counter_threshold} bad frames in a row"))
+                if not good:
+                    return None
+        layout = dict(signals)
+        if name == "EMULATOR_STATUS":
+            layout.update(STATUS_PAGES.get(get_bits(payload, 12, 4), {}))
+        values = {signal: get_bits(payload, start, bits, signed) * factor
+                  for signal, (start, bits, signed, factor) in layout.items()}
+        if name == "WHEEL_SPEEDS" and "wheel_speed" in self.checks:
+            self.check_wheel_speeds(values, now)
+        return name, values
+
+    def check_wheel_speeds(self, values, now):
+        s = self.settings
+        speeds = {wheel: values[f"WheelSpeed{wheel}"] for wheel in WHEELS}
+        for wheel in WHEELS:
+            others = [speeds[other] for other in WHEELS if other != wheel]
+            if wheel in self.braked:
+                self.zero_since.pop(wheel, None)
+                self.unchanged[wheel] = (now, speeds[wheel], others)
+                continue
+            if speeds[wheel] == 0.0 and min(others) > s.zero_others_above:
+                since = self.zero_since.setdefault(wheel, now)
+                if now - since >= s.zero_time - 1e-9:
+                    self.enter_safe_state("WheelSpeedAtZero", "WHEEL_SPEEDS", wheel, detail=(
+                        f"0 km/h for {now - since:.2f} s while the others show {min(others):.1f} km/h or more"))
+            else:
+                self.zero_since.pop(wheel, None)
+            since, value, others_then = self.unchanged.get(wheel, (now, None, others))
+            if value != speeds[wheel]:
+                self.unchanged[wheel] = (now, speeds[wheel], others)
+            elif (now - since >= s.frozen_time - 1e-9
+                  and all(abs(a - b) >= s.frozen_others_change for a, b in zip(others, others_then))):
+                self.enter_safe_state("WheelSpeedFrozen", "WHEEL_SPEEDS", wheel, detail=(
+                    f"{value:.2f} km/h unchanged for {now - since:.2f} s while the other wheels changed"))
+
+    def tick(self, now):
+        """The time-based checks at `now`: a watched message without any frame for timeout_cycles."""
+        if "timeout" not in self.checks:
+            return
+        for name in self.watched:
+            seen = self.last_seen.get(name)
+            limit = self.settings.timeout_cycles * CYCLES[name]
+            if seen is not None and now - seen > limit + 1e-9:
+                self.enter_safe_state("Timeout", name, detail=f"no frame for {now - seen:.3f} s (limit {limit:.3f} s)")
 
 
 # --- the control laws ----------------------------------------------------------------------------------
@@ -302,28 +480,149 @@ class Boost:
 
 # The emulator's frames this ECU reads (the kernel filters out the rest: fewer wake-ups in a slow VM).
 INPUT_NAMES = ("WHEEL_SPEEDS", "YAW_ACCEL", "STEERING_ANGLE_SENSOR", "EMULATOR_STATUS")
+# The sensor frames its laws use: their timeouts are watched, and their faults lead to the safe state.
+SENSOR_NAMES = ("WHEEL_SPEEDS", "YAW_ACCEL", "STEERING_ANGLE_SENSOR")
 BUS_CLOCK_TRIGGER = "YAW_ACCEL"
 STOPPING_STATES = (3, 4)  # EmulatorState Stopping, Fault
+STATUS_EVERY = round(CYCLES["ESC_STATUS"] / 0.01)  # ESC_STATUS every 10th request cycle (100 ms)
 
 
-def run_on_bus_clock(bus, vehicle, send_requests, idle_timeout):
-    """Lock-step: announce, then one request per trigger frame, until the emulator stops."""
-    send_requests()
+class ExampleEcu:
+    """The ECU: its inputs (through the plausibility checks), its laws, its requests every 10 ms and
+    its ESC_STATUS every 100 ms. Drive it with take(message, now) per received frame and cycle(now)
+    per 10 ms; run_on_bus_clock and run_on_wall_clock do that from a bus."""
+
+    def __init__(self, bus, mode="esc", law=None, boost=None, checks=CHECKS, settings=None, log=None):
+        self.bus, self.mode, self.law, self.boost = bus, mode, law, boost
+        self.log = log or (lambda text: print(text, flush=True))
+        self.values = {}
+        self.status = {}
+        self.plausibility = Plausibility(SENSOR_NAMES, checks, settings, self.log)
+        self.esc = Sender(bus, "ESC_BRAKE_REQUEST")
+        self.eps = Sender(bus, "EPS_ASSIST_REQUEST")
+        self.esc_status = Sender(bus, "ESC_STATUS")
+        self.cycles = 0
+        self.active_requests = 0  # ESC_BRAKE_REQUEST frames sent with BrakeRequestActive 1
+
+    @property
+    def safe_state(self):
+        return self.plausibility.safe_state
+
+    def take(self, message, now):
+        """Name of the message whose data was taken, None for a frame not used (foreign or failed)."""
+        taken = self.plausibility.receive(message, now)
+        if taken is None:
+            return None
+        name, values = taken
+        (self.status if name == "EMULATOR_STATUS" else self.values).update(values)
+        return name
+
+    def esc_request(self):
+        if self.safe_state:
+            return {"BrakeRequestActive": 0}  # the safe state: no intervention, every pressure 0
+        if isinstance(self.law, StabilityControl):
+            if not all(name in self.values for name in self.law.SIGNALS):
+                return {"BrakeRequestActive": 0}
+            return self.law.request(self.values)
+        return self.law.request(self.values.get("YawRate", 0.0), 0.01)
+
+    def cycle(self, now):
+        """One 10 ms cycle at `now`: the time-based checks, then the requests (and every 10th cycle
+        ESC_STATUS)."""
+        self.plausibility.tick(now)
+        if self.mode in ("esc", "both"):
+            request = self.esc_request()
+            active = request.get("BrakeRequestActive", 0) == 1
+            self.plausibility.braked = {wheel for wheel in WHEELS
+                                        if active and request.get(f"BrakePressureRequest{wheel}", 0.0) > 0.0}
+            self.active_requests += 1 if active else 0
+            self.esc.send(**request)
+        if self.mode in ("eps", "both"):
+            known = "ColumnTorque" in self.values and not self.safe_state
+            self.eps.send(**(self.boost.request(self.values["ColumnTorque"]) if known else {"AssistActive": 0}))
+        if self.mode in ("esc", "both") and self.cycles % STATUS_EVERY == 0:
+            self.send_status()
+        self.cycles += 1
+
+    def send_status(self):
+        fault = self.plausibility.fault
+        if fault is None:
+            self.esc_status.send(SafeState=0, FaultReason=0, FaultWheel=0, FaultMessageId=0)
+        else:
+            self.esc_status.send(SafeState=1, FaultReason=FAULT_REASONS[fault["reason"]],
+                                 FaultWheel=WHEELS.index(fault["wheel"]) if fault["wheel"] else 0,
+                                 FaultMessageId=fault["message_id"])
+
+
+class BusClock:
+    """--clock bus: the emulator's 10 ms frames are the ECU's clock. A cycle ends with its YAW_ACCEL
+    frame (the request answers it, computed from the frames before it), or, when that frame is
+    missing (lost, or a fault stopped it), with its STEERING_ANGLE_SENSOR frame, or at the latest when
+    the next cycle begins (a WHEEL_SPEEDS frame, or a frame seen twice). So a lost sensor message costs
+    the ECU neither its clock nor its timeout check; `now` counts the cycles (10 ms each)."""
+
+    CLOCK_NAMES = ("WHEEL_SPEEDS", "YAW_ACCEL", "STEERING_ANGLE_SENSOR")
+    ANSWERED_BY = ("YAW_ACCEL", "STEERING_ANGLE_SENSOR")
+
+    def __init__(self, ecu):
+        self.ecu = ecu
+        self.seen, self.answered = set(), False
+        self.index = 0  # the cycle the frames now arriving belong to
+
+    @property
+    def now(self):
+        return self.index * 0.01
+
+    def frame(self, message):
+        """Takes one received frame; sends the cycle's requests when it ends a cycle. Its name or None."""
+        name = BY_ID.get(message.arbitration_id)
+        if name in self.CLOCK_NAMES:
+            if name in self.seen or (name == "WHEEL_SPEEDS" and self.seen):
+                if not self.answered:
+                    self.ecu.cycle(self.now)  # late: the cycle before had neither of ANSWERED_BY
+                self.seen, self.answered = set(), False
+                self.index += 1
+            self.seen.add(name)
+        taken = self.ecu.take(message, self.now)
+        if name in self.ANSWERED_BY and not self.answered:
+            self.ecu.cycle(self.now)
+            self.answered = True
+        return taken
+
+
+def run_on_bus_clock(bus, ecu, idle_timeout):
+    """Lock-step: announce, then one request per cycle of the emulator's frames, until it stops."""
+    ecu.cycle(0.0)
+    clock = BusClock(ecu)
     while True:
         message = bus.recv(timeout=idle_timeout)
         if message is None:
-            print(f"example_ecu: no frame for {idle_timeout:g} s, stopping", flush=True)
+            ecu.log(f"example_ecu: no frame for {idle_timeout:g} s, stopping")
             return
-        name = vehicle.take(message)
-        if name == "EMULATOR_STATUS" and vehicle.status.get("EmulatorState") in STOPPING_STATES:
+        name = clock.frame(message)
+        if name == "EMULATOR_STATUS" and ecu.status.get("EmulatorState") in STOPPING_STATES:
             return
-        if name == BUS_CLOCK_TRIGGER:
-            send_requests()
+
+
+def run_on_wall_clock(bus, ecu, duration):
+    """A request every 10 ms of wall time; the checks' clock is the frames' kernel timestamps."""
+    start = next_send = time.monotonic()
+    while duration <= 0 or time.monotonic() - start < duration:
+        while True:
+            message = bus.recv(timeout=0)
+            if message is None:
+                break
+            ecu.take(message, message.timestamp)
+        ecu.cycle(time.time())
+        next_send += 0.01
+        time.sleep(max(0.0, next_send - time.monotonic()))
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iface", default="vcan0")
+    parser.add_argument("--interface", default="socketcan",
+                        help="python-can interface (socketcan; virtual for tests without a kernel bus)")
     parser.add_argument("--mode", choices=["esc", "eps", "both"], default="esc")
     parser.add_argument("--yaw-limit", type=float, default=15.0, help="ESC limiter: deg/s")
     parser.add_argument("--esc-law", choices=["limiter", "tracking"], default="limiter",
@@ -336,50 +635,40 @@ def main():
     parser.add_argument("--assist-gain", type=float, default=2.0, help="EPS: assist per Nm of column torque")
     parser.add_argument("--duration", type=float, default=0.0, help="stop after S seconds (0: run until Ctrl-C)")
     parser.add_argument("--clock", choices=["wall", "bus"], default="wall",
-                        help="wall: a request every 10 ms of wall time; bus: one per YAW_ACCEL frame received, for "
-                             "hilemu run --lock-step (announced once at start)")
+                        help="wall: a request every 10 ms of wall time; bus: one per cycle of the emulator's frames, "
+                             "for hilemu run --lock-step (announced once at start)")
     parser.add_argument("--idle-timeout", type=float, default=60.0,
                         help="--clock bus: stop after S seconds without a frame from the emulator")
+    parser.add_argument("--no-check", action="append", choices=CHECKS, default=[],
+                        help="switch one plausibility check off (repeatable), e.g. to show that a test fails without it")
     arguments = parser.parse_args()
     if arguments.esc_law == "tracking" and arguments.understeer_gradient is None:
         parser.error("--esc-law tracking needs --understeer-gradient (deg/(m/s^2)): run "
                      f"`hilemu scenario fmvss126 --vehicle {arguments.vehicle}` and take understeer_gradient_origin")
     filters = [{"can_id": MESSAGES[name][0], "can_mask": 0x7FF, "extended": False} for name in INPUT_NAMES]
-    with can.Bus(interface="socketcan", channel=arguments.iface, can_filters=filters) as bus:
-        vehicle = Vehicle()
-        esc, eps = Sender(bus, "ESC_BRAKE_REQUEST"), Sender(bus, "EPS_ASSIST_REQUEST")
-        limiter, boost = YawLimiter(arguments.yaw_limit), Boost(arguments.assist_gain)
-        tracking = None
+    checks = [check for check in CHECKS if check not in arguments.no_check]
+    with can.Bus(interface=arguments.interface, channel=arguments.iface, can_filters=filters) as bus:
         if arguments.esc_law == "tracking":
-            tracking = StabilityControl(StabilityControlSettings.from_preset(
+            law = StabilityControl(StabilityControlSettings.from_preset(
                 arguments.vehicle, math.radians(arguments.understeer_gradient)))
-
-        def send_requests():
-            if arguments.mode in ("esc", "both"):
-                if tracking is not None:
-                    known = all(name in vehicle.values for name in tracking.SIGNALS)
-                    esc.send(**(tracking.request(vehicle.values) if known else {"BrakeRequestActive": 0}))
-                else:
-                    esc.send(**limiter.request(vehicle.values.get("YawRate", 0.0), 0.01))
-            if arguments.mode in ("eps", "both"):
-                known = "ColumnTorque" in vehicle.values
-                eps.send(**(boost.request(vehicle.values["ColumnTorque"]) if known else {"AssistActive": 0}))
-
-        print(f"example_ecu: {arguments.mode} on {arguments.iface}, {arguments.clock} clock", flush=True)
+        else:
+            law = YawLimiter(arguments.yaw_limit)
+        ecu = ExampleEcu(bus, arguments.mode, law, Boost(arguments.assist_gain), checks)
+        ecu.log(f"example_ecu: {arguments.mode} on {arguments.iface}, {arguments.clock} clock, checks "
+                f"{', '.join(checks) if checks else 'none'}")
         try:
             if arguments.clock == "bus":
-                run_on_bus_clock(bus, vehicle, send_requests, arguments.idle_timeout)
+                run_on_bus_clock(bus, ecu, arguments.idle_timeout)
             else:
-                start = next_send = time.monotonic()
-                while arguments.duration <= 0 or time.monotonic() - start < arguments.duration:
-                    vehicle.drain(bus)
-                    send_requests()
-                    next_send += 0.01
-                    time.sleep(max(0.0, next_send - time.monotonic()))
+                run_on_wall_clock(bus, ecu, arguments.duration)
         except KeyboardInterrupt:
             pass
-        print(f"example_ecu: stopped; yaw rate {vehicle.values.get('YawRate', 0.0):.2f} deg/s, "
-              f"counter errors seen {vehicle.counter_errors}", flush=True)
+        fault = ecu.plausibility.fault
+        counts = ecu.plausibility.counts
+        ecu.log(f"example_ecu: stopped; yaw rate {ecu.values.get('YawRate', 0.0):.2f} deg/s, "
+                f"{ecu.active_requests} active brake requests, bad CRCs seen {counts['bad_crc']}, "
+                f"counter errors seen {counts['bad_counter']}, "
+                + (f"SAFE STATE ({fault['reason']} on {fault['message']})" if fault else "no fault"))
     return 0
 
 

@@ -42,13 +42,18 @@ TEST_F(VehicleDatabase, MessagesHaveTheFixedIdsNamesAndSenders) {
     const char* sender;
     int cycle_ms;
   };
-  const Expected expected[] = {
-      {0x100, "DRIVER_STEERING", "DRIVER", 10},       {0x101, "DRIVER_PEDALS", "DRIVER", 10},
-      {0x120, "ESC_BRAKE_REQUEST", "ESC", 10},        {0x121, "EPS_ASSIST_REQUEST", "EPS", 10},
-      {0x200, "WHEEL_SPEEDS", "HILEMU", 10},          {0x210, "YAW_ACCEL", "HILEMU", 10},
-      {0x220, "STEERING_ANGLE_SENSOR", "HILEMU", 10}, {0x230, "VEHICLE_SPEED", "HILEMU", 10},
-      {0x300, "GROUND_TRUTH_ATTITUDE", "HILEMU", 10}, {0x301, "GROUND_TRUTH_POSITION", "HILEMU", 10},
-      {0x3F0, "EMULATOR_STATUS", "HILEMU", 100}};
+  const Expected expected[] = {{0x100, "DRIVER_STEERING", "DRIVER", 10},
+                               {0x101, "DRIVER_PEDALS", "DRIVER", 10},
+                               {0x120, "ESC_BRAKE_REQUEST", "ESC", 10},
+                               {0x121, "EPS_ASSIST_REQUEST", "EPS", 10},
+                               {0x122, "ESC_STATUS", "ESC", 100},
+                               {0x200, "WHEEL_SPEEDS", "HILEMU", 10},
+                               {0x210, "YAW_ACCEL", "HILEMU", 10},
+                               {0x220, "STEERING_ANGLE_SENSOR", "HILEMU", 10},
+                               {0x230, "VEHICLE_SPEED", "HILEMU", 10},
+                               {0x300, "GROUND_TRUTH_ATTITUDE", "HILEMU", 10},
+                               {0x301, "GROUND_TRUTH_POSITION", "HILEMU", 10},
+                               {0x3F0, "EMULATOR_STATUS", "HILEMU", 100}};
   EXPECT_EQ(database().messages().size(), std::size(expected));
   for (const Expected& entry : expected) {
     const Message& found = message(entry.id);

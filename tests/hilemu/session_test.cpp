@@ -107,6 +107,26 @@ TEST(Session, RefusedFramesAreCountedPerReasonAndNeverApplied) {
   EXPECT_EQ(decoded(status[1], "EMULATOR_STATUS", "UnknownIdCount"), 1.0);
 }
 
+TEST(Session, TheEscStatusFrameOfTheExampleEcuIsIgnoredNotCountedAsUnknownOrRefused) {
+  // ESC_STATUS (0x122) is in the shipped DBC for the test bench (tools/example_ecu.py sends it every
+  // 100 ms); the mapping does not read it. An ECU's own status on the bus must not show up as an
+  // unknown id or a refused frame, or a healthy bench would report receive errors.
+  NoticeCollector notices;
+  auto session = make_session(50.0 / 3.6, 0.001, &notices);
+  Frame status;
+  status.id = 0x122;
+  status.length = 8;
+  status.data = {0xA5, 0x13, 0x03, 0x10};
+  run_tick(*session, 0, {steering(10.0, 0), status});
+  run_tick(*session, 1, {status});
+  const auto& statistics = session->inputs().statistics();
+  EXPECT_EQ(statistics.not_an_input, 2U);
+  EXPECT_EQ(statistics.unknown_id, 0U);
+  EXPECT_EQ(statistics.rejected(), 0U);
+  EXPECT_EQ(statistics.applied, 1U);
+  for (const Notice& notice : notices.notices) EXPECT_NE(notice.frame.id, 0x122U) << "no notice (log line) for it";
+}
+
 TEST(Session, RemoteAndFdFramesOfAnInputIdAreWrongFormat) {
   auto session = make_session();
   Frame remote = steering(5.0, 0);

@@ -33,3 +33,12 @@ set_tests_properties(example_esc_brakes_the_outer_front_wheel_and_matches_the_of
 add_test(NAME plot_marks_the_fmvss126_criteria_where_hilemus_analysis_found_them
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126_plot_test.py $<TARGET_FILE:hilemu>)
 set_tests_properties(plot_marks_the_fmvss126_criteria_where_hilemus_analysis_found_them PROPERTIES LABELS unit TIMEOUT 120)
+
+# The plausibility checks of tools/example_ecu.py (label unit, python-can's in-process `virtual` bus, no
+# kernel): alive counter (frozen, skipping), CRC, timeout, stuck wheel-speed sensor, each into the latched
+# safe state with its reason exactly when its debounce qualifies it, never on good traffic; ESC_STATUS and
+# the cycles as the DBC has them.
+add_test(NAME example_ecu_checks_enter_the_safe_state_on_each_fault_after_its_debounce_and_never_on_good_traffic
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/example_ecu_checks_test.py)
+set_tests_properties(example_ecu_checks_enter_the_safe_state_on_each_fault_after_its_debounce_and_never_on_good_traffic
+                     PROPERTIES LABELS unit TIMEOUT 60)
