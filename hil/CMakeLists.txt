@@ -24,6 +24,7 @@ add_library(hilemu_hil STATIC
   mapping/signal_values.cpp
   mapping/table_fields.cpp
   model_fault_report.cpp
+  junit_report.cpp
   scenario_report.cpp
   model_inputs.cpp
   name_suggestions.cpp

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "hil/junit_report.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -70,6 +71,22 @@ int exit_status_after_scenario(int status, const Session& session) {
   series->summarise(result);
   const bool failed = (result.passed && !*result.passed) || !series->error().empty();
   return failed ? exit_code(ExitStatus::check_failed) : status;
+}
+
+std::string scenario_junit_xml(const Session& session, const std::string& vehicle, const std::string& command) {
+  const emulator::manoeuvres::Series* series = session.scenario_series();
+  if (series == nullptr) return {};
+  emulator::manoeuvres::Summary result;
+  series->summarise(result);
+  JunitDescription description{session.scenario_name(), vehicle, command, {}};
+  if (!series->error().empty()) {
+    description.incomplete =
+        "the series stopped after " + std::to_string(series->runs_finished()) + " runs: " + series->error();
+  } else if (!session.manoeuvre_finished()) {
+    description.incomplete =
+        "the run ended before the scenario's end, after " + std::to_string(series->runs_finished()) + " finished runs";
+  }
+  return junit_xml(description, result);
 }
 
 }  // namespace hilemu::hil

@@ -101,6 +101,17 @@ void Fmvss126Series::summarise(Summary& summary) const {
                         run.r_squared, run.speed / km_per_h, run.peak_lateral_acceleration / standard_gravity});
   }
   summary.tables.push_back(std::move(sis));
+  Check a_check{"slowly_increasing_steer", "a_determination", std::isfinite(test.a), "", {}};
+  a_check.values.push_back({"a", to_degrees(test.a), "deg", "S7.6.1: mean of the six SIS regressions"});
+  for (std::size_t i = 0; i < test.sis.size(); ++i) {
+    a_check.values.push_back({test.sis_names[i] + "_a", to_degrees(test.sis[i].a), "deg", ""});
+  }
+  if (!a_check.passed) {
+    a_check.message = "A was not determined: " + std::to_string(test.sis.size()) +
+                      " of 6 slowly-increasing-steer runs" +
+                      (sequence_.error().empty() ? std::string{} : ": " + sequence_.error());
+  }
+  summary.checks.push_back(std::move(a_check));
 
   SummaryTable swd;
   swd.name = "sine_with_dwell";
@@ -135,6 +146,13 @@ void Fmvss126Series::summarise(Summary& summary) const {
                         run.yaw_rate_peak_time});
     swd.remarks.push_back(run.passed ? (run.reason.empty() ? "pass" : "pass (" + run.reason + ")")
                                      : "FAIL: " + run.reason);
+    Check check{"sine_with_dwell", test.swd_names[i], run.passed, run.passed ? run.reason : "FAIL: " + run.reason, {}};
+    check.values = {{"amplitude", to_degrees(std::abs(run.amplitude)), "deg", number(run.amplitude_in_a) + " A"},
+                    {"yaw_ratio_1000ms", 100.0 * run.yaw_ratio_1000, "%", "S5.2.1: <= 35 %"},
+                    {"yaw_ratio_1750ms", 100.0 * run.yaw_ratio_1750, "%", "S5.2.2: <= 20 %"},
+                    {"lateral_displacement", run.lateral_displacement, "m",
+                     run.displacement_checked ? "S5.2.3: checked from 5 A" : "not checked below 5 A"}};
+    summary.checks.push_back(std::move(check));
     if (!run.passed) ++failed;
     worst_1000 = std::max(worst_1000, run.yaw_ratio_1000);
     worst_1750 = std::max(worst_1750, run.yaw_ratio_1750);

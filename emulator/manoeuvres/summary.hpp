@@ -25,6 +25,17 @@ struct SummaryTable {
   std::vector<std::string> remarks;  // empty, or one text per row (shown last, e.g. why a run failed)
 };
 
+// One criterion a scenario judges (FMVSS 126: the A determination, each sine-with-dwell run): what
+// `--junit` writes as one JUnit test case, a failure with `message` when not passed. `values` are the
+// figures it was judged on (the yaw ratios, the displacement ...), for the reader of the report.
+struct Check {
+  std::string group;  // e.g. "sine_with_dwell": the test case's class name after the scenario's
+  std::string name;   // e.g. "swd_ccw_03", the run's name
+  bool passed = false;
+  std::string message;  // why it failed (or a remark when it passed)
+  std::vector<Metric> values;
+};
+
 struct Summary {
   std::vector<Metric> metrics;
   std::vector<Metric> peaks;
@@ -32,7 +43,8 @@ struct Summary {
   std::vector<std::string> notes;
   // Set by scenarios with a pass/fail criterion (FMVSS 126): `hilemu scenario` exits 1 when false.
   std::optional<bool> passed;
-  std::string verdict;  // one line: why it passed or failed
+  std::string verdict;        // one line: why it passed or failed
+  std::vector<Check> checks;  // in the order judged; empty for a scenario without criteria
 
   void add(std::string name, double value, std::string unit, std::string description = {}) {
     metrics.push_back({std::move(name), value, std::move(unit), std::move(description)});

@@ -135,7 +135,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
                               : result.loop.reason == realtime::StopReason::callback_returned_false ? "manoeuvre"
                                                                                                     : "signal");
   }
-  LiveRunOutcome outcome{run_summary(session, result), exit_code(ExitStatus::success), {}};
+  LiveRunOutcome outcome{run_summary(session, result), exit_code(ExitStatus::success), {}, {}};
   Summary& summary = outcome.summary;
   if (recorded) {
     summary.section("recording", "recorded into " + request.record)
@@ -159,6 +159,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
   outcome.model_fault = model_fault_message("run", session);
   outcome.exit_status = exit_status_after_model(outcome.exit_status, session);
   outcome.exit_status = exit_status_after_scenario(outcome.exit_status, session);
+  outcome.junit_xml = scenario_junit_xml(session, request.setup.vehicle, "hilemu run");
   return outcome;
 }
 

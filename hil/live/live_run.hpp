@@ -38,6 +38,7 @@ struct LiveRunOutcome {
   // 0, or 1 when the recording is incomplete or the model faulted (the summary says why)
   int exit_status = 0;
   std::string model_fault;  // for stderr: model_fault_report.hpp's line, empty when the model stayed finite
+  std::string junit_xml;    // the scenario's verdict as JUnit XML (scenario_report.hpp); empty without a scenario
 };
 
 // The set-up as `hilemu run --check` prints it: database, mapping (buses, messages), the interface

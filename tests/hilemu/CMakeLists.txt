@@ -40,6 +40,15 @@ add_test(NAME hilemu_dbc_decode_streams_line_by_line
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decode_streams.py $<TARGET_FILE:hilemu> ${vehicle})
 set_tests_properties(hilemu_dbc_decode_streams_line_by_line PROPERTIES LABELS unit TIMEOUT 30)
 
+# hilemu scenario --junit FILE (label unit, offline): the FMVSS 126 series on b_segment with and without the
+# ESC stand-in, parsed with xml.etree as a CI server reads it: one test case per run and the A
+# determination, failures exactly where the verdict failed with its reason, exit status 0 / 1 unchanged;
+# hilemu run --junit without --scenario is a usage error (exit 2).
+add_test(NAME hilemu_junit_report_has_one_test_case_per_fmvss126_run_and_fails_exactly_the_failed_runs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/junit_report_test.py $<TARGET_FILE:hilemu>)
+set_tests_properties(hilemu_junit_report_has_one_test_case_per_fmvss126_run_and_fails_exactly_the_failed_runs
+                     PROPERTIES LABELS unit TIMEOUT 120)
+
 hilemu_cli_test(hilemu_dbc_encode_prints_cansend_frame
   ARGS dbc encode ${vehicle} DRIVER_STEERING SteeringWheelAngleCommand=-12.3 DriverTorque=1.5
   CHECKS "-DSTDOUT_REGEX=^100#000085FF00009600\n$" -DEMPTY_STDERR=ON)

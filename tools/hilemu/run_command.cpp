@@ -31,6 +31,7 @@ struct RunArguments {
   std::string log_level = "info";
   bool check = false;
   std::string summary_json;
+  std::string junit;  // --junit FILE: the scenario's verdict as JUnit XML
   bool lock_step = false;
   long lock_step_timeout_ms = 1000;
   std::vector<std::string> scenario_options;  // NAME=VALUE
@@ -71,6 +72,9 @@ int run(const RunArguments& arguments) {
   if (!arguments.scenario_options.empty() && arguments.request.setup.scenario.empty()) {
     throw UsageError("--scenario-option needs --scenario NAME");
   }
+  if (!arguments.junit.empty() && arguments.request.setup.scenario.empty()) {
+    throw UsageError("--junit needs --scenario NAME (it reports the scenario's verdict)");
+  }
   if (arguments.check) {
     LiveRunRequest request = arguments.request;
     parse_scenario_options(arguments.scenario_options, request.setup);
@@ -88,6 +92,11 @@ int run(const RunArguments& arguments) {
     std::ofstream file(arguments.summary_json);
     file << outcome.summary.render_json();
     if (!file.flush()) throw Error(arguments.summary_json + ": cannot write the summary");
+  }
+  if (!arguments.junit.empty()) {
+    std::ofstream file(arguments.junit);
+    file << outcome.junit_xml;
+    if (!file.flush()) throw Error(arguments.junit + ": cannot write the JUnit report");
   }
   return outcome.exit_status;
 }
@@ -157,6 +166,9 @@ void add_run_command(CLI::App& app) {
                     "message is fresh");
   command->add_flag("--check", arguments->check, "load the database, mapping and vehicle, print the mapping and exit");
   command->add_option("--summary-json", arguments->summary_json, "write the exit summary as JSON to this file");
+  command->add_option("--junit", arguments->junit,
+                      "with --scenario: write its verdict as JUnit XML to this file (one test case per criterion, "
+                      "e.g. each FMVSS 126 run; for CI servers); the exit status is unchanged");
   command->add_option("--record", arguments->request.record,
                       "record every frame received and sent, the ticks and the set-up into this new directory "
                       "(replay it with hilemu replay DIR --check; docs/replay.md)");

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -25,6 +26,7 @@
 #include "emulator/parameter_loader.hpp"
 #include "emulator/road_loader.hpp"
 #include "hil/data_directories.hpp"
+#include "hil/junit_report.hpp"
 #include "tools/hilemu/commands.hpp"
 #include "hil/name_suggestions.hpp"
 #include "hil/replay/sha256.hpp"
@@ -42,6 +44,7 @@ struct ScenarioArguments {
   std::string vehicle;
   std::string out;
   std::string summary;
+  std::string junit;  // --junit FILE
   std::string road;
   long long every = 10;
   double step = emulator::default_step_size;
@@ -125,6 +128,15 @@ void print_table(const manoeuvres::SummaryTable& table) {
   }
 }
 
+// --junit FILE: the verdict as JUnit XML (hil/junit_report.hpp); nothing without --junit.
+void write_junit(const ScenarioArguments& arguments, const manoeuvres::ScenarioDefinition& definition,
+                 const emulator::VehicleParameters& parameters, const manoeuvres::Summary& summary) {
+  if (arguments.junit.empty()) return;
+  std::ofstream file(arguments.junit);
+  file << junit_xml({definition.name, parameters.name, "hilemu scenario", {}}, summary);
+  if (!file.flush()) throw Error(arguments.junit + ": cannot write the JUnit report");
+}
+
 // A series scenario (fmvss126): --out is a directory that receives one CSV per run, each summary table
 // as CSV and summary.json (or --summary); exit 1 when the verdict is negative.
 int run_series(const manoeuvres::ScenarioDefinition& definition, const emulator::VehicleParameters& parameters,
@@ -168,6 +180,7 @@ int run_series(const manoeuvres::ScenarioDefinition& definition, const emulator:
       "the tables as CSV) and {}\n",
       definition.name, parameters.name, writer.files().size(), elapsed, directory.string(), summary.string());
   for (const std::string& note : result.summary.notes) std::cerr << "  note: " << note << "\n";
+  write_junit(arguments, definition, parameters, result.summary);
   return result.summary.passed.value_or(true) ? 0 : 1;
 }
 
@@ -302,6 +315,7 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   description.csv_every = arguments.every;
   description.road = road;
   write_json(summary, summary_json(description, result));
+  write_junit(arguments, *definition, parameters, result.summary);
 
   const double simulated = result.recording.time.empty() ? 0.0 : result.recording.time.back();
   std::cerr << fmt::format(
@@ -330,6 +344,9 @@ void add_scenario_command(CLI::App& app) {
       "--out", arguments->out,
       "CSV file for the time series (a series scenario such as fmvss126: a directory, one CSV per run)");
   command->add_option("--summary", arguments->summary, "JSON file for the metrics (default: --out with .json)");
+  command->add_option("--junit", arguments->junit,
+                      "write the verdict as JUnit XML to this file (one test case per criterion, e.g. each FMVSS 126 "
+                      "run; for CI servers); the exit status is unchanged");
   command->add_option("--road", arguments->road,
                       "road file (docs/road.md) or shipped road name: friction per wheel path, grade and bank along "
                       "the distance travelled; replaces the scenario's own road");
