@@ -138,13 +138,20 @@ def test_a_fault_injected_live_through_the_control_api_is_detected(hilemu_binary
     socket = str(tmp_path / "control.sock")
     run = hilemu("--vehicle", "b_segment", "--speed", "80", "--duration", "30", *LOCK_STEP, "--control", socket)
     ecu = example_ecu(*TRACKING_ESC)
-    control = control_client(socket)
-    assert wait_until(lambda: control.call("status")["tick"] > 200, timeout=120), "the run did not get going"
-    answer = control.inject_fault({"kind": "stuck", "signal": "WHEEL_SPEEDS.WheelSpeedFL", "value": 0})
-    assert wait_until(lambda: esc_status.safe_states() != [], timeout=120), esc_status.frames
-    assert esc_status.reason_name(esc_status.safe_states()[0]) == "WheelSpeedAtZero"
-    control.call("stop")
+    control = control_client(socket, timeout=60)  # lock-step: answered at the next tick boundary
+    try:
+        assert wait_until(lambda: control.status()["tick"] > 500, timeout=180), "the run did not get going"
+        injected = control.inject_fault({"name": "dead_sensor", "kind": "stuck", "signal": "WHEEL_SPEEDS.WheelSpeedFL",
+                                         "value": 0})
+        assert wait_until(lambda: esc_status.safe_states() != [], timeout=180), esc_status.frames
+        assert esc_status.reason_name(esc_status.safe_states()[0]) == "WheelSpeedAtZero"
+        control.stop()
+    finally:
+        control.close()
     assert run.wait(timeout=SHORT_TIMEOUT) == 0
     ecu.wait(timeout=120)
-    assert "SAFE STATE: WheelSpeedAtZero" in ecu.output
-    assert answer is not None
+    assert "SAFE STATE: WheelSpeedAtZero on WHEEL_SPEEDS (0x200) wheel FL" in ecu.output, ecu.output
+    # Debounced from the tick the fault took effect: ESC_STATUS goes out every 100 ticks (100 ms of
+    # simulated time), so the first in the safe state is at least 0.5 s = 500 ticks after it.
+    frame, normal_before = first_safe_state(esc_status)
+    assert normal_before >= (injected["tick"] + 500) // 100 - 1, (injected["tick"], normal_before)
