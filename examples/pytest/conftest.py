@@ -8,6 +8,7 @@
                  waits for its start line; the run's exit status, summary JSON and JUnit report afterwards.
 - `example_ecu`: starts tools/example_ecu.py on the same bus (HILEMU_PYTEST_ECU_ARGS adds options, e.g.
                  `--no-check counter` to see a test fail without the check); its log afterwards.
+  (HILEMU_PYTEST_WITHOUT_FAULTS=1 removes the faults from the tests' schedules, to see those tests fail.)
 - `esc_status`:  a python-can listener that collects the ECU's ESC_STATUS frames (decoded).
 - `control`:     a client of the run's control socket (tools/hilemu_ctl.py, docs/control.md), imported when a
                  test asks for it.

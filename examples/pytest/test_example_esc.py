@@ -14,6 +14,7 @@ hilemu's verdict (exit status, summary JSON, JUnit report).
   tools/hilemu_ctl.py (section B); skips until merged.
 """
 
+import os
 import xml.etree.ElementTree as ElementTree
 
 import pytest
@@ -35,7 +36,11 @@ def require(hilemu_binary, option, part):
 
 
 def faults_file(tmp_path, text):
+    """The schedule as a file; HILEMU_PYTEST_WITHOUT_FAULTS=1 writes it without its faults, to see the
+    tests that need them fail (the acceptance's "fails when the fault is removed")."""
     path = tmp_path / "faults.toml"
+    if os.environ.get("HILEMU_PYTEST_WITHOUT_FAULTS") == "1":
+        text = "seed = 1  # HILEMU_PYTEST_WITHOUT_FAULTS: the faults removed\n"
     path.write_text(text, encoding="utf-8")
     return str(path)
 
