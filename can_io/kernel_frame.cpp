@@ -21,7 +21,17 @@ const char* to_string(EncodeStatus status) {
   return "unknown";
 }
 
-EncodeStatus encode_kernel_frame(const Frame& frame, canfd_frame& kernel, std::size_t& size) {
+EncodeStatus encode_kernel_frame(const Frame& frame, canfd_frame& kernel, std::size_t& size, bool error_frame) {
+  if (error_frame) {
+    if (frame.id > CAN_ERR_MASK) return EncodeStatus::identifier_out_of_range;
+    if (frame.fd || frame.remote || frame.length > Frame::max_classic_length) return EncodeStatus::invalid_length;
+    std::memset(&kernel, 0, sizeof(can_frame));
+    kernel.can_id = frame.id | CAN_ERR_FLAG;
+    kernel.len = frame.length;
+    std::memcpy(kernel.data, frame.data.data(), frame.length);
+    size = CAN_MTU;
+    return EncodeStatus::ok;
+  }
   const std::uint32_t identifier_limit = frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK;
   if (frame.id > identifier_limit) return EncodeStatus::identifier_out_of_range;
   if (frame.fd) {

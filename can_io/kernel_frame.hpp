@@ -24,7 +24,9 @@ enum class EncodeStatus : std::uint8_t {
 const char* to_string(EncodeStatus status);
 
 // Fills `kernel` and `size` (CAN_MTU or CANFD_MTU: what write() must be given). Allocation-free.
-EncodeStatus encode_kernel_frame(const Frame& frame, canfd_frame& kernel, std::size_t& size);
+// `error_frame`: an error frame (CAN_ERR_FLAG, frame.id = the error class bits, classic only), as
+// a fault injection sends it (docs/faults.md); vcan delivers it to the sockets with an error filter.
+EncodeStatus encode_kernel_frame(const Frame& frame, canfd_frame& kernel, std::size_t& size, bool error_frame = false);
 
 // What a read() of `size` bytes delivered: a classic frame (CAN_MTU), an FD frame (CANFD_MTU), or
 // neither (any other size, e.g. a CAN XL frame), in which case `valid` is false.

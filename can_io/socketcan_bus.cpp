@@ -148,7 +148,7 @@ struct SocketCanBus::Impl : std::enable_shared_from_this<Impl> {
   void close();
 
   // RT thread
-  SendStatus send(const Frame& frame) noexcept;
+  SendStatus send(const Frame& frame, bool error_frame) noexcept;
   SendStatus enqueue(const OutgoingFrame& outgoing) noexcept;
   void wake_io_thread() noexcept;
 
@@ -388,10 +388,10 @@ void SocketCanBus::Impl::close() {
 // ------------------------------------------------------------------------------------------------
 // RT thread
 
-SendStatus SocketCanBus::Impl::send(const Frame& frame) noexcept {
+SendStatus SocketCanBus::Impl::send(const Frame& frame, bool error_frame) noexcept {
   OutgoingFrame outgoing;
   std::size_t size = 0;
-  if (encode_kernel_frame(frame, outgoing.kernel, size) != EncodeStatus::ok) {
+  if (encode_kernel_frame(frame, outgoing.kernel, size, error_frame) != EncodeStatus::ok) {
     send_invalid.add();
     last_problem_id.store(frame.id, std::memory_order_relaxed);
     wake_io_thread();
@@ -848,7 +848,7 @@ SocketCanBus::SocketCanBus(boost::asio::io_context& io, BusOptions options)
 
 SocketCanBus::~SocketCanBus() { impl_->close(); }
 
-SendStatus SocketCanBus::send(const Frame& frame) noexcept { return impl_->send(frame); }
+SendStatus SocketCanBus::send(const Frame& frame, bool error_frame) noexcept { return impl_->send(frame, error_frame); }
 
 bool SocketCanBus::try_receive(can::TimedFrame& frame) noexcept { return impl_->receive_queue.pop(frame); }
 

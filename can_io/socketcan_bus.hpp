@@ -111,7 +111,8 @@ class SocketCanBus {
   SocketCanBus& operator=(const SocketCanBus&) = delete;
 
   // RT thread -----------------------------------------------------------------------------------
-  SendStatus send(const Frame& frame) noexcept;
+  // `error_frame`: send it as an error frame (kernel_frame.hpp), e.g. an injected fault.
+  SendStatus send(const Frame& frame, bool error_frame = false) noexcept;
   bool try_receive(can::TimedFrame& frame) noexcept;
   std::size_t receive(std::span<can::TimedFrame> frames) noexcept;  // returns how many were filled
   bool try_pop_event(BusEvent& event) noexcept;

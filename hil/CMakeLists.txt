@@ -7,6 +7,12 @@ add_library(hilemu_hil STATIC
   bus_interfaces.cpp
   data_directories.cpp
   e2e_protection.cpp
+  faults/fault_builder.cpp
+  faults/fault_json.cpp
+  faults/fault_report.cpp
+  faults/fault_schedule.cpp
+  faults/fault_spec.cpp
+  faults/fault_stage.cpp
   input_monitor.cpp
   mapping_file.cpp
   mapping/bus_section.cpp

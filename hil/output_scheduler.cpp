@@ -102,6 +102,7 @@ void OutputScheduler::encode(std::size_t output_index, std::size_t page_index, s
                       .value = value});
   };
   const bool invalid = context.status.model_faults > 0 && mapping_.on_fault == ModelFaultPolicy::invalid;
+  const bool filtered = filter_ != nullptr && filtered_[output_index] != 0;
   for (const OutputSignalMapping& mapped : page.signals) {
     const dbc::Signal& signal = *mapped.signal;
     if (invalid && mapped.source.kind != SourceKind::status) {
@@ -115,6 +116,7 @@ void OutputScheduler::encode(std::size_t output_index, std::size_t page_index, s
       continue;
     }
     double value = mapped.conversion.apply(mapped.magnitude ? std::fabs(source_value) : source_value);
+    if (filtered) value = filter_->filter(output_index, mapped.signal_index, tick, value);
     if (!std::isfinite(value)) {
       ++state.statistics.not_finite_values;
       notify(NoticeKind::output_not_finite, mapped, value);

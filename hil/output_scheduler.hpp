@@ -22,6 +22,17 @@
 
 namespace hilemu::hil {
 
+// What may change an output signal's physical value (DBC unit) between its conversion and its
+// encoding: the fault stage's signal faults (hil/faults/fault_stage.hpp). Called only for the
+// outputs whose flag is set, so outputs without a signal fault cost one byte test per frame.
+class SignalValueFilter {
+ public:
+  virtual double filter(std::size_t output, std::uint32_t signal_index, std::uint64_t tick, double value) noexcept = 0;
+
+ protected:
+  ~SignalValueFilter() = default;
+};
+
 struct OutputStatistics {
   std::uint64_t frames = 0;
   std::uint64_t saturated_values = 0;
@@ -43,6 +54,13 @@ class OutputScheduler {
   // Appends one frame of each output that carries status.emulator_state (the page holding it).
   void emit_final_status(std::uint64_t tick, const SourceContext& context, std::vector<can::TimedFrame>& frames,
                          NoticeSink* notices) noexcept;
+
+  // `filtered` has one flag per output (nonzero: `filter` sees its numeric signals); both outlive
+  // the scheduler.
+  void set_signal_filter(SignalValueFilter* filter, const std::uint8_t* filtered) noexcept {
+    filter_ = filter;
+    filtered_ = filtered;
+  }
 
   const OutputStatistics& statistics(std::size_t output) const noexcept { return states_[output].statistics; }
   std::uint64_t period_ticks(std::size_t output) const noexcept { return states_[output].period; }
@@ -70,6 +88,8 @@ class OutputScheduler {
   const SignalMapping& mapping_;
   std::vector<State> states_;
   std::uint64_t saturated_ = 0;
+  SignalValueFilter* filter_ = nullptr;
+  const std::uint8_t* filtered_ = nullptr;
 };
 
 }  // namespace hilemu::hil

@@ -45,7 +45,9 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
       notices_(notices),
       step_(step_of(vehicle_)),
       monitor_(database, mapping, step_),
-      scheduler_(mapping, step_, warnings_) {
+      scheduler_(mapping, step_, warnings_),
+      faults_(mapping, step_, options_.faults.get()) {
+  scheduler_.set_signal_filter(&faults_, faults_.filtered_outputs());
   vehicle_.reset(options_.initial_speed);
   base_inputs_.steering_mode = options_.steering_mode.value_or(mapping.steering_mode);
   if (options_.friction_coefficient) {
@@ -72,7 +74,8 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
   status_.bus_frames_sent.assign(buses, 0);
   std::size_t pages = 0;
   for (const OutputMapping& output : mapping.outputs) pages += output.pages.size();
-  frames_.reserve(mapping.outputs.size() + pages);
+  base_frame_capacity_ = mapping.outputs.size() + pages;
+  frames_.reserve(base_frame_capacity_ + faults_.extra_frame_capacity());
   update_status(0);
 }
 
@@ -83,7 +86,10 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
   const std::uint64_t first = last_tick_ ? *last_tick_ + 1 : index;
   last_tick_ = index;
 
-  for (const can::TimedFrame& frame : received) monitor_.receive(frame, index, notices_);
+  faults_.begin_tick(index);
+  for (const can::TimedFrame& frame : received) {
+    if (!faults_.ignores(frame)) monitor_.receive(frame, index, notices_);
+  }
   monitor_.update_health(index, notices_);
   inputs_ = base_inputs_;
   monitor_.apply(inputs_);
@@ -107,9 +113,11 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
   }
   update_status(index);
 
-  if (scheduler_.any_due(first, index)) {
-    const SourceContext context{vehicle_.outputs(), status_, mapping_.standstill_speed};
-    scheduler_.emit_due(first, index, context, frames_, notices_);
+  const SourceContext context{vehicle_.outputs(), status_, mapping_.standstill_speed};
+  faults_.sample(index, context);
+  if (scheduler_.any_due(first, index)) scheduler_.emit_due(first, index, context, frames_, notices_);
+  faults_.process_outputs(index, frames_);
+  if (!frames_.empty()) {
     for (can::TimedFrame& frame : frames_) {
       frame.time = step_ * static_cast<std::int64_t>(index);
       if (frame.channel < status_.bus_frames_sent.size()) ++status_.bus_frames_sent[frame.channel];
@@ -128,6 +136,25 @@ std::span<const can::TimedFrame> Session::finish() {
   scheduler_.emit_final_status(index, context, frames_, notices_);
   return frames_;
 }
+
+FaultChange Session::inject_fault(faults::FaultSpec spec) {
+  const std::uint64_t now = last_tick_ ? *last_tick_ + 1 : 0;
+  FaultChange change;
+  change.error = faults_.add(std::move(spec), now, change.name);
+  if (!change.ok()) return change;
+  const std::size_t capacity = base_frame_capacity_ + faults_.extra_frame_capacity();
+  if (frames_.capacity() < capacity) frames_.reserve(capacity);
+  return change;
+}
+
+FaultChange Session::clear_fault(std::string_view name) {
+  FaultChange change;
+  change.error = faults_.clear(name, last_tick_ ? *last_tick_ + 1 : 0);
+  if (change.ok()) change.name = std::string(name);
+  return change;
+}
+
+std::size_t Session::clear_all_faults() { return faults_.clear_all(last_tick_ ? *last_tick_ + 1 : 0); }
 
 void Session::drive_one_step(std::uint64_t index) {
   // keep_active_esc: an ECU's active brake request from the bus acts as without a scenario.

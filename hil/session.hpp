@@ -41,6 +41,7 @@
 #include "emulator/manoeuvres/series.hpp"
 #include "emulator/road.hpp"
 #include "emulator/vehicle.hpp"
+#include "hil/faults/fault_stage.hpp"
 #include "hil/input_monitor.hpp"
 #include "hil/notice.hpp"
 #include "hil/output_scheduler.hpp"
@@ -83,6 +84,15 @@ struct SessionOptions {
   // model step. Nothing else may set the road then (load_setup refuses --friction and a mapping
   // that feeds road.* inputs).
   std::shared_ptr<const emulator::Road> road;
+  // A fault schedule (`hilemu run --faults`, docs/faults.md): its faults act from tick 0 on.
+  std::shared_ptr<const faults::FaultSchedule> faults;
+};
+
+// The answer to a fault command: ok (error empty) with the fault's name, or why nothing changed.
+struct FaultChange {
+  std::string error;
+  std::string name;
+  bool ok() const noexcept { return error.empty(); }
 };
 
 class Session {
@@ -104,6 +114,15 @@ class Session {
   // Timing of the loop that drives this session, shown in the status frame from the next tick on.
   // An input like the frames: a recording must store it to reproduce the status frames.
   void set_timing(const TimingFigures& timing) noexcept { status_.timing = timing; }
+
+  // Faults entering or leaving between ticks (a live command, or its replay): they take effect at
+  // the next tick (last tick + 1; 0 before the first). A spec without start starts then. A bad one
+  // (a name in use, a window already over, more than faults::max_faults) changes nothing. These
+  // may allocate (they are not on the tick path); the ticks after do not.
+  FaultChange inject_fault(faults::FaultSpec spec);
+  FaultChange clear_fault(std::string_view name);
+  std::size_t clear_all_faults();
+  const faults::FaultStage& faults() const noexcept { return faults_; }
 
   std::chrono::nanoseconds step() const noexcept { return step_; }
   std::optional<std::uint64_t> last_tick() const noexcept { return last_tick_; }
@@ -147,6 +166,8 @@ class Session {
   std::vector<std::string> warnings_;
   InputMonitor monitor_;
   OutputScheduler scheduler_;
+  faults::FaultStage faults_;
+  std::size_t base_frame_capacity_ = 0;
   emulator::VehicleInputs base_inputs_;
   emulator::VehicleInputs inputs_;
   emulator::VehicleInputs driver_inputs_;  // inputs_ with the scenario driver's commands

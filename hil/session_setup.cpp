@@ -8,6 +8,7 @@
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/road_loader.hpp"
+#include "hil/faults/fault_schedule.hpp"
 #include "hil/data_directories.hpp"
 #include "hil/mapping_file.hpp"
 #include "hil/name_suggestions.hpp"
@@ -160,6 +161,26 @@ void load_road_file(Setup& setup, const std::optional<SetupFile>& given) {
   setup.session_options.road = road.road;
 }
 
+void load_fault_file(Setup& setup, const std::optional<SetupFile>& given) {
+  SetupFile file;
+  if (given) {
+    file = *given;
+  } else {
+    file.path = absolute_path(setup.options.faults);
+    try {
+      file.bytes = read_regular_file(file.path, faults::max_fault_schedule_bytes);
+    } catch (const FileReadError& error) {
+      throw SetupError(file.path.string() + ": error: " + error.reason() + " (a fault schedule: docs/faults.md)");
+    }
+  }
+  const faults::FaultContext context{*setup.mapping, *setup.database,
+                                     std::chrono::nanoseconds(std::llround(setup.options.step * 1e9))};
+  setup.session_options.faults = std::make_shared<const faults::FaultSchedule>(
+      faults::parse_fault_schedule(file.bytes, file.path.string(), context));
+  setup.faults_path = file.path;
+  setup.faults_bytes = std::move(file.bytes);
+}
+
 }  // namespace
 
 SetupFile read_setup_file(const fs::path& path) {
@@ -242,6 +263,7 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
   setup.vehicle_bytes = std::move(vehicle_file.bytes);
   setup.parameters = emulator::parse_vehicle_parameters(setup.vehicle_bytes, setup.vehicle_path.string());
   if (!options.road.empty() || files.road) load_road_file(setup, files.road);
+  if (!options.faults.empty() || files.faults) load_fault_file(setup, files.faults);
   if (!options.scenario.empty()) setup.session_options.scenario = make_scenario_drive(setup);
   if (options.driver_override && options.scenario.empty()) throw SetupError("--driver-override needs --scenario NAME");
   setup.session_options.driver_override = options.driver_override;

@@ -39,6 +39,8 @@ struct SetupOptions {
   bool driver_override = false;  // --driver-override: fresh bus inputs win over the scenario's driver
   // --road FILE|NAME: a road file or a shipped road's name (docs/road.md, Live); "" for none.
   std::string road;
+  // --faults FILE: a fault schedule (docs/faults.md); "" for none.
+  std::string faults;
 };
 
 // The initial speed a run may start at: above any road vehicle's top speed, far below the speeds at
@@ -70,6 +72,7 @@ struct SetupFiles {
   std::optional<SetupFile> mapping;
   std::optional<SetupFile> vehicle;
   std::optional<SetupFile> road;
+  std::optional<SetupFile> faults;
 };
 
 // Reads `path` (made absolute) as a set-up file. Throws common's FileReadError (not a regular file,
@@ -87,6 +90,8 @@ struct Setup {
   std::string mapping_bytes;
   std::string vehicle_bytes;
   std::string road_bytes;
+  std::filesystem::path faults_path;  // absolute: the fault schedule ("" without)
+  std::string faults_bytes;
   std::unique_ptr<dbc::Database> database;
   std::unique_ptr<SignalMapping> mapping;  // refers to *database
   emulator::VehicleParameters parameters;

@@ -91,6 +91,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
     record.directory = request.record;
     record.step = session.step();
     record.buffer_entries = request.record_buffer;
+    record.fault_schedule = setup.faults_bytes;
     recorder = std::make_unique<Recorder>(record, make_recording_config(setup, interfaces));
   }
   LiveRunner runner(session, live, logger, recorder.get());
@@ -121,8 +122,8 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
     notices.stop();
     if (recorder && recorder->stop("error").ticks == 0) {
       // Nothing ran: leave no half recording behind (the directory may be used again).
-      for (const std::string_view name :
-           {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
+      for (const std::string_view name : {recording_config_file, recording_input_file, recording_output_file,
+                                          recording_ticks_file, recording_faults_file}) {
         std::filesystem::remove(std::filesystem::path(request.record) / name);
       }
     }

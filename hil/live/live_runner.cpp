@@ -62,7 +62,8 @@ LiveResult LiveRunner::run(std::span<BusPort* const> ports) {
     for (const can::TimedFrame& sent : frames) {
       if (sent.channel >= ports.size()) continue;  // cannot happen: one port per bus of the mapping
       BusResult& bus = result.buses[sent.channel];
-      const can_io::SendStatus status = ports[sent.channel]->send(sent.frame);
+      const can_io::SendStatus status =
+          sent.error_frame ? ports[sent.channel]->send_error_frame(sent.frame) : ports[sent.channel]->send(sent.frame);
       ++bus.send_results[static_cast<std::size_t>(status)];
       if (status == can_io::SendStatus::sent || status == can_io::SendStatus::queued) {
         ++bus.frames_sent;

@@ -47,6 +47,8 @@ class BusPort {
   // runner sets their channel.
   virtual std::size_t receive(std::span<can::TimedFrame> frames) noexcept = 0;
   virtual can_io::SendStatus send(const Frame& frame) noexcept = 0;
+  // An error frame (an injected fault, docs/faults.md); a port that cannot send one refuses it.
+  virtual can_io::SendStatus send_error_frame(const Frame&) noexcept { return can_io::SendStatus::invalid_frame; }
   // Bus events since the last call (one at a time); false when there are none.
   virtual bool poll_event(can_io::BusEvent& event) noexcept = 0;
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "hil/faults/fault_report.hpp"
 #include "hil/model_fault_report.hpp"
 #include "hil/scenario_report.hpp"
 
@@ -79,6 +80,7 @@ Summary run_summary(const Session& session, const LiveResult& result) {
 
   add_model_section(summary, session);
   add_scenario_section(summary, session);
+  faults::add_fault_section(summary, session);
 
   if (result.lock_step) {
     // Lock-step runs on a virtual clock: the timing section below is all zeros by construction.

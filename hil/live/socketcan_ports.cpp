@@ -7,6 +7,7 @@ class SocketCanPorts::Port final : public BusPort {
   explicit Port(can_io::SocketCanBus& bus) : bus_(bus) {}
   std::size_t receive(std::span<can::TimedFrame> frames) noexcept override { return bus_.receive(frames); }
   can_io::SendStatus send(const Frame& frame) noexcept override { return bus_.send(frame); }
+  can_io::SendStatus send_error_frame(const Frame& frame) noexcept override { return bus_.send(frame, true); }
   bool poll_event(can_io::BusEvent& event) noexcept override { return bus_.try_pop_event(event); }
 
  private:

@@ -12,7 +12,10 @@ namespace {
 
 auto group_of(const OutputRecord& record) { return std::make_tuple(record.final, record.tick); }
 
-bool same_identity(const Frame& a, const Frame& b) { return a.id == b.id && a.extended == b.extended; }
+// An error frame (an injected fault) with the class bits of an id is not that id's frame.
+bool same_identity(const OutputRecord& a, const OutputRecord& b) {
+  return a.frame.id == b.frame.id && a.frame.extended == b.frame.extended && a.error_frame == b.error_frame;
+}
 
 std::string frame_name(const Frame& frame, const dbc::Database& database) {
   const dbc::Message* message = database.find_message(frame);
@@ -89,8 +92,7 @@ void OutputComparer::compare_group(std::deque<OutputRecord>& recorded, std::dequ
   // The usual case, a replay as recorded: the same messages in the same order, compared pairwise.
   bool same_order = recorded_end == replayed_end;
   for (std::size_t index = 0; same_order && index < recorded_end; ++index) {
-    same_order = recorded[index].channel == replayed[index].channel &&
-                 same_identity(recorded[index].frame, replayed[index].frame);
+    same_order = recorded[index].channel == replayed[index].channel && same_identity(recorded[index], replayed[index]);
   }
   if (same_order) {
     for (std::size_t index = 0; index < recorded_end; ++index) {
@@ -109,7 +111,7 @@ void OutputComparer::compare_group(std::deque<OutputRecord>& recorded, std::dequ
     std::optional<std::size_t> match;
     for (std::size_t candidate = 0; candidate < replayed_end; ++candidate) {
       if (!used_[candidate] && replayed[candidate].channel == expected.channel &&
-          same_identity(replayed[candidate].frame, expected.frame)) {
+          same_identity(replayed[candidate], expected)) {
         match = candidate;
         break;
       }

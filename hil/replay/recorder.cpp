@@ -88,7 +88,7 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
   }
   try {
     for (const std::string_view name : {recording_config_file, temporary_config_file, recording_input_file,
-                                        recording_output_file, recording_ticks_file}) {
+                                        recording_output_file, recording_ticks_file, recording_faults_file}) {
       struct stat status {};
       if (::fstatat(directory_fd_, std::string(name).c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
         if (errno == ENOENT) continue;
@@ -107,6 +107,16 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
     config_.buffer_entries = ring_.write_available();
     batch_.resize(batch_entries);
     write_config(std::nullopt);
+    if (!options_.fault_schedule.empty()) {
+      const int fd = create_file(recording_faults_file);
+      int write_error = 0;
+      if (!write_all(fd, options_.fault_schedule) || ::fsync(fd) != 0) write_error = errno;
+      if (::close(fd) != 0 && write_error == 0) write_error = errno;
+      if (write_error != 0) {
+        throw RecordingError((options_.directory / recording_faults_file).string() +
+                             ": error: cannot write the file: " + reason(write_error));
+      }
+    }
     input_fd_ = create_file(recording_input_file);
     input_log_ = open_log(input_fd_, options_.directory / recording_input_file);
     output_fd_ = create_file(recording_output_file);
@@ -191,6 +201,7 @@ void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> rece
   for (const can::TimedFrame& frame : received) {
     entry.frame = frame.frame;
     entry.channel = frame.channel;
+    entry.error_frame = frame.error_frame;
     entry.time_ns = frame.time.count() != 0 ? frame.time.count() : realtime_now_ns();
     ring_.push(entry);
   }
@@ -198,6 +209,7 @@ void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> rece
   for (const can::TimedFrame& frame : sent) {
     entry.frame = frame.frame;
     entry.channel = frame.channel;
+    entry.error_frame = frame.error_frame;
     ring_.push(entry);
   }
 }
@@ -226,6 +238,7 @@ void Recorder::on_finish(std::uint64_t tick, std::span<const can::TimedFrame> se
   for (const can::TimedFrame& frame : sent) {
     entry.frame = frame.frame;
     entry.channel = frame.channel;
+    entry.error_frame = frame.error_frame;
     ring_.push(entry);
   }
 }
@@ -338,6 +351,7 @@ void Recorder::on_logs(void (can::FrameLogWriter::*action)()) {
 void Recorder::write_entry(can::FrameLogWriter& log, const Entry& entry, std::chrono::nanoseconds time) {
   can::FrameLogEntry written;
   written.timed_frame.frame = entry.frame;
+  written.timed_frame.error_frame = entry.error_frame;
   written.timed_frame.channel = entry.channel;
   written.timed_frame.time = time;
   written.time_known = true;

@@ -43,7 +43,8 @@ struct RecorderOptions {
   std::chrono::nanoseconds step{1'000'000};
   std::size_t buffer_entries = 1 << 16;  // one entry per frame plus one per tick that has frames
   std::chrono::milliseconds flush_interval{20};
-  bool overwrite = false;  // remove (unlink, never follow) those names first instead of refusing
+  bool overwrite = false;      // remove (unlink, never follow) those names first instead of refusing
+  std::string fault_schedule;  // the run's fault schedule, written as faults.toml ("" for none)
 };
 
 struct RecorderStatistics {
@@ -94,6 +95,7 @@ class Recorder final : public TickObserver {
     TimingFigures timing;
     Frame frame;
     can::Channel channel = 0;  // received, sent: the frame's bus
+    bool error_frame = false;  // an error frame (received: from the bus; sent: an injected fault)
   };
 
   void write_loop();

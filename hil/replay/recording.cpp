@@ -244,6 +244,10 @@ RecordingConfig make_recording_config(const Setup& setup, const std::vector<std:
   if (!setup.road_path.empty()) {
     config.road = recorded(setup.options.road, setup.road_path, setup.road_bytes);
   }
+  if (!setup.faults_path.empty()) {
+    config.faults =
+        RecordedFile{setup.options.faults, std::string(recording_faults_file), sha256_hex(setup.faults_bytes), {}, {}};
+  }
   config.step_s = setup.options.step;
   config.step_ns = static_cast<std::int64_t>(std::llround(setup.options.step * 1e9));
   config.speed_kmh = setup.options.speed_kmh;
@@ -283,6 +287,7 @@ std::string format_config(const RecordingConfig& config) {
   file("dbc", config.dbc, "the database");
   file("mapping", config.mapping, "the signal mapping");
   if (config.road) file("road", *config.road, "the road as given to --road, the file it resolved to");
+  if (config.faults) file("faults", *config.faults, "the fault schedule as given to --faults, its copy here");
   text += "\n[options]  # as given to hilemu run (km/h, s); absent keys: the default\n";
   line("step_s", toml_value<double>(config.step_s));
   line("step_ns", std::to_string(config.step_ns));
@@ -356,6 +361,7 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   config.dbc = reader.file("dbc");
   config.mapping = reader.file("mapping");
   if (root.get("road") != nullptr) config.road = reader.file("road");
+  if (root.get("faults") != nullptr) config.faults = reader.file("faults");
   config.step_s = reader.number_in("options", "step_s", emulator::min_step_size, emulator::max_step_size);
   config.step_ns = reader.integer("options", "step_ns");
   const auto min_step_ns = static_cast<std::int64_t>(std::llround(emulator::min_step_size * 1e9));

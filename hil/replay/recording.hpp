@@ -45,6 +45,8 @@ inline constexpr std::string_view recording_input_file = "input.log";
 inline constexpr std::string_view recording_output_file = "output.log";
 inline constexpr std::string_view recording_ticks_file = "ticks.log";
 inline constexpr std::string_view recording_config_file = "config.toml";
+// The fault schedule of a run with --faults, copied into the recording (docs/faults.md).
+inline constexpr std::string_view recording_faults_file = "faults.toml";
 // 2: the run's buses as [[buses]] (name, interface); 1 (read, no longer written): one `interface`.
 inline constexpr int recording_format_version = 2;
 
@@ -105,6 +107,9 @@ struct RecordingConfig {
   RecordedFile dbc;
   RecordedFile mapping;
   std::optional<RecordedFile> road;  // [road] (hilemu run --road): absent for a run without one
+  // [faults] (hilemu run --faults): the schedule as given, its copy (path "faults.toml", relative to
+  // the recording) and the SHA-256 of its bytes; absent for a run without faults.
+  std::optional<RecordedFile> faults;
   double step_s = 0.001;
   std::int64_t step_ns = 1'000'000;
   double speed_kmh = 0.0;

@@ -33,7 +33,7 @@ ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSin
       }
     }
     for (const can::TimedFrame& sent : session.tick(tick, frames)) {
-      sink({tick, sent.frame, sent.channel, false, 0});
+      sink({tick, sent.frame, sent.channel, false, 0, sent.error_frame});
       ++run.frames_sent;
     }
     ++run.ticks_run;
@@ -42,7 +42,7 @@ ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSin
   if (input.finish) {
     const std::uint64_t last = session.last_tick().value_or(0);
     for (const can::TimedFrame& sent : session.finish()) {
-      sink({last, sent.frame, sent.channel, true, 0});
+      sink({last, sent.frame, sent.channel, true, 0, sent.error_frame});
       ++run.frames_sent;
     }
   }
@@ -55,6 +55,7 @@ void write_output_record(can::FrameLogWriter& writer, const OutputRecord& output
   entry.time_known = true;
   entry.timed_frame.direction = can::Direction::unknown;  // candump -l as canplayer reads it: no R/T
   entry.timed_frame.frame = output.frame;
+  entry.timed_frame.error_frame = output.error_frame;
   entry.timed_frame.channel = output.channel;
   entry.timed_frame.time = std::chrono::nanoseconds(to_nanoseconds(tick_timestamp(start, step_ns, output.tick)));
   entry.channel_name =
@@ -128,7 +129,8 @@ bool OutputLogReader::read_one() {
                            record.location.line, entry.channel_name, fmt::join(interfaces_, ", ")));
         continue;
       }
-      lookahead_.push_back({*tick, entry.timed_frame.frame, *channel, false, record.location.line});
+      lookahead_.push_back(
+          {*tick, entry.timed_frame.frame, *channel, false, record.location.line, entry.timed_frame.error_frame});
       return true;
     }
   } catch (const can::FrameLogError& error) {

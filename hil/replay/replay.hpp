@@ -31,6 +31,7 @@ struct OutputRecord {
   can::Channel channel = 0;  // its bus
   bool final = false;        // sent by finish()
   std::size_t line = 0;      // in the log it was read from (0: computed)
+  bool error_frame = false;  // an error frame (an injected fault): frame.id holds the error classes
 };
 
 struct ReplayRun {

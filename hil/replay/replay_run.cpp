@@ -17,6 +17,7 @@
 #include "emulator/road_loader.hpp"
 #include "hil/bus_interfaces.hpp"
 #include "hil/data_directories.hpp"
+#include "hil/faults/fault_report.hpp"
 #include "hil/model_fault_report.hpp"
 #include "hil/scenario_report.hpp"
 #include "hil/replay/output_comparison.hpp"
@@ -157,7 +158,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   if (recording) {
     refuse_out_onto(request.out, "a file of the recording",
                     {source / recording_output_file, source / recording_input_file, source / recording_ticks_file,
-                     source / recording_config_file});
+                     source / recording_config_file, source / recording_faults_file});
   } else {
     refuse_out_onto(request.out, "the log", {source});
   }
@@ -217,10 +218,25 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
                                    outcome.warnings);
       setup_options.road = road->file.path.string();
     }
+    // The fault schedule the recording keeps (faults.toml in the directory), or --faults: another
+    // schedule (a warning; with --check, differences are expected).
+    std::optional<ReplayFile> faults;
+    if (config->faults) {
+      faults = resolve_recorded_file("fault schedule", "faults", "--faults", *config->faults, request.faults,
+                                     config_file, NamedIn::nowhere, outcome.warnings);
+    } else if (!request.faults.empty()) {
+      faults = ReplayFile{read_setup_file(request.faults), {}, false};
+      outcome.warnings.push_back(fmt::format(
+          "hilemu replay: warning: the recording was made without faults; replaying with --faults {}: differences "
+          "from the recording are expected",
+          request.faults));
+    }
+    if (faults) setup_options.faults = faults->file.path.string();
     setup_options.dbc = dbc.file.path.string();
     setup_options.mapping = mapping.file.path.string();
     setup_options.vehicle = vehicle.file.path.string();
-    files = SetupFiles{dbc.file, mapping.file, vehicle.file, road ? std::optional(road->file) : std::nullopt};
+    files = SetupFiles{dbc.file, mapping.file, vehicle.file, road ? std::optional(road->file) : std::nullopt,
+                       faults ? std::optional(faults->file) : std::nullopt};
     setup_options.step = config->step_s;
     setup_options.speed_kmh = config->speed_kmh;
     setup_options.friction = config->friction;
@@ -231,14 +247,16 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     setup_options.driver_override = config->driver_override;
     setup_options.model = config->model_option;
     const bool road_changed = road && road->changed;
-    if (dbc.changed || mapping.changed || vehicle.changed || road_changed) {
+    const bool faults_changed = faults && faults->changed;
+    if (dbc.changed || mapping.changed || vehicle.changed || road_changed || faults_changed) {
       // A changed file that does not load is reported by its load error, without its digest: a
       // recording naming /etc/shadow must not print a digest of it. One that loads is refused here.
       load_setup(setup_options, files);
       if (dbc.changed) refuse_changed("DBC", "--dbc", config->dbc, dbc, config_file);
       if (mapping.changed) refuse_changed("mapping", "--mapping", config->mapping, mapping, config_file);
       if (vehicle.changed) refuse_changed("vehicle preset", "--vehicle", config->vehicle, vehicle, config_file);
-      refuse_changed("road", "--road", *config->road, *road, config_file);
+      if (road_changed) refuse_changed("road", "--road", *config->road, *road, config_file);
+      refuse_changed("fault schedule", "--faults", *config->faults, *faults, config_file);
     }
   } else {
     if (request.check) {
@@ -254,6 +272,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     setup_options.friction = request.friction;
     setup_options.steering_mode = request.steering_mode;
     setup_options.road = request.road;
+    setup_options.faults = request.faults;
   }
 
   const Setup setup = load_setup(setup_options, files);
@@ -359,6 +378,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
       .count("frames_sent", "sent", run.frames_sent);
   add_model_section(summary, *session);
   add_scenario_section(summary, *session);
+  faults::add_fault_section(summary, *session);
 
   if (request.check) {
     for (std::string& line : skipped_outputs) input.skipped.push_back(std::move(line));

@@ -27,7 +27,8 @@ struct ReplayRequest {
   std::optional<double> speed_kmh;
   std::optional<double> friction;
   std::string steering_mode;
-  std::string road;  // --road: a plain log's road; a recording's (override, with a warning)
+  std::string road;    // --road: a plain log's road; a recording's (override, with a warning)
+  std::string faults;  // --faults: a plain log's fault schedule; a recording's (override, with a warning)
   std::optional<double> duration;
   std::vector<std::string> interfaces;  // --iface [BUS=]IFACE
   // --max-duration: the longest simulated span replayed, in s (default_max_replay_seconds).

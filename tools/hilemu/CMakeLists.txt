@@ -21,5 +21,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.dbc ${shipped_mappings} D
 install(FILES ${shipped_presets} DESTINATION ${HILEMU_INSTALL_DATADIR}/presets)
 file(GLOB shipped_roads CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/emulator/roads/*.toml")
 install(FILES ${shipped_roads} DESTINATION ${HILEMU_INSTALL_DATADIR}/roads)
+file(GLOB shipped_fault_schedules CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/hil/faults/examples/*.toml")
+install(FILES ${shipped_fault_schedules} DESTINATION ${HILEMU_INSTALL_DATADIR}/faults)
 file(GLOB shipped_documents CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${shipped_documents} DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -78,6 +78,11 @@ void add_replay_command(CLI::App& app) {
   command->add_option("--speed", arguments->request.speed_kmh, "plain logs: initial speed in km/h (default 0)");
   command->add_option("--friction", arguments->request.friction, "plain logs: road friction coefficient, all wheels");
   command->add_option("--steering-mode", arguments->request.steering_mode, "plain logs: wheel_angle or driver_torque");
+  command
+      ->add_option("--faults", arguments->request.faults,
+                   "fault schedule (plain logs; recording: its own faults.toml applies by itself, this overrides "
+                   "it with a warning)")
+      ->type_name("FILE");
   command->add_option("--road", arguments->request.road,
                       "road file or shipped road name (plain logs; recording: override, with a warning)");
   command->add_option("--duration", arguments->request.duration,

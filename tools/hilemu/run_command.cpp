@@ -111,6 +111,11 @@ void add_run_command(CLI::App& app) {
   command->add_option("--speed", arguments->request.setup.speed_kmh, "initial speed in km/h")->capture_default_str();
   command->add_option("--friction", arguments->request.setup.friction,
                       "road friction coefficient, all wheels (default: preset's 1.0)");
+  command
+      ->add_option("--faults", arguments->request.setup.faults,
+                   "fault schedule (TOML, docs/faults.md): faults on what hilemu sends and receives, by tick; "
+                   "kept in the recording")
+      ->type_name("FILE");
   command->add_option("--road", arguments->request.setup.road,
                       "road file or shipped road name: friction per wheel path, grade and bank by distance "
                       "(docs/road.md, Live); excludes --friction");
