@@ -67,26 +67,40 @@ constexpr KindName kind_names[] = {
 std::vector<std::string> parameter_keys(FaultKind kind) {
   switch (kind) {
     case FaultKind::stuck:
-    case FaultKind::offset: return {"value"};
-    case FaultKind::gain: return {"factor"};
-    case FaultKind::drift: return {"rate"};
-    case FaultKind::noise: return {"standard_deviation"};
-    case FaultKind::quantise: return {"step"};
+    case FaultKind::offset:
+      return {"value"};
+    case FaultKind::gain:
+      return {"factor"};
+    case FaultKind::drift:
+      return {"rate"};
+    case FaultKind::noise:
+      return {"standard_deviation"};
+    case FaultKind::quantise:
+      return {"step"};
     case FaultKind::signal_delay:
-    case FaultKind::message_delay: return {"ticks"};
-    case FaultKind::drop: return {"every", "burst", "probability"};
-    case FaultKind::wrong_length: return {"length"};
-    case FaultKind::error_frames: return {"rate", "error_class"};
-    case FaultKind::flood: return {"rate", "id"};
-    default: return {};
+    case FaultKind::message_delay:
+      return {"ticks"};
+    case FaultKind::drop:
+      return {"every", "burst", "probability"};
+    case FaultKind::wrong_length:
+      return {"length"};
+    case FaultKind::error_frames:
+      return {"rate", "error_class"};
+    case FaultKind::flood:
+      return {"rate", "id"};
+    default:
+      return {};
   }
 }
 
 std::string_view target_key(FaultTarget target) {
   switch (target) {
-    case FaultTarget::signal: return "signal";
-    case FaultTarget::bus: return "bus";
-    default: return "message";
+    case FaultTarget::signal:
+      return "signal";
+    case FaultTarget::bus:
+      return "bus";
+    default:
+      return "message";
   }
 }
 
@@ -101,10 +115,9 @@ class Builder {
     spec.where = fields_.where;
     if (const FieldValue* name = string_field("name")) {
       spec.name = std::get<std::string>(name->value);
-      if (spec.name.empty() || spec.name.size() > 64 ||
-          !std::all_of(spec.name.begin(), spec.name.end(), [](char c) {
-            return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                   c == '-' || c == '.';
+      if (spec.name.empty() || spec.name.size() > 64 || !std::all_of(spec.name.begin(), spec.name.end(), [](char c) {
+            return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+                   c == '.';
           })) {
         error(*name, "name '" + printable(spec.name) + "' must be 1 to 64 letters, digits, '_', '-' or '.'");
       }
@@ -146,10 +159,14 @@ class Builder {
 
   static std::string_view type_name(const FieldValue& value) {
     switch (value.value.index()) {
-      case 0: return "an integer";
-      case 1: return "a number";
-      case 2: return "a string";
-      default: return "a boolean";
+      case 0:
+        return "an integer";
+      case 1:
+        return "a number";
+      case 2:
+        return "a string";
+      default:
+        return "a boolean";
     }
   }
 
@@ -201,7 +218,8 @@ class Builder {
       error(*value, fmt::format("'{}' must be an integer ({}), not {}", key, what, type_name(*value)));
       return std::nullopt;
     }
-    if (*integer < 0 || static_cast<std::uint64_t>(*integer) < minimum || static_cast<std::uint64_t>(*integer) > maximum) {
+    if (*integer < 0 || static_cast<std::uint64_t>(*integer) < minimum ||
+        static_cast<std::uint64_t>(*integer) > maximum) {
       error(*value, fmt::format("'{}' = {} is outside [{}, {}] ({})", key, *integer, minimum, maximum, what));
       return std::nullopt;
     }
@@ -226,7 +244,8 @@ class Builder {
       }
       return entry.kind;
     }
-    error(*value, "unknown kind '" + printable(name) + "'" + suggestion(name, names) + " (kinds: " + listed(names) + ")");
+    error(*value,
+          "unknown kind '" + printable(name) + "'" + suggestion(name, names) + " (kinds: " + listed(names) + ")");
     return std::nullopt;
   }
 
@@ -287,11 +306,12 @@ class Builder {
         }
         std::vector<std::string> buses;
         for (const BusMapping& bus : context_.mapping.buses) buses.push_back(bus.name);
-        error_at(fields_.where, "kind " + kind_name_ + " needs 'bus' when the mapping has several (" + listed(buses) + ")");
+        error_at(fields_.where,
+                 "kind " + kind_name_ + " needs 'bus' when the mapping has several (" + listed(buses) + ")");
         return;
       }
       error_at(fields_.where, fmt::format("kind {} needs '{}' ({})", kind_name_, key,
-                                          target == FaultTarget::signal ? "MESSAGE.SIGNAL of an output message"
+                                          target == FaultTarget::signal  ? "MESSAGE.SIGNAL of an output message"
                                           : target == FaultTarget::input ? "an input message"
                                                                          : "an output message"));
       return;
@@ -300,7 +320,9 @@ class Builder {
     const std::string& name = std::get<std::string>(value->value);
     spec.target = name;
     switch (target) {
-      case FaultTarget::signal: resolve_signal(spec, *value, name); break;
+      case FaultTarget::signal:
+        resolve_signal(spec, *value, name);
+        break;
       case FaultTarget::message: {
         const OutputMapping* output = find_output(*value, name, "message faults");
         if (output == nullptr) return;
@@ -318,8 +340,9 @@ class Builder {
         const InputMapping* input = context_.mapping.find_input(name);
         if (input == nullptr) {
           if (context_.mapping.find_output(name) != nullptr) {
-            error(*value, name + " is a message hilemu sends, not one it receives (ignore_input acts on inputs; "
-                                 "to silence an output: kind = \"stop\")");
+            error(*value, name +
+                              " is a message hilemu sends, not one it receives (ignore_input acts on inputs; "
+                              "to silence an output: kind = \"stop\")");
           } else {
             error(*value, "no input message '" + printable(name) + "'" + suggestion(name, input_names()));
           }
@@ -334,7 +357,8 @@ class Builder {
         if (!bus) {
           std::vector<std::string> buses;
           for (const BusMapping& entry : context_.mapping.buses) buses.push_back(entry.name);
-          error(*value, "no bus '" + printable(name) + "'" + suggestion(name, buses) + " (buses: " + listed(buses) + ")");
+          error(*value,
+                "no bus '" + printable(name) + "'" + suggestion(name, buses) + " (buses: " + listed(buses) + ")");
           return;
         }
         spec.bus = *bus;
@@ -384,8 +408,12 @@ class Builder {
       case FaultKind::offset:
         spec.value = required_number("value", "in the signal's DBC unit").value_or(0.0);
         break;
-      case FaultKind::gain: spec.value = required_number("factor", "the value is multiplied by it").value_or(1.0); break;
-      case FaultKind::drift: spec.value = required_number("rate", "DBC unit per second").value_or(0.0); break;
+      case FaultKind::gain:
+        spec.value = required_number("factor", "the value is multiplied by it").value_or(1.0);
+        break;
+      case FaultKind::drift:
+        spec.value = required_number("rate", "DBC unit per second").value_or(0.0);
+        break;
       case FaultKind::noise:
       case FaultKind::quantise: {
         const std::string_view key = spec.kind == FaultKind::noise ? "standard_deviation" : "step";
@@ -403,11 +431,18 @@ class Builder {
           spec.ticks = whole("ticks", 1, max_fault_delay_ticks, "ticks late").value_or(1);
         }
         break;
-      case FaultKind::drop: read_drop(spec); break;
-      case FaultKind::wrong_length: read_length(spec); break;
+      case FaultKind::drop:
+        read_drop(spec);
+        break;
+      case FaultKind::wrong_length:
+        read_length(spec);
+        break;
       case FaultKind::error_frames:
-      case FaultKind::flood: read_rate(spec); break;
-      default: break;
+      case FaultKind::flood:
+        read_rate(spec);
+        break;
+      default:
+        break;
     }
   }
 
@@ -444,7 +479,8 @@ class Builder {
     const std::optional<std::uint64_t> length = whole("length", 0, fd ? 64 : 8, "bytes");
     if (!length) return;
     if (fd && !is_valid_fd_length(*length)) {
-      error(*find("length"), fmt::format("'length' = {} is not a CAN FD length (0-8, 12, 16, 20, 24, 32, 48, 64)", *length));
+      error(*find("length"),
+            fmt::format("'length' = {} is not a CAN FD length (0-8, 12, 16, 20, 24, 32, 48, 64)", *length));
     }
     if (output.message != nullptr && *length == output.message->length()) {
       error(*find("length"), fmt::format("'length' = {} is {}'s own length", *length, output.name));
@@ -496,8 +532,8 @@ class Builder {
     spec.id = static_cast<std::uint32_t>(*value);
     spec.extended = *value > 0x7FF;
     if (const dbc::Message* message = context_.database.find_message(spec.id, spec.extended)) {
-      error(*id, fmt::format("'id' = 0x{:X} is {} in the DBC: a flood uses an id no node knows", spec.id,
-                             message->name()));
+      error(*id,
+            fmt::format("'id' = 0x{:X} is {} in the DBC: a flood uses an id no node knows", spec.id, message->name()));
     }
   }
 
@@ -505,8 +541,8 @@ class Builder {
     const std::optional<double> seconds = number(key);
     if (!seconds) return std::nullopt;
     if (*seconds < 0.0 || (positive && *seconds <= 0.0) || *seconds > max_fault_time_s) {
-      error(*find(key), fmt::format("'{}' = {} s is outside {}0, {}] s", key, *seconds, positive ? "(" : "[",
-                                    max_fault_time_s));
+      error(*find(key),
+            fmt::format("'{}' = {} s is outside {}0, {}] s", key, *seconds, positive ? "(" : "[", max_fault_time_s));
       return std::nullopt;
     }
     const double step_s = static_cast<double>(context_.step.count()) / 1e9;
@@ -526,8 +562,9 @@ class Builder {
     if (find("end") != nullptr) {
       spec.end_tick = ticks_of("end", false);
       if (spec.end_tick && spec.start_tick && *spec.end_tick <= *spec.start_tick) {
-        error(*find("end"), fmt::format("'end' ({} s, tick {}) is not after 'start' (tick {}): the fault would never act",
-                                        *number("end"), *spec.end_tick, *spec.start_tick));
+        error(*find("end"),
+              fmt::format("'end' ({} s, tick {}) is not after 'start' (tick {}): the fault would never act",
+                          *number("end"), *spec.end_tick, *spec.start_tick));
       }
     }
     if (find("duration") != nullptr) {

@@ -31,9 +31,9 @@ class FaultError : public Error {
 };
 
 // Limits that keep what a fault preallocates bounded.
-inline constexpr double max_fault_rate = 100'000.0;          // frames per second (error_frames, flood)
+inline constexpr double max_fault_rate = 100'000.0;             // frames per second (error_frames, flood)
 inline constexpr std::uint64_t max_fault_delay_ticks = 60'000;  // delay, in ticks
-inline constexpr double max_fault_time_s = 1e7;              // start, end, duration
+inline constexpr double max_fault_time_s = 1e7;                 // start, end, duration
 
 struct FaultContext {
   const SignalMapping& mapping;

@@ -23,7 +23,7 @@ struct FaultField {
 };
 
 struct FaultFields {
-  std::string where;   // of the whole fault: "faults.toml:4:1", "fault.inject"
+  std::string where;      // of the whole fault: "faults.toml:4:1", "fault.inject"
   std::size_t index = 0;  // 1-based position in its schedule (the default name fault-INDEX); 0: live
   std::vector<FaultField> fields;
 };

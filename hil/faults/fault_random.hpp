@@ -23,9 +23,7 @@ constexpr std::uint64_t fault_random_bits(std::uint64_t seed, std::uint64_t faul
 }
 
 // Uniform in [0, 1): the top 53 bits.
-constexpr double unit_interval(std::uint64_t bits) noexcept {
-  return static_cast<double>(bits >> 11U) * 0x1.0p-53;
-}
+constexpr double unit_interval(std::uint64_t bits) noexcept { return static_cast<double>(bits >> 11U) * 0x1.0p-53; }
 
 // A standard normal number (Box-Muller on two draws).
 inline double standard_normal(std::uint64_t seed, std::uint64_t fault, std::uint64_t tick) noexcept {

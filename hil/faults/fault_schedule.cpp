@@ -33,8 +33,7 @@ bool to_field(const toml::node& node, FieldValue& value) {
 
 }  // namespace
 
-FaultSchedule parse_fault_schedule(std::string_view text, const std::string& source_name,
-                                   const FaultContext& context) {
+FaultSchedule parse_fault_schedule(std::string_view text, const std::string& source_name, const FaultContext& context) {
   toml::table root;
   try {
     root = toml::parse(text, source_name);
@@ -46,8 +45,8 @@ FaultSchedule parse_fault_schedule(std::string_view text, const std::string& sou
   FaultSchedule schedule;
   for (const auto& [key, node] : root) {
     if (key.str() == "seed" || key.str() == "fault") continue;
-    std::string message = fmt::format("{}: error: unknown key '{}' (keys: seed, fault)", location(source_name, node.source()),
-                                      key.str());
+    std::string message =
+        fmt::format("{}: error: unknown key '{}' (keys: seed, fault)", location(source_name, node.source()), key.str());
     const std::vector<std::string> best = common::closest_names(key.str(), {"seed", "fault"});
     if (!best.empty()) message += " (did you mean '" + best.front() + "'?)";
     errors.push_back(message);
@@ -69,8 +68,8 @@ FaultSchedule parse_fault_schedule(std::string_view text, const std::string& sou
   std::map<std::string, std::string> names;  // name -> where
   if (faults != nullptr) {
     if (faults->size() > max_faults) {
-      errors.push_back(fmt::format("{}: error: {} faults; a run holds at most {}", location(source_name, list->source()),
-                                   faults->size(), max_faults));
+      errors.push_back(fmt::format("{}: error: {} faults; a run holds at most {}",
+                                   location(source_name, list->source()), faults->size(), max_faults));
     }
     std::size_t index = 0;
     for (const toml::node& entry : *faults) {

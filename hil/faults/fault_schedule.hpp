@@ -34,7 +34,6 @@ inline constexpr std::uint64_t max_fault_schedule_bytes = std::uint64_t{1} << 20
 inline constexpr std::size_t max_faults = 64;
 
 // Throws FaultError (every problem, `file:line:column: error: ...`).
-FaultSchedule parse_fault_schedule(std::string_view text, const std::string& source_name,
-                                   const FaultContext& context);
+FaultSchedule parse_fault_schedule(std::string_view text, const std::string& source_name, const FaultContext& context);
 
 }  // namespace hilemu::hil::faults

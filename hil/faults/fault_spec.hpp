@@ -50,7 +50,7 @@ std::string_view to_string(FaultKind kind);
 FaultTarget target_of(FaultKind kind);
 
 struct FaultSpec {
-  std::string name;    // unique among the faults of a run; "" in a live command: the session names it
+  std::string name;  // unique among the faults of a run; "" in a live command: the session names it
   FaultKind kind = FaultKind::stuck;
   std::string target;  // as given: "YAW_ACCEL.YawRate", "YAW_ACCEL", "vehicle"
   std::string where;   // where it was given ("faults.toml:3:1", "fault.inject"), for messages
@@ -68,17 +68,17 @@ struct FaultSpec {
   can::Channel bus = 0;            // bus faults; the output's or input's bus otherwise
 
   // Parameters (which ones a kind reads: fault_builder.cpp and docs/faults.md).
-  double value = 0.0;     // stuck, offset: DBC unit; gain: factor; drift: unit/s; noise: standard deviation;
-                          // quantise: step
+  double value = 0.0;       // stuck, offset: DBC unit; gain: factor; drift: unit/s; noise: standard deviation;
+                            // quantise: step
   std::uint64_t ticks = 0;  // delays
   DropMode drop = DropMode::all;
   std::uint64_t count = 0;  // drop every N / burst of N
   double probability = 0.0;
-  std::uint8_t length = 0;          // wrong_length: bytes
-  std::int64_t interval_ns = 0;     // error_frames, flood: 1 / rate
-  double rate = 0.0;                // frames per second, as given
-  std::uint32_t id = 0;             // flood: the identifier; error_frames: the error class bits
-  bool extended = false;            // flood: a 29-bit identifier
+  std::uint8_t length = 0;       // wrong_length: bytes
+  std::int64_t interval_ns = 0;  // error_frames, flood: 1 / rate
+  double rate = 0.0;             // frames per second, as given
+  std::uint32_t id = 0;          // flood: the identifier; error_frames: the error class bits
+  bool extended = false;         // flood: a 29-bit identifier
 };
 
 }  // namespace hilemu::hil::faults

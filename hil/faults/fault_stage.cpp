@@ -21,7 +21,8 @@ FaultStage::FaultStage(const SignalMapping& mapping, std::chrono::nanoseconds st
   if (schedule == nullptr) return;
   seed_ = schedule->seed;
   if (schedule->faults.size() > max_faults) {
-    throw FaultError({fmt::format("faults: error: {} faults; a run holds at most {}", schedule->faults.size(), max_faults)});
+    throw FaultError(
+        {fmt::format("faults: error: {} faults; a run holds at most {}", schedule->faults.size(), max_faults)});
   }
   for (const FaultSpec& spec : schedule->faults) {
     std::string name;
@@ -77,8 +78,9 @@ std::string FaultStage::add(FaultSpec spec, std::uint64_t now, std::string& name
   }
   if (spec.kind == FaultKind::message_delay) {
     // The frames of the message within `ticks` ticks: one per cycle, and one more in flight.
-    const std::uint64_t period = std::max<std::uint64_t>(
-        1, static_cast<std::uint64_t>(mapping_.outputs[spec.output].cycle.count() / std::max<std::int64_t>(step_.count(), 1)));
+    const std::uint64_t period =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(mapping_.outputs[spec.output].cycle.count() /
+                                                              std::max<std::int64_t>(step_.count(), 1)));
     fault.queue.resize(static_cast<std::size_t>(spec.ticks / period + 2));
   }
   fault.number = entered_++;
@@ -153,13 +155,18 @@ void FaultStage::begin_tick(std::uint64_t tick) noexcept {
   for (Fault& fault : faults_) {
     fault.active = fault.start <= tick && tick < fault.end;
     switch (target_of(fault.spec.kind)) {
-      case FaultTarget::input: ignoring_ = ignoring_ || fault.active; break;
-      case FaultTarget::bus: buses_ = buses_ || fault.active; break;
+      case FaultTarget::input:
+        ignoring_ = ignoring_ || fault.active;
+        break;
+      case FaultTarget::bus:
+        buses_ = buses_ || fault.active;
+        break;
       case FaultTarget::message:
         messages_ = messages_ || fault.active || fault.queue_size > 0 ||
                     (fault.spec.kind == FaultKind::repeat && tick < fault.start);
         break;
-      case FaultTarget::signal: break;
+      case FaultTarget::signal:
+        break;
     }
   }
 }
@@ -202,7 +209,9 @@ double FaultStage::filter(std::size_t output, std::uint32_t signal_index, std::u
     ++fault.affected;
     const FaultSpec& spec = fault.spec;
     switch (spec.kind) {
-      case FaultKind::stuck: value = spec.value; break;
+      case FaultKind::stuck:
+        value = spec.value;
+        break;
       case FaultKind::stuck_last:
         if (!fault.held) {
           fault.held = true;
@@ -210,17 +219,28 @@ double FaultStage::filter(std::size_t output, std::uint32_t signal_index, std::u
         }
         value = fault.held_value;
         break;
-      case FaultKind::offset: value += spec.value; break;
-      case FaultKind::gain: value *= spec.value; break;
-      case FaultKind::drift: value += spec.value * static_cast<double>(tick - fault.start) * step_s; break;
-      case FaultKind::noise: value += spec.value * standard_normal(seed_, fault.number, tick); break;
-      case FaultKind::quantise: value = std::round(value / spec.value) * spec.value; break;
+      case FaultKind::offset:
+        value += spec.value;
+        break;
+      case FaultKind::gain:
+        value *= spec.value;
+        break;
+      case FaultKind::drift:
+        value += spec.value * static_cast<double>(tick - fault.start) * step_s;
+        break;
+      case FaultKind::noise:
+        value += spec.value * standard_normal(seed_, fault.number, tick);
+        break;
+      case FaultKind::quantise:
+        value = std::round(value / spec.value) * spec.value;
+        break;
       case FaultKind::signal_delay: {
         const std::uint64_t from = tick - fault.start >= spec.ticks ? tick - spec.ticks : fault.start;
         value = fault.history[from % fault.history.size()];
         break;
       }
-      default: break;
+      default:
+        break;
     }
   }
   return value;
@@ -314,7 +334,8 @@ void FaultStage::apply_message_faults(std::size_t output, std::uint64_t tick, ca
         frame.length = spec.length;
         ++fault.affected;
         break;
-      default: break;
+      default:
+        break;
     }
   }
 }
@@ -346,9 +367,11 @@ void FaultStage::process_outputs(std::uint64_t tick, std::vector<can::TimedFrame
   if (!buses_) return;
   for (Fault& fault : faults_) {
     if (!fault.active || target_of(fault.spec.kind) != FaultTarget::bus) continue;
-    // Frames due by this tick: the first at the start, then one per interval.
-    const std::uint64_t elapsed_ns = (tick - fault.start) * static_cast<std::uint64_t>(step_.count());
-    const std::uint64_t due = elapsed_ns / static_cast<std::uint64_t>(fault.spec.interval_ns) + 1;
+    // Frames due before the next tick: the first at the start, then one per interval, each in the
+    // tick whose step holds its time (rate x duration frames in a window).
+    const std::uint64_t interval = static_cast<std::uint64_t>(fault.spec.interval_ns);
+    const std::uint64_t until_ns = (tick - fault.start + 1) * static_cast<std::uint64_t>(step_.count());
+    const std::uint64_t due = (until_ns + interval - 1) / interval;
     while (fault.seen < due && frames.size() < frames.capacity()) {
       can::TimedFrame& added = frames.emplace_back();
       added.channel = fault.spec.bus;

@@ -34,7 +34,7 @@ struct FaultStatus {
   FaultKind kind = FaultKind::stuck;
   std::string target;
   std::uint64_t start = 0;
-  std::uint64_t end = open_end;  // exclusive; open_end: until the end of the run
+  std::uint64_t end = open_end;       // exclusive; open_end: until the end of the run
   std::uint64_t frames_affected = 0;  // frames changed, dropped, delayed, ignored or added
   bool cleared = false;
 };
@@ -56,9 +56,7 @@ class FaultStage final : public SignalValueFilter {
   const std::uint8_t* filtered_outputs() const noexcept { return filtered_.data(); }
 
   void begin_tick(std::uint64_t tick) noexcept;
-  bool ignores(const can::TimedFrame& frame) noexcept {
-    return ignoring_ && ignored(frame);
-  }
+  bool ignores(const can::TimedFrame& frame) noexcept { return ignoring_ && ignored(frame); }
   // Before the scheduler encodes: the signal delays take this tick's values.
   void sample(std::uint64_t tick, const SourceContext& context) noexcept;
   double filter(std::size_t output, std::uint32_t signal_index, std::uint64_t tick, double value) noexcept override;
@@ -82,8 +80,8 @@ class FaultStage final : public SignalValueFilter {
     bool active = false;       // in this tick
     bool cleared = false;
     std::uint64_t affected = 0;
-    std::uint64_t seen = 0;     // drop: frames of the message within the window; bus: frames added
-    bool held = false;          // stuck_last, freeze_counter: the value is taken
+    std::uint64_t seen = 0;  // drop: frames of the message within the window; bus: frames added
+    bool held = false;       // stuck_last, freeze_counter: the value is taken
     double held_value = 0.0;
     std::uint64_t held_raw = 0;
     const OutputSignalMapping* mapped = nullptr;  // signal_delay

@@ -131,6 +131,9 @@ bool OutputLogReader::read_one() {
       }
       lookahead_.push_back(
           {*tick, entry.timed_frame.frame, *channel, false, record.location.line, entry.timed_frame.error_frame});
+      // candump writes an error frame's classes as 8 digits, read back as a 29-bit id: the session
+      // sends it (and the kernel reports it) without the extended flag.
+      if (entry.timed_frame.error_frame) lookahead_.back().frame.extended = false;
       return true;
     }
   } catch (const can::FrameLogError& error) {

@@ -269,6 +269,7 @@ add_executable(hilemu_core_tests
   core_support.cpp
   e2e_protection_test.cpp
   e2e_resync_test.cpp
+  fault_test.cpp
   live_runner_test.cpp
   mapping_buses_test.cpp
   mapping_file_test.cpp
@@ -316,6 +317,7 @@ set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_ste
 # output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
 add_executable(hilemu_replay_tests
   core_support.cpp
+  fault_replay_test.cpp
   multi_bus_test.cpp
   output_comparison_test.cpp
   recorder_test.cpp

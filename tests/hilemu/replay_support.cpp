@@ -80,6 +80,7 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
   if (!config.scenario.empty()) setup_options.scenario_driver = config.scenario_driver;
   setup_options.driver_override = config.driver_override;
   if (config.road) setup_options.road = config.road->path;
+  if (config.faults) setup_options.faults = (directory / config.faults->path).string();
   const Setup setup = load_setup(setup_options);
   auto session = setup.make_session();
   const ReplayInput input = read_recording_input(directory, config, options);
@@ -132,6 +133,7 @@ InProcessRun record_in_process(const fs::path& directory, std::vector<ScheduledF
   RecorderOptions record;
   record.directory = directory;
   record.step = session->step();
+  record.fault_schedule = setup.faults_bytes;
   Recorder recorder(record, make_recording_config(setup, {"vcan0"}));
   LiveOptions live;
   live.tick_limit = ticks;
