@@ -368,10 +368,13 @@ void FaultStage::process_outputs(std::uint64_t tick, std::vector<can::TimedFrame
   for (Fault& fault : faults_) {
     if (!fault.active || target_of(fault.spec.kind) != FaultTarget::bus) continue;
     // Frames due before the next tick: the first at the start, then one per interval, each in the
-    // tick whose step holds its time (rate x duration frames in a window).
+    // tick whose step holds its time (rate x duration frames in a window). Those of ticks that never
+    // ran (skipped after an overrun) are not sent late: they are lost with their ticks.
     const std::uint64_t interval = static_cast<std::uint64_t>(fault.spec.interval_ns);
-    const std::uint64_t until_ns = (tick - fault.start + 1) * static_cast<std::uint64_t>(step_.count());
+    const std::uint64_t from_ns = (tick - fault.start) * static_cast<std::uint64_t>(step_.count());
+    const std::uint64_t until_ns = from_ns + static_cast<std::uint64_t>(step_.count());
     const std::uint64_t due = (until_ns + interval - 1) / interval;
+    fault.seen = std::max(fault.seen, (from_ns + interval - 1) / interval);
     while (fault.seen < due && frames.size() < frames.capacity()) {
       can::TimedFrame& added = frames.emplace_back();
       added.channel = fault.spec.bus;

@@ -306,6 +306,13 @@ add_test(NAME hilemu_run_example_esc_settles_a_sine_with_dwell_over_can
 set_tests_properties(hilemu_run_example_esc_settles_a_sine_with_dwell_over_can PROPERTIES LABELS vcan TIMEOUT 600
                      SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
+# Every fault kind of a schedule on the bus (hilemu run --faults, docs/faults.md): a python-can peer sees
+# exactly the scheduled effect, by tick, against the same run replayed without faults (label vcan).
+add_test(NAME hilemu_run_faults_every_kind_on_the_bus
+         COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/faults_vcan.py $<TARGET_FILE:hilemu>)
+set_tests_properties(hilemu_run_faults_every_kind_on_the_bus PROPERTIES LABELS vcan TIMEOUT 900
+                     SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
+
 # The whole FMVSS 126 test live (hilemu run --scenario fmvss126 --lock-step) with the example ESC over CAN
 # (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (label vcan).
 add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can
