@@ -8,6 +8,7 @@
 //                tick: start_time + tick * step; the finish() frames last
 //   ticks.log    how the session consumed input.log: which tick applied which lines, skipped ticks,
 //                the timing figures fed by set_timing(), the end (one record per line, below)
+//   faults.toml  hilemu run --faults only: a copy of the fault schedule (docs/faults.md)
 //   config.toml  the set-up: version, DBC / mapping / preset (and road) files and their SHA-256, step, options,
 //                and the outcome (ticks, frames, drops)
 //

@@ -53,6 +53,7 @@
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "tests/hilemu/core_support.hpp"
+#include "hil/faults/fault_schedule.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/live/run_summary.hpp"
 #include "hil/session_setup.hpp"
@@ -156,6 +157,72 @@ void BM_SessionTickWithScenario(benchmark::State& state, const std::string& name
   }
   state.SetLabel(name);
 }
+
+// Twenty faults of every kind, all acting from tick 0 (docs/faults.md).
+std::shared_ptr<const faults::FaultSchedule> twenty_faults() {
+  const char* const faults[] = {
+      "kind = \"offset\"\nsignal = \"YAW_ACCEL.YawRate\"\nvalue = 1",
+      "kind = \"gain\"\nsignal = \"YAW_ACCEL.LateralAcceleration\"\nfactor = 1.1",
+      "kind = \"noise\"\nsignal = \"YAW_ACCEL.LongitudinalAcceleration\"\nstandard_deviation = 0.1",
+      "kind = \"stuck\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedFL\"\nvalue = 0",
+      "kind = \"stuck_last\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedFR\"",
+      "kind = \"drift\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedRL\"\nrate = 0.5",
+      "kind = \"quantise\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedRR\"\nstep = 1",
+      "kind = \"delay\"\nsignal = \"STEERING_ANGLE_SENSOR.SteeringWheelAngle\"\nticks = 30",
+      "kind = \"delay\"\nmessage = \"GROUND_TRUTH_ATTITUDE\"\nticks = 15",
+      "kind = \"drop\"\nmessage = \"GROUND_TRUTH_POSITION\"\nprobability = 0.5",
+      "kind = \"repeat\"\nmessage = \"VEHICLE_SPEED\"",
+      "kind = \"freeze_counter\"\nmessage = \"STEERING_ANGLE_SENSOR\"",
+      "kind = \"corrupt_crc\"\nmessage = \"WHEEL_SPEEDS\"",
+      "kind = \"wrong_length\"\nmessage = \"YAW_ACCEL\"\nlength = 6",
+      "kind = \"drop\"\nmessage = \"EMULATOR_STATUS\"\nevery = 2",
+      "kind = \"error_frames\"\nrate = 50",
+      "kind = \"flood\"\nrate = 500",
+      "kind = \"ignore_input\"\nmessage = \"ESC_BRAKE_REQUEST\"",
+      "kind = \"ignore_input\"\nmessage = \"EPS_ASSIST_REQUEST\"",
+      "kind = \"offset\"\nsignal = \"VEHICLE_SPEED.VehicleSpeed\"\nvalue = 2",
+  };
+  std::string text;
+  for (const char* fault : faults) text += std::string("[[fault]]\n") + fault + "\n";
+  const faults::FaultContext context{testing::vehicle_mapping(), testing::vehicle_database(),
+                                     std::chrono::milliseconds(1)};
+  return std::make_shared<const faults::FaultSchedule>(faults::parse_fault_schedule(text, "bench", context));
+}
+
+void BM_SessionTickFaultCost(benchmark::State& state) {
+  // BM_SessionTick's traffic through two sessions, one with twenty active faults (every kind) and
+  // one without, in alternating batches of 100 ticks so that both see the same machine: the ratio
+  // counter is the cost per tick with faults over without (goal: within 10 %, docs/faults.md).
+  const auto schedule = traffic(1000);
+  static const auto parameters = emulator::load_preset("semar_t");
+  SessionOptions options;
+  options.initial_speed = 60.0 / 3.6;
+  Session plain(testing::vehicle_database(), testing::vehicle_mapping(), emulator::Vehicle(parameters, 0.001), options);
+  options.faults = twenty_faults();
+  Session faulted(testing::vehicle_database(), testing::vehicle_mapping(), emulator::Vehicle(parameters, 0.001),
+                  options);
+  std::uint64_t tick = 0;
+  double without = 0.0;
+  double with = 0.0;
+  const auto batch = [&](Session& session, std::uint64_t first) {
+    const auto begin = std::chrono::steady_clock::now();
+    for (std::uint64_t index = first; index < first + 100; ++index) {
+      benchmark::DoNotOptimize(session.tick(index, schedule[index % schedule.size()]));
+    }
+    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - begin).count();
+  };
+  for (auto _ : state) {
+    without += batch(plain, tick);
+    with += batch(faulted, tick);
+    tick += 100;
+    state.SetIterationTime((without + with) * 1e-9 / static_cast<double>(tick / 100));
+  }
+  const double ticks = static_cast<double>(tick);
+  state.counters["ns_per_tick_without_faults"] = without / ticks;
+  state.counters["ns_per_tick_with_20_faults"] = with / ticks;
+  state.counters["ratio"] = with / without;
+}
+BENCHMARK(BM_SessionTickFaultCost)->UseManualTime()->MinTime(2.0);
 
 // One benchmark per scenario of `hilemu scenario --list`.
 [[maybe_unused]] const bool scenario_benchmarks_registered = [] {

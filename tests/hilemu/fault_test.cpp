@@ -31,9 +31,7 @@ constexpr std::uint32_t vehicle_speed = 0x230;
 constexpr std::uint64_t window_start = 100;
 constexpr std::uint64_t window_end = 200;
 
-faults::FaultContext context() {
-  return {vehicle_mapping(), vehicle_database(), std::chrono::milliseconds(1)};
-}
+faults::FaultContext context() { return {vehicle_mapping(), vehicle_database(), std::chrono::milliseconds(1)}; }
 
 faults::FaultSchedule schedule_of(const std::string& text) {
   return faults::parse_fault_schedule(text, "faults.toml", context());
@@ -92,12 +90,12 @@ bool crc_valid(const Frame& frame, const std::string& message) {
 }
 
 std::string signal_fault(const std::string& kind, const std::string& signal, const std::string& parameters) {
-  return "[[fault]]\nname = \"f\"\nkind = \"" + kind + "\"\nsignal = \"" + signal +
-         "\"\nstart = 0.1\nend = 0.2\n" + parameters + "\n";
+  return "[[fault]]\nname = \"f\"\nkind = \"" + kind + "\"\nsignal = \"" + signal + "\"\nstart = 0.1\nend = 0.2\n" +
+         parameters + "\n";
 }
 std::string message_fault(const std::string& kind, const std::string& message, const std::string& parameters) {
-  return "[[fault]]\nname = \"f\"\nkind = \"" + kind + "\"\nmessage = \"" + message +
-         "\"\nstart = 0.1\nend = 0.2\n" + parameters + "\n";
+  return "[[fault]]\nname = \"f\"\nkind = \"" + kind + "\"\nmessage = \"" + message + "\"\nstart = 0.1\nend = 0.2\n" +
+         parameters + "\n";
 }
 
 // Pairs the frames of `id` of the two runs (the same ticks) and calls check(tick, baseline, faulted).
@@ -127,10 +125,11 @@ const std::vector<Sent>& baseline() {
 
 TEST(SignalFaults, OffsetShiftsThePhysicalValueInsideTheWindowOnlyAndTheCrcStaysValid) {
   const auto faulted = run(signal_fault("offset", "YAW_ACCEL.YawRate", "value = 1.5"));
-  const std::size_t frames = compare(baseline(), faulted, yaw_accel, [](std::uint64_t, const Frame& base, const Frame& fault) {
-    EXPECT_NEAR(yaw(fault) - yaw(base), 1.5, 0.0101);
-    EXPECT_TRUE(crc_valid(fault, "YAW_ACCEL")) << "a signal fault is a plausible frame with a wrong value";
-  });
+  const std::size_t frames =
+      compare(baseline(), faulted, yaw_accel, [](std::uint64_t, const Frame& base, const Frame& fault) {
+        EXPECT_NEAR(yaw(fault) - yaw(base), 1.5, 0.0101);
+        EXPECT_TRUE(crc_valid(fault, "YAW_ACCEL")) << "a signal fault is a plausible frame with a wrong value";
+      });
   EXPECT_EQ(frames, 10U);
   // The yaw rate did move, so the offset is not hidden by a zero.
   EXPECT_GT(std::fabs(yaw(of_id(baseline(), yaw_accel)[15].frame.frame)), 1.0);
@@ -175,7 +174,8 @@ TEST(SignalFaults, NoiseIsSeededTheSameScheduleGivesTheSameBytesAnotherSeedOther
   const auto second = run(schedule);
   const auto reseeded = run("seed = 99\n" + schedule);
   ASSERT_EQ(first.size(), second.size());
-  for (std::size_t index = 0; index < first.size(); ++index) EXPECT_EQ(first[index].frame.frame, second[index].frame.frame);
+  for (std::size_t index = 0; index < first.size(); ++index)
+    EXPECT_EQ(first[index].frame.frame, second[index].frame.frame);
   std::size_t changed = 0;
   double squares = 0.0;
   compare(baseline(), first, yaw_accel, [&](std::uint64_t, const Frame& base, const Frame& fault) {
@@ -189,7 +189,8 @@ TEST(SignalFaults, NoiseIsSeededTheSameScheduleGivesTheSameBytesAnotherSeedOther
   bool differs = false;
   const auto a = of_id(first, yaw_accel);
   const auto b = of_id(reseeded, yaw_accel);
-  for (std::size_t index = 0; index < a.size(); ++index) differs = differs || !(a[index].frame.frame == b[index].frame.frame);
+  for (std::size_t index = 0; index < a.size(); ++index)
+    differs = differs || !(a[index].frame.frame == b[index].frame.frame);
   EXPECT_TRUE(differs);
 }
 
@@ -250,7 +251,8 @@ TEST(MessageFaults, DelayHoldsEachFrameBackByTicksWithItsBytes) {
   const auto faulted = of_id(run(message_fault("delay", "YAW_ACCEL", "ticks = 25")), yaw_accel);
   const auto base = of_id(baseline(), yaw_accel);
   std::vector<std::pair<std::uint64_t, Frame>> expected;
-  for (const Sent& sent : base) expected.emplace_back(in_window(sent.tick) ? sent.tick + 25 : sent.tick, sent.frame.frame);
+  for (const Sent& sent : base)
+    expected.emplace_back(in_window(sent.tick) ? sent.tick + 25 : sent.tick, sent.frame.frame);
   std::sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   ASSERT_EQ(faulted.size(), expected.size());
   for (std::size_t index = 0; index < expected.size(); ++index) {
@@ -301,9 +303,9 @@ TEST(MessageFaults, WrongLengthSendsThatManyBytes) {
 }
 
 TEST(BusFaults, ErrorFramesAndAFloodGoOutAtTheirRateFromTheStartOfTheWindow) {
-  const auto faulted = run(
-      "[[fault]]\nkind = \"error_frames\"\nrate = 100\nstart = 0.1\nend = 0.2\n"
-      "[[fault]]\nkind = \"flood\"\nrate = 2000\nstart = 0.1\nduration = 0.1\n");
+  const auto faulted =
+      run("[[fault]]\nkind = \"error_frames\"\nrate = 100\nstart = 0.1\nend = 0.2\n"
+          "[[fault]]\nkind = \"flood\"\nrate = 2000\nstart = 0.1\nduration = 0.1\n");
   std::vector<std::uint64_t> error_ticks;
   std::vector<std::uint64_t> flood_ticks;
   for (const Sent& sent : faulted) {
@@ -327,10 +329,10 @@ TEST(BusFaults, ErrorFramesAndAFloodGoOutAtTheirRateFromTheStartOfTheWindow) {
 TEST(ReceiveFaults, IgnoreInputDropsTheFramesBeforeTheMonitorSoItsTimeoutActs) {
   // DRIVER_STEERING (timeout 100 ms) ignored from 0.1 s to 0.4 s: timed out from tick 200 on
   // (its last frame accepted at tick 90), fresh again with the frame at tick 400.
-  auto session = session_with(
-      "[[fault]]\nkind = \"ignore_input\"\nmessage = \"DRIVER_STEERING\"\nstart = 0.1\nend = 0.4\n");
-  const std::size_t input = static_cast<std::size_t>(vehicle_mapping().find_input("DRIVER_STEERING") -
-                                                     vehicle_mapping().inputs.data());
+  auto session =
+      session_with("[[fault]]\nkind = \"ignore_input\"\nmessage = \"DRIVER_STEERING\"\nstart = 0.1\nend = 0.4\n");
+  const std::size_t input =
+      static_cast<std::size_t>(vehicle_mapping().find_input("DRIVER_STEERING") - vehicle_mapping().inputs.data());
   std::vector<std::uint64_t> timed_out;
   for (std::uint64_t tick = 0; tick < 600; ++tick) {
     session->tick(tick, driver_frames(tick));
@@ -347,8 +349,7 @@ TEST(FaultCommands, InjectActsFromTheNextTickClearEndsItBadOnesChangeNothing) {
   auto session = session_with("");
   const auto base = run(*baseline_session, 100);
   run(*session, 100);
-  const auto spec =
-      faults::fault_from_json(R"({"name": "live", "kind": "stop", "message": "YAW_ACCEL"})", context());
+  const auto spec = faults::fault_from_json(R"({"name": "live", "kind": "stop", "message": "YAW_ACCEL"})", context());
   const FaultChange injected = session->inject_fault(spec);
   ASSERT_TRUE(injected.ok()) << injected.error;
   EXPECT_EQ(injected.name, "live");
@@ -427,7 +428,8 @@ TEST(FaultSchedule, BadInputsGiveLocatedErrorsWithTheClosestNames) {
       {"[[fault]]\nkind = \"drop\"\nmessage = \"YAW_ACCEL\"\nprobability = -0.1\n",
        "faults.toml:4:15: error: fault 'fault-1': 'probability' = -0.1 is outside [0, 1]"},
       {"[[fault]]\nkind = \"ignore_input\"\nmessage = \"ESC_BRAKE_REQEST\"\n",
-       "faults.toml:3:11: error: fault 'fault-1': no input message 'ESC_BRAKE_REQEST' (did you mean 'ESC_BRAKE_REQUEST'?)"},
+       "faults.toml:3:11: error: fault 'fault-1': no input message 'ESC_BRAKE_REQEST' (did you mean "
+       "'ESC_BRAKE_REQUEST'?)"},
       {"[[fault]]\nkind = \"flood\"\nrate = 10\nid = \"0x210\"\n",
        "faults.toml:4:6: error: fault 'fault-1': 'id' = 0x210 is YAW_ACCEL in the DBC"},
       {"[[fault]]\nkind = \"corrupt_crc\"\nmessage = \"GROUND_TRUTH_POSITION\"\n",

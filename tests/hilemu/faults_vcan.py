@@ -62,7 +62,7 @@ FAULTS = [
     ("ignore_input", "ignore_input", "message", "DRIVER_STEERING", ""),
 ]
 IDS = {"WHEEL_SPEEDS": 0x200, "YAW_ACCEL": 0x210, "STEERING_ANGLE_SENSOR": 0x220, "VEHICLE_SPEED": 0x230}
-CRC_CHECKED = {0x200, 0x210, 0x220, 0x230, 0x3F0}
+CAN_RAW_ERR_FILTER = getattr(socket, "CAN_RAW_ERR_FILTER", 2)  # linux/can/raw.h; not in every Python
 
 
 def window(index):
@@ -314,7 +314,7 @@ def main():
         subprocess.run(["ip", "link", "set", IFACE, "up"], check=True)
         import can
         with can.Bus(interface="socketcan", channel=IFACE) as bus:
-            bus.socket.setsockopt(socket.SOL_CAN_RAW, socket.CAN_RAW_ERR_FILTER, struct.pack("=I", 0x1FFFFFFF))
+            bus.socket.setsockopt(socket.SOL_CAN_RAW, CAN_RAW_ERR_FILTER, struct.pack("=I", 0x1FFFFFFF))
             bus.socket.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
             stop = threading.Event()
 
