@@ -83,6 +83,7 @@ std::string FaultStage::add(FaultSpec spec, std::uint64_t now, std::string& name
                                                               std::max<std::int64_t>(step_.count(), 1)));
     fault.queue.resize(static_cast<std::size_t>(spec.ticks / period + 2));
   }
+  fault.target = target_of(spec.kind);
   fault.number = entered_++;
   fault.spec = std::move(spec);
   name = fault.spec.name;
@@ -131,6 +132,7 @@ void FaultStage::retire_finished(std::uint64_t now) {
 }
 
 void FaultStage::update_filters() {
+  next_change_ = 0;  // begin_tick() looks at every fault again
   std::fill(filtered_.begin(), filtered_.end(), 0);
   for (const Fault& fault : faults_) {
     if (is_signal_fault(fault.spec.kind) && fault.end > fault.start) filtered_[fault.spec.output] = 1;
@@ -149,12 +151,17 @@ std::size_t FaultStage::extra_frame_capacity() const noexcept {
 }
 
 void FaultStage::begin_tick(std::uint64_t tick) noexcept {
+  // Which faults act changes only where one starts or ends: between, the flags stand.
+  if (tick < next_change_) return;
   ignoring_ = false;
   messages_ = false;
   buses_ = false;
+  next_change_ = open_end;
   for (Fault& fault : faults_) {
     fault.active = fault.start <= tick && tick < fault.end;
-    switch (target_of(fault.spec.kind)) {
+    if (fault.start > tick) next_change_ = std::min(next_change_, fault.start);
+    if (fault.end > tick) next_change_ = std::min(next_change_, fault.end);
+    switch (fault.target) {
       case FaultTarget::input:
         ignoring_ = ignoring_ || fault.active;
         break;
@@ -162,8 +169,7 @@ void FaultStage::begin_tick(std::uint64_t tick) noexcept {
         buses_ = buses_ || fault.active;
         break;
       case FaultTarget::message:
-        messages_ = messages_ || fault.active || fault.queue_size > 0 ||
-                    (fault.spec.kind == FaultKind::repeat && tick < fault.start);
+        messages_ = messages_ || fault.active || (fault.spec.kind == FaultKind::repeat && tick < fault.start);
         break;
       case FaultTarget::signal:
         break;
@@ -203,7 +209,7 @@ double FaultStage::filter(std::size_t output, std::uint32_t signal_index, std::u
   const double step_s = static_cast<double>(step_.count()) / 1e9;
   for (Fault& fault : faults_) {
     if (!fault.active || fault.spec.output != output || fault.spec.signal_index != signal_index ||
-        !is_signal_fault(fault.spec.kind)) {
+        fault.target != FaultTarget::signal) {
       continue;
     }
     ++fault.affected;
@@ -264,7 +270,7 @@ void FaultStage::apply_message_faults(std::size_t output, std::uint64_t tick, ca
   for (Fault& fault : faults_) {
     if (!keep) return;
     const FaultSpec& spec = fault.spec;
-    if (spec.output != output || target_of(spec.kind) != FaultTarget::message) continue;
+    if (spec.output != output || fault.target != FaultTarget::message) continue;
     if (!fault.active) {
       if (spec.kind == FaultKind::repeat && tick < fault.start) {
         fault.previous = frame;
@@ -297,6 +303,7 @@ void FaultStage::apply_message_faults(std::size_t output, std::uint64_t tick, ca
           slot.frame = sent;
           slot.due = tick + spec.ticks;
           ++fault.queue_size;
+          ++delayed_;
         }
         ++fault.affected;
         keep = false;
@@ -341,7 +348,7 @@ void FaultStage::apply_message_faults(std::size_t output, std::uint64_t tick, ca
 }
 
 void FaultStage::process_outputs(std::uint64_t tick, std::vector<can::TimedFrame>& frames) noexcept {
-  if (messages_) {
+  if (messages_ || delayed_ > 0) {
     std::size_t kept = 0;
     for (std::size_t index = 0; index < frames.size(); ++index) {
       bool keep = true;
@@ -361,12 +368,13 @@ void FaultStage::process_outputs(std::uint64_t tick, std::vector<can::TimedFrame
         frames.push_back(next.frame);
         fault.queue_head = (fault.queue_head + 1) % fault.queue.size();
         --fault.queue_size;
+        --delayed_;
       }
     }
   }
   if (!buses_) return;
   for (Fault& fault : faults_) {
-    if (!fault.active || target_of(fault.spec.kind) != FaultTarget::bus) continue;
+    if (!fault.active || fault.target != FaultTarget::bus) continue;
     // Frames due before the next tick: the first at the start, then one per interval, each in the
     // tick whose step holds its time (rate x duration frames in a window). Those of ticks that never
     // ran (skipped after an overrun) are not sent late: they are lost with their ticks.

@@ -74,6 +74,7 @@ class FaultStage final : public SignalValueFilter {
   };
   struct Fault {
     FaultSpec spec;
+    FaultTarget target = FaultTarget::signal;
     std::uint64_t start = 0;
     std::uint64_t end = open_end;
     std::uint64_t number = 0;  // in the order faults entered the run: keys its random numbers
@@ -108,10 +109,12 @@ class FaultStage final : public SignalValueFilter {
   std::vector<Fault> faults_;  // capacity max_faults
   std::vector<FaultStatus> retired_;
   std::vector<std::uint8_t> filtered_;  // per output: signal faults on it
-  // Per tick, from begin_tick().
+  // Per tick, from begin_tick(), recomputed only at the next tick a fault starts or ends.
+  std::uint64_t next_change_ = 0;
   bool ignoring_ = false;
-  bool messages_ = false;  // a message fault, a delayed frame or a repeat's tracking
+  bool messages_ = false;  // a message fault or a repeat's tracking
   bool buses_ = false;
+  std::size_t delayed_ = 0;  // frames held by message delays
 };
 
 }  // namespace hilemu::hil::faults

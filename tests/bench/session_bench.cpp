@@ -204,12 +204,18 @@ void BM_SessionTickFaultCost(benchmark::State& state) {
   std::uint64_t tick = 0;
   double without = 0.0;
   double with = 0.0;
+  // Thread CPU time: what the ticks cost, not what other processes take meanwhile.
+  const auto cpu_ns = [] {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<double>(now.tv_sec) * 1e9 + static_cast<double>(now.tv_nsec);
+  };
   const auto batch = [&](Session& session, std::uint64_t first) {
-    const auto begin = std::chrono::steady_clock::now();
+    const double begin = cpu_ns();
     for (std::uint64_t index = first; index < first + 100; ++index) {
       benchmark::DoNotOptimize(session.tick(index, schedule[index % schedule.size()]));
     }
-    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - begin).count();
+    return cpu_ns() - begin;
   };
   for (auto _ : state) {
     without += batch(plain, tick);

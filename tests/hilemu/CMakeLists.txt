@@ -148,6 +148,17 @@ add_dependencies(hilemu_scenario_tests hilemu)
 gtest_discover_tests(hilemu_scenario_tests PROPERTIES LABELS unit)
 
 # hilemu run: the mapping as the command line reports it (no bus needed for --check).
+# Fault schedules (docs/faults.md): the shipped examples load; a bad one stops the run before it starts
+# with every error at its place and the closest names.
+hilemu_cli_test(hilemu_run_check_accepts_the_shipped_sensor_fault_schedule
+  ARGS run --check --faults ${PROJECT_SOURCE_DIR}/hil/faults/examples/sensor_faults.toml
+  CHECKS -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_run_check_accepts_the_shipped_bus_fault_schedule
+  ARGS run --check --faults ${PROJECT_SOURCE_DIR}/hil/faults/examples/bus_disturbance.toml
+  CHECKS -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_run_refuses_a_bad_fault_schedule_with_located_errors
+  ARGS run --check --faults ${data}/bad_faults.toml
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=bad_faults.toml:4:10: error: fault 'fault-1': no signal 'YawRat' in YAW_ACCEL \\(did you mean 'YawRate'\\?\\)\n.*bad_faults.toml:9:11: error: fault 'fault-2': no output message 'YAW_ACEL' \\(did you mean 'YAW_ACCEL'\\?\\)\n.*bad_faults.toml:11:7: error: fault 'fault-2': 'end' \\(2 s, tick 2000\\) is not after 'start'")
 hilemu_cli_test(hilemu_run_check_prints_the_resolved_shipped_mapping
   ARGS run --check
   CHECKS "-DSTDOUT_REGEX=on model fault stop the vehicle outputs.*SteeringWheelAngleCommand +-> steering_wheel_angle.*EMULATOR_STATUS \\(0x3F0\\): every 100 ms from 7 ms.*3 pages"

@@ -326,6 +326,24 @@ TEST(BusFaults, ErrorFramesAndAFloodGoOutAtTheirRateFromTheStartOfTheWindow) {
   EXPECT_EQ(of_id(faulted, yaw_accel).size(), of_id(baseline(), yaw_accel).size());
 }
 
+TEST(BusFaults, TheFramesOfSkippedTicksAreLostNotSentLate) {
+  // A loop that overran skips ticks 105..109: the flood's frames due in them never go out, so the
+  // bus does not get a burst of five at tick 110 (what a late catch-up would send).
+  auto session = session_with("[[fault]]\nkind = \"flood\"\nrate = 1000\nstart = 0.1\nend = 0.12\n");
+  std::vector<std::uint64_t> ticks;
+  for (std::uint64_t tick = 0; tick < 130; ++tick) {
+    if (tick >= 105 && tick < 110) continue;
+    for (const can::TimedFrame& frame : session->tick(tick, driver_frames(tick))) {
+      if (frame.frame.id == 0x7FF) ticks.push_back(tick);
+    }
+  }
+  std::vector<std::uint64_t> expected;
+  for (std::uint64_t tick = 100; tick < 120; ++tick) {
+    if (tick < 105 || tick >= 110) expected.push_back(tick);
+  }
+  EXPECT_EQ(ticks, expected);
+}
+
 TEST(ReceiveFaults, IgnoreInputDropsTheFramesBeforeTheMonitorSoItsTimeoutActs) {
   // DRIVER_STEERING (timeout 100 ms) ignored from 0.1 s to 0.4 s: timed out from tick 200 on
   // (its last frame accepted at tick 90), fresh again with the frame at tick 400.

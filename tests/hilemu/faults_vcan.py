@@ -165,6 +165,21 @@ def skipped_ticks(ticks_log):
     return skipped
 
 
+def applied_frames(ticks_log, input_log):
+    """[(tick, id)] of input.log: R records say which tick applied how many of its next lines."""
+    with open(input_log, encoding="ascii") as file:
+        ids = [int(line.split()[2].split("#")[0], 16) for line in file if line.strip()]
+    applied, line = [], 0
+    with open(ticks_log, encoding="ascii") as file:
+        for record in file:
+            fields = record.split()
+            if fields and fields[0] == "R":
+                tick, count = int(fields[1]), int(fields[2])
+                applied += [(tick, ident) for ident in ids[line:line + count]]
+                line += count
+    return applied
+
+
 # --- checks ----------------------------------------------------------------------------------------------
 
 
@@ -187,7 +202,7 @@ def message_of(fault):
     return None if key is None else target.split(".")[0]
 
 
-def check_faults(checks, faulted, baseline, summary, skipped):
+def check_faults(checks, faulted, baseline, summary, skipped, applied):
     all_faulted, all_baseline = faulted, baseline
     affected = {name: entry["frames_affected"] for name, entry in summary["faults"].items()
                 if isinstance(entry, dict)}
@@ -243,8 +258,11 @@ def check_faults(checks, faulted, baseline, summary, skipped):
             result(f"{name}_frames", len(added))
             continue
         if kind == "ignore_input":
-            checks.expect(affected.get(name, 0) >= 30, f"{name}: {affected.get(name)} driver frames ignored, "
-                          "expected about 40 (every 10 ms for 0.4 s)")
+            # Every DRIVER_STEERING frame of input.log that a tick of the window applied, none other.
+            window_end = start + round(0.4 / STEP)
+            expected = sum(1 for tick, ident in applied if ident == 0x100 and start <= tick < window_end)
+            checks.expect(expected > 0 and affected.get(name, 0) == expected,
+                          f"{name}: {affected.get(name)} driver frames ignored, {expected} received in the window")
             result(f"{name}_frames", affected.get(name, 0))
             continue
         frame_id = IDS[target]
@@ -265,7 +283,10 @@ def check_faults(checks, faulted, baseline, summary, skipped):
         elif kind == "delay":
             delayed = [(t, d) for t, d in fault if start <= t < end + 25]
             # Each frame of the window 25 ticks late with its bytes; after the window the message goes on.
-            expected = [(t + 25, d) for t, d in base_in] + [(t, d) for t, d in base if end <= t < end + 25]
+            # (A frame due in a skipped tick goes out in the first tick run after it.)
+            late = lambda tick: next(t for t in range(tick, tick + 10**6) if t not in skipped)  # noqa: E731
+            expected = [(late(t + 25), d) for t, d in base_in] + [(t, d) for t, d in base if end <= t < end + 25]
+            delayed = [(t, d) for t, d in fault if start <= t < max([end + 25] + [t for t, _ in expected]) + 1]
             ok = sorted(delayed) == sorted(expected)
         elif kind == "repeat":
             before = [d for t, d in base if t < start][-1]
@@ -372,7 +393,8 @@ def main():
     result("skipped_ticks", len(skipped))
     limit = window(len(FAULTS) - 1)[0]  # ignore_input changes the vehicle: compare before it
     baseline = [frame for frame in read_log(baseline_log, start_ns) if frame[0] < limit]
-    check_faults(checks, [frame for frame in faulted if frame[0] < limit], baseline, summary, skipped)
+    applied = applied_frames(os.path.join(recording, "ticks.log"), os.path.join(recording, "input.log"))
+    check_faults(checks, [frame for frame in faulted if frame[0] < limit], baseline, summary, skipped, applied)
     for failure in checks.failures:
         print(f"FAIL: {failure}", flush=True)
     return 1 if checks.failures else 0
