@@ -18,6 +18,10 @@ bool is_signal_fault(FaultKind kind) { return target_of(kind) == FaultTarget::si
 FaultStage::FaultStage(const SignalMapping& mapping, std::chrono::nanoseconds step, const FaultSchedule* schedule)
     : mapping_(mapping), step_(step), filtered_(std::max<std::size_t>(mapping.outputs.size(), 1), 0) {
   faults_.reserve(max_faults);
+  on_output_.resize(filtered_.size());
+  for (std::vector<std::uint8_t>& list : on_output_) list.reserve(max_faults);
+  delays_.reserve(max_faults);
+  bus_faults_.reserve(max_faults);
   if (schedule == nullptr) return;
   seed_ = schedule->seed;
   if (schedule->faults.size() > max_faults) {
@@ -134,8 +138,18 @@ void FaultStage::retire_finished(std::uint64_t now) {
 void FaultStage::update_filters() {
   next_change_ = 0;  // begin_tick() looks at every fault again
   std::fill(filtered_.begin(), filtered_.end(), 0);
-  for (const Fault& fault : faults_) {
+  for (std::vector<std::uint8_t>& list : on_output_) list.clear();
+  delays_.clear();
+  bus_faults_.clear();
+  for (std::size_t index = 0; index < faults_.size(); ++index) {
+    const Fault& fault = faults_[index];
+    const auto number = static_cast<std::uint8_t>(index);
+    if (fault.target == FaultTarget::signal || fault.target == FaultTarget::message) {
+      on_output_[fault.spec.output].push_back(number);
+    }
     if (is_signal_fault(fault.spec.kind) && fault.end > fault.start) filtered_[fault.spec.output] = 1;
+    if (fault.spec.kind == FaultKind::message_delay) delays_.push_back(number);
+    if (fault.target == FaultTarget::bus) bus_faults_.push_back(number);
   }
 }
 
@@ -207,11 +221,9 @@ void FaultStage::sample(std::uint64_t tick, const SourceContext& context) noexce
 
 double FaultStage::filter(std::size_t output, std::uint32_t signal_index, std::uint64_t tick, double value) noexcept {
   const double step_s = static_cast<double>(step_.count()) / 1e9;
-  for (Fault& fault : faults_) {
-    if (!fault.active || fault.spec.output != output || fault.spec.signal_index != signal_index ||
-        fault.target != FaultTarget::signal) {
-      continue;
-    }
+  for (const std::uint8_t index : on_output_[output]) {
+    Fault& fault = faults_[index];
+    if (!fault.active || fault.spec.signal_index != signal_index || fault.target != FaultTarget::signal) continue;
     ++fault.affected;
     const FaultSpec& spec = fault.spec;
     switch (spec.kind) {
@@ -267,10 +279,11 @@ void FaultStage::apply_message_faults(std::size_t output, std::uint64_t tick, ca
                                       bool& keep) noexcept {
   const OutputMapping& mapped = mapping_.outputs[output];
   Frame& frame = sent.frame;
-  for (Fault& fault : faults_) {
+  for (const std::uint8_t index : on_output_[output]) {
     if (!keep) return;
+    Fault& fault = faults_[index];
     const FaultSpec& spec = fault.spec;
-    if (spec.output != output || fault.target != FaultTarget::message) continue;
+    if (fault.target != FaultTarget::message) continue;
     if (!fault.active) {
       if (spec.kind == FaultKind::repeat && tick < fault.start) {
         fault.previous = frame;
@@ -361,7 +374,8 @@ void FaultStage::process_outputs(std::uint64_t tick, std::vector<can::TimedFrame
     }
     frames.resize(kept);
     // Delayed frames due now, after this tick's own (their bytes as encoded then).
-    for (Fault& fault : faults_) {
+    for (const std::uint8_t index : delays_) {
+      Fault& fault = faults_[index];
       while (fault.queue_size > 0 && frames.size() < frames.capacity()) {
         const Delayed& next = fault.queue[fault.queue_head];
         if (next.due > tick) break;
@@ -373,8 +387,9 @@ void FaultStage::process_outputs(std::uint64_t tick, std::vector<can::TimedFrame
     }
   }
   if (!buses_) return;
-  for (Fault& fault : faults_) {
-    if (!fault.active || fault.target != FaultTarget::bus) continue;
+  for (const std::uint8_t index : bus_faults_) {
+    Fault& fault = faults_[index];
+    if (!fault.active) continue;
     // Frames due before the next tick: the first at the start, then one per interval, each in the
     // tick whose step holds its time (rate x duration frames in a window). Those of ticks that never
     // ran (skipped after an overrun) are not sent late: they are lost with their ticks.

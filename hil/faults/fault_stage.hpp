@@ -109,6 +109,12 @@ class FaultStage final : public SignalValueFilter {
   std::vector<Fault> faults_;  // capacity max_faults
   std::vector<FaultStatus> retired_;
   std::vector<std::uint8_t> filtered_;  // per output: signal faults on it
+  // Indices into faults_ (rebuilt by update_filters(), capacities reserved at construction): the
+  // faults on each output, the message delays, the bus faults. The per-frame and per-signal paths
+  // walk these, not every fault.
+  std::vector<std::vector<std::uint8_t>> on_output_;
+  std::vector<std::uint8_t> delays_;
+  std::vector<std::uint8_t> bus_faults_;
   // Per tick, from begin_tick(), recomputed only at the next tick a fault starts or ends.
   std::uint64_t next_change_ = 0;
   bool ignoring_ = false;
