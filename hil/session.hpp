@@ -14,6 +14,10 @@
 // encoded (output_scheduler.hpp). A frame
 // received before tick n is applied in tick n, and the frames tick n returns already reflect it.
 //
+// Faults (hil/faults/, docs/faults.md) act inside the tick: received frames of an ignored input are
+// dropped before the monitor, signal faults change values before encoding, message and bus faults
+// act on the encoded frames; they enter with SessionOptions::faults or inject_fault().
+//
 // Nothing on the tick path allocates or formats text; notices go to a NoticeSink.
 //
 // Model fault: after the model steps, the session checks that the model's state is finite (one sum
@@ -123,6 +127,8 @@ class Session {
   FaultChange clear_fault(std::string_view name);
   std::size_t clear_all_faults();
   const faults::FaultStage& faults() const noexcept { return faults_; }
+  // What faults::fault_from_json() and build_fault() need to check a fault against this session.
+  faults::FaultContext fault_context() const noexcept { return {mapping_, database_, step_}; }
 
   std::chrono::nanoseconds step() const noexcept { return step_; }
   std::optional<std::uint64_t> last_tick() const noexcept { return last_tick_; }
