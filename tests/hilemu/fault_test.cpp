@@ -367,7 +367,8 @@ TEST(FaultCommands, InjectActsFromTheNextTickClearEndsItBadOnesChangeNothing) {
   auto session = session_with("");
   const auto base = run(*baseline_session, 100);
   run(*session, 100);
-  const auto spec = faults::fault_from_json(R"({"name": "live", "kind": "stop", "message": "YAW_ACCEL"})", context());
+  const auto spec =
+      faults::fault_from_json(R"({"name": "live", "kind": "stop", "message": "YAW_ACCEL"})", session->fault_context());
   const FaultChange injected = session->inject_fault(spec);
   ASSERT_TRUE(injected.ok()) << injected.error;
   EXPECT_EQ(injected.name, "live");
