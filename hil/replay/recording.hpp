@@ -8,6 +8,7 @@
 //                tick: start_time + tick * step; the finish() frames last
 //   ticks.log    how the session consumed input.log: which tick applied which lines, skipped ticks,
 //                the timing figures fed by set_timing(), the end (one record per line, below)
+//   faults.toml  hilemu run --faults only: a copy of the fault schedule (docs/faults.md)
 //   config.toml  the set-up: version, DBC / mapping / preset (and road) files and their SHA-256, step, options,
 //                and the outcome (ticks, frames, drops)
 //
@@ -45,6 +46,8 @@ inline constexpr std::string_view recording_input_file = "input.log";
 inline constexpr std::string_view recording_output_file = "output.log";
 inline constexpr std::string_view recording_ticks_file = "ticks.log";
 inline constexpr std::string_view recording_config_file = "config.toml";
+// The fault schedule of a run with --faults, copied into the recording (docs/faults.md).
+inline constexpr std::string_view recording_faults_file = "faults.toml";
 // 2: the run's buses as [[buses]] (name, interface); 1 (read, no longer written): one `interface`.
 inline constexpr int recording_format_version = 2;
 
@@ -105,6 +108,9 @@ struct RecordingConfig {
   RecordedFile dbc;
   RecordedFile mapping;
   std::optional<RecordedFile> road;  // [road] (hilemu run --road): absent for a run without one
+  // [faults] (hilemu run --faults): the schedule as given, its copy (path "faults.toml", relative to
+  // the recording) and the SHA-256 of its bytes; absent for a run without faults.
+  std::optional<RecordedFile> faults;
   double step_s = 0.001;
   std::int64_t step_ns = 1'000'000;
   double speed_kmh = 0.0;

@@ -157,6 +157,17 @@ add_dependencies(hilemu_scenario_tests hilemu)
 gtest_discover_tests(hilemu_scenario_tests PROPERTIES LABELS unit)
 
 # hilemu run: the mapping as the command line reports it (no bus needed for --check).
+# Fault schedules (docs/faults.md): the shipped examples load; a bad one stops the run before it starts
+# with every error at its place and the closest names.
+hilemu_cli_test(hilemu_run_check_accepts_the_shipped_sensor_fault_schedule
+  ARGS run --check --faults ${PROJECT_SOURCE_DIR}/hil/faults/examples/sensor_faults.toml
+  CHECKS -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_run_check_accepts_the_shipped_bus_fault_schedule
+  ARGS run --check --faults ${PROJECT_SOURCE_DIR}/hil/faults/examples/bus_disturbance.toml
+  CHECKS -DEMPTY_STDERR=ON)
+hilemu_cli_test(hilemu_run_refuses_a_bad_fault_schedule_with_located_errors
+  ARGS run --check --faults ${data}/bad_faults.toml
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=bad_faults.toml:4:10: error: fault 'fault-1': no signal 'YawRat' in YAW_ACCEL \\(did you mean 'YawRate'\\?\\)\n.*bad_faults.toml:9:11: error: fault 'fault-2': no output message 'YAW_ACEL' \\(did you mean 'YAW_ACCEL'\\?\\)\n.*bad_faults.toml:11:7: error: fault 'fault-2': 'end' \\(2 s, tick 2000\\) is not after 'start'")
 hilemu_cli_test(hilemu_run_check_prints_the_resolved_shipped_mapping
   ARGS run --check
   CHECKS "-DSTDOUT_REGEX=on model fault stop the vehicle outputs.*SteeringWheelAngleCommand +-> steering_wheel_angle.*EMULATOR_STATUS \\(0x3F0\\): every 100 ms from 7 ms.*3 pages"
@@ -278,6 +289,7 @@ add_executable(hilemu_core_tests
   core_support.cpp
   e2e_protection_test.cpp
   e2e_resync_test.cpp
+  fault_test.cpp
   live_runner_test.cpp
   mapping_buses_test.cpp
   mapping_file_test.cpp
@@ -315,6 +327,13 @@ add_test(NAME hilemu_run_example_esc_settles_a_sine_with_dwell_over_can
 set_tests_properties(hilemu_run_example_esc_settles_a_sine_with_dwell_over_can PROPERTIES LABELS vcan TIMEOUT 600
                      SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
+# Every fault kind of a schedule on the bus (hilemu run --faults, docs/faults.md): a python-can peer sees
+# exactly the scheduled effect, by tick, against the same run replayed without faults (label vcan).
+add_test(NAME hilemu_run_faults_every_kind_on_the_bus
+         COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/faults_vcan.py $<TARGET_FILE:hilemu>)
+set_tests_properties(hilemu_run_faults_every_kind_on_the_bus PROPERTIES LABELS vcan TIMEOUT 900
+                     SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
+
 # The whole FMVSS 126 test live (hilemu run --scenario fmvss126 --lock-step) with the example ESC over CAN
 # (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (label vcan).
 add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can
@@ -326,6 +345,7 @@ set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_ste
 # output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
 add_executable(hilemu_replay_tests
   core_support.cpp
+  fault_replay_test.cpp
   multi_bus_test.cpp
   output_comparison_test.cpp
   recorder_test.cpp
