@@ -5,6 +5,10 @@
 # know no SocketCAN, no clock and no log format; live/ and replay/ build on the core.
 add_library(hilemu_hil STATIC
   bus_interfaces.cpp
+  control/command.cpp
+  control/command_channel.cpp
+  control/control_client.cpp
+  control/control_endpoint.cpp
   data_directories.cpp
   e2e_protection.cpp
   input_monitor.cpp

@@ -52,6 +52,7 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
     const double mu = *options_.friction_coefficient;
     base_inputs_.road.friction_coefficient = {mu, mu, mu, mu};
   }
+  setup_road_ = base_inputs_.road;
   if (options_.scenario) {
     const ScenarioDrive& drive = *options_.scenario;
     series_ = emulator::manoeuvres::make_series(*drive.definition, drive.parameters, drive.settings, drive.options);
@@ -87,6 +88,7 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
   monitor_.update_health(index, notices_);
   inputs_ = base_inputs_;
   monitor_.apply(inputs_);
+  apply_overrides(inputs_);
   if (!model_fault_tick_) {
     if (driver_) {
       for (std::uint64_t step = 0; step < steps; ++step) drive_one_step(first + step);
@@ -94,6 +96,7 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
       // As the offline runner: the conditions under the wheels before the step, the distance after.
       for (std::uint64_t step = 0; step < steps; ++step) {
         inputs_.road = road_->conditions();
+        apply_overrides(inputs_);
         vehicle_.step(inputs_);
         road_->advance(vehicle_.outputs(), vehicle_.step_size());
       }
@@ -135,11 +138,13 @@ void Session::drive_one_step(std::uint64_t index) {
   if (driver_finished_) {
     driver_->hold(driver_inputs_, true);
     if (options_.driver_override) monitor_.apply_fresh(driver_inputs_);
+    apply_overrides(driver_inputs_);
     vehicle_.step(driver_inputs_);
     return;
   }
   recorder_.sample(driver_->command(vehicle_.outputs(), driver_inputs_, true), vehicle_.outputs());
   if (options_.driver_override) monitor_.apply_fresh(driver_inputs_);
+  apply_overrides(driver_inputs_);
   vehicle_.step(driver_inputs_);
   driver_->stepped(vehicle_.outputs());
   if (!driver_->next_step(vehicle_.outputs())) end_run(index + 1);
@@ -171,6 +176,44 @@ void Session::begin_runs(std::uint64_t index) {
     series_->finished(recorder_.recording());
   }
   driver_finished_ = true;
+}
+
+void Session::set_friction_override(const emulator::PerWheel<std::optional<double>>& friction) noexcept {
+  friction_override_ = friction;
+  any_override_ = wind_override_.has_value() ||
+                  std::any_of(friction.begin(), friction.end(), [](const auto& mu) { return mu.has_value(); });
+}
+
+void Session::set_wind_override(const std::optional<emulator::Wind>& wind) noexcept {
+  wind_override_ = wind;
+  any_override_ = wind.has_value() || std::any_of(friction_override_.begin(), friction_override_.end(),
+                                                  [](const auto& mu) { return mu.has_value(); });
+}
+
+void Session::start_scenario(std::shared_ptr<const ScenarioDrive>& drive) {
+  options_.scenario.swap(drive);
+  scenario_controlled_ = true;
+  reset_scenario();
+}
+
+bool Session::stop_scenario() noexcept {
+  if (!scenario_running()) return false;
+  scenario_controlled_ = true;
+  driver_.reset();
+  driver_finished_ = true;
+  base_inputs_.road = setup_road_;
+  return true;
+}
+
+bool Session::reset_scenario() {
+  if (!options_.scenario) return false;
+  scenario_controlled_ = true;
+  const ScenarioDrive& drive = *options_.scenario;
+  series_ = emulator::manoeuvres::make_series(*drive.definition, drive.parameters, drive.settings, drive.options);
+  base_inputs_.road = drive.first_run.road;
+  // The next tick is the first of the new run (a command is applied between two ticks).
+  begin_runs(last_tick_ ? *last_tick_ + 1 : 0);
+  return true;
 }
 
 void Session::update_status(std::uint64_t index) noexcept {

@@ -105,10 +105,32 @@ class Session {
   // An input like the frames: a recording must store it to reproduce the status frames.
   void set_timing(const TimingFigures& timing) noexcept { status_.timing = timing; }
 
+  // Live control (hil/control/, docs/control.md): inputs of the session like the frames, applied
+  // between two ticks and recorded, so a replay applies them before the same tick. The friction of
+  // the wheels given (FL, FR, RL, RR; nullopt: not overridden) and the wind replace what the road,
+  // the mapping or the scenario says, before every model step from the next tick on; nullopt clears.
+  void set_friction_override(const emulator::PerWheel<std::optional<double>>& friction) noexcept;
+  void set_wind_override(const std::optional<emulator::Wind>& wind) noexcept;
+  const emulator::PerWheel<std::optional<double>>& friction_override() const noexcept { return friction_override_; }
+  const std::optional<emulator::Wind>& wind_override() const noexcept { return wind_override_; }
+  // Starts `drive`'s series from its first run at the next tick (the vehicle reset to its start, as
+  // at set-up); the drive it replaces is swapped into `drive`, so the caller releases it (off the
+  // loop thread). Allocates (the series, its recording buffers): a rare operator action.
+  void start_scenario(std::shared_ptr<const ScenarioDrive>& drive);
+  // Ends the scenario's driver now (the vehicle keeps its state; the road of the set-up again);
+  // false when no scenario is driving.
+  bool stop_scenario() noexcept;
+  // Starts the current (or last) scenario again from its first run; false when there never was one.
+  bool reset_scenario();
+  // Whether the scenario's driver is driving (a run not yet over).
+  bool scenario_running() const noexcept { return driver_.has_value() && !driver_finished_; }
+  const std::shared_ptr<const ScenarioDrive>& scenario_drive() const noexcept { return options_.scenario; }
+
   std::chrono::nanoseconds step() const noexcept { return step_; }
   std::optional<std::uint64_t> last_tick() const noexcept { return last_tick_; }
   // With a scenario: the last run of its series has run its last step (the run may end).
-  bool manoeuvre_finished() const noexcept { return series_ && driver_finished_; }
+  // Never after a scenario command (start, stop, reset): a controlled run ends by its controller.
+  bool manoeuvre_finished() const noexcept { return series_ && driver_finished_ && !scenario_controlled_; }
   // With a scenario: its name ("" without) and its series (runs finished, error, summarise()); null without.
   const std::string& scenario_name() const noexcept {
     static const std::string none;
@@ -131,6 +153,13 @@ class Session {
 
  private:
   void update_status(std::uint64_t index) noexcept;
+  void apply_overrides(emulator::VehicleInputs& inputs) const noexcept {
+    if (!any_override_) return;
+    for (std::size_t wheel = 0; wheel < friction_override_.size(); ++wheel) {
+      if (friction_override_[wheel]) inputs.road.friction_coefficient[wheel] = *friction_override_[wheel];
+    }
+    if (wind_override_) inputs.wind = *wind_override_;
+  }
   void drive_one_step(std::uint64_t index);
   // Ends the current run (its recording into the series) and begins the next with a step left, if any.
   void end_run(std::uint64_t index);
@@ -161,6 +190,11 @@ class Session {
   std::optional<emulator::manoeuvres::ManoeuvreDriver> driver_;
   bool driver_finished_ = false;
   std::optional<emulator::RoadTracker> road_;  // options_.road without a scenario
+  emulator::RoadConditions setup_road_;        // the road before any scenario (restored by stop_scenario)
+  emulator::PerWheel<std::optional<double>> friction_override_{};
+  std::optional<emulator::Wind> wind_override_;
+  bool any_override_ = false;
+  bool scenario_controlled_ = false;
 };
 
 }  // namespace hilemu::hil

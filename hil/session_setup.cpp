@@ -66,55 +66,22 @@ SetupFile given_or_read(const std::optional<SetupFile>& given, const fs::path& p
 }
 
 std::shared_ptr<const ScenarioDrive> make_scenario_drive(const Setup& setup) {
-  namespace manoeuvres = emulator::manoeuvres;
   const SetupOptions& options = setup.options;
-  const manoeuvres::ScenarioDefinition* definition = manoeuvres::find_scenario(options.scenario);
-  if (definition == nullptr) {
-    std::vector<std::string> names;
-    for (const auto& known : manoeuvres::scenario_catalogue()) names.push_back(known.name);
-    throw SetupError("--scenario: unknown scenario '" + options.scenario + "'" + did_you_mean(options.scenario, names) +
-                     " (hilemu scenario --list)");
-  }
   // The scenario sets the start speed and the road: a --speed or --friction beside it would be
   // silently overridden, so it is refused with what to give instead.
-  if (options.speed_kmh != 0.0) {
+  const emulator::manoeuvres::ScenarioDefinition* definition = emulator::manoeuvres::find_scenario(options.scenario);
+  if (definition != nullptr && options.speed_kmh != 0.0) {
     throw SetupError("--speed: the scenario " + definition->name +
                      " sets the start speed; give it as --scenario-option speed=KMH where the scenario has that option "
                      "(hilemu scenario " +
                      definition->name + " --help)");
   }
-  if (options.friction) {
+  if (definition != nullptr && options.friction) {
     throw SetupError("--friction: the scenario " + definition->name +
                      " sets the road; give --scenario-option mu=MU (and mu-right=MU) or --road FILE|NAME");
   }
-  manoeuvres::RunSettings settings;
-  settings.step_size = options.step;
-  settings.model = setup.model;
-  if (options.scenario_driver == "seed001") {
-    settings.speed_controller = manoeuvres::SpeedControllerSettings::seed001();
-  } else if (options.scenario_driver == "seed002") {
-    settings.speed_controller = manoeuvres::SpeedControllerSettings::seed002();
-  } else {
-    throw SetupError("--scenario-driver: unknown speed controller '" + options.scenario_driver + "'" +
-                     did_you_mean(options.scenario_driver, {"seed001", "seed002"}));
-  }
-  auto drive = std::make_shared<ScenarioDrive>();
-  drive->name = definition->name;
-  drive->definition = definition;
-  drive->parameters = setup.parameters;
-  drive->settings = settings;
-  drive->series = definition->make_series != nullptr;
-  try {
-    manoeuvres::OptionValues given(options.scenario_options.begin(), options.scenario_options.end());
-    drive->options = manoeuvres::scenario_options(*definition, given);
-    // Made once here so that a bad option fails at set-up, with the option's name, and the log can
-    // say what the first run drives; each session makes its own.
-    const auto series = manoeuvres::make_series(*definition, drive->parameters, drive->settings, drive->options);
-    if (const manoeuvres::SeriesRun* first = series->next()) drive->first_run = first->manoeuvre;
-  } catch (const manoeuvres::ScenarioError& error) {
-    throw SetupError(std::string("--scenario-option: ") + error.what());
-  }
-  return drive;
+  return make_scenario_drive(setup, options.scenario, options.scenario_options, options.scenario_driver,
+                             {"--scenario", "--scenario-option", "--scenario-driver"});
 }
 
 // The road of --road (or the replay's file): read within the road files' own limit, parsed with
@@ -166,6 +133,48 @@ SetupFile read_setup_file(const fs::path& path) {
   SetupFile file{absolute_path(path), {}};
   file.bytes = read_regular_file(file.path, max_setup_file_bytes);
   return file;
+}
+
+std::shared_ptr<const ScenarioDrive> make_scenario_drive(const Setup& setup, const std::string& name,
+                                                         const std::map<std::string, double, std::less<>>& given,
+                                                         const std::string& driver,
+                                                         const ScenarioArgumentNames& where) {
+  namespace manoeuvres = emulator::manoeuvres;
+  const manoeuvres::ScenarioDefinition* definition = manoeuvres::find_scenario(name);
+  if (definition == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& known : manoeuvres::scenario_catalogue()) names.push_back(known.name);
+    throw SetupError(where.name + ": unknown scenario '" + name + "'" + did_you_mean(name, names) +
+                     " (hilemu scenario --list)");
+  }
+  manoeuvres::RunSettings settings;
+  settings.step_size = setup.options.step;
+  settings.model = setup.model;
+  if (driver == "seed001") {
+    settings.speed_controller = manoeuvres::SpeedControllerSettings::seed001();
+  } else if (driver == "seed002") {
+    settings.speed_controller = manoeuvres::SpeedControllerSettings::seed002();
+  } else {
+    throw SetupError(where.driver + ": unknown speed controller '" + driver + "'" +
+                     did_you_mean(driver, {"seed001", "seed002"}));
+  }
+  auto drive = std::make_shared<ScenarioDrive>();
+  drive->name = definition->name;
+  drive->definition = definition;
+  drive->parameters = setup.parameters;
+  drive->settings = settings;
+  drive->series = definition->make_series != nullptr;
+  try {
+    manoeuvres::OptionValues values(given.begin(), given.end());
+    drive->options = manoeuvres::scenario_options(*definition, values);
+    // Made once here so that a bad option fails at set-up, with the option's name, and the log can
+    // say what the first run drives; each session makes its own.
+    const auto series = manoeuvres::make_series(*definition, drive->parameters, drive->settings, drive->options);
+    if (const manoeuvres::SeriesRun* first = series->next()) drive->first_run = first->manoeuvre;
+  } catch (const manoeuvres::ScenarioError& error) {
+    throw SetupError(where.options + ": " + error.what());
+  }
+  return drive;
 }
 
 fs::path default_dbc() {

@@ -102,6 +102,21 @@ struct Setup {
 // Throws SetupError; a file that is not a regular file or is too large: FileReadError.
 Setup load_setup(const SetupOptions& options, const SetupFiles& files = {});
 
+// What to call the arguments of a scenario in an error: the options' names on the command line,
+// a control command's keys live (hil/control).
+struct ScenarioArgumentNames {
+  std::string name;
+  std::string options;
+  std::string driver;
+};
+
+// The scenario `name` with these options (the rest: defaults) and speed controller ("seed001",
+// "seed002") for a session of `setup` (its vehicle, step, model and road), its first run made once
+// to check the options. Throws SetupError naming the argument (`where`).
+std::shared_ptr<const ScenarioDrive> make_scenario_drive(const Setup& setup, const std::string& name,
+                                                         const std::map<std::string, double, std::less<>>& options,
+                                                         const std::string& driver, const ScenarioArgumentNames& where);
+
 // The shipped database, hilemu_vehicle.dbc, in the first of data_directories() that has it.
 // Throws SetupError (usage) listing the places searched.
 std::filesystem::path default_dbc();

@@ -10,6 +10,8 @@
 #include "can_io/transport_error.hpp"
 #include "common/error.hpp"
 #include "hil/bus_interfaces.hpp"
+#include "hil/control/command_channel.hpp"
+#include "hil/control/control_endpoint.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/live/notice_log.hpp"
 #include "hil/live/run_summary.hpp"
@@ -93,6 +95,22 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
     record.buffer_entries = request.record_buffer;
     recorder = std::make_unique<Recorder>(record, make_recording_config(setup, interfaces));
   }
+  std::unique_ptr<control::CommandChannel> commands;
+  std::unique_ptr<control::ControlEndpoint> endpoint;
+  if (!request.control.empty() || !request.control_tcp.empty()) {
+    commands = std::make_unique<control::CommandChannel>();
+    control::EndpointOptions endpoint_options;
+    endpoint_options.socket_path = request.control;
+    endpoint_options.tcp = request.control_tcp;
+    endpoint_options.allow_remote = request.control_allow_remote;
+    endpoint = std::make_unique<control::ControlEndpoint>(endpoint_options, setup, *commands);
+    live.control = commands.get();
+    logger->info("control API on {}{}", request.control.empty() ? std::string() : request.control,
+                 endpoint->tcp_port()
+                     ? fmt::format("{}tcp {}:{}", request.control.empty() ? "" : " and ",
+                                   request.control_tcp.substr(0, request.control_tcp.rfind(':')), *endpoint->tcp_port())
+                     : std::string());
+  }
   LiveRunner runner(session, live, logger, recorder.get());
   realtime::StopOnSignals stop_on_signals(runner.stop_flag());
 
@@ -118,25 +136,41 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
     result = runner.run(ports.ports());
     ports.add_statistics(result);
   } catch (const can_io::TransportError&) {
+    endpoint.reset();
     notices.stop();
     if (recorder && recorder->stop("error").ticks == 0) {
       // Nothing ran: leave no half recording behind (the directory may be used again).
-      for (const std::string_view name :
-           {recording_config_file, recording_input_file, recording_output_file, recording_ticks_file}) {
+      for (const std::string_view name : {recording_config_file, recording_input_file, recording_output_file,
+                                          recording_ticks_file, recording_control_file}) {
         std::filesystem::remove(std::filesystem::path(request.record) / name);
       }
     }
     throw;
   }
+  // The answers given (the `stop` command's too) are written before the endpoint closes.
+  if (endpoint) endpoint->close();
   notices.stop();
   std::optional<RecorderStatistics> recorded;
   if (recorder) {
-    recorded = recorder->stop(result.loop.reason == realtime::StopReason::tick_limit_reached        ? "duration"
+    recorded = recorder->stop(result.stopped_by_control                                             ? "control"
+                              : result.loop.reason == realtime::StopReason::tick_limit_reached      ? "duration"
                               : result.loop.reason == realtime::StopReason::callback_returned_false ? "manoeuvre"
                                                                                                     : "signal");
   }
   LiveRunOutcome outcome{run_summary(session, result), exit_code(ExitStatus::success), {}};
   Summary& summary = outcome.summary;
+  if (commands) {
+    summary.section("control", "control API")
+        .count("commands_applied", "commands applied", commands->commands_applied())
+        .count("commands_refused", "refused by the session", commands->commands_refused())
+        .count("markers", "markers", commands->markers())
+        .count("connections", "connections", endpoint->statistics().connections)
+        .count("refused_connections", "connections refused (too many)", endpoint->statistics().refused_connections)
+        .count("requests", "requests", endpoint->statistics().requests)
+        .count("bad_requests", "bad requests", endpoint->statistics().bad_requests)
+        .count("busy", "answered busy", endpoint->statistics().busy)
+        .text("stopped_by", "stopped by", result.stopped_by_control ? "a stop command" : "not by a command");
+  }
   if (recorded) {
     summary.section("recording", "recorded into " + request.record)
         .text("directory", "directory", request.record)
@@ -145,6 +179,8 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
         .count("ticks", "ticks", recorded->ticks)
         .count("dropped_ticks", "ticks dropped", recorded->dropped_ticks)
         .count("dropped_frames", "frames dropped", recorded->dropped_frames)
+        .count("commands", "control commands", recorded->commands)
+        .count("dropped_commands", "control commands dropped", recorded->dropped_commands)
         .count("write_errors", "write errors", recorded->write_errors);
     if (recorded->dropped_ticks != 0 || recorded->dropped_frames != 0 || recorded->write_errors != 0) {
       logger->error(

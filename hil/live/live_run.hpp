@@ -31,6 +31,11 @@ struct LiveRunRequest {
   std::size_t record_buffer = 1 << 16;
   // --lock-step [--lock-step-timeout MS]: a virtual clock that waits for the ECU (lock_step_gate.hpp)
   std::optional<std::chrono::milliseconds> lock_step_timeout;
+  // --control PATH, --control-tcp HOST:PORT, --control-allow-remote: the live control API
+  // (hil/control/, docs/control.md); both empty: none.
+  std::string control;
+  std::string control_tcp;
+  bool control_allow_remote = false;
 };
 
 struct LiveRunOutcome {

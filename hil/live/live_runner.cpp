@@ -114,7 +114,9 @@ LiveResult LiveRunner::run(std::span<BusPort* const> ports) {
     drain();
     if (gate_) count = gate_->release(tick.index, received);
     const std::span<const can::TimedFrame> frames(received.data(), count);
+    if (options_.control != nullptr) options_.control->before_tick(session_, tick.index, observer_);
     const std::span<const can::TimedFrame> sent = session_.tick(tick.index, frames);
+    if (options_.control != nullptr) options_.control->after_tick(session_, tick.index);
     count = 0;
     send_all(sent);
     if (gate_) gate_->tick_ran(tick.index);
@@ -126,6 +128,7 @@ LiveResult LiveRunner::run(std::span<BusPort* const> ports) {
       }
     }
     if (observer_ != nullptr) observer_->on_tick(tick.index, frames, sent, new_timing);
+    if (options_.control != nullptr && options_.control->stop_requested()) return false;
     return !(options_.stop_when_manoeuvre_ends && session_.manoeuvre_finished());
   };
 
@@ -134,6 +137,7 @@ LiveResult LiveRunner::run(std::span<BusPort* const> ports) {
   send_all(final_frames);
   if (observer_ != nullptr) observer_->on_finish(session_.last_tick().value_or(0), final_frames);
   result.timing = loop_.statistics().summary();
+  result.stopped_by_control = options_.control != nullptr && options_.control->stop_requested();
   if (gate_) result.lock_step = LockStepResult{gate_->waits(), gate_->timeouts(), gate_->dropped()};
   return result;
 }

@@ -31,6 +31,7 @@
 #include "can_io/socketcan_bus.hpp"
 #include "realtime/fixed_step_loop.hpp"
 #include "realtime/tuning.hpp"
+#include "hil/control/command_channel.hpp"
 #include "hil/live/lock_step_gate.hpp"
 #include "hil/session.hpp"
 
@@ -51,7 +52,9 @@ class BusPort {
   virtual bool poll_event(can_io::BusEvent& event) noexcept = 0;
 };
 
-class TickObserver {
+// The recording hook; also takes the record of each applied control command (on_command, before
+// the tick it applies to).
+class TickObserver : public control::CommandRecordSink {
  public:
   virtual ~TickObserver() = default;
   // After each tick, on the loop thread; must not block. `timing` is set when the session got new
@@ -73,6 +76,10 @@ struct LiveOptions {
   std::optional<std::chrono::nanoseconds> lock_step_timeout;
   // With a scenario (SessionOptions::scenario): stop after the tick in which its manoeuvre ended.
   bool stop_when_manoeuvre_ends = true;
+  // Set: the live control API's commands (hil/control/) are applied at each tick boundary; a
+  // `stop` ends the run after its tick (LoopResult reason: callback_returned_false, LiveResult::
+  // stopped_by_control).
+  control::CommandChannel* control = nullptr;
 };
 
 // What lock-step waited for (LiveResult::lock_step, set only in lock-step).
@@ -101,6 +108,7 @@ struct LiveResult {
   std::uint64_t frames_sent = 0;
   std::vector<realtime::TuningResult> tuning;
   std::optional<LockStepResult> lock_step;
+  bool stopped_by_control = false;  // a `stop` command ended the run
 };
 
 class LiveRunner {

@@ -73,7 +73,8 @@ bool write_all(int fd, std::string_view text) {
 Recorder::Recorder(RecorderOptions options, RecordingConfig config)
     : options_(std::move(options)),
       config_(std::move(config)),
-      ring_(std::max<std::size_t>(options_.buffer_entries, 16)) {
+      ring_(std::max<std::size_t>(options_.buffer_entries, 16)),
+      commands_(std::max<std::size_t>(options_.control_entries, 16)) {
   if (config_.buses.empty()) throw RecordingError("the recording's configuration names no bus");
   const std::string directory = options_.directory.string();
   std::error_code error;
@@ -88,7 +89,7 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
   }
   try {
     for (const std::string_view name : {recording_config_file, temporary_config_file, recording_input_file,
-                                        recording_output_file, recording_ticks_file}) {
+                                        recording_output_file, recording_ticks_file, recording_control_file}) {
       struct stat status {};
       if (::fstatat(directory_fd_, std::string(name).c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
         if (errno == ENOENT) continue;
@@ -120,6 +121,14 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
                                        (options_.directory / recording_ticks_file).string(), reason(open_error)));
     }
     std::setvbuf(ticks_, nullptr, _IOFBF, file_buffer_bytes);
+    const int control_fd = create_file(recording_control_file);
+    control_ = ::fdopen(control_fd, "w");
+    if (control_ == nullptr) {
+      const int open_error = errno;
+      ::close(control_fd);
+      throw RecordingError(fmt::format("{}: error: cannot open the file: {}",
+                                       (options_.directory / recording_control_file).string(), reason(open_error)));
+    }
   } catch (...) {
     if (ticks_ != nullptr) std::fclose(ticks_);
     ticks_ = nullptr;
@@ -134,6 +143,8 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
 
 Recorder::~Recorder() {
   if (!stopped_) stop("aborted");
+  CommandEntry entry;
+  while (commands_.pop(entry)) delete entry.record;
   if (directory_fd_ >= 0) ::close(directory_fd_);
 }
 
@@ -230,6 +241,14 @@ void Recorder::on_finish(std::uint64_t tick, std::span<const can::TimedFrame> se
   }
 }
 
+void Recorder::on_command(std::uint64_t tick, std::unique_ptr<std::string>& record) noexcept {
+  if (!commands_.push({tick, record.get()})) {
+    dropped_commands_.fetch_add(1, std::memory_order_relaxed);
+    return;  // the command keeps its record (freed with it, on the endpoint's thread)
+  }
+  record.release();
+}
+
 void Recorder::write_loop() {
   std::unique_lock lock(mutex_);
   while (!stopping_) {
@@ -248,6 +267,14 @@ void Recorder::drain() {
     if (count == 0) break;
     for (std::size_t index = 0; index < count; ++index) consume(batch_[index]);
   }
+  CommandEntry command;
+  while (commands_.pop(command)) {
+    const std::unique_ptr<std::string> record(command.record);
+    if (std::fprintf(control_, "%llu ", static_cast<unsigned long long>(command.tick)) < 0) ++statistics_.write_errors;
+    write_line(control_, *record);
+    ++statistics_.commands;
+  }
+  if (std::fflush(control_) != 0) ++statistics_.write_errors;
   on_logs(&can::FrameLogWriter::flush);
   if (std::fflush(ticks_) != 0) ++statistics_.write_errors;
 }
@@ -398,6 +425,12 @@ RecorderStatistics Recorder::stop(const std::string& stop_reason) {
   sync(::fileno(ticks_));
   if (std::fclose(ticks_) != 0) ++statistics_.write_errors;
   ticks_ = nullptr;
+  if (std::fflush(control_) != 0) ++statistics_.write_errors;
+  sync(::fileno(control_));
+  if (std::fclose(control_) != 0) ++statistics_.write_errors;
+  control_ = nullptr;
+  statistics_.dropped_commands = dropped_commands_.load(std::memory_order_relaxed);
+  statistics_.write_errors += statistics_.dropped_commands;
   // Ticks dropped at the very end (after the last recorded one) have no later entry to carry them.
   statistics_.dropped_ticks = dropped_ticks();
   statistics_.dropped_frames = dropped_frames();

@@ -41,7 +41,8 @@ struct RecorderOptions {
   std::filesystem::path directory;  // created if missing; must not be a link, nor hold any file (or
                                     // link) named like one of the recording's (config.toml.tmp too)
   std::chrono::nanoseconds step{1'000'000};
-  std::size_t buffer_entries = 1 << 16;  // one entry per frame plus one per tick that has frames
+  std::size_t buffer_entries = 1 << 16;   // one entry per frame plus one per tick that has frames
+  std::size_t control_entries = 1 << 14;  // control commands between two writes (20 ms)
   std::chrono::milliseconds flush_interval{20};
   bool overwrite = false;  // remove (unlink, never follow) those names first instead of refusing
 };
@@ -52,7 +53,9 @@ struct RecorderStatistics {
   std::uint64_t frames_sent = 0;      // written to output.log
   std::uint64_t dropped_ticks = 0;
   std::uint64_t dropped_frames = 0;
-  std::uint64_t write_errors = 0;
+  std::uint64_t write_errors = 0;  // dropped control commands included (dropped_commands)
+  std::uint64_t commands = 0;      // written to control.log
+  std::uint64_t dropped_commands = 0;
   std::optional<can::CandumpTimestamp> start_time;
   std::optional<std::uint64_t> last_tick;
 };
@@ -70,6 +73,9 @@ class Recorder final : public TickObserver {
   void on_tick(std::uint64_t tick, std::span<const can::TimedFrame> received, std::span<const can::TimedFrame> sent,
                const TimingFigures* timing) noexcept override;
   void on_finish(std::uint64_t tick, std::span<const can::TimedFrame> sent) noexcept override;
+  // The loop thread: takes the command's record (control.log), freed by the writer thread. A full
+  // ring (control_entries) drops it and counts it: the recording is then incomplete.
+  void on_command(std::uint64_t tick, std::unique_ptr<std::string>& record) noexcept override;
 
   // Drains the ring, closes the files and rewrites config.toml with its [result]. Call after the
   // loop has returned; idempotent. `stop_reason`: "signal", "duration".
@@ -114,6 +120,13 @@ class Recorder final : public TickObserver {
   RecordingConfig config_;
   int directory_fd_ = -1;  // the recording's directory, opened once; every file is made through it
   boost::lockfree::spsc_queue<Entry> ring_;
+  struct CommandEntry {
+    std::uint64_t tick = 0;
+    std::string* record = nullptr;  // owned by the entry
+  };
+  boost::lockfree::spsc_queue<CommandEntry> commands_;
+  std::atomic<std::uint64_t> dropped_commands_{0};
+  std::FILE* control_ = nullptr;
   std::vector<Entry> batch_;  // the writer's
 
   // loop thread

@@ -45,6 +45,9 @@ inline constexpr std::string_view recording_input_file = "input.log";
 inline constexpr std::string_view recording_output_file = "output.log";
 inline constexpr std::string_view recording_ticks_file = "ticks.log";
 inline constexpr std::string_view recording_config_file = "config.toml";
+// The live control commands that changed the run (docs/control.md): `<tick> <compact JSON>` a line,
+// each applied before that tick; replay applies them at the same ticks. Absent in older recordings.
+inline constexpr std::string_view recording_control_file = "control.log";
 // 2: the run's buses as [[buses]] (name, interface); 1 (read, no longer written): one `interface`.
 inline constexpr int recording_format_version = 2;
 

@@ -1,5 +1,7 @@
 #include "hil/replay/replay.hpp"
 
+#include <charconv>
+#include <fstream>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -18,8 +20,44 @@ ReplayRun run_replay(Session& session, const ReplayInput& input) {
 }
 
 ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink) {
+  return run_replay(session, input, sink, {});
+}
+
+std::vector<ReplayCommand> read_control_log(const std::filesystem::path& file, const Setup& setup) {
+  std::vector<ReplayCommand> commands;
+  std::ifstream stream(file, std::ios::binary);
+  if (!stream) throw ReplayError(file.string() + ": error: cannot open the file");
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(stream, line)) {
+    ++number;
+    if (line.empty()) continue;
+    const std::size_t space = line.find(' ');
+    std::uint64_t tick = 0;
+    const char* end = line.data() + (space == std::string::npos ? line.size() : space);
+    const auto [parsed, status] = std::from_chars(line.data(), end, tick);
+    if (space == std::string::npos || status != std::errc() || parsed != end) {
+      throw ReplayError(fmt::format("{}:{}:1: error: a line is `<tick> <JSON command>`", file.string(), number));
+    }
+    if (!commands.empty() && tick < commands.back().tick) {
+      throw ReplayError(fmt::format("{}:{}:1: error: tick {} is before the previous line's {}", file.string(), number,
+                                    tick, commands.back().tick));
+    }
+    std::string id;
+    try {
+      commands.push_back({tick, number, control::parse_command(std::string_view(line).substr(space + 1), setup, id)});
+    } catch (const control::CommandError& error) {
+      throw ReplayError(fmt::format("{}:{}:{}: error: {}", file.string(), number, space + 2, error.what()));
+    }
+  }
+  return commands;
+}
+
+ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink,
+                     std::span<ReplayCommand> commands) {
   ReplayRun run;
   std::size_t next = 0;
+  std::size_t next_command = 0;
   std::uint64_t tick = 0;
   while (tick <= input.last_tick) {
     std::span<const can::TimedFrame> frames;
@@ -30,6 +68,20 @@ ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSin
         frames = std::span(input.frames).subspan(entry.first_frame, entry.frame_count);
         if (entry.timing) session.set_timing(*entry.timing);
         ++next;
+      }
+    }
+    for (; next_command < commands.size() && commands[next_command].tick <= tick; ++next_command) {
+      control::Command& command = *commands[next_command].command;
+      control::apply_command(session, command, tick);
+      if (!command.ok) {
+        run.command_failures.push_back(fmt::format("{}:{}: {} refused at tick {}: {}", recording_control_file,
+                                                   commands[next_command].line, control::to_string(command.kind), tick,
+                                                   command.error));
+        continue;
+      }
+      ++run.commands_applied;
+      if (command.kind == control::CommandKind::marker) {
+        run.markers.push_back(fmt::format("tick {}: {}", tick, command.text));
       }
     }
     for (const can::TimedFrame& sent : session.tick(tick, frames)) {

@@ -157,7 +157,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   if (recording) {
     refuse_out_onto(request.out, "a file of the recording",
                     {source / recording_output_file, source / recording_input_file, source / recording_ticks_file,
-                     source / recording_config_file});
+                     source / recording_config_file, source / recording_control_file});
   } else {
     refuse_out_onto(request.out, "the log", {source});
   }
@@ -278,6 +278,17 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   }
   ReplayInput input = recording ? read_recording_input(source, *config, read_options)
                                 : read_plain_log(source, *setup.database, step_ns, read_options);
+  // The live control commands (docs/control.md), applied at their ticks as live; none in a plain log
+  // or a recording made before control.log existed.
+  std::vector<ReplayCommand> commands;
+  if (recording && fs::exists(source / recording_control_file)) {
+    try {
+      require_regular_file(source / recording_control_file);
+    } catch (const FileReadError& error) {
+      throw ReplayError((source / recording_control_file).string() + ": error: " + error.reason());
+    }
+    commands = read_control_log(source / recording_control_file, setup);
+  }
   // The names the recording's output.log uses (for --check), and those of the output written.
   const std::vector<std::string> recorded_interfaces = input.interfaces;
   std::vector<std::string> output_interfaces = input.interfaces;
@@ -334,13 +345,16 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   try {
     std::unique_ptr<can::FrameLogWriter> writer;
     if (!request.out.empty()) writer = open_output();
-    run = run_replay(*session, input, [&](const OutputRecord& output) {
-      if (writer) write_output_record(*writer, output, input.start, step_ns, output_interfaces);
-      if (comparer) {
-        comparer->add_replayed(output);
-        read_recorded_up_to(&output);
-      }
-    });
+    run = run_replay(
+        *session, input,
+        [&](const OutputRecord& output) {
+          if (writer) write_output_record(*writer, output, input.start, step_ns, output_interfaces);
+          if (comparer) {
+            comparer->add_replayed(output);
+            read_recorded_up_to(&output);
+          }
+        },
+        commands);
     if (comparer) read_recorded_up_to(nullptr);
     if (writer) writer->close();
   } catch (const can::FrameLogError& error) {
@@ -359,6 +373,17 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
       .count("frames_sent", "sent", run.frames_sent);
   add_model_section(summary, *session);
   add_scenario_section(summary, *session);
+  if (!commands.empty()) {
+    SummarySection& control = summary.section("control", "control commands (control.log)")
+                                  .count("commands", "applied", run.commands_applied)
+                                  .count("markers", "markers", run.markers.size());
+    for (std::size_t index = 0; index < run.markers.size(); ++index) {
+      control.text(fmt::format("marker_{}", index + 1), "marker", run.markers[index]);
+    }
+    for (const std::string& failure : run.command_failures) {
+      outcome.warnings.push_back("hilemu replay: warning: " + failure);
+    }
+  }
 
   if (request.check) {
     for (std::string& line : skipped_outputs) input.skipped.push_back(std::move(line));

@@ -315,6 +315,7 @@ set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_ste
 # Record and replay (label unit): the recorder, the log readers, replay determinism and the pinned
 # output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
 add_executable(hilemu_replay_tests
+  control_test.cpp
   core_support.cpp
   multi_bus_test.cpp
   output_comparison_test.cpp
@@ -326,7 +327,8 @@ add_executable(hilemu_replay_tests
   replay_input_test.cpp
   replay_support.cpp
   replay_test.cpp)
-target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main Threads::Threads)
+target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main Threads::Threads
+                                                  nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_tests hilemu)

@@ -5,7 +5,7 @@
 
 Each C++ file's `#include "..."` lines name the project folders it depends on; a folder may use only
 the layers below it. Beyond includes, the deterministic parts must not read a clock or name a log
-format: the vehicle model (emulator/) and the HIL core (hil/*.cpp|hpp outside live/ and replay/) get
+format: the vehicle model (emulator/) and the HIL core (hil/*.cpp|hpp outside live/, replay/ and control/) get
 a scan for clock calls, SocketCAN and the candump text.
 """
 
@@ -22,6 +22,10 @@ ALLOWED = {
     "realtime": {"common"},
     "emulator": {"common"},
     "hil": {"common", "can/frame.hpp", "can/timed_frame.hpp", "can/interface_name.hpp", "dbc", "emulator"},
+    # The live control API: the session core and its own files; never the live runner or the
+    # recorder (they use it: hil/live applies its commands, hil/replay records and replays them).
+    "hil/control": {"common", "can/frame.hpp", "can/timed_frame.hpp", "dbc", "emulator", "hil/control"}
+    | {"hil/" + name for name in ("session.hpp", "session_setup.hpp", "status_frame.hpp", "name_suggestions.hpp")},
     "hil/live": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
     "hil/replay": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
     "tools": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil", "tools"},
@@ -51,7 +55,7 @@ def layer_of(relative):
 
 
 def allowed(layer, target):
-    if target.startswith(layer + "/") and layer not in ("hil",):
+    if target.startswith(layer + "/") and layer not in ("hil", "hil/control"):
         return True
     if layer == "hil" and target.startswith("hil/") and not target.startswith(("hil/live/", "hil/replay/")):
         return True
@@ -64,7 +68,7 @@ def allowed(layer, target):
 def deterministic(relative):
     if relative.startswith("emulator/"):
         return True
-    return relative.startswith("hil/") and not relative.startswith(("hil/live/", "hil/replay/"))
+    return relative.startswith("hil/") and not relative.startswith(("hil/live/", "hil/replay/", "hil/control/"))
 
 
 def main():

@@ -6,7 +6,8 @@ add_executable(hilemu
   scenario_output.cpp
   linearize_command.cpp
   run_command.cpp
-  replay_command.cpp)
+  replay_command.cpp
+  ctl_command.cpp)
 target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
   HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::common hilemu::hil hilemu::dbc hilemu::can_io hilemu::manoeuvres

@@ -15,5 +15,6 @@ void add_scenario_command(CLI::App& app);   // hilemu scenario NAME --vehicle PR
 void add_linearize_command(CLI::App& app);  // hilemu linearize --vehicle PRESET --speed V
 void add_run_command(CLI::App& app);        // hilemu run --iface vcan0
 void add_replay_command(CLI::App& app);     // hilemu replay DIR --check
+void add_ctl_command(CLI::App& app);        // hilemu ctl --socket PATH status
 
 }  // namespace hilemu::hil

@@ -6,6 +6,7 @@
 //   hilemu run --iface vcan0 --record drive1/                     record for hilemu replay (recorder.hpp)
 //   hilemu run --iface vcan0 --lock-step --lock-step-timeout 5000  software in the loop (virtual clock)
 //   hilemu run --iface vcan0 --scenario split_mu_braking --road split_mu   a manoeuvre on a road file
+//   hilemu run --iface vcan0 --control /tmp/hilemu.sock                  live control (hilemu ctl, docs/control.md)
 //
 // Stops on SIGINT/SIGTERM (or after --duration) and prints the timing and health summary.
 
@@ -165,6 +166,12 @@ void add_run_command(CLI::App& app) {
                    "entries of the recorder's ring between the loop and the writer thread (one per frame)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 26));
+  command->add_option("--control", arguments->request.control,
+                      "serve the live control API on this Unix socket (created 0600; docs/control.md)");
+  command->add_option("--control-tcp", arguments->request.control_tcp,
+                      "also serve it on TCP HOST:PORT (loopback only unless --control-allow-remote)");
+  command->add_flag("--control-allow-remote", arguments->request.control_allow_remote,
+                    "let --control-tcp listen on a non-loopback address (anyone who reaches it controls the run)");
   command->callback([arguments] { command_exit_status() = run(*arguments); });
 }
 

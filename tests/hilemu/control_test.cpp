@@ -1,0 +1,535 @@
+// The live control API (hil/control/, docs/control.md) end to end without CAN (label unit): the
+// endpoint on a real Unix socket, the session on an in-process bus in real time, commands applied at
+// tick boundaries, recorded and replayed. What matters to a test bench: the tick an answer names is
+// the tick from which the effect is in the frames sent; a bad command changes nothing; no client can
+// take the loop's period (garbage, floods, disconnects, too many clients); a recorded run with
+// commands replays to zero differences.
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hil/control/command.hpp"
+#include "hil/control/command_channel.hpp"
+#include "hil/control/control_client.hpp"
+#include "hil/control/control_endpoint.hpp"
+#include "hil/live/live_runner.hpp"
+#include "hil/replay/recorder.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay_run.hpp"
+#include "hil/session_setup.hpp"
+#include "tests/hilemu/core_support.hpp"
+#include "tests/hilemu/replay_support.hpp"
+
+namespace hilemu::hil {
+namespace {
+
+using namespace testing;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+constexpr std::uint32_t vehicle_speed_id = 0x230;
+
+class SilentBus final : public BusPort {
+ public:
+  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
+  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
+  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
+};
+
+// Keeps every tick's sent frames with their tick (tests only: allocates), and the commands' records.
+class FrameLog final : public TickObserver {
+ public:
+  void on_tick(std::uint64_t tick, std::span<const can::TimedFrame>, std::span<const can::TimedFrame> sent,
+               const TimingFigures*) noexcept override {
+    for (const can::TimedFrame& frame : sent) frames.push_back({tick, frame.frame});
+    ticks.store(tick, std::memory_order_relaxed);
+  }
+  void on_finish(std::uint64_t, std::span<const can::TimedFrame>) noexcept override {}
+  void on_command(std::uint64_t tick, std::unique_ptr<std::string>& record) noexcept override {
+    records.emplace_back(tick, *record);
+  }
+  struct Sent {
+    std::uint64_t tick;
+    Frame frame;
+  };
+  std::vector<Sent> frames;
+  std::vector<std::pair<std::uint64_t, std::string>> records;
+  std::atomic<std::uint64_t> ticks{0};
+};
+
+// A live run on an in-process bus with the control endpoint on a socket in a scratch directory; the
+// loop runs on its own thread until the tick limit (or a stop command).
+class ControlledRun {
+ public:
+  explicit ControlledRun(const std::string& name, std::uint64_t ticks, TickObserver* observer = nullptr,
+                         SetupOptions options = {})
+      : directory_(name), setup_(load_setup(options)), session_(setup_.make_session()), channel_(256) {
+    control::EndpointOptions endpoint;
+    endpoint.socket_path = socket();
+    endpoint_ = std::make_unique<control::ControlEndpoint>(endpoint, setup_, channel_);
+    LiveOptions live;
+    live.tick_limit = ticks;
+    live.control = &channel_;
+    runner_ = std::make_unique<LiveRunner>(*session_, live, nullptr, observer);
+    thread_ = std::thread([this] {
+      result_ = runner_->run(bus_);
+      finished_ = true;
+    });
+  }
+  ~ControlledRun() { join(); }
+
+  std::filesystem::path socket() const { return directory_.path() / "control.sock"; }
+  json call(const std::string& line) const { return json::parse(control::call(socket(), line, 5s)); }
+  const LiveResult& join() {
+    if (thread_.joinable()) thread_.join();
+    endpoint_->close();
+    return result_;
+  }
+  bool finished() const { return finished_; }
+  Session& session() { return *session_; }
+  const hil::Setup& setup() const { return setup_; }
+  control::ControlEndpoint& endpoint() { return *endpoint_; }
+  std::uint64_t current_tick() const { return runner_->statistics().summary().ticks; }
+
+ private:
+  ScratchDirectory directory_;
+  hil::Setup setup_;
+  std::unique_ptr<Session> session_;
+  control::CommandChannel channel_;
+  std::unique_ptr<control::ControlEndpoint> endpoint_;
+  std::unique_ptr<LiveRunner> runner_;
+  SilentBus bus_;
+  LiveResult result_;
+  std::atomic<bool> finished_{false};
+  std::thread thread_;
+};
+
+control::EndpointOptions on_socket(const std::filesystem::path& path) {
+  control::EndpointOptions options;
+  options.socket_path = path;
+  return options;
+}
+control::EndpointOptions on_tcp(const std::string& address) {
+  control::EndpointOptions options;
+  options.tcp = address;
+  return options;
+}
+
+int connect_to(const std::filesystem::path& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+void send_all(int fd, std::string_view text) {
+  while (!text.empty()) {
+    const ssize_t sent = ::send(fd, text.data(), text.size(), MSG_NOSIGNAL);
+    ASSERT_GT(sent, 0);
+    text.remove_prefix(static_cast<std::size_t>(sent));
+  }
+}
+
+// Reads lines until `count` have come or `timeout` passed.
+std::vector<std::string> read_lines(int fd, std::size_t count, std::chrono::milliseconds timeout = 5000ms) {
+  std::vector<std::string> lines;
+  std::string buffer;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  timeval poll_interval{0, 50'000};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &poll_interval, sizeof poll_interval);
+  char chunk[65536];
+  while (lines.size() < count && std::chrono::steady_clock::now() < deadline) {
+    const ssize_t got = ::recv(fd, chunk, sizeof chunk, 0);
+    if (got == 0) break;
+    if (got < 0) continue;
+    buffer.append(chunk, static_cast<std::size_t>(got));
+    for (std::size_t newline; (newline = buffer.find('\n')) != std::string::npos;) {
+      lines.push_back(buffer.substr(0, newline));
+      buffer.erase(0, newline + 1);
+    }
+  }
+  return lines;
+}
+
+std::string parse_error(const std::string& line) {
+  const hil::Setup setup = load_setup({});
+  std::string id;
+  try {
+    control::parse_command(line, setup, id);
+  } catch (const control::CommandError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(ControlCommands, BadRequestsAreRefusedWithWhatIsWrong) {
+  EXPECT_NE(parse_error("{\"command\": \"set_frction\", \"value\": 0.5}").find("did you mean set_friction"),
+            std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 0}").find("outside (0, 2]"), std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 2.5}").find("outside (0, 2]"), std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": \"high\"}").find("must be a number"),
+            std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheel\": [\"FL\"]}")
+                .find("unknown argument 'wheel'"),
+            std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheels\": [\"FL\", \"FL\"]}")
+                .find("listed twice"),
+            std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheels\": [\"XX\"]}")
+                .find("none of FL, FR, RL, RR"),
+            std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"set_wind\", \"velocity_y\": 80}").find("faster than 60"), std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"scenario.start\", \"name\": \"step_stear\"}").find("did you mean"),
+            std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"sped\": 80}}")
+                .find("scenario.start: options"),
+            std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"marker\"}").find("needs 'text'"), std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": \"fault.clear\"}").find("'name'"), std::string::npos);
+  EXPECT_NE(parse_error("{\"command\": ").find("not JSON at byte"), std::string::npos);
+  EXPECT_NE(parse_error("[1, 2]").find("JSON object"), std::string::npos);
+  EXPECT_NE(parse_error("{\"id\": 3}").find("no \"command\""), std::string::npos);
+  EXPECT_EQ(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheels\": [\"FL\", \"RL\"]}"), "");
+}
+
+TEST(ControlCommands, TheRecordIsTheRequestWithoutItsIdAndReadsAreNotRecorded) {
+  const hil::Setup setup = load_setup({});
+  std::string id;
+  const auto command = control::parse_command("{\"id\": \"a7\", \"command\": \"marker\", \"text\": \"lap 2\"}", setup, id);
+  EXPECT_EQ(id, "\"a7\"");
+  ASSERT_TRUE(command->record);
+  EXPECT_EQ(*command->record, "{\"command\":\"marker\",\"text\":\"lap 2\"}");
+  EXPECT_FALSE(control::parse_command("{\"command\": \"status\"}", setup, id)->record);
+}
+
+// In the session alone: a command applied before tick n is in tick n's frames. Tick 3 is one of
+// VEHICLE_SPEED's (10 ms, phase 3): the scenario's start speed is in that very frame.
+TEST(ControlCommands, ACommandAppliedBeforeTickNIsInTheFramesOfTickN) {
+  const hil::Setup setup = load_setup({});
+  auto session = setup.make_session();
+  std::string id;
+  auto command = control::parse_command(
+      "{\"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"speed\": 72}}", setup, id);
+  for (std::uint64_t tick = 0; tick < 1003; ++tick) session->tick(tick, {});
+  control::apply_command(*session, *command, 1003);
+  ASSERT_TRUE(command->ok);
+  EXPECT_EQ(command->tick, 1003U);
+  const std::vector<Frame> frames = frames_with_id(frames_of(session->tick(1003, {})), vehicle_speed_id);
+  ASSERT_EQ(frames.size(), 1U);
+  EXPECT_NEAR(decoded(frames[0], "VEHICLE_SPEED", "VehicleSpeed"), 72.0, 0.5);
+}
+
+TEST(ControlEndpoint, TheSocketIsTheUsersAloneAndAnyOtherFileInTheWayIsRefused) {
+  ScratchDirectory directory("control-socket");
+  const hil::Setup setup = load_setup({});
+  control::CommandChannel channel;
+  const auto path = directory.path() / "control.sock";
+  {
+    control::ControlEndpoint endpoint(on_socket(path), setup, channel);
+    struct stat status {};
+    ASSERT_EQ(::stat(path.c_str(), &status), 0);
+    EXPECT_TRUE(S_ISSOCK(status.st_mode));
+    EXPECT_EQ(status.st_mode & 0777, 0600U) << "other users must not connect";
+    EXPECT_THROW(control::ControlEndpoint(on_socket(path), setup, channel), control::ControlError)
+        << "a socket someone listens on is not taken over";
+  }
+  EXPECT_FALSE(std::filesystem::exists(path)) << "removed at the end";
+  write_file(path, "precious");
+  EXPECT_THROW(control::ControlEndpoint(on_socket(path), setup, channel), control::ControlError);
+  EXPECT_EQ(read_file(path), "precious") << "a regular file is never replaced";
+  std::filesystem::remove(path);
+  // A stale socket (its listener killed) is replaced.
+  const int stale = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+  ASSERT_EQ(::bind(stale, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  ::close(stale);
+  EXPECT_NO_THROW(control::ControlEndpoint(on_socket(path), setup, channel));
+  // TCP: loopback only unless allowed.
+  EXPECT_THROW(control::ControlEndpoint(on_tcp("192.0.2.1:7878"), setup, channel), control::ControlError);
+  EXPECT_THROW(control::ControlEndpoint(on_tcp("localhost"), setup, channel), control::ControlError);
+  control::ControlEndpoint loopback(on_tcp("127.0.0.1:0"), setup, channel);
+  EXPECT_TRUE(loopback.tcp_port().has_value());
+}
+
+// The answer's tick is where the effect starts: the VEHICLE_SPEED frames before it carry the old
+// speed (0), those from it on the scenario's start speed.
+TEST(ControlEndpoint, TheAnswersTickIsTheTickFromWhichTheEffectIsInTheFrames) {
+  FrameLog log;
+  std::uint64_t tick = 0;
+  {
+    ControlledRun run("control-tick", 1500, &log);
+    std::this_thread::sleep_for(300ms);
+    const json answer =
+        run.call("{\"id\": 1, \"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"speed\": 72}}");
+    ASSERT_TRUE(answer.at("ok").get<bool>()) << answer.dump();
+    EXPECT_EQ(answer.at("id"), 1);
+    tick = answer.at("tick").get<std::uint64_t>();
+    const json status = run.call("{\"id\": 2, \"command\": \"status\"}");
+    EXPECT_EQ(status.at("scenario").at("name"), "step_steer") << status.dump();
+    EXPECT_GE(status.at("tick").get<std::uint64_t>(), tick);
+    const json state = run.call("{\"id\": 3, \"command\": \"state\"}");
+    EXPECT_GT(state.at("speed").get<double>(), 15.0) << state.dump();
+    run.join();
+  }
+  ASSERT_GT(tick, 100U);
+  std::optional<double> before, after;
+  for (const FrameLog::Sent& sent : log.frames) {
+    if (sent.frame.id != vehicle_speed_id) continue;
+    const double speed = decoded(sent.frame, "VEHICLE_SPEED", "VehicleSpeed");
+    if (sent.tick < tick) before = speed;
+    if (sent.tick >= tick && !after) after = speed;
+  }
+  ASSERT_TRUE(before && after);
+  EXPECT_NEAR(*before, 0.0, 0.1) << "the last frame before the answer's tick";
+  EXPECT_NEAR(*after, 72.0, 0.5) << "the first frame from the answer's tick on";
+  ASSERT_EQ(log.records.size(), 1U);
+  EXPECT_EQ(log.records[0].first, tick);
+}
+
+// Bad commands change nothing: the run's frames are those of a run without them, byte for byte.
+TEST(ControlEndpoint, BadCommandsChangeNothing) {
+  const auto run_frames = [](bool send_bad) {
+    FrameLog log;
+    ControlledRun run(send_bad ? "control-bad" : "control-clean", 600, &log);
+    if (send_bad) {
+      std::this_thread::sleep_for(100ms);
+      for (const char* line :
+           {"{\"command\": \"set_friction\", \"value\": 7}", "{\"command\": \"scenario.start\", \"name\": \"nope\"}",
+            "{\"command\": \"scenario.stop\"}", "{\"command\": \"scenario.reset\"}",
+            "{\"command\": \"fault.inject\", \"fault\": {\"kind\": \"stop\", \"message\": \"YAW_ACCEL\"}}",
+            "{\"command\": \"set_wind\", \"velocity_x\": \"fast\"}", "not json at all"}) {
+        const json answer = run.call(line);
+        EXPECT_FALSE(answer.at("ok").get<bool>()) << line;
+        EXPECT_FALSE(answer.at("error").get<std::string>().empty());
+      }
+    }
+    run.join();
+    EXPECT_TRUE(log.records.empty()) << "a refused command is not recorded";
+    return log.frames;
+  };
+  const auto clean = run_frames(false);
+  const auto bad = run_frames(true);
+  ASSERT_EQ(clean.size(), bad.size());
+  for (std::size_t index = 0; index < clean.size(); ++index) {
+    ASSERT_EQ(clean[index].tick, bad[index].tick);
+    ASSERT_EQ(clean[index].frame, bad[index].frame) << "frame " << index << " at tick " << clean[index].tick;
+  }
+}
+
+TEST(ControlEndpoint, FaultsAnswerThatTheyAreNotAvailableYet) {
+  ControlledRun run("control-faults", 300);
+  const json answer = run.call("{\"command\": \"fault.clear\", \"all\": true}");
+  EXPECT_FALSE(answer.at("ok").get<bool>());
+  EXPECT_EQ(answer.at("error"), "faults are not available in this build");
+}
+
+// 1 MB without a newline: one error answer at the line limit, the rest discarded up to the next
+// newline, after which the same connection works again; the loop ran every tick on time.
+TEST(ControlEndpoint, OneMegabyteOfGarbageGetsOneErrorAndTheConnectionResynchronises) {
+  ControlledRun run("control-garbage", 1500);
+  std::this_thread::sleep_for(100ms);
+  const int fd = connect_to(run.socket());
+  ASSERT_GE(fd, 0);
+  const std::string garbage(1 << 20, 'x');
+  send_all(fd, garbage);
+  send_all(fd, "\n{\"id\": 9, \"command\": \"status\"}\n");
+  const std::vector<std::string> lines = read_lines(fd, 2);
+  ::close(fd);
+  ASSERT_EQ(lines.size(), 2U);
+  EXPECT_NE(lines[0].find("line longer than 65536 bytes"), std::string::npos) << lines[0];
+  const json status = json::parse(lines[1]);
+  EXPECT_TRUE(status.at("ok").get<bool>());
+  EXPECT_EQ(status.at("id"), 9);
+  const LiveResult& result = run.join();
+  EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
+  EXPECT_LE(result.timing.skipped_ticks, 15U) << "the loop kept its period (a loaded machine may skip a few)";
+}
+
+// A client gone with commands in flight and one that sends half a line: the run goes on, the next
+// client is served, and the commands that reached the loop applied.
+TEST(ControlEndpoint, AClientThatDisconnectsMidCommandCostsNothing) {
+  FrameLog log;
+  ControlledRun run("control-disconnect", 1200, &log);
+  std::this_thread::sleep_for(100ms);
+  for (int client = 0; client < 20; ++client) {
+    const int fd = connect_to(run.socket());
+    ASSERT_GE(fd, 0);
+    send_all(fd, "{\"command\": \"marker\", \"text\": \"gone\"}\n{\"command\": \"set_fri");
+    ::close(fd);
+  }
+  std::this_thread::sleep_for(100ms);
+  const json status = run.call("{\"command\": \"status\"}");
+  EXPECT_TRUE(status.at("ok").get<bool>());
+  EXPECT_EQ(status.at("counts").at("markers"), 20) << "each whole line applied, each half line dropped";
+  const LiveResult& result = run.join();
+  EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
+  EXPECT_EQ(log.records.size(), 20U);
+}
+
+// 10 000 commands per second from one client for 1 s (20 000 in 2 s here): every one is answered, ok
+// or busy; none is lost; the loop runs every tick.
+TEST(ControlEndpoint, AFloodOfTenThousandCommandsPerSecondIsAnsweredAndTheLoopKeepsItsPeriod) {
+  constexpr int commands = 20'000;
+  ControlledRun run("control-flood", 3000);
+  std::this_thread::sleep_for(100ms);
+  const int fd = connect_to(run.socket());
+  ASSERT_GE(fd, 0);
+  std::atomic<bool> done{false};
+  std::size_t answered = 0, ok = 0, busy = 0;
+  std::thread reader([&] {
+    std::string buffer;
+    char chunk[65536];
+    timeval poll_interval{0, 50'000};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &poll_interval, sizeof poll_interval);
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    while (answered < static_cast<std::size_t>(commands) && std::chrono::steady_clock::now() < deadline) {
+      const ssize_t got = ::recv(fd, chunk, sizeof chunk, 0);
+      if (got <= 0) continue;
+      buffer.append(chunk, static_cast<std::size_t>(got));
+      for (std::size_t newline; (newline = buffer.find('\n')) != std::string::npos;) {
+        const json answer = json::parse(buffer.substr(0, newline));
+        buffer.erase(0, newline + 1);
+        ++answered;
+        if (answer.at("ok").get<bool>()) {
+          ++ok;
+        } else if (answer.at("error").get<std::string>().starts_with("busy")) {
+          ++busy;
+        }
+      }
+    }
+    done = true;
+  });
+  const auto start = std::chrono::steady_clock::now();
+  for (int index = 0; index < commands; ++index) {
+    send_all(fd, fmt::format("{{\"id\": {}, \"command\": \"set_wind\", \"velocity_y\": {}}}\n", index, index % 10));
+    // 10 per ms: 10 000 per second.
+    if (index % 10 == 9) std::this_thread::sleep_until(start + std::chrono::milliseconds(index / 10 + 1));
+  }
+  reader.join();
+  ::close(fd);
+  const LiveResult& result = run.join();
+  EXPECT_EQ(answered, static_cast<std::size_t>(commands)) << "every command gets an answer";
+  EXPECT_EQ(ok + busy, answered);
+  EXPECT_GT(ok, static_cast<std::size_t>(commands) / 2);
+  EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
+  EXPECT_LE(result.timing.skipped_ticks, 30U) << "the loop kept its period (a loaded machine may skip a few)";
+  std::printf("flood: %zu answered, %zu applied, %zu busy; overruns %llu, max wake latency %.1f us\n", answered, ok,
+              busy, static_cast<unsigned long long>(result.timing.overruns),
+              static_cast<double>(result.timing.wake_latency.max) * 1e-3);
+}
+
+TEST(ControlEndpoint, BeyondSixteenClientsAConnectionIsRefusedWithAReason) {
+  ControlledRun run("control-clients", 1000);
+  std::this_thread::sleep_for(50ms);
+  std::vector<int> clients;
+  for (int index = 0; index < 16; ++index) {
+    clients.push_back(connect_to(run.socket()));
+    ASSERT_GE(clients.back(), 0);
+  }
+  std::this_thread::sleep_for(100ms);
+  const int extra = connect_to(run.socket());
+  ASSERT_GE(extra, 0);
+  const std::vector<std::string> refusal = read_lines(extra, 1);
+  ASSERT_EQ(refusal.size(), 1U);
+  EXPECT_NE(refusal[0].find("too many connections"), std::string::npos) << refusal[0];
+  ::close(extra);
+  ::close(clients.back());
+  clients.pop_back();
+  std::this_thread::sleep_for(100ms);
+  EXPECT_TRUE(run.call("{\"command\": \"status\"}").at("ok").get<bool>()) << "a freed place is taken again";
+  for (const int fd : clients) ::close(fd);
+  EXPECT_EQ(run.join().loop.reason, realtime::StopReason::tick_limit_reached);
+  EXPECT_EQ(run.endpoint().statistics().refused_connections, 1U);
+}
+
+TEST(ControlEndpoint, StopEndsTheRunAtItsTick) {
+  ControlledRun run("control-stop", 100'000);
+  std::this_thread::sleep_for(200ms);
+  const json answer = run.call("{\"command\": \"stop\"}");
+  ASSERT_TRUE(answer.at("ok").get<bool>());
+  const LiveResult& result = run.join();
+  EXPECT_TRUE(result.stopped_by_control);
+  EXPECT_EQ(run.session().last_tick().value_or(0), answer.at("tick").get<std::uint64_t>());
+}
+
+// Record a run driven by commands (friction, wind, a scenario started and stopped, markers, stop),
+// then `hilemu replay DIR --check`: zero differences, the markers in its summary; and a replay
+// without control.log differs (the commands mattered).
+TEST(ControlRecording, ARunWithCommandsReplaysToZeroDifferences) {
+  ScratchDirectory directory("control-record");
+  const auto recording = directory.path() / "run";
+  {
+    const hil::Setup setup = load_setup({});
+    RecorderOptions record;
+    record.directory = recording;
+    record.step = std::chrono::milliseconds(1);
+    Recorder recorder(record, make_recording_config(setup, {"vcan0"}));
+    ControlledRun run("control-record-run", 100'000, &recorder);
+    std::this_thread::sleep_for(100ms);
+    for (const char* line : {"{\"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"speed\": 60}}",
+                             "{\"command\": \"marker\", \"text\": \"steer\"}",
+                             "{\"command\": \"set_friction\", \"value\": 0.4, \"wheels\": [\"FL\", \"RL\"]}",
+                             "{\"command\": \"set_wind\", \"velocity_y\": 12}", "{\"command\": \"scenario.stop\"}",
+                             "{\"command\": \"set_friction\", \"clear\": true}", "{\"command\": \"scenario.reset\"}",
+                             "{\"command\": \"marker\", \"text\": \"again\"}", "{\"command\": \"stop\"}"}) {
+      std::this_thread::sleep_for(150ms);
+      const json answer = run.call(line);
+      ASSERT_TRUE(answer.at("ok").get<bool>()) << line << ": " << answer.dump();
+    }
+    EXPECT_TRUE(run.join().stopped_by_control);
+    const RecorderStatistics recorded = recorder.stop("control");
+    EXPECT_EQ(recorded.commands, 9U);
+    EXPECT_EQ(recorded.dropped_commands, 0U);
+  }
+  const std::string control_log = read_file(recording / recording_control_file);
+  EXPECT_NE(control_log.find(" {\"command\":\"marker\",\"text\":\"steer\"}\n"), std::string::npos) << control_log;
+
+  ReplayRequest request;
+  request.source = recording.string();
+  request.check = true;
+  request.quiet = true;
+  const ReplayOutcome outcome = run_replay_request(request);
+  EXPECT_EQ(outcome.exit_status, 0) << outcome.summary.render_text() << outcome.difference;
+  const std::string summary = outcome.summary.render_text();
+  EXPECT_NE(summary.find("identical to the recording"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(": steer"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(": again"), std::string::npos) << summary;
+
+  std::filesystem::remove(recording / recording_control_file);
+  EXPECT_EQ(run_replay_request(request).exit_status, 1) << "without its commands the replay is another run";
+}
+
+TEST(ControlClient, KeyValueArgumentsBecomeTheRequest) {
+  EXPECT_EQ(json::parse(control::request_line("set_friction", {"value=0.3", "wheels=[\"FL\",\"RL\"]"})),
+            json({{"id", 1}, {"command", "set_friction"}, {"value", 0.3}, {"wheels", {"FL", "RL"}}}));
+  EXPECT_EQ(json::parse(control::request_line("scenario.start", {"name=step_steer", "options.speed=80"})),
+            json({{"id", 1}, {"command", "scenario.start"}, {"name", "step_steer"}, {"options", {{"speed", 80}}}}));
+  EXPECT_EQ(json::parse(control::request_line("{\"command\":\"status\"}", {})), json({{"command", "status"}}));
+  EXPECT_THROW(control::request_line("marker", {"lap 2"}), UsageError);
+}
+
+}  // namespace
+}  // namespace hilemu::hil
