@@ -41,9 +41,7 @@ const std::vector<CommandSpec>& command_specs() {
   return specs;
 }
 
-std::vector<std::string> names_of(const std::vector<std::string_view>& views) {
-  return {views.begin(), views.end()};
-}
+std::vector<std::string> names_of(const std::vector<std::string_view>& views) { return {views.begin(), views.end()}; }
 
 std::string list(const std::vector<std::string_view>& names) {
   std::string text;
@@ -99,9 +97,9 @@ void parse_friction(const json& request, Command& command) {
     throw CommandError("set_friction: 'wheels' must be a non-empty list of FL, FR, RL, RR");
   }
   for (const json& wheel : wheels) {
-    const auto found =
-        wheel.is_string() ? std::find(std::begin(wheel_names), std::end(wheel_names), wheel.get<std::string>())
-                          : std::end(wheel_names);
+    const auto found = wheel.is_string()
+                           ? std::find(std::begin(wheel_names), std::end(wheel_names), wheel.get<std::string>())
+                           : std::end(wheel_names);
     if (found == std::end(wheel_names)) {
       throw CommandError(fmt::format("set_friction: wheel {} is none of FL, FR, RL, RR", wheel.dump()));
     }
@@ -146,8 +144,8 @@ void parse_scenario(const json& request, const Setup& setup, Command& command) {
   }
   const std::string driver = request.contains("driver") ? text_of(request, "scenario.start", "driver") : "seed001";
   try {
-    command.scenario = make_scenario_drive(setup, name, options, driver,
-                                           {"scenario.start: name", "scenario.start: options", "scenario.start: driver"});
+    command.scenario = make_scenario_drive(
+        setup, name, options, driver, {"scenario.start: name", "scenario.start: options", "scenario.start: driver"});
   } catch (const SetupError& error) {
     throw CommandError(error.what());
   }
@@ -178,7 +176,8 @@ std::unique_ptr<Command> parse_command(std::string_view line, const Setup& setup
   }
   const std::string name = request.at("command").get<std::string>();
   const auto& specs = command_specs();
-  const auto spec = std::find_if(specs.begin(), specs.end(), [&](const CommandSpec& known) { return known.name == name; });
+  const auto spec =
+      std::find_if(specs.begin(), specs.end(), [&](const CommandSpec& known) { return known.name == name; });
   if (spec == specs.end()) {
     std::vector<std::string> names;
     for (const CommandSpec& known : specs) names.emplace_back(known.name);
@@ -222,8 +221,8 @@ std::unique_ptr<Command> parse_command(std::string_view line, const Setup& setup
     case CommandKind::marker: {
       command->text = text_of(request, "marker", "text");
       if (command->text.size() > max_marker_bytes) {
-        throw CommandError(fmt::format("marker: the text has {} bytes, more than {}", command->text.size(),
-                                       max_marker_bytes));
+        throw CommandError(
+            fmt::format("marker: the text has {} bytes, more than {}", command->text.size(), max_marker_bytes));
       }
       break;
     }

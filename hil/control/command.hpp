@@ -51,12 +51,14 @@ enum class CommandKind : std::uint8_t {
 std::string_view to_string(CommandKind kind);  // the protocol's name: "set_friction", "scenario.start", ...
 // Reads answer after the tick (the state its output frames carry) and are not recorded; every
 // other command changes the run: applied before the tick, answered with it, recorded.
-constexpr bool changes_run(CommandKind kind) noexcept { return kind != CommandKind::status && kind != CommandKind::state; }
+constexpr bool changes_run(CommandKind kind) noexcept {
+  return kind != CommandKind::status && kind != CommandKind::state;
+}
 
 // What `status` reports (copied by the loop, formatted by the endpoint).
 struct StatusSnapshot {
   EmulatorState state = EmulatorState::starting;
-  double simulated_time = 0.0;  // s, at the end of the tick
+  double simulated_time = 0.0;                    // s, at the end of the tick
   std::shared_ptr<const ScenarioDrive> scenario;  // null: none (a copy of the session's: no allocation)
   bool scenario_running = false;
   std::uint64_t scenario_runs = 0;  // runs begun
@@ -73,15 +75,15 @@ struct StatusSnapshot {
 
 struct Command {
   CommandKind kind = CommandKind::status;
-  std::string id = "null";         // the request's id as compact JSON, echoed in the answer
-  std::uint64_t connection = 0;    // the endpoint's, to route the answer
+  std::string id = "null";       // the request's id as compact JSON, echoed in the answer
+  std::uint64_t connection = 0;  // the endpoint's, to route the answer
 
   // Arguments
   emulator::PerWheel<std::optional<double>> friction{};  // set_friction (all nullopt: clear)
   std::optional<emulator::Wind> wind;                    // set_wind (nullopt: clear)
   std::shared_ptr<const ScenarioDrive> scenario;         // scenario.start; after it, the drive it replaced
-  std::string text;                                      // marker: its text; fault.inject: the fault as JSON; fault.clear: the name
-  bool all = false;                                      // fault.clear {all: true}
+  std::string text;  // marker: its text; fault.inject: the fault as JSON; fault.clear: the name
+  bool all = false;  // fault.clear {all: true}
   // The request as control.log keeps it (compact JSON without the id); null for reads. The loop
   // hands it to the recorder (TickObserver::on_command), which frees it on its writer thread.
   std::unique_ptr<std::string> record;

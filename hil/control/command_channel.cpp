@@ -6,7 +6,6 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 
-
 namespace hilemu::hil::control {
 
 CommandChannel::CommandChannel(std::size_t capacity)

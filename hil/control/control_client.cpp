@@ -47,8 +47,7 @@ std::string request_line(const std::string& command, const std::vector<std::stri
   return request.dump();
 }
 
-std::string call(const std::filesystem::path& socket_path, const std::string& line,
-                 std::chrono::milliseconds timeout) {
+std::string call(const std::filesystem::path& socket_path, const std::string& line, std::chrono::milliseconds timeout) {
   const std::string where = socket_path.string();
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
@@ -61,8 +60,8 @@ std::string call(const std::filesystem::path& socket_path, const std::string& li
     ~Closer() { ::close(fd); }
   } closer{fd};
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
-    throw ControlError(where + ": cannot connect: " + std::strerror(errno) +
-                       " (is `hilemu run --control " + where + "` running?)");
+    throw ControlError(where + ": cannot connect: " + std::strerror(errno) + " (is `hilemu run --control " + where +
+                       "` running?)");
   }
   const std::string request = line + "\n";
   for (std::size_t sent = 0; sent < request.size();) {
@@ -79,7 +78,8 @@ std::string call(const std::filesystem::path& socket_path, const std::string& li
   for (;;) {
     const std::size_t newline = answer.find('\n');
     if (newline != std::string::npos) return answer.substr(0, newline);
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     pollfd wait{fd, POLLIN, 0};
     if (left.count() <= 0 || ::poll(&wait, 1, static_cast<int>(left.count())) == 0) {
       throw ControlError(where + ": no answer within " + std::to_string(timeout.count()) + " ms");

@@ -138,8 +138,8 @@ class StreamConnection final : public Connection, public std::enable_shared_from
       } else {
         if (line_.size() + part.size() > max_line_bytes) {
           state_.count(&EndpointStatistics::bad_requests);
-          send(format_error("null", fmt::format("line longer than {} bytes: discarded up to the next newline",
-                                                max_line_bytes)));
+          send(format_error(
+              "null", fmt::format("line longer than {} bytes: discarded up to the next newline", max_line_bytes)));
           line_.clear();
           discarding_ = newline == std::string_view::npos;
         } else {
@@ -210,8 +210,8 @@ void ControlEndpoint::State::handle_line(std::string_view line, std::uint64_t co
   command->connection = connection;
   if (!channel.submit(command)) {
     count(&EndpointStatistics::busy);
-    to.send(format_error(id, fmt::format("busy: {} commands are waiting for the loop; send again later",
-                                         channel.capacity())));
+    to.send(format_error(
+        id, fmt::format("busy: {} commands are waiting for the loop; send again later", channel.capacity())));
   }
 }
 

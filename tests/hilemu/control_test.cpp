@@ -193,9 +193,9 @@ TEST(ControlCommands, BadRequestsAreRefusedWithWhatIsWrong) {
   EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheel\": [\"FL\"]}")
                 .find("unknown argument 'wheel'"),
             std::string::npos);
-  EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheels\": [\"FL\", \"FL\"]}")
-                .find("listed twice"),
-            std::string::npos);
+  EXPECT_NE(
+      parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheels\": [\"FL\", \"FL\"]}").find("listed twice"),
+      std::string::npos);
   EXPECT_NE(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheels\": [\"XX\"]}")
                 .find("none of FL, FR, RL, RR"),
             std::string::npos);
@@ -216,7 +216,8 @@ TEST(ControlCommands, BadRequestsAreRefusedWithWhatIsWrong) {
 TEST(ControlCommands, TheRecordIsTheRequestWithoutItsIdAndReadsAreNotRecorded) {
   const hil::Setup setup = load_setup({});
   std::string id;
-  const auto command = control::parse_command("{\"id\": \"a7\", \"command\": \"marker\", \"text\": \"lap 2\"}", setup, id);
+  const auto command =
+      control::parse_command("{\"id\": \"a7\", \"command\": \"marker\", \"text\": \"lap 2\"}", setup, id);
   EXPECT_EQ(id, "\"a7\"");
   ASSERT_TRUE(command->record);
   EXPECT_EQ(*command->record, "{\"command\":\"marker\",\"text\":\"lap 2\"}");
@@ -282,8 +283,8 @@ TEST(ControlEndpoint, TheAnswersTickIsTheTickFromWhichTheEffectIsInTheFrames) {
   {
     ControlledRun run("control-tick", 1500, &log);
     std::this_thread::sleep_for(300ms);
-    const json answer =
-        run.call("{\"id\": 1, \"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"speed\": 72}}");
+    const json answer = run.call(
+        "{\"id\": 1, \"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"speed\": 72}}");
     ASSERT_TRUE(answer.at("ok").get<bool>()) << answer.dump();
     EXPECT_EQ(answer.at("id"), 1);
     tick = answer.at("tick").get<std::uint64_t>();
@@ -489,12 +490,13 @@ TEST(ControlRecording, ARunWithCommandsReplaysToZeroDifferences) {
     Recorder recorder(record, make_recording_config(setup, {"vcan0"}));
     ControlledRun run("control-record-run", 100'000, &recorder);
     std::this_thread::sleep_for(100ms);
-    for (const char* line : {"{\"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"speed\": 60}}",
-                             "{\"command\": \"marker\", \"text\": \"steer\"}",
-                             "{\"command\": \"set_friction\", \"value\": 0.4, \"wheels\": [\"FL\", \"RL\"]}",
-                             "{\"command\": \"set_wind\", \"velocity_y\": 12}", "{\"command\": \"scenario.stop\"}",
-                             "{\"command\": \"set_friction\", \"clear\": true}", "{\"command\": \"scenario.reset\"}",
-                             "{\"command\": \"marker\", \"text\": \"again\"}", "{\"command\": \"stop\"}"}) {
+    for (const char* line :
+         {"{\"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"speed\": 60}}",
+          "{\"command\": \"marker\", \"text\": \"steer\"}",
+          "{\"command\": \"set_friction\", \"value\": 0.4, \"wheels\": [\"FL\", \"RL\"]}",
+          "{\"command\": \"set_wind\", \"velocity_y\": 12}", "{\"command\": \"scenario.stop\"}",
+          "{\"command\": \"set_friction\", \"clear\": true}", "{\"command\": \"scenario.reset\"}",
+          "{\"command\": \"marker\", \"text\": \"again\"}", "{\"command\": \"stop\"}"}) {
       std::this_thread::sleep_for(150ms);
       const json answer = run.call(line);
       ASSERT_TRUE(answer.at("ok").get<bool>()) << line << ": " << answer.dump();
@@ -529,6 +531,53 @@ TEST(ControlClient, KeyValueArgumentsBecomeTheRequest) {
             json({{"id", 1}, {"command", "scenario.start"}, {"name", "step_steer"}, {"options", {{"speed", 80}}}}));
   EXPECT_EQ(json::parse(control::request_line("{\"command\":\"status\"}", {})), json({{"command", "status"}}));
   EXPECT_THROW(control::request_line("marker", {"lap 2"}), UsageError);
+}
+
+// The shell and Python clients as a user runs them, against a live endpoint: `hilemu ctl` and
+// tools/hilemu_ctl.py (imported as a module), each answer checked.
+TEST(ControlClient, HilemuCtlAndThePythonClientDriveARun) {
+  ControlledRun run("control-clients-cli", 100'000);
+  std::this_thread::sleep_for(100ms);
+  const std::string socket = run.socket().string();
+  const CommandResult status = run_hilemu("ctl --socket '" + socket + "' status");
+  EXPECT_EQ(status.status, 0) << status.output;
+  EXPECT_NE(status.output.find("\"emulator_state\""), std::string::npos) << status.output;
+  const CommandResult bad = run_hilemu("ctl --socket '" + socket + "' set_friction value=9");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("outside (0, 2]"), std::string::npos) << bad.output;
+  const CommandResult nobody = run_hilemu("ctl --socket '" + socket + ".absent' status");
+  EXPECT_EQ(nobody.status, 2) << nobody.output;
+  EXPECT_NE(nobody.output.find("cannot connect"), std::string::npos) << nobody.output;
+
+  const std::string script = R"(
+import sys
+sys.path.insert(0, sys.argv[1] + "/tools")
+from hilemu_ctl import Control, ControlError
+with Control(sys.argv[2]) as control:
+    assert control.status()["ok"]
+    answer = control.set_friction(0.5, wheels=["FL", "RR"])
+    assert answer["tick"] > 0, answer
+    assert control.status()["friction_override"] == [0.5, None, None, 0.5]
+    control.marker("from python")
+    try:
+        control.inject_fault({"kind": "stuck", "signal": "YAW_ACCEL.YawRate", "value": 0})
+        raise SystemExit("no error")
+    except ControlError as error:
+        assert "not available" in str(error), error
+    control.stop()
+print("python client ok")
+)";
+  write_file(run.socket().parent_path() / "client.py", script);
+  const std::string command = "/usr/bin/python3 '" + (run.socket().parent_path() / "client.py").string() + "' '" +
+                              HILEMU_SOURCE_DIR + "' '" + socket + "' 2>&1";
+  std::string output;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char chunk[4096];
+  for (std::size_t got; (got = std::fread(chunk, 1, sizeof chunk, pipe)) > 0;) output.append(chunk, got);
+  EXPECT_EQ(::pclose(pipe), 0) << output;
+  EXPECT_NE(output.find("python client ok"), std::string::npos) << output;
+  EXPECT_TRUE(run.join().stopped_by_control);
 }
 
 }  // namespace

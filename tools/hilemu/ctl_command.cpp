@@ -39,9 +39,8 @@ int ctl(const CtlArguments& arguments) {
     socket = environment;
   }
   if (!(arguments.timeout_s > 0)) throw UsageError("--timeout must be positive");
-  const std::string answer =
-      control::call(socket, control::request_line(arguments.command, arguments.arguments),
-                    std::chrono::milliseconds(static_cast<long>(arguments.timeout_s * 1000)));
+  const std::string answer = control::call(socket, control::request_line(arguments.command, arguments.arguments),
+                                           std::chrono::milliseconds(static_cast<long>(arguments.timeout_s * 1000)));
   std::cout << answer << '\n';
   const nlohmann::json parsed = nlohmann::json::parse(answer, nullptr, false);
   const bool ok = parsed.is_object() && parsed.value("ok", false);
@@ -52,8 +51,9 @@ int ctl(const CtlArguments& arguments) {
 
 void add_ctl_command(CLI::App& app) {
   auto arguments = std::make_shared<CtlArguments>();
-  auto* command = app.add_subcommand("ctl", "send one command to a running `hilemu run --control PATH` "
-                                            "(docs/control.md)");
+  auto* command = app.add_subcommand("ctl",
+                                     "send one command to a running `hilemu run --control PATH` "
+                                     "(docs/control.md)");
   command->add_option("--socket", arguments->socket, "the control socket (default: $HILEMU_CONTROL)");
   command->add_option("--timeout", arguments->timeout_s, "seconds to wait for the answer")->capture_default_str();
   command
@@ -61,8 +61,7 @@ void add_ctl_command(CLI::App& app) {
                    "status, state, set_friction, set_wind, scenario.start, scenario.stop, scenario.reset, "
                    "fault.inject, fault.clear, marker, stop; or a whole JSON request")
       ->required();
-  command->add_option("arguments", arguments->arguments,
-                      "key=value (a JSON value, else a string; a.b=value nests)");
+  command->add_option("arguments", arguments->arguments, "key=value (a JSON value, else a string; a.b=value nests)");
   command->callback([arguments] { command_exit_status() = ctl(*arguments); });
 }
 
