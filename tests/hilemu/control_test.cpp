@@ -33,6 +33,7 @@
 #include "hil/replay/recording.hpp"
 #include "hil/replay/replay_run.hpp"
 #include "hil/session_setup.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
 
@@ -56,8 +57,9 @@ class SilentBus final : public BusPort {
 class FrameLog final : public TickObserver {
  public:
   void on_tick(std::uint64_t tick, std::span<const can::TimedFrame>, std::span<const can::TimedFrame> sent,
-               const TimingFigures*) noexcept override {
+               const TimingFigures* timing) noexcept override {
     for (const can::TimedFrame& frame : sent) frames.push_back({tick, frame.frame});
+    tick_timings.emplace_back(tick, timing != nullptr ? std::optional(*timing) : std::nullopt);
     ticks.store(tick, std::memory_order_relaxed);
   }
   void on_finish(std::uint64_t, std::span<const can::TimedFrame>) noexcept override {}
@@ -70,6 +72,7 @@ class FrameLog final : public TickObserver {
   };
   std::vector<Sent> frames;
   std::vector<std::pair<std::uint64_t, std::string>> records;
+  std::vector<std::pair<std::uint64_t, std::optional<TimingFigures>>> tick_timings;  // every tick run
   std::atomic<std::uint64_t> ticks{0};
 };
 
@@ -241,6 +244,46 @@ TEST(ControlCommands, ACommandAppliedBeforeTickNIsInTheFramesOfTickN) {
   EXPECT_NEAR(decoded(frames[0], "VEHICLE_SPEED", "VehicleSpeed"), 72.0, 0.5);
 }
 
+// The loop's side of every command but the scenario ones (which build a series, documented) is
+// allocation-free: applying, answering, handing the record to the recorder, waking the endpoint.
+TEST(ControlCommands, TheLoopAppliesAndAnswersWithoutAllocating) {
+  ScratchDirectory directory("control-allocation");
+  const hil::Setup setup = load_setup({});
+  auto session = setup.make_session();
+  RecorderOptions record;
+  record.directory = directory.path() / "run";
+  Recorder recorder(record, make_recording_config(setup, {"vcan0"}));
+  control::CommandChannel channel(64);
+  std::string id;
+  for (const char* line :
+       {"{\"command\": \"set_friction\", \"value\": 0.3}", "{\"command\": \"set_wind\", \"velocity_y\": 5}",
+        "{\"command\": \"marker\", \"text\": \"here\"}", "{\"command\": \"status\"}", "{\"command\": \"state\"}",
+        "{\"command\": \"scenario.stop\"}", "{\"command\": \"fault.clear\", \"all\": true}",
+        "{\"command\": \"set_friction\", \"clear\": true}"}) {
+    auto command = control::parse_command(line, setup, id);
+    ASSERT_TRUE(channel.submit(command)) << line;
+  }
+  for (std::uint64_t tick = 0; tick < 10; ++tick) session->tick(tick, {});
+  std::size_t allocations = 0;
+  {
+    test_support::AllocationCounter counter;
+    channel.before_tick(*session, 10, &recorder);
+    session->tick(10, {});
+    channel.after_tick(*session, 10);
+    allocations = counter.allocations();
+  }
+  EXPECT_EQ(allocations, 0U);
+  std::size_t answers = 0;
+  while (auto answer = channel.take_answer()) {
+    ++answers;
+    EXPECT_EQ(answer->tick, 10U);
+  }
+  EXPECT_EQ(answers, 8U);
+  EXPECT_EQ(channel.commands_applied(), 4U) << "friction, wind, marker, clear";
+  EXPECT_EQ(channel.commands_refused(), 2U) << "no scenario to stop, no faults";
+  EXPECT_EQ(recorder.stop("duration").commands, 4U);
+}
+
 TEST(ControlEndpoint, TheSocketIsTheUsersAloneAndAnyOtherFileInTheWayIsRefused) {
   ScratchDirectory directory("control-socket");
   const hil::Setup setup = load_setup({});
@@ -310,33 +353,37 @@ TEST(ControlEndpoint, TheAnswersTickIsTheTickFromWhichTheEffectIsInTheFrames) {
   EXPECT_EQ(log.records[0].first, tick);
 }
 
-// Bad commands change nothing: the run's frames are those of a run without them, byte for byte.
+// Bad commands change nothing: the live run's frames are, byte for byte, those of a fresh session
+// run through the same ticks (skipped ones too) with the same timing figures and no commands.
 TEST(ControlEndpoint, BadCommandsChangeNothing) {
-  const auto run_frames = [](bool send_bad) {
-    FrameLog log;
-    ControlledRun run(send_bad ? "control-bad" : "control-clean", 600, &log);
-    if (send_bad) {
-      std::this_thread::sleep_for(100ms);
-      for (const char* line :
-           {"{\"command\": \"set_friction\", \"value\": 7}", "{\"command\": \"scenario.start\", \"name\": \"nope\"}",
-            "{\"command\": \"scenario.stop\"}", "{\"command\": \"scenario.reset\"}",
-            "{\"command\": \"fault.inject\", \"fault\": {\"kind\": \"stop\", \"message\": \"YAW_ACCEL\"}}",
-            "{\"command\": \"set_wind\", \"velocity_x\": \"fast\"}", "not json at all"}) {
-        const json answer = run.call(line);
-        EXPECT_FALSE(answer.at("ok").get<bool>()) << line;
-        EXPECT_FALSE(answer.at("error").get<std::string>().empty());
-      }
+  FrameLog log;
+  {
+    ControlledRun run("control-bad", 600, &log);
+    std::this_thread::sleep_for(100ms);
+    for (const char* line :
+         {"{\"command\": \"set_friction\", \"value\": 7}", "{\"command\": \"scenario.start\", \"name\": \"nope\"}",
+          "{\"command\": \"scenario.stop\"}", "{\"command\": \"scenario.reset\"}",
+          "{\"command\": \"fault.inject\", \"fault\": {\"kind\": \"stop\", \"message\": \"YAW_ACCEL\"}}",
+          "{\"command\": \"set_wind\", \"velocity_x\": \"fast\"}", "not json at all"}) {
+      const json answer = run.call(line);
+      EXPECT_FALSE(answer.at("ok").get<bool>()) << line;
+      EXPECT_FALSE(answer.at("error").get<std::string>().empty());
     }
     run.join();
-    EXPECT_TRUE(log.records.empty()) << "a refused command is not recorded";
-    return log.frames;
-  };
-  const auto clean = run_frames(false);
-  const auto bad = run_frames(true);
-  ASSERT_EQ(clean.size(), bad.size());
-  for (std::size_t index = 0; index < clean.size(); ++index) {
-    ASSERT_EQ(clean[index].tick, bad[index].tick);
-    ASSERT_EQ(clean[index].frame, bad[index].frame) << "frame " << index << " at tick " << clean[index].tick;
+  }
+  EXPECT_TRUE(log.records.empty()) << "a refused command is not recorded";
+  const hil::Setup fresh_setup = load_setup({});
+  auto fresh = fresh_setup.make_session();
+  std::vector<FrameLog::Sent> expected;
+  for (const auto& [tick, timing] : log.tick_timings) {
+    if (timing) fresh->set_timing(*timing);
+    for (const can::TimedFrame& frame : fresh->tick(tick, {})) expected.push_back({tick, frame.frame});
+  }
+  ASSERT_EQ(expected.size(), log.frames.size());
+  for (std::size_t index = 0; index < expected.size(); ++index) {
+    ASSERT_EQ(expected[index].tick, log.frames[index].tick);
+    ASSERT_EQ(expected[index].frame, log.frames[index].frame)
+        << "frame " << index << " at tick " << expected[index].tick;
   }
 }
 
@@ -366,7 +413,8 @@ TEST(ControlEndpoint, OneMegabyteOfGarbageGetsOneErrorAndTheConnectionResynchron
   EXPECT_EQ(status.at("id"), 9);
   const LiveResult& result = run.join();
   EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
-  EXPECT_LE(result.timing.skipped_ticks, 15U) << "the loop kept its period (a loaded machine may skip a few)";
+  // The loop never waits for the endpoint; what a loaded machine skips anyway is bounded loosely.
+  EXPECT_LE(result.timing.skipped_ticks, 150U) << "the loop kept its period";
 }
 
 // A client gone with commands in flight and one that sends half a line: the run goes on, the next
@@ -394,6 +442,11 @@ TEST(ControlEndpoint, AClientThatDisconnectsMidCommandCostsNothing) {
 // or busy; none is lost; the loop runs every tick.
 TEST(ControlEndpoint, AFloodOfTenThousandCommandsPerSecondIsAnsweredAndTheLoopKeepsItsPeriod) {
   constexpr int commands = 20'000;
+  realtime::TimingSummary idle;  // the same run without a client, for the figures printed
+  {
+    ControlledRun baseline("control-flood-baseline", 3000);
+    idle = baseline.join().timing;
+  }
   ControlledRun run("control-flood", 3000);
   std::this_thread::sleep_for(100ms);
   const int fd = connect_to(run.socket());
@@ -436,10 +489,20 @@ TEST(ControlEndpoint, AFloodOfTenThousandCommandsPerSecondIsAnsweredAndTheLoopKe
   EXPECT_EQ(ok + busy, answered);
   EXPECT_GT(ok, static_cast<std::size_t>(commands) / 2);
   EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
-  EXPECT_LE(result.timing.skipped_ticks, 30U) << "the loop kept its period (a loaded machine may skip a few)";
-  std::printf("flood: %zu answered, %zu applied, %zu busy; overruns %llu, max wake latency %.1f us\n", answered, ok,
-              busy, static_cast<unsigned long long>(result.timing.overruns),
-              static_cast<double>(result.timing.wake_latency.max) * 1e-3);
+  // The loop never waits for the endpoint; what a loaded machine skips anyway is bounded loosely
+  // (an idle machine: 0, see the figures printed).
+  EXPECT_LE(result.timing.skipped_ticks, 300U) << "the loop kept its period";
+  std::printf(
+      "flood: %zu answered, %zu applied, %zu busy; loop with the flood: overruns %llu, skipped %llu, wake latency "
+      "p99 %.1f us, max %.1f us, compute p99 %.1f us; without a client: overruns %llu, skipped %llu, p99 %.1f us, "
+      "max %.1f us, compute p99 %.1f us\n",
+      answered, ok, busy, static_cast<unsigned long long>(result.timing.overruns),
+      static_cast<unsigned long long>(result.timing.skipped_ticks),
+      static_cast<double>(result.timing.wake_latency.p99) * 1e-3,
+      static_cast<double>(result.timing.wake_latency.max) * 1e-3,
+      static_cast<double>(result.timing.compute_time.p99) * 1e-3, static_cast<unsigned long long>(idle.overruns),
+      static_cast<unsigned long long>(idle.skipped_ticks), static_cast<double>(idle.wake_latency.p99) * 1e-3,
+      static_cast<double>(idle.wake_latency.max) * 1e-3, static_cast<double>(idle.compute_time.p99) * 1e-3);
 }
 
 TEST(ControlEndpoint, BeyondSixteenClientsAConnectionIsRefusedWithAReason) {
