@@ -263,6 +263,17 @@ hilemu_cli_test(hilemu_replay_refuses_output_stamps_past_2262
   CHECKS -DEXPECTED_EXIT=2
   "-DSTDERR_REGEX=drive_at_2262.log:1: error: the replay's last tick 1999 at a step of 1000000 ns from the start 9223372035.000000 is past 9223372035.999999 s")
 
+# The live control endpoint opens before the bus: what it refuses is refused natively (no vcan).
+hilemu_cli_test(hilemu_run_control_never_replaces_a_file_that_is_not_a_socket
+  ARGS run --iface vcan0 --control ${vehicle} --duration 1
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--control .*hilemu_vehicle.dbc: a file that is not a socket is in the way")
+hilemu_cli_test(hilemu_run_control_tcp_refuses_a_non_loopback_address
+  ARGS run --iface vcan0 --control-tcp 192.0.2.1:7878 --duration 1
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--control-tcp: 192.0.2.1 is not a loopback address.*--control-allow-remote")
+hilemu_cli_test(hilemu_ctl_without_a_run_says_it_cannot_connect
+  ARGS ctl --socket ${CMAKE_CURRENT_BINARY_DIR}/no-such-run.sock status
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no-such-run.sock: cannot connect")
+
 # The application core (tools/hilemu, target hilemu::hil): mapping files, E2E protection, unit
 # conversion, the deterministic session. Natively, no CAN needed.
 add_executable(hilemu_core_tests
