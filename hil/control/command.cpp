@@ -284,7 +284,9 @@ void answer_read(const Session& session, Command& command, std::uint64_t tick) {
   StatusSnapshot& status = command.status;
   const StatusValues& values = session.status();
   status.state = values.state;
-  status.simulated_time = static_cast<double>(tick + 1) * std::chrono::duration<double>(session.step()).count();
+  // As the exit summary: the time the model has reached (model steps x step).
+  status.simulated_time =
+      static_cast<double>(session.model_steps()) * std::chrono::duration<double>(session.step()).count();
   status.scenario = session.scenario_drive();
   status.scenario_running = session.scenario_running();
   status.scenario_runs = session.scenario_run_ticks().size();

@@ -168,8 +168,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
         .count("refused_connections", "connections refused (too many)", endpoint->statistics().refused_connections)
         .count("requests", "requests", endpoint->statistics().requests)
         .count("bad_requests", "bad requests", endpoint->statistics().bad_requests)
-        .count("busy", "answered busy", endpoint->statistics().busy)
-        .text("stopped_by", "stopped by", result.stopped_by_control ? "a stop command" : "not by a command");
+        .count("busy", "answered busy", endpoint->statistics().busy);
   }
   if (recorded) {
     summary.section("recording", "recorded into " + request.record)

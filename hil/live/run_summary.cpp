@@ -72,7 +72,8 @@ Summary run_summary(const Session& session, const LiveResult& result) {
       .quantity("simulated_s", "simulated", static_cast<double>(session.model_steps()) * step, "s", 3)
       .count("model_steps", "model steps", session.model_steps())
       .text("stop_reason", "stopped by",
-            result.loop.reason == realtime::StopReason::tick_limit_reached        ? "duration"
+            result.stopped_by_control                                             ? "control (a stop command)"
+            : result.loop.reason == realtime::StopReason::tick_limit_reached      ? "duration"
             : result.loop.reason == realtime::StopReason::callback_returned_false ? "end of the manoeuvre"
                                                                                   : "signal")
       .text("emulator_state", "emulator state", std::string(to_string(session.status().state)));

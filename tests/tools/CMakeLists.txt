@@ -33,3 +33,9 @@ set_tests_properties(example_esc_brakes_the_outer_front_wheel_and_matches_the_of
 add_test(NAME plot_marks_the_fmvss126_criteria_where_hilemus_analysis_found_them
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126_plot_test.py $<TARGET_FILE:hilemu>)
 set_tests_properties(plot_marks_the_fmvss126_criteria_where_hilemus_analysis_found_them PROPERTIES LABELS unit TIMEOUT 120)
+
+# tools/hilemu_ctl.py, the Python client of the live control API, against a stand-in endpoint
+# (label unit; the real endpoint: tests/hilemu/control_test.cpp).
+add_test(NAME hilemu_ctl_python_client_speaks_the_protocol
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hilemu_ctl_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(hilemu_ctl_python_client_speaks_the_protocol PROPERTIES LABELS unit TIMEOUT 60)
