@@ -316,6 +316,13 @@ add_test(NAME hilemu_run_example_esc_settles_a_sine_with_dwell_over_can
 set_tests_properties(hilemu_run_example_esc_settles_a_sine_with_dwell_over_can PROPERTIES LABELS vcan TIMEOUT 600
                      SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
+# The live control API over a real bus (label vcan): hilemu run --control --record driven by
+# tools/hilemu_ctl.py, stopped by a command, then replay --check identical with the marker shown.
+add_test(NAME hilemu_run_control_api_over_can_records_and_replays_identically
+         COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/control_vcan.py $<TARGET_FILE:hilemu>)
+set_tests_properties(hilemu_run_control_api_over_can_records_and_replays_identically PROPERTIES LABELS vcan TIMEOUT 300
+                     SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
+
 # The whole FMVSS 126 test live (hilemu run --scenario fmvss126 --lock-step) with the example ESC over CAN
 # (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (label vcan).
 add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can
