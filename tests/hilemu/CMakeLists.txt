@@ -189,7 +189,7 @@ hilemu_cli_test(hilemu_run_refuses_speed_beside_a_scenario
 hilemu_cli_test(hilemu_unknown_command_with_help_is_an_error
   ARGS sweep --help
   CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"
-         "-DSTDERR_REGEX=^hilemu: error: unknown command 'sweep'; the commands of hilemu are dbc, scenario, linearize, run, replay \\(hilemu --help\\)\n$")
+         "-DSTDERR_REGEX=^hilemu: error: unknown command 'sweep'; the commands of hilemu are dbc, scenario, linearize, run, replay, ctl \\(hilemu --help\\)\n$")
 hilemu_cli_test(hilemu_unknown_dbc_command_names_the_closest
   ARGS dbc infp --help
   CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"
