@@ -277,16 +277,17 @@ void apply_command(Session& session, Command& command, std::uint64_t tick) {
 void answer_read(const Session& session, Command& command, std::uint64_t tick) {
   command.tick = tick;
   command.ok = true;
+  StatusSnapshot& status = command.status;
+  // As the exit summary: the time the model has reached (model steps x step; the model's own clock
+  // restarts at each scenario reset).
+  status.simulated_time =
+      static_cast<double>(session.model_steps()) * std::chrono::duration<double>(session.step()).count();
   if (command.kind == CommandKind::state) {
     command.outputs = session.vehicle_outputs();
     return;
   }
-  StatusSnapshot& status = command.status;
   const StatusValues& values = session.status();
   status.state = values.state;
-  // As the exit summary: the time the model has reached (model steps x step).
-  status.simulated_time =
-      static_cast<double>(session.model_steps()) * std::chrono::duration<double>(session.step()).count();
   status.scenario = session.scenario_drive();
   status.scenario_running = session.scenario_running();
   status.scenario_runs = session.scenario_run_ticks().size();
@@ -349,7 +350,7 @@ std::string format_answer(const Command& command) {
     }
     case CommandKind::state: {
       const emulator::VehicleOutputs& outputs = command.outputs;
-      answer["simulated_time"] = outputs.time;
+      answer["simulated_time"] = command.status.simulated_time;
       answer["speed"] = outputs.vehicle_speed;
       answer["lateral_velocity"] = outputs.lateral_velocity;
       answer["yaw_rate"] = outputs.yaw_rate;
