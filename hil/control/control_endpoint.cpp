@@ -160,7 +160,9 @@ class StreamConnection final : public Connection, public std::enable_shared_from
     auto self = this->shared_from_this();
     asio::async_write(socket_, asio::buffer(outgoing_.front()),
                       [this, self](const boost::system::error_code& error, std::size_t) {
-                        if (error) {
+                        // Empty: the connection was closed (its answers dropped) after this write
+                        // had completed but before its handler ran.
+                        if (error || outgoing_.empty()) {
                           close();
                           return;
                         }
@@ -183,6 +185,8 @@ class StreamConnection final : public Connection, public std::enable_shared_from
     outgoing_.clear();
     pending_bytes_ = 0;
     state_.connections.erase(id_);
+    // Shutting down: the last connection's answers are written, nothing else to wait for.
+    if (state_.closing && state_.connections.empty()) state_.io.stop();
   }
 
   Socket socket_;
@@ -311,7 +315,17 @@ ControlEndpoint::ControlEndpoint(EndpointOptions options, const Setup& setup, Co
   if (state.local_acceptor) state.accept(*state.local_acceptor);
   if (state.tcp_acceptor) state.accept(*state.tcp_acceptor);
   state.wait_for_answers();
-  thread_ = std::thread([this] { state_->io.run(); });
+  thread_ = std::thread([this] {
+    // A handler that throws (out of memory formatting an answer) must not end the endpoint.
+    for (;;) {
+      try {
+        state_->io.run();
+        return;
+      } catch (const std::exception&) {
+        continue;
+      }
+    }
+  });
 }
 
 ControlEndpoint::~ControlEndpoint() { close(); }
@@ -330,6 +344,10 @@ void ControlEndpoint::close() {
     const auto connections = state.connections;
     for (const auto& [id, weak] : connections) {
       if (const auto connection = weak.lock()) connection->close_after_writes();
+    }
+    if (state.connections.empty()) {
+      state.io.stop();
+      return;
     }
     deadline.expires_after(std::chrono::milliseconds(200));
     deadline.async_wait([&state](const boost::system::error_code&) { state.io.stop(); });

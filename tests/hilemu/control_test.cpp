@@ -413,8 +413,9 @@ TEST(ControlEndpoint, OneMegabyteOfGarbageGetsOneErrorAndTheConnectionResynchron
   EXPECT_EQ(status.at("id"), 9);
   const LiveResult& result = run.join();
   EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
-  // The loop never waits for the endpoint; what a loaded machine skips anyway is bounded loosely.
-  EXPECT_LE(result.timing.skipped_ticks, 150U) << "the loop kept its period";
+  // The loop never waits for the endpoint: its own work per tick stays within the 1 ms period.
+  // (Skipped ticks measure the machine's scheduling too: a loaded machine skips some either way.)
+  EXPECT_LT(result.timing.compute_time.p99, 1'000'000U) << "ns: within the period";
 }
 
 // A client gone with commands in flight and one that sends half a line: the run goes on, the next
@@ -489,9 +490,11 @@ TEST(ControlEndpoint, AFloodOfTenThousandCommandsPerSecondIsAnsweredAndTheLoopKe
   EXPECT_EQ(ok + busy, answered);
   EXPECT_GT(ok, static_cast<std::size_t>(commands) / 2);
   EXPECT_EQ(result.loop.reason, realtime::StopReason::tick_limit_reached);
-  // The loop never waits for the endpoint; what a loaded machine skips anyway is bounded loosely
-  // (an idle machine: 0, see the figures printed).
-  EXPECT_LE(result.timing.skipped_ticks, 300U) << "the loop kept its period";
+  // The loop never waits for the endpoint: its own work per tick, 10 commands included, stays
+  // within the 1 ms period. Skipped ticks and wake-up latency measure the machine's scheduling too
+  // (a loaded machine skips ticks with or without clients): printed, for the record, with the
+  // baseline's.
+  EXPECT_LT(result.timing.compute_time.p99, 1'000'000U) << "ns: within the period";
   std::printf(
       "flood: %zu answered, %zu applied, %zu busy; loop with the flood: overruns %llu, skipped %llu, wake latency "
       "p99 %.1f us, max %.1f us, compute p99 %.1f us; without a client: overruns %llu, skipped %llu, p99 %.1f us, "
