@@ -209,7 +209,7 @@ hilemu_cli_test(hilemu_run_refuses_speed_beside_a_scenario
 hilemu_cli_test(hilemu_unknown_command_with_help_is_an_error
   ARGS sweep --help
   CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"
-         "-DSTDERR_REGEX=^hilemu: error: unknown command 'sweep'; the commands of hilemu are dbc, scenario, linearize, run, replay, log \\(hilemu --help\\)\n$")
+         "-DSTDERR_REGEX=^hilemu: error: unknown command 'sweep'; the commands of hilemu are dbc, scenario, linearize, run, replay, log, ctl \\(hilemu --help\\)\n$")
 hilemu_cli_test(hilemu_unknown_dbc_command_names_the_closest
   ARGS dbc infp --help
   CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"
@@ -283,6 +283,17 @@ hilemu_cli_test(hilemu_replay_refuses_output_stamps_past_2262
   CHECKS -DEXPECTED_EXIT=2
   "-DSTDERR_REGEX=drive_at_2262.log:1: error: the replay's last tick 1999 at a step of 1000000 ns from the start 9223372035.000000 is past 9223372035.999999 s")
 
+# The live control endpoint opens before the bus: what it refuses is refused natively (no vcan).
+hilemu_cli_test(hilemu_run_control_never_replaces_a_file_that_is_not_a_socket
+  ARGS run --iface vcan0 --control ${vehicle} --duration 1
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--control .*hilemu_vehicle.dbc: a file that is not a socket is in the way")
+hilemu_cli_test(hilemu_run_control_tcp_refuses_a_non_loopback_address
+  ARGS run --iface vcan0 --control-tcp 192.0.2.1:7878 --duration 1
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--control-tcp: 192.0.2.1 is not a loopback address.*--control-allow-remote")
+hilemu_cli_test(hilemu_ctl_without_a_run_says_it_cannot_connect
+  ARGS ctl --socket ${CMAKE_CURRENT_BINARY_DIR}/no-such-run.sock status
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no-such-run.sock: cannot connect")
+
 # The application core (tools/hilemu, target hilemu::hil): mapping files, E2E protection, unit
 # conversion, the deterministic session. Natively, no CAN needed.
 add_executable(hilemu_core_tests
@@ -334,6 +345,13 @@ add_test(NAME hilemu_run_faults_every_kind_on_the_bus
 set_tests_properties(hilemu_run_faults_every_kind_on_the_bus PROPERTIES LABELS vcan TIMEOUT 900
                      SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
+# The live control API over a real bus (label vcan): hilemu run --control --record driven by
+# tools/hilemu_ctl.py, stopped by a command, then replay --check identical with the marker shown.
+add_test(NAME hilemu_run_control_api_over_can_records_and_replays_identically
+         COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/control_vcan.py $<TARGET_FILE:hilemu>)
+set_tests_properties(hilemu_run_control_api_over_can_records_and_replays_identically PROPERTIES LABELS vcan TIMEOUT 300
+                     SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
+
 # The whole FMVSS 126 test live (hilemu run --scenario fmvss126 --lock-step) with the example ESC over CAN
 # (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (label vcan).
 add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can
@@ -344,6 +362,7 @@ set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_ste
 # Record and replay (label unit): the recorder, the log readers, replay determinism and the pinned
 # output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
 add_executable(hilemu_replay_tests
+  control_test.cpp
   core_support.cpp
   fault_replay_test.cpp
   multi_bus_test.cpp
@@ -356,7 +375,8 @@ add_executable(hilemu_replay_tests
   replay_input_test.cpp
   replay_support.cpp
   replay_test.cpp)
-target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main Threads::Threads)
+target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main Threads::Threads
+                                                  nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_tests hilemu)

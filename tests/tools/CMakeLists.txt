@@ -42,3 +42,8 @@ add_test(NAME example_ecu_checks_enter_the_safe_state_on_each_fault_after_its_de
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/example_ecu_checks_test.py)
 set_tests_properties(example_ecu_checks_enter_the_safe_state_on_each_fault_after_its_debounce_and_never_on_good_traffic
                      PROPERTIES LABELS unit TIMEOUT 60)
+# tools/hilemu_ctl.py, the Python client of the live control API, against a stand-in endpoint
+# (label unit; the real endpoint: tests/hilemu/control_test.cpp).
+add_test(NAME hilemu_ctl_python_client_speaks_the_protocol
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hilemu_ctl_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(hilemu_ctl_python_client_speaks_the_protocol PROPERTIES LABELS unit TIMEOUT 60)
