@@ -22,9 +22,10 @@ ALLOWED = {
     "realtime": {"common"},
     "emulator": {"common"},
     "hil": {"common", "can/frame.hpp", "can/timed_frame.hpp", "can/interface_name.hpp", "dbc", "emulator"},
-    # The live control API: the session core and its own files; never the live runner or the
-    # recorder (they use it: hil/live applies its commands, hil/replay records and replays them).
-    "hil/control": {"common", "can/frame.hpp", "can/timed_frame.hpp", "dbc", "emulator", "hil/control"}
+    # The live control API: the session core (its faults too: fault.inject) and its own files; never
+    # the live runner or the recorder (they use it: hil/live applies its commands, hil/replay records
+    # and replays them).
+    "hil/control": {"common", "can/frame.hpp", "can/timed_frame.hpp", "dbc", "emulator", "hil/control", "hil/faults"}
     | {"hil/" + name for name in ("session.hpp", "session_setup.hpp", "status_frame.hpp", "name_suggestions.hpp")},
     "hil/live": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
     "hil/replay": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
@@ -57,7 +58,7 @@ def layer_of(relative):
 def allowed(layer, target):
     if target.startswith(layer + "/") and layer not in ("hil", "hil/control"):
         return True
-    if layer == "hil" and target.startswith("hil/") and not target.startswith(("hil/live/", "hil/replay/")):
+    if layer == "hil" and target.startswith("hil/") and not target.startswith(("hil/live/", "hil/replay/", "hil/control/")):
         return True
     for entry in ALLOWED[layer]:
         if target == entry or target.startswith(entry + "/"):
