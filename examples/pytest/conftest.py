@@ -29,11 +29,6 @@ SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(SOURCE, "tools"))
 
 
-def pytest_configure(config):
-    config.addinivalue_line("markers", "needs_faults: needs `hilemu run --faults` (issue 12 section A)")
-    config.addinivalue_line("markers", "needs_control: needs `hilemu run --control` and tools/hilemu_ctl.py (section B)")
-
-
 @pytest.fixture(scope="session")
 def hilemu_binary():
     path = os.environ.get("HILEMU", os.path.join(SOURCE, "build", "release", "tools", "hilemu", "hilemu"))
@@ -48,12 +43,6 @@ def iface():
     if not os.path.exists(f"/sys/class/net/{name}"):
         pytest.skip(f"no CAN interface {name} on this kernel (run the suite in tools/vcan-vm, or set HILEMU_PYTEST_IFACE)")
     return name
-
-
-def supports(hilemu_binary, option):
-    """Whether `hilemu run` has `option` (the faults and control parts of issue 12 may not be merged yet)."""
-    help_text = subprocess.run([hilemu_binary, "run", "--help"], capture_output=True, text=True).stdout
-    return option in help_text
 
 
 class HilemuRun:

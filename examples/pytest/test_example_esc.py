@@ -5,21 +5,19 @@ does not depend on how slow the machine is: python in a TCG VM), then the exampl
 and asserts on what the ECU did: its brake requests, its ESC_STATUS frames on the bus, its log, and on
 hilemu's verdict (exit status, summary JSON, JUnit report).
 
-- test_the_esc_passes_fmvss126_with_brake_interventions_and_no_false_alarm: runs now.
-- test_without_a_fault_the_ecu_stays_in_normal_operation: runs now (the baseline of the two below).
+- test_the_esc_passes_fmvss126_with_brake_interventions_and_no_false_alarm: the ESC closes the loop.
+- test_without_a_fault_the_ecu_stays_in_normal_operation: the baseline of the fault tests.
 - test_a_frozen_yaw_rate_counter_puts_the_ecu_into_its_safe_state,
-  test_a_wheel_speed_sensor_stuck_at_zero_is_detected: need `hilemu run --faults` (issue 12 section A);
-  they skip until it is merged.
-- test_a_fault_injected_live_through_the_control_api_is_detected: needs `hilemu run --control` and
-  tools/hilemu_ctl.py (section B); skips until merged.
+  test_a_wheel_speed_sensor_stuck_at_zero_is_detected: a fault schedule (`hilemu run --faults`).
+- test_a_fault_injected_live_through_the_control_api_is_detected: `hilemu run --control` and
+  tools/hilemu_ctl.py.
 """
 
 import os
 import xml.etree.ElementTree as ElementTree
 
-import pytest
 
-from conftest import supports, wait_until
+from conftest import wait_until
 
 LOCK_STEP = ["--lock-step", "--lock-step-timeout", "120000"]  # python-can alone takes ~16 s to import in the VM
 # The ESC calibrated for b_segment (docs/example_ecu.md): its A of 34.5 deg makes 28 sine-with-dwell runs.
@@ -29,10 +27,6 @@ SERIES_TIMEOUT = 1800  # s of wall time for the whole FMVSS 126 series under TCG
 SHORT_RUN = ["--vehicle", "b_segment", "--speed", "80", "--duration", "3"]  # coasting at 80 km/h, 3 s simulated
 SHORT_TIMEOUT = 300
 
-
-def require(hilemu_binary, option, part):
-    if not supports(hilemu_binary, option):
-        pytest.skip(f"hilemu run has no {option} yet ({part} of issue 12, merged by the lead)")
 
 
 def faults_file(tmp_path, text):
@@ -92,10 +86,8 @@ def test_without_a_fault_the_ecu_stays_in_normal_operation(hilemu, example_ecu, 
     assert esc_status.safe_states() == []
 
 
-@pytest.mark.needs_faults
 def test_a_frozen_yaw_rate_counter_puts_the_ecu_into_its_safe_state(hilemu_binary, hilemu, example_ecu, esc_status,
                                                                     tmp_path):
-    require(hilemu_binary, "--faults", "section A")
     schedule = faults_file(tmp_path, """
 [[fault]]
 name = "frozen_yaw_counter"
@@ -114,9 +106,7 @@ start = 1.0
     assert all(later["SafeState"] == 1 for later in esc_status.frames[normal_before:]), "latched"
 
 
-@pytest.mark.needs_faults
 def test_a_wheel_speed_sensor_stuck_at_zero_is_detected(hilemu_binary, hilemu, example_ecu, esc_status, tmp_path):
-    require(hilemu_binary, "--faults", "section A")
     schedule = faults_file(tmp_path, """
 [[fault]]
 name = "front_left_sensor_dead"
@@ -136,10 +126,8 @@ start = 1.0
     assert normal_before >= 15, f"safe state after {normal_before} normal ESC_STATUS frames, before 1.5 s"
 
 
-@pytest.mark.needs_control
 def test_a_fault_injected_live_through_the_control_api_is_detected(hilemu_binary, hilemu, example_ecu, esc_status,
                                                                    control_client, tmp_path):
-    require(hilemu_binary, "--control", "section B")
     socket = str(tmp_path / "control.sock")
     run = hilemu("--vehicle", "b_segment", "--speed", "80", "--duration", "30", *LOCK_STEP, "--control", socket)
     ecu = example_ecu(*TRACKING_ESC)

@@ -3,10 +3,13 @@
 
   control_vcan.py HILEMU
 
-Creates its own vcan interface, starts `hilemu run --control SOCKET --record DIR` on it, drives it
-with tools/hilemu_ctl.py as a test script would (status, set_friction, a marker, a scenario started
-at 72 km/h whose speed `state` then shows, a bad command refused, stop), checks the run ended by the
-stop command, then `hilemu replay DIR --check`: zero differences, with the marker in its summary.
+Creates its own vcan interface, starts `hilemu run --control SOCKET --faults SCHEDULE --record DIR` on
+it, drives it with tools/hilemu_ctl.py as a test script would (status, set_friction, a marker, a
+scenario started at 72 km/h whose speed `state` then shows, a live fault injected and cleared, a bad
+command and a bad fault refused, stop), checks the run ended by the stop command, then
+`hilemu replay DIR --check` three times at once beside a busy loop (replay under load): each zero
+differences, with the marker in its summary (issue 12, acceptance 2: a run with a fault schedule and
+live commands replays exactly).
 
 Exit status 0 when the checks pass, 1 when one fails, 2 when it could not run. Prints
 `hilemu-test-skipped: ...` (exit 0) where no vcan interface can be created.
@@ -23,6 +26,23 @@ sys.path.insert(0, os.path.join(SOURCE, "tools"))
 import hilemu_ctl  # noqa: E402
 
 IFACE = "hlm-ctl"
+# From the first ticks on, so that they act within the short run: seeded noise on the yaw rate,
+# every third wheel-speed frame dropped.
+SCHEDULE = """seed = 7
+[[fault]]
+name = "yaw_noise"
+kind = "noise"
+signal = "YAW_ACCEL.YawRate"
+start = 0.05
+standard_deviation = 0.5
+
+[[fault]]
+name = "wheel_drop"
+kind = "drop"
+message = "WHEEL_SPEEDS"
+start = 0.1
+every = 3
+"""
 
 
 def main():
@@ -39,9 +59,13 @@ def main():
     directory = tempfile.mkdtemp(prefix="hilemu-control-")
     socket_path = os.path.join(directory, "control.sock")
     recording = os.path.join(directory, "run")
+    schedule = os.path.join(directory, "faults.toml")
+    with open(schedule, "w", encoding="utf-8") as file:
+        file.write(SCHEDULE)
     try:
         subprocess.run(["ip", "link", "set", IFACE, "up"], check=True)
-        emulator = subprocess.Popen([hilemu, "run", "--iface", IFACE, "--control", socket_path, "--record", recording],
+        emulator = subprocess.Popen([hilemu, "run", "--iface", IFACE, "--control", socket_path, "--faults", schedule,
+                                     "--record", recording],
                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         deadline = time.monotonic() + 60
         while not os.path.exists(socket_path) and time.monotonic() < deadline and emulator.poll() is None:
@@ -63,6 +87,20 @@ def main():
             print("state", state, flush=True)
             if not (state["tick"] > started["tick"] and 15.0 < state["speed"] < 25.0):
                 failures.append(f"after scenario.start at 72 km/h the state says {state['speed']} m/s")
+            injected = control.inject_fault({"name": "speed_offset", "kind": "offset",
+                                             "signal": "VEHICLE_SPEED.VehicleSpeed", "value": 5})
+            print("fault.inject", injected, flush=True)
+            names = [fault["name"] for fault in control.status()["faults"]]
+            if names != ["yaw_noise", "wheel_drop", "speed_offset"]:
+                failures.append(f"status lists the faults {names}")
+            try:
+                control.inject_fault({"kind": "stuck", "signal": "VEHICLE_SPEED.VehicleSped", "value": 0})
+                failures.append("a fault on an unknown signal was accepted")
+            except hilemu_ctl.ControlError as error:
+                if "VehicleSpeed" not in str(error):
+                    failures.append(f"a fault on an unknown signal: {error} (no closest name)")
+            time.sleep(0.3)
+            control.clear_fault("speed_offset")
             try:
                 control.set_friction(9)
                 failures.append("set_friction value=9 was accepted")
@@ -79,14 +117,27 @@ def main():
         with open(os.path.join(recording, "control.log"), encoding="utf-8") as file:
             lines = file.read().splitlines()
         print("control.log:", *lines, sep="\n  ")
-        if len(lines) != 4:
-            failures.append(f"control.log has {len(lines)} lines, not 4 (friction, marker, scenario, stop)")
-        replay = subprocess.run([hilemu, "replay", recording, "--check"], capture_output=True, text=True)
-        print(replay.stdout, replay.stderr)
-        if replay.returncode != 0 or "identical to the recording" not in replay.stdout:
-            failures.append(f"hilemu replay --check exited {replay.returncode}")
-        if "wet from here" not in replay.stdout:
-            failures.append("the replay's summary does not show the marker")
+        if len(lines) != 6:
+            failures.append(f"control.log has {len(lines)} lines, not 6 (friction, marker, scenario, inject, clear, "
+                            "stop)")
+        # Three replays at once beside a busy loop: a replay runs on ticks, not on a clock, so load
+        # changes nothing of what it computes.
+        busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+        try:
+            replays = [subprocess.Popen([hilemu, "replay", recording, "--check"], stdout=subprocess.PIPE,
+                                        stderr=subprocess.STDOUT, text=True) for _ in range(3)]
+            results = [(replay.communicate(timeout=600)[0], replay.returncode) for replay in replays]
+        finally:
+            busy.kill()
+            busy.wait()
+        for index, (output, status) in enumerate(results):
+            print(f"replay {index + 1}:", output)
+            if status != 0 or "identical to the recording" not in output:
+                failures.append(f"hilemu replay --check {index + 1} of 3 exited {status}")
+            if "wet from here" not in output:
+                failures.append(f"replay {index + 1}: the summary does not show the marker")
+            if "speed_offset" not in output or "wheel_drop" not in output:
+                failures.append(f"replay {index + 1}: the summary does not list the schedule's and the live fault")
     except (hilemu_ctl.ControlError, OSError, subprocess.SubprocessError) as error:
         print(f"could not run: {error}", file=sys.stderr)
         return 2
