@@ -124,7 +124,7 @@ class Builder {
     } else if (fields_.index > 0) {
       spec.name = fmt::format("fault-{}", fields_.index);
     }
-    context_text_ = spec.name.empty() ? std::string("fault: ") : "fault '" + spec.name + "': ";
+    context_text_ = spec.name.empty() ? std::string() : "fault '" + spec.name + "': ";
     const std::optional<FaultKind> kind = read_kind();
     if (!kind) return finish(spec);
     spec.kind = *kind;

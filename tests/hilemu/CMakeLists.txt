@@ -194,6 +194,11 @@ hilemu_cli_test(hilemu_run_refuses_an_unknown_scenario_with_a_suggestion
 hilemu_cli_test(hilemu_run_refuses_an_option_the_scenario_does_not_have
   ARGS run --scenario step_steer --scenario-option spede=60 --check
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=scenario step_steer has no option --spede")
+# Faults act on the bus: an offline scenario has none, so `hilemu scenario --faults` says where they do work.
+hilemu_cli_test(hilemu_scenario_with_faults_points_to_the_live_run
+  ARGS scenario step_steer --faults sensor_faults.toml
+  CHECKS -DEXPECTED_EXIT=2
+         "-DSTDERR_REGEX=--faults acts on the bus, and an offline scenario has none: run the scenario live, hilemu run --scenario step_steer --faults")
 hilemu_cli_test(hilemu_run_refuses_a_scenario_option_without_a_scenario
   ARGS run --scenario-option speed=60 --check
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--scenario-option needs --scenario NAME")

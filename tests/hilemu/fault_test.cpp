@@ -410,9 +410,9 @@ TEST(FaultJson, ErrorsNameTheKeyAndTheClosestName) {
     return std::string("no error");
   };
   EXPECT_EQ(error_of(R"({"kind": "offset", "signal": "YAW_ACCEL.YawRat", "value": 1})"),
-            "fault.signal: error: fault: no signal 'YawRat' in YAW_ACCEL (did you mean 'YawRate'?)");
+            "fault.signal: error: no signal 'YawRat' in YAW_ACCEL (did you mean 'YawRate'?)");
   EXPECT_NE(error_of(R"({"kind": "drop", "message": "YAW_ACCEL", "probability": 1.5})")
-                .find("fault.probability: error: fault: 'probability' = 1.5 is outside [0, 1]"),
+                .find("fault.probability: error: 'probability' = 1.5 is outside [0, 1]"),
             std::string::npos);
   EXPECT_NE(error_of("[1]").find("a JSON object"), std::string::npos);
   EXPECT_NE(error_of("{").find("not JSON"), std::string::npos);

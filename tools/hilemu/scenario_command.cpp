@@ -211,6 +211,14 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   for (const std::string& extra : command.remaining()) {
     if (extra.rfind("--", 0) == 0) {
       const std::string bare = extra.substr(0, extra.find('='));
+      if (bare == "--faults" || bare == "--control") {
+        // Options of `hilemu run`: they act on the frames a live run sends and receives, and an
+        // offline scenario has no bus (docs/faults.md, docs/control.md).
+        throw UsageError(bare +
+                         " acts on the bus, and an offline scenario has none: run the scenario live, "
+                         "hilemu run --scenario " +
+                         arguments.name + " " + bare + " ... (with --lock-step for software in the loop)");
+      }
       throw UsageError("unknown option " + bare + did_you_mean(bare, known));
     }
     throw UsageError("unexpected argument '" + extra + "'");
