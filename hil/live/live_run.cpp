@@ -93,6 +93,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
     record.directory = request.record;
     record.step = session.step();
     record.buffer_entries = request.record_buffer;
+    record.wait_when_full = live.lock_step_timeout.has_value();
     record.fault_schedule = setup.faults_bytes;
     recorder = std::make_unique<Recorder>(record, make_recording_config(setup, interfaces));
   }

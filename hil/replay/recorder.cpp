@@ -184,6 +184,13 @@ void Recorder::on_tick(std::uint64_t tick, std::span<const can::TimedFrame> rece
                           pending_dropped_ticks_ != 0;
   if (!noteworthy) return;
   const std::size_t needed = 1 + received.size() + sent.size();
+  if (options_.wait_when_full && needed <= config_.buffer_entries) {
+    // No deadline to keep (lock-step): the loop waits for the writer instead of losing the tick.
+    while (ring_.write_available() < needed) {
+      wake_.notify_one();
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
   if (ring_.write_available() < needed) {
     ++pending_dropped_ticks_;
     pending_dropped_frames_ += received.size() + sent.size();

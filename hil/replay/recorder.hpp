@@ -46,6 +46,10 @@ struct RecorderOptions {
   std::chrono::milliseconds flush_interval{20};
   bool overwrite = false;      // remove (unlink, never follow) those names first instead of refusing
   std::string fault_schedule;  // the run's fault schedule, written as faults.toml ("" for none)
+  // Set when the loop has no deadline (lock-step, tests): a tick that does not fit waits for the
+  // writer to make room instead of being dropped, so a loaded machine cannot make the recording
+  // incomplete. Unset (real time): never block the loop; drop, count and mark the recording.
+  bool wait_when_full = false;
 };
 
 struct RecorderStatistics {

@@ -250,6 +250,7 @@ TEST(LiveScenario, ARecordedFmvss126SeriesReplaysToZeroDifferencesWithTheSameVer
     RecorderOptions record;
     record.directory = directory.path() / "run";
     record.step = session->step();
+    record.wait_when_full = true;  // lock-step, as hilemu run --lock-step --record: never a dropped tick
     Recorder recorder(record, make_recording_config(setup, {"vcan0"}));
     LiveOptions live;
     live.lock_step_timeout = std::chrono::milliseconds(20);

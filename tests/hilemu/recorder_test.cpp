@@ -161,6 +161,37 @@ TEST(Recorder, AFullRingDropsWholeTicksCountsThemAndTheRecordingSaysItIsIncomple
   EXPECT_FALSE(testing::check_recording(directory.path(), lenient).identical()) << "frames were lost: it cannot match";
 }
 
+// Lock-step has no deadline, so nothing may be lost: the same burst into the same small ring, but
+// the loop waits for the writer (woken at once) instead of dropping; every tick is in the recording
+// and it replays identically.
+TEST(Recorder, InLockStepAFullRingMakesTheLoopWaitAndNoTickIsLost) {
+  ScratchDirectory directory("recorder-wait");
+  RecorderOptions options;
+  options.directory = directory.path();
+  options.buffer_entries = 64;
+  options.flush_interval = 10s;  // the writer would sleep through the burst unless the loop wakes it
+  options.wait_when_full = true;
+  Recorder recorder(options, shipped_config());
+  auto session = testing::make_session();
+  std::vector<can::TimedFrame> received(4);
+  for (std::uint64_t tick = 0; tick < 100; ++tick) {
+    for (std::size_t index = 0; index < received.size(); ++index) {
+      received[index] =
+          steering(1.0, tick * 4 + index, 1'700'000'000'000'000'000 + static_cast<std::int64_t>(tick) * 1'000'000);
+    }
+    recorder.on_tick(tick, received, session->tick(tick, received), nullptr);
+  }
+  EXPECT_EQ(recorder.dropped_ticks(), 0U);
+  recorder.on_finish(99, session->finish());
+  const RecorderStatistics statistics = recorder.stop("duration");
+  EXPECT_EQ(statistics.dropped_ticks, 0U);
+  EXPECT_EQ(statistics.frames_received, 400U);
+  const RecordingConfig config = read_config(directory / "config.toml");
+  ASSERT_TRUE(config.outcome);
+  EXPECT_TRUE(config.outcome->complete);
+  EXPECT_TRUE(testing::check_recording(directory.path()).identical());
+}
+
 TEST(Recorder, RefusesADirectoryThatHoldsARecordingAlready) {
   ScratchDirectory directory("recorder-exists");
   testing::write_file(directory / "config.toml", "format = 1\n");
