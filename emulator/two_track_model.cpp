@@ -78,7 +78,7 @@ struct TwoTrackModel::StageContext {
 // Everything the outputs need besides the state.
 struct TwoTrackModel::Detail {
   PerWheel<double> longitudinal_force, lateral_force, vertical_force, brake_torque, drive_torque, road_wheel_angle;
-  PerWheel<double> slip_ratio, slip_angle, suspension_travel;
+  PerWheel<double> slip_ratio, tan_slip_angle, suspension_travel;
   double longitudinal_acceleration, lateral_acceleration, specific_force_x, specific_force_y;
   double torsion_bar, assist, kingpin_torque;
   double aero_longitudinal, aero_lateral;
@@ -95,7 +95,8 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
       powertrain_(parameters.powertrain),
       steering_(parameters.steering),
       constants_(std::make_unique<Constants>()),
-      context_(std::make_unique<StageContext>()) {
+      context_(std::make_unique<StageContext>()),
+      detail_(std::make_unique<Detail>()) {
   const ChassisParameters& chassis = parameters.chassis;
   const SuspensionParameters& suspension = parameters.suspension;
   Constants& c = *constants_;
@@ -213,6 +214,10 @@ void TwoTrackModel::reset(double initial_speed) {
   anchors_.heading = 1.0e9;  // force a first evaluation
   anchors_.steer = 1.0e9;
   update_anchors();
+  // The outputs at rest before the first step: the detail of one evaluation on the reset state.
+  prepare_context(*context_);
+  State rate;
+  std::visit([&](const auto& tire) { derivative<true>(tire, state_, *context_, rate, detail_.get()); }, tire_);
   outputs_valid_ = false;
 }
 
@@ -535,7 +540,7 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
       const double display =
           1.0 / std::max(std::max(rolling_speed[i], sliding * inverse_slip_limit), slip_display_speed);
       detail->slip_ratio[i] = slip_velocity_longitudinal[i] * display;
-      detail->slip_angle[i] = std::atan(slip_velocity_lateral[i] * display);
+      detail->tan_slip_angle[i] = slip_velocity_lateral[i] * display;
     }
     detail->longitudinal_acceleration = rate[longitudinal_velocity] - r * vy;
     detail->lateral_acceleration = rate[lateral_velocity] + r * vx;
@@ -584,8 +589,15 @@ void TwoTrackModel::integrate(const Tire& tire) {
     update_anchors();
     const StageContext& context = *context_;
     prepare_context(*context_);
-    runge_kutta_step(
-        state_, substep_, [&](const State& x, State& rate) { derivative<false>(tire, x, context, rate, nullptr); }, k);
+    const auto stage = [&](const State& x, State& rate) { derivative<false>(tire, x, context, rate, nullptr); };
+    if (sub + 1 < substeps_) {
+      runge_kutta_step(state_, substep_, stage, k);
+    } else {
+      // The step's last stage (at its end time) also records what the outputs report.
+      runge_kutta_step(
+          state_, substep_, stage,
+          [&](const State& x, State& rate) { derivative<true>(tire, x, context, rate, detail_.get()); }, k);
+    }
 
     // Projection that keeps a discrete physical limit exact: a brake holds at most its capacity.
     for (int i = 0; i < 4; ++i) {
@@ -607,11 +619,7 @@ const VehicleOutputs& TwoTrackModel::outputs() const {
 }
 
 void TwoTrackModel::fill_outputs() const {
-  StageContext context;
-  prepare_context(context);
-  State rate;
-  Detail detail;
-  std::visit([&](const auto& tire) { derivative<true>(tire, state_, context, rate, &detail); }, tire_);
+  const Detail& detail = *detail_;
   const Constants& c = *constants_;
   VehicleOutputs& o = outputs_;
   o.time = time();
@@ -624,7 +632,7 @@ void TwoTrackModel::fill_outputs() const {
     o.tire_lateral_force[i] = detail.lateral_force[i];
     o.tire_vertical_force[i] = detail.vertical_force[i];
     o.suspension_travel[i] = detail.suspension_travel[i];
-    o.slip_angle[i] = detail.slip_angle[i];
+    o.slip_angle[i] = std::atan(detail.tan_slip_angle[i]);
     o.slip_ratio[i] = detail.slip_ratio[i];
     o.brake_pressure[i] = brakes_.pressure()[i];
     o.brake_torque[i] = detail.brake_torque[i];

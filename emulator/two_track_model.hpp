@@ -49,7 +49,8 @@ class TwoTrackModel final : public VehicleModel {
 
   void reset(double initial_speed) override;
   void step(const VehicleInputs& inputs) override;
-  // Computed on first access after a step (one extra derivative evaluation); not thread-safe.
+  // The state after the step; forces, loads, slips, torques and accelerations from the step's last RK
+  // stage (docs/model.md section 7), assembled on first access after a step; not thread-safe.
   const VehicleOutputs& outputs() const override;
   double time() const override { return static_cast<double>(steps_) * step_size_; }
   double step_size() const override { return step_size_; }
@@ -88,6 +89,7 @@ class TwoTrackModel final : public VehicleModel {
   struct Constants;
   std::unique_ptr<Constants> constants_;
   std::unique_ptr<StageContext> context_;
+  std::unique_ptr<Detail> detail_;  // written by the last stage of every step
 
   State state_ = State::Zero();
   long long steps_ = 0;

@@ -32,3 +32,8 @@ target_compile_definitions(replay_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOU
 add_executable(frame_log_bench frame_log_bench.cpp)
 target_link_libraries(frame_log_bench PRIVATE hilemu::can benchmark::benchmark)
 target_compile_definitions(frame_log_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Vehicle model numerics: a digest of long offline runs, to check a restructuring is bit-identical.
+add_executable(model_digest model_digest.cpp)
+target_link_libraries(model_digest PRIVATE hilemu::emulator)
+target_compile_definitions(model_digest PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
