@@ -15,7 +15,8 @@ add_library(hilemu_emulator
   powertrain.cpp
   steering_system.cpp
   linearization.cpp
-  tires/tire_model.cpp)
+  tires/tire_model.cpp
+  tires/tire_registry.cpp)
 add_library(hilemu::emulator ALIAS hilemu_emulator)
 target_link_libraries(hilemu_emulator
   PUBLIC hilemu::compile_options hilemu::common Eigen3::Eigen

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "emulator/runge_kutta.hpp"
-#include "emulator/tires/tire_model.hpp"
+#include "emulator/tires/tire_registry.hpp"
 #include "emulator/vehicle_input_sanitizer.hpp"
 
 namespace hilemu::emulator {

@@ -12,6 +12,7 @@
 #include "emulator/bicycle_model.hpp"
 #include "emulator/data_file_lookup.hpp"
 #include "emulator/steering_system.hpp"
+#include "emulator/tires/tire_registry.hpp"
 
 namespace hilemu::emulator {
 namespace {
@@ -202,7 +203,7 @@ const std::vector<StringField>& string_fields() {
       {"vehicle", "name", {}},
       {"vehicle", "description", {}},
       {"vehicle", "model", {"two_track", "bicycle"}},
-      {"tires", "model", {"dugoff", "magic_formula", "saturating"}},
+      {"tires", "model", {tire_model_names().begin(), tire_model_names().end()}},
       {"powertrain", "type", {"electric", "combustion"}},
       {"powertrain", "layout", {"fwd", "rwd", "awd"}},
   };
@@ -435,9 +436,7 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
   parameters.model =
       reader.read_string("vehicle", "model", true) == "bicycle" ? ModelKind::bicycle : ModelKind::two_track;
   const std::string tire = reader.read_string("tires", "model", true);
-  parameters.tires.model = tire == "magic_formula" ? TireModelKind::magic_formula
-                           : tire == "saturating"  ? TireModelKind::saturating
-                                                   : TireModelKind::dugoff;
+  parameters.tires.model = find_tire_model(tire).value_or(TireModelKind::dugoff);  // the name was checked
   parameters.powertrain.kind = reader.read_string("powertrain", "type", true) == "combustion"
                                    ? PowertrainKind::combustion
                                    : PowertrainKind::electric;
@@ -490,18 +489,6 @@ std::string location_of(const VehicleParameters& p, std::string_view key) {
   return p.source_file.empty() ? std::string{"parameters"} : p.source_file;
 }
 
-std::string tire_model_name(TireModelKind kind) {
-  switch (kind) {
-    case TireModelKind::magic_formula:
-      return "magic_formula";
-    case TireModelKind::saturating:
-      return "saturating";
-    case TireModelKind::dugoff:
-      break;
-  }
-  return "dugoff";
-}
-
 }  // namespace
 
 void validate_vehicle_parameters(const VehicleParameters& p) {
@@ -544,7 +531,7 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   const double load_front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
   const double load_rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
   if (p.tires.model != TireModelKind::magic_formula) {
-    const std::string model = tire_model_name(p.tires.model);
+    const std::string model{tire_model_name(p.tires.model)};
     struct Stiffness {
       std::string_view key;
       double value;

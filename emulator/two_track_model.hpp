@@ -13,7 +13,7 @@
 #include "emulator/brake_system.hpp"
 #include "emulator/powertrain.hpp"
 #include "emulator/steering_system.hpp"
-#include "emulator/tires/tire_model_variant.hpp"
+#include "emulator/tires/tire_registry.hpp"
 #include "emulator/vehicle_model.hpp"
 
 namespace hilemu::emulator {

@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "emulator/tires/tire_model.hpp"
+#include "emulator/tires/tire_registry.hpp"
 
 namespace hilemu::emulator::manoeuvres {
 

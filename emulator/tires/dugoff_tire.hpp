@@ -41,7 +41,9 @@ class DugoffTire final : public ConstantStiffnessTire<DugoffTire> {
     return {linear_x * gain, linear_y * gain, relaxation_speed, relaxation_speed};
   }
 
-  std::string_view name() const override { return "dugoff"; }
+  static constexpr std::string_view model_name = "dugoff";
+  static constexpr TireModelKind kind = TireModelKind::dugoff;
+  std::string_view name() const override { return model_name; }
 };
 
 }  // namespace hilemu::emulator

@@ -22,7 +22,9 @@ class MagicFormulaTire final : public TireModelBase<MagicFormulaTire> {
   double cornering_stiffness(Axle axle, double vertical_force) const override;
   double longitudinal_stiffness(Axle axle, double vertical_force) const override;
   double peak_slip() const override { return peak_slip_; }
-  std::string_view name() const override { return "magic_formula"; }
+  static constexpr std::string_view model_name = "magic_formula";
+  static constexpr TireModelKind kind = TireModelKind::magic_formula;
+  std::string_view name() const override { return model_name; }
 
  private:
   std::array<MagicFormulaCoefficients, 4> table_;  // sorted by peak factor, descending

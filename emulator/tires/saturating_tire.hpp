@@ -38,7 +38,9 @@ class SaturatingTire final : public ConstantStiffnessTire<SaturatingTire> {
     return {x * scale, y * scale, speed_x * growth, speed_y * growth};
   }
 
-  std::string_view name() const override { return "saturating"; }
+  static constexpr std::string_view model_name = "saturating";
+  static constexpr TireModelKind kind = TireModelKind::saturating;
+  std::string_view name() const override { return model_name; }
 };
 
 }  // namespace hilemu::emulator

@@ -3,10 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "emulator/tires/dugoff_tire.hpp"
 #include "emulator/tires/magic_formula_tire.hpp"
-#include "emulator/tires/saturating_tire.hpp"
-#include "emulator/tires/tire_model_variant.hpp"
 
 namespace hilemu::emulator {
 
@@ -99,30 +96,6 @@ double MagicFormulaTire::cornering_stiffness(Axle, double vertical_force) const 
 
 double MagicFormulaTire::longitudinal_stiffness(Axle axle, double vertical_force) const {
   return cornering_stiffness(axle, vertical_force);
-}
-
-TireModelVariant make_tire(const TireParameters& parameters) {
-  switch (parameters.model) {
-    case TireModelKind::magic_formula:
-      return MagicFormulaTire{parameters};
-    case TireModelKind::saturating:
-      return SaturatingTire{parameters};
-    case TireModelKind::dugoff:
-      break;
-  }
-  return DugoffTire{parameters};
-}
-
-std::unique_ptr<TireModel> make_tire_model(const TireParameters& parameters) {
-  switch (parameters.model) {
-    case TireModelKind::magic_formula:
-      return std::make_unique<MagicFormulaTire>(parameters);
-    case TireModelKind::saturating:
-      return std::make_unique<SaturatingTire>(parameters);
-    case TireModelKind::dugoff:
-      break;
-  }
-  return std::make_unique<DugoffTire>(parameters);
 }
 
 }  // namespace hilemu::emulator

@@ -63,7 +63,7 @@ class TireModel {
   virtual std::string_view name() const = 0;
 };
 
-std::unique_ptr<TireModel> make_tire_model(const TireParameters& parameters);
+// Built by name through the registry: make_tire_model() in tire_registry.hpp.
 
 // Implements the four-wheel call with a non-virtual loop over Derived::evaluate.
 template <typename Derived>

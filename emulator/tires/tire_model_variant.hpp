@@ -1,18 +1,5 @@
 #pragma once
-// The tire models as one value type, for a caller that evaluates its tires in every RK stage: one
-// std::visit per step picks the concrete model, and its evaluations inline into the stage (instead of
-// a virtual call per stage). make_tire_model() gives the same models behind the virtual interface.
+// TireModelVariant and make_tire() now live in the tire registry (tire_registry.hpp); this header stays
+// for the includes that name it.
 
-#include <variant>
-
-#include "emulator/tires/dugoff_tire.hpp"
-#include "emulator/tires/magic_formula_tire.hpp"
-#include "emulator/tires/saturating_tire.hpp"
-
-namespace hilemu::emulator {
-
-using TireModelVariant = std::variant<DugoffTire, MagicFormulaTire, SaturatingTire>;
-
-TireModelVariant make_tire(const TireParameters& parameters);
-
-}  // namespace hilemu::emulator
+#include "emulator/tires/tire_registry.hpp"

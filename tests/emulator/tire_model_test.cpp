@@ -8,6 +8,7 @@
 #include "emulator/tires/dugoff_tire.hpp"
 #include "emulator/tires/magic_formula_tire.hpp"
 #include "emulator/tires/saturating_tire.hpp"
+#include "emulator/tires/tire_registry.hpp"
 
 namespace hilemu::emulator {
 namespace {
@@ -182,6 +183,27 @@ TEST(TireModels, ForcesDependOnTheSlipNotOnTheSpeedItIsFormedAt) {
       }
     }
   }
+}
+
+// The registry is the only list of tire models: each name a preset may give resolves to its kind,
+// builds the model of that name through both factories, and maps back to the same name.
+TEST(TireRegistry, EveryRegisteredNameBuildsThatModelThroughBothFactoriesAndMapsBack) {
+  ASSERT_EQ(tire_model_names().size(), std::variant_size_v<TireModelVariant>);
+  for (std::string_view name : tire_model_names()) {
+    const std::optional<TireModelKind> kind = find_tire_model(name);
+    ASSERT_TRUE(kind.has_value()) << name;
+    EXPECT_EQ(tire_model_name(*kind), name);
+    TireParameters parameters = stiff_tire();
+    parameters.model = *kind;
+    EXPECT_EQ(make_tire_model(parameters)->name(), name);
+    EXPECT_EQ(std::visit([](const auto& model) { return model.name(); }, make_tire(parameters)), name);
+  }
+  EXPECT_EQ(tire_model_choices(), "dugoff, magic_formula or saturating");
+}
+
+TEST(TireRegistry, AnUnregisteredNameIsNotFound) {
+  EXPECT_FALSE(find_tire_model("dugof").has_value());
+  EXPECT_FALSE(find_tire_model("").has_value());
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/road_loader.hpp"
+#include "emulator/tires/tire_registry.hpp"
 #include "hil/data_directories.hpp"
 #include "hil/junit_report.hpp"
 #include "tools/hilemu/commands.hpp"
@@ -86,12 +87,11 @@ void print_scenario(const manoeuvres::ScenarioDefinition& definition) {
 }
 
 emulator::TireModelKind tire_kind(const std::string& name) {
-  if (name == "dugoff") return emulator::TireModelKind::dugoff;
-  if (name == "magic_formula") return emulator::TireModelKind::magic_formula;
-  if (name == "saturating") return emulator::TireModelKind::saturating;
+  if (const auto kind = emulator::find_tire_model(name)) return *kind;
+  const std::span<const std::string_view> names = emulator::tire_model_names();
   throw UsageError("--tire: unknown tire model '" + name + "'" +
-                   did_you_mean(name, {"dugoff", "magic_formula", "saturating"}) +
-                   "; choose dugoff, magic_formula or saturating");
+                   did_you_mean(name, std::vector<std::string>(names.begin(), names.end())) + "; choose " +
+                   emulator::tire_model_choices());
 }
 
 emulator::ModelKind model_kind(const std::string& name) {
@@ -360,7 +360,7 @@ void add_scenario_command(CLI::App& app) {
                       "the distance travelled; replaces the scenario's own road");
   command->add_option("--every", arguments->every, "write every N-th step to the CSV (default 10; 1 = every step)");
   command->add_option("--step", arguments->step, "model step size in s (default 0.001)");
-  command->add_option("--tire", arguments->tire, "override the preset's tire model: dugoff, magic_formula, saturating");
+  command->add_option("--tire", arguments->tire, "override the preset's tire model: " + emulator::tire_model_choices());
   command->add_option("--model", arguments->model, "override the preset's model: two_track, bicycle");
   command->add_option("--driver", arguments->driver,
                       "speed controller gains: seed001 (default, Kp 150 Ki 20 Kd 5 on wheel torque) or seed002 "

@@ -1,5 +1,7 @@
 #include "tools/hilemu/scenario_output.hpp"
 
+#include "emulator/tires/tire_registry.hpp"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -32,17 +34,7 @@ const char* model_name(emulator::ModelKind kind) {
   return kind == emulator::ModelKind::bicycle ? "bicycle" : "two_track";
 }
 
-const char* tire_name(emulator::TireModelKind kind) {
-  switch (kind) {
-    case emulator::TireModelKind::dugoff:
-      return "dugoff";
-    case emulator::TireModelKind::magic_formula:
-      return "magic_formula";
-    case emulator::TireModelKind::saturating:
-      return "saturating";
-  }
-  return "unknown";
-}
+std::string_view tire_name(emulator::TireModelKind kind) { return emulator::tire_model_name(kind); }
 
 nlohmann::ordered_json metric_list(const std::vector<emulator::manoeuvres::Metric>& metrics) {
   nlohmann::ordered_json json = nlohmann::ordered_json::object();
@@ -187,7 +179,7 @@ nlohmann::ordered_json summary_json(const RunDescription& description,
   json["reference"] = definition.reference;
   json["vehicle"] = parameters.name;
   json["model"] = model_name(settings.model.value_or(parameters.model));
-  json["tire"] = tire_name(parameters.tires.model);
+  json["tire"] = std::string{tire_name(parameters.tires.model)};
   json["step_size_s"] = rounded(settings.step_size);
   const auto& controller = settings.speed_controller;
   ordered_json driver;
