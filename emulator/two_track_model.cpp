@@ -5,84 +5,34 @@
 
 #include "emulator/aerodynamics.hpp"
 #include "emulator/runge_kutta.hpp"
+#include "emulator/two_track/body.hpp"
+#include "emulator/two_track/constants.hpp"
+#include "emulator/two_track/kingpin.hpp"
+#include "emulator/two_track/suspension.hpp"
+#include "emulator/two_track/wheel_slip.hpp"
+#include "emulator/two_track/wheels.hpp"
 #include "emulator/vehicle_input_sanitizer.hpp"
 
 namespace hilemu::emulator {
 
 namespace {
-constexpr double rolling_resistance_smoothing = 1.0;  // rad/s, sign regularisation of rolling resistance
-// The kinematic slip handed to the tire model is bounded by +-50 (a wheel spinning on the spot): the
-// reference speed never falls below |slip velocity| / 50, so 0/0 never occurs while anything slides.
-constexpr double inverse_slip_limit = 1.0 / 50.0;
 // Reported slip ratio and slip angle divide by at least this speed, so that they read 0 (not noise)
 // on a car at rest; above it they are the exact kinematic values. m/s.
 constexpr double slip_display_speed = 0.1;
-constexpr double minimum_reference_speed = 1e-12;  // m/s
 
 double series(double a, double b) { return a * b / (a + b); }
 
-// sin and cos of (angle0 + delta) from those of angle0, for the small |delta| of one sub-step.
-inline void rotate(double sin0, double cos0, double delta, double& sine, double& cosine) {
-  const double d2 = delta * delta;
-  const double cos_delta = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
-  const double sin_delta = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
-  sine = sin0 * cos_delta + cos0 * sin_delta;
-  cosine = cos0 * cos_delta - sin0 * sin_delta;
+// The carcass constants are quoted at the static load of each wheel on level ground.
+TireCarcass make_carcass(const VehicleParameters& parameters, const TireModelVariant& tire, double substep) {
+  const double front = parameters.chassis.cg_to_front_axle, rear = parameters.chassis.cg_to_rear_axle;
+  const double inverse_wheelbase = 1.0 / (front + rear);
+  const double weight = parameters.total_mass() * standard_gravity;
+  const double load_front = 0.5 * (weight * rear * inverse_wheelbase);
+  const double load_rear = 0.5 * (weight * front * inverse_wheelbase);
+  const TireModel& model = std::visit([](const auto& m) -> const TireModel& { return m; }, tire);
+  return TireCarcass{parameters.tires, model, {load_front, load_front, load_rear, load_rear}, substep};
 }
 }  // namespace
-
-struct TwoTrackModel::Constants {
-  double mass, inverse_mass, gravity;
-  double front, rear, wheelbase, inverse_wheelbase, half_track_front, half_track_rear;
-  double inverse_track_front, inverse_track_rear;
-  PerWheel<double> x, y;                       // wheel positions relative to the CG
-  double static_load_front, static_load_rear;  // N per axle on level ground
-  double sprung_mass, roll_arm, pitch_arm;
-  double roll_stiffness_front, roll_stiffness_rear, roll_damping_front, roll_damping_rear;
-  double roll_stiffness, roll_damping, pitch_stiffness, pitch_damping;
-  double geometric_lateral_front, geometric_lateral_rear, geometric_longitudinal;
-  // Suspension travel (m, positive = compression) per rad of body roll / pitch: the suspension's share
-  // of the angle (the tire is in series) times the lever arm; the stops (in series with the tire).
-  double travel_per_roll_front, travel_per_roll_rear, travel_per_pitch_front, travel_per_pitch_rear;
-  PerWheel<double> bump_travel, rebound_travel;
-  double free_travel_front, free_travel_rear;  // m, the smaller of bump and rebound travel
-  double stop_stiffness, stop_compliance;      // series(stop, tire) N/m; 1/stop m/N (the stop's own)
-  double inverse_roll_inertia, inverse_pitch_inertia, inverse_yaw_inertia;
-  double drag_height;
-  double radius, rolling_resistance;
-  PerWheel<double> inverse_wheel_inertia;
-  // Tire carcass stiffness k = C/sigma (N/m), C the slip stiffness at the static load on a dry road.
-  PerWheel<double> carcass_stiffness_x, carcass_stiffness_y;
-  PerWheel<double> inverse_carcass_x, inverse_carcass_y;
-  double inverse_relaxation_x, inverse_relaxation_y, damping_time, inverse_damping_speed;
-  double max_relaxation_rate;  // 1/s, numerical floor of the deflection's time constant (half a sub-step)
-  double inverse_peak_slip, static_friction_speed;  // falling force-slip curves at low speed
-  double pneumatic_trail, mechanical_trail;
-  double hold_stiffness, hold_damping, park_torque;
-};
-
-// Held over one sub-step.
-struct TwoTrackModel::StageContext {
-  double heading0, sin_heading0, cos_heading0;
-  double steer0;  // mean road-wheel angle at the sub-step start
-  PerWheel<double> steer_angle0, sin_steer0, cos_steer0, steer_gain;
-  PerWheel<double> capacity;  // N·m, brake + park lock
-  PerWheel<double> friction;
-  double sin_grade;
-  double normal_gravity_factor;               // cos(grade) cos(bank): the share of the weight on the road normal
-  double lateral_gravity;                     // m/s^2, g cos(grade) sin(bank): gravity towards -y
-  double specific_force_x, specific_force_y;  // previous sub-step, for geometric load transfer
-  double wind_x, wind_y;                      // m/s, earth frame
-};
-
-// Everything the outputs need besides the state.
-struct TwoTrackModel::Detail {
-  PerWheel<double> longitudinal_force, lateral_force, vertical_force, brake_torque, drive_torque, road_wheel_angle;
-  PerWheel<double> slip_ratio, tan_slip_angle, suspension_travel;
-  double longitudinal_acceleration, lateral_acceleration, specific_force_x, specific_force_y;
-  double torsion_bar, assist, kingpin_torque;
-  double aero_longitudinal, aero_lateral;
-};
 
 TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_size)
     : parameters_(parameters),
@@ -90,6 +40,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
       substeps_(std::max(1, static_cast<int>(std::ceil(step_size / parameters.integration.max_internal_step - 1e-9)))),
       substep_(step_size / substeps_),
       tire_(make_tire(parameters.tires)),
+      carcass_(make_carcass(parameters, tire_, substep_)),
       aerodynamics_(parameters.aero),
       brakes_(parameters.brakes, step_size),
       powertrain_(parameters.powertrain),
@@ -169,23 +120,8 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   c.rolling_resistance = parameters.wheels.rolling_resistance_coefficient;
   c.inverse_wheel_inertia = {1.0 / parameters.wheels.inertia_front, 1.0 / parameters.wheels.inertia_front,
                              1.0 / parameters.wheels.inertia_rear, 1.0 / parameters.wheels.inertia_rear};
-  c.inverse_relaxation_x = 1.0 / parameters.tires.relaxation_length_longitudinal;
-  c.inverse_relaxation_y = 1.0 / parameters.tires.relaxation_length_lateral;
-  for (std::size_t i = 0; i < wheel::count; ++i) {
-    // The carcass is a structural spring: its stiffness is the tire's slip stiffness at the static
-    // load on a dry road divided by the relaxation length (the relaxation length is quoted there).
-    const Axle axle = axle_of(i);
-    const double static_load = 0.5 * (wheel::is_front(i) ? c.static_load_front : c.static_load_rear);
-    c.carcass_stiffness_x[i] = tire.longitudinal_stiffness(axle, static_load) * c.inverse_relaxation_x;
-    c.carcass_stiffness_y[i] = tire.cornering_stiffness(axle, static_load) * c.inverse_relaxation_y;
-    c.inverse_carcass_x[i] = 1.0 / c.carcass_stiffness_x[i];
-    c.inverse_carcass_y[i] = 1.0 / c.carcass_stiffness_y[i];
-  }
-  c.max_relaxation_rate = 2.0 / substep_;
   c.inverse_peak_slip = 1.0 / tire.peak_slip();  // 0 for curves that never fall
   c.static_friction_speed = parameters.tires.static_friction_speed;
-  c.damping_time = parameters.tires.low_speed_damping_time;
-  c.inverse_damping_speed = 1.0 / parameters.tires.low_speed_damping_speed;
   c.pneumatic_trail = parameters.tires.pneumatic_trail;
   c.mechanical_trail = parameters.tires.mechanical_trail;
   c.hold_stiffness = parameters.brakes.hold_stiffness;
@@ -283,7 +219,6 @@ void TwoTrackModel::prepare_context(StageContext& context) const {
 template <bool with_detail, typename Tire>
 void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageContext& context, State& result,
                                Detail* detail) const {
-  using namespace wheel;
   const Constants& c = *constants_;
   // Rates are collected in a local (which nothing else can alias, so the compiler keeps constants
   // and states in registers across the stores) and copied out at the end.
@@ -291,236 +226,73 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   const double vx = x[longitudinal_velocity];
   const double vy = x[lateral_velocity];
   const double r = x[yaw_rate];
+  PerWheel<double> wheel_speeds, brake_deflections;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    wheel_speeds[i] = x[wheel_speed + static_cast<int>(i)];
+    brake_deflections[i] = x[brake_deflection + static_cast<int>(i)];
+  }
 
   // Road-wheel angles and their sin/cos, corrected from the sub-step start (no trig per stage).
   const double steer_delta = steering_.road_wheel_angle(x[column_angle]) - context.steer0;
   PerWheel<double> sin_steer{0.0, 0.0, 0.0, 0.0}, cos_steer{1.0, 1.0, 1.0, 1.0};
   for (std::size_t i = 0; i < 2; ++i) {
-    rotate(context.sin_steer0[i], context.cos_steer0[i], context.steer_gain[i] * steer_delta, sin_steer[i],
-           cos_steer[i]);
+    two_track::rotate(context.sin_steer0[i], context.cos_steer0[i], context.steer_gain[i] * steer_delta, sin_steer[i],
+                      cos_steer[i]);
   }
 
-  // Suspension travel at each wheel from body roll (positive = right side down) and pitch (nose
-  // down), and the bump/rebound stop forces beyond the travel limits (positive pushes the body up).
-  // Their moments resist roll and pitch and transfer load like the springs do.
-  const double roll_front = c.travel_per_roll_front * x[roll], roll_rear = c.travel_per_roll_rear * x[roll];
-  const double pitch_front = c.travel_per_pitch_front * x[pitch], pitch_rear = c.travel_per_pitch_rear * x[pitch];
-  const PerWheel<double> travel{pitch_front - roll_front, pitch_front + roll_front, -pitch_rear - roll_rear,
-                                -pitch_rear + roll_rear};
-  PerWheel<double> stop{0.0, 0.0, 0.0, 0.0};
-  double stop_roll_front = 0.0, stop_roll_rear = 0.0, stop_pitch = 0.0;
-  // Skipped (with exactly the same zero result) while no wheel can be past a stop.
-  if (std::abs(roll_front) + std::abs(pitch_front) > c.free_travel_front ||
-      std::abs(roll_rear) + std::abs(pitch_rear) > c.free_travel_rear) {
-    for (std::size_t i = 0; i < wheel::count; ++i) {
-      stop[i] = c.stop_stiffness *
-                (std::max(0.0, travel[i] - c.bump_travel[i]) + std::min(0.0, travel[i] + c.rebound_travel[i]));
-    }
-    stop_roll_front = c.half_track_front * (stop[front_right] - stop[front_left]);
-    stop_roll_rear = c.half_track_rear * (stop[rear_right] - stop[rear_left]);
-    stop_pitch = c.front * (stop[front_left] + stop[front_right]) - c.rear * (stop[rear_left] + stop[rear_right]);
-  }
+  const two_track::SuspensionTravel suspension = two_track::suspension_travel(c, x[roll], x[pitch]);
 
   // Aerodynamics from the air-relative velocity (the wind turned into the vehicle frame).
   double sin_heading = 0.0, cos_heading = 1.0;
-  rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
+  two_track::rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading,
+                    cos_heading);
   double wind_along = 0.0, wind_across = 0.0;
   wind_in_vehicle_frame(context.wind_x, context.wind_y, sin_heading, cos_heading, wind_along, wind_across);
   const AeroForces aero = aerodynamics_.forces(vx, vy, wind_along, wind_across);
   const double drag = -aero.longitudinal;
 
-  // Vertical loads: static + elastic transfer (roll/pitch states and the stops) + geometric transfer
-  // (previous sub-step's specific force) + aero drag; clipped at zero (a lifted wheel).
-  // A transfer larger than an axle's (or a wheel's) load lifts it: the transfer is clipped there, so
-  // the lifted wheel carries exactly zero and the total stays m*g*cos(grade)*cos(bank).
-  const double static_front = c.static_load_front * context.normal_gravity_factor;
-  const double static_rear = c.static_load_rear * context.normal_gravity_factor;
-  const double pitch_transfer =
-      std::clamp(((c.pitch_stiffness * x[pitch] + c.pitch_damping * x[pitch_rate] + stop_pitch) -
-                  (c.geometric_longitudinal * context.specific_force_x + c.drag_height * drag)) *
-                     c.inverse_wheelbase,
-                 -static_front, static_rear);
-  const double axle_front = static_front + pitch_transfer;
-  const double axle_rear = static_rear - pitch_transfer;
-  const double half_front = 0.5 * axle_front, half_rear = 0.5 * axle_rear;
-  const double lateral_front = std::clamp((c.roll_stiffness_front * x[roll] + c.roll_damping_front * x[roll_rate] +
-                                           stop_roll_front + c.geometric_lateral_front * context.specific_force_y) *
-                                              c.inverse_track_front,
-                                          -half_front, half_front);
-  const double lateral_rear = std::clamp((c.roll_stiffness_rear * x[roll] + c.roll_damping_rear * x[roll_rate] +
-                                          stop_roll_rear + c.geometric_lateral_rear * context.specific_force_y) *
-                                             c.inverse_track_rear,
-                                         -half_rear, half_rear);
-  const PerWheel<double> load{half_front - lateral_front, half_front + lateral_front, half_rear - lateral_rear,
-                              half_rear + lateral_rear};
+  const PerWheel<double> load =
+      two_track::wheel_loads(c, context, suspension, x[roll], x[roll_rate], x[pitch], x[pitch_rate], drag);
 
-  // Wheel-centre velocities in the wheel frames and the kinematic slips the tire model sees: slip
-  // velocity of the rim over the road divided by the rolling speed (docs/model.md section 4).
-  PerWheel<TireInput> tire_input;
-  PerWheel<double> rolling_speed, reference_speed, slip_velocity_longitudinal, slip_velocity_lateral;
-  for (std::size_t i = 0; i < wheel::count; ++i) {
-    const double vx_centre = vx - r * c.y[i];
-    const double vy_centre = vy + r * c.x[i];
-    const bool steered = wheel::is_front(i);  // rear wheels: cos = 1, sin = 0 exactly
-    const double vx_wheel = steered ? vx_centre * cos_steer[i] + vy_centre * sin_steer[i] : vx_centre;
-    const double vy_wheel = steered ? vy_centre * cos_steer[i] - vx_centre * sin_steer[i] : vy_centre;
-    const double speed = std::abs(vx_wheel);
-    const double slip_velocity_x = x[wheel_speed + static_cast<int>(i)] * c.radius - vx_wheel;  // positive driving
-    const double slip_velocity_y = -vy_wheel;  // positive makes a positive (leftward) force
-    // Below the static-friction speed a slip past the force peak is read as the peak slip: the
-    // falling branch of a force-slip curve is a sliding-speed effect, absent while sliding slowly.
-    const double sliding = std::max(std::abs(slip_velocity_x), std::abs(slip_velocity_y));
-    // The floor only avoids 0/0 in the tire models: the slip then reads 0, and the relaxation rate
-    // it sets is negligible.
-    rolling_speed[i] = speed;
-    reference_speed[i] = std::max(std::max(std::max(speed, sliding * inverse_slip_limit),
-                                           std::min(sliding * c.inverse_peak_slip, c.static_friction_speed)),
-                                  minimum_reference_speed);
-    slip_velocity_longitudinal[i] = slip_velocity_x;
-    slip_velocity_lateral[i] = slip_velocity_y;
-  }
-  for (std::size_t i = 0; i < wheel::count; ++i) {
-    tire_input[i] = {slip_velocity_longitudinal[i], slip_velocity_lateral[i], reference_speed[i], load[i],
-                     context.friction[i]};
-  }
-  const PerWheel<TireForces> steady = tire.forces(tire_input);
-
-  // Carcass: a massless contact point on a spring-damper (k, c = k*tau) that the road drags with the
-  // steady-state force law. The deflection u relaxes towards F_ss/k at the rate |V_s| k/|F_ss|
-  // (= |v|/sigma in the linear range: the classical relaxation length; faster by the secant ratio
-  // once the patch slides, so it never holds more deflection than friction can load it with); the
-  // force is k*u + c*du/dt (docs/model.md section 4).
-  PerWheel<TireForces> force;
+  // Tires: the steady-state forces the slip asks for, then what each carcass (the tire's own state)
+  // transmits and how its deflection moves.
+  const two_track::WheelSlip slip =
+      two_track::wheel_slip(c, context, vx, vy, r, wheel_speeds, sin_steer, cos_steer, load);
+  const PerWheel<TireForces> steady = tire.forces(slip.tire_input);
+  PerWheel<ContactForce> force;
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const int s = static_cast<int>(i);
-    double relax_x = steady[i].longitudinal_relaxation_speed * c.inverse_relaxation_x;
-    double relax_y = steady[i].lateral_relaxation_speed * c.inverse_relaxation_y;
-    // Below v_d the carcass damper tau(v) = tau0 (1 - v/v_d)^2 (C1 at v_d) acts; in series with it
-    // the deflection relaxes at most at 1/tau.
-    const double speed_fraction = rolling_speed[i] * c.inverse_damping_speed;
-    const double fade = speed_fraction < 1.0 ? 1.0 - speed_fraction : 0.0;
-    const double damping = c.damping_time * fade * fade;
-    if (damping > 0.0) {
-      relax_x = relax_x / (1.0 + damping * relax_x);
-      relax_y = relax_y / (1.0 + damping * relax_y);
-    }
-    relax_x = std::min(relax_x, c.max_relaxation_rate);
-    relax_y = std::min(relax_y, c.max_relaxation_rate);
-    const double deflection_x = x[tire_deflection_longitudinal + s];
-    const double deflection_y = x[tire_deflection_lateral + s];
-    const double deflection_rate_x = relax_x * (steady[i].longitudinal * c.inverse_carcass_x[i] - deflection_x);
-    const double deflection_rate_y = relax_y * (steady[i].lateral * c.inverse_carcass_y[i] - deflection_y);
-    rate[tire_deflection_longitudinal + s] = deflection_rate_x;
-    rate[tire_deflection_lateral + s] = deflection_rate_y;
-    double fx = c.carcass_stiffness_x[i] * deflection_x;
-    double fy = c.carcass_stiffness_y[i] * deflection_y;
-    if (damping > 0.0) {
-      fx = c.carcass_stiffness_x[i] * (deflection_x + damping * deflection_rate_x);
-      fy = c.carcass_stiffness_y[i] * (deflection_y + damping * deflection_rate_y);
-    }
-    // The contact patch transmits at most mu*Fz (a lifted wheel: exactly nothing).
-    const double limit = context.friction[i] * load[i];
-    const double squared = fx * fx + fy * fy;
-    if (!(limit > 0.0)) {
-      fx = fy = 0.0;
-    } else if (squared > limit * limit) {
-      const double scale = limit / std::sqrt(squared);
-      fx *= scale;
-      fy *= scale;
-    }
-    force[i] = {fx, fy};
+    const CarcassResponse response =
+        carcass_.respond(i, steady[i], {x[tire_deflection_longitudinal + s], x[tire_deflection_lateral + s]},
+                         slip.rolling_speed[i], context.friction[i] * load[i]);
+    rate[tire_deflection_longitudinal + s] = response.rate.longitudinal;
+    rate[tire_deflection_lateral + s] = response.rate.lateral;
+    force[i] = response.force;
   }
 
-  // Forces in the vehicle frame.
-  PerWheel<double> fx_body, fy_body;
-  for (std::size_t i = 0; i < 2; ++i) {
-    fx_body[i] = force[i].longitudinal * cos_steer[i] - force[i].lateral * sin_steer[i];
-    fy_body[i] = force[i].longitudinal * sin_steer[i] + force[i].lateral * cos_steer[i];
-  }
-  for (std::size_t i = 2; i < wheel::count; ++i) {
-    fx_body[i] = force[i].longitudinal;
-    fy_body[i] = force[i].lateral;
-  }
-  // Left/right pairs are summed first so that mirrored inputs give exactly mirrored results.
-  const double sum_fx = (fx_body[front_left] + fx_body[front_right]) + (fx_body[rear_left] + fx_body[rear_right]);
-  const double sum_fy = (fy_body[front_left] + fy_body[front_right]) + (fy_body[rear_left] + fy_body[rear_right]);
-  const double yaw_moment =
-      ((c.front * (fy_body[front_left] + fy_body[front_right]) - c.rear * (fy_body[rear_left] + fy_body[rear_right])) +
-       (c.half_track_front * (fx_body[front_right] - fx_body[front_left]) +
-        c.half_track_rear * (fx_body[rear_right] - fx_body[rear_left]))) +
-      aero.yaw_moment;
-  const double specific_x = (sum_fx - drag) * c.inverse_mass;  // what an accelerometer reads
-  const double specific_y = (sum_fy + aero.lateral) * c.inverse_mass;
+  const two_track::BodyForces body = two_track::body_forces(c, force, sin_steer, cos_steer, aero, drag);
+  const two_track::BodyRates body_rate = two_track::body_rates(
+      c, context, {vx, vy, r, sin_heading, cos_heading, x[roll], x[roll_rate], x[pitch], x[pitch_rate]}, body,
+      suspension);
+  rate[longitudinal_velocity] = body_rate.vx;
+  rate[lateral_velocity] = body_rate.vy;
+  rate[yaw_rate] = body_rate.r;
+  rate[position_x] = body_rate.position_x;
+  rate[position_y] = body_rate.position_y;
+  rate[heading] = body_rate.heading;
+  rate[roll] = body_rate.roll;
+  rate[roll_rate] = body_rate.roll_rate;
+  rate[pitch] = body_rate.pitch;
+  rate[pitch_rate] = body_rate.pitch_rate;
 
-  // seed 000 eqs. (1)-(4) corrected (docs/model.md section 3), with gravity in the road plane: the grade
-  // as seed 002 eq. (2.3), the bank decomposed the same way one axis on.
-  rate[longitudinal_velocity] = specific_x - c.gravity * context.sin_grade + r * vy;
-  rate[lateral_velocity] = specific_y - context.lateral_gravity - r * vx;
-  rate[yaw_rate] = yaw_moment * c.inverse_yaw_inertia;
-
-  rate[position_x] = vx * cos_heading - vy * sin_heading;
-  rate[position_y] = vx * sin_heading + vy * cos_heading;
-  rate[heading] = r;
-
-  // Roll and pitch of the sprung mass (seed 000 eqs. 14-15 with ISO signs, a_x in the pitch equation).
-  const double gravity_roll = c.sprung_mass * c.roll_arm;
-  const double gravity_pitch = c.sprung_mass * c.pitch_arm;
-  rate[roll] = x[roll_rate];
-  rate[roll_rate] = (gravity_roll * (specific_y + c.gravity * x[roll]) - c.roll_stiffness * x[roll] -
-                     c.roll_damping * x[roll_rate] - (stop_roll_front + stop_roll_rear)) *
-                    c.inverse_roll_inertia;
-  rate[pitch] = x[pitch_rate];
-  rate[pitch_rate] = (gravity_pitch * (c.gravity * x[pitch] - specific_x) - c.pitch_stiffness * x[pitch] -
-                      c.pitch_damping * x[pitch_rate] - stop_pitch) *
-                     c.inverse_pitch_inertia;
-
-  // Wheels: external torque on each, then the driveline couples the driven wheels (seed 002 eq. 2.7
-  // generalised to open differentials: the driveline inertia resists only the share-weighted speed).
-  PerWheel<double> external, brake;
+  const two_track::WheelRates wheels =
+      two_track::wheel_rates(c, context, drive_, driveline_coupling_, wheel_speeds, brake_deflections, load, force);
   for (std::size_t i = 0; i < wheel::count; ++i) {
-    const int s = static_cast<int>(i);
-    const double omega = x[wheel_speed + s];
-    brake[i] = brake_torque(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness, c.hold_damping);
-    rate[brake_deflection + s] =
-        brake_deflection_rate(x[brake_deflection + s], omega, context.capacity[i], c.hold_stiffness);
-    // Rolling resistance opposes the rotation; its sign is regularised linearly near standstill.
-    const double direction = std::clamp(omega * (1.0 / rolling_resistance_smoothing), -1.0, 1.0);
-    const double rolling = -c.rolling_resistance * load[i] * c.radius * direction;
-    // seed 000 eqs. (16)-(17) with the tire force opposing the rotation: I*domega = T_drive - T_brake - Fx*R
-    external[i] = brake[i] + rolling - force[i].longitudinal * c.radius;
-  }
-  const PerWheel<double>& share = drive_.share;
-  const double weighted = (share[front_left] * external[front_left] * c.inverse_wheel_inertia[front_left] +
-                           share[front_right] * external[front_right] * c.inverse_wheel_inertia[front_right]) +
-                          (share[rear_left] * external[rear_left] * c.inverse_wheel_inertia[rear_left] +
-                           share[rear_right] * external[rear_right] * c.inverse_wheel_inertia[rear_right]);
-  const double shaft = (drive_.wheel_torque - drive_.driveline_inertia * weighted) * driveline_coupling_;
-  for (std::size_t i = 0; i < wheel::count; ++i) {
-    rate[wheel_speed + static_cast<int>(i)] = (share[i] * shaft + external[i]) * c.inverse_wheel_inertia[i];
+    rate[wheel_speed + static_cast<int>(i)] = wheels.wheel_acceleration[i];
+    rate[brake_deflection + static_cast<int>(i)] = wheels.brake_deflection[i];
   }
 
-  // Steering: aligning torque of the front tires about the kingpins, pneumatic trail falling with
-  // lateral utilisation |F_y|/(mu Fz) (<= 1: the carcass force is limited to mu Fz above), seed 001
-  // eq. (2.4): sum of (t_p (1 - |F_y|/(mu Fz)) + t_m) F_y, with one division for both wheels.
-  double kingpin = 0.0;
-  {
-    const double left = force[front_left].lateral, right = force[front_right].lateral;
-    const double limit_left = context.friction[front_left] * load[front_left];
-    const double limit_right = context.friction[front_right] * load[front_right];
-    double utilised_left = 0.0, utilised_right = 0.0;  // F_y |F_y| / (mu Fz)
-    if (limit_left > 0.0 && limit_right > 0.0) {
-      const double inverse = 1.0 / (limit_left * limit_right);
-      utilised_left = left * std::abs(left) * limit_right * inverse;
-      utilised_right = right * std::abs(right) * limit_left * inverse;
-    }
-    const double trail = c.pneumatic_trail + c.mechanical_trail;
-    kingpin = (trail * left - c.pneumatic_trail * utilised_left) + (trail * right - c.pneumatic_trail * utilised_right);
-    if (!(limit_left > 0.0 && limit_right > 0.0)) {  // a lifted front wheel: only the other one acts
-      kingpin = 0.0;
-      if (limit_left > 0.0) kingpin = trail * left - c.pneumatic_trail * left * std::abs(left) / limit_left;
-      if (limit_right > 0.0) kingpin = trail * right - c.pneumatic_trail * right * std::abs(right) / limit_right;
-    }
-  }
+  const double kingpin = two_track::kingpin_torque(c, context, force, load);
   const SteeringTorques torques = steering_.derivative_in(x, steering_wheel_angle, steering_command_, kingpin, rate);
 
   if constexpr (with_detail) {
@@ -530,22 +302,24 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
       detail->vertical_force[i] = load[i];
       // Past a stop the linear share over-reads the travel (the tire takes the rest): report the
       // stop's position plus its compression.
-      detail->suspension_travel[i] =
-          std::clamp(travel[i], -c.rebound_travel[i], c.bump_travel[i]) + stop[i] * c.stop_compliance;
-      detail->brake_torque[i] = std::abs(brake[i]);
-      detail->drive_torque[i] = share[i] * shaft;
+      detail->suspension_travel[i] = std::clamp(suspension.travel[i], -c.rebound_travel[i], c.bump_travel[i]) +
+                                     suspension.stop[i] * c.stop_compliance;
+      detail->brake_torque[i] = std::abs(wheels.brake_torque[i]);
+      detail->drive_torque[i] = drive_.share[i] * wheels.shaft;
       detail->road_wheel_angle[i] = i < 2 ? context.steer_angle0[i] + context.steer_gain[i] * steer_delta : 0.0;
       // Kinematic slip (slip velocity over rolling speed), with the rolling speed floored for display.
-      const double sliding = std::max(std::abs(slip_velocity_longitudinal[i]), std::abs(slip_velocity_lateral[i]));
+      const TireInput& input = slip.tire_input[i];
+      const double sliding =
+          std::max(std::abs(input.slip_velocity_longitudinal), std::abs(input.slip_velocity_lateral));
       const double display =
-          1.0 / std::max(std::max(rolling_speed[i], sliding * inverse_slip_limit), slip_display_speed);
-      detail->slip_ratio[i] = slip_velocity_longitudinal[i] * display;
-      detail->tan_slip_angle[i] = slip_velocity_lateral[i] * display;
+          1.0 / std::max(std::max(slip.rolling_speed[i], sliding * two_track::inverse_slip_limit), slip_display_speed);
+      detail->slip_ratio[i] = input.slip_velocity_longitudinal * display;
+      detail->tan_slip_angle[i] = input.slip_velocity_lateral * display;
     }
     detail->longitudinal_acceleration = rate[longitudinal_velocity] - r * vy;
     detail->lateral_acceleration = rate[lateral_velocity] + r * vx;
-    detail->specific_force_x = specific_x;
-    detail->specific_force_y = specific_y;
+    detail->specific_force_x = body.specific_x;
+    detail->specific_force_y = body.specific_y;
     detail->torsion_bar = torques.torsion_bar;
     detail->assist = torques.assist;
     detail->kingpin_torque = kingpin;

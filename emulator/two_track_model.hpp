@@ -13,10 +13,17 @@
 #include "emulator/brake_system.hpp"
 #include "emulator/powertrain.hpp"
 #include "emulator/steering_system.hpp"
+#include "emulator/tires/tire_carcass.hpp"
 #include "emulator/tires/tire_registry.hpp"
 #include "emulator/vehicle_model.hpp"
 
 namespace hilemu::emulator {
+
+namespace two_track {  // the subsystems' shared structs (emulator/two_track/constants.hpp)
+struct Constants;
+struct StageContext;
+struct Detail;
+}  // namespace two_track
 
 class TwoTrackModel final : public VehicleModel {
  public:
@@ -59,8 +66,9 @@ class TwoTrackModel final : public VehicleModel {
 
   const State& state() const { return state_; }
 
-  struct StageContext;
-  struct Detail;
+  using Constants = two_track::Constants;
+  using StageContext = two_track::StageContext;
+  using Detail = two_track::Detail;
 
  private:
   // Templated on the concrete tire model (one std::visit per step, not a virtual call per stage), so
@@ -80,13 +88,13 @@ class TwoTrackModel final : public VehicleModel {
   int substeps_;
   double substep_;
   TireModelVariant tire_;
+  TireCarcass carcass_;  // the tires' own state: carcass deflection and its relaxation
   Aerodynamics aerodynamics_;
   BrakeSystem brakes_;
   Powertrain powertrain_;
   SteeringSystem steering_;
 
   // Constants derived from the parameters (see the constructor for the formulas).
-  struct Constants;
   std::unique_ptr<Constants> constants_;
   std::unique_ptr<StageContext> context_;
   std::unique_ptr<Detail> detail_;  // written by the last stage of every step

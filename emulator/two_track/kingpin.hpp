@@ -1,0 +1,38 @@
+#pragma once
+// Steering feedback of the two-track model (docs/model.md section 10): the aligning torque of the front
+// tires about the kingpins, the pneumatic trail falling with lateral utilisation |F_y|/(mu Fz) (<= 1:
+// the carcass force is limited to mu Fz), seed 001 eq. (2.4): sum of (t_p (1 - |F_y|/(mu Fz)) + t_m) F_y,
+// with one division for both wheels. The column itself is SteeringSystem's.
+
+#include <cmath>
+
+#include "emulator/tires/tire_carcass.hpp"
+#include "emulator/two_track/constants.hpp"
+
+namespace hilemu::emulator::two_track {
+
+// N·m, positive turns the wheels to the right.
+inline double kingpin_torque(const Constants& c, const StageContext& context, const PerWheel<ContactForce>& force,
+                             const PerWheel<double>& load) {
+  using namespace wheel;
+  const double left = force[front_left].lateral, right = force[front_right].lateral;
+  const double limit_left = context.friction[front_left] * load[front_left];
+  const double limit_right = context.friction[front_right] * load[front_right];
+  double utilised_left = 0.0, utilised_right = 0.0;  // F_y |F_y| / (mu Fz)
+  if (limit_left > 0.0 && limit_right > 0.0) {
+    const double inverse = 1.0 / (limit_left * limit_right);
+    utilised_left = left * std::abs(left) * limit_right * inverse;
+    utilised_right = right * std::abs(right) * limit_left * inverse;
+  }
+  const double trail = c.pneumatic_trail + c.mechanical_trail;
+  double kingpin =
+      (trail * left - c.pneumatic_trail * utilised_left) + (trail * right - c.pneumatic_trail * utilised_right);
+  if (!(limit_left > 0.0 && limit_right > 0.0)) {  // a lifted front wheel: only the other one acts
+    kingpin = 0.0;
+    if (limit_left > 0.0) kingpin = trail * left - c.pneumatic_trail * left * std::abs(left) / limit_left;
+    if (limit_right > 0.0) kingpin = trail * right - c.pneumatic_trail * right * std::abs(right) / limit_right;
+  }
+  return kingpin;
+}
+
+}  // namespace hilemu::emulator::two_track
