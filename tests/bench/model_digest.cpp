@@ -14,6 +14,7 @@
 
 #include "emulator/parameter_loader.hpp"
 #include "emulator/two_track_model.hpp"
+#include "emulator/vehicle.hpp"
 
 namespace {
 
@@ -60,5 +61,16 @@ int main() {
     std::printf("%-10s state %016llx outputs %016llx\n", name, static_cast<unsigned long long>(state.value),
                 static_cast<unsigned long long>(outputs.value));
   }
+  // The bicycle model shares the RK4 step: its outputs (its state is private) on the same drive.
+  const VehicleParameters bicycle =
+      load_vehicle_parameters(std::string{HILEMU_SOURCE_DIR} + "/emulator/presets/bicycle_carsim.toml");
+  const auto model = make_vehicle_model(bicycle, 0.001, ModelKind::bicycle);
+  model->reset(0.0);
+  Fnv1a outputs;
+  for (int i = 0; i < 60000; ++i) {
+    model->step(inputs_at(0.001 * i, model->outputs().vehicle_speed));
+    for (const OutputSignal& signal : output_signals()) outputs.add(signal.value(model->outputs()));
+  }
+  std::printf("%-10s outputs %016llx (bicycle)\n", "carsim", static_cast<unsigned long long>(outputs.value));
   return 0;
 }
