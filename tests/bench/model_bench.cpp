@@ -59,6 +59,9 @@ void BM_TwoTrackStep_Saturating(benchmark::State& state) { run_steps(state, "b_s
 void BM_TwoTrackStep_MagicFormula(benchmark::State& state) {
   run_steps(state, "volvo_s90", ModelKind::two_track, false);
 }
+void BM_TwoTrackStepAndOutputs_MagicFormula(benchmark::State& state) {
+  run_steps(state, "volvo_s90", ModelKind::two_track, true);
+}
 void BM_BicycleStep(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, false); }
 void BM_BicycleStepAndOutputs(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, true); }
 
@@ -143,6 +146,7 @@ BENCHMARK(BM_TwoTrackStep_Dugoff);
 BENCHMARK(BM_TwoTrackStepAndOutputs_Dugoff);
 BENCHMARK(BM_TwoTrackStep_Saturating);
 BENCHMARK(BM_TwoTrackStep_MagicFormula);
+BENCHMARK(BM_TwoTrackStepAndOutputs_MagicFormula);
 BENCHMARK(BM_BicycleStep);
 BENCHMARK(BM_BicycleStepAndOutputs);
 BENCHMARK_CAPTURE(BM_Campaign180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)

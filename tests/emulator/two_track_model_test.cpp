@@ -10,6 +10,8 @@
 #include <numbers>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "emulator/vehicle.hpp"
 #include "tests/emulator/test_support.hpp"
@@ -181,6 +183,37 @@ TEST(TwoTrackModel, SameInputsGiveBitIdenticalOutputs) {
   }
   for (const OutputSignal& signal : output_signals()) {
     EXPECT_TRUE(bits_equal(signal.value(a.outputs()), signal.value(b.outputs()))) << signal.name;
+  }
+}
+
+// The tire-level signals other layers ask for by name (hilemu scenario inputs --signals, CSV columns):
+// slip ratio, slip angle, the three forces per wheel, each with its SI unit and reading its own field.
+TEST(VehicleOutputs, TireLevelSignalsAreInTheTableByNamePerWheel) {
+  VehicleOutputs outputs;
+  outputs.slip_ratio = {0.01, 0.02, 0.03, 0.04};
+  outputs.slip_angle = {0.11, 0.12, 0.13, 0.14};
+  outputs.tire_longitudinal_force = {21.0, 22.0, 23.0, 24.0};
+  outputs.tire_lateral_force = {31.0, 32.0, 33.0, 34.0};
+  outputs.tire_vertical_force = {41.0, 42.0, 43.0, 44.0};
+  const std::vector<std::pair<std::string, std::string>> families{{"slip_ratio", "-"},
+                                                                  {"slip_angle", "rad"},
+                                                                  {"tire_longitudinal_force", "N"},
+                                                                  {"tire_lateral_force", "N"},
+                                                                  {"tire_vertical_force", "N"}};
+  const char* wheels[] = {"front_left", "front_right", "rear_left", "rear_right"};
+  const PerWheel<double>* fields[] = {&outputs.slip_ratio, &outputs.slip_angle, &outputs.tire_longitudinal_force,
+                                      &outputs.tire_lateral_force, &outputs.tire_vertical_force};
+  for (std::size_t f = 0; f < families.size(); ++f) {
+    for (std::size_t w = 0; w < 4; ++w) {
+      const std::string name = families[f].first + "_" + wheels[w];
+      const OutputSignal* found = nullptr;
+      for (const OutputSignal& signal : output_signals()) {
+        if (signal.name == name) found = &signal;
+      }
+      ASSERT_NE(found, nullptr) << name;
+      EXPECT_EQ(found->unit, families[f].second) << name;
+      EXPECT_EQ(found->value(outputs), (*fields[f])[w]) << name;
+    }
   }
 }
 
