@@ -17,8 +17,9 @@ struct BodyForces {
 };
 
 // `force`: the transmitted tire forces in the wheel frames; `drag` = -aero.longitudinal.
-inline BodyForces body_forces(const Constants& c, const PerWheel<ContactForce>& force, const PerWheel<double>& sin_steer,
-                              const PerWheel<double>& cos_steer, const AeroForces& aero, double drag) {
+inline BodyForces body_forces(const Constants& c, const PerWheel<ContactForce>& force,
+                              const PerWheel<double>& sin_steer, const PerWheel<double>& cos_steer,
+                              const AeroForces& aero, double drag) {
   using namespace wheel;
   PerWheel<double> fx_body, fy_body;
   for (std::size_t i = 0; i < 2; ++i) {

@@ -12,10 +12,10 @@
 namespace hilemu::emulator::two_track {
 
 struct SuspensionTravel {
-  PerWheel<double> travel{};                          // m, positive = bump, linear share of roll and pitch
-  PerWheel<double> stop{0.0, 0.0, 0.0, 0.0};          // N, stop forces
+  PerWheel<double> travel{};                           // m, positive = bump, linear share of roll and pitch
+  PerWheel<double> stop{0.0, 0.0, 0.0, 0.0};           // N, stop forces
   double stop_roll_front = 0.0, stop_roll_rear = 0.0;  // N·m, their roll moments per axle
-  double stop_pitch = 0.0;                            // N·m, their pitch moment
+  double stop_pitch = 0.0;                             // N·m, their pitch moment
 };
 
 inline SuspensionTravel suspension_travel(const Constants& c, double roll, double pitch) {
@@ -28,12 +28,13 @@ inline SuspensionTravel suspension_travel(const Constants& c, double roll, doubl
   if (std::abs(roll_front) + std::abs(pitch_front) > c.free_travel_front ||
       std::abs(roll_rear) + std::abs(pitch_rear) > c.free_travel_rear) {
     for (std::size_t i = 0; i < wheel::count; ++i) {
-      s.stop[i] = c.stop_stiffness * (std::max(0.0, s.travel[i] - c.bump_travel[i]) +
-                                      std::min(0.0, s.travel[i] + c.rebound_travel[i]));
+      s.stop[i] = c.stop_stiffness *
+                  (std::max(0.0, s.travel[i] - c.bump_travel[i]) + std::min(0.0, s.travel[i] + c.rebound_travel[i]));
     }
     s.stop_roll_front = c.half_track_front * (s.stop[front_right] - s.stop[front_left]);
     s.stop_roll_rear = c.half_track_rear * (s.stop[rear_right] - s.stop[rear_left]);
-    s.stop_pitch = c.front * (s.stop[front_left] + s.stop[front_right]) - c.rear * (s.stop[rear_left] + s.stop[rear_right]);
+    s.stop_pitch =
+        c.front * (s.stop[front_left] + s.stop[front_right]) - c.rear * (s.stop[rear_left] + s.stop[rear_right]);
   }
   return s;
 }

@@ -34,7 +34,8 @@ inline WheelRates wheel_rates(const Constants& c, const StageContext& context, c
     const double omega = wheel_speed[i];
     rates.brake_torque[i] =
         brake_torque(brake_deflection[i], omega, context.capacity[i], c.hold_stiffness, c.hold_damping);
-    rates.brake_deflection[i] = brake_deflection_rate(brake_deflection[i], omega, context.capacity[i], c.hold_stiffness);
+    rates.brake_deflection[i] =
+        brake_deflection_rate(brake_deflection[i], omega, context.capacity[i], c.hold_stiffness);
     // Rolling resistance opposes the rotation; its sign is regularised linearly near standstill.
     const double direction = std::clamp(omega * (1.0 / rolling_resistance_smoothing), -1.0, 1.0);
     const double rolling = -c.rolling_resistance * load[i] * c.radius * direction;
