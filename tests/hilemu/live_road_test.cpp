@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "emulator/manoeuvres/scenario_support.hpp"
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/road_loader.hpp"
 #include "hil/live/live_runner.hpp"
@@ -124,7 +125,8 @@ void expect_live_equals_offline(double abs) {
       break;
     }
   }
-  const double heading_change = (heading[stop] - heading[start]) * 180.0 / M_PI;
+  // Converted exactly as the analysis converts it (x / (pi/180)); x * 180 / pi may round differently.
+  const double heading_change = emulator::manoeuvres::support::to_degrees(heading[stop] - heading[start]);
   const double deviation = lateral[stop] - lateral[start];
   EXPECT_EQ(heading_change, metric(offline.summary, "heading_change_at_stop")) << "abs " << abs;
   EXPECT_EQ(deviation, metric(offline.summary, "lateral_deviation_at_stop")) << "abs " << abs;
