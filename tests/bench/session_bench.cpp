@@ -42,6 +42,7 @@
 #include <optional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -158,41 +159,23 @@ void BM_SessionTickWithScenario(benchmark::State& state, const std::string& name
   state.SetLabel(name);
 }
 
-// Twenty faults of every kind, all acting from tick 0 (docs/faults.md).
+// Twenty faults of every kind, all acting on this traffic (the schedule FaultSchedule.TwentyActiveFaults... checks).
 std::shared_ptr<const faults::FaultSchedule> twenty_faults() {
-  const char* const faults[] = {
-      "kind = \"offset\"\nsignal = \"YAW_ACCEL.YawRate\"\nvalue = 1",
-      "kind = \"gain\"\nsignal = \"YAW_ACCEL.LateralAcceleration\"\nfactor = 1.1",
-      "kind = \"noise\"\nsignal = \"YAW_ACCEL.LongitudinalAcceleration\"\nstandard_deviation = 0.1",
-      "kind = \"stuck\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedFL\"\nvalue = 0",
-      "kind = \"stuck_last\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedFR\"",
-      "kind = \"drift\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedRL\"\nrate = 0.5",
-      "kind = \"quantise\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedRR\"\nstep = 1",
-      "kind = \"delay\"\nsignal = \"STEERING_ANGLE_SENSOR.SteeringWheelAngle\"\nticks = 30",
-      "kind = \"delay\"\nmessage = \"GROUND_TRUTH_ATTITUDE\"\nticks = 15",
-      "kind = \"drop\"\nmessage = \"GROUND_TRUTH_POSITION\"\nprobability = 0.5",
-      "kind = \"repeat\"\nmessage = \"VEHICLE_SPEED\"",
-      "kind = \"freeze_counter\"\nmessage = \"STEERING_ANGLE_SENSOR\"",
-      "kind = \"corrupt_crc\"\nmessage = \"WHEEL_SPEEDS\"",
-      "kind = \"wrong_length\"\nmessage = \"YAW_ACCEL\"\nlength = 6",
-      "kind = \"drop\"\nmessage = \"EMULATOR_STATUS\"\nevery = 2",
-      "kind = \"error_frames\"\nrate = 50",
-      "kind = \"flood\"\nrate = 500",
-      "kind = \"ignore_input\"\nmessage = \"ESC_BRAKE_REQUEST\"",
-      "kind = \"ignore_input\"\nmessage = \"EPS_ASSIST_REQUEST\"",
-      "kind = \"offset\"\nsignal = \"VEHICLE_SPEED.VehicleSpeed\"\nvalue = 2",
-  };
-  std::string text;
-  for (const char* fault : faults) text += std::string("[[fault]]\n") + fault + "\n";
+  const std::string path = std::string(HILEMU_SOURCE_DIR) + "/tests/hilemu/data/every_fault_kind.toml";
+  std::ifstream file(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (text.empty()) throw std::runtime_error("cannot read " + path);
   const faults::FaultContext context{testing::vehicle_mapping(), testing::vehicle_database(),
                                      std::chrono::milliseconds(1)};
-  return std::make_shared<const faults::FaultSchedule>(faults::parse_fault_schedule(text, "bench", context));
+  return std::make_shared<const faults::FaultSchedule>(faults::parse_fault_schedule(text, path, context));
 }
 
 void BM_SessionTickFaultCost(benchmark::State& state) {
   // BM_SessionTick's traffic through two sessions, one with twenty active faults (every kind) and
   // one without, in alternating batches of 100 ticks so that both see the same machine: the ratio
-  // counter is the cost per tick with faults over without (goal: within 10 %, docs/faults.md).
+  // counter is the cost per tick with faults over without (docs/faults.md). Two of the faults ignore
+  // the driver's frames, so the faulted car coasts on fail-safe inputs: the ratio holds that
+  // different work too (and showed the subnormal slow-down, emulator/flush_subnormals.hpp).
   const auto schedule = traffic(1000);
   static const auto parameters = emulator::load_preset("semar_t");
   SessionOptions options;

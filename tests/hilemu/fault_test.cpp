@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
@@ -30,6 +32,13 @@ constexpr std::uint32_t vehicle_speed = 0x230;
 // [100, 200) unless a test says otherwise: its frames at ticks 101 .. 191, ten of them.
 constexpr std::uint64_t window_start = 100;
 constexpr std::uint64_t window_end = 200;
+
+std::string read_text(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (text.empty()) ADD_FAILURE() << "cannot read " << path;
+  return text;
+}
 
 faults::FaultContext context() { return {vehicle_mapping(), vehicle_database(), std::chrono::milliseconds(1)}; }
 
@@ -472,30 +481,7 @@ TEST(FaultSchedule, BadInputsGiveLocatedErrorsWithTheClosestNames) {
 }
 
 TEST(FaultSchedule, TwentyActiveFaultsAllocateNothingPerTick) {
-  std::string schedule = "seed = 3\n";
-  const char* const faults[] = {
-      "kind = \"offset\"\nsignal = \"YAW_ACCEL.YawRate\"\nvalue = 1",
-      "kind = \"gain\"\nsignal = \"YAW_ACCEL.LateralAcceleration\"\nfactor = 1.1",
-      "kind = \"noise\"\nsignal = \"YAW_ACCEL.LongitudinalAcceleration\"\nstandard_deviation = 0.1",
-      "kind = \"stuck\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedFL\"\nvalue = 0",
-      "kind = \"stuck_last\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedFR\"",
-      "kind = \"drift\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedRL\"\nrate = 0.5",
-      "kind = \"quantise\"\nsignal = \"WHEEL_SPEEDS.WheelSpeedRR\"\nstep = 1",
-      "kind = \"delay\"\nsignal = \"STEERING_ANGLE_SENSOR.SteeringWheelAngle\"\nticks = 30",
-      "kind = \"delay\"\nmessage = \"GROUND_TRUTH_ATTITUDE\"\nticks = 15",
-      "kind = \"drop\"\nmessage = \"GROUND_TRUTH_POSITION\"\nprobability = 0.5",
-      "kind = \"repeat\"\nmessage = \"VEHICLE_SPEED\"",
-      "kind = \"freeze_counter\"\nmessage = \"STEERING_ANGLE_SENSOR\"",
-      "kind = \"corrupt_crc\"\nmessage = \"WHEEL_SPEEDS\"",
-      "kind = \"wrong_length\"\nmessage = \"YAW_ACCEL\"\nlength = 6",
-      "kind = \"drop\"\nmessage = \"EMULATOR_STATUS\"\nevery = 2",
-      "kind = \"error_frames\"\nrate = 50",
-      "kind = \"flood\"\nrate = 500",
-      "kind = \"ignore_input\"\nmessage = \"DRIVER_PEDALS\"",
-      "kind = \"ignore_input\"\nmessage = \"DRIVER_STEERING\"\nstart = 2.0",
-      "kind = \"stop\"\nmessage = \"EMULATOR_STATUS\"\nstart = 1.5",
-  };
-  for (const char* fault : faults) schedule += std::string("[[fault]]\n") + fault + "\n";
+  const std::string schedule = read_text(std::string(HILEMU_SOURCE_DIR) + "/tests/hilemu/data/every_fault_kind.toml");
   auto session = session_with(schedule);
   ASSERT_EQ(session->faults().status().size(), 20U);
   std::vector<std::vector<can::TimedFrame>> received(3000);
