@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 
+#include "emulator/flush_subnormals.hpp"
 #include "emulator/vehicle_model.hpp"
 
 namespace hilemu::emulator {
@@ -27,9 +28,19 @@ class Vehicle {
   explicit Vehicle(const VehicleParameters& parameters, double step_size = default_step_size,
                    std::optional<ModelKind> kind = std::nullopt);
 
-  void reset(double initial_speed) { model_->reset(initial_speed); }
-  void step(const VehicleInputs& inputs) { model_->step(inputs); }
-  const VehicleOutputs& outputs() const { return model_->outputs(); }
+  // Each call computes with subnormals flushed to zero (flush_subnormals.hpp).
+  void reset(double initial_speed) {
+    const FlushSubnormals flush;
+    model_->reset(initial_speed);
+  }
+  void step(const VehicleInputs& inputs) {
+    const FlushSubnormals flush;
+    model_->step(inputs);
+  }
+  const VehicleOutputs& outputs() const {
+    const FlushSubnormals flush;
+    return model_->outputs();
+  }
   double time() const { return model_->time(); }
   double step_size() const { return model_->step_size(); }
   ModelKind kind() const { return model_->kind(); }
