@@ -295,6 +295,10 @@ hilemu_cli_test(hilemu_run_control_never_replaces_a_file_that_is_not_a_socket
 hilemu_cli_test(hilemu_run_control_tcp_refuses_a_non_loopback_address
   ARGS run --iface vcan0 --control-tcp 192.0.2.1:7878 --duration 1
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--control-tcp: 192.0.2.1 is not a loopback address.*--control-allow-remote")
+# Allowing remote control with no TCP listener would read as "remote control is on" while nothing listens.
+hilemu_cli_test(hilemu_run_control_allow_remote_needs_control_tcp
+  ARGS run --iface vcan0 --control-allow-remote --duration 1
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--control-allow-remote requires --control-tcp")
 hilemu_cli_test(hilemu_ctl_without_a_run_says_it_cannot_connect
   ARGS ctl --socket ${CMAKE_CURRENT_BINARY_DIR}/no-such-run.sock status
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=no-such-run.sock: cannot connect")

@@ -185,10 +185,14 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 26));
   command->add_option("--control", arguments->request.control,
                       "serve the live control API on this Unix socket (created 0600; docs/control.md)");
-  command->add_option("--control-tcp", arguments->request.control_tcp,
-                      "also serve it on TCP HOST:PORT (loopback only unless --control-allow-remote)");
-  command->add_flag("--control-allow-remote", arguments->request.control_allow_remote,
-                    "let --control-tcp listen on a non-loopback address (anyone who reaches it controls the run)");
+  CLI::Option* control_tcp =
+      command->add_option("--control-tcp", arguments->request.control_tcp,
+                          "also serve it on TCP HOST:PORT (loopback only unless --control-allow-remote)");
+  // Needs --control-tcp: alone it would read as "remote control is on" while nothing listens.
+  command
+      ->add_flag("--control-allow-remote", arguments->request.control_allow_remote,
+                 "let --control-tcp listen on a non-loopback address (anyone who reaches it controls the run)")
+      ->needs(control_tcp);
   command->callback([arguments] { command_exit_status() = run(*arguments); });
 }
 
