@@ -17,6 +17,18 @@ inline void rotate(double sin0, double cos0, double delta, double& sine, double&
   sine = sin0 * cos_delta + cos0 * sin_delta;
   cosine = cos0 * cos_delta - sin0 * sin_delta;
 }
+
+// Clips an axle's force (longitudinal, lateral) onto its friction circle of radius `limit`, keeping its
+// direction: a tire can transmit at most mu Fz in any direction, and while it slides the force points
+// along the demanded one (drive or brake and the linear side force together).
+inline void bound_by_friction(double limit, double& longitudinal, double& lateral) {
+  const double squared = longitudinal * longitudinal + lateral * lateral;
+  if (squared > limit * limit) {
+    const double scale = limit / std::sqrt(squared);
+    longitudinal *= scale;
+    lateral *= scale;
+  }
+}
 }  // namespace
 
 BicycleConstants bicycle_constants(const VehicleParameters& parameters) {
@@ -61,10 +73,36 @@ void BicycleModel::reset(double initial_speed) {
   outputs_valid_ = false;
 }
 
+BicycleModel::AxleLoads BicycleModel::axle_loads() const {
+  // The weight normal to the road plane in the static split, plus the longitudinal load transfer of
+  // the last step's specific force, m a_x h / L (quasi-static: the bicycle has no pitch state). Each
+  // load stays within [0, weight]: a lifted axle carries nothing, and the two always carry the weight.
+  const BicycleConstants& c = constants_;
+  const double wheelbase = c.front + c.rear;
+  const double weight = c.mass * standard_gravity * std::cos(inputs_.road.grade) * std::cos(inputs_.road.bank);
+  const double transfer = c.mass * specific_force_x_ * parameters_.chassis.cg_height / wheelbase;
+  AxleLoads loads;
+  loads.front = std::clamp(weight * c.rear / wheelbase - transfer, 0.0, weight);
+  loads.rear = weight - loads.front;
+  return loads;
+}
+
 void BicycleModel::prepare_context(Context& context) const {
   context.heading0 = state_[heading];
   context.sin_heading0 = std::sin(context.heading0);
   context.cos_heading0 = std::cos(context.heading0);
+  context.sin_grade = std::sin(inputs_.road.grade);
+  // Gravity in the road plane's frame, as in the two-track model (docs/model.md section 3).
+  context.normal_gravity_factor = std::cos(inputs_.road.grade) * std::cos(inputs_.road.bank);
+  const AxleLoads loads = axle_loads();
+  const PerWheel<double>& mu = inputs_.road.friction_coefficient;
+  // An axle can transmit the sum of its two tires' mu * Fz/2: the mean friction times the axle load.
+  context.friction_limit_front = 0.5 * (mu[wheel::front_left] + mu[wheel::front_right]) * loads.front;
+  context.friction_limit_rear = 0.5 * (mu[wheel::rear_left] + mu[wheel::rear_right]) * loads.rear;
+  context.rolling_front_fraction = loads.front / std::max(loads.front + loads.rear, 1e-9);
+
+  // Brake capacity per axle, each at most what its tires can take from the road: past that the
+  // axle's wheels lock and it slides at mu Fz (the sticking element then slides at that force too).
   double front = 0.0, total = 0.0;
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const double park = drive_.park_lock && drive_.share[i] > 0.0 ? parameters_.brakes.park_holding_torque : 0.0;
@@ -72,11 +110,11 @@ void BicycleModel::prepare_context(Context& context) const {
     total += capacity;
     if (wheel::is_front(i)) front += capacity;
   }
-  context.brake_force_capacity = total / parameters_.wheels.radius;
-  context.front_brake_fraction = total > 0.0 ? front / total : 0.5;
-  context.sin_grade = std::sin(inputs_.road.grade);
-  // Gravity in the road plane's frame, as in the two-track model (docs/model.md section 3).
-  context.normal_gravity_factor = std::cos(inputs_.road.grade) * std::cos(inputs_.road.bank);
+  const double radius = parameters_.wheels.radius;
+  const double front_force = std::min(front / radius, context.friction_limit_front);
+  const double rear_force = std::min((total - front) / radius, context.friction_limit_rear);
+  context.brake_force_capacity = front_force + rear_force;
+  context.front_brake_fraction = context.brake_force_capacity > 0.0 ? front_force / context.brake_force_capacity : 0.5;
   context.lateral_gravity = standard_gravity * std::cos(inputs_.road.grade) * std::sin(inputs_.road.bank);
   context.wind_x = inputs_.wind.velocity_x;
   context.wind_y = inputs_.wind.velocity_y;
@@ -95,8 +133,8 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
   // force opposes the lateral sliding also when reversing.
   const double alpha_front = (vx * delta - (vy + c.front * r)) / speed;
   const double alpha_rear = -(vy - c.rear * r) / speed;
-  const double lateral_front = 2.0 * c.cornering_front * alpha_front;  // seed 003: 2*cfc*alpha_f
-  const double lateral_rear = 2.0 * c.cornering_rear * alpha_rear;
+  double lateral_front = 2.0 * c.cornering_front * alpha_front;  // seed 003: 2*cfc*alpha_f
+  double lateral_rear = 2.0 * c.cornering_rear * alpha_rear;
 
   // Longitudinal: driveline torque at the wheels, sticking brake at vehicle level, resistances.
   const double hold_stiffness = 4.0 * parameters_.brakes.hold_stiffness / (radius * radius);
@@ -108,27 +146,37 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
       drive_.wheel_torque * (drive_.share[wheel::front_left] + drive_.share[wheel::front_right]) / radius;
   const double drive_rear =
       drive_.wheel_torque * (drive_.share[wheel::rear_left] + drive_.share[wheel::rear_right]) / radius;
-  const double longitudinal_front = drive_front + context.front_brake_fraction * brake;
-  const double longitudinal_rear = drive_rear + (1.0 - context.front_brake_fraction) * brake;
   const double weight = c.mass * standard_gravity;
+  // Rolling resistance acts in the contact patches: shared by the axles' loads, within their circles.
   const double rolling = -parameters_.wheels.rolling_resistance_coefficient * weight * context.normal_gravity_factor *
                          vx / (std::abs(vx) + 0.5 * radius);
+  double longitudinal_front =
+      drive_front + context.front_brake_fraction * brake + context.rolling_front_fraction * rolling;
+  double longitudinal_rear =
+      drive_rear + (1.0 - context.front_brake_fraction) * brake + (1.0 - context.rolling_front_fraction) * rolling;
+  bound_by_friction(context.friction_limit_front, longitudinal_front, lateral_front);
+  bound_by_friction(context.friction_limit_rear, longitudinal_rear, lateral_rear);
   double sin_heading = 0.0, cos_heading = 1.0;
   rotate(context.sin_heading0, context.cos_heading0, x[heading] - context.heading0, sin_heading, cos_heading);
   double wind_along = 0.0, wind_across = 0.0;
   wind_in_vehicle_frame(context.wind_x, context.wind_y, sin_heading, cos_heading, wind_along, wind_across);
   const AeroForces aero = aerodynamics_.forces(vx, vy, wind_along, wind_across);
 
-  // seed 003 (small-angle form of its s-function), plus the aerodynamic forces
-  const double sum_x = longitudinal_front + longitudinal_rear - lateral_front * delta + aero.longitudinal + rolling;
-  const double sum_y = lateral_front + lateral_rear + longitudinal_front * delta + aero.lateral;
+  // seed 003 §1 (its s-function takes the small-angle form F_y delta), plus the aerodynamic forces. The
+  // front axle's force is turned by cos/sin delta: the small-angle resolution would lengthen it by
+  // sqrt(1 + delta^2), past its friction circle at large steer (7 % at 0.38 rad).
+  const double cos_delta = std::cos(delta);
+  const double sin_delta = std::sin(delta);
+  const double front_x = longitudinal_front * cos_delta - lateral_front * sin_delta;
+  const double front_y = lateral_front * cos_delta + longitudinal_front * sin_delta;
+  const double sum_x = front_x + longitudinal_rear + aero.longitudinal;
+  const double sum_y = front_y + lateral_rear + aero.lateral;
   const double specific_x = sum_x / c.mass;
   const double specific_y = sum_y / c.mass;
   // Gravity in the road plane: grade as seed 002 eq. (2.3), bank the same way (docs/model.md section 3).
   rate[longitudinal_velocity] = vy * r + specific_x - standard_gravity * context.sin_grade;
   rate[lateral_velocity] = -vx * r + (specific_y - context.lateral_gravity);
-  rate[yaw_rate] = (c.front * (lateral_front + longitudinal_front * delta) - c.rear * lateral_rear + aero.yaw_moment) /
-                   c.yaw_inertia;
+  rate[yaw_rate] = (c.front * front_y - c.rear * lateral_rear + aero.yaw_moment) / c.yaw_inertia;
   rate[position_x] = vx * cos_heading - vy * sin_heading;
   rate[position_y] = vx * sin_heading + vy * cos_heading;
   rate[heading] = r;
@@ -207,11 +255,11 @@ void BicycleModel::fill_outputs() const {
   const double delta = steering_.road_wheel_angle(state_[column_angle]);
   const PerWheel<double> y{0.5 * parameters_.chassis.track_front, -0.5 * parameters_.chassis.track_front,
                            0.5 * parameters_.chassis.track_rear, -0.5 * parameters_.chassis.track_rear};
-  // Quasi-static loads from the last step's specific forces (reporting only: the bicycle has no loads).
-  const double weight = c.mass * standard_gravity * std::cos(inputs_.road.grade) * std::cos(inputs_.road.bank);
-  const double transfer = c.mass * specific_force_x_ * h / wheelbase;
-  const double axle_front = weight * c.rear / wheelbase - transfer;
-  const double axle_rear = weight * c.front / wheelbase + transfer;
+  // The axle loads that bound the forces; split left/right by the quasi-static lateral transfer
+  // (reporting only: the bound is linear in the load, so the split does not change an axle's).
+  const AxleLoads axles = axle_loads();
+  const double axle_front = axles.front;
+  const double axle_rear = axles.rear;
   const double lateral_front = c.mass * specific_force_y_ * h * (c.rear / wheelbase) / parameters_.chassis.track_front;
   const double lateral_rear = c.mass * specific_force_y_ * h * (c.front / wheelbase) / parameters_.chassis.track_rear;
   const PerWheel<double> load{0.5 * axle_front - lateral_front, 0.5 * axle_front + lateral_front,

@@ -4,6 +4,11 @@
 // brake. Longitudinal forces come from the same powertrain and brakes as the two-track model, without
 // wheel spin dynamics (wheels roll without slip). Valid for forward driving above a few m/s; below
 // bicycle.min_speed the slip-angle denominators are floored (seed 003 divides by vx).
+// Each axle's force is bounded by the road: the linear lateral force and the longitudinal force
+// together lie within the friction circle mu_axle * Fz_axle (mu_axle the mean of the axle's two wheels'
+// road friction, Fz_axle its static share of the weight plus the quasi-static longitudinal load
+// transfer of the previous step), so that --mu and a road's friction act on this model too
+// (docs/model.md section 11).
 
 #include <memory>
 
@@ -65,6 +70,9 @@ class BicycleModel final : public VehicleModel {
     double sin_heading0 = 0.0, cos_heading0 = 1.0, heading0 = 0.0;
     double brake_force_capacity = 0.0;  // N
     double front_brake_fraction = 0.5;
+    double friction_limit_front = 0.0;    // N, mu_axle * Fz_axle: the radius of the axle's friction circle
+    double friction_limit_rear = 0.0;     // N
+    double rolling_front_fraction = 0.5;  // of the rolling resistance, by the axles' loads
     double sin_grade = 0.0;
     double normal_gravity_factor = 1.0;  // cos(grade) cos(bank)
     double lateral_gravity = 0.0;        // m/s^2, g cos(grade) sin(bank), towards -y
@@ -77,6 +85,10 @@ class BicycleModel final : public VehicleModel {
     double specific_x = 0.0, specific_y = 0.0;
     double aero_longitudinal = 0.0, aero_lateral = 0.0;
   };
+  struct AxleLoads {
+    double front = 0.0, rear = 0.0;  // N, normal to the road plane
+  };
+  AxleLoads axle_loads() const;
   template <bool with_detail>
   void derivative(const State& x, const Context& context, State& rate, Detail* detail) const;
   void prepare_context(Context& context) const;
@@ -96,6 +108,7 @@ class BicycleModel final : public VehicleModel {
   DriveCommand drive_;
   SteeringCommand steering_command_;
   VehicleInputs inputs_;
+  // Specific forces of the last step (m/s^2): the quasi-static load transfer of the next step.
   double specific_force_x_ = 0.0, specific_force_y_ = 0.0;
   mutable VehicleOutputs outputs_;
   mutable bool outputs_valid_ = false;

@@ -140,7 +140,7 @@ TEST(Fmvss126, SineWithDwellProcessingFindsTheRegulationsInstants) {
 // Measured (this commit, step 1 ms, mu 1) against the prediction, deg (the test prints these lines):
 //   preset          A (SIS)  A_ss(K at origin)  A_ss(K at 0.3 g)  lag [s]  A predicted   error
 //   b_segment       34.5     26.19              29.88             0.269    33.51         +3.0 %
-//   bicycle_carsim  29.3     28.56              28.56             0.038    29.08         +0.8 %
+//   bicycle_carsim  29.4     28.56              28.56             0.038    29.08         +1.1 %
 //   semar_t         19.3     16.07              15.51             0.282    19.32         -0.1 %
 //   volvo_s90       22.3     20.86              19.92             0.166    22.16         +0.6 %
 // With K at the origin and no ramp lag (the bare linear formula) the errors would be +32 %, +2.6 %,
@@ -201,16 +201,18 @@ SeriesOutcome series(const char* preset, double esc) {
   return {result.summary.passed.value_or(false), swd.rows.size(), a ? a->value : 0.0};
 }
 
-// Without ESC the two-track presets spin at the larger amplitudes (the rear axle saturates while the
-// steering reverses and the yaw rate does not decay: yaw ratios 70-110 %, docs/validation.md); the
-// bicycle preset's linear tires never saturate, so it passes. With the example ESC stand-in braking
-// the outer front wheel every preset passes.
+// Without ESC every preset spins at the larger amplitudes (the rear axle saturates while the
+// steering reverses and the yaw rate does not decay: yaw ratios 70-165 %, docs/validation.md), the
+// bicycle too now that its axles are bounded by mu Fz. With the example ESC stand-in braking the
+// outer front wheel every two-track preset passes; the bicycle cannot: its single track has no left
+// and right wheel, so braking one wheel gives no yaw moment, only deceleration.
 TEST(Fmvss126, SineWithDwellSeriesRunsToTheEndWithAVerdict) {
   for (const char* name : presets) {
     const SeriesOutcome without = series(name, 0.0);
     const SeriesOutcome with = series(name, 1.0);
-    EXPECT_EQ(without.passed, std::string{name} == "bicycle_carsim") << name << " without ESC";
-    EXPECT_TRUE(with.passed) << name << " with the ESC stand-in";
+    const bool single_track = std::string{name} == "bicycle_carsim";
+    EXPECT_FALSE(without.passed) << name << " without ESC";
+    EXPECT_EQ(with.passed, !single_track) << name << " with the ESC stand-in";
     // Below the limit the ESC stays passive: the slowly increasing steer finds the same A.
     EXPECT_EQ(with.a, without.a) << name;
   }
