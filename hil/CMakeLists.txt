@@ -57,6 +57,8 @@ add_library(hilemu_hil STATIC
   replay/recorder.cpp
   replay/recording.cpp
   replay/replay.cpp
+  replay/input_csv.cpp
+  replay/input_log.cpp
   replay/replay_input.cpp
   replay/replay_run.cpp
   replay/sha256.cpp)

@@ -19,6 +19,7 @@ add_library(hilemu_manoeuvres
   stability_control.cpp
   fmvss126.cpp
   fmvss126_scenario.cpp
-  road_scenarios.cpp)
+  road_scenarios.cpp
+  inputs_run.cpp)
 add_library(hilemu::manoeuvres ALIAS hilemu_manoeuvres)
 target_link_libraries(hilemu_manoeuvres PUBLIC hilemu::emulator)

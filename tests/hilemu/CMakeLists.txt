@@ -379,7 +379,8 @@ add_executable(hilemu_replay_tests
   recording_trust_test.cpp
   replay_input_test.cpp
   replay_support.cpp
-  replay_test.cpp)
+  replay_test.cpp
+  scenario_inputs_test.cpp)
 target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main Threads::Threads
                                                   nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -9,6 +9,7 @@ add_executable(manoeuvres_tests
   butterworth_filter_test.cpp
   fmvss126_test.cpp
   road_scenarios_test.cpp
-  bicycle_friction_test.cpp)
+  bicycle_friction_test.cpp
+  inputs_run_test.cpp)
 target_link_libraries(manoeuvres_tests PRIVATE hilemu::manoeuvres GTest::gtest_main)
 gtest_discover_tests(manoeuvres_tests PROPERTIES LABELS unit)

@@ -5,6 +5,8 @@
 //   hilemu scenario step_steer --list             that scenario's options and defaults
 //   hilemu scenario step_steer --vehicle semar_t --speed 50 --out run.csv [--summary run.json]
 //   hilemu scenario braking_100_0 --vehicle semar_t --road split_mu --out run.csv   (any scenario, any road)
+//   hilemu scenario inputs --file drive.csv --vehicle semar_t --out run.csv  (driven by measured inputs)
+//   hilemu scenario inputs --file drive.log [--dbc D --mapping M] --vehicle semar_t --out run.csv
 
 #include <chrono>
 #include <cmath>
@@ -22,14 +24,19 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "emulator/manoeuvres/inputs_run.hpp"
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/road_loader.hpp"
 #include "hil/data_directories.hpp"
 #include "hil/junit_report.hpp"
 #include "tools/hilemu/commands.hpp"
+#include "hil/model_inputs.hpp"
 #include "hil/name_suggestions.hpp"
+#include "hil/replay/input_csv.hpp"
+#include "hil/replay/input_log.hpp"
 #include "hil/replay/sha256.hpp"
+#include "hil/session_setup.hpp"
 #include "tools/hilemu/scenario_output.hpp"
 
 namespace hilemu::hil {
@@ -55,6 +62,13 @@ struct ScenarioArguments {
   double kp = std::numeric_limits<double>::quiet_NaN();
   double ki = std::numeric_limits<double>::quiet_NaN();
   double kd = std::numeric_limits<double>::quiet_NaN();
+  // scenario inputs: the time series, how to decode a CAN log, what to write besides the run
+  std::string file;
+  std::string dbc;
+  std::string mapping;
+  std::string steering_mode;
+  std::string write_inputs;
+  std::string signals;                   // --signals LIST: the output columns of the CSV ("" = every signal)
   std::map<std::string, double> values;  // scenario options, by name
   std::map<std::string, CLI::Option*> options;
 };
@@ -69,12 +83,27 @@ std::string format_default(const manoeuvres::OptionSpec& spec) {
   return std::isnan(spec.default_value) ? std::string{"-"} : fmt::format("{:g}", spec.default_value);
 }
 
+// `hilemu scenario inputs`: not a catalogue manoeuvre (it is driven by a file, not by options), but
+// described the same way for --list and the JSON summary.
+const manoeuvres::ScenarioDefinition& inputs_definition() {
+  static const manoeuvres::ScenarioDefinition definition{
+      "inputs",
+      "drive the model with a time series of inputs: --file drive.csv, or a CAN log through the DBC and mapping",
+      "docs/manoeuvres.md (inputs): measured steering, pedals, pressures, gear, friction, ESC and EPS requests",
+      {{"speed", "km/h", 0.0, "initial speed"}, {"mu", "-", 1.0, "friction of all wheels where the inputs give none"}},
+      nullptr,
+      nullptr};
+  return definition;
+}
+
 void print_catalogue() {
   std::cout << "Scenarios (hilemu scenario NAME --list shows the options of one):\n";
   for (const auto& definition : manoeuvres::scenario_catalogue()) {
     std::cout << fmt::format("  {:<22} {}\n  {:<22} [{}]\n", definition.name, definition.title, "",
                              definition.reference);
   }
+  const auto& inputs = inputs_definition();
+  std::cout << fmt::format("  {:<22} {}\n  {:<22} [{}]\n", inputs.name, inputs.title, "", inputs.reference);
 }
 
 void print_scenario(const manoeuvres::ScenarioDefinition& definition) {
@@ -82,6 +111,18 @@ void print_scenario(const manoeuvres::ScenarioDefinition& definition) {
             << "\n  options:\n";
   for (const auto& spec : definition.options) {
     std::cout << fmt::format("    --{:<22} {:>8} {:<8} {}\n", spec.name, format_default(spec), spec.unit, spec.help);
+  }
+  if (&definition != &inputs_definition()) return;
+  std::cout << "    --file FILE  --dbc FILE  --mapping FILE  --steering-mode MODE  --write-inputs FILE  "
+               "--signals LIST\n  CSV columns (time[s] first; any unit of the column's dimension):\n";
+  for (const ModelInput& input : model_inputs()) {
+    std::string unit = input.kind == InputKind::number ? "[" + std::string{input.unit} + "]" : std::string{};
+    if (input.kind == InputKind::choice) {
+      for (std::size_t i = 0; i < input.choices.size(); ++i) unit += (i ? "|" : " ") + std::string{input.choices[i]};
+    } else if (input.kind == InputKind::flag) {
+      unit = " 0|1";
+    }
+    std::cout << fmt::format("    {:<40} {}\n", std::string{input.name} + unit, input.description);
   }
 }
 
@@ -184,12 +225,141 @@ int run_series(const manoeuvres::ScenarioDefinition& definition, const emulator:
   return result.summary.passed.value_or(true) ? 0 : 1;
 }
 
+// --signals LIST: output signal names (emulator::output_signals()), or a per-wheel signal's name
+// without the wheel (slip_angle = its four wheels); "" = every signal.
+std::vector<std::string> selected_signals(const std::string& list) {
+  std::vector<std::string> selected;
+  if (list.empty()) return selected;
+  std::vector<std::string> names;
+  for (const auto& signal : emulator::output_signals()) names.emplace_back(signal.name);
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    start = comma + 1;
+    if (name.empty()) continue;
+    bool found = false;
+    for (const std::string& signal : names) {
+      const bool wheel_of =
+          signal.size() > name.size() && signal.compare(0, name.size(), name) == 0 &&
+          (signal.substr(name.size()) == "_front_left" || signal.substr(name.size()) == "_front_right" ||
+           signal.substr(name.size()) == "_rear_left" || signal.substr(name.size()) == "_rear_right");
+      if (signal == name || wheel_of) {
+        selected.push_back(signal);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::vector<std::string> candidates = names;  // and the per-wheel signals' names without the wheel
+      for (const std::string& signal : names) {
+        const std::size_t suffix = signal.rfind("_front_left");
+        if (suffix != std::string::npos && suffix + 11 == signal.size()) candidates.push_back(signal.substr(0, suffix));
+      }
+      throw UsageError("--signals: no output signal " + name + did_you_mean(name, candidates) +
+                       "; the signals are those of docs/model.md (outputs), e.g. slip_angle,slip_ratio,"
+                       "tire_vertical_force");
+    }
+  }
+  return selected;
+}
+
+// hilemu scenario inputs: the series from a CSV (by its header) or a CAN log (decoded by the DBC and
+// mapping as a session would), run on the preset from rest at --speed.
+int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::VehicleParameters& parameters,
+                        const manoeuvres::RunSettings& settings, const manoeuvres::OptionValues& options,
+                        const RoadDescription& road, const std::vector<std::string>& signals) {
+  if (arguments.file.empty()) {
+    throw UsageError("missing --file FILE: a CSV of inputs (docs/manoeuvres.md, inputs) or a CAN log of input frames");
+  }
+  const std::filesystem::path file = arguments.file;
+  if (!std::filesystem::exists(file)) throw UsageError("--file " + file.string() + ": no such file or directory");
+  const bool csv_file = file.extension() == ".csv";
+  if (csv_file && (!arguments.dbc.empty() || !arguments.mapping.empty())) {
+    throw UsageError("--dbc and --mapping decode a CAN log; " + file.string() + " is a CSV of model inputs");
+  }
+  const double speed = options.at("speed");
+  const double mu = options.at("mu");
+  if (!(speed >= 0.0 && speed <= max_initial_speed_kmh)) {
+    throw UsageError(fmt::format("--speed: must be within [0, {:g}] km/h", max_initial_speed_kmh));
+  }
+  if (!(mu >= 0.0 && mu <= 3.0)) throw UsageError("--mu: must be within [0, 3]");
+  if (!arguments.steering_mode.empty() && arguments.steering_mode != "wheel_angle" &&
+      arguments.steering_mode != "driver_torque") {
+    throw UsageError("--steering-mode: '" + arguments.steering_mode + "' is not wheel_angle or driver_torque" +
+                     did_you_mean(arguments.steering_mode, {"wheel_angle", "driver_torque"}));
+  }
+  std::vector<std::string> warnings;
+  manoeuvres::InputSeries series;
+  if (csv_file) {
+    emulator::VehicleInputs defaults;
+    defaults.steering_mode = arguments.steering_mode == "driver_torque" ? emulator::SteeringInputMode::driver_torque
+                                                                        : emulator::SteeringInputMode::wheel_angle;
+    defaults.road.friction_coefficient = {mu, mu, mu, mu};
+    series = read_input_csv(file, defaults);
+  } else {
+    SetupOptions setup_options;
+    setup_options.vehicle = arguments.vehicle;
+    setup_options.model = arguments.model;
+    setup_options.step = settings.step_size;
+    setup_options.dbc = arguments.dbc;
+    setup_options.mapping = arguments.mapping;
+    setup_options.friction = mu;
+    setup_options.steering_mode = arguments.steering_mode;
+    const Setup setup = load_setup(setup_options);
+    series = read_input_log(setup, file, warnings);
+  }
+  if (!arguments.write_inputs.empty()) write_input_csv(arguments.write_inputs, series);
+
+  const std::filesystem::path csv = arguments.out;
+  const std::filesystem::path summary =
+      arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
+  manoeuvres::ScenarioResult result;
+  long long rows = 0;
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    CsvRunWriter writer{csv, arguments.every, signals};
+    result = manoeuvres::run_inputs(series, speed / 3.6, parameters, settings, &writer);
+    writer.close();
+    rows = writer.rows();
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(csv, ignored);
+    throw;
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.options = options;
+  RunDescription description;
+  description.definition = &inputs_definition();
+  description.parameters = &parameters;
+  description.settings = &settings;
+  description.driver_name = "inputs";
+  description.csv_name = csv.filename().string();
+  description.csv_every = arguments.every;
+  description.road = road;
+  nlohmann::ordered_json json = summary_json(description, result);
+  json["inputs"] = {{"file", file.filename().string()},
+                    {"format", csv_file ? "csv" : "can_log"},
+                    {"sha256", std::filesystem::is_directory(file) ? std::string{} : sha256_file(file)},
+                    {"samples", series.time.size()}};
+  write_json(summary, json);
+  for (const std::string& warning : warnings) std::cerr << "hilemu scenario: warning: " << warning << "\n";
+  std::cerr << fmt::format(
+      "hilemu scenario: inputs from {} ({} samples) on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock; "
+      "wrote {} ({} rows) and {}\n",
+      file.string(), series.time.size(), parameters.name, result.simulated_time, result.recording.size() - 1, elapsed,
+      csv.string(), rows, summary.string());
+  return 0;
+}
+
 int run(const ScenarioArguments& arguments, CLI::App& command) {
   const manoeuvres::ScenarioDefinition* definition = nullptr;
+  const bool inputs = arguments.name == "inputs";
   if (!arguments.name.empty()) {
-    definition = manoeuvres::find_scenario(arguments.name);
+    definition = inputs ? &inputs_definition() : manoeuvres::find_scenario(arguments.name);
     if (!definition) {
-      throw UsageError("unknown scenario '" + arguments.name + "'" + did_you_mean(arguments.name, scenario_names()) +
+      std::vector<std::string> names = scenario_names();
+      names.push_back("inputs");
+      throw UsageError("unknown scenario '" + arguments.name + "'" + did_you_mean(arguments.name, names) +
                        "; hilemu scenario --list shows them");
     }
   }
@@ -240,6 +410,15 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
     given[name] = arguments.values.at(name);
   }
 
+  if (!inputs) {
+    for (const auto& [set, name] : {std::pair{!arguments.file.empty(), "--file"},
+                                    {!arguments.dbc.empty(), "--dbc"},
+                                    {!arguments.mapping.empty(), "--mapping"},
+                                    {!arguments.steering_mode.empty(), "--steering-mode"},
+                                    {!arguments.write_inputs.empty(), "--write-inputs"}}) {
+      if (set) throw UsageError(std::string{name} + " belongs to hilemu scenario inputs (a drive from a file)");
+    }
+  }
   if (arguments.vehicle.empty()) throw UsageError("missing --vehicle PRESET (a preset name or a .toml file)");
   if (arguments.out.empty()) {
     throw UsageError(definition->make_series
@@ -295,6 +474,11 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   if (arguments.every < 1) throw UsageError("--every: must be at least 1");
 
   if (definition->make_series) return run_series(*definition, parameters, settings, given, arguments, road);
+  const std::vector<std::string> signals = selected_signals(arguments.signals);
+  if (inputs) {
+    return run_inputs_scenario(arguments, parameters, settings, manoeuvres::scenario_options(*definition, given), road,
+                               signals);
+  }
 
   const std::filesystem::path csv = arguments.out;
   const std::filesystem::path summary =
@@ -303,7 +487,7 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   long long rows = 0;
   const auto started = std::chrono::steady_clock::now();
   try {
-    CsvRunWriter writer{csv, arguments.every};
+    CsvRunWriter writer{csv, arguments.every, signals};
     result = manoeuvres::run_scenario(*definition, parameters, settings, given, &writer);
     writer.close();
     rows = writer.rows();
@@ -369,6 +553,19 @@ void add_scenario_command(CLI::App& app) {
   command->add_option("--kp", arguments->kp, "override the proportional gain of --driver (N*m/(m/s) or %/(m/s))");
   command->add_option("--ki", arguments->ki, "override the integral gain of --driver (N*m/m or %/m)");
   command->add_option("--kd", arguments->kd, "override the derivative gain of --driver (N*m*s^2/m or %*s^2/m)");
+  command->add_option("--file", arguments->file,
+                      "scenario inputs: the drive, a CSV of model inputs (docs/manoeuvres.md) or a CAN log of input "
+                      "frames (candump -l, or a recording directory)");
+  command->add_option("--dbc", arguments->dbc, "scenario inputs, CAN log: the DBC (default: the shipped one)");
+  command->add_option("--mapping", arguments->mapping,
+                      "scenario inputs, CAN log: the signal mapping (default: the DBC's .mapping.toml)");
+  command->add_option("--steering-mode", arguments->steering_mode,
+                      "scenario inputs: wheel_angle or driver_torque, unless the inputs set it");
+  command->add_option("--write-inputs", arguments->write_inputs,
+                      "scenario inputs: also write the inputs the run used as a CSV (e.g. a CAN log's, decoded)");
+  command->add_option("--signals", arguments->signals,
+                      "output signals in the CSV, comma-separated (a per-wheel name without the wheel selects all "
+                      "four, e.g. slip_angle,slip_ratio,tire_vertical_force); default: every signal");
 
   // The scenarios' numeric options, each registered once; which scenario takes which is checked later.
   std::map<std::string, std::pair<manoeuvres::OptionSpec, std::vector<std::string>>> union_of_options;

@@ -1,5 +1,6 @@
 #include "tools/hilemu/scenario_output.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -57,20 +58,26 @@ nlohmann::ordered_json metric_list(const std::vector<emulator::manoeuvres::Metri
 }
 }  // namespace
 
-CsvRunWriter::CsvRunWriter(const std::filesystem::path& file, long long every) : path_(file), every_(every) {
+CsvRunWriter::CsvRunWriter(const std::filesystem::path& file, long long every, const std::vector<std::string>& signals)
+    : path_(file), every_(every) {
   if (every_ < 1) throw std::invalid_argument("--every must be at least 1");
+  for (const emulator::OutputSignal& signal : emulator::output_signals()) {
+    if (signal.name == "time") continue;  // the first column
+    if (signals.empty() || std::find(signals.begin(), signals.end(), signal.name) != signals.end()) {
+      signals_.push_back(&signal);
+    }
+  }
   file_ = std::fopen(file.c_str(), "wb");
   if (!file_) throw std::runtime_error(file.string() + ": error: cannot open for writing: " + std::strerror(errno));
   buffer_.reserve(flush_size + 65536);
   buffer_ +=
       "time[s],target_speed[m/s],input_steering_wheel_angle[rad],input_accelerator_pedal[-],"
       "input_master_cylinder_pressure[Pa],crosswind_speed[m/s],path_lateral_offset[m],phase[-]";
-  for (const emulator::OutputSignal& signal : emulator::output_signals()) {
-    if (signal.name == "time") continue;  // the first column
+  for (const emulator::OutputSignal* signal : signals_) {
     buffer_ += ',';
-    buffer_ += signal.name;
+    buffer_ += signal->name;
     buffer_ += '[';
-    buffer_ += signal.unit;
+    buffer_ += signal->unit;
     buffer_ += ']';
   }
   // The road under the wheels (docs/road.md): last, so the columns before keep their places.
@@ -102,10 +109,9 @@ void CsvRunWriter::sample(long long index, const emulator::manoeuvres::DriverCom
     buffer_ += ',';
     append_number(buffer_, value);
   }
-  for (const emulator::OutputSignal& signal : emulator::output_signals()) {
-    if (signal.name == "time") continue;
+  for (const emulator::OutputSignal* signal : signals_) {
     buffer_ += ',';
-    append_number(buffer_, signal.value(outputs));
+    append_number(buffer_, signal->value(outputs));
   }
   for (double value : {command.road_distance, command.road.friction_coefficient[0],
                        command.road.friction_coefficient[1], command.road.friction_coefficient[2],

@@ -19,9 +19,10 @@ namespace hilemu::hil {
 
 class CsvRunWriter final : public emulator::manoeuvres::RunObserver {
  public:
-  // Writes every `every`-th sample and the last one. Throws std::runtime_error if the file cannot be
-  // opened or written.
-  CsvRunWriter(const std::filesystem::path& file, long long every);
+  // Writes every `every`-th sample and the last one; of the output signals only `signals` (names of
+  // emulator::output_signals(), in its order) when not empty. Throws std::runtime_error if the file
+  // cannot be opened or written.
+  CsvRunWriter(const std::filesystem::path& file, long long every, const std::vector<std::string>& signals = {});
   ~CsvRunWriter() override;
   CsvRunWriter(const CsvRunWriter&) = delete;
   CsvRunWriter& operator=(const CsvRunWriter&) = delete;
@@ -39,6 +40,7 @@ class CsvRunWriter final : public emulator::manoeuvres::RunObserver {
   long long every_;
   long long rows_ = 0;
   std::string buffer_;
+  std::vector<const emulator::OutputSignal*> signals_;  // the output columns, in order
 };
 
 // The road file of a run (--road), as the summary records it: its name and content hash.

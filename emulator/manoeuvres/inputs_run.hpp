@@ -1,0 +1,55 @@
+#pragma once
+// The `inputs` manoeuvre: a vehicle driven by a time series of model inputs (a measured drive, from a
+// CSV or a CAN log decoded elsewhere) instead of the built-in drivers. No CAN here: whoever reads the
+// file hands over VehicleInputs with their times (docs/manoeuvres.md, "inputs").
+//
+// Interpolation between two samples at t0 <= t < t1 (the rule of the CSV format):
+//   continuous signals (steering angle and torque, pedal, pressures, assist torque, friction, grade,
+//   bank, wind) are linear in t: a sampled analogue signal between its samples;
+//   discrete ones (gear selector, steering mode, esc.active, eps.active) keep the value of t0 (the
+//   previous sample): a gear or a flag changes at a sample, never half-way.
+// A step time within 1 ns of a sample takes that sample exactly (no rounding residue of the linear
+// weight), so a series sampled at every model step drives the model with exactly its values. Before
+// the first sample the first one holds, after the last the last one.
+
+#include <cstddef>
+#include <vector>
+
+#include "emulator/manoeuvres/runner.hpp"
+#include "emulator/manoeuvres/scenarios.hpp"
+#include "emulator/vehicle_inputs.hpp"
+
+namespace hilemu::emulator::manoeuvres {
+
+struct InputSeries {
+  std::vector<double> time;           // s, strictly increasing, from >= 0
+  std::vector<VehicleInputs> inputs;  // one per time
+  double end_time = 0.0;              // s, the run lasts until then (>= the last time)
+};
+
+// Tells an impossible series (empty, times not increasing): a ScenarioError.
+void check_input_series(const InputSeries& series);
+
+// Looks inputs up by time, for step times that only grow (the cursor remembers where it is).
+class InputSeriesCursor {
+ public:
+  explicit InputSeriesCursor(const InputSeries& series) : series_(series) {}
+  VehicleInputs at(double time);
+
+ private:
+  const InputSeries& series_;
+  std::size_t next_ = 0;  // the first sample after the current time
+};
+
+// The inputs run's driver command as the recording and the CSV writer show it: the input's steering
+// angle, pedal and pressure, the road, no target speed.
+DriverCommand command_of(const VehicleInputs& inputs);
+
+// Runs the model from rest at `initial_speed` (m/s) through the series to its end_time, one step
+// every settings.step_size, the inputs of step k looked up at k * step. A road (settings.road)
+// replaces the series' road conditions (friction, grade, bank) by the road under the wheels. The
+// summary holds the standard peaks. Throws ScenarioError for a bad series.
+ScenarioResult run_inputs(const InputSeries& series, double initial_speed, const VehicleParameters& parameters,
+                          const RunSettings& settings, RunObserver* observer = nullptr);
+
+}  // namespace hilemu::emulator::manoeuvres

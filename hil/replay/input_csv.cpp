@@ -1,0 +1,313 @@
+#include "hil/replay/input_csv.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "hil/model_inputs.hpp"
+#include "hil/name_suggestions.hpp"
+#include "hil/replay/replay_input.hpp"
+#include "hil/unit_conversion.hpp"
+
+namespace hilemu::hil {
+namespace {
+
+using emulator::VehicleInputs;
+namespace wheel = emulator::wheel;
+
+struct Cell {
+  std::string_view text;
+  std::size_t column = 1;  // 1-based
+};
+
+std::vector<Cell> split(std::string_view line) {
+  std::vector<Cell> cells;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
+    std::string_view text = line.substr(start, end - start);
+    std::size_t column = start + 1;
+    while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) {
+      text.remove_prefix(1);
+      ++column;
+    }
+    while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
+    cells.push_back({text, column});
+    if (comma == std::string_view::npos) return cells;
+    start = comma + 1;
+  }
+}
+
+// Reads the fields the CSV writes back (the model inputs that have a field of their own).
+struct Field {
+  std::string_view name;
+  double (*read)(const VehicleInputs&);
+};
+
+template <std::size_t index>
+double esc_pressure(const VehicleInputs& in) {
+  return in.esc.brake_pressure[index];
+}
+template <std::size_t index>
+double friction(const VehicleInputs& in) {
+  return in.road.friction_coefficient[index];
+}
+
+const Field written_fields[] = {
+    {"steering_mode",
+     [](const VehicleInputs& in) { return in.steering_mode == emulator::SteeringInputMode::wheel_angle ? 0.0 : 1.0; }},
+    {"steering_wheel_angle", [](const VehicleInputs& in) { return in.steering_wheel_angle; }},
+    {"driver_steering_torque", [](const VehicleInputs& in) { return in.driver_steering_torque; }},
+    {"accelerator_pedal", [](const VehicleInputs& in) { return in.accelerator_pedal; }},
+    {"master_cylinder_pressure", [](const VehicleInputs& in) { return in.master_cylinder_pressure; }},
+    {"direction", [](const VehicleInputs& in) { return static_cast<double>(static_cast<int>(in.direction)); }},
+    {"esc.active", [](const VehicleInputs& in) { return in.esc.active ? 1.0 : 0.0; }},
+    {"esc.brake_pressure_front_left", &esc_pressure<wheel::front_left>},
+    {"esc.brake_pressure_front_right", &esc_pressure<wheel::front_right>},
+    {"esc.brake_pressure_rear_left", &esc_pressure<wheel::rear_left>},
+    {"esc.brake_pressure_rear_right", &esc_pressure<wheel::rear_right>},
+    {"eps.active", [](const VehicleInputs& in) { return in.eps.active ? 1.0 : 0.0; }},
+    {"eps.assist_torque", [](const VehicleInputs& in) { return in.eps.assist_torque; }},
+    {"road.friction_coefficient_front_left", &friction<wheel::front_left>},
+    {"road.friction_coefficient_front_right", &friction<wheel::front_right>},
+    {"road.friction_coefficient_rear_left", &friction<wheel::rear_left>},
+    {"road.friction_coefficient_rear_right", &friction<wheel::rear_right>},
+    {"road.grade", [](const VehicleInputs& in) { return in.road.grade; }},
+    {"road.bank", [](const VehicleInputs& in) { return in.road.bank; }},
+};
+
+struct Column {
+  const ModelInput* input = nullptr;  // nullptr: the time column
+  LinearConversion conversion;
+};
+
+std::vector<std::string> input_names() {
+  std::vector<std::string> names{"time"};
+  for (const ModelInput& input : model_inputs()) names.emplace_back(input.name);
+  return names;
+}
+
+std::optional<double> parse_number(std::string_view text) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc{} || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+class Reader {
+ public:
+  Reader(const TextLines& lines, const VehicleInputs& defaults) : lines_(lines), defaults_(defaults) {}
+
+  emulator::manoeuvres::InputSeries read() {
+    emulator::manoeuvres::InputSeries series;
+    bool header = false;
+    for (const TextLines::Line& line : lines_.lines) {
+      const std::string_view text = lines_.view(line);
+      if (is_blank_or_comment(text)) continue;
+      if (!header) {
+        read_header(line, text);
+        header = true;
+        continue;
+      }
+      read_row(line, text, series);
+    }
+    if (!header) fail(lines_.lines.empty() ? 1 : lines_.lines.back().number, 1, "no header line (time[s],...)");
+    if (series.time.empty()) fail(header_line_, 1, "no rows after the header");
+    series.end_time = series.time.back();
+    return series;
+  }
+
+ private:
+  static bool is_blank_or_comment(std::string_view text) {
+    const std::size_t first = text.find_first_not_of(" \t\r");
+    return first == std::string_view::npos || text[first] == '#';
+  }
+
+  [[noreturn]] void fail(std::size_t line, std::size_t column, const std::string& what) const {
+    throw InputCsvError(fmt::format("{}:{}:{}: error: {}", lines_.path, line, column, what));
+  }
+
+  void read_header(const TextLines::Line& line, std::string_view text) {
+    header_line_ = line.number;
+    const std::vector<Cell> cells = split(text);
+    std::vector<std::string> seen;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const Cell& cell = cells[i];
+      const std::size_t open = cell.text.find('[');
+      const std::string name{cell.text.substr(0, open)};
+      std::string unit;
+      if (open != std::string_view::npos) {
+        if (cell.text.back() != ']')
+          fail(line.number, cell.column, "column '" + std::string{cell.text} + "': the unit ends with ']'");
+        unit = std::string{cell.text.substr(open + 1, cell.text.size() - open - 2)};
+      }
+      if (name.empty()) fail(line.number, cell.column, "empty column name");
+      for (const std::string& other : seen) {
+        if (other == name) fail(line.number, cell.column, "column " + name + " appears twice");
+      }
+      seen.push_back(name);
+      Column column;
+      std::string_view si = "s";
+      if (i == 0) {
+        if (name != "time")
+          fail(line.number, cell.column, "the first column is time[s], not " + std::string{cell.text});
+      } else {
+        column.input = find_model_input(name);
+        if (!column.input) {
+          fail(line.number, cell.column,
+               "unknown column " + name + did_you_mean(name, input_names()) +
+                   "; the columns are the model inputs of docs/mapping.md (hilemu scenario inputs --list)");
+        }
+        if (name == "time") fail(line.number, cell.column, "time is the first column only");
+        si = column.input->unit;
+      }
+      const bool has_unit = open != std::string_view::npos;
+      const bool discrete = column.input && column.input->kind != InputKind::number;
+      if (discrete && (!has_unit || unit == "-")) {
+        // a flag or choice: no unit
+      } else if (!has_unit) {
+        fail(line.number, cell.column,
+             "column " + name + " needs its unit in the header, e.g. " + name + "[" + std::string{si} + "]");
+      } else if (discrete) {
+        fail(line.number, cell.column + open + 1,
+             "column " + name + " is a " + (column.input->kind == InputKind::flag ? "flag" : "choice") +
+                 " and has no unit: write " + name + " or " + name + "[-]");
+      } else {
+        const std::optional<LinearConversion> conversion = unit_conversion(unit, si);
+        if (!conversion) {
+          const std::string why = is_known_unit(unit) ? "not a unit of " + std::string{si}
+                                                      : "unknown unit" + did_you_mean(unit, known_units());
+          fail(line.number, cell.column + open + 1,
+               "column " + name + ": [" + unit + "]: " + why + "; " + name + " is in " + std::string{si});
+        }
+        column.conversion = *conversion;
+      }
+      columns_.push_back(column);
+    }
+  }
+
+  double parse_cell(const Cell& cell, const Column& column, std::size_t line) const {
+    const std::string name = column.input ? std::string{column.input->name} : "time";
+    if (cell.text.empty()) fail(line, cell.column, "no value for " + name);
+    if (column.input && column.input->kind == InputKind::choice) {
+      for (std::size_t i = 0; i < column.input->choices.size(); ++i) {
+        if (column.input->choices[i] == cell.text) return static_cast<double>(i);
+      }
+      // One capital letter for the choice it begins (P, R, N, D for the gear selector), when only one does.
+      if (cell.text.size() == 1 && std::isupper(static_cast<unsigned char>(cell.text[0]))) {
+        std::optional<std::size_t> match;
+        bool unique = true;
+        for (std::size_t i = 0; i < column.input->choices.size(); ++i) {
+          if (std::toupper(static_cast<unsigned char>(column.input->choices[i][0])) == cell.text[0]) {
+            unique = unique && !match;
+            match = i;
+          }
+        }
+        if (match && unique) return static_cast<double>(*match);
+      }
+      if (const auto index = parse_number(cell.text); index && *index >= 0 &&
+                                                      *index < static_cast<double>(column.input->choices.size()) &&
+                                                      *index == std::floor(*index)) {
+        return *index;
+      }
+      std::vector<std::string> choices(column.input->choices.begin(), column.input->choices.end());
+      std::string list;
+      for (const std::string& choice : choices) list += (list.empty() ? "" : ", ") + choice;
+      fail(line, cell.column,
+           name + ": '" + std::string{cell.text} + "' is not one of " + list +
+               did_you_mean(std::string{cell.text}, choices));
+    }
+    if (column.input && column.input->kind == InputKind::flag) {
+      if (cell.text == "0" || cell.text == "false") return 0.0;
+      if (cell.text == "1" || cell.text == "true") return 1.0;
+      fail(line, cell.column, name + ": '" + std::string{cell.text} + "' is not 0, 1, false or true");
+    }
+    const std::optional<double> value = parse_number(cell.text);
+    if (!value) fail(line, cell.column, name + ": '" + std::string{cell.text} + "' is not a finite number");
+    return column.conversion.apply(*value);
+  }
+
+  void read_row(const TextLines::Line& line, std::string_view text, emulator::manoeuvres::InputSeries& series) const {
+    const std::vector<Cell> cells = split(text);
+    if (cells.size() != columns_.size()) {
+      fail(line.number, cells.size() > columns_.size() ? cells[columns_.size()].column : text.size() + 1,
+           fmt::format("{} values, the header has {} columns", cells.size(), columns_.size()));
+    }
+    VehicleInputs inputs = defaults_;
+    double time = 0.0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const double value = parse_cell(cells[i], columns_[i], line.number);
+      if (i == 0) {
+        time = value;
+        if (time < 0.0) fail(line.number, cells[i].column, "time is negative");
+        if (!series.time.empty() && !(time > series.time.back())) {
+          fail(line.number, cells[i].column,
+               fmt::format("time {:g} s is not after the previous row's {:g} s", time, series.time.back()));
+        }
+      } else {
+        columns_[i].input->apply(inputs, value);
+      }
+    }
+    series.time.push_back(time);
+    series.inputs.push_back(inputs);
+  }
+
+  const TextLines& lines_;
+  const VehicleInputs& defaults_;
+  std::vector<Column> columns_;
+  std::size_t header_line_ = 1;
+};
+
+void append_number(std::string& out, double value) { out += fmt::format("{:.17g}", value); }
+
+}  // namespace
+
+emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file, const VehicleInputs& defaults) {
+  TextLines lines;
+  try {
+    lines = read_text_lines(file);
+  } catch (const Error& error) {
+    throw InputCsvError(error.what());
+  }
+  return Reader{lines, defaults}.read();
+}
+
+void write_input_csv(const std::filesystem::path& file, const emulator::manoeuvres::InputSeries& series) {
+  std::string text = "time[s]";
+  for (const Field& field : written_fields) {
+    const ModelInput* input = find_model_input(field.name);
+    text += ',';
+    text += field.name;
+    if (input->kind == InputKind::number) text += fmt::format("[{}]", input->unit);
+  }
+  text += '\n';
+  const auto row = [&](double time, const VehicleInputs& inputs) {
+    append_number(text, time);
+    for (const Field& field : written_fields) {
+      const ModelInput* input = find_model_input(field.name);
+      text += ',';
+      const double value = field.read(inputs);
+      if (input->kind == InputKind::choice) {
+        text += input->choices[static_cast<std::size_t>(value)];
+      } else {
+        append_number(text, value);
+      }
+    }
+    text += '\n';
+  };
+  for (std::size_t i = 0; i < series.time.size(); ++i) row(series.time[i], series.inputs[i]);
+  if (!series.time.empty() && series.end_time > series.time.back()) row(series.end_time, series.inputs.back());
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  if (!out.flush()) throw Error(file.string() + ": error: cannot write the inputs CSV");
+}
+
+}  // namespace hilemu::hil

@@ -1,0 +1,343 @@
+// `hilemu scenario inputs` (docs/manoeuvres.md, inputs): a CAN log decoded into model inputs and run
+// offline must give what `hilemu replay` of the same log gives, the CSV of those inputs must give the
+// same run again, and a car given nothing (every input exactly zero) must not move at all.
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "emulator/manoeuvres/inputs_run.hpp"
+#include "emulator/vehicle_outputs.hpp"
+#include "hil/output_source.hpp"
+#include "hil/replay/input_csv.hpp"
+#include "hil/replay/input_log.hpp"
+#include "hil/replay/recording.hpp"
+#include "hil/replay/replay_input.hpp"
+#include "hil/session_setup.hpp"
+#include "tests/hilemu/replay_support.hpp"
+
+namespace hilemu::hil {
+namespace {
+
+using emulator::VehicleOutputs;
+using emulator::manoeuvres::DriverCommand;
+using emulator::manoeuvres::InputSeries;
+using testing::run_hilemu;
+using testing::ScratchDirectory;
+namespace fs = std::filesystem;
+
+// Every step's outputs (index k: after k steps).
+class Outputs final : public emulator::manoeuvres::RunObserver {
+ public:
+  void sample(long long, const DriverCommand&, const VehicleOutputs& outputs, bool) override {
+    kept.push_back(outputs);
+  }
+  std::vector<VehicleOutputs> kept;
+};
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool same_inputs(const emulator::VehicleInputs& a, const emulator::VehicleInputs& b) {
+  bool same = a.steering_mode == b.steering_mode && a.direction == b.direction && a.esc.active == b.esc.active &&
+              a.eps.active == b.eps.active && same_bits(a.steering_wheel_angle, b.steering_wheel_angle) &&
+              same_bits(a.driver_steering_torque, b.driver_steering_torque) &&
+              same_bits(a.accelerator_pedal, b.accelerator_pedal) &&
+              same_bits(a.master_cylinder_pressure, b.master_cylinder_pressure) &&
+              same_bits(a.eps.assist_torque, b.eps.assist_torque) && same_bits(a.road.grade, b.road.grade) &&
+              same_bits(a.road.bank, b.road.bank);
+  for (std::size_t i = 0; i < emulator::wheel::count; ++i) {
+    same = same && same_bits(a.esc.brake_pressure[i], b.esc.brake_pressure[i]) &&
+           same_bits(a.road.friction_coefficient[i], b.road.friction_coefficient[i]);
+  }
+  return same;
+}
+
+// The shipped 60 s drive (semar_t, the shipped DBC and mapping: what `hilemu replay` uses by default)
+// three ways: replayed through a session tick by tick, its frames decoded into inputs and run offline,
+// and those inputs written as CSV, read back and run offline.
+//   * the CSV holds the decoded inputs with 17 digits: it reads back bit-for-bit, and its run is the
+//     log's run exactly;
+//   * the offline run steps the model with exactly the inputs the session computed in each tick, so
+//     the model state is the same bit-for-bit (session tick n = offline sample n + 1: the session
+//     steps once per tick, its frames of tick n carry the state after that step);
+//   * what is left between the replay's output frames and the offline outputs is the CAN
+//     quantisation of the outputs: each decoded signal lies within half its DBC factor (the raw value
+//     is the nearest integer) of the offline value converted into the DBC unit, saturated to the
+//     signal's range (wrapped signals compared on their circle, without the range). The inputs need no tolerance of
+//     their own: both runs take the same quantised values from the same frames.
+TEST(ScenarioInputs, AShippedDriveDecodedFromCanRunsOfflineExactlyAsItsReplayWithinTheOutputQuantisation) {
+  const hil::Setup setup = load_setup({});
+  const auto step_ns = setup.make_session()->step().count();
+  const ReplayInput input = read_plain_log(testing::shipped_drive_log(), *setup.database, step_ns, {});
+  const InputSeries series = decode_input_frames(setup, input);
+  ASSERT_EQ(series.time.size(), input.last_tick + 1);
+
+  ScratchDirectory scratch{"scenario-inputs"};
+  write_input_csv(scratch / "drive.csv", series);
+  const InputSeries from_csv = read_input_csv(scratch / "drive.csv", emulator::VehicleInputs{});
+  ASSERT_EQ(from_csv.time.size(), series.time.size() + 1) << "a last row at the end time";
+  for (std::size_t i = 0; i < series.time.size(); ++i) {
+    ASSERT_TRUE(same_bits(from_csv.time[i], series.time[i])) << "row " << i;
+    ASSERT_TRUE(same_inputs(from_csv.inputs[i], series.inputs[i])) << "row " << i;
+  }
+
+  emulator::manoeuvres::RunSettings settings;
+  settings.step_size = setup.options.step;
+  settings.model = setup.model;
+  Outputs offline, offline_csv;
+  emulator::manoeuvres::run_inputs(series, 0.0, setup.parameters, settings, &offline);
+  emulator::manoeuvres::run_inputs(from_csv, 0.0, setup.parameters, settings, &offline_csv);
+  ASSERT_EQ(offline.kept.size(), input.last_tick + 2);
+  ASSERT_EQ(offline_csv.kept.size(), offline.kept.size());
+  for (std::size_t k = 0; k < offline.kept.size(); ++k) {
+    for (const auto& signal : emulator::output_signals()) {
+      ASSERT_TRUE(same_bits(signal.value(offline.kept[k]), signal.value(offline_csv.kept[k])))
+          << signal.name << " at sample " << k;
+    }
+  }
+
+  const auto session = setup.make_session();
+  std::vector<double> values(setup.database->max_signal_count());
+  std::vector<dbc::SignalState> states(setup.database->max_signal_count());
+  std::size_t next = 0, frames_compared = 0, signals_compared = 0;
+  double worst_in_lsb = 0.0;
+  for (std::uint64_t tick = 0; tick <= input.last_tick; ++tick) {
+    std::span<const can::TimedFrame> frames;
+    if (next < input.ticks.size() && input.ticks[next].tick == tick) {
+      frames = std::span(input.frames).subspan(input.ticks[next].first_frame, input.ticks[next].frame_count);
+      ++next;
+    }
+    const auto sent = session->tick(tick, frames);
+    const VehicleOutputs& mine = offline.kept[tick + 1];
+    ASSERT_TRUE(same_bits(session->vehicle_outputs().vehicle_speed, mine.vehicle_speed)) << "tick " << tick;
+    ASSERT_TRUE(same_bits(session->vehicle_outputs().yaw_rate, mine.yaw_rate)) << "tick " << tick;
+    ASSERT_TRUE(same_bits(session->vehicle_outputs().position_x, mine.position_x)) << "tick " << tick;
+    const SourceContext context{mine, session->status(), setup.mapping->standstill_speed};
+    for (const can::TimedFrame& frame : sent) {
+      const dbc::DecodeResult decoded = setup.database->decode(frame.frame, values, states);
+      ASSERT_TRUE(decoded.message != nullptr);
+      for (const OutputMapping& output : setup.mapping->outputs) {
+        if (output.message != decoded.message) continue;
+        ++frames_compared;
+        for (const OutputPage& page : output.pages) {
+          for (const OutputSignalMapping& signal : page.signals) {
+            if (signal.source.kind == SourceKind::status || !signal.choice_raw.empty()) continue;
+            if (states[signal.signal_index] != dbc::SignalState::valid) continue;
+            double expected = signal.conversion.apply(read_source(signal.source, context));
+            if (signal.magnitude) expected = std::abs(expected);
+            if (signal.wrap <= 0.0) expected = std::clamp(expected, signal.lower, signal.upper);
+            double difference = std::abs(values[signal.signal_index] - expected);
+            if (signal.wrap > 0.0) {
+              difference = std::fmod(difference, signal.wrap);
+              difference = std::min(difference, signal.wrap - difference);
+            }
+            const double lsb = signal.signal->factor();
+            EXPECT_LE(difference, 0.5 * lsb * (1.0 + 1e-9) + 1e-12 * std::abs(expected))
+                << signal.source_name << " in " << output.name << " at tick " << tick;
+            worst_in_lsb = std::max(worst_in_lsb, difference / lsb);
+            ++signals_compared;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(frames_compared, 10000u);
+  EXPECT_GT(signals_compared, 50000u);
+  std::cout << "compared " << signals_compared << " output signals in " << frames_compared << " frames: at most "
+            << worst_in_lsb << " LSB apart\n";
+}
+
+// `hilemu scenario inputs` on the command line: the CAN log and the CSV it writes (--write-inputs)
+// give byte-identical output CSVs.
+TEST(ScenarioInputs, TheCommandRunsTheLogAndTheCsvItWroteIdentically) {
+  ScratchDirectory scratch{"scenario-inputs-cli"};
+  const auto log_run =
+      run_hilemu("scenario inputs --file " + testing::shipped_drive_log().string() + " --vehicle semar_t --out " +
+                 (scratch / "log.csv").string() + " --write-inputs " + (scratch / "drive.csv").string());
+  ASSERT_EQ(log_run.status, 0) << log_run.output;
+  const auto csv_run = run_hilemu("scenario inputs --file " + (scratch / "drive.csv").string() +
+                                  " --vehicle semar_t --out " + (scratch / "csv.csv").string());
+  ASSERT_EQ(csv_run.status, 0) << csv_run.output;
+  const std::string log_csv = testing::read_file(scratch / "log.csv");
+  EXPECT_GT(log_csv.size(), 1000000u);
+  EXPECT_TRUE(log_csv == testing::read_file(scratch / "csv.csv"));
+}
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    std::string cell;
+    while (std::getline(fields, cell, ',')) cells.push_back(cell);
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
+// Nothing asked of a car at rest (steering, pedal, brake pressure, ESC and EPS requests all exactly
+// zero, selector in drive, 10 s): no force acts, so no output may move, not by one bit, on any preset
+// and either model. Only the powertrain's state settles in the first step (the selector engages its
+// gear, a combustion engine idles): constant from then on. Zero is a value, not "missing".
+TEST(ScenarioInputs, AllZeroInputsLeaveACarAtRestBitForBit) {
+  ScratchDirectory scratch{"scenario-inputs-zero"};
+  testing::write_file(scratch / "zero.csv",
+                      "# a car at rest, given nothing\n"
+                      "time[s],steering_wheel_angle[rad],accelerator_pedal[-],master_cylinder_pressure[Pa],direction,"
+                      "esc.active,esc.brake_pressure_front_left[Pa],eps.active,eps.assist_torque[N*m]\n"
+                      "0,0,0,0,drive,0,0,0,0\n"
+                      "10,0,0,0,drive,0,0,0,0\n");
+  for (const char* preset : {"semar_t", "b_segment", "volvo_s90", "bicycle_carsim"}) {
+    for (const char* model : {"two_track", "bicycle"}) {
+      const std::string name = std::string{preset} + "_" + model;
+      const auto run = run_hilemu("scenario inputs --file " + (scratch / "zero.csv").string() + " --vehicle " + preset +
+                                  " --model " + model + " --every 1 --out " + (scratch / (name + ".csv")).string());
+      ASSERT_EQ(run.status, 0) << run.output;
+      const auto rows = csv_rows(testing::read_file(scratch / (name + ".csv")));
+      ASSERT_EQ(rows.size(), 10002u) << name;  // header, reset state, 10000 steps
+      const std::vector<std::string>& header = rows[0];
+      for (std::size_t column = 1; column < header.size(); ++column) {
+        const bool powertrain = header[column] == "gear[-]" || header[column] == "engine_speed[rad/s]";
+        const std::string& reference = rows[powertrain ? 2 : 1][column];
+        for (std::size_t row = 2; row < rows.size(); ++row) {
+          ASSERT_EQ(rows[row][column], reference) << name << ": " << header[column] << " at row " << row;
+        }
+      }
+    }
+  }
+}
+
+// The header is checked before anything runs: a column or unit that is not known is refused where it
+// stands, with the closest names; units are converted (deg, %, bar give the same run as rad, -, Pa).
+TEST(ScenarioInputs, ACsvHeaderIsCheckedWithItsLocationAndUnitsAreConverted) {
+  ScratchDirectory scratch{"scenario-inputs-header"};
+  const auto refused = [&](const std::string& text) {
+    testing::write_file(scratch / "bad.csv", text);
+    const auto run = run_hilemu("scenario inputs --file " + (scratch / "bad.csv").string() +
+                                " --vehicle semar_t --out " + (scratch / "out.csv").string());
+    EXPECT_EQ(run.status, 2) << run.output;
+    return run.output;
+  };
+  EXPECT_NE(refused("time[s],steering_wheel_angel[deg]\n0,0\n")
+                .find("bad.csv:1:9: error: unknown column steering_wheel_angel (did you mean steering_wheel_angle?)"),
+            std::string::npos);
+  EXPECT_NE(refused("time[s],steering_wheel_angle[dgr]\n0,0\n")
+                .find("bad.csv:1:30: error: column steering_wheel_angle: "
+                      "[dgr]: unknown unit (did you mean deg"),
+            std::string::npos);
+  EXPECT_NE(refused("time[s],master_cylinder_pressure[deg]\n0,0\n").find("not a unit of Pa"), std::string::npos);
+  EXPECT_NE(refused("time[s],accelerator_pedal\n0,0\n").find("needs its unit in the header"), std::string::npos);
+  EXPECT_NE(refused("time[s],accelerator_pedal[-]\n0,0\n1,x\n").find("bad.csv:3:3: error: accelerator_pedal: 'x'"),
+            std::string::npos);
+  EXPECT_NE(refused("time[s],accelerator_pedal[-]\n1,0\n1,0\n").find("bad.csv:3:1: error: time 1 s is not after"),
+            std::string::npos);
+  EXPECT_NE(refused("time[s],direction\n0,drvie\n")
+                .find("bad.csv:2:3: error: direction: 'drvie' is not one of park, "
+                      "reverse, neutral, drive (did you mean drive"),
+            std::string::npos);
+
+  testing::write_file(scratch / "si.csv",
+                      "time[s],steering_wheel_angle[rad],accelerator_pedal[-],master_cylinder_pressure[Pa],direction\n"
+                      "0,0,0,0,drive\n2,0.5,0.25,0,drive\n4,0,0,3000000,drive\n");
+  testing::write_file(
+      scratch / "units.csv",
+      "time[ms],steering_wheel_angle[mrad],accelerator_pedal[%],master_cylinder_pressure[bar],direction\n"
+      "0,0,0,0,D\n2000,500,25,0,D\n4000,0,0,30,D\n");
+  for (const char* name : {"si", "units"}) {
+    const auto run =
+        run_hilemu("scenario inputs --file " + (scratch / (std::string{name} + ".csv")).string() +
+                   " --vehicle semar_t --speed 30 --out " + (scratch / (std::string{name} + "_out.csv")).string());
+    ASSERT_EQ(run.status, 0) << run.output;
+  }
+  const auto si = csv_rows(testing::read_file(scratch / "si_out.csv"));
+  const auto units = csv_rows(testing::read_file(scratch / "units_out.csv"));
+  ASSERT_EQ(si.size(), units.size());
+  for (std::size_t row = 1; row < si.size(); ++row) {
+    for (std::size_t column = 1; column < si[row].size(); ++column) {
+      const double a = std::stod(si[row][column]), b = std::stod(units[row][column]);
+      if (std::isnan(a)) continue;
+      EXPECT_NEAR(a, b, 1e-6 * std::max(1.0, std::abs(a))) << si[0][column] << " at row " << row;
+    }
+  }
+  // Linear between rows: half-way through the first ramp the pedal is half of its 0.25.
+  const auto column_of = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(si[0].begin(), si[0].end(), name) - si[0].begin());
+  };
+  EXPECT_DOUBLE_EQ(std::stod(si[101][column_of("input_accelerator_pedal[-]")]), 0.125);  // t = 1 s, every 10th step
+  EXPECT_DOUBLE_EQ(std::stod(si[101][0]), 1.0);
+}
+
+// Tire-level outputs on request: --signals names output signals, a per-wheel one without its wheel
+// selecting all four; the CSV then has only those (after the inputs), and a typo is refused.
+TEST(ScenarioInputs, SignalsSelectsTheTireLevelOutputsOfTheCsv) {
+  ScratchDirectory scratch{"scenario-inputs-signals"};
+  testing::write_file(scratch / "drive.csv",
+                      "time[s],steering_wheel_angle[deg],accelerator_pedal[-]\n0,0,0.3\n2,30,0.3\n");
+  const auto run = run_hilemu("scenario inputs --file " + (scratch / "drive.csv").string() +
+                              " --vehicle semar_t --speed 40 --signals slip_angle,slip_ratio,tire_vertical_force,"
+                              "tire_lateral_force_front_left --out " +
+                              (scratch / "out.csv").string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto rows = csv_rows(testing::read_file(scratch / "out.csv"));
+  std::vector<std::string> outputs;
+  for (const std::string& column : rows[0]) {
+    if (column.rfind("slip_", 0) == 0 || column.rfind("tire_", 0) == 0) outputs.push_back(column);
+  }
+  EXPECT_EQ(outputs.size(), 13u);
+  EXPECT_EQ(std::count(rows[0].begin(), rows[0].end(), "yaw_rate[rad/s]"), 0);
+  EXPECT_EQ(std::count(rows[0].begin(), rows[0].end(), "slip_angle_rear_right[rad]"), 1);
+  EXPECT_EQ(std::count(rows[0].begin(), rows[0].end(), "tire_lateral_force_front_left[N]"), 1);
+  const auto typo = run_hilemu("scenario inputs --file " + (scratch / "drive.csv").string() +
+                               " --vehicle semar_t --signals slip_angel --out " + (scratch / "typo.csv").string());
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_NE(typo.output.find("--signals: no output signal slip_angel (did you mean"), std::string::npos) << typo.output;
+}
+
+// A recording directory (`hilemu run --record`) is read by its ticks.log, skipped ticks included: the
+// offline run steps the model exactly as the replay's session does, tick by tick.
+TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
+  ScratchDirectory scratch{"scenario-inputs-recording"};
+  const fs::path directory = scratch / "run";
+  testing::record_in_process(directory, testing::load_schedule(testing::shipped_drive_log(), std::chrono::seconds(1)),
+                             1000);
+  const hil::Setup setup = load_setup({});
+  std::vector<std::string> warnings;
+  const InputSeries series = read_input_log(setup, directory, warnings);
+  Outputs offline;
+  emulator::manoeuvres::RunSettings settings;
+  emulator::manoeuvres::run_inputs(series, 0.0, setup.parameters, settings, &offline);
+
+  const ReplayInput input =
+      read_recording_input(directory, read_config(directory / std::string{recording_config_file}), {});
+  ASSERT_EQ(offline.kept.size(), input.last_tick + 2);
+  const auto session = setup.make_session();
+  std::size_t next = 0;
+  for (std::uint64_t tick = 0; tick <= input.last_tick; ++tick) {
+    std::span<const can::TimedFrame> frames;
+    if (next < input.ticks.size()) {
+      const ReplayTick& entry = input.ticks[next];
+      if (entry.skipped_before != 0 && tick + entry.skipped_before == entry.tick) tick = entry.tick;
+      if (entry.tick == tick) {
+        frames = std::span(input.frames).subspan(entry.first_frame, entry.frame_count);
+        ++next;
+      }
+    }
+    session->tick(tick, frames);
+    const VehicleOutputs& mine = offline.kept[tick + 1];
+    for (const auto& signal : emulator::output_signals()) {
+      ASSERT_TRUE(same_bits(signal.value(session->vehicle_outputs()), signal.value(mine)))
+          << signal.name << " at tick " << tick;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hilemu::hil
