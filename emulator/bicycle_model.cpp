@@ -73,13 +73,13 @@ void BicycleModel::reset(double initial_speed) {
   outputs_valid_ = false;
 }
 
-BicycleModel::AxleLoads BicycleModel::axle_loads() const {
+BicycleModel::AxleLoads BicycleModel::axle_loads(double normal_gravity_factor) const {
   // The weight normal to the road plane in the static split, plus the longitudinal load transfer of
   // the last step's specific force, m a_x h / L (quasi-static: the bicycle has no pitch state). Each
   // load stays within [0, weight]: a lifted axle carries nothing, and the two always carry the weight.
   const BicycleConstants& c = constants_;
   const double wheelbase = c.front + c.rear;
-  const double weight = c.mass * standard_gravity * std::cos(inputs_.road.grade) * std::cos(inputs_.road.bank);
+  const double weight = c.mass * standard_gravity * normal_gravity_factor;
   const double transfer = c.mass * specific_force_x_ * parameters_.chassis.cg_height / wheelbase;
   AxleLoads loads;
   loads.front = std::clamp(weight * c.rear / wheelbase - transfer, 0.0, weight);
@@ -94,7 +94,7 @@ void BicycleModel::prepare_context(Context& context) const {
   context.sin_grade = std::sin(inputs_.road.grade);
   // Gravity in the road plane's frame, as in the two-track model (docs/model.md section 3).
   context.normal_gravity_factor = std::cos(inputs_.road.grade) * std::cos(inputs_.road.bank);
-  const AxleLoads loads = axle_loads();
+  const AxleLoads loads = axle_loads(context.normal_gravity_factor);
   const PerWheel<double>& mu = inputs_.road.friction_coefficient;
   // An axle can transmit the sum of its two tires' mu * Fz/2: the mean friction times the axle load.
   context.friction_limit_front = 0.5 * (mu[wheel::front_left] + mu[wheel::front_right]) * loads.front;
@@ -257,7 +257,7 @@ void BicycleModel::fill_outputs() const {
                            0.5 * parameters_.chassis.track_rear, -0.5 * parameters_.chassis.track_rear};
   // The axle loads that bound the forces; split left/right by the quasi-static lateral transfer
   // (reporting only: the bound is linear in the load, so the split does not change an axle's).
-  const AxleLoads axles = axle_loads();
+  const AxleLoads axles = axle_loads(context.normal_gravity_factor);
   const double axle_front = axles.front;
   const double axle_rear = axles.rear;
   const double lateral_front = c.mass * specific_force_y_ * h * (c.rear / wheelbase) / parameters_.chassis.track_front;

@@ -88,7 +88,7 @@ class BicycleModel final : public VehicleModel {
   struct AxleLoads {
     double front = 0.0, rear = 0.0;  // N, normal to the road plane
   };
-  AxleLoads axle_loads() const;
+  AxleLoads axle_loads(double normal_gravity_factor) const;  // cos(grade) cos(bank)
   template <bool with_detail>
   void derivative(const State& x, const Context& context, State& rate, Detail* detail) const;
   void prepare_context(Context& context) const;

@@ -160,13 +160,13 @@ class Reader {
         if (name != "time")
           fail(line.number, cell.column, "the first column is time[s], not " + std::string{cell.text});
       } else {
+        if (name == "time") fail(line.number, cell.column, "time is the first column only");
         column.input = find_model_input(name);
         if (!column.input) {
           fail(line.number, cell.column,
                "unknown column " + name + did_you_mean(name, input_names()) +
                    "; the columns are the model inputs of docs/mapping.md (hilemu scenario inputs --list)");
         }
-        if (name == "time") fail(line.number, cell.column, "time is the first column only");
         si = column.input->unit;
       }
       const bool has_unit = open != std::string_view::npos;
