@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "emulator/manoeuvres/inputs_run.hpp"
@@ -337,6 +338,17 @@ TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
           << signal.name << " at tick " << tick;
     }
   }
+
+  // The command takes the recording's DBC, mapping and options by itself: the same run.
+  const auto run = run_hilemu("scenario inputs --file " + directory.string() + " --vehicle semar_t --every 1 --out " +
+                              (scratch / "run.csv").string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto rows = csv_rows(testing::read_file(scratch / "run.csv"));
+  ASSERT_EQ(rows.size(), offline.kept.size() + 1);
+  const auto speed =
+      static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "vehicle_speed[m/s]") - rows[0].begin());
+  ASSERT_LT(speed, rows[0].size());
+  EXPECT_EQ(rows.back()[speed], fmt::format("{:.9g}", offline.kept.back().vehicle_speed));
 }
 
 }  // namespace

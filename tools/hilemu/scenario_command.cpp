@@ -35,6 +35,7 @@
 #include "hil/name_suggestions.hpp"
 #include "hil/replay/input_csv.hpp"
 #include "hil/replay/input_log.hpp"
+#include "hil/replay/recording.hpp"
 #include "hil/replay/sha256.hpp"
 #include "hil/session_setup.hpp"
 #include "tools/hilemu/scenario_output.hpp"
@@ -266,8 +267,9 @@ std::vector<std::string> selected_signals(const std::string& list) {
 // hilemu scenario inputs: the series from a CSV (by its header) or a CAN log (decoded by the DBC and
 // mapping as a session would), run on the preset from rest at --speed.
 int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::VehicleParameters& parameters,
-                        const manoeuvres::RunSettings& settings, const manoeuvres::OptionValues& options,
-                        const RoadDescription& road, const std::vector<std::string>& signals) {
+                        manoeuvres::RunSettings settings, manoeuvres::OptionValues options,
+                        const manoeuvres::OptionValues& given, const RoadDescription& road,
+                        const std::vector<std::string>& signals) {
   if (arguments.file.empty()) {
     throw UsageError("missing --file FILE: a CSV of inputs (docs/manoeuvres.md, inputs) or a CAN log of input frames");
   }
@@ -277,23 +279,46 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   if (csv_file && (!arguments.dbc.empty() || !arguments.mapping.empty())) {
     throw UsageError("--dbc and --mapping decode a CAN log; " + file.string() + " is a CSV of model inputs");
   }
+  // A recording replays with what it was recorded with (its DBC, mapping, step, initial speed,
+  // friction and steering mode) unless the command line says otherwise.
+  std::optional<RecordingConfig> recorded;
+  std::string dbc = arguments.dbc, mapping = arguments.mapping, steering_mode = arguments.steering_mode;
+  std::optional<double> friction;
+  if (given.contains("mu")) friction = options.at("mu");
+  if (std::filesystem::is_directory(file)) {
+    const std::filesystem::path config_file = file / std::string{recording_config_file};
+    recorded = read_config(config_file);
+    if (!recorded->scenario.empty()) {
+      throw UsageError(config_file.string() + ": the session drove scenario " + recorded->scenario +
+                       " itself: its driver's commands are not on the bus, so its inputs cannot be replayed offline");
+    }
+    const auto recorded_path = [&](const RecordedFile& recorded_file) {
+      const std::filesystem::path path = recorded_file.path;
+      return (path.is_relative() ? file / path : path).string();
+    };
+    if (dbc.empty()) dbc = recorded_path(recorded->dbc);
+    if (mapping.empty() && arguments.dbc.empty()) mapping = recorded_path(recorded->mapping);
+    if (steering_mode.empty()) steering_mode = recorded->steering_mode;
+    if (!friction) friction = recorded->friction;
+    if (!given.contains("speed")) options["speed"] = recorded->speed_kmh;
+    settings.step_size = recorded->step_s;
+  }
   const double speed = options.at("speed");
   const double mu = options.at("mu");
   if (!(speed >= 0.0 && speed <= max_initial_speed_kmh)) {
     throw UsageError(fmt::format("--speed: must be within [0, {:g}] km/h", max_initial_speed_kmh));
   }
   if (!(mu >= 0.0 && mu <= 3.0)) throw UsageError("--mu: must be within [0, 3]");
-  if (!arguments.steering_mode.empty() && arguments.steering_mode != "wheel_angle" &&
-      arguments.steering_mode != "driver_torque") {
-    throw UsageError("--steering-mode: '" + arguments.steering_mode + "' is not wheel_angle or driver_torque" +
-                     did_you_mean(arguments.steering_mode, {"wheel_angle", "driver_torque"}));
+  if (!steering_mode.empty() && steering_mode != "wheel_angle" && steering_mode != "driver_torque") {
+    throw UsageError("--steering-mode: '" + steering_mode + "' is not wheel_angle or driver_torque" +
+                     did_you_mean(steering_mode, {"wheel_angle", "driver_torque"}));
   }
   std::vector<std::string> warnings;
   manoeuvres::InputSeries series;
   if (csv_file) {
     emulator::VehicleInputs defaults;
-    defaults.steering_mode = arguments.steering_mode == "driver_torque" ? emulator::SteeringInputMode::driver_torque
-                                                                        : emulator::SteeringInputMode::wheel_angle;
+    defaults.steering_mode = steering_mode == "driver_torque" ? emulator::SteeringInputMode::driver_torque
+                                                              : emulator::SteeringInputMode::wheel_angle;
     defaults.road.friction_coefficient = {mu, mu, mu, mu};
     series = read_input_csv(file, defaults);
   } else {
@@ -301,10 +326,10 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
     setup_options.vehicle = arguments.vehicle;
     setup_options.model = arguments.model;
     setup_options.step = settings.step_size;
-    setup_options.dbc = arguments.dbc;
-    setup_options.mapping = arguments.mapping;
-    setup_options.friction = mu;
-    setup_options.steering_mode = arguments.steering_mode;
+    setup_options.dbc = dbc;
+    setup_options.mapping = mapping;
+    setup_options.friction = friction;
+    setup_options.steering_mode = steering_mode;
     const Setup setup = load_setup(setup_options);
     series = read_input_log(setup, file, warnings);
   }
@@ -476,8 +501,8 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   if (definition->make_series) return run_series(*definition, parameters, settings, given, arguments, road);
   const std::vector<std::string> signals = selected_signals(arguments.signals);
   if (inputs) {
-    return run_inputs_scenario(arguments, parameters, settings, manoeuvres::scenario_options(*definition, given), road,
-                               signals);
+    return run_inputs_scenario(arguments, parameters, settings, manoeuvres::scenario_options(*definition, given), given,
+                               road, signals);
   }
 
   const std::filesystem::path csv = arguments.out;
