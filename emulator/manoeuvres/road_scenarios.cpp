@@ -171,8 +171,8 @@ Manoeuvre build_split_mu_braking(const ScenarioContext& context) {
   manoeuvre.initial_speed = speed;
   if (context.settings().model.value_or(context.parameters().model) == ModelKind::bicycle) {
     manoeuvre.notes.push_back(
-        "the bicycle model has one tire per axle and no friction limit: a split mu cannot "
-        "act on it (use the two-track model)");
+        "the bicycle model has one tire per axle: a split mu bounds each axle by the mean of its wheels' "
+        "friction and gives no yaw moment (use the two-track model)");
   }
   manoeuvre.road_layout = std::make_shared<const PiecewiseRoad>(PiecewiseRoad::split(left, right));
   SteeringControl control = SteeringProfile{Profile::constant(0.0)};
