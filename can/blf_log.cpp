@@ -43,6 +43,9 @@ constexpr std::uint16_t error_ext_transmit = 0x40;  // CAN_ERROR_EXT flagsExt bi
 constexpr unsigned max_channel_number = 65535;
 constexpr unsigned max_fd_channel_number = 255;  // CAN_FD_MESSAGE_64's channel is one byte
 constexpr std::string_view hilemu_prefix = "hilemu: ";
+// After it, a frame may be earlier than the one before: the order of the log hilemu was given (a
+// recording's input.log: each bus's frames as the loop took them), which a replay needs as it is.
+constexpr std::string_view times_may_go_back_text = "times may go back";
 constexpr std::uint64_t zlib_max_ratio = 1032;  // deflate expands a byte to at most this many
 
 std::uint16_t u16(const std::uint8_t* at) { return static_cast<std::uint16_t>(at[0] | (at[1] << 8)); }
@@ -436,7 +439,7 @@ class BlfLogReader final : public FrameLogReader {
         return;
     }
     if (direction_unknown_) timed.direction = Direction::unknown;
-    if (previous_ && timed.time.count() < *previous_) {
+    if (previous_ && timed.time.count() < *previous_ && !times_may_go_back_) {
       skip(record, "time goes backwards: " + std::to_string(timed.time.count()) + " ns, the frame before " +
                        std::to_string(*previous_) + " ns (a BLF is in time order)");
       return;
@@ -502,6 +505,8 @@ class BlfLogReader final : public FrameLogReader {
       direction_unknown_ = true;
     } else if (text == "direction known") {
       direction_unknown_ = false;
+    } else if (text == times_may_go_back_text) {
+      times_may_go_back_ = true;
     } else if (text.starts_with("channel ")) {
       text.remove_prefix(8);
       const std::size_t is = text.find(" is ");
@@ -539,6 +544,7 @@ class BlfLogReader final : public FrameLogReader {
   std::int64_t start_ = 0;
   std::optional<std::int64_t> previous_;
   bool direction_unknown_ = false;
+  bool times_may_go_back_ = false;  // hilemu declared a log in the order it was given, not sorted
   std::map<unsigned, std::string> names_;
 };
 
@@ -566,8 +572,8 @@ class BlfLogWriter final : public FrameLogWriter {
   void close() override {
     if (closed_) return;
     closed_ = true;
-    if (!started_) start(0);
     write_container();
+    if (!started_) start(0);
     const std::streampos end = output_.tellp();
     if (end != std::streampos(-1)) {
       file_size_ = static_cast<std::uint64_t>(end);
@@ -587,25 +593,29 @@ class BlfLogWriter final : public FrameLogWriter {
     if (!entry.time_known) throw output_error("a BLF object needs a time stamp: this entry has none");
     if (const std::string invalid = invalid_frame(entry); !invalid.empty()) throw output_error(invalid);
     const std::int64_t time = timed.time.count();
-    if (!started_) {
-      constexpr std::int64_t millisecond = 1'000'000;
-      const std::int64_t floored = time - ((time % millisecond) + millisecond) % millisecond;
-      if (!nanoseconds_from_civil(civil_from_nanoseconds(floored))) {
+    if (!started_ && (!earliest_ || time < *earliest_)) {
+      if (!nanoseconds_from_civil(civil_from_nanoseconds(floor_millisecond(time)))) {
         throw output_error("time stamp before year 1: a BLF header cannot carry it");
       }
-      start(floored);
     }
-    if (time < last_) {
-      throw output_error("time goes backwards (" + std::to_string(time) + " ns after " + std::to_string(last_) +
-                         " ns): a BLF is in time order, sort the log first");
+    if (started_ && time < start_) {
+      throw output_error("time " + std::to_string(time) + " ns is before the log's start " + std::to_string(start_) +
+                         " ns (the earliest time of its first container): a BLF object's time cannot be negative");
     }
-    const std::uint64_t offset = static_cast<std::uint64_t>(time) - static_cast<std::uint64_t>(start_);
+    // Until the first container is written, times are absolute; it then fixes the start and makes them offsets.
+    const std::uint64_t offset = static_cast<std::uint64_t>(time) - static_cast<std::uint64_t>(started_ ? start_ : 0);
     const unsigned channel = channel_number(channel_name, timed.channel, frame.fd && !timed.error_frame, offset);
     const bool unknown = timed.direction == Direction::unknown;
     if (unknown != direction_unknown_) {
       direction_unknown_ = unknown;
       add_text(unknown ? "hilemu: direction unknown" : "hilemu: direction known", offset);
     }
+    if (latest_ && time < last_ && !times_may_go_back_) {
+      times_may_go_back_ = true;
+      add_text(std::string(hilemu_prefix) + std::string(times_may_go_back_text), offset);
+    }
+    if (!started_ && (!earliest_ || time < *earliest_)) earliest_ = time;
+    if (!latest_ || time > *latest_) latest_ = time;
     last_ = time;
     const bool transmit = timed.direction == Direction::transmit;
     if (timed.error_frame) {
@@ -690,8 +700,26 @@ class BlfLogWriter final : public FrameLogWriter {
     std::memcpy(body + 16, text.data(), text.size());
   }
 
+  static std::int64_t floor_millisecond(std::int64_t time) {
+    constexpr std::int64_t millisecond = 1'000'000;
+    return time - ((time % millisecond) + millisecond) % millisecond;
+  }
+
+  // The first container: the start is its earliest time's millisecond; its objects' absolute times
+  // become offsets from it.
+  void start_with_first_container() {
+    start(earliest_ ? floor_millisecond(*earliest_) : 0);
+    for (std::size_t at = 0; at + v1_header_size <= objects_.size();) {
+      std::uint8_t* object = objects_.data() + at;
+      put64(object + 24, u64(object + 24) - static_cast<std::uint64_t>(start_));
+      const std::uint32_t size = u32(object + 8);
+      at += size + size % 4;
+    }
+  }
+
   void write_container() {
     if (objects_.empty()) return;
+    if (!started_) start_with_first_container();
     uLongf deflated = compressBound(static_cast<uLong>(objects_.size()));
     compressed_.resize(base_header_size + container_header_size + deflated);
     const int status = compress2(compressed_.data() + base_header_size + container_header_size, &deflated,
@@ -719,7 +747,6 @@ class BlfLogWriter final : public FrameLogWriter {
   void start(std::int64_t start) {
     started_ = true;
     start_ = start;
-    last_ = start;
     uncompressed_size_ = file_header_size;
     write_header();
   }
@@ -754,7 +781,7 @@ class BlfLogWriter final : public FrameLogWriter {
     put64(header.data() + 24, uncompressed_size_);
     put32(header.data() + 32, static_cast<std::uint32_t>(std::min<std::uint64_t>(object_count_, 0xFFFFFFFFU)));
     put_date(header.data() + 40, start_);
-    put_date(header.data() + 56, last_);
+    put_date(header.data() + 56, latest_.value_or(start_));
     output_.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
     check();
   }
@@ -768,7 +795,10 @@ class BlfLogWriter final : public FrameLogWriter {
   std::vector<std::uint8_t> compressed_;  // the container as written
   VectorChannelNumbers numbers_{max_channel_number};
   std::int64_t start_ = 0;
-  std::int64_t last_ = 0;
+  std::int64_t last_ = 0;                 // the time of the entry before
+  std::optional<std::int64_t> earliest_;  // before the first container is written
+  std::optional<std::int64_t> latest_;
+  bool times_may_go_back_ = false;  // declared (APP_TEXT) before the first entry earlier than the one before
   std::uint64_t object_count_ = 0;
   std::uint64_t uncompressed_size_ = 0;
   std::uint64_t file_size_ = 0;

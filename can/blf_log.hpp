@@ -15,15 +15,19 @@
 // of kind other (counted). Errors are located by byte offset (the container's, for an object inside
 // one): a wrong signature, a truncated object, an object size past the end or smaller than its
 // header throw even when lenient (the file cannot be read further); a bad zlib stream, an unknown
-// compression, a bad DLC, a time earlier than the frame before are skipped and counted when lenient.
+// compression, a bad DLC, a time earlier than the frame before (unless hilemu declared that times may
+// go back, below) are skipped and counted when lenient.
 //
-// Writing: a 144-byte header (start date: the first entry's time to the millisecond; sizes, count
-// and stop date patched at close when the output can seek), CAN_MESSAGE for classic frames,
-// CAN_FD_MESSAGE_64 for CAN FD, CAN_ERROR_EXT for error frames (the SocketCAN error classes in its id
+// Writing: a 144-byte header (start date: the earliest time of the first container, to the
+// millisecond, written with it; sizes, count and stop date patched at close when the output can seek), CAN_MESSAGE for
+// classic frames, CAN_FD_MESSAGE_64 for CAN FD, CAN_ERROR_EXT for error frames (the SocketCAN error classes in its id
 // field, the 8 data bytes as they are), nanosecond times, objects in zlib LOG_CONTAINERs of 128 KiB.
 // What BLF cannot carry goes in APP_TEXT objects other readers pass over, so that candump -> BLF ->
 // candump is byte-identical: `hilemu: channel N is NAME`, `hilemu: direction unknown|known`.
-// Times must not go backwards (a BLF is in time order): such an entry is refused.
+// Entries are written in the order given: a recording's input.log of several buses goes back in time
+// (each bus drained in turn) and its replay needs that order. The first time that goes back is marked
+// with an APP_TEXT `hilemu: times may go back`, after which hilemu's reader accepts it. A time before
+// the start of a container already written cannot be an object's (unsigned) offset: refused.
 
 #include <cstddef>
 

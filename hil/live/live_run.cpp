@@ -95,7 +95,9 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
     record.buffer_entries = request.record_buffer;
     record.wait_when_full = live.lock_step_timeout.has_value();
     record.fault_schedule = setup.faults_bytes;
-    recorder = std::make_unique<Recorder>(record, make_recording_config(setup, interfaces));
+    RecordingConfig config = make_recording_config(setup, interfaces);
+    config.log_format = request.record_format;
+    recorder = std::make_unique<Recorder>(record, std::move(config));
   }
   std::unique_ptr<control::CommandChannel> commands;
   std::unique_ptr<control::ControlEndpoint> endpoint;
@@ -142,8 +144,7 @@ LiveRunOutcome run_live(const LiveRunRequest& request, const std::shared_ptr<spd
     notices.stop();
     if (recorder && recorder->stop("error").ticks == 0) {
       // Nothing ran: leave no half recording behind (the directory may be used again).
-      for (const std::string_view name : {recording_config_file, recording_input_file, recording_output_file,
-                                          recording_ticks_file, recording_faults_file, recording_control_file}) {
+      for (const std::string_view name : recording_file_names) {
         std::filesystem::remove(std::filesystem::path(request.record) / name);
       }
     }

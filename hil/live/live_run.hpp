@@ -29,6 +29,7 @@ struct LiveRunRequest {
   bool wait_for_interface = false;  // start even if an interface is absent (attach when it appears)
   std::string record;               // recording directory; empty: no recording
   std::size_t record_buffer = 1 << 16;
+  std::string record_format = "candump";  // the logs' format: candump (input.log, output.log) or blf
   // --lock-step [--lock-step-timeout MS]: a virtual clock that waits for the ECU (lock_step_gate.hpp)
   std::optional<std::chrono::milliseconds> lock_step_timeout;
   // --control PATH, --control-tcp HOST:PORT, --control-allow-remote: the live control API

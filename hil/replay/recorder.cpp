@@ -28,7 +28,7 @@ std::int64_t realtime_now_ns() noexcept {
   return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
 }
 
-constexpr std::string_view temporary_config_file = "config.toml.tmp";
+constexpr std::string_view temporary_config_file = recording_file_names[1];
 
 std::string reason(int error) { return std::strerror(error); }
 
@@ -43,12 +43,12 @@ class FdStream final : public std::ostream {
   __gnu_cxx::stdio_filebuf<char> buffer_;
 };
 
-// input.log and output.log through the frame-log seam, in candump format: what canplayer plays.
-// Takes the descriptor (closed on failure too).
-std::unique_ptr<can::FrameLogWriter> open_log(int fd, const fs::path& path) {
+// The input and output logs through the frame-log seam, in the recording's format (candump: what
+// canplayer plays; BLF). Takes the descriptor (closed on failure too).
+std::unique_ptr<can::FrameLogWriter> open_log(int fd, const fs::path& path, std::string_view format) {
   auto stream = std::make_unique<FdStream>(fd);
   try {
-    std::unique_ptr<can::FrameLogWriter> writer = can::open_frame_log_writer(*stream, path.string(), "candump");
+    std::unique_ptr<can::FrameLogWriter> writer = can::open_frame_log_writer(*stream, path.string(), format);
     writer->own_output(std::move(stream));
     return writer;
   } catch (const can::FrameLogError& error) {
@@ -76,6 +76,7 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
       ring_(std::max<std::size_t>(options_.buffer_entries, 16)),
       commands_(std::max<std::size_t>(options_.control_entries, 16)) {
   if (config_.buses.empty()) throw RecordingError("the recording's configuration names no bus");
+  const RecordingLogs& logs = recording_logs(config_);
   const std::string directory = options_.directory.string();
   std::error_code error;
   fs::create_directories(options_.directory, error);
@@ -88,9 +89,7 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
                          ": " + reason(open_error));
   }
   try {
-    for (const std::string_view name :
-         {recording_config_file, temporary_config_file, recording_input_file, recording_output_file,
-          recording_ticks_file, recording_faults_file, recording_control_file}) {
+    for (const std::string_view name : recording_file_names) {
       struct stat status {};
       if (::fstatat(directory_fd_, std::string(name).c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
         if (errno == ENOENT) continue;
@@ -119,10 +118,10 @@ Recorder::Recorder(RecorderOptions options, RecordingConfig config)
                              ": error: cannot write the file: " + reason(write_error));
       }
     }
-    input_fd_ = create_file(recording_input_file);
-    input_log_ = open_log(input_fd_, options_.directory / recording_input_file);
-    output_fd_ = create_file(recording_output_file);
-    output_log_ = open_log(output_fd_, options_.directory / recording_output_file);
+    input_fd_ = create_file(logs.input);
+    input_log_ = open_log(input_fd_, options_.directory / logs.input, logs.format);
+    output_fd_ = create_file(logs.output);
+    output_log_ = open_log(output_fd_, options_.directory / logs.output, logs.format);
     const int ticks_fd = create_file(recording_ticks_file);
     ticks_ = ::fdopen(ticks_fd, "w");
     if (ticks_ == nullptr) {

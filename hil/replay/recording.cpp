@@ -43,7 +43,7 @@ class ConfigReader {
     return *value;
   }
   bool has(std::string_view table, std::string_view key) const {
-    const toml::node* section = root_.get(table);
+    const toml::node* section = table.empty() ? &static_cast<const toml::node&>(root_) : root_.get(table);
     return section != nullptr && section->is_table() && section->as_table()->get(key) != nullptr;
   }
   // Strings name files and interfaces and end up in messages on a terminal: NUL (which would cut a
@@ -215,6 +215,32 @@ bool parse_timestamp(std::string_view text, can::CandumpTimestamp& stamp) {
 
 }  // namespace
 
+const RecordingLogs* find_recording_logs(std::string_view format) {
+  for (const RecordingLogs* logs : {&candump_recording_logs, &blf_recording_logs}) {
+    if (logs->format == format) return logs;
+  }
+  return nullptr;
+}
+
+std::string recording_log_format_names() {
+  return fmt::format("{}, {}", candump_recording_logs.format, blf_recording_logs.format);
+}
+
+std::string_view recording_log_format_of(const std::filesystem::path& file) {
+  const std::string name = file.filename().string();
+  return name == blf_recording_logs.input || name == blf_recording_logs.output ? blf_recording_logs.format
+                                                                               : candump_recording_logs.format;
+}
+
+const RecordingLogs& recording_logs(const RecordingConfig& config) {
+  const RecordingLogs* logs = find_recording_logs(config.log_format);
+  if (logs == nullptr) {
+    throw RecordingError(fmt::format("log format '{}' is not one a recording is written in ({})", config.log_format,
+                                     recording_log_format_names()));
+  }
+  return *logs;
+}
+
 std::string located(const std::filesystem::path& file, ConfigPosition at) {
   if (at.line == 0) return file.string();
   return fmt::format("{}:{}:{}", file.string(), at.line, at.column);
@@ -270,6 +296,10 @@ std::string format_config(const RecordingConfig& config) {
   line("format", std::to_string(recording_format_version));
   line("hilemu_version", toml_string(config.hilemu_version));
   line("git_describe", toml_string(config.git_describe));
+  if (config.log_format != candump_recording_logs.format) {
+    text += fmt::format("# the logs are {} and {}\n", recording_logs(config).input, recording_logs(config).output);
+    line("log_format", toml_string(config.log_format));
+  }
   text += "\n# the run's buses in channel order: name in the mapping, interface in input.log and output.log\n";
   for (const RecordedBus& bus : config.buses) {
     text += "[[buses]]\n";
@@ -350,6 +380,9 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   config.format = static_cast<int>(format);
   config.hilemu_version = reader.string("", "hilemu_version");
   config.git_describe = reader.string("", "git_describe");
+  if (reader.has("", "log_format")) {
+    config.log_format = reader.choice("", "log_format", {candump_recording_logs.format, blf_recording_logs.format});
+  }
   if (config.format == 1) {
     reader.check_interface("", "interface");
     config.buses.push_back({std::string(default_bus_name), reader.string("", "interface")});

@@ -25,6 +25,7 @@
 // received frame. Numbers are decimal; seconds are written in the shortest form that reads back to
 // the same double.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -44,6 +45,23 @@ namespace hilemu::hil {
 
 inline constexpr std::string_view recording_input_file = "input.log";
 inline constexpr std::string_view recording_output_file = "output.log";
+// The frame logs of a recording, in the format config.toml's `log_format` names: candump (input.log,
+// output.log: what canplayer plays; the default and the byte-exact reference) or Vector BLF
+// (input.blf, output.blf: `hilemu run --record-format blf`, for CANoe and the ECU team's tools). Both
+// hold the same frames, times and order; ticks.log's R records count frames of either.
+struct RecordingLogs {
+  std::string_view format;  // the frame-log format's name (can/frame_log_formats.hpp)
+  std::string_view input;
+  std::string_view output;
+};
+inline constexpr RecordingLogs candump_recording_logs{"candump", recording_input_file, recording_output_file};
+inline constexpr RecordingLogs blf_recording_logs{"blf", "input.blf", "output.blf"};
+// The logs of `format` ("candump", "blf"), nullptr for a format recordings are not written in.
+const RecordingLogs* find_recording_logs(std::string_view format);
+// The format names recordings are written in, for messages: "candump, blf".
+std::string recording_log_format_names();
+// The frame-log format of a recording's log by its name (input.blf: "blf"; any other: "candump").
+std::string_view recording_log_format_of(const std::filesystem::path& file);
 inline constexpr std::string_view recording_ticks_file = "ticks.log";
 inline constexpr std::string_view recording_config_file = "config.toml";
 // The fault schedule of a run with --faults, copied into the recording (docs/faults.md).
@@ -53,6 +71,12 @@ inline constexpr std::string_view recording_faults_file = "faults.toml";
 inline constexpr std::string_view recording_control_file = "control.log";
 // 2: the run's buses as [[buses]] (name, interface); 1 (read, no longer written): one `interface`.
 inline constexpr int recording_format_version = 2;
+// Every name of a file a recording may hold, whatever its log format (the recorder refuses a
+// directory that holds one; hilemu replay --out refuses to overwrite one).
+inline constexpr std::array<std::string_view, 9> recording_file_names = {
+    recording_config_file,  "config.toml.tmp",        recording_input_file,
+    recording_output_file,  recording_ticks_file,     recording_faults_file,
+    recording_control_file, blf_recording_logs.input, blf_recording_logs.output};
 
 // A problem with a recording's files (reading one, or creating one): exit status 2. Reading, the
 // message starts with `file:line[:column]: error:`.
@@ -104,6 +128,9 @@ struct RecordingConfig {
   int format = recording_format_version;
   std::string hilemu_version;
   std::string git_describe;
+  // `log_format`: the format of input and output (find_recording_logs); absent (candump) is not written,
+  // so a candump recording's config.toml is what it always was.
+  std::string log_format{candump_recording_logs.format};
   std::vector<RecordedBus> buses;  // never empty once read
   RecordedFile vehicle;
   std::string model;         // "two_track", "bicycle" (resolved)
@@ -128,6 +155,9 @@ struct RecordingConfig {
   std::uint64_t buffer_entries = 0;
   std::optional<RecordingOutcome> outcome;  // absent until the recording ends
 };
+
+// The logs of a recording (its log_format, one read_config has checked).
+const RecordingLogs& recording_logs(const RecordingConfig& config);
 
 // The configuration of a run about to be recorded: this build's version, the set-up's files with
 // their SHA-256 (throws HashError when one cannot be read), the options; `interfaces` by channel

@@ -145,7 +145,7 @@ OutputLogReader::OutputLogReader(const std::filesystem::path& file, const can::C
   can::FrameLogReadOptions options;
   options.lenient = true;  // every bad line comes back as a record; read_one decides
   try {
-    reader_ = can::open_frame_log_reader(file, std::move(options), "candump");
+    reader_ = can::open_frame_log_reader(file, std::move(options), recording_log_format_of(file));
   } catch (const can::FrameLogError& error) {
     throw ReplayError(error.what());
   }
@@ -170,15 +170,18 @@ bool OutputLogReader::read_one() {
       const std::optional<std::uint64_t> tick =
           entry.time_known ? tick_of_timestamp(start_, step_ns_, from_nanoseconds(entry.timed_frame.time.count()))
                            : std::nullopt;
+      // A text log's line (the stamp is column 1), a binary log's byte offset.
+      const std::string at = record.location.line != 0 ? fmt::format("{}:{}", path_, record.location.line)
+                                                       : can::format_location(path_, record.location);
       if (!tick) {
-        report(fmt::format("{}:{}:1: error: the timestamp is not a simulated time of this recording (before its START)",
-                           path_, record.location.line));
+        report(fmt::format("{}{}: error: the timestamp is not a simulated time of this recording (before its START)",
+                           at, record.location.line != 0 ? ":1" : ""));
         continue;
       }
       const std::optional<can::Channel> channel = channel_of_interface(interfaces_, entry.channel_name);
       if (!channel) {
-        report(fmt::format("{}:{}: error: interface '{}' is none of the recording's buses ({})", path_,
-                           record.location.line, entry.channel_name, fmt::join(interfaces_, ", ")));
+        report(fmt::format("{}: error: interface '{}' is none of the recording's buses ({})", at, entry.channel_name,
+                           fmt::join(interfaces_, ", ")));
         continue;
       }
       lookahead_.push_back(

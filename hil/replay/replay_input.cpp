@@ -39,8 +39,9 @@ std::string hex_id(const Frame& frame) {
   return frame.extended ? fmt::format("0x{:08X}", frame.id) : fmt::format("0x{:03X}", frame.id);
 }
 
-// input.log of a recording, read through the frame-log seam one frame at a time, as ticks.log's R
-// records ask for them. Problems of a line come back as skipped records (the caller reports them).
+// The input log of a recording (input.log, input.blf), read through the frame-log seam one frame at a
+// time, as ticks.log's R records ask for them. Problems of a line come back as skipped records (the caller reports
+// them).
 class RecordedInputLog {
  public:
   RecordedInputLog(const fs::path& file, bool lenient) : path_(file.string()) {
@@ -49,7 +50,7 @@ class RecordedInputLog {
     options.lenient = true;  // every bad line becomes a record; the caller decides (Problems)
     options.max_listed_problems = lenient ? options.max_listed_problems : 1;
     try {
-      reader_ = can::open_frame_log_reader(file, std::move(options), "candump");
+      reader_ = can::open_frame_log_reader(file, std::move(options), recording_log_format_of(file));
     } catch (const can::FrameLogError& error) {
       throw ReplayError(error.what());
     }
@@ -174,7 +175,12 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
   ReplayInput input;
   Problems problems(options.lenient, input.skipped);
   const TextLines ticks = read_text_lines(directory / recording_ticks_file);
-  RecordedInputLog received(directory / recording_input_file, options.lenient);
+  const RecordingLogs* logs = find_recording_logs(config.log_format);
+  if (logs == nullptr)
+    throw ReplayError(fmt::format("{}: error: log format '{}' is none of {}",
+                                  (directory / recording_config_file).string(), config.log_format,
+                                  recording_log_format_names()));
+  RecordedInputLog received(directory / logs->input, options.lenient);
   for (const RecordedBus& bus : config.buses) input.interfaces.push_back(bus.interface);
   input.step_ns = config.step_ns;
   const std::uint64_t max_ticks = max_replay_ticks(options, config.step_ns);
@@ -269,10 +275,11 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
         for (std::uint64_t count = 0; count < record.count; ++count) {
           const can::FrameLogRecord* frame = received.next();
           if (frame == nullptr) {
-            problems.report(
-                fmt::format("{}: error: input.log ends after {} lines, but this record applies {} more "
-                            "(input.log truncated?)",
-                            at(ticks, line), received.records_read(), record.count - count));
+            problems.report(fmt::format(
+                "{}: error: {} ends after {} {}, but this record applies {} more "
+                "({} truncated?)",
+                at(ticks, line), logs->input, received.records_read(),
+                logs->format == candump_recording_logs.format ? "lines" : "frames", record.count - count, logs->input));
             break;
           }
           ++input.lines_read;
@@ -315,8 +322,10 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
   }
   if (const auto [extra, first_line] = received.count_rest(); extra != 0) {
     const std::string message =
-        fmt::format("{}:{}: error: {} line{} of input.log that no R record of ticks.log applies", received.path(),
-                    first_line, extra, extra == 1 ? "" : "s");
+        first_line != 0 ? fmt::format("{}:{}: error: {} line{} of {} that no R record of ticks.log applies",
+                                      received.path(), first_line, extra, extra == 1 ? "" : "s", logs->input)
+                        : fmt::format("{}: error: {} frame{} of {} that no R record of ticks.log applies",
+                                      received.path(), extra, extra == 1 ? "" : "s", logs->input);
     if (input.ended) {
       problems.report(message);
     } else {

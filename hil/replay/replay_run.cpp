@@ -129,7 +129,7 @@ ReplayFile resolve_recorded_file(const std::string& what, const std::string& tab
 
 // Refuses an --out that is, or resolves (through links or `..`) to, one of `files`: replaying would
 // destroy it (a recording's output.log is the reference --check compares with).
-void refuse_out_onto(const fs::path& out, std::string_view what, std::initializer_list<fs::path> files) {
+void refuse_out_onto(const fs::path& out, std::string_view what, const std::vector<fs::path>& files) {
   if (out.empty() || out == "-") return;
   std::error_code error;  // a path that cannot be resolved is compared by fs::equivalent only
   const fs::path resolved_out = fs::weakly_canonical(fs::absolute(out, error), error);
@@ -156,9 +156,9 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   const bool recording = fs::is_directory(source);
   if (!recording && !fs::exists(source)) throw UsageError(source.string() + ": no such file or directory");
   if (recording) {
-    refuse_out_onto(request.out, "a file of the recording",
-                    {source / recording_output_file, source / recording_input_file, source / recording_ticks_file,
-                     source / recording_config_file, source / recording_faults_file, source / recording_control_file});
+    std::vector<fs::path> files;
+    for (const std::string_view name : recording_file_names) files.push_back(source / name);
+    refuse_out_onto(request.out, "a file of the recording", files);
   } else {
     refuse_out_onto(request.out, "the log", {source});
   }
@@ -184,8 +184,9 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     const fs::path config_file = source / recording_config_file;
     config = read_config(config_file);
     // The logs are streamed by name: a FIFO or /dev/zero in their place would never end.
-    for (const std::string_view name : {recording_ticks_file, recording_input_file, recording_output_file}) {
-      if (name == recording_output_file && !request.check) continue;
+    const RecordingLogs& logs = recording_logs(*config);
+    for (const std::string_view name : {recording_ticks_file, logs.input, logs.output}) {
+      if (name == logs.output && !request.check) continue;
       try {
         require_regular_file(source / name);
       } catch (const FileReadError& error) {
@@ -335,8 +336,8 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   std::optional<OutputRecord> next_recorded;
   std::tuple<bool, std::uint64_t> recorded_ahead_group;
   if (request.check) {
-    reference.emplace(source / recording_output_file, input.start, step_ns, input.finish_frames, recorded_interfaces,
-                      request.lenient, skipped_outputs);
+    reference.emplace(source / recording_logs(*config).output, input.start, step_ns, input.finish_frames,
+                      recorded_interfaces, request.lenient, skipped_outputs);
     comparer.emplace(input.ended);
     next_recorded = reference->next();
   }
@@ -415,7 +416,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     }
     if (comparison.first) {
       outcome.difference =
-          describe(*comparison.first, *setup.database, (source / recording_output_file).string(), step_ns);
+          describe(*comparison.first, *setup.database, (source / recording_logs(*config).output).string(), step_ns);
     }
     summary.section("check", "check")
         .count("compared", "frames compared", comparison.compared)

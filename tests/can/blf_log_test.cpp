@@ -194,16 +194,54 @@ TEST(BlfFrameLog, BadZlibAndTimeGoingBackwardsAreSkippedAndCountedWhenLenient) {
       << read_error(backwards);
 }
 
-TEST(BlfFrameLog, WriterRefusesTimesGoingBackwards) {
+// A recording's input.log of two buses is in the order the loop took the frames, each bus drained in
+// turn: vcan1's frame received before vcan0's comes after it. The replay needs that order, so the
+// writer keeps it (after hilemu's APP_TEXT "times may go back") and hilemu's reader reads it as it is.
+TEST(BlfFrameLog, AFrameEarlierThanTheOneBeforeIsWrittenInTheOrderGivenAndReadsBackSo) {
+  const std::string log =
+      "(1700000000.000800) vcan0 100#01\n"
+      "(1700000000.000200) vcan1 200#02\n"  // earlier than the line before, and than the first line's millisecond
+      "(1700000000.001100) vcan0 100#03\n"
+      "(1700000000.000900) vcan1 200#04\n";  // goes back a second time: declared once
+  const std::string blf = convert(log, "blf");
+  EXPECT_EQ(read_error(blf), "no error") << "strict: the declaration allows times to go back";
+  EXPECT_EQ(convert(blf, "candump"), log) << "candump -> BLF -> candump keeps the order and every time";
+  std::istringstream input(blf);
+  const auto reader = open_frame_log_reader(input, "test.blf");
+  FrameLogRecord record;
+  while (reader->next(record)) {
+  }
+  EXPECT_EQ(reader->statistics().frames, 4U);
+  EXPECT_EQ(reader->statistics().other, 4U) << "two channel names, direction unknown, one times may go back";
+}
+
+// The header's start date is the earliest time of the first container (its millisecond), so an entry
+// before the first one's millisecond still fits; once that container is written an earlier time cannot
+// be an object's (unsigned) offset and is refused, naming the start.
+TEST(BlfFrameLog, WriterRefusesOnlyATimeBeforeTheStartOfAContainerAlreadyWritten) {
   FrameLogEntry entry;
   entry.channel_name = "vcan0";
   entry.time_known = true;
-  entry.timed_frame.time = std::chrono::seconds(100);
   std::ostringstream output;
   const auto writer = open_frame_log_writer(output, "out.blf");
+  entry.timed_frame.time = std::chrono::seconds(100);
   writer->write(entry);
-  entry.timed_frame.time = std::chrono::seconds(99);
-  EXPECT_THROW(writer->write(entry), FrameLogError);
+  entry.timed_frame.time = std::chrono::milliseconds(99'500);
+  writer->write(entry);
+  writer->flush();  // the first container: start 99.500 s
+  entry.timed_frame.time = std::chrono::milliseconds(99'600);
+  writer->write(entry);
+  entry.timed_frame.time = std::chrono::milliseconds(99'400);
+  try {
+    writer->write(entry);
+    ADD_FAILURE() << "a time before the written start was accepted";
+  } catch (const FrameLogError& error) {
+    EXPECT_NE(std::string(error.what()).find("is before the log's start 99500000000 ns"), std::string::npos)
+        << error.what();
+  }
+  writer->close();
+  EXPECT_EQ(convert(output.str(), "candump"),
+            "(100.000000) vcan0 000#\n(99.500000) vcan0 000#\n(99.600000) vcan0 000#\n");
 }
 
 }  // namespace

@@ -12,6 +12,10 @@ hilemu writes BLF and ASC; then
   - can-utils' asc2log reads the ASC: ids, data, flags, channels, direction, time differences (its
     date parsing needs locales this machine may lack, so it counts from the time of the run);
   - python-can writes BLF and ASC of the same frames and hilemu reads them back.
+The third source (tests/can/data/two_buses_as_received.log) has times that go back, as a recording's
+input.log of two buses has (each bus drained in turn): python-can and tshark read hilemu's BLF (and
+python-can and asc2log its ASC) in its order; python-can's own BLF of it, which does not declare it as
+hilemu's does, hilemu refuses; python-can's ASC of it is wrong (seconds since 1970), not compared.
 Dates are UTC for hilemu; python-can and asc2log take local time, so TZ=UTC is set for them.
 A missing reader is a failure, not a skip: tools/setup installs them all.
 """
@@ -29,7 +33,8 @@ time.tzset()
 import can  # noqa: E402
 
 HILEMU, DATA, SCRATCH = sys.argv[1], sys.argv[2], sys.argv[3]
-SOURCES = [os.path.join(DATA, "hilemu", "data", "drive_60s.log"), os.path.join(DATA, "can", "data", "fd_and_errors.log")]
+SOURCES = [os.path.join(DATA, "hilemu", "data", "drive_60s.log"), os.path.join(DATA, "can", "data", "fd_and_errors.log"),
+           os.path.join(DATA, "can", "data", "two_buses_as_received.log")]
 failures = []
 
 
@@ -86,6 +91,10 @@ def hilemu(*arguments):
     if result.returncode != 0:
         raise SystemExit(f"hilemu {' '.join(arguments)} failed ({result.returncode}):\n{result.stderr}")
     return result.stdout
+
+
+def goes_back(frames):
+    return any(later.micros < earlier.micros for earlier, later in zip(frames, frames[1:]))
 
 
 def numbers_of(frames):
@@ -222,9 +231,21 @@ def main():
             for message in python_can_messages(expected, numbers):
                 writer.on_message_received(message)
             writer.stop()
+            if goes_back(expected):
+                # python-can 4.1's ASC writer writes a time earlier than the one before as seconds since
+                # 1970 (not since the trigger block): nothing to compare. Its BLF has the objects in the
+                # order given, as hilemu's, but declares nothing: hilemu takes a BLF from another tool
+                # whose times go back for a broken one (docs/logs.md).
+                if extension == "blf":
+                    result = subprocess.run([HILEMU, "log", "convert", written, "-", "--format", "candump"],
+                                            capture_output=True, text=True)
+                    check(result.returncode == 2 and ": error: time goes backwards" in result.stderr,
+                          f"python-can's {name}.blf: hilemu should refuse its times going back: {result.stderr}")
+                continue
             compare_hilemu_reads(f"python-can's {name}.{extension}", expected, written, numbers, extension == "blf")
         print(f"{name}: {len(expected)} frames agree (python-can BLF and ASC, tshark BLF, asc2log ASC, "
-              f"hilemu reads python-can's BLF and ASC)")
+              + ("hilemu refuses python-can's BLF, whose times go back undeclared)" if goes_back(expected)
+                 else "hilemu reads python-can's BLF and ASC)"))
     for failure in failures[:40]:
         print("FAIL:", failure)
     if failures:

@@ -428,6 +428,11 @@ hilemu_cli_test(hilemu_log_convert_stops_at_a_bad_asc_line_with_its_line_and_col
 hilemu_cli_test(hilemu_log_convert_lenient_skips_and_counts_a_bad_asc_line
   ARGS log convert ${can_data}/bad_line.asc - --format candump --lenient
   CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000200\\) 1 124#01 R\n$" "-DSTDERR_REGEX=warning: skipped: expected data byte.*1 skipped")
+# A Vector ASC trace (tests/hilemu/data/vehicle.asc: vehicle.log through hilemu log convert) decodes
+# like the candump log: each line as written, then the message and its signals.
+hilemu_cli_test(hilemu_dbc_decode_of_an_asc_decodes_each_frame_line
+  ARGS dbc decode ${vehicle} ${data}/vehicle.asc
+  CHECKS "-DSTDOUT_REGEX=\n   0.000000 1  100             Rx   d 8 1F 03 85 FF 64 00 96 0F ::\nDRIVER_STEERING\\(\n    DRIVER_STEERING_CRC: 31,\n")
 # A binary log (BLF) decodes as candump -l lines, one per frame: its objects without a frame (hilemu's
 # APP_TEXT declarations, other buses' objects) print nothing (they printed empty lines).
 hilemu_cli_test(hilemu_dbc_decode_of_a_blf_prints_one_line_per_frame

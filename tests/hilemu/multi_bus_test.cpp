@@ -4,6 +4,7 @@
 // driver's), and a recording of both buses replays to identical bytes on the same buses.
 
 #include <optional>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@
 #include "hil/replay/replay.hpp"
 #include "hil/replay/replay_input.hpp"
 #include "hil/session_setup.hpp"
+#include "can/candump_log.hpp"
+#include "can/frame_log_formats.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -143,6 +146,93 @@ TEST(MultiBus, ARecordingOfTwoBusesNamesEachInterfaceAndReplaysIdentically) {
   EXPECT_TRUE(comparison.identical()) << comparison.differing << " differing, " << comparison.missing << " missing";
   EXPECT_GT(comparison.compared, 150U) << "300 ms of every output message";
   EXPECT_EQ(replayed->inputs().statistics().wrong_bus, 1U) << "the sensor-bus frame is refused in replay too";
+}
+
+// A frame log as candump -l text (any format the seam reads).
+std::string as_candump(const std::filesystem::path& log) {
+  const auto reader = can::open_frame_log_reader(log);
+  std::string text;
+  can::FrameLogRecord record;
+  while (reader->next_frame(record))
+    text += can::format_candump_log_line(record.entry, record.entry.channel_name) + "\n";
+  return text;
+}
+
+// The lines without their "(stamp) ": two recordings of one run differ in their START only.
+std::vector<std::string> without_stamps(const std::string& text) {
+  std::vector<std::string> lines;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end - start);
+    lines.push_back(line.substr(line.find(") ") + 2));
+    start = end == std::string::npos ? text.size() : end + 1;
+  }
+  return lines;
+}
+
+// The loop drains one bus after the other: a sensor-bus frame received before a vehicle-bus one
+// comes after it, within a tick and across ticks, so the input's times go back. The replay applies
+// the frames in that order (ticks.log's R records count them), so a BLF recording keeps it: it holds
+// exactly the candump recording's frames, times and order, and `hilemu replay DIR --check` of
+// either is identical.
+TEST(MultiBus, ABlfRecordingHoldsTheCandumpRecordingsFramesInTheirOrderAndReplaysIdentically) {
+  ScratchDirectory directory("two-bus-blf-recording");
+  SetupOptions setup_options;
+  setup_options.mapping = testing::source_path("dbc/hilemu_vehicle_two_bus.mapping.toml");
+  const hil::Setup setup = load_setup(setup_options);
+  const can::Channel vehicle = *setup.mapping->find_bus("vehicle");
+  const can::Channel sensor = *setup.mapping->find_bus("sensor");
+  constexpr std::int64_t base = 1'700'000'000'000'000'000;
+  const auto record = [&](const std::filesystem::path& into, const std::string& format) {
+    RecorderOptions options;
+    options.directory = into;
+    options.flush_interval = std::chrono::milliseconds(1);  // several containers, the first one early
+    RecordingConfig config = make_recording_config(setup, {"vcan0", "vcan1"});
+    config.log_format = format;
+    Recorder recorder(options, config);
+    auto session = setup.make_session();
+    for (std::uint64_t tick = 0; tick < 300; ++tick) {
+      const std::int64_t now = base + static_cast<std::int64_t>(tick) * 1'000'000;
+      std::vector<can::TimedFrame> received;
+      if (tick % 10 == 0) {
+        received.push_back(on_bus(steering(static_cast<double>(tick) / 10.0, tick / 10), vehicle, now + 800'000));
+        received.push_back(on_bus(steering(1.0, tick), sensor, now + 200'000));  // earlier, drained later
+      }
+      if (tick % 10 == 1) received.push_back(on_bus(steering(2.0, tick), sensor, now - 500'000));  // before tick-1's
+      recorder.on_tick(tick, received, session->tick(tick, received), nullptr);
+      if (tick % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));  // let the writer flush
+    }
+    recorder.on_finish(299, session->finish());
+    const RecorderStatistics statistics = recorder.stop("duration");
+    EXPECT_EQ(statistics.write_errors, 0U) << format;
+    EXPECT_EQ(statistics.frames_received, 90U) << format;
+  };
+  record(directory / "candump", "candump");
+  record(directory / "blf", "blf");
+
+  EXPECT_EQ(read_config(directory / "blf" / "config.toml").log_format, "blf");
+  EXPECT_TRUE(std::filesystem::exists(directory / "blf" / "input.blf"));
+  EXPECT_FALSE(std::filesystem::exists(directory / "blf" / "input.log"));
+  EXPECT_EQ(testing::read_file(directory / "blf" / "input.blf").rfind("LOGG", 0), 0U);
+  EXPECT_EQ(read_config(directory / "candump" / "config.toml").log_format, "candump");
+  EXPECT_EQ(testing::read_file(directory / "candump" / "config.toml").find("log_format"), std::string::npos)
+      << "a candump recording's config.toml is what it always was";
+  const std::string input_log = testing::read_file(directory / "candump" / "input.log");
+  ASSERT_NE(input_log.find("(1700000000.000800) vcan0 100#"), std::string::npos);
+  ASSERT_LT(input_log.find("(1700000000.000800) vcan0"), input_log.find("(1700000000.000200) vcan1"))
+      << "the times of input.log go back";
+  EXPECT_EQ(as_candump(directory / "blf" / "input.blf"), input_log) << "the same frames, times and order";
+  const std::string output_log = testing::read_file(directory / "candump" / "output.log");
+  EXPECT_EQ(without_stamps(as_candump(directory / "blf" / "output.blf")), without_stamps(output_log));
+
+  for (const std::string format : {"candump", "blf"}) {
+    const std::filesystem::path out = directory / (format + "-replayed.log");
+    const testing::CommandResult replay =
+        testing::run_hilemu(fmt::format("replay '{}' --check --out '{}'", (directory / format).string(), out.string()));
+    EXPECT_EQ(replay.status, 0) << format << ": " << replay.output;
+    EXPECT_NE(replay.output.find("identical to the recording"), std::string::npos) << replay.output;
+    EXPECT_EQ(without_stamps(testing::read_file(out)), without_stamps(output_log)) << format;
+  }
 }
 
 TEST(MultiBus, ACheckAgainstARecordingComparesTheBusesToo) {

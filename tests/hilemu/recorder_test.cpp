@@ -3,6 +3,7 @@
 // losing frames, and that a live run recorded on an in-process bus replays to identical bytes.
 
 #include <optional>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,32 @@ TEST(Recorder, WritesCanplayerLinesTheTicksTheyWereAppliedInSkippedTicksTimingAn
   EXPECT_TRUE(comparison.identical()) << comparison.differing << " differing, " << comparison.missing << " missing, "
                                       << comparison.extra << " extra";
   EXPECT_GT(comparison.compared, 3U);
+}
+
+// A BLF object's time is an offset from the file's start (the earliest time of its first container):
+// a frame stamped before it, after that container was written (a clock stepped back), cannot be
+// written. It is not lost silently: a write error, and the recording says it is incomplete.
+TEST(Recorder, AFrameTheBlfLogCannotHoldIsAWriteErrorAndTheRecordingIsIncomplete) {
+  ScratchDirectory directory("recorder-blf-before-start");
+  RecorderOptions options;
+  options.directory = directory.path();
+  options.flush_interval = 1ms;
+  RecordingConfig config = shipped_config();
+  config.log_format = "blf";
+  Recorder recorder(options, config);
+  auto session = testing::make_session();
+  const std::vector<can::TimedFrame> first{steering(10.0, 0, 1'700'000'000'000'400'000)};
+  recorder.on_tick(0, first, session->tick(0, first), nullptr);
+  std::this_thread::sleep_for(50ms);  // the writer writes the first container: the start is fixed
+  const std::vector<can::TimedFrame> stepped_back{steering(11.0, 1, 1'699'999'999'000'000'000)};
+  recorder.on_tick(1, stepped_back, session->tick(1, stepped_back), nullptr);
+  recorder.on_finish(1, session->finish());
+  const RecorderStatistics statistics = recorder.stop("signal");
+  EXPECT_EQ(statistics.write_errors, 1U);
+  const RecordingConfig written = read_config(directory / "config.toml");
+  ASSERT_TRUE(written.outcome);
+  EXPECT_FALSE(written.outcome->complete);
+  EXPECT_EQ(written.outcome->write_errors, 1U);
 }
 
 TEST(Recorder, TheLoopThreadAllocatesNothingForTheRecording) {

@@ -87,7 +87,7 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
   const ReplayRun run = run_replay(*session, input);
   std::vector<std::string> skipped;
   const std::vector<OutputRecord> recorded =
-      read_output_log(directory / recording_output_file, input.start, input.step_ns, input.finish_frames,
+      read_output_log(directory / recording_logs(config).output, input.start, input.step_ns, input.finish_frames,
                       input.interfaces, options.lenient, skipped);
   return compare_outputs(recorded, run.outputs);
 }

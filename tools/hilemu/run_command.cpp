@@ -175,9 +175,17 @@ void add_run_command(CLI::App& app) {
   command->add_option("--junit", arguments->junit,
                       "with --scenario: write its verdict as JUnit XML to this file (one test case per criterion, "
                       "e.g. each FMVSS 126 run; for CI servers); the exit status is unchanged");
-  command->add_option("--record", arguments->request.record,
-                      "record every frame received and sent, the ticks and the set-up into this new directory "
-                      "(replay it with hilemu replay DIR --check; docs/replay.md)");
+  CLI::Option* record =
+      command->add_option("--record", arguments->request.record,
+                          "record every frame received and sent, the ticks and the set-up into this new directory "
+                          "(replay it with hilemu replay DIR --check; docs/replay.md)");
+  command
+      ->add_option("--record-format", arguments->request.record_format,
+                   "the recording's frame logs: candump (input.log, output.log, what canplayer plays) or blf "
+                   "(input.blf, output.blf, Vector BLF for CANoe; docs/logs.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"candump", "blf"}))
+      ->needs(record);
   command
       ->add_option("--record-buffer", arguments->request.record_buffer,
                    "entries of the recorder's ring between the loop and the writer thread (one per frame)")
