@@ -649,27 +649,13 @@ FrameLogMatch sniff_asc(std::string_view head) {
   return FrameLogMatch::no;
 }
 
-std::unique_ptr<FrameLogReader> make_reader(std::istream& input, std::string source, FrameLogReadOptions options) {
-  return std::make_unique<AscLogReader>(input, std::move(source), std::move(options));
-}
-
-std::unique_ptr<FrameLogWriter> make_writer(std::ostream& output, std::string destination,
-                                            FrameLogWriteOptions options) {
-  return std::make_unique<AscLogWriter>(output, std::move(destination), std::move(options));
-}
-
 }  // namespace
 
 const FrameLogFormat& asc_frame_log_format() {
   static constexpr std::array<std::string_view, 1> extensions = {".asc"};
-  static const FrameLogFormat format{
-      .name = "asc",
-      .description = "Vector ASC text trace (CANoe, CANalyzer): classic, CAN FD, remote and error frames",
-      .extensions = extensions,
-      .sniff = sniff_asc,
-      .make_reader = make_reader,
-      .make_writer = make_writer,
-  };
+  static const FrameLogFormat format = make_frame_log_format<AscLogReader, AscLogWriter>(
+      "asc", "Vector ASC text trace (CANoe, CANalyzer): classic, CAN FD, remote and error frames", extensions,
+      sniff_asc);
   return format;
 }
 

@@ -811,27 +811,13 @@ FrameLogMatch sniff_blf(std::string_view head) {
   return head.starts_with("LOGG") ? FrameLogMatch::certain : FrameLogMatch::no;
 }
 
-std::unique_ptr<FrameLogReader> make_reader(std::istream& input, std::string source, FrameLogReadOptions options) {
-  return std::make_unique<BlfLogReader>(input, std::move(source), std::move(options));
-}
-
-std::unique_ptr<FrameLogWriter> make_writer(std::ostream& output, std::string destination,
-                                            FrameLogWriteOptions options) {
-  return std::make_unique<BlfLogWriter>(output, std::move(destination), std::move(options));
-}
-
 }  // namespace
 
 const FrameLogFormat& blf_frame_log_format() {
   static constexpr std::array<std::string_view, 1> extensions = {".blf"};
-  static const FrameLogFormat format{
-      .name = "blf",
-      .description = "Vector BLF binary log (CANoe, CANalyzer): zlib containers, classic, CAN FD and error frames",
-      .extensions = extensions,
-      .sniff = sniff_blf,
-      .make_reader = make_reader,
-      .make_writer = make_writer,
-  };
+  static const FrameLogFormat format = make_frame_log_format<BlfLogReader, BlfLogWriter>(
+      "blf", "Vector BLF binary log (CANoe, CANalyzer): zlib containers, classic, CAN FD and error frames", extensions,
+      sniff_blf);
   return format;
 }
 

@@ -164,15 +164,6 @@ FrameLogMatch sniff_candump(std::string_view head) {
   return FrameLogMatch::plausible;
 }
 
-std::unique_ptr<FrameLogReader> make_reader(std::istream& input, std::string source, FrameLogReadOptions options) {
-  return std::make_unique<CandumpLogReader>(input, std::move(source), std::move(options));
-}
-
-std::unique_ptr<FrameLogWriter> make_writer(std::ostream& output, std::string destination,
-                                            FrameLogWriteOptions options) {
-  return std::make_unique<CandumpLogWriter>(output, std::move(destination), std::move(options));
-}
-
 // Why CAN cannot carry the frame of `entry`, or empty.
 std::string invalid_frame(const FrameLogEntry& entry) {
   const Frame& frame = entry.timed_frame.frame;
@@ -219,14 +210,8 @@ std::string format_candump_log_line(const FrameLogEntry& entry, std::string_view
 
 const FrameLogFormat& candump_frame_log_format() {
   static constexpr std::array<std::string_view, 2> extensions = {".log", ".candump"};
-  static const FrameLogFormat format{
-      .name = "candump",
-      .description = "can-utils candump text: -l/-L log lines (written) and the listing (read)",
-      .extensions = extensions,
-      .sniff = sniff_candump,
-      .make_reader = make_reader,
-      .make_writer = make_writer,
-  };
+  static const FrameLogFormat format = make_frame_log_format<CandumpLogReader, CandumpLogWriter>(
+      "candump", "can-utils candump text: -l/-L log lines (written) and the listing (read)", extensions, sniff_candump);
   return format;
 }
 

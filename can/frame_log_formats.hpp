@@ -34,6 +34,28 @@ struct FrameLogFormat {
 
 constexpr std::size_t sniff_limit = 4096;
 
+// A format's registration from its reader and writer classes, each constructed from the stream, the
+// name and the options (what every format's make_reader and make_writer did by hand).
+template <class Reader, class Writer>
+FrameLogFormat make_frame_log_format(std::string_view name, std::string_view description,
+                                     std::span<const std::string_view> extensions,
+                                     FrameLogMatch (*sniff)(std::string_view head)) {
+  return FrameLogFormat{
+      .name = name,
+      .description = description,
+      .extensions = extensions,
+      .sniff = sniff,
+      .make_reader = [](std::istream& input, std::string source,
+                        FrameLogReadOptions options) -> std::unique_ptr<FrameLogReader> {
+        return std::make_unique<Reader>(input, std::move(source), std::move(options));
+      },
+      .make_writer = [](std::ostream& output, std::string destination,
+                        FrameLogWriteOptions options) -> std::unique_ptr<FrameLogWriter> {
+        return std::make_unique<Writer>(output, std::move(destination), std::move(options));
+      },
+  };
+}
+
 std::span<const FrameLogFormat* const> frame_log_formats();
 const FrameLogFormat* find_frame_log_format(std::string_view name);
 // The format whose extension `name` has (case-insensitive), or nullptr.
