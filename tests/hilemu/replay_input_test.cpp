@@ -241,6 +241,32 @@ TEST(RecordingConfigFile, AConfigReadFromFormat1IsWrittenBackInTheCurrentFormat)
   EXPECT_EQ(again.buses[0].name, read.buses[0].name);
 }
 
+// `log_format` names the recording's frame logs: written only when not candump (so a candump
+// recording's config.toml is unchanged), read back, and any other value a located error.
+TEST(RecordingConfigFile, TheLogFormatIsWrittenOnlyForBlfReadBackAndCheckedWhereItStands) {
+  ScratchDirectory directory("config-log-format");
+  const auto file = directory / "config.toml";
+  RecordingConfig config = make_recording_config(load_setup({}), {"vcan0"});
+  EXPECT_EQ(format_config(config).find("log_format"), std::string::npos);
+  config.log_format = "blf";
+  std::string text = format_config(config);
+  testing::write_file(file, text);
+  const RecordingConfig read = read_config(file);
+  EXPECT_EQ(read.log_format, "blf");
+  EXPECT_EQ(recording_logs(read).input, "input.blf");
+  EXPECT_EQ(recording_logs(read).output, "output.blf");
+  text.replace(text.find("log_format = 'blf'"), 18, "log_format = 'asc'");
+  testing::write_file(file, text);
+  try {
+    read_config(file);
+    ADD_FAILURE() << "no error";
+  } catch (const RecordingError& error) {
+    EXPECT_NE(std::string(error.what()).find(":6:14: error: 'log_format' is 'asc', not one of candump, blf"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 // Found reading recording.cpp for the fuzzer: the format was narrowed to int before the check, so
 // format = 4294967298 (2^32 + 2) read as format 2.
 TEST(RecordingConfigFile, AFormatNumberBeyondIntIsRefusedNotTruncated) {
