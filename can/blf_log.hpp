@@ -19,9 +19,10 @@
 // go back, below) are skipped and counted when lenient.
 //
 // Writing: a 144-byte header (start date: the earliest time of the first container, to the
-// millisecond, written with it; sizes, count and stop date patched at close when the output can seek), CAN_MESSAGE for
-// classic frames, CAN_FD_MESSAGE_64 for CAN FD, CAN_ERROR_EXT for error frames (the SocketCAN error classes in its id
-// field, the 8 data bytes as they are), nanosecond times, objects in zlib LOG_CONTAINERs of 128 KiB.
+// millisecond, written with it; sizes, count and stop date patched at close when the output can
+// seek), CAN_MESSAGE for classic frames, CAN_FD_MESSAGE_64 for CAN FD, CAN_ERROR_EXT for error
+// frames (the SocketCAN error classes in its id field, the 8 data bytes as they are), nanosecond
+// times, objects in zlib LOG_CONTAINERs of 128 KiB.
 // What BLF cannot carry goes in APP_TEXT objects other readers pass over, so that candump -> BLF ->
 // candump is byte-identical: `hilemu: channel N is NAME`, `hilemu: direction unknown|known`.
 // Entries are written in the order given: a recording's input.log of several buses goes back in time

@@ -3,10 +3,11 @@
 // blocking the loop. On the loop thread, on_tick() only copies the tick's received and sent frames
 // into a preallocated single-producer/single-consumer ring (boost::lockfree::spsc_queue), all or
 // nothing per tick; a writer thread wakes every `flush_interval`, formats what the ring holds and
-// writes and flushes the files (input and output in the recording's log format: candump, or BLF with
-// --record-format blf, each in the order the loop took the frames). When the ring cannot take a whole tick, the tick is
-// dropped and counted, and the next recorded tick carries a `D` record: the recording says it is incomplete (and so do
-// stop(), config.toml and the exit summary) instead of silently missing frames.
+// writes and flushes the files (input and output in the recording's log format: candump, or BLF
+// with --record-format blf, each in the order the loop took the frames). When the ring cannot take
+// a whole tick, the tick is dropped and counted, and the next recorded tick carries a `D` record:
+// the recording says it is incomplete (and so do stop(), config.toml and the exit summary) instead
+// of silently missing frames.
 //
 // What a crash can lose: the ring's content and the writer's unflushed text, at most one
 // flush_interval of ticks; on a power loss, also what the kernel had not yet written to disk (each

@@ -39,9 +39,9 @@ std::string hex_id(const Frame& frame) {
   return frame.extended ? fmt::format("0x{:08X}", frame.id) : fmt::format("0x{:03X}", frame.id);
 }
 
-// The input log of a recording (input.log, input.blf), read through the frame-log seam one frame at a
-// time, as ticks.log's R records ask for them. Problems of a line come back as skipped records (the caller reports
-// them).
+// The input log of a recording (input.log, input.blf), read through the frame-log seam one frame at
+// a time, as ticks.log's R records ask for them. Problems of a line come back as skipped records
+// (the caller reports them).
 class RecordedInputLog {
  public:
   RecordedInputLog(const fs::path& file, bool lenient) : path_(file.string()) {
