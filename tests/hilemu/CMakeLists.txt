@@ -428,6 +428,14 @@ hilemu_cli_test(hilemu_log_convert_stops_at_a_bad_asc_line_with_its_line_and_col
 hilemu_cli_test(hilemu_log_convert_lenient_skips_and_counts_a_bad_asc_line
   ARGS log convert ${can_data}/bad_line.asc - --format candump --lenient
   CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000200\\) 1 124#01 R\n$" "-DSTDERR_REGEX=warning: skipped: expected data byte.*1 skipped")
+# hilemu run --record-format: candump or blf (docs/replay.md), and only with --record; both refused
+# before anything opens.
+hilemu_cli_test(hilemu_run_refuses_a_record_format_recordings_are_not_written_in
+  ARGS run --check --record-format asc --record ${CMAKE_CURRENT_BINARY_DIR}/never_created
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--record-format: asc not in \\{candump,blf\\}")
+hilemu_cli_test(hilemu_run_record_format_needs_record
+  ARGS run --check --record-format blf
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--record-format requires --record")
 # A Vector ASC trace (tests/hilemu/data/vehicle.asc: vehicle.log through hilemu log convert) decodes
 # like the candump log: each line as written, then the message and its signals.
 hilemu_cli_test(hilemu_dbc_decode_of_an_asc_decodes_each_frame_line
