@@ -10,6 +10,7 @@ project(hilemu VERSION 0.1.0 DESCRIPTION "Hardware-in-the-loop CAN bus vehicle e
 #   realtime   fixed-step loop and clocks; knows nothing of CAN or vehicles
 #   emulator   vehicle models and manoeuvres; knows nothing of CAN or wall-clock time
 #   hil        the HIL core: session, mapping, E2E, live runner (hil/live), record/replay (hil/replay)
+#   sweep      sweeps and regression sets: many scenario cases or replays, a local pool, the report
 #   tools      the `hilemu` program: thin verbs over the layers
 
 set(CMAKE_CXX_STANDARD 20)
@@ -49,6 +50,7 @@ add_subdirectory(realtime)
 add_subdirectory(emulator)
 add_subdirectory(emulator/manoeuvres)  # offline manoeuvres: part of the emulator layer, on top of the model
 add_subdirectory(hil)
+add_subdirectory(sweep)
 add_subdirectory(tools)
 
 if(HILEMU_BUILD_TESTS)

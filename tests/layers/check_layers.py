@@ -29,9 +29,11 @@ ALLOWED = {
     | {"hil/" + name for name in ("session.hpp", "session_setup.hpp", "status_frame.hpp", "name_suggestions.hpp")},
     "hil/live": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
     "hil/replay": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
-    "tools": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil", "tools"},
+    # Sweeps (docs/sweeps.md): scenarios and replays of many cases; nothing below includes it.
+    "sweep": {"common", "can", "dbc", "emulator", "hil"},
+    "tools": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil", "sweep", "tools"},
 }
-PROJECT_FOLDERS = ("common/", "can/", "dbc/", "can_io/", "realtime/", "emulator/", "hil/", "tools/")
+PROJECT_FOLDERS = ("common/", "can/", "dbc/", "can_io/", "realtime/", "emulator/", "hil/", "sweep/", "tools/")
 
 # What a deterministic file must not contain: a clock, a socket, the candump text, a logger.
 FORBIDDEN_IN_DETERMINISTIC = [

@@ -8,10 +8,11 @@ add_executable(hilemu
   log_command.cpp
   run_command.cpp
   replay_command.cpp
-  ctl_command.cpp)
+  ctl_command.cpp
+  sweep_command.cpp)
 target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
   HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::common hilemu::hil hilemu::dbc hilemu::can_io hilemu::manoeuvres
+target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::common hilemu::hil hilemu::dbc hilemu::can_io hilemu::manoeuvres hilemu::sweep
                                      CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 # What `cmake --install` and the Debian package (CPack, top-level CMakeLists.txt) hold: the program and

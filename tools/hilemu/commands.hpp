@@ -17,5 +17,6 @@ void add_run_command(CLI::App& app);        // hilemu run --iface vcan0
 void add_replay_command(CLI::App& app);     // hilemu replay DIR --check
 void add_log_command(CLI::App& app);        // hilemu log convert IN OUT | hilemu log info FILE
 void add_ctl_command(CLI::App& app);        // hilemu ctl --socket PATH status
+void add_sweep_command(CLI::App& app);      // hilemu sweep plan|case|run|report FILE
 
 }  // namespace hilemu::hil

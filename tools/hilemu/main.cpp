@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
     hilemu::hil::add_replay_command(app);
     hilemu::hil::add_log_command(app);
     hilemu::hil::add_ctl_command(app);
+    hilemu::hil::add_sweep_command(app);
     check_subcommand_names(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
