@@ -49,9 +49,11 @@ Location location_of(const toml::node& node) {
   return {static_cast<long>(node.source().begin.line), static_cast<long>(node.source().begin.column)};
 }
 
-std::string suggestion(const std::string& typed, const std::vector<std::string>& candidates) {
+// "; did you mean 'PREFIXNAME'?" or nothing.
+std::string suggestion(const std::string& typed, const std::vector<std::string>& candidates,
+                       const std::string& prefix = {}) {
   const std::vector<std::string> best = common::closest_names(typed, candidates, 1);
-  return best.empty() ? std::string{} : "; did you mean '" + best.front() + "'?";
+  return best.empty() ? std::string{} : "; did you mean '" + prefix + best.front() + "'?";
 }
 
 class Reader {
@@ -71,7 +73,8 @@ class Reader {
       if (std::find(keys.begin(), keys.end(), name) != keys.end()) continue;
       const Location where{static_cast<long>(key.source().begin.line), static_cast<long>(key.source().begin.column)};
       fail(where.line > 0 ? where : location_of(value),
-           "unknown key '" + (path.empty() ? name : path + "." + name) + "'" + suggestion(name, keys));
+           "unknown key '" + (path.empty() ? name : path + "." + name) + "'" +
+               suggestion(name, keys, path.empty() ? std::string{} : path + "."));
     }
   }
 
@@ -189,7 +192,7 @@ const manoeuvres::ScenarioDefinition* read_base(const Reader& reader, const toml
     std::vector<std::string> names;
     for (const auto& entry : manoeuvres::scenario_catalogue()) names.push_back(entry.name);
     reader.fail(*scenario, "base.scenario: unknown scenario '" + base.scenario + "'" +
-                               suggestion(base.scenario, names) + "; hilemu scenario --list shows them");
+                               suggestion(base.scenario, names) + " (hilemu scenario --list shows them)");
   }
   if (table->get("vehicle") == nullptr)
     reader.fail(*table, "base: needs vehicle = \"PRESET\" (a name or a .toml file)");
