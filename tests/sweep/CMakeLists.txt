@@ -11,3 +11,13 @@ add_test(NAME hilemu_sweep_report_is_identical_whatever_ran_the_cases_and_an_int
          COMMAND ${HILEMU_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.py $<TARGET_FILE:hilemu>)
 set_tests_properties(hilemu_sweep_report_is_identical_whatever_ran_the_cases_and_an_interrupted_run_resumes
                      PROPERTIES LABELS unit TIMEOUT 120)
+
+# Regression sets (label unit): two recordings made in process (no kernel CAN), replayed as a sweep.
+add_executable(hilemu_regression_set_tests regression_set_test.cpp ../hilemu/replay_support.cpp
+                                           ../hilemu/core_support.cpp)
+target_link_libraries(hilemu_regression_set_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main
+                                                          Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(hilemu_regression_set_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                               HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
+add_dependencies(hilemu_regression_set_tests hilemu)
+gtest_discover_tests(hilemu_regression_set_tests PROPERTIES LABELS unit TIMEOUT 120)
