@@ -26,5 +26,7 @@ file(GLOB shipped_roads CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/emulator/roads/
 install(FILES ${shipped_roads} DESTINATION ${HILEMU_INSTALL_DATADIR}/roads)
 file(GLOB shipped_fault_schedules CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/hil/faults/examples/*.toml")
 install(FILES ${shipped_fault_schedules} DESTINATION ${HILEMU_INSTALL_DATADIR}/faults)
+file(GLOB shipped_sweeps CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/sweep/examples/*.toml")
+install(FILES ${shipped_sweeps} DESTINATION ${HILEMU_INSTALL_DATADIR}/sweeps)
 file(GLOB shipped_documents CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${shipped_documents} DESTINATION ${CMAKE_INSTALL_DOCDIR})
