@@ -70,12 +70,13 @@ void widen(double& low, double& high) {
 constexpr double width = 640.0;
 constexpr double height = 400.0;
 
-std::string header(const std::string& title) {
-  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fixed(width, 0) + "\" height=\"" + fixed(height, 0) +
-         "\" viewBox=\"0 0 " + fixed(width, 0) + " " + fixed(height, 0) +
+std::string header(const std::string& title, double total_width = width) {
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fixed(total_width, 0) + "\" height=\"" +
+         fixed(height, 0) + "\" viewBox=\"0 0 " + fixed(total_width, 0) + " " + fixed(height, 0) +
          "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
          "<text x=\"" +
-         fixed(width / 2.0) + "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" + escape(title) + "</text>\n";
+         fixed(total_width / 2.0) + "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" + escape(title) +
+         "</text>\n";
 }
 
 }  // namespace
@@ -138,10 +139,15 @@ std::string tornado_svg(const std::string& title, std::vector<TornadoBar> bars) 
   for (const TornadoBar& bar : bars) extent = std::max(extent, swing(bar));
   if (!(extent > 0.0)) extent = 1.0;
   extent *= 1.1;
-  const double left = 230.0, right = width - 30.0, top = 40.0, bottom = height - 60.0;
+  // Room for the longest label (about 7 px a character at 12 px sans-serif), then 420 px of bars.
+  std::size_t longest = 0;
+  for (const TornadoBar& bar : bars) longest = std::max(longest, bar.label.size());
+  const double left = std::max(120.0, 7.0 * static_cast<double>(longest) + 16.0);
+  const double total_width = left + 450.0;
+  const double right = total_width - 30.0, top = 40.0, bottom = height - 60.0;
   const double zero = (left + right) / 2.0;
   const auto sx = [&](double change) { return zero + change / extent * (right - left) / 2.0; };
-  std::string svg = header(title);
+  std::string svg = header(title, total_width);
   const double row = bars.empty() ? 1.0 : (bottom - top) / static_cast<double>(bars.size());
   double largest_level = 0.0;
   for (const TornadoBar& bar : bars) {
@@ -178,7 +184,7 @@ std::string tornado_svg(const std::string& title, std::vector<TornadoBar> bars) 
            fixed(bottom + 5.0) + "\" stroke=\"black\"/><text x=\"" + fixed(sx(tick)) + "\" y=\"" +
            fixed(bottom + 18.0) + "\" text-anchor=\"middle\">" + label_number(tick) + "</text>\n";
   }
-  svg += "<text x=\"" + fixed(zero) + "\" y=\"" + fixed(height - 20.0) +
+  svg += "<text x=\"" + fixed(total_width / 2.0) + "\" y=\"" + fixed(height - 20.0) +
          "\" text-anchor=\"middle\">change from the base case, % (blue: parameter decreased, orange: increased; "
          "lighter: the larger step)</text>\n";
   return svg + "</svg>\n";
