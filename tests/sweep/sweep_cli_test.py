@@ -9,6 +9,7 @@ Short cases: the ISO 4138 circle with a 5 s ramp (15 s simulated, well under a s
 """
 
 import filecmp
+import json
 import os
 import signal
 import subprocess
@@ -101,6 +102,22 @@ class SweepReport(unittest.TestCase):
         self.assertIn("missing: --indices 1,4-5", result.stdout)
         with open(os.path.join(out, "summary.md")) as handle:
             self.assertIn("Missing: `--indices 1,4-5`", handle.read())
+
+    def test_a_case_that_cannot_run_records_why_and_the_report_lists_it(self):
+        # 9 m is no CG height (the preset loader's range is 0.1-4 m): that case cannot run, the others can.
+        with open(self.file, "w") as handle:
+            handle.write(SWEEP.format(duration=5).replace("[0.45, 0.52, 0.6]", "[0.52, 9.0]"))
+        out = os.path.join(self.root, "out")
+        result = hilemu("sweep", "case", self.file, "--index", "2", "--out", out)
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        with open(os.path.join(out, "cases", "000002", "result.json")) as handle:
+            case = json.load(handle)
+        self.assertEqual(case["status"], "error")
+        self.assertIn("chassis.cg_height_m", case["message"])
+        self.assertIn("not physically possible", case["message"])
+        result = hilemu("sweep", "run", self.file, "--jobs", "2", "--out", out)
+        self.assertEqual(result.returncode, 1, result.stdout + result.stderr)
+        self.assertIn("could not run: --indices 2-3", result.stdout)
 
     def test_another_sweep_file_into_the_same_directory_is_refused(self):
         out = os.path.join(self.root, "out")

@@ -90,6 +90,10 @@ int run_command(const SweepArguments& arguments) {
   options.jobs = arguments.jobs;
   options.progress = ::isatty(STDERR_FILENO) == 1;
   const sweep::PoolOutcome pool = sweep::run_pool(options, indices, std::cerr);
+  if (pool.skipped > 0) {
+    std::cerr << "hilemu sweep run: " << pool.skipped << " of " << indices.size()
+              << " cases had finished before (skipped; remove their cases/NNNNNN folders to run them again)\n";
+  }
   if (pool.interrupted) {
     throw Error("interrupted: " + std::to_string(pool.finished) + " cases finished this time, kept in " +
                 arguments.out + "; the same command resumes (finished cases are skipped)");
