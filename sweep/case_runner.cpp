@@ -134,7 +134,14 @@ void run_replay_case(const SweepFile& file, const Case& sweep_case, Draft& draft
   request.source = file.resolve(sweep_case.recording).string();
   request.check = true;
   request.quiet = true;
-  const hil::ReplayOutcome outcome = hil::run_replay_request(request);
+  hil::ReplayOutcome outcome;
+  try {
+    outcome = hil::run_replay_request(request);
+  } catch (const Error& error) {
+    std::string message = error.what();
+    replace_all(message, request.source, sweep_case.recording);
+    throw SweepError(message);
+  }
   for (const std::string& warning : outcome.warnings) draft.log += warning + "\n";
   draft.log += outcome.summary.render_text();
   // The report names the recording as the plan does, not where this machine keeps it.

@@ -30,7 +30,7 @@ ALLOWED = {
     "hil/live": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
     "hil/replay": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil"},
     # Sweeps (docs/sweeps.md): scenarios and replays of many cases; nothing below includes it.
-    "sweep": {"common", "can", "dbc", "emulator", "hil"},
+    "sweep": {"common", "emulator", "hil"},
     "tools": {"common", "can", "can_io", "realtime", "dbc", "emulator", "hil", "sweep", "tools"},
 }
 PROJECT_FOLDERS = ("common/", "can/", "dbc/", "can_io/", "realtime/", "emulator/", "hil/", "sweep/", "tools/")
