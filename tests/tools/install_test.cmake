@@ -41,6 +41,10 @@ file(GLOB fault_schedules RELATIVE "${SOURCE_DIR}/hil/faults/examples" "${SOURCE
 foreach(schedule IN LISTS fault_schedules)
   list(APPEND expected share/hilemu/faults/${schedule})
 endforeach()
+file(GLOB sweeps RELATIVE "${SOURCE_DIR}/sweep/examples" "${SOURCE_DIR}/sweep/examples/*.toml")
+foreach(sweep IN LISTS sweeps)
+  list(APPEND expected share/hilemu/sweeps/${sweep})
+endforeach()
 foreach(file IN LISTS expected)
   if(NOT EXISTS "${work}/installed/${file}")
     message(FATAL_ERROR "cmake --install did not install ${file}")
@@ -67,6 +71,10 @@ string(JSON vehicle GET "${metrics}" vehicle)
 if(NOT vehicle STREQUAL "b_segment" OR NOT EXISTS "${work}/step.csv")
   message(FATAL_ERROR "hilemu scenario with the installed preset b_segment wrote no results:\n${metrics}")
 endif()
+
+# A shipped sweep expands on the installed presets (the base values of its percentages).
+run_checked("hilemu sweep plan" "${hilemu}" sweep plan "${prefix}/share/hilemu/sweeps/b_segment_sensitivity.toml" --count)
+expect_output("sweep plan" "25")
 
 # A shipped road by name, from the installation's share/hilemu/roads.
 run_checked("hilemu scenario --road" "${hilemu}" scenario braking_100_0 --vehicle volvo_s90 --road split_mu
