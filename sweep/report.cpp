@@ -1,6 +1,7 @@
 #include "sweep/report.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>

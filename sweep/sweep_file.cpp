@@ -248,8 +248,10 @@ std::string resolve_name(const Reader& reader, const toml::node& where, const st
   if (written.find('.') == std::string::npos && !written.empty()) {
     for (const std::string& name : known) {
       const std::string last = name.substr(name.rfind('.') + 1);
-      if (last == written) matches = {name};
-      if (last == written) break;
+      if (last == written) {  // an exact last part wins over unit-suffix matches
+        matches = {name};
+        break;
+      }
       if (last.rfind(written + "_", 0) == 0) matches.push_back(name);
     }
   }

@@ -212,9 +212,9 @@ hilemu_cli_test(hilemu_run_refuses_speed_beside_a_scenario
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--speed: the scenario step_steer sets the start speed")
 # Issue 10, point 9: an unknown command is an error, also with --help (CLI11 printed the main help, exit 0).
 hilemu_cli_test(hilemu_unknown_command_with_help_is_an_error
-  ARGS sweep --help
+  ARGS frobnicate --help
   CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"
-         "-DSTDERR_REGEX=^hilemu: error: unknown command 'sweep'; the commands of hilemu are dbc, scenario, linearize, run, replay, log, ctl \\(hilemu --help\\)\n$")
+         "-DSTDERR_REGEX=^hilemu: error: unknown command 'frobnicate'; the commands of hilemu are dbc, scenario, linearize, run, replay, log, ctl, sweep \\(hilemu --help\\)\n$")
 hilemu_cli_test(hilemu_unknown_dbc_command_names_the_closest
   ARGS dbc infp --help
   CHECKS -DEXPECTED_EXIT=2 "-DSTDOUT_REGEX=^$"

@@ -35,8 +35,8 @@ std::string command_name(const CLI::App& app) {
   }
 }
 
-// CLI11 answers `hilemu sweep --help` with the main help and exit 0 (help is handled before the
-// stray word is reported) and `hilemu sweep` with "A subcommand is required". So, before parsing,
+// CLI11 answers `hilemu frobnicate --help` with the main help and exit 0 (help is handled before the
+// stray word is reported) and `hilemu frobnicate` with "A subcommand is required". So, before parsing,
 // the word where a required subcommand stands must name one: else a usage error (exit 2) listing
 // the known ones, whatever follows.
 void check_subcommand_names(CLI::App& app, int argc, char** argv) {
