@@ -5,7 +5,7 @@ never mixes two sweeps.
 
   sweep_cli_test.py HILEMU
 
-Short cases: the ISO 4138 circle with a 5 s ramp (15 s simulated, well under a second each).
+Short cases: the ISO 4138 circle with its 60 s ramp, 0.1 s of CPU a case.
 """
 
 import filecmp
@@ -60,7 +60,7 @@ class SweepReport(unittest.TestCase):
         self.root = self.scratch.name
         self.file = os.path.join(self.root, "short.toml")
         with open(self.file, "w") as handle:
-            handle.write(SWEEP.format(duration=5))
+            handle.write(SWEEP.format(duration=60))
 
     def tearDown(self):
         self.scratch.cleanup()
@@ -124,7 +124,7 @@ class SweepReport(unittest.TestCase):
         self.assertEqual(hilemu("sweep", "case", self.file, "--index", "0", "--out", out).returncode, 0)
         other = os.path.join(self.root, "other.toml")
         with open(other, "w") as handle:
-            handle.write(SWEEP.format(duration=6))
+            handle.write(SWEEP.format(duration=61))
         result = hilemu("sweep", "case", other, "--index", "1", "--out", out)
         self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
         self.assertIn("holds the results of another sweep", result.stderr)
@@ -168,6 +168,59 @@ class SweepReport(unittest.TestCase):
             self.assertEqual((after.st_ino, after.st_mtime_ns), (before.st_ino, before.st_mtime_ns),
                              f"{path} was run again")
         self.assertTrue(all(os.path.exists(path) for path in results))
+
+
+class SensitivityReport(unittest.TestCase):
+    """A one_at_a_time study: the change table and the tornado chart say what the physics says."""
+
+    def test_a_higher_cg_rolls_more_stiffer_suspension_less_and_the_larger_swing_is_on_top(self):
+        with tempfile.TemporaryDirectory(prefix="hilemu_sweep_") as root:
+            file = os.path.join(root, "roll.toml")
+            with open(file, "w") as handle:
+                handle.write(SENSITIVITY)
+            out = os.path.join(root, "out")
+            result = hilemu("sweep", "run", file, "--jobs", "2", "--out", out)
+            self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            with open(os.path.join(out, "report.json")) as handle:
+                report = json.load(handle)
+            base = report["results"][0]["metrics"]["roll_gradient"]
+            change = {(r["varied"], r["percent"]): (r["metrics"]["roll_gradient"] - base) / base * 100
+                      for r in report["results"][1:]}
+            # The roll arm grows with the CG height; the roll stiffness resists it.
+            self.assertGreater(change[("chassis.cg_height_m", 10)], 5.0)
+            self.assertLess(change[("chassis.cg_height_m", -10)], -5.0)
+            self.assertLess(change[("suspension.roll_stiffness_n_m_per_rad", 10)], -5.0)
+            with open(os.path.join(out, "summary.md")) as handle:
+                summary = handle.read()
+            self.assertIn("## Sensitivity, one parameter at a time", summary)
+            self.assertIn("| chassis.cg_height_m | +10.0 % |", summary)
+            with open(os.path.join(out, "plots", "tornado__roll_gradient.svg")) as handle:
+                svg = handle.read()
+            # The CG height moves the roll gradient more than the roll stiffness (+-13 % against
+            # +11/-9 %): its row comes first.
+            self.assertLess(svg.index(">chassis.cg_height_m<"), svg.index(">suspension.roll_stiffness_n_m_per_rad<"))
+
+
+SENSITIVITY = """
+[sweep]
+design = "one_at_a_time"
+
+[base]
+scenario = "steady_state_circular"
+vehicle = "b_segment"
+metrics = ["roll_gradient"]
+
+[base.options]
+mu = 0.9
+
+[[parameter]]
+name = "suspension.roll_stiffness_n_m_per_rad"
+percent = [-10, 10]
+
+[[parameter]]
+name = "chassis.cg_height_m"
+percent = [-10, 10]
+"""
 
 
 if __name__ == "__main__":
