@@ -280,4 +280,24 @@ void write_case(const std::filesystem::path& out, std::size_t index, const CaseO
   write_atomically(folder / "result.json", outcome.result_json);
 }
 
+void write_error_case(const std::filesystem::path& out, std::size_t index, const std::filesystem::path& sweep_file,
+                      const std::string& message) {
+  try {
+    std::ifstream stream(sweep_file, std::ios::binary);
+    if (!stream) return;  // no file: nothing says this directory is its sweep's
+    std::ostringstream text;
+    text << stream.rdbuf();
+    const std::filesystem::path copy = out / "sweep.toml";
+    if (std::filesystem::exists(copy) && read_whole(copy) != text.str()) return;
+    CaseOutcome outcome;
+    outcome.result_json = "{\n  \"index\": " + std::to_string(index) +
+                          ",\n  \"status\": \"error\",\n  \"metrics\": [],\n  \"message\": " + json_string(message) +
+                          "\n}\n";
+    outcome.log = "hilemu sweep case " + std::to_string(index) + ": error: " + message + "\n";
+    write_case(out, index, outcome);
+  } catch (const std::exception&) {
+    // The error being reported is the one that matters; this was a courtesy.
+  }
+}
+
 }  // namespace hilemu::sweep

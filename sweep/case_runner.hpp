@@ -39,4 +39,10 @@ void prepare_directory(const SweepFile& file, const Plan& plan, const std::files
 // Writes the outcome into DIR/cases/NNNNNN/, result.json last (both by rename). Throws SweepError.
 void write_case(const std::filesystem::path& out, std::size_t index, const CaseOutcome& outcome);
 
+// A case that could not even start (the sweep file does not load or expand): result.json with status
+// error and `message`, so a cluster's task leaves its reason where the report looks. Nothing is written
+// into a directory that holds another sweep (its sweep.toml differs from the file's bytes). Never throws.
+void write_error_case(const std::filesystem::path& out, std::size_t index, const std::filesystem::path& sweep_file,
+                      const std::string& message);
+
 }  // namespace hilemu::sweep

@@ -137,6 +137,14 @@ class SweepReport(unittest.TestCase):
         self.assertEqual(result.returncode, 2)
         self.assertIn(self.file + ":23:8: error: unknown parameter 'chassis.cg_heigth_m'; did you mean "
                       "'chassis.cg_height_m'?", result.stderr)
+        # A cluster task with that file leaves the reason where the report looks.
+        out = os.path.join(self.root, "out")
+        result = hilemu("sweep", "case", self.file, "--index", "4", "--out", out)
+        self.assertEqual(result.returncode, 2)
+        with open(os.path.join(out, "cases", "000004", "result.json")) as handle:
+            case = json.load(handle)
+        self.assertEqual(case["status"], "error")
+        self.assertIn(":23:8: error: unknown parameter", case["message"])
 
     def test_an_interrupted_run_resumes_without_redoing_the_finished_cases(self):
         # Longer cases (40 s ramp), one at a time, so the interruption falls in the middle of the sweep.

@@ -12,6 +12,7 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/error.hpp"
@@ -51,8 +52,19 @@ int plan_command(const SweepArguments& arguments) {
 }
 
 int case_command(const SweepArguments& arguments) {
-  const sweep::SweepFile file = sweep::load_sweep_file(arguments.file);
-  const sweep::Plan plan = sweep::Plan::expand(file);
+  std::optional<sweep::SweepFile> loaded;
+  std::optional<sweep::Plan> expanded;
+  try {
+    loaded.emplace(sweep::load_sweep_file(arguments.file));
+    expanded.emplace(sweep::Plan::expand(*loaded));
+  } catch (const Error& error) {
+    if (arguments.index >= 0 && static_cast<unsigned long long>(arguments.index) < sweep::max_cases) {
+      sweep::write_error_case(arguments.out, static_cast<std::size_t>(arguments.index), arguments.file, error.what());
+    }
+    throw;
+  }
+  const sweep::SweepFile& file = *loaded;
+  const sweep::Plan& plan = *expanded;
   if (arguments.index < 0 || static_cast<unsigned long long>(arguments.index) >= plan.size()) {
     throw UsageError("--index " + std::to_string(arguments.index) + ": the sweep has " + std::to_string(plan.size()) +
                      " cases (0-" + std::to_string(plan.size() ? plan.size() - 1 : 0) + ")");
