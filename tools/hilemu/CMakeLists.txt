@@ -8,10 +8,11 @@ add_executable(hilemu
   log_command.cpp
   run_command.cpp
   replay_command.cpp
-  ctl_command.cpp)
+  ctl_command.cpp
+  sweep_command.cpp)
 target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
   HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::common hilemu::hil hilemu::dbc hilemu::can_io hilemu::manoeuvres
+target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::common hilemu::hil hilemu::dbc hilemu::can_io hilemu::manoeuvres hilemu::sweep
                                      CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 # What `cmake --install` and the Debian package (CPack, top-level CMakeLists.txt) hold: the program and
@@ -25,5 +26,7 @@ file(GLOB shipped_roads CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/emulator/roads/
 install(FILES ${shipped_roads} DESTINATION ${HILEMU_INSTALL_DATADIR}/roads)
 file(GLOB shipped_fault_schedules CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/hil/faults/examples/*.toml")
 install(FILES ${shipped_fault_schedules} DESTINATION ${HILEMU_INSTALL_DATADIR}/faults)
+file(GLOB shipped_sweeps CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/sweep/examples/*.toml")
+install(FILES ${shipped_sweeps} DESTINATION ${HILEMU_INSTALL_DATADIR}/sweeps)
 file(GLOB shipped_documents CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${shipped_documents} DESTINATION ${CMAKE_INSTALL_DOCDIR})
