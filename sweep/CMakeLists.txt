@@ -9,7 +9,9 @@ add_library(hilemu_sweep
   case_runner.cpp
   local_pool.cpp
   svg_plot.cpp
-  report.cpp)
+  report.cpp
+  slurm_job.cpp
+  slurm_submit.cpp)
 add_library(hilemu::sweep ALIAS hilemu_sweep)
 target_link_libraries(hilemu_sweep PUBLIC hilemu::compile_options hilemu::common hilemu::manoeuvres hilemu::hil
                                    PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

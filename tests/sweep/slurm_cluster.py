@@ -53,6 +53,8 @@ class SlurmClusterError(RuntimeError):
 
 
 class SlurmCluster:
+    partition = "test"
+
     def __init__(self, start_timeout=60.0):
         self.start_timeout = start_timeout
         self.folder = None
@@ -194,7 +196,7 @@ class SlurmCluster:
         }
         lines = [key + "=" + str(value) for key, value in settings.items()]
         lines.append("NodeName=%s NodeAddr=127.0.0.1 CPUs=%d State=UNKNOWN" % (self.node, os.cpu_count()))
-        lines.append("PartitionName=test Nodes=%s Default=YES MaxTime=INFINITE State=UP" % self.node)
+        lines.append("PartitionName=%s Nodes=%s Default=YES MaxTime=INFINITE State=UP" % (self.partition, self.node))
         with open(self.path("slurm.conf"), "w", encoding="utf-8") as configuration:
             configuration.write("\n".join(lines) + "\n")
 

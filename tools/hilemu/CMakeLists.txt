@@ -9,7 +9,8 @@ add_executable(hilemu
   run_command.cpp
   replay_command.cpp
   ctl_command.cpp
-  sweep_command.cpp)
+  sweep_command.cpp
+  sweep_slurm_command.cpp)
 target_compile_definitions(hilemu PRIVATE HILEMU_VERSION="${PROJECT_VERSION}"
   HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(hilemu PRIVATE hilemu::compile_options hilemu::common hilemu::hil hilemu::dbc hilemu::can_io hilemu::manoeuvres hilemu::sweep

@@ -20,6 +20,7 @@
 #include "sweep/plan.hpp"
 #include "sweep/report.hpp"
 #include "tools/hilemu/commands.hpp"
+#include "tools/hilemu/sweep_slurm_command.hpp"
 
 namespace hilemu::hil {
 
@@ -130,6 +131,8 @@ void add_sweep_command(CLI::App& app) {
   auto* report = command->add_subcommand("report", "merge DIR's results: report.csv, report.json, summary.md, plots");
   report->add_option("dir", arguments->out, "the sweep directory")->required();
   report->callback([arguments] { command_exit_status() = report_command(*arguments); });
+
+  add_sweep_slurm_command(*command);
 }
 
 }  // namespace hilemu::hil
