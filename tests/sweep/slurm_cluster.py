@@ -152,12 +152,14 @@ class SlurmCluster:
         self._wait(lambda: os.path.exists(self.munge_socket), "munged to create its socket")
 
     def _write_configuration(self):
-        self.node = socket.gethostname().split(".")[0]
+        # "localhost" for both daemons (slurmctld takes it as its own name whatever the host is called):
+        # no dependence on the machine's host name or on its resolution.
+        self.node = "localhost"
         for folder in ("state", "spool"):
             os.makedirs(self.path(folder), mode=0o755)
         settings = {
             "ClusterName": "hilemutest",
-            "SlurmctldHost": self.node + "(127.0.0.1)",
+            "SlurmctldHost": "localhost(127.0.0.1)",
             "SlurmctldPort": free_port(),
             "SlurmdPort": free_port(),
             "SlurmUser": "root",

@@ -77,7 +77,7 @@ std::vector<std::size_t> cases_to_rerun(const std::filesystem::path& out) {
   if (report.is_discarded()) throw Error(file.string() + ": not JSON");
   std::vector<std::size_t> indices;
   for (const char* key : {"failed", "errors", "missing"}) {
-    if (!report.contains(key)) continue;
+    if (!report.contains(key)) throw Error(file.string() + ": no \"" + key + "\" list of indices");
     for (const auto& index : report.at(key)) indices.push_back(index.get<std::size_t>());
   }
   std::sort(indices.begin(), indices.end());
