@@ -15,7 +15,10 @@ add_library(hilemu_emulator
   powertrain.cpp
   steering_system.cpp
   linearization.cpp
-  tires/tire_model.cpp)
+  differential.cpp
+  tires/tire_model.cpp
+  tires/tir_file.cpp
+  tires/magic_formula_6_tire.cpp)
 add_library(hilemu::emulator ALIAS hilemu_emulator)
 target_link_libraries(hilemu_emulator
   PUBLIC hilemu::compile_options hilemu::common Eigen3::Eigen
@@ -25,4 +28,5 @@ target_link_libraries(hilemu_emulator
 # bit-identical results everywhere.
 target_compile_definitions(hilemu_emulator PUBLIC EIGEN_DONT_VECTORIZE
   PRIVATE HILEMU_SOURCE_PRESETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/presets"
-          HILEMU_SOURCE_ROADS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/roads")
+          HILEMU_SOURCE_ROADS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/roads"
+          HILEMU_SOURCE_TIRES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tires/data")

@@ -12,6 +12,8 @@
 #include "emulator/bicycle_model.hpp"
 #include "emulator/data_file_lookup.hpp"
 #include "emulator/steering_system.hpp"
+#include "emulator/tires/magic_formula_6_tire.hpp"
+#include "emulator/tires/tir_file.hpp"
 
 namespace hilemu::emulator {
 namespace {
@@ -39,8 +41,17 @@ bool always(const VehicleParameters&) { return true; }
 bool electric(const VehicleParameters& p) { return p.powertrain.kind == PowertrainKind::electric; }
 bool combustion(const VehicleParameters& p) { return p.powertrain.kind == PowertrainKind::combustion; }
 bool all_wheel_drive(const VehicleParameters& p) { return p.powertrain.layout == DriveLayout::all_wheel_drive; }
-// The Magic Formula derives its stiffness from B*C*D*Fz; the other tire models need explicit ones.
-bool explicit_tire_stiffness(const VehicleParameters& p) { return p.tires.model != TireModelKind::magic_formula; }
+// The Magic Formula derives its stiffness from B*C*D*Fz (5.2/6.1: from the .tir file); the other tire
+// models need explicit ones.
+bool explicit_tire_stiffness(const VehicleParameters& p) {
+  return p.tires.model != TireModelKind::magic_formula && p.tires.model != TireModelKind::magic_formula_6;
+}
+bool limited_slip_front(const VehicleParameters& p) {
+  return p.powertrain.differential.front.kind == DifferentialKind::limited_slip;
+}
+bool limited_slip_rear(const VehicleParameters& p) {
+  return p.powertrain.differential.rear.kind == DifferentialKind::limited_slip;
+}
 
 struct NumberField {
   std::string_view table;
@@ -160,6 +171,11 @@ const std::vector<NumberField>& number_fields() {
       HILEMU_FIELD("powertrain.combustion", "downshift_speed_rpm", powertrain.combustion.downshift_speed, within("rpm", 100.0, 20000.0), rpm, combustion),
       HILEMU_FIELD("powertrain.combustion", "min_shift_interval_s", powertrain.combustion.min_shift_interval, within("s", 0.0, 10.0), 1.0, combustion),
 
+      HILEMU_FIELD("differential", "front_torque_bias_ratio", powertrain.differential.front.torque_bias_ratio, within("-", 1.0, 20.0), 1.0, limited_slip_front),
+      HILEMU_FIELD("differential", "front_preload_n_m", powertrain.differential.front.preload, within("N m", 0.0, 5000.0), 1.0, limited_slip_front),
+      HILEMU_FIELD("differential", "rear_torque_bias_ratio", powertrain.differential.rear.torque_bias_ratio, within("-", 1.0, 20.0), 1.0, limited_slip_rear),
+      HILEMU_FIELD("differential", "rear_preload_n_m", powertrain.differential.rear.preload, within("N m", 0.0, 5000.0), 1.0, limited_slip_rear),
+
       HILEMU_FIELD("bicycle", "min_speed_m_per_s", bicycle.min_speed, within("m/s", 0.1, 10.0)),
       HILEMU_FIELD("integration", "max_internal_step_s", integration.max_internal_step, within("s", 1e-5, 0.01)),
   };
@@ -202,7 +218,10 @@ const std::vector<StringField>& string_fields() {
       {"vehicle", "name", {}},
       {"vehicle", "description", {}},
       {"vehicle", "model", {"two_track", "bicycle"}},
-      {"tires", "model", {"dugoff", "magic_formula", "saturating"}},
+      {"tires", "model", {"dugoff", "magic_formula", "saturating", "magic_formula_6"}},
+      {"tires", "tir_file", {}},
+      {"differential", "front", {"open", "limited_slip", "locked"}},
+      {"differential", "rear", {"open", "limited_slip", "locked"}},
       {"powertrain", "type", {"electric", "combustion"}},
       {"powertrain", "layout", {"fwd", "rwd", "awd"}},
   };
@@ -326,6 +345,38 @@ class Reader {
     }
   }
 
+  // tires.tir_file (magic_formula_6 only): a path relative to the preset's directory, else to the
+  // shipped tire data (a preset directory's ../tires, then the source tree's emulator/tires/data).
+  void read_tir_file(VehicleParameters& parameters) const {
+    const toml::node* value = node("tires", "tir_file");
+    if (parameters.tires.model != TireModelKind::magic_formula_6) {
+      if (value != nullptr) fail(value, "tires.tir_file: not used with this vehicle's tires.model; remove it");
+      return;
+    }
+    const std::string name = read_string("tires", "tir_file", true);
+    const std::filesystem::path given{name};
+    const std::filesystem::path preset_directory = std::filesystem::path{source_}.parent_path();
+    std::vector<std::filesystem::path> candidates;
+    if (given.is_absolute()) {
+      candidates.push_back(given);
+    } else {
+      candidates = {preset_directory / given, preset_directory / ".." / "tires" / given,
+                    std::filesystem::path{HILEMU_SOURCE_TIRES_DIR} / given};
+    }
+    std::error_code error;
+    for (const std::filesystem::path& candidate : candidates) {
+      if (!std::filesystem::is_regular_file(candidate, error)) continue;
+      TirFile file = emulator::read_tir_file(candidate);
+      parameters.tires.tir_file = candidate.string();
+      parameters.tires.tir = std::make_shared<const MagicFormulaCoefficientSet>(file.coefficients);
+      parameters.tires.tir_warnings = std::move(file.warnings);
+      return;
+    }
+    std::string searched;
+    for (const std::filesystem::path& candidate : candidates) searched.append(" ").append(candidate.string());
+    fail(value, "tires.tir_file: no such .tir file '" + name + "'; searched:" + searched);
+  }
+
   void read_magic_formula(VehicleParameters& parameters) const {
     for (std::size_t index = 0; index < magic_formula_conditions.size(); ++index) {
       const std::string path = join_path(magic_formula_table, magic_formula_conditions[index]);
@@ -348,6 +399,7 @@ class Reader {
   static std::string context(std::string_view table) {
     if (table.starts_with("powertrain.")) return "powertrain.type";
     if (table == "tires") return "tires.model";
+    if (table == "differential") return "differential.front / differential.rear";
     return "powertrain.layout";
   }
 
@@ -435,9 +487,19 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
   parameters.model =
       reader.read_string("vehicle", "model", true) == "bicycle" ? ModelKind::bicycle : ModelKind::two_track;
   const std::string tire = reader.read_string("tires", "model", true);
-  parameters.tires.model = tire == "magic_formula" ? TireModelKind::magic_formula
-                           : tire == "saturating"  ? TireModelKind::saturating
-                                                   : TireModelKind::dugoff;
+  parameters.tires.model = tire == "magic_formula"     ? TireModelKind::magic_formula
+                           : tire == "magic_formula_6" ? TireModelKind::magic_formula_6
+                           : tire == "saturating"      ? TireModelKind::saturating
+                                                       : TireModelKind::dugoff;
+  reader.read_tir_file(parameters);
+  auto differential_kind = [&](std::string_view key) {
+    const std::string kind = reader.read_string("differential", key, false);
+    return kind == "limited_slip" ? DifferentialKind::limited_slip
+           : kind == "locked"     ? DifferentialKind::locked
+                                  : DifferentialKind::open;
+  };
+  parameters.powertrain.differential.front.kind = differential_kind("front");
+  parameters.powertrain.differential.rear.kind = differential_kind("rear");
   parameters.powertrain.kind = reader.read_string("powertrain", "type", true) == "combustion"
                                    ? PowertrainKind::combustion
                                    : PowertrainKind::electric;
@@ -494,6 +556,8 @@ std::string tire_model_name(TireModelKind kind) {
   switch (kind) {
     case TireModelKind::magic_formula:
       return "magic_formula";
+    case TireModelKind::magic_formula_6:
+      return "magic_formula_6";
     case TireModelKind::saturating:
       return "saturating";
     case TireModelKind::dugoff:
@@ -543,7 +607,11 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   // would make a car without grip that never stops.
   const double load_front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
   const double load_rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
-  if (p.tires.model != TireModelKind::magic_formula) {
+  if (p.tires.model == TireModelKind::magic_formula_6 && p.tires.tir == nullptr) {
+    fail("tires.model",
+         "the magic_formula_6 tire model needs tires.tir_file (a .tir file of MF 5.2 / 6.1 coefficients)");
+  }
+  if (explicit_tire_stiffness(p)) {
     const std::string model = tire_model_name(p.tires.model);
     struct Stiffness {
       std::string_view key;
@@ -585,10 +653,15 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   // (C tau R^2/(sigma J)); refuse an internal step the model cannot integrate.
   const double slope = p.tires.magic_formula[0].stiffness_factor * p.tires.magic_formula[0].shape_factor *
                        p.tires.magic_formula[0].peak_factor;
-  const double stiffness_front =
+  double stiffness_front =
       p.tires.model == TireModelKind::magic_formula ? slope * load_front : p.tires.longitudinal_stiffness_front;
-  const double stiffness_rear =
+  double stiffness_rear =
       p.tires.model == TireModelKind::magic_formula ? slope * load_rear : p.tires.longitudinal_stiffness_rear;
+  if (p.tires.model == TireModelKind::magic_formula_6) {
+    const MagicFormula6 formula{*p.tires.tir};
+    stiffness_front = formula.evaluate(0.0, 0.0, 0.0, load_front, 1.0).longitudinal_stiffness;
+    stiffness_rear = formula.evaluate(0.0, 0.0, 0.0, load_rear, 1.0).longitudinal_stiffness;
+  }
   const double radius2 = p.wheels.radius * p.wheels.radius;
   const double sigma = p.tires.relaxation_length_longitudinal;
   const double stiff = std::max(stiffness_front * radius2 / (sigma * p.wheels.inertia_front),

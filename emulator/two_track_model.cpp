@@ -93,6 +93,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
       aerodynamics_(parameters.aero),
       brakes_(parameters.brakes, step_size),
       powertrain_(parameters.powertrain),
+      differentials_(parameters.powertrain.differential, substep_),
       steering_(parameters.steering),
       constants_(std::make_unique<Constants>()),
       context_(std::make_unique<StageContext>()) {
@@ -490,8 +491,18 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
                           (share[rear_left] * external[rear_left] * c.inverse_wheel_inertia[rear_left] +
                            share[rear_right] * external[rear_right] * c.inverse_wheel_inertia[rear_right]);
   const double shaft = (drive_.wheel_torque - drive_.driveline_inertia * weighted) * driveline_coupling_;
+  PerWheel<double> wheel_torque;
+  for (std::size_t i = 0; i < wheel::count; ++i) wheel_torque[i] = share[i] * shaft + external[i];
+  if (!differentials_.all_open()) {  // limited-slip / locked axles move torque between their wheels
+    PerWheel<double> speed, drive;
+    for (std::size_t i = 0; i < wheel::count; ++i) {
+      speed[i] = x[wheel_speed + static_cast<int>(i)];
+      drive[i] = share[i] * shaft;
+    }
+    differentials_.couple(speed, drive, c.inverse_wheel_inertia, wheel_torque);
+  }
   for (std::size_t i = 0; i < wheel::count; ++i) {
-    rate[wheel_speed + static_cast<int>(i)] = (share[i] * shaft + external[i]) * c.inverse_wheel_inertia[i];
+    rate[wheel_speed + static_cast<int>(i)] = wheel_torque[i] * c.inverse_wheel_inertia[i];
   }
 
   // Steering: aligning torque of the front tires about the kingpins, pneumatic trail falling with

@@ -11,6 +11,7 @@
 
 #include "emulator/aerodynamics.hpp"
 #include "emulator/brake_system.hpp"
+#include "emulator/differential.hpp"
 #include "emulator/powertrain.hpp"
 #include "emulator/steering_system.hpp"
 #include "emulator/tires/tire_model_variant.hpp"
@@ -82,6 +83,7 @@ class TwoTrackModel final : public VehicleModel {
   Aerodynamics aerodynamics_;
   BrakeSystem brakes_;
   Powertrain powertrain_;
+  Differentials differentials_;
   SteeringSystem steering_;
 
   // Constants derived from the parameters (see the constructor for the formulas).

@@ -6,15 +6,18 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace hilemu::emulator {
 
 enum class ModelKind { two_track, bicycle };
-enum class TireModelKind { dugoff, magic_formula, saturating };
+enum class TireModelKind { dugoff, magic_formula, saturating, magic_formula_6 };
 enum class PowertrainKind { electric, combustion };
 enum class DriveLayout { front_wheel_drive, rear_wheel_drive, all_wheel_drive };
+
+struct MagicFormulaCoefficientSet;  // emulator/tires/tir_file.hpp
 
 struct ChassisParameters {
   double sprung_mass = 0.0;          // kg
@@ -88,6 +91,10 @@ struct TireParameters {
       {5.0, 2.0, 0.3, 1.0},    // snow
       {4.0, 2.0, 0.1, 1.0},    // ice
   }};
+  // magic_formula_6: the coefficients read from the preset's tires.tir_file (resolved path kept for messages).
+  std::string tir_file;
+  std::shared_ptr<const MagicFormulaCoefficientSet> tir;
+  std::vector<std::string> tir_warnings;  // the reader's warnings (unknown keys, file:line), for the caller to show
 };
 
 struct AeroParameters {
@@ -151,11 +158,23 @@ struct CombustionDriveParameters {
   double min_shift_interval = 0.0;       // s
 };
 
+// Per axle: how the axle's drive torque is split between its wheels (emulator/differential.hpp).
+enum class DifferentialKind { open, limited_slip, locked };
+struct AxleDifferentialParameters {
+  DifferentialKind kind = DifferentialKind::open;
+  double torque_bias_ratio = 1.0;  // limited_slip: largest ratio of the slower to the faster wheel's torque
+  double preload = 0.0;            // N·m, limited_slip: locking torque at zero drive torque
+};
+struct DifferentialParameters {
+  AxleDifferentialParameters front, rear;
+};
+
 struct PowertrainParameters {
   PowertrainKind kind = PowertrainKind::electric;
   DriveLayout layout = DriveLayout::rear_wheel_drive;
   double front_torque_share = 0.0;    // all_wheel_drive: fraction of the torque sent to the front axle
   double driveline_efficiency = 1.0;  // -
+  DifferentialParameters differential;
   ElectricDriveParameters electric;
   CombustionDriveParameters combustion;
 };

@@ -105,6 +105,8 @@ TireModelVariant make_tire(const TireParameters& parameters) {
   switch (parameters.model) {
     case TireModelKind::magic_formula:
       return MagicFormulaTire{parameters};
+    case TireModelKind::magic_formula_6:
+      return MagicFormula6Tire{parameters};
     case TireModelKind::saturating:
       return SaturatingTire{parameters};
     case TireModelKind::dugoff:
@@ -117,6 +119,8 @@ std::unique_ptr<TireModel> make_tire_model(const TireParameters& parameters) {
   switch (parameters.model) {
     case TireModelKind::magic_formula:
       return std::make_unique<MagicFormulaTire>(parameters);
+    case TireModelKind::magic_formula_6:
+      return std::make_unique<MagicFormula6Tire>(parameters);
     case TireModelKind::saturating:
       return std::make_unique<SaturatingTire>(parameters);
     case TireModelKind::dugoff:

@@ -6,12 +6,13 @@
 #include <variant>
 
 #include "emulator/tires/dugoff_tire.hpp"
+#include "emulator/tires/magic_formula_6_tire.hpp"
 #include "emulator/tires/magic_formula_tire.hpp"
 #include "emulator/tires/saturating_tire.hpp"
 
 namespace hilemu::emulator {
 
-using TireModelVariant = std::variant<DugoffTire, MagicFormulaTire, SaturatingTire>;
+using TireModelVariant = std::variant<DugoffTire, MagicFormulaTire, SaturatingTire, MagicFormula6Tire>;
 
 TireModelVariant make_tire(const TireParameters& parameters);
 

@@ -1,5 +1,8 @@
 add_executable(emulator_tests
   tire_model_test.cpp
+  tir_file_test.cpp
+  magic_formula_6_test.cpp
+  differential_test.cpp
   parameter_loader_test.cpp
   two_track_model_test.cpp
   standstill_test.cpp

@@ -194,6 +194,20 @@ EditedPreset preset_with(const std::string& key, const std::string& value) {
     const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
     return {text.replace(position, length, value), line};
   }
+  // No shipped car has a limited-slip differential (volvo_s90 has what the production car has, open
+  // ones): its keys are checked on volvo_s90 with both axles made limited-slip.
+  if (key.starts_with("differential.")) {
+    std::string text = preset_text("volvo_s90");
+    const std::string open = "front = \"open\"\nrear = \"open\"\n";
+    text.replace(text.find(open), open.size(),
+                 "front = \"limited_slip\"\nrear = \"limited_slip\"\nfront_torque_bias_ratio = 2.5\n"
+                 "front_preload_n_m = 50.0\nrear_torque_bias_ratio = 2.5\nrear_preload_n_m = 50.0\n");
+    const auto [position, length] = value_of(text, key.substr(0, dot), key.substr(dot + 1));
+    if (position != std::string::npos) {
+      const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
+      return {text.replace(position, length, value), line};
+    }
+  }
   ADD_FAILURE() << "no shipped preset has " << key;
   return {};
 }
@@ -333,12 +347,12 @@ std::string validation_error_of(const VehicleParameters& parameters) {
 
 // A preset written for the Magic Formula (no explicit stiffnesses) switched to Dugoff after loading,
 // as `hilemu scenario --tire dugoff` does, would be a car without grip that never stops: the check
-// names the keys it lacks and points at the file's [tires] table (line 45 of volvo_s90.toml).
+// names the keys it lacks and points at the file's [tires] table (line 46 of volvo_s90.toml).
 TEST(ParameterValidation, TireStiffnessesTheTireModelNeedsMustBeInTheFile) {
   VehicleParameters volvo = testing::preset("volvo_s90");
   volvo.tires.model = TireModelKind::dugoff;
   const std::string message = validation_error_of(volvo);
-  EXPECT_NE(message.find("volvo_s90.toml:45:1: error: tires: the dugoff tire model needs "
+  EXPECT_NE(message.find("volvo_s90.toml:46:1: error: tires: the dugoff tire model needs "
                          "tires.cornering_stiffness_front_n_per_rad"),
             std::string::npos)
       << message;

@@ -6,6 +6,7 @@ add_executable(manoeuvres_tests
   path_follower_test.cpp
   path_projection_test.cpp
   scenario_end_to_end_test.cpp
+  traction_and_balance_test.cpp
   butterworth_filter_test.cpp
   fmvss126_test.cpp
   road_scenarios_test.cpp)

@@ -40,6 +40,8 @@ const char* tire_name(emulator::TireModelKind kind) {
       return "magic_formula";
     case emulator::TireModelKind::saturating:
       return "saturating";
+    case emulator::TireModelKind::magic_formula_6:
+      return "magic_formula_6";
   }
   return "unknown";
 }

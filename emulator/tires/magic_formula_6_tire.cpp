@@ -1,0 +1,189 @@
+#include "emulator/tires/magic_formula_6_tire.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace hilemu::emulator {
+namespace {
+
+constexpr double epsilon = 1e-6;  // eps_x, eps_y, eps_K of the equations: keep B finite at D = 0
+// A_mu of eq. 4.E8 (MF 6.1): the friction scaling enters the shift terms degressively.
+constexpr double friction_degression = 10.0;
+
+double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+double cos_atan(double x) { return 1.0 / std::sqrt(1.0 + x * x); }  // cos(atan(x))
+// The argument of the sine (cosine): C atan(B x - E (B x - atan(B x))).
+double phase(double b, double c, double e, double x) {
+  const double bx = b * x;
+  return c * std::atan(bx - e * (bx - std::atan(bx)));
+}
+
+}  // namespace
+
+MagicFormula6::MagicFormula6(const MagicFormulaCoefficientSet& coefficients)
+    : c_(coefficients),
+      nominal_load_(coefficients.FNOMIN * coefficients.LFZO),
+      pressure_(coefficients.NOMPRES > 0.0 && coefficients.INFLPRES > 0.0
+                    ? (coefficients.INFLPRES - coefficients.NOMPRES) / coefficients.NOMPRES
+                    : 0.0) {}
+
+MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, double gamma, double fz,
+                                               double friction) const {
+  const MagicFormulaCoefficientSet& p = c_;
+  const bool mf61 = p.version == MagicFormulaVersion::mf61;
+  const double dfz = (fz - nominal_load_) / nominal_load_;  // eq. 4.E2a
+  const double dpi = pressure_;                             // eq. 4.E2b
+  // Road friction on the file's scaling factors (eqs. 4.E7-4.E8; the speed term LMUV is not used).
+  const double lmux = p.LMUX * friction, lmuy = p.LMUY * friction;
+  const double lmux_shift =
+      mf61 ? friction_degression * lmux / (1.0 + (friction_degression - 1.0) * lmux) : lmux;
+  const double lmuy_shift =
+      mf61 ? friction_degression * lmuy / (1.0 + (friction_degression - 1.0) * lmuy) : lmuy;
+  // Camber: 6.1 uses gamma* = sin(gamma) (eq. 4.E4), 5.2 the scaled gamma_x = gamma LGAX, gamma_y = gamma LGAY.
+  const double gamma_x = mf61 ? std::sin(gamma) : gamma * p.LGAX;
+  const double gamma_y = mf61 ? std::sin(gamma) : gamma * p.LGAY;
+
+  MagicFormulaSlipForces out;
+  // Pure longitudinal slip, eqs. 4.E9-4.E18.
+  const double shx = (p.PHX1 + p.PHX2 * dfz) * p.LHX;
+  const double kappa_x = kappa + shx;
+  const double cx = p.PCX1 * p.LCX;
+  const double mux = (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi) *
+                     (1.0 - p.PDX3 * gamma_x * gamma_x) * lmux;
+  const double dx = mux * fz;
+  const double ex = std::min(1.0, (p.PEX1 + p.PEX2 * dfz + p.PEX3 * dfz * dfz) * (1.0 - p.PEX4 * sign(kappa_x)) * p.LEX);
+  const double kx = fz * (p.PKX1 + p.PKX2 * dfz) * std::exp(p.PKX3 * dfz) * (1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi) *
+                    p.LKX;
+  const double bx = kx / (cx * dx + epsilon);
+  const double svx = fz * (p.PVX1 + p.PVX2 * dfz) * p.LVX * lmux_shift;
+  out.longitudinal_pure = dx * std::sin(phase(bx, cx, ex, kappa_x)) + svx;
+
+  // Pure lateral slip, eqs. 4.E19-4.E30 (6.1) and their 5.2 forms.
+  const double cy = p.PCY1 * p.LCY;
+  const double muy = (p.PDY1 + p.PDY2 * dfz) * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi) *
+                     (1.0 - p.PDY3 * gamma_y * gamma_y) * lmuy;
+  const double dy = muy * fz;
+  double kya = 0.0, shy = 0.0, svy = 0.0;
+  if (mf61) {
+    kya = p.PKY1 * nominal_load_ * (1.0 + p.PPY1 * dpi) * (1.0 - p.PKY3 * std::abs(gamma_y)) *
+          std::sin(p.PKY4 * std::atan(fz / ((p.PKY2 + p.PKY5 * gamma_y * gamma_y) * (1.0 + p.PPY2 * dpi) * nominal_load_))) *
+          p.LKY;
+    const double kyg0 = fz * (p.PKY6 + p.PKY7 * dfz) * (1.0 + p.PPY5 * dpi) * p.LKYC;
+    const double svyg = fz * (p.PVY3 + p.PVY4 * dfz) * gamma_y * p.LKYC * lmuy_shift;
+    svy = fz * (p.PVY1 + p.PVY2 * dfz) * p.LVY * lmuy_shift + svyg;
+    shy = (p.PHY1 + p.PHY2 * dfz) * p.LHY + (kyg0 * gamma_y - svyg) / (kya + std::copysign(epsilon, kya));
+  } else {
+    kya = p.PKY1 * nominal_load_ * std::sin(2.0 * std::atan(fz / (p.PKY2 * nominal_load_))) *
+          (1.0 - p.PKY3 * std::abs(gamma_y)) * p.LKY;
+    svy = fz * ((p.PVY1 + p.PVY2 * dfz) * p.LVY + (p.PVY3 + p.PVY4 * dfz) * gamma_y) * lmuy;
+    shy = (p.PHY1 + p.PHY2 * dfz) * p.LHY + p.PHY3 * gamma_y;
+  }
+  const double alpha_y = alpha + shy;
+  const double camber_shape = mf61 ? 1.0 + p.PEY5 * gamma_y * gamma_y : 1.0;
+  const double ey =
+      std::min(1.0, (p.PEY1 + p.PEY2 * dfz) * (camber_shape - (p.PEY3 + p.PEY4 * gamma_y) * sign(alpha_y)) * p.LEY);
+  const double by = kya / (cy * dy + epsilon);
+  out.lateral_pure = dy * std::sin(phase(by, cy, ey, alpha_y)) + svy;
+
+  // Combined slip, eqs. 4.E50-4.E57 (longitudinal) and 4.E58-4.E67 (lateral). Without the R
+  // coefficients the weights are 1 (cos 0 / cos 0): pure slip.
+  const double bxa = (p.RBX1 + p.RBX3 * gamma_x * gamma_x) * cos_atan(p.RBX2 * kappa) * p.LXAL;
+  const double cxa = p.RCX1;
+  const double exa = std::min(1.0, p.REX1 + p.REX2 * dfz);
+  const double shxa = p.RHX1;
+  const double gxa = std::cos(phase(bxa, cxa, exa, alpha + shxa)) / std::cos(phase(bxa, cxa, exa, shxa));
+  out.longitudinal = gxa * out.longitudinal_pure;
+
+  const double byk = (p.RBY1 + p.RBY4 * gamma_y * gamma_y) * cos_atan(p.RBY2 * (alpha - p.RBY3)) * p.LYKA;
+  const double cyk = p.RCY1;
+  const double eyk = std::min(1.0, p.REY1 + p.REY2 * dfz);
+  const double shyk = p.RHY1 + p.RHY2 * dfz;
+  const double gyk = std::cos(phase(byk, cyk, eyk, kappa + shyk)) / std::cos(phase(byk, cyk, eyk, shyk));
+  const double dvyk = muy * fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gamma_y) * cos_atan(p.RVY4 * alpha);
+  const double svyk = dvyk * std::sin(p.RVY5 * std::atan(p.RVY6 * kappa)) * p.LVYKA;
+  out.lateral = gyk * out.lateral_pure + svyk;
+
+  out.longitudinal_stiffness = kx;
+  out.cornering_stiffness = kya;
+  out.longitudinal_friction = mux;
+  out.lateral_friction = muy;
+  return out;
+}
+
+namespace {
+// The slip (>= 0) where |force(slip)| peaks over [0, 1], or infinity when it still rises at 1: a grid
+// then a golden-section refinement of the best cell.
+template <typename Force>
+double peak_of(Force force) {
+  constexpr int cells = 1000;
+  constexpr double span = 1.0;
+  int best = 0;
+  double best_value = 0.0;
+  for (int i = 1; i <= cells; ++i) {
+    const double value = std::abs(force(span * i / cells));
+    if (value > best_value) {
+      best_value = value;
+      best = i;
+    }
+  }
+  if (best == cells) return std::numeric_limits<double>::infinity();
+  double low = span * (best - 1) / cells, high = span * (best + 1) / cells;
+  constexpr double golden = 0.6180339887498949;
+  for (int i = 0; i < 60; ++i) {
+    const double a = high - golden * (high - low), b = low + golden * (high - low);
+    if (std::abs(force(a)) < std::abs(force(b))) {
+      low = a;
+    } else {
+      high = b;
+    }
+  }
+  return 0.5 * (low + high);
+}
+
+const MagicFormulaCoefficientSet& coefficients_of(const TireParameters& parameters) {
+  if (parameters.tir == nullptr) throw std::logic_error("magic_formula_6 tire without .tir coefficients");
+  return *parameters.tir;
+}
+}  // namespace
+
+MagicFormula6Tire::MagicFormula6Tire(const TireParameters& parameters) : formula_(coefficients_of(parameters)) {
+  const double load = formula_.nominal_load();
+  const double longitudinal =
+      peak_of([&](double slip) { return formula_.evaluate(slip, 0.0, 0.0, load, 1.0).longitudinal_pure; });
+  const double lateral =
+      peak_of([&](double slip) { return formula_.evaluate(0.0, slip, 0.0, load, 1.0).lateral_pure; });
+  peak_slip_ = std::min(longitudinal, lateral);
+}
+
+TireForces MagicFormula6Tire::evaluate(const TireInput& input, Axle) const {
+  if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) {
+    return {0.0, 0.0, no_force_relaxation_speed, no_force_relaxation_speed};
+  }
+  const double inverse_speed = 1.0 / input.reference_speed;
+  const double slip_ratio = input.slip_velocity_longitudinal * inverse_speed;
+  const double tan_slip_angle = -input.slip_velocity_lateral * inverse_speed;  // ISO alpha*
+  // No camber: the interface does not tell left from right wheels (docs/model.md section 7).
+  const MagicFormulaSlipForces f =
+      formula_.evaluate(slip_ratio, tan_slip_angle, 0.0, input.vertical_force, input.friction);
+  // Secant ratios against the slopes at zero slip at this load (at least 1: the carcass never
+  // relaxes slower than in the linear range, also where a shift term makes a force at zero slip).
+  constexpr double force_floor = 1e-6;  // N
+  const double ratio_x =
+      (std::abs(f.longitudinal_stiffness * slip_ratio) + force_floor) / (std::abs(f.longitudinal) + force_floor);
+  const double ratio_y =
+      (std::abs(f.cornering_stiffness * tan_slip_angle) + force_floor) / (std::abs(f.lateral) + force_floor);
+  return {f.longitudinal, f.lateral, input.reference_speed * std::max(1.0, ratio_x),
+          input.reference_speed * std::max(1.0, ratio_y)};
+}
+
+double MagicFormula6Tire::cornering_stiffness(Axle, double vertical_force) const {
+  return -formula_.evaluate(0.0, 0.0, 0.0, vertical_force, 1.0).cornering_stiffness;  // ISO -> this model's sign
+}
+
+double MagicFormula6Tire::longitudinal_stiffness(Axle, double vertical_force) const {
+  return formula_.evaluate(0.0, 0.0, 0.0, vertical_force, 1.0).longitudinal_stiffness;
+}
+
+}  // namespace hilemu::emulator

@@ -1,0 +1,66 @@
+#pragma once
+// Magic Formula 5.2 / 6.1 from a .tir file (Pacejka, Tire and Vehicle Dynamics, 3rd ed. 2012, section
+// 4.3.2 and appendix 3, eqs. 4.E1-4.E67): load sensitivity through dfz = (Fz - Fz0')/Fz0', camber,
+// inflation pressure (dpi, 6.1), combined slip through the weighting functions Gxa and Gyk. Turn slip
+// is not modelled (all zeta factors 1) and the aligning moment is not evaluated (the two-track model
+// has its own trail model): docs/model.md section 7.
+// The formula works in the ISO signs of the file (positive slip angle, negative lateral force); the
+// tire model turns the model's tan(alpha) (positive gives a leftward force) into alpha* = -tan(alpha).
+// Road friction scales the friction factors: lambda*_mu = LMUX (LMUY) times the road's mu, so a road
+// of mu = 1 is the surface the file was measured on.
+
+#include <memory>
+
+#include "emulator/tires/tir_file.hpp"
+#include "emulator/tires/tire_model.hpp"
+
+namespace hilemu::emulator {
+
+struct MagicFormulaSlipForces {
+  double longitudinal_pure = 0.0;         // N, Fx0
+  double lateral_pure = 0.0;              // N, Fy0 (ISO)
+  double longitudinal = 0.0;              // N, Fx = Gxa Fx0
+  double lateral = 0.0;                   // N, Fy = Gyk Fy0 + SVyk (ISO)
+  double longitudinal_stiffness = 0.0;    // N per unit slip, Kxk
+  double cornering_stiffness = 0.0;       // N/rad, Kya (ISO: negative)
+  double longitudinal_friction = 0.0;     // mu_x
+  double lateral_friction = 0.0;          // mu_y
+};
+
+// The formula alone, in the file's ISO signs.
+class MagicFormula6 {
+ public:
+  explicit MagicFormula6(const MagicFormulaCoefficientSet& coefficients);
+
+  // slip ratio kappa, alpha* = tan(alpha) (ISO), inclination gamma (rad, ISO), load Fz (N) > 0,
+  // road friction mu (multiplies LMUX, LMUY).
+  MagicFormulaSlipForces evaluate(double slip_ratio, double tan_slip_angle, double camber, double vertical_force,
+                                  double friction) const;
+  const MagicFormulaCoefficientSet& coefficients() const { return c_; }
+  double nominal_load() const { return nominal_load_; }  // Fz0' = FNOMIN * LFZO
+
+ private:
+  MagicFormulaCoefficientSet c_;
+  double nominal_load_;
+  double pressure_;  // dpi = (INFLPRES - NOMPRES) / NOMPRES, 0 without both
+};
+
+class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
+ public:
+  // parameters.tir holds the coefficients (the preset's tires.tir_file).
+  explicit MagicFormula6Tire(const TireParameters& parameters);
+
+  TireForces evaluate(const TireInput& input, Axle axle) const;
+
+  double cornering_stiffness(Axle axle, double vertical_force) const override;
+  double longitudinal_stiffness(Axle axle, double vertical_force) const override;
+  double peak_slip() const override { return peak_slip_; }
+  std::string_view name() const override { return "magic_formula_6"; }
+  const MagicFormula6& formula() const { return formula_; }
+
+ private:
+  MagicFormula6 formula_;
+  double peak_slip_;  // the smaller of the pure-slip peaks at Fz0' on a mu = 1 road
+};
+
+}  // namespace hilemu::emulator

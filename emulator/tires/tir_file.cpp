@@ -1,0 +1,346 @@
+#include "emulator/tires/tir_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace hilemu::emulator {
+namespace {
+
+struct CoefficientField {
+  std::string_view section;
+  std::string_view key;
+  double MagicFormulaCoefficientSet::*member;
+};
+
+const std::vector<CoefficientField>& coefficient_fields() {
+#define HILEMU_TIR_FIELD(section, key, default_value) {#section, #key, &MagicFormulaCoefficientSet::key},
+  static const std::vector<CoefficientField> fields{HILEMU_TIR_COEFFICIENTS(HILEMU_TIR_FIELD)};
+#undef HILEMU_TIR_FIELD
+  return fields;
+}
+
+// Keys without which the formula is undefined (a divisor or the peak); every other one defaults.
+const std::set<std::string_view>& required_keys() {
+  static const std::set<std::string_view> keys{"UNLOADED_RADIUS", "FNOMIN", "PCX1", "PDX1", "PKX1",
+                                               "PCY1",            "PDY1",   "PKY1", "PKY2"};
+  return keys;
+}
+
+// Keys of the format this model reads but does not use (the vertical model beyond the stiffness, the
+// simulation controls): accepted without a warning. docs/model.md section 7 lists what is not modelled.
+const std::map<std::string_view, std::set<std::string_view>>& accepted_unused_keys() {
+  static const std::map<std::string_view, std::set<std::string_view>> keys{
+      {"MDI_HEADER", {"FILE_TYPE", "FILE_VERSION", "FILE_FORMAT"}},
+      {"UNITS", {"LENGTH", "FORCE", "ANGLE", "MASS", "TIME"}},
+      {"MODEL",
+       {"PROPERTY_FILE_FORMAT", "FITTYP", "TYRESIDE", "LONGVL", "VXLOW", "ROAD_INCREMENT", "ROAD_DIRECTION",
+        "USE_MODE", "MFSAFE1", "MFSAFE2", "MFSAFE3", "TYPE"}},
+      {"VERTICAL",
+       {"BREFF", "DREFF", "FREFF", "Q_RE0", "Q_V1", "Q_V2", "Q_FZ1", "Q_FZ2", "Q_FZ3", "Q_FCX", "Q_FCY", "Q_FCY2",
+        "Q_CAM", "Q_CAM1", "Q_CAM2", "Q_CAM3", "Q_FYS1", "Q_FYS2", "Q_FYS3", "PFZ1", "BOTTOM_OFFST", "BOTTOM_STIFF"}},
+      {"OPERATING_CONDITIONS", {}},
+      {"DIMENSION", {}},
+      {"SCALING_COEFFICIENTS", {"LSGKP", "LSGAL", "LGYR", "LCZ", "LMUX_STAR", "LMUY_STAR"}},
+      {"LONGITUDINAL_COEFFICIENTS", {}},
+      {"LATERAL_COEFFICIENTS", {}},
+      {"ALIGNING_COEFFICIENTS", {"QBZ7", "QBZ8", "QDZ5", "QTZ1", "MBELT"}},
+  };
+  return keys;
+}
+
+// Sections of the format that describe what this model does not compute (overturning and rolling
+// moments, turn slip, the contact patch, the fitted ranges): their contents are ignored with one
+// warning per section.
+const std::set<std::string_view>& ignored_sections() {
+  static const std::set<std::string_view> sections{
+      "SHAPE",          "OVERTURNING_COEFFICIENTS", "ROLLING_COEFFICIENTS",    "TURNSLIP_COEFFICIENTS",
+      "STRUCTURAL",     "CONTACT_PATCH",            "INFLATION_PRESSURE_RANGE", "VERTICAL_FORCE_RANGE",
+      "LONG_SLIP_RANGE", "SLIP_ANGLE_RANGE",        "INCLINATION_ANGLE_RANGE",  "TIRE_CONDITIONS",
+      "TYRE_CONDITIONS"};
+  return sections;
+}
+
+std::string upper(std::string_view text) {
+  std::string result{text};
+  for (char& c : result) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return result;
+}
+
+std::string_view trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r");
+  return text.substr(first, last - first + 1);
+}
+
+struct Value {
+  std::string text;  // the string (quotes removed) or the number as written
+  bool quoted = false;
+  int line = 0;
+  int column = 0;  // 1-based, of the value's first character
+};
+
+struct Parsed {
+  // section -> key -> value; the section's header line
+  std::map<std::string, std::map<std::string, Value>> sections;
+  std::map<std::string, int> section_lines;
+};
+
+class Parser {
+ public:
+  explicit Parser(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(int line, int column, const std::string& message) const {
+    std::ostringstream text;
+    text << source_ << ':' << line;
+    if (column > 0) text << ':' << column;
+    text << ": error: " << message;
+    throw TirFileError(text.str());
+  }
+  void warn(int line, const std::string& message) {
+    warnings_.emplace_back(line, source_ + ':' + std::to_string(line) + ": warning: " + message);
+  }
+
+  Parsed parse(std::string_view text) {
+    Parsed parsed;
+    std::string section;
+    int line_number = 0;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+      const std::size_t end = std::min(text.find('\n', start), text.size());
+      const std::string_view raw = text.substr(start, end - start);
+      start = end + 1;
+      ++line_number;
+      const std::string_view line = trim(strip_comment(raw));
+      if (line.empty()) {
+        if (end == text.size()) break;
+        continue;
+      }
+      if (line.front() == '[') {
+        if (line.back() != ']') fail(line_number, column_of(raw, line), "expected ']' closing the section name");
+        section = upper(trim(line.substr(1, line.size() - 2)));
+        if (parsed.section_lines.contains(section)) fail(line_number, column_of(raw, line), "section [" + section + "] given twice");
+        parsed.section_lines[section] = line_number;
+        parsed.sections[section];
+        if (ignored_sections().contains(section)) {
+          warn(line_number, "section [" + section + "] is not used by this tire model (not modelled); ignored");
+        } else if (!accepted_unused_keys().contains(section)) {
+          warn(line_number, "unknown section [" + section + "]; ignored");
+        }
+      } else if (ignored_sections().contains(section) || (!section.empty() && !accepted_unused_keys().contains(section))) {
+        // contents of an ignored section: not parsed (e.g. the [SHAPE] table has no '=')
+      } else {
+        const std::size_t equals = line.find('=');
+        if (equals == std::string_view::npos) fail(line_number, column_of(raw, line), "expected KEY = value");
+        if (section.empty()) fail(line_number, column_of(raw, line), "a key before the first [SECTION]");
+        const std::string key = upper(trim(line.substr(0, equals)));
+        if (key.empty()) fail(line_number, column_of(raw, line), "missing key before '='");
+        const std::string_view value_text = trim(line.substr(equals + 1));
+        Value value;
+        value.line = line_number;
+        value.column = value_text.empty() ? column_of(raw, line) + static_cast<int>(equals) + 1
+                                          : column_of(raw, value_text);
+        if (value_text.empty()) fail(line_number, value.column, key + ": missing value after '='");
+        if (value_text.front() == '\'' || value_text.front() == '"') {
+          if (value_text.size() < 2 || value_text.back() != value_text.front())
+            fail(line_number, value.column, key + ": unterminated string");
+          value.text = std::string{value_text.substr(1, value_text.size() - 2)};
+          value.quoted = true;
+        } else {
+          value.text = std::string{value_text};
+        }
+        auto& keys = parsed.sections[section];
+        if (keys.contains(key)) {
+          fail(line_number, column_of(raw, line),
+               key + " given twice in [" + section + "] (first at line " + std::to_string(keys[key].line) + ")");
+        }
+        keys[key] = value;
+      }
+      if (end == text.size()) break;
+    }
+    return parsed;
+  }
+
+  double number(const Value& value, const std::string& key) const {
+    if (value.quoted) fail(value.line, value.column, key + ": expected a number, not a string");
+    double result = 0.0;
+    const char* first = value.text.data();
+    const char* last = first + value.text.size();
+    if (*first == '+') ++first;
+    const auto [end, error] = std::from_chars(first, last, result);
+    if (error != std::errc{} || end != last) {
+      const int offset = static_cast<int>(end - value.text.data());
+      fail(value.line, value.column + (error != std::errc{} ? 0 : offset),
+           key + ": '" + value.text + "' is not a number");
+    }
+    if (!std::isfinite(result)) fail(value.line, value.column, key + ": value must be finite");
+    return result;
+  }
+
+  // In file order.
+  std::vector<std::string> take_warnings() {
+    std::stable_sort(warnings_.begin(), warnings_.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::string> result;
+    for (auto& warning : warnings_) result.push_back(std::move(warning.second));
+    return result;
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  // The line without its `$` or `!` comment (outside quotes).
+  static std::string_view strip_comment(std::string_view line) {
+    char quote = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote != 0) {
+        if (c == quote) quote = 0;
+      } else if (c == '\'' || c == '"') {
+        quote = c;
+      } else if (c == '$' || c == '!') {
+        return line.substr(0, i);
+      }
+    }
+    return line;
+  }
+  static int column_of(std::string_view raw, std::string_view part) {
+    return static_cast<int>(part.data() - raw.data()) + 1;
+  }
+
+  std::string source_;
+  std::vector<std::pair<int, std::string>> warnings_;
+};
+
+// The [UNITS] the coefficients are written in: SI only (the coefficients of the formula are not
+// converted; a file in mm or kN would give forces off by 1000).
+void check_units(const Parser& parser, const Parsed& parsed) {
+  const auto units = parsed.sections.find("UNITS");
+  if (units == parsed.sections.end()) return;
+  const std::map<std::string_view, std::set<std::string_view>> si{
+      {"LENGTH", {"METER", "METRE", "M"}}, {"FORCE", {"NEWTON", "N"}},      {"ANGLE", {"RADIAN", "RADIANS", "RAD"}},
+      {"MASS", {"KG", "KILOGRAM"}},        {"TIME", {"SECOND", "SECONDS", "SEC", "S"}}};
+  for (const auto& [key, value] : units->second) {
+    const auto allowed = si.find(key);
+    if (allowed == si.end()) continue;
+    if (!allowed->second.contains(upper(value.text))) {
+      parser.fail(value.line, value.column,
+                  "[UNITS] " + key + " = '" + value.text + "': only SI units are supported (the coefficients are not converted)");
+    }
+  }
+}
+
+}  // namespace
+
+TirFile parse_tir(std::string_view text, const std::string& source_name) {
+  Parser parser{source_name};
+  const Parsed parsed = parser.parse(text);
+  check_units(parser, parsed);
+
+  TirFile result;
+  MagicFormulaCoefficientSet& c = result.coefficients;
+  const auto model = parsed.sections.find("MODEL");
+  const Value* fittyp_value = nullptr;
+  if (model != parsed.sections.end()) {
+    const auto found = model->second.find("FITTYP");
+    if (found != model->second.end()) fittyp_value = &found->second;
+  }
+  if (fittyp_value == nullptr) {
+    parser.fail(model != parsed.sections.end() ? parsed.section_lines.at("MODEL") : 1, 0,
+                "missing key 'FITTYP' in [MODEL] (61/62: MF 6.1, 6/21: MF 5.2)");
+  }
+  const double fittyp = parser.number((*fittyp_value), "FITTYP");
+  if (fittyp == 61.0 || fittyp == 62.0) {
+    c.version = MagicFormulaVersion::mf61;
+  } else if (fittyp == 6.0 || fittyp == 21.0) {
+    c.version = MagicFormulaVersion::mf52;
+  } else {
+    parser.fail((*fittyp_value).line, (*fittyp_value).column,
+                "FITTYP = " + (*fittyp_value).text + " is not supported: 61/62 (MF 6.1) or 6/21 (MF 5.2)");
+  }
+  c.fittyp = static_cast<int>(fittyp);
+
+  std::map<std::pair<std::string_view, std::string_view>, const CoefficientField*> by_key;
+  for (const CoefficientField& field : coefficient_fields()) by_key[{field.section, field.key}] = &field;
+  for (const auto& [section, keys] : parsed.sections) {
+    const auto accepted = accepted_unused_keys().find(section);
+    if (accepted == accepted_unused_keys().end()) continue;  // ignored or unknown: warned at its header
+    for (const auto& [key, value] : keys) {
+      const auto field = by_key.find({section, key});
+      if (field != by_key.end()) {
+        c.*(field->second->member) = parser.number(value, key);
+      } else if (!accepted->second.contains(key)) {
+        parser.warn(value.line, "unknown key '" + key + "' in [" + section + "]; ignored");
+      }
+    }
+  }
+  for (const CoefficientField& field : coefficient_fields()) {
+    if (!required_keys().contains(field.key)) continue;
+    const auto section = parsed.sections.find(std::string{field.section});
+    if (section != parsed.sections.end() && section->second.contains(std::string{field.key})) continue;
+    parser.fail(section != parsed.sections.end() ? parsed.section_lines.at(std::string{field.section}) : 1, 0,
+                "missing key '" + std::string{field.key} + "' in [" + std::string{field.section} + "]");
+  }
+  if (c.version == MagicFormulaVersion::mf61 && !parsed.sections.at("LATERAL_COEFFICIENTS").contains("PKY4")) {
+    parser.fail(parsed.section_lines.at("LATERAL_COEFFICIENTS"), 0,
+                "missing key 'PKY4' in [LATERAL_COEFFICIENTS] (MF 6.1 needs it; MF 5.2 fixes it at 2)");
+  }
+  // Physical checks at the key that is wrong.
+  auto where = [&](std::string_view section, std::string_view key) -> const Value& {
+    return parsed.sections.at(std::string{section}).at(std::string{key});
+  };
+  auto positive = [&](std::string_view section, std::string_view key, double value, const std::string& why) {
+    if (!(value > 0.0)) parser.fail(where(section, key).line, where(section, key).column, std::string{key} + " must be > 0 (" + why + ")");
+  };
+  positive("VERTICAL", "FNOMIN", c.FNOMIN, "the nominal load, N");
+  positive("DIMENSION", "UNLOADED_RADIUS", c.UNLOADED_RADIUS, "m");
+  positive("LONGITUDINAL_COEFFICIENTS", "PCX1", c.PCX1, "the shape factor");
+  positive("LONGITUDINAL_COEFFICIENTS", "PDX1", c.PDX1, "the friction at the nominal load");
+  positive("LONGITUDINAL_COEFFICIENTS", "PKX1", c.PKX1, "the slip stiffness per load at the nominal load");
+  positive("LATERAL_COEFFICIENTS", "PCY1", c.PCY1, "the shape factor");
+  positive("LATERAL_COEFFICIENTS", "PDY1", c.PDY1, "the friction at the nominal load");
+  if (!(c.PKY1 < 0.0)) {
+    parser.fail(where("LATERAL_COEFFICIENTS", "PKY1").line, where("LATERAL_COEFFICIENTS", "PKY1").column,
+                "PKY1 must be < 0: the ISO sign convention of .tir files (a positive slip angle gives a negative "
+                "lateral force); this value would push the tire towards its slip");
+  }
+  if (c.PKY2 == 0.0) {
+    parser.fail(where("LATERAL_COEFFICIENTS", "PKY2").line, where("LATERAL_COEFFICIENTS", "PKY2").column,
+                "PKY2 must not be 0 (the load at which the cornering stiffness peaks, in FNOMIN)");
+  }
+  result.warnings = parser.take_warnings();
+  return result;
+}
+
+TirFile read_tir_file(const std::filesystem::path& file) {
+  std::ifstream in{file, std::ios::binary};
+  if (!in) throw TirFileError(file.string() + ": error: cannot open the .tir file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_tir(text.str(), file.string());
+}
+
+std::string write_tir(const MagicFormulaCoefficientSet& c) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "[MDI_HEADER]\nFILE_TYPE = 'tir'\nFILE_VERSION = 3.0\nFILE_FORMAT = 'ASCII'\n"
+      << "$ written by hilemu (emulator/tires/tir_file.cpp)\n"
+      << "[UNITS]\nLENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'radians'\nMASS = 'kg'\nTIME = 'second'\n"
+      << "[MODEL]\nFITTYP = " << c.fittyp << '\n';
+  std::string_view section;
+  for (const CoefficientField& field : coefficient_fields()) {
+    if (field.section != section) {
+      section = field.section;
+      out << '[' << section << "]\n";
+    }
+    out << field.key << " = " << c.*(field.member) << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace hilemu::emulator

@@ -1,0 +1,162 @@
+// Magic Formula 6.1 with the shipped volvo_s90 coefficients, against values computed independently of
+// this code by the short Python below (the equations of Pacejka 2012, eqs. 4.E9-4.E67, written out for
+// this file's non-zero coefficients only):
+//
+//   from math import *
+//   Fz0 = 5000.0
+//   def fx0(k, Fz):
+//       dfz = (Fz-Fz0)/Fz0; C = 1.6; D = (1.0-0.06*dfz)*Fz; E = -0.5
+//       K = Fz*20*exp(-0.2*dfz); B = K/(C*D+1e-6)
+//       return D*sin(C*atan(B*k-E*(B*k-atan(B*k))))
+//   def fy0(a, Fz):
+//       dfz = (Fz-Fz0)/Fz0; C = 1.3; D = (0.95-0.08*dfz)*Fz; E = -0.9
+//       K = -19.9*Fz0*sin(2*atan(Fz/(1.5*Fz0))); B = K/(C*D+1e-6)
+//       return D*sin(C*atan(B*a-E*(B*a-atan(B*a))))
+//   def comb(k, a, Fz):
+//       Gxa = cos(atan(12*cos(atan(10*k))*a)); Gyk = cos(atan(10*cos(atan(10*a))*k))
+//       return Gxa*fx0(k, Fz), Gyk*fy0(a, Fz)
+
+#include "emulator/tires/magic_formula_6_tire.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace hilemu::emulator {
+namespace {
+
+const MagicFormulaCoefficientSet& shipped() {
+  static const MagicFormulaCoefficientSet coefficients =
+      read_tir_file(std::string{HILEMU_SOURCE_DIR} + "/emulator/tires/data/volvo_s90_245_45r18.tir").coefficients;
+  return coefficients;
+}
+
+TireParameters shipped_tire() {
+  TireParameters parameters;
+  parameters.model = TireModelKind::magic_formula_6;
+  parameters.tir = std::make_shared<const MagicFormulaCoefficientSet>(shipped());
+  return parameters;
+}
+
+constexpr double loads[] = {3000.0, 5000.0, 7000.0};
+constexpr double tolerance = 1e-9;  // relative
+
+void expect_close(double actual, double expected, const char* what, double load) {
+  EXPECT_NEAR(actual, expected, tolerance * std::abs(expected)) << what << " at Fz " << load;
+}
+
+TEST(MagicFormula6, PureLongitudinalForceAtThreeLoadsMatchesTheHandComputedFormula) {
+  const MagicFormula6 formula{shipped()};
+  const double driving[] = {2545.829097, 4012.248996, 5299.140901};     // fx0(0.05, Fz)
+  const double braking[] = {-2457.64235, -4055.453264, -5618.87496};    // fx0(-0.3, Fz)
+  for (int i = 0; i < 3; ++i) {
+    expect_close(formula.evaluate(0.05, 0.0, 0.0, loads[i], 1.0).longitudinal_pure, driving[i], "Fx0(0.05)", loads[i]);
+    expect_close(formula.evaluate(-0.3, 0.0, 0.0, loads[i], 1.0).longitudinal_pure, braking[i], "Fx0(-0.3)", loads[i]);
+    EXPECT_EQ(formula.evaluate(0.05, 0.0, 0.0, loads[i], 1.0).longitudinal,
+              formula.evaluate(0.05, 0.0, 0.0, loads[i], 1.0).longitudinal_pure)
+        << "no slip angle: the weight Gxa is 1";
+  }
+}
+
+TEST(MagicFormula6, PureLateralForceAtThreeLoadsMatchesTheHandComputedFormula) {
+  const MagicFormula6 formula{shipped()};
+  const double small[] = {-2554.586888, -3739.499801, -4361.138391};  // fy0(0.05, Fz), ISO sign
+  const double large[] = {2859.371122, 4665.587807, 6390.277483};     // fy0(-0.2, Fz)
+  for (int i = 0; i < 3; ++i) {
+    expect_close(formula.evaluate(0.0, 0.05, 0.0, loads[i], 1.0).lateral_pure, small[i], "Fy0(0.05)", loads[i]);
+    expect_close(formula.evaluate(0.0, -0.2, 0.0, loads[i], 1.0).lateral_pure, large[i], "Fy0(-0.2)", loads[i]);
+  }
+}
+
+TEST(MagicFormula6, CombinedSlipWeightsAtThreeLoadsMatchTheHandComputedFormula) {
+  const MagicFormula6 formula{shipped()};
+  const double longitudinal[] = {2633.424977, 4240.858376, 5718.689516};  // comb(0.08, 0.06, Fz)
+  const double lateral[] = {-2256.379887, -3390.654941, -4066.951777};
+  for (int i = 0; i < 3; ++i) {
+    const MagicFormulaSlipForces f = formula.evaluate(0.08, 0.06, 0.0, loads[i], 1.0);
+    expect_close(f.longitudinal, longitudinal[i], "Fx(0.08, 0.06)", loads[i]);
+    expect_close(f.lateral, lateral[i], "Fy(0.08, 0.06)", loads[i]);
+    EXPECT_LT(std::abs(f.longitudinal), std::abs(f.longitudinal_pure)) << "a slip angle costs traction";
+    EXPECT_LT(std::abs(f.lateral), std::abs(f.lateral_pure)) << "traction costs side force";
+  }
+}
+
+// The load sensitivity that makes load transfer cost grip: per newton of load, cornering stiffness and
+// friction fall as the load rises (PKY2, PDY2 < 0), so two wheels sharing an axle's load unequally
+// give less than two equal ones.
+TEST(MagicFormula6, CorneringStiffnessAndFrictionPerLoadFallWithLoad) {
+  const MagicFormula6Tire tire{shipped_tire()};
+  double previous_stiffness = 1e9, previous_friction = 1e9;
+  for (double load : loads) {
+    const double stiffness = tire.cornering_stiffness(Axle::front, load) / load;
+    const double friction = tire.formula().evaluate(0.0, 0.1, 0.0, load, 1.0).lateral_friction;
+    EXPECT_LT(stiffness, previous_stiffness) << load;
+    EXPECT_LT(friction, previous_friction) << load;
+    previous_stiffness = stiffness;
+    previous_friction = friction;
+  }
+  const double transfer = 1500.0, load = 5000.0;
+  EXPECT_LT(tire.cornering_stiffness(Axle::front, load - transfer) + tire.cornering_stiffness(Axle::front, load + transfer),
+            2.0 * tire.cornering_stiffness(Axle::front, load));
+  // Kya = 19.9 * 5000 * sin(2 atan(1/1.5)) N/rad at the nominal load (the derivation in docs/model.md)
+  EXPECT_NEAR(tire.cornering_stiffness(Axle::front, 5000.0), 19.9 * 5000.0 * std::sin(2.0 * std::atan(1.0 / 1.5)), 1e-6);
+  EXPECT_NEAR(tire.longitudinal_stiffness(Axle::rear, 5000.0), 20.0 * 5000.0, 1e-6);
+}
+
+// The model's sign convention (positive tan(alpha) pushes left) is the file's ISO one mirrored; the
+// tire is symmetric, so opposite slips give exactly opposite forces.
+TEST(MagicFormula6, TheTireModelTurnsIsoSignsIntoTheModelsAndIsMirrorSymmetric) {
+  const MagicFormula6Tire tire{shipped_tire()};
+  const TireForces left = tire.forces(TireInput::from_slip(0.0, 0.05, 5000.0, 1.0), Axle::front);
+  expect_close(left.lateral, 3739.499801, "Fy(tan alpha = 0.05)", 5000.0);
+  const TireForces right = tire.forces(TireInput::from_slip(0.0, -0.05, 5000.0, 1.0), Axle::front);
+  EXPECT_EQ(right.lateral, -left.lateral);
+  const TireForces a = tire.forces(TireInput::from_slip(0.1, 0.07, 4000.0, 1.0), Axle::rear);
+  const TireForces b = tire.forces(TireInput::from_slip(0.1, -0.07, 4000.0, 1.0), Axle::rear);
+  EXPECT_EQ(a.longitudinal, b.longitudinal);
+  EXPECT_EQ(a.lateral, -b.lateral);
+  EXPECT_GE(a.lateral_relaxation_speed, 1.0) << "never slower than the linear range";
+}
+
+// Road friction multiplies LMUX/LMUY: on mu = 0.4 the force peaks at 0.4 of the dry peak; a lifted
+// wheel or a road without friction gives nothing.
+TEST(MagicFormula6, RoadFrictionScalesThePeakAndNoLoadGivesNoForce) {
+  const MagicFormula6Tire tire{shipped_tire()};
+  auto peak = [&](double mu) {
+    double best = 0.0;
+    for (int i = 1; i <= 2000; ++i) {
+      best = std::max(best, tire.forces(TireInput::from_slip(i * 0.0005, 0.0, 5000.0, mu), Axle::front).longitudinal);
+    }
+    return best;
+  };
+  EXPECT_NEAR(peak(1.0), 5000.0, 1.0) << "PDX1 = 1 at FNOMIN";
+  EXPECT_NEAR(peak(0.4), 0.4 * peak(1.0), 1.0);
+  EXPECT_EQ(tire.forces(TireInput::from_slip(0.1, 0.1, 0.0, 1.0), Axle::front).longitudinal, 0.0);
+  EXPECT_EQ(tire.forces(TireInput::from_slip(0.1, 0.1, 5000.0, 0.0), Axle::front).lateral, 0.0);
+  EXPECT_GT(tire.peak_slip(), 0.05);
+  EXPECT_LT(tire.peak_slip(), 0.2);
+}
+
+// Camber (not used by the vehicle yet, see docs/model.md section 7): MF 6.1 camber thrust
+// Kyg0 gamma through the shift SHy; a positive (ISO) inclination pushes towards -y for PKY6 < 0.
+TEST(MagicFormula6, CamberGivesAThrustTowardsTheLeanSide) {
+  const MagicFormula6 formula{shipped()};
+  EXPECT_LT(formula.evaluate(0.0, 0.0, 0.03, 5000.0, 1.0).lateral, -50.0);
+  EXPECT_GT(formula.evaluate(0.0, 0.0, -0.03, 5000.0, 1.0).lateral, 50.0);
+}
+
+// MF 5.2 (FITTYP 6) differs in the camber terms: the shift is PHY3 gamma, not Kyg0 gamma / Kya.
+TEST(MagicFormula6, Mf52UsesItsOwnCamberShift) {
+  MagicFormulaCoefficientSet c = shipped();
+  c.version = MagicFormulaVersion::mf52;
+  c.fittyp = 6;
+  c.PKY6 = 0.0;
+  c.PVY3 = 0.0;
+  c.PHY3 = 0.01;
+  const MagicFormula6 formula{c};
+  // alpha_y = alpha + 0.01 * gamma: the force at alpha = -0.01 gamma is zero.
+  EXPECT_NEAR(formula.evaluate(0.0, -0.01 * 0.05, 0.05, 5000.0, 1.0).lateral, 0.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace hilemu::emulator

@@ -1,0 +1,112 @@
+// The .tir reader: the shipped file reads, writes and reads back to the same coefficients; every
+// problem is located (file:line for warnings, file:line:column for errors).
+
+#include "emulator/tires/tir_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace hilemu::emulator {
+namespace {
+
+const std::string shipped = std::string{HILEMU_SOURCE_DIR} + "/emulator/tires/data/volvo_s90_245_45r18.tir";
+
+// The smallest file the reader accepts: the required keys only.
+std::string minimal(const std::string& model = "FITTYP = 61", const std::string& lateral_extra = "") {
+  return "[MDI_HEADER]\nFILE_TYPE = 'tir'\n"             // 1-2
+         "[MODEL]\n" + model + "\n"                       // 3-4
+         "[DIMENSION]\nUNLOADED_RADIUS = 0.35\n"          // 5-6
+         "[VERTICAL]\nFNOMIN = 5000 $ N\n"                // 7-8
+         "[LONGITUDINAL_COEFFICIENTS]\nPCX1 = 1.6\nPDX1 = 1.0\nPKX1 = 20\n"  // 9-12
+         "[LATERAL_COEFFICIENTS]\nPCY1 = 1.3\nPDY1 = 0.95\nPKY1 = -19.9\nPKY2 = 1.5\nPKY4 = 2\n" +  // 13-18
+         lateral_extra;
+}
+
+TEST(TirFile, TheShippedFileRoundTripsThroughTheWriterUnchanged) {
+  const TirFile read = read_tir_file(shipped);
+  EXPECT_TRUE(read.warnings.empty()) << read.warnings.front();
+  EXPECT_EQ(read.coefficients.version, MagicFormulaVersion::mf61);
+  EXPECT_EQ(read.coefficients.PKY1, -19.9);
+  EXPECT_EQ(read.coefficients.FNOMIN, 5000.0);
+  EXPECT_EQ(read.coefficients.LMUY, 1.0);
+  const std::string text = write_tir(read.coefficients);
+  const TirFile again = parse_tir(text, "written.tir");
+  EXPECT_TRUE(again.warnings.empty());
+  EXPECT_EQ(again.coefficients, read.coefficients) << "every coefficient bit for bit";
+  EXPECT_EQ(write_tir(again.coefficients), text);
+}
+
+TEST(TirFile, TheWriterKeepsEveryDigitOfAnAwkwardNumber) {
+  TirFile file = parse_tir(minimal(), "m.tir");
+  file.coefficients.PEY1 = 0.1 + 0.2;  // 0.30000000000000004
+  file.coefficients.RBX2 = -1.0e-300;
+  EXPECT_EQ(parse_tir(write_tir(file.coefficients), "w.tir").coefficients, file.coefficients);
+}
+
+TEST(TirFile, CommentsQuotesAndCaseAreTheFormatsAndOmittedCoefficientsDefault) {
+  const TirFile file = parse_tir(
+      "$ header comment\n[MDI_HEADER]\nFILE_TYPE = 'tir' ! bang comment\n[model]\nfittyp = 61\n"
+      "[DIMENSION]\nUNLOADED_RADIUS=0.35$no space\n[VERTICAL]\nFNOMIN = +5.0e3\n"
+      "[LONGITUDINAL_COEFFICIENTS]\nPCX1 = 1.6\nPDX1 = 1.0\nPKX1 = 20\n"
+      "[LATERAL_COEFFICIENTS]\nPCY1 = 1.3\nPDY1 = 0.95\nPKY1 = -19.9\nPKY2 = 1.5\nPKY4 = 2\n",
+      "c.tir");
+  EXPECT_EQ(file.coefficients.FNOMIN, 5000.0);
+  EXPECT_EQ(file.coefficients.UNLOADED_RADIUS, 0.35);
+  EXPECT_EQ(file.coefficients.PEX1, 0.0) << "coefficients not given are 0";
+  EXPECT_EQ(file.coefficients.LKX, 1.0) << "scaling factors not given are 1";
+}
+
+TEST(TirFile, UnknownKeysAndSectionsAreWarnedWithFileAndLine) {
+  const TirFile file = parse_tir(minimal("FITTYP = 61", "PKY99 = 3\n[OVERTURNING_COEFFICIENTS]\nQSX1 = 0\n[WHATEVER]\nX = 1\n"),
+                                 "w.tir");
+  ASSERT_EQ(file.warnings.size(), 3u);
+  EXPECT_EQ(file.warnings[0], "w.tir:19: warning: unknown key 'PKY99' in [LATERAL_COEFFICIENTS]; ignored");
+  EXPECT_EQ(file.warnings[1].rfind("w.tir:20: warning: section [OVERTURNING_COEFFICIENTS] is not used", 0), 0u)
+      << file.warnings[1];
+  EXPECT_EQ(file.warnings[2], "w.tir:22: warning: unknown section [WHATEVER]; ignored");
+}
+
+void expect_error(const std::string& text, const std::string& located) {
+  try {
+    parse_tir(text, "e.tir");
+    FAIL() << "accepted; expected " << located;
+  } catch (const TirFileError& error) {
+    EXPECT_NE(std::string{error.what()}.find(located), std::string::npos) << error.what();
+    EXPECT_EQ(error.exit_status(), 2);
+  }
+}
+
+TEST(TirFile, BadNumbersAndMissingKeysAreLocatedErrors) {
+  std::string text = minimal();
+  text.replace(text.find("PKX1 = 20"), 9, "PKX1 = 2O");
+  expect_error(text, "e.tir:12:9: error: PKX1: '2O' is not a number");
+  text = minimal();
+  text.replace(text.find("PCY1 = 1.3"), 10, "PCY1 = 'a'");
+  expect_error(text, "e.tir:14:8: error: PCY1: expected a number, not a string");
+  text = minimal();
+  text.replace(text.find("FNOMIN = 5000 $ N\n"), 18, "");
+  expect_error(text, "e.tir:7: error: missing key 'FNOMIN' in [VERTICAL]");
+  text = minimal();
+  text.replace(text.find("PKY4 = 2\n"), 9, "");
+  expect_error(text, "e.tir:13: error: missing key 'PKY4'");
+  expect_error(minimal("FITTYP = 5"), "e.tir:4:10: error: FITTYP = 5 is not supported");
+  expect_error(minimal("FITTYP = 61", "PKY1 = 2\n"), "e.tir:19:1: error: PKY1 given twice");
+  expect_error(minimal("FITTYP = 61\n[UNITS]\nLENGTH = 'mm'"), "e.tir:6:10: error: [UNITS] LENGTH = 'mm'");
+  text = minimal();
+  text.replace(text.find("PKY1 = -19.9"), 12, "PKY1 = +19.9");
+  expect_error(text, "e.tir:16:8: error: PKY1 must be < 0");
+  expect_error(minimal("FITTYP = 61\nnot a key"), "e.tir:5:1: error: expected KEY = value");
+}
+
+TEST(TirFile, Fittyp6And21AreMagicFormula52WithoutPky4) {
+  for (const char* model : {"FITTYP = 6", "FITTYP = 21"}) {
+    std::string text = minimal(model);
+    text.replace(text.find("PKY4 = 2\n"), 9, "");
+    EXPECT_EQ(parse_tir(text, "f.tir").coefficients.version, MagicFormulaVersion::mf52) << model;
+  }
+  EXPECT_EQ(parse_tir(minimal("FITTYP = 62"), "f.tir").coefficients.version, MagicFormulaVersion::mf61);
+}
+
+}  // namespace
+}  // namespace hilemu::emulator
