@@ -23,6 +23,9 @@ install(FILES ${PROJECT_SOURCE_DIR}/dbc/hilemu_vehicle.dbc ${shipped_mappings} D
 install(FILES ${shipped_presets} DESTINATION ${HILEMU_INSTALL_DATADIR}/presets)
 file(GLOB shipped_roads CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/emulator/roads/*.toml")
 install(FILES ${shipped_roads} DESTINATION ${HILEMU_INSTALL_DATADIR}/roads)
+# .tir tire data next to the presets: a preset's tires.tir_file is looked up in ../tires (parameter_loader.cpp).
+file(GLOB shipped_tires CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/emulator/tires/data/*.tir")
+install(FILES ${shipped_tires} DESTINATION ${HILEMU_INSTALL_DATADIR}/tires)
 file(GLOB shipped_fault_schedules CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/hil/faults/examples/*.toml")
 install(FILES ${shipped_fault_schedules} DESTINATION ${HILEMU_INSTALL_DATADIR}/faults)
 file(GLOB shipped_documents CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
