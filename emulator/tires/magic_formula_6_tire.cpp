@@ -37,10 +37,8 @@ MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, doubl
   const double dpi = pressure_;                             // eq. 4.E2b
   // Road friction on the file's scaling factors (eqs. 4.E7-4.E8; the speed term LMUV is not used).
   const double lmux = p.LMUX * friction, lmuy = p.LMUY * friction;
-  const double lmux_shift =
-      mf61 ? friction_degression * lmux / (1.0 + (friction_degression - 1.0) * lmux) : lmux;
-  const double lmuy_shift =
-      mf61 ? friction_degression * lmuy / (1.0 + (friction_degression - 1.0) * lmuy) : lmuy;
+  const double lmux_shift = mf61 ? friction_degression * lmux / (1.0 + (friction_degression - 1.0) * lmux) : lmux;
+  const double lmuy_shift = mf61 ? friction_degression * lmuy / (1.0 + (friction_degression - 1.0) * lmuy) : lmuy;
   // Camber: 6.1 uses gamma* = sin(gamma) (eq. 4.E4), 5.2 the scaled gamma_x = gamma LGAX, gamma_y = gamma LGAY.
   const double gamma_x = mf61 ? std::sin(gamma) : gamma * p.LGAX;
   const double gamma_y = mf61 ? std::sin(gamma) : gamma * p.LGAY;
@@ -50,25 +48,27 @@ MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, doubl
   const double shx = (p.PHX1 + p.PHX2 * dfz) * p.LHX;
   const double kappa_x = kappa + shx;
   const double cx = p.PCX1 * p.LCX;
-  const double mux = (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi) *
-                     (1.0 - p.PDX3 * gamma_x * gamma_x) * lmux;
+  const double mux =
+      (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi) * (1.0 - p.PDX3 * gamma_x * gamma_x) * lmux;
   const double dx = mux * fz;
-  const double ex = std::min(1.0, (p.PEX1 + p.PEX2 * dfz + p.PEX3 * dfz * dfz) * (1.0 - p.PEX4 * sign(kappa_x)) * p.LEX);
-  const double kx = fz * (p.PKX1 + p.PKX2 * dfz) * std::exp(p.PKX3 * dfz) * (1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi) *
-                    p.LKX;
+  const double ex =
+      std::min(1.0, (p.PEX1 + p.PEX2 * dfz + p.PEX3 * dfz * dfz) * (1.0 - p.PEX4 * sign(kappa_x)) * p.LEX);
+  const double kx =
+      fz * (p.PKX1 + p.PKX2 * dfz) * std::exp(p.PKX3 * dfz) * (1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi) * p.LKX;
   const double bx = kx / (cx * dx + epsilon);
   const double svx = fz * (p.PVX1 + p.PVX2 * dfz) * p.LVX * lmux_shift;
   out.longitudinal_pure = dx * std::sin(phase(bx, cx, ex, kappa_x)) + svx;
 
   // Pure lateral slip, eqs. 4.E19-4.E30 (6.1) and their 5.2 forms.
   const double cy = p.PCY1 * p.LCY;
-  const double muy = (p.PDY1 + p.PDY2 * dfz) * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi) *
-                     (1.0 - p.PDY3 * gamma_y * gamma_y) * lmuy;
+  const double muy =
+      (p.PDY1 + p.PDY2 * dfz) * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi) * (1.0 - p.PDY3 * gamma_y * gamma_y) * lmuy;
   const double dy = muy * fz;
   double kya = 0.0, shy = 0.0, svy = 0.0;
   if (mf61) {
     kya = p.PKY1 * nominal_load_ * (1.0 + p.PPY1 * dpi) * (1.0 - p.PKY3 * std::abs(gamma_y)) *
-          std::sin(p.PKY4 * std::atan(fz / ((p.PKY2 + p.PKY5 * gamma_y * gamma_y) * (1.0 + p.PPY2 * dpi) * nominal_load_))) *
+          std::sin(p.PKY4 *
+                   std::atan(fz / ((p.PKY2 + p.PKY5 * gamma_y * gamma_y) * (1.0 + p.PPY2 * dpi) * nominal_load_))) *
           p.LKY;
     const double kyg0 = fz * (p.PKY6 + p.PKY7 * dfz) * (1.0 + p.PPY5 * dpi) * p.LKYC;
     const double svyg = fz * (p.PVY3 + p.PVY4 * dfz) * gamma_y * p.LKYC * lmuy_shift;

@@ -17,14 +17,14 @@
 namespace hilemu::emulator {
 
 struct MagicFormulaSlipForces {
-  double longitudinal_pure = 0.0;         // N, Fx0
-  double lateral_pure = 0.0;              // N, Fy0 (ISO)
-  double longitudinal = 0.0;              // N, Fx = Gxa Fx0
-  double lateral = 0.0;                   // N, Fy = Gyk Fy0 + SVyk (ISO)
-  double longitudinal_stiffness = 0.0;    // N per unit slip, Kxk
-  double cornering_stiffness = 0.0;       // N/rad, Kya (ISO: negative)
-  double longitudinal_friction = 0.0;     // mu_x
-  double lateral_friction = 0.0;          // mu_y
+  double longitudinal_pure = 0.0;       // N, Fx0
+  double lateral_pure = 0.0;            // N, Fy0 (ISO)
+  double longitudinal = 0.0;            // N, Fx = Gxa Fx0
+  double lateral = 0.0;                 // N, Fy = Gyk Fy0 + SVyk (ISO)
+  double longitudinal_stiffness = 0.0;  // N per unit slip, Kxk
+  double cornering_stiffness = 0.0;     // N/rad, Kya (ISO: negative)
+  double longitudinal_friction = 0.0;   // mu_x
+  double lateral_friction = 0.0;        // mu_y
 };
 
 // The formula alone, in the file's ISO signs.

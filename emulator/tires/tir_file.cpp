@@ -27,8 +27,8 @@ const std::vector<CoefficientField>& coefficient_fields() {
 
 // Keys without which the formula is undefined (a divisor or the peak); every other one defaults.
 const std::set<std::string_view>& required_keys() {
-  static const std::set<std::string_view> keys{"UNLOADED_RADIUS", "FNOMIN", "PCX1", "PDX1", "PKX1",
-                                               "PCY1",            "PDY1",   "PKY1", "PKY2"};
+  static const std::set<std::string_view> keys{
+      "UNLOADED_RADIUS", "FNOMIN", "PCX1", "PDX1", "PKX1", "PCY1", "PDY1", "PKY1", "PKY2"};
   return keys;
 }
 
@@ -39,11 +39,11 @@ const std::map<std::string_view, std::set<std::string_view>>& accepted_unused_ke
       {"MDI_HEADER", {"FILE_TYPE", "FILE_VERSION", "FILE_FORMAT"}},
       {"UNITS", {"LENGTH", "FORCE", "ANGLE", "MASS", "TIME"}},
       {"MODEL",
-       {"PROPERTY_FILE_FORMAT", "FITTYP", "TYRESIDE", "LONGVL", "VXLOW", "ROAD_INCREMENT", "ROAD_DIRECTION",
-        "USE_MODE", "MFSAFE1", "MFSAFE2", "MFSAFE3", "TYPE"}},
-      {"VERTICAL",
-       {"BREFF", "DREFF", "FREFF", "Q_RE0", "Q_V1", "Q_V2", "Q_FZ1", "Q_FZ2", "Q_FZ3", "Q_FCX", "Q_FCY", "Q_FCY2",
-        "Q_CAM", "Q_CAM1", "Q_CAM2", "Q_CAM3", "Q_FYS1", "Q_FYS2", "Q_FYS3", "PFZ1", "BOTTOM_OFFST", "BOTTOM_STIFF"}},
+       {"PROPERTY_FILE_FORMAT", "FITTYP", "TYRESIDE", "LONGVL", "VXLOW", "ROAD_INCREMENT", "ROAD_DIRECTION", "USE_MODE",
+        "MFSAFE1", "MFSAFE2", "MFSAFE3", "TYPE"}},
+      {"VERTICAL", {"BREFF",  "DREFF",  "FREFF",  "Q_RE0",  "Q_V1",         "Q_V2",        "Q_FZ1",  "Q_FZ2",
+                    "Q_FZ3",  "Q_FCX",  "Q_FCY",  "Q_FCY2", "Q_CAM",        "Q_CAM1",      "Q_CAM2", "Q_CAM3",
+                    "Q_FYS1", "Q_FYS2", "Q_FYS3", "PFZ1",   "BOTTOM_OFFST", "BOTTOM_STIFF"}},
       {"OPERATING_CONDITIONS", {}},
       {"DIMENSION", {}},
       {"SCALING_COEFFICIENTS", {"LSGKP", "LSGAL", "LGYR", "LCZ", "LMUX_STAR", "LMUY_STAR"}},
@@ -58,11 +58,19 @@ const std::map<std::string_view, std::set<std::string_view>>& accepted_unused_ke
 // moments, turn slip, the contact patch, the fitted ranges): their contents are ignored with one
 // warning per section.
 const std::set<std::string_view>& ignored_sections() {
-  static const std::set<std::string_view> sections{
-      "SHAPE",          "OVERTURNING_COEFFICIENTS", "ROLLING_COEFFICIENTS",    "TURNSLIP_COEFFICIENTS",
-      "STRUCTURAL",     "CONTACT_PATCH",            "INFLATION_PRESSURE_RANGE", "VERTICAL_FORCE_RANGE",
-      "LONG_SLIP_RANGE", "SLIP_ANGLE_RANGE",        "INCLINATION_ANGLE_RANGE",  "TIRE_CONDITIONS",
-      "TYRE_CONDITIONS"};
+  static const std::set<std::string_view> sections{"SHAPE",
+                                                   "OVERTURNING_COEFFICIENTS",
+                                                   "ROLLING_COEFFICIENTS",
+                                                   "TURNSLIP_COEFFICIENTS",
+                                                   "STRUCTURAL",
+                                                   "CONTACT_PATCH",
+                                                   "INFLATION_PRESSURE_RANGE",
+                                                   "VERTICAL_FORCE_RANGE",
+                                                   "LONG_SLIP_RANGE",
+                                                   "SLIP_ANGLE_RANGE",
+                                                   "INCLINATION_ANGLE_RANGE",
+                                                   "TIRE_CONDITIONS",
+                                                   "TYRE_CONDITIONS"};
   return sections;
 }
 
@@ -125,7 +133,8 @@ class Parser {
       if (line.front() == '[') {
         if (line.back() != ']') fail(line_number, column_of(raw, line), "expected ']' closing the section name");
         section = upper(trim(line.substr(1, line.size() - 2)));
-        if (parsed.section_lines.contains(section)) fail(line_number, column_of(raw, line), "section [" + section + "] given twice");
+        if (parsed.section_lines.contains(section))
+          fail(line_number, column_of(raw, line), "section [" + section + "] given twice");
         parsed.section_lines[section] = line_number;
         parsed.sections[section];
         if (ignored_sections().contains(section)) {
@@ -133,7 +142,8 @@ class Parser {
         } else if (!accepted_unused_keys().contains(section)) {
           warn(line_number, "unknown section [" + section + "]; ignored");
         }
-      } else if (ignored_sections().contains(section) || (!section.empty() && !accepted_unused_keys().contains(section))) {
+      } else if (ignored_sections().contains(section) ||
+                 (!section.empty() && !accepted_unused_keys().contains(section))) {
         // contents of an ignored section: not parsed (e.g. the [SHAPE] table has no '=')
       } else {
         const std::size_t equals = line.find('=');
@@ -144,8 +154,8 @@ class Parser {
         const std::string_view value_text = trim(line.substr(equals + 1));
         Value value;
         value.line = line_number;
-        value.column = value_text.empty() ? column_of(raw, line) + static_cast<int>(equals) + 1
-                                          : column_of(raw, value_text);
+        value.column =
+            value_text.empty() ? column_of(raw, line) + static_cast<int>(equals) + 1 : column_of(raw, value_text);
         if (value_text.empty()) fail(line_number, value.column, key + ": missing value after '='");
         if (value_text.front() == '\'' || value_text.front() == '"') {
           if (value_text.size() < 2 || value_text.back() != value_text.front())
@@ -222,15 +232,18 @@ class Parser {
 void check_units(const Parser& parser, const Parsed& parsed) {
   const auto units = parsed.sections.find("UNITS");
   if (units == parsed.sections.end()) return;
-  const std::map<std::string_view, std::set<std::string_view>> si{
-      {"LENGTH", {"METER", "METRE", "M"}}, {"FORCE", {"NEWTON", "N"}},      {"ANGLE", {"RADIAN", "RADIANS", "RAD"}},
-      {"MASS", {"KG", "KILOGRAM"}},        {"TIME", {"SECOND", "SECONDS", "SEC", "S"}}};
+  const std::map<std::string_view, std::set<std::string_view>> si{{"LENGTH", {"METER", "METRE", "M"}},
+                                                                  {"FORCE", {"NEWTON", "N"}},
+                                                                  {"ANGLE", {"RADIAN", "RADIANS", "RAD"}},
+                                                                  {"MASS", {"KG", "KILOGRAM"}},
+                                                                  {"TIME", {"SECOND", "SECONDS", "SEC", "S"}}};
   for (const auto& [key, value] : units->second) {
     const auto allowed = si.find(key);
     if (allowed == si.end()) continue;
     if (!allowed->second.contains(upper(value.text))) {
       parser.fail(value.line, value.column,
-                  "[UNITS] " + key + " = '" + value.text + "': only SI units are supported (the coefficients are not converted)");
+                  "[UNITS] " + key + " = '" + value.text +
+                      "': only SI units are supported (the coefficients are not converted)");
     }
   }
 }
@@ -295,7 +308,9 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
     return parsed.sections.at(std::string{section}).at(std::string{key});
   };
   auto positive = [&](std::string_view section, std::string_view key, double value, const std::string& why) {
-    if (!(value > 0.0)) parser.fail(where(section, key).line, where(section, key).column, std::string{key} + " must be > 0 (" + why + ")");
+    if (!(value > 0.0))
+      parser.fail(where(section, key).line, where(section, key).column,
+                  std::string{key} + " must be > 0 (" + why + ")");
   };
   positive("VERTICAL", "FNOMIN", c.FNOMIN, "the nominal load, N");
   positive("DIMENSION", "UNLOADED_RADIUS", c.UNLOADED_RADIUS, "m");

@@ -47,8 +47,8 @@ void expect_close(double actual, double expected, const char* what, double load)
 
 TEST(MagicFormula6, PureLongitudinalForceAtThreeLoadsMatchesTheHandComputedFormula) {
   const MagicFormula6 formula{shipped()};
-  const double driving[] = {2545.829097, 4012.248996, 5299.140901};     // fx0(0.05, Fz)
-  const double braking[] = {-2457.64235, -4055.453264, -5618.87496};    // fx0(-0.3, Fz)
+  const double driving[] = {2545.829097, 4012.248996, 5299.140901};   // fx0(0.05, Fz)
+  const double braking[] = {-2457.64235, -4055.453264, -5618.87496};  // fx0(-0.3, Fz)
   for (int i = 0; i < 3; ++i) {
     expect_close(formula.evaluate(0.05, 0.0, 0.0, loads[i], 1.0).longitudinal_pure, driving[i], "Fx0(0.05)", loads[i]);
     expect_close(formula.evaluate(-0.3, 0.0, 0.0, loads[i], 1.0).longitudinal_pure, braking[i], "Fx0(-0.3)", loads[i]);
@@ -96,10 +96,12 @@ TEST(MagicFormula6, CorneringStiffnessAndFrictionPerLoadFallWithLoad) {
     previous_friction = friction;
   }
   const double transfer = 1500.0, load = 5000.0;
-  EXPECT_LT(tire.cornering_stiffness(Axle::front, load - transfer) + tire.cornering_stiffness(Axle::front, load + transfer),
-            2.0 * tire.cornering_stiffness(Axle::front, load));
+  EXPECT_LT(
+      tire.cornering_stiffness(Axle::front, load - transfer) + tire.cornering_stiffness(Axle::front, load + transfer),
+      2.0 * tire.cornering_stiffness(Axle::front, load));
   // Kya = 19.9 * 5000 * sin(2 atan(1/1.5)) N/rad at the nominal load (the derivation in docs/model.md)
-  EXPECT_NEAR(tire.cornering_stiffness(Axle::front, 5000.0), 19.9 * 5000.0 * std::sin(2.0 * std::atan(1.0 / 1.5)), 1e-6);
+  EXPECT_NEAR(tire.cornering_stiffness(Axle::front, 5000.0), 19.9 * 5000.0 * std::sin(2.0 * std::atan(1.0 / 1.5)),
+              1e-6);
   EXPECT_NEAR(tire.longitudinal_stiffness(Axle::rear, 5000.0), 20.0 * 5000.0, 1e-6);
 }
 

@@ -14,11 +14,13 @@ const std::string shipped = std::string{HILEMU_SOURCE_DIR} + "/emulator/tires/da
 
 // The smallest file the reader accepts: the required keys only.
 std::string minimal(const std::string& model = "FITTYP = 61", const std::string& lateral_extra = "") {
-  return "[MDI_HEADER]\nFILE_TYPE = 'tir'\n"             // 1-2
-         "[MODEL]\n" + model + "\n"                       // 3-4
-         "[DIMENSION]\nUNLOADED_RADIUS = 0.35\n"          // 5-6
-         "[VERTICAL]\nFNOMIN = 5000 $ N\n"                // 7-8
-         "[LONGITUDINAL_COEFFICIENTS]\nPCX1 = 1.6\nPDX1 = 1.0\nPKX1 = 20\n"  // 9-12
+  return "[MDI_HEADER]\nFILE_TYPE = 'tir'\n"  // 1-2
+         "[MODEL]\n" +
+         model +
+         "\n"                                                                                       // 3-4
+         "[DIMENSION]\nUNLOADED_RADIUS = 0.35\n"                                                    // 5-6
+         "[VERTICAL]\nFNOMIN = 5000 $ N\n"                                                          // 7-8
+         "[LONGITUDINAL_COEFFICIENTS]\nPCX1 = 1.6\nPDX1 = 1.0\nPKX1 = 20\n"                         // 9-12
          "[LATERAL_COEFFICIENTS]\nPCY1 = 1.3\nPDY1 = 0.95\nPKY1 = -19.9\nPKY2 = 1.5\nPKY4 = 2\n" +  // 13-18
          lateral_extra;
 }
@@ -58,8 +60,8 @@ TEST(TirFile, CommentsQuotesAndCaseAreTheFormatsAndOmittedCoefficientsDefault) {
 }
 
 TEST(TirFile, UnknownKeysAndSectionsAreWarnedWithFileAndLine) {
-  const TirFile file = parse_tir(minimal("FITTYP = 61", "PKY99 = 3\n[OVERTURNING_COEFFICIENTS]\nQSX1 = 0\n[WHATEVER]\nX = 1\n"),
-                                 "w.tir");
+  const TirFile file = parse_tir(
+      minimal("FITTYP = 61", "PKY99 = 3\n[OVERTURNING_COEFFICIENTS]\nQSX1 = 0\n[WHATEVER]\nX = 1\n"), "w.tir");
   ASSERT_EQ(file.warnings.size(), 3u);
   EXPECT_EQ(file.warnings[0], "w.tir:19: warning: unknown key 'PKY99' in [LATERAL_COEFFICIENTS]; ignored");
   EXPECT_EQ(file.warnings[1].rfind("w.tir:20: warning: section [OVERTURNING_COEFFICIENTS] is not used", 0), 0u)
