@@ -143,7 +143,7 @@ TEST_F(ScenarioCommand, MistakesGetAnErrorWithASuggestionAndExitStatusTwo) {
 
   const Result tire = hilemu("scenario step_steer --vehicle volvo_s90 --tire dugoff --out x.csv");
   EXPECT_EQ(tire.status, 2) << "the Volvo preset has Magic Formula data only";
-  EXPECT_NE(tire.output.find("volvo_s90.toml:45:1: error: tires: the dugoff tire model needs "
+  EXPECT_NE(tire.output.find("volvo_s90.toml:46:1: error: tires: the dugoff tire model needs "
                              "tires.cornering_stiffness_front_n_per_rad"),
             std::string::npos)
       << tire.output;
