@@ -44,6 +44,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
       aerodynamics_(parameters.aero),
       brakes_(parameters.brakes, step_size),
       powertrain_(parameters.powertrain),
+      differentials_(parameters.powertrain.differential, substep_),
       steering_(parameters.steering),
       constants_(std::make_unique<Constants>()),
       context_(std::make_unique<StageContext>()),
@@ -260,11 +261,13 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
       two_track::wheel_slip(c, context, vx, vy, r, wheel_speeds, sin_steer, cos_steer, load);
   const PerWheel<TireForces> steady = tire.forces(slip.tire_input);
   PerWheel<ContactForce> force;
+  PerWheel<double> limit;  // N, the friction circle of each tire (mu Fz, or the tire model's own peak)
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const int s = static_cast<int>(i);
+    limit[i] = tire.force_limit(slip.tire_input[i]);
     const CarcassResponse response =
         carcass_.respond(i, steady[i], {x[tire_deflection_longitudinal + s], x[tire_deflection_lateral + s]},
-                         slip.rolling_speed[i], context.friction[i] * load[i]);
+                         slip.rolling_speed[i], limit[i]);
     rate[tire_deflection_longitudinal + s] = response.rate.longitudinal;
     rate[tire_deflection_lateral + s] = response.rate.lateral;
     force[i] = response.force;
@@ -285,14 +288,14 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   rate[pitch] = body_rate.pitch;
   rate[pitch_rate] = body_rate.pitch_rate;
 
-  const two_track::WheelRates wheels =
-      two_track::wheel_rates(c, context, drive_, driveline_coupling_, wheel_speeds, brake_deflections, load, force);
+  const two_track::WheelRates wheels = two_track::wheel_rates(c, context, drive_, driveline_coupling_, differentials_,
+                                                              wheel_speeds, brake_deflections, load, force);
   for (std::size_t i = 0; i < wheel::count; ++i) {
     rate[wheel_speed + static_cast<int>(i)] = wheels.wheel_acceleration[i];
     rate[brake_deflection + static_cast<int>(i)] = wheels.brake_deflection[i];
   }
 
-  const double kingpin = two_track::kingpin_torque(c, context, force, load);
+  const double kingpin = two_track::kingpin_torque(c, force, limit);
   const SteeringTorques torques = steering_.derivative_in(x, steering_wheel_angle, steering_command_, kingpin, rate);
 
   if constexpr (with_detail) {

@@ -18,6 +18,7 @@
 #include <variant>
 
 #include "emulator/tires/dugoff_tire.hpp"
+#include "emulator/tires/magic_formula_6_tire.hpp"
 #include "emulator/tires/magic_formula_tire.hpp"
 #include "emulator/tires/saturating_tire.hpp"
 
@@ -31,7 +32,7 @@ struct TireModelList {
 };
 
 // The registered tire models (the first one is what an unregistered kind falls back to).
-using TireModels = TireModelList<DugoffTire, MagicFormulaTire, SaturatingTire>;
+using TireModels = TireModelList<DugoffTire, MagicFormulaTire, SaturatingTire, MagicFormula6Tire>;
 
 // The tire models as one value type, for a caller that evaluates its tires in every RK stage: one
 // std::visit per step picks the concrete model, and its evaluations inline into the stage (instead of

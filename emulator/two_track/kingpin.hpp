@@ -1,8 +1,8 @@
 #pragma once
 // Steering feedback of the two-track model (docs/model.md section 10): the aligning torque of the front
-// tires about the kingpins, the pneumatic trail falling with lateral utilisation |F_y|/(mu Fz) (<= 1:
-// the carcass force is limited to mu Fz), seed 001 eq. (2.4): sum of (t_p (1 - |F_y|/(mu Fz)) + t_m) F_y,
-// with one division for both wheels. The column itself is SteeringSystem's.
+// tires about the kingpins, the pneumatic trail falling with lateral utilisation |F_y|/F_max (<= 1: the
+// carcass clips the force at F_max, mu Fz or the tire model's own peak), seed 001 eq. (2.4): sum of
+// (t_p (1 - |F_y|/F_max) + t_m) F_y, with one division for both wheels. The column itself is SteeringSystem's.
 
 #include <cmath>
 
@@ -12,12 +12,12 @@
 namespace hilemu::emulator::two_track {
 
 // N·m, positive turns the wheels to the right.
-inline double kingpin_torque(const Constants& c, const StageContext& context, const PerWheel<ContactForce>& force,
-                             const PerWheel<double>& load) {
+// `limit`: each tire's friction circle, N (what the carcass clips at: mu Fz, or the tire's own peak).
+inline double kingpin_torque(const Constants& c, const PerWheel<ContactForce>& force, const PerWheel<double>& limit) {
   using namespace wheel;
   const double left = force[front_left].lateral, right = force[front_right].lateral;
-  const double limit_left = context.friction[front_left] * load[front_left];
-  const double limit_right = context.friction[front_right] * load[front_right];
+  const double limit_left = limit[front_left];
+  const double limit_right = limit[front_right];
   double utilised_left = 0.0, utilised_right = 0.0;  // F_y |F_y| / (mu Fz)
   if (limit_left > 0.0 && limit_right > 0.0) {
     const double inverse = 1.0 / (limit_left * limit_right);

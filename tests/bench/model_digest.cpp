@@ -46,9 +46,19 @@ VehicleInputs inputs_at(double t, double speed) {
 }  // namespace
 
 int main() {
-  for (const char* name : {"semar_t", "b_segment", "volvo_s90"}) {
-    const VehicleParameters parameters =
-        load_vehicle_parameters(std::string{HILEMU_SOURCE_DIR} + "/emulator/presets/" + name + ".toml");
+  // volvo_s90 twice: on its Magic Formula 6.1 tires and on seed 002's Magic Formula (tires.model =
+  // magic_formula, the preset option), so that both Magic Formulas are covered.
+  struct Run {
+    const char* label;
+    const char* preset;
+    bool seed_magic_formula;
+  };
+  for (const Run& run : {Run{"semar_t", "semar_t", false}, Run{"b_segment", "b_segment", false},
+                         Run{"volvo_s90", "volvo_s90", false}, Run{"volvo_mf", "volvo_s90", true}}) {
+    const char* name = run.label;
+    VehicleParameters parameters =
+        load_vehicle_parameters(std::string{HILEMU_SOURCE_DIR} + "/emulator/presets/" + run.preset + ".toml");
+    if (run.seed_magic_formula) parameters.tires.model = TireModelKind::magic_formula;
     TwoTrackModel model{parameters, 0.001};
     model.reset(0.0);
     Fnv1a state, outputs;

@@ -143,7 +143,7 @@ TEST_F(ScenarioCommand, MistakesGetAnErrorWithASuggestionAndExitStatusTwo) {
 
   const Result tire = hilemu("scenario step_steer --vehicle volvo_s90 --tire dugoff --out x.csv");
   EXPECT_EQ(tire.status, 2) << "the Volvo preset has Magic Formula data only";
-  EXPECT_NE(tire.output.find("volvo_s90.toml:45:1: error: tires: the dugoff tire model needs "
+  EXPECT_NE(tire.output.find("volvo_s90.toml:46:1: error: tires: the dugoff tire model needs "
                              "tires.cornering_stiffness_front_n_per_rad"),
             std::string::npos)
       << tire.output;
@@ -199,6 +199,58 @@ TEST_F(ScenarioCommand, ABadRoadFileIsRefusedAtItsLineAndColumnWithExitStatusTwo
   const Result name = hilemu("scenario braking_100_0 --vehicle volvo_s90 --road split_my --out run.csv");
   EXPECT_EQ(name.status, 2);
   EXPECT_NE(name.output.find("did you mean 'split_mu'?"), std::string::npos) << name.output;
+}
+
+// Every registered tire model is a --tire choice (the names come from the tire registry): the Magic
+// Formula 6.1 runs where the preset has a .tir file and is refused, located, where it has none.
+TEST_F(ScenarioCommand, TireMagicFormula6IsAcceptedWhereThePresetHasATirFile) {
+  const Result volvo = hilemu("scenario sudden_braking --vehicle volvo_s90 --tire magic_formula_6 --out a.csv");
+  EXPECT_EQ(volvo.status, 0) << volvo.output;
+  EXPECT_EQ(nlohmann::json::parse(read("a.json"))["tire"], "magic_formula_6");
+  const Result seed = hilemu("scenario sudden_braking --vehicle volvo_s90 --tire magic_formula --out b.csv");
+  EXPECT_EQ(seed.status, 0) << seed.output;
+  EXPECT_EQ(nlohmann::json::parse(read("b.json"))["tire"], "magic_formula");
+  const Result semar = hilemu("scenario sudden_braking --vehicle semar_t --tire magic_formula_6 --out c.csv");
+  EXPECT_EQ(semar.status, 2);
+  EXPECT_NE(semar.output.find("the magic_formula_6 tire model needs tires.tir_file"), std::string::npos)
+      << semar.output;
+  EXPECT_NE(semar.output.find("chosen by --tire magic_formula_6"), std::string::npos) << semar.output;
+}
+
+// A .tir file with a key the reader does not know: the run goes ahead and says so once, at the line.
+TEST_F(ScenarioCommand, AnUnknownKeyInThePresetsTirFileIsWarnedOnceWithItsLine) {
+  const fs::path source{HILEMU_SOURCE_DIR};
+  std::string preset;
+  {
+    std::ifstream file{source / "emulator/presets/volvo_s90.toml"};
+    std::stringstream text;
+    text << file.rdbuf();
+    preset = text.str();
+  }
+  const std::string shipped = "\"volvo_s90_245_45r18.tir\"";
+  ASSERT_NE(preset.find(shipped), std::string::npos);
+  preset.replace(preset.find(shipped), shipped.size(), "\"extra.tir\"");
+  std::ofstream{directory_ / "s90.toml"} << preset;
+  std::ifstream tir{source / "emulator/tires/data/volvo_s90_245_45r18.tir"};
+  std::ofstream extra{directory_ / "extra.tir"};
+  int line = 0, inserted_at = 0;
+  for (std::string text; std::getline(tir, text);) {
+    extra << text << '\n';
+    ++line;
+    if (text.rfind("[LATERAL_COEFFICIENTS]", 0) == 0) {
+      extra << "PKY99 = 1.0\n";
+      inserted_at = ++line;
+    }
+  }
+  extra.close();
+  ASSERT_GT(inserted_at, 0);
+  const Result result = hilemu("scenario sudden_braking --vehicle s90.toml --out run.csv");
+  ASSERT_EQ(result.status, 0) << result.output;
+  const std::string warning =
+      "extra.tir:" + std::to_string(inserted_at) + ": warning: unknown key 'PKY99' in [LATERAL_COEFFICIENTS]; ignored";
+  const std::size_t first = result.output.find(warning);
+  ASSERT_NE(first, std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find(warning, first + 1), std::string::npos) << "once: " << result.output;
 }
 
 TEST_F(ScenarioCommand, UnwritableOutputIsAnInputErrorWithExitStatusTwo) {

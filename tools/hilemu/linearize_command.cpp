@@ -36,6 +36,7 @@ void print_matrix(std::ostream& out, const std::string& name, const Matrix& matr
 int run(const LinearizeOptions& options) {
   using namespace hilemu::emulator;
   const VehicleParameters parameters = load_preset(options.vehicle, hil::preset_directories());
+  for (const std::string& warning : parameters.tires.tir_warnings) std::cerr << warning << '\n';  // the .tir file's
   const BicycleConstants constants = bicycle_constants(parameters);
   const double steer = options.steer_deg * std::numbers::pi / 180.0;
   const LinearModel model = linearize_bicycle(constants, options.speed, steer);
