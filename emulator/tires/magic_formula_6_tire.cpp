@@ -14,10 +14,20 @@ constexpr double friction_degression = 10.0;
 
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 double cos_atan(double x) { return 1.0 / std::sqrt(1.0 + x * x); }  // cos(atan(x))
-// The argument of the sine (cosine): C atan(B x - E (B x - atan(B x))).
+// The argument of the sine (cosine): C atan(B x - E (B x - atan(B x))). With E = +0 (no curvature, the
+// combined-slip weights of most files) the inner atan is skipped: B x - (+0)(B x - atan(B x)) is B x
+// exactly for a finite B x, the sign of a zero included, so the result is bit for bit the same.
 double phase(double b, double c, double e, double x) {
   const double bx = b * x;
+  if (e == 0.0 && !std::signbit(e)) return c * std::atan(bx);
   return c * std::atan(bx - e * (bx - std::atan(bx)));
+}
+// A combined-slip weight cos(phase(x + shift)) / cos(phase(shift)), eqs. 4.E53 / 4.E61. At a zero shift
+// the denominator is cos(C atan(+-0)) = 1 exactly: skipped, bit for bit the same.
+double weight(double b, double c, double e, double x, double shift) {
+  const double numerator = std::cos(phase(b, c, e, x + shift));
+  if (shift == 0.0) return numerator;
+  return numerator / std::cos(phase(b, c, e, shift));
 }
 
 }  // namespace
@@ -27,10 +37,21 @@ MagicFormula6::MagicFormula6(const MagicFormulaCoefficientSet& coefficients)
       nominal_load_(coefficients.FNOMIN * coefficients.LFZO),
       pressure_(coefficients.NOMPRES > 0.0 && coefficients.INFLPRES > 0.0
                     ? (coefficients.INFLPRES - coefficients.NOMPRES) / coefficients.NOMPRES
-                    : 0.0) {}
+                    : 0.0) {
+  // The load-independent factors, once (the same expressions as in evaluate: the same values).
+  const MagicFormulaCoefficientSet& p = c_;
+  const double dpi = pressure_;
+  shape_x_ = p.PCX1 * p.LCX;
+  shape_y_ = p.PCY1 * p.LCY;
+  pressure_mu_x_ = 1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi;
+  pressure_mu_y_ = 1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi;
+  pressure_kx_ = 1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi;
+  pressure_kyg_ = 1.0 + p.PPY5 * dpi;
+}
 
-MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, double gamma, double fz,
-                                               double friction) const {
+template <bool with_camber>
+MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double gamma, double fz,
+                                              double friction) const {
   const MagicFormulaCoefficientSet& p = c_;
   const bool mf61 = p.version == MagicFormulaVersion::mf61;
   const double dfz = (fz - nominal_load_) / nominal_load_;  // eq. 4.E2a
@@ -40,69 +61,80 @@ MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, doubl
   const double lmux_shift = mf61 ? friction_degression * lmux / (1.0 + (friction_degression - 1.0) * lmux) : lmux;
   const double lmuy_shift = mf61 ? friction_degression * lmuy / (1.0 + (friction_degression - 1.0) * lmuy) : lmuy;
   // Camber: 6.1 uses gamma* = sin(gamma) (eq. 4.E4), 5.2 the scaled gamma_x = gamma LGAX, gamma_y = gamma LGAY.
-  const double gamma_x = mf61 ? std::sin(gamma) : gamma * p.LGAX;
-  const double gamma_y = mf61 ? std::sin(gamma) : gamma * p.LGAY;
+  // Without camber gamma is +0, as sin(+0) gives: the factors 1 - k gamma^2 and 1 - k |gamma| are then
+  // exactly 1 and left out; the terms that add a signed zero stay, so the result is bit-identical to
+  // evaluate(..., 0.0, ...).
+  if constexpr (!with_camber) gamma = 0.0;
+  const double inclination = mf61 ? (with_camber ? std::sin(gamma) : 0.0) : gamma;
+  const double gamma_x = mf61 ? inclination : inclination * p.LGAX;
+  const double gamma_y = mf61 ? inclination : inclination * p.LGAY;
 
   MagicFormulaSlipForces out;
   // Pure longitudinal slip, eqs. 4.E9-4.E18.
   const double shx = (p.PHX1 + p.PHX2 * dfz) * p.LHX;
   const double kappa_x = kappa + shx;
-  const double cx = p.PCX1 * p.LCX;
-  const double mux =
-      (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi) * (1.0 - p.PDX3 * gamma_x * gamma_x) * lmux;
+  const double cx = shape_x_;
+  double mux = (p.PDX1 + p.PDX2 * dfz) * pressure_mu_x_;
+  if constexpr (with_camber) mux *= 1.0 - p.PDX3 * gamma_x * gamma_x;
+  mux *= lmux;
   const double dx = mux * fz;
   const double ex =
       std::min(1.0, (p.PEX1 + p.PEX2 * dfz + p.PEX3 * dfz * dfz) * (1.0 - p.PEX4 * sign(kappa_x)) * p.LEX);
-  const double kx =
-      fz * (p.PKX1 + p.PKX2 * dfz) * std::exp(p.PKX3 * dfz) * (1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi) * p.LKX;
+  const double kx = fz * (p.PKX1 + p.PKX2 * dfz) * std::exp(p.PKX3 * dfz) * pressure_kx_ * p.LKX;
   const double bx = kx / (cx * dx + epsilon);
   const double svx = fz * (p.PVX1 + p.PVX2 * dfz) * p.LVX * lmux_shift;
   out.longitudinal_pure = dx * std::sin(phase(bx, cx, ex, kappa_x)) + svx;
 
   // Pure lateral slip, eqs. 4.E19-4.E30 (6.1) and their 5.2 forms.
-  const double cy = p.PCY1 * p.LCY;
-  const double muy =
-      (p.PDY1 + p.PDY2 * dfz) * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi) * (1.0 - p.PDY3 * gamma_y * gamma_y) * lmuy;
+  const double cy = shape_y_;
+  double muy = (p.PDY1 + p.PDY2 * dfz) * pressure_mu_y_;
+  if constexpr (with_camber) muy *= 1.0 - p.PDY3 * gamma_y * gamma_y;
+  muy *= lmuy;
   const double dy = muy * fz;
   double kya = 0.0, shy = 0.0, svy = 0.0;
   if (mf61) {
-    kya = p.PKY1 * nominal_load_ * (1.0 + p.PPY1 * dpi) * (1.0 - p.PKY3 * std::abs(gamma_y)) *
-          std::sin(p.PKY4 *
-                   std::atan(fz / ((p.PKY2 + p.PKY5 * gamma_y * gamma_y) * (1.0 + p.PPY2 * dpi) * nominal_load_))) *
-          p.LKY;
-    const double kyg0 = fz * (p.PKY6 + p.PKY7 * dfz) * (1.0 + p.PPY5 * dpi) * p.LKYC;
+    kya = p.PKY1 * nominal_load_ * (1.0 + p.PPY1 * dpi);
+    if constexpr (with_camber) kya *= 1.0 - p.PKY3 * std::abs(gamma_y);
+    const double load_scale = (p.PKY2 + p.PKY5 * gamma_y * gamma_y) * (1.0 + p.PPY2 * dpi) * nominal_load_;
+    kya = kya * std::sin(p.PKY4 * std::atan(fz / load_scale)) * p.LKY;
+    const double kyg0 = fz * (p.PKY6 + p.PKY7 * dfz) * pressure_kyg_ * p.LKYC;
     const double svyg = fz * (p.PVY3 + p.PVY4 * dfz) * gamma_y * p.LKYC * lmuy_shift;
     svy = fz * (p.PVY1 + p.PVY2 * dfz) * p.LVY * lmuy_shift + svyg;
     shy = (p.PHY1 + p.PHY2 * dfz) * p.LHY + (kyg0 * gamma_y - svyg) / (kya + std::copysign(epsilon, kya));
   } else {
-    kya = p.PKY1 * nominal_load_ * std::sin(2.0 * std::atan(fz / (p.PKY2 * nominal_load_))) *
-          (1.0 - p.PKY3 * std::abs(gamma_y)) * p.LKY;
+    kya = p.PKY1 * nominal_load_ * std::sin(2.0 * std::atan(fz / (p.PKY2 * nominal_load_)));
+    if constexpr (with_camber) kya *= 1.0 - p.PKY3 * std::abs(gamma_y);
+    kya *= p.LKY;
     svy = fz * ((p.PVY1 + p.PVY2 * dfz) * p.LVY + (p.PVY3 + p.PVY4 * dfz) * gamma_y) * lmuy;
     shy = (p.PHY1 + p.PHY2 * dfz) * p.LHY + p.PHY3 * gamma_y;
   }
   const double alpha_y = alpha + shy;
-  const double camber_shape = mf61 ? 1.0 + p.PEY5 * gamma_y * gamma_y : 1.0;
-  const double ey =
-      std::min(1.0, (p.PEY1 + p.PEY2 * dfz) * (camber_shape - (p.PEY3 + p.PEY4 * gamma_y) * sign(alpha_y)) * p.LEY);
+  double shape_curvature = p.PEY1 + p.PEY2 * dfz;
+  if (with_camber && mf61) {
+    shape_curvature *= (1.0 + p.PEY5 * gamma_y * gamma_y) - (p.PEY3 + p.PEY4 * gamma_y) * sign(alpha_y);
+  } else {  // 1 + PEY5 gamma^2 is exactly 1
+    shape_curvature *= 1.0 - (p.PEY3 + p.PEY4 * gamma_y) * sign(alpha_y);
+  }
+  const double ey = std::min(1.0, shape_curvature * p.LEY);
   const double by = kya / (cy * dy + epsilon);
   out.lateral_pure = dy * std::sin(phase(by, cy, ey, alpha_y)) + svy;
 
   // Combined slip, eqs. 4.E50-4.E57 (longitudinal) and 4.E58-4.E67 (lateral). Without the R
   // coefficients the weights are 1 (cos 0 / cos 0): pure slip.
   const double bxa = (p.RBX1 + p.RBX3 * gamma_x * gamma_x) * cos_atan(p.RBX2 * kappa) * p.LXAL;
-  const double cxa = p.RCX1;
   const double exa = std::min(1.0, p.REX1 + p.REX2 * dfz);
-  const double shxa = p.RHX1;
-  const double gxa = std::cos(phase(bxa, cxa, exa, alpha + shxa)) / std::cos(phase(bxa, cxa, exa, shxa));
-  out.longitudinal = gxa * out.longitudinal_pure;
+  out.longitudinal = weight(bxa, p.RCX1, exa, alpha, p.RHX1) * out.longitudinal_pure;
 
   const double byk = (p.RBY1 + p.RBY4 * gamma_y * gamma_y) * cos_atan(p.RBY2 * (alpha - p.RBY3)) * p.LYKA;
-  const double cyk = p.RCY1;
   const double eyk = std::min(1.0, p.REY1 + p.REY2 * dfz);
-  const double shyk = p.RHY1 + p.RHY2 * dfz;
-  const double gyk = std::cos(phase(byk, cyk, eyk, kappa + shyk)) / std::cos(phase(byk, cyk, eyk, shyk));
-  const double dvyk = muy * fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gamma_y) * cos_atan(p.RVY4 * alpha);
-  const double svyk = dvyk * std::sin(p.RVY5 * std::atan(p.RVY6 * kappa)) * p.LVYKA;
+  const double gyk = weight(byk, p.RCY1, eyk, kappa, p.RHY1 + p.RHY2 * dfz);
+  // SVyk = DVyk sin(RVY5 atan(RVY6 kappa)) LVYKA. With RVY5 = 0 the sine is the signed zero RVY5 (RVY6
+  // kappa), and DVyk's positive factor cos(atan(RVY4 alpha)) does not change a zero's sign: the same
+  // signed zero without the atan, sin and sqrt.
+  const double dvyk_load = muy * fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gamma_y);
+  const double svyk =
+      p.RVY5 == 0.0 ? dvyk_load * (p.RVY5 * (p.RVY6 * kappa)) * p.LVYKA
+                    : dvyk_load * cos_atan(p.RVY4 * alpha) * std::sin(p.RVY5 * std::atan(p.RVY6 * kappa)) * p.LVYKA;
   out.lateral = gyk * out.lateral_pure + svyk;
 
   out.longitudinal_stiffness = kx;
@@ -110,6 +142,16 @@ MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, doubl
   out.longitudinal_friction = mux;
   out.lateral_friction = muy;
   return out;
+}
+
+MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, double gamma, double fz,
+                                               double friction) const {
+  return compute<true>(kappa, alpha, gamma, fz, friction);
+}
+
+MagicFormulaSlipForces MagicFormula6::evaluate_without_camber(double kappa, double alpha, double fz,
+                                                              double friction) const {
+  return compute<false>(kappa, alpha, 0.0, fz, friction);
 }
 
 double MagicFormula6::peak_force(double fz, double friction) const {
@@ -176,7 +218,7 @@ TireForces MagicFormula6Tire::evaluate(const TireInput& input, Axle) const {
   const double tan_slip_angle = -input.slip_velocity_lateral * inverse_speed;  // ISO alpha*
   // No camber: the interface does not tell left from right wheels (docs/model.md section 7).
   const MagicFormulaSlipForces f =
-      formula_.evaluate(slip_ratio, tan_slip_angle, 0.0, input.vertical_force, input.friction);
+      formula_.evaluate_without_camber(slip_ratio, tan_slip_angle, input.vertical_force, input.friction);
   // Secant ratios against the slopes at zero slip at this load (at least 1: the carcass never
   // relaxes slower than in the linear range, also where a shift term makes a force at zero slip).
   constexpr double force_floor = 1e-6;  // N

@@ -36,6 +36,10 @@ class MagicFormula6 {
   // road friction mu (multiplies LMUX, LMUY).
   MagicFormulaSlipForces evaluate(double slip_ratio, double tan_slip_angle, double camber, double vertical_force,
                                   double friction) const;
+  // The same at zero camber, bit for bit, without the camber terms (what the vehicle runs: it has no
+  // camber yet, docs/model.md section 7).
+  MagicFormulaSlipForces evaluate_without_camber(double slip_ratio, double tan_slip_angle, double vertical_force,
+                                                 double friction) const;
   // The larger of the pure-slip peaks D_x = mu_x Fz and D_y = mu_y Fz at zero camber, N (0 without
   // load or friction).
   double peak_force(double vertical_force, double friction) const;
@@ -43,9 +47,16 @@ class MagicFormula6 {
   double nominal_load() const { return nominal_load_; }  // Fz0' = FNOMIN * LFZO
 
  private:
+  template <bool with_camber>
+  MagicFormulaSlipForces compute(double slip_ratio, double tan_slip_angle, double camber, double vertical_force,
+                                 double friction) const;
+
   MagicFormulaCoefficientSet c_;
   double nominal_load_;
   double pressure_;  // dpi = (INFLPRES - NOMPRES) / NOMPRES, 0 without both
+  // Load-independent factors: C_x, C_y and the pressure terms of mu_x, mu_y, K_x, K_yg0.
+  double shape_x_ = 0.0, shape_y_ = 0.0;
+  double pressure_mu_x_ = 1.0, pressure_mu_y_ = 1.0, pressure_kx_ = 1.0, pressure_kyg_ = 1.0;
 };
 
 class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,13 @@ VehicleParameters preset(const std::string& name) {
 
 constexpr double step_size = 0.001;
 
-// Steady cornering with a gentle weave: keeps every branch of the model busy.
-void run_steps(benchmark::State& state, const std::string& name, ModelKind kind, bool read_outputs) {
-  Vehicle vehicle{preset(name), step_size, kind};
+// Steady cornering with a gentle weave: keeps every branch of the model busy. `tire`: the preset's tire
+// model unless given (volvo_s90 runs both Magic Formulas: seed 002's and MF 6.1 from its .tir file).
+void run_steps(benchmark::State& state, const std::string& name, ModelKind kind, bool read_outputs,
+               std::optional<TireModelKind> tire = std::nullopt) {
+  VehicleParameters parameters = preset(name);
+  if (tire) parameters.tires.model = *tire;
+  Vehicle vehicle{parameters, step_size, kind};
   vehicle.reset(20.0);
   VehicleInputs inputs;
   inputs.accelerator_pedal = 0.25;
@@ -57,10 +62,16 @@ void BM_TwoTrackStepAndOutputs_Dugoff(benchmark::State& state) {
 }
 void BM_TwoTrackStep_Saturating(benchmark::State& state) { run_steps(state, "b_segment", ModelKind::two_track, false); }
 void BM_TwoTrackStep_MagicFormula(benchmark::State& state) {
-  run_steps(state, "volvo_s90", ModelKind::two_track, false);
+  run_steps(state, "volvo_s90", ModelKind::two_track, false, TireModelKind::magic_formula);
 }
 void BM_TwoTrackStepAndOutputs_MagicFormula(benchmark::State& state) {
-  run_steps(state, "volvo_s90", ModelKind::two_track, true);
+  run_steps(state, "volvo_s90", ModelKind::two_track, true, TireModelKind::magic_formula);
+}
+void BM_TwoTrackStep_MagicFormula6(benchmark::State& state) {
+  run_steps(state, "volvo_s90", ModelKind::two_track, false, TireModelKind::magic_formula_6);
+}
+void BM_TwoTrackStepAndOutputs_MagicFormula6(benchmark::State& state) {
+  run_steps(state, "volvo_s90", ModelKind::two_track, true, TireModelKind::magic_formula_6);
 }
 void BM_BicycleStep(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, false); }
 void BM_BicycleStepAndOutputs(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, true); }
@@ -147,6 +158,8 @@ BENCHMARK(BM_TwoTrackStepAndOutputs_Dugoff);
 BENCHMARK(BM_TwoTrackStep_Saturating);
 BENCHMARK(BM_TwoTrackStep_MagicFormula);
 BENCHMARK(BM_TwoTrackStepAndOutputs_MagicFormula);
+BENCHMARK(BM_TwoTrackStep_MagicFormula6);
+BENCHMARK(BM_TwoTrackStepAndOutputs_MagicFormula6);
 BENCHMARK(BM_BicycleStep);
 BENCHMARK(BM_BicycleStepAndOutputs);
 BENCHMARK_CAPTURE(BM_Campaign180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace hilemu::emulator {
 namespace {
@@ -159,6 +160,32 @@ TEST(MagicFormula6, TheForceLimitIsTheTiresOwnPeakAboveMuFzAtLightLoad) {
   EXPECT_LT(tire.force_limit(TireInput::from_slip(0.0, 0.0, 7000.0, 0.5)), 0.5 * 7000.0);
   EXPECT_EQ(tire.force_limit(TireInput::from_slip(0.0, 0.0, 0.0, 1.0)), 0.0) << "a lifted wheel";
   EXPECT_EQ(tire.force_limit(TireInput::from_slip(0.0, 0.0, 5000.0, 0.0)), 0.0) << "no friction";
+}
+
+// The vehicle runs the formula without its camber terms (it has no camber yet): that must be the full
+// formula at gamma = 0 bit for bit, signed zeros included (zero slips of either sign, shifts that add
+// a signed zero), for MF 6.1 and 5.2 and for a file with the shift, curvature and SVyk terms set.
+TEST(MagicFormula6, WithoutCamberIsTheFullFormulaAtZeroCamberBitForBit) {
+  MagicFormulaCoefficientSet shifted = shipped();
+  shifted.PHX1 = 0.002, shifted.PVY1 = 0.01, shifted.RHX1 = 0.01, shifted.RHY1 = -0.02, shifted.REX1 = -0.3;
+  shifted.RVY1 = 0.05, shifted.RVY4 = 5.0, shifted.RVY5 = 1.9, shifted.RVY6 = 8.0, shifted.PEY3 = 0.1;
+  MagicFormulaCoefficientSet mf52 = shipped();
+  mf52.version = MagicFormulaVersion::mf52;
+  const double slips[] = {-0.0, 0.0, 1e-9, -0.004, 0.03, -0.2, 0.7, -1.0, 5.0};
+  for (const MagicFormulaCoefficientSet* c : {&shipped(), static_cast<const MagicFormulaCoefficientSet*>(&shifted),
+                                              static_cast<const MagicFormulaCoefficientSet*>(&mf52)}) {
+    const MagicFormula6 formula{*c};
+    for (double kappa : slips)
+      for (double alpha : slips)
+        for (double load : {300.0, 5000.0, 9000.0})
+          for (double mu : {0.1, 1.0, 1.3}) {
+            const MagicFormulaSlipForces full = formula.evaluate(kappa, alpha, 0.0, load, mu);
+            const MagicFormulaSlipForces fast = formula.evaluate_without_camber(kappa, alpha, load, mu);
+            EXPECT_EQ(std::memcmp(&full, &fast, sizeof full), 0)
+                << "kappa " << kappa << " alpha " << alpha << " Fz " << load << " mu " << mu << ": Fx "
+                << full.longitudinal << " / " << fast.longitudinal << ", Fy " << full.lateral << " / " << fast.lateral;
+          }
+  }
 }
 
 // Camber (not used by the vehicle yet, see docs/model.md section 7): MF 6.1 camber thrust
