@@ -22,12 +22,25 @@ double phase(double b, double c, double e, double x) {
   if (e == 0.0 && !std::signbit(e)) return c * std::atan(bx);
   return c * std::atan(bx - e * (bx - std::atan(bx)));
 }
+// cos(phase) of a combined-slip weight. With C = 1 and E = +0 (the weights of most files, this one's) it
+// is cos(atan(B x)) = 1/sqrt(1 + (B x)^2): the same function, one sqrt instead of an atan and a cos
+// (rounded differently in the last bits, not bit-identical to the cos of the atan).
+double cos_phase(double b, double c, double e, double x) {
+  if (c == 1.0 && e == 0.0 && !std::signbit(e)) return cos_atan(b * x);
+  return std::cos(phase(b, c, e, x));
+}
 // A combined-slip weight cos(phase(x + shift)) / cos(phase(shift)), eqs. 4.E53 / 4.E61. At a zero shift
 // the denominator is cos(C atan(+-0)) = 1 exactly: skipped, bit for bit the same.
 double weight(double b, double c, double e, double x, double shift) {
-  const double numerator = std::cos(phase(b, c, e, x + shift));
+  const double numerator = cos_phase(b, c, e, x + shift);
   if (shift == 0.0) return numerator;
-  return numerator / std::cos(phase(b, c, e, shift));
+  return numerator / cos_phase(b, c, e, shift);
+}
+// sin(k atan(t)) of the cornering stiffness's load curve, eq. 4.E25; k = 2 (MF 5.2 always, PKY4 = 2 in
+// most 6.1 files) is sin(2 atan t) = 2t / (1 + t^2): no atan and no sin (not bit-identical either).
+double sin_multiple_atan(double k, double t) {
+  if (k == 2.0) return 2.0 * t / (1.0 + t * t);
+  return std::sin(k * std::atan(t));
 }
 
 }  // namespace
@@ -96,13 +109,13 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
     kya = p.PKY1 * nominal_load_ * (1.0 + p.PPY1 * dpi);
     if constexpr (with_camber) kya *= 1.0 - p.PKY3 * std::abs(gamma_y);
     const double load_scale = (p.PKY2 + p.PKY5 * gamma_y * gamma_y) * (1.0 + p.PPY2 * dpi) * nominal_load_;
-    kya = kya * std::sin(p.PKY4 * std::atan(fz / load_scale)) * p.LKY;
+    kya = kya * sin_multiple_atan(p.PKY4, fz / load_scale) * p.LKY;
     const double kyg0 = fz * (p.PKY6 + p.PKY7 * dfz) * pressure_kyg_ * p.LKYC;
     const double svyg = fz * (p.PVY3 + p.PVY4 * dfz) * gamma_y * p.LKYC * lmuy_shift;
     svy = fz * (p.PVY1 + p.PVY2 * dfz) * p.LVY * lmuy_shift + svyg;
     shy = (p.PHY1 + p.PHY2 * dfz) * p.LHY + (kyg0 * gamma_y - svyg) / (kya + std::copysign(epsilon, kya));
   } else {
-    kya = p.PKY1 * nominal_load_ * std::sin(2.0 * std::atan(fz / (p.PKY2 * nominal_load_)));
+    kya = p.PKY1 * nominal_load_ * sin_multiple_atan(2.0, fz / (p.PKY2 * nominal_load_));
     if constexpr (with_camber) kya *= 1.0 - p.PKY3 * std::abs(gamma_y);
     kya *= p.LKY;
     svy = fz * ((p.PVY1 + p.PVY2 * dfz) * p.LVY + (p.PVY3 + p.PVY4 * dfz) * gamma_y) * lmuy;
@@ -152,16 +165,6 @@ MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, doubl
 MagicFormulaSlipForces MagicFormula6::evaluate_without_camber(double kappa, double alpha, double fz,
                                                               double friction) const {
   return compute<false>(kappa, alpha, 0.0, fz, friction);
-}
-
-double MagicFormula6::peak_force(double fz, double friction) const {
-  if (!(fz > 0.0) || !(friction > 0.0)) return 0.0;
-  const MagicFormulaCoefficientSet& p = c_;
-  const double dfz = (fz - nominal_load_) / nominal_load_;
-  const double dpi = pressure_;
-  const double mux = (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi) * (p.LMUX * friction);
-  const double muy = (p.PDY1 + p.PDY2 * dfz) * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi) * (p.LMUY * friction);
-  return std::max(std::abs(mux), std::abs(muy)) * fz;
 }
 
 namespace {

@@ -9,6 +9,8 @@
 // Road friction scales the friction factors: lambda*_mu = LMUX (LMUY) times the road's mu, so a road
 // of mu = 1 is the surface the file was measured on.
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "emulator/tires/tir_file.hpp"
@@ -42,7 +44,13 @@ class MagicFormula6 {
                                                  double friction) const;
   // The larger of the pure-slip peaks D_x = mu_x Fz and D_y = mu_y Fz at zero camber, N (0 without
   // load or friction).
-  double peak_force(double vertical_force, double friction) const;
+  double peak_force(double vertical_force, double friction) const {
+    if (!(vertical_force > 0.0) || !(friction > 0.0)) return 0.0;
+    const double dfz = (vertical_force - nominal_load_) / nominal_load_;
+    const double mux = (c_.PDX1 + c_.PDX2 * dfz) * pressure_mu_x_ * (c_.LMUX * friction);
+    const double muy = (c_.PDY1 + c_.PDY2 * dfz) * pressure_mu_y_ * (c_.LMUY * friction);
+    return std::max(std::abs(mux), std::abs(muy)) * vertical_force;
+  }
   const MagicFormulaCoefficientSet& coefficients() const { return c_; }
   double nominal_load() const { return nominal_load_; }  // Fz0' = FNOMIN * LFZO
 

@@ -112,7 +112,13 @@ class ReplayCommand : public ::testing::Test {
         testing::record_in_process(recording_.path(), testing::load_schedule(testing::shipped_drive_log(), 500ms), 500);
     ASSERT_EQ(run.recorded.dropped_ticks, 0U);
   }
-  std::string dir() const { return "'" + recording_.path().string() + "'"; }
+  // Appended, not "'" + path + "'": GCC 12 -O3 reports a false -Wrestrict on that concatenation here.
+  std::string dir() const {
+    std::string quoted = "'";
+    quoted += recording_.path().string();
+    quoted += '\'';
+    return quoted;
+  }
 
   ScratchDirectory recording_{"replay-command"};
   ScratchDirectory scratch_{"replay-scratch"};

@@ -53,7 +53,7 @@ TEST(TirWarnings, TheLiveSetUpCarriesTheTirFilesWarningOnce) {
   const std::string warning = write_preset_with_unknown_tir_key(directory);
   SetupOptions options;
   options.vehicle = (directory / "s90.toml").string();
-  const Setup setup = load_setup(options);
+  const hil::Setup setup = load_setup(options);
   std::string all;
   for (const std::string& text : setup.warnings) all += text + '\n';
   EXPECT_EQ(occurrences(all, warning), 1u) << all;
