@@ -31,7 +31,7 @@ ScenarioResult run(const std::string& scenario, const VehicleParameters& paramet
 // With cornering stiffness falling per newton of load (MF PKY2), the front axle (56 % of the weight,
 // the larger share of the roll stiffness) loses more of it than the rear: the road-wheel understeer
 // gradient is clearly positive. The seed's Magic Formula (stiffness proportional to load) is nearly
-// neutral: 0.014 deg/(m/s^2); MF 6.1 measured 0.055.
+// neutral; on this run (default radius, speed-end 60 km/h) 0.011 deg/(m/s^2) against 0.053 for MF 6.1.
 TEST(TractionAndBalance, LoadSensitiveTiresMakeTheS90Understeer) {
   const VehicleParameters s90 = load_preset("volvo_s90");
   ASSERT_EQ(s90.tires.model, TireModelKind::magic_formula_6);
