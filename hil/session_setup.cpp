@@ -271,6 +271,7 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
   setup.vehicle_path = vehicle_file.path;
   setup.vehicle_bytes = std::move(vehicle_file.bytes);
   setup.parameters = emulator::parse_vehicle_parameters(setup.vehicle_bytes, setup.vehicle_path.string());
+  for (const std::string& warning : setup.parameters.tires.tir_warnings) setup.warnings.push_back(warning);
   if (!options.road.empty() || files.road) load_road_file(setup, files.road);
   if (!options.faults.empty() || files.faults) load_fault_file(setup, files.faults);
   if (!options.scenario.empty()) setup.session_options.scenario = make_scenario_drive(setup);

@@ -97,7 +97,7 @@ struct Setup {
   emulator::VehicleParameters parameters;
   std::optional<emulator::ModelKind> model;  // the --model override
   SessionOptions session_options;
-  std::vector<std::string> warnings;  // DBC and mapping warnings, for the log
+  std::vector<std::string> warnings;  // DBC, mapping and the preset's .tir file warnings, for the log
 
   emulator::ModelKind model_kind() const noexcept { return model.value_or(parameters.model); }
   // A fresh session at tick 0 (throws SetupError for a step the model or the session refuses).

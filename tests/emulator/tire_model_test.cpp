@@ -8,6 +8,7 @@
 #include "emulator/tires/dugoff_tire.hpp"
 #include "emulator/tires/magic_formula_tire.hpp"
 #include "emulator/tires/saturating_tire.hpp"
+#include "emulator/tires/tir_file.hpp"
 #include "emulator/tires/tire_registry.hpp"
 
 namespace hilemu::emulator {
@@ -195,10 +196,13 @@ TEST(TireRegistry, EveryRegisteredNameBuildsThatModelThroughBothFactoriesAndMaps
     EXPECT_EQ(tire_model_name(*kind), name);
     TireParameters parameters = stiff_tire();
     parameters.model = *kind;
+    // Magic Formula 5.2/6.1 takes its coefficients from a .tir file (the shipped one here).
+    parameters.tir = std::make_shared<const MagicFormulaCoefficientSet>(
+        read_tir_file(std::string{HILEMU_SOURCE_DIR} + "/emulator/tires/data/volvo_s90_245_45r18.tir").coefficients);
     EXPECT_EQ(make_tire_model(parameters)->name(), name);
     EXPECT_EQ(std::visit([](const auto& model) { return model.name(); }, make_tire(parameters)), name);
   }
-  EXPECT_EQ(tire_model_choices(), "dugoff, magic_formula or saturating");
+  EXPECT_EQ(tire_model_choices(), "dugoff, magic_formula, saturating or magic_formula_6");
 }
 
 TEST(TireRegistry, AnUnregisteredNameIsNotFound) {

@@ -152,7 +152,8 @@ set_tests_properties(hilemu_dbc_info_prints_every_corpus_database PROPERTIES LAB
 # hilemu scenario: CSV header, summary JSON, errors (GoogleTest driving the real program).
 add_executable(hilemu_scenario_tests scenario_command_test.cpp)
 target_link_libraries(hilemu_scenario_tests PRIVATE hilemu::emulator GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(hilemu_scenario_tests PRIVATE HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
+target_compile_definitions(hilemu_scenario_tests PRIVATE HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>"
+                                                         HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(hilemu_scenario_tests hilemu)
 gtest_discover_tests(hilemu_scenario_tests PROPERTIES LABELS unit)
 
@@ -384,7 +385,8 @@ add_executable(hilemu_replay_tests
   replay_input_test.cpp
   replay_support.cpp
   replay_test.cpp
-  scenario_inputs_test.cpp)
+  scenario_inputs_test.cpp
+  tir_warnings_test.cpp)
 target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_support GTest::gtest_main Threads::Threads
                                                   nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

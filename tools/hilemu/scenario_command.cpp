@@ -457,6 +457,8 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
     throw UsageError(std::string{error.what()} +
                      did_you_mean(arguments.vehicle, emulator::available_presets(hil::preset_directories())));
   }
+  // The preset's .tir file: keys it does not know (file:line: warning: ...).
+  for (const std::string& warning : parameters.tires.tir_warnings) std::cerr << warning << '\n';
   if (!arguments.tire.empty()) {
     // The override is checked like a preset value (stiffnesses the model needs, integrator stability);
     // the message points at the preset's keys and says that --tire made the choice.
