@@ -371,6 +371,7 @@ class Reader {
       parameters.tires.tir_file = candidate.string();
       parameters.tires.tir = std::make_shared<const MagicFormulaCoefficientSet>(file.coefficients);
       parameters.tires.tir_warnings = std::move(file.warnings);
+      parameters.tires.tir_text = std::make_shared<const std::string>(std::move(file.text));
       return;
     }
     std::string searched;

@@ -94,6 +94,7 @@ struct TireParameters {
   // magic_formula_6: the coefficients read from the preset's tires.tir_file (resolved path kept for messages).
   std::string tir_file;
   std::shared_ptr<const MagicFormulaCoefficientSet> tir;
+  std::shared_ptr<const std::string> tir_text;  // the file's bytes as read: a recording records their digest
   std::vector<std::string> tir_warnings;  // the reader's warnings (unknown keys, file:line), for the caller to show
 };
 

@@ -333,11 +333,30 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
 }
 
 TirFile read_tir_file(const std::filesystem::path& file) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(file, error);
+  if (error || !std::filesystem::is_regular_file(status)) {
+    throw TirFileError(file.string() + ": error: not a regular file (a .tir file is read only from one)");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(file, error);
+  if (error) throw TirFileError(file.string() + ": error: cannot read the .tir file's size: " + error.message());
+  if (size > max_tir_file_bytes) {
+    throw TirFileError(file.string() + ": error: the .tir file is " + std::to_string(size) +
+                       " bytes, more than the limit of " + std::to_string(max_tir_file_bytes) + " bytes");
+  }
   std::ifstream in{file, std::ios::binary};
   if (!in) throw TirFileError(file.string() + ": error: cannot open the .tir file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_tir(text.str(), file.string());
+  // Read at most one byte past the limit: a file that grew after the size check is still bounded.
+  std::string bytes(static_cast<std::size_t>(max_tir_file_bytes) + 1, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  if (bytes.size() > max_tir_file_bytes) {
+    throw TirFileError(file.string() + ": error: the .tir file grew past the limit of " +
+                       std::to_string(max_tir_file_bytes) + " bytes while it was read");
+  }
+  TirFile parsed = parse_tir(bytes, file.string());
+  parsed.text = std::move(bytes);
+  return parsed;
 }
 
 std::string write_tir(const MagicFormulaCoefficientSet& c) {

@@ -6,6 +6,7 @@
 // coefficients back as text, so a file can be read, written and read again unchanged (docs/model.md
 // section 7, "Magic Formula 5.2 / 6.1").
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -100,10 +101,15 @@ struct MagicFormulaCoefficientSet {
 struct TirFile {
   MagicFormulaCoefficientSet coefficients;
   std::vector<std::string> warnings;  // "file:line: warning: ...", in file order
+  std::string text;                   // the bytes read (a recording keeps their digest)
 };
+
+// A .tir file larger than this is refused before it is read: the real ones are a few kB.
+inline constexpr std::uintmax_t max_tir_file_bytes = std::uintmax_t{16} << 20;
 
 // `source_name` names the text in messages. Throws TirFileError.
 TirFile parse_tir(std::string_view text, const std::string& source_name);
+// Reads a regular file of at most max_tir_file_bytes (a device, FIFO or huge file is refused at once).
 TirFile read_tir_file(const std::filesystem::path& file);
 // A .tir text that parse_tir reads back to exactly `coefficients` (every number with 17 digits).
 std::string write_tir(const MagicFormulaCoefficientSet& coefficients);

@@ -270,6 +270,10 @@ RecordingConfig make_recording_config(const Setup& setup, const std::vector<std:
   if (!setup.road_path.empty()) {
     config.road = recorded(setup.options.road, setup.road_path, setup.road_bytes);
   }
+  if (const emulator::TireParameters& tires = setup.parameters.tires; tires.tir_text) {
+    const std::filesystem::path tir_path = tires.tir_file;
+    config.tire_file = recorded(tir_path.filename().string(), tir_path, *tires.tir_text);
+  }
   if (!setup.faults_path.empty()) {
     config.faults =
         RecordedFile{setup.options.faults, std::string(recording_faults_file), sha256_hex(setup.faults_bytes), {}, {}};
@@ -317,6 +321,7 @@ std::string format_config(const RecordingConfig& config) {
   file("dbc", config.dbc, "the database");
   file("mapping", config.mapping, "the signal mapping");
   if (config.road) file("road", *config.road, "the road as given to --road, the file it resolved to");
+  if (config.tire_file) file("tire_file", *config.tire_file, "the .tir file the preset's tires.tir_file resolved to");
   if (config.faults) file("faults", *config.faults, "the fault schedule as given to --faults, its copy here");
   text += "\n[options]  # as given to hilemu run (km/h, s); absent keys: the default\n";
   line("step_s", toml_value<double>(config.step_s));
@@ -394,6 +399,7 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   config.dbc = reader.file("dbc");
   config.mapping = reader.file("mapping");
   if (root.get("road") != nullptr) config.road = reader.file("road");
+  if (root.get("tire_file") != nullptr) config.tire_file = reader.file("tire_file");
   if (root.get("faults") != nullptr) config.faults = reader.file("faults");
   config.step_s = reader.number_in("options", "step_s", emulator::min_step_size, emulator::max_step_size);
   config.step_ns = reader.integer("options", "step_ns");

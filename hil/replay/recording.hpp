@@ -138,6 +138,9 @@ struct RecordingConfig {
   RecordedFile dbc;
   RecordedFile mapping;
   std::optional<RecordedFile> road;  // [road] (hilemu run --road): absent for a run without one
+  // [tire_file]: the .tir file the preset's tires.tir_file resolved to (name as the preset gives it),
+  // absent for tires without one: the preset's digest does not cover the file it names.
+  std::optional<RecordedFile> tire_file;
   // [faults] (hilemu run --faults): the schedule as given, its copy (path "faults.toml", relative to
   // the recording) and the SHA-256 of its bytes; absent for a run without faults.
   std::optional<RecordedFile> faults;

@@ -127,6 +127,27 @@ ReplayFile resolve_recorded_file(const std::string& what, const std::string& tab
                   config_file.string(), what, path, recorded.sha256, now.digest, option, path));
 }
 
+// The .tir file the replayed preset loaded against the recorded one: the preset's digest does not cover
+// the file it names. Refused when it changed, unless the user chose another preset (--vehicle).
+void check_tire_file(const RecordedFile& recorded, const Setup& setup, bool vehicle_overridden,
+                     const fs::path& config_file, std::vector<std::string>& warnings) {
+  const emulator::TireParameters& tires = setup.parameters.tires;
+  if (!tires.tir_text) return;  // another preset (--vehicle), without a .tir: its own warning says so
+  const std::string digest = sha256_hex(*tires.tir_text);
+  if (digest == recorded.sha256) return;
+  if (vehicle_overridden) {
+    warnings.push_back(fmt::format(
+        "hilemu replay: warning: replaying with the tire file {} (sha256 {}) instead of the recorded {} (sha256 {}): "
+        "differences from the recording are expected",
+        tires.tir_file, digest.substr(0, 12), recorded.path, recorded.sha256.substr(0, 12)));
+    return;
+  }
+  throw ReplayError(fmt::format(
+      "{}: error: the tire file {} (the preset's tires.tir_file) has changed since the recording (sha256 {} recorded, "
+      "{} now); refusing to replay against it: restore it, or give --vehicle {} to replay against the new one anyway",
+      config_file.string(), tires.tir_file, recorded.sha256, digest, setup.vehicle_path.string()));
+}
+
 // Refuses an --out that is, or resolves (through links or `..`) to, one of `files`: replaying would
 // destroy it (a recording's output.log is the reference --check compares with).
 void refuse_out_onto(const fs::path& out, std::string_view what, const std::vector<fs::path>& files) {
@@ -277,6 +298,10 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   }
 
   const Setup setup = load_setup(setup_options, files);
+  if (config && config->tire_file) {
+    check_tire_file(*config->tire_file, setup, !request.vehicle.empty(), source / recording_config_file,
+                    outcome.warnings);
+  }
   if (!request.quiet) {
     for (const std::string& warning : setup.warnings) outcome.warnings.push_back("hilemu replay: warning: " + warning);
   }

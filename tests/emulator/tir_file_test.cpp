@@ -4,7 +4,10 @@
 #include "emulator/tires/tir_file.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace hilemu::emulator {
@@ -108,6 +111,36 @@ TEST(TirFile, Fittyp6And21AreMagicFormula52WithoutPky4) {
     EXPECT_EQ(parse_tir(text, "f.tir").coefficients.version, MagicFormulaVersion::mf52) << model;
   }
   EXPECT_EQ(parse_tir(minimal("FITTYP = 62"), "f.tir").coefficients.version, MagicFormulaVersion::mf61);
+}
+
+// A preset names its .tir file, so the file is an input like any other: a device would be read for
+// ever and a huge file would be held in memory whole. Both are refused before a byte is read.
+TEST(TirFile, ADeviceOrAFileOverTheLimitIsRefusedBeforeItIsRead) {
+  try {
+    read_tir_file("/dev/zero");
+    ADD_FAILURE() << "/dev/zero was read";
+  } catch (const TirFileError& error) {
+    EXPECT_NE(std::string(error.what()).find("/dev/zero: error: not a regular file"), std::string::npos)
+        << error.what();
+  }
+  const std::filesystem::path big =
+      std::filesystem::temp_directory_path() / ("hilemu-big-" + std::to_string(::getpid()) + ".tir");
+  std::ofstream{big} << "[MDI_HEADER]\n";
+  std::filesystem::resize_file(big, max_tir_file_bytes + 1);  // sparse: no disk used
+  try {
+    read_tir_file(big);
+    ADD_FAILURE() << "a file over the limit was read";
+  } catch (const TirFileError& error) {
+    EXPECT_NE(std::string(error.what()).find("more than the limit of 16777216 bytes"), std::string::npos)
+        << error.what();
+  }
+  std::filesystem::remove(big);
+}
+
+TEST(TirFile, TheBytesReadAreKeptForTheRecordingsDigest) {
+  std::ifstream in{shipped, std::ios::binary};
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(read_tir_file(shipped).text, bytes);
 }
 
 }  // namespace

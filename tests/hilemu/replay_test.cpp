@@ -181,6 +181,44 @@ TEST_F(ReplayCommand, RefusesAChangedMappingUnlessGivenExplicitlyThenWarns) {
   EXPECT_EQ(overridden.status, 0) << "a comment changes no output: " << overridden.output;
 }
 
+// The preset's digest does not cover the .tir file it names: a tire file edited after the recording
+// would change the replay's physics under an unchanged preset, so the recording keeps the file's own
+// digest ([tire_file]) and the replay refuses a changed file as it refuses a changed preset.
+TEST_F(ReplayCommand, RefusesAChangedTireFileUnderAnUnchangedPresetUnlessTheVehicleIsGivenThenWarns) {
+  ScratchDirectory copied("replay-tire-file");
+  const std::filesystem::path source = HILEMU_SOURCE_DIR;
+  const auto tir = copied / "s90.tir";
+  testing::write_file(tir, testing::read_file(source / "emulator/tires/data/volvo_s90_245_45r18.tir"));
+  std::string preset = testing::read_file(source / "emulator/presets/volvo_s90.toml");
+  const std::size_t key = preset.find("tir_file = ");
+  ASSERT_NE(key, std::string::npos);
+  preset.replace(key, preset.find('\n', key) - key, "tir_file = \"s90.tir\"");
+  const auto vehicle = copied / "s90.toml";
+  testing::write_file(vehicle, preset);
+  SetupOptions options;
+  options.vehicle = vehicle.string();
+  const auto recording = copied / "recording";
+  testing::record_in_process(recording, testing::load_schedule(testing::shipped_drive_log(), 300ms), 300, 100ms,
+                             options);
+  const std::string config = testing::read_file(recording / "config.toml");
+  EXPECT_NE(config.find("[tire_file]"), std::string::npos) << config;
+  EXPECT_NE(config.find(sha256_hex(testing::read_file(tir))), std::string::npos) << config;
+  const auto unchanged = run_hilemu("replay '" + recording.string() + "' --check");
+  EXPECT_EQ(unchanged.status, 0) << unchanged.output;
+
+  testing::write_file(tir, testing::read_file(tir) + "$ edited\n");
+  const auto refused = run_hilemu("replay '" + recording.string() + "' --check");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("config.toml: error: the tire file " + tir.string() +
+                                " (the preset's tires.tir_file) has changed since the recording"),
+            std::string::npos)
+      << refused.output;
+  const auto overridden =
+      run_hilemu("replay '" + recording.string() + "' --check --vehicle '" + vehicle.string() + "'");
+  EXPECT_NE(overridden.output.find("warning: replaying with the tire file"), std::string::npos) << overridden.output;
+  EXPECT_EQ(overridden.status, 0) << "a comment changes no output: " << overridden.output;
+}
+
 TEST_F(ReplayCommand, AGarbageLineInTheInputLogStopsTheReplayWithItsPositionOrIsSkippedWhenLenient) {
   const auto input = recording_.path() / "input.log";
   std::string text = testing::read_file(input);
