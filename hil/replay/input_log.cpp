@@ -1,9 +1,10 @@
 #include "hil/replay/input_log.hpp"
 
-#include <span>
+#include <optional>
 
 #include "hil/input_monitor.hpp"
 #include "hil/replay/recording.hpp"
+#include "hil/replay/tick_walk.hpp"
 
 namespace hilemu::hil {
 
@@ -21,26 +22,16 @@ emulator::manoeuvres::InputSeries decode_input_frames(const Setup& setup, const 
   emulator::manoeuvres::InputSeries series;
   series.time.reserve(input.last_tick + 1);
   series.inputs.reserve(input.last_tick + 1);
-  std::size_t next = 0;
-  std::uint64_t tick = 0;
   // As Session::tick: the tick's frames through the monitor, the health as of the tick, then the
   // base inputs with every mapped input applied.
-  while (tick <= input.last_tick) {
-    std::uint64_t ran = tick;
-    std::span<const can::TimedFrame> frames;
-    if (next < input.ticks.size()) {
-      const ReplayTick& entry = input.ticks[next];
-      if (entry.skipped_before != 0 && tick + entry.skipped_before == entry.tick) ran = entry.tick;
-      if (entry.tick == ran) {
-        frames = std::span(input.frames).subspan(entry.first_frame, entry.frame_count);
-        ++next;
-      }
-    }
-    for (const can::TimedFrame& frame : frames) monitor.receive(frame, ran, nullptr);
+  TickWalk walk(input);
+  while (const std::optional<TickWalk::Step> walked = walk.next()) {
+    const std::uint64_t ran = walked->tick;
+    for (const can::TimedFrame& frame : walked->frames) monitor.receive(frame, ran, nullptr);
     monitor.update_health(ran, nullptr);
     emulator::VehicleInputs inputs = base;
     monitor.apply(inputs);
-    for (; tick <= ran; ++tick) {
+    for (std::uint64_t tick = ran - walked->skipped_before; tick <= ran; ++tick) {
       series.time.push_back(static_cast<double>(tick) * dt);
       series.inputs.push_back(inputs);
     }

@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "can/frame_log_formats.hpp"
+#include "hil/replay/tick_walk.hpp"
 
 namespace hilemu::hil {
 
@@ -56,20 +57,11 @@ std::vector<ReplayCommand> read_control_log(const std::filesystem::path& file, c
 ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink,
                      std::span<ReplayCommand> commands) {
   ReplayRun run;
-  std::size_t next = 0;
   std::size_t next_command = 0;
-  std::uint64_t tick = 0;
-  while (tick <= input.last_tick) {
-    std::span<const can::TimedFrame> frames;
-    if (next < input.ticks.size()) {
-      const ReplayTick& entry = input.ticks[next];
-      if (entry.skipped_before != 0 && tick + entry.skipped_before == entry.tick) tick = entry.tick;
-      if (entry.tick == tick) {
-        frames = std::span(input.frames).subspan(entry.first_frame, entry.frame_count);
-        if (entry.timing) session.set_timing(*entry.timing);
-        ++next;
-      }
-    }
+  TickWalk walk(input);
+  while (const std::optional<TickWalk::Step> step = walk.next()) {
+    const std::uint64_t tick = step->tick;
+    if (step->entry != nullptr && step->entry->timing) session.set_timing(*step->entry->timing);
     for (; next_command < commands.size() && commands[next_command].tick <= tick; ++next_command) {
       control::Command& command = *commands[next_command].command;
       control::apply_command(session, command, tick);
@@ -84,12 +76,11 @@ ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSin
         run.markers.push_back(fmt::format("tick {}: {}", tick, command.text));
       }
     }
-    for (const can::TimedFrame& sent : session.tick(tick, frames)) {
+    for (const can::TimedFrame& sent : session.tick(tick, step->frames)) {
       sink({tick, sent.frame, sent.channel, false, 0, sent.error_frame});
       ++run.frames_sent;
     }
     ++run.ticks_run;
-    ++tick;
   }
   if (input.finish) {
     const std::uint64_t last = session.last_tick().value_or(0);

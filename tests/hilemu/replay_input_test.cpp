@@ -1,10 +1,13 @@
 // Reading what a replay feeds the session (label unit): the tick assignment rule of plain logs,
-// and every kind of bad input reported with file:line[:column], stopping at the first problem or,
-// lenient, skipping and listing each one.
+// every kind of bad input reported with file:line[:column], stopping at the first problem or,
+// lenient, skipping and listing each one, and the walk over the ticks a ReplayInput runs.
 
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -13,6 +16,7 @@
 #include "tests/hilemu/replay_support.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/replay/replay_input.hpp"
+#include "hil/replay/tick_walk.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -422,6 +426,64 @@ TEST(TimeStamps, APlainLogWhoseLastTickIsPast2262IsALocatedErrorNotNegativeStamp
                        "its output stamps cannot be written (--duration)"),
             std::string::npos)
       << error;
+}
+
+// A ReplayInput built by hand (frame ids 100, 101, ... in order) and the walk over it written out,
+// one step a word: "tick", "tick:[ids]" for the frames it applies, "+T" when it has timing figures,
+// "(skipped N)" for the ticks passed over before it.
+ReplayInput walk_input(std::uint64_t last_tick, std::vector<ReplayTick> ticks, std::uint32_t frames) {
+  ReplayInput input;
+  for (std::uint32_t index = 0; index < frames; ++index) {
+    can::TimedFrame frame;
+    frame.frame.id = 100 + index;
+    input.frames.push_back(frame);
+  }
+  input.ticks = std::move(ticks);
+  input.last_tick = last_tick;
+  return input;
+}
+
+std::string walked(const ReplayInput& input) {
+  std::string text;
+  TickWalk walk(input);
+  while (const std::optional<TickWalk::Step> step = walk.next()) {
+    if (!text.empty()) text += ' ';
+    if (step->skipped_before != 0) text += "(skipped " + std::to_string(step->skipped_before) + ")";
+    text += std::to_string(step->tick);
+    if (!step->frames.empty()) {
+      text += ":[";
+      for (const can::TimedFrame& frame : step->frames) {
+        text += std::to_string(frame.frame.id) + (&frame == &step->frames.back() ? "]" : ",");
+      }
+    }
+    if (step->entry != nullptr && step->entry->timing) text += "+T";
+  }
+  return text;
+}
+
+// The live loop drains, at each deadline, what arrived since the previous one, and runs every tick
+// whether anything arrived or not: a frame reaches the session in the tick its entry names (not the
+// next tick the walk happens to be at), the ticks between entries run empty, and so does the last
+// tick when no frame arrived in it (a recording ends at its END tick, a plain log at --duration).
+TEST(TickWalk, EachFrameIsAppliedInItsEntrysTickAndTheTicksBetweenEntriesAndTheLastTickRunEmpty) {
+  ReplayTick timed{3, 0, 1, 2, TimingFigures{}};
+  const ReplayInput input = walk_input(10, {{0, 0, 0, 1, {}}, timed, {5, 0, 3, 1, {}}}, 4);
+  EXPECT_EQ(walked(input), "0:[100] 1 2 3:[101,102]+T 4 5:[103] 6 7 8 9 10");
+}
+
+// A tick the live loop skipped (an overrun: it rejoined the grid at the newest deadline) never ran:
+// the session was not stepped in it, so the walk passes over it and says how many it passed over
+// (the model integrates through them, and scenario inputs gives them the inputs of the tick after).
+// An entry that is only a skip (no frame arrived in the tick after it) still runs that tick.
+TEST(TickWalk, SkippedTicksArePassedOverAndTheEntryAfterThemRunsWithItsFrames) {
+  const ReplayInput input = walk_input(12, {{2, 2, 0, 1, {}}, {7, 3, 1, 2, {}}, {10, 1, 3, 0, {}}}, 3);
+  EXPECT_EQ(walked(input), "(skipped 2)2:[100] 3 (skipped 3)7:[101,102] 8 (skipped 1)10 11 12");
+}
+
+// An input with nothing to apply (a recording of an idle bus) still runs ticks 0 .. last_tick.
+TEST(TickWalk, AnInputWithoutEntriesRunsEveryTickUpToTheLastOne) {
+  EXPECT_EQ(walked(walk_input(3, {}, 0)), "0 1 2 3");
+  EXPECT_EQ(walked(walk_input(0, {}, 0)), "0");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "hil/replay/input_log.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/replay/replay_input.hpp"
+#include "hil/replay/tick_walk.hpp"
 #include "hil/session_setup.hpp"
 #include "tests/hilemu/replay_support.hpp"
 
@@ -106,15 +108,12 @@ TEST(ScenarioInputs, AShippedDriveDecodedFromCanRunsOfflineExactlyAsItsReplayWit
   const auto session = setup.make_session();
   std::vector<double> values(setup.database->max_signal_count());
   std::vector<dbc::SignalState> states(setup.database->max_signal_count());
-  std::size_t next = 0, frames_compared = 0, signals_compared = 0;
+  std::size_t frames_compared = 0, signals_compared = 0;
   double worst_in_lsb = 0.0;
-  for (std::uint64_t tick = 0; tick <= input.last_tick; ++tick) {
-    std::span<const can::TimedFrame> frames;
-    if (next < input.ticks.size() && input.ticks[next].tick == tick) {
-      frames = std::span(input.frames).subspan(input.ticks[next].first_frame, input.ticks[next].frame_count);
-      ++next;
-    }
-    const auto sent = session->tick(tick, frames);
+  TickWalk walk(input);
+  while (const std::optional<TickWalk::Step> step = walk.next()) {
+    const std::uint64_t tick = step->tick;
+    const auto sent = session->tick(tick, step->frames);
     const VehicleOutputs& mine = offline.kept[tick + 1];
     ASSERT_TRUE(same_bits(session->vehicle_outputs().vehicle_speed, mine.vehicle_speed)) << "tick " << tick;
     ASSERT_TRUE(same_bits(session->vehicle_outputs().yaw_rate, mine.yaw_rate)) << "tick " << tick;
@@ -320,18 +319,10 @@ TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
       read_recording_input(directory, read_config(directory / std::string{recording_config_file}), {});
   ASSERT_EQ(offline.kept.size(), input.last_tick + 2);
   const auto session = setup.make_session();
-  std::size_t next = 0;
-  for (std::uint64_t tick = 0; tick <= input.last_tick; ++tick) {
-    std::span<const can::TimedFrame> frames;
-    if (next < input.ticks.size()) {
-      const ReplayTick& entry = input.ticks[next];
-      if (entry.skipped_before != 0 && tick + entry.skipped_before == entry.tick) tick = entry.tick;
-      if (entry.tick == tick) {
-        frames = std::span(input.frames).subspan(entry.first_frame, entry.frame_count);
-        ++next;
-      }
-    }
-    session->tick(tick, frames);
+  TickWalk walk(input);
+  while (const std::optional<TickWalk::Step> step = walk.next()) {
+    const std::uint64_t tick = step->tick;
+    session->tick(tick, step->frames);
     const VehicleOutputs& mine = offline.kept[tick + 1];
     for (const auto& signal : emulator::output_signals()) {
       ASSERT_TRUE(same_bits(signal.value(session->vehicle_outputs()), signal.value(mine)))
