@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -264,6 +265,46 @@ std::vector<std::string> selected_signals(const std::string& list) {
   return selected;
 }
 
+// A single run (a series writes a directory: run_series) and its files: the CSV time series written
+// as the manoeuvre runs (`run_manoeuvre` with the CSV writer as its observer), removed when the run
+// fails so that no half-written run is left behind, then the JSON summary, `extra`'s entries after
+// the description's. What to print is the caller's.
+struct WrittenRun {
+  manoeuvres::ScenarioResult result;
+  long long rows = 0;    // in the CSV
+  double elapsed = 0.0;  // s of wall clock for the run
+  std::filesystem::path csv;
+  std::filesystem::path summary;
+};
+
+WrittenRun run_and_write(const ScenarioArguments& arguments, RunDescription description,
+                         const std::vector<std::string>& signals,
+                         const std::function<manoeuvres::ScenarioResult(manoeuvres::RunObserver&)>& run_manoeuvre,
+                         const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) {
+  WrittenRun written;
+  written.csv = arguments.out;
+  written.summary =
+      arguments.summary.empty() ? default_summary_path(written.csv) : std::filesystem::path{arguments.summary};
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    CsvRunWriter writer{written.csv, arguments.every, signals};
+    written.result = run_manoeuvre(writer);
+    writer.close();
+    written.rows = writer.rows();
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(written.csv, ignored);
+    throw;
+  }
+  written.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  description.csv_name = written.csv.filename().string();
+  description.csv_every = arguments.every;
+  nlohmann::ordered_json json = summary_json(description, written.result);
+  for (const auto& [key, value] : extra.items()) json[key] = value;
+  write_json(written.summary, json);
+  return written;
+}
+
 // hilemu scenario inputs: the series from a CSV (by its header) or a CAN log (decoded by the DBC and
 // mapping as a session would), run on the preset from rest at --speed.
 int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::VehicleParameters& parameters,
@@ -335,44 +376,32 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   }
   if (!arguments.write_inputs.empty()) write_input_csv(arguments.write_inputs, series);
 
-  const std::filesystem::path csv = arguments.out;
-  const std::filesystem::path summary =
-      arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
-  manoeuvres::ScenarioResult result;
-  long long rows = 0;
-  const auto started = std::chrono::steady_clock::now();
-  try {
-    CsvRunWriter writer{csv, arguments.every, signals};
-    result = manoeuvres::run_inputs(series, speed / 3.6, parameters, settings, &writer);
-    writer.close();
-    rows = writer.rows();
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(csv, ignored);
-    throw;
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  result.options = options;
   RunDescription description;
   description.definition = &inputs_definition();
   description.parameters = &parameters;
   description.settings = &settings;
   description.driver_name = "inputs";
-  description.csv_name = csv.filename().string();
-  description.csv_every = arguments.every;
   description.road = road;
-  nlohmann::ordered_json json = summary_json(description, result);
-  json["inputs"] = {{"file", file.filename().string()},
-                    {"format", csv_file ? "csv" : "can_log"},
-                    {"sha256", std::filesystem::is_directory(file) ? std::string{} : sha256_file(file)},
-                    {"samples", series.time.size()}};
-  write_json(summary, json);
+  nlohmann::ordered_json extra;
+  extra["inputs"] = {{"file", file.filename().string()},
+                     {"format", csv_file ? "csv" : "can_log"},
+                     {"sha256", std::filesystem::is_directory(file) ? std::string{} : sha256_file(file)},
+                     {"samples", series.time.size()}};
+  const WrittenRun written = run_and_write(
+      arguments, description, signals,
+      [&](manoeuvres::RunObserver& writer) {
+        manoeuvres::ScenarioResult result = manoeuvres::run_inputs(series, speed / 3.6, parameters, settings, &writer);
+        result.options = options;
+        return result;
+      },
+      extra);
   for (const std::string& warning : warnings) std::cerr << "hilemu scenario: warning: " << warning << "\n";
   std::cerr << fmt::format(
       "hilemu scenario: inputs from {} ({} samples) on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock; "
       "wrote {} ({} rows) and {}\n",
-      file.string(), series.time.size(), parameters.name, result.simulated_time, result.recording.size() - 1, elapsed,
-      csv.string(), rows, summary.string());
+      file.string(), series.time.size(), parameters.name, written.result.simulated_time,
+      written.result.recording.size() - 1, written.elapsed, written.csv.string(), written.rows,
+      written.summary.string());
   return 0;
 }
 
@@ -507,41 +536,25 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
                                road, signals);
   }
 
-  const std::filesystem::path csv = arguments.out;
-  const std::filesystem::path summary =
-      arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
-  manoeuvres::ScenarioResult result;
-  long long rows = 0;
-  const auto started = std::chrono::steady_clock::now();
-  try {
-    CsvRunWriter writer{csv, arguments.every, signals};
-    result = manoeuvres::run_scenario(*definition, parameters, settings, given, &writer);
-    writer.close();
-    rows = writer.rows();
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(csv, ignored);  // no half-written run left behind
-    throw;
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-
   RunDescription description;
   description.definition = definition;
   description.parameters = &parameters;
   description.settings = &settings;
   description.driver_name = arguments.driver;
-  description.csv_name = csv.filename().string();
-  description.csv_every = arguments.every;
   description.road = road;
-  write_json(summary, summary_json(description, result));
+  const WrittenRun written = run_and_write(arguments, description, signals, [&](manoeuvres::RunObserver& writer) {
+    return manoeuvres::run_scenario(*definition, parameters, settings, given, &writer);
+  });
+  const manoeuvres::ScenarioResult& result = written.result;
   write_junit(arguments, *definition, parameters, result.summary);
 
   const double simulated = result.recording.time.empty() ? 0.0 : result.recording.time.back();
   std::cerr << fmt::format(
       "hilemu scenario: {} on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock = {:.0f}x real "
       "time; wrote {} ({} rows) and {}\n",
-      definition->name, parameters.name, simulated, result.recording.size() - 1, elapsed,
-      elapsed > 0.0 ? simulated / elapsed : 0.0, csv.string(), rows, summary.string());
+      definition->name, parameters.name, simulated, result.recording.size() - 1, written.elapsed,
+      written.elapsed > 0.0 ? simulated / written.elapsed : 0.0, written.csv.string(), written.rows,
+      written.summary.string());
   for (const std::string& note : result.summary.notes) std::cerr << "  note: " << note << "\n";
   if (road.given) {
     std::cerr << "  note: road " << road.file_name << " (sha256 " << road.sha256
