@@ -41,6 +41,7 @@ add_library(hilemu_hil STATIC
   notice.cpp
   output_scheduler.cpp
   output_source.cpp
+  background_task.cpp
   session.cpp
   session_setup.cpp
   status_frame.cpp

@@ -55,6 +55,11 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
     base_inputs_.road.friction_coefficient = {mu, mu, mu, mu};
   }
   setup_road_ = base_inputs_.road;
+  if (!(options_.between_runs >= 0.0) || !std::isfinite(options_.between_runs)) {
+    throw std::invalid_argument("the pause between runs must be 0 s or more");
+  }
+  between_runs_ticks_ =
+      static_cast<std::uint64_t>(std::llround(options_.between_runs * 1e9 / static_cast<double>(step_.count())));
   if (options_.scenario) {
     const ScenarioDrive& drive = *options_.scenario;
     series_ = emulator::manoeuvres::make_series(*drive.definition, drive.parameters, drive.settings, drive.options);
@@ -131,6 +136,7 @@ std::span<const can::TimedFrame> Session::tick(std::uint64_t index, std::span<co
 }
 
 std::span<const can::TimedFrame> Session::finish() {
+  settle_analysis();  // the series complete for the report
   frames_.clear();
   const std::uint64_t index = last_tick_.value_or(0);
   update_status(index);
@@ -159,16 +165,40 @@ FaultChange Session::clear_fault(std::string_view name) {
 
 std::size_t Session::clear_all_faults() { return faults_.clear_all(last_tick_ ? *last_tick_ + 1 : 0); }
 
-void Session::drive_one_step(std::uint64_t index) {
+void Session::hold_one_step() {
   // keep_active_esc: an ECU's active brake request from the bus acts as without a scenario.
   driver_inputs_ = inputs_;
-  if (driver_finished_) {
-    driver_->hold(driver_inputs_, true);
-    if (options_.driver_override) monitor_.apply_fresh(driver_inputs_);
-    apply_overrides(driver_inputs_);
-    vehicle_.step(driver_inputs_);
+  driver_->hold(driver_inputs_, true);
+  if (options_.driver_override) monitor_.apply_fresh(driver_inputs_);
+  apply_overrides(driver_inputs_);
+  vehicle_.step(driver_inputs_);
+}
+
+void Session::pause_one_step(std::uint64_t index) {
+  hold_one_step();
+  if (index + 1 < next_run_tick_) return;
+  // As a run ends: at the end of the tick before the next one's first (or the series' end).
+  settle_analysis();
+  begin_runs(index + 1);
+}
+
+void Session::settle_analysis() {
+  if (!between_runs_) return;
+  between_runs_ = false;
+  analysis_.wait();
+}
+
+void Session::drive_one_step(std::uint64_t index) {
+  if (between_runs_) {
+    pause_one_step(index);
     return;
   }
+  if (driver_finished_) {
+    hold_one_step();
+    return;
+  }
+  // keep_active_esc: an ECU's active brake request from the bus acts as without a scenario.
+  driver_inputs_ = inputs_;
   recorder_.sample(driver_->command(vehicle_.outputs(), driver_inputs_, true), vehicle_.outputs());
   if (options_.driver_override) monitor_.apply_fresh(driver_inputs_);
   apply_overrides(driver_inputs_);
@@ -179,8 +209,17 @@ void Session::drive_one_step(std::uint64_t index) {
 
 void Session::end_run(std::uint64_t index) {
   recorder_.finish(driver_->final_command(), vehicle_.outputs());
-  series_->finished(recorder_.recording());
-  begin_runs(index);
+  if (between_runs_ticks_ == 0) {
+    series_->finished(recorder_.recording());
+    begin_runs(index);
+    return;
+  }
+  // The analysis on its own thread, reading the run's buffers (the recorder takes the other pair);
+  // this thread touches neither them nor the series until the pause is over.
+  recorder_.swap_recording(analysed_run_);
+  between_runs_ = true;
+  next_run_tick_ = index + between_runs_ticks_;
+  analysis_.start([this] { series_->finished(analysed_run_); });
 }
 
 void Session::begin_runs(std::uint64_t index) {
@@ -218,13 +257,15 @@ void Session::set_wind_override(const std::optional<emulator::Wind>& wind) noexc
 }
 
 void Session::start_scenario(std::shared_ptr<const ScenarioDrive>& drive) {
+  settle_analysis();
   options_.scenario.swap(drive);
   scenario_controlled_ = true;
   reset_scenario();
 }
 
-bool Session::stop_scenario() noexcept {
+bool Session::stop_scenario() {
   if (!scenario_running()) return false;
+  settle_analysis();
   scenario_controlled_ = true;
   driver_.reset();
   driver_finished_ = true;
@@ -234,6 +275,7 @@ bool Session::stop_scenario() noexcept {
 
 bool Session::reset_scenario() {
   if (!options_.scenario) return false;
+  settle_analysis();
   scenario_controlled_ = true;
   const ScenarioDrive& drive = *options_.scenario;
   series_ = emulator::manoeuvres::make_series(*drive.definition, drive.parameters, drive.settings, drive.options);

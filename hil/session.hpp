@@ -45,6 +45,7 @@
 #include "emulator/manoeuvres/series.hpp"
 #include "emulator/road.hpp"
 #include "emulator/vehicle.hpp"
+#include "hil/background_task.hpp"
 #include "hil/faults/fault_stage.hpp"
 #include "hil/input_monitor.hpp"
 #include "hil/notice.hpp"
@@ -80,6 +81,11 @@ struct SessionOptions {
   // that run's start within the same tick (a series: position, speed and attitude jump, the counters
   // and E2E of the bus go on). Once the last run is over its last command is held.
   std::shared_ptr<const ScenarioDrive> scenario;
+  // With a scenario, s: between two runs (and after the last) the car stands still this long (a short
+  // FMVSS 126 cool-down, docs/manoeuvres.md "Live"), while the finished run is analysed on a thread
+  // of its own instead of inside the tick; the next run begins when it is over. 0: no pause, the run
+  // analysed inside the tick that ends it (a spike of milliseconds: recordings made before the pause).
+  double between_runs = 0.0;
   // With a scenario: every input whose message is fresh (a valid frame within its timeout) overrides
   // what the built-in driver commands; when the message times out the driver takes over again.
   bool driver_override = false;
@@ -143,9 +149,11 @@ class Session {
   void start_scenario(std::shared_ptr<const ScenarioDrive>& drive);
   // Ends the scenario's driver now (the vehicle keeps its state; the road of the set-up again);
   // false when no scenario is driving.
-  bool stop_scenario() noexcept;
+  bool stop_scenario();
   // Starts the current (or last) scenario again from its first run; false when there never was one.
   bool reset_scenario();
+  // With a scenario: a run is over and being analysed, its last commands held, until the next begins.
+  bool between_runs() const noexcept { return between_runs_; }
   // Whether the scenario's driver is driving (a run not yet over).
   bool scenario_running() const noexcept { return driver_.has_value() && !driver_finished_; }
   const std::shared_ptr<const ScenarioDrive>& scenario_drive() const noexcept { return options_.scenario; }
@@ -154,8 +162,12 @@ class Session {
   std::optional<std::uint64_t> last_tick() const noexcept { return last_tick_; }
   // With a scenario: the last run of its series has run its last step (the run may end).
   // Never after a scenario command (start, stop, reset): a controlled run ends by its controller.
-  bool manoeuvre_finished() const noexcept { return series_ && driver_finished_ && !scenario_controlled_; }
-  // With a scenario: its name ("" without) and its series (runs finished, error, summarise()); null without.
+  bool manoeuvre_finished() const noexcept {
+    return series_ && driver_finished_ && !between_runs_ && !scenario_controlled_;
+  }
+  // With a scenario: its name ("" without) and its series (runs finished, error, summarise()); null
+  // without. The series is complete once manoeuvre_finished() or after finish() (not between runs,
+  // while a run is analysed).
   const std::string& scenario_name() const noexcept {
     static const std::string none;
     return options_.scenario ? options_.scenario->name : none;
@@ -188,6 +200,13 @@ class Session {
   // Ends the current run (its recording into the series) and begins the next with a step left, if any.
   void end_run(std::uint64_t index);
   void begin_runs(std::uint64_t index);
+  // Between runs: the car standing still until the tick the next run begins; then the analysis is
+  // waited for (it took milliseconds of the pause's hundreds) and the next run begun.
+  void pause_one_step(std::uint64_t index);
+  // After a run (between runs, or the last one over): its last command held, the car running on.
+  void hold_one_step();
+  // Waits for the analysis in hand and ends the pause (before the series is touched on this thread).
+  void settle_analysis();
   // Out of line: the tick path stays as small as without the check.
   [[gnu::noinline, gnu::cold]] void latch_model_fault(std::uint64_t index) noexcept;
 
@@ -221,6 +240,11 @@ class Session {
   std::optional<emulator::Wind> wind_override_;
   bool any_override_ = false;
   bool scenario_controlled_ = false;
+  std::uint64_t between_runs_ticks_ = 0;          // options_.between_runs in steps
+  bool between_runs_ = false;                     // a run's analysis in hand, the car standing still
+  std::uint64_t next_run_tick_ = 0;               // the tick the next run begins at, between runs
+  emulator::manoeuvres::Recording analysed_run_;  // the finished run the analysis reads (its buffers kept)
+  BackgroundTask analysis_;                       // last: waited for before the members it uses go
 };
 
 }  // namespace hilemu::hil

@@ -277,6 +277,10 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
   if (!options.scenario.empty()) setup.session_options.scenario = make_scenario_drive(setup);
   if (options.driver_override && options.scenario.empty()) throw SetupError("--driver-override needs --scenario NAME");
   setup.session_options.driver_override = options.driver_override;
+  if (!(options.between_runs >= 0.0 && options.between_runs <= max_between_runs)) {
+    throw SetupError(fmt::format("--between-runs {}: expected 0 to {} s", options.between_runs, max_between_runs));
+  }
+  setup.session_options.between_runs = options.between_runs;
   // Builds the model once, so that a bad --step is reported before anything starts.
   setup.make_session();
   return setup;

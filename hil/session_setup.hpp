@@ -21,6 +21,11 @@
 
 namespace hilemu::hil {
 
+// `hilemu run --scenario`'s pause between runs, s: a run's analysis takes milliseconds (the FMVSS 126
+// filters), far less than this; the longest pause accepted.
+inline constexpr double default_between_runs = 0.25;
+inline constexpr double max_between_runs = 600.0;
+
 // The options as the user gives them (CLI units: km/h, s).
 struct SetupOptions {
   std::string vehicle = "semar_t";  // preset name or TOML file
@@ -37,6 +42,9 @@ struct SetupOptions {
   std::map<std::string, double, std::less<>> scenario_options;  // as given (the rest: defaults)
   std::string scenario_driver = "seed001";                      // speed controller gains: seed001 or seed002
   bool driver_override = false;  // --driver-override: fresh bus inputs win over the scenario's driver
+  // --between-runs S: with a scenario, the pause after each run while it is analysed off the loop's
+  // thread (SessionOptions::between_runs); 0: analysed inside the tick that ends it.
+  double between_runs = default_between_runs;
   // --road FILE|NAME: a road file or a shipped road's name (docs/road.md, Live); "" for none.
   std::string road;
   // --faults FILE: a fault schedule (docs/faults.md); "" for none.

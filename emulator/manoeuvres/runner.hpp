@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "emulator/manoeuvres/manoeuvre.hpp"
@@ -99,6 +100,9 @@ class RunRecorder {
   // The run as recorded; begin() clears it, keeping its buffers.
   const Recording& recording() const noexcept { return recording_; }
   Recording take() { return std::move(recording_); }
+  // Trades the run as recorded for `other`'s buffers (which begin() then reuses): the finished run
+  // can be analysed elsewhere while the next one records, without an allocation once both are grown.
+  void swap_recording(Recording& other) noexcept { std::swap(recording_, other); }
 
  private:
   void enter_phases_up_to(int phase, double time);

@@ -287,6 +287,7 @@ RecordingConfig make_recording_config(const Setup& setup, const std::vector<std:
   config.scenario_options = setup.options.scenario_options;
   if (!config.scenario.empty()) config.scenario_driver = setup.options.scenario_driver;
   config.driver_override = setup.options.driver_override;
+  if (!config.scenario.empty()) config.between_runs_s = setup.options.between_runs;
   return config;
 }
 
@@ -336,6 +337,7 @@ std::string format_config(const RecordingConfig& config) {
     line("name", toml_string(config.scenario));
     line("driver", toml_string(config.scenario_driver));
     line("driver_override", config.driver_override ? "true" : "false");
+    line("between_runs_s", toml_value<double>(config.between_runs_s));
     text += "[scenario.options]  # as given (--scenario-option NAME=VALUE); the others: the scenario's defaults\n";
     for (const auto& [option, value] : config.scenario_options) line(toml_string(option), toml_value<double>(value));
   }
@@ -425,6 +427,9 @@ RecordingConfig read_config(const std::filesystem::path& file) {
     config.scenario = reader.nonempty_string("scenario", "name");
     config.scenario_driver = reader.choice("scenario", "driver", {"seed001", "seed002"});
     config.driver_override = reader.boolean("scenario", "driver_override");
+    if (reader.has("scenario", "between_runs_s")) {
+      config.between_runs_s = reader.number_in("scenario", "between_runs_s", 0.0, max_between_runs);
+    }
     if (const toml::node* options = root["scenario"]["options"].node()) {
       if (!options->is_table()) {
         const toml::source_position at = options->source().begin;

@@ -267,6 +267,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     setup_options.scenario_options = config->scenario_options;
     if (!config->scenario.empty()) setup_options.scenario_driver = config->scenario_driver;
     setup_options.driver_override = config->driver_override;
+    setup_options.between_runs = config->between_runs_s;
     setup_options.model = config->model_option;
     const bool road_changed = road && road->changed;
     const bool faults_changed = faults && faults->changed;

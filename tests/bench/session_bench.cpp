@@ -546,11 +546,16 @@ int run_ticks(const std::string& name, std::uint64_t ticks) {
     return 2;
   }
   ScenarioBench& bench = *made;
+  // Ticks that began between two runs (or after the last): the pause, its last commands held while
+  // the run is analysed on another thread. The instructions counted in Session::tick over all ticks,
+  // divided by the others, bound the cost of a driving tick from above.
+  std::uint64_t pause_ticks = 0;
   for (std::uint64_t tick = 0; tick < ticks; ++tick) {
+    if (bench.session->between_runs()) ++pause_ticks;
     if (!bench.tick()) bench.restart();
   }
-  std::printf("RESULT scenario=%s ticks=%llu\n", name.empty() ? "(driver over CAN)" : name.c_str(),
-              static_cast<unsigned long long>(ticks));
+  std::printf("RESULT scenario=%s ticks=%llu pause_ticks=%llu\n", name.empty() ? "(driver over CAN)" : name.c_str(),
+              static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(pause_ticks));
   return 0;
 }
 

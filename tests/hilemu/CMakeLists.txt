@@ -307,6 +307,7 @@ hilemu_cli_test(hilemu_ctl_without_a_run_says_it_cannot_connect
 # The application core (tools/hilemu, target hilemu::hil): mapping files, E2E protection, unit
 # conversion, the deterministic session. Natively, no CAN needed.
 add_executable(hilemu_core_tests
+  background_task_test.cpp
   core_support.cpp
   e2e_protection_test.cpp
   e2e_resync_test.cpp

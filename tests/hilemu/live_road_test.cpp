@@ -95,10 +95,11 @@ void expect_live_equals_offline(double abs) {
 
   auto session = setup.make_session();
   std::vector<double> heading{recording.heading[0]}, lateral{recording.position_y[0]};
-  for (std::uint64_t tick = 0; !session->manoeuvre_finished(); ++tick) {
+  std::uint64_t tick = 0;
+  for (; tick + 1 < recording.size(); ++tick) {
+    ASSERT_FALSE(session->manoeuvre_finished()) << "the session ended before the manoeuvre, tick " << tick;
     session->tick(tick, {});
     const std::size_t sample = tick + 1;
-    ASSERT_LT(sample, recording.size()) << "the session drove longer than the manoeuvre";
     const emulator::VehicleOutputs& live = session->vehicle_outputs();
     // Exact equality: the same code on the same road, nothing may differ in the last bit.
     ASSERT_EQ(live.heading, recording.heading[sample]) << "abs " << abs << " sample " << sample;
@@ -110,7 +111,14 @@ void expect_live_equals_offline(double abs) {
     heading.push_back(live.heading);
     lateral.push_back(live.position_y);
   }
-  ASSERT_EQ(heading.size(), recording.size()) << "the session ended with the manoeuvre's last step";
+  ASSERT_EQ(heading.size(), recording.size()) << "every step of the manoeuvre compared";
+  // Then the pause after the run (its last commands held while it is analysed), and the end.
+  const auto pause = static_cast<std::uint64_t>(std::llround(setup.options.between_runs / setup.options.step));
+  for (std::uint64_t held = 0; held < pause; ++held) {
+    ASSERT_FALSE(session->manoeuvre_finished()) << "ended " << held << " ticks into the pause";
+    session->tick(tick++, {});
+  }
+  EXPECT_TRUE(session->manoeuvre_finished()) << "the scenario ends with its pause";
 
   // The reported figures, from the live trajectory at the offline run's brake application and stop.
   std::size_t start = 0;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -38,6 +39,19 @@ SetupOptions scenario_setup(const std::string& name, std::map<std::string, doubl
   return setup;
 }
 
+// After a run's last step the session holds its last commands for the pause between runs (while the
+// run is analysed off the loop's thread), exactly that many ticks, and only then is the scenario over.
+void expect_pause_then_end(hil::Session& session, std::uint64_t& tick, const SetupOptions& options,
+                           const std::string& name) {
+  const auto pause = static_cast<std::uint64_t>(std::llround(options.between_runs / options.step));
+  ASSERT_GT(pause, 0U) << "the default pause";
+  for (std::uint64_t held = 0; held < pause; ++held) {
+    ASSERT_FALSE(session.manoeuvre_finished()) << name << ": ended " << held << " ticks into the pause";
+    session.tick(tick++, {});
+  }
+  EXPECT_TRUE(session.manoeuvre_finished()) << name << ": the scenario ends with its pause";
+}
+
 // Offline (run_manoeuvre) and the session with no frames, sample by sample: sample k is the state
 // after k model steps, the session's state after tick k - 1.
 void expect_same_trajectory(const std::string& name, std::map<std::string, double, std::less<>> options = {}) {
@@ -55,10 +69,11 @@ void expect_same_trajectory(const std::string& name, std::map<std::string, doubl
 
   auto session = setup.make_session();
   std::size_t compared = 0;
-  for (std::uint64_t tick = 0; !session->manoeuvre_finished(); ++tick) {
+  std::uint64_t tick = 0;
+  for (; tick + 1 < offline.size(); ++tick) {
+    ASSERT_FALSE(session->manoeuvre_finished()) << name << ": the session ended before the manoeuvre, tick " << tick;
     session->tick(tick, {});
     const std::size_t sample = tick + 1;
-    ASSERT_LT(sample, offline.size()) << name << ": the session drove longer than the manoeuvre";
     const emulator::VehicleOutputs& live = session->vehicle_outputs();
     // Exact equality: the same code on the same inputs, nothing may differ in the last bit.
     ASSERT_EQ(live.position_x, offline.position_x[sample]) << name << " sample " << sample;
@@ -68,7 +83,8 @@ void expect_same_trajectory(const std::string& name, std::map<std::string, doubl
     ASSERT_EQ(live.steering_wheel_angle, offline.steering_wheel_angle[sample]) << name << " sample " << sample;
     ++compared;
   }
-  EXPECT_EQ(compared + 1, offline.size()) << name << ": the session ended with the manoeuvre's last step";
+  EXPECT_EQ(compared + 1, offline.size()) << name << ": every step of the manoeuvre compared";
+  expect_pause_then_end(*session, tick, setup.options, name);
 }
 
 TEST(LiveScenario, StepSteerFollowsTheOfflineTrajectoryToTheBit) { expect_same_trajectory("step_steer"); }
@@ -177,14 +193,89 @@ TEST(LiveScenario, ARecordedLiveScenarioRunEndsWithTheManoeuvreAndReplaysToZeroD
   const CommandResult replay = run_hilemu("replay '" + (directory.path() / "run").string() + "' --check");
   EXPECT_EQ(replay.status, 0) << replay.output;
 
+  // The pause after the run is recorded; a value outside [0, 600] s is a located error, an absent
+  // key (a recording made before the pause existed) is 0, which for a single run changes no output:
+  // the last commands are held after the run either way.
+  const std::string pause_key = "between_runs_s = 0.25";
+  const std::size_t pause_at = config.find(pause_key);
+  ASSERT_NE(pause_at, std::string::npos) << config;
+  std::string edited = config;
+  edited.replace(pause_at, pause_key.size(), "between_runs_s = -1");
+  write_file(directory.path() / "run" / recording_config_file, edited);
+  const CommandResult refused = run_hilemu("replay '" + (directory.path() / "run").string() + "' --check");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("'scenario.between_runs_s' = -1 is outside"), std::string::npos) << refused.output;
+  edited = config;
+  edited.erase(pause_at, pause_key.size() + 1);
+  write_file(directory.path() / "run" / recording_config_file, edited);
+  EXPECT_TRUE(check_recording(directory.path() / "run").identical()) << "absent: no pause";
+
   // Without the scenario in config.toml, the replay's vehicle is not driven: differences.
   std::string stripped = config.substr(0, config.find("\n[scenario]")) + config.substr(config.find("\n[result]"));
   write_file(directory.path() / "run" / recording_config_file, stripped);
   EXPECT_FALSE(check_recording(directory.path() / "run").identical());
 }
 
+// Where step_steer's analysis ran, and how often (the definition's analyse, wrapped).
+std::thread::id analysed_on;
+int analyses = 0;
+decltype(emulator::manoeuvres::ScenarioDefinition::analyse) step_steer_analyse = nullptr;
+void observed_analyse(const emulator::manoeuvres::ScenarioContext& context,
+                      const emulator::manoeuvres::Manoeuvre& manoeuvre,
+                      const emulator::manoeuvres::Recording& recording, emulator::manoeuvres::Summary& summary) {
+  analysed_on = std::this_thread::get_id();
+  ++analyses;
+  step_steer_analyse(context, manoeuvre, recording, summary);
+}
+
+// A run's analysis (filters and metrics over its whole recording) takes milliseconds, and the live
+// loop's step is 1 ms: it must not run inside the tick that ends the run. With the pause between
+// runs it runs on a thread of its own; with none (0 s: recordings made before the pause existed) in
+// the tick, as it always did. The metrics are the same bits either way, and the scenario ends with
+// the pause.
+TEST(LiveScenario, ARunIsAnalysedOffTheLoopsThreadDuringThePauseToTheSameMetrics) {
+  std::vector<emulator::manoeuvres::Metric> metrics[2];
+  std::uint64_t ticks[2] = {0, 0};
+  const double pauses[2] = {0.25, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    SetupOptions options = scenario_setup("step_steer");
+    options.between_runs = pauses[k];
+    hil::Setup setup = load_setup(options);
+    ScenarioDrive drive = *setup.session_options.scenario;
+    emulator::manoeuvres::ScenarioDefinition definition = *drive.definition;
+    step_steer_analyse = definition.analyse;
+    definition.analyse = observed_analyse;
+    drive.definition = &definition;
+    setup.session_options.scenario = std::make_shared<const ScenarioDrive>(drive);
+    auto session = setup.make_session();
+    analyses = 0;
+    analysed_on = {};
+    while (!session->manoeuvre_finished() && ticks[k] < 100'000) session->tick(ticks[k]++, {});
+    ASSERT_TRUE(session->manoeuvre_finished());
+    session->finish();
+    EXPECT_EQ(analyses, 1) << "pause " << pauses[k];
+    if (pauses[k] > 0.0) {
+      EXPECT_NE(analysed_on, std::this_thread::get_id()) << "analysed inside the tick";
+    } else {
+      EXPECT_EQ(analysed_on, std::this_thread::get_id()) << "without a pause, inside the tick as before";
+    }
+    emulator::manoeuvres::Summary summary;
+    session->scenario_series()->summarise(summary);
+    metrics[k] = summary.metrics;
+  }
+  EXPECT_EQ(ticks[0], ticks[1] + 250) << "the pause: 0.25 s of 1 ms ticks";
+  ASSERT_EQ(metrics[0].size(), metrics[1].size());
+  ASSERT_FALSE(metrics[0].empty());
+  for (std::size_t i = 0; i < metrics[0].size(); ++i) {
+    EXPECT_EQ(metrics[0][i].name, metrics[1][i].name);
+    if (!std::isnan(metrics[1][i].value)) {
+      EXPECT_EQ(metrics[0][i].value, metrics[1][i].value) << metrics[0][i].name;
+    }
+  }
+}
+
 // A series live (FMVSS 126, six SIS runs, A, both SWD series): the session resets the vehicle between
-// runs within the process and analyses each run as it ends, with the same series code as offline.
+// runs within the process and analyses each run in the pause after it, with the same series code as offline.
 // With no ECU on the bus the live runs are the offline runs to the bit, so every table entry, A and
 // the verdict must be equal exactly, not nearly.
 emulator::manoeuvres::Summary expect_series_as_offline(double esc) {

@@ -170,6 +170,11 @@ void add_run_command(CLI::App& app) {
   command->add_flag("--driver-override", arguments->request.setup.driver_override,
                     "with --scenario: inputs from the bus (driver frames) override the built-in driver while their "
                     "message is fresh");
+  command
+      ->add_option("--between-runs", arguments->request.setup.between_runs,
+                   "with --scenario: seconds after each run (its last commands held) while the run is analysed on "
+                   "a thread of its own, off the loop's; 0 analyses it inside the tick that ends it")
+      ->capture_default_str();
   command->add_flag("--check", arguments->check, "load the database, mapping and vehicle, print the mapping and exit");
   command->add_option("--summary-json", arguments->summary_json, "write the exit summary as JSON to this file");
   command->add_option("--junit", arguments->junit,
