@@ -301,6 +301,30 @@ TEST(ScenarioInputs, SignalsSelectsTheTireLevelOutputsOfTheCsv) {
   EXPECT_NE(typo.output.find("--signals: no output signal slip_angel (did you mean"), std::string::npos) << typo.output;
 }
 
+// Options an inputs run has no use for are refused (exit status 2, nothing written), not accepted and
+// ignored: --junit (the run judges nothing, so a report could only ever say "passed") and the speed
+// controller's (the pedal and the pressures come from the file, no controller acts on them).
+TEST(ScenarioInputs, OptionsTheRunWouldIgnoreAreRefusedNotIgnored) {
+  ScratchDirectory scratch{"scenario-inputs-ignored"};
+  testing::write_file(scratch / "drive.csv", "time[s],accelerator_pedal[-]\n0,0.2\n1,0.2\n");
+  const std::string command = "scenario inputs --file " + (scratch / "drive.csv").string() +
+                              " --vehicle semar_t --out " + (scratch / "run.csv").string() + " ";
+  const auto junit = run_hilemu(command + "--junit " + (scratch / "run.xml").string());
+  EXPECT_EQ(junit.status, 2) << junit.output;
+  EXPECT_NE(junit.output.find("--junit: scenario inputs judges nothing"), std::string::npos) << junit.output;
+  EXPECT_FALSE(fs::exists(scratch / "run.xml"));
+  EXPECT_FALSE(fs::exists(scratch / "run.csv"));
+  for (const char* option : {"--driver seed002", "--no-feedforward", "--kp 100", "--ki 1", "--kd 0"}) {
+    const auto run = run_hilemu(command + option);
+    EXPECT_EQ(run.status, 2) << option << ": " << run.output;
+    const std::string name = std::string{option}.substr(0, std::string{option}.find(' '));
+    EXPECT_NE(run.output.find(name + ": scenario inputs has no speed controller"), std::string::npos) << run.output;
+    EXPECT_FALSE(fs::exists(scratch / "run.csv")) << option;
+  }
+  const auto plain = run_hilemu(command);  // the same drive without them runs
+  EXPECT_EQ(plain.status, 0) << plain.output;
+}
+
 // A recording directory (`hilemu run --record`) is read by its ticks.log, skipped ticks included: the
 // offline run steps the model exactly as the replay's session does, tick by tick.
 TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
@@ -340,6 +364,15 @@ TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
       static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "vehicle_speed[m/s]") - rows[0].begin());
   ASSERT_LT(speed, rows[0].size());
   EXPECT_EQ(rows.back()[speed], fmt::format("{:.9g}", offline.kept.back().vehicle_speed));
+
+  // Its inputs are per tick of the recorded step: another --step is refused, not silently replaced.
+  const auto stepped = run_hilemu("scenario inputs --file " + directory.string() +
+                                  " --vehicle semar_t --step 0.002 --out " + (scratch / "stepped.csv").string());
+  EXPECT_EQ(stepped.status, 2) << stepped.output;
+  EXPECT_NE(stepped.output.find("--step 0.002 s: " + directory.string() + " recorded its inputs per tick of 0.001 s"),
+            std::string::npos)
+      << stepped.output;
+  EXPECT_FALSE(fs::exists(scratch / "stepped.csv"));
 }
 
 }  // namespace

@@ -310,7 +310,7 @@ WrittenRun run_and_write(const ScenarioArguments& arguments, RunDescription desc
 int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::VehicleParameters& parameters,
                         manoeuvres::RunSettings settings, manoeuvres::OptionValues options,
                         const manoeuvres::OptionValues& given, const RoadDescription& road,
-                        const std::vector<std::string>& signals) {
+                        const std::vector<std::string>& signals, bool step_given) {
   if (arguments.file.empty()) {
     throw UsageError("missing --file FILE: a CSV of inputs (docs/manoeuvres.md, inputs) or a CAN log of input frames");
   }
@@ -320,8 +320,9 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   if (csv_file && (!arguments.dbc.empty() || !arguments.mapping.empty())) {
     throw UsageError("--dbc and --mapping decode a CAN log; " + file.string() + " is a CSV of model inputs");
   }
-  // A recording replays with what it was recorded with (its DBC, mapping, step, initial speed,
-  // friction and steering mode) unless the command line says otherwise.
+  // A recording replays with what it was recorded with (its DBC, mapping, initial speed, friction and
+  // steering mode) unless the command line says otherwise, and always with its step: its inputs are
+  // per tick of that step, so another --step is refused rather than ignored.
   std::optional<RecordingConfig> recorded;
   std::string dbc = arguments.dbc, mapping = arguments.mapping, steering_mode = arguments.steering_mode;
   std::optional<double> friction;
@@ -342,6 +343,12 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
     if (steering_mode.empty()) steering_mode = recorded->steering_mode;
     if (!friction) friction = recorded->friction;
     if (!given.contains("speed")) options["speed"] = recorded->speed_kmh;
+    if (step_given && settings.step_size != recorded->step_s) {
+      throw UsageError(
+          fmt::format("--step {:g} s: {} recorded its inputs per tick of {:g} s, the step its run takes; "
+                      "leave --step out",
+                      settings.step_size, file.string(), recorded->step_s));
+    }
     settings.step_size = recorded->step_s;
   }
   const double speed = options.at("speed");
@@ -472,6 +479,20 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
                                     {!arguments.write_inputs.empty(), "--write-inputs"}}) {
       if (set) throw UsageError(std::string{name} + " belongs to hilemu scenario inputs (a drive from a file)");
     }
+  } else {
+    // Options an inputs run would accept and then ignore: refused, so that nobody believes they acted.
+    const auto given_option = [&command](const std::string& name) { return command.get_option(name)->count() > 0; };
+    if (given_option("--junit")) {
+      throw UsageError(
+          "--junit: scenario inputs judges nothing (no criterion, no verdict), so there is no JUnit report to "
+          "write; its exit status says whether the drive ran (README \"Exit status\")");
+    }
+    for (const char* name : {"--driver", "--no-feedforward", "--kp", "--ki", "--kd"}) {
+      if (given_option(name)) {
+        throw UsageError(std::string{name} +
+                         ": scenario inputs has no speed controller: the pedal and the pressures come from --file");
+      }
+    }
   }
   if (arguments.vehicle.empty()) throw UsageError("missing --vehicle PRESET (a preset name or a .toml file)");
   if (arguments.out.empty()) {
@@ -533,7 +554,7 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   const std::vector<std::string> signals = selected_signals(arguments.signals);
   if (inputs) {
     return run_inputs_scenario(arguments, parameters, settings, manoeuvres::scenario_options(*definition, given), given,
-                               road, signals);
+                               road, signals, command.get_option("--step")->count() > 0);
   }
 
   RunDescription description;
