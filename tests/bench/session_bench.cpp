@@ -54,6 +54,7 @@
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "tests/hilemu/core_support.hpp"
+#include "tests/hilemu/silent_bus.hpp"
 #include "hil/faults/fault_schedule.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/live/run_summary.hpp"
@@ -64,6 +65,7 @@ namespace {
 using namespace hilemu;
 using namespace hilemu::hil;
 using hilemu::hil::testing::input_frame;
+using hilemu::hil::testing::SilentBus;
 
 std::int64_t monotonic_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -486,13 +488,6 @@ struct RealtimeScenarioOptions {
   std::vector<std::string> options{"esc=1"};
   int priority = 0;
   bool mlock = false;
-};
-
-class SilentBus final : public BusPort {
- public:
-  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
-  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
-  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
 };
 
 int run_realtime_scenario(const RealtimeScenarioOptions& options) {

@@ -36,6 +36,7 @@
 #include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
+#include "tests/hilemu/silent_bus.hpp"
 
 namespace hilemu::hil {
 namespace {
@@ -45,13 +46,6 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 constexpr std::uint32_t vehicle_speed_id = 0x230;
-
-class SilentBus final : public BusPort {
- public:
-  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
-  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
-  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
-};
 
 // Keeps every tick's sent frames with their tick (tests only: allocates), and the commands' records.
 class FrameLog final : public TickObserver {

@@ -21,6 +21,7 @@
 #include "hil/replay/sha256.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
+#include "tests/hilemu/silent_bus.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hilemu::hil {
@@ -28,13 +29,6 @@ namespace {
 
 using namespace testing;
 namespace fs = std::filesystem;
-
-class SilentBus final : public BusPort {
- public:
-  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
-  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
-  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
-};
 
 // Issue 11's split-mu: 0.9 (dry asphalt) under the left wheels, 0.2 (ice) under the right.
 constexpr const char* split_mu_road =

@@ -16,6 +16,7 @@
 #include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
+#include "tests/hilemu/silent_bus.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/replay/recording.hpp"
 
@@ -23,13 +24,6 @@ namespace hilemu::hil {
 namespace {
 
 using namespace testing;
-
-class SilentBus final : public BusPort {
- public:
-  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
-  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
-  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
-};
 
 SetupOptions scenario_setup(const std::string& name, std::map<std::string, double, std::less<>> options = {}) {
   SetupOptions setup;
