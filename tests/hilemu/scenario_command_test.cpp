@@ -267,6 +267,28 @@ namespace {
 // summary.json; the verdict is the exit status (README "Exit status": 1 = done, the verdict is negative).
 class Fmvss126Command : public ScenarioCommand {};
 
+// --signals selects the output columns of every run's CSV of a series as it does for a single run's
+// (it was accepted and ignored: 29 full CSVs for a user who asked for the yaw rate), and a typo is refused
+// before anything runs.
+TEST_F(Fmvss126Command, SignalsSelectTheOutputColumnsOfEveryRunsCsv) {
+  const Result run =
+      hilemu("scenario fmvss126 --vehicle semar_t --esc 1 --out selected --every 100 --signals yaw_rate");
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto summary = nlohmann::json::parse(read("selected/summary.json"));
+  ASSERT_GT(summary["csv"].size(), 6u);
+  for (const auto& name : summary["csv"]) {
+    const std::string csv = read("selected/" + name.get<std::string>());
+    const std::string header = csv.substr(0, csv.find('\n'));
+    EXPECT_NE(header.find(",yaw_rate[rad/s]"), std::string::npos) << name << ": " << header;
+    EXPECT_EQ(header.find("lateral_acceleration"), std::string::npos) << name << ": " << header;
+    EXPECT_EQ(header.find("wheel_angular_speed"), std::string::npos) << name << ": " << header;
+  }
+  const Result typo = hilemu("scenario fmvss126 --vehicle semar_t --out typo --signals yaw_rat");
+  EXPECT_EQ(typo.status, 2) << typo.output;
+  EXPECT_NE(typo.output.find("--signals: no output signal yaw_rat (did you mean"), std::string::npos) << typo.output;
+  EXPECT_FALSE(fs::exists(directory_ / "typo"));
+}
+
 TEST_F(Fmvss126Command, WritesEveryRunAndTheTableAndExitsOneWhenTheCarFails) {
   const Result without = hilemu("scenario fmvss126 --vehicle semar_t --out plain --every 100");
   ASSERT_EQ(without.status, 1) << without.output;  // semar_t without ESC spins (docs/validation.md)

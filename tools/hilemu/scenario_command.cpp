@@ -180,11 +180,13 @@ void write_junit(const ScenarioArguments& arguments, const manoeuvres::ScenarioD
   if (!file.flush()) throw Error(arguments.junit + ": cannot write the JUnit report");
 }
 
-// A series scenario (fmvss126): --out is a directory that receives one CSV per run, each summary table
-// as CSV and summary.json (or --summary); exit 1 when the verdict is negative.
+// A series scenario (fmvss126): --out is a directory that receives one CSV per run (its output columns:
+// --signals), each summary table as CSV and summary.json (or --summary); exit 1 when the verdict is
+// negative.
 int run_series(const manoeuvres::ScenarioDefinition& definition, const emulator::VehicleParameters& parameters,
                const manoeuvres::RunSettings& settings, const manoeuvres::OptionValues& given,
-               const ScenarioArguments& arguments, const RoadDescription& road) {
+               const ScenarioArguments& arguments, const RoadDescription& road,
+               const std::vector<std::string>& signals) {
   const std::filesystem::path directory = arguments.out;
   std::error_code error;
   std::filesystem::create_directories(directory, error);
@@ -196,7 +198,7 @@ int run_series(const manoeuvres::ScenarioDefinition& definition, const emulator:
   const std::filesystem::path summary =
       arguments.summary.empty() ? directory / "summary.json" : std::filesystem::path{arguments.summary};
   const auto started = std::chrono::steady_clock::now();
-  CsvSeriesWriter writer{directory, arguments.every};
+  CsvSeriesWriter writer{directory, arguments.every, signals};
   manoeuvres::ScenarioResult result =
       manoeuvres::run_scenario(definition, parameters, settings, given, nullptr, &writer);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -550,8 +552,8 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   }
   if (arguments.every < 1) throw UsageError("--every: must be at least 1");
 
-  if (definition->make_series) return run_series(*definition, parameters, settings, given, arguments, road);
   const std::vector<std::string> signals = selected_signals(arguments.signals);
+  if (definition->make_series) return run_series(*definition, parameters, settings, given, arguments, road, signals);
   if (inputs) {
     return run_inputs_scenario(arguments, parameters, settings, manoeuvres::scenario_options(*definition, given), given,
                                road, signals, command.get_option("--step")->count() > 0);
@@ -625,8 +627,9 @@ void add_scenario_command(CLI::App& app) {
   command->add_option("--write-inputs", arguments->write_inputs,
                       "scenario inputs: also write the inputs the run used as a CSV (e.g. a CAN log's, decoded)");
   command->add_option("--signals", arguments->signals,
-                      "output signals in the CSV, comma-separated (a per-wheel name without the wheel selects all "
-                      "four, e.g. slip_angle,slip_ratio,tire_vertical_force); default: every signal");
+                      "output signals in the CSV (a series: in each run's CSV), comma-separated (a per-wheel name "
+                      "without the wheel selects all four, e.g. slip_angle,slip_ratio,tire_vertical_force); default: "
+                      "every signal");
 
   // The scenarios' numeric options, each registered once; which scenario takes which is checked later.
   std::map<std::string, std::pair<manoeuvres::OptionSpec, std::vector<std::string>>> union_of_options;

@@ -135,7 +135,7 @@ void CsvRunWriter::close() {
 
 emulator::manoeuvres::RunObserver* CsvSeriesWriter::begin_run(const std::string& name) {
   const std::string file = name + ".csv";
-  writer_ = std::make_unique<CsvRunWriter>(directory_ / file, every_);
+  writer_ = std::make_unique<CsvRunWriter>(directory_ / file, every_, signals_);
   files_.push_back(file);
   return writer_.get();
 }

@@ -56,7 +56,9 @@ struct RoadDescription {
 // The runs of a series scenario (fmvss126), one CSV each: DIRECTORY/NAME.csv, every `every`-th sample.
 class CsvSeriesWriter final : public emulator::manoeuvres::SeriesObserver {
  public:
-  CsvSeriesWriter(std::filesystem::path directory, long long every) : directory_(std::move(directory)), every_(every) {}
+  // `signals`: the output columns of every run's CSV, as CsvRunWriter's ("" = every signal).
+  CsvSeriesWriter(std::filesystem::path directory, long long every, std::vector<std::string> signals)
+      : directory_(std::move(directory)), every_(every), signals_(std::move(signals)) {}
   emulator::manoeuvres::RunObserver* begin_run(const std::string& name) override;
   void end_run() override;
   const std::vector<std::string>& files() const { return files_; }
@@ -64,6 +66,7 @@ class CsvSeriesWriter final : public emulator::manoeuvres::SeriesObserver {
  private:
   std::filesystem::path directory_;
   long long every_;
+  std::vector<std::string> signals_;
   std::unique_ptr<CsvRunWriter> writer_;
   std::vector<std::string> files_;
 };
