@@ -36,7 +36,7 @@ class BackgroundTask {
   std::function<void()> work_;  // set: handed over, not yet taken by the thread
   bool done_ = false;           // the work handed over last has finished
   std::exception_ptr error_;
-  bool busy_ = false;  // started and not yet waited for (the owner's view)
+  bool busy_ = false;    // started and not yet waited for (the owner's view)
   std::jthread thread_;  // last: stopped and joined before the members it uses go
 };
 

@@ -21,7 +21,8 @@
 //       Not included: the kernel and wire time of the frame on a real bus, the I/O thread's wake-up
 //       and recvmmsg() (SocketCAN is absent on this build machine); see docs/realtime.md.
 //
-//   session_bench realtime-scenario [--scenario fmvss126] [--option NAME=VALUE ...] [--priority 80] [--mlock]
+//   session_bench realtime-scenario [--scenario fmvss126] [--option NAME=VALUE ...] [--between-runs S] [--priority 80]
+//   [--mlock]
 //       A whole scenario live in real time, natively, without CAN: the real LiveRunner on
 //       CLOCK_MONOTONIC with the real Session and its scenario (default: the FMVSS 126 series with the
 //       in-process ESC stand-in, esc=1), on a silent in-process bus, until the scenario ends. Prints
@@ -485,7 +486,8 @@ int run_latency(const LatencyOptions& options) {
 
 struct RealtimeScenarioOptions {
   std::string scenario = "fmvss126";
-  std::vector<std::string> options{"esc=1"};
+  std::vector<std::string> options;  // none given: esc=1 for fmvss126 (the in-process ESC stand-in)
+  double between_runs = default_between_runs;
   int priority = 0;
   bool mlock = false;
 };
@@ -493,12 +495,22 @@ struct RealtimeScenarioOptions {
 int run_realtime_scenario(const RealtimeScenarioOptions& options) {
   SetupOptions setup_options;
   setup_options.scenario = options.scenario;
-  for (const std::string& option : options.options) {
+  setup_options.between_runs = options.between_runs;
+  std::vector<std::string> given = options.options;
+  if (given.empty() && options.scenario == "fmvss126") given.emplace_back("esc=1");
+  for (const std::string& option : given) {
     const auto equals = option.find('=');
     if (equals == std::string::npos) throw std::runtime_error("--option " + option + ": NAME=VALUE expected");
     setup_options.scenario_options[option.substr(0, equals)] = std::stod(option.substr(equals + 1));
   }
-  const Setup setup = load_setup(setup_options);
+  std::optional<Setup> loaded;
+  try {
+    loaded.emplace(load_setup(setup_options));
+  } catch (const SetupError& error) {
+    std::fprintf(stderr, "session_bench realtime-scenario: %s\n", error.what());
+    return 2;
+  }
+  const Setup& setup = *loaded;
   auto session = setup.make_session();
   LiveOptions live;
   live.tuning.lock_memory = options.mlock;
@@ -559,7 +571,9 @@ int main(int argc, char** argv) {
     RealtimeScenarioOptions options;
     CLI::App app{"session_bench realtime-scenario: a whole scenario live in real time (no CAN)"};
     app.add_option("--scenario", options.scenario, "a scenario of hilemu scenario --list")->capture_default_str();
-    app.add_option("--option", options.options, "NAME=VALUE, as hilemu run --scenario-option");
+    app.add_option("--option", options.options,
+                   "NAME=VALUE, as hilemu run --scenario-option (default for fmvss126: esc=1)");
+    app.add_option("--between-runs", options.between_runs, "s, as hilemu run --between-runs")->capture_default_str();
     app.add_option("--priority", options.priority, "SCHED_FIFO priority (0: SCHED_OTHER)");
     app.add_flag("--mlock", options.mlock, "mlockall before the loop");
     try {
