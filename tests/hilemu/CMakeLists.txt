@@ -169,6 +169,10 @@ hilemu_cli_test(hilemu_run_check_accepts_the_shipped_bus_fault_schedule
 hilemu_cli_test(hilemu_run_refuses_a_bad_fault_schedule_with_located_errors
   ARGS run --check --faults ${data}/bad_faults.toml
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=bad_faults.toml:4:10: error: fault 'fault-1': no signal 'YawRat' in YAW_ACCEL \\(did you mean 'YawRate'\\?\\)\n.*bad_faults.toml:9:11: error: fault 'fault-2': no output message 'YAW_ACEL' \\(did you mean 'YAW_ACCEL'\\?\\)\n.*bad_faults.toml:11:7: error: fault 'fault-2': 'end' \\(2 s, tick 2000\\) is not after 'start'")
+# The pause after each run of a live scenario is a length of time: 0 to 600 s.
+hilemu_cli_test(hilemu_run_refuses_a_negative_pause_between_runs
+  ARGS run --check --scenario step_steer --between-runs -1
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=--between-runs -1: expected 0 to 600 s")
 hilemu_cli_test(hilemu_run_check_prints_the_resolved_shipped_mapping
   ARGS run --check
   CHECKS "-DSTDOUT_REGEX=on model fault stop the vehicle outputs.*SteeringWheelAngleCommand +-> steering_wheel_angle.*EMULATOR_STATUS \\(0x3F0\\): every 100 ms from 7 ms.*3 pages"
