@@ -65,6 +65,7 @@ Session::Session(const dbc::Database& database, const SignalMapping& mapping, em
     series_ = emulator::manoeuvres::make_series(*drive.definition, drive.parameters, drive.settings, drive.options);
     base_inputs_.road = drive.first_run.road;
     begin_runs(0);
+    grow_analysis_buffers();
   } else if (options_.road) {
     road_.emplace(options_.road, vehicle_.parameters());
     road_->reset(vehicle_.outputs());
@@ -182,6 +183,12 @@ void Session::pause_one_step(std::uint64_t index) {
   begin_runs(index + 1);
 }
 
+void Session::grow_analysis_buffers() {
+  // The first run's recording buffers copied: the first swap after it then finds buffers as large, not
+  // empty ones to allocate and fault in within a tick (1.9 ms measured, session_bench tick-cpu).
+  if (between_runs_ticks_ > 0) analysed_run_ = recorder_.recording();
+}
+
 void Session::settle_analysis() {
   if (!between_runs_) return;
   between_runs_ = false;
@@ -282,6 +289,7 @@ bool Session::reset_scenario() {
   base_inputs_.road = drive.first_run.road;
   // The next tick is the first of the new run (a command is applied between two ticks).
   begin_runs(last_tick_ ? *last_tick_ + 1 : 0);
+  grow_analysis_buffers();
   return true;
 }
 

@@ -207,6 +207,8 @@ class Session {
   void hold_one_step();
   // Waits for the analysis in hand and ends the pause (before the series is touched on this thread).
   void settle_analysis();
+  // Outside the ticks (set-up, a scenario command): the second pair of recording buffers as large as the first.
+  void grow_analysis_buffers();
   // Out of line: the tick path stays as small as without the check.
   [[gnu::noinline, gnu::cold]] void latch_model_fault(std::uint64_t index) noexcept;
 

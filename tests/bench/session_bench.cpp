@@ -11,6 +11,11 @@
 //   session_bench ticks [NAME] [--ticks 100000]
 //       Runs the session (driving NAME, or over CAN) for instruction counts under callgrind.
 //
+//   session_bench tick-cpu [NAME] [--between-runs S]
+//       The CPU time of each tick of scenario NAME (default fmvss126 with the ESC stand-in) on the
+//       calling thread, ticks back to back: median, p99, p99.99, the worst and the ten dearest. With
+//       --between-runs 0 the analysis of each run is inside the tick that ends it.
+//
 //   session_bench latency [--ticks 20000] [--cycle tick|dbc] [--priority 80] [--mlock]
 //       End-to-end latency, natively, without CAN: the real LiveRunner loop on CLOCK_MONOTONIC with
 //       the real Session, on an in-process bus. A peer thread injects DRIVER_STEERING frames at
@@ -566,6 +571,54 @@ int run_ticks(const std::string& name, std::uint64_t ticks) {
   return 0;
 }
 
+// The CPU time of each tick on the calling thread (CLOCK_THREAD_CPUTIME_ID: what the tick cost, not
+// what preemption by other processes added), over a whole scenario, with the run's analysis inside
+// the tick that ends it (--between-runs 0) or on its own thread during the pause: the worst ticks
+// are where a run ends. No loop, no sleeping: the ticks back to back.
+int run_tick_cpu(const std::string& name, double between_runs) {
+  SetupOptions options;
+  options.scenario = name;
+  options.between_runs = between_runs;
+  if (name == "fmvss126") options.scenario_options["esc"] = 1.0;
+  std::optional<Setup> setup;
+  try {
+    setup.emplace(load_setup(options));
+  } catch (const SetupError& error) {
+    std::fprintf(stderr, "%s\n", error.what());
+    return 2;
+  }
+  auto session = setup->make_session();
+  const auto cpu_ns = [] {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+  };
+  std::vector<std::int64_t> costs;
+  std::uint64_t worst_tick = 0;
+  for (std::uint64_t tick = 0; !session->manoeuvre_finished(); ++tick) {
+    const std::int64_t begin = cpu_ns();
+    benchmark::DoNotOptimize(session->tick(tick, {}));
+    costs.push_back(cpu_ns() - begin);
+    if (costs.back() > costs[worst_tick]) worst_tick = tick;
+  }
+  const std::int64_t worst = costs[worst_tick];
+  std::vector<std::int64_t> sorted = costs;
+  std::sort(sorted.begin(), sorted.end());
+  const auto quantile = [&](double q) {
+    return static_cast<double>(sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]) / 1000.0;
+  };
+  // The ten dearest ticks: with the analysis in the tick, the ends of the runs.
+  std::vector<std::int64_t> top(sorted.end() - std::min<std::ptrdiff_t>(10, std::ssize(sorted)), sorted.end());
+  std::printf(
+      "RESULT scenario=%s between_runs_s=%g ticks=%zu cpu_us_p50=%.1f p99=%.1f p99.99=%.1f max=%.1f (tick %llu)",
+      name.c_str(), between_runs, costs.size(), quantile(0.5), quantile(0.99), quantile(0.9999),
+      static_cast<double>(worst) / 1000.0, static_cast<unsigned long long>(worst_tick));
+  std::printf(" ten_dearest_us=");
+  for (const std::int64_t cost : top) std::printf("%.0f,", static_cast<double>(cost) / 1000.0);
+  std::printf("\n");
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "realtime-scenario") == 0) {
     RealtimeScenarioOptions options;
@@ -595,6 +648,20 @@ int main(int argc, char** argv) {
       return app.exit(error);
     }
     return run_ticks(name, ticks);
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "tick-cpu") == 0) {
+    std::string name = "fmvss126";
+    double between_runs = default_between_runs;
+    CLI::App app{"session_bench tick-cpu: the CPU time of every tick of a scenario, worst ticks"};
+    app.add_option("name", name, "scenario of hilemu scenario --list")->capture_default_str();
+    app.add_option("--between-runs", between_runs, "s, as hilemu run --between-runs (0: analysis in the tick)")
+        ->capture_default_str();
+    try {
+      app.parse(argc - 1, argv + 1);
+    } catch (const CLI::ParseError& error) {
+      return app.exit(error);
+    }
+    return run_tick_cpu(name, between_runs);
   }
   if (argc >= 2 && std::strcmp(argv[1], "latency") == 0) {
     LatencyOptions options;
