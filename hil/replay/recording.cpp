@@ -287,7 +287,7 @@ RecordingConfig make_recording_config(const Setup& setup, const std::vector<std:
   config.scenario_options = setup.options.scenario_options;
   if (!config.scenario.empty()) config.scenario_driver = setup.options.scenario_driver;
   config.driver_override = setup.options.driver_override;
-  if (!config.scenario.empty()) config.between_runs_s = setup.options.between_runs;
+  config.between_runs_s = setup.options.between_runs;  // a scenario may also start by a control command
   return config;
 }
 
@@ -332,12 +332,12 @@ std::string format_config(const RecordingConfig& config) {
   if (!config.steering_mode.empty()) line("steering_mode", toml_string(config.steering_mode));
   if (!config.model_option.empty()) line("model", toml_string(config.model_option));
   line("buffer_entries", std::to_string(config.buffer_entries));
+  line("between_runs_s", toml_value<double>(config.between_runs_s));
   if (!config.scenario.empty()) {
     text += "\n[scenario]  # hilemu run --scenario: the manoeuvre's driver ran inside the session\n";
     line("name", toml_string(config.scenario));
     line("driver", toml_string(config.scenario_driver));
     line("driver_override", config.driver_override ? "true" : "false");
-    line("between_runs_s", toml_value<double>(config.between_runs_s));
     text += "[scenario.options]  # as given (--scenario-option NAME=VALUE); the others: the scenario's defaults\n";
     for (const auto& [option, value] : config.scenario_options) line(toml_string(option), toml_value<double>(value));
   }
@@ -423,13 +423,14 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   if (reader.has("options", "model"))
     config.model_option = reader.choice("options", "model", {"", "two_track", "bicycle"});
   config.buffer_entries = reader.count("options", "buffer_entries");
+  // Absent (a recording made before the pause existed): none, as it was made.
+  if (reader.has("options", "between_runs_s")) {
+    config.between_runs_s = reader.number_in("options", "between_runs_s", 0.0, max_between_runs);
+  }
   if (root.get("scenario") != nullptr) {
     config.scenario = reader.nonempty_string("scenario", "name");
     config.scenario_driver = reader.choice("scenario", "driver", {"seed001", "seed002"});
     config.driver_override = reader.boolean("scenario", "driver_override");
-    if (reader.has("scenario", "between_runs_s")) {
-      config.between_runs_s = reader.number_in("scenario", "between_runs_s", 0.0, max_between_runs);
-    }
     if (const toml::node* options = root["scenario"]["options"].node()) {
       if (!options->is_table()) {
         const toml::source_position at = options->source().begin;

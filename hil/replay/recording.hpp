@@ -155,8 +155,9 @@ struct RecordingConfig {
   std::map<std::string, double, std::less<>> scenario_options;
   std::string scenario_driver;
   bool driver_override = false;
-  // [scenario] between_runs_s: the pause after each run (SessionOptions::between_runs); absent in
-  // recordings made before it existed, which ran without one (0).
+  // [options] between_runs_s: the pause after each run of a scenario, given or started by a control
+  // command (SessionOptions::between_runs); absent in recordings made before it existed, which ran
+  // without one (0).
   double between_runs_s = 0.0;
   std::uint64_t buffer_entries = 0;
   std::optional<RecordingOutcome> outcome;  // absent until the recording ends

@@ -198,7 +198,7 @@ TEST(LiveScenario, ARecordedLiveScenarioRunEndsWithTheManoeuvreAndReplaysToZeroD
   write_file(directory.path() / "run" / recording_config_file, edited);
   const CommandResult refused = run_hilemu("replay '" + (directory.path() / "run").string() + "' --check");
   EXPECT_EQ(refused.status, 2) << refused.output;
-  EXPECT_NE(refused.output.find("'scenario.between_runs_s' = -1 is outside"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("'options.between_runs_s' = -1 is outside"), std::string::npos) << refused.output;
   edited = config;
   edited.erase(pause_at, pause_key.size() + 1);
   write_file(directory.path() / "run" / recording_config_file, edited);
