@@ -2,6 +2,7 @@
 // schedule (faults.toml, its SHA-256 in config.toml), `hilemu replay DIR` applies it by itself and
 // --check finds zero differences; an edited schedule is refused, another one is a different run.
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -160,7 +161,12 @@ TEST_F(FaultedRecording, KeepsTheScheduleAndReplaysItByteForByte) {
   const OutputComparison comparison = testing::check_recording(recording_);
   EXPECT_TRUE(comparison.identical()) << comparison.differing << " differing, " << comparison.missing << " missing, "
                                       << comparison.extra << " extra";
-  EXPECT_GT(comparison.compared, 800U);  // every frame of the 1.2 s, error frames and flood included
+  // Every frame of the 1.2 s compared, error frames and flood included. The in-process run is live: a
+  // loaded machine skips ticks (the overrun policy), so the count is the recording's own, about 820
+  // on a quiet machine (791 seen under load), not a fixed number.
+  const auto recorded_frames = static_cast<std::size_t>(std::count(output.begin(), output.end(), '\n'));
+  EXPECT_EQ(comparison.compared, recorded_frames);
+  EXPECT_GT(recorded_frames, 400U);
   // And the program, three times (nothing of one replay leaks into the next).
   for (int replay = 0; replay < 3; ++replay) {
     const auto result = testing::run_hilemu("replay " + dir() + " --check");
