@@ -23,6 +23,9 @@ endif()
 
 option(HILEMU_WERROR "Treat compiler warnings as errors" OFF)
 option(HILEMU_BUILD_TESTS "Build the test suite" ON)
+# The `vcan` tests (label vcan) need a SocketCAN kernel; tools/test runs only the release build's in
+# tools/vcan-vm, so the asan preset turns them off rather than compile three executables nobody runs.
+option(HILEMU_BUILD_VCAN_TESTS "Build and register the vcan tests (label vcan)" ON)
 option(HILEMU_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HILEMU_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 set(HILEMU_SANITIZERS "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")

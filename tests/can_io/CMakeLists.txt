@@ -10,6 +10,7 @@ target_link_libraries(can_io_unit_tests PRIVATE hilemu::can_io GTest::gmock GTes
 gtest_discover_tests(can_io_unit_tests PROPERTIES LABELS unit)
 
 
+if(HILEMU_BUILD_VCAN_TESTS)  # the vcan tests down to endif() (top-level CMakeLists.txt)
 add_executable(can_io_vcan_tests
   socketcan_bus_backpressure_test.cpp
   socketcan_bus_interop_test.cpp
@@ -22,3 +23,4 @@ target_compile_definitions(can_io_vcan_tests PRIVATE
   HILEMU_SYSTEM_PYTHON="${HILEMU_SYSTEM_PYTHON}")
 # A generous per-test limit: under qemu's TCG on a loaded machine a python-can start alone takes ~20 s.
 gtest_discover_tests(can_io_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)
+endif()

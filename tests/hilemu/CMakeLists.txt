@@ -328,6 +328,7 @@ gtest_discover_tests(hilemu_core_tests PROPERTIES LABELS unit)
 
 # The live emulator on a real kernel (label vcan: tools/test runs these in tools/vcan-vm) with real
 # peers: raw sockets, cansend, candump and a python-can ECU (Debian's python3, which has python-can).
+if(HILEMU_BUILD_VCAN_TESTS)  # the vcan tests down to endif() (top-level CMakeLists.txt)
 find_program(HILEMU_SYSTEM_PYTHON_FOR_APP python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_executable(hilemu_vcan_tests
   core_support.cpp
@@ -368,6 +369,7 @@ add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_
          COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126_lock_step_vcan.py $<TARGET_FILE:hilemu>)
 set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can PROPERTIES LABELS vcan
                      TIMEOUT 2400 SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
+endif()
 
 # Record and replay (label unit): the recorder, the log readers, replay determinism and the pinned
 # output of the shipped drive (tests/hilemu/data/drive_60s.log), `hilemu replay` as a user runs it.
@@ -396,6 +398,7 @@ gtest_discover_tests(hilemu_replay_tests PROPERTIES LABELS unit TIMEOUT 120)
 
 # Record and replay on a real kernel (label vcan, tools/vcan-vm): canplayer drives `hilemu run
 # --record`, `hilemu replay --check` finds zero differences, canplayer plays the recorded input.log.
+if(HILEMU_BUILD_VCAN_TESTS)  # the vcan tests down to endif() (top-level CMakeLists.txt)
 add_executable(hilemu_replay_vcan_tests
   core_support.cpp
   replay_support.cpp
@@ -406,6 +409,7 @@ target_compile_definitions(hilemu_replay_vcan_tests PRIVATE HILEMU_SOURCE_DIR="$
                                                             HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_vcan_tests hilemu)
 gtest_discover_tests(hilemu_replay_vcan_tests PROPERTIES LABELS vcan TIMEOUT 300)
+endif()
 # An interface name the kernel would refuse is a usage error before anything opens (also for --check).
 hilemu_cli_test(hilemu_run_check_refuses_an_interface_name_the_kernel_would_refuse
   ARGS run --check --iface averyveryverylongname0
