@@ -61,6 +61,7 @@ if(HILEMU_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+include(cmake/hilemu_unity_build.cmake)  # the sources an asan (unity) build compiles on their own
 
 # `cpack -G DEB` in the build tree: a Debian package of what `cmake --install` puts in place, under /usr.
 # Its dependencies are the runtime libraries hilemu links, found by dpkg-shlibdeps (dpkg-dev).

@@ -394,7 +394,9 @@ target_link_libraries(hilemu_replay_tests PRIVATE hilemu::hil hilemu::test_suppo
 target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>")
 add_dependencies(hilemu_replay_tests hilemu)
-gtest_discover_tests(hilemu_replay_tests PROPERTIES LABELS unit TIMEOUT 120)
+# 300 s: the whole FMVSS 126 series recorded and replayed takes 39 s under ASan alone, and over 120 s with
+# the machine loaded (tools/test runs the asan tests beside the VM, docs/testing.md).
+gtest_discover_tests(hilemu_replay_tests PROPERTIES LABELS unit TIMEOUT 300)
 
 # Record and replay on a real kernel (label vcan, tools/vcan-vm): canplayer drives `hilemu run
 # --record`, `hilemu replay --check` finds zero differences, canplayer plays the recorded input.log.
