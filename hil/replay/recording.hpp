@@ -138,6 +138,9 @@ struct RecordingConfig {
   RecordedFile dbc;
   RecordedFile mapping;
   std::optional<RecordedFile> road;  // [road] (hilemu run --road): absent for a run without one
+  // [tire_file]: the .tir file the preset's tires.tir_file resolved to (name as the preset gives it),
+  // absent for tires without one: the preset's digest does not cover the file it names.
+  std::optional<RecordedFile> tire_file;
   // [faults] (hilemu run --faults): the schedule as given, its copy (path "faults.toml", relative to
   // the recording) and the SHA-256 of its bytes; absent for a run without faults.
   std::optional<RecordedFile> faults;
@@ -152,6 +155,9 @@ struct RecordingConfig {
   std::map<std::string, double, std::less<>> scenario_options;
   std::string scenario_driver;
   bool driver_override = false;
+  // [scenario] between_runs_s: the pause after each run (SessionOptions::between_runs); absent in
+  // recordings made before it existed, which ran without one (0).
+  double between_runs_s = 0.0;
   std::uint64_t buffer_entries = 0;
   std::optional<RecordingOutcome> outcome;  // absent until the recording ends
 };

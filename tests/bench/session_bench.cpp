@@ -54,6 +54,7 @@
 #include "emulator/manoeuvres/scenarios.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "tests/hilemu/core_support.hpp"
+#include "tests/hilemu/silent_bus.hpp"
 #include "hil/faults/fault_schedule.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/live/run_summary.hpp"
@@ -64,6 +65,7 @@ namespace {
 using namespace hilemu;
 using namespace hilemu::hil;
 using hilemu::hil::testing::input_frame;
+using hilemu::hil::testing::SilentBus;
 
 std::int64_t monotonic_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -488,13 +490,6 @@ struct RealtimeScenarioOptions {
   bool mlock = false;
 };
 
-class SilentBus final : public BusPort {
- public:
-  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
-  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
-  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
-};
-
 int run_realtime_scenario(const RealtimeScenarioOptions& options) {
   SetupOptions setup_options;
   setup_options.scenario = options.scenario;
@@ -546,11 +541,16 @@ int run_ticks(const std::string& name, std::uint64_t ticks) {
     return 2;
   }
   ScenarioBench& bench = *made;
+  // Ticks that began between two runs (or after the last): the pause, its last commands held while
+  // the run is analysed on another thread. The instructions counted in Session::tick over all ticks,
+  // divided by the others, bound the cost of a driving tick from above.
+  std::uint64_t pause_ticks = 0;
   for (std::uint64_t tick = 0; tick < ticks; ++tick) {
+    if (bench.session->between_runs()) ++pause_ticks;
     if (!bench.tick()) bench.restart();
   }
-  std::printf("RESULT scenario=%s ticks=%llu\n", name.empty() ? "(driver over CAN)" : name.c_str(),
-              static_cast<unsigned long long>(ticks));
+  std::printf("RESULT scenario=%s ticks=%llu pause_ticks=%llu\n", name.empty() ? "(driver over CAN)" : name.c_str(),
+              static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(pause_ticks));
   return 0;
 }
 

@@ -21,6 +21,7 @@
 #include "hil/replay/sha256.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
+#include "tests/hilemu/silent_bus.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hilemu::hil {
@@ -28,13 +29,6 @@ namespace {
 
 using namespace testing;
 namespace fs = std::filesystem;
-
-class SilentBus final : public BusPort {
- public:
-  std::size_t receive(std::span<can::TimedFrame>) noexcept override { return 0; }
-  can_io::SendStatus send(const Frame&) noexcept override { return can_io::SendStatus::sent; }
-  bool poll_event(can_io::BusEvent&) noexcept override { return false; }
-};
 
 // Issue 11's split-mu: 0.9 (dry asphalt) under the left wheels, 0.2 (ice) under the right.
 constexpr const char* split_mu_road =
@@ -95,10 +89,11 @@ void expect_live_equals_offline(double abs) {
 
   auto session = setup.make_session();
   std::vector<double> heading{recording.heading[0]}, lateral{recording.position_y[0]};
-  for (std::uint64_t tick = 0; !session->manoeuvre_finished(); ++tick) {
+  std::uint64_t tick = 0;
+  for (; tick + 1 < recording.size(); ++tick) {
+    ASSERT_FALSE(session->manoeuvre_finished()) << "the session ended before the manoeuvre, tick " << tick;
     session->tick(tick, {});
     const std::size_t sample = tick + 1;
-    ASSERT_LT(sample, recording.size()) << "the session drove longer than the manoeuvre";
     const emulator::VehicleOutputs& live = session->vehicle_outputs();
     // Exact equality: the same code on the same road, nothing may differ in the last bit.
     ASSERT_EQ(live.heading, recording.heading[sample]) << "abs " << abs << " sample " << sample;
@@ -110,7 +105,14 @@ void expect_live_equals_offline(double abs) {
     heading.push_back(live.heading);
     lateral.push_back(live.position_y);
   }
-  ASSERT_EQ(heading.size(), recording.size()) << "the session ended with the manoeuvre's last step";
+  ASSERT_EQ(heading.size(), recording.size()) << "every step of the manoeuvre compared";
+  // Then the pause after the run (its last commands held while it is analysed), and the end.
+  const auto pause = static_cast<std::uint64_t>(std::llround(setup.options.between_runs / setup.options.step));
+  for (std::uint64_t held = 0; held < pause; ++held) {
+    ASSERT_FALSE(session->manoeuvre_finished()) << "ended " << held << " ticks into the pause";
+    session->tick(tick++, {});
+  }
+  EXPECT_TRUE(session->manoeuvre_finished()) << "the scenario ends with its pause";
 
   // The reported figures, from the live trajectory at the offline run's brake application and stop.
   std::size_t start = 0;

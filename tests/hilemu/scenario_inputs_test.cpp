@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "hil/replay/input_log.hpp"
 #include "hil/replay/recording.hpp"
 #include "hil/replay/replay_input.hpp"
+#include "hil/replay/tick_walk.hpp"
 #include "hil/session_setup.hpp"
 #include "tests/hilemu/replay_support.hpp"
 
@@ -106,15 +108,12 @@ TEST(ScenarioInputs, AShippedDriveDecodedFromCanRunsOfflineExactlyAsItsReplayWit
   const auto session = setup.make_session();
   std::vector<double> values(setup.database->max_signal_count());
   std::vector<dbc::SignalState> states(setup.database->max_signal_count());
-  std::size_t next = 0, frames_compared = 0, signals_compared = 0;
+  std::size_t frames_compared = 0, signals_compared = 0;
   double worst_in_lsb = 0.0;
-  for (std::uint64_t tick = 0; tick <= input.last_tick; ++tick) {
-    std::span<const can::TimedFrame> frames;
-    if (next < input.ticks.size() && input.ticks[next].tick == tick) {
-      frames = std::span(input.frames).subspan(input.ticks[next].first_frame, input.ticks[next].frame_count);
-      ++next;
-    }
-    const auto sent = session->tick(tick, frames);
+  TickWalk walk(input);
+  while (const std::optional<TickWalk::Step> step = walk.next()) {
+    const std::uint64_t tick = step->tick;
+    const auto sent = session->tick(tick, step->frames);
     const VehicleOutputs& mine = offline.kept[tick + 1];
     ASSERT_TRUE(same_bits(session->vehicle_outputs().vehicle_speed, mine.vehicle_speed)) << "tick " << tick;
     ASSERT_TRUE(same_bits(session->vehicle_outputs().yaw_rate, mine.yaw_rate)) << "tick " << tick;
@@ -302,6 +301,30 @@ TEST(ScenarioInputs, SignalsSelectsTheTireLevelOutputsOfTheCsv) {
   EXPECT_NE(typo.output.find("--signals: no output signal slip_angel (did you mean"), std::string::npos) << typo.output;
 }
 
+// Options an inputs run has no use for are refused (exit status 2, nothing written), not accepted and
+// ignored: --junit (the run judges nothing, so a report could only ever say "passed") and the speed
+// controller's (the pedal and the pressures come from the file, no controller acts on them).
+TEST(ScenarioInputs, OptionsTheRunWouldIgnoreAreRefusedNotIgnored) {
+  ScratchDirectory scratch{"scenario-inputs-ignored"};
+  testing::write_file(scratch / "drive.csv", "time[s],accelerator_pedal[-]\n0,0.2\n1,0.2\n");
+  const std::string command = "scenario inputs --file " + (scratch / "drive.csv").string() +
+                              " --vehicle semar_t --out " + (scratch / "run.csv").string() + " ";
+  const auto junit = run_hilemu(command + "--junit " + (scratch / "run.xml").string());
+  EXPECT_EQ(junit.status, 2) << junit.output;
+  EXPECT_NE(junit.output.find("--junit: scenario inputs judges nothing"), std::string::npos) << junit.output;
+  EXPECT_FALSE(fs::exists(scratch / "run.xml"));
+  EXPECT_FALSE(fs::exists(scratch / "run.csv"));
+  for (const char* option : {"--driver seed002", "--no-feedforward", "--kp 100", "--ki 1", "--kd 0"}) {
+    const auto run = run_hilemu(command + option);
+    EXPECT_EQ(run.status, 2) << option << ": " << run.output;
+    const std::string name = std::string{option}.substr(0, std::string{option}.find(' '));
+    EXPECT_NE(run.output.find(name + ": scenario inputs has no speed controller"), std::string::npos) << run.output;
+    EXPECT_FALSE(fs::exists(scratch / "run.csv")) << option;
+  }
+  const auto plain = run_hilemu(command);  // the same drive without them runs
+  EXPECT_EQ(plain.status, 0) << plain.output;
+}
+
 // A recording directory (`hilemu run --record`) is read by its ticks.log, skipped ticks included: the
 // offline run steps the model exactly as the replay's session does, tick by tick.
 TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
@@ -320,18 +343,10 @@ TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
       read_recording_input(directory, read_config(directory / std::string{recording_config_file}), {});
   ASSERT_EQ(offline.kept.size(), input.last_tick + 2);
   const auto session = setup.make_session();
-  std::size_t next = 0;
-  for (std::uint64_t tick = 0; tick <= input.last_tick; ++tick) {
-    std::span<const can::TimedFrame> frames;
-    if (next < input.ticks.size()) {
-      const ReplayTick& entry = input.ticks[next];
-      if (entry.skipped_before != 0 && tick + entry.skipped_before == entry.tick) tick = entry.tick;
-      if (entry.tick == tick) {
-        frames = std::span(input.frames).subspan(entry.first_frame, entry.frame_count);
-        ++next;
-      }
-    }
-    session->tick(tick, frames);
+  TickWalk walk(input);
+  while (const std::optional<TickWalk::Step> step = walk.next()) {
+    const std::uint64_t tick = step->tick;
+    session->tick(tick, step->frames);
     const VehicleOutputs& mine = offline.kept[tick + 1];
     for (const auto& signal : emulator::output_signals()) {
       ASSERT_TRUE(same_bits(signal.value(session->vehicle_outputs()), signal.value(mine)))
@@ -349,6 +364,15 @@ TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
       static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "vehicle_speed[m/s]") - rows[0].begin());
   ASSERT_LT(speed, rows[0].size());
   EXPECT_EQ(rows.back()[speed], fmt::format("{:.9g}", offline.kept.back().vehicle_speed));
+
+  // Its inputs are per tick of the recorded step: another --step is refused, not silently replaced.
+  const auto stepped = run_hilemu("scenario inputs --file " + directory.string() +
+                                  " --vehicle semar_t --step 0.002 --out " + (scratch / "stepped.csv").string());
+  EXPECT_EQ(stepped.status, 2) << stepped.output;
+  EXPECT_NE(stepped.output.find("--step 0.002 s: " + directory.string() + " recorded its inputs per tick of 0.001 s"),
+            std::string::npos)
+      << stepped.output;
+  EXPECT_FALSE(fs::exists(scratch / "stepped.csv"));
 }
 
 }  // namespace

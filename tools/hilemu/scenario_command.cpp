@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -179,11 +180,13 @@ void write_junit(const ScenarioArguments& arguments, const manoeuvres::ScenarioD
   if (!file.flush()) throw Error(arguments.junit + ": cannot write the JUnit report");
 }
 
-// A series scenario (fmvss126): --out is a directory that receives one CSV per run, each summary table
-// as CSV and summary.json (or --summary); exit 1 when the verdict is negative.
+// A series scenario (fmvss126): --out is a directory that receives one CSV per run (its output columns:
+// --signals), each summary table as CSV and summary.json (or --summary); exit 1 when the verdict is
+// negative.
 int run_series(const manoeuvres::ScenarioDefinition& definition, const emulator::VehicleParameters& parameters,
                const manoeuvres::RunSettings& settings, const manoeuvres::OptionValues& given,
-               const ScenarioArguments& arguments, const RoadDescription& road) {
+               const ScenarioArguments& arguments, const RoadDescription& road,
+               const std::vector<std::string>& signals) {
   const std::filesystem::path directory = arguments.out;
   std::error_code error;
   std::filesystem::create_directories(directory, error);
@@ -195,7 +198,7 @@ int run_series(const manoeuvres::ScenarioDefinition& definition, const emulator:
   const std::filesystem::path summary =
       arguments.summary.empty() ? directory / "summary.json" : std::filesystem::path{arguments.summary};
   const auto started = std::chrono::steady_clock::now();
-  CsvSeriesWriter writer{directory, arguments.every};
+  CsvSeriesWriter writer{directory, arguments.every, signals};
   manoeuvres::ScenarioResult result =
       manoeuvres::run_scenario(definition, parameters, settings, given, nullptr, &writer);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -264,12 +267,52 @@ std::vector<std::string> selected_signals(const std::string& list) {
   return selected;
 }
 
+// A single run (a series writes a directory: run_series) and its files: the CSV time series written
+// as the manoeuvre runs (`run_manoeuvre` with the CSV writer as its observer), removed when the run
+// fails so that no half-written run is left behind, then the JSON summary, `extra`'s entries after
+// the description's. What to print is the caller's.
+struct WrittenRun {
+  manoeuvres::ScenarioResult result;
+  long long rows = 0;    // in the CSV
+  double elapsed = 0.0;  // s of wall clock for the run
+  std::filesystem::path csv;
+  std::filesystem::path summary;
+};
+
+WrittenRun run_and_write(const ScenarioArguments& arguments, RunDescription description,
+                         const std::vector<std::string>& signals,
+                         const std::function<manoeuvres::ScenarioResult(manoeuvres::RunObserver&)>& run_manoeuvre,
+                         const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) {
+  WrittenRun written;
+  written.csv = arguments.out;
+  written.summary =
+      arguments.summary.empty() ? default_summary_path(written.csv) : std::filesystem::path{arguments.summary};
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    CsvRunWriter writer{written.csv, arguments.every, signals};
+    written.result = run_manoeuvre(writer);
+    writer.close();
+    written.rows = writer.rows();
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(written.csv, ignored);
+    throw;
+  }
+  written.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  description.csv_name = written.csv.filename().string();
+  description.csv_every = arguments.every;
+  nlohmann::ordered_json json = summary_json(description, written.result);
+  for (const auto& [key, value] : extra.items()) json[key] = value;
+  write_json(written.summary, json);
+  return written;
+}
+
 // hilemu scenario inputs: the series from a CSV (by its header) or a CAN log (decoded by the DBC and
 // mapping as a session would), run on the preset from rest at --speed.
 int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::VehicleParameters& parameters,
                         manoeuvres::RunSettings settings, manoeuvres::OptionValues options,
                         const manoeuvres::OptionValues& given, const RoadDescription& road,
-                        const std::vector<std::string>& signals) {
+                        const std::vector<std::string>& signals, bool step_given) {
   if (arguments.file.empty()) {
     throw UsageError("missing --file FILE: a CSV of inputs (docs/manoeuvres.md, inputs) or a CAN log of input frames");
   }
@@ -279,8 +322,9 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   if (csv_file && (!arguments.dbc.empty() || !arguments.mapping.empty())) {
     throw UsageError("--dbc and --mapping decode a CAN log; " + file.string() + " is a CSV of model inputs");
   }
-  // A recording replays with what it was recorded with (its DBC, mapping, step, initial speed,
-  // friction and steering mode) unless the command line says otherwise.
+  // A recording replays with what it was recorded with (its DBC, mapping, initial speed, friction and
+  // steering mode) unless the command line says otherwise, and always with its step: its inputs are
+  // per tick of that step, so another --step is refused rather than ignored.
   std::optional<RecordingConfig> recorded;
   std::string dbc = arguments.dbc, mapping = arguments.mapping, steering_mode = arguments.steering_mode;
   std::optional<double> friction;
@@ -301,6 +345,12 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
     if (steering_mode.empty()) steering_mode = recorded->steering_mode;
     if (!friction) friction = recorded->friction;
     if (!given.contains("speed")) options["speed"] = recorded->speed_kmh;
+    if (step_given && settings.step_size != recorded->step_s) {
+      throw UsageError(
+          fmt::format("--step {:g} s: {} recorded its inputs per tick of {:g} s, the step its run takes; "
+                      "leave --step out",
+                      settings.step_size, file.string(), recorded->step_s));
+    }
     settings.step_size = recorded->step_s;
   }
   const double speed = options.at("speed");
@@ -335,44 +385,32 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   }
   if (!arguments.write_inputs.empty()) write_input_csv(arguments.write_inputs, series);
 
-  const std::filesystem::path csv = arguments.out;
-  const std::filesystem::path summary =
-      arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
-  manoeuvres::ScenarioResult result;
-  long long rows = 0;
-  const auto started = std::chrono::steady_clock::now();
-  try {
-    CsvRunWriter writer{csv, arguments.every, signals};
-    result = manoeuvres::run_inputs(series, speed / 3.6, parameters, settings, &writer);
-    writer.close();
-    rows = writer.rows();
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(csv, ignored);
-    throw;
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  result.options = options;
   RunDescription description;
   description.definition = &inputs_definition();
   description.parameters = &parameters;
   description.settings = &settings;
   description.driver_name = "inputs";
-  description.csv_name = csv.filename().string();
-  description.csv_every = arguments.every;
   description.road = road;
-  nlohmann::ordered_json json = summary_json(description, result);
-  json["inputs"] = {{"file", file.filename().string()},
-                    {"format", csv_file ? "csv" : "can_log"},
-                    {"sha256", std::filesystem::is_directory(file) ? std::string{} : sha256_file(file)},
-                    {"samples", series.time.size()}};
-  write_json(summary, json);
+  nlohmann::ordered_json extra;
+  extra["inputs"] = {{"file", file.filename().string()},
+                     {"format", csv_file ? "csv" : "can_log"},
+                     {"sha256", std::filesystem::is_directory(file) ? std::string{} : sha256_file(file)},
+                     {"samples", series.time.size()}};
+  const WrittenRun written = run_and_write(
+      arguments, description, signals,
+      [&](manoeuvres::RunObserver& writer) {
+        manoeuvres::ScenarioResult result = manoeuvres::run_inputs(series, speed / 3.6, parameters, settings, &writer);
+        result.options = options;
+        return result;
+      },
+      extra);
   for (const std::string& warning : warnings) std::cerr << "hilemu scenario: warning: " << warning << "\n";
   std::cerr << fmt::format(
       "hilemu scenario: inputs from {} ({} samples) on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock; "
       "wrote {} ({} rows) and {}\n",
-      file.string(), series.time.size(), parameters.name, result.simulated_time, result.recording.size() - 1, elapsed,
-      csv.string(), rows, summary.string());
+      file.string(), series.time.size(), parameters.name, written.result.simulated_time,
+      written.result.recording.size() - 1, written.elapsed, written.csv.string(), written.rows,
+      written.summary.string());
   return 0;
 }
 
@@ -443,6 +481,20 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
                                     {!arguments.write_inputs.empty(), "--write-inputs"}}) {
       if (set) throw UsageError(std::string{name} + " belongs to hilemu scenario inputs (a drive from a file)");
     }
+  } else {
+    // Options an inputs run would accept and then ignore: refused, so that nobody believes they acted.
+    const auto given_option = [&command](const std::string& name) { return command.get_option(name)->count() > 0; };
+    if (given_option("--junit")) {
+      throw UsageError(
+          "--junit: scenario inputs judges nothing (no criterion, no verdict), so there is no JUnit report to "
+          "write; its exit status says whether the drive ran (README \"Exit status\")");
+    }
+    for (const char* name : {"--driver", "--no-feedforward", "--kp", "--ki", "--kd"}) {
+      if (given_option(name)) {
+        throw UsageError(std::string{name} +
+                         ": scenario inputs has no speed controller: the pedal and the pressures come from --file");
+      }
+    }
   }
   if (arguments.vehicle.empty()) throw UsageError("missing --vehicle PRESET (a preset name or a .toml file)");
   if (arguments.out.empty()) {
@@ -500,48 +552,32 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   }
   if (arguments.every < 1) throw UsageError("--every: must be at least 1");
 
-  if (definition->make_series) return run_series(*definition, parameters, settings, given, arguments, road);
   const std::vector<std::string> signals = selected_signals(arguments.signals);
+  if (definition->make_series) return run_series(*definition, parameters, settings, given, arguments, road, signals);
   if (inputs) {
     return run_inputs_scenario(arguments, parameters, settings, manoeuvres::scenario_options(*definition, given), given,
-                               road, signals);
+                               road, signals, command.get_option("--step")->count() > 0);
   }
-
-  const std::filesystem::path csv = arguments.out;
-  const std::filesystem::path summary =
-      arguments.summary.empty() ? default_summary_path(csv) : std::filesystem::path{arguments.summary};
-  manoeuvres::ScenarioResult result;
-  long long rows = 0;
-  const auto started = std::chrono::steady_clock::now();
-  try {
-    CsvRunWriter writer{csv, arguments.every, signals};
-    result = manoeuvres::run_scenario(*definition, parameters, settings, given, &writer);
-    writer.close();
-    rows = writer.rows();
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(csv, ignored);  // no half-written run left behind
-    throw;
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   RunDescription description;
   description.definition = definition;
   description.parameters = &parameters;
   description.settings = &settings;
   description.driver_name = arguments.driver;
-  description.csv_name = csv.filename().string();
-  description.csv_every = arguments.every;
   description.road = road;
-  write_json(summary, summary_json(description, result));
+  const WrittenRun written = run_and_write(arguments, description, signals, [&](manoeuvres::RunObserver& writer) {
+    return manoeuvres::run_scenario(*definition, parameters, settings, given, &writer);
+  });
+  const manoeuvres::ScenarioResult& result = written.result;
   write_junit(arguments, *definition, parameters, result.summary);
 
   const double simulated = result.recording.time.empty() ? 0.0 : result.recording.time.back();
   std::cerr << fmt::format(
       "hilemu scenario: {} on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock = {:.0f}x real "
       "time; wrote {} ({} rows) and {}\n",
-      definition->name, parameters.name, simulated, result.recording.size() - 1, elapsed,
-      elapsed > 0.0 ? simulated / elapsed : 0.0, csv.string(), rows, summary.string());
+      definition->name, parameters.name, simulated, result.recording.size() - 1, written.elapsed,
+      written.elapsed > 0.0 ? simulated / written.elapsed : 0.0, written.csv.string(), written.rows,
+      written.summary.string());
   for (const std::string& note : result.summary.notes) std::cerr << "  note: " << note << "\n";
   if (road.given) {
     std::cerr << "  note: road " << road.file_name << " (sha256 " << road.sha256
@@ -591,8 +627,9 @@ void add_scenario_command(CLI::App& app) {
   command->add_option("--write-inputs", arguments->write_inputs,
                       "scenario inputs: also write the inputs the run used as a CSV (e.g. a CAN log's, decoded)");
   command->add_option("--signals", arguments->signals,
-                      "output signals in the CSV, comma-separated (a per-wheel name without the wheel selects all "
-                      "four, e.g. slip_angle,slip_ratio,tire_vertical_force); default: every signal");
+                      "output signals in the CSV (a series: in each run's CSV), comma-separated (a per-wheel name "
+                      "without the wheel selects all four, e.g. slip_angle,slip_ratio,tire_vertical_force); default: "
+                      "every signal");
 
   // The scenarios' numeric options, each registered once; which scenario takes which is checked later.
   std::map<std::string, std::pair<manoeuvres::OptionSpec, std::vector<std::string>>> union_of_options;
