@@ -2,6 +2,8 @@
 // loop thread never allocates for it, that a full ring is counted and said instead of silently
 // losing frames, and that a live run recorded on an in-process bus replays to identical bytes.
 
+#include <chrono>
+#include <filesystem>
 #include <optional>
 #include <thread>
 #include <string>
@@ -113,7 +115,15 @@ TEST(Recorder, AFrameTheBlfLogCannotHoldIsAWriteErrorAndTheRecordingIsIncomplete
   auto session = testing::make_session();
   const std::vector<can::TimedFrame> first{steering(10.0, 0, 1'700'000'000'000'400'000)};
   recorder.on_tick(0, first, session->tick(0, first), nullptr);
-  std::this_thread::sleep_for(50ms);  // the writer writes the first container: the start is fixed
+  // Wait until the writer has written the first container (the file grows past its 144-byte header):
+  // the start is fixed then. A fixed sleep was too short on a loaded machine.
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  std::error_code error;
+  while (!(std::filesystem::file_size(directory / "input.blf", error) > 144 && !error) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_GT(std::filesystem::file_size(directory / "input.blf"), 144U) << "the first container was never written";
   const std::vector<can::TimedFrame> stepped_back{steering(11.0, 1, 1'699'999'999'000'000'000)};
   recorder.on_tick(1, stepped_back, session->tick(1, stepped_back), nullptr);
   recorder.on_finish(1, session->finish());
