@@ -21,6 +21,7 @@
 #include "hil/replay/sha256.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
+#include "tests/hilemu/scenario_pause.hpp"
 #include "tests/hilemu/silent_bus.hpp"
 #include "tests/support/allocation_counter.hpp"
 
@@ -107,12 +108,7 @@ void expect_live_equals_offline(double abs) {
   }
   ASSERT_EQ(heading.size(), recording.size()) << "every step of the manoeuvre compared";
   // Then the pause after the run (its last commands held while it is analysed), and the end.
-  const auto pause = static_cast<std::uint64_t>(std::llround(setup.options.between_runs / setup.options.step));
-  for (std::uint64_t held = 0; held < pause; ++held) {
-    ASSERT_FALSE(session->manoeuvre_finished()) << "ended " << held << " ticks into the pause";
-    session->tick(tick++, {});
-  }
-  EXPECT_TRUE(session->manoeuvre_finished()) << "the scenario ends with its pause";
+  testing::expect_pause_then_end(*session, tick, setup.options, abs ? "with abs" : "without abs");
 
   // The reported figures, from the live trajectory at the offline run's brake application and stop.
   std::size_t start = 0;

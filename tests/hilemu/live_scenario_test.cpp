@@ -17,6 +17,7 @@
 #include "tests/support/allocation_counter.hpp"
 #include "tests/hilemu/core_support.hpp"
 #include "tests/hilemu/replay_support.hpp"
+#include "tests/hilemu/scenario_pause.hpp"
 #include "tests/hilemu/silent_bus.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/replay/recording.hpp"
@@ -31,19 +32,6 @@ SetupOptions scenario_setup(const std::string& name, std::map<std::string, doubl
   setup.scenario = name;
   setup.scenario_options = std::move(options);
   return setup;
-}
-
-// After a run's last step the session holds its last commands for the pause between runs (while the
-// run is analysed off the loop's thread), exactly that many ticks, and only then is the scenario over.
-void expect_pause_then_end(hil::Session& session, std::uint64_t& tick, const SetupOptions& options,
-                           const std::string& name) {
-  const auto pause = static_cast<std::uint64_t>(std::llround(options.between_runs / options.step));
-  ASSERT_GT(pause, 0U) << "the default pause";
-  for (std::uint64_t held = 0; held < pause; ++held) {
-    ASSERT_FALSE(session.manoeuvre_finished()) << name << ": ended " << held << " ticks into the pause";
-    session.tick(tick++, {});
-  }
-  EXPECT_TRUE(session.manoeuvre_finished()) << name << ": the scenario ends with its pause";
 }
 
 // Offline (run_manoeuvre) and the session with no frames, sample by sample: sample k is the state
