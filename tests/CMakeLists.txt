@@ -29,13 +29,13 @@ if(HILEMU_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# The example pytest suite (examples/pytest, docs/testing_with_pytest.md; label vcan: tools/test runs it in
+# The example pytest suite (examples/pytest, docs/testing_with_pytest.md; labels vcan and lock_step: tools/test runs it in
 # tools/vcan-vm, whose VM has vcan0): hilemu run in lock-step with the example ECU, the whole FMVSS 126
 # series with the example ESC (PASS, brake requests, no false alarm, JUnit) and the fault tests (which skip
 # until `hilemu run --faults` / `--control` exist). No cache or bytecode: the VM sees the checkout read-only.
 if(HILEMU_BUILD_VCAN_TESTS)  # the vcan tests down to endif() (top-level CMakeLists.txt)
 add_test(NAME example_pytest_suite_runs_hilemu_with_the_example_ecu_over_vcan
          COMMAND ${HILEMU_SYSTEM_PYTHON} -m pytest -v -p no:cacheprovider ${PROJECT_SOURCE_DIR}/examples/pytest)
-set_tests_properties(example_pytest_suite_runs_hilemu_with_the_example_ecu_over_vcan PROPERTIES LABELS vcan
+set_tests_properties(example_pytest_suite_runs_hilemu_with_the_example_ecu_over_vcan PROPERTIES LABELS "vcan;lock_step"
                      TIMEOUT 2400 ENVIRONMENT "HILEMU=$<TARGET_FILE:hilemu>;PYTHONDONTWRITEBYTECODE=1")
 endif()

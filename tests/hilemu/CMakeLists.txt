@@ -369,10 +369,10 @@ set_tests_properties(hilemu_run_control_api_over_can_records_and_replays_identic
                      SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
 # The whole FMVSS 126 test live (hilemu run --scenario fmvss126 --lock-step) with the example ESC over CAN
-# (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (label vcan).
+# (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (labels vcan and lock_step: tools/test runs it beside the asan build).
 add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can
          COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126_lock_step_vcan.py $<TARGET_FILE:hilemu>)
-set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can PROPERTIES LABELS vcan
+set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can PROPERTIES LABELS "vcan;lock_step"
                      TIMEOUT 2400 SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 endif()
 
