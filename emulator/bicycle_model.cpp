@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "emulator/portable_math.hpp"
 #include "emulator/runge_kutta.hpp"
 #include "emulator/tires/tire_registry.hpp"
 #include "emulator/vehicle_input_sanitizer.hpp"
@@ -89,11 +90,11 @@ BicycleModel::AxleLoads BicycleModel::axle_loads(double normal_gravity_factor) c
 
 void BicycleModel::prepare_context(Context& context) const {
   context.heading0 = state_[heading];
-  context.sin_heading0 = std::sin(context.heading0);
-  context.cos_heading0 = std::cos(context.heading0);
-  context.sin_grade = std::sin(inputs_.road.grade);
+  context.sin_heading0 = portable::sin(context.heading0);
+  context.cos_heading0 = portable::cos(context.heading0);
+  context.sin_grade = portable::sin(inputs_.road.grade);
   // Gravity in the road plane's frame, as in the two-track model (docs/model.md section 3).
-  context.normal_gravity_factor = std::cos(inputs_.road.grade) * std::cos(inputs_.road.bank);
+  context.normal_gravity_factor = portable::cos(inputs_.road.grade) * portable::cos(inputs_.road.bank);
   const AxleLoads loads = axle_loads(context.normal_gravity_factor);
   const PerWheel<double>& mu = inputs_.road.friction_coefficient;
   // An axle can transmit the sum of its two tires' mu * Fz/2: the mean friction times the axle load.
@@ -115,7 +116,7 @@ void BicycleModel::prepare_context(Context& context) const {
   const double rear_force = std::min((total - front) / radius, context.friction_limit_rear);
   context.brake_force_capacity = front_force + rear_force;
   context.front_brake_fraction = context.brake_force_capacity > 0.0 ? front_force / context.brake_force_capacity : 0.5;
-  context.lateral_gravity = standard_gravity * std::cos(inputs_.road.grade) * std::sin(inputs_.road.bank);
+  context.lateral_gravity = standard_gravity * portable::cos(inputs_.road.grade) * portable::sin(inputs_.road.bank);
   context.wind_x = inputs_.wind.velocity_x;
   context.wind_y = inputs_.wind.velocity_y;
 }
@@ -165,8 +166,8 @@ void BicycleModel::derivative(const State& x, const Context& context, State& rat
   // seed 003 §1 (its s-function takes the small-angle form F_y delta), plus the aerodynamic forces. The
   // front axle's force is turned by cos/sin delta: the small-angle resolution would lengthen it by
   // sqrt(1 + delta^2), past its friction circle at large steer (7 % at 0.38 rad).
-  const double cos_delta = std::cos(delta);
-  const double sin_delta = std::sin(delta);
+  const double cos_delta = portable::cos(delta);
+  const double sin_delta = portable::sin(delta);
   const double front_x = longitudinal_front * cos_delta - lateral_front * sin_delta;
   const double front_y = lateral_front * cos_delta + longitudinal_front * sin_delta;
   const double sum_x = front_x + longitudinal_rear + aero.longitudinal;
@@ -288,7 +289,7 @@ void BicycleModel::fill_outputs() const {
   o.yaw_rate = r;
   o.longitudinal_acceleration = detail.longitudinal_acceleration;
   o.lateral_acceleration = detail.lateral_acceleration;
-  o.sideslip_angle = std::atan2(state_[lateral_velocity], std::abs(vx));
+  o.sideslip_angle = portable::atan2(state_[lateral_velocity], std::abs(vx));
   o.position_x = state_[position_x];
   o.position_y = state_[position_y];
   o.heading = state_[heading];

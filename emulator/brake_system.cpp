@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator {
 namespace {
 double sanitized_pressure(double pressure, double max_pressure) {
@@ -12,8 +14,9 @@ double sanitized_pressure(double pressure, double max_pressure) {
 BrakeSystem::BrakeSystem(const BrakeParameters& parameters, double step_size) : parameters_(parameters) {
   gain_ = {parameters.torque_per_pressure_front, parameters.torque_per_pressure_front,
            parameters.torque_per_pressure_rear, parameters.torque_per_pressure_rear};
-  smoothing_ =
-      parameters.hydraulic_time_constant > 0.0 ? 1.0 - std::exp(-step_size / parameters.hydraulic_time_constant) : 1.0;
+  smoothing_ = parameters.hydraulic_time_constant > 0.0
+                   ? 1.0 - portable::exp(-step_size / parameters.hydraulic_time_constant)
+                   : 1.0;
 }
 
 void BrakeSystem::reset() { pressure_ = {}; }

@@ -6,6 +6,8 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator {
 
 BicycleStateVector bicycle_dynamics(const BicycleConstants& c, const BicycleStateVector& x, double steer) {
@@ -19,8 +21,8 @@ BicycleStateVector bicycle_dynamics(const BicycleConstants& c, const BicycleStat
   rate[longitudinal_velocity] = vy * r - front * steer * alpha_front / c.mass;
   rate[heading] = r;
   rate[yaw_rate] = (c.front * front * alpha_front - c.rear * rear * alpha_rear) / c.yaw_inertia;
-  rate[position_y] = vx * std::sin(psi) + vy * std::cos(psi);
-  rate[position_x] = vx * std::cos(psi) - vy * std::sin(psi);
+  rate[position_y] = vx * portable::sin(psi) + vy * portable::cos(psi);
+  rate[position_x] = vx * portable::cos(psi) - vy * portable::sin(psi);
   return rate;
 }
 
@@ -51,12 +53,12 @@ LinearModel linearize_bicycle_at(const BicycleConstants& c, const BicycleStateVe
   A(yaw_rate, lateral_velocity) = (a * front * df_dvy - b * rear * dr_dvy) / iz;
   A(yaw_rate, longitudinal_velocity) = (a * front * df_dvx - b * rear * dr_dvx) / iz;
   A(yaw_rate, yaw_rate) = (a * front * df_dr - b * rear * dr_dr) / iz;
-  A(position_y, lateral_velocity) = std::cos(psi);
-  A(position_y, longitudinal_velocity) = std::sin(psi);
-  A(position_y, heading) = vx * std::cos(psi) - vy * std::sin(psi);
-  A(position_x, lateral_velocity) = -std::sin(psi);
-  A(position_x, longitudinal_velocity) = std::cos(psi);
-  A(position_x, heading) = -vx * std::sin(psi) - vy * std::cos(psi);
+  A(position_y, lateral_velocity) = portable::cos(psi);
+  A(position_y, longitudinal_velocity) = portable::sin(psi);
+  A(position_y, heading) = vx * portable::cos(psi) - vy * portable::sin(psi);
+  A(position_x, lateral_velocity) = -portable::sin(psi);
+  A(position_x, longitudinal_velocity) = portable::cos(psi);
+  A(position_x, heading) = -vx * portable::sin(psi) - vy * portable::cos(psi);
 
   BicycleInputMatrix& B = model.b;
   B.setZero();

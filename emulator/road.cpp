@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator {
 
 StepFunction::StepFunction(double value) : starts_{0.0}, values_{value} {}
@@ -96,7 +98,7 @@ RoadTracker::RoadTracker(std::shared_ptr<const Road> road, const VehicleParamete
 
 namespace {
 double signed_path_speed(const VehicleOutputs& outputs) {
-  const double speed = std::hypot(outputs.vehicle_speed, outputs.lateral_velocity);
+  const double speed = portable::hypot(outputs.vehicle_speed, outputs.lateral_velocity);
   return outputs.vehicle_speed < 0.0 ? -speed : speed;
 }
 }  // namespace

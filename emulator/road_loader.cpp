@@ -11,6 +11,7 @@
 #include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
 #include "emulator/data_file_lookup.hpp"
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::emulator {
 namespace {
@@ -22,7 +23,7 @@ const std::vector<std::string> segment_keys{"from_m",         "friction",      "
                                             "right_friction", "grade_percent", "bank_percent"};
 const std::vector<std::string> patch_keys{"from_m", "to_m", "side", "friction"};
 
-double slope_angle(double percent) { return std::atan(percent / 100.0); }
+double slope_angle(double percent) { return portable::atan(percent / 100.0); }
 
 class Reader {
  public:

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator {
 SteeringSystem::SteeringSystem(const SteeringParameters& parameters)
     : parameters_(parameters), inverse_ratio_(1.0 / parameters.ratio) {}
@@ -19,7 +21,8 @@ SteeringCommand SteeringSystem::command(const VehicleInputs& inputs, const Steer
   command.external_assist = inputs.eps.active;
   command.assist_torque = std::isfinite(inputs.eps.assist_torque) ? inputs.eps.assist_torque : 0.0;
   // seed 001 eq. (2.2): f(v) = exp(-alpha*v)
-  command.assist_factor = parameters_.assist_gain * std::exp(-parameters_.assist_speed_decay * std::abs(vehicle_speed));
+  command.assist_factor =
+      parameters_.assist_gain * portable::exp(-parameters_.assist_speed_decay * std::abs(vehicle_speed));
   return command;
 }
 
@@ -32,12 +35,12 @@ void SteeringSystem::ackermann(double angle, double wheelbase, double track, dou
     return;
   }
   // tan(delta_i) = L*tan(delta) / (L -+ f*(t/2)*tan(delta)): the inner wheel turns more.
-  const double tangent = std::tan(angle);
+  const double tangent = portable::tan(angle);
   const double offset = factor * 0.5 * track * tangent;
   const double left_tangent = wheelbase * tangent / (wheelbase - offset);
   const double right_tangent = wheelbase * tangent / (wheelbase + offset);
-  left = std::atan(left_tangent);
-  right = std::atan(right_tangent);
+  left = portable::atan(left_tangent);
+  right = portable::atan(right_tangent);
   const double secant_squared = 1.0 + tangent * tangent;
   const double left_denominator = wheelbase - offset;
   const double right_denominator = wheelbase + offset;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "emulator/aerodynamics.hpp"
+#include "emulator/portable_math.hpp"
 #include "emulator/runge_kutta.hpp"
 #include "emulator/two_track/body.hpp"
 #include "emulator/two_track/constants.hpp"
@@ -164,8 +165,8 @@ void TwoTrackModel::update_anchors() {
   const double psi = state_[heading];
   if (!(std::abs(psi - a.heading) <= tolerance)) {
     a.heading = psi;
-    a.sin_heading = std::sin(psi);
-    a.cos_heading = std::cos(psi);
+    a.sin_heading = portable::sin(psi);
+    a.cos_heading = portable::cos(psi);
   }
   const double steer = steering_.road_wheel_angle(state_[column_angle]);
   if (!(std::abs(steer - a.steer) <= tolerance)) {
@@ -175,18 +176,18 @@ void TwoTrackModel::update_anchors() {
     a.steer = steer;
     a.steer_angle = {left, right, 0.0, 0.0};
     a.steer_gain = {left_gain, right_gain, 0.0, 0.0};
-    a.sin_steer = {std::sin(left), std::sin(right), 0.0, 0.0};
-    a.cos_steer = {std::cos(left), std::cos(right), 1.0, 1.0};
+    a.sin_steer = {portable::sin(left), portable::sin(right), 0.0, 0.0};
+    a.cos_steer = {portable::cos(left), portable::cos(right), 1.0, 1.0};
   }
   if (inputs_.road.grade != a.grade) {
     a.grade = inputs_.road.grade;
-    a.sin_grade = std::sin(a.grade);
-    a.cos_grade = std::cos(a.grade);
+    a.sin_grade = portable::sin(a.grade);
+    a.cos_grade = portable::cos(a.grade);
   }
   if (inputs_.road.bank != a.bank) {
     a.bank = inputs_.road.bank;
-    a.sin_bank = std::sin(a.bank);
-    a.cos_bank = std::cos(a.bank);
+    a.sin_bank = portable::sin(a.bank);
+    a.cos_bank = portable::cos(a.bank);
   }
 }
 
@@ -409,7 +410,7 @@ void TwoTrackModel::fill_outputs() const {
     o.tire_lateral_force[i] = detail.lateral_force[i];
     o.tire_vertical_force[i] = detail.vertical_force[i];
     o.suspension_travel[i] = detail.suspension_travel[i];
-    o.slip_angle[i] = std::atan(detail.tan_slip_angle[i]);
+    o.slip_angle[i] = portable::atan(detail.tan_slip_angle[i]);
     o.slip_ratio[i] = detail.slip_ratio[i];
     o.brake_pressure[i] = brakes_.pressure()[i];
     o.brake_torque[i] = detail.brake_torque[i];
@@ -420,7 +421,7 @@ void TwoTrackModel::fill_outputs() const {
   o.yaw_rate = state_[yaw_rate];
   o.longitudinal_acceleration = detail.longitudinal_acceleration;
   o.lateral_acceleration = detail.lateral_acceleration;
-  o.sideslip_angle = std::atan2(state_[lateral_velocity], std::abs(state_[longitudinal_velocity]));
+  o.sideslip_angle = portable::atan2(state_[lateral_velocity], std::abs(state_[longitudinal_velocity]));
   o.roll_angle = state_[roll];
   o.roll_rate = state_[roll_rate];
   o.pitch_angle = state_[pitch];

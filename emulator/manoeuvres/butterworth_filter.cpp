@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator::manoeuvres {
 
 namespace {
@@ -38,9 +40,9 @@ ButterworthFilter::ButterworthFilter(int order, double cutoff, double sample_rat
   // w^2 / (s^2 + 2 zeta w s + w^2) with zeta = sin(pi (2k + 1) / (2n)). The bilinear transform
   // s = (1 - 1/z)/(1 + 1/z) (sample-rate factor folded into the pre-warped w = tan(pi fc / fs)) maps it to
   // numerator w^2 (1 + 1/z)^2 and denominator (1 + 2 zeta w + w^2) + (2 w^2 - 2)/z + (1 - 2 zeta w + w^2)/z^2.
-  const double w = std::tan(std::numbers::pi * cutoff / sample_rate);
+  const double w = portable::tan(std::numbers::pi * cutoff / sample_rate);
   for (int k = 0; k < order / 2; ++k) {
-    const double zeta = std::sin(std::numbers::pi * (2.0 * k + 1.0) / (2.0 * order));
+    const double zeta = portable::sin(std::numbers::pi * (2.0 * k + 1.0) / (2.0 * order));
     const double a0 = 1.0 + 2.0 * zeta * w + w * w;
     SecondOrderSection section;
     section.b0 = w * w / a0;

@@ -20,6 +20,7 @@
 
 #include "emulator/manoeuvres/scenario_definitions.hpp"
 #include "emulator/manoeuvres/scenario_support.hpp"
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::emulator::manoeuvres::definitions {
 
@@ -104,8 +105,8 @@ void analyse_campaign(const ScenarioContext& context, const Manoeuvre&, const Re
   const double x0 = recording.position_x[gust], y0 = recording.position_y[gust], heading0 = recording.heading[gust];
   std::vector<double> deviation(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    deviation[i] =
-        (recording.position_y[i] - y0) * std::cos(heading0) - (recording.position_x[i] - x0) * std::sin(heading0);
+    deviation[i] = (recording.position_y[i] - y0) * portable::cos(heading0) -
+                   (recording.position_x[i] - x0) * portable::sin(heading0);
   }
   const SampleRange crosswind = time_range(recording, 24.75, 30.0);
   summary.add("crosswind_lateral_deviation_peak", peak(recording.time, deviation, crosswind).value, "m",

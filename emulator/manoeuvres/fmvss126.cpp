@@ -8,6 +8,7 @@
 #include "emulator/manoeuvres/butterworth_filter.hpp"
 #include "emulator/manoeuvres/metrics.hpp"
 #include "emulator/manoeuvres/scenarios.hpp"
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::emulator::manoeuvres::fmvss126 {
 
@@ -171,9 +172,9 @@ double sine_with_dwell_angle(const Procedure& procedure, double amplitude, doubl
   const double period = 1.0 / procedure.sine_frequency;
   const double omega = 2.0 * std::numbers::pi * procedure.sine_frequency;
   if (time <= 0.0) return 0.0;
-  if (time < 0.75 * period) return amplitude * std::sin(omega * time);
+  if (time < 0.75 * period) return amplitude * portable::sin(omega * time);
   if (time < 0.75 * period + procedure.dwell) return -amplitude;
-  if (time < period + procedure.dwell) return amplitude * std::sin(omega * (time - procedure.dwell));
+  if (time < period + procedure.dwell) return amplitude * portable::sin(omega * (time - procedure.dwell));
   return 0.0;
 }
 

@@ -8,6 +8,7 @@
 
 #include "emulator/manoeuvres/scenario_definitions.hpp"
 #include "emulator/manoeuvres/scenario_support.hpp"
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::emulator::manoeuvres::definitions {
 
@@ -150,7 +151,7 @@ std::vector<SweepBlock> sweep_blocks(const ScenarioContext& context) {
   double start = 0.0;
   const int n = static_cast<int>(count);
   for (int k = 0; k < n; ++k) {
-    const double frequency = n == 1 ? first : first * std::pow(last / first, static_cast<double>(k) / (n - 1));
+    const double frequency = n == 1 ? first : first * portable::pow(last / first, static_cast<double>(k) / (n - 1));
     blocks.push_back({frequency, start, cycles / frequency});
     start += cycles / frequency;
   }
@@ -170,7 +171,7 @@ Manoeuvre build_sine_sweep(const ScenarioContext& context) {
   sweep.steering = SteeringProfile{Profile::function([blocks, amplitude](double time) {
     for (const SweepBlock& block : blocks) {
       if (time >= block.start && time < block.start + block.duration) {
-        return amplitude * std::sin(2.0 * std::numbers::pi * block.frequency * (time - block.start));
+        return amplitude * portable::sin(2.0 * std::numbers::pi * block.frequency * (time - block.start));
       }
     }
     return 0.0;
@@ -184,7 +185,7 @@ Manoeuvre build_sine_sweep(const ScenarioContext& context) {
 double interpolate_log(const std::vector<double>& frequency, const std::vector<double>& y, double at) {
   for (std::size_t i = 1; i < frequency.size(); ++i) {
     if (at >= frequency[i - 1] && at <= frequency[i]) {
-      const double w = std::log(at / frequency[i - 1]) / std::log(frequency[i] / frequency[i - 1]);
+      const double w = portable::log(at / frequency[i - 1]) / portable::log(frequency[i] / frequency[i - 1]);
       return y[i - 1] + w * (y[i] - y[i - 1]);
     }
   }

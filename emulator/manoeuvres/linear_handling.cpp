@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "emulator/portable_math.hpp"
 #include "emulator/tires/tire_registry.hpp"
 
 namespace hilemu::emulator::manoeuvres {
@@ -54,7 +55,7 @@ UndersteerGradient understeer_gradient(const VehicleParameters& parameters, doub
   const SteeringParameters& steering = parameters.steering;
   const double utilisation = linear_tires ? 0.0 : std::min(1.0, ay / (friction * standard_gravity));
   const double trail = parameters.tires.pneumatic_trail * (1.0 - utilisation) + parameters.tires.mechanical_trail;
-  const double assist = steering.assist_gain * std::exp(-steering.assist_speed_decay * std::abs(speed));
+  const double assist = steering.assist_gain * portable::exp(-steering.assist_speed_decay * std::abs(speed));
   gradient.compliance = trail * mass * rear / wheelbase /
                         (steering.ratio * steering.ratio * steering.torsion_bar_stiffness * (1.0 + assist));
   return gradient;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator::manoeuvres {
 namespace {
 
@@ -10,7 +12,7 @@ bool condition_holds(const PhaseEnd& end, const VehicleOutputs& outputs, const P
   if (end.speed_at_least && outputs.vehicle_speed >= *end.speed_at_least) return true;
   if (end.speed_at_most && outputs.vehicle_speed <= *end.speed_at_most) return true;
   if (end.ground_speed_at_most &&
-      std::hypot(outputs.vehicle_speed, outputs.lateral_velocity) <= *end.ground_speed_at_most)
+      portable::hypot(outputs.vehicle_speed, outputs.lateral_velocity) <= *end.ground_speed_at_most)
     return true;
   if (end.path_offset_above && follower && std::abs(follower->lateral_offset()) > *end.path_offset_above) return true;
   return false;

@@ -9,6 +9,8 @@
 
 #include <Eigen/Dense>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator::manoeuvres {
 
 namespace {
@@ -257,7 +259,7 @@ SineFit fit_sine(std::span<const double> time, std::span<const double> y, double
   Eigen::Vector3d right = Eigen::Vector3d::Zero();
   for (std::size_t i = range.first; i < range.last; ++i) {
     if (!std::isfinite(y[i])) continue;
-    const Eigen::Vector3d basis{std::sin(omega * time[i]), std::cos(omega * time[i]), 1.0};
+    const Eigen::Vector3d basis{portable::sin(omega * time[i]), portable::cos(omega * time[i]), 1.0};
     normal += basis * basis.transpose();
     right += basis * y[i];
   }
@@ -268,8 +270,8 @@ SineFit fit_sine(std::span<const double> time, std::span<const double> y, double
   }
   const Eigen::Vector3d solution = normal.ldlt().solve(right);
   // a sin + b cos = A sin(wt + phi) with A cos(phi) = a, A sin(phi) = b
-  fit.amplitude = std::hypot(solution[0], solution[1]);
-  fit.phase = std::atan2(solution[1], solution[0]);
+  fit.amplitude = portable::hypot(solution[0], solution[1]);
+  fit.phase = portable::atan2(solution[1], solution[0]);
   fit.offset = solution[2];
   return fit;
 }

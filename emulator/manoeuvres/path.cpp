@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator::manoeuvres {
 
 namespace {
@@ -40,12 +42,12 @@ PolylinePath::PolylinePath(std::vector<PathPoint> points) : points_(std::move(po
   const std::size_t n = points_.size();
   stations_.assign(n, 0.0);
   for (std::size_t i = 1; i < n; ++i) {
-    stations_[i] = stations_[i - 1] + std::hypot(points_[i].x - points_[i - 1].x, points_[i].y - points_[i - 1].y);
+    stations_[i] = stations_[i - 1] + portable::hypot(points_[i].x - points_[i - 1].x, points_[i].y - points_[i - 1].y);
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t a = i == 0 ? 0 : i - 1;
     const std::size_t b = i + 1 == n ? n - 1 : i + 1;
-    points_[i].heading = std::atan2(points_[b].y - points_[a].y, points_[b].x - points_[a].x);
+    points_[i].heading = portable::atan2(points_[b].y - points_[a].y, points_[b].x - points_[a].x);
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t a = i == 0 ? 0 : i - 1;
@@ -70,7 +72,7 @@ PolylinePath::PolylinePath(std::vector<PathPoint> points) : points_(std::move(po
     }
     Disc disc{0.5 * (min_x + max_x), 0.5 * (min_y + max_y), 0.0};
     for (std::size_t i = first; i <= last; ++i) {
-      disc.radius = std::max(disc.radius, std::hypot(points_[i].x - disc.x, points_[i].y - disc.y));
+      disc.radius = std::max(disc.radius, portable::hypot(points_[i].x - disc.x, points_[i].y - disc.y));
     }
     discs_.push_back(disc);
   }
@@ -82,8 +84,8 @@ PathPoint PolylinePath::point_at(double s) const {
     // Beyond the end: continue straight along the last heading.
     PathPoint end = points_.back();
     const double extra = s - stations_.back();
-    end.x += extra * std::cos(end.heading);
-    end.y += extra * std::sin(end.heading);
+    end.x += extra * portable::cos(end.heading);
+    end.y += extra * portable::sin(end.heading);
     end.curvature = 0.0;
     return end;
   }
@@ -115,7 +117,7 @@ PolylinePath::Candidate PolylinePath::nearest_on_segment(std::size_t i, double x
   if (i != 0) t = std::max(t, 0.0);
   if (i + 2 != points_.size()) t = std::min(t, 1.0);
   const double px = p.x + t * dx, py = p.y + t * dy;
-  return {std::hypot(x - px, y - py), i, t};
+  return {portable::hypot(x - px, y - py), i, t};
 }
 
 double PolylinePath::mean_curvature(double from, double length, int samples) const {
@@ -159,7 +161,7 @@ void PolylinePath::scan(std::size_t begin, std::size_t end, double x, double y, 
   while (i < end) {
     const double ex = x - points_[i].x, ey = y - points_[i].y;
     double point_distance = std::sqrt(ex * ex + ey * ey);  // the margin covers its rounding
-    if (!(point_distance < std::numeric_limits<double>::infinity())) point_distance = std::hypot(ex, ey);
+    if (!(point_distance < std::numeric_limits<double>::infinity())) point_distance = portable::hypot(ex, ey);
     const double reach = stations_[i] + (point_distance - best.distance - margin);
     if (stations_[i + 1] < reach) {
       if (i + 1 == end) return;  // segment i was the last
@@ -239,7 +241,7 @@ CirclePath::CirclePath(double radius) : radius_(radius) {
 
 PathPoint CirclePath::point_at(double s) const {
   const double angle = s / radius_;
-  return {radius_ * std::sin(angle), radius_ * (1.0 - std::cos(angle)), angle, 1.0 / radius_};
+  return {radius_ * portable::sin(angle), radius_ * (1.0 - portable::cos(angle)), angle, 1.0 / radius_};
 }
 
 double CirclePath::mean_curvature(double, double, int samples) const {
@@ -250,10 +252,10 @@ double CirclePath::mean_curvature(double, double, int samples) const {
 
 double CirclePath::project(double x, double y, double hint, double& lateral_offset) const {
   const double dx = x, dy = y - radius_;  // from the centre (0, radius)
-  const double distance = std::hypot(dx, dy);
+  const double distance = portable::hypot(dx, dy);
   const double sign = radius_ > 0.0 ? 1.0 : -1.0;
   lateral_offset = sign * (std::abs(radius_) - distance);
-  const double angle = std::atan2(dx / radius_, -dy / radius_);
+  const double angle = portable::atan2(dx / radius_, -dy / radius_);
   const double hint_angle = hint / radius_;
   const double turns = std::round((hint_angle - angle) / (2.0 * std::numbers::pi));
   return (angle + turns * 2.0 * std::numbers::pi) * radius_;
@@ -276,9 +278,9 @@ double DoubleLaneChangeTrack::section_start(int section) const {
 double DoubleLaneChangeTrack::lateral(double x) const {
   const double s2 = section_start(2), s3 = section_start(3), s4 = section_start(4), s5 = section_start(5);
   if (x <= s2 || x >= s5) return 0.0;
-  if (x < s3) return offset * 0.5 * (1.0 - std::cos(std::numbers::pi * (x - s2) / (s3 - s2)));
+  if (x < s3) return offset * 0.5 * (1.0 - portable::cos(std::numbers::pi * (x - s2) / (s3 - s2)));
   if (x <= s4) return offset;
-  return offset * 0.5 * (1.0 + std::cos(std::numbers::pi * (x - s4) / (s5 - s4)));
+  return offset * 0.5 * (1.0 + portable::cos(std::numbers::pi * (x - s4) / (s5 - s4)));
 }
 
 double SlalomTrack::total_length() const { return approach + cones * spacing + run_out; }
@@ -289,7 +291,7 @@ double SlalomTrack::lateral(double x) const {
   if (u <= 0.0 || u >= course) return 0.0;
   // Smooth envelope over the first and last half-wave: heading and curvature start and end at zero.
   const double envelope = std::min(smoothstep(u / spacing), smoothstep((course - u) / spacing));
-  return amplitude * envelope * std::sin(std::numbers::pi * u / spacing);
+  return amplitude * envelope * portable::sin(std::numbers::pi * u / spacing);
 }
 
 }  // namespace hilemu::emulator::manoeuvres

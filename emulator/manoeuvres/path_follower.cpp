@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "emulator/bicycle_model.hpp"
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::emulator::manoeuvres {
 
@@ -49,7 +50,7 @@ double PathFollower::update(const VehicleOutputs& outputs, double dt) {
 
   const double heading_error = std::remainder(outputs.heading - path_->heading_at(station_), 2.0 * std::numbers::pi);
   const double preview = std::max(settings_.minimum_preview, settings_.preview_time * speed);
-  const double preview_offset = offset + preview * std::sin(heading_error);
+  const double preview_offset = offset + preview * portable::sin(heading_error);
   const double feedback = -settings_.feedback_gain * 2.0 * wheelbase_ / (preview * preview) * preview_offset;
 
   const double ahead = station_ + front_ + settings_.feedforward_time * speed;

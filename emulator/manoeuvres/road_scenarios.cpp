@@ -8,6 +8,7 @@
 
 #include "emulator/manoeuvres/scenario_definitions.hpp"
 #include "emulator/manoeuvres/scenario_support.hpp"
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::emulator::manoeuvres::definitions {
 
@@ -107,14 +108,14 @@ Phase brake_phase(double pressure, double rise, const AntiLock& abs, SteeringCon
 std::vector<double> ground_speed(const Recording& recording) {
   std::vector<double> speed(recording.size());
   for (std::size_t i = 0; i < recording.size(); ++i)
-    speed[i] = std::hypot(recording.speed[i], recording.lateral_velocity[i]);
+    speed[i] = portable::hypot(recording.speed[i], recording.lateral_velocity[i]);
   return speed;
 }
 
 // The first sample of `range` at or below `standstill` over ground, else the last one.
 std::size_t stop_index(const Recording& recording, SampleRange range) {
   for (std::size_t i = range.first; i < range.last; ++i) {
-    if (std::hypot(recording.speed[i], recording.lateral_velocity[i]) <= standstill) return i;
+    if (portable::hypot(recording.speed[i], recording.lateral_velocity[i]) <= standstill) return i;
   }
   return range.last > range.first ? range.last - 1 : range.first;
 }
@@ -343,10 +344,10 @@ void analyse_braking_in_turn(const ScenarioContext&, const Manoeuvre&, const Rec
   // The circle being driven at the application: radius v/r, centre to the inside of the heading.
   const double radius = std::abs(r0) > 1e-6 ? v0 / r0 : unset;  // signed, positive = left turn
   const double psi0 = recording.heading[start];
-  const double centre_x = recording.position_x[start] - radius * std::sin(psi0);
-  const double centre_y = recording.position_y[start] + radius * std::cos(psi0);
+  const double centre_x = recording.position_x[start] - radius * portable::sin(psi0);
+  const double centre_y = recording.position_y[start] + radius * portable::cos(psi0);
   auto radial_deviation = [&](std::size_t i) {  // positive = outside the initial circle
-    return std::hypot(recording.position_x[i] - centre_x, recording.position_y[i] - centre_y) - std::abs(radius);
+    return portable::hypot(recording.position_x[i] - centre_x, recording.position_y[i] - centre_y) - std::abs(radius);
   };
   std::size_t t1 = start;  // 1 s after the application (or the stop, if sooner)
   while (t1 < stop && recording.time[t1] < t0 + 1.0 - 1e-9) ++t1;

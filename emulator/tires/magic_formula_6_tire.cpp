@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "emulator/portable_math.hpp"
+
 namespace hilemu::emulator {
 namespace {
 
@@ -19,15 +21,15 @@ double cos_atan(double x) { return 1.0 / std::sqrt(1.0 + x * x); }  // cos(atan(
 // exactly for a finite B x, the sign of a zero included, so the result is bit for bit the same.
 double phase(double b, double c, double e, double x) {
   const double bx = b * x;
-  if (e == 0.0 && !std::signbit(e)) return c * std::atan(bx);
-  return c * std::atan(bx - e * (bx - std::atan(bx)));
+  if (e == 0.0 && !std::signbit(e)) return c * portable::atan(bx);
+  return c * portable::atan(bx - e * (bx - portable::atan(bx)));
 }
 // cos(phase) of a combined-slip weight. With C = 1 and E = +0 (the weights of most files, this one's) it
 // is cos(atan(B x)) = 1/sqrt(1 + (B x)^2): the same function, one sqrt instead of an atan and a cos
 // (rounded differently in the last bits, not bit-identical to the cos of the atan).
 double cos_phase(double b, double c, double e, double x) {
   if (c == 1.0 && e == 0.0 && !std::signbit(e)) return cos_atan(b * x);
-  return std::cos(phase(b, c, e, x));
+  return portable::cos(phase(b, c, e, x));
 }
 // A combined-slip weight cos(phase(x + shift)) / cos(phase(shift)), eqs. 4.E53 / 4.E61. At a zero shift
 // the denominator is cos(C atan(+-0)) = 1 exactly: skipped, bit for bit the same.
@@ -40,7 +42,7 @@ double weight(double b, double c, double e, double x, double shift) {
 // most 6.1 files) is sin(2 atan t) = 2t / (1 + t^2): no atan and no sin (not bit-identical either).
 double sin_multiple_atan(double k, double t) {
   if (k == 2.0) return 2.0 * t / (1.0 + t * t);
-  return std::sin(k * std::atan(t));
+  return portable::sin(k * portable::atan(t));
 }
 
 }  // namespace
@@ -78,7 +80,7 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   // exactly 1 and left out; the terms that add a signed zero stay, so the result is bit-identical to
   // evaluate(..., 0.0, ...).
   if constexpr (!with_camber) gamma = 0.0;
-  const double inclination = mf61 ? (with_camber ? std::sin(gamma) : 0.0) : gamma;
+  const double inclination = mf61 ? (with_camber ? portable::sin(gamma) : 0.0) : gamma;
   const double gamma_x = mf61 ? inclination : inclination * p.LGAX;
   const double gamma_y = mf61 ? inclination : inclination * p.LGAY;
 
@@ -93,10 +95,10 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   const double dx = mux * fz;
   const double ex =
       std::min(1.0, (p.PEX1 + p.PEX2 * dfz + p.PEX3 * dfz * dfz) * (1.0 - p.PEX4 * sign(kappa_x)) * p.LEX);
-  const double kx = fz * (p.PKX1 + p.PKX2 * dfz) * std::exp(p.PKX3 * dfz) * pressure_kx_ * p.LKX;
+  const double kx = fz * (p.PKX1 + p.PKX2 * dfz) * portable::exp(p.PKX3 * dfz) * pressure_kx_ * p.LKX;
   const double bx = kx / (cx * dx + epsilon);
   const double svx = fz * (p.PVX1 + p.PVX2 * dfz) * p.LVX * lmux_shift;
-  out.longitudinal_pure = dx * std::sin(phase(bx, cx, ex, kappa_x)) + svx;
+  out.longitudinal_pure = dx * portable::sin(phase(bx, cx, ex, kappa_x)) + svx;
 
   // Pure lateral slip, eqs. 4.E19-4.E30 (6.1) and their 5.2 forms.
   const double cy = shape_y_;
@@ -130,7 +132,7 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   }
   const double ey = std::min(1.0, shape_curvature * p.LEY);
   const double by = kya / (cy * dy + epsilon);
-  out.lateral_pure = dy * std::sin(phase(by, cy, ey, alpha_y)) + svy;
+  out.lateral_pure = dy * portable::sin(phase(by, cy, ey, alpha_y)) + svy;
 
   // Combined slip, eqs. 4.E50-4.E57 (longitudinal) and 4.E58-4.E67 (lateral). Without the R
   // coefficients the weights are 1 (cos 0 / cos 0): pure slip.
@@ -145,9 +147,9 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   // kappa), and DVyk's positive factor cos(atan(RVY4 alpha)) does not change a zero's sign: the same
   // signed zero without the atan, sin and sqrt.
   const double dvyk_load = muy * fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gamma_y);
-  const double svyk =
-      p.RVY5 == 0.0 ? dvyk_load * (p.RVY5 * (p.RVY6 * kappa)) * p.LVYKA
-                    : dvyk_load * cos_atan(p.RVY4 * alpha) * std::sin(p.RVY5 * std::atan(p.RVY6 * kappa)) * p.LVYKA;
+  const double svyk = p.RVY5 == 0.0 ? dvyk_load * (p.RVY5 * (p.RVY6 * kappa)) * p.LVYKA
+                                    : dvyk_load * cos_atan(p.RVY4 * alpha) *
+                                          portable::sin(p.RVY5 * portable::atan(p.RVY6 * kappa)) * p.LVYKA;
   out.lateral = gyk * out.lateral_pure + svyk;
 
   out.longitudinal_stiffness = kx;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "emulator/portable_math.hpp"
 #include "emulator/tires/magic_formula_tire.hpp"
 
 namespace hilemu::emulator {
@@ -14,7 +15,7 @@ double magic_formula_peak_slip(const MagicFormulaCoefficients& c) {
   constexpr double half_pi = 1.5707963267948966;
   auto phase = [&](double slip) {
     const double bx = c.stiffness_factor * slip;
-    return c.shape_factor * std::atan(bx - c.curvature_factor * (bx - std::atan(bx)));
+    return c.shape_factor * portable::atan(bx - c.curvature_factor * (bx - portable::atan(bx)));
   };
   double low = 0.0, high = 50.0;
   if (!(phase(high) > half_pi)) return std::numeric_limits<double>::infinity();
@@ -60,7 +61,8 @@ namespace {
 // seed 002 eqs. (2.24)/(2.25): D*sin(C*atan(B*x - E*(B*x - atan(B*x)))), without the Fz factor
 double magic_formula(const MagicFormulaCoefficients& c, double slip) {
   const double bx = c.stiffness_factor * slip;
-  return c.peak_factor * std::sin(c.shape_factor * std::atan(bx - c.curvature_factor * (bx - std::atan(bx))));
+  return c.peak_factor *
+         portable::sin(c.shape_factor * portable::atan(bx - c.curvature_factor * (bx - portable::atan(bx))));
 }
 }  // namespace
 

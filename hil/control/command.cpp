@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "emulator/parameter_loader.hpp"
+#include "emulator/portable_math.hpp"
 #include "hil/faults/fault_builder.hpp"
 #include "hil/faults/fault_json.hpp"
 #include "hil/name_suggestions.hpp"
@@ -124,9 +125,9 @@ void parse_wind(const json& request, Command& command) {
   emulator::Wind wind;
   if (request.contains("velocity_x")) wind.velocity_x = number(request, "set_wind", "velocity_x");
   if (request.contains("velocity_y")) wind.velocity_y = number(request, "set_wind", "velocity_y");
-  if (std::hypot(wind.velocity_x, wind.velocity_y) > max_wind_speed) {
+  if (emulator::portable::hypot(wind.velocity_x, wind.velocity_y) > max_wind_speed) {
     throw CommandError(fmt::format("set_wind: {:g} m/s is faster than {:g} m/s",
-                                   std::hypot(wind.velocity_x, wind.velocity_y), max_wind_speed));
+                                   emulator::portable::hypot(wind.velocity_x, wind.velocity_y), max_wind_speed));
   }
   command.wind = wind;
 }

@@ -2,10 +2,13 @@
 // The random numbers of the faults (noise, probabilistic drops): a pure function of the schedule's
 // seed, the fault's number in the run and the tick, so that a replay draws exactly the same numbers
 // whatever ran before. splitmix64 (Steele, Lea, Flood 2014) and our own uniform and Gaussian
-// transforms: the std:: distributions give different numbers from one standard library to the next.
+// transforms: the std:: distributions give different numbers from one standard library to the next,
+// and the log and cos are the model's own (emulator/portable_math.hpp), whatever the CPU's libm.
 
 #include <cmath>
 #include <cstdint>
+
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::hil::faults {
 
@@ -29,7 +32,7 @@ constexpr double unit_interval(std::uint64_t bits) noexcept { return static_cast
 inline double standard_normal(std::uint64_t seed, std::uint64_t fault, std::uint64_t tick) noexcept {
   const double radius = 1.0 - unit_interval(fault_random_bits(seed, fault, tick, 0));  // (0, 1]
   const double angle = unit_interval(fault_random_bits(seed, fault, tick, 1));
-  return std::sqrt(-2.0 * std::log(radius)) * std::cos(6.283185307179586 * angle);
+  return std::sqrt(-2.0 * emulator::portable::log(radius)) * emulator::portable::cos(6.283185307179586 * angle);
 }
 
 }  // namespace hilemu::hil::faults

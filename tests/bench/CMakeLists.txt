@@ -37,3 +37,9 @@ target_compile_definitions(frame_log_bench PRIVATE HILEMU_SOURCE_DIR="${PROJECT_
 add_executable(model_digest model_digest.cpp)
 target_link_libraries(model_digest PRIVATE hilemu::emulator)
 target_compile_definitions(model_digest PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The same digests with glibc's libm variants for CPUs without FMA and AVX2: the model computes its
+# sin, atan, exp ... itself (emulator/portable_math.hpp), so a run does not depend on the CPU's libm
+# path. With std::sin and co. every digest differed.
+add_test(NAME model_digest_is_the_same_with_glibcs_libm_variants_for_cpus_without_fma
+         COMMAND sh -c "with=$($<TARGET_FILE:model_digest>) && without=$(GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4,-AVX $<TARGET_FILE:model_digest>) && echo \"$with\" && [ -n \"$with\" ] && [ \"$with\" = \"$without\" ]")
+set_tests_properties(model_digest_is_the_same_with_glibcs_libm_variants_for_cpus_without_fma PROPERTIES LABELS unit TIMEOUT 120)

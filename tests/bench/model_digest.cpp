@@ -13,6 +13,7 @@
 #include <string>
 
 #include "emulator/parameter_loader.hpp"
+#include "emulator/portable_math.hpp"
 #include "emulator/two_track_model.hpp"
 #include "emulator/vehicle.hpp"
 
@@ -38,7 +39,7 @@ VehicleInputs inputs_at(double t, double speed) {
   inputs.master_cylinder_pressure = std::clamp(-20e5 * error * (target >= 0.0 ? 1.0 : -1.0), 0.0, 80e5);
   if (target == 0.0) inputs.master_cylinder_pressure = 30e5;
   inputs.direction = target < 0.0 ? DirectionRequest::reverse : DirectionRequest::drive;
-  inputs.steering_wheel_angle = t < 10.0 ? 0.0 : 1.5 * std::sin(0.7 * t) + (t > 30.0 ? 2.0 : 0.0);
+  inputs.steering_wheel_angle = t < 10.0 ? 0.0 : 1.5 * portable::sin(0.7 * t) + (t > 30.0 ? 2.0 : 0.0);
   if (t > 25.0 && t < 30.0) inputs.road.friction_coefficient = {0.3, 0.3, 0.3, 0.3};
   return inputs;
 }

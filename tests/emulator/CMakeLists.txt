@@ -13,6 +13,7 @@ add_executable(emulator_tests
   allocation_test.cpp
   road_test.cpp
   subnormal_test.cpp
+  portable_math_test.cpp
   test_support.cpp)
 target_link_libraries(emulator_tests PRIVATE hilemu::emulator hilemu::test_support GTest::gtest_main)
 target_compile_definitions(emulator_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

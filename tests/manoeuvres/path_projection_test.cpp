@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "emulator/manoeuvres/path.hpp"
+#include "emulator/portable_math.hpp"
 
 namespace hilemu::emulator::manoeuvres {
 namespace {
@@ -31,7 +32,7 @@ Projection exhaustive(const std::vector<PathPoint>& points, double x, double y, 
   const std::size_t n = points.size();
   std::vector<double> stations(n, 0.0);
   for (std::size_t i = 1; i < n; ++i) {
-    stations[i] = stations[i - 1] + std::hypot(points[i].x - points[i - 1].x, points[i].y - points[i - 1].y);
+    stations[i] = stations[i - 1] + portable::hypot(points[i].x - points[i - 1].x, points[i].y - points[i - 1].y);
   }
   std::size_t begin =
       static_cast<std::size_t>(std::lower_bound(stations.begin(), stations.end(), hint - 40.0) - stations.begin());
@@ -53,7 +54,9 @@ Projection exhaustive(const std::vector<PathPoint>& points, double x, double y, 
     double t = length_squared > 0.0 ? ((x - p.x) * dx + (y - p.y) * dy) / length_squared : 0.0;
     if (i != 0) t = std::max(t, 0.0);
     if (i + 2 != n) t = std::min(t, 1.0);
-    const double distance = std::hypot(x - (p.x + t * dx), y - (p.y + t * dy));
+    // The distance as Path computes it (emulator/portable_math.hpp): equal to the bit, so the search is what is
+    // compared.
+    const double distance = portable::hypot(x - (p.x + t * dx), y - (p.y + t * dy));
     if (distance < best_distance) {
       best_distance = distance;
       const double segment = std::sqrt(length_squared);
