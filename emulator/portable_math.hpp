@@ -10,7 +10,7 @@
 // in a fixed order, without FMA (-ffp-contract=off), so IEEE 754 gives the same bits on every machine.
 //
 // Accuracy, measured against glibc (tests/emulator/portable_math_test.cpp): exp and hypot within 1
-// ulp, sin, cos, atan and log within 2, tan, atan2 and pow within 3. sin, cos and tan reduce by pi/2
+// ulp, sin, cos, atan, atan2 and log within 2, tan and pow within 3. sin, cos and tan reduce by pi/2
 // in three parts: accurate for |x| below 2^20 pi/2 (1.6e6 rad; the model's angles stay below 1e4
 // rad); beyond 2^30 deterministic but not accurate.
 // Coefficients: near-minimax Chebyshev fits, derived by tools/derive_portable_math.py (mpmath);
@@ -27,11 +27,25 @@ namespace hilemu::emulator::portable {
 
 namespace detail {
 
+// The polynomial sum over i < Count of c[N - 1 - (Low + i)] z^i (c highest degree first), split as
+// low(z) + z^m high(z), m the largest power of two below Count (Estrin's scheme): the halves do not
+// wait for each other, which shortens the chain of dependent operations against Horner's rule. The
+// order is fixed by the template, and with it the bits.
+template <std::size_t Low, std::size_t Count, std::size_t N>
+constexpr double estrin(double z, const std::array<double, N>& c) {
+  if constexpr (Count == 1) {
+    return c[N - 1 - Low];
+  } else {
+    constexpr std::size_t m = std::bit_floor(Count - 1);
+    double z_to_m = z;
+    for (std::size_t power = 1; power < m; power *= 2) z_to_m = z_to_m * z_to_m;
+    return estrin<Low, m, N>(z, c) + z_to_m * estrin<Low + m, Count - m, N>(z, c);
+  }
+}
+
 template <std::size_t N>
-constexpr double horner(double z, const std::array<double, N>& highest_first) {
-  double sum = highest_first[0];
-  for (std::size_t i = 1; i < N; ++i) sum = sum * z + highest_first[i];
-  return sum;
+constexpr double polynomial(double z, const std::array<double, N>& highest_first) {
+  return estrin<0, N, N>(z, highest_first);
 }
 
 // sin r = r + r z S(z), z = r^2, |r| <= pi/4 (1 + 2^-10).
@@ -43,40 +57,36 @@ inline constexpr std::array<double, 6> cos_coefficients{-0x1.907c17e2f080fp-37, 
                                                         -0x1.27e4fa15ca346p-22, 0x1.a01a019f4d18ap-16,
                                                         -0x1.6c16c16c16960p-10, 0x1.5555555555555p-5};
 // atan u = u + u z A(z), |u| <= 1/16 (1 + 2^-8).
-inline constexpr std::array<double, 5> atan_coefficients{-0x1.71479d1a3c36fp-4, 0x1.c719bace69c21p-4,
-                                                         -0x1.249248a798d06p-3, 0x1.9999999989dc9p-3,
-                                                         -0x1.5555555555553p-2};
+inline constexpr std::array<double, 5> atan_coefficients{
+    -0x1.71479d1a3c36fp-4, 0x1.c719bace69c21p-4, -0x1.249248a798d06p-3, 0x1.9999999989dc9p-3, -0x1.5555555555553p-2};
 // atan(k/8), k = 0..8, as a double and the rest.
-inline constexpr std::array<double, 9> atan_eighths_high{
-    0.0,
-    0x1.fd5ba9aac2f6ep-4,
-    0x1.f5b75f92c80ddp-3,
-    0x1.6f61941e4def1p-2,
-    0x1.dac670561bb4fp-2,
-    0x1.1e00babdefeb4p-1,
-    0x1.4978fa3269ee1p-1,
-    0x1.700a7c5784634p-1,
-    0x1.921fb54442d18p-1};
-inline constexpr std::array<double, 9> atan_eighths_low{
-    0.0,
-    -0x1.cd37686760c17p-59,
-    0x1.8ab6e3cf7afbdp-57,
-    -0x1.c63aae6f6e918p-56,
-    0x1.a2b7f222f65e2p-56,
-    -0x1.928df287a668fp-58,
-    0x1.2419a87f2a458p-56,
-    -0x1.8c34d25aadef6p-56,
-    0x1.1a62633145c07p-55};
+inline constexpr std::array<double, 9> atan_eighths_high{0.0,
+                                                         0x1.fd5ba9aac2f6ep-4,
+                                                         0x1.f5b75f92c80ddp-3,
+                                                         0x1.6f61941e4def1p-2,
+                                                         0x1.dac670561bb4fp-2,
+                                                         0x1.1e00babdefeb4p-1,
+                                                         0x1.4978fa3269ee1p-1,
+                                                         0x1.700a7c5784634p-1,
+                                                         0x1.921fb54442d18p-1};
+inline constexpr std::array<double, 9> atan_eighths_low{0.0,
+                                                        -0x1.cd37686760c17p-59,
+                                                        0x1.8ab6e3cf7afbdp-57,
+                                                        -0x1.c63aae6f6e918p-56,
+                                                        0x1.a2b7f222f65e2p-56,
+                                                        -0x1.928df287a668fp-58,
+                                                        0x1.2419a87f2a458p-56,
+                                                        -0x1.8c34d25aadef6p-56,
+                                                        0x1.1a62633145c07p-55};
 // exp r = 1 + r + r^2 E(r), |r| <= ln2/2 (1 + 2^-10).
 inline constexpr std::array<double, 11> exp_coefficients{
     0x1.1f733f411b727p-29, 0x1.af4e5274a366cp-26, 0x1.27e4db47938d1p-22, 0x1.71de01ff19a6bp-19,
     0x1.a01a01a6e1a43p-16, 0x1.a01a01abf7ed6p-13, 0x1.6c16c16c162c3p-10, 0x1.11111111100bep-7,
     0x1.5555555555556p-5,  0x1.5555555555557p-3,  0x1.0000000000000p-1};
 // log(1 + f) = 2 s + s w L(w), s = f / (2 + f), w = s^2, 1 + f in [sqrt(1/2), sqrt(2)).
-inline constexpr std::array<double, 8> log_coefficients{0x1.0c120b2636b3fp-3, 0x1.0fbd343001be7p-3,
-                                                        0x1.3b1c429271c4dp-3, 0x1.745cf8c647bc8p-3,
-                                                        0x1.c71c7201ee6dfp-3, 0x1.2492492476785p-2,
-                                                        0x1.9999999999a3ap-2, 0x1.5555555555555p-1};
+inline constexpr std::array<double, 8> log_coefficients{
+    0x1.0c120b2636b3fp-3, 0x1.0fbd343001be7p-3, 0x1.3b1c429271c4dp-3, 0x1.745cf8c647bc8p-3,
+    0x1.c71c7201ee6dfp-3, 0x1.2492492476785p-2, 0x1.9999999999a3ap-2, 0x1.5555555555555p-1};
 
 inline constexpr double quarter_pi = 0x1.921fb54442d18p-1;
 inline constexpr double half_pi_high = 0x1.921fb54442d18p+0;
@@ -106,7 +116,7 @@ inline double round_to_integer(double x) {
 
 inline double sin_kernel(double r) {
   const double z = r * r;
-  return r + r * z * horner(z, sin_coefficients);
+  return r + r * z * polynomial(z, sin_coefficients);
 }
 
 inline double cos_kernel(double r) {
@@ -114,7 +124,7 @@ inline double cos_kernel(double r) {
   const double half_z = 0.5 * z;
   const double w = 1.0 - half_z;
   // ((1 - w) - z/2) is the rounding error of w, added back.
-  return w + (((1.0 - w) - half_z) + z * z * horner(z, cos_coefficients));
+  return w + (((1.0 - w) - half_z) + z * z * polynomial(z, cos_coefficients));
 }
 
 // x = r + quadrant pi/2, |r| <= pi/4 (1 + 2^-10); x finite.
@@ -140,10 +150,14 @@ inline double sin(double x) {
   if (!std::isfinite(x)) return x - x;
   const auto [r, quadrant] = detail::reduce_by_quarter_turns(x);
   switch (quadrant) {
-    case 0: return detail::sin_kernel(r);
-    case 1: return detail::cos_kernel(r);
-    case 2: return -detail::sin_kernel(r);
-    default: return -detail::cos_kernel(r);
+    case 0:
+      return detail::sin_kernel(r);
+    case 1:
+      return detail::cos_kernel(r);
+    case 2:
+      return -detail::sin_kernel(r);
+    default:
+      return -detail::cos_kernel(r);
   }
 }
 
@@ -151,10 +165,14 @@ inline double cos(double x) {
   if (!std::isfinite(x)) return x - x;
   const auto [r, quadrant] = detail::reduce_by_quarter_turns(x);
   switch (quadrant) {
-    case 0: return detail::cos_kernel(r);
-    case 1: return -detail::sin_kernel(r);
-    case 2: return -detail::cos_kernel(r);
-    default: return detail::sin_kernel(r);
+    case 0:
+      return detail::cos_kernel(r);
+    case 1:
+      return -detail::sin_kernel(r);
+    case 2:
+      return -detail::cos_kernel(r);
+    default:
+      return detail::sin_kernel(r);
   }
 }
 
@@ -177,7 +195,28 @@ inline double atan_of_unit_interval(double t) {
   const double c = k * 0.125;
   const double u = (t - c) / (1.0 + t * c);
   const double z = u * u;
-  const double atan_u = u + u * z * horner(z, atan_coefficients);
+  const double atan_u = u + u * z * polynomial(z, atan_coefficients);
+  return atan_eighths_high[index] + (atan_eighths_low[index] + atan_u);
+}
+
+// atan(n/d) for 0 <= n <= d, d > 0: atan c + atan u as above, with u = (n - c d) / (d + c n), so one
+// division; the eighth nearest n/d is counted from comparisons of 8n with (j + 1/2) d.
+inline double atan_of_ratio(double n, double d) {
+  if (d > 0x1p1000) {  // 8n and (j + 1/2) d must not overflow: scaled by a power of two (exact)
+    n *= 0x1p-100;
+    d *= 0x1p-100;
+  } else if (d < 0x1p-1000) {  // nor c d and c n lose bits as subnormals
+    n *= 0x1p100;
+    d *= 0x1p100;
+  }
+  const double eight_n = 8.0 * n;
+  int k = 0;
+  for (int j = 0; j < 8; ++j) k += eight_n >= (j + 0.5) * d ? 1 : 0;
+  const double c = k * 0.125;
+  const double u = (n - c * d) / (d + c * n);
+  const double z = u * u;
+  const double atan_u = u + u * z * polynomial(z, atan_coefficients);
+  const auto index = static_cast<std::size_t>(k);
   return atan_eighths_high[index] + (atan_eighths_low[index] + atan_u);
 }
 
@@ -189,8 +228,8 @@ inline double complement(double angle) { return (half_pi_high - angle) + half_pi
 inline double atan(double x) {
   const double a = std::abs(x);
   if (!(a <= 0x1p53)) return a != a ? x + x : std::copysign(detail::half_pi_high, x);
-  const double angle = a <= 1.0 ? detail::atan_of_unit_interval(a)
-                                : detail::complement(detail::atan_of_unit_interval(1.0 / a));
+  // Above 1: pi/2 - atan(1/a), without dividing twice.
+  const double angle = a <= 1.0 ? detail::atan_of_unit_interval(a) : detail::complement(detail::atan_of_ratio(1.0, a));
   return std::copysign(angle, x);
 }
 
@@ -206,9 +245,8 @@ inline double atan2(double y, double x) {
     return x_negative ? std::copysign(detail::pi_high, y) : std::copysign(0.0, y);
   }
   if (std::isinf(ay)) return std::copysign(detail::half_pi_high, y);
-  // One division: the smaller over the larger, in [0, 1].
-  double angle = ay <= ax ? detail::atan_of_unit_interval(ay / ax)
-                          : detail::complement(detail::atan_of_unit_interval(ax / ay));
+  // The smaller over the larger, in [0, 1], without a division of its own.
+  double angle = ay <= ax ? detail::atan_of_ratio(ay, ax) : detail::complement(detail::atan_of_ratio(ax, ay));
   if (x_negative) angle = (detail::pi_high - angle) + detail::pi_low;
   return std::copysign(angle, y);
 }
@@ -219,7 +257,7 @@ inline double exp(double x) {
   // x = k ln2 + r, |r| <= ln2/2; exp x = 2^k exp r.
   const double k = detail::round_to_integer(x * detail::inverse_ln2);
   const double r = (x - k * detail::ln2_first) - k * detail::ln2_second;
-  const double exp_r = 1.0 + (r + r * r * detail::horner(r, detail::exp_coefficients));
+  const double exp_r = 1.0 + (r + r * r * detail::polynomial(r, detail::exp_coefficients));
   const auto power = static_cast<int>(k);
   if (power >= -1021 && power <= 1023) {
     return exp_r * std::bit_cast<double>(static_cast<std::uint64_t>(power + 1023) << 52);  // 2^power
@@ -239,7 +277,7 @@ inline double log(double x) {
   const double f = m - 1.0;  // exact: m in [sqrt(1/2), sqrt(2))
   const double s = f / (2.0 + f);
   const double w = s * s;
-  const double log_m = 2.0 * s + s * w * detail::horner(w, detail::log_coefficients);
+  const double log_m = 2.0 * s + s * w * detail::polynomial(w, detail::log_coefficients);
   const double e = exponent;
   return e * detail::ln2_high + (log_m + e * detail::ln2_low);
 }

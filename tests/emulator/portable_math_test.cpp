@@ -59,42 +59,46 @@ void expect_within(int ulps, const std::function<double(double)>& ours, const st
 TEST(PortableMath, TrigonometryIsWithinTwoUlpOfGlibcOverEveryAngleTheModelMeets) {
   // Steering and slip angles are within a turn, headings grow with laps: 1e5 rad is 16 000 laps.
   for (const Range range : {Range{-4.0, 4.0}, Range{-100.0, 100.0}, Range{-1e5, 1e5}}) {
-    expect_within(2, [](double x) { return portable::sin(x); }, [](double x) { return std::sin(x); }, range, "sin");
-    expect_within(2, [](double x) { return portable::cos(x); }, [](double x) { return std::cos(x); }, range, "cos");
+    expect_within(
+        2, [](double x) { return portable::sin(x); }, [](double x) { return std::sin(x); }, range, "sin");
+    expect_within(
+        2, [](double x) { return portable::cos(x); }, [](double x) { return std::cos(x); }, range, "cos");
   }
   // A quotient of the two: one more rounding.
-  expect_within(3, [](double x) { return portable::tan(x); }, [](double x) { return std::tan(x); }, {-1.5, 1.5},
-                "tan");
+  expect_within(
+      3, [](double x) { return portable::tan(x); }, [](double x) { return std::tan(x); }, {-1.5, 1.5}, "tan");
 }
 
-TEST(PortableMath, ArcTangentsAreWithinTwoUlpOfGlibcAndAtan2WithinThreeInEveryQuadrant) {
+TEST(PortableMath, ArcTangentsAreWithinTwoUlpOfGlibcInEveryQuadrant) {
   // Slip angles and Magic Formula arguments: small and large ratios alike.
   for (const Range range : {Range{-1.0, 1.0}, Range{-50.0, 50.0}, Range{-1e6, 1e6}}) {
-    expect_within(2, [](double x) { return portable::atan(x); }, [](double x) { return std::atan(x); }, range,
-                  "atan");
+    expect_within(
+        2, [](double x) { return portable::atan(x); }, [](double x) { return std::atan(x); }, range, "atan");
   }
   for (const double x : {0.7, -0.7, 3e-3, -3e-3, 40.0, -40.0}) {
     expect_within(
-        3, [x](double y) { return portable::atan2(y, x); }, [x](double y) { return std::atan2(y, x); }, {-5.0, 5.0},
+        2, [x](double y) { return portable::atan2(y, x); }, [x](double y) { return std::atan2(y, x); }, {-5.0, 5.0},
         "atan2");
   }
 }
 
 TEST(PortableMath, ExpLogPowAndHypotAreWithinAFewUlpOfGlibc) {
-  expect_within(1, [](double x) { return portable::exp(x); }, [](double x) { return std::exp(x); }, {-5.0, 5.0},
-                "exp");
+  expect_within(
+      1, [](double x) { return portable::exp(x); }, [](double x) { return std::exp(x); }, {-5.0, 5.0}, "exp");
   // The whole range, subnormal results included.
-  expect_within(1, [](double x) { return portable::exp(x); }, [](double x) { return std::exp(x); },
-                {-745.0, 709.7}, "exp");
-  expect_within(2, [](double x) { return portable::log(x); }, [](double x) { return std::log(x); }, {1e-3, 1e3},
-                "log");
-  expect_within(2, [](double x) { return portable::log(x); }, [](double x) { return std::log(x); }, {0.5, 2.0},
-                "log");
+  expect_within(
+      1, [](double x) { return portable::exp(x); }, [](double x) { return std::exp(x); }, {-745.0, 709.7}, "exp");
+  expect_within(
+      2, [](double x) { return portable::log(x); }, [](double x) { return std::log(x); }, {1e-3, 1e3}, "log");
+  expect_within(
+      2, [](double x) { return portable::log(x); }, [](double x) { return std::log(x); }, {0.5, 2.0}, "log");
   // exp(y log x): the error of log x grows by |y log x|.
-  expect_within(3, [](double x) { return portable::pow(x, 0.37); }, [](double x) { return std::pow(x, 0.37); },
-                {0.01, 100.0}, "pow");
-  expect_within(1, [](double x) { return portable::hypot(x, 1.3); }, [](double x) { return std::hypot(x, 1.3); },
-                {-5.0, 5.0}, "hypot");
+  expect_within(
+      3, [](double x) { return portable::pow(x, 0.37); }, [](double x) { return std::pow(x, 0.37); }, {0.01, 100.0},
+      "pow");
+  expect_within(
+      1, [](double x) { return portable::hypot(x, 1.3); }, [](double x) { return std::hypot(x, 1.3); }, {-5.0, 5.0},
+      "hypot");
   // No overflow or underflow where the result itself is representable.
   EXPECT_EQ(portable::hypot(3e300, 4e300), std::hypot(3e300, 4e300));
   EXPECT_LE(ulps_between(portable::hypot(3e-310, 4e-310), std::hypot(3e-310, 4e-310)), 1);
@@ -158,7 +162,7 @@ TEST(PortableMath, GivesThePinnedBitsWhateverTheMachineAndItsLibm) {
     add(portable::pow(std::abs(x) + 1e-3, 0.37));
     add(portable::hypot(x, 0.3));
   }
-  EXPECT_EQ(digest, 0x1056cee8acfc5cebull) << std::hex << digest;
+  EXPECT_EQ(digest, 0xa784de641683f5afull) << std::hex << digest;
 }
 
 }  // namespace
