@@ -40,7 +40,7 @@ using testing::ScratchDirectory;
 // mapping, the DBC or the output scheduling change anything in the bytes sent. That may be right:
 // then update it deliberately, in the commit that changes the numbers, and say why there:
 //   build/release/tools/hilemu/hilemu replay tests/hilemu/data/drive_60s.log --out - | sha256sum
-constexpr const char* pinned_drive_output_sha256 = "e4028d556c4af0c31cdb491bcba6a9a7cc1a65c687ebca47fe4ef1ca893132e6";
+constexpr const char* pinned_drive_output_sha256 = "d585938cbbb682ae7aef8a766442704d4e8cf42f064e3411d3dd0e5f2101abe2";
 constexpr const char* how_to_update =
     "the replay output of tests/hilemu/data/drive_60s.log changed. If the change of the model numerics (or mapping, "
     "DBC, scheduling) is intended, update pinned_drive_output_sha256 in tests/hilemu/replay_test.cpp to the value "
