@@ -30,12 +30,13 @@ if(HILEMU_BUILD_FUZZERS)
 endif()
 
 # The example pytest suite (examples/pytest, docs/testing_with_pytest.md; labels vcan and lock_step: tools/test runs it in
-# tools/vcan-vm, whose VM has vcan0): hilemu run in lock-step with the example ECU, the whole FMVSS 126
-# series with the example ESC (PASS, brake requests, no false alarm, JUnit) and the fault tests (which skip
-# until `hilemu run --faults` / `--control` exist). No cache or bytecode: the VM sees the checkout read-only.
+# tools/vcan-vm, whose VM has vcan0, beside the asan build): hilemu run in lock-step with the example ECU,
+# the whole FMVSS 126 series with the example ESC (PASS, every ECU frame waited for, brake requests, no
+# false alarm, JUnit, the recording replays with --check to zero differences), the same series without an
+# ECU (FAIL: -rP prints both verdicts), and the fault tests. No cache or bytecode: the VM sees the checkout read-only.
 if(HILEMU_BUILD_VCAN_TESTS)  # the vcan tests down to endif() (top-level CMakeLists.txt)
 add_test(NAME example_pytest_suite_runs_hilemu_with_the_example_ecu_over_vcan
-         COMMAND ${HILEMU_SYSTEM_PYTHON} -m pytest -v -p no:cacheprovider ${PROJECT_SOURCE_DIR}/examples/pytest)
+         COMMAND ${HILEMU_SYSTEM_PYTHON} -m pytest -v -rP -p no:cacheprovider ${PROJECT_SOURCE_DIR}/examples/pytest)
 set_tests_properties(example_pytest_suite_runs_hilemu_with_the_example_ecu_over_vcan PROPERTIES LABELS "vcan;lock_step"
                      TIMEOUT 2400 ENVIRONMENT "HILEMU=$<TARGET_FILE:hilemu>;PYTHONDONTWRITEBYTECODE=1")
 endif()

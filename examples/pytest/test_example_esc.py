@@ -5,7 +5,10 @@ does not depend on how slow the machine is: python in a TCG VM), then the exampl
 and asserts on what the ECU did: its brake requests, its ESC_STATUS frames on the bus, its log, and on
 hilemu's verdict (exit status, summary JSON, JUnit report).
 
-- test_the_esc_passes_fmvss126_with_brake_interventions_and_no_false_alarm: the ESC closes the loop.
+- test_the_esc_passes_fmvss126_with_brake_interventions_and_no_false_alarm: the ESC closes the loop, every
+  one of its frames was waited for, and the recording of the run replays with `--check` to zero differences.
+- test_without_the_esc_the_same_car_fails_fmvss126: the same series with no ECU on the bus, for the verdict
+  beside the first (b_segment spins without ESC: docs/validation.md).
 - test_without_a_fault_the_ecu_stays_in_normal_operation: the baseline of the fault tests.
 - test_a_frozen_yaw_rate_counter_puts_the_ecu_into_its_safe_state,
   test_a_wheel_speed_sensor_stuck_at_zero_is_detected: a fault schedule (`hilemu run --faults`).
@@ -14,6 +17,7 @@ hilemu's verdict (exit status, summary JSON, JUnit report).
 """
 
 import os
+import subprocess
 import xml.etree.ElementTree as ElementTree
 
 
@@ -56,15 +60,24 @@ def first_safe_state(esc_status):
     return None, len(esc_status.frames)
 
 
-def test_the_esc_passes_fmvss126_with_brake_interventions_and_no_false_alarm(hilemu, example_ecu, esc_status):
-    # The whole FMVSS 126 test driven by hilemu's built-in driver, the example ESC closing the loop over CAN.
-    run = hilemu("--vehicle", "b_segment", "--scenario", "fmvss126", *LOCK_STEP)
+def test_the_esc_passes_fmvss126_with_brake_interventions_and_no_false_alarm(hilemu_binary, hilemu, example_ecu,
+                                                                             esc_status, tmp_path):
+    # The whole FMVSS 126 test driven by hilemu's built-in driver, the example ESC closing the loop over CAN,
+    # recorded: a run that passed is worth keeping, and its recording must replay to the bit.
+    recording = str(tmp_path / "with_esc")
+    run = hilemu("--vehicle", "b_segment", "--scenario", "fmvss126", *LOCK_STEP, "--record", recording)
     ecu = example_ecu(*TRACKING_ESC)
     status = run.wait(timeout=SERIES_TIMEOUT)
     ecu.wait(timeout=300)
-    scenario = run.summary()["scenario"]
+    summary = run.summary()
+    scenario = summary["scenario"]
+    print(f"with the example ESC: {scenario.get('verdict')}")
     assert status == 0, f"{scenario.get('verdict')}\n{ecu.output}"
     assert scenario["verdict"].startswith("PASS: 28 of 28"), scenario["verdict"]
+    # Lock-step waited for every ECU frame once the ECU had announced itself (a timeout would make the
+    # run depend on the machine's speed), and the ESC answered once per 10 ms of simulated time throughout.
+    assert summary["lock_step"]["timeouts"] == 0, summary["lock_step"]
+    assert summary["inputs"]["ESC_BRAKE_REQUEST"]["applied"] >= 0.99 * summary["simulated_s"] / 0.01
     # The ESC acted: active brake requests during the sine-with-dwell runs (a PASS without one would
     # be a car that needs no ESC, which b_segment is not: docs/validation.md).
     assert "SAFE STATE" not in ecu.output, ecu.output
@@ -76,6 +89,19 @@ def test_the_esc_passes_fmvss126_with_brake_interventions_and_no_false_alarm(hil
     # The CI's view: one JUnit test case per run, none failed.
     suite = ElementTree.parse(run.junit_path).getroot().find("testsuite")
     assert int(suite.get("tests")) == 29 and int(suite.get("failures")) == 0
+    # The recording replays the ECU's frames into the same model: the same frames out, the same verdict.
+    replay = subprocess.run([hilemu_binary, "replay", recording, "--check"], capture_output=True, text=True,
+                            timeout=SERIES_TIMEOUT)
+    assert replay.returncode == 0 and "identical" in replay.stdout, replay.stdout + replay.stderr
+
+
+def test_without_the_esc_the_same_car_fails_fmvss126(hilemu):
+    # No ECU on the bus: lock-step finds none to wait for, and the car's own stability decides.
+    run = hilemu("--vehicle", "b_segment", "--scenario", "fmvss126", "--lock-step", "--lock-step-timeout", "200")
+    status = run.wait(timeout=SERIES_TIMEOUT)
+    verdict = run.summary()["scenario"]["verdict"]
+    print(f"without an ESC: {verdict}")
+    assert status == 1 and verdict.startswith("FAIL"), verdict
 
 
 def test_without_a_fault_the_ecu_stays_in_normal_operation(hilemu, example_ecu, esc_status):

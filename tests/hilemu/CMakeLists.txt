@@ -368,12 +368,6 @@ add_test(NAME hilemu_run_control_api_over_can_records_and_replays_identically
 set_tests_properties(hilemu_run_control_api_over_can_records_and_replays_identically PROPERTIES LABELS vcan TIMEOUT 300
                      SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 
-# The whole FMVSS 126 test live (hilemu run --scenario fmvss126 --lock-step) with the example ESC over CAN
-# (tools/example_ecu.py --clock bus): PASS, replay --check identical, and FAIL without the ESC (labels vcan and lock_step: tools/test runs it beside the asan build).
-add_test(NAME hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can
-         COMMAND ${HILEMU_SYSTEM_PYTHON_FOR_APP} ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126_lock_step_vcan.py $<TARGET_FILE:hilemu>)
-set_tests_properties(hilemu_run_fmvss126_series_with_the_example_esc_in_lock_step_over_can PROPERTIES LABELS "vcan;lock_step"
-                     TIMEOUT 2400 SKIP_REGULAR_EXPRESSION "hilemu-test-skipped: ")
 endif()
 
 # Record and replay (label unit): the recorder, the log readers, replay determinism and the pinned
