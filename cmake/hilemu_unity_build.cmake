@@ -1,6 +1,7 @@
 # The asan preset is a unity build (CMAKE_UNITY_BUILD: each target's sources compiled up to 8 at a time
 # as one file), which takes about 40 % less compile time: the headers and the templates the sources
-# share are compiled once per batch instead of once per source (docs/testing.md). The release build is
+# share are compiled once per batch instead of once per source (docs/testing.md). The test code is a
+# unity build in every preset (tests/CMakeLists.txt). The release build of the libraries and tools is
 # not: it stays the build users and the benchmarks get, and it keeps checking that every source
 # includes what it uses.
 #
@@ -21,9 +22,10 @@ if(CMAKE_UNITY_BUILD)
   hilemu_compile_alone(emulator/manoeuvres longitudinal_scenarios.cpp)
   hilemu_compile_alone(hil output_source.cpp)
   hilemu_compile_alone(sweep report.cpp)
-  hilemu_compile_alone(tests/dbc vector_details_test.cpp)
-  hilemu_compile_alone(tests/emulator magic_formula_6_test.cpp)
-  hilemu_compile_alone(tests/manoeuvres traction_and_balance_test.cpp)
-  hilemu_compile_alone(tests/hilemu session_test.cpp mapping_buses_test.cpp mapping_file_test.cpp model_fault_test.cpp
-                       live_road_test.cpp live_scenario_test.cpp)
 endif()
+# The test code's clashes: a unity build in every preset.
+hilemu_compile_alone(tests/dbc vector_details_test.cpp)
+hilemu_compile_alone(tests/emulator magic_formula_6_test.cpp)
+hilemu_compile_alone(tests/manoeuvres traction_and_balance_test.cpp)
+hilemu_compile_alone(tests/hilemu session_test.cpp mapping_buses_test.cpp mapping_file_test.cpp model_fault_test.cpp
+                     live_road_test.cpp live_scenario_test.cpp)

@@ -9,6 +9,17 @@ find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRE
 # skip when it is absent. Point it elsewhere (or at a missing folder, to check the skips) at configure time.
 set(HILEMU_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared DBC corpus and vectors")
 
+# The benchmarks are compiled as the release build is (they time it); then the test code is compiled at
+# -O1 and as a unity build in every preset (cmake/hilemu_unity_build.cmake lists the sources compiled on
+# their own): a clean release build takes some 2 minutes less, in CI too (docs/testing.md). The code
+# under test keeps its preset's flags; -ffp-contract=off makes the bits the same at any -O.
+if(HILEMU_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+set(CMAKE_UNITY_BUILD ON)
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+add_compile_options(-O1)
+
 add_subdirectory(support)
 add_subdirectory(layers)
 
@@ -22,9 +33,6 @@ add_subdirectory(realtime)
 add_subdirectory(hilemu)
 add_subdirectory(sweep)
 add_subdirectory(tools)
-if(HILEMU_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
-endif()
 if(HILEMU_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
