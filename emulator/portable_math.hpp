@@ -143,37 +143,33 @@ inline QuarterTurns reduce_by_quarter_turns(double x) {
   return {r, static_cast<int>(static_cast<std::int64_t>(k) & 3)};
 }
 
+// sin(r + quadrant pi/2); cos x is the sine a quarter turn on.
+inline double sine_of(QuarterTurns reduced) {
+  switch (reduced.quadrant & 3) {
+    case 0:
+      return sin_kernel(reduced.remainder);
+    case 1:
+      return cos_kernel(reduced.remainder);
+    case 2:
+      return -sin_kernel(reduced.remainder);
+    default:
+      return -cos_kernel(reduced.remainder);
+  }
+}
+
 }  // namespace detail
 
 inline double sin(double x) {
   if (std::abs(x) < 0x1p-26) return x;  // x^3/6 below half an ulp; keeps the sign of -0
   if (!std::isfinite(x)) return x - x;
-  const auto [r, quadrant] = detail::reduce_by_quarter_turns(x);
-  switch (quadrant) {
-    case 0:
-      return detail::sin_kernel(r);
-    case 1:
-      return detail::cos_kernel(r);
-    case 2:
-      return -detail::sin_kernel(r);
-    default:
-      return -detail::cos_kernel(r);
-  }
+  return detail::sine_of(detail::reduce_by_quarter_turns(x));
 }
 
 inline double cos(double x) {
   if (!std::isfinite(x)) return x - x;
-  const auto [r, quadrant] = detail::reduce_by_quarter_turns(x);
-  switch (quadrant) {
-    case 0:
-      return detail::cos_kernel(r);
-    case 1:
-      return -detail::sin_kernel(r);
-    case 2:
-      return -detail::cos_kernel(r);
-    default:
-      return detail::sin_kernel(r);
-  }
+  detail::QuarterTurns reduced = detail::reduce_by_quarter_turns(x);
+  reduced.quadrant += 1;
+  return detail::sine_of(reduced);
 }
 
 inline double tan(double x) {
@@ -188,15 +184,17 @@ inline double tan(double x) {
 namespace detail {
 
 // atan t for t in [0, 1]: atan c + atan u, c = k/8 the eighth nearest t, u = (t - c) / (1 + t c),
-// |u| <= 1/16.
-inline double atan_of_unit_interval(double t) {
-  const double k = round_to_integer(t * 8.0);
-  const auto index = static_cast<std::size_t>(k);
-  const double c = k * 0.125;
-  const double u = (t - c) / (1.0 + t * c);
+// |u| <= 1/16. First the sum atan(k/8) + atan u.
+inline double atan_of_eighth_plus(std::size_t k, double u) {
   const double z = u * u;
   const double atan_u = u + u * z * polynomial(z, atan_coefficients);
-  return atan_eighths_high[index] + (atan_eighths_low[index] + atan_u);
+  return atan_eighths_high[k] + (atan_eighths_low[k] + atan_u);
+}
+
+inline double atan_of_unit_interval(double t) {
+  const double k = round_to_integer(t * 8.0);
+  const double c = k * 0.125;
+  return atan_of_eighth_plus(static_cast<std::size_t>(k), (t - c) / (1.0 + t * c));
 }
 
 // atan(n/d) for 0 <= n <= d, d > 0: atan c + atan u as above, with u = (n - c d) / (d + c n), so one
@@ -213,11 +211,7 @@ inline double atan_of_ratio(double n, double d) {
   int k = 0;
   for (int j = 0; j < 8; ++j) k += eight_n >= (j + 0.5) * d ? 1 : 0;
   const double c = k * 0.125;
-  const double u = (n - c * d) / (d + c * n);
-  const double z = u * u;
-  const double atan_u = u + u * z * polynomial(z, atan_coefficients);
-  const auto index = static_cast<std::size_t>(k);
-  return atan_eighths_high[index] + (atan_eighths_low[index] + atan_u);
+  return atan_of_eighth_plus(static_cast<std::size_t>(k), (n - c * d) / (d + c * n));
 }
 
 // pi/2 - angle, angle in [0, pi/2].
