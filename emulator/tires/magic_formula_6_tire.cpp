@@ -212,6 +212,8 @@ MagicFormula6Tire::MagicFormula6Tire(const TireParameters& parameters) : formula
   const double lateral =
       peak_of([&](double slip) { return formula_.evaluate(0.0, slip, 0.0, load, 1.0).lateral_pure; });
   peak_slip_ = std::min(longitudinal, lateral);
+  const bool right = formula_.coefficients().side == TireSide::right;
+  for (std::size_t i = 0; i < wheel::count; ++i) mirrored_[i] = wheel::is_left(i) == right;
 }
 
 TireForces MagicFormula6Tire::evaluate(const TireInput& input, Axle) const {
@@ -221,7 +223,7 @@ TireForces MagicFormula6Tire::evaluate(const TireInput& input, Axle) const {
   const double inverse_speed = 1.0 / input.reference_speed;
   const double slip_ratio = input.slip_velocity_longitudinal * inverse_speed;
   const double tan_slip_angle = -input.slip_velocity_lateral * inverse_speed;  // ISO alpha*
-  // No camber: the interface does not tell left from right wheels (docs/model.md section 7).
+  // No camber: the vehicle has none yet (docs/model.md section 7).
   const MagicFormulaSlipForces f =
       formula_.evaluate_without_camber(slip_ratio, tan_slip_angle, input.vertical_force, input.friction);
   // Secant ratios against the slopes at zero slip at this load (at least 1: the carcass never

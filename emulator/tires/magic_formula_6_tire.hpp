@@ -72,7 +72,18 @@ class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
   // parameters.tir holds the coefficients (the preset's tires.tir_file).
   explicit MagicFormula6Tire(const TireParameters& parameters);
 
+  // The tire as the file describes it (TYRESIDE's side of the car).
   TireForces evaluate(const TireInput& input, Axle axle) const;
+  // On a wheel of the other side the mirror image: -Fy(-alpha) (MF-Tyre's mounting rule), so that the
+  // shifts of a measured file (conicity, ply steer) cancel across an axle.
+  TireForces evaluate_on_wheel(const TireInput& input, std::size_t wheel_index) const {
+    if (!mirrored_[wheel_index]) return evaluate(input, axle_of(wheel_index));
+    TireInput mirror = input;
+    mirror.slip_velocity_lateral = -input.slip_velocity_lateral;
+    TireForces forces = evaluate(mirror, axle_of(wheel_index));
+    forces.lateral = -forces.lateral;
+    return forces;
+  }
   // The tire's own peak, max(D_x, D_y), not mu Fz: with PDX2, PDY2 < 0 a lightly loaded tire grips
   // more than the road's nominal mu (docs/model.md section 7).
   double force_limit(const TireInput& input) const { return formula_.peak_force(input.vertical_force, input.friction); }
@@ -87,7 +98,8 @@ class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
 
  private:
   MagicFormula6 formula_;
-  double peak_slip_;  // the smaller of the pure-slip peaks at Fz0' on a mu = 1 road
+  double peak_slip_;              // the smaller of the pure-slip peaks at Fz0' on a mu = 1 road
+  PerWheel<bool> mirrored_ = {};  // the wheels on the side the file does not describe
 };
 
 }  // namespace hilemu::emulator

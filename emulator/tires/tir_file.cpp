@@ -37,13 +37,15 @@ const std::set<std::string_view>& required_keys() {
 const std::map<std::string_view, std::set<std::string_view>>& accepted_unused_keys() {
   static const std::map<std::string_view, std::set<std::string_view>> keys{
       {"MDI_HEADER", {"FILE_TYPE", "FILE_VERSION", "FILE_FORMAT"}},
-      {"UNITS", {"LENGTH", "FORCE", "ANGLE", "MASS", "TIME"}},
+      // PRESSURE: any unit, the formula reads only the ratio of INFLPRES to NOMPRES.
+      {"UNITS", {"LENGTH", "FORCE", "ANGLE", "MASS", "TIME", "PRESSURE"}},
       {"MODEL",
        {"PROPERTY_FILE_FORMAT", "FITTYP", "TYRESIDE", "LONGVL", "VXLOW", "ROAD_INCREMENT", "ROAD_DIRECTION", "USE_MODE",
-        "MFSAFE1", "MFSAFE2", "MFSAFE3", "TYPE"}},
-      {"VERTICAL", {"BREFF",  "DREFF",  "FREFF",  "Q_RE0",  "Q_V1",         "Q_V2",        "Q_FZ1",  "Q_FZ2",
-                    "Q_FZ3",  "Q_FCX",  "Q_FCY",  "Q_FCY2", "Q_CAM",        "Q_CAM1",      "Q_CAM2", "Q_CAM3",
-                    "Q_FYS1", "Q_FYS2", "Q_FYS3", "PFZ1",   "BOTTOM_OFFST", "BOTTOM_STIFF"}},
+        "MFSAFE1", "MFSAFE2", "MFSAFE3", "TYPE", "USER_SUB_ID", "N_TIRE_STATES", "HMAX_LOCAL", "TIME_SWITCH_INTEG"}},
+      {"VERTICAL",
+       {"BREFF",  "DREFF",  "FREFF",  "Q_RE0",  "Q_V1",         "Q_V2",         "Q_FZ1",        "Q_FZ2",
+        "Q_FZ3",  "Q_FCX",  "Q_FCY",  "Q_FCY2", "Q_CAM",        "Q_CAM1",       "Q_CAM2",       "Q_CAM3",
+        "Q_FYS1", "Q_FYS2", "Q_FYS3", "PFZ1",   "BOTTOM_OFFST", "BOTTOM_STIFF", "MC_CONTOUR_A", "MC_CONTOUR_B"}},
       {"OPERATING_CONDITIONS", {}},
       {"DIMENSION", {}},
       {"SCALING_COEFFICIENTS", {"LSGKP", "LSGAL", "LGYR", "LCZ", "LMUX_STAR", "LMUY_STAR"}},
@@ -55,10 +57,11 @@ const std::map<std::string_view, std::set<std::string_view>>& accepted_unused_ke
 }
 
 // Sections of the format that describe what this model does not compute (overturning and rolling
-// moments, turn slip, the contact patch, the fitted ranges): their contents are ignored with one
-// warning per section.
+// moments, turn slip, the contact patch, the fitted ranges, the tire's own mass): their contents are
+// ignored with one warning per section.
 const std::set<std::string_view>& ignored_sections() {
   static const std::set<std::string_view> sections{"SHAPE",
+                                                   "INERTIA",
                                                    "OVERTURNING_COEFFICIENTS",
                                                    "ROLLING_COEFFICIENTS",
                                                    "TURNSLIP_COEFFICIENTS",
@@ -263,20 +266,48 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
     const auto found = model->second.find("FITTYP");
     if (found != model->second.end()) fittyp_value = &found->second;
   }
-  if (fittyp_value == nullptr) {
-    parser.fail(model != parsed.sections.end() ? parsed.section_lines.at("MODEL") : 1, 0,
-                "missing key 'FITTYP' in [MODEL] (61/62: MF 6.1, 6/21: MF 5.2)");
+  const Value* format_value = nullptr;
+  if (model != parsed.sections.end()) {
+    const auto found = model->second.find("PROPERTY_FILE_FORMAT");
+    if (found != model->second.end()) format_value = &found->second;
   }
-  const double fittyp = parser.number((*fittyp_value), "FITTYP");
-  if (fittyp == 61.0 || fittyp == 62.0) {
-    c.version = MagicFormulaVersion::mf61;
-  } else if (fittyp == 6.0 || fittyp == 21.0) {
+  if (fittyp_value != nullptr) {
+    const double fittyp = parser.number((*fittyp_value), "FITTYP");
+    if (fittyp == 61.0 || fittyp == 62.0) {
+      c.version = MagicFormulaVersion::mf61;
+    } else if (fittyp == 6.0 || fittyp == 21.0) {
+      c.version = MagicFormulaVersion::mf52;
+    } else {
+      parser.fail((*fittyp_value).line, (*fittyp_value).column,
+                  "FITTYP = " + (*fittyp_value).text + " is not supported: 61/62 (MF 6.1) or 6/21 (MF 5.2)");
+    }
+    c.fittyp = static_cast<int>(fittyp);
+  } else if (format_value != nullptr && upper(format_value->text) == "PAC2002") {
+    // ADAMS' PAC2002 files name the formula by their format instead: MF 5.2.
     c.version = MagicFormulaVersion::mf52;
+    c.fittyp = 6;
+  } else if (format_value != nullptr && upper(format_value->text) != "USER") {
+    parser.fail(format_value->line, format_value->column,
+                "PROPERTY_FILE_FORMAT = '" + format_value->text +
+                    "' without FITTYP is not supported: 'PAC2002' (MF 5.2), or FITTYP = 61/62 (MF 6.1), 6/21 (MF 5.2)");
   } else {
-    parser.fail((*fittyp_value).line, (*fittyp_value).column,
-                "FITTYP = " + (*fittyp_value).text + " is not supported: 61/62 (MF 6.1) or 6/21 (MF 5.2)");
+    parser.fail(model != parsed.sections.end() ? parsed.section_lines.at("MODEL") : 1, 0,
+                "missing key 'FITTYP' in [MODEL] (61/62: MF 6.1, 6/21: MF 5.2; or PROPERTY_FILE_FORMAT = 'PAC2002')");
   }
-  c.fittyp = static_cast<int>(fittyp);
+  if (model != parsed.sections.end()) {
+    const auto side = model->second.find("TYRESIDE");
+    if (side != model->second.end()) {
+      const std::string name = upper(side->second.text);
+      if (name == "LEFT") {
+        c.side = TireSide::left;
+      } else if (name == "RIGHT") {
+        c.side = TireSide::right;
+      } else {
+        parser.fail(side->second.line, side->second.column,
+                    "TYRESIDE = '" + side->second.text + "': expected 'LEFT' or 'RIGHT'");
+      }
+    }
+  }
 
   std::map<std::pair<std::string_view, std::string_view>, const CoefficientField*> by_key;
   for (const CoefficientField& field : coefficient_fields()) by_key[{field.section, field.key}] = &field;
@@ -365,7 +396,7 @@ std::string write_tir(const MagicFormulaCoefficientSet& c) {
   out << "[MDI_HEADER]\nFILE_TYPE = 'tir'\nFILE_VERSION = 3.0\nFILE_FORMAT = 'ASCII'\n"
       << "$ written by hilemu (emulator/tires/tir_file.cpp)\n"
       << "[UNITS]\nLENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'radians'\nMASS = 'kg'\nTIME = 'second'\n"
-      << "[MODEL]\nFITTYP = " << c.fittyp << '\n';
+      << "[MODEL]\nFITTYP = " << c.fittyp << "\nTYRESIDE = '" << (c.side == TireSide::left ? "LEFT" : "RIGHT") << "'\n";
   std::string_view section;
   for (const CoefficientField& field : coefficient_fields()) {
     if (field.section != section) {

@@ -24,6 +24,11 @@ class TirFileError : public ParameterError {
 
 enum class MagicFormulaVersion { mf52, mf61 };
 
+// [MODEL] TYRESIDE: the side of the car the coefficients describe. A tire on the other side is the
+// mirror image (slip angle, camber and lateral force change sign), as MF-Tyre and ADAMS mount it, so that
+// the conicity and ply-steer shifts of a measured file cancel across an axle instead of pulling the car.
+enum class TireSide { left, right };
+
 // The coefficients, named as in the file (Pacejka, Tire and Vehicle Dynamics, 3rd ed., ch. 4 and
 // appendix 3: the symbols of the equations). One list feeds the struct, the reader and the writer.
 // X(SECTION, KEY, default): coefficients the file omits take the default (0; the scaling factors 1),
@@ -93,7 +98,8 @@ struct MagicFormulaCoefficientSet {
   HILEMU_TIR_COEFFICIENTS(HILEMU_TIR_MEMBER)
 #undef HILEMU_TIR_MEMBER
   MagicFormulaVersion version = MagicFormulaVersion::mf61;
-  int fittyp = 61;  // [MODEL] FITTYP as given: 61/62 MF 6.1, 6/21 MF 5.2
+  int fittyp = 61;  // [MODEL] FITTYP as given: 61/62 MF 6.1, 6/21 MF 5.2 (6 for PROPERTY_FILE_FORMAT = 'PAC2002')
+  TireSide side = TireSide::left;  // [MODEL] TYRESIDE, MF-Tyre's default LEFT when the file omits it
 
   bool operator==(const MagicFormulaCoefficientSet&) const = default;
 };

@@ -79,9 +79,15 @@ class TireModelBase : public TireModel {
   }
   PerWheel<TireForces> forces(const PerWheel<TireInput>& inputs) const final {
     const Derived& self = *static_cast<const Derived*>(this);
-    return {self.evaluate(inputs[wheel::front_left], Axle::front),
-            self.evaluate(inputs[wheel::front_right], Axle::front), self.evaluate(inputs[wheel::rear_left], Axle::rear),
-            self.evaluate(inputs[wheel::rear_right], Axle::rear)};
+    return {self.evaluate_on_wheel(inputs[wheel::front_left], wheel::front_left),
+            self.evaluate_on_wheel(inputs[wheel::front_right], wheel::front_right),
+            self.evaluate_on_wheel(inputs[wheel::rear_left], wheel::rear_left),
+            self.evaluate_on_wheel(inputs[wheel::rear_right], wheel::rear_right)};
+  }
+  // The tire as mounted on wheel `wheel_index`: the same on every wheel of an axle unless the model
+  // declares its own (a .tir file describes one side of the car: MagicFormula6Tire mirrors the other).
+  TireForces evaluate_on_wheel(const TireInput& input, std::size_t wheel_index) const {
+    return static_cast<const Derived*>(this)->evaluate(input, axle_of(wheel_index));
   }
 };
 

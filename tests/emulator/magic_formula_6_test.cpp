@@ -122,6 +122,42 @@ TEST(MagicFormula6, TheTireModelTurnsIsoSignsIntoTheModelsAndIsMirrorSymmetric) 
   EXPECT_GE(a.lateral_relaxation_speed, 1.0) << "never slower than the linear range";
 }
 
+// A measured file is not symmetric: conicity and ply steer shift the curve (PHY1, PVY1), and the file
+// describes the tire on one side of the car (TYRESIDE). The other side's wheels carry its mirror image,
+// -Fy(-alpha), as MF-Tyre mounts them: at zero slip the two tires of an axle push against each other
+// with exactly opposite forces instead of both pushing the car sideways.
+TEST(MagicFormula6, TheWheelsOfTheOtherSideCarryTheMirrorImageOfTheFilesTire) {
+  MagicFormulaCoefficientSet measured = shipped();
+  measured.PHY1 = 0.004;
+  measured.PVY1 = 0.03;
+  for (const TireSide side : {TireSide::left, TireSide::right}) {
+    measured.side = side;
+    TireParameters parameters = shipped_tire();
+    parameters.tir = std::make_shared<const MagicFormulaCoefficientSet>(measured);
+    const MagicFormula6Tire tire{parameters};
+    const std::size_t described = side == TireSide::left ? wheel::front_left : wheel::front_right;
+    const std::size_t mirrored = side == TireSide::left ? wheel::front_right : wheel::front_left;
+    const TireInput straight = TireInput::from_slip(0.0, 0.0, 5000.0, 1.0);
+    const double shift = tire.evaluate_on_wheel(straight, described).lateral;
+    EXPECT_GT(std::abs(shift), 50.0) << "PVY1 = 0.03 pushes at zero slip";
+    EXPECT_EQ(tire.evaluate_on_wheel(straight, described).lateral, tire.forces(straight, Axle::front).lateral)
+        << "the described side is the file's tire";
+    EXPECT_EQ(tire.evaluate_on_wheel(straight, mirrored).lateral, -shift) << "the axle's two shifts cancel";
+    for (const double slip : {0.03, -0.08}) {
+      const TireInput input = TireInput::from_slip(0.05, slip, 4500.0, 1.0);
+      const TireInput opposite = TireInput::from_slip(0.05, -slip, 4500.0, 1.0);
+      const TireForces on_mirrored = tire.evaluate_on_wheel(input, mirrored);
+      const TireForces file = tire.forces(opposite, Axle::front);
+      EXPECT_EQ(on_mirrored.lateral, -file.lateral) << slip;
+      EXPECT_EQ(on_mirrored.longitudinal, file.longitudinal) << slip;
+      EXPECT_NE(on_mirrored.lateral, tire.forces(input, Axle::front).lateral) << "asymmetric: mirroring matters";
+    }
+    const PerWheel<TireForces> four = tire.forces(PerWheel<TireInput>{straight, straight, straight, straight});
+    EXPECT_EQ(four[wheel::front_left].lateral + four[wheel::front_right].lateral, 0.0);
+    EXPECT_EQ(four[wheel::rear_left].lateral + four[wheel::rear_right].lateral, 0.0);
+  }
+}
+
 // Road friction multiplies LMUX/LMUY: on mu = 0.4 the force peaks at 0.4 of the dry peak; a lifted
 // wheel or a road without friction gives nothing.
 TEST(MagicFormula6, RoadFrictionScalesThePeakAndNoLoadGivesNoForce) {

@@ -113,6 +113,57 @@ TEST(TirFile, Fittyp6And21AreMagicFormula52WithoutPky4) {
   EXPECT_EQ(parse_tir(minimal("FITTYP = 62"), "f.tir").coefficients.version, MagicFormulaVersion::mf61);
 }
 
+// ADAMS' PAC2002 files carry no FITTYP: their PROPERTY_FILE_FORMAT names the formula (MF 5.2). Another
+// format without FITTYP is refused where it is named, not read as the wrong formula.
+TEST(TirFile, Pac2002WithoutFittypIsMagicFormula52AndAnotherFormatIsRefused) {
+  std::string text = minimal("PROPERTY_FILE_FORMAT = 'PAC2002'\nUSE_MODE = 14");
+  text.replace(text.find("PKY4 = 2\n"), 9, "");
+  const TirFile file = parse_tir(text, "p.tir");
+  EXPECT_EQ(file.coefficients.version, MagicFormulaVersion::mf52);
+  EXPECT_EQ(parse_tir(write_tir(file.coefficients), "w.tir").coefficients, file.coefficients);
+  try {
+    parse_tir(minimal("PROPERTY_FILE_FORMAT = 'PAC94'"), "p.tir");
+    ADD_FAILURE() << "PAC94 read as a Magic Formula 5.2 / 6.1 file";
+  } catch (const TirFileError& error) {
+    EXPECT_NE(std::string(error.what()).find("p.tir:4:24: error: PROPERTY_FILE_FORMAT = 'PAC94' without FITTYP"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+// TYRESIDE says which side of the car the coefficients describe (the other side is mounted mirrored):
+// read, written back, MF-Tyre's LEFT when omitted, and a located error for anything else.
+TEST(TirFile, TyresideIsReadWrittenAndChecked) {
+  EXPECT_EQ(parse_tir(minimal(), "s.tir").coefficients.side, TireSide::left);
+  const TirFile right = parse_tir(minimal("FITTYP = 61\nTYRESIDE = 'Right'"), "s.tir");
+  EXPECT_EQ(right.coefficients.side, TireSide::right);
+  EXPECT_EQ(parse_tir(write_tir(right.coefficients), "w.tir").coefficients.side, TireSide::right);
+  try {
+    parse_tir(minimal("FITTYP = 61\nTYRESIDE = 'BOTH'"), "s.tir");
+    ADD_FAILURE() << "TYRESIDE = 'BOTH' accepted";
+  } catch (const TirFileError& error) {
+    EXPECT_NE(std::string(error.what()).find("s.tir:5:12: error: TYRESIDE = 'BOTH': expected 'LEFT' or 'RIGHT'"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+// Keys and sections that MF-Tyre 6.1 files from fitting tools carry for ADAMS and the vertical and
+// structural models: the known ones are not reported as unknown (a real file would print a screenful);
+// a section this model does not compute gets one line.
+TEST(TirFile, TheKeysOfFilesFromOtherToolsAreKnownNotUnknown) {
+  const TirFile file = parse_tir(
+      minimal("FITTYP = 61\nUSER_SUB_ID = 815\nN_TIRE_STATES = 4\nHMAX_LOCAL = 0.00025\nTIME_SWITCH_INTEG = 0.1\n"
+              "[UNITS]\nLENGTH = 'meter'\nPRESSURE = 'pascal'\n[INERTIA]\nMASS = 17.4\nIXX = 0.4") +
+          "[VERTICAL_FORCE_RANGE]\nFZMIN = 0\n",
+      "o.tir");
+  ASSERT_EQ(file.warnings.size(), 2U);
+  EXPECT_EQ(file.warnings[0],
+            "o.tir:12: warning: section [INERTIA] is not used by this tire model (not modelled); ignored");
+  EXPECT_EQ(file.warnings[1],
+            "o.tir:29: warning: section [VERTICAL_FORCE_RANGE] is not used by this tire model (not modelled); ignored");
+}
+
 // A preset names its .tir file, so the file is an input like any other: a device would be read for
 // ever and a huge file would be held in memory whole. Both are refused before a byte is read.
 TEST(TirFile, ADeviceOrAFileOverTheLimitIsRefusedBeforeItIsRead) {

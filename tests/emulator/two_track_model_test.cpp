@@ -233,6 +233,30 @@ TEST(TwoTrackModel, FreeRollingWithoutLossesKeepsItsSpeed) {
   }
 }
 
+// A car on measured tires runs straight: the conicity and ply-steer shifts of a .tir file (here 3 % of
+// the load as PVY1 and a 0.004 rad PHY1: 217 N per front tire at zero slip) cancel across each axle
+// because the right wheels carry the mirror image of the file's left tire. Mounted unmirrored, all
+// four push the same way: the car drifted 0.16 m and turned 0.42 deg in these 5 s.
+TEST(TwoTrackModel, ACarOnAsymmetricMeasuredTiresRunsStraightWithTheOtherSideMirrored) {
+  VehicleParameters parameters = preset("volvo_s90");
+  ASSERT_EQ(parameters.tires.model, TireModelKind::magic_formula_6);
+  MagicFormulaCoefficientSet measured = *parameters.tires.tir;
+  measured.PHY1 = 0.004;
+  measured.PVY1 = 0.03;
+  parameters.tires.tir = std::make_shared<const MagicFormulaCoefficientSet>(measured);
+  Vehicle vehicle{parameters};
+  vehicle.reset(80.0 / 3.6);
+  VehicleInputs inputs;
+  inputs.direction = DirectionRequest::neutral;
+  for (int i = 0; i < 5000; ++i) vehicle.step(inputs);
+  const VehicleOutputs& outputs = vehicle.outputs();
+  EXPECT_LT(std::abs(outputs.position_y), 1e-9) << "m after 5 s at 80 km/h";
+  EXPECT_LT(std::abs(outputs.heading), 1e-12) << "rad";
+  EXPECT_NEAR(outputs.tire_lateral_force[wheel::front_left], -outputs.tire_lateral_force[wheel::front_right], 1e-6)
+      << "the axle's two tires push against each other";
+  EXPECT_GT(std::abs(outputs.tire_lateral_force[wheel::front_left]), 50.0) << "N: the shift is there";
+}
+
 // Locked wheels slide: the whole vehicle's weight times mu decelerates it (plus drag and rolling
 // resistance, removed here). Dugoff presets: a locked Dugoff tire gives exactly mu*Fz. (The saturating
 // tire of seed 001 reaches mu*Fz only asymptotically, the Magic Formula's sliding value is below its
