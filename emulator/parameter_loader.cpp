@@ -20,6 +20,7 @@ namespace hilemu::emulator {
 namespace {
 
 constexpr double rpm = 2.0 * std::numbers::pi / 60.0;  // rad/s per rpm
+constexpr double degree = std::numbers::pi / 180.0;    // rad per deg
 constexpr double bar = 1.0e5;                          // Pa per bar
 
 // The physical range a key's value must lie in, in the unit of the file. Wide enough for every real
@@ -47,6 +48,7 @@ bool all_wheel_drive(const VehicleParameters& p) { return p.powertrain.layout ==
 bool explicit_tire_stiffness(const VehicleParameters& p) {
   return p.tires.model != TireModelKind::magic_formula && p.tires.model != TireModelKind::magic_formula_6;
 }
+bool camber_sensitive_tire(const VehicleParameters& p) { return p.tires.model == TireModelKind::magic_formula_6; }
 bool limited_slip_front(const VehicleParameters& p) {
   return p.powertrain.differential.front.kind == DifferentialKind::limited_slip;
 }
@@ -61,6 +63,7 @@ struct NumberField {
   Range range;
   double scale = 1.0;  // file unit -> SI
   Applies applies = always;
+  bool required = true;  // false: may be left out where it applies (the member keeps its default)
 };
 
 struct ArrayField {
@@ -70,6 +73,7 @@ struct ArrayField {
   Range range;  // of every element
   double scale = 1.0;
   Applies applies = always;
+  bool required = true;
 };
 
 // clang-format off
@@ -104,6 +108,10 @@ const std::vector<NumberField>& number_fields() {
       HILEMU_FIELD("suspension", "rebound_travel_front_m", suspension.rebound_travel_front, within("m", 0.005, 1.0)),
       HILEMU_FIELD("suspension", "rebound_travel_rear_m", suspension.rebound_travel_rear, within("m", 0.005, 1.0)),
       HILEMU_FIELD("suspension", "travel_stop_stiffness_n_per_m", suspension.travel_stop_stiffness, within("N/m", 1e3, 1e9)),
+      HILEMU_FIELD("suspension", "static_camber_front_deg", suspension.static_camber_front, within("deg", -10.0, 10.0), degree, camber_sensitive_tire, false),
+      HILEMU_FIELD("suspension", "static_camber_rear_deg", suspension.static_camber_rear, within("deg", -10.0, 10.0), degree, camber_sensitive_tire, false),
+      HILEMU_FIELD("suspension", "roll_camber_front", suspension.roll_camber_front, within("deg/deg", -1.0, 1.5), 1.0, camber_sensitive_tire, false),
+      HILEMU_FIELD("suspension", "roll_camber_rear", suspension.roll_camber_rear, within("deg/deg", -1.0, 1.5), 1.0, camber_sensitive_tire, false),
 
       HILEMU_FIELD("wheels", "radius_m", wheels.radius, within("m", 0.1, 1.5)),
       HILEMU_FIELD("wheels", "inertia_front_kg_m2", wheels.inertia_front, within("kg m^2", 0.01, 500.0)),
@@ -316,7 +324,7 @@ class Reader {
         fail(value, path + ": not used with this vehicle's " + context(field.table) + "; remove it");
       return nullptr;
     }
-    if (value == nullptr) fail(anchor(field.table), "missing key '" + path + "'");
+    if (value == nullptr && field.required) fail(anchor(field.table), "missing key '" + path + "'");
     return value;
   }
 
@@ -401,6 +409,7 @@ class Reader {
   static std::string context(std::string_view table) {
     if (table.starts_with("powertrain.")) return "powertrain.type";
     if (table == "tires") return "tires.model";
+    if (table == "suspension") return "tires.model (only a Magic Formula 5.2 / 6.1 tire responds to camber)";
     if (table == "differential") return "differential.front / differential.rear";
     return "powertrain.layout";
   }

@@ -129,6 +129,14 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   c.hold_stiffness = parameters.brakes.hold_stiffness;
   c.hold_damping = parameters.brakes.hold_damping;
   c.park_torque = parameters.brakes.park_holding_torque;
+  // ISO inclination: a negative camber (top towards the car) leans a left wheel's top to the right (+)
+  // and a right wheel's to the left (-); body roll (right side down) leans both to the right.
+  const double front_camber = suspension.static_camber_front, rear_camber = suspension.static_camber_rear;
+  c.inclination_static = {-front_camber, front_camber, -rear_camber, rear_camber};
+  c.inclination_per_roll = {suspension.roll_camber_front, suspension.roll_camber_front, suspension.roll_camber_rear,
+                            suspension.roll_camber_rear};
+  c.camber = front_camber != 0.0 || rear_camber != 0.0 || suspension.roll_camber_front != 0.0 ||
+             suspension.roll_camber_rear != 0.0;
   reset(0.0);
 }
 
@@ -259,7 +267,7 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   // Tires: the steady-state forces the slip asks for, then what each carcass (the tire's own state)
   // transmits and how its deflection moves.
   const two_track::WheelSlip slip =
-      two_track::wheel_slip(c, context, vx, vy, r, wheel_speeds, sin_steer, cos_steer, load);
+      two_track::wheel_slip(c, context, vx, vy, r, wheel_speeds, sin_steer, cos_steer, load, x[roll]);
   const PerWheel<TireForces> steady = tire.forces(slip.tire_input);
   PerWheel<ContactForce> force;
   PerWheel<double> limit;  // N, the friction circle of each tire (mu Fz, or the tire model's own peak)

@@ -51,6 +51,14 @@ struct SuspensionParameters {
   double rebound_travel_front = 0.0;   // m
   double rebound_travel_rear = 0.0;    // m
   double travel_stop_stiffness = 0.0;  // N/m, per wheel, bump and rebound stops
+  // Camber, for the tire models that respond to it (Magic Formula 5.2 / 6.1; optional, default 0). The
+  // static camber of both wheels of an axle, negative with the top of the wheel towards the car (the
+  // usual setting); the roll camber, the camber change relative to the road per unit of body roll: 1 =
+  // the wheel leans with the body, 0 = it stays upright (docs/model.md section 7, "Camber").
+  double static_camber_front = 0.0;  // rad
+  double static_camber_rear = 0.0;   // rad
+  double roll_camber_front = 0.0;    // rad/rad
+  double roll_camber_rear = 0.0;     // rad/rad
 };
 
 struct WheelParameters {

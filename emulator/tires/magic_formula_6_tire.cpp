@@ -223,9 +223,12 @@ TireForces MagicFormula6Tire::evaluate(const TireInput& input, Axle) const {
   const double inverse_speed = 1.0 / input.reference_speed;
   const double slip_ratio = input.slip_velocity_longitudinal * inverse_speed;
   const double tan_slip_angle = -input.slip_velocity_lateral * inverse_speed;  // ISO alpha*
-  // No camber: the vehicle has none yet (docs/model.md section 7).
+  // At exactly zero camber (a car without camber settings) the formula without its camber terms, the
+  // same bits for less work.
   const MagicFormulaSlipForces f =
-      formula_.evaluate_without_camber(slip_ratio, tan_slip_angle, input.vertical_force, input.friction);
+      input.camber == 0.0
+          ? formula_.evaluate_without_camber(slip_ratio, tan_slip_angle, input.vertical_force, input.friction)
+          : formula_.evaluate(slip_ratio, tan_slip_angle, input.camber, input.vertical_force, input.friction);
   // Secant ratios against the slopes at zero slip at this load (at least 1: the carcass never
   // relaxes slower than in the linear range, also where a shift term makes a force at zero slip).
   constexpr double force_floor = 1e-6;  // N

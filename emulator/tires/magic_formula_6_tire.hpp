@@ -74,12 +74,13 @@ class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
 
   // The tire as the file describes it (TYRESIDE's side of the car).
   TireForces evaluate(const TireInput& input, Axle axle) const;
-  // On a wheel of the other side the mirror image: -Fy(-alpha) (MF-Tyre's mounting rule), so that the
+  // On a wheel of the other side the mirror image: -Fy(-alpha, -gamma) (MF-Tyre's mounting rule), so that the
   // shifts of a measured file (conicity, ply steer) cancel across an axle.
   TireForces evaluate_on_wheel(const TireInput& input, std::size_t wheel_index) const {
     if (!mirrored_[wheel_index]) return evaluate(input, axle_of(wheel_index));
     TireInput mirror = input;
     mirror.slip_velocity_lateral = -input.slip_velocity_lateral;
+    mirror.camber = -input.camber;
     TireForces forces = evaluate(mirror, axle_of(wheel_index));
     forces.lateral = -forces.lateral;
     return forces;

@@ -22,6 +22,9 @@ struct TireInput {
   double reference_speed = 1.0;             // m/s, > 0
   double vertical_force = 0.0;              // N, >= 0
   double friction = 1.0;                    // peak road friction coefficient mu
+  // rad, the wheel's inclination to the road normal in ISO signs (positive: the top of the wheel leans to
+  // the right); only the Magic Formula 5.2 / 6.1 responds to it.
+  double camber = 0.0;
 
   // An input with the slips themselves (reference speed 1 m/s).
   static TireInput from_slip(double slip_ratio, double tan_slip_angle, double vertical_force, double friction) {

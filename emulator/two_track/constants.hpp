@@ -32,6 +32,10 @@ struct Constants {
   double inverse_peak_slip, static_friction_speed;  // falling force-slip curves at low speed
   double pneumatic_trail, mechanical_trail;
   double hold_stiffness, hold_damping, park_torque;
+  // Camber in the tire's ISO signs: gamma = inclination_static + inclination_per_roll * roll (the static
+  // camber turned into ISO per side, the roll camber the same on both sides: the wheels lean with the body).
+  bool camber;  // any of them non-zero (else every wheel's camber stays an exact 0)
+  PerWheel<double> inclination_static, inclination_per_roll;
 };
 
 // Held over one sub-step.

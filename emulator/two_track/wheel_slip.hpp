@@ -22,10 +22,10 @@ struct WheelSlip {
   PerWheel<double> rolling_speed;  // m/s, |wheel-centre velocity along the wheel|
 };
 
-// `wheel_speed`: rim angular speeds, rad/s; `load`: vertical loads, N.
+// `wheel_speed`: rim angular speeds, rad/s; `load`: vertical loads, N; `roll`: body roll, rad.
 inline WheelSlip wheel_slip(const Constants& c, const StageContext& context, double vx, double vy, double r,
                             const PerWheel<double>& wheel_speed, const PerWheel<double>& sin_steer,
-                            const PerWheel<double>& cos_steer, const PerWheel<double>& load) {
+                            const PerWheel<double>& cos_steer, const PerWheel<double>& load, double roll) {
   using namespace wheel_pair;
   WheelSlip slip;
   for (std::size_t first = 0; first < wheel::count; first += 2) {
@@ -53,6 +53,11 @@ inline WheelSlip wheel_slip(const Constants& c, const StageContext& context, dou
       const std::size_t i = first + lane;
       slip.tire_input[i] = {slip_velocity_x[lane], slip_velocity_y[lane], reference[lane], load[i],
                             context.friction[i]};
+    }
+  }
+  if (c.camber) {
+    for (std::size_t i = 0; i < wheel::count; ++i) {
+      slip.tire_input[i].camber = c.inclination_static[i] + c.inclination_per_roll[i] * roll;
     }
   }
   return slip;

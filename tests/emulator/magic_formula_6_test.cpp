@@ -232,6 +232,27 @@ TEST(MagicFormula6, CamberGivesAThrustTowardsTheLeanSide) {
   EXPECT_GT(formula.evaluate(0.0, 0.0, -0.03, 5000.0, 1.0).lateral, 50.0);
 }
 
+// The tire model hands the wheel's camber to the formula (ISO signs, the model's tan(alpha) turned
+// into the file's alpha*); on a wheel of the other side the camber is mirrored with the slip angle, so
+// a camber leaning both wheels' tops to the right pushes both to the right.
+TEST(MagicFormula6, TheWheelsCamberReachesTheFormulaAndIsMirroredOnTheOtherSide) {
+  const MagicFormula6Tire tire{shipped_tire()};
+  TireInput input = TireInput::from_slip(0.02, 0.04, 5200.0, 0.9);
+  input.camber = 0.03;
+  const MagicFormulaSlipForces f = tire.formula().evaluate(0.02, -0.04, 0.03, 5200.0, 0.9);
+  const TireForces left = tire.evaluate_on_wheel(input, wheel::front_left);
+  EXPECT_EQ(left.lateral, f.lateral);
+  EXPECT_EQ(left.longitudinal, f.longitudinal);
+  const MagicFormulaSlipForces mirror = tire.formula().evaluate(0.02, 0.04, -0.03, 5200.0, 0.9);
+  const TireForces right = tire.evaluate_on_wheel(input, wheel::front_right);
+  EXPECT_EQ(right.lateral, -mirror.lateral);
+  EXPECT_EQ(right.longitudinal, mirror.longitudinal);
+  TireInput lean = TireInput::from_slip(0.0, 0.0, 5000.0, 1.0);
+  lean.camber = 0.03;  // both tops to the right
+  EXPECT_LT(tire.evaluate_on_wheel(lean, wheel::front_left).lateral, -50.0);
+  EXPECT_LT(tire.evaluate_on_wheel(lean, wheel::front_right).lateral, -50.0);
+}
+
 // MF 5.2 (FITTYP 6) differs in the camber terms: the shift is PHY3 gamma, not Kyg0 gamma / Kya.
 TEST(MagicFormula6, Mf52UsesItsOwnCamberShift) {
   MagicFormulaCoefficientSet c = shipped();

@@ -208,6 +208,20 @@ EditedPreset preset_with(const std::string& key, const std::string& value) {
       return {text.replace(position, length, value), line};
     }
   }
+  // No shipped car sets camber (their validation is without it): its optional keys are checked on
+  // volvo_s90, whose Magic Formula tire responds to camber.
+  if (key.find("camber") != std::string::npos) {
+    std::string text = preset_text("volvo_s90");
+    const std::string table = "[suspension]\n";
+    text.insert(text.find(table) + table.size(),
+                "static_camber_front_deg = -0.5\nstatic_camber_rear_deg = -1.0\nroll_camber_front = 0.8\n"
+                "roll_camber_rear = 0.6\n");
+    const auto [position, length] = value_of(text, key.substr(0, dot), key.substr(dot + 1));
+    if (position != std::string::npos) {
+      const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
+      return {text.replace(position, length, value), line};
+    }
+  }
   ADD_FAILURE() << "no shipped preset has " << key;
   return {};
 }
@@ -392,6 +406,20 @@ TEST(ParameterValidation, CrossFieldProblemsCarryTheLineOfTheirKey) {
   EXPECT_NE(error_of(text).find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << error_of(text);
   EXPECT_NE(error_of(text).find(": error: integration.max_internal_step_s: 0.005 s is too long"), std::string::npos)
       << error_of(text);
+}
+
+// Camber changes nothing on a tire model without camber sensitivity (Dugoff, saturating, seed 002's
+// Magic Formula): set there it would be silently ignored, so it is refused at its line.
+TEST(ParameterLoader, CamberIsRefusedForATireModelThatDoesNotRespondToIt) {
+  std::string text = preset_text("semar_t");
+  const std::string table = "[suspension]\n";
+  text.insert(text.find(table) + table.size(), "static_camber_front_deg = -1.0\n");
+  const std::string message = error_of(text);
+  EXPECT_EQ(message.find("bad.toml:" + std::to_string(line_of(text, "static_camber_front_deg")) + ":"), 0U) << message;
+  EXPECT_NE(message.find("suspension.static_camber_front_deg: not used with this vehicle's tires.model (only a Magic "
+                         "Formula 5.2 / 6.1 tire responds to camber); remove it"),
+            std::string::npos)
+      << message;
 }
 
 TEST(PresetLookup, FindsByNameByPathAndInTheGivenDirectoriesInOrder) {

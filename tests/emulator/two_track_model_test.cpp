@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numbers>
@@ -255,6 +256,52 @@ TEST(TwoTrackModel, ACarOnAsymmetricMeasuredTiresRunsStraightWithTheOtherSideMir
   EXPECT_NEAR(outputs.tire_lateral_force[wheel::front_left], -outputs.tire_lateral_force[wheel::front_right], 1e-6)
       << "the axle's two tires push against each other";
   EXPECT_GT(std::abs(outputs.tire_lateral_force[wheel::front_left]), 50.0) << "N: the shift is there";
+}
+
+// Negative static camber leans each wheel's top towards the car, and a Magic Formula tire pushes
+// towards the side it leans to (PKY6 < 0: 0.9 Fz per rad): both tires of an axle push inwards, equally,
+// so the car still runs exactly straight while they preload the axle.
+TEST(TwoTrackModel, NegativeStaticCamberPushesBothTiresOfAnAxleInwardsAndTheCarRunsStraight) {
+  VehicleParameters parameters = preset("volvo_s90");
+  parameters.suspension.static_camber_front = -1.0 * std::numbers::pi / 180.0;
+  parameters.suspension.static_camber_rear = -1.5 * std::numbers::pi / 180.0;
+  Vehicle vehicle{parameters};
+  vehicle.reset(80.0 / 3.6);
+  VehicleInputs inputs;
+  inputs.direction = DirectionRequest::neutral;
+  for (int i = 0; i < 3000; ++i) vehicle.step(inputs);
+  const VehicleOutputs& outputs = vehicle.outputs();
+  EXPECT_EQ(outputs.position_y, 0.0);
+  EXPECT_EQ(outputs.heading, 0.0);
+  for (const std::size_t left : {wheel::front_left, wheel::rear_left}) {
+    const double inward_left = -outputs.tire_lateral_force[left];  // towards the car: -y on the left
+    const double inward_right = outputs.tire_lateral_force[left + 1];
+    EXPECT_GT(inward_left, 0.0) << left;
+    EXPECT_EQ(inward_left, inward_right) << left;
+  }
+  // 0.9 Fz per rad at about 5000 N: about 80 N at 1 deg (the carcass transmits the steady force).
+  EXPECT_NEAR(-outputs.tire_lateral_force[wheel::front_left],
+              0.9 * outputs.tire_vertical_force[wheel::front_left] * (std::numbers::pi / 180.0), 20.0);
+}
+
+// Roll camber: in a turn the body rolls outwards and a wheel that leans with it (roll camber > 0) leans
+// its top out of the turn, so its camber thrust points out of the turn too. On the front axle that
+// takes grip from the front: the car understeers more and yaws less at the same steering; on the rear
+// axle it takes grip from the rear: the car yaws more.
+TEST(TwoTrackModel, RollCamberOnTheFrontAxleAddsUndersteerAndOnTheRearTakesItAway) {
+  const VehicleParameters upright = preset("volvo_s90");
+  VehicleParameters front = upright, rear = upright;
+  front.suspension.roll_camber_front = 0.8;
+  rear.suspension.roll_camber_rear = 0.8;
+  const double speed = 20.0, wheel_angle = 0.6;  // about 4 m/s^2
+  const SteadyState base = steady_cornering(upright, ModelKind::two_track, speed, wheel_angle);
+  const SteadyState with_front = steady_cornering(front, ModelKind::two_track, speed, wheel_angle);
+  const SteadyState with_rear = steady_cornering(rear, ModelKind::two_track, speed, wheel_angle);
+  EXPECT_GT(base.lateral_acceleration, 3.0);
+  EXPECT_LT(with_front.yaw_rate, 0.99 * base.yaw_rate);
+  EXPECT_GT(with_rear.yaw_rate, 1.01 * base.yaw_rate);
+  std::printf("yaw rate at %.2f m/s^2: upright %.5f, front roll camber 0.8 %.5f, rear %.5f rad/s\n",
+              base.lateral_acceleration, base.yaw_rate, with_front.yaw_rate, with_rear.yaw_rate);
 }
 
 // Locked wheels slide: the whole vehicle's weight times mu decelerates it (plus drag and rolling
