@@ -277,6 +277,7 @@ void BicycleModel::fill_outputs() const {
     o.slip_angle[i] = front ? (vx * delta - (state_[lateral_velocity] + c.front * r)) / speed
                             : -(state_[lateral_velocity] - c.rear * r) / speed;
     o.slip_ratio[i] = 0.0;
+    o.camber[i] = 0.0;
     o.brake_pressure[i] = brakes_.pressure()[i];
     o.brake_torque[i] = brakes_.capacity(i) > 0.0
                             ? std::abs(detail.brake_force) * radius *

@@ -326,6 +326,7 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
       const double display =
           1.0 / std::max(std::max(slip.rolling_speed[i], sliding * two_track::inverse_slip_limit), slip_display_speed);
       detail->slip_ratio[i] = input.slip_velocity_longitudinal * display;
+      detail->camber[i] = input.camber;
       detail->tan_slip_angle[i] = input.slip_velocity_lateral * display;
     }
     detail->longitudinal_acceleration = rate[longitudinal_velocity] - r * vy;
@@ -420,6 +421,7 @@ void TwoTrackModel::fill_outputs() const {
     o.suspension_travel[i] = detail.suspension_travel[i];
     o.slip_angle[i] = portable::atan(detail.tan_slip_angle[i]);
     o.slip_ratio[i] = detail.slip_ratio[i];
+    o.camber[i] = detail.camber[i];
     o.brake_pressure[i] = brakes_.pressure()[i];
     o.brake_torque[i] = detail.brake_torque[i];
     o.drive_torque[i] = detail.drive_torque[i];

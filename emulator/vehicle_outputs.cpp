@@ -53,6 +53,7 @@ constexpr std::array signals{
     HILEMU_PER_WHEEL(tire_vertical_force, "N"),
     HILEMU_PER_WHEEL(slip_angle, "rad"),
     HILEMU_PER_WHEEL(slip_ratio, "-"),
+    HILEMU_PER_WHEEL(camber, "rad"),
     HILEMU_PER_WHEEL(brake_pressure, "Pa"),
     HILEMU_PER_WHEEL(brake_torque, "N*m"),
     HILEMU_PER_WHEEL(drive_torque, "N*m"),

@@ -50,6 +50,7 @@ struct VehicleOutputs {
   PerWheel<double> tire_vertical_force{};      // N, never negative (0 = wheel lifted)
   PerWheel<double> slip_angle{};               // rad, positive produces positive lateral force
   PerWheel<double> slip_ratio{};               // -, (omega*R - vx_wheel)/|vx_wheel| (transient), positive driving
+  PerWheel<double> camber{};  // rad, the wheel's inclination to the road normal, ISO: positive leans its top right
 
   // Brakes and powertrain
   PerWheel<double> brake_pressure{};  // Pa, wheel-cylinder pressure applied

@@ -55,7 +55,7 @@ struct StageContext {
 // Everything the outputs need besides the state.
 struct Detail {
   PerWheel<double> longitudinal_force, lateral_force, vertical_force, brake_torque, drive_torque, road_wheel_angle;
-  PerWheel<double> slip_ratio, tan_slip_angle, suspension_travel;
+  PerWheel<double> slip_ratio, tan_slip_angle, suspension_travel, camber;
   double longitudinal_acceleration, lateral_acceleration, specific_force_x, specific_force_y;
   double torsion_bar, assist, kingpin_torque;
   double aero_longitudinal, aero_lateral;

@@ -273,6 +273,8 @@ TEST(TwoTrackModel, NegativeStaticCamberPushesBothTiresOfAnAxleInwardsAndTheCarR
   const VehicleOutputs& outputs = vehicle.outputs();
   EXPECT_EQ(outputs.position_y, 0.0);
   EXPECT_EQ(outputs.heading, 0.0);
+  EXPECT_DOUBLE_EQ(outputs.camber[wheel::front_left], 1.0 * std::numbers::pi / 180.0) << "ISO: top leaning right";
+  EXPECT_DOUBLE_EQ(outputs.camber[wheel::rear_right], -1.5 * std::numbers::pi / 180.0);
   for (const std::size_t left : {wheel::front_left, wheel::rear_left}) {
     const double inward_left = -outputs.tire_lateral_force[left];  // towards the car: -y on the left
     const double inward_right = outputs.tire_lateral_force[left + 1];
@@ -603,7 +605,7 @@ TEST(VehicleOutputs, SignalTableNamesEveryFieldOnceWithAUnit) {
     EXPECT_TRUE(names.insert(signal.name).second) << signal.name;
     EXPECT_FALSE(signal.unit.empty()) << signal.name;
   }
-  EXPECT_EQ(names.size(), 1u + 4 * 3 + 10 + 4 + 3 + 5 + 4 * 8 + 2 + 2);
+  EXPECT_EQ(names.size(), 1u + 4 * 3 + 10 + 4 + 3 + 5 + 4 * 9 + 2 + 2);
   VehicleOutputs outputs;
   outputs.tire_vertical_force[wheel::rear_right] = 1234.5;
   outputs.gear = 3;
