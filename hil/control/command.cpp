@@ -325,6 +325,7 @@ void answer_read(const Session& session, Command& command, std::uint64_t tick) {
   status.state = values.state;
   status.scenario = session.scenario_drive();
   status.scenario_running = session.scenario_running();
+  status.scenario_between_runs = session.between_runs();
   status.scenario_runs = session.scenario_run_ticks().size();
   status.model_steps = session.model_steps();
   status.frames_received = status.frames_rejected = status.frames_sent = 0;
@@ -360,6 +361,7 @@ std::string format_answer(const Command& command) {
         answer["scenario"] = {{"name", status.scenario->name},
                               {"running", status.scenario_running},
                               {"finished", !status.scenario_running},
+                              {"between_runs", status.scenario_between_runs},
                               {"runs", status.scenario_runs}};
       } else {
         answer["scenario"] = nullptr;

@@ -63,7 +63,8 @@ struct StatusSnapshot {
   double simulated_time = 0.0;                    // s, at the end of the tick
   std::shared_ptr<const ScenarioDrive> scenario;  // null: none (a copy of the session's: no allocation)
   bool scenario_running = false;
-  std::uint64_t scenario_runs = 0;  // runs begun
+  bool scenario_between_runs = false;  // a run over and analysed, the next not begun (Session::between_runs)
+  std::uint64_t scenario_runs = 0;     // runs begun
   std::uint64_t model_steps = 0;
   std::uint64_t frames_received = 0;
   std::uint64_t frames_rejected = 0;

@@ -6,11 +6,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 #include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include "emulator/manoeuvres/runner.hpp"
 #include "emulator/manoeuvres/scenarios.hpp"
@@ -19,6 +22,7 @@
 #include "tests/hilemu/replay_support.hpp"
 #include "tests/hilemu/scenario_pause.hpp"
 #include "tests/hilemu/silent_bus.hpp"
+#include "hil/control/command.hpp"
 #include "hil/live/live_runner.hpp"
 #include "hil/replay/recording.hpp"
 
@@ -254,6 +258,39 @@ TEST(LiveScenario, ARunIsAnalysedOffTheLoopsThreadDuringThePauseToTheSameMetrics
       EXPECT_EQ(metrics[0][i].value, metrics[1][i].value) << metrics[0][i].name;
     }
   }
+}
+
+// A test script driving a series through the control socket must tell a run in progress from the
+// pause after it (the car held, the run being analysed): status says so in scenario.between_runs.
+TEST(LiveScenario, ControlStatusTellsThePauseBetweenRunsFromARunInProgress) {
+  SetupOptions options = scenario_setup("step_steer");
+  options.between_runs = 0.25;
+  const hil::Setup setup = load_setup(options);
+  auto session = setup.make_session();
+  auto status_of = [&](std::uint64_t tick) {
+    std::string id;
+    std::unique_ptr<control::Command> command = control::parse_command("{\"command\": \"status\"}", setup, id);
+    control::answer_read(*session, *command, tick);
+    return nlohmann::json::parse(control::format_answer(*command)).at("scenario");
+  };
+  std::uint64_t tick = 0;
+  session->tick(tick++, {});
+  const nlohmann::json driving = status_of(tick - 1);
+  EXPECT_EQ(driving.at("running"), true) << driving.dump();
+  EXPECT_EQ(driving.at("between_runs"), false) << driving.dump();
+  EXPECT_EQ(driving.at("runs"), 1) << driving.dump();
+  while (!session->between_runs() && tick < 100'000) session->tick(tick++, {});
+  ASSERT_TRUE(session->between_runs());
+  const nlohmann::json pause = status_of(tick - 1);
+  EXPECT_EQ(pause.at("between_runs"), true) << pause.dump();
+  EXPECT_EQ(pause.at("runs"), 1) << pause.dump();
+  while (!session->manoeuvre_finished() && tick < 100'000) session->tick(tick++, {});
+  const nlohmann::json done = status_of(tick - 1);
+  EXPECT_EQ(done.at("between_runs"), false) << done.dump();
+  EXPECT_EQ(done.at("finished"), true) << done.dump();
+  std::printf("status: driving %s; pause %s; done %s\n", driving.dump().c_str(), pause.dump().c_str(),
+              done.dump().c_str());
+  session->finish();
 }
 
 // A series live (FMVSS 126, six SIS runs, A, both SWD series): the session resets the vehicle between
