@@ -177,6 +177,10 @@ void Session::hold_one_step() {
 
 void Session::pause_one_step(std::uint64_t index) {
   hold_one_step();
+  // The next run's buffers sized a slice per pause tick (39 series x 256 entries: 80 kB), not all at
+  // its first tick.
+  constexpr std::size_t presize_per_tick = 256;
+  recorder_.presize(presize_per_tick);
   if (index + 1 < next_run_tick_) return;
   // As a run ends: at the end of the tick before the next one's first (or the series' end).
   settle_analysis();

@@ -24,14 +24,14 @@ ManoeuvreDriver::ManoeuvreDriver(const Manoeuvre& manoeuvre, const VehicleParame
                                  const SpeedControllerSettings& speed_controller, std::shared_ptr<const Road> road,
                                  double dt)
     : manoeuvre_(manoeuvre),
-      parameters_(parameters),
+      parameters_(&parameters),
       speed_settings_(speed_controller),
       layout_(road ? std::move(road) : manoeuvre.road_layout),
       dt_(dt),
-      speed_controller_(parameters_, speed_settings_) {}
+      speed_controller_(parameters, speed_settings_) {}
 
 void ManoeuvreDriver::reset(const VehicleOutputs& outputs) {
-  speed_controller_ = SpeedController(parameters_, speed_settings_);
+  speed_controller_ = SpeedController(*parameters_, speed_settings_);
   follower_.reset();
   stability_.reset();
   anti_lock_.reset();
@@ -42,7 +42,7 @@ void ManoeuvreDriver::reset(const VehicleOutputs& outputs) {
   // A road layout (the run's, else the manoeuvre's own) is looked up under the wheels each step;
   // without one the road stays exactly manoeuvre.road.
   if (layout_) {
-    road_.emplace(layout_, parameters_);
+    road_.emplace(layout_, *parameters_);
     road_->reset(outputs);
     road_conditions_ = road_->conditions();
   }
@@ -80,13 +80,13 @@ bool ManoeuvreDriver::begin_next_phase(const VehicleOutputs& entry) {
   }
   if (const auto* follow = std::get_if<FollowPath>(&phase.steering)) {
     if (!follower_ || &follower_->path() != follow->path.get()) {
-      follower_ = std::make_unique<PathFollower>(follow->path, parameters_, follow->settings);
+      follower_ = std::make_unique<PathFollower>(follow->path, *parameters_, follow->settings);
       follower_->reset(entry);
     }
   }
   anti_lock_.reset();
   if (const auto* step = std::get_if<PedalStep>(&phase.longitudinal); step && step->anti_lock) {
-    anti_lock_.emplace(parameters_, step->anti_lock_settings);
+    anti_lock_.emplace(*parameters_, step->anti_lock_settings);
   }
   target_now_ = target_ahead_ = ProfileSample{};
   steps_ = std::max(0LL, std::llround(phase.duration / dt_));

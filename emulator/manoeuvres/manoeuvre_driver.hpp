@@ -34,7 +34,9 @@ namespace hilemu::emulator::manoeuvres {
 
 class ManoeuvreDriver {
  public:
-  // The manoeuvre must outlive the driver. `road`: replaces the manoeuvre's own (hilemu scenario --road).
+  // The manoeuvre and the parameters must outlive the driver (a live series builds one per run, in a
+  // tick: a copy of the parameters there cost hundreds of allocations). `road`: replaces the
+  // manoeuvre's own (hilemu scenario --road).
   ManoeuvreDriver(const Manoeuvre& manoeuvre, const VehicleParameters& parameters,
                   const SpeedControllerSettings& speed_controller, std::shared_ptr<const Road> road, double dt);
 
@@ -74,7 +76,7 @@ class ManoeuvreDriver {
   };
 
   const Manoeuvre& manoeuvre_;
-  VehicleParameters parameters_;
+  const VehicleParameters* parameters_;
   SpeedControllerSettings speed_settings_;
   std::shared_ptr<const Road> layout_;
   double dt_;

@@ -49,6 +49,10 @@ void resize(Recording& recording, std::size_t samples) {
   recording.phase.resize(samples);
 }
 
+void grow_within_capacity(auto& series, std::size_t count) {
+  if (series.size() < series.capacity()) series.resize(std::min(series.capacity(), series.size() + count));
+}
+
 void store(Recording& recording, std::size_t at, const DriverCommand& command, const VehicleOutputs& outputs) {
   recording.time[at] = outputs.time;
   recording.target_speed[at] = command.target_speed;
@@ -105,6 +109,17 @@ void RunRecorder::begin(const Manoeuvre& manoeuvre, double dt, std::size_t max_r
   // filled in when the run enters and leaves the phase.
   for (const Phase& phase : manoeuvre.phases) recording_.phases.push_back({phase.name, 0, 0, 0.0, 0.0});
   phase_ = -1;
+}
+
+void RunRecorder::presize(std::size_t count) {
+  for (auto* series : all_series(recording_)) grow_within_capacity(*series, count);
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    grow_within_capacity(recording_.slip_ratio[i], count);
+    grow_within_capacity(recording_.vertical_force[i], count);
+    grow_within_capacity(recording_.longitudinal_force[i], count);
+    grow_within_capacity(recording_.friction_coefficient[i], count);
+  }
+  grow_within_capacity(recording_.phase, count);
 }
 
 void RunRecorder::enter_phases_up_to(int phase, double time) {

@@ -103,6 +103,10 @@ class RunRecorder {
   // Trades the run as recorded for `other`'s buffers (which begin() then reuses): the finished run
   // can be analysed elsewhere while the next one records, without an allocation once both are grown.
   void swap_recording(Recording& other) noexcept { std::swap(recording_, other); }
+  // Between runs (the buffers idle): grows every buffer by at most `count` entries towards the capacity
+  // it already has, without allocating, so that the next begin() finds them sized and the first tick
+  // of the next run does not zero-fill megabytes (what the entries hold is overwritten as it records).
+  void presize(std::size_t count);
 
  private:
   void enter_phases_up_to(int phase, double time);

@@ -78,7 +78,7 @@ ActuatorRange actuator_range(const VehicleParameters& parameters, const Powertra
 }
 
 SpeedController::SpeedController(const VehicleParameters& parameters, const SpeedControllerSettings& settings)
-    : parameters_(parameters), settings_(settings), powertrain_(parameters.powertrain) {
+    : parameters_(&parameters), settings_(settings), powertrain_(parameters.powertrain) {
   const double radius = parameters.wheels.radius;
   equivalent_mass_ = parameters.total_mass() +
                      2.0 * (parameters.wheels.inertia_front + parameters.wheels.inertia_rear) / (radius * radius);
@@ -89,9 +89,9 @@ SpeedController::SpeedController(const VehicleParameters& parameters, const Spee
 double SpeedController::feedforward_torque(double target_speed, double target_acceleration,
                                            const VehicleOutputs& outputs) const {
   if (!settings_.feedforward) return 0.0;
-  const double radius = parameters_.wheels.radius;
+  const double radius = parameters_->wheels.radius;
   // Driveline inertia reflected to the wheels at the gear engaged (seed 002 eq. 2.7).
-  const PowertrainParameters& drive = parameters_.powertrain;
+  const PowertrainParameters& drive = parameters_->powertrain;
   double driveline = 0.0;
   if (drive.kind == PowertrainKind::electric) {
     driveline = drive.electric.rotor_inertia * drive.electric.reduction_ratio * drive.electric.reduction_ratio;
@@ -161,7 +161,7 @@ void SpeedController::reset(const VehicleOutputs& outputs) {
 }
 
 void SpeedController::reset(const VehicleOutputs& outputs, const PedalCommand& current) {
-  const ActuatorRange range = actuator_range(parameters_, powertrain_, outputs);
+  const ActuatorRange range = actuator_range(*parameters_, powertrain_, outputs);
   previous_speed_ = outputs.vehicle_speed;
   filtered_acceleration_ = 0.0;
   started_ = true;
@@ -182,7 +182,7 @@ PedalCommand SpeedController::update(double target_speed, double target_accelera
   filtered_acceleration_ +=
       dt / (settings_.derivative_filter_time + dt) * (measured_acceleration - filtered_acceleration_);
 
-  const ActuatorRange range = actuator_range(parameters_, powertrain_, outputs);
+  const ActuatorRange range = actuator_range(*parameters_, powertrain_, outputs);
   const double error = target_speed - speed;
   const double feedforward = to_units(feedforward_torque(target_speed, target_acceleration, outputs), range);
   demand_ = feedforward + settings_.proportional_gain * error + integral_ -

@@ -58,6 +58,7 @@ ActuatorRange actuator_range(const VehicleParameters& parameters, const Powertra
 
 class SpeedController {
  public:
+  // `parameters` must outlive the controller (a copy per run would allocate in a live series' tick).
   SpeedController(const VehicleParameters& parameters, const SpeedControllerSettings& settings);
 
   // Starts tracking from the vehicle state in `outputs` with an empty integrator.
@@ -82,7 +83,7 @@ class SpeedController {
   double feedforward_torque(double target_speed, double target_acceleration, const VehicleOutputs& outputs) const;
   double to_units(double wheel_torque, const ActuatorRange& range) const;
 
-  VehicleParameters parameters_;
+  const VehicleParameters* parameters_;
   SpeedControllerSettings settings_;
   Powertrain powertrain_;         // maps only (engine torque curve, motor limit); its gearbox state is unused
   double equivalent_mass_ = 0.0;  // kg, vehicle + wheel inertias (driveline added per gear)

@@ -13,8 +13,9 @@
 //
 //   session_bench tick-cpu [NAME] [--between-runs S]
 //       The CPU time of each tick of scenario NAME (default fmvss126 with the ESC stand-in) on the
-//       calling thread, ticks back to back: median, p99, p99.99, the worst and the ten dearest. With
-//       --between-runs 0 the analysis of each run is inside the tick that ends it.
+//       calling thread, ticks back to back: median, p99, p99.99, the worst and the ten dearest, and
+//       the ticks that begin a run (median, worst). With --between-runs 0 the analysis of each run is
+//       inside the tick that ends it.
 //
 //   session_bench latency [--ticks 20000] [--cycle tick|dbc] [--priority 80] [--mlock]
 //       End-to-end latency, natively, without CAN: the real LiveRunner loop on CLOCK_MONOTONIC with
@@ -615,6 +616,17 @@ int run_tick_cpu(const std::string& name, double between_runs) {
       static_cast<double>(worst) / 1000.0, static_cast<unsigned long long>(worst_tick));
   std::printf(" ten_dearest_us=");
   for (const std::int64_t cost : top) std::printf("%.0f,", static_cast<double>(cost) / 1000.0);
+  // The ticks that begin a run (the first is the session's set-up, not a tick): vehicle reset, the
+  // driver built, the recording buffers sized.
+  std::vector<std::int64_t> starts;
+  for (const std::uint64_t start : session->scenario_run_ticks()) {
+    if (start > 0 && start <= costs.size()) starts.push_back(costs[start - 1]);
+  }
+  std::sort(starts.begin(), starts.end());
+  if (!starts.empty()) {
+    std::printf(" run_start_ticks=%zu median_us=%.1f max_us=%.1f", starts.size(),
+                static_cast<double>(starts[starts.size() / 2]) / 1000.0, static_cast<double>(starts.back()) / 1000.0);
+  }
   std::printf("\n");
   return 0;
 }
