@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <utility>
 #include <vector>
 #include <sstream>
@@ -183,16 +184,20 @@ struct EditedPreset {
   std::size_t line = 0;  // of the edited value
 };
 
+// `text` with the value of `key` replaced by `value`, and the line of that value; none when `text` lacks the key.
+std::optional<EditedPreset> edited(std::string text, const std::string& key, const std::string& value) {
+  const std::size_t dot = key.rfind('.');
+  const auto [position, length] = value_of(text, key.substr(0, dot), key.substr(dot + 1));
+  if (position == std::string::npos) return std::nullopt;
+  const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
+  return EditedPreset{text.replace(position, length, value), line};
+}
+
 // The shipped preset that has `key` (the electric, Dugoff semar_t first; volvo_s90 has the engine,
 // the all-wheel drive and the Magic Formula), with its value replaced by `value`.
 EditedPreset preset_with(const std::string& key, const std::string& value) {
-  const std::size_t dot = key.rfind('.');
   for (const char* name : {"semar_t", "volvo_s90", "b_segment"}) {
-    std::string text = preset_text(name);
-    const auto [position, length] = value_of(text, key.substr(0, dot), key.substr(dot + 1));
-    if (position == std::string::npos) continue;
-    const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
-    return {text.replace(position, length, value), line};
+    if (std::optional<EditedPreset> result = edited(preset_text(name), key, value)) return *result;
   }
   // No shipped car has a limited-slip differential (volvo_s90 has what the production car has, open
   // ones): its keys are checked on volvo_s90 with both axles made limited-slip.
@@ -202,11 +207,7 @@ EditedPreset preset_with(const std::string& key, const std::string& value) {
     text.replace(text.find(open), open.size(),
                  "front = \"limited_slip\"\nrear = \"limited_slip\"\nfront_torque_bias_ratio = 2.5\n"
                  "front_preload_n_m = 50.0\nrear_torque_bias_ratio = 2.5\nrear_preload_n_m = 50.0\n");
-    const auto [position, length] = value_of(text, key.substr(0, dot), key.substr(dot + 1));
-    if (position != std::string::npos) {
-      const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
-      return {text.replace(position, length, value), line};
-    }
+    if (std::optional<EditedPreset> result = edited(std::move(text), key, value)) return *result;
   }
   // No shipped car sets camber (their validation is without it): its optional keys are checked on
   // volvo_s90, whose Magic Formula tire responds to camber.
@@ -216,11 +217,7 @@ EditedPreset preset_with(const std::string& key, const std::string& value) {
     text.insert(text.find(table) + table.size(),
                 "static_camber_front_deg = -0.5\nstatic_camber_rear_deg = -1.0\nroll_camber_front = 0.8\n"
                 "roll_camber_rear = 0.6\n");
-    const auto [position, length] = value_of(text, key.substr(0, dot), key.substr(dot + 1));
-    if (position != std::string::npos) {
-      const std::size_t line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n');
-      return {text.replace(position, length, value), line};
-    }
+    if (std::optional<EditedPreset> result = edited(std::move(text), key, value)) return *result;
   }
   ADD_FAILURE() << "no shipped preset has " << key;
   return {};

@@ -121,14 +121,8 @@ TEST(TirFile, Pac2002WithoutFittypIsMagicFormula52AndAnotherFormatIsRefused) {
   const TirFile file = parse_tir(text, "p.tir");
   EXPECT_EQ(file.coefficients.version, MagicFormulaVersion::mf52);
   EXPECT_EQ(parse_tir(write_tir(file.coefficients), "w.tir").coefficients, file.coefficients);
-  try {
-    parse_tir(minimal("PROPERTY_FILE_FORMAT = 'PAC94'"), "p.tir");
-    ADD_FAILURE() << "PAC94 read as a Magic Formula 5.2 / 6.1 file";
-  } catch (const TirFileError& error) {
-    EXPECT_NE(std::string(error.what()).find("p.tir:4:24: error: PROPERTY_FILE_FORMAT = 'PAC94' without FITTYP"),
-              std::string::npos)
-        << error.what();
-  }
+  expect_error(minimal("PROPERTY_FILE_FORMAT = 'PAC94'"),
+               "e.tir:4:24: error: PROPERTY_FILE_FORMAT = 'PAC94' without FITTYP");
 }
 
 // TYRESIDE says which side of the car the coefficients describe (the other side is mounted mirrored):
@@ -138,14 +132,8 @@ TEST(TirFile, TyresideIsReadWrittenAndChecked) {
   const TirFile right = parse_tir(minimal("FITTYP = 61\nTYRESIDE = 'Right'"), "s.tir");
   EXPECT_EQ(right.coefficients.side, TireSide::right);
   EXPECT_EQ(parse_tir(write_tir(right.coefficients), "w.tir").coefficients.side, TireSide::right);
-  try {
-    parse_tir(minimal("FITTYP = 61\nTYRESIDE = 'BOTH'"), "s.tir");
-    ADD_FAILURE() << "TYRESIDE = 'BOTH' accepted";
-  } catch (const TirFileError& error) {
-    EXPECT_NE(std::string(error.what()).find("s.tir:5:12: error: TYRESIDE = 'BOTH': expected 'LEFT' or 'RIGHT'"),
-              std::string::npos)
-        << error.what();
-  }
+  expect_error(minimal("FITTYP = 61\nTYRESIDE = 'BOTH'"),
+               "e.tir:5:12: error: TYRESIDE = 'BOTH': expected 'LEFT' or 'RIGHT'");
 }
 
 // Keys and sections that MF-Tyre 6.1 files from fitting tools carry for ADAMS and the vertical and

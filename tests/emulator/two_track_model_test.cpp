@@ -234,6 +234,16 @@ TEST(TwoTrackModel, FreeRollingWithoutLossesKeepsItsSpeed) {
   }
 }
 
+// The outputs after `steps` of coasting straight (neutral, no steering) from 80 km/h.
+VehicleOutputs coasting_straight(const VehicleParameters& parameters, int steps) {
+  Vehicle vehicle{parameters};
+  vehicle.reset(80.0 / 3.6);
+  VehicleInputs inputs;
+  inputs.direction = DirectionRequest::neutral;
+  for (int i = 0; i < steps; ++i) vehicle.step(inputs);
+  return vehicle.outputs();
+}
+
 // A car on measured tires runs straight: the conicity and ply-steer shifts of a .tir file (here 3 % of
 // the load as PVY1 and a 0.004 rad PHY1: 217 N per front tire at zero slip) cancel across each axle
 // because the right wheels carry the mirror image of the file's left tire. Mounted unmirrored, all
@@ -245,12 +255,7 @@ TEST(TwoTrackModel, ACarOnAsymmetricMeasuredTiresRunsStraightWithTheOtherSideMir
   measured.PHY1 = 0.004;
   measured.PVY1 = 0.03;
   parameters.tires.tir = std::make_shared<const MagicFormulaCoefficientSet>(measured);
-  Vehicle vehicle{parameters};
-  vehicle.reset(80.0 / 3.6);
-  VehicleInputs inputs;
-  inputs.direction = DirectionRequest::neutral;
-  for (int i = 0; i < 5000; ++i) vehicle.step(inputs);
-  const VehicleOutputs& outputs = vehicle.outputs();
+  const VehicleOutputs outputs = coasting_straight(parameters, 5000);
   EXPECT_LT(std::abs(outputs.position_y), 1e-9) << "m after 5 s at 80 km/h";
   EXPECT_LT(std::abs(outputs.heading), 1e-12) << "rad";
   EXPECT_NEAR(outputs.tire_lateral_force[wheel::front_left], -outputs.tire_lateral_force[wheel::front_right], 1e-6)
@@ -265,12 +270,7 @@ TEST(TwoTrackModel, NegativeStaticCamberPushesBothTiresOfAnAxleInwardsAndTheCarR
   VehicleParameters parameters = preset("volvo_s90");
   parameters.suspension.static_camber_front = -1.0 * std::numbers::pi / 180.0;
   parameters.suspension.static_camber_rear = -1.5 * std::numbers::pi / 180.0;
-  Vehicle vehicle{parameters};
-  vehicle.reset(80.0 / 3.6);
-  VehicleInputs inputs;
-  inputs.direction = DirectionRequest::neutral;
-  for (int i = 0; i < 3000; ++i) vehicle.step(inputs);
-  const VehicleOutputs& outputs = vehicle.outputs();
+  const VehicleOutputs outputs = coasting_straight(parameters, 3000);
   EXPECT_EQ(outputs.position_y, 0.0);
   EXPECT_EQ(outputs.heading, 0.0);
   EXPECT_DOUBLE_EQ(outputs.camber[wheel::front_left], 1.0 * std::numbers::pi / 180.0) << "ISO: top leaning right";
