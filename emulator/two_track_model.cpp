@@ -270,10 +270,10 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
       two_track::wheel_slip(c, context, vx, vy, r, wheel_speeds, sin_steer, cos_steer, load, x[roll]);
   const PerWheel<TireForces> steady = tire.forces(slip.tire_input);
   PerWheel<ContactForce> force;
-  PerWheel<double> limit;  // N, the friction circle of each tire (mu Fz, or the tire model's own peak)
+  PerWheel<double> limit;  // N, the friction circle of each tire (mu Fz, or the tire model's own)
   for (std::size_t i = 0; i < wheel::count; ++i) {
     const int s = static_cast<int>(i);
-    limit[i] = tire.force_limit(slip.tire_input[i]);
+    limit[i] = tire.force_limit(slip.tire_input[i], steady[i]);
     const CarcassResponse response =
         carcass_.respond(i, steady[i], {x[tire_deflection_longitudinal + s], x[tire_deflection_lateral + s]},
                          slip.rolling_speed[i], limit[i]);

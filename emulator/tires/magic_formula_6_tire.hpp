@@ -85,9 +85,15 @@ class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
     forces.lateral = -forces.lateral;
     return forces;
   }
-  // The tire's own peak, max(D_x, D_y), not mu Fz: with PDX2, PDY2 < 0 a lightly loaded tire grips
-  // more than the road's nominal mu (docs/model.md section 7).
-  double force_limit(const TireInput& input) const { return formula_.peak_force(input.vertical_force, input.friction); }
+  // The tire's own pure-slip peak max(D_x, D_y), not mu Fz (with PDX2, PDY2 < 0 a lightly loaded tire
+  // grips more than the road's nominal mu), or |steady| where the formula asks for more: its combined-slip
+  // weights (the shipped file's up to 15 % past the peak near kappa = alpha = 0.1) and its vertical
+  // shifts (ply steer, camber thrust) are the file's, not to be clipped away (docs/model.md section 7).
+  double force_limit(const TireInput& input, const TireForces& steady) const {
+    const double peak = formula_.peak_force(input.vertical_force, input.friction);
+    const double squared = steady.longitudinal * steady.longitudinal + steady.lateral * steady.lateral;
+    return squared > peak * peak ? std::sqrt(squared) : peak;
+  }
 
   double cornering_stiffness(Axle axle, double vertical_force) const override;
   double longitudinal_stiffness(Axle axle, double vertical_force) const override;

@@ -58,8 +58,8 @@ class TireCarcass {
   // The deflection u relaxes towards F_ss/k at the rate |V_s| k/|F_ss| (= |v|/sigma in the linear range:
   // the classical relaxation length; faster by the secant ratio once the patch slides, so it never holds
   // more deflection than friction can load it with); the force is k*u + c*du/dt, at most `limit` (the tire
-  // model's force_limit: mu*Fz, or its own peak; a lifted wheel: exactly nothing). `rolling_speed`: |wheel-centre speed
-  // along the wheel|, m/s.
+  // model's force_limit: mu*Fz, or its own peak, never below the steady force; a lifted wheel: exactly
+  // nothing). `rolling_speed`: |wheel-centre speed along the wheel|, m/s.
   CarcassResponse respond(std::size_t wheel_index, const TireForces& steady, const CarcassDeflection& deflection,
                           double rolling_speed, double limit) const {
     const std::size_t i = wheel_index;

@@ -72,11 +72,14 @@ class TireModel {
 template <typename Derived>
 class TireModelBase : public TireModel {
  public:
-  // The largest force the contact patch transmits (N, the radius of the friction circle the tire
-  // carcass clips at): mu Fz, for models whose peak friction is the road's mu. A model with a friction of
-  // its own (Magic Formula 5.2/6.1: mu_x and mu_y fall with load and exceed mu at light loads) declares
-  // its own force_limit; the two-track model calls the concrete model's, inlined.
-  double force_limit(const TireInput& input) const { return input.friction * input.vertical_force; }
+  // The largest force the contact patch transmits (N, the radius of the circle the tire carcass clips
+  // its transients at) with `steady` the model's steady-state forces at `input`: mu Fz, for models whose
+  // force never exceeds the road's mu Fz. A model with a friction of its own (Magic Formula 5.2/6.1:
+  // mu_x and mu_y fall with load and exceed mu at light loads, and combined slip and the files' shifts
+  // reach past the pure-slip peak) declares its own force_limit, never below |steady|, so that the
+  // carcass transmits what the model says once the deflection has settled; the two-track model calls
+  // the concrete model's, inlined.
+  double force_limit(const TireInput& input, const TireForces&) const { return input.friction * input.vertical_force; }
   TireForces forces(const TireInput& input, Axle axle) const final {
     return static_cast<const Derived*>(this)->evaluate(input, axle);
   }

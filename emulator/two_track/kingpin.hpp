@@ -1,7 +1,7 @@
 #pragma once
 // Steering feedback of the two-track model (docs/model.md section 10): the aligning torque of the front
 // tires about the kingpins, the pneumatic trail falling with lateral utilisation |F_y|/F_max (<= 1: the
-// carcass clips the force at F_max, mu Fz or the tire model's own peak), seed 001 eq. (2.4): sum of
+// carcass clips the force at F_max, mu Fz or the tire model's own force_limit), seed 001 eq. (2.4): sum of
 // (t_p (1 - |F_y|/F_max) + t_m) F_y, with one division for both wheels. The column itself is SteeringSystem's.
 
 #include <cmath>
@@ -12,7 +12,7 @@
 namespace hilemu::emulator::two_track {
 
 // N·m, positive turns the wheels to the right.
-// `limit`: each tire's friction circle, N (what the carcass clips at: mu Fz, or the tire's own peak).
+// `limit`: each tire's friction circle, N (what the carcass clips at: mu Fz, or the tire model's own force_limit).
 inline double kingpin_torque(const Constants& c, const PerWheel<ContactForce>& force, const PerWheel<double>& limit) {
   using namespace wheel;
   const double left = force[front_left].lateral, right = force[front_right].lateral;

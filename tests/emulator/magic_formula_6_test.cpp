@@ -17,6 +17,7 @@
 //       return Gxa*fx0(k, Fz), Gyk*fy0(a, Fz)
 
 #include "emulator/tires/magic_formula_6_tire.hpp"
+#include "emulator/tires/tire_carcass.hpp"
 
 #include <gtest/gtest.h>
 
@@ -184,18 +185,56 @@ TEST(MagicFormula6, TheForceLimitIsTheTiresOwnPeakAboveMuFzAtLightLoad) {
   const MagicFormula6Tire tire{shipped_tire()};
   const TireInput light = TireInput::from_slip(0.0, 0.0, 3000.0, 1.0);
   const MagicFormulaSlipForces f = tire.formula().evaluate(0.0, 0.0, 0.0, 3000.0, 1.0);
-  EXPECT_DOUBLE_EQ(tire.force_limit(light), std::max(f.longitudinal_friction, f.lateral_friction) * 3000.0);
-  EXPECT_NEAR(tire.force_limit(light), 1.024 * 3000.0, 1e-6);
-  EXPECT_GT(tire.force_limit(light), light.friction * light.vertical_force);
+  EXPECT_DOUBLE_EQ(tire.force_limit(light, {}), std::max(f.longitudinal_friction, f.lateral_friction) * 3000.0);
+  EXPECT_NEAR(tire.force_limit(light, {}), 1.024 * 3000.0, 1e-6);
+  EXPECT_GT(tire.force_limit(light, {}), light.friction * light.vertical_force);
   // The largest longitudinal force over the slip range is that limit.
   double best = 0.0;
   for (int i = 1; i <= 4000; ++i) {
     best = std::max(best, tire.forces(TireInput::from_slip(i * 0.0001, 0.0, 3000.0, 1.0), Axle::front).longitudinal);
   }
-  EXPECT_NEAR(best, tire.force_limit(light), 0.5);
-  EXPECT_LT(tire.force_limit(TireInput::from_slip(0.0, 0.0, 7000.0, 0.5)), 0.5 * 7000.0);
-  EXPECT_EQ(tire.force_limit(TireInput::from_slip(0.0, 0.0, 0.0, 1.0)), 0.0) << "a lifted wheel";
-  EXPECT_EQ(tire.force_limit(TireInput::from_slip(0.0, 0.0, 5000.0, 0.0)), 0.0) << "no friction";
+  EXPECT_NEAR(best, tire.force_limit(light, {}), 0.5);
+  EXPECT_LT(tire.force_limit(TireInput::from_slip(0.0, 0.0, 7000.0, 0.5), {}), 0.5 * 7000.0);
+  EXPECT_EQ(tire.force_limit(TireInput::from_slip(0.0, 0.0, 0.0, 1.0), {}), 0.0) << "a lifted wheel";
+  EXPECT_EQ(tire.force_limit(TireInput::from_slip(0.0, 0.0, 5000.0, 0.0), {}), 0.0) << "no friction";
+}
+
+// Combined slip reaches past the pure-slip peak: at kappa = tan(alpha) = 0.1 and FNOMIN the file's weights
+// (RBX1 = 12, RBY1 = 10, relaxed by RBX2 = RBY2 = 10) keep 0.76 of Fx0 and 0.80 of Fy0, a resultant of
+// 1.081 Fz (the Python above: comb(0.1, 0.1, 5000) = (3810.06, -3837.03) N) against max(Dx, Dy) =
+// 1.0 Fz. That is the file's tire, so the carcass must transmit it once its deflection has settled; a
+// clip at the pure-slip peak cut it by 7.5 % (up to 13 % in model_digest's volvo_s90 drives).
+TEST(MagicFormula6, TheSettledCarcassTransmitsTheCombinedSlipForceBeyondThePurePeak) {
+  TireParameters parameters = shipped_tire();
+  parameters.relaxation_length_longitudinal = 0.2;  // volvo_s90's carcass
+  parameters.relaxation_length_lateral = 0.6;
+  parameters.low_speed_damping_time = 0.04;
+  parameters.low_speed_damping_speed = 1.0;
+  const MagicFormula6Tire tire{parameters};
+  const TireInput input = TireInput::from_slip(0.1, 0.1, 5000.0, 1.0);
+  const TireForces steady = tire.evaluate(input, Axle::front);
+  expect_close(steady.longitudinal, 3810.058689703638, "Fx", 5000.0);
+  expect_close(steady.lateral, 3837.031838264143, "Fy (to the wheel's left)", 5000.0);
+  const double resultant = std::hypot(steady.longitudinal, steady.lateral);
+  const double peak = tire.force_limit(TireInput::from_slip(0.0, 0.0, 5000.0, 1.0), {});
+  EXPECT_NEAR(peak, 5000.0, 1e-9);
+  EXPECT_NEAR(tire.force_limit(input, steady), resultant, 1e-9);
+
+  // The deflection's rate is linear in the deflection, relax * (F/k - u): two evaluations give the
+  // settled deflection F/k, where the carcass passes the steady force on (above the damping speed).
+  const TireCarcass carcass{parameters, tire, {5000.0, 5000.0, 5000.0, 5000.0}, 0.001};
+  const double rolling_speed = 20.0;
+  const double limit = tire.force_limit(input, steady);
+  const CarcassDeflection probe{1e-3, 1e-3};
+  const CarcassResponse at_rest = carcass.respond(wheel::front_left, steady, {0.0, 0.0}, rolling_speed, limit);
+  const CarcassResponse probed = carcass.respond(wheel::front_left, steady, probe, rolling_speed, limit);
+  const CarcassDeflection settled{
+      at_rest.rate.longitudinal * probe.longitudinal / (at_rest.rate.longitudinal - probed.rate.longitudinal),
+      at_rest.rate.lateral * probe.lateral / (at_rest.rate.lateral - probed.rate.lateral)};
+  const CarcassResponse response = carcass.respond(wheel::front_left, steady, settled, rolling_speed, limit);
+  EXPECT_NEAR(response.force.longitudinal, steady.longitudinal, 1e-6 * resultant);
+  EXPECT_NEAR(response.force.lateral, steady.lateral, 1e-6 * resultant);
+  EXPECT_GT(std::hypot(response.force.longitudinal, response.force.lateral), 1.07 * peak);
 }
 
 // The vehicle runs the formula without its camber terms (it has no camber yet): that must be the full
