@@ -46,9 +46,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (std::size_t wheel = 0; wheel < emulator::wheel::count; ++wheel) {
         const emulator::TireForces forces = tire.evaluate_on_wheel(input, wheel);
         check(!(load == 0.0) || (forces.longitudinal == 0.0 && forces.lateral == 0.0));  // no load, no force
-        // The carcass never clips the steady force away.
-        const double limit = tire.force_limit(input, forces);
-        check(!(limit * limit < forces.longitudinal * forces.longitudinal + forces.lateral * forces.lateral));
+        // The carcass never clips the steady force away (the limit is at least its resultant, as rounded).
+        const double resultant = std::sqrt(forces.longitudinal * forces.longitudinal + forces.lateral * forces.lateral);
+        check(!(tire.force_limit(input, forces) < resultant));
       }
     }
   }
