@@ -229,6 +229,7 @@ const std::vector<StringField>& string_fields() {
       {"vehicle", "model", {"two_track", "bicycle"}},
       {"tires", "model", {tire_model_names().begin(), tire_model_names().end()}},
       {"tires", "tir_file", {}},
+      {"tires", "aligning_torque", {"trail", "tir"}},
       {"differential", "front", {"open", "limited_slip", "locked"}},
       {"differential", "rear", {"open", "limited_slip", "locked"}},
       {"powertrain", "type", {"electric", "combustion"}},
@@ -500,6 +501,9 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
   const std::string tire = reader.read_string("tires", "model", true);
   parameters.tires.model = find_tire_model(tire).value_or(TireModelKind::dugoff);  // the name was checked
   reader.read_tir_file(parameters);
+  parameters.tires.aligning_torque = reader.read_string("tires", "aligning_torque", false) == "tir"
+                                         ? AligningTorqueSource::tir
+                                         : AligningTorqueSource::trail;
   auto differential_kind = [&](std::string_view key) {
     const std::string kind = reader.read_string("differential", key, false);
     return kind == "limited_slip" ? DifferentialKind::limited_slip
@@ -604,6 +608,28 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   if (p.tires.model == TireModelKind::magic_formula_6 && p.tires.tir == nullptr) {
     fail("tires.model",
          "the magic_formula_6 tire model needs tires.tir_file (a .tir file of MF 5.2 / 6.1 coefficients)");
+  }
+  if (p.tires.aligning_torque == AligningTorqueSource::tir) {
+    if (p.tires.model != TireModelKind::magic_formula_6) {
+      fail("tires.aligning_torque",
+           "'tir' takes the aligning moment from the tire's .tir file: it needs the "
+           "magic_formula_6 tire model (this vehicle's is " +
+               std::string{tire_model_name(p.tires.model)} + "); use 'trail'");
+    }
+    if (p.tires.tir->version != MagicFormulaVersion::mf61) {
+      fail("tires.aligning_torque",
+           "'tir': the .tir file is MF 5.2, whose aligning-moment equations hilemu does "
+           "not implement (only MF 6.1's); use 'trail'");
+    }
+    if (p.model == ModelKind::bicycle) {
+      fail("tires.aligning_torque",
+           "'tir': the bicycle model has one tire per axle and no .tir tire; its kingpin "
+           "torque uses the trail model (tires.pneumatic_trail_m); use 'trail'");
+    }
+    if (!(p.tires.tir->UNLOADED_RADIUS > 0.0)) {
+      fail("tires.aligning_torque",
+           "'tir': the .tir file has no UNLOADED_RADIUS > 0, the length the aligning moment scales with");
+    }
   }
   if (explicit_tire_stiffness(p)) {
     const std::string model{tire_model_name(p.tires.model)};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "emulator/aerodynamics.hpp"
 #include "emulator/portable_math.hpp"
@@ -126,6 +127,7 @@ TwoTrackModel::TwoTrackModel(const VehicleParameters& parameters, double step_si
   c.static_friction_speed = parameters.tires.static_friction_speed;
   c.pneumatic_trail = parameters.tires.pneumatic_trail;
   c.mechanical_trail = parameters.tires.mechanical_trail;
+  c.tire_aligning = parameters.tires.aligning_torque == AligningTorqueSource::tir;
   c.hold_stiffness = parameters.brakes.hold_stiffness;
   c.hold_damping = parameters.brakes.hold_damping;
   c.park_torque = parameters.brakes.park_holding_torque;
@@ -268,7 +270,24 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
   // transmits and how its deflection moves.
   const two_track::WheelSlip slip =
       two_track::wheel_slip(c, context, vx, vy, r, wheel_speeds, sin_steer, cos_steer, load, x[roll]);
-  const PerWheel<TireForces> steady = tire.forces(slip.tire_input);
+  // With tires.aligning_torque = "tir" the tire also gives its aligning moment's parts (MF 6.1 only:
+  // the loader allows it for no other tire).
+  constexpr bool can_align = std::is_same_v<Tire, MagicFormula6Tire>;
+  const bool tire_aligning = can_align && c.tire_aligning;
+  PerWheel<TireAligning> aligning;
+  PerWheel<TireForces> steady;
+  if constexpr (can_align) {
+    if (tire_aligning) {  // the front wheels' moments act on the steering; the rear ones' on nothing modelled
+      for (const std::size_t i : {wheel::front_left, wheel::front_right})
+        steady[i] = tire.evaluate_with_aligning(slip.tire_input[i], i, aligning[i]);
+      for (const std::size_t i : {wheel::rear_left, wheel::rear_right})
+        steady[i] = tire.evaluate_on_wheel(slip.tire_input[i], i);
+    } else {
+      steady = tire.forces(slip.tire_input);
+    }
+  } else {
+    steady = tire.forces(slip.tire_input);
+  }
   PerWheel<ContactForce> force;
   PerWheel<double> limit;  // N, the friction circle of each tire (mu Fz, or the tire model's own)
   for (std::size_t i = 0; i < wheel::count; ++i) {
@@ -304,7 +323,8 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
     rate[brake_deflection + static_cast<int>(i)] = wheels.brake_deflection[i];
   }
 
-  const double kingpin = two_track::kingpin_torque(c, force, limit);
+  const double kingpin = tire_aligning ? two_track::kingpin_torque_of_tire(c, force, aligning)
+                                       : two_track::kingpin_torque(c, force, limit);
   const SteeringTorques torques = steering_.derivative_in(x, steering_wheel_angle, steering_command_, kingpin, rate);
 
   if constexpr (with_detail) {

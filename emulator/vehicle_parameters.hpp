@@ -14,6 +14,9 @@ namespace hilemu::emulator {
 
 enum class ModelKind { two_track, bicycle };
 enum class TireModelKind { dugoff, magic_formula, saturating, magic_formula_6 };
+// Where the two-track model's kingpin torque takes the tires' aligning moment from: the preset's trail
+// model (docs/model.md section 10) or the .tir file's MF 6.1 aligning moment.
+enum class AligningTorqueSource { trail, tir };
 enum class PowertrainKind { electric, combustion };
 enum class DriveLayout { front_wheel_drive, rear_wheel_drive, all_wheel_drive };
 
@@ -82,7 +85,8 @@ struct TireParameters {
   double cornering_stiffness_rear = 0.0;      // N/rad
   double longitudinal_stiffness_front = 0.0;  // N per unit slip, per tire
   double longitudinal_stiffness_rear = 0.0;
-  double pneumatic_trail = 0.0;                 // m, at zero lateral utilisation
+  AligningTorqueSource aligning_torque = AligningTorqueSource::trail;
+  double pneumatic_trail = 0.0;                 // m, at zero lateral utilisation (the trail model)
   double mechanical_trail = 0.0;                // m, caster trail
   double relaxation_length_longitudinal = 0.0;  // m
   double relaxation_length_lateral = 0.0;       // m

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "emulator/portable_math.hpp"
@@ -65,8 +66,8 @@ MagicFormula6::MagicFormula6(const MagicFormulaCoefficientSet& coefficients)
 }
 
 template <bool with_camber>
-MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double gamma, double fz,
-                                              double friction) const {
+MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double gamma, double fz, double friction,
+                                              MagicFormulaAligning* aligning) const {
   const MagicFormulaCoefficientSet& p = c_;
   const bool mf61 = p.version == MagicFormulaVersion::mf61;
   const double dfz = (fz - nominal_load_) / nominal_load_;  // eq. 4.E2a
@@ -156,12 +157,58 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   out.cornering_stiffness = kya;
   out.longitudinal_friction = mux;
   out.lateral_friction = muy;
+  if (aligning == nullptr) return out;
+
+  // Aligning moment, MF 6.1 eqs. 4.E31-4.E49 with turn slip off (every zeta 1, so zeta8 - 1 = 0) and
+  // the combined-slip eqs. 4.E71-4.E78; cos'(alpha) = Vcx / |Vc| = cos(atan(alpha*)) going forwards.
+  const double r0 = p.UNLOADED_RADIUS;
+  const double gamma_z = inclination;  // gamma* (6.1)
+  const double kya_prime = kya + std::copysign(epsilon, kya);
+  const double cos_alpha = cos_atan(alpha);
+  const double alpha_t = alpha + p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gamma_z;  // eqs. 4.E34-35
+  const double alpha_r = alpha + shy + svy / kya_prime;                                      // eqs. 4.E37-38
+  const double bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz) *
+                    (1.0 + p.QBZ5 * std::abs(gamma_z) + p.QBZ6 * gamma_z * gamma_z) * p.LKY / lmuy;  // eq. 4.E40
+  const double ct = p.QCZ1;                                                                          // eq. 4.E41
+  const double dt = fz * (r0 / nominal_load_) * (p.QDZ1 + p.QDZ2 * dfz) * (1.0 - p.PPZ1 * dpi) * p.LTR *
+                    (1.0 + p.QDZ3 * std::abs(gamma_z) + p.QDZ4 * gamma_z * gamma_z);  // eqs. 4.E42-43
+  const double et = std::min(1.0, (p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz * dfz) *
+                                      (1.0 + (p.QEZ4 + p.QEZ5 * gamma_z) * (2.0 / std::numbers::pi) *
+                                                 portable::atan(bt * ct * alpha_t)));  // eq. 4.E44
+  const double br = p.QBZ9 * p.LKY / lmuy + p.QBZ10 * by * cy;                         // eq. 4.E45
+  const double dr = fz * r0 *
+                    ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES +
+                     ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi) + (p.QDZ10 + p.QDZ11 * dfz) * std::abs(gamma_z)) *
+                         gamma_z * p.LKZC) *
+                    lmuy * cos_alpha;  // eq. 4.E47
+  // Combined slip: the slip ratio adds to the angles as an equivalent slip angle (eqs. 4.E77-78).
+  const double slip_as_angle = kx / kya_prime * kappa;
+  const double alpha_t_eq = std::sqrt(alpha_t * alpha_t + slip_as_angle * slip_as_angle) * sign(alpha_t);
+  const double alpha_r_eq = std::sqrt(alpha_r * alpha_r + slip_as_angle * slip_as_angle) * sign(alpha_r);
+  aligning->pneumatic_trail = dt * portable::cos(phase(bt, ct, et, alpha_t_eq)) * cos_alpha;  // eq. 4.E33
+  aligning->residual_torque = dr * cos_atan(br * alpha_r_eq);                                 // eq. 4.E36, Cr = 1
+  aligning->moment_arm =
+      r0 * (p.SSZ1 + p.SSZ2 * (out.lateral / nominal_load_) + (p.SSZ3 + p.SSZ4 * dfz) * gamma_z) * p.LS;  // 4.E76
   return out;
 }
 
 MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, double gamma, double fz,
                                                double friction) const {
   return compute<true>(kappa, alpha, gamma, fz, friction);
+}
+
+MagicFormulaAligning MagicFormula6::aligning(double kappa, double alpha, double gamma, double fz, double friction,
+                                             MagicFormulaSlipForces& forces) const {
+  MagicFormulaAligning out;
+  if (c_.version != MagicFormulaVersion::mf61) throw std::logic_error("the MF 5.2 aligning moment is not implemented");
+  forces = gamma == 0.0 ? compute<false>(kappa, alpha, 0.0, fz, friction, &out)
+                        : compute<true>(kappa, alpha, gamma, fz, friction, &out);
+  // Mz' = -t Fy' with Fy' the lateral force at zero camber (eq. 4.E74): the camber thrust does not act
+  // at the pneumatic trail.
+  out.lateral_without_camber = gamma == 0.0 ? forces.lateral : compute<false>(kappa, alpha, 0.0, fz, friction).lateral;
+  out.aligning_moment =
+      -out.pneumatic_trail * out.lateral_without_camber + out.residual_torque + out.moment_arm * forces.longitudinal;
+  return out;
 }
 
 MagicFormulaSlipForces MagicFormula6::evaluate_without_camber(double kappa, double alpha, double fz,
@@ -216,19 +263,60 @@ MagicFormula6Tire::MagicFormula6Tire(const TireParameters& parameters) : formula
   for (std::size_t i = 0; i < wheel::count; ++i) mirrored_[i] = wheel::is_left(i) == right;
 }
 
+namespace {
+// The formula's slips from the tire input: kappa and ISO alpha* = -tan(alpha).
+struct FormulaSlip {
+  double slip_ratio;
+  double tan_slip_angle;
+};
+FormulaSlip formula_slip(const TireInput& input) {
+  const double inverse_speed = 1.0 / input.reference_speed;
+  return {input.slip_velocity_longitudinal * inverse_speed, -input.slip_velocity_lateral * inverse_speed};
+}
+}  // namespace
+
 TireForces MagicFormula6Tire::evaluate(const TireInput& input, Axle) const {
   if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) {
     return {0.0, 0.0, no_force_relaxation_speed, no_force_relaxation_speed};
   }
-  const double inverse_speed = 1.0 / input.reference_speed;
-  const double slip_ratio = input.slip_velocity_longitudinal * inverse_speed;
-  const double tan_slip_angle = -input.slip_velocity_lateral * inverse_speed;  // ISO alpha*
+  const auto [slip_ratio, tan_slip_angle] = formula_slip(input);
   // At exactly zero camber (a car without camber settings) the formula without its camber terms, the
   // same bits for less work.
   const MagicFormulaSlipForces f =
       input.camber == 0.0
           ? formula_.evaluate_without_camber(slip_ratio, tan_slip_angle, input.vertical_force, input.friction)
           : formula_.evaluate(slip_ratio, tan_slip_angle, input.camber, input.vertical_force, input.friction);
+  return forces_of(input, f);
+}
+
+TireForces MagicFormula6Tire::evaluate_with_aligning(const TireInput& input, std::size_t wheel_index,
+                                                     TireAligning& aligning) const {
+  aligning = TireAligning{};
+  if (!(input.vertical_force > 0.0) || !(input.friction > 0.0)) {
+    return {0.0, 0.0, no_force_relaxation_speed, no_force_relaxation_speed};
+  }
+  // On the other side the mirror image (evaluate_on_wheel): Fy and Mz change sign with alpha and gamma,
+  // so the trail stays and the residual torque, the moment arm and the camber thrust change sign.
+  const bool mirrored = mirrored_[wheel_index];
+  const auto [slip_ratio, tan_slip_angle] = formula_slip(input);
+  const double side = mirrored ? -1.0 : 1.0;
+  MagicFormulaSlipForces f;
+  const MagicFormulaAligning a = formula_.aligning(slip_ratio, side * tan_slip_angle, side * input.camber,
+                                                   input.vertical_force, input.friction, f);
+  TireInput as_evaluated = input;
+  as_evaluated.slip_velocity_lateral = side * input.slip_velocity_lateral;
+  TireForces forces = forces_of(as_evaluated, f);
+  forces.lateral *= side;
+  aligning.pneumatic_trail = a.pneumatic_trail;
+  aligning.residual_torque = side * a.residual_torque;
+  aligning.moment_arm = side * a.moment_arm;
+  aligning.camber_thrust = side * (f.lateral - a.lateral_without_camber);
+  aligning.aligning_moment = side * a.aligning_moment;
+  return forces;
+}
+
+TireForces MagicFormula6Tire::forces_of(const TireInput& input, const MagicFormulaSlipForces& f) {
+  const auto [slip_ratio, tan_slip_angle] = formula_slip(input);
   // Secant ratios against the slopes at zero slip at this load (at least 1: the carcass never
   // relaxes slower than in the linear range, also where a shift term makes a force at zero slip).
   constexpr double force_floor = 1e-6;  // N

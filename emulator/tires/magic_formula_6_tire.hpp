@@ -1,9 +1,9 @@
 #pragma once
 // Magic Formula 5.2 / 6.1 from a .tir file (Pacejka, Tire and Vehicle Dynamics, 3rd ed. 2012, section
 // 4.3.2 and appendix 3, eqs. 4.E1-4.E67): load sensitivity through dfz = (Fz - Fz0')/Fz0', camber,
-// inflation pressure (dpi, 6.1), combined slip through the weighting functions Gxa and Gyk. Turn slip
-// is not modelled (all zeta factors 1) and the aligning moment is not evaluated (the two-track model
-// has its own trail model): docs/model.md section 7.
+// inflation pressure (dpi, 6.1), combined slip through the weighting functions Gxa and Gyk, and MF 6.1's
+// aligning moment (eqs. 4.E31-4.E49, 4.E71-4.E78) for a preset whose steering takes it from the file.
+// Turn slip is not modelled (all zeta factors 1): docs/model.md section 7.
 // The formula works in the ISO signs of the file (positive slip angle, negative lateral force); the
 // tire model turns the model's tan(alpha) (positive gives a leftward force) into alpha* = -tan(alpha).
 // Road friction scales the friction factors: lambda*_mu = LMUX (LMUY) times the road's mu, so a road
@@ -29,6 +29,17 @@ struct MagicFormulaSlipForces {
   double lateral_friction = 0.0;        // mu_y
 };
 
+// The aligning moment of MF 6.1 (eqs. 4.E31-4.E49, combined slip 4.E71-4.E78), ISO signs, as its parts:
+// Mz = -t Fy' + Mzr + s Fx with Fy' the lateral force at zero camber. A vehicle model whose carcass lags
+// the forces applies the trail and the moment arm to the forces it transmits.
+struct MagicFormulaAligning {
+  double pneumatic_trail = 0.0;         // m, t (at alpha_t,eq)
+  double residual_torque = 0.0;         // N m, Mzr (at alpha_r,eq)
+  double moment_arm = 0.0;              // m, s: the arm of Fx about the wheel's centre plane
+  double lateral_without_camber = 0.0;  // N, Fy' (ISO)
+  double aligning_moment = 0.0;         // N m, Mz (ISO: positive turns the wheel to the left)
+};
+
 // The formula alone, in the file's ISO signs.
 class MagicFormula6 {
  public:
@@ -42,6 +53,10 @@ class MagicFormula6 {
   // camber yet, docs/model.md section 7).
   MagicFormulaSlipForces evaluate_without_camber(double slip_ratio, double tan_slip_angle, double vertical_force,
                                                  double friction) const;
+  // The aligning moment at the same slip (and the forces, in `forces`). MF 6.1 files only: 5.2's
+  // aligning equations differ, and are not implemented (the preset loader refuses them).
+  MagicFormulaAligning aligning(double slip_ratio, double tan_slip_angle, double camber, double vertical_force,
+                                double friction, MagicFormulaSlipForces& forces) const;
   // The larger of the pure-slip peaks D_x = mu_x Fz and D_y = mu_y Fz at zero camber, N (0 without
   // load or friction).
   double peak_force(double vertical_force, double friction) const {
@@ -57,7 +72,7 @@ class MagicFormula6 {
  private:
   template <bool with_camber>
   MagicFormulaSlipForces compute(double slip_ratio, double tan_slip_angle, double camber, double vertical_force,
-                                 double friction) const;
+                                 double friction, MagicFormulaAligning* aligning = nullptr) const;
 
   MagicFormulaCoefficientSet c_;
   double nominal_load_;
@@ -85,6 +100,8 @@ class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
     forces.lateral = -forces.lateral;
     return forces;
   }
+  // evaluate_on_wheel with the aligning moment's parts (MF 6.1 files only, MagicFormula6::aligning).
+  TireForces evaluate_with_aligning(const TireInput& input, std::size_t wheel_index, TireAligning& aligning) const;
   // The tire's own pure-slip peak max(D_x, D_y), not mu Fz (with PDX2, PDY2 < 0 a lightly loaded tire
   // grips more than the road's nominal mu), or |steady| where the formula asks for more: its combined-slip
   // weights (the shipped file's up to 15 % past the peak near kappa = alpha = 0.1) and its vertical
@@ -104,6 +121,9 @@ class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
   const MagicFormula6& formula() const { return formula_; }
 
  private:
+  // TireForces of the formula's result at `input`: its forces and the carcass's relaxation speeds.
+  static TireForces forces_of(const TireInput& input, const MagicFormulaSlipForces& formula);
+
   MagicFormula6 formula_;
   double peak_slip_;              // the smaller of the pure-slip peaks at Fz0' on a mu = 1 road
   PerWheel<bool> mirrored_ = {};  // the wheels on the side the file does not describe

@@ -31,6 +31,7 @@ struct Constants {
   PerWheel<double> inverse_wheel_inertia;
   double inverse_peak_slip, static_friction_speed;  // falling force-slip curves at low speed
   double pneumatic_trail, mechanical_trail;
+  bool tire_aligning;  // the kingpin torque from the tire's own aligning moment (tires.aligning_torque = "tir")
   double hold_stiffness, hold_damping, park_torque;
   // Camber in the tire's ISO signs: gamma = inclination_static + inclination_per_roll * roll (the static
   // camber turned into ISO per side, the roll camber the same on both sides: the wheels lean with the body).

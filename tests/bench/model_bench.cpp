@@ -32,9 +32,11 @@ constexpr double step_size = 0.001;
 // Steady cornering with a gentle weave: keeps every branch of the model busy. `tire`: the preset's tire
 // model unless given (volvo_s90 runs both Magic Formulas: seed 002's and MF 6.1 from its .tir file).
 void run_steps(benchmark::State& state, const std::string& name, ModelKind kind, bool read_outputs,
-               std::optional<TireModelKind> tire = std::nullopt) {
+               std::optional<TireModelKind> tire = std::nullopt,
+               AligningTorqueSource aligning = AligningTorqueSource::trail) {
   VehicleParameters parameters = preset(name);
   if (tire) parameters.tires.model = *tire;
+  parameters.tires.aligning_torque = aligning;
   Vehicle vehicle{parameters, step_size, kind};
   vehicle.reset(20.0);
   VehicleInputs inputs;
@@ -72,6 +74,10 @@ void BM_TwoTrackStep_MagicFormula6(benchmark::State& state) {
 }
 void BM_TwoTrackStepAndOutputs_MagicFormula6(benchmark::State& state) {
   run_steps(state, "volvo_s90", ModelKind::two_track, true, TireModelKind::magic_formula_6);
+}
+// The steering's aligning torque from the .tir file's MF 6.1 moment (tires.aligning_torque = "tir").
+void BM_TwoTrackStepAndOutputs_MagicFormula6TirAligning(benchmark::State& state) {
+  run_steps(state, "volvo_s90", ModelKind::two_track, true, TireModelKind::magic_formula_6, AligningTorqueSource::tir);
 }
 void BM_BicycleStep(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, false); }
 void BM_BicycleStepAndOutputs(benchmark::State& state) { run_steps(state, "bicycle_carsim", ModelKind::bicycle, true); }
@@ -160,6 +166,7 @@ BENCHMARK(BM_TwoTrackStep_MagicFormula);
 BENCHMARK(BM_TwoTrackStepAndOutputs_MagicFormula);
 BENCHMARK(BM_TwoTrackStep_MagicFormula6);
 BENCHMARK(BM_TwoTrackStepAndOutputs_MagicFormula6);
+BENCHMARK(BM_TwoTrackStepAndOutputs_MagicFormula6TirAligning);
 BENCHMARK(BM_BicycleStep);
 BENCHMARK(BM_BicycleStepAndOutputs);
 BENCHMARK_CAPTURE(BM_Campaign180s, semar_t_two_track, std::string{"semar_t"}, ModelKind::two_track)

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "emulator/parameter_loader.hpp"
+#include "emulator/tires/tir_file.hpp"
 #include "tests/emulator/test_support.hpp"
 
 namespace hilemu::emulator {
@@ -417,6 +418,46 @@ TEST(ParameterLoader, CamberIsRefusedForATireModelThatDoesNotRespondToIt) {
                          "Formula 5.2 / 6.1 tire responds to camber); remove it"),
             std::string::npos)
       << message;
+}
+
+// tires.aligning_torque = "tir" takes the kingpin torque from the .tir file's MF 6.1 aligning moment.
+// Where there is none to take (another tire model, an MF 5.2 file, the bicycle's single track) it would
+// silently fall back to the trail model: refused at its line instead, with what to do.
+TEST(ParameterLoader, AligningTorqueFromTheTirFileIsRefusedWhereThereIsNoMf61Moment) {
+  const std::string key = "aligning_torque = \"tir\"\n";
+  const auto with_key = [&](std::string text) { return text.insert(text.find("[tires]\n") + 8, key); };
+  EXPECT_EQ(parse_vehicle_parameters(with_key(preset_text("volvo_s90")), "ok.toml").tires.aligning_torque,
+            AligningTorqueSource::tir);
+  EXPECT_EQ(testing::preset("volvo_s90").tires.aligning_torque, AligningTorqueSource::trail) << "the default";
+
+  const std::string dugoff = with_key(preset_text("semar_t"));
+  std::string message = error_of(dugoff);
+  EXPECT_EQ(message.find("bad.toml:" + std::to_string(line_of(dugoff, "aligning_torque")) + ":"), 0U) << message;
+  EXPECT_NE(message.find("tires.aligning_torque: 'tir' takes the aligning moment from the tire's .tir file: it needs "
+                         "the magic_formula_6 tire model (this vehicle's is dugoff); use 'trail'"),
+            std::string::npos)
+      << message;
+
+  const std::string bicycle =
+      replace(with_key(preset_text("volvo_s90")), "model = \"two_track\"", "model = \"bicycle\"");
+  EXPECT_NE(error_of(bicycle).find("the bicycle model has one tire per axle"), std::string::npos) << error_of(bicycle);
+
+  const std::string misspelt = replace(with_key(preset_text("volvo_s90")), "\"tir\"", "\"tyre\"");
+  EXPECT_NE(error_of(misspelt).find("tires.aligning_torque: 'tyre' is not one of trail, tir"), std::string::npos)
+      << error_of(misspelt);
+
+  MagicFormulaCoefficientSet mf52 = *testing::preset("volvo_s90").tires.tir;
+  mf52.version = MagicFormulaVersion::mf52;
+  mf52.fittyp = 6;
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "hilemu_aligning_mf52.tir";
+  std::ofstream{file} << write_tir(mf52);
+  const std::string old_file = with_key(replace(preset_text("volvo_s90"), "tir_file = \"volvo_s90_245_45r18.tir\"",
+                                                "tir_file = \"" + file.string() + "\""));
+  EXPECT_NE(error_of(old_file).find("'tir': the .tir file is MF 5.2, whose aligning-moment equations hilemu does not "
+                                    "implement (only MF 6.1's); use 'trail'"),
+            std::string::npos)
+      << error_of(old_file);
+  std::filesystem::remove(file);
 }
 
 TEST(PresetLookup, FindsByNameByPathAndInTheGivenDirectoriesInOrder) {

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "emulator/tires/magic_formula_6_tire.hpp"
 #include "emulator/vehicle.hpp"
 #include "tests/emulator/test_support.hpp"
 
@@ -304,6 +305,51 @@ TEST(TwoTrackModel, RollCamberOnTheFrontAxleAddsUndersteerAndOnTheRearTakesItAwa
   EXPECT_GT(with_rear.yaw_rate, 1.01 * base.yaw_rate);
   std::printf("yaw rate at %.2f m/s^2: upright %.5f, front roll camber 0.8 %.5f, rear %.5f rad/s\n",
               base.lateral_acceleration, base.yaw_rate, with_front.yaw_rate, with_rear.yaw_rate);
+}
+
+// tires.aligning_torque = "tir": the kingpin torque is each front tire's own MF 6.1 aligning moment (the
+// shipped file's: a pneumatic trail of R0 QDZ1 = 4.2 cm at zero slip, falling with slip angle) plus the
+// caster trail, instead of the preset's trail model. In steady cornering the carcass has settled, so the
+// torque the steering feels is the formula's moment at the wheels' slip, load and camber.
+TEST(TwoTrackModel, AligningTorqueFromTheTirFileIsTheFrontTiresOwnMomentAboutTheKingpins) {
+  VehicleParameters from_trail = preset("volvo_s90");
+  VehicleParameters from_tir = from_trail;
+  from_tir.tires.aligning_torque = AligningTorqueSource::tir;
+  const auto cornering = [](const VehicleParameters& parameters) {
+    Vehicle vehicle{parameters, 0.001, ModelKind::two_track};
+    const double speed = 20.0;
+    vehicle.reset(speed);
+    VehicleInputs inputs;
+    inputs.steering_wheel_angle = 0.6;  // about 4 m/s^2 to the left
+    for (int i = 0; i < 8000; ++i) {
+      inputs.accelerator_pedal = testing::hold_speed_pedal(vehicle.outputs(), speed);
+      vehicle.step(inputs);
+    }
+    return vehicle.outputs();
+  };
+  const VehicleOutputs trail = cornering(from_trail), tir = cornering(from_tir);
+  const MagicFormula6Tire tire{from_tir.tires};
+  double expected = 0.0;
+  for (const std::size_t i : {wheel::front_left, wheel::front_right}) {
+    TireInput input =
+        TireInput::from_slip(tir.slip_ratio[i], std::tan(tir.slip_angle[i]), tir.tire_vertical_force[i], 1.0);
+    input.camber = tir.camber[i];
+    TireAligning aligning;
+    tire.evaluate_with_aligning(input, i, aligning);
+    expected += from_tir.tires.mechanical_trail * tir.tire_lateral_force[i] - aligning.aligning_moment;
+  }
+  EXPECT_GT(tir.lateral_acceleration, 3.0);
+  EXPECT_NEAR(tir.self_aligning_torque, expected, 0.01 * std::abs(expected));
+  // Both restore the turn (positive: steers the wheels right), of the same order: the trail model's
+  // pneumatic trail falls linearly with utilisation (5 cm at none, about 3 cm at this 0.4), the file's
+  // less so in this range (about 3.9 cm at the front wheels' 2-3 deg), so its torque is the larger here.
+  // (The output is what the torque sensor's feel comes from: an EPS tuned on one will feel the other.)
+  EXPECT_GT(tir.self_aligning_torque, 0.0);
+  EXPECT_GT(trail.self_aligning_torque, 0.0);
+  EXPECT_GT(tir.self_aligning_torque, 0.5 * trail.self_aligning_torque);
+  EXPECT_LT(tir.self_aligning_torque, 1.5 * trail.self_aligning_torque);
+  std::printf("kingpin torque at %.2f m/s^2: trail model %.1f N m, .tir MF 6.1 moment %.1f N m\n",
+              tir.lateral_acceleration, trail.self_aligning_torque, tir.self_aligning_torque);
 }
 
 // Locked wheels slide: the whole vehicle's weight times mu decelerates it (plus drag and rolling

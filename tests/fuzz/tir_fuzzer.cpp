@@ -1,10 +1,10 @@
 // libFuzzer target: any bytes as a Pacejka .tir file (docs/model.md section 7). A file that does not
 // load must be refused with a TirFileError (located); one that loads must write back to text that
 // reads to the same coefficients, and a Magic Formula 5.2 / 6.1 tire built from it must evaluate at a
-// few slips, loads and cambers on all four wheels (the other side mirrored). The values are not
-// checked: a degenerate coefficient set can make the formula non-finite, which the vehicle's model
-// fault latches (docs/mapping.md, "Model fault"). A crash, an abort, undefined behaviour or any other
-// exception is a finding.
+// few slips, loads and cambers on all four wheels (the other side mirrored; MF 6.1 also with its
+// aligning moment). The values are not checked: a degenerate coefficient set can make the formula
+// non-finite, which the vehicle's model fault latches (docs/mapping.md, "Model fault"). A crash, an
+// abort, undefined behaviour or any other exception is a finding.
 
 #include <cmath>
 #include <cstddef>
@@ -23,6 +23,8 @@ namespace {
 void check(bool condition) {
   if (!condition) std::abort();
 }
+
+bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
 }  // namespace
 
@@ -49,6 +51,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         // The carcass never clips the steady force away (the limit is at least its resultant, as rounded).
         const double resultant = std::sqrt(forces.longitudinal * forces.longitudinal + forces.lateral * forces.lateral);
         check(!(tire.force_limit(input, forces) < resultant));
+        // An MF 6.1 file's aligning moment (tires.aligning_torque = "tir") comes with the same forces.
+        if (file.coefficients.version == emulator::MagicFormulaVersion::mf61) {
+          emulator::TireAligning aligning;
+          const emulator::TireForces with = tire.evaluate_with_aligning(input, wheel, aligning);
+          check(same(with.longitudinal, forces.longitudinal) && same(with.lateral, forces.lateral));
+        }
       }
     }
   }
