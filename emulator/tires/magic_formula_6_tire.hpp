@@ -104,8 +104,9 @@ class MagicFormula6Tire final : public TireModelBase<MagicFormula6Tire> {
   TireForces evaluate_with_aligning(const TireInput& input, std::size_t wheel_index, TireAligning& aligning) const;
   // The tire's own pure-slip peak max(D_x, D_y), not mu Fz (with PDX2, PDY2 < 0 a lightly loaded tire
   // grips more than the road's nominal mu), or |steady| where the formula asks for more: its combined-slip
-  // weights (the shipped file's up to 15 % past the peak near kappa = alpha = 0.1) and its vertical
-  // shifts (ply steer, camber thrust) are the file's, not to be clipped away (docs/model.md section 7).
+  // weights (the shipped file's: 1.10 Fz at FNOMIN near kappa = 0.09, tan alpha = 0.075, against a peak of
+  // Fz) and its vertical shifts (ply steer, camber thrust) are the file's, not to be clipped away
+  // (docs/model.md section 7).
   double force_limit(const TireInput& input, const TireForces& steady) const {
     const double peak = formula_.peak_force(input.vertical_force, input.friction);
     const double squared = steady.longitudinal * steady.longitudinal + steady.lateral * steady.lateral;
