@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <set>
+#include <iomanip>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -488,6 +489,42 @@ class Reader {
   std::string source_;
 };
 
+std::string location_of(const VehicleParameters& p, std::string_view key);
+
+// A .tir file describes one tire size and load class. One that does not fit the car (another size, a
+// truck's tire) still runs, so a warning, at the tire_file key, with what does not fit.
+void warn_of_a_tire_file_for_another_tire(VehicleParameters& p) {
+  if (p.tires.model != TireModelKind::magic_formula_6 || p.tires.tir == nullptr) return;
+  const MagicFormulaCoefficientSet& c = *p.tires.tir;
+  const std::string where = location_of(p, "tires.tir_file") + ": warning: tires.tir_file: ";
+  const auto number = [](double value, int digits) {
+    std::ostringstream text;
+    text << std::setprecision(digits) << value;
+    return text.str();
+  };
+  // The rolling radius of a loaded tire is below its unloaded radius, by a few per cent.
+  const double radius = p.wheels.radius, unloaded = c.UNLOADED_RADIUS;
+  if (unloaded > 0.0 && (radius > unloaded || radius < 0.85 * unloaded)) {
+    p.tires.tir_warnings.push_back(where + "wheels.radius_m = " + number(radius, 4) + " m against the file's " +
+                                   "UNLOADED_RADIUS = " + number(unloaded, 4) +
+                                   " m: a loaded tire rolls on a few per cent less than its unloaded radius "
+                                   "(a file of another tire size?)");
+  }
+  // The file's load sensitivity is fitted around FNOMIN: a car's static wheel loads are near it.
+  const double mass = p.total_mass(), wheelbase = p.wheelbase(), nominal = c.FNOMIN * c.LFZO;
+  if (mass > 0.0 && wheelbase > 0.0 && nominal > 0.0) {
+    const double front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
+    const double rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
+    const auto outside = [&](double load) { return load < nominal / 3.0 || load > 3.0 * nominal; };
+    if (outside(front) || outside(rear)) {
+      const auto newton = [](double load) { return std::to_string(std::llround(load)) + " N"; };
+      p.tires.tir_warnings.push_back(where + "the static wheel loads (" + newton(front) + " front, " + newton(rear) +
+                                     " rear) are far from the file's FNOMIN * LFZO = " + newton(nominal) +
+                                     ", the load its coefficients are fitted around (a file of another load class?)");
+    }
+  }
+}
+
 VehicleParameters read(const toml::table& root, const std::string& source) {
   Reader reader{root, source};
   reader.check_unknown_keys();
@@ -543,6 +580,7 @@ VehicleParameters read(const toml::table& root, const std::string& source) {
     }
   }
   validate_vehicle_parameters(parameters);
+  warn_of_a_tire_file_for_another_tire(parameters);
   return parameters;
 }
 

@@ -460,6 +460,37 @@ TEST(ParameterLoader, AligningTorqueFromTheTirFileIsRefusedWhereThereIsNoMf61Mom
   std::filesystem::remove(file);
 }
 
+// A .tir file of another tire (another size, a truck's load class) would run and give nonsense grip and
+// stiffness: warned at the tires.tir_file key, the shipped pairing of car and file stays silent.
+TEST(ParameterLoader, ATirFileForAnotherTireSizeOrLoadClassIsWarnedAtItsKey) {
+  EXPECT_TRUE(testing::preset("volvo_s90").tires.tir_warnings.empty())
+      << testing::preset("volvo_s90").tires.tir_warnings.front();
+  const std::string larger = replace(preset_text("volvo_s90"), "radius_m = 0.3433", "radius_m = 0.3600");
+  const VehicleParameters wheels = parse_vehicle_parameters(larger, "car.toml");
+  ASSERT_EQ(wheels.tires.tir_warnings.size(), 1U);
+  // At the key's value: column 12, after "tir_file = ".
+  EXPECT_EQ(wheels.tires.tir_warnings[0],
+            "car.toml:" + std::to_string(line_of(larger, "tir_file =")) +
+                ":12: warning: tires.tir_file: wheels.radius_m = 0.36 m against the file's UNLOADED_RADIUS = 0.3513 m: "
+                "a loaded tire rolls on a few per cent less than its unloaded radius (a file of another tire size?)");
+
+  MagicFormulaCoefficientSet truck = *testing::preset("volvo_s90").tires.tir;
+  truck.FNOMIN = 30000.0;
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "hilemu_truck_tire.tir";
+  std::ofstream{file} << write_tir(truck);
+  const std::string on_truck_tires = replace(preset_text("volvo_s90"), "tir_file = \"volvo_s90_245_45r18.tir\"",
+                                             "tir_file = \"" + file.string() + "\"");
+  const VehicleParameters loads = parse_vehicle_parameters(on_truck_tires, "car.toml");
+  ASSERT_EQ(loads.tires.tir_warnings.size(), 1U);
+  EXPECT_NE(loads.tires.tir_warnings[0].find(
+                "warning: tires.tir_file: the static wheel loads (5478 N front, 4304 N rear) are far from the file's "
+                "FNOMIN * LFZO = 30000 N, the load its coefficients are fitted around (a file "
+                "of another load class?)"),
+            std::string::npos)
+      << loads.tires.tir_warnings[0];
+  std::filesystem::remove(file);
+}
+
 TEST(PresetLookup, FindsByNameByPathAndInTheGivenDirectoriesInOrder) {
   EXPECT_EQ(find_preset("semar_t").filename(), "semar_t.toml");
   const std::string path = std::string{HILEMU_SOURCE_DIR} + "/emulator/presets/b_segment.toml";
