@@ -189,6 +189,7 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   aligning->residual_torque = dr * cos_atan(br * alpha_r_eq);                                 // eq. 4.E36, Cr = 1
   aligning->moment_arm =
       r0 * (p.SSZ1 + p.SSZ2 * (out.lateral / nominal_load_) + (p.SSZ3 + p.SSZ4 * dfz) * gamma_z) * p.LS;  // 4.E76
+  aligning->trail_lateral = gyk * out.lateral_pure;  // eq. 4.E74, at this camber (aligning() takes it at zero)
   return out;
 }
 
@@ -203,11 +204,14 @@ MagicFormulaAligning MagicFormula6::aligning(double kappa, double alpha, double 
   if (c_.version != MagicFormulaVersion::mf61) throw std::logic_error("the MF 5.2 aligning moment is not implemented");
   forces = gamma == 0.0 ? compute<false>(kappa, alpha, 0.0, fz, friction, &out)
                         : compute<true>(kappa, alpha, gamma, fz, friction, &out);
-  // Mz' = -t Fy' with Fy' the lateral force at zero camber (eq. 4.E74): the camber thrust does not act
-  // at the pneumatic trail.
-  out.lateral_without_camber = gamma == 0.0 ? forces.lateral : compute<false>(kappa, alpha, 0.0, fz, friction).lateral;
+  // Mz' = -t Fy' with Fy' = Gyk Fy0 at zero camber (eq. 4.E74).
+  if (gamma != 0.0) {
+    MagicFormulaAligning upright;
+    compute<false>(kappa, alpha, 0.0, fz, friction, &upright);
+    out.trail_lateral = upright.trail_lateral;
+  }
   out.aligning_moment =
-      -out.pneumatic_trail * out.lateral_without_camber + out.residual_torque + out.moment_arm * forces.longitudinal;
+      -out.pneumatic_trail * out.trail_lateral + out.residual_torque + out.moment_arm * forces.longitudinal;
   return out;
 }
 
@@ -310,7 +314,7 @@ TireForces MagicFormula6Tire::evaluate_with_aligning(const TireInput& input, std
   aligning.pneumatic_trail = a.pneumatic_trail;
   aligning.residual_torque = side * a.residual_torque;
   aligning.moment_arm = side * a.moment_arm;
-  aligning.camber_thrust = side * (f.lateral - a.lateral_without_camber);
+  aligning.lateral_off_trail = side * (f.lateral - a.trail_lateral);
   aligning.aligning_moment = side * a.aligning_moment;
   return forces;
 }

@@ -30,14 +30,15 @@ struct MagicFormulaSlipForces {
 };
 
 // The aligning moment of MF 6.1 (eqs. 4.E31-4.E49, combined slip 4.E71-4.E78), ISO signs, as its parts:
-// Mz = -t Fy' + Mzr + s Fx with Fy' the lateral force at zero camber. A vehicle model whose carcass lags
-// the forces applies the trail and the moment arm to the forces it transmits.
+// Mz = -t Fy' + Mzr + s Fx with Fy' = Gyk Fy0 at zero camber (eq. 4.E74: neither the camber thrust nor the
+// slip-ratio-induced side force SVyk acts at the pneumatic trail). A vehicle model whose carcass lags the
+// forces applies the trail and the moment arm to the forces it transmits.
 struct MagicFormulaAligning {
-  double pneumatic_trail = 0.0;         // m, t (at alpha_t,eq)
-  double residual_torque = 0.0;         // N m, Mzr (at alpha_r,eq)
-  double moment_arm = 0.0;              // m, s: the arm of Fx about the wheel's centre plane
-  double lateral_without_camber = 0.0;  // N, Fy' (ISO)
-  double aligning_moment = 0.0;         // N m, Mz (ISO: positive turns the wheel to the left)
+  double pneumatic_trail = 0.0;  // m, t (at alpha_t,eq)
+  double residual_torque = 0.0;  // N m, Mzr (at alpha_r,eq)
+  double moment_arm = 0.0;       // m, s: the arm of Fx about the wheel's centre plane
+  double trail_lateral = 0.0;    // N, Fy' (ISO)
+  double aligning_moment = 0.0;  // N m, Mz (ISO: positive turns the wheel to the left)
 };
 
 // The formula alone, in the file's ISO signs.

@@ -36,14 +36,14 @@ inline double kingpin_torque(const Constants& c, const PerWheel<ContactForce>& f
 }
 
 // The same from the tires' own aligning moments (tires.aligning_torque = "tir", MF 6.1): each front
-// tire's Mz = -t (F_y - camber thrust) + Mzr + s F_x on the forces its carcass transmits (the steady
+// tire's Mz = -t (F_y - its part at no trail) + Mzr + s F_x on the forces its carcass transmits (the steady
 // moment once settled), plus the caster trail t_m F_y; the kingpin torque turns the wheels right, -Mz.
 inline double kingpin_torque_of_tire(const Constants& c, const PerWheel<ContactForce>& force,
                                      const PerWheel<TireAligning>& aligning) {
   double kingpin = 0.0;
   for (std::size_t i : {wheel::front_left, wheel::front_right}) {
     const TireAligning& a = aligning[i];
-    const double moment = -a.pneumatic_trail * (force[i].lateral - a.camber_thrust) + a.residual_torque +
+    const double moment = -a.pneumatic_trail * (force[i].lateral - a.lateral_off_trail) + a.residual_torque +
                           a.moment_arm * force[i].longitudinal;
     kingpin += c.mechanical_trail * force[i].lateral - moment;
   }

@@ -203,22 +203,26 @@ TEST(MagicFormula6, TheForceLimitIsTheTiresOwnPeakAboveMuFzAtLightLoad) {
 // The aligning moment, MF 6.1 (eqs. 4.E31-4.E49 and combined 4.E71-4.E78, turn slip off), against the
 // Python below, written from the equations independently of this code: the shipped file's forces with
 // aligning coefficients that exercise every term the shipped file leaves at 0 (load, camber, combined
-// slip, residual torque, moment arm), at three loads, three slip / camber points:
+// slip, residual torque, moment arm) and a slip-ratio-induced side force SVyk (which acts at no trail),
+// at three loads, three slip / camber points:
 //   from math import *
 //   Fz0 = 5000.0; R0 = 0.3513
-//   (QBZ1 ... SSZ4: the values set in the test, as globals; R0 = UNLOADED_RADIUS, mu = 1, dpi = 0)
+//   (QBZ1 ... SSZ4, RVY1 ... RVY6: the values set in the test, as globals; R0 = UNLOADED_RADIUS,
+//   mu = 1, dpi = 0)
 //   def mf(k, a, g, Fz):
 //       dfz = (Fz - Fz0) / Fz0; gs = sin(g)
 //       Cx = 1.6; Dx = (1.0 - 0.06 * dfz) * Fz; Ex = -0.5; Kx = Fz * 20 * exp(-0.2 * dfz); Bx = Kx / (Cx * Dx + 1e-6)
 //       Fx0 = Dx * sin(Cx * atan(Bx * k - Ex * (Bx * k - atan(Bx * k))))
-//       Cy = 1.3; Dy = (0.95 - 0.08 * dfz) * (1 - 0.5 * gs ** 2) * Fz
+//       Cy = 1.3; muy = (0.95 - 0.08 * dfz) * (1 - 0.5 * gs ** 2); Dy = muy * Fz
 //       Kya = -19.9 * Fz0 * sin(2 * atan(Fz / (1.5 * Fz0))); Kyap = Kya + copysign(1e-6, Kya)
 //       SVy = Fz * (-0.15) * gs
 //       SHy = (Fz * (-0.9) * gs - SVy) / Kyap
 //       ay = a + SHy; Ey = -0.9; By = Kya / (Cy * Dy + 1e-6)
 //       Fy0 = Dy * sin(Cy * atan(By * ay - Ey * (By * ay - atan(By * ay)))) + SVy
 //       Gxa = cos(atan(12 * cos(atan(10 * k)) * a)); Gyk = cos(atan(10 * cos(atan(10 * a)) * k))
-//       return dict(Fx=Gxa * Fx0, Fy=Gyk * Fy0, Kx=Kx, Kyap=Kyap, SHy=SHy, SVy=SVy, By=By, Cy=Cy, dfz=dfz, gs=gs)
+//       SVyk = muy * Fz * (RVY1 + RVY2 * dfz + RVY3 * gs) * cos(atan(RVY4 * a)) * sin(RVY5 * atan(RVY6 * k))
+//       return dict(Fx=Gxa * Fx0, Fy=Gyk * Fy0 + SVyk, Fy_trail=Gyk * Fy0, Kx=Kx, Kyap=Kyap,
+//                   SHy=SHy, SVy=SVy, By=By, Cy=Cy, dfz=dfz, gs=gs)
 //   def mz(k, a, g, Fz):
 //       f = mf(k, a, g, Fz); f0 = mf(k, a, 0.0, Fz); dfz = f['dfz']; gs = f['gs']
 //       at = a + QHZ1 + QHZ2 * dfz + (QHZ3 + QHZ4 * dfz) * gs
@@ -235,7 +239,7 @@ TEST(MagicFormula6, TheForceLimitIsTheTiresOwnPeakAboveMuFzAtLightLoad) {
 //       t = Dt * cos(Ct * atan(Bt * ate - Et * (Bt * ate - atan(Bt * ate)))) * cosa
 //       Mzr = Dr * cos(atan(Br * are))
 //       s = R0 * (SSZ1 + SSZ2 * (f['Fy'] / Fz0) + (SSZ3 + SSZ4 * dfz) * gs)
-//       return -t * f0['Fy'] + Mzr + s * f['Fx'], t, Mzr, s, f0['Fy']
+//       return -t * f0['Fy_trail'] + Mzr + s * f['Fx'], t, Mzr, s, f0['Fy_trail']
 TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
   MagicFormulaCoefficientSet c = shipped();
   c.QBZ1 = 10, c.QBZ2 = -1.0, c.QBZ3 = 0.4, c.QBZ5 = -0.3, c.QBZ6 = 0.5, c.QBZ9 = 2.0, c.QBZ10 = 0.4;
@@ -244,9 +248,10 @@ TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
   c.QEZ1 = -1.5, c.QEZ2 = 0.5, c.QEZ3 = -0.2, c.QEZ4 = 0.3, c.QEZ5 = 1.5;
   c.QHZ1 = 0.002, c.QHZ2 = -0.001, c.QHZ3 = 0.08, c.QHZ4 = 0.02;
   c.SSZ1 = 0.03, c.SSZ2 = 0.02, c.SSZ3 = 0.4, c.SSZ4 = -0.1;
+  c.RVY1 = 0.02, c.RVY2 = 0.01, c.RVY3 = -0.1, c.RVY4 = 5.0, c.RVY5 = 1.9, c.RVY6 = 10.0;  // SVyk: not at the trail
   const MagicFormula6 formula{c};
   struct Case {
-    double kappa, alpha, gamma, load, moment, trail, residual, arm, lateral_without_camber;
+    double kappa, alpha, gamma, load, moment, trail, residual, arm, trail_lateral;
   };
   const Case cases[] = {
       {0.0, 0.05, 0.0, 3000.0, 57.8568606493205, 0.0211778033764631, 3.75632183704303, 0.00694929450563779,
@@ -255,17 +260,17 @@ TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
        -3739.49980126629},
       {0.0, 0.05, 0.0, 7000.0, 216.584805192793, 0.0484496790110839, 5.28905002036225, 0.00441072833280538,
        -4361.13839111487},
-      {0.05, 0.08, 0.03, 3000.0, 57.974530359265, 0.012901695099673, 1.15326817146031, 0.0113538802467187,
+      {0.05, 0.08, 0.03, 3000.0, 58.0489418826577, 0.012901695099673, 1.15326817146031, 0.0113924055316847,
        -2704.3935883103},
-      {0.05, 0.08, 0.03, 5000.0, 120.1269326766, 0.0218880057946371, 0.984945729066706, 0.008771422261732,
+      {0.05, 0.08, 0.03, 5000.0, 120.3741971523, 0.0218880057946371, 0.984945729066706, 0.00885265082262921,
        -4223.3754413342},
-      {0.05, 0.08, 0.03, 7000.0, 184.685604995819, 0.029611089900691, -0.0940281302625385, 0.00675534114474291,
+      {0.05, 0.08, 0.03, 7000.0, 185.231356085784, 0.029611089900691, -0.0940281302625385, 0.00689108621118096,
        -5323.01847907332},
-      {-0.1, -0.12, -0.05, 3000.0, -25.7078628363858, 0.00709001469516888, 5.44126002017309, 0.00631432834169128,
+      {-0.1, -0.12, -0.05, 3000.0, -25.5481249387578, 0.00709001469516888, 5.44126002017309, 0.00624011294125543,
        2476.50345336056},
-      {-0.1, -0.12, -0.05, 5000.0, -70.8347559093077, 0.0118676445022689, 8.72901635335067, 0.00917297649919849,
+      {-0.1, -0.12, -0.05, 5000.0, -70.3359814513786, 0.0118676445022689, 8.72901635335067, 0.00903051992065313,
        3998.0127260911},
-      {-0.1, -0.12, -0.05, 7000.0, -126.163154712209, 0.0152863232954181, 11.5096538723804, 0.0117802381693331,
+      {-0.1, -0.12, -0.05, 7000.0, -125.0967110464, 0.0152863232954181, 11.5096538723804, 0.0115566789409751,
        5330.0970687338},
   };
   for (const Case& k : cases) {
@@ -275,7 +280,7 @@ TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
     expect_close(a.pneumatic_trail, k.trail, "t", k.load);
     expect_close(a.residual_torque, k.residual, "Mzr", k.load);
     expect_close(a.moment_arm, k.arm, "s", k.load);
-    expect_close(a.lateral_without_camber, k.lateral_without_camber, "Fy at zero camber", k.load);
+    expect_close(a.trail_lateral, k.trail_lateral, "Fy' = Gyk Fy0 at zero camber", k.load);
     // The forces are those of evaluate().
     const MagicFormulaSlipForces plain = formula.evaluate(k.kappa, k.alpha, k.gamma, k.load, 1.0);
     EXPECT_EQ(forces.lateral, plain.lateral);
@@ -305,11 +310,11 @@ TEST(MagicFormula6, AligningMomentOnTheOtherSideIsTheMirrorImage) {
   EXPECT_EQ(forces_right.lateral, -forces_left.lateral);
   EXPECT_EQ(on_right.aligning_moment, -on_left.aligning_moment);
   EXPECT_EQ(on_right.pneumatic_trail, on_left.pneumatic_trail);
-  EXPECT_EQ(on_right.camber_thrust, -on_left.camber_thrust);
+  EXPECT_EQ(on_right.lateral_off_trail, -on_left.lateral_off_trail);
   EXPECT_LT(on_left.aligning_moment, 0.0) << "a leftward force (tan alpha > 0 here) is turned back to the right";
   // The parts rebuild the steady moment from the steady forces (what the kingpin torque applies).
   for (const auto& [forces, a] : {std::pair{forces_left, on_left}, std::pair{forces_right, on_right}}) {
-    const double rebuilt = -a.pneumatic_trail * (forces.lateral - a.camber_thrust) + a.residual_torque +
+    const double rebuilt = -a.pneumatic_trail * (forces.lateral - a.lateral_off_trail) + a.residual_torque +
                            a.moment_arm * forces.longitudinal;
     EXPECT_NEAR(rebuilt, a.aligning_moment, 1e-9 * std::abs(a.aligning_moment));
   }
