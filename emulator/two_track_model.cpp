@@ -228,6 +228,24 @@ void TwoTrackModel::prepare_context(StageContext& context) const {
   context.wind_y = inputs_.wind.velocity_y;
 }
 
+namespace {
+// The tires' steady-state forces; with `with_aligning` (MF 6.1 only) the front tires' aligning moments
+// too (the rear ones' act on nothing modelled).
+template <typename Tire>
+PerWheel<TireForces> steady_forces(const Tire& tire, const PerWheel<TireInput>& inputs, bool with_aligning,
+                                   PerWheel<TireAligning>& aligning) {
+  if constexpr (std::is_same_v<Tire, MagicFormula6Tire>) {
+    if (with_aligning) {
+      return {tire.evaluate_with_aligning(inputs[wheel::front_left], wheel::front_left, aligning[wheel::front_left]),
+              tire.evaluate_with_aligning(inputs[wheel::front_right], wheel::front_right, aligning[wheel::front_right]),
+              tire.evaluate_on_wheel(inputs[wheel::rear_left], wheel::rear_left),
+              tire.evaluate_on_wheel(inputs[wheel::rear_right], wheel::rear_right)};
+    }
+  }
+  return tire.forces(inputs);
+}
+}  // namespace
+
 template <bool with_detail, typename Tire>
 void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageContext& context, State& result,
                                Detail* detail) const {
@@ -272,22 +290,9 @@ void TwoTrackModel::derivative(const Tire& tire, const State& x, const StageCont
       two_track::wheel_slip(c, context, vx, vy, r, wheel_speeds, sin_steer, cos_steer, load, x[roll]);
   // With tires.aligning_torque = "tir" the tire also gives its aligning moment's parts (MF 6.1 only:
   // the loader allows it for no other tire).
-  constexpr bool can_align = std::is_same_v<Tire, MagicFormula6Tire>;
-  const bool tire_aligning = can_align && c.tire_aligning;
-  PerWheel<TireAligning> aligning;
-  PerWheel<TireForces> steady;
-  if constexpr (can_align) {
-    if (tire_aligning) {  // the front wheels' moments act on the steering; the rear ones' on nothing modelled
-      for (const std::size_t i : {wheel::front_left, wheel::front_right})
-        steady[i] = tire.evaluate_with_aligning(slip.tire_input[i], i, aligning[i]);
-      for (const std::size_t i : {wheel::rear_left, wheel::rear_right})
-        steady[i] = tire.evaluate_on_wheel(slip.tire_input[i], i);
-    } else {
-      steady = tire.forces(slip.tire_input);
-    }
-  } else {
-    steady = tire.forces(slip.tire_input);
-  }
+  const bool tire_aligning = std::is_same_v<Tire, MagicFormula6Tire> && c.tire_aligning;
+  PerWheel<TireAligning> aligning;  // filled only where tire_aligning
+  const PerWheel<TireForces> steady = steady_forces(tire, slip.tire_input, tire_aligning, aligning);
   PerWheel<ContactForce> force;
   PerWheel<double> limit;  // N, the friction circle of each tire (mu Fz, or the tire model's own)
   for (std::size_t i = 0; i < wheel::count; ++i) {

@@ -50,12 +50,13 @@ struct TireForces {
 // (which lag the steady ones), in the vehicle model's signs on one wheel: Mz = -t (Fy - lateral_off_trail)
 // + Mzr + s Fx, positive turning the wheel to the left; with the carcass settled, the steady moment.
 // Given by a tire model that has one of its own (MF 6.1: MagicFormula6Tire::evaluate_with_aligning).
+// No default member values, as CarcassDeflection: a vehicle model keeps a per-stage array of these.
 struct TireAligning {
-  double pneumatic_trail = 0.0;    // m, t
-  double residual_torque = 0.0;    // N m, Mzr
-  double moment_arm = 0.0;         // m, s: the arm of Fx
-  double lateral_off_trail = 0.0;  // N, the part of the steady Fy at no trail (camber thrust, SVyk)
-  double aligning_moment = 0.0;    // N m, the steady Mz
+  double pneumatic_trail;    // m, t
+  double residual_torque;    // N m, Mzr
+  double moment_arm;         // m, s: the arm of Fx
+  double lateral_off_trail;  // N, the part of the steady Fy at no trail (camber thrust, SVyk)
+  double aligning_moment;    // N m, the steady Mz
 };
 
 // Relaxation speed reported where the force vanishes under a non-zero slip (finite, so that products
