@@ -20,7 +20,9 @@ double cos_atan(double x) { return 1.0 / std::sqrt(1.0 + x * x); }  // cos(atan(
 // The argument of the sine (cosine): C atan(B x - E (B x - atan(B x))). With E = +0 (no curvature, the
 // combined-slip weights of most files) the inner atan is skipped: B x - (+0)(B x - atan(B x)) is B x
 // exactly for a finite B x, the sign of a zero included, so the result is bit for bit the same.
-double phase(double b, double c, double e, double x) {
+// phase and cos_phase are always inlined: called from each instantiation of the formula (forces alone,
+// with the aligning moment), GCC otherwise keeps them out of line, +3 % instructions on the MF 6.1 step.
+[[gnu::always_inline]] inline double phase(double b, double c, double e, double x) {
   const double bx = b * x;
   if (e == 0.0 && !std::signbit(e)) return c * portable::atan(bx);
   return c * portable::atan(bx - e * (bx - portable::atan(bx)));
@@ -28,7 +30,7 @@ double phase(double b, double c, double e, double x) {
 // cos(phase) of a combined-slip weight. With C = 1 and E = +0 (the weights of most files, this one's) it
 // is cos(atan(B x)) = 1/sqrt(1 + (B x)^2): the same function, one sqrt instead of an atan and a cos
 // (rounded differently in the last bits, not bit-identical to the cos of the atan).
-double cos_phase(double b, double c, double e, double x) {
+[[gnu::always_inline]] inline double cos_phase(double b, double c, double e, double x) {
   if (c == 1.0 && e == 0.0 && !std::signbit(e)) return cos_atan(b * x);
   return portable::cos(phase(b, c, e, x));
 }
@@ -65,7 +67,7 @@ MagicFormula6::MagicFormula6(const MagicFormulaCoefficientSet& coefficients)
   pressure_kyg_ = 1.0 + p.PPY5 * dpi;
 }
 
-template <bool with_camber>
+template <bool with_camber, bool with_aligning>
 MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double gamma, double fz, double friction,
                                               MagicFormulaAligning* aligning) const {
   const MagicFormulaCoefficientSet& p = c_;
@@ -157,40 +159,42 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   out.cornering_stiffness = kya;
   out.longitudinal_friction = mux;
   out.lateral_friction = muy;
-  if (aligning == nullptr) return out;
-
-  // Aligning moment, MF 6.1 eqs. 4.E31-4.E49 with turn slip off (every zeta 1, so zeta8 - 1 = 0) and
-  // the combined-slip eqs. 4.E71-4.E78; cos'(alpha) = Vcx / |Vc| = cos(atan(alpha*)) going forwards.
-  const double r0 = p.UNLOADED_RADIUS;
-  const double gamma_z = inclination;  // gamma* (6.1)
-  const double kya_prime = kya + std::copysign(epsilon, kya);
-  const double cos_alpha = cos_atan(alpha);
-  const double alpha_t = alpha + p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gamma_z;  // eqs. 4.E34-35
-  const double alpha_r = alpha + shy + svy / kya_prime;                                      // eqs. 4.E37-38
-  const double bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz) *
-                    (1.0 + p.QBZ5 * std::abs(gamma_z) + p.QBZ6 * gamma_z * gamma_z) * p.LKY / lmuy;  // eq. 4.E40
-  const double ct = p.QCZ1;                                                                          // eq. 4.E41
-  const double dt = fz * (r0 / nominal_load_) * (p.QDZ1 + p.QDZ2 * dfz) * (1.0 - p.PPZ1 * dpi) * p.LTR *
-                    (1.0 + p.QDZ3 * std::abs(gamma_z) + p.QDZ4 * gamma_z * gamma_z);  // eqs. 4.E42-43
-  const double et = std::min(1.0, (p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz * dfz) *
-                                      (1.0 + (p.QEZ4 + p.QEZ5 * gamma_z) * (2.0 / std::numbers::pi) *
-                                                 portable::atan(bt * ct * alpha_t)));  // eq. 4.E44
-  const double br = p.QBZ9 * p.LKY / lmuy + p.QBZ10 * by * cy;                         // eq. 4.E45
-  const double dr = fz * r0 *
-                    ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES +
-                     ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi) + (p.QDZ10 + p.QDZ11 * dfz) * std::abs(gamma_z)) *
-                         gamma_z * p.LKZC) *
-                    lmuy * cos_alpha;  // eq. 4.E47
-  // Combined slip: the slip ratio adds to the angles as an equivalent slip angle (eqs. 4.E77-78).
-  const double slip_as_angle = kx / kya_prime * kappa;
-  const double alpha_t_eq = std::sqrt(alpha_t * alpha_t + slip_as_angle * slip_as_angle) * sign(alpha_t);
-  const double alpha_r_eq = std::sqrt(alpha_r * alpha_r + slip_as_angle * slip_as_angle) * sign(alpha_r);
-  aligning->pneumatic_trail = dt * portable::cos(phase(bt, ct, et, alpha_t_eq)) * cos_alpha;  // eq. 4.E33
-  aligning->residual_torque = dr * cos_atan(br * alpha_r_eq);                                 // eq. 4.E36, Cr = 1
-  aligning->moment_arm =
-      r0 * (p.SSZ1 + p.SSZ2 * (out.lateral / nominal_load_) + (p.SSZ3 + p.SSZ4 * dfz) * gamma_z) * p.LS;  // 4.E76
-  aligning->trail_lateral = gyk * out.lateral_pure;  // eq. 4.E74, at this camber (aligning() takes it at zero)
-  return out;
+  if constexpr (!with_aligning) {
+    return out;
+  } else {
+    // Aligning moment, MF 6.1 eqs. 4.E31-4.E49 with turn slip off (every zeta 1, so zeta8 - 1 = 0) and
+    // the combined-slip eqs. 4.E71-4.E78; cos'(alpha) = Vcx / |Vc| = cos(atan(alpha*)) going forwards.
+    const double r0 = p.UNLOADED_RADIUS;
+    const double gamma_z = inclination;  // gamma* (6.1)
+    const double kya_prime = kya + std::copysign(epsilon, kya);
+    const double cos_alpha = cos_atan(alpha);
+    const double alpha_t = alpha + p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gamma_z;  // eqs. 4.E34-35
+    const double alpha_r = alpha + shy + svy / kya_prime;                                      // eqs. 4.E37-38
+    const double bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz) *
+                      (1.0 + p.QBZ5 * std::abs(gamma_z) + p.QBZ6 * gamma_z * gamma_z) * p.LKY / lmuy;  // eq. 4.E40
+    const double ct = p.QCZ1;                                                                          // eq. 4.E41
+    const double dt = fz * (r0 / nominal_load_) * (p.QDZ1 + p.QDZ2 * dfz) * (1.0 - p.PPZ1 * dpi) * p.LTR *
+                      (1.0 + p.QDZ3 * std::abs(gamma_z) + p.QDZ4 * gamma_z * gamma_z);  // eqs. 4.E42-43
+    const double et = std::min(1.0, (p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz * dfz) *
+                                        (1.0 + (p.QEZ4 + p.QEZ5 * gamma_z) * (2.0 / std::numbers::pi) *
+                                                   portable::atan(bt * ct * alpha_t)));  // eq. 4.E44
+    const double br = p.QBZ9 * p.LKY / lmuy + p.QBZ10 * by * cy;                         // eq. 4.E45
+    const double dr = fz * r0 *
+                      ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES + ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi) +
+                                                           (p.QDZ10 + p.QDZ11 * dfz) * std::abs(gamma_z)) *
+                                                              gamma_z * p.LKZC) *
+                      lmuy * cos_alpha;  // eq. 4.E47
+    // Combined slip: the slip ratio adds to the angles as an equivalent slip angle (eqs. 4.E77-78).
+    const double slip_as_angle = kx / kya_prime * kappa;
+    const double alpha_t_eq = std::sqrt(alpha_t * alpha_t + slip_as_angle * slip_as_angle) * sign(alpha_t);
+    const double alpha_r_eq = std::sqrt(alpha_r * alpha_r + slip_as_angle * slip_as_angle) * sign(alpha_r);
+    aligning->pneumatic_trail = dt * portable::cos(phase(bt, ct, et, alpha_t_eq)) * cos_alpha;  // eq. 4.E33
+    aligning->residual_torque = dr * cos_atan(br * alpha_r_eq);                                 // eq. 4.E36, Cr = 1
+    aligning->moment_arm =
+        r0 * (p.SSZ1 + p.SSZ2 * (out.lateral / nominal_load_) + (p.SSZ3 + p.SSZ4 * dfz) * gamma_z) * p.LS;  // 4.E76
+    aligning->trail_lateral = gyk * out.lateral_pure;  // eq. 4.E74, at this camber (aligning() takes it at zero)
+    return out;
+  }
 }
 
 MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, double gamma, double fz,
@@ -202,12 +206,12 @@ MagicFormulaAligning MagicFormula6::aligning(double kappa, double alpha, double 
                                              MagicFormulaSlipForces& forces) const {
   MagicFormulaAligning out;
   if (c_.version != MagicFormulaVersion::mf61) throw std::logic_error("the MF 5.2 aligning moment is not implemented");
-  forces = gamma == 0.0 ? compute<false>(kappa, alpha, 0.0, fz, friction, &out)
-                        : compute<true>(kappa, alpha, gamma, fz, friction, &out);
+  forces = gamma == 0.0 ? compute<false, true>(kappa, alpha, 0.0, fz, friction, &out)
+                        : compute<true, true>(kappa, alpha, gamma, fz, friction, &out);
   // Mz' = -t Fy' with Fy' = Gyk Fy0 at zero camber (eq. 4.E74).
   if (gamma != 0.0) {
     MagicFormulaAligning upright;
-    compute<false>(kappa, alpha, 0.0, fz, friction, &upright);
+    compute<false, true>(kappa, alpha, 0.0, fz, friction, &upright);
     out.trail_lateral = upright.trail_lateral;
   }
   out.aligning_moment =

@@ -71,7 +71,9 @@ class MagicFormula6 {
   double nominal_load() const { return nominal_load_; }  // Fz0' = FNOMIN * LFZO
 
  private:
-  template <bool with_camber>
+  // with_aligning: also the aligning moment's parts into *aligning (a separate instantiation, so that
+  // the forces alone compile as they did without it).
+  template <bool with_camber, bool with_aligning = false>
   MagicFormulaSlipForces compute(double slip_ratio, double tan_slip_angle, double camber, double vertical_force,
                                  double friction, MagicFormulaAligning* aligning = nullptr) const;
 
