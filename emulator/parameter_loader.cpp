@@ -491,6 +491,16 @@ class Reader {
 
 std::string location_of(const VehicleParameters& p, std::string_view key);
 
+// N per wheel, front and rear, standing on level ground (the whole mass split by the axle distances).
+struct StaticWheelLoads {
+  double front;
+  double rear;
+};
+StaticWheelLoads static_wheel_loads(const VehicleParameters& p) {
+  const double weight = p.total_mass() * standard_gravity, wheelbase = p.wheelbase();
+  return {weight * p.chassis.cg_to_rear_axle / wheelbase / 2.0, weight * p.chassis.cg_to_front_axle / wheelbase / 2.0};
+}
+
 // A .tir file describes one tire size and load class. One that does not fit the car (another size, a
 // truck's tire) still runs, so a warning, at the tire_file key, with what does not fit.
 void warn_of_a_tire_file_for_another_tire(VehicleParameters& p) {
@@ -511,10 +521,9 @@ void warn_of_a_tire_file_for_another_tire(VehicleParameters& p) {
                                    "(a file of another tire size?)");
   }
   // The file's load sensitivity is fitted around FNOMIN: a car's static wheel loads are near it.
-  const double mass = p.total_mass(), wheelbase = p.wheelbase(), nominal = c.FNOMIN * c.LFZO;
-  if (mass > 0.0 && wheelbase > 0.0 && nominal > 0.0) {
-    const double front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
-    const double rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
+  const double nominal = c.FNOMIN * c.LFZO;
+  if (p.total_mass() > 0.0 && p.wheelbase() > 0.0 && nominal > 0.0) {
+    const auto [front, rear] = static_wheel_loads(p);
     const auto outside = [&](double load) { return load < nominal / 3.0 || load > 3.0 * nominal; };
     if (outside(front) || outside(rear)) {
       const auto newton = [](double load) { return std::to_string(std::llround(load)) + " N"; };
@@ -641,8 +650,7 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   // need more than 50 % slip (or a 27 deg slip angle) to use the friction mu = 1 (road tires: 5-30
   // times their load). Zero, e.g. a preset written for the Magic Formula run with --tire dugoff,
   // would make a car without grip that never stops.
-  const double load_front = mass * standard_gravity * p.chassis.cg_to_rear_axle / wheelbase / 2.0;
-  const double load_rear = mass * standard_gravity * p.chassis.cg_to_front_axle / wheelbase / 2.0;
+  const auto [load_front, load_rear] = static_wheel_loads(p);
   if (p.tires.model == TireModelKind::magic_formula_6 && p.tires.tir == nullptr) {
     fail("tires.model",
          "the magic_formula_6 tire model needs tires.tir_file (a .tir file of MF 5.2 / 6.1 coefficients)");
