@@ -16,6 +16,11 @@ constexpr double projection_window = 40.0;  // m either side of the hint searche
 // operation), so that no candidate is leapt over by it.
 constexpr double skip_margin = 1e-6;           // m
 constexpr double relative_skip_margin = 1e-9;  // of the coordinates and length
+// Of project_with_memory(): the segments either side of the answer it keeps testing (at the usual
+// 0.25 m spacing, a metre of path either way: the memory serves while the car moves about that far),
+// and how far the hint may move from where the memory was made.
+constexpr std::size_t near_segments = (ProjectionMemory::near_capacity - 1) / 2;
+constexpr double memory_reach = 10.0;  // m
 
 double smoothstep(double u) {
   const double t = std::clamp(u, 0.0, 1.0);
@@ -184,17 +189,45 @@ void PolylinePath::scan(std::size_t begin, std::size_t end, double x, double y, 
   }
 }
 
-double PolylinePath::project(double x, double y, double hint, double& lateral_offset) const {
-  const auto first = std::lower_bound(stations_.begin(), stations_.end(), hint - projection_window);
-  const auto last = std::upper_bound(stations_.begin(), stations_.end(), hint + projection_window);
-  std::size_t begin = static_cast<std::size_t>(first - stations_.begin());
-  std::size_t end = static_cast<std::size_t>(last - stations_.begin());
+void PolylinePath::window(double from, double to, std::size_t& begin, std::size_t& end) const {
+  const auto first = std::lower_bound(stations_.begin(), stations_.end(), from);
+  const auto last = std::upper_bound(stations_.begin(), stations_.end(), to);
+  begin = static_cast<std::size_t>(first - stations_.begin());
+  end = static_cast<std::size_t>(last - stations_.begin());
   begin = begin == 0 ? 0 : begin - 1;
   end = std::min(end, points_.size() - 1);
   if (end <= begin) {
     begin = 0;
     end = points_.size() - 1;
   }
+}
+
+double PolylinePath::margin(double x, double y) const {
+  return skip_margin + relative_skip_margin * (std::abs(x) + std::abs(y) + stations_.back());
+}
+
+void PolylinePath::search(std::size_t begin, std::size_t end, std::size_t first, double x, double y, double margin,
+                          Candidate& best) const {
+  // A chunk is passed over whole when (x, y) is further from its disc than the best; within a chunk,
+  // scan() leaps.
+  const auto scan_chunk = [&](std::size_t chunk) {
+    const std::size_t from = std::max(begin, chunk * chunk_segments);
+    const std::size_t to = std::min(end, (chunk + 1) * chunk_segments);
+    const Disc& disc = discs_[chunk];
+    const double cx = x - disc.x, cy = y - disc.y;
+    if (std::sqrt(cx * cx + cy * cy) - disc.radius > best.distance + margin) return;
+    scan(from, to, x, y, margin, best);
+  };
+  const std::size_t first_chunk = first / chunk_segments;
+  scan_chunk(first_chunk);
+  for (std::size_t chunk = begin / chunk_segments; chunk * chunk_segments < end; ++chunk) {
+    if (chunk != first_chunk) scan_chunk(chunk);
+  }
+}
+
+PolylinePath::Candidate PolylinePath::nearest_in_window(double x, double y, double hint) const {
+  std::size_t begin = 0, end = 0;
+  window(hint - projection_window, hint + projection_window, begin, end);
   // The nearest of the segments [begin, end), the first one of equal distances, without testing them
   // all. Starting from the segment of the hint (near the answer while driving), the best is small at
   // once; a stretch of path is then passed over whole when it cannot hold a nearer point: a chunk
@@ -208,20 +241,11 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
   Candidate best = nearest_on_segment(hint_segment, x, y);
   if (begin == 0) best = std::min(best, nearest_on_segment(0, x, y), better);
   if (end == points_.size() - 1) best = std::min(best, nearest_on_segment(end - 1, x, y), better);
-  const double margin = skip_margin + relative_skip_margin * (std::abs(x) + std::abs(y) + stations_.back());
-  const std::size_t hint_chunk = hint_segment / chunk_segments;
-  const auto scan_chunk = [&](std::size_t chunk) {
-    const std::size_t from = std::max(begin, chunk * chunk_segments);
-    const std::size_t to = std::min(end, (chunk + 1) * chunk_segments);
-    const Disc& disc = discs_[chunk];
-    const double cx = x - disc.x, cy = y - disc.y;
-    if (std::sqrt(cx * cx + cy * cy) - disc.radius > best.distance + margin) return;
-    scan(from, to, x, y, margin, best);
-  };
-  scan_chunk(hint_chunk);
-  for (std::size_t chunk = begin / chunk_segments; chunk * chunk_segments < end; ++chunk) {
-    if (chunk != hint_chunk) scan_chunk(chunk);
-  }
+  search(begin, end, hint_segment, x, y, margin(x, y), best);
+  return best;
+}
+
+double PolylinePath::station_and_offset(const Candidate& best, double x, double y, double& lateral_offset) const {
   if (!(best.distance < std::numeric_limits<double>::infinity())) {  // (x, y) not finite
     lateral_offset = 0.0;
     return 0.0;
@@ -232,6 +256,89 @@ double PolylinePath::project(double x, double y, double hint, double& lateral_of
   const double segment = std::sqrt(dx * dx + dy * dy);
   lateral_offset = segment > 0.0 ? (dx * (y - p.y) - dy * (x - p.x)) / segment : 0.0;
   return stations_[best.segment] + best.t * segment;
+}
+
+double PolylinePath::project(double x, double y, double hint, double& lateral_offset) const {
+  return station_and_offset(nearest_in_window(x, y, hint), x, y, lateral_offset);
+}
+
+void PolylinePath::remember(const Candidate& best, double x, double y, double hint, ProjectionMemory& memory) const {
+  memory.valid = false;
+  if (!(best.distance < std::numeric_limits<double>::infinity()) || !std::isfinite(hint)) return;
+  // The cover: the windows of every hint the memory serves (within memory_reach of this one, a metre
+  // more against rounding). The near segments: those around the answer.
+  std::size_t cover_begin = 0, cover_end = 0;
+  window(hint - (projection_window + memory_reach + 1.0), hint + (projection_window + memory_reach + 1.0), cover_begin,
+         cover_end);
+  const std::size_t near_begin =
+      best.segment > cover_begin + near_segments ? best.segment - near_segments : cover_begin;
+  const std::size_t near_end = std::min(cover_end, best.segment + near_segments + 1);
+  // The clearance: the least distance to the cover's other segments (the end segments, extended
+  // beyond the end points, tested on their own as in project()).
+  const std::size_t last = points_.size() - 2;
+  Candidate outside{std::numeric_limits<double>::infinity(), 0, 0.0};
+  const auto outside_near = [&](std::size_t i) {
+    return i >= cover_begin && i < cover_end && (i < near_begin || i >= near_end);
+  };
+  if (outside_near(0)) outside = std::min(outside, nearest_on_segment(0, x, y), better);
+  if (outside_near(last)) outside = std::min(outside, nearest_on_segment(last, x, y), better);
+  const double search_margin = margin(x, y);
+  if (cover_begin < near_begin) search(cover_begin, near_begin, near_begin - 1, x, y, search_margin, outside);
+  if (near_end < cover_end) search(near_end, cover_end, near_end, x, y, search_margin, outside);
+  memory.valid = true;
+  memory.x = x;
+  memory.y = y;
+  memory.hint = hint;
+  // What scan() may have leapt over is no nearer than the least found less its margin.
+  memory.clearance = outside.distance - search_margin;
+  memory.near_begin = near_begin;
+  memory.near_end = near_end;
+  for (std::size_t i = near_begin; i < near_end; ++i) {
+    memory.near_bound[i - near_begin] = nearest_on_segment(i, x, y).distance;
+  }
+  memory.last_x = x;
+  memory.last_y = y;
+  memory.last = best.segment;
+}
+
+double PolylinePath::project_with_memory(double x, double y, double hint, double& lateral_offset,
+                                         ProjectionMemory& memory) const {
+  // The memory serves when the hint is within its reach (the window lies in its cover) and the near
+  // segments lie in this hint's window (as window() would find them: the first station at or beyond
+  // its start is at most one past near_begin, the last station up to its end at least near_end - 1).
+  if (memory.valid && std::isfinite(x) && std::isfinite(y) && std::abs(hint - memory.hint) <= memory_reach &&
+      stations_[memory.near_begin + 1] >= hint - projection_window &&
+      stations_[memory.near_end - 1] <= hint + projection_window) {
+    const double ex = x - memory.x, ey = y - memory.y;
+    const double moved = std::sqrt(ex * ex + ey * ey);
+    const double sx = x - memory.last_x, sy = y - memory.last_y;
+    const double step = std::sqrt(sx * sx + sy * sy);
+    const double rounding = margin(x, y) + margin(memory.x, memory.y);
+    // The nearest of the near segments, from the last answer's: another is tested only where its
+    // bound, less the step since the last call, is not above the best. A tested segment's bound
+    // becomes its distance; an untested one's is lowered by the step.
+    Candidate best = nearest_on_segment(memory.last, x, y);
+    memory.near_bound[memory.last - memory.near_begin] = best.distance;
+    for (std::size_t i = memory.near_begin; i < memory.near_end; ++i) {
+      if (i == memory.last) continue;
+      double& bound = memory.near_bound[i - memory.near_begin];
+      bound -= step + rounding;
+      if (bound <= best.distance) {
+        const Candidate candidate = nearest_on_segment(i, x, y);
+        bound = candidate.distance;
+        best = std::min(best, candidate, better);
+      }
+    }
+    memory.last_x = x;
+    memory.last_y = y;
+    if (best.distance + rounding < memory.clearance - moved) {
+      memory.last = best.segment;
+      return station_and_offset(best, x, y, lateral_offset);
+    }
+  }
+  const Candidate best = nearest_in_window(x, y, hint);
+  remember(best, x, y, hint, memory);
+  return station_and_offset(best, x, y, lateral_offset);
 }
 
 CirclePath::CirclePath(double radius) : radius_(radius) {

@@ -3,11 +3,30 @@
 // (x forward at reset, y to the left, heading 0 along x). A path is parametrised by its arc length
 // (station) s; the driver asks for the point a preview distance ahead of where it is.
 
+#include <array>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <vector>
 
 namespace hilemu::emulator::manoeuvres {
+
+// What a path's project_with_memory() keeps between the calls of one caller (see PolylinePath): opaque
+// to the caller, who starts with a default one and passes the same one at each call on the same path.
+struct ProjectionMemory {
+  static constexpr std::size_t near_capacity = 9;
+  bool valid = false;
+  double x = 0.0;          // m, the point it was made at ...
+  double y = 0.0;          // m
+  double hint = 0.0;       // m, ... with this hint
+  double clearance = 0.0;  // m, no segment of the cover outside [near_begin, near_end) is nearer to (x, y)
+  std::size_t near_begin = 0;
+  std::size_t near_end = 0;                        // at most near_capacity after near_begin
+  double last_x = 0.0;                             // m, the point of the last call
+  double last_y = 0.0;                             // m
+  std::size_t last = 0;                            // segment of its answer
+  std::array<double, near_capacity> near_bound{};  // m, each near segment no nearer to the last point
+};
 
 struct PathPoint {
   double x = 0.0;          // m
@@ -31,6 +50,14 @@ class Path {
   // self-approaching paths (circles, slaloms) stay unambiguous. `lateral_offset` receives the signed
   // distance of (x, y) from the path, positive to the left of it.
   virtual double project(double x, double y, double hint, double& lateral_offset) const = 0;
+  // project() for a caller whose point moves a little from call to call (the path follower, each
+  // step), with a memory of its own: the same answer to the bit, which a path may find cheaper from
+  // what it learnt at an earlier call.
+  virtual double project_with_memory(double x, double y, double hint, double& lateral_offset,
+                                     ProjectionMemory& memory) const {
+    memory.valid = false;
+    return project(x, y, hint, lateral_offset);
+  }
   virtual double length() const = 0;  // m; infinite for a closed path driven lap after lap
 };
 
@@ -47,6 +74,16 @@ class PolylinePath final : public Path {
   double heading_at(double s) const override;
   double mean_curvature(double from, double length, int samples) const override;
   double project(double x, double y, double hint, double& lateral_offset) const override;
+  // The nearest point moves along with the caller's. The memory holds the segments near an answer
+  // (four either side) and a clearance: no other segment of a window 10 m wider than project()'s
+  // either way is nearer to the point where the memory was made. A point that has moved by d since is
+  // nearer to one of the near segments than to any other when its best distance among them is below
+  // clearance - d (a distance to a segment changes at most as fast as the point moves): then only
+  // those are tested, and of them only the ones whose bound (their distance at an earlier call, less
+  // the way moved since) is not above the best so far. Otherwise project()'s search runs and the
+  // memory is made again there. The answer is project()'s to the bit (path_projection_test.cpp).
+  double project_with_memory(double x, double y, double hint, double& lateral_offset,
+                             ProjectionMemory& memory) const override;
   double length() const override { return stations_.back(); }
 
  private:
@@ -60,6 +97,16 @@ class PolylinePath final : public Path {
   static bool better(const Candidate& a, const Candidate& b);  // nearer, or as near and first
   // Improves `best` with the segments [begin, end) that may be nearer (see path.cpp).
   void scan(std::size_t begin, std::size_t end, double x, double y, double margin, Candidate& best) const;
+  // scan() over the chunks of [begin, end), the chunk of segment `first` first.
+  void search(std::size_t begin, std::size_t end, std::size_t first, double x, double y, double margin,
+              Candidate& best) const;
+  // The segments [begin, end) of project()'s window from station `from` to `to` (the whole path when
+  // it holds none).
+  void window(double from, double to, std::size_t& begin, std::size_t& end) const;
+  Candidate nearest_in_window(double x, double y, double hint) const;
+  double margin(double x, double y) const;
+  double station_and_offset(const Candidate& best, double x, double y, double& lateral_offset) const;
+  void remember(const Candidate& best, double x, double y, double hint, ProjectionMemory& memory) const;
 
   // Segments [k * chunk_segments, (k + 1) * chunk_segments) lie in discs_[k]: project() passes over a
   // chunk further than the best point found with one distance.

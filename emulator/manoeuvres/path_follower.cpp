@@ -36,7 +36,8 @@ PathFollower::PathFollower(std::shared_ptr<const Path> path, const VehicleParame
 
 void PathFollower::reset(const VehicleOutputs& outputs) {
   double offset = 0.0;
-  station_ = path_->project(outputs.position_x, outputs.position_y, 0.0, offset);
+  projection_ = ProjectionMemory{};
+  station_ = path_->project_with_memory(outputs.position_x, outputs.position_y, 0.0, offset, projection_);
   lateral_offset_ = offset;
   integral_ = 0.0;
   steering_ = outputs.steering_wheel_angle;
@@ -44,7 +45,7 @@ void PathFollower::reset(const VehicleOutputs& outputs) {
 
 double PathFollower::update(const VehicleOutputs& outputs, double dt) {
   double offset = 0.0;
-  station_ = path_->project(outputs.position_x, outputs.position_y, station_, offset);
+  station_ = path_->project_with_memory(outputs.position_x, outputs.position_y, station_, offset, projection_);
   lateral_offset_ = offset;
   const double speed = std::abs(outputs.vehicle_speed);
 

@@ -53,6 +53,7 @@ class PathFollower {
   double front_ = 0.0;  // m, CG to front axle
   double ratio_ = 0.0;  // steering ratio
   double understeer_gradient_ = 0.0;
+  ProjectionMemory projection_;  // of the path's projection of the CG, step to step
   double station_ = 0.0;
   double lateral_offset_ = 0.0;
   double integral_ = 0.0;

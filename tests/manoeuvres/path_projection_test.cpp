@@ -142,6 +142,55 @@ TEST(PolylinePathProjection, EqualsTheExhaustiveSearchOnTheShippedTracks) {
   expect_as_exhaustive(samples([&](double x) { return slalom.lateral(x); }, slalom.total_length()), 4);
 }
 
+// The path follower projects the car's CG each step with a memory of the last steps
+// (project_with_memory): it must answer as the exhaustive search to the bit, while the car drives
+// along, wanders up to 3 m off the path, reverses, or appears elsewhere (a reset, a far hint), and it
+// must spare the search on most steps of a smooth drive (the cost of a live path-following tick).
+void expect_memory_as_exhaustive(const std::vector<PathPoint>& points, std::uint32_t seed) {
+  const PolylinePath path(points);
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ProjectionMemory memory;
+  double station = 0.0, along = 0.0, hint = 0.0;
+  int served = 0, smooth_steps = 0;
+  for (int step = 0; step < 6000; ++step) {
+    const bool jump = step % 1500 == 1499;
+    if (jump) {
+      along = unit(random) * path.length();
+      hint = unit(random) < 0.5 ? along : -1e6;
+    } else {
+      // 0 to 40 m/s at 1 ms steps, backwards for a while, the offset swinging by up to 3 m.
+      const double speed = 40.0 * unit(random) * (step % 2000 < 1700 ? 1.0 : -0.5);
+      along = std::clamp(along + speed * 0.001, -5.0, path.length() + 5.0);
+      hint = station;
+    }
+    const PathPoint centre = path.point_at(along);
+    const double offset_wanted = 3.0 * std::sin(step * 0.002) * std::sin(step * 0.0007);
+    const double x = centre.x - offset_wanted * std::sin(centre.heading);
+    const double y = centre.y + offset_wanted * std::cos(centre.heading);
+    double offset = 0.0;
+    station = path.project_with_memory(x, y, hint, offset, memory);
+    const Projection expected = exhaustive(points, x, y, hint);
+    ASSERT_EQ(station, expected.station) << "step " << step << ", point (" << x << ", " << y << "), hint " << hint;
+    ASSERT_EQ(offset, expected.offset) << "step " << step << ", point (" << x << ", " << y << "), hint " << hint;
+    if (!jump) {
+      ++smooth_steps;
+      if (memory.x != x || memory.y != y) ++served;  // answered from a memory made at an earlier step
+    }
+  }
+  EXPECT_GT(served, smooth_steps * 8 / 10);
+}
+
+TEST(PolylinePathProjection, WithAMemoryEqualsTheExhaustiveSearchAlongADrive) {
+  expect_memory_as_exhaustive(hairpin(), 11);
+  expect_memory_as_exhaustive(uneven_wave(), 12);
+  const DoubleLaneChangeTrack lane_change{.approach = 20.0};
+  expect_memory_as_exhaustive(samples([&](double x) { return lane_change.lateral(x); }, lane_change.total_length()),
+                              13);
+  const SlalomTrack slalom;
+  expect_memory_as_exhaustive(samples([&](double x) { return slalom.lateral(x); }, slalom.total_length()), 14);
+}
+
 TEST(PolylinePathProjection, AFarHintFindsTheNearestPointOfTheWholePathANearOneKeepsItsLeg) {
   // From between the legs of the hairpin, 1 m from the return leg and 5 m from the outward one. A hint
   // outside the path's stations leaves no segment in the window: the whole path is searched and the
