@@ -55,14 +55,34 @@ void check_input_series(const InputSeries& series) {
   }
 }
 
-VehicleInputs InputSeriesCursor::at(double time) {
-  const std::vector<double>& times = series_.time;
-  while (next_ < times.size() && times[next_] <= time + sample_snap) ++next_;
-  if (next_ == 0) return series_.inputs.front();
-  const std::size_t previous = next_ - 1;
-  if (next_ == times.size() || std::abs(time - times[previous]) <= sample_snap) return series_.inputs[previous];
-  const double weight = (time - times[previous]) / (times[next_] - times[previous]);
-  return interpolate(series_.inputs[previous], series_.inputs[next_], weight);
+SeriesInputSource::SeriesInputSource(const InputSeries& series) : series_(series) { check_input_series(series_); }
+
+bool SeriesInputSource::next(double& time, VehicleInputs& inputs) {
+  if (next_ == series_.time.size()) return false;
+  time = series_.time[next_];
+  inputs = series_.inputs[next_];
+  ++next_;
+  return true;
+}
+
+InputCursor::InputCursor(InputSource& source) : source_(source) {
+  has_upcoming_ = source_.next(upcoming_time_, upcoming_);
+  if (!has_upcoming_) throw ScenarioError("the input series has no samples");
+}
+
+void InputCursor::advance() {
+  previous_time_ = upcoming_time_;
+  previous_ = upcoming_;
+  has_previous_ = true;
+  has_upcoming_ = source_.next(upcoming_time_, upcoming_);
+}
+
+VehicleInputs InputCursor::at(double time) {
+  while (has_upcoming_ && upcoming_time_ <= time + sample_snap) advance();
+  if (!has_previous_) return upcoming_;  // before the first sample: the first holds
+  if (!has_upcoming_ || std::abs(time - previous_time_) <= sample_snap) return previous_;
+  const double weight = (time - previous_time_) / (upcoming_time_ - previous_time_);
+  return interpolate(previous_, upcoming_, weight);
 }
 
 DriverCommand command_of(const VehicleInputs& inputs) {
@@ -76,11 +96,19 @@ DriverCommand command_of(const VehicleInputs& inputs) {
 
 ScenarioResult run_inputs(const InputSeries& series, double initial_speed, const VehicleParameters& parameters,
                           const RunSettings& settings, RunObserver* observer) {
-  check_input_series(series);
+  SeriesInputSource source{series};
+  return run_inputs(source, initial_speed, parameters, settings, observer);
+}
+
+ScenarioResult run_inputs(InputSource& source, double initial_speed, const VehicleParameters& parameters,
+                          const RunSettings& settings, RunObserver* observer) {
+  const double end_time = source.end_time();
+  if (!(end_time >= 0.0) || !std::isfinite(end_time)) throw ScenarioError("the input series ends before 0 s");
+  InputCursor cursor{source};
   Vehicle vehicle{parameters, settings.step_size, settings.model};
   vehicle.reset(initial_speed);
   const double dt = vehicle.step_size();
-  const auto steps = static_cast<long long>(std::llround(series.end_time / dt));
+  const auto steps = static_cast<long long>(std::llround(end_time / dt));
 
   ScenarioResult result;
   result.options["speed"] = initial_speed * 3.6;
@@ -98,7 +126,6 @@ ScenarioResult run_inputs(const InputSeries& series, double initial_speed, const
   }
   RunRecorder recorder;
   recorder.begin(manoeuvre, dt, settings.max_recorded_samples);
-  InputSeriesCursor cursor{series};
   for (long long index = 0; index < steps; ++index) {
     VehicleInputs inputs = cursor.at(static_cast<double>(index) * dt);
     if (road) inputs.road = road->conditions();

@@ -30,25 +30,64 @@ struct InputSeries {
 // Tells an impossible series (empty, times not increasing): a ScenarioError.
 void check_input_series(const InputSeries& series);
 
-// Looks inputs up by time, for step times that only grow (the cursor remembers where it is).
-class InputSeriesCursor {
+// Where an inputs run takes its samples from, one at a time in time order: a series in memory (a CAN
+// log's, decoded) or a file read as the run goes (hil/replay/input_csv.hpp), so that a drive of
+// hours takes no more memory than one of seconds.
+class InputSource {
  public:
-  explicit InputSeriesCursor(const InputSeries& series) : series_(series) {}
-  VehicleInputs at(double time);
+  virtual ~InputSource() = default;
+  // The next sample, times strictly increasing from >= 0; false after the last. Throws for a sample
+  // that cannot be read.
+  virtual bool next(double& time, VehicleInputs& inputs) = 0;
+  // Known before the first sample: the run lasts until end_time (s, >= the last sample's time), and
+  // next() gives `samples` samples (at least one).
+  virtual double end_time() const = 0;
+  virtual std::size_t samples() const = 0;
+};
+
+// A series as a source; checks it first (check_input_series). The series must outlive the source.
+class SeriesInputSource final : public InputSource {
+ public:
+  explicit SeriesInputSource(const InputSeries& series);
+  bool next(double& time, VehicleInputs& inputs) override;
+  double end_time() const override { return series_.end_time; }
+  std::size_t samples() const override { return series_.time.size(); }
 
  private:
   const InputSeries& series_;
-  std::size_t next_ = 0;  // the first sample after the current time
+  std::size_t next_ = 0;
+};
+
+// Looks inputs up by time, for step times that only grow: it holds the sample at or before the
+// current time and the one after it, and takes the next from the source when the time passes it.
+class InputCursor {
+ public:
+  // Takes the first sample (ScenarioError when there is none).
+  explicit InputCursor(InputSource& source);
+  VehicleInputs at(double time);
+
+ private:
+  void advance();  // the upcoming sample becomes the previous one
+
+  InputSource& source_;
+  bool has_previous_ = false;
+  double previous_time_ = 0.0;
+  VehicleInputs previous_;
+  bool has_upcoming_ = false;
+  double upcoming_time_ = 0.0;
+  VehicleInputs upcoming_;
 };
 
 // The inputs run's driver command as the recording and the CSV writer show it: the input's steering
 // angle, pedal and pressure, the road, no target speed.
 DriverCommand command_of(const VehicleInputs& inputs);
 
-// Runs the model from rest at `initial_speed` (m/s) through the series to its end_time, one step
-// every settings.step_size, the inputs of step k looked up at k * step. A road (settings.road)
-// replaces the series' road conditions (friction, grade, bank) by the road under the wheels. The
-// summary holds the standard peaks. Throws ScenarioError for a bad series.
+// Runs the model from rest at `initial_speed` (m/s) through the source's samples to its end_time, one
+// step every settings.step_size, the inputs of step k looked up at k * step. A road (settings.road)
+// replaces the inputs' road conditions (friction, grade, bank) by the road under the wheels. The
+// summary holds the standard peaks. Throws ScenarioError for a bad series, and what the source throws.
+ScenarioResult run_inputs(InputSource& source, double initial_speed, const VehicleParameters& parameters,
+                          const RunSettings& settings, RunObserver* observer = nullptr);
 ScenarioResult run_inputs(const InputSeries& series, double initial_speed, const VehicleParameters& parameters,
                           const RunSettings& settings, RunObserver* observer = nullptr);
 

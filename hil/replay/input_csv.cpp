@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "can/text_line_reader.hpp"
+#include "common/regular_file.hpp"
 #include "hil/model_inputs.hpp"
 #include "hil/name_suggestions.hpp"
 #include "hil/replay/replay_input.hpp"
@@ -95,6 +97,9 @@ std::vector<std::string> input_names() {
   return names;
 }
 
+// A row of model inputs is a few hundred bytes; a longer line is no row (and is not kept in memory).
+constexpr std::size_t max_line_bytes = 64 * 1024;
+
 std::optional<double> parse_number(std::string_view text) {
   double value = 0.0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
@@ -102,28 +107,41 @@ std::optional<double> parse_number(std::string_view text) {
   return value;
 }
 
+// The rows of one pass over the file, line by line: the header first, then a sample per row.
 class Reader {
  public:
-  Reader(const TextLines& lines, const VehicleInputs& defaults) : lines_(lines), defaults_(defaults) {}
+  Reader(std::string path, const VehicleInputs& defaults) : path_(std::move(path)), defaults_(defaults) {}
 
-  emulator::manoeuvres::InputSeries read() {
-    emulator::manoeuvres::InputSeries series;
-    bool header = false;
-    for (const TextLines::Line& line : lines_.lines) {
-      const std::string_view text = lines_.view(line);
-      if (is_blank_or_comment(text)) continue;
-      if (!header) {
-        read_header(line, text);
-        header = true;
+  // The next row's sample; false at the end of the file (after checking that it had a header and a
+  // row).
+  bool next(can::TextLineReader& lines, double& time, VehicleInputs& inputs) {
+    can::TextLineReader::Line line;
+    while (lines.next(line)) {
+      last_line_ = line.number;
+      if (line.too_long) {
+        fail(line.number, 1,
+             fmt::format("line longer than {} (a row of model inputs is a few hundred bytes)",
+                         describe_size(lines.max_length())));
+      }
+      if (is_blank_or_comment(line.text)) continue;
+      if (!header_) {
+        read_header(line.number, line.text);
+        header_ = true;
         continue;
       }
-      read_row(line, text, series);
+      read_row(line.number, line.text, time, inputs);
+      previous_time_ = time;
+      return true;
     }
-    if (!header) fail(lines_.lines.empty() ? 1 : lines_.lines.back().number, 1, "no header line (time[s],...)");
-    if (series.time.empty()) fail(header_line_, 1, "no rows after the header");
-    series.end_time = series.time.back();
-    return series;
+    if (!header_) fail(last_line_ == 0 ? 1 : last_line_, 1, "no header line (time[s],...)");
+    if (!previous_time_) fail(header_line_, 1, "no rows after the header");
+    return false;
   }
+
+  [[noreturn]] void fail(std::size_t line, std::size_t column, const std::string& what) const {
+    throw InputCsvError(fmt::format("{}:{}:{}: error: {}", path_, line, column, what));
+  }
+  std::uint64_t last_line() const { return last_line_; }
 
  private:
   static bool is_blank_or_comment(std::string_view text) {
@@ -131,12 +149,8 @@ class Reader {
     return first == std::string_view::npos || text[first] == '#';
   }
 
-  [[noreturn]] void fail(std::size_t line, std::size_t column, const std::string& what) const {
-    throw InputCsvError(fmt::format("{}:{}:{}: error: {}", lines_.path, line, column, what));
-  }
-
-  void read_header(const TextLines::Line& line, std::string_view text) {
-    header_line_ = line.number;
+  void read_header(std::size_t line_number, std::string_view text) {
+    header_line_ = line_number;
     const std::vector<Cell> cells = split(text);
     std::vector<std::string> seen;
     for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -146,24 +160,24 @@ class Reader {
       std::string unit;
       if (open != std::string_view::npos) {
         if (cell.text.back() != ']')
-          fail(line.number, cell.column, "column '" + std::string{cell.text} + "': the unit ends with ']'");
+          fail(line_number, cell.column, "column '" + std::string{cell.text} + "': the unit ends with ']'");
         unit = std::string{cell.text.substr(open + 1, cell.text.size() - open - 2)};
       }
-      if (name.empty()) fail(line.number, cell.column, "empty column name");
+      if (name.empty()) fail(line_number, cell.column, "empty column name");
       for (const std::string& other : seen) {
-        if (other == name) fail(line.number, cell.column, "column " + name + " appears twice");
+        if (other == name) fail(line_number, cell.column, "column " + name + " appears twice");
       }
       seen.push_back(name);
       Column column;
       std::string_view si = "s";
       if (i == 0) {
         if (name != "time")
-          fail(line.number, cell.column, "the first column is time[s], not " + std::string{cell.text});
+          fail(line_number, cell.column, "the first column is time[s], not " + std::string{cell.text});
       } else {
-        if (name == "time") fail(line.number, cell.column, "time is the first column only");
+        if (name == "time") fail(line_number, cell.column, "time is the first column only");
         column.input = find_model_input(name);
         if (!column.input) {
-          fail(line.number, cell.column,
+          fail(line_number, cell.column,
                "unknown column " + name + did_you_mean(name, input_names()) +
                    "; the columns are the model inputs of docs/mapping.md (hilemu scenario inputs --list)");
         }
@@ -174,10 +188,10 @@ class Reader {
       if (discrete && (!has_unit || unit == "-")) {
         // a flag or choice: no unit
       } else if (!has_unit) {
-        fail(line.number, cell.column,
+        fail(line_number, cell.column,
              "column " + name + " needs its unit in the header, e.g. " + name + "[" + std::string{si} + "]");
       } else if (discrete) {
-        fail(line.number, cell.column + open + 1,
+        fail(line_number, cell.column + open + 1,
              "column " + name + " is a " + (column.input->kind == InputKind::flag ? "flag" : "choice") +
                  " and has no unit: write " + name + " or " + name + "[-]");
       } else {
@@ -185,7 +199,7 @@ class Reader {
         if (!conversion) {
           const std::string why = is_known_unit(unit) ? "not a unit of " + std::string{si}
                                                       : "unknown unit" + did_you_mean(unit, known_units());
-          fail(line.number, cell.column + open + 1,
+          fail(line_number, cell.column + open + 1,
                "column " + name + ": [" + unit + "]: " + why + "; " + name + " is in " + std::string{si});
         }
         column.conversion = *conversion;
@@ -235,52 +249,108 @@ class Reader {
     return column.conversion.apply(*value);
   }
 
-  void read_row(const TextLines::Line& line, std::string_view text, emulator::manoeuvres::InputSeries& series) const {
+  void read_row(std::size_t line_number, std::string_view text, double& time, VehicleInputs& inputs) const {
     const std::vector<Cell> cells = split(text);
     if (cells.size() != columns_.size()) {
-      fail(line.number, cells.size() > columns_.size() ? cells[columns_.size()].column : text.size() + 1,
+      fail(line_number, cells.size() > columns_.size() ? cells[columns_.size()].column : text.size() + 1,
            fmt::format("{} values, the header has {} columns", cells.size(), columns_.size()));
     }
-    VehicleInputs inputs = defaults_;
-    double time = 0.0;
+    inputs = defaults_;
     for (std::size_t i = 0; i < cells.size(); ++i) {
-      const double value = parse_cell(cells[i], columns_[i], line.number);
+      const double value = parse_cell(cells[i], columns_[i], line_number);
       if (i == 0) {
         time = value;
-        if (time < 0.0) fail(line.number, cells[i].column, "time is negative");
-        if (!series.time.empty() && !(time > series.time.back())) {
-          fail(line.number, cells[i].column,
-               fmt::format("time {:g} s is not after the previous row's {:g} s", time, series.time.back()));
+        if (time < 0.0) fail(line_number, cells[i].column, "time is negative");
+        if (previous_time_ && !(time > *previous_time_)) {
+          fail(line_number, cells[i].column,
+               fmt::format("time {:g} s is not after the previous row's {:g} s", time, *previous_time_));
         }
       } else {
         columns_[i].input->apply(inputs, value);
       }
     }
-    series.time.push_back(time);
-    series.inputs.push_back(inputs);
   }
 
-  const TextLines& lines_;
+  std::string path_;
   const VehicleInputs& defaults_;
   std::vector<Column> columns_;
+  bool header_ = false;
   std::size_t header_line_ = 1;
+  std::uint64_t last_line_ = 0;
+  std::optional<double> previous_time_;
 };
 
 void append_number(std::string& out, double value) { out += fmt::format("{:.17g}", value); }
 
 }  // namespace
 
-emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file, const VehicleInputs& defaults) {
-  TextLines lines;
-  try {
-    lines = read_text_lines(file);
-  } catch (const Error& error) {
-    throw InputCsvError(error.what());
+// One pass: the file opened again, read line by line (memory bounded by the longest line allowed).
+struct InputCsvSource::Pass {
+  Pass(const std::filesystem::path& file, const VehicleInputs& defaults)
+      : stream(file, std::ios::binary), lines(stream, max_line_bytes), reader(file.string(), defaults) {
+    if (!stream) throw InputCsvError(file.string() + ": error: cannot read the file");
   }
-  return Reader{lines, defaults}.read();
+  bool next(double& time, VehicleInputs& inputs) {
+    const bool row = reader.next(lines, time, inputs);
+    if (stream.bad()) reader.fail(lines_read(), 1, "cannot read the file further");
+    return row;
+  }
+  std::uint64_t lines_read() const { return reader.last_line(); }
+
+  std::ifstream stream;
+  can::TextLineReader lines;
+  Reader reader;
+};
+
+InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleInputs& defaults)
+    : file_(file), defaults_(defaults) {
+  try {
+    require_regular_file(file_);
+  } catch (const FileReadError& error) {
+    throw InputCsvError(file_.string() + ": error: " + error.reason());
+  }
+  // The first pass checks every row and finds the last time; the rows are read again as the run
+  // takes them.
+  Pass check{file_, defaults_};
+  double time = 0.0;
+  VehicleInputs inputs;
+  while (check.next(time, inputs)) {
+    ++samples_;
+    end_time_ = time;
+  }
+  pass_ = std::make_unique<Pass>(file_, defaults_);
 }
 
-void write_input_csv(const std::filesystem::path& file, const emulator::manoeuvres::InputSeries& series) {
+InputCsvSource::~InputCsvSource() = default;
+
+bool InputCsvSource::next(double& time, VehicleInputs& inputs) {
+  const bool row = pass_->next(time, inputs);
+  if (row) ++given_;
+  if (row ? given_ > samples_ : given_ != samples_) {
+    pass_->reader.fail(pass_->lines_read(), 1,
+                       fmt::format("the file changed while it was read: {} rows at first, {} now", samples_,
+                                   row ? "more" : std::to_string(given_)));
+  }
+  return row;
+}
+
+emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file, const VehicleInputs& defaults) {
+  InputCsvSource source{file, defaults};
+  emulator::manoeuvres::InputSeries series;
+  series.time.reserve(source.samples());
+  series.inputs.reserve(source.samples());
+  double time = 0.0;
+  VehicleInputs inputs;
+  while (source.next(time, inputs)) {
+    series.time.push_back(time);
+    series.inputs.push_back(inputs);
+  }
+  series.end_time = source.end_time();
+  return series;
+}
+
+void write_input_csv(const std::filesystem::path& file, emulator::manoeuvres::InputSource& source) {
+  std::ofstream out(file, std::ios::binary);
   std::string text = "time[s]";
   for (const Field& field : written_fields) {
     const ModelInput* input = find_model_input(field.name);
@@ -302,12 +372,29 @@ void write_input_csv(const std::filesystem::path& file, const emulator::manoeuvr
       }
     }
     text += '\n';
+    // Written a block at a time: the text of a drive of hours is never whole in memory.
+    if (text.size() >= 1 << 16) {
+      out << text;
+      text.clear();
+    }
   };
-  for (std::size_t i = 0; i < series.time.size(); ++i) row(series.time[i], series.inputs[i]);
-  if (!series.time.empty() && series.end_time > series.time.back()) row(series.end_time, series.inputs.back());
-  std::ofstream out(file, std::ios::binary);
+  double time = 0.0, last_time = 0.0;
+  VehicleInputs inputs, last;
+  bool any = false;
+  while (source.next(time, inputs)) {
+    row(time, inputs);
+    last_time = time;
+    last = inputs;
+    any = true;
+  }
+  if (any && source.end_time() > last_time) row(source.end_time(), last);
   out << text;
   if (!out.flush()) throw Error(file.string() + ": error: cannot write the inputs CSV");
+}
+
+void write_input_csv(const std::filesystem::path& file, const emulator::manoeuvres::InputSeries& series) {
+  emulator::manoeuvres::SeriesInputSource source{series};
+  write_input_csv(file, source);
 }
 
 }  // namespace hilemu::hil

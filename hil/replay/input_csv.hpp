@@ -8,7 +8,9 @@
 // Every problem is refused as `file:line:column: error: ...`, an unknown column or unit with the
 // closest names. Zero is a value like any other (a pedal at rest, no pressure).
 
+#include <cstddef>
 #include <filesystem>
+#include <memory>
 
 #include "common/error.hpp"
 #include "emulator/manoeuvres/inputs_run.hpp"
@@ -22,14 +24,40 @@ class InputCsvError : public Error {
   using Error::Error;
 };
 
-// The rows of `file` as a series, each row's inputs starting from `defaults` (the columns it has
-// replace their fields); the series ends at the last row's time.
+// The rows of a CSV as an inputs run's source, read as the run takes them, so that memory does not
+// grow with the rows (a drive of hours at 1 kHz is millions). The constructor reads the whole file
+// once and checks every row, so that each problem is refused before a run begins; next() then reads
+// the rows again one by one, each starting from `defaults` (the columns it has replace their fields).
+// The series ends at the last row's time. The file must be a regular file (a FIFO or a device
+// cannot be read twice, /dev/zero never ends) with lines of at most 64 KiB; one that changes between
+// the two passes is refused when it shows.
+class InputCsvSource final : public emulator::manoeuvres::InputSource {
+ public:
+  InputCsvSource(const std::filesystem::path& file, const emulator::VehicleInputs& defaults);
+  ~InputCsvSource() override;
+  bool next(double& time, emulator::VehicleInputs& inputs) override;
+  double end_time() const override { return end_time_; }
+  std::size_t samples() const override { return samples_; }
+
+ private:
+  struct Pass;
+  std::filesystem::path file_;
+  emulator::VehicleInputs defaults_;
+  std::unique_ptr<Pass> pass_;
+  double end_time_ = 0.0;
+  std::size_t samples_ = 0;
+  std::size_t given_ = 0;
+};
+
+// The whole CSV as a series in memory (tests, small files).
 emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file,
                                                  const emulator::VehicleInputs& defaults);
 
-// Writes `series` in the format read_input_csv reads: every model input in its SI unit, numbers
-// with 17 significant digits (read back bit-for-bit), choices by name, and a last row at end_time
-// when it is after the last sample. Throws Error when the file cannot be written.
+// Writes the samples of `source` in the format InputCsvSource reads: every model input in its SI unit,
+// numbers with 17 significant digits (read back bit-for-bit), choices by name, and a last row at
+// end_time when it is after the last sample; a block at a time. Throws Error when the file cannot be
+// written.
+void write_input_csv(const std::filesystem::path& file, emulator::manoeuvres::InputSource& source);
 void write_input_csv(const std::filesystem::path& file, const emulator::manoeuvres::InputSeries& series);
 
 }  // namespace hilemu::hil

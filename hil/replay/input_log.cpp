@@ -41,9 +41,11 @@ emulator::manoeuvres::InputSeries decode_input_frames(const Setup& setup, const 
 }
 
 emulator::manoeuvres::InputSeries read_input_log(const Setup& setup, const std::filesystem::path& source,
-                                                 std::vector<std::string>& warnings) {
+                                                 std::vector<std::string>& warnings,
+                                                 std::optional<double> max_duration) {
   const std::int64_t step_ns = setup.make_session()->step().count();
   ReplayReadOptions options;
+  if (max_duration) options.max_ticks = max_ticks_of_seconds(*max_duration, step_ns);
   ReplayInput input;
   if (std::filesystem::is_directory(source)) {
     const RecordingConfig config = read_config(source / recording_config_file);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "emulator/manoeuvres/inputs_run.hpp"
@@ -21,8 +22,11 @@ namespace hilemu::hil {
 emulator::manoeuvres::InputSeries decode_input_frames(const Setup& setup, const ReplayInput& input);
 
 // Reads a plain candump log (any frame-log format replay reads) or a recording directory with the
-// DBC of `setup`, then decode_input_frames. Throws ReplayError for a log that does not read.
+// DBC of `setup`, then decode_input_frames. `max_duration` (s) bounds the span of simulated time the
+// log may cover, and with it the memory of the inputs (nullopt: the replay's default limit). Throws
+// ReplayError for a log that does not read.
 emulator::manoeuvres::InputSeries read_input_log(const Setup& setup, const std::filesystem::path& source,
-                                                 std::vector<std::string>& warnings);
+                                                 std::vector<std::string>& warnings,
+                                                 std::optional<double> max_duration = std::nullopt);
 
 }  // namespace hilemu::hil

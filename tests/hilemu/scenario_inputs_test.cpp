@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -13,6 +14,8 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <malloc.h>
+#include <sys/stat.h>
 
 #include "emulator/manoeuvres/inputs_run.hpp"
 #include "emulator/vehicle_outputs.hpp"
@@ -373,6 +376,125 @@ TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
             std::string::npos)
       << stepped.output;
   EXPECT_FALSE(fs::exists(scratch / "stepped.csv"));
+}
+
+// A measured drive is long: an hour at 1 kHz is 3.6 million rows. The CSV is read as the run takes
+// its rows, so the memory the reader holds does not grow with them: 100 000 rows (17.6 MB as a series
+// of VehicleInputs, 2.4 MB of text) cost the source and a cursor walking all of them less than 1 MiB.
+TEST(ScenarioInputs, ACsvIsReadAsTheRunTakesItsRowsNotHeldWholeInMemory) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "ASan's allocator does not report through mallinfo2";
+#else
+  ScratchDirectory scratch{"scenario-inputs-long"};
+  {
+    std::ofstream out(scratch / "long.csv");
+    out << "time[s],steering_wheel_angle[deg],accelerator_pedal[-]\n";
+    for (int i = 0; i < 100000; ++i) out << fmt::format("{:.3f},{:.2f},0.2\n", i * 0.001, (i % 1000) * 0.01);
+  }
+  const std::size_t before = mallinfo2().uordblks;
+  std::size_t peak = before;
+  InputCsvSource source{scratch / "long.csv", emulator::VehicleInputs{}};
+  EXPECT_EQ(source.samples(), 100000U);
+  EXPECT_DOUBLE_EQ(source.end_time(), 99.999);
+  emulator::manoeuvres::InputCursor cursor{source};
+  double last_angle = 0.0;
+  for (int step = 0; step < 100000; ++step) {
+    last_angle = cursor.at(step * 0.001).steering_wheel_angle;
+    if (step % 1000 == 0) peak = std::max(peak, mallinfo2().uordblks);
+  }
+  EXPECT_NEAR(last_angle, 9.99 * std::numbers::pi / 180.0, 1e-12) << "the last row reached, in its unit";
+  EXPECT_LT(peak - before, std::size_t{1} << 20);
+#endif
+}
+
+// The rows are checked when the source is made, before a run begins, and read again as it runs: a
+// file that changes in between is refused where the change shows, not run with other inputs.
+TEST(ScenarioInputs, ACsvThatChangesBetweenTheCheckAndTheRunIsRefusedWhereItShows) {
+  ScratchDirectory scratch{"scenario-inputs-changed"};
+  const fs::path file = scratch / "drive.csv";
+  const auto rows_of = [&](InputCsvSource& source) {
+    double time = 0.0;
+    emulator::VehicleInputs inputs;
+    std::vector<double> times;
+    while (source.next(time, inputs)) times.push_back(time);
+    return times;
+  };
+  testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.2\n2,0.3\n");
+  InputCsvSource shorter{file, emulator::VehicleInputs{}};
+  testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.2\n");
+  try {
+    rows_of(shorter);
+    ADD_FAILURE() << "a file that lost a row was read";
+  } catch (const InputCsvError& error) {
+    EXPECT_NE(std::string{error.what()}.find(
+                  "drive.csv:3:1: error: the file changed while it was read: 3 rows at first, 2 now"),
+              std::string::npos)
+        << error.what();
+  }
+  InputCsvSource broken{file, emulator::VehicleInputs{}};
+  testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,x\n");
+  EXPECT_THROW(rows_of(broken), InputCsvError);
+  EXPECT_THROW(InputCsvSource(file, emulator::VehicleInputs{}), InputCsvError)
+      << "the broken file is refused when the source is made";
+}
+
+// Only a regular file can be read twice; a FIFO would block the reader and a device never end
+// (/dev/zero named drive.csv read 3 GB until out of memory before). A line longer than any row is
+// refused with its line, without being kept.
+TEST(ScenarioInputs, ACsvIsARegularFileWithLinesOfAtMost64KiB) {
+  ScratchDirectory scratch{"scenario-inputs-files"};
+  const auto refusal = [](const fs::path& file) {
+    try {
+      InputCsvSource source{file, emulator::VehicleInputs{}};
+    } catch (const InputCsvError& error) {
+      return std::string{error.what()};
+    }
+    return std::string{"read"};
+  };
+  const fs::path fifo = scratch / "fifo.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(refusal(fifo).find("fifo.csv: error: is a FIFO (named pipe), not a regular file"), std::string::npos)
+      << refusal(fifo);
+  fs::create_symlink("/dev/zero", scratch / "zero.csv");
+  EXPECT_NE(refusal(scratch / "zero.csv").find("zero.csv: error: is a character device, not a regular file"),
+            std::string::npos)
+      << refusal(scratch / "zero.csv");
+  testing::write_file(scratch / "long_line.csv",
+                      "time[s],accelerator_pedal[-]\n0," + std::string(70000, '1') + "\n1,0.2\n");
+  EXPECT_NE(refusal(scratch / "long_line.csv").find("long_line.csv:2:1: error: line longer than 64 KiB"),
+            std::string::npos)
+      << refusal(scratch / "long_line.csv");
+}
+
+}  // namespace
+}  // namespace hilemu::hil
+
+namespace hilemu::hil {
+namespace {
+
+// A CAN log's inputs are held per tick (176 bytes each): the replay's span limit bounds them, and
+// --max-duration moves it as for hilemu replay (the refusal names the option). A CSV has no such
+// limit (read as the run goes): the option is refused for it rather than ignored.
+TEST(ScenarioInputs, ACanLogLongerThanMaxDurationIsRefusedAtItsLineAndTheLimitMoves) {
+  ScratchDirectory scratch{"scenario-inputs-span"};
+  std::string log;
+  for (int i = 0; i <= 30; ++i) log += fmt::format("({:.6f}) vcan0 100#0000000000000000\n", 1700000000.0 + 0.1 * i);
+  testing::write_file(scratch / "drive.log", log);
+  const std::string command = "scenario inputs --file " + (scratch / "drive.log").string() +
+                              " --vehicle semar_t --out " + (scratch / "out.csv").string();
+  const auto refused = run_hilemu(command + " --max-duration 2");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("drive.log:22:2: error: this frame is at tick 2100"), std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("more than the limit of 2 s (--max-duration S to allow more)"), std::string::npos)
+      << refused.output;
+  const auto accepted = run_hilemu(command + " --max-duration 4");
+  EXPECT_EQ(accepted.status, 0) << accepted.output;
+  testing::write_file(scratch / "drive.csv", "time[s],accelerator_pedal[-]\n0,0.1\n");
+  const auto csv = run_hilemu("scenario inputs --file " + (scratch / "drive.csv").string() +
+                              " --vehicle semar_t --max-duration 4 --out " + (scratch / "csv.csv").string());
+  EXPECT_EQ(csv.status, 2) << csv.output;
+  EXPECT_NE(csv.output.find("--max-duration bounds a CAN log's span"), std::string::npos) << csv.output;
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ InputSeries two_samples() {
 
 TEST(InputsRun, ContinuousSignalsAreLinearBetweenSamplesAndDiscreteOnesHoldThePreviousSample) {
   const InputSeries series = two_samples();
-  InputSeriesCursor cursor{series};
+  SeriesInputSource source{series};
+  InputCursor cursor{source};
   const VehicleInputs before = cursor.at(0.5);  // before the first sample: the first holds
   EXPECT_EQ(before.accelerator_pedal, 0.2);
   const VehicleInputs middle = cursor.at(1.25);
@@ -47,7 +48,8 @@ TEST(InputsRun, ContinuousSignalsAreLinearBetweenSamplesAndDiscreteOnesHoldThePr
 TEST(InputsRun, AStepTimeWithinANanosecondOfASampleTakesItExactly) {
   InputSeries series = two_samples();
   series.time = {0.0, 0.1};
-  InputSeriesCursor cursor{series};
+  SeriesInputSource source{series};
+  InputCursor cursor{source};
   EXPECT_EQ(cursor.at(0.1 - 1e-12).accelerator_pedal, 0.6);
   EXPECT_EQ(cursor.at(0.1 - 1e-12).direction, DirectionRequest::drive);
 }

@@ -16,6 +16,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <memory>
 #include <set>
 #include <tuple>
@@ -38,6 +39,7 @@
 #include "hil/replay/input_csv.hpp"
 #include "hil/replay/input_log.hpp"
 #include "hil/replay/recording.hpp"
+#include "hil/replay/replay_input.hpp"
 #include "hil/replay/sha256.hpp"
 #include "hil/session_setup.hpp"
 #include "tools/hilemu/scenario_output.hpp"
@@ -71,6 +73,7 @@ struct ScenarioArguments {
   std::string mapping;
   std::string steering_mode;
   std::string write_inputs;
+  std::optional<double> max_duration;    // --max-duration S: a CAN log's longest span
   std::string signals;                   // --signals LIST: the output columns of the CSV ("" = every signal)
   std::map<std::string, double> values;  // scenario options, by name
   std::map<std::string, CLI::Option*> options;
@@ -322,6 +325,10 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   if (csv_file && (!arguments.dbc.empty() || !arguments.mapping.empty())) {
     throw UsageError("--dbc and --mapping decode a CAN log; " + file.string() + " is a CSV of model inputs");
   }
+  if (csv_file && arguments.max_duration) {
+    throw UsageError("--max-duration bounds a CAN log's span; " + file.string() +
+                     " is a CSV of model inputs, read as the run goes");
+  }
   // A recording replays with what it was recorded with (its DBC, mapping, initial speed, friction and
   // steering mode) unless the command line says otherwise, and always with its step: its inputs are
   // per tick of that step, so another --step is refused rather than ignored.
@@ -364,13 +371,15 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
                      did_you_mean(steering_mode, {"wheel_angle", "driver_torque"}));
   }
   std::vector<std::string> warnings;
+  // A CSV is read as the run goes (InputCsvSource); a CAN log is decoded first, into a series.
+  emulator::VehicleInputs defaults;
+  defaults.steering_mode = steering_mode == "driver_torque" ? emulator::SteeringInputMode::driver_torque
+                                                            : emulator::SteeringInputMode::wheel_angle;
+  defaults.road.friction_coefficient = {mu, mu, mu, mu};
   manoeuvres::InputSeries series;
+  std::unique_ptr<manoeuvres::InputSource> source;
   if (csv_file) {
-    emulator::VehicleInputs defaults;
-    defaults.steering_mode = steering_mode == "driver_torque" ? emulator::SteeringInputMode::driver_torque
-                                                              : emulator::SteeringInputMode::wheel_angle;
-    defaults.road.friction_coefficient = {mu, mu, mu, mu};
-    series = read_input_csv(file, defaults);
+    source = std::make_unique<InputCsvSource>(file, defaults);
   } else {
     SetupOptions setup_options;
     setup_options.vehicle = arguments.vehicle;
@@ -381,9 +390,18 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
     setup_options.friction = friction;
     setup_options.steering_mode = steering_mode;
     const Setup setup = load_setup(setup_options);
-    series = read_input_log(setup, file, warnings);
+    series = read_input_log(setup, file, warnings, arguments.max_duration);
+    source = std::make_unique<manoeuvres::SeriesInputSource>(series);
   }
-  if (!arguments.write_inputs.empty()) write_input_csv(arguments.write_inputs, series);
+  const std::size_t samples = source->samples();
+  if (!arguments.write_inputs.empty()) {
+    if (csv_file) {
+      InputCsvSource copy{file, defaults};
+      write_input_csv(arguments.write_inputs, copy);
+    } else {
+      write_input_csv(arguments.write_inputs, series);
+    }
+  }
 
   RunDescription description;
   description.definition = &inputs_definition();
@@ -395,11 +413,11 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   extra["inputs"] = {{"file", file.filename().string()},
                      {"format", csv_file ? "csv" : "can_log"},
                      {"sha256", std::filesystem::is_directory(file) ? std::string{} : sha256_file(file)},
-                     {"samples", series.time.size()}};
+                     {"samples", samples}};
   const WrittenRun written = run_and_write(
       arguments, description, signals,
       [&](manoeuvres::RunObserver& writer) {
-        manoeuvres::ScenarioResult result = manoeuvres::run_inputs(series, speed / 3.6, parameters, settings, &writer);
+        manoeuvres::ScenarioResult result = manoeuvres::run_inputs(*source, speed / 3.6, parameters, settings, &writer);
         result.options = options;
         return result;
       },
@@ -408,9 +426,9 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   std::cerr << fmt::format(
       "hilemu scenario: inputs from {} ({} samples) on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock; "
       "wrote {} ({} rows) and {}\n",
-      file.string(), series.time.size(), parameters.name, written.result.simulated_time,
-      written.result.recording.size() - 1, written.elapsed, written.csv.string(), written.rows,
-      written.summary.string());
+      file.string(), samples, parameters.name, written.result.simulated_time,
+      std::llround(written.result.simulated_time / settings.step_size), written.elapsed, written.csv.string(),
+      written.rows, written.summary.string());
   return 0;
 }
 
@@ -478,7 +496,8 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
                                     {!arguments.dbc.empty(), "--dbc"},
                                     {!arguments.mapping.empty(), "--mapping"},
                                     {!arguments.steering_mode.empty(), "--steering-mode"},
-                                    {!arguments.write_inputs.empty(), "--write-inputs"}}) {
+                                    {!arguments.write_inputs.empty(), "--write-inputs"},
+                                    {arguments.max_duration.has_value(), "--max-duration"}}) {
       if (set) throw UsageError(std::string{name} + " belongs to hilemu scenario inputs (a drive from a file)");
     }
   } else {
@@ -626,6 +645,12 @@ void add_scenario_command(CLI::App& app) {
                       "scenario inputs: wheel_angle or driver_torque, unless the inputs set it");
   command->add_option("--write-inputs", arguments->write_inputs,
                       "scenario inputs: also write the inputs the run used as a CSV (e.g. a CAN log's, decoded)");
+  command
+      ->add_option("--max-duration", arguments->max_duration,
+                   fmt::format("scenario inputs, CAN log: refuse a log whose simulated time spans more than this "
+                               "many seconds (default {:g}; its inputs are held per tick, 176 bytes each)",
+                               hil::default_max_replay_seconds))
+      ->type_name("S");
   command->add_option("--signals", arguments->signals,
                       "output signals in the CSV (a series: in each run's CSV), comma-separated (a per-wheel name "
                       "without the wheel selects all four, e.g. slip_angle,slip_ratio,tire_vertical_force); default: "
