@@ -110,7 +110,8 @@ std::optional<double> parse_number(std::string_view text) {
 // The rows of one pass over the file, line by line: the header first, then a sample per row.
 class Reader {
  public:
-  Reader(std::string path, const VehicleInputs& defaults) : path_(std::move(path)), defaults_(defaults) {}
+  Reader(std::string path, const VehicleInputs& defaults, double max_time)
+      : path_(std::move(path)), defaults_(defaults), max_time_(max_time) {}
 
   // The next row's sample; false at the end of the file (after checking that it had a header and a
   // row).
@@ -261,6 +262,12 @@ class Reader {
       if (i == 0) {
         time = value;
         if (time < 0.0) fail(line_number, cells[i].column, "time is negative");
+        if (time > max_time_) {
+          fail(line_number, cells[i].column,
+               fmt::format("time {:g} s is beyond the limit of {:g} s of a drive (--max-duration S to allow more; "
+                           "a time in ms needs the header time[ms])",
+                           time, max_time_));
+        }
         if (previous_time_ && !(time > *previous_time_)) {
           fail(line_number, cells[i].column,
                fmt::format("time {:g} s is not after the previous row's {:g} s", time, *previous_time_));
@@ -273,6 +280,7 @@ class Reader {
 
   std::string path_;
   const VehicleInputs& defaults_;
+  double max_time_;
   std::vector<Column> columns_;
   bool header_ = false;
   std::size_t header_line_ = 1;
@@ -286,8 +294,8 @@ void append_number(std::string& out, double value) { out += fmt::format("{:.17g}
 
 // One pass: the file opened again, read line by line (memory bounded by the longest line allowed).
 struct InputCsvSource::Pass {
-  Pass(const std::filesystem::path& file, const VehicleInputs& defaults)
-      : stream(file, std::ios::binary), lines(stream, max_line_bytes), reader(file.string(), defaults) {
+  Pass(const std::filesystem::path& file, const VehicleInputs& defaults, double max_time)
+      : stream(file, std::ios::binary), lines(stream, max_line_bytes), reader(file.string(), defaults, max_time) {
     if (!stream) throw InputCsvError(file.string() + ": error: cannot read the file");
   }
   bool next(double& time, VehicleInputs& inputs) {
@@ -302,8 +310,8 @@ struct InputCsvSource::Pass {
   Reader reader;
 };
 
-InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleInputs& defaults)
-    : file_(file), defaults_(defaults) {
+InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleInputs& defaults, double max_time)
+    : file_(file), defaults_(defaults), max_time_(max_time) {
   try {
     require_regular_file(file_);
   } catch (const FileReadError& error) {
@@ -311,14 +319,14 @@ InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleI
   }
   // The first pass checks every row and finds the last time; the rows are read again as the run
   // takes them.
-  Pass check{file_, defaults_};
+  Pass check{file_, defaults_, max_time_};
   double time = 0.0;
   VehicleInputs inputs;
   while (check.next(time, inputs)) {
     ++samples_;
     end_time_ = time;
   }
-  pass_ = std::make_unique<Pass>(file_, defaults_);
+  pass_ = std::make_unique<Pass>(file_, defaults_, max_time_);
 }
 
 InputCsvSource::~InputCsvSource() = default;
@@ -334,8 +342,9 @@ bool InputCsvSource::next(double& time, VehicleInputs& inputs) {
   return row;
 }
 
-emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file, const VehicleInputs& defaults) {
-  InputCsvSource source{file, defaults};
+emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file, const VehicleInputs& defaults,
+                                                 double max_time) {
+  InputCsvSource source{file, defaults, max_time};
   emulator::manoeuvres::InputSeries series;
   series.time.reserve(source.samples());
   series.inputs.reserve(source.samples());

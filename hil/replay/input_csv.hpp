@@ -24,16 +24,22 @@ class InputCsvError : public Error {
   using Error::Error;
 };
 
+// The longest drive a CSV may describe by default (s): a replay's span limit
+// (replay_input.hpp's default_max_replay_seconds), moved by --max-duration as there.
+inline constexpr double default_max_input_seconds = 3600.0;
+
 // The rows of a CSV as an inputs run's source, read as the run takes them, so that memory does not
 // grow with the rows (a drive of hours at 1 kHz is millions). The constructor reads the whole file
 // once and checks every row, so that each problem is refused before a run begins; next() then reads
 // the rows again one by one, each starting from `defaults` (the columns it has replace their fields).
-// The series ends at the last row's time. The file must be a regular file (a FIFO or a device
-// cannot be read twice, /dev/zero never ends) with lines of at most 64 KiB; one that changes between
-// the two passes is refused when it shows.
+// The series ends at the last row's time, at most `max_time` s (a time in ms under a [s] header would
+// otherwise run for days). The file must be a regular file (a FIFO or a device cannot be read twice,
+// /dev/zero never ends) with lines of at most 64 KiB; one that changes between the two passes is
+// refused when it shows.
 class InputCsvSource final : public emulator::manoeuvres::InputSource {
  public:
-  InputCsvSource(const std::filesystem::path& file, const emulator::VehicleInputs& defaults);
+  InputCsvSource(const std::filesystem::path& file, const emulator::VehicleInputs& defaults,
+                 double max_time = default_max_input_seconds);
   ~InputCsvSource() override;
   bool next(double& time, emulator::VehicleInputs& inputs) override;
   double end_time() const override { return end_time_; }
@@ -44,6 +50,7 @@ class InputCsvSource final : public emulator::manoeuvres::InputSource {
   std::filesystem::path file_;
   emulator::VehicleInputs defaults_;
   std::unique_ptr<Pass> pass_;
+  double max_time_ = 0.0;
   double end_time_ = 0.0;
   std::size_t samples_ = 0;
   std::size_t given_ = 0;
@@ -51,7 +58,8 @@ class InputCsvSource final : public emulator::manoeuvres::InputSource {
 
 // The whole CSV as a series in memory (tests, small files).
 emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file,
-                                                 const emulator::VehicleInputs& defaults);
+                                                 const emulator::VehicleInputs& defaults,
+                                                 double max_time = default_max_input_seconds);
 
 // Writes the samples of `source` in the format InputCsvSource reads: every model input in its SI unit,
 // numbers with 17 significant digits (read back bit-for-bit), choices by name, and a last row at

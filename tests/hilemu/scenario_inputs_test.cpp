@@ -472,29 +472,41 @@ TEST(ScenarioInputs, ACsvIsARegularFileWithLinesOfAtMost64KiB) {
 namespace hilemu::hil {
 namespace {
 
-// A CAN log's inputs are held per tick (176 bytes each): the replay's span limit bounds them, and
-// --max-duration moves it as for hilemu replay (the refusal names the option). A CSV has no such
-// limit (read as the run goes): the option is refused for it rather than ignored.
-TEST(ScenarioInputs, ACanLogLongerThanMaxDurationIsRefusedAtItsLineAndTheLimitMoves) {
+// A drive's span is bounded as a replay's (3600 s unless --max-duration moves it): a CAN log's inputs
+// are held per tick (176 bytes each), and a CSV whose times are in ms under a [s] header would run
+// for days (1e9 s: 1e12 steps). The refusal names the row and the option.
+TEST(ScenarioInputs, ADriveLongerThanMaxDurationIsRefusedAtItsLineAndTheLimitMoves) {
   ScratchDirectory scratch{"scenario-inputs-span"};
   std::string log;
   for (int i = 0; i <= 30; ++i) log += fmt::format("({:.6f}) vcan0 100#0000000000000000\n", 1700000000.0 + 0.1 * i);
   testing::write_file(scratch / "drive.log", log);
-  const std::string command = "scenario inputs --file " + (scratch / "drive.log").string() +
-                              " --vehicle semar_t --out " + (scratch / "out.csv").string();
-  const auto refused = run_hilemu(command + " --max-duration 2");
+  const auto run = [&](const std::string& file, const std::string& options) {
+    return run_hilemu("scenario inputs --file " + (scratch / file).string() + " --vehicle semar_t --out " +
+                      (scratch / "out.csv").string() + options);
+  };
+  const auto refused = run("drive.log", " --max-duration 2");
   EXPECT_EQ(refused.status, 2) << refused.output;
   EXPECT_NE(refused.output.find("drive.log:22:2: error: this frame is at tick 2100"), std::string::npos)
       << refused.output;
   EXPECT_NE(refused.output.find("more than the limit of 2 s (--max-duration S to allow more)"), std::string::npos)
       << refused.output;
-  const auto accepted = run_hilemu(command + " --max-duration 4");
-  EXPECT_EQ(accepted.status, 0) << accepted.output;
-  testing::write_file(scratch / "drive.csv", "time[s],accelerator_pedal[-]\n0,0.1\n");
-  const auto csv = run_hilemu("scenario inputs --file " + (scratch / "drive.csv").string() +
-                              " --vehicle semar_t --max-duration 4 --out " + (scratch / "csv.csv").string());
+  EXPECT_EQ(run("drive.log", " --max-duration 4").status, 0);
+  testing::write_file(scratch / "ms.csv", "time[s],accelerator_pedal[-]\n0,0.1\n1000,0.2\n1000000000,0.2\n");
+  const auto csv = run("ms.csv", "");
   EXPECT_EQ(csv.status, 2) << csv.output;
-  EXPECT_NE(csv.output.find("--max-duration bounds a CAN log's span"), std::string::npos) << csv.output;
+  EXPECT_NE(csv.output.find("ms.csv:4:1: error: time 1e+09 s is beyond the limit of 3600 s of a drive "
+                            "(--max-duration S to allow more; a time in ms needs the header time[ms])"),
+            std::string::npos)
+      << csv.output;
+  testing::write_file(scratch / "short.csv", "time[s],accelerator_pedal[-]\n0,0.1\n2.5,0.1\n");
+  const auto shorter = run("short.csv", " --max-duration 2");
+  EXPECT_EQ(shorter.status, 2) << shorter.output;
+  EXPECT_NE(shorter.output.find("short.csv:3:1: error: time 2.5 s is beyond the limit of 2 s"), std::string::npos)
+      << shorter.output;
+  const auto longer = run("short.csv", " --max-duration 3");
+  EXPECT_EQ(longer.status, 0) << longer.output;
+  EXPECT_NE(longer.output.find("2.5 s simulated (2500 steps)"), std::string::npos) << longer.output;
+  EXPECT_EQ(run("short.csv", " --max-duration 0").status, 2);
 }
 
 }  // namespace

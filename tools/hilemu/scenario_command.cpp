@@ -73,7 +73,7 @@ struct ScenarioArguments {
   std::string mapping;
   std::string steering_mode;
   std::string write_inputs;
-  std::optional<double> max_duration;    // --max-duration S: a CAN log's longest span
+  std::optional<double> max_duration;    // --max-duration S: the longest drive (simulated s)
   std::string signals;                   // --signals LIST: the output columns of the CSV ("" = every signal)
   std::map<std::string, double> values;  // scenario options, by name
   std::map<std::string, CLI::Option*> options;
@@ -325,9 +325,9 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   if (csv_file && (!arguments.dbc.empty() || !arguments.mapping.empty())) {
     throw UsageError("--dbc and --mapping decode a CAN log; " + file.string() + " is a CSV of model inputs");
   }
-  if (csv_file && arguments.max_duration) {
-    throw UsageError("--max-duration bounds a CAN log's span; " + file.string() +
-                     " is a CSV of model inputs, read as the run goes");
+  if (arguments.max_duration && !(std::isfinite(*arguments.max_duration) && *arguments.max_duration > 0.0)) {
+    throw UsageError(
+        fmt::format("--max-duration must be a positive number of seconds, not {}", *arguments.max_duration));
   }
   // A recording replays with what it was recorded with (its DBC, mapping, initial speed, friction and
   // steering mode) unless the command line says otherwise, and always with its step: its inputs are
@@ -379,7 +379,8 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   manoeuvres::InputSeries series;
   std::unique_ptr<manoeuvres::InputSource> source;
   if (csv_file) {
-    source = std::make_unique<InputCsvSource>(file, defaults);
+    source =
+        std::make_unique<InputCsvSource>(file, defaults, arguments.max_duration.value_or(default_max_input_seconds));
   } else {
     SetupOptions setup_options;
     setup_options.vehicle = arguments.vehicle;
@@ -396,7 +397,7 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   const std::size_t samples = source->samples();
   if (!arguments.write_inputs.empty()) {
     if (csv_file) {
-      InputCsvSource copy{file, defaults};
+      InputCsvSource copy{file, defaults, arguments.max_duration.value_or(default_max_input_seconds)};
       write_input_csv(arguments.write_inputs, copy);
     } else {
       write_input_csv(arguments.write_inputs, series);
