@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <toml++/toml.h>
 
 #include "common/name_suggestion.hpp"
+#include "common/regular_file.hpp"
 #include "sweep/number_text.hpp"
 #include "sweep/vehicle_override.hpp"
 
@@ -416,12 +415,13 @@ SweepFile parse_sweep_file(const std::string& text, const std::filesystem::path&
 }
 
 SweepFile load_sweep_file(const std::filesystem::path& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw SweepError(path.string() + ": error: cannot open the sweep file");
-  std::ostringstream text;
-  text << stream.rdbuf();
-  if (stream.bad()) throw SweepError(path.string() + ": error: cannot read the sweep file");
-  return parse_sweep_file(text.str(), path);
+  std::string text;
+  try {
+    text = read_regular_file(path, max_sweep_file_bytes);
+  } catch (const FileReadError& error) {
+    throw SweepError(path.string() + ": error: " + error.reason() + " (a sweep file: docs/sweeps.md)");
+  }
+  return parse_sweep_file(text, path);
 }
 
 }  // namespace hilemu::sweep

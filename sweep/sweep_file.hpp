@@ -23,6 +23,10 @@ class SweepError : public Error {
   using Error::Error;
 };
 
+// The largest sweep file read (a few kilobytes describe 100 000 cases): a FIFO, /dev/zero or a wrong
+// file named as one is refused at once instead of read until memory runs out.
+inline constexpr std::uint64_t max_sweep_file_bytes = std::uint64_t{4} << 20;  // 4 MiB
+
 // The most cases one sweep file may expand to (docs/sweeps.md, "Limits"): a sweep that large is a
 // typo in a range far more often than a plan, and the plan is held in memory whole.
 inline constexpr std::size_t max_cases = 100000;

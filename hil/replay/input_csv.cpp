@@ -247,7 +247,13 @@ class Reader {
     }
     const std::optional<double> value = parse_number(cell.text);
     if (!value) fail(line, cell.column, name + ": '" + std::string{cell.text} + "' is not a finite number");
-    return column.conversion.apply(*value);
+    const double converted = column.conversion.apply(*value);
+    if (!std::isfinite(converted)) {
+      fail(line, cell.column,
+           name + ": " + std::string{cell.text} + " is not a finite number in " +
+               std::string{column.input ? column.input->unit : "s"});
+    }
+    return converted;
   }
 
   void read_row(std::size_t line_number, std::string_view text, double& time, VehicleInputs& inputs) const {

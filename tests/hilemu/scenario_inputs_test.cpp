@@ -242,6 +242,11 @@ TEST(ScenarioInputs, ACsvHeaderIsCheckedWithItsLocationAndUnitsAreConverted) {
             std::string::npos);
   EXPECT_NE(refused("time[s],accelerator_pedal[-]\n1,0\n1,0\n").find("bad.csv:3:1: error: time 1 s is not after"),
             std::string::npos);
+  // Finite as written, infinite in SI: it would reach the model as inf and be written back by
+  // --write-inputs as a CSV that does not read.
+  EXPECT_NE(refused("time[s],master_cylinder_pressure[bar]\n0,1e308\n")
+                .find("bad.csv:2:3: error: master_cylinder_pressure: 1e308 is not a finite number in Pa"),
+            std::string::npos);
   EXPECT_NE(refused("time[s],direction\n0,drvie\n")
                 .find("bad.csv:2:3: error: direction: 'drvie' is not one of park, "
                       "reverse, neutral, drive (did you mean drive"),

@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
+
+#include <unistd.h>
 
 #include "sweep/plan.hpp"
 #include "sweep/sweep_file.hpp"
@@ -162,6 +166,32 @@ TEST(SweepPlan, IndexListsTakeSinglesAndRangesAndRefuseIndicesBeyondTheSweep) {
   EXPECT_THROW(parse_index_list("3,20", 20), UsageError);
   EXPECT_THROW(parse_index_list("5-3", 20), UsageError);
   EXPECT_THROW(parse_index_list("3,,4", 20), UsageError);
+}
+
+// A sweep file is read only from a regular file of at most 4 MiB: /dev/zero named as one was read
+// until memory ran out (2 GB address space: "out of memory"), a FIFO would block.
+TEST(SweepFile, OnlyARegularFileOfAtMostFourMiBIsRead) {
+  const auto directory = std::filesystem::temp_directory_path() / ("hilemu-sweep-file-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(directory);
+  const auto error_of_file = [](const std::filesystem::path& file) {
+    try {
+      load_sweep_file(file);
+    } catch (const SweepError& error) {
+      return std::string{error.what()};
+    }
+    return std::string{"(no error)"};
+  };
+  std::filesystem::create_symlink("/dev/zero", directory / "zero.toml");
+  EXPECT_NE(error_of_file(directory / "zero.toml")
+                .find("zero.toml: error: is a character device, not a regular file (a sweep file: docs/sweeps.md)"),
+            std::string::npos)
+      << error_of_file(directory / "zero.toml");
+  std::ofstream(directory / "large.toml") << circle << std::string(max_sweep_file_bytes, '#') << "\n";
+  EXPECT_NE(error_of_file(directory / "large.toml").find("more than the limit of 4 MiB"), std::string::npos)
+      << error_of_file(directory / "large.toml");
+  std::ofstream(directory / "study.toml") << circle;
+  EXPECT_EQ(load_sweep_file(directory / "study.toml").base.scenario, "steady_state_circular");
+  std::filesystem::remove_all(directory);
 }
 
 }  // namespace
