@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "common/name_suggestion.hpp"
+#include "common/regular_file.hpp"
 #include "emulator/bicycle_model.hpp"
 #include "emulator/data_file_lookup.hpp"
 #include "emulator/steering_system.hpp"
@@ -850,20 +851,26 @@ VehicleParameters parse_vehicle_parameters(std::string_view text, const std::str
   }
 }
 
+namespace {
+
+// A preset path that is not a readable regular file: what it is instead (a FIFO would block the
+// reader, /dev/zero never end).
+[[noreturn]] void refuse_preset_file(const std::filesystem::path& file, const FileReadError& error) {
+  std::error_code ignored;
+  const bool missing = !std::filesystem::exists(file, ignored);
+  throw ParameterError(file.string() + ": error: " + (missing ? std::string{"no such preset file"} : error.reason()));
+}
+
+}  // namespace
+
 VehicleParameters load_vehicle_parameters(const std::filesystem::path& file) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) {
-    throw ParameterError(file.string() + ": error: no such preset file");
-  }
+  std::string text;
   try {
-    const toml::table root = toml::parse_file(file.string());
-    return read(root, file.string());
-  } catch (const toml::parse_error& parse_error) {
-    std::ostringstream message;
-    message << file.string() << ':' << parse_error.source().begin.line << ':' << parse_error.source().begin.column
-            << ": error: " << parse_error.description();
-    throw ParameterError(message.str());
+    text = read_regular_file(file, max_preset_file_bytes);
+  } catch (const FileReadError& error) {
+    refuse_preset_file(file, error);
   }
+  return parse_vehicle_parameters(text, file.string());
 }
 
 std::vector<ParameterRange> parameter_ranges() {
@@ -886,11 +893,14 @@ std::vector<std::string> available_presets(const std::vector<std::filesystem::pa
 
 std::filesystem::path find_preset(const std::string& name_or_path,
                                   const std::vector<std::filesystem::path>& directories) {
-  std::error_code error;
   const std::filesystem::path given{name_or_path};
   if (looks_like_path(name_or_path)) {
-    if (std::filesystem::is_regular_file(given, error)) return given;
-    throw ParameterError(name_or_path + ": error: no such preset file");
+    try {
+      require_regular_file(given);
+    } catch (const FileReadError& error) {
+      refuse_preset_file(given, error);
+    }
+    return given;
   }
   if (auto found = find_named_toml(name_or_path, directories)) return *found;
   std::string message = "error: no vehicle preset named '" + name_or_path + "'; searched:";

@@ -3,6 +3,7 @@
 // Every problem is reported as `file:line:column: error: <key>: <what>`: syntax errors, unknown keys
 // (with the closest valid key suggested), missing keys, wrong types and physically impossible values.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -34,7 +35,10 @@ struct ParameterRange {
 };
 std::vector<ParameterRange> parameter_ranges();
 
-// Parses one preset file. Throws ParameterError.
+// A preset is a few kilobytes; a larger file is no preset (as for a DBC or a mapping).
+inline constexpr std::uint64_t max_preset_file_bytes = std::uint64_t{64} << 20;  // 64 MiB
+
+// Parses one preset file, a regular file of at most max_preset_file_bytes. Throws ParameterError.
 VehicleParameters load_vehicle_parameters(const std::filesystem::path& file);
 // Parses preset text; `source_name` is used in messages in place of a file name. Throws ParameterError.
 VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name);

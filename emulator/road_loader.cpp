@@ -255,11 +255,16 @@ std::vector<std::string> available_roads(const std::vector<std::filesystem::path
 
 std::filesystem::path find_road(const std::string& name_or_path,
                                 const std::vector<std::filesystem::path>& directories) {
-  std::error_code error;
   const std::filesystem::path given{name_or_path};
   if (looks_like_path(name_or_path)) {
-    if (std::filesystem::is_regular_file(given, error)) return given;
-    throw RoadError(name_or_path + ": error: no such road file");
+    try {
+      require_regular_file(given);
+    } catch (const FileReadError& error) {
+      std::error_code ignored;
+      throw RoadError(name_or_path + ": error: " +
+                      (std::filesystem::exists(given, ignored) ? error.reason() : std::string{"no such road file"}));
+    }
+    return given;
   }
   if (auto found = find_named_toml(name_or_path, directories)) return *found;
   std::string message = "error: no road named '" + name_or_path + "'";

@@ -14,6 +14,8 @@
 #include <optional>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 #include <sstream>
 
 #include "emulator/parameter_loader.hpp"
@@ -515,6 +517,31 @@ TEST(PresetLookup, FindsByNameByPathAndInTheGivenDirectoriesInOrder) {
               std::string::npos)
         << error.what();
   }
+}
+
+// A preset named by path is read only from a regular file of at most 64 MiB, and a refusal says what
+// the path is: one linked to /dev/zero was "no such preset file", and a 70 MB file was parsed whole.
+TEST(ParameterLoader, APresetPathThatIsNoRegularFileOrTooLargeIsRefusedWithWhatItIs) {
+  const auto directory = std::filesystem::temp_directory_path() / ("hilemu_preset_files_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(directory);
+  const auto error_of_preset = [](const std::string& name_or_path) {
+    try {
+      load_preset(name_or_path);
+    } catch (const ParameterError& error) {
+      return std::string{error.what()};
+    }
+    return std::string{"(loaded)"};
+  };
+  std::filesystem::create_symlink("/dev/zero", directory / "zero.toml");
+  EXPECT_NE(error_of_preset((directory / "zero.toml").string())
+                .find("zero.toml: error: is a character device, not a regular file"),
+            std::string::npos);
+  EXPECT_NE(error_of_preset((directory / "missing.toml").string()).find("missing.toml: error: no such preset file"),
+            std::string::npos);
+  std::ofstream(directory / "large.toml") << std::string(max_preset_file_bytes + 1, '#');
+  EXPECT_NE(error_of_preset((directory / "large.toml").string()).find("more than the limit of 64 MiB"),
+            std::string::npos);
+  std::filesystem::remove_all(directory);
 }
 
 }  // namespace

@@ -60,7 +60,8 @@ bool same_inputs(const emulator::VehicleInputs& a, const emulator::VehicleInputs
 // A directory of this process for the files (the reader takes a path: it reads the file twice).
 const std::filesystem::path& scratch() {
   static const std::filesystem::path directory = [] {
-    const auto path = std::filesystem::temp_directory_path() / ("hilemu-input-csv-fuzzer-" + std::to_string(::getpid()));
+    const auto path =
+        std::filesystem::temp_directory_path() / ("hilemu-input-csv-fuzzer-" + std::to_string(::getpid()));
     std::filesystem::create_directories(path);
     return path;
   }();
