@@ -3,12 +3,10 @@
 
 #include "hil/mapping_file.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "common/regular_file.hpp"
 #include "hil/mapping/bus_section.hpp"
 #include "hil/mapping/input_messages.hpp"
 #include "hil/mapping/model_section.hpp"
@@ -80,15 +78,15 @@ MappingLoadResult parse_mapping(std::string_view text, const std::string& source
 }
 
 MappingLoadResult load_mapping(const std::filesystem::path& file, const dbc::Database& database) {
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) {
+  std::string text;
+  try {
+    text = read_regular_file(file, max_mapping_file_bytes);
+  } catch (const FileReadError& error) {
     MappingLoadResult result;
-    result.errors.push_back(fmt::format("{}: error: cannot read the mapping file", file.string()));
+    result.errors.push_back(fmt::format("{}: error: {} (a mapping file)", file.string(), error.reason()));
     return result;
   }
-  std::ostringstream text;
-  text << stream.rdbuf();
-  return parse_mapping(text.str(), file.string(), database);
+  return parse_mapping(text, file.string(), database);
 }
 
 }  // namespace hilemu::hil

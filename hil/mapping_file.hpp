@@ -5,6 +5,7 @@
 //   DRIVER_STEERING (0x100) (did you mean 'SteeringWheelAngleCommand'?)
 // naming the message and signal, with the closest existing names (common/name_suggestion.hpp).
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -22,6 +23,10 @@ struct MappingLoadResult {
   std::vector<std::string> warnings;
   bool ok() const noexcept { return mapping.has_value(); }
 };
+
+// A mapping is a few kilobytes; it is read only from a regular file of at most this size (a FIFO would
+// block, /dev/zero never end).
+inline constexpr std::uint64_t max_mapping_file_bytes = std::uint64_t{64} << 20;  // 64 MiB
 
 MappingLoadResult load_mapping(const std::filesystem::path& file, const dbc::Database& database);
 // The same from text; `source_name` stands for the file name in messages.

@@ -210,7 +210,15 @@ TEST(MappingFile, TomlSyntaxErrorsHaveTheirPosition) {
 TEST(MappingFile, AMissingFileSaysSo) {
   const auto result = load_mapping("/nonexistent/x.mapping.toml", vehicle_database());
   ASSERT_FALSE(result.ok());
-  EXPECT_THAT(all_errors(result), HasSubstr("/nonexistent/x.mapping.toml: error: cannot read the mapping file"));
+  EXPECT_THAT(all_errors(result), HasSubstr("/nonexistent/x.mapping.toml: error: no such file (a mapping file)"));
+}
+
+// Only a regular file is read (hilemu dbc encode --mapping linked to /dev/zero read until memory ran
+// out): a device is refused at once with what it is.
+TEST(MappingFile, ADeviceIsRefusedAtOnceWithWhatItIs) {
+  const auto result = load_mapping("/dev/zero", vehicle_database());
+  ASSERT_FALSE(result.ok());
+  EXPECT_THAT(all_errors(result), HasSubstr("/dev/zero: error: is a character device, not a regular file"));
 }
 
 TEST(MappingFile, EveryErrorIsReportedNotOnlyTheFirst) {
