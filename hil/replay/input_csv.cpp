@@ -98,7 +98,7 @@ std::vector<std::string> input_names() {
 }
 
 // A row of model inputs is a few hundred bytes; a longer line is no row (and is not kept in memory).
-constexpr std::size_t max_line_bytes = 64 * 1024;
+constexpr std::size_t max_csv_line_bytes = 64 * 1024;
 
 std::optional<double> parse_number(std::string_view text) {
   double value = 0.0;
@@ -301,7 +301,7 @@ void append_number(std::string& out, double value) { out += fmt::format("{:.17g}
 // One pass: the file opened again, read line by line (memory bounded by the longest line allowed).
 struct InputCsvSource::Pass {
   Pass(const std::filesystem::path& file, const VehicleInputs& defaults, double max_time)
-      : stream(file, std::ios::binary), lines(stream, max_line_bytes), reader(file.string(), defaults, max_time) {
+      : stream(file, std::ios::binary), lines(stream, max_csv_line_bytes), reader(file.string(), defaults, max_time) {
     if (!stream) throw InputCsvError(file.string() + ": error: cannot read the file");
   }
   bool next(double& time, VehicleInputs& inputs) {
