@@ -20,7 +20,9 @@ if(CMAKE_UNITY_BUILD)
   hilemu_compile_alone(can_io bus_event_log.cpp socketcan_bus.cpp)
   hilemu_compile_alone(emulator road_loader.cpp)
   hilemu_compile_alone(emulator/manoeuvres longitudinal_scenarios.cpp)
-  hilemu_compile_alone(hil output_source.cpp)
+  # replay/input_csv.cpp: InputCsvSource::Pass (a type of its header's class) holds the file-local
+  # Reader; outside its own translation unit GCC refuses that (-Wsubobject-linkage).
+  hilemu_compile_alone(hil output_source.cpp replay/input_csv.cpp)
   hilemu_compile_alone(sweep report.cpp)
 endif()
 # The test code's clashes: a unity build in every preset.
