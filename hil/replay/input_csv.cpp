@@ -317,22 +317,22 @@ struct InputCsvSource::Pass {
 };
 
 InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleInputs& defaults, double max_time)
-    : file_(file), defaults_(defaults), max_time_(max_time) {
+    : defaults_(defaults) {
   try {
-    require_regular_file(file_);
+    require_regular_file(file);
   } catch (const FileReadError& error) {
-    throw InputCsvError(file_.string() + ": error: " + error.reason());
+    throw InputCsvError(file.string() + ": error: " + error.reason());
   }
   // The first pass checks every row and finds the last time; the rows are read again as the run
-  // takes them.
-  Pass check{file_, defaults_, max_time_};
+  // takes them (both passes start from the copy of the defaults this source keeps).
+  Pass check{file, defaults_, max_time};
   double time = 0.0;
   VehicleInputs inputs;
   while (check.next(time, inputs)) {
     ++samples_;
     end_time_ = time;
   }
-  pass_ = std::make_unique<Pass>(file_, defaults_, max_time_);
+  pass_ = std::make_unique<Pass>(file, defaults_, max_time);
 }
 
 InputCsvSource::~InputCsvSource() = default;

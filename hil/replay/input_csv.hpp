@@ -47,10 +47,8 @@ class InputCsvSource final : public emulator::manoeuvres::InputSource {
 
  private:
   struct Pass;
-  std::filesystem::path file_;
-  emulator::VehicleInputs defaults_;
+  emulator::VehicleInputs defaults_;  // what each row starts from (the passes refer to it)
   std::unique_ptr<Pass> pass_;
-  double max_time_ = 0.0;
   double end_time_ = 0.0;
   std::size_t samples_ = 0;
   std::size_t given_ = 0;

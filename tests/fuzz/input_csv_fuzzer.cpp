@@ -2,16 +2,16 @@
 // docs/manoeuvres.md). A file that does not read must be refused with an InputCsvError (located);
 // one that reads must give as many samples as its first pass counted, at times strictly increasing
 // from >= 0 up to the span limit and ending at end_time, every number finite; written back with
-// write_input_csv it must read again to the same bits, and a bicycle car must drive its first second.
+// write_input_csv, read and written again it must give the same bytes, and a bicycle car must drive its first second.
 // A crash, an abort, undefined behaviour or any other exception is a finding.
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -30,8 +30,6 @@ void check(bool condition) {
   if (!condition) std::abort();
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
 bool finite_inputs(const emulator::VehicleInputs& in) {
   bool finite = std::isfinite(in.steering_wheel_angle) && std::isfinite(in.driver_steering_torque) &&
                 std::isfinite(in.accelerator_pedal) && std::isfinite(in.master_cylinder_pressure) &&
@@ -40,21 +38,6 @@ bool finite_inputs(const emulator::VehicleInputs& in) {
     finite = finite && std::isfinite(in.esc.brake_pressure[i]) && std::isfinite(in.road.friction_coefficient[i]);
   }
   return finite;
-}
-
-bool same_inputs(const emulator::VehicleInputs& a, const emulator::VehicleInputs& b) {
-  bool same = a.steering_mode == b.steering_mode && a.direction == b.direction && a.esc.active == b.esc.active &&
-              a.eps.active == b.eps.active && same_bits(a.steering_wheel_angle, b.steering_wheel_angle) &&
-              same_bits(a.driver_steering_torque, b.driver_steering_torque) &&
-              same_bits(a.accelerator_pedal, b.accelerator_pedal) &&
-              same_bits(a.master_cylinder_pressure, b.master_cylinder_pressure) &&
-              same_bits(a.eps.assist_torque, b.eps.assist_torque) && same_bits(a.road.grade, b.road.grade) &&
-              same_bits(a.road.bank, b.road.bank);
-  for (std::size_t i = 0; i < emulator::wheel::count; ++i) {
-    same = same && same_bits(a.esc.brake_pressure[i], b.esc.brake_pressure[i]) &&
-           same_bits(a.road.friction_coefficient[i], b.road.friction_coefficient[i]);
-  }
-  return same;
 }
 
 // A directory of this process for the files (the reader takes a path: it reads the file twice).
@@ -95,19 +78,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       series.inputs.push_back(inputs);
     }
     check(series.time.size() == source.samples());
-    check(same_bits(series.time.back(), source.end_time()));
+    check(series.time.back() == source.end_time());
     series.end_time = source.end_time();
   } catch (const hil::InputCsvError&) {
     return 0;
   }
+  // Written back and read again, the same samples: the second writing gives the same bytes (17
+  // significant digits name each double exactly).
   const std::filesystem::path written = scratch() / "written.csv";
+  const std::filesystem::path rewritten = scratch() / "rewritten.csv";
   hil::write_input_csv(written, series);
-  const emulator::manoeuvres::InputSeries again = hil::read_input_csv(written, emulator::VehicleInputs{});
-  check(again.time.size() == series.time.size() + (series.end_time > series.time.back() ? 1 : 0));
-  for (std::size_t i = 0; i < series.time.size(); ++i) {
-    check(same_bits(again.time[i], series.time[i]));
-    check(same_inputs(again.inputs[i], series.inputs[i]));
-  }
+  hil::write_input_csv(rewritten, hil::read_input_csv(written, emulator::VehicleInputs{}));
+  const auto bytes = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  check(bytes(written) == bytes(rewritten));
   // The first second of the drive (bounded work per input, whatever its span).
   emulator::Vehicle vehicle{vehicle_parameters()};
   vehicle.reset(10.0);

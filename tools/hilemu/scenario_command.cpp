@@ -376,11 +376,11 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   defaults.steering_mode = steering_mode == "driver_torque" ? emulator::SteeringInputMode::driver_torque
                                                             : emulator::SteeringInputMode::wheel_angle;
   defaults.road.friction_coefficient = {mu, mu, mu, mu};
+  const double max_time = arguments.max_duration.value_or(default_max_input_seconds);
   manoeuvres::InputSeries series;
   std::unique_ptr<manoeuvres::InputSource> source;
   if (csv_file) {
-    source =
-        std::make_unique<InputCsvSource>(file, defaults, arguments.max_duration.value_or(default_max_input_seconds));
+    source = std::make_unique<InputCsvSource>(file, defaults, max_time);
   } else {
     SetupOptions setup_options;
     setup_options.vehicle = arguments.vehicle;
@@ -397,7 +397,7 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   const std::size_t samples = source->samples();
   if (!arguments.write_inputs.empty()) {
     if (csv_file) {
-      InputCsvSource copy{file, defaults, arguments.max_duration.value_or(default_max_input_seconds)};
+      InputCsvSource copy{file, defaults, max_time};
       write_input_csv(arguments.write_inputs, copy);
     } else {
       write_input_csv(arguments.write_inputs, series);
