@@ -1,7 +1,27 @@
-# Test suite. Labels: `unit` (always), `corpus` (reads HILEMU_SHARED_DIR, ../shared; skips when absent),
-# `vcan` (needs a kernel with SocketCAN vcan; tools/test runs these through tools/vcan-vm), `vm` (boot
-# tools/vcan-vm themselves; tools/test runs them on the host).
+# Test suite. Labels: `unit` (the GoogleTest tests but `full_series`), `corpus` (reads
+# HILEMU_SHARED_DIR, ../shared; skips when absent), `vcan` (needs a kernel with SocketCAN vcan;
+# tools/test runs these through tools/vcan-vm), `vm` (boot tools/vcan-vm themselves; tools/test runs
+# them on the host), `full_series` (hilemu_discover_tests below).
 include(GoogleTest)
+
+# gtest_discover_tests for TARGET with LABELS unit, except the tests named after FULL_SERIES, which get
+# the label full_series instead (one label: CMake 3.25's gtest_discover_tests flattens a list). Each is
+# a whole FMVSS 126 series checked once more in another way (15 to 46 s under ASan, some 45 s of the
+# asan run's wall time on 2 jobs); tools/test runs them in the release build only. Under the sanitizers,
+# the whole series still runs offline and live in LiveScenario.TheFmvss126Series* (both verdicts) and
+# through the command in Fmvss126Command.SignalsSelectTheOutputColumnsOfEveryRunsCsv, and a live
+# scenario's replay in LiveScenario.ARecordedLiveScenarioRun*. Optional TIMEOUT as gtest_discover_tests.
+function(hilemu_discover_tests target)
+  cmake_parse_arguments(PARSE_ARGV 1 discover "" "TIMEOUT" "FULL_SERIES")
+  set(timeout "")
+  if(discover_TIMEOUT)
+    set(timeout TIMEOUT ${discover_TIMEOUT})
+  endif()
+  list(JOIN discover_FULL_SERIES ":" full_series)
+  gtest_discover_tests(${target} TEST_FILTER "-${full_series}" PROPERTIES LABELS unit ${timeout})
+  gtest_discover_tests(${target} TEST_FILTER "${full_series}" PROPERTIES LABELS full_series ${timeout})
+endfunction()
+
 # Debian's interpreter: it has python3-can and pytest (a `python3` earlier on PATH may not).
 find_program(HILEMU_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 

@@ -155,7 +155,7 @@ target_link_libraries(hilemu_scenario_tests PRIVATE hilemu::emulator GTest::gtes
 target_compile_definitions(hilemu_scenario_tests PRIVATE HILEMU_EXECUTABLE="$<TARGET_FILE:hilemu>"
                                                          HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(hilemu_scenario_tests hilemu)
-gtest_discover_tests(hilemu_scenario_tests PROPERTIES LABELS unit)
+hilemu_discover_tests(hilemu_scenario_tests FULL_SERIES Fmvss126Command.WritesEveryRunAndTheTableAndExitsOneWhenTheCarFails)
 
 # hilemu run: the mapping as the command line reports it (no bus needed for --check).
 # Fault schedules (docs/faults.md): the shipped examples load; a bad one stops the run before it starts
@@ -395,7 +395,8 @@ target_compile_definitions(hilemu_replay_tests PRIVATE HILEMU_SOURCE_DIR="${PROJ
 add_dependencies(hilemu_replay_tests hilemu)
 # 300 s: the whole FMVSS 126 series recorded and replayed takes 39 s under ASan alone, and over 120 s with
 # the machine loaded (tools/test runs the asan tests beside the VM, docs/testing.md).
-gtest_discover_tests(hilemu_replay_tests PROPERTIES LABELS unit TIMEOUT 300)
+hilemu_discover_tests(hilemu_replay_tests TIMEOUT 300
+                      FULL_SERIES LiveScenario.ARecordedFmvss126SeriesReplaysToZeroDifferencesWithTheSameVerdict)
 
 # Record and replay on a real kernel (label vcan, tools/vcan-vm): canplayer drives `hilemu run
 # --record`, `hilemu replay --check` finds zero differences, canplayer plays the recorded input.log.

@@ -13,4 +13,4 @@ add_executable(manoeuvres_tests
   bicycle_friction_test.cpp
   inputs_run_test.cpp)
 target_link_libraries(manoeuvres_tests PRIVATE hilemu::manoeuvres GTest::gtest_main)
-gtest_discover_tests(manoeuvres_tests PROPERTIES LABELS unit)
+hilemu_discover_tests(manoeuvres_tests FULL_SERIES Fmvss126.SineWithDwellSeriesRunsToTheEndWithAVerdict)
