@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "can/frame_log_formats.hpp"
+#include "can/text_line_reader.hpp"
 #include "hil/replay/tick_walk.hpp"
 
 namespace hilemu::hil {
@@ -28,16 +29,23 @@ std::vector<ReplayCommand> read_control_log(const std::filesystem::path& file, c
   std::vector<ReplayCommand> commands;
   std::ifstream stream(file, std::ios::binary);
   if (!stream) throw ReplayError(file.string() + ": error: cannot open the file");
-  std::string line;
-  std::size_t number = 0;
-  while (std::getline(stream, line)) {
-    ++number;
-    if (line.empty()) continue;
-    const std::size_t space = line.find(' ');
+  can::TextLineReader lines(stream, max_control_log_line_bytes);
+  can::TextLineReader::Line line;
+  while (lines.next(line)) {
+    const std::uint64_t number = line.number;
+    if (line.too_long) {
+      throw ReplayError(
+          fmt::format("{}:{}:1: error: the line is longer than {} bytes (a recorded command is a "
+                      "tick and one live command line of at most {} bytes)",
+                      file.string(), number, max_control_log_line_bytes, control::max_line_bytes));
+    }
+    const std::string_view text = line.text;
+    if (text.empty()) continue;
+    const std::size_t space = text.find(' ');
     std::uint64_t tick = 0;
-    const char* end = line.data() + (space == std::string::npos ? line.size() : space);
-    const auto [parsed, status] = std::from_chars(line.data(), end, tick);
-    if (space == std::string::npos || status != std::errc() || parsed != end) {
+    const char* end = text.data() + (space == std::string_view::npos ? text.size() : space);
+    const auto [parsed, status] = std::from_chars(text.data(), end, tick);
+    if (space == std::string_view::npos || status != std::errc() || parsed != end) {
       throw ReplayError(fmt::format("{}:{}:1: error: a line is `<tick> <JSON command>`", file.string(), number));
     }
     if (!commands.empty() && tick < commands.back().tick) {
@@ -46,7 +54,8 @@ std::vector<ReplayCommand> read_control_log(const std::filesystem::path& file, c
     }
     std::string id;
     try {
-      commands.push_back({tick, number, control::parse_command(std::string_view(line).substr(space + 1), setup, id)});
+      commands.push_back(
+          {tick, static_cast<std::size_t>(number), control::parse_command(text.substr(space + 1), setup, id)});
     } catch (const control::CommandError& error) {
       throw ReplayError(fmt::format("{}:{}:{}: error: {}", file.string(), number, space + 2, error.what()));
     }

@@ -51,7 +51,10 @@ struct ReplayCommand {
   std::unique_ptr<control::Command> command;
 };
 // Reads control.log with the live parser (the same validation; scenario.start builds its drive from
-// `setup`). Bad lines and ticks out of order are ReplayErrors at file:line.
+// `setup`). Bad lines and ticks out of order are ReplayErrors at file:line. A line is a tick and the
+// command the live endpoint accepted (at most control::max_line_bytes, re-written compact): a longer
+// one is refused at its line without being kept (a file without line ends is not read as one line).
+inline constexpr std::size_t max_control_log_line_bytes = 2 * control::max_line_bytes;
 std::vector<ReplayCommand> read_control_log(const std::filesystem::path& file, const Setup& setup);
 
 // Runs `session` (fresh, at tick 0) through every tick of `input`, keeping every output.

@@ -31,6 +31,7 @@
 #include "hil/live/live_runner.hpp"
 #include "hil/replay/recorder.hpp"
 #include "hil/replay/recording.hpp"
+#include "hil/replay/replay.hpp"
 #include "hil/replay/replay_run.hpp"
 #include "hil/session_setup.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -642,6 +643,50 @@ TEST(ControlRecording, ARunWithCommandsReplaysToZeroDifferences) {
 
   std::filesystem::remove(recording / recording_control_file);
   EXPECT_EQ(run_replay_request(request).exit_status, 1) << "without its commands the replay is another run";
+}
+
+// control.log is input of a replay someone may mail you: each bad line is refused with its file:line:column
+// before any tick runs, and a line longer than any the recorder writes is refused at its line without
+// being kept (before, a file without line ends was read as one line, its whole size in memory).
+TEST(ControlRecording, AControlLogsBadLinesAreRefusedAtTheirLineAndColumn) {
+  ScratchDirectory directory("control-log");
+  const hil::Setup setup = load_setup({});
+  const std::filesystem::path file = directory.path() / "control.log";
+  const auto refusal = [&](const std::string& text) {
+    write_file(file, text);
+    try {
+      read_control_log(file, setup);
+    } catch (const ReplayError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  write_file(file,
+             "5 {\"command\":\"marker\",\"text\":\"a\"}\n\n5 {\"command\":\"set_wind\",\"velocity_y\":3}\r\n"
+             "9 {\"command\":\"scenario.stop\"}");
+  const std::vector<ReplayCommand> commands = read_control_log(file, setup);
+  ASSERT_EQ(commands.size(), 3U) << "a blank line is no command, CRLF and a last line without its end are read";
+  EXPECT_EQ(commands[1].tick, 5U);
+  EXPECT_EQ(commands[1].line, 3U);
+  EXPECT_EQ(commands[2].tick, 9U);
+
+  const std::string where = file.string() + ":";
+  EXPECT_EQ(refusal("5 {\"command\":\"stop\"}\nfive {\"command\":\"stop\"}\n"),
+            where + "2:1: error: a line is `<tick> <JSON command>`");
+  EXPECT_EQ(refusal("7 {\"command\":\"stop\"}\n6 {\"command\":\"stop\"}\n"),
+            where + "2:1: error: tick 6 is before the previous line's 7");
+  const auto prefix = [](const std::string& text, const std::string& start) { return text.substr(0, start.size()); };
+  const std::string bad_value = where + "1:4: error: ";
+  EXPECT_EQ(prefix(refusal("12 {\"command\":\"set_friction\",\"value\":9}\n"), bad_value), bad_value);
+  const std::string long_marker =
+      "3 {\"command\":\"marker\",\"text\":\"" + std::string(max_control_log_line_bytes, 'x') + "\"}";
+  const std::string too_long = where + "2:1: error: the line is longer than 131072 bytes";
+  EXPECT_EQ(prefix(refusal("1 {\"command\":\"stop\"}\n" + long_marker), too_long), too_long);
+  // A marker with the most text the live endpoint takes is read back.
+  const std::string longest =
+      "{\"command\":\"marker\",\"text\":\"" + std::string(control::max_marker_bytes, 'y') + "\"}";
+  write_file(file, "4 " + longest + "\n");
+  EXPECT_EQ(read_control_log(file, setup).size(), 1U);
 }
 
 TEST(ControlClient, KeyValueArgumentsBecomeTheRequest) {
