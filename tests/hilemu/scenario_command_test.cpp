@@ -101,6 +101,15 @@ TEST_F(ScenarioCommand, IdenticalRunsWriteIdenticalBytes) {
   EXPECT_EQ(read("a.json"), b);
 }
 
+TEST_F(ScenarioCommand, TheStepCountPrintedIsTheRunsWhenItsRecordingIsDecimated) {
+  // 41 s at 0.1 ms are 410 000 steps, beyond the 400 000 samples a run records at full rate: the
+  // recording keeps every second step, and the message counted its samples (205 000) as steps.
+  const Result run =
+      hilemu("scenario constant_steer_ramp --vehicle bicycle_carsim --duration 36 --step 0.0001 --out ramp.csv");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find(": 41 s simulated (410000 steps)"), std::string::npos) << run.output;
+}
+
 TEST_F(ScenarioCommand, ListNamesEveryScenarioAndOneScenariosOptions) {
   const Result all = hilemu("scenario --list");
   ASSERT_EQ(all.status, 0) << all.output;

@@ -591,11 +591,12 @@ int run(const ScenarioArguments& arguments, CLI::App& command) {
   const manoeuvres::ScenarioResult& result = written.result;
   write_junit(arguments, *definition, parameters, result.summary);
 
-  const double simulated = result.recording.time.empty() ? 0.0 : result.recording.time.back();
+  // The steps run, not the recording's samples: a run longer than the recording's limit is recorded decimated.
+  const double simulated = result.simulated_time;
   std::cerr << fmt::format(
       "hilemu scenario: {} on {}: {:.6g} s simulated ({} steps) in {:.3g} s wall clock = {:.0f}x real "
       "time; wrote {} ({} rows) and {}\n",
-      definition->name, parameters.name, simulated, result.recording.size() - 1, written.elapsed,
+      definition->name, parameters.name, simulated, std::llround(simulated / settings.step_size), written.elapsed,
       written.elapsed > 0.0 ? simulated / written.elapsed : 0.0, written.csv.string(), written.rows,
       written.summary.string());
   for (const std::string& note : result.summary.notes) std::cerr << "  note: " << note << "\n";
