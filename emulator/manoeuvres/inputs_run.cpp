@@ -65,6 +65,20 @@ bool SeriesInputSource::next(double& time, VehicleInputs& inputs) {
   return true;
 }
 
+InputSeries read_input_series(InputSource& source) {
+  InputSeries series;
+  series.time.reserve(source.samples());
+  series.inputs.reserve(source.samples());
+  double time = 0.0;
+  VehicleInputs inputs;
+  while (source.next(time, inputs)) {
+    series.time.push_back(time);
+    series.inputs.push_back(inputs);
+  }
+  series.end_time = source.end_time();
+  return series;
+}
+
 InputCursor::InputCursor(InputSource& source) : source_(source) {
   has_upcoming_ = source_.next(upcoming_time_, upcoming_);
   if (!has_upcoming_) throw ScenarioError("the input series has no samples");

@@ -58,6 +58,9 @@ class SeriesInputSource final : public InputSource {
   std::size_t next_ = 0;
 };
 
+// Every sample of a source in memory (tests, small inputs; a run takes the source itself).
+InputSeries read_input_series(InputSource& source);
+
 // Looks inputs up by time, for step times that only grow: it holds the sample at or before the
 // current time and the one after it, and takes the next from the source when the time passes it.
 class InputCursor {

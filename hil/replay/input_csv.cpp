@@ -351,17 +351,7 @@ bool InputCsvSource::next(double& time, VehicleInputs& inputs) {
 emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file, const VehicleInputs& defaults,
                                                  double max_time) {
   InputCsvSource source{file, defaults, max_time};
-  emulator::manoeuvres::InputSeries series;
-  series.time.reserve(source.samples());
-  series.inputs.reserve(source.samples());
-  double time = 0.0;
-  VehicleInputs inputs;
-  while (source.next(time, inputs)) {
-    series.time.push_back(time);
-    series.inputs.push_back(inputs);
-  }
-  series.end_time = source.end_time();
-  return series;
+  return emulator::manoeuvres::read_input_series(source);
 }
 
 void write_input_csv(const std::filesystem::path& file, emulator::manoeuvres::InputSource& source) {

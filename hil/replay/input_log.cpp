@@ -2,47 +2,57 @@
 
 #include <optional>
 
-#include "hil/input_monitor.hpp"
 #include "hil/replay/recording.hpp"
-#include "hil/replay/tick_walk.hpp"
 
 namespace hilemu::hil {
 
-emulator::manoeuvres::InputSeries decode_input_frames(const Setup& setup, const ReplayInput& input) {
-  const std::chrono::nanoseconds step{input.step_ns};
-  InputMonitor monitor(*setup.database, *setup.mapping, step);
-  // The session's base inputs (Session::Session): steering mode and friction from the options.
+namespace {
+
+// The session's base inputs (Session::Session): steering mode and friction from the options.
+emulator::VehicleInputs session_base_inputs(const Setup& setup) {
   emulator::VehicleInputs base;
   base.steering_mode = setup.session_options.steering_mode.value_or(setup.mapping->steering_mode);
   if (setup.session_options.friction_coefficient) {
     const double mu = *setup.session_options.friction_coefficient;
     base.road.friction_coefficient = {mu, mu, mu, mu};
   }
-  const double dt = static_cast<double>(input.step_ns) * 1e-9;
-  emulator::manoeuvres::InputSeries series;
-  series.time.reserve(input.last_tick + 1);
-  series.inputs.reserve(input.last_tick + 1);
-  // As Session::tick: the tick's frames through the monitor, the health as of the tick, then the
-  // base inputs with every mapped input applied.
-  TickWalk walk(input);
-  while (const std::optional<TickWalk::Step> walked = walk.next()) {
-    const std::uint64_t ran = walked->tick;
-    for (const can::TimedFrame& frame : walked->frames) monitor.receive(frame, ran, nullptr);
-    monitor.update_health(ran, nullptr);
-    emulator::VehicleInputs inputs = base;
-    monitor.apply(inputs);
-    for (std::uint64_t tick = ran - walked->skipped_before; tick <= ran; ++tick) {
-      series.time.push_back(static_cast<double>(tick) * dt);
-      series.inputs.push_back(inputs);
-    }
-  }
-  series.end_time = static_cast<double>(input.last_tick + 1) * dt;
-  return series;
+  return base;
 }
 
-emulator::manoeuvres::InputSeries read_input_log(const Setup& setup, const std::filesystem::path& source,
-                                                 std::vector<std::string>& warnings,
-                                                 std::optional<double> max_duration) {
+}  // namespace
+
+LogInputSource::LogInputSource(const Setup& setup, ReplayInput input)
+    : input_(std::move(input)),
+      step_s_(static_cast<double>(input_.step_ns) * 1e-9),
+      monitor_(*setup.database, *setup.mapping, std::chrono::nanoseconds{input_.step_ns}),
+      base_(session_base_inputs(setup)),
+      walk_(input_) {}
+
+double LogInputSource::end_time() const { return static_cast<double>(input_.last_tick + 1) * step_s_; }
+
+bool LogInputSource::next(double& time, emulator::VehicleInputs& inputs) {
+  if (next_tick_ > input_.last_tick) return false;
+  if (!walked_any_ || next_tick_ > walked_tick_) {
+    // As Session::tick: the tick's frames through the monitor, the health as of the tick, then the
+    // base inputs with every mapped input applied. The ticks a recording skipped before it (if any)
+    // take these inputs too.
+    const std::optional<TickWalk::Step> walked = walk_.next();
+    if (!walked) return false;
+    for (const can::TimedFrame& frame : walked->frames) monitor_.receive(frame, walked->tick, nullptr);
+    monitor_.update_health(walked->tick, nullptr);
+    current_ = base_;
+    monitor_.apply(current_);
+    walked_tick_ = walked->tick;
+    walked_any_ = true;
+  }
+  time = static_cast<double>(next_tick_) * step_s_;
+  inputs = current_;
+  ++next_tick_;
+  return true;
+}
+
+std::unique_ptr<LogInputSource> open_input_log(const Setup& setup, const std::filesystem::path& source,
+                                               std::vector<std::string>& warnings, std::optional<double> max_duration) {
   const std::int64_t step_ns = setup.make_session()->step().count();
   ReplayReadOptions options;
   if (max_duration) options.max_ticks = max_ticks_of_seconds(*max_duration, step_ns);
@@ -58,7 +68,7 @@ emulator::manoeuvres::InputSeries read_input_log(const Setup& setup, const std::
     input = read_plain_log(source, *setup.database, step_ns, options);
   }
   for (const std::string& warning : input.warnings) warnings.push_back(warning);
-  return decode_input_frames(setup, input);
+  return std::make_unique<LogInputSource>(setup, std::move(input));
 }
 
 }  // namespace hilemu::hil

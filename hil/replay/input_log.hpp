@@ -7,26 +7,50 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "emulator/manoeuvres/inputs_run.hpp"
+#include "hil/input_monitor.hpp"
 #include "hil/replay/replay_input.hpp"
+#include "hil/replay/tick_walk.hpp"
 #include "hil/session_setup.hpp"
 
 namespace hilemu::hil {
 
-// The inputs of each tick 0 .. input.last_tick at tick * step (a skipped tick of a recording gets the
-// inputs of the tick that ran after it, as the session steps it with those), ending one step after
-// the last tick (the session steps once per tick).
-emulator::manoeuvres::InputSeries decode_input_frames(const Setup& setup, const ReplayInput& input);
+// The inputs of each tick 0 .. input.last_tick at tick * step, one sample per tick (a skipped tick of
+// a recording gets the inputs of the tick that ran after it, as the session steps it with those),
+// ending one step after the last tick (the session steps once per tick). Decoded as the run takes
+// them: the log's frames are held (as `hilemu replay` holds them), the inputs of its ticks are not
+// (176 bytes a tick: 630 MB for an hour at 1 kHz). `setup` must outlive the source.
+class LogInputSource final : public emulator::manoeuvres::InputSource {
+ public:
+  LogInputSource(const Setup& setup, ReplayInput input);
+  LogInputSource(const LogInputSource&) = delete;  // the walk refers to this source's input
+  LogInputSource& operator=(const LogInputSource&) = delete;
+  bool next(double& time, emulator::VehicleInputs& inputs) override;
+  double end_time() const override;
+  std::size_t samples() const override { return static_cast<std::size_t>(input_.last_tick + 1); }
+
+ private:
+  ReplayInput input_;
+  double step_s_ = 0.0;
+  InputMonitor monitor_;
+  emulator::VehicleInputs base_;     // the session's base inputs (Session::Session)
+  emulator::VehicleInputs current_;  // those of the tick walked last
+  TickWalk walk_;
+  std::uint64_t next_tick_ = 0;    // the tick of the next sample
+  std::uint64_t walked_tick_ = 0;  // the tick walked last: samples up to it have current_
+  bool walked_any_ = false;
+};
 
 // Reads a plain candump log (any frame-log format replay reads) or a recording directory with the
-// DBC of `setup`, then decode_input_frames. `max_duration` (s) bounds the span of simulated time the
-// log may cover, and with it the memory of the inputs (nullopt: the replay's default limit). Throws
-// ReplayError for a log that does not read.
-emulator::manoeuvres::InputSeries read_input_log(const Setup& setup, const std::filesystem::path& source,
-                                                 std::vector<std::string>& warnings,
-                                                 std::optional<double> max_duration = std::nullopt);
+// DBC of `setup`, as a LogInputSource. `max_duration` (s) bounds the span of simulated time the log
+// may cover (nullopt: the replay's default limit). Throws ReplayError for a log that does not read.
+std::unique_ptr<LogInputSource> open_input_log(const Setup& setup, const std::filesystem::path& source,
+                                               std::vector<std::string>& warnings,
+                                               std::optional<double> max_duration = std::nullopt);
 
 }  // namespace hilemu::hil

@@ -81,7 +81,8 @@ TEST(ScenarioInputs, AShippedDriveDecodedFromCanRunsOfflineExactlyAsItsReplayWit
   const hil::Setup setup = load_setup({});
   const auto step_ns = setup.make_session()->step().count();
   const ReplayInput input = read_plain_log(testing::shipped_drive_log(), *setup.database, step_ns, {});
-  const InputSeries series = decode_input_frames(setup, input);
+  LogInputSource source{setup, input};
+  const InputSeries series = emulator::manoeuvres::read_input_series(source);
   ASSERT_EQ(series.time.size(), input.last_tick + 1);
 
   ScratchDirectory scratch{"scenario-inputs"};
@@ -342,7 +343,7 @@ TEST(ScenarioInputs, ARecordingDecodesToTheInputsItsReplayStepsTheModelWith) {
                              1000);
   const hil::Setup setup = load_setup({});
   std::vector<std::string> warnings;
-  const InputSeries series = read_input_log(setup, directory, warnings);
+  const InputSeries series = emulator::manoeuvres::read_input_series(*open_input_log(setup, directory, warnings));
   Outputs offline;
   emulator::manoeuvres::RunSettings settings;
   emulator::manoeuvres::run_inputs(series, 0.0, setup.parameters, settings, &offline);
@@ -408,6 +409,35 @@ TEST(ScenarioInputs, ACsvIsReadAsTheRunTakesItsRowsNotHeldWholeInMemory) {
     if (step % 1000 == 0) peak = std::max(peak, mallinfo2().uordblks);
   }
   EXPECT_NEAR(last_angle, 9.99 * std::numbers::pi / 180.0, 1e-12) << "the last row reached, in its unit";
+  EXPECT_LT(peak - before, std::size_t{1} << 20);
+#endif
+}
+
+// A CAN log is decoded tick by tick as the run takes its samples: what the source holds is the log's
+// frames, not the inputs of every tick (176 bytes each, 630 MB for an hour at 1 kHz). The shipped 60 s
+// drive (18 000 frames) as 59 992 samples through a cursor grows the heap by less than 1 MiB, where
+// the series of them is 10.6 MB; the samples are those of the series, bit for bit.
+TEST(ScenarioInputs, ACanLogIsDecodedAsTheRunTakesItsTicksNotHeldAsInputsPerTick) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "ASan's allocator does not report through mallinfo2";
+#else
+  const hil::Setup setup = load_setup({});
+  const auto step_ns = setup.make_session()->step().count();
+  ReplayInput input = read_plain_log(testing::shipped_drive_log(), *setup.database, step_ns, {});
+  LogInputSource whole{setup, input};
+  const InputSeries series = emulator::manoeuvres::read_input_series(whole);
+  ASSERT_EQ(series.time.size(), 59992U) << "ticks 0 .. 59 991, the last frame's";
+
+  const std::size_t before = mallinfo2().uordblks;
+  std::size_t peak = before;
+  LogInputSource source{setup, std::move(input)};
+  EXPECT_EQ(source.samples(), series.time.size());
+  EXPECT_EQ(source.end_time(), series.end_time);
+  emulator::manoeuvres::InputCursor cursor{source};
+  for (std::size_t step = 0; step < series.time.size(); ++step) {
+    ASSERT_TRUE(same_inputs(cursor.at(series.time[step]), series.inputs[step])) << "sample " << step;
+    if (step % 1000 == 0) peak = std::max(peak, mallinfo2().uordblks);
+  }
   EXPECT_LT(peak - before, std::size_t{1} << 20);
 #endif
 }

@@ -371,17 +371,19 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
                      did_you_mean(steering_mode, {"wheel_angle", "driver_torque"}));
   }
   std::vector<std::string> warnings;
-  // A CSV is read as the run goes (InputCsvSource); a CAN log is decoded first, into a series.
+  // Both are read as the run goes: a CSV by InputCsvSource (a first pass checks every row), a CAN log
+  // decoded tick by tick from its frames (LogInputSource).
   emulator::VehicleInputs defaults;
   defaults.steering_mode = steering_mode == "driver_torque" ? emulator::SteeringInputMode::driver_torque
                                                             : emulator::SteeringInputMode::wheel_angle;
   defaults.road.friction_coefficient = {mu, mu, mu, mu};
   const double max_time = arguments.max_duration.value_or(default_max_input_seconds);
-  manoeuvres::InputSeries series;
-  std::unique_ptr<manoeuvres::InputSource> source;
-  if (csv_file) {
-    source = std::make_unique<InputCsvSource>(file, defaults, max_time);
-  } else {
+  std::optional<Setup> setup;  // the DBC and mapping a log is decoded with
+  const auto open_source = [&](std::vector<std::string>& log_warnings) -> std::unique_ptr<manoeuvres::InputSource> {
+    if (csv_file) return std::make_unique<InputCsvSource>(file, defaults, max_time);
+    return open_input_log(*setup, file, log_warnings, arguments.max_duration);
+  };
+  if (!csv_file) {
     SetupOptions setup_options;
     setup_options.vehicle = arguments.vehicle;
     setup_options.model = arguments.model;
@@ -390,18 +392,15 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
     setup_options.mapping = mapping;
     setup_options.friction = friction;
     setup_options.steering_mode = steering_mode;
-    const Setup setup = load_setup(setup_options);
-    series = read_input_log(setup, file, warnings, arguments.max_duration);
-    source = std::make_unique<manoeuvres::SeriesInputSource>(series);
+    setup = load_setup(setup_options);
   }
+  const std::unique_ptr<manoeuvres::InputSource> source = open_source(warnings);
   const std::size_t samples = source->samples();
   if (!arguments.write_inputs.empty()) {
-    if (csv_file) {
-      InputCsvSource copy{file, defaults, max_time};
-      write_input_csv(arguments.write_inputs, copy);
-    } else {
-      write_input_csv(arguments.write_inputs, series);
-    }
+    // From a source of its own (the file read again: its warnings are those above), so that the run's
+    // source starts at its first sample.
+    std::vector<std::string> same_warnings;
+    write_input_csv(arguments.write_inputs, *open_source(same_warnings));
   }
 
   RunDescription description;
