@@ -132,8 +132,7 @@ std::string format_output_log(const std::vector<OutputRecord>& outputs, const ca
 
 OutputLogReader::OutputLogReader(const std::filesystem::path& file, const can::CandumpTimestamp& start,
                                  std::int64_t step_ns, std::uint64_t final_frames,
-                                 std::span<const std::string> interfaces, bool lenient,
-                                 std::vector<std::string>& skipped)
+                                 std::span<const std::string> interfaces, bool lenient, SkippedLines& skipped)
     : path_(file.string()),
       start_(start),
       step_ns_(step_ns),
@@ -156,7 +155,7 @@ OutputLogReader::~OutputLogReader() = default;
 bool OutputLogReader::read_one() {
   const auto report = [this](std::string message) {
     if (!lenient_) throw ReplayError(message);
-    skipped_.push_back(std::move(message));
+    skipped_.add(std::move(message));
   };
   try {
     can::FrameLogRecord record;
@@ -212,7 +211,7 @@ std::optional<OutputRecord> OutputLogReader::next() {
 std::vector<OutputRecord> read_output_log(const std::filesystem::path& file, const can::CandumpTimestamp& start,
                                           std::int64_t step_ns, std::uint64_t final_frames,
                                           std::span<const std::string> interfaces, bool lenient,
-                                          std::vector<std::string>& skipped) {
+                                          SkippedLines& skipped) {
   OutputLogReader reader(file, start, step_ns, final_frames, interfaces, lenient, skipped);
   std::vector<OutputRecord> outputs;
   while (std::optional<OutputRecord> record = reader.next()) outputs.push_back(*record);

@@ -88,7 +88,7 @@ class OutputLogReader {
  public:
   OutputLogReader(const std::filesystem::path& file, const can::CandumpTimestamp& start, std::int64_t step_ns,
                   std::uint64_t final_frames, std::span<const std::string> interfaces, bool lenient,
-                  std::vector<std::string>& skipped);
+                  SkippedLines& skipped);
   ~OutputLogReader();
   OutputLogReader(const OutputLogReader&) = delete;
   OutputLogReader& operator=(const OutputLogReader&) = delete;
@@ -105,7 +105,7 @@ class OutputLogReader {
   std::uint64_t final_frames_;
   std::span<const std::string> interfaces_;
   bool lenient_;
-  std::vector<std::string>& skipped_;
+  SkippedLines& skipped_;
   std::unique_ptr<can::FrameLogReader> reader_;
   std::deque<OutputRecord> lookahead_;  // up to final_frames + 1: which are the last is known only at the end
   bool at_end_ = false;
@@ -114,7 +114,6 @@ class OutputLogReader {
 // The whole output.log at once (tests, small files): OutputLogReader until the end.
 std::vector<OutputRecord> read_output_log(const std::filesystem::path& file, const can::CandumpTimestamp& start,
                                           std::int64_t step_ns, std::uint64_t final_frames,
-                                          std::span<const std::string> interfaces, bool lenient,
-                                          std::vector<std::string>& skipped);
+                                          std::span<const std::string> interfaces, bool lenient, SkippedLines& skipped);
 
 }  // namespace hilemu::hil

@@ -19,15 +19,15 @@ namespace fs = std::filesystem;
 // Stops at the first problem, or (lenient) collects them all.
 class Problems {
  public:
-  Problems(bool lenient, std::vector<std::string>& skipped) : lenient_(lenient), skipped_(skipped) {}
+  Problems(bool lenient, SkippedLines& skipped) : lenient_(lenient), skipped_(skipped) {}
   void report(std::string message) {
     if (!lenient_) throw ReplayError(message);
-    skipped_.push_back(std::move(message));
+    skipped_.add(std::move(message));
   }
 
  private:
   bool lenient_;
-  std::vector<std::string>& skipped_;
+  SkippedLines& skipped_;
 };
 
 std::string at(const TextLines& file, const TextLines::Line& line, std::size_t column = 0) {
@@ -381,8 +381,7 @@ ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, s
     }
     ++input.lines_read;
     if (record.kind == can::FrameLogRecordKind::skipped) {
-      input.skipped.push_back(
-          fmt::format("{}: error: {}", can::format_location(path, record.location), record.problem));
+      input.skipped.add(fmt::format("{}: error: {}", can::format_location(path, record.location), record.problem));
       continue;
     }
     if (record.kind != can::FrameLogRecordKind::frame) continue;

@@ -10,7 +10,8 @@
 //     the live loop does (it drains, at each deadline, what arrived since the previous one).
 //
 // Bad input is reported as `file:line[:column]: error: ...`: the first problem stops the read, or,
-// when lenient, every line in error is skipped and listed (ReplayInput::skipped).
+// when lenient, every line in error is skipped, counted and (the first SkippedLines::max_listed) listed
+// (ReplayInput::skipped).
 
 #include <cstdint>
 #include <filesystem>
@@ -72,6 +73,22 @@ struct ReplayTick {
   std::optional<TimingFigures> timing;  // set_timing() before this tick
 };
 
+// The lines --lenient left out: every one counted, the first max_listed kept with where and why. A log
+// of garbage is millions of bad lines: a list of them would grow with the file (and nobody reads it).
+struct SkippedLines {
+  static constexpr std::size_t max_listed = 1000;
+  std::vector<std::string> listed;  // "file:line[:column]: error: ...", in the order found
+  std::uint64_t count = 0;          // all of them, listed or not
+  void add(std::string message) {
+    ++count;
+    if (listed.size() < max_listed) listed.push_back(std::move(message));
+  }
+  void add(SkippedLines&& other) {
+    for (std::string& message : other.listed) add(std::move(message));
+    count += other.count - other.listed.size();
+  }
+};
+
 struct ReplayInput {
   std::vector<can::TimedFrame> frames;  // every frame applied, in order
   std::vector<ReplayTick> ticks;        // the ticks with something to apply, strictly ascending
@@ -82,7 +99,7 @@ struct ReplayInput {
   can::CandumpTimestamp start;          // simulated time 0 (output stamps: start + tick * step)
   std::int64_t step_ns = 0;
   std::vector<std::string> interfaces;  // by channel, for the output log lines
-  std::vector<std::string> skipped;     // lenient: every line left out, with its file:line and why
+  SkippedLines skipped;                 // lenient: the lines left out, with their file:line and why
   std::vector<std::string> warnings;
   std::uint64_t lines_read = 0;
   std::uint64_t error_frames = 0;  // plain logs: CAN error frames (bus events live, not inputs)

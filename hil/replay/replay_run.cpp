@@ -356,7 +356,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
     const can::FrameLogFormat* format = can::find_frame_log_format_by_extension(request.out);
     return can::open_frame_log_writer(request.out, format != nullptr ? format->name : "candump");
   };
-  std::vector<std::string> skipped_outputs;
+  SkippedLines skipped_outputs;
   std::optional<OutputLogReader> reference;
   std::optional<OutputComparer> comparer;
   std::optional<OutputRecord> next_recorded;
@@ -433,7 +433,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   }
 
   if (request.check) {
-    for (std::string& line : skipped_outputs) input.skipped.push_back(std::move(line));
+    input.skipped.add(std::move(skipped_outputs));
     const OutputComparison comparison = comparer->finish(input.last_tick);
     if (!input.ended) {
       const std::uint64_t until = comparer->compared_until();

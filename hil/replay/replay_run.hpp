@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hil/replay/replay_input.hpp"
 #include "hil/summary.hpp"
 
 namespace hilemu::hil {
@@ -40,7 +41,7 @@ struct ReplayOutcome {
   Summary summary{"", "hilemu replay"};
   std::vector<std::string> warnings;  // for stderr, in order (the model fault line last)
   std::string difference;             // --check: the first difference, decoded (empty when identical)
-  std::vector<std::string> skipped;   // --lenient: every line left out, with where and why
+  SkippedLines skipped;               // --lenient: the lines left out, with where and why
   int exit_status = 0;                // 0, or 1 when --check found differences or the model faulted
 };
 

@@ -139,7 +139,7 @@ TEST(MultiBus, ARecordingOfTwoBusesNamesEachInterfaceAndReplaysIdentically) {
   const ReplayInput input = read_recording_input(directory.path(), config, read);
   auto replayed = setup.make_session();
   const ReplayRun run = run_replay(*replayed, input);
-  std::vector<std::string> skipped;
+  SkippedLines skipped;
   const std::vector<OutputRecord> recorded = read_output_log(directory / "output.log", input.start, input.step_ns,
                                                              input.finish_frames, input.interfaces, false, skipped);
   const OutputComparison comparison = compare_outputs(recorded, run.outputs);

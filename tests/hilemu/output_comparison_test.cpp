@@ -122,7 +122,7 @@ TEST(OutputLogReader, MarksTheLastFinalFramesLinesAsFinishFramesReadingOneAtATim
     file << "(100.004000) vcan0 3F0#02\n(100.004000) vcan0 3F1#02\n";
   }
   const std::vector<std::string> interfaces = {"vcan0"};
-  std::vector<std::string> skipped;
+  SkippedLines skipped;
   OutputLogReader reader(directory / "output.log", {100, 0}, 1000000, 2, interfaces, false, skipped);
   std::vector<OutputRecord> records;
   while (auto record = reader.next()) records.push_back(*record);

@@ -113,12 +113,41 @@ TEST(PlainLog, LenientSkipsEveryBadLineReportsEachWithItsNumberAndReplaysTheRest
   ReplayReadOptions lenient;
   lenient.lenient = true;
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
-  ASSERT_EQ(input.skipped.size(), 3U);
-  EXPECT_NE(input.skipped[0].find("in.log:2:"), std::string::npos) << input.skipped[0];
-  EXPECT_NE(input.skipped[1].find("in.log:3:"), std::string::npos) << input.skipped[1];
-  EXPECT_NE(input.skipped[2].find("in.log:5:"), std::string::npos) << input.skipped[2];
+  ASSERT_EQ(input.skipped.count, 3U);
+  ASSERT_EQ(input.skipped.listed.size(), 3U);
+  EXPECT_NE(input.skipped.listed[0].find("in.log:2:"), std::string::npos) << input.skipped.listed[0];
+  EXPECT_NE(input.skipped.listed[1].find("in.log:3:"), std::string::npos) << input.skipped.listed[1];
+  EXPECT_NE(input.skipped.listed[2].find("in.log:5:"), std::string::npos) << input.skipped.listed[2];
   EXPECT_EQ(input.frames.size(), 3U);
   EXPECT_EQ(input.last_tick, 3U);
+}
+
+// A log of garbage is millions of bad lines: --lenient counts every one, but lists (and keeps) only the
+// first SkippedLines::max_listed, so that its memory and its report do not grow with the file.
+TEST(PlainLog, LenientCountsEveryBadLineButListsOnlyTheFirstThousand) {
+  ScratchDirectory directory("plain-garbage");
+  const auto log = directory / "in.log";
+  std::string text = line("1700000000.000000", steering(0));
+  for (int i = 0; i < 5000; ++i) text += "garbage\n";
+  text += line("1700000000.002000", steering(1));
+  testing::write_file(log, text);
+  ReplayReadOptions lenient;
+  lenient.lenient = true;
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
+  EXPECT_EQ(input.skipped.count, 5000U);
+  ASSERT_EQ(input.skipped.listed.size(), SkippedLines::max_listed);
+  EXPECT_NE(input.skipped.listed.front().find("in.log:2:"), std::string::npos) << input.skipped.listed.front();
+  EXPECT_NE(input.skipped.listed.back().find("in.log:1001:"), std::string::npos) << input.skipped.listed.back();
+  EXPECT_EQ(input.frames.size(), 2U) << "the good lines around them are replayed";
+
+  const testing::CommandResult replay = testing::run_hilemu("replay --lenient '" + log.string() + "' --out /dev/null");
+  EXPECT_EQ(replay.status, 0) << replay.output;
+  EXPECT_NE(replay.output.find("in.log:1001:"), std::string::npos);
+  EXPECT_EQ(replay.output.find("in.log:1002:"), std::string::npos) << "beyond the first thousand: counted, not listed";
+  EXPECT_NE(
+      replay.output.find("... and 4000 more, not listed (the first 1000 are)\nhilemu replay: 5000 lines left out"),
+      std::string::npos)
+      << replay.output.substr(replay.output.size() - std::min<std::size_t>(replay.output.size(), 400));
 }
 
 TEST(PlainLog, FramesSpanningMoreThanTheLimitAreALocatedErrorFoundWithoutAllocatingPerTick) {
@@ -137,8 +166,9 @@ TEST(PlainLog, FramesSpanningMoreThanTheLimitAreALocatedErrorFoundWithoutAllocat
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
   EXPECT_EQ(input.frames.size(), 1U);
   EXPECT_EQ(input.last_tick, 0U);
-  ASSERT_EQ(input.skipped.size(), 1U);
-  EXPECT_NE(input.skipped[0].find("in.log:2:2: error: this frame is at tick"), std::string::npos) << input.skipped[0];
+  ASSERT_EQ(input.skipped.count, 1U);
+  EXPECT_NE(input.skipped.listed.at(0).find("in.log:2:2: error: this frame is at tick"), std::string::npos)
+      << input.skipped.listed.at(0);
 }
 
 TEST(PlainLog, TheSpanLimitRefusesOneTickMoreAndAcceptsItsOwnSpan) {

@@ -85,7 +85,7 @@ OutputComparison check_recording(const fs::path& directory, const ReplayReadOpti
   auto session = setup.make_session();
   const ReplayInput input = read_recording_input(directory, config, options);
   const ReplayRun run = run_replay(*session, input);
-  std::vector<std::string> skipped;
+  SkippedLines skipped;
   const std::vector<OutputRecord> recorded =
       read_output_log(directory / recording_logs(config).output, input.start, input.step_ns, input.finish_frames,
                       input.interfaces, options.lenient, skipped);

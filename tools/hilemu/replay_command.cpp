@@ -43,10 +43,15 @@ int replay(const ReplayArguments& arguments) {
     file << outcome.summary.render_json();
     if (!file.flush()) throw Error(arguments.summary_json + ": cannot write the summary");
   }
-  if (!outcome.skipped.empty()) {
-    print_lines(outcome.skipped, "hilemu replay: --lenient: lines left out:");
-    std::cerr << fmt::format("hilemu replay: {} line{} left out (--lenient)\n", outcome.skipped.size(),
-                             outcome.skipped.size() == 1 ? "" : "s");
+  const SkippedLines& skipped = outcome.skipped;
+  if (skipped.count > 0) {
+    print_lines(skipped.listed, "hilemu replay: --lenient: lines left out:");
+    if (skipped.count > skipped.listed.size()) {
+      std::cerr << fmt::format("... and {} more, not listed (the first {} are)\n",
+                               skipped.count - skipped.listed.size(), skipped.listed.size());
+    }
+    std::cerr << fmt::format("hilemu replay: {} line{} left out (--lenient)\n", skipped.count,
+                             skipped.count == 1 ? "" : "s");
   }
   return outcome.exit_status;
 }
