@@ -2,11 +2,11 @@
 
 #include "can/frame_log_formats.hpp"
 #include "can/interface_name.hpp"
+#include "can/text_line_reader.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -30,9 +30,9 @@ class Problems {
   SkippedLines& skipped_;
 };
 
-std::string at(const TextLines& file, const TextLines::Line& line, std::size_t column = 0) {
-  return column == 0 ? fmt::format("{}:{}", file.path, line.number)
-                     : fmt::format("{}:{}:{}", file.path, line.number, column);
+// "file:line" or "file:line:column" of a ticks.log line.
+std::string at(const std::string& path, const can::TextLineReader::Line& line, std::size_t column = 0) {
+  return column == 0 ? fmt::format("{}:{}", path, line.number) : fmt::format("{}:{}:{}", path, line.number, column);
 }
 
 std::string hex_id(const Frame& frame) {
@@ -143,38 +143,20 @@ std::optional<can::Channel> channel_of_interface(std::span<const std::string> in
   return std::nullopt;
 }
 
-TextLines read_text_lines(const fs::path& file) {
-  TextLines lines;
-  lines.path = file.string();
-  std::ifstream input(file, std::ios::binary);
-  if (!input) {
-    throw ReplayError(
-        fmt::format("{}: error: {}", lines.path, fs::exists(file) ? "cannot read the file" : "no such file"));
-  }
-  std::ostringstream content;
-  content << input.rdbuf();
-  lines.text = std::move(content).str();
-  std::size_t offset = 0;
-  std::size_t number = 0;
-  while (offset < lines.text.size()) {
-    const std::size_t end = lines.text.find('\n', offset);
-    TextLines::Line line;
-    line.number = ++number;
-    line.offset = offset;
-    line.terminated = end != std::string::npos;
-    line.length = (line.terminated ? end : lines.text.size()) - offset;
-    if (line.length > 0 && lines.text[offset + line.length - 1] == '\r') --line.length;
-    lines.lines.push_back(line);
-    offset = line.terminated ? end + 1 : lines.text.size();
-  }
-  return lines;
-}
-
 ReplayInput read_recording_input(const fs::path& directory, const RecordingConfig& config,
                                  const ReplayReadOptions& options) {
   ReplayInput input;
   Problems problems(options.lenient, input.skipped);
-  const TextLines ticks = read_text_lines(directory / recording_ticks_file);
+  // ticks.log line by line, each at most max_ticks_log_line_bytes (a record is under 200 bytes): the
+  // file is a record per tick that ran anything, hundreds of MB for hours, and is not held.
+  const fs::path ticks_file = directory / recording_ticks_file;
+  const std::string ticks_path = ticks_file.string();
+  std::ifstream ticks_stream(ticks_file, std::ios::binary);
+  if (!ticks_stream) {
+    throw ReplayError(
+        fmt::format("{}: error: {}", ticks_path, fs::exists(ticks_file) ? "cannot read the file" : "no such file"));
+  }
+  can::TextLineReader ticks(ticks_stream, max_ticks_log_line_bytes);
   const RecordingLogs* logs = find_recording_logs(config.log_format);
   if (logs == nullptr)
     throw ReplayError(fmt::format("{}: error: log format '{}' is none of {}",
@@ -199,49 +181,55 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
     return input.ticks.back();
   };
 
-  for (const TextLines::Line& line : ticks.lines) {
+  can::TextLineReader::Line line;
+  while (ticks.next(line)) {
     ++input.lines_read;
-    const std::string_view text = ticks.view(line);
+    if (line.too_long) {
+      problems.report(fmt::format("{}: error: a line longer than {} bytes (a ticks.log record is under 200)",
+                                  at(ticks_path, line, 1), max_ticks_log_line_bytes));
+      continue;
+    }
+    const std::string_view text = line.text;
     if (text.find_first_not_of(" \t") == std::string_view::npos) continue;
     if (input.ended) {
-      problems.report(fmt::format("{}: error: a record after END", at(ticks, line)));
+      problems.report(fmt::format("{}: error: a record after END", at(ticks_path, line)));
       continue;
     }
     const TickRecordParse parsed = parse_tick_record(text);
     if (!parsed.record) {
       const std::string truncated = line.terminated ? "" : "truncated last line (no line end): ";
-      problems.report(fmt::format("{}: error: {}{}", at(ticks, line, parsed.column), truncated, parsed.error));
+      problems.report(fmt::format("{}: error: {}{}", at(ticks_path, line, parsed.column), truncated, parsed.error));
       continue;
     }
     const TickRecord& record = *parsed.record;
     if (!started) {
       if (record.kind != TickRecordKind::start) {
-        throw ReplayError(fmt::format("{}: error: ticks.log must start with its START record", at(ticks, line)));
+        throw ReplayError(fmt::format("{}: error: ticks.log must start with its START record", at(ticks_path, line)));
       }
       if (record.step_ns != config.step_ns) {
         throw ReplayError(fmt::format("{}: error: step {} ns, but config.toml says options.step_ns = {}",
-                                      at(ticks, line), record.step_ns, config.step_ns));
+                                      at(ticks_path, line), record.step_ns, config.step_ns));
       }
       input.start = record.start;
       started = true;
       continue;
     }
     if (record.kind == TickRecordKind::start) {
-      problems.report(fmt::format("{}: error: a second START record", at(ticks, line)));
+      problems.report(fmt::format("{}: error: a second START record", at(ticks_path, line)));
       continue;
     }
     if (previous_tick && record.tick < *previous_tick) {
-      problems.report(fmt::format("{}: error: tick {} after tick {}: ticks.log goes backwards", at(ticks, line),
+      problems.report(fmt::format("{}: error: tick {} after tick {}: ticks.log goes backwards", at(ticks_path, line),
                                   record.tick, *previous_tick));
       continue;
     }
     if (record.tick > max_ticks) {
-      problems.report(fmt::format("{}: error: tick {} {}", at(ticks, line, tick_column(text)), record.tick,
+      problems.report(fmt::format("{}: error: tick {} {}", at(ticks_path, line, tick_column(text)), record.tick,
                                   beyond_limit(record.tick, max_ticks, config.step_ns)));
       continue;
     }
     if (!simulated_time_ns(input.start, config.step_ns, record.tick)) {
-      problems.report(fmt::format("{}: error: tick {} {}", at(ticks, line, tick_column(text)), record.tick,
+      problems.report(fmt::format("{}: error: tick {} {}", at(ticks_path, line, tick_column(text)), record.tick,
                                   past_time_range(input.start, config.step_ns)));
       continue;
     }
@@ -253,7 +241,7 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
         problems.report(fmt::format(
             "{}: error: the recorder dropped {} ticks ({} frames) before tick {} (its buffer was full): this recording "
             "cannot be replayed exactly{}",
-            at(ticks, line), record.count, record.frames, record.tick,
+            at(ticks_path, line), record.count, record.frames, record.tick,
             options.lenient ? "" : "; --lenient replays it anyway, without them"));
         break;
       case TickRecordKind::skipped: {
@@ -261,7 +249,7 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
             (!input.ticks.empty() && input.ticks.back().tick >= record.tick - record.count &&
              input.ticks.back().tick != record.tick)) {
           problems.report(fmt::format("{}: error: {} skipped ticks before tick {} overlap ticks that ran",
-                                      at(ticks, line), record.count, record.tick));
+                                      at(ticks_path, line), record.count, record.tick));
           break;
         }
         tick_entry(record.tick).skipped_before = record.count;
@@ -278,7 +266,7 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
             problems.report(fmt::format(
                 "{}: error: {} ends after {} {}, but this record applies {} more "
                 "({} truncated?)",
-                at(ticks, line), logs->input, received.records_read(),
+                at(ticks_path, line), logs->input, received.records_read(),
                 logs->format == candump_recording_logs.format ? "lines" : "frames", record.count - count, logs->input));
             break;
           }
@@ -312,12 +300,13 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
         break;
     }
   }
-  if (!started) throw ReplayError(fmt::format("{}: error: no START record (an empty ticks.log?)", ticks.path));
+  if (ticks_stream.bad()) throw ReplayError(fmt::format("{}: error: cannot read the file further", ticks_path));
+  if (!started) throw ReplayError(fmt::format("{}: error: no START record (an empty ticks.log?)", ticks_path));
   if (!input.ended) {
     problems.report(
         fmt::format("{}: error: no END record: the recording did not end cleanly (hilemu run was killed or "
                     "crashed; what its writer had not flushed, at most the last buffer, is lost){}",
-                    ticks.path, options.lenient ? "" : "; --lenient replays what was recorded"));
+                    ticks_path, options.lenient ? "" : "; --lenient replays what was recorded"));
     input.last_tick = previous_tick.value_or(0);
   }
   if (const auto [extra, first_line] = received.count_rest(); extra != 0) {
@@ -333,7 +322,7 @@ ReplayInput read_recording_input(const fs::path& directory, const RecordingConfi
     }
   }
   if (!input.ticks.empty() && input.ticks.back().tick > input.last_tick) {
-    problems.report(fmt::format("{}: error: tick {} is after the END tick {}", ticks.path, input.ticks.back().tick,
+    problems.report(fmt::format("{}: error: tick {} is after the END tick {}", ticks_path, input.ticks.back().tick,
                                 input.last_tick));
   }
   return input;

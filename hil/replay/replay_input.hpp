@@ -105,20 +105,9 @@ struct ReplayInput {
   std::uint64_t error_frames = 0;  // plain logs: CAN error frames (bus events live, not inputs)
 };
 
-// The whole text of a file, split in lines (throws ReplayError when it cannot be read).
-struct TextLines {
-  struct Line {
-    std::size_t number = 0;  // 1-based
-    std::size_t offset = 0;  // into text
-    std::size_t length = 0;  // without the line end
-    bool terminated = true;  // false for a last line without '\n' (a truncated file?)
-  };
-  std::string path;
-  std::string text;
-  std::vector<Line> lines;
-  std::string_view view(const Line& line) const { return std::string_view(text).substr(line.offset, line.length); }
-};
-TextLines read_text_lines(const std::filesystem::path& file);
+// The longest line of a recording's ticks.log read (its records are under 200 bytes): a longer one is
+// a located error, passed over without being kept.
+inline constexpr std::size_t max_ticks_log_line_bytes = 1024;
 
 // The channel of a log line's interface: the only bus when there is one (whatever the name), else
 // the bus with that interface; nullopt when none has it.

@@ -356,6 +356,32 @@ TEST(RecordingInput, ATicksLogThatDoesNotMatchItsInputLogIsAnErrorNamingBothFile
   EXPECT_EQ(input.frames.size(), 1U);
 }
 
+// ticks.log is read line by line, not whole: a line longer than any record (a file without line ends,
+// a corrupted one) is refused at its line without being kept, and --lenient passes over it; the lines
+// after it are read as before, CRLF line ends included.
+TEST(RecordingInput, ATicksLogLineLongerThanAnyRecordIsRefusedAtItsLineNotReadWhole) {
+  ScratchDirectory directory("recording-long-line");
+  const RecordingConfig config = make_recording_config(load_setup({}), {"vcan0"});
+  testing::write_file(directory / "config.toml", format_config(config));
+  testing::write_file(directory / "input.log", line("1700000000.000000", steering(0)));
+  testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\r\nR 0 1\n" +
+                                                   std::string(4 * max_ticks_log_line_bytes, '7') + "\nEND 9 0\n");
+  try {
+    read_recording_input(directory.path(), config, {});
+    ADD_FAILURE() << "no error";
+  } catch (const ReplayError& error) {
+    EXPECT_NE(std::string(error.what()).find("ticks.log:3:1: error: a line longer than 1024 bytes"), std::string::npos)
+        << error.what();
+  }
+  ReplayReadOptions lenient;
+  lenient.lenient = true;
+  const ReplayInput input = read_recording_input(directory.path(), config, lenient);
+  EXPECT_EQ(input.skipped.count, 1U);
+  EXPECT_TRUE(input.ended) << "the END after the long line is read";
+  EXPECT_EQ(input.last_tick, 9U);
+  EXPECT_EQ(input.frames.size(), 1U);
+}
+
 TEST(RecordingInput, ATickBeyondTheSpanLimitIsALocatedError) {
   ScratchDirectory directory("recording-span");
   const RecordingConfig config = make_recording_config(load_setup({}), {"vcan0"});
