@@ -97,6 +97,20 @@ std::vector<std::string> input_names() {
   return names;
 }
 
+// FNV-1a (64 bit) of a row's text, and of a block's row hashes in order: a change of the file between
+// the two passes shows as another hash of its block (not a defence against a crafted collision).
+constexpr std::uint64_t fnv_offset = 14695981039346656037ULL;
+std::uint64_t fnv_add(std::uint64_t hash, std::uint64_t byte) { return (hash ^ byte) * 1099511628211ULL; }
+std::uint64_t text_hash(std::string_view text) {
+  std::uint64_t hash = fnv_offset;
+  for (const char c : text) hash = fnv_add(hash, static_cast<unsigned char>(c));
+  return hash;
+}
+std::uint64_t block_add(std::uint64_t hash, std::uint64_t row_hash) {
+  for (int shift = 0; shift < 64; shift += 8) hash = fnv_add(hash, (row_hash >> shift) & 0xFF);
+  return hash;
+}
+
 // A row of model inputs is a few hundred bytes; a longer line is no row (and is not kept in memory).
 constexpr std::size_t max_csv_line_bytes = 64 * 1024;
 
@@ -132,6 +146,7 @@ class Reader {
       }
       read_row(line.number, line.text, time, inputs);
       previous_time_ = time;
+      row_hash_ = text_hash(line.text);
       return true;
     }
     if (!header_) fail(last_line_ == 0 ? 1 : last_line_, 1, "no header line (time[s],...)");
@@ -143,6 +158,7 @@ class Reader {
     throw InputCsvError(fmt::format("{}:{}:{}: error: {}", path_, line, column, what));
   }
   std::uint64_t last_line() const { return last_line_; }
+  std::uint64_t last_row_hash() const { return row_hash_; }  // of the last row's text
 
  private:
   static bool is_blank_or_comment(std::string_view text) {
@@ -292,6 +308,7 @@ class Reader {
   std::size_t header_line_ = 1;
   std::uint64_t last_line_ = 0;
   std::optional<double> previous_time_;
+  std::uint64_t row_hash_ = 0;
 };
 
 void append_number(std::string& out, double value) { out += fmt::format("{:.17g}", value); }
@@ -328,24 +345,58 @@ InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleI
   Pass check{file, defaults_, max_time};
   double time = 0.0;
   VehicleInputs inputs;
+  std::uint64_t hash = fnv_offset;
   while (check.next(time, inputs)) {
     ++samples_;
     end_time_ = time;
+    hash = block_add(hash, check.reader.last_row_hash());
+    if (samples_ % rows_per_block == 0) {
+      block_hashes_.push_back(hash);
+      hash = fnv_offset;
+    }
   }
+  if (samples_ % rows_per_block != 0) block_hashes_.push_back(hash);
   pass_ = std::make_unique<Pass>(file, defaults_, max_time);
+  block_.reserve(rows_per_block);
 }
 
 InputCsvSource::~InputCsvSource() = default;
 
-bool InputCsvSource::next(double& time, VehicleInputs& inputs) {
-  const bool row = pass_->next(time, inputs);
-  if (row) ++given_;
-  if (row ? given_ > samples_ : given_ != samples_) {
+bool InputCsvSource::read_block() {
+  block_.clear();
+  block_next_ = 0;
+  std::uint64_t hash = fnv_offset;
+  std::uint64_t first_line = 0;
+  Sample sample;
+  while (block_.size() < rows_per_block && pass_->next(sample.time, sample.inputs)) {
+    if (block_.empty()) first_line = pass_->lines_read();
+    block_.push_back(sample);
+    hash = block_add(hash, pass_->reader.last_row_hash());
+  }
+  const std::size_t rows_now = given_ + block_.size();
+  const bool at_end = block_.size() < rows_per_block;
+  if (rows_now > samples_ || (at_end && rows_now < samples_)) {
     pass_->reader.fail(pass_->lines_read(), 1,
                        fmt::format("the file changed while it was read: {} rows at first, {} now", samples_,
-                                   row ? "more" : std::to_string(given_)));
+                                   rows_now > samples_ ? "more" : std::to_string(rows_now)));
   }
-  return row;
+  if (block_.empty()) return false;
+  if (hash != block_hashes_[blocks_read_]) {
+    pass_->reader.fail(first_line, 1,
+                       fmt::format("the file changed while it was read: rows {} to {} are not those read first",
+                                   given_ + 1, rows_now));
+  }
+  ++blocks_read_;
+  return true;
+}
+
+bool InputCsvSource::next(double& time, VehicleInputs& inputs) {
+  if (block_next_ == block_.size() && !read_block()) return false;
+  time = block_[block_next_].time;
+  inputs = block_[block_next_].inputs;
+  ++block_next_;
+  ++given_;
+  return true;
 }
 
 emulator::manoeuvres::InputSeries read_input_csv(const std::filesystem::path& file, const VehicleInputs& defaults,

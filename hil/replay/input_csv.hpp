@@ -9,8 +9,10 @@
 // closest names. Zero is a value like any other (a pedal at rest, no pressure).
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "common/error.hpp"
 #include "emulator/manoeuvres/inputs_run.hpp"
@@ -34,8 +36,9 @@ inline constexpr double default_max_input_seconds = 3600.0;
 // the rows again one by one, each starting from `defaults` (the columns it has replace their fields).
 // The series ends at the last row's time, at most `max_time` s (a time in ms under a [s] header would
 // otherwise run for days). The file must be a regular file (a FIFO or a device cannot be read twice,
-// /dev/zero never ends) with lines of at most 64 KiB; one that changes between the two passes is
-// refused when it shows.
+// /dev/zero never ends) with lines of at most 64 KiB. One that changes between the two passes is
+// refused before a changed row reaches the run: the second pass reads a block of rows_per_block rows
+// ahead and compares the hash of their text with the first pass's (8 bytes a block are kept).
 class InputCsvSource final : public emulator::manoeuvres::InputSource {
  public:
   InputCsvSource(const std::filesystem::path& file, const emulator::VehicleInputs& defaults,
@@ -45,13 +48,25 @@ class InputCsvSource final : public emulator::manoeuvres::InputSource {
   double end_time() const override { return end_time_; }
   std::size_t samples() const override { return samples_; }
 
+  static constexpr std::size_t rows_per_block = 256;
+
  private:
   struct Pass;
+  struct Sample {
+    double time = 0.0;
+    emulator::VehicleInputs inputs;
+  };
+  bool read_block();  // the next block of the second pass, checked; false at the end of the file
+
   emulator::VehicleInputs defaults_;  // what each row starts from (the passes refer to it)
   std::unique_ptr<Pass> pass_;
   double end_time_ = 0.0;
   std::size_t samples_ = 0;
-  std::size_t given_ = 0;
+  std::size_t given_ = 0;                    // rows handed to the run
+  std::vector<std::uint64_t> block_hashes_;  // the first pass's, a block of rows_per_block rows each
+  std::vector<Sample> block_;                // the second pass's block being handed out
+  std::size_t block_next_ = 0;               // into block_
+  std::size_t blocks_read_ = 0;              // by the second pass
 };
 
 // The whole CSV as a series in memory (tests, small files).

@@ -443,7 +443,8 @@ TEST(ScenarioInputs, ACanLogIsDecodedAsTheRunTakesItsTicksNotHeldAsInputsPerTick
 }
 
 // The rows are checked when the source is made, before a run begins, and read again as it runs: a
-// file that changes in between is refused where the change shows, not run with other inputs.
+// file that changes in between (fewer rows, or as many with another value) is refused where the change
+// shows, before a changed row reaches the run, not run with other inputs.
 TEST(ScenarioInputs, ACsvThatChangesBetweenTheCheckAndTheRunIsRefusedWhereItShows) {
   ScratchDirectory scratch{"scenario-inputs-changed"};
   const fs::path file = scratch / "drive.csv";
@@ -466,6 +467,40 @@ TEST(ScenarioInputs, ACsvThatChangesBetweenTheCheckAndTheRunIsRefusedWhereItShow
               std::string::npos)
         << error.what();
   }
+  InputCsvSource same_count{file, emulator::VehicleInputs{}};
+  testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.7\n");
+  try {
+    rows_of(same_count);
+    ADD_FAILURE() << "a file with the same number of rows but another value was read";
+  } catch (const InputCsvError& error) {
+    EXPECT_NE(std::string{error.what()}.find(
+                  "drive.csv:2:1: error: the file changed while it was read: rows 1 to 2 are not those read first"),
+              std::string::npos)
+        << error.what();
+  }
+  // A change is found before any row of its block reaches the run: 1000 rows, row 600 changed; the
+  // run got the two blocks before it (512 rows), none of the block of rows 513 to 768.
+  std::string rows = "time[s],accelerator_pedal[-]\n";
+  for (int i = 0; i < 1000; ++i) rows += fmt::format("{},0.1\n", i);
+  testing::write_file(file, rows);
+  InputCsvSource long_file{file, emulator::VehicleInputs{}};
+  const std::string row_600 = "\n599,0.1\n";
+  rows.replace(rows.find(row_600), row_600.size(), "\n599,0.2\n");
+  testing::write_file(file, rows);
+  std::size_t taken = 0;
+  try {
+    double time = 0.0;
+    emulator::VehicleInputs inputs;
+    while (long_file.next(time, inputs)) ++taken;
+    ADD_FAILURE() << "the changed row was read";
+  } catch (const InputCsvError& error) {
+    EXPECT_NE(std::string{error.what()}.find("drive.csv:514:1: error: the file changed while it was read: rows 513 "
+                                             "to 768 are not those read first"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(taken, 2 * InputCsvSource::rows_per_block);
+  testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.2\n");
   InputCsvSource broken{file, emulator::VehicleInputs{}};
   testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,x\n");
   EXPECT_THROW(rows_of(broken), InputCsvError);
