@@ -105,6 +105,9 @@ void RunRecorder::begin(const Manoeuvre& manoeuvre, double dt, std::size_t max_r
   samples_ = 0;
   until_next_ = 0;
   resize(recording_, longest / static_cast<std::size_t>(every_) + 2);
+  recording_.unkept_minimum = Recording{}.unkept_minimum;
+  recording_.unkept_maximum = Recording{}.unkept_maximum;
+  if (every_ > 1) resize(unkept_, 1);
   // Every phase's span exists from the start (names copied now, not on the step path); each is
   // filled in when the run enters and leaves the phase.
   for (const Phase& phase : manoeuvre.phases) recording_.phases.push_back({phase.name, 0, 0, 0.0, 0.0});
@@ -142,8 +145,20 @@ void RunRecorder::sample(const DriverCommand& command, const VehicleOutputs& out
   if (until_next_ == 0) {
     append(command, outputs);
     until_next_ = every_;
+  } else {
+    keep_extremes(command, outputs);
   }
   --until_next_;
+}
+
+void RunRecorder::keep_extremes(const DriverCommand& command, const VehicleOutputs& outputs) {
+  store(unkept_, 0, command, outputs);
+  const auto series = peak_series(unkept_);
+  for (std::size_t i = 0; i < peak_series_count; ++i) {
+    const double value = (*series[i])[0];
+    recording_.unkept_minimum[i] = std::min(recording_.unkept_minimum[i], value);
+    recording_.unkept_maximum[i] = std::max(recording_.unkept_maximum[i], value);
+  }
 }
 
 void RunRecorder::append(const DriverCommand& command, const VehicleOutputs& outputs) {
@@ -159,6 +174,23 @@ void RunRecorder::finish(const DriverCommand& command, const VehicleOutputs& out
   if (phase_ >= 0) close_phase(outputs.time);
   append(command, outputs);
   resize(recording_, samples_);
+}
+
+std::array<const std::vector<double>*, peak_series_count> peak_series(const Recording& recording) {
+  std::array<const std::vector<double>*, peak_series_count> series{};
+  series[peak_lateral_acceleration] = &recording.lateral_acceleration;
+  series[peak_longitudinal_acceleration] = &recording.longitudinal_acceleration;
+  series[peak_yaw_rate] = &recording.yaw_rate;
+  series[peak_roll_angle] = &recording.roll_angle;
+  series[peak_pitch_rate] = &recording.pitch_rate;
+  series[peak_sideslip_angle] = &recording.sideslip_angle;
+  series[peak_steering_wheel_angle] = &recording.steering_wheel_angle;
+  series[peak_speed] = &recording.speed;
+  for (std::size_t i = 0; i < wheel::count; ++i) {
+    series[peak_vertical_force + i] = &recording.vertical_force[i];
+    series[peak_slip_ratio + i] = &recording.slip_ratio[i];
+  }
+  return series;
 }
 
 Recording run_manoeuvre(const Manoeuvre& manoeuvre, const VehicleParameters& parameters, const RunSettings& settings,

@@ -65,7 +65,24 @@ struct PhaseSpan {
   double end_time = 0.0;
 };
 
-// Full-rate history of the signals the metrics use (SI units, ISO 8855 signs).
+// The series the standard peaks (scenarios.hpp) are taken from, in this order (peak_series below).
+enum PeakSeries : std::size_t {
+  peak_lateral_acceleration,
+  peak_longitudinal_acceleration,
+  peak_yaw_rate,
+  peak_roll_angle,
+  peak_pitch_rate,
+  peak_sideslip_angle,
+  peak_steering_wheel_angle,
+  peak_speed,
+  peak_vertical_force,                        // 4 wheels from here, ISO order
+  peak_slip_ratio = peak_vertical_force + 4,  // 4 wheels
+  peak_series_count = peak_slip_ratio + 4
+};
+
+// Full-rate history of the signals the metrics use (SI units, ISO 8855 signs). A run longer than the
+// recorder's limit (RunSettings::max_recorded_samples) keeps every n-th step; the extremes of the
+// peak series over the steps it left out are kept beside, so that its peaks are the run's.
 struct Recording {
   double step_size = 0.0;  // s between samples (a multiple of the model step for long runs)
   std::vector<double> time;
@@ -79,10 +96,23 @@ struct Recording {
   std::vector<double> steering_wheel_angle, road_wheel_angle, column_torque;
   std::array<std::vector<double>, 4> slip_ratio, vertical_force, longitudinal_force, friction_coefficient;
   std::vector<PhaseSpan> phases;
+  // Over the steps not kept: each peak series' least and greatest value (+inf and -inf: none).
+  std::array<double, peak_series_count> unkept_minimum = filled(std::numeric_limits<double>::infinity());
+  std::array<double, peak_series_count> unkept_maximum = filled(-std::numeric_limits<double>::infinity());
 
   std::size_t size() const { return time.size(); }
   const PhaseSpan* find_phase(const std::string& name) const;
+
+ private:
+  static constexpr std::array<double, peak_series_count> filled(double value) {
+    std::array<double, peak_series_count> values{};
+    values.fill(value);
+    return values;
+  }
 };
+
+// The series of `recording` by PeakSeries index.
+std::array<const std::vector<double>*, peak_series_count> peak_series(const Recording& recording);
 
 // Builds the Recording of one run sample by sample, for whoever steps the model: run_manoeuvre here,
 // and the live session (hil/session.hpp) that drives a scenario tick by tick. One home so that the
@@ -112,8 +142,10 @@ class RunRecorder {
   void enter_phases_up_to(int phase, double time);
   void close_phase(double time);
   void append(const DriverCommand& command, const VehicleOutputs& outputs);
+  void keep_extremes(const DriverCommand& command, const VehicleOutputs& outputs);  // of a step not kept
   const Manoeuvre* manoeuvre_ = nullptr;
   Recording recording_;  // its series are sized ahead during a run; samples_ of them are recorded
+  Recording unkept_;     // one sample: a step not kept, stored as a kept one is, for its extremes
   std::size_t samples_ = 0;
   long long every_ = 1;
   long long until_next_ = 0;  // steps until the next recorded one

@@ -188,31 +188,35 @@ const ScenarioDefinition* find_scenario(std::string_view name) {
 std::vector<Metric> standard_peaks(const Recording& recording) {
   using support::to_degrees;
   const SampleRange all{0, recording.size()};
-  std::vector<Metric> peaks;
-  auto add_extremes = [&](const std::string& name, const std::vector<double>& series, double scale,
-                          const std::string& unit) {
-    peaks.push_back({name + "_max", maximum(recording.time, series, all).value * scale, unit, ""});
-    peaks.push_back({name + "_min", minimum(recording.time, series, all).value * scale, unit, ""});
+  const auto series = peak_series(recording);
+  // Over every step of the run: the samples kept and the extremes of those a long run left out.
+  const auto highest = [&](std::size_t index) {
+    return std::max(maximum(recording.time, *series[index], all).value, recording.unkept_maximum[index]);
   };
-  add_extremes("lateral_acceleration", recording.lateral_acceleration, 1.0, "m/s^2");
-  add_extremes("longitudinal_acceleration", recording.longitudinal_acceleration, 1.0, "m/s^2");
-  add_extremes("yaw_rate", recording.yaw_rate, 1.0 / support::degree, "deg/s");
-  add_extremes("roll_angle", recording.roll_angle, 1.0 / support::degree, "deg");
-  add_extremes("pitch_rate", recording.pitch_rate, 1.0 / support::degree, "deg/s");
-  add_extremes("sideslip_angle", recording.sideslip_angle, 1.0 / support::degree, "deg");
-  add_extremes("steering_wheel_angle", recording.steering_wheel_angle, 1.0 / support::degree, "deg");
-  add_extremes("speed", recording.speed, 3.6, "km/h");
+  const auto lowest = [&](std::size_t index) {
+    return std::min(minimum(recording.time, *series[index], all).value, recording.unkept_minimum[index]);
+  };
+  std::vector<Metric> peaks;
+  auto add_extremes = [&](const std::string& name, std::size_t index, double scale, const std::string& unit) {
+    peaks.push_back({name + "_max", highest(index) * scale, unit, ""});
+    peaks.push_back({name + "_min", lowest(index) * scale, unit, ""});
+  };
+  add_extremes("lateral_acceleration", peak_lateral_acceleration, 1.0, "m/s^2");
+  add_extremes("longitudinal_acceleration", peak_longitudinal_acceleration, 1.0, "m/s^2");
+  add_extremes("yaw_rate", peak_yaw_rate, 1.0 / support::degree, "deg/s");
+  add_extremes("roll_angle", peak_roll_angle, 1.0 / support::degree, "deg");
+  add_extremes("pitch_rate", peak_pitch_rate, 1.0 / support::degree, "deg/s");
+  add_extremes("sideslip_angle", peak_sideslip_angle, 1.0 / support::degree, "deg");
+  add_extremes("steering_wheel_angle", peak_steering_wheel_angle, 1.0 / support::degree, "deg");
+  add_extremes("speed", peak_speed, 3.6, "km/h");
   double lowest_load = std::numeric_limits<double>::infinity();
-  for (const auto& load : recording.vertical_force)
-    lowest_load = std::min(lowest_load, minimum(recording.time, load, all).value);
+  for (std::size_t i = 0; i < wheel::count; ++i) lowest_load = std::min(lowest_load, lowest(peak_vertical_force + i));
   peaks.push_back({"tire_vertical_force_min", lowest_load, "N", "lowest load of any tire (0 = a wheel lifted)"});
   auto axle_extremes = [&](const std::string& name, std::size_t left, std::size_t right) {
-    const double high = std::max(maximum(recording.time, recording.slip_ratio[left], all).value,
-                                 maximum(recording.time, recording.slip_ratio[right], all).value);
-    const double low = std::min(minimum(recording.time, recording.slip_ratio[left], all).value,
-                                minimum(recording.time, recording.slip_ratio[right], all).value);
-    peaks.push_back({name + "_max", high, "-", ""});
-    peaks.push_back({name + "_min", low, "-", ""});
+    peaks.push_back(
+        {name + "_max", std::max(highest(peak_slip_ratio + left), highest(peak_slip_ratio + right)), "-", ""});
+    peaks.push_back(
+        {name + "_min", std::min(lowest(peak_slip_ratio + left), lowest(peak_slip_ratio + right)), "-", ""});
   };
   axle_extremes("slip_ratio_front", wheel::front_left, wheel::front_right);
   axle_extremes("slip_ratio_rear", wheel::rear_left, wheel::rear_right);

@@ -3,7 +3,14 @@
 
 #include "emulator/manoeuvres/inputs_run.hpp"
 
+#include <algorithm>
+#include <cstring>
+#include <numbers>
+
 #include <gtest/gtest.h>
+
+#include "emulator/manoeuvres/scenarios.hpp"
+#include "emulator/parameter_loader.hpp"
 
 namespace hilemu::emulator::manoeuvres {
 namespace {
@@ -61,6 +68,40 @@ TEST(InputsRun, ASeriesWhoseTimesDoNotIncreaseIsRefused) {
   series.time = {-1.0, 1.0};
   EXPECT_THROW(check_input_series(series), ScenarioError);
   EXPECT_THROW(check_input_series(InputSeries{}), ScenarioError);
+}
+
+// A run longer than the recorder's limit keeps every n-th step, but its peaks are the run's: a
+// steering spike and the yaw, slip and load transients it causes fall mostly between kept samples
+// (10 s at 1 ms, a limit of 1000 samples: every 11th step kept, the spike at step 5). Every standard
+// peak equals the full-rate run's, bit for bit; without the extremes of the steps left out the spike
+// itself (20 deg) would not be in the peaks at all.
+TEST(InputsRun, ARecordingDecimatedForItsLengthKeepsThePeaksOfEveryStep) {
+  InputSeries series;
+  for (int step = 0; step <= 10000; ++step) {
+    VehicleInputs inputs;
+    inputs.accelerator_pedal = 0.3;
+    inputs.steering_wheel_angle = step == 5 ? 20.0 * std::numbers::pi / 180.0 : 0.0;
+    series.time.push_back(step * 0.001);
+    series.inputs.push_back(inputs);
+  }
+  series.end_time = 10.0;
+  const VehicleParameters parameters = load_preset("semar_t");
+  RunSettings full;
+  RunSettings decimated;
+  decimated.max_recorded_samples = 1000;
+  const ScenarioResult whole = run_inputs(series, 15.0, parameters, full);
+  const ScenarioResult kept = run_inputs(series, 15.0, parameters, decimated);
+  ASSERT_EQ(whole.recording.size(), 10001U);
+  ASSERT_LT(kept.recording.size(), 1001U);
+  ASSERT_EQ(whole.summary.peaks.size(), kept.summary.peaks.size());
+  for (std::size_t i = 0; i < whole.summary.peaks.size(); ++i) {
+    const double a = whole.summary.peaks[i].value, b = kept.summary.peaks[i].value;
+    EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << whole.summary.peaks[i].name << ": " << a << " vs " << b;
+  }
+  const auto steering = std::find_if(kept.summary.peaks.begin(), kept.summary.peaks.end(),
+                                     [](const Metric& peak) { return peak.name == "steering_wheel_angle_max"; });
+  ASSERT_NE(steering, kept.summary.peaks.end());
+  EXPECT_DOUBLE_EQ(steering->value, 20.0);
 }
 
 }  // namespace
