@@ -394,14 +394,14 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
     setup_options.steering_mode = steering_mode;
     setup = load_setup(setup_options);
   }
-  const std::unique_ptr<manoeuvres::InputSource> source = open_source(warnings);
-  const std::size_t samples = source->samples();
   if (!arguments.write_inputs.empty()) {
-    // From a source of its own (the file read again: its warnings are those above), so that the run's
-    // source starts at its first sample.
+    // From a source of its own, gone before the run's is opened (a log's frames are held once at a
+    // time); the run's source reads the file again and gives the same warnings.
     std::vector<std::string> same_warnings;
     write_input_csv(arguments.write_inputs, *open_source(same_warnings));
   }
+  const std::unique_ptr<manoeuvres::InputSource> source = open_source(warnings);
+  const std::size_t samples = source->samples();
 
   RunDescription description;
   description.definition = &inputs_definition();
