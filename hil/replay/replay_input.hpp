@@ -89,14 +89,44 @@ struct SkippedLines {
   }
 };
 
+// The frames of a ReplayInput, held compactly: a replay holds every input frame before its first tick,
+// and a TimedFrame is 112 bytes (room for a 64-byte CAN FD payload and the live timestamps). Stored:
+// everything but the two live-only clocks (monotonic_time and hardware_time, which must be zero, as
+// they are for a frame read from a log) in 32 bytes, and the used payload bytes: 40 bytes a classic
+// frame. A frame comes back as it went in.
+class ReplayFrames {
+ public:
+  void push_back(const can::TimedFrame& frame);  // std::invalid_argument for a live-only clock set
+  std::size_t size() const noexcept { return records_.size(); }
+  bool empty() const noexcept { return records_.empty(); }
+  can::TimedFrame operator[](std::size_t index) const;
+  // Frames first .. first + count - 1 appended to `out`.
+  void append_to(std::vector<can::TimedFrame>& out, std::size_t first, std::size_t count) const;
+
+ private:
+  struct Record {
+    std::int64_t time_ns = 0;
+    std::uint64_t payload_offset = 0;  // into payload_
+    std::uint32_t id = 0;
+    can::Channel channel = 0;
+    std::uint8_t length = 0;
+    std::uint8_t flags = 0;  // Frame and TimedFrame bits (replay_input.cpp)
+    std::uint8_t timestamp_source = 0;
+    std::uint8_t origin = 0;
+    std::uint8_t direction = 0;
+  };
+  std::vector<Record> records_;
+  std::vector<std::uint8_t> payload_;  // the used payload bytes of every frame, in order
+};
+
 struct ReplayInput {
-  std::vector<can::TimedFrame> frames;  // every frame applied, in order
-  std::vector<ReplayTick> ticks;        // the ticks with something to apply, strictly ascending
-  std::uint64_t last_tick = 0;          // ticks 0 .. last_tick run (except the skipped ones)
-  bool finish = true;                   // finish() after the last tick (the recording has its frames)
-  std::uint64_t finish_frames = 0;      // recordings: how many lines at the end of output.log finish() sent
-  bool ended = true;                    // recordings: ticks.log has its END record
-  can::CandumpTimestamp start;          // simulated time 0 (output stamps: start + tick * step)
+  ReplayFrames frames;              // every frame applied, in order
+  std::vector<ReplayTick> ticks;    // the ticks with something to apply, strictly ascending
+  std::uint64_t last_tick = 0;      // ticks 0 .. last_tick run (except the skipped ones)
+  bool finish = true;               // finish() after the last tick (the recording has its frames)
+  std::uint64_t finish_frames = 0;  // recordings: how many lines at the end of output.log finish() sent
+  bool ended = true;                // recordings: ticks.log has its END record
+  can::CandumpTimestamp start;      // simulated time 0 (output stamps: start + tick * step)
   std::int64_t step_ns = 0;
   std::vector<std::string> interfaces;  // by channel, for the output log lines
   SkippedLines skipped;                 // lenient: the lines left out, with their file:line and why

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "can/timed_frame.hpp"
 #include "hil/replay/replay_input.hpp"
@@ -25,7 +26,7 @@ class TickWalk {
   struct Step {
     std::uint64_t tick = 0;
     std::uint64_t skipped_before = 0;         // ticks tick - skipped_before .. tick - 1 were passed over
-    std::span<const can::TimedFrame> frames;  // applied in this tick, in order
+    std::span<const can::TimedFrame> frames;  // applied in this tick, in order; valid until the next next()
     const ReplayTick* entry = nullptr;        // this tick's entry in input.ticks (its timing), if any
   };
 
@@ -44,7 +45,9 @@ class TickWalk {
         step.skipped_before = entry.skipped_before;
       }
       if (entry.tick == step.tick) {
-        step.frames = std::span(input_.frames).subspan(entry.first_frame, entry.frame_count);
+        frames_.clear();
+        input_.frames.append_to(frames_, entry.first_frame, entry.frame_count);
+        step.frames = frames_;
         step.entry = &entry;
         ++next_entry_;
       }
@@ -55,8 +58,9 @@ class TickWalk {
 
  private:
   const ReplayInput& input_;
-  std::size_t next_entry_ = 0;  // into input.ticks: the first entry not yet applied
-  std::uint64_t tick_ = 0;      // the tick the walk is at
+  std::vector<can::TimedFrame> frames_;  // the step's, out of the input's compact store
+  std::size_t next_entry_ = 0;           // into input.ticks: the first entry not yet applied
+  std::uint64_t tick_ = 0;               // the tick the walk is at
 };
 
 }  // namespace hilemu::hil

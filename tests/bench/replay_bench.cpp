@@ -74,7 +74,7 @@ void BM_ReadShippedDrive(benchmark::State& state) {
   const Setup& setup = shipped_setup();
   for (auto _ : state) {
     const ReplayInput input = read_plain_log(drive_log(), *setup.database, step_ns, {});
-    benchmark::DoNotOptimize(input.frames.data());
+    benchmark::DoNotOptimize(input.frames.size());
   }
 }
 BENCHMARK(BM_ReadShippedDrive)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -2,10 +2,12 @@
 // every kind of bad input reported with file:line[:column], stopping at the first problem or,
 // lenient, skipping and listing each one, and the walk over the ticks a ReplayInput runs.
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -482,6 +484,57 @@ TEST(TimeStamps, APlainLogWhoseLastTickIsPast2262IsALocatedErrorNotNegativeStamp
                        "its output stamps cannot be written (--duration)"),
             std::string::npos)
       << error;
+}
+
+// The input frames are held compactly (40 bytes a classic frame instead of 112): each comes back as it
+// went in, every identity flag, an FD payload of 64 bytes, an empty one, the channel and the stamps;
+// a frame with a live-only clock is refused rather than returned without it.
+TEST(ReplayFrames, EachFrameComesBackAsItWentIn) {
+  std::vector<can::TimedFrame> frames(4);
+  frames[0].frame.id = 0x123;
+  frames[0].frame.length = 8;
+  for (std::uint8_t i = 0; i < 8; ++i) frames[0].frame.data[i] = static_cast<std::uint8_t>(0xA0 + i);
+  frames[0].time = std::chrono::nanoseconds(1'700'000'000'000'000'123);
+  frames[0].timestamp_source = can::TimestampSource::log;
+  frames[1].frame.id = 0x1ABCDEF0;
+  frames[1].frame.extended = true;
+  frames[1].frame.fd = true;
+  frames[1].frame.bitrate_switch = true;
+  frames[1].frame.length = 64;
+  for (std::uint8_t i = 0; i < 64; ++i) frames[1].frame.data[i] = static_cast<std::uint8_t>(255 - i);
+  frames[1].channel = 3;
+  frames[1].error_state_indicator = true;
+  frames[1].origin = can::FrameOrigin::local;
+  frames[1].direction = can::Direction::transmit;
+  frames[1].time = std::chrono::nanoseconds(-5);
+  frames[2].frame.id = 0x7FF;
+  frames[2].frame.remote = true;
+  frames[2].frame.length = 0;
+  frames[2].timestamp_source = can::TimestampSource::simulated;
+  frames[3].frame.id = 0x20000004;
+  frames[3].error_frame = true;
+  frames[3].frame.length = 8;
+  frames[3].frame.data[1] = 0x04;
+  ReplayFrames store;
+  for (const can::TimedFrame& frame : frames) store.push_back(frame);
+  ASSERT_EQ(store.size(), frames.size());
+  const auto same = [](const can::TimedFrame& a, const can::TimedFrame& b) {
+    return a.frame == b.frame && a.channel == b.channel && a.time == b.time &&
+           a.timestamp_source == b.timestamp_source && a.origin == b.origin && a.direction == b.direction &&
+           a.error_state_indicator == b.error_state_indicator && a.error_frame == b.error_frame &&
+           b.monotonic_time.count() == 0 && b.hardware_time.count() == 0;
+  };
+  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_TRUE(same(frames[i], store[i])) << "frame " << i;
+  std::vector<can::TimedFrame> out;
+  store.append_to(out, 1, 2);
+  ASSERT_EQ(out.size(), 2U);
+  EXPECT_TRUE(same(frames[1], out[0]));
+  EXPECT_TRUE(same(frames[2], out[1]));
+
+  can::TimedFrame live = frames[0];
+  live.monotonic_time = std::chrono::nanoseconds(1);
+  EXPECT_THROW(store.push_back(live), std::invalid_argument);
+  EXPECT_EQ(store.size(), frames.size());
 }
 
 // A ReplayInput built by hand (frame ids 100, 101, ... in order) and the walk over it written out,
