@@ -43,6 +43,15 @@ std::string error_of(const std::filesystem::path& log, const ReplayReadOptions& 
   return "(no error)";
 }
 
+std::string recording_error_of(const std::filesystem::path& directory, const RecordingConfig& config) {
+  try {
+    read_recording_input(directory, config, {});
+  } catch (const ReplayError& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
+
 TEST(PlainLog, AFrameStampedInTheStepBeforeTickNsDeadlineIsAppliedInTickN) {
   ScratchDirectory directory("plain-ticks");
   const auto log = directory / "in.log";
@@ -328,29 +337,17 @@ TEST(RecordingInput, ATicksLogThatDoesNotMatchItsInputLogIsAnErrorNamingBothFile
   testing::write_file(directory / "config.toml", format_config(config));
   testing::write_file(directory / "input.log", line("1700000000.000000", steering(0)));
   testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\nR 5 2\nEND 9 1\n");
-  try {
-    read_recording_input(directory.path(), config, {});
-    ADD_FAILURE() << "no error";
-  } catch (const ReplayError& error) {
-    EXPECT_NE(std::string(error.what()).find("ticks.log:3: error: input.log ends after 1 lines"), std::string::npos)
-        << error.what();
-  }
+  EXPECT_NE(recording_error_of(directory.path(), config).find("ticks.log:3: error: input.log ends after 1 lines"),
+            std::string::npos)
+      << recording_error_of(directory.path(), config);
   testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\nX 5\n");
-  try {
-    read_recording_input(directory.path(), config, {});
-    ADD_FAILURE() << "no error";
-  } catch (const ReplayError& error) {
-    EXPECT_NE(std::string(error.what()).find("ticks.log:3:1: error: unknown record 'X'"), std::string::npos)
-        << error.what();
-  }
+  EXPECT_NE(recording_error_of(directory.path(), config).find("ticks.log:3:1: error: unknown record 'X'"),
+            std::string::npos)
+      << recording_error_of(directory.path(), config);
   testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\nR 0 1\n");
-  try {
-    read_recording_input(directory.path(), config, {});
-    ADD_FAILURE() << "no error";
-  } catch (const ReplayError& error) {
-    EXPECT_NE(std::string(error.what()).find("no END record: the recording did not end cleanly"), std::string::npos)
-        << error.what();
-  }
+  EXPECT_NE(recording_error_of(directory.path(), config).find("no END record: the recording did not end cleanly"),
+            std::string::npos)
+      << recording_error_of(directory.path(), config);
   ReplayReadOptions lenient;
   lenient.lenient = true;
   const ReplayInput input = read_recording_input(directory.path(), config, lenient);
@@ -368,13 +365,9 @@ TEST(RecordingInput, ATicksLogLineLongerThanAnyRecordIsRefusedAtItsLineNotReadWh
   testing::write_file(directory / "input.log", line("1700000000.000000", steering(0)));
   testing::write_file(directory / "ticks.log", "START 1700000000.000000 1000000\r\nR 0 1\n" +
                                                    std::string(4 * max_ticks_log_line_bytes, '7') + "\nEND 9 0\n");
-  try {
-    read_recording_input(directory.path(), config, {});
-    ADD_FAILURE() << "no error";
-  } catch (const ReplayError& error) {
-    EXPECT_NE(std::string(error.what()).find("ticks.log:3:1: error: a line longer than 1024 bytes"), std::string::npos)
-        << error.what();
-  }
+  EXPECT_NE(recording_error_of(directory.path(), config).find("ticks.log:3:1: error: a line longer than 1024 bytes"),
+            std::string::npos)
+      << recording_error_of(directory.path(), config);
   ReplayReadOptions lenient;
   lenient.lenient = true;
   const ReplayInput input = read_recording_input(directory.path(), config, lenient);

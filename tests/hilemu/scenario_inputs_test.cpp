@@ -448,36 +448,33 @@ TEST(ScenarioInputs, ACanLogIsDecodedAsTheRunTakesItsTicksNotHeldAsInputsPerTick
 TEST(ScenarioInputs, ACsvThatChangesBetweenTheCheckAndTheRunIsRefusedWhereItShows) {
   ScratchDirectory scratch{"scenario-inputs-changed"};
   const fs::path file = scratch / "drive.csv";
-  const auto rows_of = [&](InputCsvSource& source) {
+  // The refusal met while taking every row, and how many rows the run got before it.
+  std::size_t taken = 0;
+  const auto refusal_of = [&](InputCsvSource& source) {
     double time = 0.0;
     emulator::VehicleInputs inputs;
-    std::vector<double> times;
-    while (source.next(time, inputs)) times.push_back(time);
-    return times;
+    taken = 0;
+    try {
+      while (source.next(time, inputs)) ++taken;
+    } catch (const InputCsvError& error) {
+      return std::string{error.what()};
+    }
+    return fmt::format("all {} rows read", taken);
   };
   testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.2\n2,0.3\n");
   InputCsvSource shorter{file, emulator::VehicleInputs{}};
   testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.2\n");
-  try {
-    rows_of(shorter);
-    ADD_FAILURE() << "a file that lost a row was read";
-  } catch (const InputCsvError& error) {
-    EXPECT_NE(std::string{error.what()}.find(
-                  "drive.csv:3:1: error: the file changed while it was read: 3 rows at first, 2 now"),
-              std::string::npos)
-        << error.what();
-  }
+  const std::string lost_row = refusal_of(shorter);
+  EXPECT_NE(lost_row.find("drive.csv:3:1: error: the file changed while it was read: 3 rows at first, 2 now"),
+            std::string::npos)
+      << lost_row;
   InputCsvSource same_count{file, emulator::VehicleInputs{}};
   testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.7\n");
-  try {
-    rows_of(same_count);
-    ADD_FAILURE() << "a file with the same number of rows but another value was read";
-  } catch (const InputCsvError& error) {
-    EXPECT_NE(std::string{error.what()}.find(
-                  "drive.csv:2:1: error: the file changed while it was read: rows 1 to 2 are not those read first"),
-              std::string::npos)
-        << error.what();
-  }
+  const std::string other_value = refusal_of(same_count);
+  EXPECT_NE(other_value.find(
+                "drive.csv:2:1: error: the file changed while it was read: rows 1 to 2 are not those read first"),
+            std::string::npos)
+      << other_value;
   // A change is found before any row of its block reaches the run: 1000 rows, row 600 changed; the
   // run got the two blocks before it (512 rows), none of the block of rows 513 to 768.
   std::string rows = "time[s],accelerator_pedal[-]\n";
@@ -487,23 +484,16 @@ TEST(ScenarioInputs, ACsvThatChangesBetweenTheCheckAndTheRunIsRefusedWhereItShow
   const std::string row_600 = "\n599,0.1\n";
   rows.replace(rows.find(row_600), row_600.size(), "\n599,0.2\n");
   testing::write_file(file, rows);
-  std::size_t taken = 0;
-  try {
-    double time = 0.0;
-    emulator::VehicleInputs inputs;
-    while (long_file.next(time, inputs)) ++taken;
-    ADD_FAILURE() << "the changed row was read";
-  } catch (const InputCsvError& error) {
-    EXPECT_NE(std::string{error.what()}.find("drive.csv:514:1: error: the file changed while it was read: rows 513 "
-                                             "to 768 are not those read first"),
-              std::string::npos)
-        << error.what();
-  }
+  const std::string changed_row = refusal_of(long_file);
+  EXPECT_NE(changed_row.find(
+                "drive.csv:514:1: error: the file changed while it was read: rows 513 to 768 are not those read first"),
+            std::string::npos)
+      << changed_row;
   EXPECT_EQ(taken, 2 * InputCsvSource::rows_per_block);
   testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,0.2\n");
   InputCsvSource broken{file, emulator::VehicleInputs{}};
   testing::write_file(file, "time[s],accelerator_pedal[-]\n0,0.1\n1,x\n");
-  EXPECT_THROW(rows_of(broken), InputCsvError);
+  EXPECT_NE(refusal_of(broken).find(": error: "), std::string::npos) << "an InputCsvError";
   EXPECT_THROW(InputCsvSource(file, emulator::VehicleInputs{}), InputCsvError)
       << "the broken file is refused when the source is made";
 }
