@@ -58,7 +58,6 @@ add_library(hilemu_hil STATIC
   replay/recorder.cpp
   replay/recording.cpp
   replay/replay.cpp
-  replay/replay_frames.cpp
   replay/input_csv.cpp
   replay/input_log.cpp
   replay/replay_input.cpp

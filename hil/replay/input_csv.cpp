@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "can/text_line_reader.hpp"
+#include "common/fnv1a_hash.hpp"
 #include "common/regular_file.hpp"
 #include "hil/model_inputs.hpp"
 #include "hil/name_suggestions.hpp"
@@ -97,18 +98,12 @@ std::vector<std::string> input_names() {
   return names;
 }
 
-// FNV-1a (64 bit) of a row's text, and of a block's row hashes in order: a change of the file between
-// the two passes shows as another hash of its block (not a defence against a crafted collision).
-constexpr std::uint64_t fnv_offset = 14695981039346656037ULL;
-std::uint64_t fnv_add(std::uint64_t hash, std::uint64_t byte) { return (hash ^ byte) * 1099511628211ULL; }
+// The fingerprint of a row's text; a block's is that of its rows' in order: a change of the file
+// between the two passes shows as another hash of its block.
 std::uint64_t text_hash(std::string_view text) {
-  std::uint64_t hash = fnv_offset;
-  for (const char c : text) hash = fnv_add(hash, static_cast<unsigned char>(c));
-  return hash;
-}
-std::uint64_t block_add(std::uint64_t hash, std::uint64_t row_hash) {
-  for (int shift = 0; shift < 64; shift += 8) hash = fnv_add(hash, (row_hash >> shift) & 0xFF);
-  return hash;
+  Fnv1aHash hash;
+  hash.add(text);
+  return hash.value();
 }
 
 // A row of model inputs is a few hundred bytes; a longer line is no row (and is not kept in memory).
@@ -345,17 +340,17 @@ InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleI
   Pass check{file, defaults_, max_time};
   double time = 0.0;
   VehicleInputs inputs;
-  std::uint64_t hash = fnv_offset;
+  Fnv1aHash hash;
   while (check.next(time, inputs)) {
     ++samples_;
     end_time_ = time;
-    hash = block_add(hash, check.reader.last_row_hash());
+    hash.add(check.reader.last_row_hash());
     if (samples_ % rows_per_block == 0) {
-      block_hashes_.push_back(hash);
-      hash = fnv_offset;
+      block_hashes_.push_back(hash.value());
+      hash = Fnv1aHash{};
     }
   }
-  if (samples_ % rows_per_block != 0) block_hashes_.push_back(hash);
+  if (samples_ % rows_per_block != 0) block_hashes_.push_back(hash.value());
   pass_ = std::make_unique<Pass>(file, defaults_, max_time);
   block_.reserve(rows_per_block);
 }
@@ -365,13 +360,13 @@ InputCsvSource::~InputCsvSource() = default;
 bool InputCsvSource::read_block() {
   block_.clear();
   block_next_ = 0;
-  std::uint64_t hash = fnv_offset;
+  Fnv1aHash hash;
   std::uint64_t first_line = 0;
   Sample sample;
   while (block_.size() < rows_per_block && pass_->next(sample.time, sample.inputs)) {
     if (block_.empty()) first_line = pass_->lines_read();
     block_.push_back(sample);
-    hash = block_add(hash, pass_->reader.last_row_hash());
+    hash.add(pass_->reader.last_row_hash());
   }
   const std::size_t rows_now = given_ + block_.size();
   const bool at_end = block_.size() < rows_per_block;
@@ -381,7 +376,7 @@ bool InputCsvSource::read_block() {
                                    rows_now > samples_ ? "more" : std::to_string(rows_now)));
   }
   if (block_.empty()) return false;
-  if (hash != block_hashes_[blocks_read_]) {
+  if (hash.value() != block_hashes_[blocks_read_]) {
     pass_->reader.fail(first_line, 1,
                        fmt::format("the file changed while it was read: rows {} to {} are not those read first",
                                    given_ + 1, rows_now));

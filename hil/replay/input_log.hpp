@@ -23,8 +23,9 @@ namespace hilemu::hil {
 // The inputs of each tick 0 .. input.last_tick at tick * step, one sample per tick (a skipped tick of
 // a recording gets the inputs of the tick that ran after it, as the session steps it with those),
 // ending one step after the last tick (the session steps once per tick). Decoded as the run takes
-// them: the log's frames are held (as `hilemu replay` holds them), the inputs of its ticks are not
-// (176 bytes a tick: 630 MB for an hour at 1 kHz). `setup` must outlive the source.
+// them: neither the log's frames (read again a block at a time, as `hilemu replay` reads them) nor the
+// inputs of its ticks (176 bytes a tick: 630 MB for an hour at 1 kHz) are held. `setup` must outlive
+// the source.
 class LogInputSource final : public emulator::manoeuvres::InputSource {
  public:
   LogInputSource(const Setup& setup, ReplayInput input);

@@ -3,10 +3,15 @@
 #include "can/frame_log_formats.hpp"
 #include "can/interface_name.hpp"
 #include "can/text_line_reader.hpp"
+#include "common/fnv1a_hash.hpp"
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -120,7 +125,636 @@ std::size_t tick_column(std::string_view text) {
   return field == std::string_view::npos ? 1 : field + 1;
 }
 
+// The most ticks and frames of a block: the unit the first pass fingerprints and the walk reads
+// ahead and checks before it applies any of it.
+constexpr std::size_t block_max_ticks = 1024;
+constexpr std::size_t block_max_frames = 4096;
+
+// The fingerprint of a tick as the session gets it: every field of every frame that reaches it.
+void add_to(Fnv1aHash& hash, const ReplayTick& entry) {
+  hash.add(entry.tick);
+  hash.add(entry.skipped_before);
+  hash.add(entry.timing ? 1U : 0U);
+  if (entry.timing) {
+    hash.add(std::bit_cast<std::uint64_t>(entry.timing->wakeup_latency_p99));
+    hash.add(std::bit_cast<std::uint64_t>(entry.timing->wakeup_latency_max));
+    hash.add(entry.timing->overruns);
+    hash.add(entry.timing->skipped_ticks);
+  }
+  hash.add(entry.frames.size());
+  for (const can::TimedFrame& timed : entry.frames) {
+    const Frame& frame = timed.frame;
+    hash.add(static_cast<std::uint64_t>(timed.time.count()));
+    hash.add(frame.id);
+    hash.add(std::uint64_t{timed.channel} | std::uint64_t{frame.length} << 16 | std::uint64_t{frame.extended} << 24 |
+             std::uint64_t{frame.fd} << 25 | std::uint64_t{frame.bitrate_switch} << 26 |
+             std::uint64_t{frame.remote} << 27 | std::uint64_t{timed.error_state_indicator} << 28 |
+             std::uint64_t{timed.error_frame} << 29 | std::uint64_t(timed.timestamp_source) << 32 |
+             std::uint64_t(timed.origin) << 40 | std::uint64_t(timed.direction) << 48);
+    for (std::size_t index = 0; index < frame.length; ++index) hash.add_byte(frame.data[index]);
+  }
+}
+
+// A block of ticks being read: closed after the tick that fills it.
+struct Block {
+  Fnv1aHash hash;
+  std::size_t ticks = 0;
+  std::size_t frames = 0;
+  void add(const ReplayTick& entry) {
+    add_to(hash, entry);
+    ++ticks;
+    frames += entry.frames.size();
+  }
+  bool full() const noexcept { return ticks >= block_max_ticks || frames >= block_max_frames; }
+};
+
+// The entries a pass has built and not handed out: the open one, whose tick later records may still
+// add to, and, once a record of a later tick has come, that one's too (the first is then complete).
+class OpenTicks {
+ public:
+  // The entry of `tick`: the open one if it is of that tick, else a new one (closing the open one).
+  ReplayTick& of(std::uint64_t tick) {
+    if (count_ != 0 && slots_[count_ - 1].tick == tick) return slots_[count_ - 1];
+    ReplayTick& entry = slots_[count_++];
+    entry.tick = tick;
+    entry.skipped_before = 0;
+    entry.timing.reset();
+    entry.frames.clear();
+    last_opened_ = tick;
+    return entry;
+  }
+  const ReplayTick* open() const noexcept { return count_ == 0 ? nullptr : &slots_[count_ - 1]; }
+  std::optional<std::uint64_t> last_opened() const noexcept { return last_opened_; }
+  void end() noexcept { ended_ = true; }  // no record follows: the open entry is complete
+  bool ended() const noexcept { return ended_; }
+  bool complete() const noexcept { return count_ == 2 || (ended_ && count_ == 1); }
+  void take(ReplayTick& out) {  // the complete one
+    std::swap(out, slots_[0]);
+    if (--count_ == 1) std::swap(slots_[0], slots_[1]);
+  }
+
+ private:
+  std::array<ReplayTick, 2> slots_;
+  std::size_t count_ = 0;
+  std::optional<std::uint64_t> last_opened_;
+  bool ended_ = false;
+};
+
+// A pass over a file: records read until a tick is complete.
+class TickPass {
+ public:
+  virtual ~TickPass() = default;
+  bool next(ReplayTick& out) {
+    while (!ticks_.complete()) {
+      if (ticks_.ended()) return false;
+      if (!read_record()) {
+        finish();
+        ticks_.end();
+      }
+    }
+    ticks_.take(out);
+    return true;
+  }
+
+ protected:
+  virtual bool read_record() = 0;  // one record (line, frame); false at the end of the file
+  virtual void finish() = 0;       // after the last record: what must hold of the whole
+  OpenTicks ticks_;
+};
+
+// One pass over a recording: the ticks of ticks.log with the frames its R records take from
+// input.log, in order. The summary (where the run ends, warnings, skipped lines) is written into
+// `summary` as the pass goes and is complete when next() has returned false.
+class RecordingPass final : public TickPass {
+ public:
+  RecordingPass(const fs::path& directory, const RecordingConfig& config, const ReplayReadOptions& options,
+                ReplayInput& summary)
+      : summary_(summary),
+        options_(options),
+        problems_(options.lenient, summary.skipped),
+        ticks_path_((directory / recording_ticks_file).string()),
+        ticks_stream_(directory / recording_ticks_file, std::ios::binary),
+        ticks_log_(ticks_stream_, max_ticks_log_line_bytes),
+        step_ns_(config.step_ns),
+        max_ticks_(max_replay_ticks(options, config.step_ns)) {
+    // ticks.log line by line, each at most max_ticks_log_line_bytes (a record is under 200 bytes): the
+    // file is a record per tick that ran anything, hundreds of MB for hours, and is not held.
+    if (!ticks_stream_) {
+      throw ReplayError(
+          fmt::format("{}: error: {}", ticks_path_,
+                      fs::exists(directory / recording_ticks_file) ? "cannot read the file" : "no such file"));
+    }
+    logs_ = find_recording_logs(config.log_format);
+    if (logs_ == nullptr)
+      throw ReplayError(fmt::format("{}: error: log format '{}' is none of {}",
+                                    (directory / recording_config_file).string(), config.log_format,
+                                    recording_log_format_names()));
+    received_.emplace(directory / logs_->input, options.lenient);
+    for (const RecordedBus& bus : config.buses) summary_.interfaces.push_back(bus.interface);
+    summary_.step_ns = config.step_ns;
+    summary_.ended = false;
+    summary_.finish = false;
+  }
+
+ private:
+  // One line of ticks.log.
+  bool read_record() override {
+    can::TextLineReader::Line line;
+    if (!ticks_log_.next(line)) return false;
+    ++summary_.lines_read;
+    if (line.too_long) {
+      problems_.report(fmt::format("{}: error: a line longer than {} bytes (a ticks.log record is under 200)",
+                                   at(ticks_path_, line, 1), max_ticks_log_line_bytes));
+      return true;
+    }
+    const std::string_view text = line.text;
+    if (text.find_first_not_of(" \t") == std::string_view::npos) return true;
+    if (summary_.ended) {
+      problems_.report(fmt::format("{}: error: a record after END", at(ticks_path_, line)));
+      return true;
+    }
+    const TickRecordParse parsed = parse_tick_record(text);
+    if (!parsed.record) {
+      const std::string truncated = line.terminated ? "" : "truncated last line (no line end): ";
+      problems_.report(fmt::format("{}: error: {}{}", at(ticks_path_, line, parsed.column), truncated, parsed.error));
+      return true;
+    }
+    const TickRecord& record = *parsed.record;
+    if (!started_) {
+      if (record.kind != TickRecordKind::start) {
+        throw ReplayError(fmt::format("{}: error: ticks.log must start with its START record", at(ticks_path_, line)));
+      }
+      if (record.step_ns != step_ns_) {
+        throw ReplayError(fmt::format("{}: error: step {} ns, but config.toml says options.step_ns = {}",
+                                      at(ticks_path_, line), record.step_ns, step_ns_));
+      }
+      summary_.start = record.start;
+      started_ = true;
+      return true;
+    }
+    if (record.kind == TickRecordKind::start) {
+      problems_.report(fmt::format("{}: error: a second START record", at(ticks_path_, line)));
+      return true;
+    }
+    if (previous_tick_ && record.tick < *previous_tick_) {
+      problems_.report(fmt::format("{}: error: tick {} after tick {}: ticks.log goes backwards", at(ticks_path_, line),
+                                   record.tick, *previous_tick_));
+      return true;
+    }
+    if (record.tick > max_ticks_) {
+      problems_.report(fmt::format("{}: error: tick {} {}", at(ticks_path_, line, tick_column(text)), record.tick,
+                                   beyond_limit(record.tick, max_ticks_, step_ns_)));
+      return true;
+    }
+    if (!simulated_time_ns(summary_.start, step_ns_, record.tick)) {
+      problems_.report(fmt::format("{}: error: tick {} {}", at(ticks_path_, line, tick_column(text)), record.tick,
+                                   past_time_range(summary_.start, step_ns_)));
+      return true;
+    }
+    previous_tick_ = record.tick;
+    switch (record.kind) {
+      case TickRecordKind::start:
+        break;
+      case TickRecordKind::dropped:
+        problems_.report(fmt::format(
+            "{}: error: the recorder dropped {} ticks ({} frames) before tick {} (its buffer was full): this recording "
+            "cannot be replayed exactly{}",
+            at(ticks_path_, line), record.count, record.frames, record.tick,
+            options_.lenient ? "" : "; --lenient replays it anyway, without them"));
+        break;
+      case TickRecordKind::skipped:
+        if (record.count > record.tick ||
+            (ticks_.last_opened() && *ticks_.last_opened() >= record.tick - record.count &&
+             *ticks_.last_opened() != record.tick)) {
+          problems_.report(fmt::format("{}: error: {} skipped ticks before tick {} overlap ticks that ran",
+                                       at(ticks_path_, line), record.count, record.tick));
+          break;
+        }
+        ticks_.of(record.tick).skipped_before = record.count;
+        break;
+      case TickRecordKind::timing:
+        ticks_.of(record.tick).timing = record.timing;
+        break;
+      case TickRecordKind::received:
+        receive(record, line);
+        break;
+      case TickRecordKind::end:
+        summary_.ended = true;
+        summary_.finish = true;
+        summary_.finish_frames = record.count;
+        summary_.last_tick = record.tick;
+        break;
+    }
+    return true;
+  }
+
+  // An R record: its frames out of input.log.
+  void receive(const TickRecord& record, const can::TextLineReader::Line& line) {
+    ReplayTick& entry = ticks_.of(record.tick);
+    if (record.count >
+        max_replay_frames_per_tick - entry.frames.size()) {  // no overflow: the size is at most the limit
+      // The frames are passed over in input.log, so that the next record takes its own.
+      problems_.report(fmt::format(
+          "{}: error: tick {} applies {} frames{}, more than the {} a replay takes in one tick (the live loop "
+          "drains at most 4096)",
+          at(ticks_path_, line), record.tick, record.count,
+          entry.frames.empty() ? "" : fmt::format(" after the {} of its earlier records", entry.frames.size()),
+          max_replay_frames_per_tick));
+      for (std::uint64_t count = 0; count < record.count && received_->next() != nullptr; ++count) {
+        ++summary_.lines_read;
+      }
+      return;
+    }
+    for (std::uint64_t count = 0; count < record.count; ++count) {
+      const can::FrameLogRecord* frame = received_->next();
+      if (frame == nullptr) {
+        problems_.report(fmt::format("{}: error: {} ends after {} {}, but this record applies {} more ({} truncated?)",
+                                     at(ticks_path_, line), logs_->input, received_->records_read(),
+                                     logs_->format == candump_recording_logs.format ? "lines" : "frames",
+                                     record.count - count, logs_->input));
+        break;
+      }
+      ++summary_.lines_read;
+      if (frame->kind == can::FrameLogRecordKind::skipped) {
+        problems_.report(fmt::format("{}: error: {}", received_->location(*frame), frame->problem));
+        continue;
+      }
+      const std::optional<can::Channel> channel = channel_of_interface(summary_.interfaces, frame->entry.channel_name);
+      if (!channel) {
+        problems_.report(fmt::format("{}: error: interface '{}' is none of the recording's buses ({})",
+                                     received_->location(*frame), frame->entry.channel_name,
+                                     fmt::join(summary_.interfaces, ", ")));
+        continue;
+      }
+      can::TimedFrame& timed = entry.frames.emplace_back();
+      timed.frame = frame->entry.timed_frame.frame;
+      timed.channel = *channel;
+      timed.timestamp_source = can::TimestampSource::log;
+      if (frame->entry.time_known) timed.time = frame->entry.timed_frame.time;
+    }
+  }
+
+  void finish() override {
+    if (ticks_stream_.bad()) throw ReplayError(fmt::format("{}: error: cannot read the file further", ticks_path_));
+    if (!started_) throw ReplayError(fmt::format("{}: error: no START record (an empty ticks.log?)", ticks_path_));
+    if (!summary_.ended) {
+      problems_.report(
+          fmt::format("{}: error: no END record: the recording did not end cleanly (hilemu run was killed or "
+                      "crashed; what its writer had not flushed, at most the last buffer, is lost){}",
+                      ticks_path_, options_.lenient ? "" : "; --lenient replays what was recorded"));
+      summary_.last_tick = previous_tick_.value_or(0);
+    }
+    if (const auto [extra, first_line] = received_->count_rest(); extra != 0) {
+      const std::string message =
+          first_line != 0 ? fmt::format("{}:{}: error: {} line{} of {} that no R record of ticks.log applies",
+                                        received_->path(), first_line, extra, extra == 1 ? "" : "s", logs_->input)
+                          : fmt::format("{}: error: {} frame{} of {} that no R record of ticks.log applies",
+                                        received_->path(), extra, extra == 1 ? "" : "s", logs_->input);
+      if (summary_.ended) {
+        problems_.report(message);
+      } else {
+        summary_.warnings.push_back(message + " (received after the last recorded tick)");
+      }
+    }
+    if (ticks_.last_opened() && *ticks_.last_opened() > summary_.last_tick) {
+      problems_.report(fmt::format("{}: error: tick {} is after the END tick {}", ticks_path_, *ticks_.last_opened(),
+                                   summary_.last_tick));
+    }
+  }
+
+  ReplayInput& summary_;
+  const ReplayReadOptions& options_;
+  Problems problems_;
+  std::string ticks_path_;
+  std::ifstream ticks_stream_;
+  can::TextLineReader ticks_log_;
+  std::int64_t step_ns_;
+  std::uint64_t max_ticks_;
+  const RecordingLogs* logs_ = nullptr;
+  std::optional<RecordedInputLog> received_;
+  bool started_ = false;
+  std::optional<std::uint64_t> previous_tick_;
+};
+
+// One pass over a plain log of input frames (any format of the frame-log seam): each frame in the
+// tick of its time stamp, in order. The summary as for RecordingPass.
+class PlainLogPass final : public TickPass {
+ public:
+  PlainLogPass(const fs::path& log, const dbc::Database& database, std::int64_t step_ns,
+               const ReplayReadOptions& options, ReplayInput& summary)
+      : summary_(summary),
+        database_(database),
+        options_(options),
+        problems_(options.lenient, summary.skipped),
+        path_(log.string()),
+        step_ns_(step_ns),
+        max_ticks_(max_replay_ticks(options, step_ns)) {
+    if (!fs::exists(log)) throw ReplayError(fmt::format("{}: error: no such file", path_));
+    summary_.step_ns = step_ns;
+    if (options.tick_count && *options.tick_count > 0 && *options.tick_count - 1 > max_ticks_) {
+      throw UsageError(
+          fmt::format("--duration: {} s of simulated time, more than the limit of {} s (--max-duration S "
+                      "to allow more)",
+                      simulated_seconds(*options.tick_count, step_ns), simulated_seconds(max_ticks_, step_ns)));
+    }
+    // Any format of the frame-log seam (chosen by content, then extension); its own problems (a bad
+    // line) come back located, or, when lenient, as skipped records with the reason.
+    can::FrameLogReadOptions read_options;
+    read_options.lenient = options.lenient;
+    try {
+      reader_ = can::open_frame_log_reader(log, std::move(read_options));
+    } catch (const can::FrameLogError& error) {
+      throw ReplayError(error.what());
+    }
+  }
+
+ private:
+  std::string here(const can::FrameLogRecord& record) const {
+    return can::format_location(path_, {.line = record.location.line, .byte_offset = record.location.byte_offset});
+  }
+
+  // One record of the log.
+  bool read_record() override {
+    try {
+      if (!reader_->next(record_)) return false;
+    } catch (const can::FrameLogError& error) {
+      throw ReplayError(error.what());
+    }
+    ++summary_.lines_read;
+    if (record_.kind == can::FrameLogRecordKind::skipped) {
+      summary_.skipped.add(
+          fmt::format("{}: error: {}", can::format_location(path_, record_.location), record_.problem));
+      return true;
+    }
+    if (record_.kind != can::FrameLogRecordKind::frame) return true;
+    const can::FrameLogEntry& entry = record_.entry;
+    if (!entry.time_known) {
+      problems_.report(
+          fmt::format("{}:1: error: no numeric timestamp '(seconds.microseconds)': replay needs "
+                      "`candump -l` lines (or candump -ta)",
+                      here(record_)));
+      return true;
+    }
+    if (record_.unterminated) {
+      summary_.warnings.push_back(
+          fmt::format("{}: warning: the last line has no line end (the file may be truncated)", here(record_)));
+    }
+    const std::int64_t stamp = entry.timed_frame.time.count();
+    if (first_ns_ && stamp < previous_ns_) {
+      problems_.report(
+          fmt::format("{}:2: error: timestamp {} is earlier than line {}'s {}: the log goes backwards in time",
+                      here(record_), can::format_timestamp(from_nanoseconds(stamp)), previous_line_,
+                      can::format_timestamp(from_nanoseconds(previous_ns_))));
+      return true;
+    }
+    if (entry.timed_frame.error_frame) {
+      ++summary_.error_frames;  // live, the bus turns these into events; the session never sees them
+      return true;
+    }
+    // The interface names the output lines too (one bus): it must be one, as in a recording's config,
+    // and one a candump line can carry (the kernel allows '#' and a leading '(', candump -l does not).
+    if (const std::optional<std::string> problem = can::interface_name_problem(entry.channel_name)) {
+      problems_.report(fmt::format("{}: error: interface '{}' {}: not a CAN interface name", here(record_),
+                                   entry.channel_name, *problem));
+      return true;
+    }
+    if (entry.channel_name.find('#') != std::string::npos || entry.channel_name.front() == '(') {
+      problems_.report(
+          fmt::format("{}: error: interface '{}' has a '#' or starts with '(': an output line (candump "
+                      "-l) cannot name it",
+                      here(record_), entry.channel_name));
+      return true;
+    }
+    const std::optional<can::Channel> channel = channel_of_interface(options_.interfaces, entry.channel_name);
+    if (!channel) {
+      problems_.report(fmt::format("{}: error: interface '{}' is none of the buses' ({}): give --iface BUS=IFACE",
+                                   here(record_), entry.channel_name, fmt::join(options_.interfaces, ", ")));
+      return true;
+    }
+    const Frame& frame = entry.timed_frame.frame;
+    if (!options_.accept_invalid_frames) {
+      const dbc::Message* message = database_.find_message(frame);
+      if (message == nullptr) {
+        problems_.report(
+            fmt::format("{}: error: id {} is not in the database (give the DBC the log was made with, or "
+                        "--accept-invalid-frames to feed it as a live bus would)",
+                        here(record_), hex_id(frame)));
+        return true;
+      }
+      if (frame.remote || frame.length != message->length()) {
+        problems_.report(fmt::format("{}: error: {} ({}) has {} bytes, the database says {}{}", here(record_),
+                                     message->name(), hex_id(frame), frame.length, message->length(),
+                                     frame.remote ? " (a remote request)" : ""));
+        return true;
+      }
+    }
+    if (!first_ns_) {
+      first_line_ = record_.location.line;
+      first_ns_ = stamp;
+      summary_.start = from_nanoseconds(stamp);
+      summary_.interfaces = options_.interfaces.size() > 1 ? options_.interfaces : std::vector{entry.channel_name};
+    }
+    const std::int64_t since = stamp - *first_ns_;
+    // ceil(since / step), without the sum since + step - 1 (which could overflow)
+    const auto tick = static_cast<std::uint64_t>(since / step_ns_ + (since % step_ns_ != 0 ? 1 : 0));
+    if (options_.tick_count && tick >= *options_.tick_count) {
+      previous_ns_ = stamp;
+      previous_line_ = record_.location.line;
+      ++beyond_duration_;
+      return true;
+    }
+    if (tick > max_ticks_) {
+      problems_.report(fmt::format("{}:2: error: this frame is at tick {}: the log (from line {}) {}", here(record_),
+                                   tick, first_line_, beyond_limit(tick, max_ticks_, step_ns_)));
+      return true;
+    }
+    const ReplayTick* open = ticks_.open();
+    if (open != nullptr && open->tick == tick && open->frames.size() >= max_replay_frames_per_tick) {
+      problems_.report(fmt::format(
+          "{}:2: error: more than {} frames stamped within tick {} ({} ns): more than a replay applies in one "
+          "tick (the live loop drains at most 4096; a log without real time stamps?)",
+          here(record_), max_replay_frames_per_tick, tick, step_ns_));
+      return true;
+    }
+    previous_ns_ = stamp;
+    previous_line_ = record_.location.line;
+    can::TimedFrame& timed = ticks_.of(tick).frames.emplace_back();
+    timed.frame = frame;
+    timed.channel = *channel;
+    timed.timestamp_source = can::TimestampSource::log;
+    timed.time = std::chrono::nanoseconds(stamp);
+    return true;
+  }
+
+  void finish() override {
+    if (!first_ns_) {
+      // A log of error frames only (ids with CAN_ERR_FLAG, candump's 2000xxxx) says so: they are bus
+      // events, not inputs, and a user who logged with the flag set by mistake must see why.
+      const std::string why =
+          summary_.error_frames == 0
+              ? std::string()
+              : fmt::format(
+                    ": its {} frames are all CAN error frames (id with CAN_ERR_FLAG 0x20000000), which are bus "
+                    "events, never inputs of the session",
+                    summary_.error_frames);
+      throw ReplayError(fmt::format("{}: error: no frame to replay{}", path_, why));
+    }
+    if (options_.tick_count) {
+      summary_.last_tick = *options_.tick_count == 0 ? 0 : *options_.tick_count - 1;
+    } else {
+      summary_.last_tick = ticks_.last_opened().value_or(0);
+    }
+    if (!simulated_time_ns(summary_.start, step_ns_, summary_.last_tick)) {
+      // Every output stamp is start + tick * step: the last one must still be a time stamp.
+      throw ReplayError(fmt::format("{}:{}: error: the replay's last tick {} {}{}", path_, first_line_,
+                                    summary_.last_tick, past_time_range(summary_.start, step_ns_),
+                                    options_.tick_count ? " (--duration)" : ""));
+    }
+    if (beyond_duration_ != 0) {
+      summary_.warnings.push_back(fmt::format("{}: {} frames after --duration not replayed", path_, beyond_duration_));
+    }
+    if (summary_.error_frames != 0) {
+      summary_.warnings.push_back(fmt::format("{}: {} CAN error frames skipped (live, they are bus events, not inputs)",
+                                              path_, summary_.error_frames));
+    }
+  }
+
+  ReplayInput& summary_;
+  const dbc::Database& database_;
+  const ReplayReadOptions& options_;
+  Problems problems_;
+  std::string path_;
+  std::int64_t step_ns_;
+  std::uint64_t max_ticks_;
+  std::unique_ptr<can::FrameLogReader> reader_;
+  can::FrameLogRecord record_;
+  std::optional<std::int64_t> first_ns_;
+  std::int64_t previous_ns_ = 0;
+  std::uint64_t previous_line_ = 0;
+  std::uint64_t first_line_ = 0;
+  std::uint64_t beyond_duration_ = 0;
+};
+
+using PassFactory = std::function<std::unique_ptr<TickPass>(ReplayInput& summary, const ReplayReadOptions& options)>;
+
+// The ticks of a file read again, for a walk: a block ahead, each block checked against the first
+// pass's fingerprint of it before any of its ticks is handed out. Its own pass reports the same
+// problems again (a scratch summary takes them): a problem the first pass did not meet stops it.
+class VerifiedTicks final : public ReplayTickReader {
+ public:
+  VerifiedTicks(const PassFactory& make_pass, const ReplayReadOptions& options,
+                std::shared_ptr<const std::vector<std::uint64_t>> blocks, std::string file)
+      : options_(options), blocks_(std::move(blocks)), file_(std::move(file)), pass_(make_pass(scratch_, options_)) {}
+
+  bool next(ReplayTick& out) override {
+    if (next_ == filled_ && !read_block()) return false;
+    std::swap(out, block_[next_++]);
+    return true;
+  }
+
+ private:
+  bool read_block() {
+    next_ = 0;
+    filled_ = 0;
+    Block fingerprint;
+    while (!fingerprint.full()) {
+      if (filled_ == block_.size()) block_.emplace_back();
+      if (!read(block_[filled_])) break;
+      fingerprint.add(block_[filled_++]);
+    }
+    const std::vector<std::uint64_t>& blocks = *blocks_;
+    if (filled_ == 0 && blocks_read_ == blocks.size()) return false;
+    if (filled_ == 0) {
+      throw ReplayError(fmt::format(
+          "{}: error: the input changed while it was replayed: it ends before the ticks that were read first", file_));
+    }
+    if (blocks_read_ == blocks.size() || fingerprint.hash.value() != blocks[blocks_read_]) {
+      throw ReplayError(
+          fmt::format("{}: error: the input changed while it was replayed: ticks {} to {} are not those read first",
+                      file_, block_[0].tick, block_[filled_ - 1].tick));
+    }
+    ++blocks_read_;
+    return true;
+  }
+
+  bool read(ReplayTick& tick) {
+    try {
+      return pass_->next(tick);
+    } catch (const ReplayError& error) {
+      throw ReplayError(
+          fmt::format("{} (the input changed while it was replayed: its first read had no such error)", error.what()));
+    }
+  }
+
+  ReplayReadOptions options_;
+  std::shared_ptr<const std::vector<std::uint64_t>> blocks_;
+  std::string file_;
+  ReplayInput scratch_;  // the second pass's summary: the first pass's has been taken
+  std::unique_ptr<TickPass> pass_;
+  std::vector<ReplayTick> block_;  // the block being handed out, filled_ of them
+  std::size_t filled_ = 0;
+  std::size_t next_ = 0;
+  std::size_t blocks_read_ = 0;
+};
+
+class FileTicks final : public ReplayTickSource {
+ public:
+  FileTicks(PassFactory make_pass, ReplayReadOptions options, std::vector<std::uint64_t> blocks, std::string file)
+      : make_pass_(std::move(make_pass)),
+        options_(std::move(options)),
+        blocks_(std::make_shared<const std::vector<std::uint64_t>>(std::move(blocks))),
+        file_(std::move(file)) {}
+  std::unique_ptr<ReplayTickReader> open() const override {
+    return std::make_unique<VerifiedTicks>(make_pass_, options_, blocks_, file_);
+  }
+
+ private:
+  PassFactory make_pass_;
+  ReplayReadOptions options_;
+  std::shared_ptr<const std::vector<std::uint64_t>> blocks_;
+  std::string file_;
+};
+
+// The first pass: every line checked, the summary written, the blocks fingerprinted, nothing held.
+ReplayInput read_input(const PassFactory& make_pass, const ReplayReadOptions& options, std::string file) {
+  ReplayInput input;
+  std::vector<std::uint64_t> blocks;
+  {
+    const std::unique_ptr<TickPass> pass = make_pass(input, options);
+    ReplayTick entry;
+    Block block;
+    while (pass->next(entry)) {
+      input.frame_count += entry.frames.size();
+      block.add(entry);
+      if (block.full()) {
+        blocks.push_back(block.hash.value());
+        block = Block{};
+      }
+    }
+    if (block.ticks != 0) blocks.push_back(block.hash.value());
+  }
+  input.ticks = std::make_shared<FileTicks>(make_pass, options, std::move(blocks), std::move(file));
+  return input;
+}
+
+// A ReplayTickList's ticks, copied out one at a time.
+class ListedTicks final : public ReplayTickReader {
+ public:
+  explicit ListedTicks(const std::vector<ReplayTick>& ticks) : ticks_(ticks) {}
+  bool next(ReplayTick& out) override {
+    if (next_ == ticks_.size()) return false;
+    out = ticks_[next_++];
+    return true;
+  }
+
+ private:
+  const std::vector<ReplayTick>& ticks_;
+  std::size_t next_ = 0;
+};
+
 }  // namespace
+
+std::unique_ptr<ReplayTickReader> ReplayTickList::open() const { return std::make_unique<ListedTicks>(ticks_); }
 
 std::uint64_t max_ticks_of_seconds(double seconds, std::int64_t step_ns) {
   if (!std::isfinite(seconds) || seconds <= 0) {
@@ -145,362 +779,18 @@ std::optional<can::Channel> channel_of_interface(std::span<const std::string> in
 
 ReplayInput read_recording_input(const fs::path& directory, const RecordingConfig& config,
                                  const ReplayReadOptions& options) {
-  ReplayInput input;
-  Problems problems(options.lenient, input.skipped);
-  // ticks.log line by line, each at most max_ticks_log_line_bytes (a record is under 200 bytes): the
-  // file is a record per tick that ran anything, hundreds of MB for hours, and is not held.
-  const fs::path ticks_file = directory / recording_ticks_file;
-  const std::string ticks_path = ticks_file.string();
-  std::ifstream ticks_stream(ticks_file, std::ios::binary);
-  if (!ticks_stream) {
-    throw ReplayError(
-        fmt::format("{}: error: {}", ticks_path, fs::exists(ticks_file) ? "cannot read the file" : "no such file"));
-  }
-  can::TextLineReader ticks(ticks_stream, max_ticks_log_line_bytes);
-  const RecordingLogs* logs = find_recording_logs(config.log_format);
-  if (logs == nullptr)
-    throw ReplayError(fmt::format("{}: error: log format '{}' is none of {}",
-                                  (directory / recording_config_file).string(), config.log_format,
-                                  recording_log_format_names()));
-  RecordedInputLog received(directory / logs->input, options.lenient);
-  for (const RecordedBus& bus : config.buses) input.interfaces.push_back(bus.interface);
-  input.step_ns = config.step_ns;
-  const std::uint64_t max_ticks = max_replay_ticks(options, config.step_ns);
-  input.ended = false;
-  input.finish = false;
-
-  bool started = false;
-  std::optional<std::uint64_t> previous_tick;
-  const auto tick_entry = [&input](std::uint64_t tick) -> ReplayTick& {
-    if (input.ticks.empty() || input.ticks.back().tick != tick) {
-      ReplayTick entry;
-      entry.tick = tick;
-      entry.first_frame = static_cast<std::uint32_t>(input.frames.size());
-      input.ticks.push_back(entry);
-    }
-    return input.ticks.back();
+  const PassFactory make_pass = [directory, config](ReplayInput& summary, const ReplayReadOptions& read) {
+    return std::make_unique<RecordingPass>(directory, config, read, summary);
   };
-
-  can::TextLineReader::Line line;
-  while (ticks.next(line)) {
-    ++input.lines_read;
-    if (line.too_long) {
-      problems.report(fmt::format("{}: error: a line longer than {} bytes (a ticks.log record is under 200)",
-                                  at(ticks_path, line, 1), max_ticks_log_line_bytes));
-      continue;
-    }
-    const std::string_view text = line.text;
-    if (text.find_first_not_of(" \t") == std::string_view::npos) continue;
-    if (input.ended) {
-      problems.report(fmt::format("{}: error: a record after END", at(ticks_path, line)));
-      continue;
-    }
-    const TickRecordParse parsed = parse_tick_record(text);
-    if (!parsed.record) {
-      const std::string truncated = line.terminated ? "" : "truncated last line (no line end): ";
-      problems.report(fmt::format("{}: error: {}{}", at(ticks_path, line, parsed.column), truncated, parsed.error));
-      continue;
-    }
-    const TickRecord& record = *parsed.record;
-    if (!started) {
-      if (record.kind != TickRecordKind::start) {
-        throw ReplayError(fmt::format("{}: error: ticks.log must start with its START record", at(ticks_path, line)));
-      }
-      if (record.step_ns != config.step_ns) {
-        throw ReplayError(fmt::format("{}: error: step {} ns, but config.toml says options.step_ns = {}",
-                                      at(ticks_path, line), record.step_ns, config.step_ns));
-      }
-      input.start = record.start;
-      started = true;
-      continue;
-    }
-    if (record.kind == TickRecordKind::start) {
-      problems.report(fmt::format("{}: error: a second START record", at(ticks_path, line)));
-      continue;
-    }
-    if (previous_tick && record.tick < *previous_tick) {
-      problems.report(fmt::format("{}: error: tick {} after tick {}: ticks.log goes backwards", at(ticks_path, line),
-                                  record.tick, *previous_tick));
-      continue;
-    }
-    if (record.tick > max_ticks) {
-      problems.report(fmt::format("{}: error: tick {} {}", at(ticks_path, line, tick_column(text)), record.tick,
-                                  beyond_limit(record.tick, max_ticks, config.step_ns)));
-      continue;
-    }
-    if (!simulated_time_ns(input.start, config.step_ns, record.tick)) {
-      problems.report(fmt::format("{}: error: tick {} {}", at(ticks_path, line, tick_column(text)), record.tick,
-                                  past_time_range(input.start, config.step_ns)));
-      continue;
-    }
-    previous_tick = record.tick;
-    switch (record.kind) {
-      case TickRecordKind::start:
-        break;
-      case TickRecordKind::dropped:
-        problems.report(fmt::format(
-            "{}: error: the recorder dropped {} ticks ({} frames) before tick {} (its buffer was full): this recording "
-            "cannot be replayed exactly{}",
-            at(ticks_path, line), record.count, record.frames, record.tick,
-            options.lenient ? "" : "; --lenient replays it anyway, without them"));
-        break;
-      case TickRecordKind::skipped: {
-        if (record.count > record.tick ||
-            (!input.ticks.empty() && input.ticks.back().tick >= record.tick - record.count &&
-             input.ticks.back().tick != record.tick)) {
-          problems.report(fmt::format("{}: error: {} skipped ticks before tick {} overlap ticks that ran",
-                                      at(ticks_path, line), record.count, record.tick));
-          break;
-        }
-        tick_entry(record.tick).skipped_before = record.count;
-        break;
-      }
-      case TickRecordKind::timing:
-        tick_entry(record.tick).timing = record.timing;
-        break;
-      case TickRecordKind::received: {
-        ReplayTick& entry = tick_entry(record.tick);
-        for (std::uint64_t count = 0; count < record.count; ++count) {
-          const can::FrameLogRecord* frame = received.next();
-          if (frame == nullptr) {
-            problems.report(fmt::format(
-                "{}: error: {} ends after {} {}, but this record applies {} more "
-                "({} truncated?)",
-                at(ticks_path, line), logs->input, received.records_read(),
-                logs->format == candump_recording_logs.format ? "lines" : "frames", record.count - count, logs->input));
-            break;
-          }
-          ++input.lines_read;
-          if (frame->kind == can::FrameLogRecordKind::skipped) {
-            problems.report(fmt::format("{}: error: {}", received.location(*frame), frame->problem));
-            continue;
-          }
-          const std::optional<can::Channel> channel = channel_of_interface(input.interfaces, frame->entry.channel_name);
-          if (!channel) {
-            problems.report(fmt::format("{}: error: interface '{}' is none of the recording's buses ({})",
-                                        received.location(*frame), frame->entry.channel_name,
-                                        fmt::join(input.interfaces, ", ")));
-            continue;
-          }
-          can::TimedFrame timed;
-          timed.frame = frame->entry.timed_frame.frame;
-          timed.channel = *channel;
-          timed.timestamp_source = can::TimestampSource::log;
-          if (frame->entry.time_known) timed.time = frame->entry.timed_frame.time;
-          input.frames.push_back(timed);
-          ++entry.frame_count;
-        }
-        break;
-      }
-      case TickRecordKind::end:
-        input.ended = true;
-        input.finish = true;
-        input.finish_frames = record.count;
-        input.last_tick = record.tick;
-        break;
-    }
-  }
-  if (ticks_stream.bad()) throw ReplayError(fmt::format("{}: error: cannot read the file further", ticks_path));
-  if (!started) throw ReplayError(fmt::format("{}: error: no START record (an empty ticks.log?)", ticks_path));
-  if (!input.ended) {
-    problems.report(
-        fmt::format("{}: error: no END record: the recording did not end cleanly (hilemu run was killed or "
-                    "crashed; what its writer had not flushed, at most the last buffer, is lost){}",
-                    ticks_path, options.lenient ? "" : "; --lenient replays what was recorded"));
-    input.last_tick = previous_tick.value_or(0);
-  }
-  if (const auto [extra, first_line] = received.count_rest(); extra != 0) {
-    const std::string message =
-        first_line != 0 ? fmt::format("{}:{}: error: {} line{} of {} that no R record of ticks.log applies",
-                                      received.path(), first_line, extra, extra == 1 ? "" : "s", logs->input)
-                        : fmt::format("{}: error: {} frame{} of {} that no R record of ticks.log applies",
-                                      received.path(), extra, extra == 1 ? "" : "s", logs->input);
-    if (input.ended) {
-      problems.report(message);
-    } else {
-      input.warnings.push_back(message + " (received after the last recorded tick)");
-    }
-  }
-  if (!input.ticks.empty() && input.ticks.back().tick > input.last_tick) {
-    problems.report(fmt::format("{}: error: tick {} is after the END tick {}", ticks_path, input.ticks.back().tick,
-                                input.last_tick));
-  }
-  return input;
+  return read_input(make_pass, options, directory.string());
 }
 
 ReplayInput read_plain_log(const fs::path& log, const dbc::Database& database, std::int64_t step_ns,
                            const ReplayReadOptions& options) {
-  ReplayInput input;
-  Problems problems(options.lenient, input.skipped);
-  const std::string path = log.string();
-  if (!fs::exists(log)) throw ReplayError(fmt::format("{}: error: no such file", path));
-  input.step_ns = step_ns;
-  const std::uint64_t max_ticks = max_replay_ticks(options, step_ns);
-  if (options.tick_count && *options.tick_count > 0 && *options.tick_count - 1 > max_ticks) {
-    throw UsageError(
-        fmt::format("--duration: {} s of simulated time, more than the limit of {} s (--max-duration S "
-                    "to allow more)",
-                    simulated_seconds(*options.tick_count, step_ns), simulated_seconds(max_ticks, step_ns)));
-  }
-  std::optional<std::int64_t> first_ns;
-  std::int64_t previous_ns = 0;
-  std::uint64_t previous_line = 0;
-  std::uint64_t first_line = 0;
-  std::uint64_t beyond_duration = 0;
-
-  // Any format of the frame-log seam (chosen by content, then extension); its own problems (a bad
-  // line) come back located, or, when lenient, as skipped records with the reason.
-  can::FrameLogReadOptions read_options;
-  read_options.lenient = options.lenient;
-  std::unique_ptr<can::FrameLogReader> reader;
-  try {
-    reader = can::open_frame_log_reader(log, std::move(read_options));
-  } catch (const can::FrameLogError& error) {
-    throw ReplayError(error.what());
-  }
-  can::FrameLogRecord record;
-  const auto here = [&path](const can::FrameLogRecord& at) {
-    return can::format_location(path, {.line = at.location.line, .byte_offset = at.location.byte_offset});
+  const PassFactory make_pass = [log, &database, step_ns](ReplayInput& summary, const ReplayReadOptions& read) {
+    return std::make_unique<PlainLogPass>(log, database, step_ns, read, summary);
   };
-  for (;;) {
-    try {
-      if (!reader->next(record)) break;
-    } catch (const can::FrameLogError& error) {
-      throw ReplayError(error.what());
-    }
-    ++input.lines_read;
-    if (record.kind == can::FrameLogRecordKind::skipped) {
-      input.skipped.add(fmt::format("{}: error: {}", can::format_location(path, record.location), record.problem));
-      continue;
-    }
-    if (record.kind != can::FrameLogRecordKind::frame) continue;
-    const can::FrameLogEntry& entry = record.entry;
-    if (!entry.time_known) {
-      problems.report(
-          fmt::format("{}:1: error: no numeric timestamp '(seconds.microseconds)': replay needs "
-                      "`candump -l` lines (or candump -ta)",
-                      here(record)));
-      continue;
-    }
-    if (record.unterminated) {
-      input.warnings.push_back(
-          fmt::format("{}: warning: the last line has no line end (the file may be truncated)", here(record)));
-    }
-    const std::int64_t stamp = entry.timed_frame.time.count();
-    if (first_ns && stamp < previous_ns) {
-      problems.report(
-          fmt::format("{}:2: error: timestamp {} is earlier than line {}'s {}: the log goes backwards in time",
-                      here(record), can::format_timestamp(from_nanoseconds(stamp)), previous_line,
-                      can::format_timestamp(from_nanoseconds(previous_ns))));
-      continue;
-    }
-    if (entry.timed_frame.error_frame) {
-      ++input.error_frames;  // live, the bus turns these into events; the session never sees them
-      continue;
-    }
-    // The interface names the output lines too (one bus): it must be one, as in a recording's config,
-    // and one a candump line can carry (the kernel allows '#' and a leading '(', candump -l does not).
-    if (const std::optional<std::string> problem = can::interface_name_problem(entry.channel_name)) {
-      problems.report(fmt::format("{}: error: interface '{}' {}: not a CAN interface name", here(record),
-                                  entry.channel_name, *problem));
-      continue;
-    }
-    if (entry.channel_name.find('#') != std::string::npos || entry.channel_name.front() == '(') {
-      problems.report(
-          fmt::format("{}: error: interface '{}' has a '#' or starts with '(': an output line (candump "
-                      "-l) cannot name it",
-                      here(record), entry.channel_name));
-      continue;
-    }
-    const std::optional<can::Channel> channel = channel_of_interface(options.interfaces, entry.channel_name);
-    if (!channel) {
-      problems.report(fmt::format("{}: error: interface '{}' is none of the buses' ({}): give --iface BUS=IFACE",
-                                  here(record), entry.channel_name, fmt::join(options.interfaces, ", ")));
-      continue;
-    }
-    const Frame& frame = entry.timed_frame.frame;
-    if (!options.accept_invalid_frames) {
-      const dbc::Message* message = database.find_message(frame);
-      if (message == nullptr) {
-        problems.report(
-            fmt::format("{}: error: id {} is not in the database (give the DBC the log was made with, or "
-                        "--accept-invalid-frames to feed it as a live bus would)",
-                        here(record), hex_id(frame)));
-        continue;
-      }
-      if (frame.remote || frame.length != message->length()) {
-        problems.report(fmt::format("{}: error: {} ({}) has {} bytes, the database says {}{}", here(record),
-                                    message->name(), hex_id(frame), frame.length, message->length(),
-                                    frame.remote ? " (a remote request)" : ""));
-        continue;
-      }
-    }
-    if (!first_ns) {
-      first_line = record.location.line;
-      first_ns = stamp;
-      input.start = from_nanoseconds(stamp);
-      input.interfaces = options.interfaces.size() > 1 ? options.interfaces : std::vector{entry.channel_name};
-    }
-    const std::int64_t since = stamp - *first_ns;
-    // ceil(since / step), without the sum since + step - 1 (which could overflow)
-    const auto tick = static_cast<std::uint64_t>(since / step_ns + (since % step_ns != 0 ? 1 : 0));
-    if (options.tick_count && tick >= *options.tick_count) {
-      previous_ns = stamp;
-      previous_line = record.location.line;
-      ++beyond_duration;
-      continue;
-    }
-    if (tick > max_ticks) {
-      problems.report(fmt::format("{}:2: error: this frame is at tick {}: the log (from line {}) {}", here(record),
-                                  tick, first_line, beyond_limit(tick, max_ticks, step_ns)));
-      continue;
-    }
-    previous_ns = stamp;
-    previous_line = record.location.line;
-    if (input.ticks.empty() || input.ticks.back().tick != tick) {
-      ReplayTick tick_entry;
-      tick_entry.tick = tick;
-      tick_entry.first_frame = static_cast<std::uint32_t>(input.frames.size());
-      input.ticks.push_back(tick_entry);
-    }
-    can::TimedFrame timed;
-    timed.frame = frame;
-    timed.channel = *channel;
-    timed.timestamp_source = can::TimestampSource::log;
-    timed.time = std::chrono::nanoseconds(stamp);
-    input.frames.push_back(timed);
-    ++input.ticks.back().frame_count;
-  }
-  if (!first_ns) {
-    // A log of error frames only (ids with CAN_ERR_FLAG, candump's 2000xxxx) says so: they are bus
-    // events, not inputs, and a user who logged with the flag set by mistake must see why.
-    const std::string why =
-        input.error_frames == 0
-            ? std::string()
-            : fmt::format(
-                  ": its {} frames are all CAN error frames (id with CAN_ERR_FLAG 0x20000000), which are bus "
-                  "events, never inputs of the session",
-                  input.error_frames);
-    throw ReplayError(fmt::format("{}: error: no frame to replay{}", path, why));
-  }
-  if (options.tick_count) {
-    input.last_tick = *options.tick_count == 0 ? 0 : *options.tick_count - 1;
-  } else {
-    input.last_tick = input.ticks.empty() ? 0 : input.ticks.back().tick;
-  }
-  if (!simulated_time_ns(input.start, step_ns, input.last_tick)) {
-    // Every output stamp is start + tick * step: the last one must still be a time stamp.
-    throw ReplayError(fmt::format("{}:{}: error: the replay's last tick {} {}{}", path, first_line, input.last_tick,
-                                  past_time_range(input.start, step_ns), options.tick_count ? " (--duration)" : ""));
-  }
-  if (beyond_duration != 0) {
-    input.warnings.push_back(fmt::format("{}: {} frames after --duration not replayed", path, beyond_duration));
-  }
-  if (input.error_frames != 0) {
-    input.warnings.push_back(fmt::format("{}: {} CAN error frames skipped (live, they are bus events, not inputs)",
-                                         path, input.error_frames));
-  }
-  return input;
+  return read_input(make_pass, options, log.string());
 }
 
 }  // namespace hilemu::hil

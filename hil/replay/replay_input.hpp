@@ -1,6 +1,10 @@
 #pragma once
-// What a replay feeds the session, read in full before the first tick: the received frames, the
-// ticks they are applied in, skipped ticks, timing figures and where to stop. Two sources:
+// What a replay feeds the session: the received frames, the ticks they are applied in, skipped ticks,
+// timing figures and where to stop. Read twice, and held neither time: the first pass, before the
+// first tick, checks every line and finds where the run ends (so a bad line stops the replay before
+// it starts); the walk over the ticks (tick_walk.hpp) reads the files again as it goes, a block of
+// ticks ahead, and refuses a block that is not what the first pass read (the file changed). Memory is
+// a block's frames, whatever the length of the input. Two sources:
 //
 //   a recording (`hilemu run --record DIR`): exactly what the live session consumed, tick by tick,
 //     from ticks.log and input.log (recording.hpp);
@@ -15,6 +19,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -22,11 +27,11 @@
 #include <vector>
 
 #include "can/candump_format.hpp"
+#include "can/timed_frame.hpp"
 #include "common/error.hpp"
 #include "dbc/database.hpp"
 #include "hil/input_monitor.hpp"
 #include "hil/replay/recording.hpp"
-#include "hil/replay/replay_frames.hpp"
 #include "hil/status_frame.hpp"
 
 namespace hilemu::hil {
@@ -51,14 +56,13 @@ struct ReplayReadOptions {
   // The limit on the simulated span of a replay: the last tick run may be at most this (tick x step
   // of simulated time); nullopt: default_max_replay_seconds at the step. A plain log whose frames
   // span more, a recording with an END/R/S/T/D tick beyond it, are refused with a located error
-  // (lenient: the line is skipped). The session steps the model through every tick, idle or not,
-  // and the outputs of every tick are kept (for --check), so time and memory grow with the span,
-  // not the input: two frames a year apart would otherwise run 3e10 ticks.
+  // (lenient: the line is skipped). The session steps the model through every tick, idle or not, so
+  // time grows with the span, not the input: two frames a year apart would otherwise run 3e10 ticks.
   std::optional<std::uint64_t> max_ticks;
 };
 
 // The default limit on the simulated span of a replay (hilemu replay --max-duration raises it): one
-// hour, 3.6e6 ticks at 1 kHz, about 3 s of CPU and 300 MB of kept outputs for the shipped mapping.
+// hour, 3.6e6 ticks at 1 kHz, a few seconds of CPU.
 inline constexpr double default_max_replay_seconds = 3600.0;
 
 // The limit in ticks: options.max_ticks, or default_max_replay_seconds at the step.
@@ -66,12 +70,43 @@ std::uint64_t max_replay_ticks(const ReplayReadOptions& options, std::int64_t st
 // `seconds` (positive, finite: a UsageError otherwise) of simulated time in whole ticks of the step.
 std::uint64_t max_ticks_of_seconds(double seconds, std::int64_t step_ns);
 
+// One tick with something to apply.
 struct ReplayTick {
   std::uint64_t tick = 0;
-  std::uint64_t skipped_before = 0;  // ticks tick-skipped_before .. tick-1 never ran
-  std::uint32_t first_frame = 0;     // into ReplayInput::frames
-  std::uint32_t frame_count = 0;
+  std::uint64_t skipped_before = 0;     // ticks tick-skipped_before .. tick-1 never ran
   std::optional<TimingFigures> timing;  // set_timing() before this tick
+  std::vector<can::TimedFrame> frames;  // applied in this tick, in order
+};
+
+// The most frames a replay applies in one tick. The live loop drains at most 4096 a tick (all buses;
+// a 1 Mbit/s bus carries about 9 in 1 ms): a recording's tick with more, or a plain log with more
+// stamped within one step (a log without real time stamps), is refused at the line. It bounds what a
+// tick holds, and so the memory of a replay.
+inline constexpr std::size_t max_replay_frames_per_tick = 65536;
+
+// The ticks of an input with something to apply, strictly ascending, one at a time.
+class ReplayTickReader {
+ public:
+  virtual ~ReplayTickReader() = default;
+  // The next one into `tick` (its vectors reused), or false after the last.
+  virtual bool next(ReplayTick& tick) = 0;
+};
+
+// Where an input's ticks come from: each walk over them opens a reader of its own.
+class ReplayTickSource {
+ public:
+  virtual ~ReplayTickSource() = default;
+  virtual std::unique_ptr<ReplayTickReader> open() const = 0;
+};
+
+// Ticks held in memory: an input a program makes (tests, fuzzers), not a file.
+class ReplayTickList final : public ReplayTickSource {
+ public:
+  explicit ReplayTickList(std::vector<ReplayTick> ticks) : ticks_(std::move(ticks)) {}
+  std::unique_ptr<ReplayTickReader> open() const override;
+
+ private:
+  std::vector<ReplayTick> ticks_;
 };
 
 // The lines --lenient left out: every one counted, the first max_listed kept with where and why. A log
@@ -91,13 +126,13 @@ struct SkippedLines {
 };
 
 struct ReplayInput {
-  ReplayFrames frames;              // every frame applied, in order
-  std::vector<ReplayTick> ticks;    // the ticks with something to apply, strictly ascending
-  std::uint64_t last_tick = 0;      // ticks 0 .. last_tick run (except the skipped ones)
-  bool finish = true;               // finish() after the last tick (the recording has its frames)
-  std::uint64_t finish_frames = 0;  // recordings: how many lines at the end of output.log finish() sent
-  bool ended = true;                // recordings: ticks.log has its END record
-  can::CandumpTimestamp start;      // simulated time 0 (output stamps: start + tick * step)
+  std::shared_ptr<const ReplayTickSource> ticks;  // read again by each walk; the first pass kept none
+  std::uint64_t frame_count = 0;                  // frames applied, in all the ticks
+  std::uint64_t last_tick = 0;                    // ticks 0 .. last_tick run (except the skipped ones)
+  bool finish = true;                             // finish() after the last tick (the recording has its frames)
+  std::uint64_t finish_frames = 0;                // recordings: how many lines at the end of output.log finish() sent
+  bool ended = true;                              // recordings: ticks.log has its END record
+  can::CandumpTimestamp start;                    // simulated time 0 (output stamps: start + tick * step)
   std::int64_t step_ns = 0;
   std::vector<std::string> interfaces;  // by channel, for the output log lines
   SkippedLines skipped;                 // lenient: the lines left out, with their file:line and why
@@ -114,6 +149,8 @@ inline constexpr std::size_t max_ticks_log_line_bytes = 1024;
 // the bus with that interface; nullopt when none has it.
 std::optional<can::Channel> channel_of_interface(std::span<const std::string> interfaces, std::string_view interface);
 
+// The first pass over a recording or a plain log; the files are read again by each walk, so they must
+// stay as they are until the replay ends, and `database` must outlive the input.
 ReplayInput read_recording_input(const std::filesystem::path& directory, const RecordingConfig& config,
                                  const ReplayReadOptions& options);
 ReplayInput read_plain_log(const std::filesystem::path& log, const dbc::Database& database, std::int64_t step_ns,

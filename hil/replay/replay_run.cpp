@@ -415,7 +415,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
       .quantity("simulated_s", "simulated", simulated, "s", 3)
       .quantity("elapsed_s", "wall clock", elapsed, "s", 3)
       .quantity("real_time_factor", "real-time factor", elapsed > 0 ? simulated / elapsed : 0.0, "", 0)
-      .count("frames_received", "frames received", input.frames.size())
+      .count("frames_received", "frames received", input.frame_count)
       .count("frames_sent", "sent", run.frames_sent);
   add_model_section(summary, *session);
   add_scenario_section(summary, *session);

@@ -8,12 +8,14 @@
 // input.ticks with no frame. The ticks a recording skipped (ReplayTick::skipped_before, loop overruns)
 // are passed over: when the walk reaches the first of them it goes on with the entry's tick, and that
 // step says how many it passed over. An entry beyond input.last_tick is not reached (unless a skip
-// leads to it, which a recording that reads without error never has).
+// leads to it, which a recording that reads without error never has). The entries are read as the
+// walk reaches them (input.ticks->open()), one ahead: a walk holds two ticks' frames, not the input's.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
-#include <vector>
+#include <utility>
 
 #include "can/timed_frame.hpp"
 #include "hil/replay/replay_input.hpp"
@@ -27,29 +29,34 @@ class TickWalk {
     std::uint64_t tick = 0;
     std::uint64_t skipped_before = 0;         // ticks tick - skipped_before .. tick - 1 were passed over
     std::span<const can::TimedFrame> frames;  // applied in this tick, in order; valid until the next next()
-    const ReplayTick* entry = nullptr;        // this tick's entry in input.ticks (its timing), if any
+    const ReplayTick* entry = nullptr;        // this tick's entry (its timing), if any; valid as long
   };
 
-  // The walk must not outlive `input`.
-  explicit TickWalk(const ReplayInput& input) : input_(input) {}
+  // Throws what the input's reader throws (ReplayError: a file that changed since the first pass).
+  explicit TickWalk(const ReplayInput& input)
+      : last_tick_(input.last_tick), reader_(input.ticks ? input.ticks->open() : nullptr) {
+    read_ahead();
+  }
 
   // The next tick that runs, or nothing once input.last_tick has run.
   std::optional<Step> next() {
-    if (tick_ > input_.last_tick) return std::nullopt;
+    if (tick_ > last_tick_) return std::nullopt;
     Step step;
     step.tick = tick_;
-    if (next_entry_ < input_.ticks.size()) {
-      const ReplayTick& entry = input_.ticks[next_entry_];
-      if (entry.skipped_before != 0 && tick_ + entry.skipped_before == entry.tick) {
-        step.tick = entry.tick;
-        step.skipped_before = entry.skipped_before;
+    if (has_ahead_) {
+      if (ahead_.skipped_before != 0 && tick_ + ahead_.skipped_before == ahead_.tick) {
+        step.tick = ahead_.tick;
+        step.skipped_before = ahead_.skipped_before;
       }
-      if (entry.tick == step.tick) {
-        frames_.clear();
-        input_.frames.append_to(frames_, entry.first_frame, entry.frame_count);
-        step.frames = frames_;
-        step.entry = &entry;
-        ++next_entry_;
+      if (ahead_.tick == step.tick) {
+        std::swap(current_, ahead_);
+        step.frames = current_.frames;
+        step.entry = &current_;
+        if (step.tick < last_tick_) {
+          read_ahead();
+        } else {
+          has_ahead_ = false;
+        }
       }
     }
     tick_ = step.tick + 1;
@@ -57,10 +64,14 @@ class TickWalk {
   }
 
  private:
-  const ReplayInput& input_;
-  std::vector<can::TimedFrame> frames_;  // the step's, out of the input's compact store
-  std::size_t next_entry_ = 0;           // into input.ticks: the first entry not yet applied
-  std::uint64_t tick_ = 0;               // the tick the walk is at
+  void read_ahead() { has_ahead_ = reader_ != nullptr && reader_->next(ahead_); }
+
+  std::uint64_t last_tick_ = 0;
+  std::unique_ptr<ReplayTickReader> reader_;
+  ReplayTick current_;  // the entry of the step handed out last
+  ReplayTick ahead_;    // the next entry, not yet reached
+  bool has_ahead_ = false;
+  std::uint64_t tick_ = 0;  // the tick the walk is at
 };
 
 }  // namespace hilemu::hil

@@ -4,7 +4,7 @@
 //
 //   BM_ReplayShippedDrive        the whole replay: read and check the log, run 60 000 ticks,
 //                                format the output log (in memory; the file write is not included)
-//   BM_ReplayTicksOnly           the ticks alone (the log read once before), for the split
+//   BM_ReplayTicksOnly           the ticks with the walk's read of the log (its first pass done before), for the split
 //   BM_ReadShippedDrive          reading and checking the log alone
 //   BM_FormatOutputLog           formatting the 36 597 output lines alone
 
@@ -74,7 +74,7 @@ void BM_ReadShippedDrive(benchmark::State& state) {
   const Setup& setup = shipped_setup();
   for (auto _ : state) {
     const ReplayInput input = read_plain_log(drive_log(), *setup.database, step_ns, {});
-    benchmark::DoNotOptimize(input.frames.size());
+    benchmark::DoNotOptimize(input.frame_count);
   }
 }
 BENCHMARK(BM_ReadShippedDrive)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -20,6 +20,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -120,10 +121,7 @@ void replay(std::uint8_t flags, std::string_view log) {
   std::ostringstream text;
   const auto writer = can::open_frame_log_writer(text, "output log", "candump");
   hil::write_output_record(*writer, {input.last_tick, {}, 0, true, 0}, input.start, step_ns, input.interfaces);
-  if (input.last_tick > run_ticks) {
-    input.last_tick = run_ticks;
-    while (!input.ticks.empty() && input.ticks.back().tick > run_ticks) input.ticks.pop_back();
-  }
+  input.last_tick = std::min(input.last_tick, run_ticks);  // the walk reaches no tick beyond it
   (void)hil::run_replay(*session, input, [&](const hil::OutputRecord& output) {
     hil::write_output_record(*writer, output, input.start, step_ns, input.interfaces);
     if (text.tellp() > 1 << 16) text.str({});

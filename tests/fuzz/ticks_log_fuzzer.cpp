@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -71,13 +73,20 @@ void check_records(std::string_view text) {
 }
 
 void check_input(const hil::ReplayInput& input, bool lenient) {
-  for (std::size_t index = 0; index < input.ticks.size(); ++index) {
-    const hil::ReplayTick& tick = input.ticks[index];
-    if (index > 0 && tick.tick <= input.ticks[index - 1].tick) __builtin_trap();
-    if (std::uint64_t{tick.first_frame} + tick.frame_count > input.frames.size()) __builtin_trap();
+  // The walk's second pass over the unchanged files gives what the first counted, in ascending ticks.
+  const std::unique_ptr<hil::ReplayTickReader> reader = input.ticks->open();
+  hil::ReplayTick tick;
+  std::optional<std::uint64_t> previous;
+  std::uint64_t frames = 0;
+  while (reader->next(tick)) {
+    if (previous && tick.tick <= *previous) __builtin_trap();
     if (tick.skipped_before > tick.tick) __builtin_trap();
+    if (tick.frames.size() > hil::max_replay_frames_per_tick) __builtin_trap();
+    previous = tick.tick;
+    frames += tick.frames.size();
   }
-  if (!lenient && !input.ticks.empty() && input.ticks.back().tick > input.last_tick) __builtin_trap();
+  if (frames != input.frame_count) __builtin_trap();
+  if (!lenient && previous && *previous > input.last_tick) __builtin_trap();
   // Every output stamp of the replay must exist (start + tick * step, issue 10 point 9).
   if (!hil::simulated_time_ns(input.start, input.step_ns, input.last_tick)) __builtin_trap();
 }

@@ -2,15 +2,21 @@
 // every kind of bad input reported with file:line[:column], stopping at the first problem or,
 // lenient, skipping and listing each one, and the walk over the ticks a ReplayInput runs.
 
+#include <malloc.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <optional>
+#include <fstream>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "can/candump_format.hpp"
@@ -52,6 +58,14 @@ std::string recording_error_of(const std::filesystem::path& directory, const Rec
   return "(no error)";
 }
 
+// The ticks of an input as a walk reads them (the files again, after the first pass).
+std::vector<ReplayTick> ticks_of(const ReplayInput& input) {
+  std::vector<ReplayTick> ticks;
+  const std::unique_ptr<ReplayTickReader> reader = input.ticks->open();
+  for (ReplayTick tick; reader->next(tick);) ticks.push_back(tick);
+  return ticks;
+}
+
 TEST(PlainLog, AFrameStampedInTheStepBeforeTickNsDeadlineIsAppliedInTickN) {
   ScratchDirectory directory("plain-ticks");
   const auto log = directory / "in.log";
@@ -60,13 +74,15 @@ TEST(PlainLog, AFrameStampedInTheStepBeforeTickNsDeadlineIsAppliedInTickN) {
                                line("1700000000.251000", steering(2)) + line("1700000000.251001", steering(3)) +
                                line("1700000000.253999", steering(4)));
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, {});
-  ASSERT_EQ(input.ticks.size(), 4U);
-  EXPECT_EQ(input.ticks[0].tick, 0U);  // the first frame defines t(0)
-  EXPECT_EQ(input.ticks[0].frame_count, 1U);
-  EXPECT_EQ(input.ticks[1].tick, 1U);  // 0.5 ms and exactly 1 ms: (t(0), t(1)]
-  EXPECT_EQ(input.ticks[1].frame_count, 2U);
-  EXPECT_EQ(input.ticks[2].tick, 2U);  // 1.001 ms: (t(1), t(2)]
-  EXPECT_EQ(input.ticks[3].tick, 4U);  // 3.999 ms: (t(3), t(4)]
+  const std::vector<ReplayTick> ticks = ticks_of(input);
+  ASSERT_EQ(ticks.size(), 4U);
+  EXPECT_EQ(ticks[0].tick, 0U);  // the first frame defines t(0)
+  EXPECT_EQ(ticks[0].frames.size(), 1U);
+  EXPECT_EQ(ticks[1].tick, 1U);  // 0.5 ms and exactly 1 ms: (t(0), t(1)]
+  EXPECT_EQ(ticks[1].frames.size(), 2U);
+  EXPECT_EQ(ticks[2].tick, 2U);  // 1.001 ms: (t(1), t(2)]
+  EXPECT_EQ(ticks[3].tick, 4U);  // 3.999 ms: (t(3), t(4)]
+  EXPECT_EQ(input.frame_count, 5U);
   EXPECT_EQ(input.last_tick, 4U) << "the replay ends with the tick of the last frame";
   EXPECT_EQ(can::format_timestamp(input.start), "1700000000.250000");
   EXPECT_EQ(input.interfaces, std::vector<std::string>{"vcan0"});
@@ -102,7 +118,7 @@ TEST(PlainLog, IdsNotInTheDatabaseAndWrongLengthsAreErrorsUnlessTheyAreToBeFedAs
   ReplayReadOptions feed;
   feed.accept_invalid_frames = true;
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, feed);
-  EXPECT_EQ(input.frames.size(), 3U) << "the session sees them, counts them as unknown id and wrong length";
+  EXPECT_EQ(input.frame_count, 3U) << "the session sees them, counts them as unknown id and wrong length";
 }
 
 TEST(PlainLog, TimestampsGoingBackwardsAreAnError) {
@@ -129,7 +145,7 @@ TEST(PlainLog, LenientSkipsEveryBadLineReportsEachWithItsNumberAndReplaysTheRest
   EXPECT_NE(input.skipped.listed[0].find("in.log:2:"), std::string::npos) << input.skipped.listed[0];
   EXPECT_NE(input.skipped.listed[1].find("in.log:3:"), std::string::npos) << input.skipped.listed[1];
   EXPECT_NE(input.skipped.listed[2].find("in.log:5:"), std::string::npos) << input.skipped.listed[2];
-  EXPECT_EQ(input.frames.size(), 3U);
+  EXPECT_EQ(input.frame_count, 3U);
   EXPECT_EQ(input.last_tick, 3U);
 }
 
@@ -149,7 +165,7 @@ TEST(PlainLog, LenientCountsEveryBadLineButListsOnlyTheFirstThousand) {
   ASSERT_EQ(input.skipped.listed.size(), SkippedLines::max_listed);
   EXPECT_NE(input.skipped.listed.front().find("in.log:2:"), std::string::npos) << input.skipped.listed.front();
   EXPECT_NE(input.skipped.listed.back().find("in.log:1001:"), std::string::npos) << input.skipped.listed.back();
-  EXPECT_EQ(input.frames.size(), 2U) << "the good lines around them are replayed";
+  EXPECT_EQ(input.frame_count, 2U) << "the good lines around them are replayed";
 
   const testing::CommandResult replay = testing::run_hilemu("replay --lenient '" + log.string() + "' --out /dev/null");
   EXPECT_EQ(replay.status, 0) << replay.output;
@@ -175,7 +191,7 @@ TEST(PlainLog, FramesSpanningMoreThanTheLimitAreALocatedErrorFoundWithoutAllocat
   ReplayReadOptions lenient;
   lenient.lenient = true;
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
-  EXPECT_EQ(input.frames.size(), 1U);
+  EXPECT_EQ(input.frame_count, 1U);
   EXPECT_EQ(input.last_tick, 0U);
   ASSERT_EQ(input.skipped.count, 1U);
   EXPECT_NE(input.skipped.listed.at(0).find("in.log:2:2: error: this frame is at tick"), std::string::npos)
@@ -220,7 +236,7 @@ TEST(PlainLog, AnInterfaceNameTheKernelWouldRefuseIsALocatedError) {
   ReplayReadOptions lenient;
   lenient.lenient = true;
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
-  EXPECT_EQ(input.frames.size(), 1U);
+  EXPECT_EQ(input.frame_count, 1U);
   EXPECT_EQ(input.interfaces, std::vector<std::string>{"vcan0"});
   // 3 bytes the kernel takes, but `(t) a#b 100#...` is no candump -l line the writer would write.
   testing::write_file(log, "(1700000000.001000) a#b " + can::format_cansend_frame(steering(1)) + "\n");
@@ -352,7 +368,7 @@ TEST(RecordingInput, ATicksLogThatDoesNotMatchItsInputLogIsAnErrorNamingBothFile
   lenient.lenient = true;
   const ReplayInput input = read_recording_input(directory.path(), config, lenient);
   EXPECT_FALSE(input.ended);
-  EXPECT_EQ(input.frames.size(), 1U);
+  EXPECT_EQ(input.frame_count, 1U);
 }
 
 // ticks.log is read line by line, not whole: a line longer than any record (a file without line ends,
@@ -374,7 +390,7 @@ TEST(RecordingInput, ATicksLogLineLongerThanAnyRecordIsRefusedAtItsLineNotReadWh
   EXPECT_EQ(input.skipped.count, 1U);
   EXPECT_TRUE(input.ended) << "the END after the long line is read";
   EXPECT_EQ(input.last_tick, 9U);
-  EXPECT_EQ(input.frames.size(), 1U);
+  EXPECT_EQ(input.frame_count, 1U);
 }
 
 TEST(RecordingInput, ATickBeyondTheSpanLimitIsALocatedError) {
@@ -479,70 +495,156 @@ TEST(TimeStamps, APlainLogWhoseLastTickIsPast2262IsALocatedErrorNotNegativeStamp
       << error;
 }
 
-// The input frames are held compactly (40 bytes a classic frame instead of 112): each comes back as it
-// went in, every identity flag, an FD payload of 64 bytes, an empty one, the channel and the stamps;
-// a frame with a live-only clock is refused rather than returned without it.
-TEST(ReplayFrames, EachFrameComesBackAsItWentIn) {
-  std::vector<can::TimedFrame> frames(4);
-  frames[0].frame.id = 0x123;
-  frames[0].frame.length = 8;
-  for (std::uint8_t i = 0; i < 8; ++i) frames[0].frame.data[i] = static_cast<std::uint8_t>(0xA0 + i);
-  frames[0].time = std::chrono::nanoseconds(1'700'000'000'000'000'123);
-  frames[0].timestamp_source = can::TimestampSource::log;
-  frames[1].frame.id = 0x1ABCDEF0;
-  frames[1].frame.extended = true;
-  frames[1].frame.fd = true;
-  frames[1].frame.bitrate_switch = true;
-  frames[1].frame.length = 64;
-  for (std::uint8_t i = 0; i < 64; ++i) frames[1].frame.data[i] = static_cast<std::uint8_t>(255 - i);
-  frames[1].channel = 3;
-  frames[1].error_state_indicator = true;
-  frames[1].origin = can::FrameOrigin::local;
-  frames[1].direction = can::Direction::transmit;
-  frames[1].time = std::chrono::nanoseconds(-5);
-  frames[2].frame.id = 0x7FF;
-  frames[2].frame.remote = true;
-  frames[2].frame.length = 0;
-  frames[2].timestamp_source = can::TimestampSource::simulated;
-  frames[3].frame.id = 0x20000004;
-  frames[3].error_frame = true;
-  frames[3].frame.length = 8;
-  frames[3].frame.data[1] = 0x04;
-  ReplayFrames store;
-  for (const can::TimedFrame& frame : frames) store.push_back(frame);
-  ASSERT_EQ(store.size(), frames.size());
-  const auto same = [](const can::TimedFrame& a, const can::TimedFrame& b) {
-    return a.frame == b.frame && a.channel == b.channel && a.time == b.time &&
-           a.timestamp_source == b.timestamp_source && a.origin == b.origin && a.direction == b.direction &&
-           a.error_state_indicator == b.error_state_indicator && a.error_frame == b.error_frame &&
-           b.monotonic_time.count() == 0 && b.hardware_time.count() == 0;
+// The walk reads the input's files again (the first pass kept no frame): a log changed in between is
+// refused at the block of ticks that differs, before any tick of it is applied, and so is one cut
+// short; an unchanged one gives every tick the first pass counted.
+TEST(PlainLog, ALogChangedBetweenTheFirstPassAndTheWalkIsRefusedAtTheBlockThatDiffers) {
+  ScratchDirectory directory("plain-changed");
+  const auto log = directory / "in.log";
+  const auto write_log = [&log](std::uint64_t changed_tick, std::uint64_t ticks) {
+    std::string text;
+    for (std::uint64_t tick = 0; tick < ticks; ++tick) {
+      text += line(fmt::format("{}.{:06}", 1'700'000'000 + tick / 1000, tick % 1000 * 1000),
+                   steering(tick == changed_tick ? 9 : tick % 16));
+    }
+    testing::write_file(log, text);
   };
-  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_TRUE(same(frames[i], store[i])) << "frame " << i;
-  std::vector<can::TimedFrame> out;
-  store.append_to(out, 1, 2);
-  ASSERT_EQ(out.size(), 2U);
-  EXPECT_TRUE(same(frames[1], out[0]));
-  EXPECT_TRUE(same(frames[2], out[1]));
+  write_log(99999, 3000);
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, {});
+  EXPECT_EQ(input.frame_count, 3000U);
+  EXPECT_EQ(ticks_of(input).size(), 3000U) << "unchanged: every tick again";
 
-  can::TimedFrame live = frames[0];
-  live.monotonic_time = std::chrono::nanoseconds(1);
-  EXPECT_THROW(store.push_back(live), std::invalid_argument);
-  EXPECT_EQ(store.size(), frames.size());
+  write_log(2500, 3000);  // the third block of 1024 ticks: 2048 .. 2999
+  const std::unique_ptr<ReplayTickReader> reader = input.ticks->open();
+  ReplayTick tick;
+  std::uint64_t handed_out = 0;
+  try {
+    while (reader->next(tick)) ++handed_out;
+    ADD_FAILURE() << "no error";
+  } catch (const ReplayError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("in.log: error: the input changed while it was replayed: ticks 2048 to 2999 are not those "
+                        "read first"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(handed_out, 2048U) << "the blocks before it, none of it";
+
+  write_log(99999, 1000);
+  try {
+    ticks_of(input);
+    ADD_FAILURE() << "no error for a log cut short";
+  } catch (const ReplayError& error) {
+    EXPECT_NE(std::string(error.what()).find("the input changed while it was replayed"), std::string::npos)
+        << error.what();
+  }
+}
+
+// More frames in one tick than any bus carries (the live loop drains at most 4096 a tick) are no
+// drive: a log whose stamps are all equal is refused at the frame past the limit, not held whole.
+TEST(PlainLog, MoreFramesStampedWithinOneTickThanAReplayAppliesIsALocatedError) {
+  ScratchDirectory directory("plain-burst");
+  const auto log = directory / "in.log";
+  std::string text;
+  for (std::size_t index = 0; index <= max_replay_frames_per_tick; ++index) {
+    text += line("1700000000.000000", steering(index % 16));
+  }
+  text += line("1700000000.001000", steering(0));
+  testing::write_file(log, text);
+  EXPECT_NE(error_of(log).find("in.log:65537:2: error: more than 65536 frames stamped within tick 0"),
+            std::string::npos)
+      << error_of(log);
+  ReplayReadOptions lenient;
+  lenient.lenient = true;
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
+  EXPECT_EQ(input.skipped.count, 1U);
+  EXPECT_EQ(input.frame_count, max_replay_frames_per_tick + 1);
+  const std::vector<ReplayTick> ticks = ticks_of(input);
+  ASSERT_EQ(ticks.size(), 2U);
+  EXPECT_EQ(ticks[0].frames.size(), max_replay_frames_per_tick);
+}
+
+TEST(RecordingInput, ATickApplyingMoreFramesThanAReplayTakesIsAnErrorAndTheRecordsAfterItKeepTheirFrames) {
+  ScratchDirectory directory("recording-burst");
+  const RecordingConfig config = make_recording_config(load_setup({}), {"vcan0"});
+  testing::write_file(directory / "config.toml", format_config(config));
+  std::string frames;
+  for (std::size_t index = 0; index <= max_replay_frames_per_tick; ++index) {
+    frames += line("1700000000.000000", steering(index % 16));
+  }
+  frames += line("1700000000.002000", steering(5));
+  testing::write_file(directory / "input.log", frames);
+  testing::write_file(directory / "ticks.log", fmt::format("START 1700000000.000000 1000000\nR 0 {}\nR 2 1\nEND 3 0\n",
+                                                           max_replay_frames_per_tick + 1));
+  EXPECT_NE(
+      recording_error_of(directory.path(), config)
+          .find("ticks.log:2: error: tick 0 applies 65537 frames, more than the 65536 a replay takes in one tick"),
+      std::string::npos)
+      << recording_error_of(directory.path(), config);
+  ReplayReadOptions lenient;
+  lenient.lenient = true;
+  const ReplayInput input = read_recording_input(directory.path(), config, lenient);
+  const std::vector<ReplayTick> ticks = ticks_of(input);
+  ASSERT_EQ(ticks.size(), 2U);
+  EXPECT_TRUE(ticks[0].frames.empty());
+  ASSERT_EQ(ticks[1].frames.size(), 1U);
+  EXPECT_EQ(ticks[1].frames[0].frame, steering(5)) << "the next record takes its own frame, not one of the burst";
+}
+
+// The first pass keeps no frame and the walk a block of ticks at a time: replaying a long log costs
+// the same memory as a short one. 200 000 frames (40 bytes each in the compact store that held them
+// before, 8 MB; 22 MB as TimedFrames) through the first pass and a walk grow the heap by less than
+// 2 MiB.
+TEST(PlainLog, ALongLogIsReadAndWalkedInMemoryThatDoesNotGrowWithIt) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "ASan's allocator does not report through mallinfo2";
+#else
+  ScratchDirectory directory("plain-long");
+  const auto log = directory / "in.log";
+  {
+    std::ofstream out(log, std::ios::binary);
+    for (std::uint64_t tick = 0; tick < 200'000; ++tick) {
+      out << line(fmt::format("{}.{:06}", 1'700'000'000 + tick / 1000, tick % 1000 * 1000), steering(tick % 16));
+    }
+  }
+  const std::size_t before = mallinfo2().uordblks;
+  std::size_t peak = before;
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, {});
+  peak = std::max(peak, mallinfo2().uordblks);
+  EXPECT_EQ(input.frame_count, 200'000U);
+  TickWalk walk(input);
+  std::uint64_t frames = 0;
+  while (const std::optional<TickWalk::Step> step = walk.next()) {
+    frames += step->frames.size();
+    if (step->tick % 1000 == 0) peak = std::max(peak, mallinfo2().uordblks);
+  }
+  EXPECT_EQ(frames, 200'000U);
+  EXPECT_LT(peak - before, std::size_t{2} << 20);
+#endif
 }
 
 // A ReplayInput built by hand (frame ids 100, 101, ... in order) and the walk over it written out,
 // one step a word: "tick", "tick:[ids]" for the frames it applies, "+T" when it has timing figures,
 // "(skipped N)" for the ticks passed over before it.
-ReplayInput walk_input(std::uint64_t last_tick, std::vector<ReplayTick> ticks, std::uint32_t frames) {
-  ReplayInput input;
-  for (std::uint32_t index = 0; index < frames; ++index) {
-    can::TimedFrame frame;
-    frame.frame.id = 100 + index;
-    input.frames.push_back(frame);
+ReplayInput walk_input(std::uint64_t last_tick, std::vector<ReplayTick> ticks) {
+  std::uint32_t id = 100;
+  for (ReplayTick& tick : ticks) {
+    for (can::TimedFrame& frame : tick.frames) frame.frame.id = id++;
   }
-  input.ticks = std::move(ticks);
+  ReplayInput input;
+  input.ticks = std::make_shared<ReplayTickList>(std::move(ticks));
   input.last_tick = last_tick;
   return input;
+}
+
+// An entry of walk_input: its tick, the skip before it, timing figures or not, and how many frames.
+ReplayTick entry(std::uint64_t tick, std::uint64_t skipped_before, bool timing, std::size_t frames) {
+  ReplayTick made;
+  made.tick = tick;
+  made.skipped_before = skipped_before;
+  if (timing) made.timing = TimingFigures{};
+  made.frames.resize(frames);
+  return made;
 }
 
 std::string walked(const ReplayInput& input) {
@@ -568,8 +670,7 @@ std::string walked(const ReplayInput& input) {
 // next tick the walk happens to be at), the ticks between entries run empty, and so does the last
 // tick when no frame arrived in it (a recording ends at its END tick, a plain log at --duration).
 TEST(TickWalk, EachFrameIsAppliedInItsEntrysTickAndTheTicksBetweenEntriesAndTheLastTickRunEmpty) {
-  ReplayTick timed{3, 0, 1, 2, TimingFigures{}};
-  const ReplayInput input = walk_input(10, {{0, 0, 0, 1, {}}, timed, {5, 0, 3, 1, {}}}, 4);
+  const ReplayInput input = walk_input(10, {entry(0, 0, false, 1), entry(3, 0, true, 2), entry(5, 0, false, 1)});
   EXPECT_EQ(walked(input), "0:[100] 1 2 3:[101,102]+T 4 5:[103] 6 7 8 9 10");
 }
 
@@ -578,14 +679,14 @@ TEST(TickWalk, EachFrameIsAppliedInItsEntrysTickAndTheTicksBetweenEntriesAndTheL
 // (the model integrates through them, and scenario inputs gives them the inputs of the tick after).
 // An entry that is only a skip (no frame arrived in the tick after it) still runs that tick.
 TEST(TickWalk, SkippedTicksArePassedOverAndTheEntryAfterThemRunsWithItsFrames) {
-  const ReplayInput input = walk_input(12, {{2, 2, 0, 1, {}}, {7, 3, 1, 2, {}}, {10, 1, 3, 0, {}}}, 3);
+  const ReplayInput input = walk_input(12, {entry(2, 2, false, 1), entry(7, 3, false, 2), entry(10, 1, false, 0)});
   EXPECT_EQ(walked(input), "(skipped 2)2:[100] 3 (skipped 3)7:[101,102] 8 (skipped 1)10 11 12");
 }
 
 // An input with nothing to apply (a recording of an idle bus) still runs ticks 0 .. last_tick.
 TEST(TickWalk, AnInputWithoutEntriesRunsEveryTickUpToTheLastOne) {
-  EXPECT_EQ(walked(walk_input(3, {}, 0)), "0 1 2 3");
-  EXPECT_EQ(walked(walk_input(0, {}, 0)), "0");
+  EXPECT_EQ(walked(walk_input(3, {})), "0 1 2 3");
+  EXPECT_EQ(walked(walk_input(0, {})), "0");
 }
 
 }  // namespace
