@@ -204,6 +204,9 @@ class AscLogReader final : public FrameLogReader {
     record.text = line_.text;
     record.kind = FrameLogRecordKind::other;
     if (line_.too_long) {
+      // Events of other buses (an Ethernet packet, a J1939 transport message) can be long and are
+      // passed over as other events; a CAN frame's line cannot be.
+      if (!could_be_can_event(line_.start)) return true;
       return skip(record, lines_.max_length() + 1,
                   "the line is longer than " + std::to_string(lines_.max_length()) + " bytes: not an ASC trace?");
     }
@@ -216,6 +219,21 @@ class AscLogReader final : public FrameLogReader {
   }
 
  private:
+  // Whether a line beginning so is a CAN event: `<time> CANFD ...`, `<time> <channel> ErrorFrame`,
+  // `<time> <channel> <id> Rx|Tx ...`.
+  static bool could_be_can_event(std::string_view start) {
+    Words words(start);
+    const std::string_view time = words.next().text;
+    if (time.empty() || !is_digit(time.front())) return false;
+    const std::string_view second = words.next().text;
+    if (equal_ignoring_case(second, "CANFD")) return true;
+    if (second.empty() || !is_digit(second.front())) return false;
+    const std::string_view third = words.next().text;
+    if (equal_ignoring_case(third, "ErrorFrame")) return true;
+    const std::string_view direction = words.next().text;
+    return direction == "Rx" || direction == "Tx";
+  }
+
   bool skip(FrameLogRecord& record, std::uint64_t column, std::string problem) {
     record.kind = FrameLogRecordKind::skipped;
     record.location.column = column;
@@ -330,15 +348,17 @@ class AscLogReader final : public FrameLogReader {
     record.location.column = column;
   }
 
-  bool id(FrameLogRecord& record, const Words::Word& word) {
+  // `base`: the header's for a classic line; a CANFD line's id and bytes are hex whatever the header
+  // says (CANoe writes them so under `base dec`, and asc2log reads them so).
+  bool id(FrameLogRecord& record, const Words::Word& word, int base) {
     Frame& frame = record.entry.timed_frame.frame;
     std::string_view text = word.text;
     frame.extended = !text.empty() && (text.back() == 'x' || text.back() == 'X');
     if (frame.extended) text.remove_suffix(1);
-    const auto value = parse_number(text, base_, frame.extended ? 0x1FFFFFFFU : 0x7FFU);
+    const auto value = parse_number(text, base, frame.extended ? 0x1FFFFFFFU : 0x7FFU);
     if (!value) {
       skip(record, word.column,
-           "expected an identifier (" + std::string(base_ == 16 ? "hex" : "decimal") + ", 'x' after a 29-bit one), " +
+           "expected an identifier (" + std::string(base == 16 ? "hex" : "decimal") + ", 'x' after a 29-bit one), " +
                (frame.extended ? "up to 1FFFFFFF" : "up to 7FF"));
       return false;
     }
@@ -356,15 +376,15 @@ class AscLogReader final : public FrameLogReader {
     return true;
   }
 
-  bool data_bytes(FrameLogRecord& record, Words& words, std::size_t count) {
+  bool data_bytes(FrameLogRecord& record, Words& words, std::size_t count, int base) {
     Frame& frame = record.entry.timed_frame.frame;
     for (std::size_t i = 0; i < count; ++i) {
       const Words::Word byte = words.next();
-      const auto value = parse_number(byte.text, base_, 255);
+      const auto value = parse_number(byte.text, base, 255);
       if (!value) {
         skip(record, byte.column,
              "expected data byte " + std::to_string(i + 1) + " of " + std::to_string(count) + " (" +
-                 (base_ == 16 ? "hex" : "decimal") + ")");
+                 (base == 16 ? "hex" : "decimal") + ")");
         return false;
       }
       frame.data[i] = static_cast<std::uint8_t>(*value);
@@ -375,7 +395,7 @@ class AscLogReader final : public FrameLogReader {
   bool classic_frame(FrameLogRecord& record, Words& words) {
     FrameLogEntry& entry = record.entry;
     Frame& frame = entry.timed_frame.frame;
-    if (!id(record, words.next()) || !direction(record, words.next())) return true;
+    if (!id(record, words.next(), base_) || !direction(record, words.next())) return true;
     const Words::Word kind = words.next();
     const bool remote = kind.text == "r" || kind.text == "R";
     if (!remote && kind.text != "d" && kind.text != "D") {
@@ -383,8 +403,8 @@ class AscLogReader final : public FrameLogReader {
     }
     const Words::Word dlc_word = words.next();
     std::optional<std::uint64_t> dlc;
-    if (dlc_word.text.empty() && remote) {
-      dlc = 0;
+    if (remote && (dlc_word.text.empty() || dlc_word.text == "Length")) {
+      dlc = 0;  // a remote request without its DLC (CANoe: `Tx r Length = ...`)
     } else {
       dlc = parse_number(dlc_word.text, base_, 15);
       if (!dlc) return skip(record, dlc_word.column, "expected a DLC 0..15");
@@ -392,7 +412,7 @@ class AscLogReader final : public FrameLogReader {
     frame.remote = remote;
     frame.length = static_cast<std::uint8_t>(length_of_dlc(static_cast<unsigned>(*dlc), false));
     if (*dlc > 8) entry.classic_dlc = static_cast<std::uint8_t>(*dlc);
-    if (!remote && !data_bytes(record, words, frame.length)) return true;
+    if (!remote && !data_bytes(record, words, frame.length, base_)) return true;
     record.kind = FrameLogRecordKind::frame;
     return true;
   }
@@ -436,7 +456,7 @@ class AscLogReader final : public FrameLogReader {
       words.next();
       return error_frame(record, words);
     }
-    if (!id(record, words.next())) return true;
+    if (!id(record, words.next(), 16)) return true;
     Words::Word brs = words.next();
     if (brs.text != "0" && brs.text != "1") brs = words.next();  // the symbolic name came first
     const Words::Word esi = words.next();
@@ -450,28 +470,44 @@ class AscLogReader final : public FrameLogReader {
     if (!length || !is_valid_fd_length(*length)) {
       return skip(record, length_word.column, "expected a CAN FD data length (0..8, 12, 16, 20, 24, 32, 48, 64)");
     }
-    if (length_of_dlc(static_cast<unsigned>(*dlc), true) != *length) {
-      return skip(record, dlc_word.column,
-                  "DLC " + std::string(dlc_word.text) + " does not give " + std::to_string(*length) + " bytes");
-    }
     frame.length = static_cast<std::uint8_t>(*length);
-    if (!data_bytes(record, words, frame.length)) return true;
-    frame.fd = true;
-    frame.bitrate_switch = brs.text == "1";
-    entry.timed_frame.error_state_indicator = esi.text == "1";
+    if (!data_bytes(record, words, frame.length, 16)) return true;
+    const bool bitrate_switch = brs.text == "1";
+    const bool error_state_indicator = esi.text == "1";
     words.next();  // message duration
     words.next();  // message length in bits
     const Words::Word flags_word = words.next();
+    std::optional<std::uint64_t> flags;
     if (!flags_word.text.empty()) {
-      const auto flags = parse_number(flags_word.text, 16, 0xFFFFFFFFU);
+      flags = parse_number(flags_word.text, 16, 0xFFFFFFFFU);
       if (!flags) return skip(record, flags_word.column, "expected the flags word (hex)");
-      if ((*flags & 0x1000U) == 0) {  // EDL clear: a classic frame on a CAN FD channel
-        if (frame.length > 8 || frame.bitrate_switch || entry.timed_frame.error_state_indicator) {
-          return skip(record, flags_word.column, "a classic frame (EDL clear) with CAN FD length or flags");
-        }
-        frame.fd = false;
-        frame.remote = (*flags & 0x10U) != 0;
+    }
+    // EDL (flags bit 12) clear: a classic frame on a CAN FD channel, its DLC a classic one (9..15 are 8
+    // bytes) and, for a remote request (bit 4), the length it asks for with no bytes on the line; the
+    // BRS and ESI columns mean nothing for it (CANoe writes ESI 1 on such remote requests; asc2log
+    // passes over them too). A length over 8 is an FD frame whatever the flags (python-can writes
+    // 64-byte frames with flags 0).
+    if (flags && (*flags & 0x1000U) == 0 && *length <= 8) {
+      const std::size_t classic_length = length_of_dlc(static_cast<unsigned>(*dlc), false);
+      frame.remote = (*flags & 0x10U) != 0;
+      if (frame.remote && *length != 0) {
+        return skip(record, length_word.column, "a remote request (RTR flag) with data bytes");
       }
+      if (!frame.remote && classic_length != *length) {
+        return skip(record, dlc_word.column,
+                    "DLC " + std::string(dlc_word.text) + " does not give " + std::to_string(*length) + " bytes");
+      }
+      frame.length = static_cast<std::uint8_t>(classic_length);
+      if (*dlc > 8) entry.classic_dlc = static_cast<std::uint8_t>(*dlc);
+      frame.fd = false;
+    } else {
+      if (length_of_dlc(static_cast<unsigned>(*dlc), true) != *length) {
+        return skip(record, dlc_word.column,
+                    "DLC " + std::string(dlc_word.text) + " does not give " + std::to_string(*length) + " bytes");
+      }
+      frame.fd = true;
+      frame.bitrate_switch = bitrate_switch;
+      entry.timed_frame.error_state_indicator = error_state_indicator;
     }
     record.kind = FrameLogRecordKind::frame;
     return true;

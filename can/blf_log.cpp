@@ -44,8 +44,14 @@ constexpr unsigned max_channel_number = 65535;
 constexpr unsigned max_fd_channel_number = 255;  // CAN_FD_MESSAGE_64's channel is one byte
 constexpr std::string_view hilemu_prefix = "hilemu: ";
 // After it, a frame may be earlier than the one before: the order of the log hilemu was given (a
-// recording's input.log: each bus's frames as the loop took them), which a replay needs as it is.
+// recording's input.log: each bus's frames as the loop took them), which a replay needs as it is. For
+// other readers, which may expect time order; hilemu's reads every BLF in file order (python-can's
+// writer puts several buses' frames in the order they came, times going back).
 constexpr std::string_view times_may_go_back_text = "times may go back";
+// After it, a CAN_ERROR_EXT's id field holds SocketCAN error classes and its data the error's 8 bytes,
+// as hilemu writes them. Vector's tools put there the id and data of the frame that failed: without
+// the declaration an error frame is read as a plain bus error (class 0x80), as asc2log reads one.
+constexpr std::string_view socketcan_errors_text = "error frames as SocketCAN";
 constexpr std::uint64_t zlib_max_ratio = 1032;  // deflate expands a byte to at most this many
 
 std::uint16_t u16(const std::uint8_t* at) { return static_cast<std::uint16_t>(at[0] | (at[1] << 8)); }
@@ -431,7 +437,11 @@ class BlfLogReader final : public FrameLogReader {
       case can_error_ext: {
         if (too_short(32)) return;
         channel = u16(body);
-        error_frame(entry, u32(body + 16) & 0x1FFFFFFFU, body + 24);
+        if (socketcan_errors_) {
+          error_frame(entry, u32(body + 16) & 0x1FFFFFFFU, body + 24);
+        } else {
+          error_frame(entry, 0x80, nullptr);
+        }
         timed.direction = (u16(body + 20) & error_ext_transmit) != 0 ? Direction::transmit : Direction::receive;
         break;
       }
@@ -439,12 +449,6 @@ class BlfLogReader final : public FrameLogReader {
         return;
     }
     if (direction_unknown_) timed.direction = Direction::unknown;
-    if (previous_ && timed.time.count() < *previous_ && !times_may_go_back_) {
-      skip(record, "time goes backwards: " + std::to_string(timed.time.count()) + " ns, the frame before " +
-                       std::to_string(*previous_) + " ns (a BLF is in time order)");
-      return;
-    }
-    previous_ = timed.time.count();
     const auto named = names_.find(channel);
     entry.channel_name = named != names_.end() ? named->second : std::to_string(channel);
     record.kind = FrameLogRecordKind::frame;
@@ -506,7 +510,9 @@ class BlfLogReader final : public FrameLogReader {
     } else if (text == "direction known") {
       direction_unknown_ = false;
     } else if (text == times_may_go_back_text) {
-      times_may_go_back_ = true;
+      // every BLF is read in file order
+    } else if (text == socketcan_errors_text) {
+      socketcan_errors_ = true;
     } else if (text.starts_with("channel ")) {
       text.remove_prefix(8);
       const std::size_t is = text.find(" is ");
@@ -542,9 +548,8 @@ class BlfLogReader final : public FrameLogReader {
   std::vector<Chunk> chunks_;
   std::vector<std::uint8_t> compressed_;
   std::int64_t start_ = 0;
-  std::optional<std::int64_t> previous_;
   bool direction_unknown_ = false;
-  bool times_may_go_back_ = false;  // hilemu declared a log in the order it was given, not sorted
+  bool socketcan_errors_ = false;  // hilemu declared its CAN_ERROR_EXT objects (socketcan_errors_text)
   std::map<unsigned, std::string> names_;
 };
 
@@ -619,6 +624,10 @@ class BlfLogWriter final : public FrameLogWriter {
     last_ = time;
     const bool transmit = timed.direction == Direction::transmit;
     if (timed.error_frame) {
+      if (!socketcan_errors_) {
+        socketcan_errors_ = true;
+        add_text(std::string(hilemu_prefix) + std::string(socketcan_errors_text), offset);
+      }
       std::uint8_t* body = add_object(can_error_ext, 32, offset);
       put16(body, channel);
       body[10] = 8;  // DLC
@@ -799,6 +808,7 @@ class BlfLogWriter final : public FrameLogWriter {
   std::optional<std::int64_t> earliest_;  // before the first container is written
   std::optional<std::int64_t> latest_;
   bool times_may_go_back_ = false;  // declared (APP_TEXT) before the first entry earlier than the one before
+  bool socketcan_errors_ = false;   // declared (APP_TEXT) before the first error frame
   std::uint64_t object_count_ = 0;
   std::uint64_t uncompressed_size_ = 0;
   std::uint64_t file_size_ = 0;

@@ -115,7 +115,18 @@ void FrameLogWriter::write(const FrameLogEntry& entry) {
     }
     name = *known;
   }
-  write_entry(entry, name);
+  const Frame& frame = entry.timed_frame.frame;
+  if (entry.timed_frame.error_frame && frame.length < Frame::max_classic_length && !frame.fd && !frame.remote) {
+    // An error frame is 8 bytes (CAN_ERR_DLC); python-can's candump writer leaves out the zero ones
+    // (`20000080#`). The bytes not given are zero, as they are on the bus.
+    FrameLogEntry padded = entry;
+    Frame& bytes = padded.timed_frame.frame;
+    std::fill(bytes.data.begin() + bytes.length, bytes.data.begin() + Frame::max_classic_length, std::uint8_t{0});
+    bytes.length = Frame::max_classic_length;
+    write_entry(padded, name);
+  } else {
+    write_entry(entry, name);
+  }
   ++entries_written_;
 }
 

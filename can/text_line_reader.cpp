@@ -24,6 +24,7 @@ bool TextLineReader::next(Line& line) {
     line.too_long = true;
     line.terminated = !input_.eof();
     line.text = {};
+    line.start = std::string_view(buffer_.data(), max_length_);
     return true;
   }
   line.terminated = !input_.eof();
@@ -32,9 +33,11 @@ bool TextLineReader::next(Line& line) {
   if (length > max_length_) {
     line.too_long = true;
     line.text = {};
+    line.start = std::string_view(buffer_.data(), max_length_);
     return true;
   }
   line.text = std::string_view(buffer_.data(), length);
+  line.start = {};
   return true;
 }
 

@@ -19,6 +19,7 @@ class TextLineReader {
     std::uint64_t byte_offset = 0;  // of the line's first byte in the input
     bool terminated = true;         // false for a last line without a line end
     bool too_long = false;          // longer than max_length bytes: not kept
+    std::string_view start;         // too_long: its first max_length bytes (what kind of line it is)
   };
 
   TextLineReader(std::istream& input, std::size_t max_length);

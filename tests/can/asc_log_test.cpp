@@ -56,7 +56,7 @@ TEST(AscFrameLog, ReadsACanoeTraceWithExactTimes) {
       "   0.001000 1  291             Rx   d 4 222 173 190 239  Length = 240000 BitCount = 124 ID = 291\n"
       "   0.000001 2  Statistic: D 0 R 0 XD 0 XR 0 E 0 O 0 B 0.00%\n"
       "   0.000500 2  1234567x        Tx   r 8\n"
-      "   0.000000 CANFD   1 Rx        801  EngineData                       1 1 9 12 0 1 2 3 4 5 6 7 8 9 10 11"
+      "   0.000000 CANFD   1 Rx        321  EngineData                       1 1 9 12 0 1 2 3 4 5 6 7 8 9 a b"
       "   130000  130    3000 0 0 0 0 0\n"
       "   0.000002 1  ErrorFrame ECC: 10100010\n"
       "End TriggerBlock\n";
@@ -75,6 +75,7 @@ TEST(AscFrameLog, ReadsACanoeTraceWithExactTimes) {
   EXPECT_EQ(entries[1].timed_frame.direction, Direction::transmit);
   EXPECT_EQ(entries[1].channel_name, "2");
   EXPECT_TRUE(entries[2].timed_frame.frame.fd);
+  EXPECT_EQ(entries[2].timed_frame.frame.id, 0x321U) << "a CANFD line is hex under base dec too";
   EXPECT_TRUE(entries[2].timed_frame.frame.bitrate_switch);
   EXPECT_TRUE(entries[2].timed_frame.error_state_indicator);
   EXPECT_EQ(entries[2].timed_frame.frame.length, 12U);
@@ -96,14 +97,95 @@ TEST(AscFrameLog, GermanDatesAndAFdLineWithEdlClearAreRead) {
   EXPECT_EQ(entries[0].channel_name, "3");
 }
 
+// CANoe writes the id and the bytes of a CANFD line in hex whatever the header's base (a CANoe 11
+// trace under `base dec`: decimal classic lines, hex CANFD lines), and asc2log reads them so; read in
+// decimal, "fc" would be refused and "10 20" taken for 0x0A 0x14, silently.
+TEST(AscFrameLog, ACanfdLineIsHexUnderBaseDecWhereTheClassicLinesAreDecimal) {
+  const std::string trace =
+      "date Mon Jun 4 12:04:42.117 pm 2018\n"
+      "base dec  timestamps absolute\n"
+      "   1.000000 5  469744131x      Rx   d 2 135 129  Length = 273726 BitCount = 141 ID = 469744131x\n"
+      "   1.000100 CANFD   2 Rx         fc  ESC_51                           1 0 2  2 10 ce   299015  524   "
+      "323000 c81a7d76 50a00150\n";
+  const std::vector<FrameLogEntry> entries = entries_of(trace);
+  ASSERT_EQ(entries.size(), 2U);
+  EXPECT_EQ(entries[0].timed_frame.frame.id, 469744131U);
+  EXPECT_EQ(entries[0].timed_frame.frame.data[0], 135U);
+  EXPECT_EQ(entries[1].timed_frame.frame.id, 0xFCU);
+  EXPECT_TRUE(entries[1].timed_frame.frame.fd) << "flags 0x323000: EDL set";
+  EXPECT_EQ(entries[1].timed_frame.frame.data[0], 0x10U);
+  EXPECT_EQ(entries[1].timed_frame.frame.data[1], 0xCEU);
+}
+
+// A CANFD line with EDL (flags bit 12) clear is a classic frame: its DLC is a classic one (d gives 8
+// bytes, kept as the frame's DLC), a remote request (bit 4) has length 0 on the line and asks for its
+// DLC's bytes, and the BRS/ESI columns mean nothing (CANoe writes ESI 1 on such a request). A length
+// over 8 is FD whatever the flags. A classic remote line may lack its DLC before the trailer.
+TEST(AscFrameLog, ClassicFramesInCanfdLinesAndARemoteRequestWithoutItsDlcAreRead) {
+  const std::string trace =
+      "date Sam Sep 30 15:06:13.191 2017\n"
+      "base hex  timestamps absolute\n"
+      "   1.000000 CANFD   1 Rx        123                                   0 0 d  8 01 02 03 04 05 06 07 08   "
+      "104812  132   0 a800f6c9\n"
+      "   1.100000 CANFD   3 Tx     50005x                                0 1 5 0 140000 73 200050 7a60\n"
+      "   1.200000 CANFD   4 Rx        4EE                                   0 1 f 64" +
+      [] {
+        std::string bytes;
+        for (int i = 0; i < 64; ++i) bytes += " 00";
+        return bytes;
+      }() +
+      "  0 0 0\n"
+      "   2.520002 3 200 Tx r Length = 1704000 BitCount = 145 ID = 512\n";
+  const std::vector<FrameLogEntry> entries = entries_of(trace);
+  ASSERT_EQ(entries.size(), 4U);
+  EXPECT_FALSE(entries[0].timed_frame.frame.fd);
+  EXPECT_EQ(entries[0].timed_frame.frame.length, 8U);
+  EXPECT_EQ(entries[0].classic_dlc, 13U);
+  EXPECT_EQ(entries[0].timed_frame.frame.data[7], 8U);
+  EXPECT_FALSE(entries[1].timed_frame.frame.fd);
+  EXPECT_TRUE(entries[1].timed_frame.frame.remote);
+  EXPECT_EQ(entries[1].timed_frame.frame.length, 5U) << "the DLC a remote request asks for";
+  EXPECT_FALSE(entries[1].timed_frame.error_state_indicator);
+  EXPECT_TRUE(entries[2].timed_frame.frame.fd);
+  EXPECT_EQ(entries[2].timed_frame.frame.length, 64U);
+  EXPECT_TRUE(entries[3].timed_frame.frame.remote);
+  EXPECT_EQ(entries[3].timed_frame.frame.id, 0x200U);
+  EXPECT_EQ(entries[3].timed_frame.frame.length, 0U);
+}
+
+// Events of other buses can be long (an Ethernet packet, a J1939 transport message: thousands of
+// bytes on one line): a line over the limit that is no CAN event is passed over as other, so the
+// CAN frames around it are read; a CAN line that long is still an error.
+TEST(AscFrameLog, ALongLineOfAnotherBusIsOtherAndALongCanLineAnError) {
+  const std::string head = "date Tue Nov 14 22:13:20.000 2023\nbase hex  timestamps absolute\n";
+  std::string packet;
+  for (int i = 0; i < 1500; ++i) packet += " 5a";
+  const std::string trace = head + "   1.000000 1  123             Rx   d 1 00\n   1.100000 ETH 1 Rx 5dc:" + packet +
+                            "\n   1.200000 1  123             Rx   d 1 01\n";
+  FrameLogStatistics statistics;
+  const std::vector<FrameLogEntry> entries = entries_of(trace, &statistics);
+  ASSERT_EQ(entries.size(), 2U);
+  EXPECT_EQ(entries[1].timed_frame.frame.data[0], 1U);
+  EXPECT_EQ(statistics.skipped, 0U);
+  EXPECT_NE(read_error(head + "   1.000000 1  123             Rx   d 8" + packet + "\n")
+                .find("test:3:1025: error: the line is longer than 1024 bytes"),
+            std::string::npos)
+      << read_error(head + "   1.000000 1  123             Rx   d 8" + packet + "\n");
+}
+
 TEST(AscFrameLog, BadLinesAreLocatedAtLineAndColumn) {
   const std::string head = "date Tue Nov 14 22:13:20.000 2023\nbase hex  timestamps absolute\n";
   EXPECT_EQ(read_error(head + "   0.000100 1  123             Rx   d 4 DE AD BE\n"),
             "test:3:49: error: expected data byte 4 of 4 (hex)");
   EXPECT_EQ(read_error(head + "   0.000100 1  800             Rx   d 1 00\n"),
             "test:3:16: error: expected an identifier (hex, 'x' after a 29-bit one), up to 7FF");
-  EXPECT_EQ(read_error(head + "   0.000100 CANFD   1 Rx  123 1 0 9 8 00\n"),
+  EXPECT_EQ(read_error(head + "   0.000100 CANFD   1 Rx  123 1 0 9 8 00 00 00 00 00 00 00 00\n"),
             "test:3:35: error: DLC 9 does not give 8 bytes");
+  EXPECT_EQ(read_error(head + "   0.000100 CANFD   1 Rx  123 0 0 9 7 00 00 00 00 00 00 00 0 0 0\n"),
+            "test:3:35: error: DLC 9 does not give 7 bytes")
+      << "EDL clear: a classic DLC, and 7 bytes is none of 9's";
+  EXPECT_EQ(read_error(head + "   0.000100 CANFD   1 Rx  123 0 0 2 2 00 00 0 0 10\n"),
+            "test:3:37: error: a remote request (RTR flag) with data bytes");
   EXPECT_EQ(read_error("date Tue Nov 34 22:13:20.000 2023\n"),
             "test:1:6: error: expected a date like 'Tue Nov 14 10:13:20.000 pm 2023'");
 }

@@ -172,7 +172,7 @@ TEST(BlfFrameLog, BrokenStructuresAreErrorsAtTheirByteOffset) {
   EXPECT_EQ(read_error(small), "test: byte offset 144: error: object size 8 is smaller than its header");
 }
 
-TEST(BlfFrameLog, BadZlibAndTimeGoingBackwardsAreSkippedAndCountedWhenLenient) {
+TEST(BlfFrameLog, BadZlibIsSkippedAndCountedWhenLenientAndTimesGoingBackAreReadInFileOrder) {
   std::string bad = container(object(1, can_message(1, 2, "b"), 10));
   bad[40] ^= 0x55;  // inside the deflate stream
   const std::string blf = file_header() + container(object(1, can_message(1, 1, "a"), 20)) + bad +
@@ -183,15 +183,52 @@ TEST(BlfFrameLog, BadZlibAndTimeGoingBackwardsAreSkippedAndCountedWhenLenient) {
   lenient.lenient = true;
   FrameLogStatistics statistics;
   const std::vector<std::string> lines = candump_lines(blf, lenient, &statistics);
-  const std::vector<std::string> expected = {"(1700000000.000000) 1 001#61 R", "(1700000000.000000) 1 004#64 R"};
-  EXPECT_EQ(lines, expected) << "the bad container and the frame earlier than the one before are left out";
-  EXPECT_EQ(statistics.skipped, 2U);
-  std::string backwards =
-      file_header() + container(object(1, can_message(1, 1, "a"), 20) + object(1, can_message(1, 3, "c"), 5));
-  EXPECT_NE(read_error(backwards).find("error: time goes backwards: 1700000000000000005 ns, the frame before "
-                                       "1700000000000000020 ns"),
-            std::string::npos)
-      << read_error(backwards);
+  const std::vector<std::string> expected = {"(1700000000.000000) 1 001#61 R", "(1700000000.000000) 1 003#63 R",
+                                             "(1700000000.000000) 1 004#64 R"};
+  EXPECT_EQ(lines, expected) << "the bad container is left out, the frame earlier than the one before is not";
+  EXPECT_EQ(statistics.skipped, 1U);
+  // python-can's writer puts several buses' frames in the order they came: a BLF from any tool is read
+  // in file order, each frame at its own time.
+  const std::string backwards = file_header() + container(object(1, can_message(1, 1, "a"), 2'000'000) +
+                                                          object(1, can_message(2, 3, "c"), 500'000));
+  const std::vector<std::string> in_file_order = {"(1700000000.002000) 1 001#61 R", "(1700000000.000500) 2 003#63 R"};
+  EXPECT_EQ(candump_lines(backwards), in_file_order);
+}
+
+// A CAN_ERROR_EXT written by Vector's tools holds the id and data of the frame that failed, not
+// SocketCAN error classes: read as a plain bus error (class 0x80, zero bytes), as asc2log reads an
+// ErrorFrame. Only after hilemu's APP_TEXT "error frames as SocketCAN" (which its writer puts before
+// its first error frame) are the fields classes and detail, so hilemu's own error frames round-trip.
+TEST(BlfFrameLog, AVectorErrorFrameIsAPlainBusErrorAndHilemusOwnKeepItsClasses) {
+  std::string error_ext;
+  put(error_ext, 1, 2);                             // channel
+  put(error_ext, 0, 2);                             // length
+  put(error_ext, 0x0E, 4);                          // flags
+  put(error_ext, 0xA2, 1);                          // ECC
+  put(error_ext, 5, 1);                             // position
+  put(error_ext, 8, 1);                             // DLC
+  put(error_ext, 0, 1);                             // reserved
+  put(error_ext, 273726, 4);                        // frame length, ns
+  put(error_ext, 0x3BE, 4);                         // the id of the frame that failed
+  put(error_ext, 0, 2);                             // flags ext
+  put(error_ext, 0, 2);                             // reserved
+  error_ext += "\x7D\x0F\xE7\x05\x42\x40\x0C\x80";  // its data
+  const std::string vector_blf = file_header() + container(object(73, error_ext, 1'000'000));
+  const std::vector<std::string> bus_error = {"(1700000000.001000) 1 20000080#0000000000000000 R"};
+  EXPECT_EQ(candump_lines(vector_blf), bus_error);
+
+  const std::string own = "(1700000000.001000) vcan0 20000004#0004000000000000\n";
+  EXPECT_EQ(convert(convert(own, "blf"), "candump"), own) << "hilemu's declared classes come back";
+}
+
+// python-can's candump writer leaves out an error frame's zero bytes (`20000080#`); an error frame is
+// 8 bytes on the bus (CAN_ERR_DLC), so every writer writes the ones not given as zeros.
+TEST(BlfFrameLog, AnErrorFrameWithItsZeroBytesLeftOutIsWrittenInEveryFormat) {
+  const std::string short_error = "(1700000000.001000) vcan0 20000080#\n";
+  const std::string whole = "(1700000000.001000) vcan0 20000080#0000000000000000\n";
+  EXPECT_EQ(convert(short_error, "candump"), whole);
+  EXPECT_EQ(convert(convert(short_error, "blf"), "candump"), whole);
+  EXPECT_NE(convert(short_error, "asc").find("1  ErrorFrame\n"), std::string::npos) << convert(short_error, "asc");
 }
 
 // A recording's input.log of two buses is in the order the loop took the frames, each bus drained in

@@ -14,8 +14,11 @@ hilemu writes BLF and ASC; then
   - python-can writes BLF and ASC of the same frames and hilemu reads them back.
 The third source (tests/can/data/two_buses_as_received.log) has times that go back, as a recording's
 input.log of two buses has (each bus drained in turn): python-can and tshark read hilemu's BLF (and
-python-can and asc2log its ASC) in its order; python-can's own BLF of it, which does not declare it as
-hilemu's does, hilemu refuses; python-can's ASC of it is wrong (seconds since 1970), not compared.
+python-can and asc2log its ASC) in its order, and hilemu reads python-can's own BLF of it in its order
+too (python-can writes several buses' frames as they came); python-can's ASC of it is wrong (seconds
+since 1970), not compared. The error frames of python-can's files carry no SocketCAN error classes
+(its BLF has the CAN_ERROR_EXT of Vector's tools, its ASC a bare ErrorFrame): hilemu reads each as a
+plain bus error (class 0x80, 8 zero bytes), as asc2log reads an ErrorFrame.
 Dates are UTC for hilemu; python-can and asc2log take local time, so TZ=UTC is set for them.
 A missing reader is a failure, not a skip: tools/setup installs them all.
 """
@@ -188,7 +191,7 @@ def python_can_messages(expected, numbers):
                           data=None if frame.remote else frame.data)
 
 
-def compare_hilemu_reads(label, expected, path, numbers, error_details):
+def compare_hilemu_reads(label, expected, path, numbers):
     got = [Frame(line) for line in hilemu("log", "convert", path, "-", "--format", "candump").splitlines()]
     check(len(got) == len(expected), f"{label}: hilemu read {len(got)} frames, expected {len(expected)}")
     for index, (want, frame) in enumerate(zip(expected, got)):
@@ -196,15 +199,16 @@ def compare_hilemu_reads(label, expected, path, numbers, error_details):
         # python-can's BLF start date is the first time to the millisecond, its objects count from
         # the exact first time; its ASC writes microseconds: differences to 1 us, times within 1 ms.
         # python-can truncates (time - start) * 1e9 to whole nanoseconds: a microsecond may come out one less.
-        check(abs((frame.micros - got[0].micros) - (want.micros - expected[0].micros)) <= 1, f"{where}: time difference")
-        check(abs(frame.micros - want.micros) < 1000, f"{where}: time {frame.micros} vs {want.micros}")
+        # Its BLF writer counts from the first frame, unsigned: an earlier frame is written at that time.
+        wanted = max(want.micros, expected[0].micros) if path.endswith(".blf") else want.micros
+        check(abs((frame.micros - got[0].micros) - (wanted - expected[0].micros)) <= 1, f"{where}: time difference")
+        check(abs(frame.micros - wanted) < 1000, f"{where}: time {frame.micros} vs {wanted}")
         # python-can's ASC writer puts every error frame on its default channel 1.
         if not (want.error and path.endswith(".asc")):
             check(frame.channel == str(numbers[want.channel]), f"{where}: channel {frame.channel}")
         check(frame.error == want.error, f"{where}: error frame")
         if want.error:
-            if error_details:
-                check((frame.id, frame.data) == (want.id, want.data), f"{where}: error classes/data")
+            check((frame.id, frame.data) == (0x80, bytes(8)), f"{where}: not a plain bus error: {vars(frame)}")
             continue
         check(frame.key()[1:] == want.key()[1:], f"{where}: frame {vars(frame)} != {vars(want)}")
         check(frame.direction == ("T" if want.direction == "T" else "R"), f"{where}: direction")
@@ -231,20 +235,13 @@ def main():
             for message in python_can_messages(expected, numbers):
                 writer.on_message_received(message)
             writer.stop()
-            if goes_back(expected):
+            if goes_back(expected) and extension == "asc":
                 # python-can 4.1's ASC writer writes a time earlier than the one before as seconds since
-                # 1970 (not since the trigger block): nothing to compare. Its BLF has the objects in the
-                # order given, as hilemu's, but declares nothing: hilemu takes a BLF from another tool
-                # whose times go back for a broken one (docs/logs.md).
-                if extension == "blf":
-                    result = subprocess.run([HILEMU, "log", "convert", written, "-", "--format", "candump"],
-                                            capture_output=True, text=True)
-                    check(result.returncode == 2 and ": error: time goes backwards" in result.stderr,
-                          f"python-can's {name}.blf: hilemu should refuse its times going back: {result.stderr}")
+                # 1970 (not since the trigger block): nothing to compare.
                 continue
-            compare_hilemu_reads(f"python-can's {name}.{extension}", expected, written, numbers, extension == "blf")
+            compare_hilemu_reads(f"python-can's {name}.{extension}", expected, written, numbers)
         print(f"{name}: {len(expected)} frames agree (python-can BLF and ASC, tshark BLF, asc2log ASC, "
-              + ("hilemu refuses python-can's BLF, whose times go back undeclared)" if goes_back(expected)
+              + ("hilemu reads python-can's BLF in its order)" if goes_back(expected)
                  else "hilemu reads python-can's BLF and ASC)"))
     for failure in failures[:40]:
         print("FAIL:", failure)
