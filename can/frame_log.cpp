@@ -4,6 +4,24 @@
 
 namespace hilemu::can {
 
+namespace {
+
+// An error frame is 8 bytes (CAN_ERR_DLC); python-can's candump writer leaves out the zero ones
+// (`20000080#`), and an ASC's `SocketCAN 20000100#85` may too. The bytes not given are zero, as on
+// the bus: every reader gives, and every writer writes, all 8.
+bool is_short_error_frame(const TimedFrame& timed) {
+  const Frame& frame = timed.frame;
+  return timed.error_frame && frame.length < Frame::max_classic_length && !frame.fd && !frame.remote;
+}
+
+void pad_error_frame(TimedFrame& timed) {
+  Frame& frame = timed.frame;
+  std::fill(frame.data.begin() + frame.length, frame.data.begin() + Frame::max_classic_length, std::uint8_t{0});
+  frame.length = Frame::max_classic_length;
+}
+
+}  // namespace
+
 std::string format_location(std::string_view source, const FrameLogLocation& location) {
   std::string text(source);
   if (location.line == 0) return text + ": byte offset " + std::to_string(location.byte_offset);
@@ -72,6 +90,7 @@ bool FrameLogReader::next(FrameLogRecord& record) {
   if (!read(record)) return false;
   ++statistics_.records;
   if (record.kind == FrameLogRecordKind::frame) {
+    if (is_short_error_frame(record.entry.timed_frame)) pad_error_frame(record.entry.timed_frame);
     if (const auto channel = options_.channels.resolve(record.entry.channel_name)) {
       record.entry.timed_frame.channel = *channel;
     } else {
@@ -115,14 +134,9 @@ void FrameLogWriter::write(const FrameLogEntry& entry) {
     }
     name = *known;
   }
-  const Frame& frame = entry.timed_frame.frame;
-  if (entry.timed_frame.error_frame && frame.length < Frame::max_classic_length && !frame.fd && !frame.remote) {
-    // An error frame is 8 bytes (CAN_ERR_DLC); python-can's candump writer leaves out the zero ones
-    // (`20000080#`). The bytes not given are zero, as they are on the bus.
+  if (is_short_error_frame(entry.timed_frame)) {
     FrameLogEntry padded = entry;
-    Frame& bytes = padded.timed_frame.frame;
-    std::fill(bytes.data.begin() + bytes.length, bytes.data.begin() + Frame::max_classic_length, std::uint8_t{0});
-    bytes.length = Frame::max_classic_length;
+    pad_error_frame(padded.timed_frame);
     write_entry(padded, name);
   } else {
     write_entry(entry, name);

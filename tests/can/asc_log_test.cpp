@@ -173,6 +173,18 @@ TEST(AscFrameLog, ALongLineOfAnotherBusIsOtherAndALongCanLineAnError) {
       << read_error(head + "   1.000000 1  123             Rx   d 8" + packet + "\n");
 }
 
+// An error frame is 8 bytes on the bus (CAN_ERR_DLC): one whose detail gives fewer is read with the
+// others zero, so that it is written back as it was read (the round-trip fuzzer found the difference).
+TEST(AscFrameLog, AnErrorFrameDetailOfFewerThanEightBytesIsReadAsEight) {
+  const std::vector<FrameLogEntry> entries = entries_of(
+      "date Tue Nov 14 22:13:20.000 2023\nbase hex  timestamps absolute\n"
+      "   0.003000 2  ErrorFrame  SocketCAN 20000100#85\n");
+  ASSERT_EQ(entries.size(), 1U);
+  EXPECT_EQ(entries[0].timed_frame.frame.length, 8U);
+  EXPECT_EQ(entries[0].timed_frame.frame.data[0], 0x85U);
+  EXPECT_EQ(entries[0].timed_frame.frame.data[1], 0U);
+}
+
 TEST(AscFrameLog, BadLinesAreLocatedAtLineAndColumn) {
   const std::string head = "date Tue Nov 14 22:13:20.000 2023\nbase hex  timestamps absolute\n";
   EXPECT_EQ(read_error(head + "   0.000100 1  123             Rx   d 4 DE AD BE\n"),
