@@ -4,6 +4,8 @@
 // are what it reports. Nothing here allocates, so the types are safe on the per-frame hot path.
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string_view>
 
 namespace hilemu::dbc {
@@ -45,6 +47,10 @@ enum class EncodeStatus : std::uint8_t {
 struct EncodeOptions {
   bool check_range = true;        // refuse values outside [minimum, maximum] (unless both are 0)
   std::uint8_t fill_byte = 0x00;  // value of the bits no active signal covers (0x00 or 0xFF)
+  // Signals given by their raw bits (by index; the low `length` bits), inserted as they are, in
+  // place of a physical value: a value-table entry names a raw value, which the DBC's range need not
+  // contain (an "Init" or "SNA" beyond [minimum, maximum] is common). A multiplexer given so selects.
+  std::span<const std::optional<std::uint64_t>> raw_values;
 };
 
 struct EncodeResult {

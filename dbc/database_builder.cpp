@@ -267,7 +267,8 @@ void BuildContext::add_messages(std::vector<RawMessage>&& messages) {
     } else if (message.length_ > Frame::max_classic_length && !is_valid_fd_length(message.length_)) {
       sink_.warning(DiagnosticCode::questionable_message, raw.location,
                     "message " + quote(message.name_) + " declares " + std::to_string(message.length_) +
-                        " bytes, which is not a CAN FD payload length (12, 16, 20, 24, 32, 48 or 64)");
+                        " bytes, which is not a CAN FD payload length (12, 16, 20, 24, 32, 48 or 64): as CAN FD, "
+                        "its frames have the next one (encoded so, the last bytes filled)");
     }
 
     message.signals_.reserve(raw.signals.size());
@@ -754,7 +755,19 @@ void BuildContext::derive_attributes(Message& message) {
     const bool fd_label = format->text.find("_FD") != std::string::npos;
     message.fd_ = fd_label || (format->text.empty() && (format->integer == 14 || format->integer == 15));
   }
-  if (message.length_ > Frame::max_classic_length) message.fd_ = true;
+  // Longer than a classic frame: CAN FD, unless the message itself says it is not (a J1939 parameter
+  // group of more bytes, carried by the transport protocol in several frames, is VFrameFormat J1939PG).
+  const auto own_format = std::find_if(message.attributes_.begin(), message.attributes_.end(),
+                                       [](const Attribute& attribute) { return attribute.name == "VFrameFormat"; });
+  if (message.length_ > Frame::max_classic_length && !message.fd_ && own_format != message.attributes_.end()) {
+    sink_.warning(
+        DiagnosticCode::questionable_message, own_format->location,
+        "message " + quote(message.name_) + " has " + std::to_string(message.length_) + " bytes but VFrameFormat " +
+            quote(own_format->value.text.empty() ? std::to_string(own_format->value.integer) : own_format->value.text) +
+            ", not CAN FD: no single frame carries it (decoded as far as a frame reaches; not encoded)");
+  } else if (message.length_ > Frame::max_classic_length) {
+    message.fd_ = true;
+  }
   if (const AttributeValue* brs = database_.attribute(message, "CANFD_BRS")) {
     message.bitrate_switch_ = message.fd_ && (brs->text == "1" || (brs->text.empty() && brs->integer == 1));
   }

@@ -44,6 +44,7 @@ enum class DiagnosticCode : std::uint8_t {
   empty_database,         // a file without any message (BO_): nothing to decode or encode
   line_comment,           // `// ...` outside a string: skipped (not DBC syntax, but written by some tools)
   long_name,              // System...LongSymbol: a long name that cannot replace the short one
+  unquoted_string,        // BA_ value written as a bare word (Vector's tools): read as the string
 };
 
 struct Diagnostic {

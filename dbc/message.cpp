@@ -32,6 +32,9 @@ Frame Message::empty_frame(std::uint8_t fill_byte) const noexcept {
   frame.fd = fd_;
   frame.bitrate_switch = bitrate_switch_;
   frame.length = static_cast<std::uint8_t>(std::min<std::uint32_t>(length_, Frame::max_fd_length));
+  // A CAN FD frame has one of the lengths its DLC gives: a 10- or 22-byte message goes in the next one
+  // (12, 24), its last bytes filled, as a decoder of the message reads it.
+  while (fd_ && !is_valid_fd_length(frame.length)) ++frame.length;
   std::fill(frame.data.begin(), frame.data.begin() + frame.length, fill_byte);
   return frame;
 }
@@ -127,7 +130,8 @@ EncodeResult Message::encode_with(const ValueSource& source, Frame& frame,
   const std::uint32_t length = frame.length;
   for (const std::uint32_t i : encode_order_) {
     const detail::FieldCodec& codec = codecs_[i];
-    const bool given = source.has(i);
+    const bool raw_given = i < options.raw_values.size() && options.raw_values[i].has_value();
+    const bool given = raw_given || source.has(i);
     if (codec.layout.required_length() > length) {
       if (given && ValueSource::reject_inactive) return {EncodeStatus::signal_not_in_frame, i};
       continue;  // reported when the database was loaded
@@ -137,7 +141,9 @@ EncodeResult Message::encode_with(const ValueSource& source, Frame& frame,
       continue;
     }
     std::uint64_t raw = limits_[i].start_raw;
-    if (given) {
+    if (raw_given) {
+      raw = *options.raw_values[i];
+    } else if (given) {
       const EncodeStatus status = detail::physical_to_raw(codec, limits_[i], source.get(i), raw, options.check_range);
       if (status != EncodeStatus::ok) return {status, i};
     }

@@ -71,7 +71,8 @@ class Message {
   const Signal* find_signal(std::string_view name) const noexcept;
   std::optional<std::uint32_t> signal_index(std::string_view name) const noexcept;
 
-  // A frame with this message's id, flags and length and all payload bytes set to `fill_byte`.
+  // A frame with this message's id, flags and length (CAN FD: the next length a DLC gives, 12 for a
+  // 10-byte message) and all payload bytes set to `fill_byte`.
   Frame empty_frame(std::uint8_t fill_byte = 0x00) const noexcept;
 
   // Decodes every signal: values[i] and states[i] belong to signals()[i]. Both spans need at least

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -398,13 +399,24 @@ class StatementParser {
     if (!text) fail(location, "string starting here is not terminated (missing '\"')");
     return std::move(*text);
   }
-  RawValue expect_value(std::string_view what) {
+  // `word_as_string`: an attribute's value, which Vector's tools may write as a bare word
+  // (`BA_ "NodeText" BU_ Node _Value_2;`, cantools issue 392): the word is the string.
+  RawValue expect_value(std::string_view what, bool word_as_string = false) {
     cursor_.skip_space();
     RawValue value;
     value.location = cursor_.location();
     if (cursor_.peek() == '"' && !cursor_.at_end()) {
       value.is_string = true;
       value.text = expect_string(what);
+      return value;
+    }
+    if (word_as_string && !cursor_.at_end() &&
+        (std::isalpha(static_cast<unsigned char>(cursor_.peek())) != 0 || cursor_.peek() == '_')) {
+      const std::string_view word = cursor_.word();
+      sink_.warning(DiagnosticCode::unquoted_string, value.location,
+                    "attribute value " + quote_text(word, 64) + " without quotes (read as that string)");
+      value.is_string = true;
+      value.text = std::string(word);
       return value;
     }
     const Number number = expect_number(what);
@@ -862,7 +874,7 @@ class StatementParser {
     entry.location = location;
     entry.relation = relation;
     entry.name = expect_string("attribute name string");
-    entry.value = expect_value("default value");
+    entry.value = expect_value("default value", true);
     end_statement(relation ? "BA_DEF_DEF_REL_" : "BA_DEF_DEF_");
     file_.attribute_defaults.push_back(std::move(entry));
   }
@@ -873,7 +885,7 @@ class StatementParser {
     entry.name = expect_string("attribute name string");
     bool unused = false;
     entry.target = object_reference(false, unused);
-    entry.value = expect_value("attribute value");
+    entry.value = expect_value("attribute value", true);
     end_statement("BA_");
     file_.attribute_values.push_back(std::move(entry));
   }
@@ -906,7 +918,7 @@ class StatementParser {
       fail(relation_location, "expected BU_SG_REL_, BU_BO_REL_ or BU_EV_REL_, found " +
                                   (relation.empty() ? found() : quote_text(relation)));
     }
-    entry.raw = expect_value("attribute value");
+    entry.raw = expect_value("attribute value", true);
     end_statement("BA_REL_");
     file_.relation_values.push_back(std::move(entry));
   }

@@ -242,3 +242,88 @@ TEST(LongName, MultiplexValuesAndSignalGroupsStillResolveByTheShortNames) {
 
 }  // namespace
 }  // namespace hilemu::dbc
+
+namespace hilemu::dbc {
+namespace {
+
+// --- What Vector's tools and J1939/CAN FD databases write (an audit against cantools' test files) --
+
+// Vector's tools may write a STRING attribute's value as a bare word (cantools issue 392): one such
+// line refused the whole database. It is the string, with a warning at the word.
+TEST(VectorDetails, AnUnquotedStringAttributeValueIsThatString) {
+  const LoadResult result = test::load_text(
+      "VERSION \"\"\nBU_: Node\nBO_ 1 M: 1 Node\n SG_ S : 0|8@1+ (1,0) [0|255] \"\" Node\n"
+      "BA_DEF_ BO_ \"MessageText\" STRING ;\nBA_DEF_DEF_ \"MessageText\" \"\";\n"
+      "BA_ \"MessageText\" BO_ 1 MessageValue3;\n");
+  ASSERT_TRUE(result.ok()) << test::describe(result);
+  EXPECT_TRUE(test::has_diagnostic(result, Severity::warning, DiagnosticCode::unquoted_string, 7, 25));
+  const AttributeValue* value = result.database->attribute(*result.database->find_message("M"), "MessageText");
+  ASSERT_NE(value, nullptr);
+  EXPECT_EQ(value->text, "MessageValue3");
+}
+
+// A value-table entry names a raw value, which the signal's [minimum, maximum] need not contain ("Init"
+// at raw 4094 of a [4070, 4100] degK signal whose factor is negative, cantools issue 636): given by its
+// raw bits it is encoded as it is, and a multiplexer given so selects its signals.
+TEST(VectorDetails, ASignalGivenByItsRawBitsIsEncodedOutsideItsRangeAndSelectsAsAMultiplexer) {
+  const LoadResult result = test::load_text(
+      "VERSION \"\"\nBU_: Node\nBO_ 496 M: 2 Node\n SG_ Temperature : 0|12@1+ (-0.01,4100) [4070|4100] \"degK\" Node\n"
+      "BO_ 497 X: 2 Node\n SG_ Mode M : 0|4@1+ (1,0) [0|3] \"\" Node\n SG_ Value m15 : 8|8@1+ (1,0) [0|255] \"\" "
+      "Node\n");
+  ASSERT_TRUE(result.ok()) << test::describe(result);
+  const Message& message = *result.database->find_message("M");
+  std::vector<std::optional<double>> values(message.signals().size());
+  values[0] = 4100.0 - 0.01 * 4094;  // "Init": 4059.06 degK, outside the range
+  Frame frame;
+  EXPECT_EQ(message.encode(values, frame).status, EncodeStatus::out_of_range);
+  std::vector<std::optional<std::uint64_t>> raw(message.signals().size());
+  raw[0] = 4094;
+  EncodeOptions options;
+  options.raw_values = raw;
+  ASSERT_TRUE(message.encode(values, frame, options));
+  EXPECT_EQ(frame.data[0], 0xFE);
+  EXPECT_EQ(frame.data[1], 0x0F);
+
+  const Message& multiplexed = *result.database->find_message("X");
+  std::vector<std::optional<double>> mux_values(multiplexed.signals().size());
+  mux_values[1] = 7.0;
+  std::vector<std::optional<std::uint64_t>> mux_raw(multiplexed.signals().size());
+  mux_raw[0] = 15;  // beyond [0, 3]: selects Value
+  options.raw_values = mux_raw;
+  ASSERT_TRUE(multiplexed.encode(mux_values, frame, options));
+  EXPECT_EQ(frame.data[0], 0x0F);
+  EXPECT_EQ(frame.data[1], 7U);
+}
+
+// A CAN FD frame has one of the DLC's lengths: a 10-byte FD message is sent as 12 bytes (it was
+// encoded as 10, a frame no bus carries and hilemu's own decode refused), and decodes from them. A
+// message longer than 8 bytes whose own VFrameFormat is not CAN FD (a J1939 parameter group, carried
+// in several frames by the transport protocol) is not CAN FD, with a warning, and is not encoded.
+TEST(VectorDetails, AnFdMessageOfAnOddLengthIsSentInTheNextFdLengthAndAJ1939GroupIsNotFd) {
+  const LoadResult result = test::load_text(
+      "VERSION \"\"\nBU_: Node\nBO_ 2164195840 TestMessage2: 10 Node\n SG_ Signal4 : 64|8@1+ (1,0) [0|255] \"\" Node\n"
+      "BO_ 2633939198 GTFI: 22 Node\n SG_ Byte0 : 0|8@1+ (1,0) [0|255] \"\" Node\n"
+      "BA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"ExtendedCAN\",\"reserved\",\"J1939PG\";\n"
+      "BA_DEF_DEF_ \"VFrameFormat\" \"StandardCAN\";\nBA_ \"VFrameFormat\" BO_ 2633939198 3;\n");
+  ASSERT_TRUE(result.ok()) << test::describe(result);
+  const Message& fd = *result.database->find_message("TestMessage2");
+  EXPECT_TRUE(fd.is_fd());
+  std::vector<std::optional<double>> values(fd.signals().size());
+  values[0] = 0x5A;
+  Frame frame;
+  ASSERT_TRUE(fd.encode(values, frame));
+  EXPECT_TRUE(frame.fd);
+  EXPECT_EQ(frame.length, 12U);
+  EXPECT_EQ(frame.data[8], 0x5A);
+  std::vector<double> decoded(fd.signals().size());
+  std::vector<SignalState> states(fd.signals().size());
+  ASSERT_TRUE(fd.decode(frame, decoded, states));
+  EXPECT_EQ(decoded[0], 0x5A);
+
+  const Message& group = *result.database->find_message("GTFI");
+  EXPECT_FALSE(group.is_fd());
+  EXPECT_TRUE(test::has_diagnostic(result, Severity::warning, DiagnosticCode::questionable_message, 9, 1));
+}
+
+}  // namespace
+}  // namespace hilemu::dbc

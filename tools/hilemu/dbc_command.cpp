@@ -439,6 +439,20 @@ std::optional<TypedInteger> parse_integer(std::string_view text) {
 }
 
 // The raw bits of an exact integer value for a factor-1 signal, or why it has none.
+// The bits of a signed or unsigned raw value in the signal's length; nullopt when it does not fit.
+std::optional<std::uint64_t> raw_bits_of(const Signal& signal, std::int64_t raw) {
+  const std::uint32_t bits = signal.length();
+  if (bits >= 64) return static_cast<std::uint64_t>(raw);
+  const std::uint64_t mask = (std::uint64_t{1} << bits) - 1U;
+  if (!signal.is_signed()) {
+    if (raw < 0 || (static_cast<std::uint64_t>(raw) & ~mask) != 0) return std::nullopt;
+    return static_cast<std::uint64_t>(raw);
+  }
+  const std::int64_t limit = std::int64_t{1} << (bits - 1);
+  if (raw < -limit || raw >= limit) return std::nullopt;
+  return static_cast<std::uint64_t>(raw) & mask;
+}
+
 std::optional<std::uint64_t> exact_raw(const Signal& signal, const TypedInteger& value, std::string_view typed,
                                        bool check_range, std::string& problem) {
   const std::uint32_t bits = signal.length();
@@ -535,8 +549,14 @@ int run_encode(const DbcOptions& options) {
     std::cerr << "hilemu dbc encode: message " << message->name() << " has no CAN id a frame can carry\n";
     return input_error;
   }
+  if (!message->is_fd() && message->length() > Frame::max_classic_length) {
+    std::cerr << "hilemu dbc encode: message " << message->name() << " has " << message->length()
+              << " bytes and is not CAN FD (its VFrameFormat): no single frame carries it\n";
+    return input_error;
+  }
   std::vector<std::optional<double>> values(message->signals().size());
-  std::vector<std::pair<std::uint32_t, std::uint64_t>> exact_values;  // signal index, raw bits
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> exact_values;               // signal index, raw bits
+  std::vector<std::optional<std::uint64_t>> named_raw(message->signals().size());  // value-table names
   for (const std::string& assignment : options.assignments) {
     const std::size_t equals = assignment.find('=');
     if (equals == std::string::npos || equals == 0) {
@@ -573,7 +593,17 @@ int run_encode(const DbcOptions& options) {
     } else if (const auto value = parse_number(text)) {
       values[*index] = *value;
     } else if (const auto raw = signal.value_descriptions().find_value(text)) {
-      values[*index] = static_cast<double>(*raw) * signal.factor() + signal.offset();  // a value-table name
+      // A value-table name is its raw value as the DBC gives it, in range or not (cantools does the
+      // same): an "Init" or "SNA" outside [minimum, maximum] is common, and decode prints it by name.
+      const std::optional<std::uint64_t> bits = raw_bits_of(signal, *raw);
+      if (!bits) {
+        std::cerr << "hilemu dbc encode: " << message->name() << "." << signal.name() << ": '" << text << "' is raw "
+                  << *raw << ", which does not fit " << signal.length()
+                  << (signal.is_signed() ? " signed" : " unsigned") << " bits\n";
+        return input_error;
+      }
+      named_raw[*index] = bits;
+      values[*index] = static_cast<double>(*raw) * signal.factor() + signal.offset();
     } else {
       std::string names;
       for (const ValueDescription& entry : signal.value_descriptions().entries()) {
@@ -628,6 +658,7 @@ int run_encode(const DbcOptions& options) {
   EncodeOptions encode_options;
   encode_options.check_range = !options.no_range_check;
   encode_options.fill_byte = options.fill_ones ? 0xFF : 0x00;
+  encode_options.raw_values = named_raw;
   Frame frame;
   const EncodeResult result = message->encode(values, frame, encode_options);
   if (!result) {
