@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <tuple>
 
@@ -13,6 +14,7 @@
 #include "can/frame_log_formats.hpp"
 #include "common/error.hpp"
 #include "common/regular_file.hpp"
+#include "common/replacing_file.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/road_loader.hpp"
 #include "hil/bus_interfaces.hpp"
@@ -351,10 +353,15 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
 
   // The outputs go to the output log and to the comparison as they are sent, none kept: memory
   // follows the input, not the simulated span, with --check too (the reference is read alongside).
-  const auto open_output = [&request] {
-    // candump -l unless the file's extension names another format of the frame-log seam.
+  // candump -l unless the file's extension names another format of the frame-log seam. A file is
+  // replaced only by a whole replay: one that stops (an input that changed under it) leaves none.
+  std::optional<ReplacingFile> output_file;
+  const auto open_output = [&request, &output_file] {
     const can::FrameLogFormat* format = can::find_frame_log_format_by_extension(request.out);
-    return can::open_frame_log_writer(request.out, format != nullptr ? format->name : "candump");
+    const std::string_view name = format != nullptr ? format->name : "candump";
+    if (request.out == "-") return can::open_frame_log_writer(request.out, name);
+    output_file.emplace(request.out);
+    return can::open_frame_log_writer(output_file->stream(), request.out, name);
   };
   SkippedLines skipped_outputs;
   std::optional<OutputLogReader> reference;
@@ -403,6 +410,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
         commands);
     if (comparer) read_recorded_up_to(nullptr);
     if (writer) writer->close();
+    if (output_file) output_file->commit();
   } catch (const can::FrameLogError& error) {
     throw ReplayError(error.what());
   }

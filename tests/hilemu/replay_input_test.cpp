@@ -623,6 +623,32 @@ TEST(PlainLog, ALongLogIsReadAndWalkedInMemoryThatDoesNotGrowWithIt) {
 #endif
 }
 
+// A conversion or a replay that stops half-way leaves no half a file that looks whole (a BLF with a
+// valid header and none of the frames): the output is written beside the path and renamed over it
+// only when complete, so a file already there is as it was, and nothing else is left behind.
+TEST(OutputFiles, ALogConvertOrReplayThatFailsLeavesTheOutputAsItWasAndNoPartialFile) {
+  ScratchDirectory directory("output-whole");
+  const auto log = directory / "in.log";
+  testing::write_file(log, line("1700000000.000000", steering(0)) + line("1700000000.001000", steering(1)) +
+                               "(1700000000.002000) vcan0 123#zz\n");
+  const auto out = directory / "out.blf";
+  testing::write_file(out, "before");
+  const auto converted = testing::run_hilemu("log convert '" + log.string() + "' '" + out.string() + "'");
+  EXPECT_EQ(converted.status, 2) << converted.output;
+  EXPECT_NE(converted.output.find("in.log:3:"), std::string::npos) << converted.output;
+  const auto replayed = testing::run_hilemu("replay '" + log.string() + "' --out '" + out.string() + "'");
+  EXPECT_EQ(replayed.status, 2) << replayed.output;
+  EXPECT_EQ(testing::read_file(out), "before");
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(directory.path())) ++files;
+  EXPECT_EQ(files, 2U) << "in.log and out.blf, no temporary beside them";
+
+  testing::write_file(log, line("1700000000.000000", steering(0)));
+  const auto whole = testing::run_hilemu("log convert '" + log.string() + "' '" + out.string() + "'");
+  ASSERT_EQ(whole.status, 0) << whole.output;
+  EXPECT_TRUE(testing::read_file(out).starts_with("LOGG")) << "replaced once whole";
+}
+
 // A ReplayInput built by hand (frame ids 100, 101, ... in order) and the walk over it written out,
 // one step a word: "tick", "tick:[ids]" for the frames it applies, "+T" when it has timing figures,
 // "(skipped N)" for the ticks passed over before it.

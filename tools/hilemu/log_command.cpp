@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -15,6 +16,7 @@
 
 #include "can/frame_log_formats.hpp"
 #include "common/error.hpp"
+#include "common/replacing_file.hpp"
 #include "tools/hilemu/commands.hpp"
 
 namespace hilemu::hil {
@@ -81,7 +83,11 @@ int run_convert(const LogOptions& options) {
     throw UsageError(options.output + ": is the input file too: converting would overwrite what it reads");
   }
   const auto reader = open_input(options);
-  const auto writer = can::open_frame_log_writer(options.output, options.output_format);
+  // A file is replaced only by a whole conversion: one that stops at a bad record leaves none behind.
+  std::optional<ReplacingFile> file;
+  if (options.output != "-") file.emplace(options.output);
+  const auto writer = file ? can::open_frame_log_writer(file->stream(), options.output, options.output_format)
+                           : can::open_frame_log_writer(options.output, options.output_format);
   can::FrameLogRecord record;
   while (reader->next(record)) {
     if (record.kind == can::FrameLogRecordKind::skipped) report_skip(*reader, record);
@@ -92,6 +98,7 @@ int run_convert(const LogOptions& options) {
     writer->write(record.entry);
   }
   writer->close();
+  if (file) file->commit();
   std::cerr << "hilemu log convert: " << options.input << " -> " << options.output << ": " << writer->entries_written()
             << " frames written; read " << totals_text(reader->statistics()) << '\n';
   return 0;
