@@ -114,6 +114,8 @@ std::optional<std::uint32_t> month_of(std::string_view word) {
       return static_cast<std::uint32_t>(i + 1);
     }
   }
+  // CANoe on a German Windows writes the file in its ANSI code page (Windows-1252): März is "M\xe4r".
+  if (starts_with_ignoring_case(word, "M\xe4r")) return 3;
   return std::nullopt;
 }
 

@@ -17,8 +17,8 @@ ReplacingFile::ReplacingFile(std::filesystem::path path)
   stream_.open(temporary_, std::ios::out | std::ios::binary | std::ios::trunc);
   if (!stream_) {
     const int error = errno;
-    throw Error(path_.string() + ": error: cannot create " + temporary_.filename().string() + " beside it: " +
-                (error != 0 ? std::strerror(error) : "unknown reason"));
+    throw Error(path_.string() + ": error: cannot create " + temporary_.filename().string() +
+                " beside it: " + (error != 0 ? std::strerror(error) : "unknown reason"));
   }
 }
 

@@ -85,6 +85,15 @@ TEST(AscFrameLog, ReadsACanoeTraceWithExactTimes) {
   EXPECT_EQ(statistics.other, 8U) << "header lines, the start, the statistic line, the end: counted as other";
 }
 
+// CANoe on a German Windows writes its ANSI code page: March is "M\xe4r" (Windows-1252), not UTF-8.
+TEST(AscFrameLog, AGermanMarchInWindows1252IsMarch) {
+  const std::vector<FrameLogEntry> entries = entries_of(
+      "date Mi M\xe4r 06 07:05:09 2024\nbase hex  timestamps absolute\n"
+      "   0.500000 1  123             Rx   d 1 00\n");
+  ASSERT_EQ(entries.size(), 1U);
+  EXPECT_EQ(entries[0].timed_frame.time.count(), 1'709'708'709'500'000'000);
+}
+
 TEST(AscFrameLog, GermanDatesAndAFdLineWithEdlClearAreRead) {
   const std::string trace =
       "date Di Okt 03 07:05:09 2023\n"
