@@ -3,6 +3,7 @@
 // "esc.brake_pressure_front_left", ...): one table, like emulator::output_signals() for the outputs,
 // so the mapping loader, its error messages and the docs all read the same list.
 
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -23,6 +24,10 @@ struct ModelInput {
   std::span<const std::string_view> choices;  // choice inputs: the names, value = index
   void (*apply)(emulator::VehicleInputs& inputs, double value) = nullptr;
   std::string_view description;
+  // Numbers: what the input can be (emulator::input_limits; the sanitizer clamps to it). A file's
+  // value beyond is refused at its cell: a unit mistake, not a drive.
+  double minimum = -std::numeric_limits<double>::infinity();
+  double maximum = std::numeric_limits<double>::infinity();
 };
 
 std::span<const ModelInput> model_inputs();

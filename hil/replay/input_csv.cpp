@@ -1,5 +1,6 @@
 #include "hil/replay/input_csv.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -30,11 +31,13 @@ struct Cell {
   std::size_t column = 1;  // 1-based
 };
 
-std::vector<Cell> split(std::string_view line) {
+// The cells of a line, each without the spaces around it and the double quotes a spreadsheet or
+// pandas may put around a header (`"time[s]"`).
+std::vector<Cell> split(std::string_view line, char separator) {
   std::vector<Cell> cells;
   std::size_t start = 0;
   while (true) {
-    const std::size_t comma = line.find(',', start);
+    const std::size_t comma = line.find(separator, start);
     const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
     std::string_view text = line.substr(start, end - start);
     std::size_t column = start + 1;
@@ -43,6 +46,10 @@ std::vector<Cell> split(std::string_view line) {
       ++column;
     }
     while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
+    if (text.size() >= 2 && text.front() == '"' && text.back() == '"') {
+      text = text.substr(1, text.size() - 2);
+      ++column;
+    }
     cells.push_back({text, column});
     if (comma == std::string_view::npos) return cells;
     start = comma + 1;
@@ -87,6 +94,29 @@ const Field written_fields[] = {
     {"road.bank", [](const VehicleInputs& in) { return in.road.bank; }},
 };
 
+// Text of the file as a message may show it: control bytes (a carriage return, a NUL) as \xNN, so
+// that they do not garble the terminal or cut the message.
+std::string printable(std::string_view text) {
+  std::string shown;
+  for (const char c : text.substr(0, 200)) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7F) {
+      shown += fmt::format("\\x{:02X}", byte);
+    } else {
+      shown += c;
+    }
+  }
+  return text.size() > 200 ? shown + "..." : shown;
+}
+
+bool equal_ignoring_case(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  }
+  return true;
+}
+
 struct Column {
   const ModelInput* input = nullptr;  // nullptr: the time column
   LinearConversion conversion;
@@ -109,7 +139,16 @@ std::uint64_t text_hash(std::string_view text) {
 // A row of model inputs is a few hundred bytes; a longer line is no row (and is not kept in memory).
 constexpr std::size_t max_csv_line_bytes = 64 * 1024;
 
-std::optional<double> parse_number(std::string_view text) {
+// A number as spreadsheets write it: a leading '+' allowed, and (decimal_comma: a ';'-separated
+// file of a German Excel) ',' as the decimal point.
+std::optional<double> parse_number(std::string_view text, bool decimal_comma = false) {
+  if (text.size() > 1 && text.front() == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
+  std::string with_point;
+  if (decimal_comma && text.find(',') != std::string_view::npos) {
+    with_point = std::string(text);
+    std::replace(with_point.begin(), with_point.end(), ',', '.');
+    text = with_point;
+  }
   double value = 0.0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc{} || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
@@ -133,13 +172,20 @@ class Reader {
              fmt::format("line longer than {} (a row of model inputs is a few hundred bytes)",
                          describe_size(lines.max_length())));
       }
-      if (is_blank_or_comment(line.text)) continue;
+      std::string_view text = line.text;
       if (!header_) {
-        read_header(line.number, line.text);
+        if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 byte order mark (Excel, pandas)
+        if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+          fail(line.number, 1, "the file is UTF-16 text (Excel's \"Unicode Text\"): save it as CSV UTF-8");
+        }
+      }
+      if (is_blank_or_comment(text) || (header_ && is_empty_row(text))) continue;
+      if (!header_) {
+        read_header(line.number, text);
         header_ = true;
         continue;
       }
-      read_row(line.number, line.text, time, inputs);
+      read_row(line.number, text, time, inputs);
       previous_time_ = time;
       row_hash_ = text_hash(line.text);
       return true;
@@ -160,22 +206,61 @@ class Reader {
     const std::size_t first = text.find_first_not_of(" \t\r");
     return first == std::string_view::npos || text[first] == '#';
   }
+  // A row of separators only (`,,,`: the rows a spreadsheet exports below the data).
+  bool is_empty_row(std::string_view text) const {
+    return std::all_of(text.begin(), text.end(),
+                       [this](char c) { return c == separator_ || c == ' ' || c == '\t' || c == '\r'; });
+  }
 
   void read_header(std::size_t line_number, std::string_view text) {
     header_line_ = line_number;
-    const std::vector<Cell> cells = split(text);
+    if (const std::size_t cr = text.find('\r'); cr != std::string_view::npos && cr + 1 < text.size()) {
+      fail(line_number, cr + 1,
+           "a carriage return inside the line: its lines end with CR alone (old Mac line ends); "
+           "save it with LF or CRLF line ends");
+    }
+    // ',' separates, '.' is the decimal point; a header without ',' but with ';' is a German Excel's
+    // CSV (';' separates, ',' is the decimal point), one with tabs only a tab-separated export.
+    if (text.find(',') == std::string_view::npos) {
+      if (text.find(';') != std::string_view::npos) {
+        separator_ = ';';
+        decimal_comma_ = true;
+      } else if (text.find('\t') != std::string_view::npos) {
+        separator_ = '\t';
+      }
+    }
+    std::vector<Cell> cells = split(text, separator_);
+    // Spreadsheets end the header with an empty cell or more (a trailing separator): not columns.
+    while (cells.size() > 1 && cells.back().text.empty()) cells.pop_back();
     std::vector<std::string> seen;
+    bool all_wheels_friction = false;
+    bool one_wheel_friction = false;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const Cell& cell = cells[i];
       const std::size_t open = cell.text.find('[');
-      const std::string name{cell.text.substr(0, open)};
+      std::string name{cell.text.substr(0, open)};
+      while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();  // `angle [deg]`
+      if (name.empty() && i == 0 && cells.size() > 1) {
+        fail(line_number, cell.column,
+             "empty name of the first column (an unnamed first column is pandas' index: write the CSV with "
+             "index=False); the first column is time[s]");
+      }
       std::string unit;
       if (open != std::string_view::npos) {
         if (cell.text.back() != ']')
-          fail(line_number, cell.column, "column '" + std::string{cell.text} + "': the unit ends with ']'");
+          fail(line_number, cell.column, "column '" + printable(cell.text) + "': the unit ends with ']'");
         unit = std::string{cell.text.substr(open + 1, cell.text.size() - open - 2)};
       }
       if (name.empty()) fail(line_number, cell.column, "empty column name");
+      all_wheels_friction = all_wheels_friction || name == "road.friction_coefficient";
+      one_wheel_friction = one_wheel_friction || name.starts_with("road.friction_coefficient_");
+      if (all_wheels_friction && one_wheel_friction) {
+        // Both set a wheel's friction: which one wins would be the order of the columns.
+        fail(line_number, cell.column,
+             "column " + name +
+                 ": road.friction_coefficient (all four wheels) and road.friction_coefficient_<wheel> both set a "
+                 "wheel's friction; give one or the other");
+      }
       for (const std::string& other : seen) {
         if (other == name) fail(line_number, cell.column, "column " + name + " appears twice");
       }
@@ -183,14 +268,13 @@ class Reader {
       Column column;
       std::string_view si = "s";
       if (i == 0) {
-        if (name != "time")
-          fail(line_number, cell.column, "the first column is time[s], not " + std::string{cell.text});
+        if (name != "time") fail(line_number, cell.column, "the first column is time[s], not " + printable(cell.text));
       } else {
         if (name == "time") fail(line_number, cell.column, "time is the first column only");
         column.input = find_model_input(name);
         if (!column.input) {
           fail(line_number, cell.column,
-               "unknown column " + name + did_you_mean(name, input_names()) +
+               "unknown column " + printable(name) + did_you_mean(name, input_names()) +
                    "; the columns are the model inputs of docs/mapping.md (hilemu scenario inputs --list)");
         }
         si = column.input->unit;
@@ -212,7 +296,7 @@ class Reader {
           const std::string why = is_known_unit(unit) ? "not a unit of " + std::string{si}
                                                       : "unknown unit" + did_you_mean(unit, known_units());
           fail(line_number, cell.column + open + 1,
-               "column " + name + ": [" + unit + "]: " + why + "; " + name + " is in " + std::string{si});
+               "column " + name + ": [" + printable(unit) + "]: " + why + "; " + name + " is in " + std::string{si});
         }
         column.conversion = *conversion;
       }
@@ -225,7 +309,7 @@ class Reader {
     if (cell.text.empty()) fail(line, cell.column, "no value for " + name);
     if (column.input && column.input->kind == InputKind::choice) {
       for (std::size_t i = 0; i < column.input->choices.size(); ++i) {
-        if (column.input->choices[i] == cell.text) return static_cast<double>(i);
+        if (equal_ignoring_case(column.input->choices[i], cell.text)) return static_cast<double>(i);
       }
       // One capital letter for the choice it begins (P, R, N, D for the gear selector), when only one does.
       if (cell.text.size() == 1 && std::isupper(static_cast<unsigned char>(cell.text[0]))) {
@@ -239,36 +323,51 @@ class Reader {
         }
         if (match && unique) return static_cast<double>(*match);
       }
-      if (const auto index = parse_number(cell.text); index && *index >= 0 &&
-                                                      *index < static_cast<double>(column.input->choices.size()) &&
-                                                      *index == std::floor(*index)) {
+      if (const auto index = parse_number(cell.text, decimal_comma_);
+          index && *index >= 0 && *index < static_cast<double>(column.input->choices.size()) &&
+          *index == std::floor(*index)) {
         return *index;
       }
       std::vector<std::string> choices(column.input->choices.begin(), column.input->choices.end());
       std::string list;
       for (const std::string& choice : choices) list += (list.empty() ? "" : ", ") + choice;
       fail(line, cell.column,
-           name + ": '" + std::string{cell.text} + "' is not one of " + list +
+           name + ": '" + printable(cell.text) + "' is not one of " + list +
                did_you_mean(std::string{cell.text}, choices));
     }
     if (column.input && column.input->kind == InputKind::flag) {
-      if (cell.text == "0" || cell.text == "false") return 0.0;
-      if (cell.text == "1" || cell.text == "true") return 1.0;
-      fail(line, cell.column, name + ": '" + std::string{cell.text} + "' is not 0, 1, false or true");
+      // 0 and 1 as any tool writes them (1.0 from a float column), false and true in any case (pandas'
+      // True, Excel's TRUE).
+      if (equal_ignoring_case(cell.text, "false")) return 0.0;
+      if (equal_ignoring_case(cell.text, "true")) return 1.0;
+      if (const auto number = parse_number(cell.text, decimal_comma_); number && (*number == 0.0 || *number == 1.0)) {
+        return *number;
+      }
+      fail(line, cell.column, name + ": '" + printable(cell.text) + "' is not 0, 1, false or true");
     }
-    const std::optional<double> value = parse_number(cell.text);
-    if (!value) fail(line, cell.column, name + ": '" + std::string{cell.text} + "' is not a finite number");
+    const std::optional<double> value = parse_number(cell.text, decimal_comma_);
+    if (!value) fail(line, cell.column, name + ": '" + printable(cell.text) + "' is not a finite number");
     const double converted = column.conversion.apply(*value);
     if (!std::isfinite(converted)) {
       fail(line, cell.column,
-           name + ": " + std::string{cell.text} + " is not a finite number in " +
+           name + ": " + printable(cell.text) + " is not a finite number in " +
                std::string{column.input ? column.input->unit : "s"});
+    }
+    if (column.input && (converted < column.input->minimum || converted > column.input->maximum)) {
+      const bool percent = column.input->maximum == 1.0 && converted > 1.0 && converted <= 100.0;
+      const std::string unit = column.input->unit == "-" ? std::string() : fmt::format(" {}", column.input->unit);
+      const std::string in_si = converted == *value ? " is" : fmt::format(" is {:g}{},", converted, unit);
+      fail(line, cell.column,
+           fmt::format("{}: {}{} outside [{:g}, {:g}]{}, the input's range{}", name, printable(cell.text), in_si,
+                       column.input->minimum, column.input->maximum, unit,
+                       percent ? " (a value in %? the unit [%] says so)" : " (a unit mistake?)"));
     }
     return converted;
   }
 
   void read_row(std::size_t line_number, std::string_view text, double& time, VehicleInputs& inputs) const {
-    const std::vector<Cell> cells = split(text);
+    std::vector<Cell> cells = split(text, separator_);
+    while (cells.size() > columns_.size() && cells.back().text.empty()) cells.pop_back();  // a trailing separator
     if (cells.size() != columns_.size()) {
       fail(line_number, cells.size() > columns_.size() ? cells[columns_.size()].column : text.size() + 1,
            fmt::format("{} values, the header has {} columns", cells.size(), columns_.size()));
@@ -299,6 +398,8 @@ class Reader {
   const VehicleInputs& defaults_;
   double max_time_;
   std::vector<Column> columns_;
+  char separator_ = ',';
+  bool decimal_comma_ = false;
   bool header_ = false;
   std::size_t header_line_ = 1;
   std::uint64_t last_line_ = 0;

@@ -16,6 +16,7 @@
 
 #include "emulator/tires/magic_formula_6_tire.hpp"
 #include "emulator/vehicle.hpp"
+#include "emulator/vehicle_input_sanitizer.hpp"
 #include "tests/emulator/test_support.hpp"
 
 namespace hilemu::emulator {
@@ -623,6 +624,34 @@ TEST(TwoTrackModel, NonFiniteInputsDoNotReachTheStates) {
   for (int i = 0; i < 1000; ++i) vehicle.step(inputs);
   for (const OutputSignal& signal : output_signals())
     EXPECT_TRUE(std::isfinite(signal.value(vehicle.outputs()))) << signal.name;
+}
+
+// Finite but beyond any car (a unit mistake: a steering-wheel angle of 1e8 deg, 1e300 N*m): clamped to
+// emulator::input_limits, so the states stay finite where 1e8 deg gave NaN within 0.2 s.
+TEST(TwoTrackModel, InputsBeyondWhatACarCanHaveAreClampedAndTheStatesStayFinite) {
+  const VehicleParameters parameters = preset("semar_t");
+  for (const SteeringInputMode mode : {SteeringInputMode::wheel_angle, SteeringInputMode::driver_torque}) {
+    Vehicle vehicle{parameters};
+    vehicle.reset(14.0);
+    VehicleInputs inputs;
+    inputs.steering_mode = mode;
+    inputs.steering_wheel_angle = 1.7e6;
+    inputs.driver_steering_torque = 1e300;
+    inputs.eps.active = true;
+    inputs.eps.assist_torque = -1e300;
+    inputs.master_cylinder_pressure = 1e300;
+    for (int i = 0; i < 2000; ++i) vehicle.step(inputs);
+    for (const OutputSignal& signal : output_signals()) {
+      EXPECT_TRUE(std::isfinite(signal.value(vehicle.outputs()))) << signal.name;
+    }
+    EXPECT_LE(std::abs(vehicle.outputs().steering_wheel_angle), input_limits::steering_wheel_angle + 1e-9);
+  }
+  VehicleInputs far;
+  far.steering_wheel_angle = -1e9;
+  EXPECT_EQ(sanitize_inputs(far).steering_wheel_angle, -input_limits::steering_wheel_angle);
+  far.steering_wheel_angle = std::nan("");
+  EXPECT_TRUE(std::isnan(sanitize_inputs(far).steering_wheel_angle))
+      << "a NaN angle is left for the steering system, which keeps the angle it has";
 }
 
 TEST(TwoTrackModel, LongStepsAreSplitIntoStableSubsteps) {

@@ -284,6 +284,79 @@ TEST(ScenarioInputs, ACsvHeaderIsCheckedWithItsLocationAndUnitsAreConverted) {
   EXPECT_DOUBLE_EQ(std::stod(si[101][0]), 1.0);
 }
 
+// What spreadsheets, pandas, MATLAB and loggers write, read as the plain CSV it means (an audit of 107
+// exports): a German Excel's ';' with decimal commas, tab separation, a UTF-8 byte order mark, quoted
+// headers, a leading '+', a space before the unit's bracket, trailing separators and rows of them,
+// flags as True/FALSE/1.0, choices in any case. Each gives the inputs of the plain file, bit for bit.
+TEST(ScenarioInputs, ACsvAsSpreadsheetsAndPandasWriteItReadsAsThePlainOne) {
+  ScratchDirectory scratch{"scenario-inputs-exports"};
+  const auto series_of = [&](const std::string& name, const std::string& text) {
+    testing::write_file(scratch / name, text);
+    return read_input_csv(scratch / name, emulator::VehicleInputs{});
+  };
+  const emulator::manoeuvres::InputSeries plain =
+      series_of("plain.csv",
+                "time[s],steering_wheel_angle[deg],accelerator_pedal[%],esc.active,direction\n0,0,0,0,drive\n"
+                "0.5,45.5,12.5,1,drive\n1.25,90,50,0,reverse\n");
+  const std::vector<std::pair<std::string, std::string>> exports = {
+      {"german_excel.csv",
+       "time[s];steering_wheel_angle[deg];accelerator_pedal[%];esc.active;direction\n0;0;0;0;drive\n"
+       "0,5;45,5;12,5;1;drive\n1,25;90;50;0;reverse\n"},
+      {"tabs.csv",
+       "time[s]\tsteering_wheel_angle[deg]\taccelerator_pedal[%]\tesc.active\tdirection\n0\t0\t0\t0\tdrive\n"
+       "0.5\t45.5\t12.5\t1\tdrive\n1.25\t90\t50\t0\treverse\n"},
+      {"bom_quoted.csv",
+       "\xEF\xBB\xBF\"time[s]\",\"steering_wheel_angle [deg]\",\"accelerator_pedal[%]\",\"esc.active\",\"direction\",\n"
+       "+0,0,0,False,Drive,\n0.5,+45.5,12.5,TRUE,drive,\n1.25,90,50,0.0,REVERSE,\n,,,,,\n,,,,,\n"},
+  };
+  for (const auto& [name, text] : exports) {
+    const emulator::manoeuvres::InputSeries read = series_of(name, text);
+    ASSERT_EQ(read.time, plain.time) << name;
+    for (std::size_t row = 0; row < plain.time.size(); ++row) {
+      EXPECT_TRUE(same_inputs(read.inputs[row], plain.inputs[row])) << name << " row " << row;
+    }
+  }
+}
+
+// Values no car's input can have are a unit mistake, not a drive: a steering-wheel angle of 1e8 deg
+// gave NaN states a fifth of a second in (and 3.8e93 m/s^2 in the summary), a pedal of 50 under [-]
+// (meant as %) was full throttle. Refused at the cell with the input's range; and both friction
+// columns at once, whose column order decided which one a wheel got, are refused at the second.
+TEST(ScenarioInputs, AValueBeyondWhatTheInputCanBeAndAmbiguousOrUnreadableFilesAreRefusedWhereTheyAre) {
+  ScratchDirectory scratch{"scenario-inputs-ranges"};
+  const auto refusal = [&](const std::string& text) {
+    testing::write_file(scratch / "bad.csv", text);
+    try {
+      read_input_csv(scratch / "bad.csv", emulator::VehicleInputs{});
+    } catch (const InputCsvError& error) {
+      return std::string(error.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(refusal("time[s],steering_wheel_angle[deg]\n0,0\n1,1e8\n")
+                .find("bad.csv:3:3: error: steering_wheel_angle: 1e8 is 1.74533e+06 rad, outside [-18.8496, "
+                      "18.8496] rad"),
+            std::string::npos)
+      << refusal("time[s],steering_wheel_angle[deg]\n0,0\n1,1e8\n");
+  EXPECT_NE(refusal("time[s],accelerator_pedal[]\n0,50\n")
+                .find("bad.csv:2:3: error: accelerator_pedal: 50 is outside [0, 1], the input's range (a value in "
+                      "%? the unit [%] says so)"),
+            std::string::npos)
+      << refusal("time[s],accelerator_pedal[]\n0,50\n");
+  EXPECT_NE(refusal("time[s],road.friction_coefficient_front_left[-],road.friction_coefficient[-]\n0,0.1,1\n")
+                .find("bad.csv:1:49: error: column road.friction_coefficient: road.friction_coefficient (all four "
+                      "wheels) and road.friction_coefficient_<wheel> both set"),
+            std::string::npos)
+      << refusal("time[s],road.friction_coefficient_front_left[-],road.friction_coefficient[-]\n0,0.1,1\n");
+  EXPECT_NE(refusal(",time[s],accelerator_pedal[-]\n0,0,0\n").find("pandas' index: write the CSV with index=False"),
+            std::string::npos);
+  EXPECT_NE(refusal("\xFF\xFEt\0i\0").find("bad.csv:1:1: error: the file is UTF-16 text"), std::string::npos);
+  EXPECT_NE(refusal("time[s],accelerator_pedal[-]\r0,0\r1,0\r").find("lines end with CR alone"), std::string::npos);
+  const std::string with_nul = std::string("time[s],accelerator_pedal[-]\n0,0\n") + '\0' + "1,0\n";
+  EXPECT_NE(refusal(with_nul).find("bad.csv:3:1: error: time: '\\x001' is not a finite number"), std::string::npos)
+      << "a NUL shown, not cutting the message: " << refusal(with_nul);
+}
+
 // Tire-level outputs on request: --signals names output signals, a per-wheel one without its wheel
 // selecting all four; the CSV then has only those (after the inputs), and a typo is refused.
 TEST(ScenarioInputs, SignalsSelectsTheTireLevelOutputsOfTheCsv) {
