@@ -186,6 +186,7 @@ class Reader {
         continue;
       }
       read_row(line.number, text, time, inputs);
+      note_ignored(line.number, inputs);
       previous_time_ = time;
       row_hash_ = text_hash(line.text);
       return true;
@@ -199,6 +200,19 @@ class Reader {
     throw InputCsvError(fmt::format("{}:{}:{}: error: {}", path_, line, column, what));
   }
   std::uint64_t last_line() const { return last_line_; }
+
+  // The columns that were not 0 where the model ignores them, each with its first such row.
+  std::vector<std::string> ignored_columns() const {
+    std::vector<std::string> said;
+    for (const Ignored& ignored : ignored_) {
+      if (ignored.rows == 0) continue;
+      said.push_back(fmt::format(
+          "{}:{}: warning: {} is not 0 in {} row{} where {} (the first here): the model "
+          "ignores it there",
+          path_, ignored.first_line, ignored.column, ignored.rows, ignored.rows == 1 ? "" : "s", ignored.why));
+    }
+    return said;
+  }
   std::uint64_t last_row_hash() const { return row_hash_; }  // of the last row's text
 
  private:
@@ -394,10 +408,56 @@ class Reader {
     }
   }
 
+  // A column whose value the model uses only while another input says so.
+  struct Ignored {
+    std::string column;
+    const char* why = "";
+    std::uint64_t rows = 0;
+    std::uint64_t first_line = 0;
+  };
+  void note_ignored(std::uint64_t line, const VehicleInputs& inputs) {
+    if (ignored_.empty()) {
+      for (const Column& column : columns_) {
+        if (column.input == nullptr) continue;
+        const std::string_view name = column.input->name;
+        if (name == "steering_wheel_angle" || name == "driver_steering_torque" || name == "eps.assist_torque" ||
+            name.starts_with("esc.brake_pressure_")) {
+          ignored_.push_back({std::string{name}});
+        }
+      }
+      if (ignored_.empty()) ignored_.push_back({});  // none to watch: do not look again
+    }
+    const bool torque_mode = inputs.steering_mode == emulator::SteeringInputMode::driver_torque;
+    for (Ignored& ignored : ignored_) {
+      const std::string_view name = ignored.column;
+      bool off = false;
+      if (name == "steering_wheel_angle") {
+        off = torque_mode && inputs.steering_wheel_angle != 0.0;
+        ignored.why = "steering_mode is driver_torque";
+      } else if (name == "driver_steering_torque") {
+        off = !torque_mode && inputs.driver_steering_torque != 0.0;
+        ignored.why = "steering_mode is wheel_angle";
+      } else if (name == "eps.assist_torque") {
+        off = !inputs.eps.active && inputs.eps.assist_torque != 0.0;
+        ignored.why = "eps.active is 0";
+      } else if (name.starts_with("esc.brake_pressure_")) {
+        const std::size_t wheel = name.ends_with("front_left")    ? wheel::front_left
+                                  : name.ends_with("front_right") ? wheel::front_right
+                                  : name.ends_with("rear_left")   ? wheel::rear_left
+                                                                  : wheel::rear_right;
+        off = !inputs.esc.active && inputs.esc.brake_pressure[wheel] != 0.0;
+        ignored.why = "esc.active is 0";
+      }
+      if (!off) continue;
+      if (ignored.rows++ == 0) ignored.first_line = line;
+    }
+  }
+
   std::string path_;
   const VehicleInputs& defaults_;
   double max_time_;
   std::vector<Column> columns_;
+  std::vector<Ignored> ignored_;  // the columns watched (note_ignored), once the first row is read
   char separator_ = ',';
   bool decimal_comma_ = false;
   bool header_ = false;
@@ -452,6 +512,7 @@ InputCsvSource::InputCsvSource(const std::filesystem::path& file, const VehicleI
     }
   }
   if (samples_ % rows_per_block != 0) block_hashes_.push_back(hash.value());
+  warnings_ = check.reader.ignored_columns();
   pass_ = std::make_unique<Pass>(file, defaults_, max_time);
   block_.reserve(rows_per_block);
 }

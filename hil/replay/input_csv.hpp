@@ -47,6 +47,11 @@ class InputCsvSource final : public emulator::manoeuvres::InputSource {
   bool next(double& time, emulator::VehicleInputs& inputs) override;
   double end_time() const override { return end_time_; }
   std::size_t samples() const override { return samples_; }
+  // What the first pass noticed that the model will ignore: a column that is not 0 in rows where
+  // what it needs is off (ESC pressures while esc.active is 0, a torque in wheel_angle mode, ...).
+  // Measured drives have such rows (an ESC that requests with its flag clear), so it is said, not
+  // refused. `file:line: warning: ...`, one per column.
+  const std::vector<std::string>& warnings() const noexcept { return warnings_; }
 
   static constexpr std::size_t rows_per_block = 256;
 
@@ -64,9 +69,10 @@ class InputCsvSource final : public emulator::manoeuvres::InputSource {
   std::size_t samples_ = 0;
   std::size_t given_ = 0;                    // rows handed to the run
   std::vector<std::uint64_t> block_hashes_;  // the first pass's, a block of rows_per_block rows each
-  std::vector<Sample> block_;                // the second pass's block being handed out
-  std::size_t block_next_ = 0;               // into block_
-  std::size_t blocks_read_ = 0;              // by the second pass
+  std::vector<std::string> warnings_;
+  std::vector<Sample> block_;    // the second pass's block being handed out
+  std::size_t block_next_ = 0;   // into block_
+  std::size_t blocks_read_ = 0;  // by the second pass
 };
 
 // The whole CSV as a series in memory (tests, small files).

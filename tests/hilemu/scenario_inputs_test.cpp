@@ -357,6 +357,27 @@ TEST(ScenarioInputs, AValueBeyondWhatTheInputCanBeAndAmbiguousOrUnreadableFilesA
       << "a NUL shown, not cutting the message: " << refusal(with_nul);
 }
 
+// A column the model uses only while another input says so (ESC pressures while esc.active, a torque
+// in driver_torque mode) and that is not 0 where it is off is said, with its first row: a measured
+// ESC may request with its flag clear, so it is not refused, but the run does not follow it there.
+TEST(ScenarioInputs, AColumnTheModelIgnoresWhereItIsNotZeroIsAWarningAtItsFirstSuchRow) {
+  ScratchDirectory scratch{"scenario-inputs-ignored"};
+  testing::write_file(scratch / "esc.csv",
+                      "time[s],esc.active,esc.brake_pressure_front_left[bar],driver_steering_torque[N*m]\n"
+                      "0,0,0,0\n1,1,30,0\n2,0,30,2\n3,0,0,0\n");
+  const InputCsvSource source{scratch / "esc.csv", emulator::VehicleInputs{}};
+  ASSERT_EQ(source.warnings().size(), 2U);
+  EXPECT_NE(source.warnings()[0].find("esc.csv:4: warning: esc.brake_pressure_front_left is not 0 in 1 row where "
+                                      "esc.active is 0"),
+            std::string::npos)
+      << source.warnings()[0];
+  EXPECT_NE(source.warnings()[1].find("driver_steering_torque is not 0 in 1 row where steering_mode is wheel_angle"),
+            std::string::npos)
+      << source.warnings()[1];
+  testing::write_file(scratch / "fine.csv", "time[s],esc.active,esc.brake_pressure_front_left[bar]\n0,1,30\n1,0,0\n");
+  EXPECT_TRUE(InputCsvSource(scratch / "fine.csv", emulator::VehicleInputs{}).warnings().empty());
+}
+
 // Tire-level outputs on request: --signals names output signals, a per-wheel one without its wheel
 // selecting all four; the CSV then has only those (after the inputs), and a typo is refused.
 TEST(ScenarioInputs, SignalsSelectsTheTireLevelOutputsOfTheCsv) {

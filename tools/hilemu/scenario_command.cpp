@@ -380,7 +380,11 @@ int run_inputs_scenario(const ScenarioArguments& arguments, const emulator::Vehi
   const double max_time = arguments.max_duration.value_or(default_max_input_seconds);
   std::optional<Setup> setup;  // the DBC and mapping a log is decoded with
   const auto open_source = [&](std::vector<std::string>& log_warnings) -> std::unique_ptr<manoeuvres::InputSource> {
-    if (csv_file) return std::make_unique<InputCsvSource>(file, defaults, max_time);
+    if (csv_file) {
+      auto csv = std::make_unique<InputCsvSource>(file, defaults, max_time);
+      for (const std::string& warning : csv->warnings()) log_warnings.push_back(warning);
+      return csv;
+    }
     return open_input_log(*setup, file, log_warnings, arguments.max_duration);
   };
   if (!csv_file) {
