@@ -187,6 +187,9 @@ class Reader {
       }
       read_row(line.number, text, time, inputs);
       note_ignored(line.number, inputs);
+      whole_seconds_apart_ =
+          whole_seconds_apart_ && time == std::floor(time) && (!previous_time_ || time - *previous_time_ >= 1.0);
+      ++rows_;
       previous_time_ = time;
       row_hash_ = text_hash(line.text);
       return true;
@@ -201,9 +204,17 @@ class Reader {
   }
   std::uint64_t last_line() const { return last_line_; }
 
-  // The columns that were not 0 where the model ignores them, each with its first such row.
+  // The columns that were not 0 where the model ignores them, each with its first such row; and
+  // times that look like ms under a [s] header (a 3 s drive in ms would run 3000 s, within the span
+  // limit): many rows, every time a whole number and at least 1 s after the one before.
   std::vector<std::string> ignored_columns() const {
     std::vector<std::string> said;
+    if (whole_seconds_apart_ && rows_ >= 100 && columns_.front().conversion.apply(1.0) == 1.0) {
+      said.push_back(
+          fmt::format("{}:{}: warning: all {} times are whole seconds, at least 1 s apart: if they are "
+                      "milliseconds, the header is time[ms]",
+                      path_, header_line_, rows_));
+    }
     for (const Ignored& ignored : ignored_) {
       if (ignored.rows == 0) continue;
       said.push_back(fmt::format(
@@ -458,6 +469,8 @@ class Reader {
   double max_time_;
   std::vector<Column> columns_;
   std::vector<Ignored> ignored_;  // the columns watched (note_ignored), once the first row is read
+  std::uint64_t rows_ = 0;
+  bool whole_seconds_apart_ = true;  // every time so far a whole number, each >= 1 s after the one before
   char separator_ = ',';
   bool decimal_comma_ = false;
   bool header_ = false;

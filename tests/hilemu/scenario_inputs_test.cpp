@@ -378,6 +378,23 @@ TEST(ScenarioInputs, AColumnTheModelIgnoresWhereItIsNotZeroIsAWarningAtItsFirstS
   EXPECT_TRUE(InputCsvSource(scratch / "fine.csv", emulator::VehicleInputs{}).warnings().empty());
 }
 
+// A 3 s drive logged in ms under a time[s] header runs 3000 s, within the span limit: a file of many
+// rows whose times are all whole seconds at least 1 s apart says that ms need time[ms].
+TEST(ScenarioInputs, TimesThatLookLikeMillisecondsUnderASecondsHeaderAreAWarning) {
+  ScratchDirectory scratch{"scenario-inputs-ms"};
+  std::string rows;
+  for (int row = 0; row < 150; ++row) rows += std::to_string(row * 20) + ",0\n";
+  testing::write_file(scratch / "ms.csv", "time[s],accelerator_pedal[-]\n" + rows);
+  const InputCsvSource in_seconds{scratch / "ms.csv", emulator::VehicleInputs{}};
+  ASSERT_EQ(in_seconds.warnings().size(), 1U);
+  EXPECT_NE(in_seconds.warnings()[0].find("ms.csv:1: warning: all 150 times are whole seconds, at least 1 s apart: "
+                                          "if they are milliseconds, the header is time[ms]"),
+            std::string::npos)
+      << in_seconds.warnings()[0];
+  testing::write_file(scratch / "ms.csv", "time[ms],accelerator_pedal[-]\n" + rows);
+  EXPECT_TRUE(InputCsvSource(scratch / "ms.csv", emulator::VehicleInputs{}).warnings().empty());
+}
+
 // Tire-level outputs on request: --signals names output signals, a per-wheel one without its wheel
 // selecting all four; the CSV then has only those (after the inputs), and a typo is refused.
 TEST(ScenarioInputs, SignalsSelectsTheTireLevelOutputsOfTheCsv) {
