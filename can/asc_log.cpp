@@ -12,6 +12,7 @@
 #include "can/civil_time.hpp"
 #include "can/text_line_reader.hpp"
 #include "can/vector_channels.hpp"
+#include "common/ascii_text.hpp"
 
 namespace hilemu::can {
 
@@ -24,19 +25,6 @@ constexpr std::string_view hilemu_prefix = "// hilemu: ";
 
 bool is_space(char c) { return c == ' ' || c == '\t'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
-
-bool equal_ignoring_case(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
-    if (lower(a[i]) != lower(b[i])) return false;
-  }
-  return true;
-}
-
-bool starts_with_ignoring_case(std::string_view text, std::string_view prefix) {
-  return text.size() >= prefix.size() && equal_ignoring_case(text.substr(0, prefix.size()), prefix);
-}
 
 // The words of a line with their 1-based columns.
 class Words {

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "can/text_line_reader.hpp"
+#include "common/ascii_text.hpp"
 #include "common/fnv1a_hash.hpp"
 #include "common/regular_file.hpp"
 #include "hil/model_inputs.hpp"
@@ -109,13 +110,30 @@ std::string printable(std::string_view text) {
   return text.size() > 200 ? shown + "..." : shown;
 }
 
-bool equal_ignoring_case(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
-  }
-  return true;
+// The inputs the model uses only while another input says so, and when a row's value is ignored (not
+// 0 where that is off): measured drives have such rows, which the first pass counts and says.
+struct Gate {
+  std::string_view input;
+  const char* why;  // what is off
+  bool (*ignored)(const VehicleInputs&);
+};
+bool torque_mode(const VehicleInputs& in) { return in.steering_mode == emulator::SteeringInputMode::driver_torque; }
+template <std::size_t wheel>
+bool esc_pressure_ignored(const VehicleInputs& in) {
+  return !in.esc.active && in.esc.brake_pressure[wheel] != 0.0;
 }
+constexpr Gate gates[] = {
+    {"steering_wheel_angle", "steering_mode is driver_torque",
+     [](const VehicleInputs& in) { return torque_mode(in) && in.steering_wheel_angle != 0.0; }},
+    {"driver_steering_torque", "steering_mode is wheel_angle",
+     [](const VehicleInputs& in) { return !torque_mode(in) && in.driver_steering_torque != 0.0; }},
+    {"eps.assist_torque", "eps.active is 0",
+     [](const VehicleInputs& in) { return !in.eps.active && in.eps.assist_torque != 0.0; }},
+    {"esc.brake_pressure_front_left", "esc.active is 0", &esc_pressure_ignored<wheel::front_left>},
+    {"esc.brake_pressure_front_right", "esc.active is 0", &esc_pressure_ignored<wheel::front_right>},
+    {"esc.brake_pressure_rear_left", "esc.active is 0", &esc_pressure_ignored<wheel::rear_left>},
+    {"esc.brake_pressure_rear_right", "esc.active is 0", &esc_pressure_ignored<wheel::rear_right>},
+};
 
 struct Column {
   const ModelInput* input = nullptr;  // nullptr: the time column
@@ -217,10 +235,11 @@ class Reader {
     }
     for (const Ignored& ignored : ignored_) {
       if (ignored.rows == 0) continue;
-      said.push_back(fmt::format(
-          "{}:{}: warning: {} is not 0 in {} row{} where {} (the first here): the model "
-          "ignores it there",
-          path_, ignored.first_line, ignored.column, ignored.rows, ignored.rows == 1 ? "" : "s", ignored.why));
+      said.push_back(
+          fmt::format("{}:{}: warning: {} is not 0 in {} row{} where {} (the first here): the model "
+                      "ignores it there",
+                      path_, ignored.first_line, ignored.gate->input, ignored.rows, ignored.rows == 1 ? "" : "s",
+                      ignored.gate->why));
     }
     return said;
   }
@@ -325,6 +344,11 @@ class Reader {
         }
         column.conversion = *conversion;
       }
+      if (column.input != nullptr) {
+        for (const Gate& gate : gates) {
+          if (gate.input == column.input->name) ignored_.push_back({&gate});
+        }
+      }
       columns_.push_back(column);
     }
   }
@@ -419,48 +443,15 @@ class Reader {
     }
   }
 
-  // A column whose value the model uses only while another input says so.
+  // A watched column (a gated input's) and the rows where the model ignored it.
   struct Ignored {
-    std::string column;
-    const char* why = "";
+    const Gate* gate = nullptr;
     std::uint64_t rows = 0;
     std::uint64_t first_line = 0;
   };
   void note_ignored(std::uint64_t line, const VehicleInputs& inputs) {
-    if (ignored_.empty()) {
-      for (const Column& column : columns_) {
-        if (column.input == nullptr) continue;
-        const std::string_view name = column.input->name;
-        if (name == "steering_wheel_angle" || name == "driver_steering_torque" || name == "eps.assist_torque" ||
-            name.starts_with("esc.brake_pressure_")) {
-          ignored_.push_back({std::string{name}});
-        }
-      }
-      if (ignored_.empty()) ignored_.push_back({});  // none to watch: do not look again
-    }
-    const bool torque_mode = inputs.steering_mode == emulator::SteeringInputMode::driver_torque;
     for (Ignored& ignored : ignored_) {
-      const std::string_view name = ignored.column;
-      bool off = false;
-      if (name == "steering_wheel_angle") {
-        off = torque_mode && inputs.steering_wheel_angle != 0.0;
-        ignored.why = "steering_mode is driver_torque";
-      } else if (name == "driver_steering_torque") {
-        off = !torque_mode && inputs.driver_steering_torque != 0.0;
-        ignored.why = "steering_mode is wheel_angle";
-      } else if (name == "eps.assist_torque") {
-        off = !inputs.eps.active && inputs.eps.assist_torque != 0.0;
-        ignored.why = "eps.active is 0";
-      } else if (name.starts_with("esc.brake_pressure_")) {
-        const std::size_t wheel = name.ends_with("front_left")    ? wheel::front_left
-                                  : name.ends_with("front_right") ? wheel::front_right
-                                  : name.ends_with("rear_left")   ? wheel::rear_left
-                                                                  : wheel::rear_right;
-        off = !inputs.esc.active && inputs.esc.brake_pressure[wheel] != 0.0;
-        ignored.why = "esc.active is 0";
-      }
-      if (!off) continue;
-      if (ignored.rows++ == 0) ignored.first_line = line;
+      if (ignored.gate->ignored(inputs) && ignored.rows++ == 0) ignored.first_line = line;
     }
   }
 
@@ -468,7 +459,7 @@ class Reader {
   const VehicleInputs& defaults_;
   double max_time_;
   std::vector<Column> columns_;
-  std::vector<Ignored> ignored_;  // the columns watched (note_ignored), once the first row is read
+  std::vector<Ignored> ignored_;  // the file's columns of gated inputs, in header order
   std::uint64_t rows_ = 0;
   bool whole_seconds_apart_ = true;  // every time so far a whole number, each >= 1 s after the one before
   char separator_ = ',';
