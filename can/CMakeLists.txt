@@ -11,6 +11,7 @@ add_library(hilemu_can
   frame_log_formats.cpp
   interface_name.cpp
   text_line_reader.cpp
+  time_ordered_frames.cpp
   vector_channels.cpp)
 add_library(hilemu::can ALIAS hilemu_can)
 # BLF's LOG_CONTAINER objects are zlib streams (Debian zlib1g-dev).

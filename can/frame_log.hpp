@@ -141,6 +141,9 @@ class FrameLogReader {
 
   // Keeps the stream this reader reads alive as long as the reader (the registry's opened files).
   void own_input(std::unique_ptr<std::istream> input) { owned_input_ = std::move(input); }
+  // The format's name (FrameLogFormat::name) when opened through the registry, which sets it; else empty.
+  std::string_view format_name() const { return format_name_; }
+  void set_format_name(std::string_view name) { format_name_ = name; }
 
  protected:
   FrameLogReader(std::string source, FrameLogReadOptions options)
@@ -154,6 +157,7 @@ class FrameLogReader {
   FrameLogReadOptions options_;
   FrameLogStatistics statistics_;
   std::vector<FrameLogError> problems_;
+  std::string_view format_name_;  // a FrameLogFormat's static name
 };
 
 struct FrameLogWriteOptions {

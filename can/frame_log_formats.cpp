@@ -123,6 +123,7 @@ std::unique_ptr<FrameLogReader> open_sniffed(std::streambuf& source, std::unique
   auto input = std::make_unique<SniffedInput>(std::move(head), &source, std::move(file));
   std::unique_ptr<FrameLogReader> reader = chosen->make_reader(*input, std::move(name), std::move(options));
   reader->own_input(std::move(input));
+  reader->set_format_name(chosen->name);
   return reader;
 }
 

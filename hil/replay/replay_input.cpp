@@ -1,8 +1,10 @@
 #include "hil/replay/replay_input.hpp"
 
+#include "can/candump_log.hpp"
 #include "can/frame_log_formats.hpp"
 #include "can/interface_name.hpp"
 #include "can/text_line_reader.hpp"
+#include "can/time_ordered_frames.hpp"
 #include "common/fnv1a_hash.hpp"
 
 #include <array>
@@ -101,6 +103,11 @@ class RecordedInputLog {
 // Seconds of simulated time, as short as exact: 10000, 0.5, 100000000000.
 std::string simulated_seconds(std::uint64_t ticks, std::int64_t step_ns) {
   return fmt::format("{}", static_cast<double>(ticks) * static_cast<double>(step_ns) / 1e9);
+}
+
+// A duration in seconds, as short as exact to the nanosecond: 1, 0.5, 0.084145069.
+std::string seconds_text(std::chrono::nanoseconds duration) {
+  return fmt::format("{}", static_cast<double>(duration.count()) / 1e9);
 }
 
 // "spans N s of simulated time, more than the limit of L s (--max-duration S to allow more)"
@@ -466,17 +473,31 @@ class PlainLogPass final : public TickPass {
     } catch (const can::FrameLogError& error) {
       throw ReplayError(error.what());
     }
+    stamp_column_ = reader_->format_name() == can::candump_frame_log_format().name ? 2 : 0;
+    ordered_.emplace(*reader_, options.reorder_window);
   }
 
  private:
-  std::string here(const can::FrameLogRecord& record) const {
-    return can::format_location(path_, {.line = record.location.line, .byte_offset = record.location.byte_offset});
+  std::string here(const can::FrameLogRecord& record) const { return where(record.location); }
+  std::string first_of_log() const {
+    return first_location_.line != 0 ? fmt::format("line {}", first_location_.line)
+                                     : fmt::format("byte offset {}", first_location_.byte_offset);
+  }
+  // The record's time stamp: "in.log:12:2" (candump -l: after the '('), "in.asc:12", "in.blf: byte offset 144".
+  std::string stamp_of(const can::FrameLogRecord& record) const {
+    return can::format_location(path_, {.line = record.location.line,
+                                        .column = record.location.line == 0 ? 0 : stamp_column_,
+                                        .byte_offset = record.location.byte_offset});
+  }
+  std::string where(const can::FrameLogLocation& location) const {
+    return can::format_location(path_, {.line = location.line, .byte_offset = location.byte_offset});
   }
 
   // One record of the log.
   bool read_record() override {
+    std::optional<can::TimeOrderedFrames::Late> late;
     try {
-      if (!reader_->next(record_)) return false;
+      if (!ordered_->next(record_, late)) return false;
     } catch (const can::FrameLogError& error) {
       throw ReplayError(error.what());
     }
@@ -500,11 +521,15 @@ class PlainLogPass final : public TickPass {
           fmt::format("{}: warning: the last line has no line end (the file may be truncated)", here(record_)));
     }
     const std::int64_t stamp = entry.timed_frame.time.count();
-    if (first_ns_ && stamp < previous_ns_) {
-      problems_.report(
-          fmt::format("{}:2: error: timestamp {} is earlier than line {}'s {}: the log goes backwards in time",
-                      here(record_), can::format_timestamp(from_nanoseconds(stamp)), previous_line_,
-                      can::format_timestamp(from_nanoseconds(previous_ns_))));
+    if (late) {
+      const std::chrono::nanoseconds earlier = late->latest_time - entry.timed_frame.time;
+      problems_.report(fmt::format(
+          "{}: error: timestamp {} is {} s earlier than a frame's before it, {} ({}): the log goes back in time "
+          "further than the reorder window of {} s (--reorder-window S puts frames up to S seconds out of order "
+          "back in order)",
+          stamp_of(record_), can::format_timestamp(from_nanoseconds(stamp)), seconds_text(earlier),
+          can::format_timestamp(from_nanoseconds(late->latest_time.count())), where(late->latest_location),
+          seconds_text(options_.reorder_window)));
       return true;
     }
     if (entry.timed_frame.error_frame) {
@@ -549,7 +574,7 @@ class PlainLogPass final : public TickPass {
       }
     }
     if (!first_ns_) {
-      first_line_ = record_.location.line;
+      first_location_ = record_.location;
       first_ns_ = stamp;
       summary_.start = from_nanoseconds(stamp);
       summary_.interfaces = options_.interfaces.size() > 1 ? options_.interfaces : std::vector{entry.channel_name};
@@ -558,26 +583,22 @@ class PlainLogPass final : public TickPass {
     // ceil(since / step), without the sum since + step - 1 (which could overflow)
     const auto tick = static_cast<std::uint64_t>(since / step_ns_ + (since % step_ns_ != 0 ? 1 : 0));
     if (options_.tick_count && tick >= *options_.tick_count) {
-      previous_ns_ = stamp;
-      previous_line_ = record_.location.line;
       ++beyond_duration_;
       return true;
     }
     if (tick > max_ticks_) {
-      problems_.report(fmt::format("{}:2: error: this frame is at tick {}: the log (from line {}) {}", here(record_),
-                                   tick, first_line_, beyond_limit(tick, max_ticks_, step_ns_)));
+      problems_.report(fmt::format("{}: error: this frame is at tick {}: the log (from {}) {}", stamp_of(record_), tick,
+                                   first_of_log(), beyond_limit(tick, max_ticks_, step_ns_)));
       return true;
     }
     const ReplayTick* open = ticks_.open();
     if (open != nullptr && open->tick == tick && open->frames.size() >= max_replay_frames_per_tick) {
       problems_.report(fmt::format(
-          "{}:2: error: more than {} frames stamped within tick {} ({} ns): more than a replay applies in one "
+          "{}: error: more than {} frames stamped within tick {} ({} ns): more than a replay applies in one "
           "tick (the live loop drains at most 4096; a log without real time stamps?)",
-          here(record_), max_replay_frames_per_tick, tick, step_ns_));
+          stamp_of(record_), max_replay_frames_per_tick, tick, step_ns_));
       return true;
     }
-    previous_ns_ = stamp;
-    previous_line_ = record_.location.line;
     can::TimedFrame& timed = ticks_.of(tick).frames.emplace_back();
     timed.frame = frame;
     timed.channel = *channel;
@@ -606,7 +627,7 @@ class PlainLogPass final : public TickPass {
     }
     if (!simulated_time_ns(summary_.start, step_ns_, summary_.last_tick)) {
       // Every output stamp is start + tick * step: the last one must still be a time stamp.
-      throw ReplayError(fmt::format("{}:{}: error: the replay's last tick {} {}{}", path_, first_line_,
+      throw ReplayError(fmt::format("{}: error: the replay's last tick {} {}{}", where(first_location_),
                                     summary_.last_tick, past_time_range(summary_.start, step_ns_),
                                     options_.tick_count ? " (--duration)" : ""));
     }
@@ -616,6 +637,12 @@ class PlainLogPass final : public TickPass {
     if (summary_.error_frames != 0) {
       summary_.warnings.push_back(fmt::format("{}: {} CAN error frames skipped (live, they are bus events, not inputs)",
                                               path_, summary_.error_frames));
+    }
+    if (ordered_->reordered() != 0) {
+      summary_.warnings.push_back(fmt::format(
+          "{}: {} frames are stamped earlier than a frame before them (by at most {} s; a log of several buses "
+          "written as they came?): replayed in time order",
+          path_, ordered_->reordered(), seconds_text(ordered_->most_reordered())));
     }
   }
 
@@ -628,10 +655,10 @@ class PlainLogPass final : public TickPass {
   std::uint64_t max_ticks_;
   std::unique_ptr<can::FrameLogReader> reader_;
   can::FrameLogRecord record_;
+  std::optional<can::TimeOrderedFrames> ordered_;  // of reader_
   std::optional<std::int64_t> first_ns_;
-  std::int64_t previous_ns_ = 0;
-  std::uint64_t previous_line_ = 0;
-  std::uint64_t first_line_ = 0;
+  can::FrameLogLocation first_location_;  // of the first frame
+  std::size_t stamp_column_ = 0;          // of the time stamp in a line, 0: not known
   std::uint64_t beyond_duration_ = 0;
 };
 

@@ -17,6 +17,7 @@
 // when lenient, every line in error is skipped, counted and (the first SkippedLines::max_listed) listed
 // (ReplayInput::skipped).
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -43,6 +44,10 @@ class ReplayError : public Error {
   using Error::Error;
 };
 
+// python-can's Logger over several buses writes frames up to tens of milliseconds out of order; a log
+// further out of order than a second is not one recording (two logs joined?), and is refused.
+inline constexpr std::chrono::nanoseconds default_reorder_window = std::chrono::seconds(1);
+
 struct ReplayReadOptions {
   bool lenient = false;
   // Plain logs: frames whose id the database does not define, or whose length is not the
@@ -50,6 +55,10 @@ struct ReplayReadOptions {
   // session like on a live bus, which rejects and counts them (status frame, summary).
   bool accept_invalid_frames = false;
   std::optional<std::uint64_t> tick_count;  // plain logs: run ticks 0 .. tick_count-1 (--duration)
+  // Plain logs: frames up to this much earlier than a frame before them are replayed in time order
+  // (can/time_ordered_frames.hpp: a log of several buses written as they came); a frame further back
+  // is an error at its line. 0: the log must be in time order.
+  std::chrono::nanoseconds reorder_window = default_reorder_window;
   // Plain logs of several buses: the interface of each bus (by channel); a frame goes to the bus
   // whose interface its line names. With one bus (or none given) every frame is on bus 0.
   std::vector<std::string> interfaces;

@@ -188,6 +188,14 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   ReplayReadOptions read_options;
   read_options.lenient = request.lenient;
   read_options.accept_invalid_frames = request.accept_invalid_frames;
+  if (request.reorder_window) {
+    const double window = *request.reorder_window;
+    if (!(window >= 0.0 && window <= max_reorder_window_seconds)) {
+      throw UsageError(
+          fmt::format("--reorder-window: {} s is not within 0 .. {} s", window, max_reorder_window_seconds));
+    }
+    read_options.reorder_window = std::chrono::nanoseconds(std::llround(window * 1e9));
+  }
 
   SetupOptions setup_options;
   SetupFiles files;
@@ -198,7 +206,8 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
                                       {request.friction.has_value(), "--friction"},
                                       {!request.model.empty(), "--model"},
                                       {!request.steering_mode.empty(), "--steering-mode"},
-                                      {request.duration.has_value(), "--duration"}}) {
+                                      {request.duration.has_value(), "--duration"},
+                                      {request.reorder_window.has_value(), "--reorder-window"}}) {
       if (given)
         throw UsageError(
             std::string(name) +

@@ -13,6 +13,10 @@
 
 namespace hilemu::hil {
 
+// --reorder-window's largest value: what the window holds is bounded (can::TimeOrderedFrames), but a
+// log a minute out of order is not one recording.
+inline constexpr double max_reorder_window_seconds = 60.0;
+
 struct ReplayRequest {
   std::string source;  // a recording directory or a frame log of input frames
   std::string out;     // output log ("-": stdout; the extension picks the format, candump by default)
@@ -31,6 +35,8 @@ struct ReplayRequest {
   std::string road;    // --road: a plain log's road; a recording's (override, with a warning)
   std::string faults;  // --faults: a plain log's fault schedule; a recording's (override, with a warning)
   std::optional<double> duration;
+  // --reorder-window: plain logs, seconds of time-stamp disorder put back in order (default_reorder_window).
+  std::optional<double> reorder_window;
   std::vector<std::string> interfaces;  // --iface [BUS=]IFACE
   // --max-duration: the longest simulated span replayed, in s (default_max_replay_seconds).
   std::optional<double> max_duration;

@@ -4,7 +4,8 @@ add_executable(can_tests
   blf_log_test.cpp
   candump_format_test.cpp
   frame_log_test.cpp
-  interface_name_test.cpp)
+  interface_name_test.cpp
+  time_ordered_frames_test.cpp)
 target_compile_definitions(can_tests PRIVATE HILEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(ZLIB REQUIRED)
 target_link_libraries(can_tests PRIVATE hilemu::can hilemu::test_support GTest::gtest_main ZLIB::ZLIB)

@@ -121,30 +121,84 @@ TEST(PlainLog, IdsNotInTheDatabaseAndWrongLengthsAreErrorsUnlessTheyAreToBeFedAs
   EXPECT_EQ(input.frame_count, 3U) << "the session sees them, counts them as unknown id and wrong length";
 }
 
-TEST(PlainLog, TimestampsGoingBackwardsAreAnError) {
+// A log of several buses written by one program as its threads hand the frames over (python-can's
+// Logger over two interfaces) is a little out of time order: a replay applies its frames in the order of
+// their time stamps, as they were on the buses, and says so.
+TEST(PlainLog, FramesALittleOutOfTimeOrderAreAppliedInTheOrderOfTheirTimeStamps) {
+  ScratchDirectory directory("plain-disorder");
+  const auto log = directory / "in.log";
+  // 5 ms, then 3 ms (2 ms back), 4 ms, 4 ms again, 6 ms: the two at 4 ms keep their file order.
+  testing::write_file(log, line("1700000000.005000", steering(0)) + line("1700000000.003000", steering(1)) +
+                               line("1700000000.004000", steering(2)) + line("1700000000.004000", steering(3)) +
+                               line("1700000000.006000", steering(4)));
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, {});
+  EXPECT_EQ(can::format_timestamp(input.start), "1700000000.003000") << "the earliest frame defines t(0)";
+  const std::vector<ReplayTick> ticks = ticks_of(input);
+  std::vector<std::uint64_t> order;
+  for (const ReplayTick& tick : ticks) {
+    for (const can::TimedFrame& timed : tick.frames) {
+      for (std::uint64_t counter = 0; counter < 5; ++counter) {
+        if (timed.frame == steering(counter)) order.push_back(counter);
+      }
+    }
+  }
+  EXPECT_EQ(order, (std::vector<std::uint64_t>{1, 2, 3, 0, 4}));
+  ASSERT_EQ(ticks.size(), 4U);
+  EXPECT_EQ(ticks[0].tick, 0U);
+  EXPECT_EQ(ticks[1].tick, 1U);
+  EXPECT_EQ(ticks[1].frames.size(), 2U);
+  EXPECT_EQ(ticks[3].tick, 3U);
+  ASSERT_EQ(input.warnings.size(), 1U);
+  EXPECT_NE(input.warnings[0].find("in.log: 3 frames are stamped earlier than a frame before them (by at most 0.002 s"),
+            std::string::npos)
+      << input.warnings[0];
+}
+
+// Further back than the window (a second by default) the log is not one recording's (two logs joined?).
+TEST(PlainLog, ATimestampFurtherBackThanTheReorderWindowIsAnError) {
   ScratchDirectory directory("plain-backwards");
   const auto log = directory / "in.log";
-  testing::write_file(log, line("1700000000.005000", steering(0)) + line("1700000000.004000", steering(1)));
-  EXPECT_NE(
-      error_of(log).find("in.log:2:2: error: timestamp 1700000000.004000 is earlier than line 1's 1700000000.005000"),
-      std::string::npos)
-      << error_of(log);
+  testing::write_file(log, line("1700000000.005000", steering(0)) + line("1700000000.006000", steering(1)) +
+                               line("1699999999.004000", steering(2)));
+  const std::string error = error_of(log);
+  EXPECT_NE(error.find("in.log:3:2: error: timestamp 1699999999.004000 is 1.002 s earlier than a frame's before it, "
+                       "1700000000.006000 ("),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("in.log:2): the log goes back in time further than the reorder window of 1 s"),
+            std::string::npos)
+      << error;
+  ReplayReadOptions wider;
+  wider.reorder_window = std::chrono::milliseconds(1002);
+  EXPECT_EQ(error_of(log, wider), "(no error)") << "exactly the window back is still put in order";
+}
+
+TEST(PlainLog, WithoutAReorderWindowAnyTimestampGoingBackIsAnError) {
+  ScratchDirectory directory("plain-in-order");
+  const auto log = directory / "in.log";
+  testing::write_file(log, line("1700000000.005000", steering(0)) + line("1700000000.004999", steering(1)));
+  ReplayReadOptions in_order;
+  in_order.reorder_window = std::chrono::nanoseconds(0);
+  EXPECT_NE(error_of(log, in_order).find("in.log:2:2: error: timestamp 1700000000.004999 is 1e-06 s earlier"),
+            std::string::npos)
+      << error_of(log, in_order);
 }
 
 TEST(PlainLog, LenientSkipsEveryBadLineReportsEachWithItsNumberAndReplaysTheRest) {
   ScratchDirectory directory("plain-lenient");
   const auto log = directory / "in.log";
   testing::write_file(log, line("1700000000.000000", steering(0)) + "garbage\n" + "(1700000000.001000) vcan0 7AB#00\n" +
-                               line("1700000000.002000", steering(1)) + line("1700000000.001500", steering(2)) +
+                               line("1700000000.002000", steering(1)) + line("1699999998.001500", steering(2)) +
                                line("1700000000.003000", steering(3)));
   ReplayReadOptions lenient;
   lenient.lenient = true;
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
   ASSERT_EQ(input.skipped.count, 3U);
   ASSERT_EQ(input.skipped.listed.size(), 3U);
+  // In the order found: the frame too far back at once, the frames held for time order when they leave.
   EXPECT_NE(input.skipped.listed[0].find("in.log:2:"), std::string::npos) << input.skipped.listed[0];
-  EXPECT_NE(input.skipped.listed[1].find("in.log:3:"), std::string::npos) << input.skipped.listed[1];
-  EXPECT_NE(input.skipped.listed[2].find("in.log:5:"), std::string::npos) << input.skipped.listed[2];
+  EXPECT_NE(input.skipped.listed[1].find("in.log:5:2: error: timestamp"), std::string::npos) << input.skipped.listed[1];
+  EXPECT_NE(input.skipped.listed[2].find("in.log:3: error: id 0x7AB"), std::string::npos) << input.skipped.listed[2];
   EXPECT_EQ(input.frame_count, 3U);
   EXPECT_EQ(input.last_tick, 3U);
 }

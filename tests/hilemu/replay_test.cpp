@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <optional>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -316,6 +319,54 @@ TEST(ReplayPlainLogCommand, TheDriveAsVectorBlfAndAscGivesThePinnedOutput) {
     EXPECT_NE(result.output.find("18001 frames received"), std::string::npos) << result.output;
     EXPECT_EQ(sha256_file(out), pinned_drive_output_sha256) << extension << ": " << how_to_update;
   }
+}
+
+// A logger of several buses writes each frame when its bus's thread hands it over, so its file is a
+// little out of time order (python-can's Logger: up to tens of milliseconds). The shipped drive written
+// so, each frame up to 40 ms after its place in the file, replays as if it were in order: the pinned
+// output. Frames of one time stamp move together, so that their own order is the drive's.
+TEST(ReplayPlainLogCommand, TheDriveWrittenOutOfTimeOrderAsTwoBusLoggersDoGivesThePinnedOutput) {
+  ScratchDirectory scratch("replay-disorder");
+  struct Placed {
+    std::int64_t place = 0;
+    std::size_t index = 0;
+    can::FrameLogEntry entry;
+  };
+  std::vector<Placed> frames;
+  {
+    const auto reader = can::open_frame_log_reader(testing::shipped_drive_log());
+    can::FrameLogRecord record;
+    std::mt19937_64 random(7);
+    std::optional<std::int64_t> stamp;
+    std::int64_t delay = 0;
+    while (reader->next_frame(record)) {
+      const std::int64_t time = record.entry.timed_frame.time.count();
+      if (time != stamp) delay = static_cast<std::int64_t>(random() % 40'000'000);
+      stamp = time;
+      frames.push_back({time + delay, frames.size(), record.entry});
+    }
+  }
+  std::stable_sort(frames.begin(), frames.end(), [](const Placed& a, const Placed& b) { return a.place < b.place; });
+  std::size_t displaced = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) displaced += frames[i].index != i ? 1 : 0;
+  ASSERT_GT(displaced, frames.size() / 2) << "the file is out of order";
+  const auto log = scratch / "drive.blf";
+  {
+    const auto writer = can::open_frame_log_writer(log);
+    for (const Placed& frame : frames) writer->write(frame.entry);
+    writer->close();
+  }
+  const auto out = scratch / "out.log";
+  const auto result = run_hilemu("replay '" + log.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("frames are stamped earlier than a frame before them (by at most 0.0"),
+            std::string::npos)
+      << result.output;
+  EXPECT_EQ(sha256_file(out), pinned_drive_output_sha256) << how_to_update;
+  const auto refused = run_hilemu("replay '" + log.string() + "' --reorder-window 0 --out '" + out.string() + "'");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("the log goes back in time further than the reorder window of 0 s"), std::string::npos)
+      << refused.output;
 }
 
 TEST(ReplayPlainLogCommand, WritesThePinnedOutputAndTheSummary) {

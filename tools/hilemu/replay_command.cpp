@@ -7,6 +7,7 @@
 // Exit status: 0 done (and identical with --check), 1 --check found differences, 2 could not
 // replay (bad usage, bad input: file:line:column messages on stderr).
 
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -92,6 +93,13 @@ void add_replay_command(CLI::App& app) {
                       "road file or shipped road name (plain logs; recording: override, with a warning)");
   command->add_option("--duration", arguments->request.duration,
                       "plain logs: run this many seconds (default: up to the tick of the last frame)");
+  command
+      ->add_option("--reorder-window", arguments->request.reorder_window,
+                   fmt::format("plain logs: replay frames up to S seconds earlier than a frame before them in "
+                               "time order, refuse any further back (default {:g}; 0: the log must be in order; "
+                               "a log of several buses written as they came is a little out of order)",
+                               std::chrono::duration<double>(default_reorder_window).count()))
+      ->type_name("S");
   command->add_option("--max-duration", arguments->request.max_duration,
                       fmt::format("refuse an input whose simulated time spans more than this many seconds (default "
                                   "{:g}: every tick is stepped, however idle; docs/replay.md)",
