@@ -53,7 +53,9 @@ double sin_multiple_atan(double k, double t) {
 MagicFormula6::MagicFormula6(const MagicFormulaCoefficientSet& coefficients)
     : c_(coefficients),
       nominal_load_(coefficients.FNOMIN * coefficients.LFZO),
-      pressure_(coefficients.NOMPRES > 0.0 && coefficients.INFLPRES > 0.0
+      // MF 5.2 has no pressure terms: a 5.2 file's PPX*/PPY* (6.1 coefficients, warned by the reader) do not act.
+      pressure_(coefficients.version == MagicFormulaVersion::mf61 && coefficients.NOMPRES > 0.0 &&
+                        coefficients.INFLPRES > 0.0
                     ? (coefficients.INFLPRES - coefficients.NOMPRES) / coefficients.NOMPRES
                     : 0.0) {
   // The load-independent factors, once (the same expressions as in evaluate: the same values).
@@ -93,7 +95,8 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   const double kappa_x = kappa + shx;
   const double cx = shape_x_;
   double mux = (p.PDX1 + p.PDX2 * dfz) * pressure_mu_x_;
-  if constexpr (with_camber) mux *= 1.0 - p.PDX3 * gamma_x * gamma_x;
+  // 6.1: the camber itself, not gamma* (eq. 4.E13); 5.2: gamma_x.
+  if constexpr (with_camber) mux *= 1.0 - p.PDX3 * (mf61 ? gamma * gamma : gamma_x * gamma_x);
   mux *= lmux;
   const double dx = mux * fz;
   const double ex =
@@ -139,11 +142,13 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
 
   // Combined slip, eqs. 4.E50-4.E57 (longitudinal) and 4.E58-4.E67 (lateral). Without the R
   // coefficients the weights are 1 (cos 0 / cos 0): pure slip.
-  const double bxa = (p.RBX1 + p.RBX3 * gamma_x * gamma_x) * cos_atan(p.RBX2 * kappa) * p.LXAL;
+  // RBX3 and RBY4 are 6.1's (eqs. 4.E54, 4.E62); MF 5.2's weights have no camber term.
+  const double rbx3 = mf61 ? p.RBX3 : 0.0, rby4 = mf61 ? p.RBY4 : 0.0;
+  const double bxa = (p.RBX1 + rbx3 * gamma_x * gamma_x) * cos_atan(p.RBX2 * kappa) * p.LXAL;
   const double exa = std::min(1.0, p.REX1 + p.REX2 * dfz);
   out.longitudinal = weight(bxa, p.RCX1, exa, alpha, p.RHX1) * out.longitudinal_pure;
 
-  const double byk = (p.RBY1 + p.RBY4 * gamma_y * gamma_y) * cos_atan(p.RBY2 * (alpha - p.RBY3)) * p.LYKA;
+  const double byk = (p.RBY1 + rby4 * gamma_y * gamma_y) * cos_atan(p.RBY2 * (alpha - p.RBY3)) * p.LYKA;
   const double eyk = std::min(1.0, p.REY1 + p.REY2 * dfz);
   const double gyk = weight(byk, p.RCY1, eyk, kappa, p.RHY1 + p.RHY2 * dfz);
   // SVyk = DVyk sin(RVY5 atan(RVY6 kappa)) LVYKA. With RVY5 = 0 the sine is the signed zero RVY5 (RVY6

@@ -25,13 +25,6 @@ const std::vector<CoefficientField>& coefficient_fields() {
   return fields;
 }
 
-// Keys without which the formula is undefined (a divisor or the peak); every other one defaults.
-const std::set<std::string_view>& required_keys() {
-  static const std::set<std::string_view> keys{
-      "UNLOADED_RADIUS", "FNOMIN", "PCX1", "PDX1", "PKX1", "PCY1", "PDY1", "PKY1", "PKY2"};
-  return keys;
-}
-
 // Keys of the format this model reads but does not use (the vertical model beyond the stiffness, the
 // simulation controls): accepted without a warning. docs/model.md section 7 lists what is not modelled.
 const std::map<std::string_view, std::set<std::string_view>>& accepted_unused_keys() {
@@ -41,18 +34,41 @@ const std::map<std::string_view, std::set<std::string_view>>& accepted_unused_ke
       {"UNITS", {"LENGTH", "FORCE", "ANGLE", "MASS", "TIME", "PRESSURE"}},
       {"MODEL",
        {"PROPERTY_FILE_FORMAT", "FITTYP", "TYRESIDE", "LONGVL", "VXLOW", "ROAD_INCREMENT", "ROAD_DIRECTION", "USE_MODE",
-        "MFSAFE1", "MFSAFE2", "MFSAFE3", "TYPE", "USER_SUB_ID", "N_TIRE_STATES", "HMAX_LOCAL", "TIME_SWITCH_INTEG"}},
-      {"VERTICAL",
-       {"BREFF",  "DREFF",  "FREFF",  "Q_RE0",  "Q_V1",         "Q_V2",         "Q_FZ1",        "Q_FZ2",
-        "Q_FZ3",  "Q_FCX",  "Q_FCY",  "Q_FCY2", "Q_CAM",        "Q_CAM1",       "Q_CAM2",       "Q_CAM3",
-        "Q_FYS1", "Q_FYS2", "Q_FYS3", "PFZ1",   "BOTTOM_OFFST", "BOTTOM_STIFF", "MC_CONTOUR_A", "MC_CONTOUR_B"}},
+        "MFSAFE1", "MFSAFE2", "MFSAFE3", "TYPE", "USER_SUB_ID", "N_TIRE_STATES", "HMAX_LOCAL", "TIME_SWITCH_INTEG",
+        // MF-Tyre's solver switches (FE_METHOD, which changes the combined slip, is warned when on).
+        "BELT_DYNAMICS", "CONTACT_MODEL", "LOCAL_SOLVER", "LOCAL_SOLVER_HP", "FE_METHOD"}},
+      {"VERTICAL", {"BREFF",          "DREFF",        "FREFF",        "Q_RE0",        "Q_V1",
+                    "Q_V2",           "Q_FZ1",        "Q_FZ2",        "Q_FZ3",        "Q_FCX",
+                    "Q_FCY",          "Q_FCY2",       "Q_CAM",        "Q_CAM1",       "Q_CAM2",
+                    "Q_CAM3",         "Q_FYS1",       "Q_FYS2",       "Q_FYS3",       "PFZ1",
+                    "BOTTOM_OFFST",   "BOTTOM_STIFF", "MC_CONTOUR_A", "MC_CONTOUR_B", "DYNAMIC_STIFFNESS",
+                    "DYNAMIC_DAMPING"}},
       {"OPERATING_CONDITIONS", {}},
-      {"DIMENSION", {}},
+      {"DIMENSION", {"BOTTOMING_RADIUS"}},
       {"SCALING_COEFFICIENTS", {"LSGKP", "LSGAL", "LGYR", "LCZ", "LMUX_STAR", "LMUY_STAR"}},
-      {"LONGITUDINAL_COEFFICIENTS", {}},
-      {"LATERAL_COEFFICIENTS", {}},
-      {"ALIGNING_COEFFICIENTS", {"QBZ7", "QBZ8", "QDZ5", "QTZ1", "MBELT"}},
+      // PTX4, PTY3: low-speed damping of MF-Tyre's relaxation model (the preset's relaxation is used).
+      {"LONGITUDINAL_COEFFICIENTS", {"PTX4"}},
+      {"LATERAL_COEFFICIENTS", {"PTY3"}},
+      // QPZ1, QPZ2: the aligning moment's pressure terms of MF 6.2 (PPZ1, PPZ2 are 6.1's).
+      {"ALIGNING_COEFFICIENTS", {"QBZ7", "QBZ8", "QDZ5", "QTZ1", "MBELT", "QPZ1", "QPZ2"}},
   };
+  return keys;
+}
+
+// Scaling factors of effects this model does not compute (camber stiffness of PAC2002's LKG, the
+// inflation pressure's LIP): accepted without a warning at 1, their neutral value; another value is
+// warned, since it would change nothing here.
+const std::set<std::string_view>& neutral_scaling_keys() {
+  static const std::set<std::string_view> keys{"LKG", "LIP"};
+  return keys;
+}
+
+// Coefficients that only MF 6.1 has (pressure, the camber of the combined-slip weights, 6.1's
+// cornering-stiffness and curvature terms): an MF 5.2 file that gives one not zero was written for
+// another formula, and the 5.2 formula does not use it (warned at its line).
+const std::set<std::string_view>& mf61_only_keys() {
+  static const std::set<std::string_view> keys{"PPX1", "PPX2", "PPX3", "PPX4", "PPY1", "PPY2", "PPY3", "PPY4", "PPY5",
+                                               "PPZ1", "PPZ2", "RBX3", "RBY4", "PKY5", "PKY6", "PKY7", "PEY5"};
   return keys;
 }
 
@@ -103,6 +119,13 @@ struct Parsed {
   std::map<std::string, int> section_lines;
 };
 
+// Keys without which the formula is undefined (a divisor or the peak); every other one defaults.
+const std::set<std::string_view>& required_keys() {
+  static const std::set<std::string_view> keys{
+      "UNLOADED_RADIUS", "FNOMIN", "PCX1", "PDX1", "PKX1", "PCY1", "PDY1", "PKY1", "PKY2"};
+  return keys;
+}
+
 class Parser {
  public:
   explicit Parser(std::string source) : source_(std::move(source)) {}
@@ -120,6 +143,11 @@ class Parser {
 
   Parsed parse(std::string_view text) {
     Parsed parsed;
+    // A UTF-8 byte-order mark (Windows editors write one) is no part of the first line.
+    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+    if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+      fail(1, 1, "the file is UTF-16 (a byte-order mark FF FE or FE FF): save it as ASCII or UTF-8");
+    }
     std::string section;
     int line_number = 0;
     std::size_t start = 0;
@@ -159,7 +187,18 @@ class Parser {
         value.line = line_number;
         value.column =
             value_text.empty() ? column_of(raw, line) + static_cast<int>(equals) + 1 : column_of(raw, value_text);
-        if (value_text.empty()) fail(line_number, value.column, key + ": missing value after '='");
+        if (value_text.empty()) {
+          // Fitting tools leave keys they have no value for empty (ROAD_INCREMENT =, WIDTH =): as if
+          // omitted (a coefficient takes its default), an error only where the formula needs the number.
+          if (!required_keys().contains(key) && key != "PKY4" && accepted_unused_keys().contains(section)) {
+            warn(line_number, is_coefficient(section, key)
+                                  ? key + " has no value after '='; its default is used, as for an omitted key"
+                                  : key + " has no value after '='; ignored (not used by this tire model)");
+            if (end == text.size()) break;
+            continue;
+          }
+          fail(line_number, value.column, key + ": missing value after '='");
+        }
         if (value_text.front() == '\'' || value_text.front() == '"') {
           if (value_text.size() < 2 || value_text.back() != value_text.front())
             fail(line_number, value.column, key + ": unterminated string");
@@ -222,6 +261,10 @@ class Parser {
     }
     return line;
   }
+  static bool is_coefficient(std::string_view section, std::string_view key) {
+    return std::any_of(coefficient_fields().begin(), coefficient_fields().end(),
+                       [&](const CoefficientField& field) { return field.section == section && field.key == key; });
+  }
   static int column_of(std::string_view raw, std::string_view part) {
     return static_cast<int>(part.data() - raw.data()) + 1;
   }
@@ -275,11 +318,17 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
     const double fittyp = parser.number((*fittyp_value), "FITTYP");
     if (fittyp == 61.0 || fittyp == 62.0) {
       c.version = MagicFormulaVersion::mf61;
-    } else if (fittyp == 6.0 || fittyp == 21.0) {
+    } else if (fittyp == 6.0 || fittyp == 21.0 || fittyp == 52.0) {
       c.version = MagicFormulaVersion::mf52;
+    } else if (fittyp == 5.0) {
+      // MF-Tyre 5.0/5.1 exports (Goodyear's truck files, which Chrono reads as PAC2002): the 5.2
+      // equations with the coefficients they have.
+      c.version = MagicFormulaVersion::mf52;
+      parser.warn(fittyp_value->line, "FITTYP = 5 (MF-Tyre 5.0/5.1) is read as MF 5.2");
     } else {
-      parser.fail((*fittyp_value).line, (*fittyp_value).column,
-                  "FITTYP = " + (*fittyp_value).text + " is not supported: 61/62 (MF 6.1) or 6/21 (MF 5.2)");
+      parser.fail(
+          (*fittyp_value).line, (*fittyp_value).column,
+          "FITTYP = " + (*fittyp_value).text + " is not supported: 61/62 (MF 6.1) or 5/6/21/52 (MF 5.x, PAC2002)");
     }
     c.fittyp = static_cast<int>(fittyp);
   } else if (format_value != nullptr && upper(format_value->text) == "PAC2002") {
@@ -302,10 +351,22 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
         c.side = TireSide::left;
       } else if (name == "RIGHT") {
         c.side = TireSide::right;
+      } else if (name == "UNKNOWN" || name == "SYMMETRIC") {
+        // Exports that do not say which side was measured: MF-Tyre's default.
+        c.side = TireSide::left;
+        parser.warn(side->second.line, "TYRESIDE = '" + side->second.text +
+                                           "' is read as 'LEFT' (MF-Tyre's default): the right wheels carry its "
+                                           "mirror image");
       } else {
         parser.fail(side->second.line, side->second.column,
-                    "TYRESIDE = '" + side->second.text + "': expected 'LEFT' or 'RIGHT'");
+                    "TYRESIDE = '" + side->second.text + "': expected 'LEFT' or 'RIGHT' (or 'UNKNOWN', 'SYMMETRIC')");
       }
+    }
+    const auto ellipse = model->second.find("FE_METHOD");
+    if (ellipse != model->second.end() && upper(ellipse->second.text) != "NO") {
+      parser.warn(ellipse->second.line, "FE_METHOD = '" + ellipse->second.text +
+                                            "': the friction-ellipse combined slip is not modelled; the Magic "
+                                            "Formula's combined-slip weights are used");
     }
   }
 
@@ -318,6 +379,22 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
       const auto field = by_key.find({section, key});
       if (field != by_key.end()) {
         c.*(field->second->member) = parser.number(value, key);
+        if (c.version == MagicFormulaVersion::mf52 && mf61_only_keys().contains(key) &&
+            c.*(field->second->member) != 0.0) {
+          parser.warn(value.line, key + " = " + value.text + " is an MF 6.1 coefficient: the MF 5.2 formula (FITTYP " +
+                                      std::to_string(c.fittyp) + ") does not use it");
+        }
+        if (c.version == MagicFormulaVersion::mf61 && key == "QBZ4" && c.QBZ4 != 0.0) {
+          parser.warn(value.line,
+                      "QBZ4 = " + value.text +
+                          " is not in MF 6.1's trail (eq. 4.E40 has QBZ5 and QBZ6; QBZ4 is MF 5.2's, and "
+                          "TNO's MF-Tyre uses it in 6.1 too): the aligning moment with camber leaves it out");
+        }
+      } else if (neutral_scaling_keys().contains(key) && section == "SCALING_COEFFICIENTS") {
+        if (parser.number(value, key) != 1.0) {
+          parser.warn(value.line,
+                      key + " = " + value.text + " scales an effect this tire model does not compute; ignored");
+        }
       } else if (!accepted->second.contains(key)) {
         parser.warn(value.line, "unknown key '" + key + "' in [" + section + "]; ignored");
       }
@@ -338,6 +415,18 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
   auto where = [&](std::string_view section, std::string_view key) -> const Value& {
     return parsed.sections.at(std::string{section}).at(std::string{key});
   };
+  if (c.PDY1 < 0.0) {
+    // Some fits come out with the lateral friction's sign flipped (PDY1 < 0 and so mu_y < 0; Goodyear's
+    // MF-Tyre 5.0 exports): D_y and B_y = K_y / (C_y D_y) then both change sign and F_y = D_y sin(C_y
+    // atan(B_y alpha ...)) is the same. So is the slip-ratio-induced side force when RVY1-3 change sign
+    // with mu_y. Read as the same tire with a positive friction.
+    parser.warn(where("LATERAL_COEFFICIENTS", "PDY1").line,
+                "PDY1 = " + where("LATERAL_COEFFICIENTS", "PDY1").text +
+                    " < 0: the lateral friction's sign is flipped in this fit (the same F_y with PDY1, PDY2 and "
+                    "RVY1-3 negated); read so");
+    c.PDY1 = -c.PDY1, c.PDY2 = -c.PDY2;
+    c.RVY1 = -c.RVY1, c.RVY2 = -c.RVY2, c.RVY3 = -c.RVY3;
+  }
   auto positive = [&](std::string_view section, std::string_view key, double value, const std::string& why) {
     if (!(value > 0.0))
       parser.fail(where(section, key).line, where(section, key).column,

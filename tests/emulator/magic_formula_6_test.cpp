@@ -426,5 +426,68 @@ TEST(MagicFormula6, Mf52UsesItsOwnCamberShift) {
   EXPECT_NEAR(formula.evaluate(0.0, -0.01 * 0.05, 0.05, 5000.0, 1.0).lateral, 0.0, 1e-6);
 }
 
+// Eq. 4.E13: mu_x falls with the camber itself, (1 - PDX3 gamma^2), where the lateral friction and the
+// stiffnesses take gamma* = sin(gamma). At 0.3 rad and PDX3 = 2 the two differ by 0.6 % of mu_x.
+TEST(MagicFormula6, TheLongitudinalFrictionFallsWithTheSquareOfTheCamberAngleItself) {
+  MagicFormulaCoefficientSet c = shipped();
+  c.PDX3 = 2.0;
+  const MagicFormula6 formula{c};
+  const double gamma = 0.3;
+  const double level = formula.evaluate(0.0, 0.0, 0.0, 5000.0, 1.0).longitudinal_friction;
+  const double cambered = formula.evaluate(0.0, 0.0, gamma, 5000.0, 1.0).longitudinal_friction;
+  EXPECT_NEAR(cambered / level, 1.0 - 2.0 * gamma * gamma, 1e-12);
+}
+
+// MF 5.2 has no pressure terms and no camber in its combined-slip weights: a 5.2 file that carries 6.1's
+// PPX*/PPY*/RBX3/RBY4 (a file written for 6.1 under FITTYP 6) gives the forces of the file without them.
+TEST(MagicFormula6, Mf52IgnoresTheCoefficientsOnlyMf61Has) {
+  MagicFormulaCoefficientSet plain = shipped();
+  plain.version = MagicFormulaVersion::mf52;
+  plain.fittyp = 6;
+  plain.PKY6 = 0.0;
+  plain.PKY7 = 0.0;
+  plain.NOMPRES = 2.2e5;
+  plain.INFLPRES = 1.8e5;  // dpi = -0.18
+  MagicFormulaCoefficientSet extra = plain;
+  extra.PPX1 = -0.5, extra.PPX3 = -0.9, extra.PPY3 = -0.6, extra.PPY4 = 0.3;
+  extra.RBX3 = 3000.0, extra.RBY4 = 30.0;
+  const MagicFormula6 without{plain}, with{extra};
+  for (const double gamma : {0.0, 0.05}) {
+    const MagicFormulaSlipForces a = without.evaluate(0.1, 0.08, gamma, 5000.0, 1.0);
+    const MagicFormulaSlipForces b = with.evaluate(0.1, 0.08, gamma, 5000.0, 1.0);
+    EXPECT_EQ(a.longitudinal, b.longitudinal) << gamma;
+    EXPECT_EQ(a.lateral, b.lateral) << gamma;
+  }
+  // The same coefficients under MF 6.1 do act (the test would pass trivially otherwise).
+  extra.version = plain.version = MagicFormulaVersion::mf61;
+  extra.fittyp = plain.fittyp = 61;
+  EXPECT_NE(MagicFormula6{extra}.evaluate(0.1, 0.08, 0.05, 5000.0, 1.0).longitudinal,
+            MagicFormula6{plain}.evaluate(0.1, 0.08, 0.05, 5000.0, 1.0).longitudinal);
+}
+
+// A fit with the lateral friction's sign flipped (PDY1 < 0, as in Goodyear's MF-Tyre 5.0 exports that
+// Chrono ships) is the same tire: D_y and B_y change sign together, and the formula's F_y, also in
+// combined slip with a slip-ratio-induced side force, is the reader's positive-friction tire's.
+TEST(MagicFormula6, AFitWithTheLateralFrictionsSignFlippedIsReadAsTheSameTire) {
+  MagicFormulaCoefficientSet flipped = shipped();
+  flipped.PDY1 = -flipped.PDY1, flipped.PDY2 = -flipped.PDY2;
+  flipped.RVY1 = 0.02, flipped.RVY2 = -0.01, flipped.RVY5 = 1.9, flipped.RVY6 = 10.0;
+  const TirFile read = parse_tir(write_tir(flipped), "flipped.tir");
+  ASSERT_EQ(read.warnings.size(), 1U);
+  EXPECT_NE(read.warnings[0].find("PDY1 = -0.9"), std::string::npos) << read.warnings[0];
+  EXPECT_EQ(read.coefficients.PDY1, shipped().PDY1);
+  EXPECT_EQ(read.coefficients.RVY1, -0.02);
+  const MagicFormula6 raw{flipped}, as_read{read.coefficients};
+  for (const double load : loads) {
+    for (const double kappa : {0.0, 0.05, -0.2}) {
+      for (const double tan_alpha : {0.02, -0.1, 0.3}) {
+        const double expected = raw.evaluate(kappa, tan_alpha, 0.0, load, 1.0).lateral;
+        EXPECT_NEAR(as_read.evaluate(kappa, tan_alpha, 0.0, load, 1.0).lateral, expected, 1e-9 * std::abs(expected))
+            << load << " " << kappa << " " << tan_alpha;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hilemu::emulator

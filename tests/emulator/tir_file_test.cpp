@@ -72,6 +72,63 @@ TEST(TirFile, UnknownKeysAndSectionsAreWarnedWithFileAndLine) {
   EXPECT_EQ(file.warnings[2], "w.tir:22: warning: unknown section [WHATEVER]; ignored");
 }
 
+void expect_error(const std::string& text, const std::string& located);
+
+// Files as fitting tools and other simulators ship them (Chrono's data, ADAMS' PAC2002, Goodyear's
+// MF-Tyre 5.0 exports, Windows editors): what they carry that this model does not compute loads with a
+// located warning where it could matter and none where it cannot.
+TEST(TirFile, FilesAsOtherToolsWriteThemLoadWithWarningsWhereTheyMatter) {
+  const TirFile bom = parse_tir("\xEF\xBB\xBF" + minimal(), "bom.tir");
+  EXPECT_TRUE(bom.warnings.empty()) << bom.warnings.front();
+  EXPECT_EQ(bom.coefficients.PKY1, -19.9);
+
+  EXPECT_EQ(parse_tir(minimal("FITTYP = 52"), "f.tir").coefficients.version, MagicFormulaVersion::mf52);
+  const TirFile five = parse_tir(minimal("FITTYP = 5"), "f.tir");
+  EXPECT_EQ(five.coefficients.version, MagicFormulaVersion::mf52);
+  ASSERT_EQ(five.warnings.size(), 1U);
+  EXPECT_EQ(five.warnings[0], "f.tir:4: warning: FITTYP = 5 (MF-Tyre 5.0/5.1) is read as MF 5.2");
+
+  const TirFile unknown_side = parse_tir(minimal("FITTYP = 61\nTYRESIDE = 'UNKNOWN'"), "s.tir");
+  EXPECT_EQ(unknown_side.coefficients.side, TireSide::left);
+  ASSERT_EQ(unknown_side.warnings.size(), 1U);
+  EXPECT_EQ(unknown_side.warnings[0].rfind("s.tir:5: warning: TYRESIDE = 'UNKNOWN' is read as 'LEFT'", 0), 0U);
+
+  // MF-Tyre's solver switches, vertical-model and relaxation keys: known, not warned. Friction-ellipse
+  // combined slip changes the forces: warned. An empty value where nothing is read: warned, not refused.
+  const TirFile adams = parse_tir(
+      minimal("FITTYP = 61\nCONTACT_MODEL = 'DEFAULT'\nBELT_DYNAMICS = 'NO'\nFE_METHOD = 'YES'\nROAD_INCREMENT =",
+              "PTY3 = 0\n[SCALING_COEFFICIENTS]\nLKG = 1\nLIP = 1.1\n"),
+      "a.tir");
+  ASSERT_EQ(adams.warnings.size(), 3U) << adams.warnings.front();
+  EXPECT_EQ(adams.warnings[0].rfind("a.tir:7: warning: FE_METHOD = 'YES': the friction-ellipse", 0), 0U)
+      << adams.warnings[0];
+  EXPECT_EQ(adams.warnings[1],
+            "a.tir:8: warning: ROAD_INCREMENT has no value after '='; ignored (not used by "
+            "this tire model)");
+  EXPECT_EQ(adams.warnings[2].rfind("a.tir:26: warning: LIP = 1.1 scales an effect", 0), 0U) << adams.warnings[2];
+
+  // A 5.2 file with a 6.1 coefficient was written for the other formula.
+  const TirFile mixed = parse_tir(minimal("FITTYP = 6", "PPY3 = -0.6\nPPY4 = 0\n"), "m.tir");
+  ASSERT_EQ(mixed.warnings.size(), 1U);
+  EXPECT_EQ(mixed.warnings[0],
+            "m.tir:19: warning: PPY3 = -0.6 is an MF 6.1 coefficient: the MF 5.2 formula (FITTYP "
+            "6) does not use it");
+}
+
+TEST(TirFile, AnEmptyValueIsAnOmittedKeyUnlessTheFormulaNeedsItAndUtf16IsRefused) {
+  expect_error(minimal().replace(minimal().find("PKY4 = 2"), 8, "PKY4 ="),
+               "e.tir:18:7: error: PKY4: missing value after '='");
+  expect_error(minimal("FITTYP = 61").replace(minimal().find("PKY2 = 1.5"), 10, "PKY2 ="),
+               "e.tir:17:7: error: PKY2: missing value after '='");
+  const TirFile omitted = parse_tir(minimal("FITTYP = 61", "PEY1 =\n"), "o.tir");
+  EXPECT_EQ(omitted.coefficients.PEY1, 0.0);
+  ASSERT_EQ(omitted.warnings.size(), 1U);
+  EXPECT_EQ(omitted.warnings[0],
+            "o.tir:19: warning: PEY1 has no value after '='; its default is used, as for an "
+            "omitted key");
+  expect_error(std::string("\xFF\xFE[\0M\0", 6), "e.tir:1:1: error: the file is UTF-16");
+}
+
 void expect_error(const std::string& text, const std::string& located) {
   try {
     parse_tir(text, "e.tir");
@@ -95,7 +152,7 @@ TEST(TirFile, BadNumbersAndMissingKeysAreLocatedErrors) {
   text = minimal();
   text.replace(text.find("PKY4 = 2\n"), 9, "");
   expect_error(text, "e.tir:13: error: missing key 'PKY4'");
-  expect_error(minimal("FITTYP = 5"), "e.tir:4:10: error: FITTYP = 5 is not supported");
+  expect_error(minimal("FITTYP = 7"), "e.tir:4:10: error: FITTYP = 7 is not supported");
   expect_error(minimal("FITTYP = 61", "PKY1 = 2\n"), "e.tir:19:1: error: PKY1 given twice");
   expect_error(minimal("FITTYP = 61\n[UNITS]\nLENGTH = 'mm'"), "e.tir:6:10: error: [UNITS] LENGTH = 'mm'");
   text = minimal();
