@@ -1,31 +1,40 @@
 #pragma once
 // A file written whole or not at all. A command that fails half-way (a bad record in its input, a
 // replay whose input changed) must not leave half a file that looks whole: a BLF with a valid header
-// and no frames, an ASC cut off between two lines. The bytes go to a temporary file beside the path
-// (the same directory, so that the rename is atomic); commit() renames it over the path, and without
-// commit() (an error, an exception) it is removed and the path is as it was.
+// and no frames, an ASC cut off between two lines. The bytes go to a temporary file beside the file
+// (the same directory, so that the rename is atomic); commit() renames it over the file, and without
+// commit() (an error, an exception) it is removed and the file is as it was.
+//
+// Only a regular file (or a path where there is none yet) is replaced so. A path that names a device,
+// a FIFO or a socket (/dev/null, /dev/stdout, a pipe to another tool) is written directly: renaming over
+// it would put a regular file in its place, /dev/null included when run as root. A symbolic link to a
+// regular file is followed: its target is replaced, the link stays, and so do the target's permissions.
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <ostream>
 
 namespace hilemu {
 
 class ReplacingFile {
  public:
-  explicit ReplacingFile(std::filesystem::path path);  // throws Error when the temporary cannot be created
+  explicit ReplacingFile(std::filesystem::path path);  // throws Error when the output cannot be created
   ReplacingFile(const ReplacingFile&) = delete;
   ReplacingFile& operator=(const ReplacingFile&) = delete;
   ~ReplacingFile();
 
   std::ostream& stream() noexcept { return stream_; }
+  // The temporary file; empty when the path is written directly (not a regular file).
   const std::filesystem::path& temporary() const noexcept { return temporary_; }
-  // Flushes, closes and renames over the path; throws Error when any of it fails (nothing replaced).
+  // Flushes, closes and renames over the file; throws Error when any of it fails (nothing replaced).
   void commit();
 
  private:
-  std::filesystem::path path_;
+  std::filesystem::path path_;    // as given, for messages
+  std::filesystem::path target_;  // the file replaced: the path, or the regular file a link leads to
   std::filesystem::path temporary_;
+  std::optional<std::filesystem::perms> permissions_;  // of the file replaced
   std::ofstream stream_;
   bool committed_ = false;
 };

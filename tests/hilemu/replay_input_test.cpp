@@ -3,6 +3,9 @@
 // lenient, skipping and listing each one, and the walk over the ticks a ReplayInput runs.
 
 #include <malloc.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,6 +17,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -701,6 +705,41 @@ TEST(OutputFiles, ALogConvertOrReplayThatFailsLeavesTheOutputAsItWasAndNoPartial
   const auto whole = testing::run_hilemu("log convert '" + log.string() + "' '" + out.string() + "'");
   ASSERT_EQ(whole.status, 0) << whole.output;
   EXPECT_TRUE(testing::read_file(out).starts_with("LOGG")) << "replaced once whole";
+}
+
+// Only a regular file is replaced by renaming over it. A device or a FIFO (--out /dev/null; a pipe to
+// another tool) is written as it is: renaming over /dev/null as root put a regular file in its place. A
+// link to a regular file stays a link, its target replaced with the target's permissions.
+TEST(OutputFiles, AFifoIsWrittenAsItIsAndALinkKeepsItsTargetAndItsPermissions) {
+  ScratchDirectory directory("output-special");
+  const auto log = directory / "in.log";
+  testing::write_file(log, line("1700000000.000000", steering(0)) + line("1700000000.001000", steering(1)));
+  const auto fifo = directory / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string through_pipe;
+  std::thread reader([&] { through_pipe = testing::read_file(fifo); });
+  const auto piped = testing::run_hilemu("replay '" + log.string() + "' --out '" + fifo.string() + "'");
+  // Should the replay not have opened the FIFO, a writer's end opened and closed gives the reader its end.
+  if (const int unblock = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK); unblock >= 0) ::close(unblock);
+  reader.join();
+  EXPECT_EQ(piped.status, 0) << piped.output;
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo)) << "still a FIFO";
+  EXPECT_NE(through_pipe.find(") vcan0 200#"), std::string::npos) << through_pipe;
+
+  const auto target = directory / "target.log";
+  testing::write_file(target, "before");
+  std::filesystem::permissions(target, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  const auto link = directory / "out.log";
+  std::filesystem::create_symlink(target, link);
+  const auto linked = testing::run_hilemu("log convert '" + log.string() + "' '" + link.string() + "'");
+  ASSERT_EQ(linked.status, 0) << linked.output;
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_NE(testing::read_file(target).find("vcan0"), std::string::npos) << "the target is replaced";
+  EXPECT_EQ(std::filesystem::status(target).permissions(),
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(directory.path())) ++files;
+  EXPECT_EQ(files, 4U) << "in.log, pipe, target.log and the link: no temporary left";
 }
 
 // A ReplayInput built by hand (frame ids 100, 101, ... in order) and the walk over it written out,
