@@ -432,6 +432,11 @@ set(can_data ${PROJECT_SOURCE_DIR}/tests/can/data)
 hilemu_cli_test(hilemu_log_info_counts_frames_per_channel_and_id_and_error_frames
   ARGS log info ${can_data}/fd_and_errors.blf
   CHECKS "-DSTDOUT_REGEX=\\(blf\\)\nrecords: 21: 12 frames \\(3 error frames\\), 9 other records, 0 skipped\ntime: 1700000000.000100000 \\.\\. 1700000001.000000000 \\(0.999900000 s\\)\nchannel can1: 3 frames, 2 error frames\n  0AB  1\n  321  1\n  7FF  1\nchannel vcan0: 6 frames, 1 error frames\n")
+# A log of two buses as the loop drained them goes back in time (tests/can/data/two_buses_as_received.log):
+# log info says how often and how far, which is what replay's reorder window has to cover.
+hilemu_cli_test(hilemu_log_info_says_how_far_time_goes_back
+  ARGS log info ${can_data}/two_buses_as_received.log
+  CHECKS "-DSTDOUT_REGEX=time goes backwards: 3 times, a frame at most 0.000600000 s earlier than one before it \\(hilemu replay puts frames back in time order within --reorder-window, default 1 s\\)\n")
 hilemu_cli_test(hilemu_log_convert_renames_channels
   ARGS log convert ${can_data}/fd_and_errors.asc - --format candump --channel can1=vcan1
   CHECKS "-DSTDOUT_REGEX=\\(1700000000.000300\\) vcan1 321##1000102030405060708090A0B T\n")

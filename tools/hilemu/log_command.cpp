@@ -1,6 +1,7 @@
 // `hilemu log convert IN OUT` and `hilemu log info FILE`: any frame-log format of the registry
 // (can/frame_log_formats.hpp) to any, and what a log holds. Thin: the formats do the work.
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include "can/frame_log_formats.hpp"
 #include "common/error.hpp"
 #include "common/replacing_file.hpp"
+#include "hil/replay/replay_input.hpp"
 #include "tools/hilemu/commands.hpp"
 
 namespace hilemu::hil {
@@ -125,6 +127,7 @@ int run_info(const LogOptions& options) {
   std::int64_t earliest = 0;
   std::int64_t latest = 0;
   std::uint64_t backwards = 0;
+  std::int64_t furthest_back = 0;  // ns, the most a frame is earlier than a frame before it
   can::FrameLogRecord record;
   while (reader->next(record)) {
     if (record.kind == can::FrameLogRecordKind::skipped) report_skip(*reader, record);
@@ -151,6 +154,7 @@ int run_info(const LogOptions& options) {
       } else if (time < last) {
         ++backwards;
       }
+      if (first && time < latest) furthest_back = std::max(furthest_back, latest - time);
       earliest = std::min(earliest, time);
       latest = std::max(latest, time);
       last = time;
@@ -161,7 +165,12 @@ int run_info(const LogOptions& options) {
   if (first) {
     fmt::print("time: {} .. {} ({} s)\n", seconds_text(earliest), seconds_text(latest),
                seconds_text(latest - earliest));
-    if (backwards > 0) fmt::print("time goes backwards: {} times\n", backwards);
+    if (backwards > 0) {
+      fmt::print(
+          "time goes backwards: {} times, a frame at most {} s earlier than one before it (hilemu replay puts "
+          "frames back in time order within --reorder-window, default {:g} s)\n",
+          backwards, seconds_text(furthest_back), std::chrono::duration<double>(hil::default_reorder_window).count());
+    }
   } else {
     fmt::print("time: none (no frame has a time stamp)\n");
   }
