@@ -118,6 +118,16 @@ TEST(MuJumpBraking, TheDecelerationFallsWithTheFrictionAtTheJump) {
   }
 }
 
+// An ABS lets a wheel go that locks: at the jump the front wheels meet 0.2 under a brake torque set
+// for 0.9 and lock, and a Magic Formula tire slides at about two thirds of its peak, below the stand-in's
+// cap (0.8 mu Fz R): held at the cap they would stay locked to the stop (18.5 s of 20 s locked, 1.22
+// m/s^2 after the jump). Released, they come back below the peak and brake at the cap, 0.8 mu g.
+TEST(MuJumpBraking, TheAbsStandInReleasesAWheelThatLocksAtTheJumpSoItBrakesAtItsCapAgain) {
+  const ScenarioResult result = run("mu_jump_braking", "volvo_s90", {{"abs", 2.0}});
+  EXPECT_GT(metric(result, "deceleration_after_jump"), 0.75 * 0.2 * standard_gravity);
+  EXPECT_LT(metric(result, "wheel_locked_time"), 1.5);
+}
+
 // ISO 7975: braking in a turn with the wheel held. Under braking the car slows, so on the held
 // steering-wheel angle its path curvature rises or falls with its balance; whatever it does, the
 // metrics exist, the car stops and the initial circle is the one the calibration aimed at.
