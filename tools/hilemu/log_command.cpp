@@ -88,8 +88,10 @@ int run_convert(const LogOptions& options) {
   // A file is replaced only by a whole conversion: one that stops at a bad record leaves none behind.
   std::optional<ReplacingFile> file;
   if (options.output != "-") file.emplace(options.output);
-  const auto writer = file ? can::open_frame_log_writer(file->stream(), options.output, options.output_format)
-                           : can::open_frame_log_writer(options.output, options.output_format);
+  // Standard output has no extension to tell the format by: candump text, what a shell pipes on.
+  const std::string format = options.output == "-" && options.output_format.empty() ? "candump" : options.output_format;
+  const auto writer = file ? can::open_frame_log_writer(file->stream(), options.output, format)
+                           : can::open_frame_log_writer(options.output, format);
   can::FrameLogRecord record;
   while (reader->next(record)) {
     if (record.kind == can::FrameLogRecordKind::skipped) report_skip(*reader, record);
@@ -203,7 +205,8 @@ void add_log_command(CLI::App& app) {
 
   auto* convert = log->add_subcommand("convert", "Convert IN to OUT (format by OUT's extension, or --format)");
   convert->add_option("IN", options->input, "Input log ('-': standard input)")->required();
-  convert->add_option("OUT", options->output, "Output log ('-': standard output, with --format)")->required();
+  convert->add_option("OUT", options->output, "Output log ('-': standard output, candump text unless --format)")
+      ->required();
   convert->add_option("--format", options->output_format, "Format of OUT (" + can::frame_log_format_names() + ")");
   convert->add_option("--channel", options->channels, "Rename a channel: FROM=TO (e.g. 1=vcan0), repeatable");
   input_options(convert);
