@@ -1,8 +1,8 @@
 #include "can/time_ordered_frames.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
-#include <string>
 #include <utility>
 
 namespace hilemu::can {
@@ -13,60 +13,89 @@ std::uint64_t difference(std::int64_t a, std::int64_t b) {
   return static_cast<std::uint64_t>(a) - static_cast<std::uint64_t>(b);
 }
 
+bool has_time(const FrameLogRecord& record) {
+  return record.kind == FrameLogRecordKind::frame && record.entry.time_known;
+}
+
 }  // namespace
 
 TimeOrderedFrames::TimeOrderedFrames(FrameLogReader& reader, std::chrono::nanoseconds window, std::size_t max_held)
-    : reader_(reader), window_(window), max_held_(max_held) {
+    : reader_(reader), window_(window), max_held_(std::max<std::size_t>(max_held, 1)) {
   if (window.count() < 0) throw std::invalid_argument("the reorder window must not be negative");
 }
 
 bool TimeOrderedFrames::earliest_settled() const {
-  // Every frame still to come is refused (Late) or at most `window` before the latest: the earliest
-  // held may go once it is at least that far before the latest.
-  return ended_ || difference(*latest_, held_.front().time) >= static_cast<std::uint64_t>(window_.count());
+  // A frame still to come that is earlier than one handed out is late; the earliest held may go once
+  // it is at least the window before the latest read (every frame to come within the window is later).
+  if (ended_ || !latest_) return true;
+  const std::int64_t earliest = held_.front().time;
+  return earliest <= *latest_ && difference(*latest_, earliest) >= static_cast<std::uint64_t>(window_.count());
+}
+
+void TimeOrderedFrames::hold(std::int64_t time, FrameLogRecord&& record) {
+  record.text = {};
+  held_.push_back(Held{time, sequence_++, std::move(record)});
+  std::push_heap(held_.begin(), held_.end(), Later{});
+}
+
+void TimeOrderedFrames::hand_out_earliest(FrameLogRecord& record) {
+  std::pop_heap(held_.begin(), held_.end(), Later{});
+  record = std::move(held_.back().record);
+  held_.pop_back();
+  if (has_time(record)) {
+    const std::int64_t time = record.entry.timed_frame.time.count();
+    if (!applied_ || time >= *applied_) {
+      applied_ = time;
+      applied_location_ = record.location;
+    }
+  }
 }
 
 bool TimeOrderedFrames::next(FrameLogRecord& record, std::optional<Late>& late) {
   late.reset();
   for (;;) {
-    if (!held_.empty() && earliest_settled()) {
-      std::pop_heap(held_.begin(), held_.end(), Later{});
-      record = std::move(held_.back().record);
-      held_.pop_back();
+    if (!held_.empty() && (earliest_settled() || held_.size() >= max_held_)) {
+      hand_out_earliest(record);
       return true;
     }
-    if (ended_) return false;
-    if (!reader_.next(incoming_)) {
+    if (ended_) {
+      if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+      return false;
+    }
+    try {
+      if (!reader_.next(incoming_)) {
+        ended_ = true;
+        continue;
+      }
+    } catch (const FrameLogError&) {
+      // After the records before it, as the reader would have stopped there without the window.
+      error_ = std::current_exception();
       ended_ = true;
       continue;
     }
-    if (incoming_.kind != FrameLogRecordKind::frame || !incoming_.entry.time_known) {
+    if (!has_time(incoming_)) {
+      if (incoming_.kind == FrameLogRecordKind::other) {
+        record = std::move(incoming_);  // a comment or header: nothing to check, nothing to order
+        return true;
+      }
+      // A bad record or a frame without a time stamp: behind every frame read before it.
+      hold(latest_.value_or(std::numeric_limits<std::int64_t>::min()), std::move(incoming_));
+      continue;
+    }
+    const std::int64_t time = incoming_.entry.timed_frame.time.count();
+    if (applied_ && time < *applied_) {
+      late = Late{std::chrono::nanoseconds(*applied_), applied_location_};
       record = std::move(incoming_);
       return true;
     }
-    const std::int64_t time = incoming_.entry.timed_frame.time.count();
     if (latest_ && time < *latest_) {
-      const std::uint64_t earlier = difference(*latest_, time);
-      if (earlier > static_cast<std::uint64_t>(window_.count())) {
-        late = Late{std::chrono::nanoseconds(*latest_), latest_location_};
-        record = std::move(incoming_);
-        return true;
-      }
       ++reordered_;
-      most_reordered_ = std::max(most_reordered_, std::chrono::nanoseconds(static_cast<std::int64_t>(earlier)));
+      most_reordered_ =
+          std::max(most_reordered_, std::chrono::nanoseconds(static_cast<std::int64_t>(difference(*latest_, time))));
     } else {
       latest_ = time;
-      latest_location_ = incoming_.location;
     }
-    if (held_.size() >= max_held_) {
-      throw FrameLogError(reader_.source(), incoming_.location,
-                          "more than " + std::to_string(max_held_) +
-                              " frames within the reorder window: too many to put in time order (a smaller "
-                              "reorder window, or a log sorted by time)");
-    }
-    incoming_.text = {};
-    held_.push_back(Held{time, sequence_++, std::move(incoming_)});
-    std::push_heap(held_.begin(), held_.end(), Later{});
+    hold(time, std::move(incoming_));
   }
 }
 

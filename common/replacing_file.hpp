@@ -5,10 +5,12 @@
 // (the same directory, so that the rename is atomic); commit() renames it over the file, and without
 // commit() (an error, an exception) it is removed and the file is as it was.
 //
-// Only a regular file (or a path where there is none yet) is replaced so. A path that names a device,
-// a FIFO or a socket (/dev/null, /dev/stdout, a pipe to another tool) is written directly: renaming over
-// it would put a regular file in its place, /dev/null included when run as root. A symbolic link to a
-// regular file is followed: its target is replaced, the link stays, and so do the target's permissions.
+// Only a regular file (or a path where there is none yet) is replaced so. A device or a FIFO
+// (/dev/null, a pipe to another tool), any path under /dev or /proc, and the file standard output or
+// error goes to (/dev/stdout after `> out.log`, by whatever name) are written directly: renaming over
+// them would put a regular file in the place of /dev/null (as root), or cut a redirected output short.
+// A socket cannot be opened and is an error. A symbolic link is followed: its target is replaced (or
+// created whole), the link stays, and a replaced file keeps its permission bits (not set-user-id).
 
 #include <filesystem>
 #include <fstream>
@@ -24,7 +26,7 @@ class ReplacingFile {
   ReplacingFile& operator=(const ReplacingFile&) = delete;
   ~ReplacingFile();
 
-  std::ostream& stream() noexcept { return stream_; }
+  std::ostream& stream() noexcept { return *output_; }
   // The temporary file; empty when the path is written directly (not a regular file).
   const std::filesystem::path& temporary() const noexcept { return temporary_; }
   // Flushes, closes and renames over the file; throws Error when any of it fails (nothing replaced).
@@ -36,6 +38,7 @@ class ReplacingFile {
   std::filesystem::path temporary_;
   std::optional<std::filesystem::perms> permissions_;  // of the file replaced
   std::ofstream stream_;
+  std::ostream* output_ = &stream_;  // stream_, or the standard stream whose file the path is
   bool committed_ = false;
 };
 

@@ -109,6 +109,7 @@ std::string_view trim(std::string_view text) {
 struct Value {
   std::string text;  // the string (quotes removed) or the number as written
   bool quoted = false;
+  bool empty = false;  // `KEY =` without a value: read as if the key were omitted (warned)
   int line = 0;
   int column = 0;  // 1-based, of the value's first character
 };
@@ -190,16 +191,13 @@ class Parser {
         if (value_text.empty()) {
           // Fitting tools leave keys they have no value for empty (ROAD_INCREMENT =, WIDTH =): as if
           // omitted (a coefficient takes its default), an error only where the formula needs the number.
-          if (!required_keys().contains(key) && key != "PKY4" && accepted_unused_keys().contains(section)) {
-            warn(line_number, is_coefficient(section, key)
-                                  ? key + " has no value after '='; its default is used, as for an omitted key"
-                                  : key + " has no value after '='; ignored (not used by this tire model)");
-            if (end == text.size()) break;
-            continue;
+          if (!required_keys().contains(key) && key != "FITTYP" && accepted_unused_keys().contains(section)) {
+            warn(line_number, key + " has no value after '='; read as if omitted");
+            value.empty = true;
+          } else {
+            fail(line_number, value.column, key + ": missing value after '='");
           }
-          fail(line_number, value.column, key + ": missing value after '='");
-        }
-        if (value_text.front() == '\'' || value_text.front() == '"') {
+        } else if (value_text.front() == '\'' || value_text.front() == '"') {
           if (value_text.size() < 2 || value_text.back() != value_text.front())
             fail(line_number, value.column, key + ": unterminated string");
           value.text = std::string{value_text.substr(1, value_text.size() - 2)};
@@ -312,7 +310,7 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
   const Value* format_value = nullptr;
   if (model != parsed.sections.end()) {
     const auto found = model->second.find("PROPERTY_FILE_FORMAT");
-    if (found != model->second.end()) format_value = &found->second;
+    if (found != model->second.end() && !found->second.empty) format_value = &found->second;
   }
   if (fittyp_value != nullptr) {
     const double fittyp = parser.number((*fittyp_value), "FITTYP");
@@ -336,16 +334,18 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
     c.version = MagicFormulaVersion::mf52;
     c.fittyp = 6;
   } else if (format_value != nullptr && upper(format_value->text) != "USER") {
-    parser.fail(format_value->line, format_value->column,
-                "PROPERTY_FILE_FORMAT = '" + format_value->text +
-                    "' without FITTYP is not supported: 'PAC2002' (MF 5.2), or FITTYP = 61/62 (MF 6.1), 6/21 (MF 5.2)");
+    parser.fail(
+        format_value->line, format_value->column,
+        "PROPERTY_FILE_FORMAT = '" + format_value->text +
+            "' without FITTYP is not supported: 'PAC2002' (MF 5.2), or FITTYP = 61/62 (MF 6.1), 5/6/21/52 (MF 5.x)");
   } else {
-    parser.fail(model != parsed.sections.end() ? parsed.section_lines.at("MODEL") : 1, 0,
-                "missing key 'FITTYP' in [MODEL] (61/62: MF 6.1, 6/21: MF 5.2; or PROPERTY_FILE_FORMAT = 'PAC2002')");
+    parser.fail(
+        model != parsed.sections.end() ? parsed.section_lines.at("MODEL") : 1, 0,
+        "missing key 'FITTYP' in [MODEL] (61/62: MF 6.1, 5/6/21/52: MF 5.x; or PROPERTY_FILE_FORMAT = 'PAC2002')");
   }
   if (model != parsed.sections.end()) {
     const auto side = model->second.find("TYRESIDE");
-    if (side != model->second.end()) {
+    if (side != model->second.end() && !side->second.empty) {
       const std::string name = upper(side->second.text);
       if (name == "LEFT") {
         c.side = TireSide::left;
@@ -363,7 +363,7 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
       }
     }
     const auto ellipse = model->second.find("FE_METHOD");
-    if (ellipse != model->second.end() && upper(ellipse->second.text) != "NO") {
+    if (ellipse != model->second.end() && !ellipse->second.empty && upper(ellipse->second.text) != "NO") {
       parser.warn(ellipse->second.line, "FE_METHOD = '" + ellipse->second.text +
                                             "': the friction-ellipse combined slip is not modelled; the Magic "
                                             "Formula's combined-slip weights are used");
@@ -376,9 +376,14 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
     const auto accepted = accepted_unused_keys().find(section);
     if (accepted == accepted_unused_keys().end()) continue;  // ignored or unknown: warned at its header
     for (const auto& [key, value] : keys) {
+      if (value.empty) continue;  // warned where read: as if omitted
       const auto field = by_key.find({section, key});
       if (field != by_key.end()) {
         c.*(field->second->member) = parser.number(value, key);
+        if (c.version == MagicFormulaVersion::mf52 && key == "PKY4" && c.PKY4 != 2.0) {
+          parser.warn(value.line, "PKY4 = " + value.text + ": the MF 5.2 formula (FITTYP " + std::to_string(c.fittyp) +
+                                      ") fixes it at 2; this value is not used");
+        }
         if (c.version == MagicFormulaVersion::mf52 && mf61_only_keys().contains(key) &&
             c.*(field->second->member) != 0.0) {
           parser.warn(value.line, key + " = " + value.text + " is an MF 6.1 coefficient: the MF 5.2 formula (FITTYP " +
@@ -406,6 +411,12 @@ TirFile parse_tir(std::string_view text, const std::string& source_name) {
     if (section != parsed.sections.end() && section->second.contains(std::string{field.key})) continue;
     parser.fail(section != parsed.sections.end() ? parsed.section_lines.at(std::string{field.section}) : 1, 0,
                 "missing key '" + std::string{field.key} + "' in [" + std::string{field.section} + "]");
+  }
+  if (c.version == MagicFormulaVersion::mf61) {
+    const auto& lateral = parsed.sections.at("LATERAL_COEFFICIENTS");
+    if (const auto pky4 = lateral.find("PKY4"); pky4 != lateral.end() && pky4->second.empty) {
+      parser.fail(pky4->second.line, pky4->second.column, "PKY4: missing value after '=' (MF 6.1 needs it)");
+    }
   }
   if (c.version == MagicFormulaVersion::mf61 && !parsed.sections.at("LATERAL_COEFFICIENTS").contains("PKY4")) {
     parser.fail(parsed.section_lines.at("LATERAL_COEFFICIENTS"), 0,

@@ -98,7 +98,7 @@ struct MagicFormulaCoefficientSet {
   HILEMU_TIR_COEFFICIENTS(HILEMU_TIR_MEMBER)
 #undef HILEMU_TIR_MEMBER
   MagicFormulaVersion version = MagicFormulaVersion::mf61;
-  int fittyp = 61;  // [MODEL] FITTYP as given: 61/62 MF 6.1, 6/21 MF 5.2 (6 for PROPERTY_FILE_FORMAT = 'PAC2002')
+  int fittyp = 61;  // [MODEL] FITTYP as given: 61/62 MF 6.1, 5/6/21/52 MF 5.x (6 for PROPERTY_FILE_FORMAT = 'PAC2002')
   TireSide side = TireSide::left;  // [MODEL] TYRESIDE, MF-Tyre's default LEFT when the file omits it
 
   bool operator==(const MagicFormulaCoefficientSet&) const = default;

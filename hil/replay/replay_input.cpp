@@ -522,13 +522,13 @@ class PlainLogPass final : public TickPass {
     }
     const std::int64_t stamp = entry.timed_frame.time.count();
     if (late) {
-      const std::chrono::nanoseconds earlier = late->latest_time - entry.timed_frame.time;
+      const std::chrono::nanoseconds earlier = late->applied_time - entry.timed_frame.time;
       problems_.report(fmt::format(
-          "{}: error: timestamp {} is {} s earlier than a frame's before it, {} ({}): the log goes back in time "
-          "further than the reorder window of {} s (--reorder-window S puts frames up to S seconds out of order "
-          "back in order)",
+          "{}: error: timestamp {} is {} s earlier than {} of a frame before it, already applied ({}): the log "
+          "goes back in time further than the reorder window of {} s (--reorder-window S puts frames up to S "
+          "seconds out of order back in order)",
           stamp_of(record_), can::format_timestamp(from_nanoseconds(stamp)), seconds_text(earlier),
-          can::format_timestamp(from_nanoseconds(late->latest_time.count())), where(late->latest_location),
+          can::format_timestamp(from_nanoseconds(late->applied_time.count())), where(late->applied_location),
           seconds_text(options_.reorder_window)));
       return true;
     }
@@ -641,7 +641,7 @@ class PlainLogPass final : public TickPass {
     if (ordered_->reordered() != 0) {
       summary_.warnings.push_back(fmt::format(
           "{}: {} frames are stamped earlier than a frame before them (by at most {} s; a log of several buses "
-          "written as they came?): replayed in time order",
+          "written as they came?): applied in time order",
           path_, ordered_->reordered(), seconds_text(ordered_->most_reordered())));
     }
   }

@@ -53,8 +53,9 @@ TEST(TimeOrderedFrames, FramesWithinTheWindowComeOutEarliestFirstAndEqualTimesIn
   for (const Out& each : out) EXPECT_FALSE(each.late);
 }
 
-TEST(TimeOrderedFrames, AFrameFurtherBackThanTheWindowComesOutAtOnceMarkedLate) {
-  std::istringstream input(line("10.000000") + line("10.010000") + line("10.004000") + line("10.011000"));
+TEST(TimeOrderedFrames, AFrameEarlierThanOneHandedOutComesOutAtOnceMarkedLate) {
+  std::istringstream input(line("10.000000") + line("10.010000") + line("9.998000") + line("10.004000") +
+                           line("10.011000"));
   const auto reader = open_frame_log_reader(input, "in.log", {}, "candump");
   TimeOrderedFrames ordered(*reader, milliseconds(5));
   FrameLogRecord record;
@@ -62,17 +63,19 @@ TEST(TimeOrderedFrames, AFrameFurtherBackThanTheWindowComesOutAtOnceMarkedLate) 
   ASSERT_TRUE(ordered.next(record, late));
   EXPECT_EQ(record.location.line, 1U) << "10.000 is settled once 10.010 (more than 5 ms later) is read";
   ASSERT_TRUE(ordered.next(record, late));
-  EXPECT_EQ(record.location.line, 3U) << "6 ms before 10.010: late";
+  EXPECT_EQ(record.location.line, 3U) << "9.998 comes after 10.000 was handed out: late";
   ASSERT_TRUE(late.has_value());
-  EXPECT_EQ(late->latest_time, std::chrono::nanoseconds(10'010'000'000));
-  EXPECT_EQ(late->latest_location.line, 2U);
-  ASSERT_TRUE(ordered.next(record, late));
-  EXPECT_FALSE(late.has_value());
-  EXPECT_EQ(record.location.line, 2U);
-  ASSERT_TRUE(ordered.next(record, late));
-  EXPECT_EQ(record.location.line, 4U);
+  EXPECT_EQ(late->applied_time, std::chrono::nanoseconds(10'000'000'000));
+  EXPECT_EQ(late->applied_location.line, 1U);
+  // 10.004 is 6 ms before 10.010, more than the window, but nothing later than it has gone: in order.
+  const std::vector<std::uint64_t> expected{4, 2, 5};
+  for (const std::uint64_t line_number : expected) {
+    ASSERT_TRUE(ordered.next(record, late));
+    EXPECT_FALSE(late.has_value());
+    EXPECT_EQ(record.location.line, line_number);
+  }
   EXPECT_FALSE(ordered.next(record, late));
-  EXPECT_EQ(ordered.reordered(), 0U) << "the late frame was not put in order";
+  EXPECT_EQ(ordered.reordered(), 1U) << "10.004; the late frame was not put in order";
 }
 
 TEST(TimeOrderedFrames, AZeroWindowPassesAnInOrderLogThroughAndMarksAnyStepBack) {
@@ -83,19 +86,46 @@ TEST(TimeOrderedFrames, AZeroWindowPassesAnInOrderLogThroughAndMarksAnyStepBack)
   EXPECT_TRUE(out[2].late);
 }
 
-// What is held is bounded whatever the log: a window holding more frames than the limit is an error at
-// the frame that would exceed it, not a growing heap.
-TEST(TimeOrderedFrames, HoldingMoreThanTheLimitIsAnErrorAtTheFrame) {
+// One frame stamped far in the future (a bad clock, a garbled line) does not make every frame after it
+// late: they are handed out as they come (the held ones are settled against it), and it comes last.
+TEST(TimeOrderedFrames, OneFrameFarInTheFutureLeavesTheFramesAfterItInTheirOrder) {
+  const std::vector<Out> out =
+      read_all(line("10.000000") + line("5000.000000") + line("10.001000") + line("10.002000"), milliseconds(5));
+  ASSERT_EQ(out.size(), 4U);
+  const std::vector<std::uint64_t> lines{out[0].line, out[1].line, out[2].line, out[3].line};
+  EXPECT_EQ(lines, (std::vector<std::uint64_t>{1, 3, 4, 2}));
+  for (const Out& each : out) EXPECT_FALSE(each.late);
+}
+
+// What is held is bounded whatever the log: at the limit the earliest frame is handed out early, so a
+// dense log in order passes whole; a frame earlier than one handed out so is late.
+TEST(TimeOrderedFrames, AtTheLimitTheEarliestIsHandedOutEarlySoADenseLogInOrderPasses) {
   std::string text;
-  for (int i = 0; i < 20; ++i) text += line("10.000000");
-  try {
-    read_all(text, milliseconds(1), 10);
-    FAIL() << "no error";
-  } catch (const FrameLogError& error) {
-    EXPECT_EQ(error.location()->line, 11U);
-    EXPECT_NE(std::string(error.what()).find("more than 10 frames within the reorder window"), std::string::npos)
-        << error.what();
+  for (int i = 0; i < 50; ++i) text += line("10.0000" + std::to_string(10 + i));
+  const std::vector<Out> out = read_all(text, milliseconds(100), 10);
+  ASSERT_EQ(out.size(), 50U);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(out[i].line, i + 1);
+    EXPECT_FALSE(out[i].late);
   }
+  const std::vector<Out> back = read_all(text + line("10.000000"), milliseconds(100), 10);
+  ASSERT_EQ(back.size(), 51U);
+  EXPECT_TRUE(back[41].late) << "10.000000 came after frames later than it were handed out";
+}
+
+// Without the window the first problem of a log stops the reader at once; with it, the frames read
+// before a bad line come out first, so the caller finds their problems first, in file order.
+TEST(TimeOrderedFrames, TheReadersErrorComesAfterTheFramesBeforeIt) {
+  std::istringstream input(line("10.000000") + line("10.001000") + "garbage\n" + line("10.002000"));
+  const auto reader = open_frame_log_reader(input, "in.log", {}, "candump");
+  TimeOrderedFrames ordered(*reader, milliseconds(5));
+  FrameLogRecord record;
+  std::optional<TimeOrderedFrames::Late> late;
+  ASSERT_TRUE(ordered.next(record, late));
+  EXPECT_EQ(record.location.line, 1U);
+  ASSERT_TRUE(ordered.next(record, late));
+  EXPECT_EQ(record.location.line, 2U);
+  EXPECT_THROW(ordered.next(record, late), FrameLogError);
 }
 
 }  // namespace

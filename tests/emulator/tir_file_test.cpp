@@ -102,9 +102,7 @@ TEST(TirFile, FilesAsOtherToolsWriteThemLoadWithWarningsWhereTheyMatter) {
   ASSERT_EQ(adams.warnings.size(), 3U) << adams.warnings.front();
   EXPECT_EQ(adams.warnings[0].rfind("a.tir:7: warning: FE_METHOD = 'YES': the friction-ellipse", 0), 0U)
       << adams.warnings[0];
-  EXPECT_EQ(adams.warnings[1],
-            "a.tir:8: warning: ROAD_INCREMENT has no value after '='; ignored (not used by "
-            "this tire model)");
+  EXPECT_EQ(adams.warnings[1], "a.tir:8: warning: ROAD_INCREMENT has no value after '='; read as if omitted");
   EXPECT_EQ(adams.warnings[2].rfind("a.tir:26: warning: LIP = 1.1 scales an effect", 0), 0U) << adams.warnings[2];
 
   // A 5.2 file with a 6.1 coefficient was written for the other formula.
@@ -123,9 +121,21 @@ TEST(TirFile, AnEmptyValueIsAnOmittedKeyUnlessTheFormulaNeedsItAndUtf16IsRefused
   const TirFile omitted = parse_tir(minimal("FITTYP = 61", "PEY1 =\n"), "o.tir");
   EXPECT_EQ(omitted.coefficients.PEY1, 0.0);
   ASSERT_EQ(omitted.warnings.size(), 1U);
-  EXPECT_EQ(omitted.warnings[0],
-            "o.tir:19: warning: PEY1 has no value after '='; its default is used, as for an "
-            "omitted key");
+  EXPECT_EQ(omitted.warnings[0], "o.tir:19: warning: PEY1 has no value after '='; read as if omitted");
+  // MF 5.2 fixes PKY4 at 2: empty, it is as omitted; given otherwise, it is said not to act.
+  const auto with_pky4 = [](std::string text, const std::string& pky4) {
+    return text.replace(text.find("PKY4 = 2"), 8, pky4);
+  };
+  const TirFile mf52 = parse_tir(with_pky4(minimal("FITTYP = 6\nTYRESIDE ="), "PKY4 ="), "f.tir");
+  EXPECT_EQ(mf52.coefficients.side, TireSide::left) << "TYRESIDE without a value: the default side";
+  ASSERT_EQ(mf52.warnings.size(), 2U);
+  EXPECT_EQ(mf52.warnings[1], "f.tir:19: warning: PKY4 has no value after '='; read as if omitted");
+  const TirFile pky4 = parse_tir(with_pky4(minimal("FITTYP = 6"), "PKY4 = 1.8"), "p.tir");
+  ASSERT_EQ(pky4.warnings.size(), 1U);
+  EXPECT_EQ(pky4.warnings[0],
+            "p.tir:18: warning: PKY4 = 1.8: the MF 5.2 formula (FITTYP 6) fixes it at 2; this value "
+            "is not used");
+  expect_error(minimal("FITTYP ="), "e.tir:4:9: error: FITTYP: missing value after '='");
   expect_error(std::string("\xFF\xFE[\0M\0", 6), "e.tir:1:1: error: the file is UTF-16");
 }
 

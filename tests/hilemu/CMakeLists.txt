@@ -436,7 +436,7 @@ hilemu_cli_test(hilemu_log_info_counts_frames_per_channel_and_id_and_error_frame
 # log info says how often and how far, which is what replay's reorder window has to cover.
 hilemu_cli_test(hilemu_log_info_says_how_far_time_goes_back
   ARGS log info ${can_data}/two_buses_as_received.log
-  CHECKS "-DSTDOUT_REGEX=time goes backwards: 3 times, a frame at most 0.000600000 s earlier than one before it \\(hilemu replay puts frames back in time order within --reorder-window, default 1 s\\)\n")
+  CHECKS "-DSTDOUT_REGEX=time goes backwards: 3 frames earlier than one before them, by at most 0.000600000 s \\(hilemu replay puts frames back in time order within --reorder-window, default 1 s\\)\n")
 hilemu_cli_test(hilemu_log_convert_to_standard_output_is_candump_text_without_a_format
   ARGS log convert ${can_data}/fd_and_errors.blf -
   CHECKS "-DSTDOUT_REGEX=^\\(1700000000.000100\\) ")

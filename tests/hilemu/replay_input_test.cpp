@@ -8,9 +8,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -158,23 +160,50 @@ TEST(PlainLog, FramesALittleOutOfTimeOrderAreAppliedInTheOrderOfTheirTimeStamps)
       << input.warnings[0];
 }
 
-// Further back than the window (a second by default) the log is not one recording's (two logs joined?).
-TEST(PlainLog, ATimestampFurtherBackThanTheReorderWindowIsAnError) {
+// Further back than the window (a second by default) the log is not one recording's (two logs joined?):
+// a frame earlier than one already applied (applied once a frame a window later was read) is an error.
+TEST(PlainLog, ATimestampEarlierThanAFrameAlreadyAppliedIsAnError) {
   ScratchDirectory directory("plain-backwards");
   const auto log = directory / "in.log";
   testing::write_file(log, line("1700000000.005000", steering(0)) + line("1700000000.006000", steering(1)) +
-                               line("1699999999.004000", steering(2)));
+                               line("1700000001.500000", steering(2)) + line("1699999999.004000", steering(3)));
   const std::string error = error_of(log);
-  EXPECT_NE(error.find("in.log:3:2: error: timestamp 1699999999.004000 is 1.002 s earlier than a frame's before it, "
-                       "1700000000.006000 ("),
+  EXPECT_NE(error.find("in.log:4:2: error: timestamp 1699999999.004000 is 1.002 s earlier than 1700000000.006000 of "
+                       "a frame before it, already applied ("),
             std::string::npos)
       << error;
   EXPECT_NE(error.find("in.log:2): the log goes back in time further than the reorder window of 1 s"),
             std::string::npos)
       << error;
   ReplayReadOptions wider;
-  wider.reorder_window = std::chrono::milliseconds(1002);
-  EXPECT_EQ(error_of(log, wider), "(no error)") << "exactly the window back is still put in order";
+  wider.reorder_window = std::chrono::milliseconds(2500);
+  EXPECT_EQ(error_of(log, wider), "(no error)") << "a window over the 2.496 s back puts it in order";
+}
+
+// One frame stamped far ahead (a bad clock) and refused for it (--lenient) leaves the frames after it
+// as they are: they are not made late by it.
+TEST(PlainLog, LenientRefusesOneFrameFarAheadAndKeepsTheFramesAfterIt) {
+  ScratchDirectory directory("plain-far-ahead");
+  const auto log = directory / "in.log";
+  std::string text = line("1700000000.000000", steering(0)) + line("1700100000.000000", steering(1));
+  for (int i = 1; i <= 20; ++i) text += line(fmt::format("1700000000.{:06}", i * 1000), steering(2));
+  testing::write_file(log, text);
+  ReplayReadOptions lenient;
+  lenient.lenient = true;
+  const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
+  EXPECT_EQ(input.skipped.count, 1U) << "only the frame beyond the span limit";
+  EXPECT_EQ(input.frame_count, 21U);
+  EXPECT_EQ(input.last_tick, 20U);
+}
+
+// The first problem in the file stops the replay, as without the window: a frame with a bad id held for
+// time order is checked before the garbage line after it, which the reader finds first.
+TEST(PlainLog, TheFirstProblemInTheFileIsTheOneReported) {
+  ScratchDirectory directory("plain-first-problem");
+  const auto log = directory / "in.log";
+  testing::write_file(log, line("1700000000.000000", steering(0)) + "(1700000000.001000) vcan0 7AB#00\n" +
+                               line("1700000000.002000", steering(1)) + "garbage\n");
+  EXPECT_NE(error_of(log).find("in.log:2: error: id 0x7AB is not in the database"), std::string::npos) << error_of(log);
 }
 
 TEST(PlainLog, WithoutAReorderWindowAnyTimestampGoingBackIsAnError) {
@@ -192,19 +221,18 @@ TEST(PlainLog, LenientSkipsEveryBadLineReportsEachWithItsNumberAndReplaysTheRest
   ScratchDirectory directory("plain-lenient");
   const auto log = directory / "in.log";
   testing::write_file(log, line("1700000000.000000", steering(0)) + "garbage\n" + "(1700000000.001000) vcan0 7AB#00\n" +
-                               line("1700000000.002000", steering(1)) + line("1699999998.001500", steering(2)) +
-                               line("1700000000.003000", steering(3)));
+                               line("1700000000.002000", steering(1)) + line("1700000001.500000", steering(2)) +
+                               line("1699999998.001500", steering(3)) + line("1700000001.600000", steering(4)));
   ReplayReadOptions lenient;
   lenient.lenient = true;
   const ReplayInput input = read_plain_log(log, vehicle_database(), 1'000'000, lenient);
   ASSERT_EQ(input.skipped.count, 3U);
   ASSERT_EQ(input.skipped.listed.size(), 3U);
-  // In the order found: the frame too far back at once, the frames held for time order when they leave.
   EXPECT_NE(input.skipped.listed[0].find("in.log:2:"), std::string::npos) << input.skipped.listed[0];
-  EXPECT_NE(input.skipped.listed[1].find("in.log:5:2: error: timestamp"), std::string::npos) << input.skipped.listed[1];
-  EXPECT_NE(input.skipped.listed[2].find("in.log:3: error: id 0x7AB"), std::string::npos) << input.skipped.listed[2];
-  EXPECT_EQ(input.frame_count, 3U);
-  EXPECT_EQ(input.last_tick, 3U);
+  EXPECT_NE(input.skipped.listed[1].find("in.log:3: error: id 0x7AB"), std::string::npos) << input.skipped.listed[1];
+  EXPECT_NE(input.skipped.listed[2].find("in.log:6:2: error: timestamp"), std::string::npos) << input.skipped.listed[2];
+  EXPECT_EQ(input.frame_count, 4U);
+  EXPECT_EQ(input.last_tick, 1600U);
 }
 
 // A log of garbage is millions of bad lines: --lenient counts every one, but lists (and keeps) only the
@@ -716,12 +744,17 @@ TEST(OutputFiles, AFifoIsWrittenAsItIsAndALinkKeepsItsTargetAndItsPermissions) {
   testing::write_file(log, line("1700000000.000000", steering(0)) + line("1700000000.001000", steering(1)));
   const auto fifo = directory / "pipe";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  std::string through_pipe;
-  std::thread reader([&] { through_pipe = testing::read_file(fifo); });
+  // The read end open before the replay (so that its open for writing does not wait) and read after it:
+  // the few lines fit in the pipe. Had the FIFO been replaced, this end would read nothing, not hang.
+  const int read_end = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(read_end, 0);
   const auto piped = testing::run_hilemu("replay '" + log.string() + "' --out '" + fifo.string() + "'");
-  // Should the replay not have opened the FIFO, a writer's end opened and closed gives the reader its end.
-  if (const int unblock = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK); unblock >= 0) ::close(unblock);
-  reader.join();
+  std::string through_pipe;
+  std::array<char, 4096> buffer{};
+  for (ssize_t got; (got = ::read(read_end, buffer.data(), buffer.size())) > 0;) {
+    through_pipe.append(buffer.data(), static_cast<std::size_t>(got));
+  }
+  ::close(read_end);
   EXPECT_EQ(piped.status, 0) << piped.output;
   EXPECT_TRUE(std::filesystem::is_fifo(fifo)) << "still a FIFO";
   EXPECT_NE(through_pipe.find(") vcan0 200#"), std::string::npos) << through_pipe;
@@ -737,9 +770,39 @@ TEST(OutputFiles, AFifoIsWrittenAsItIsAndALinkKeepsItsTargetAndItsPermissions) {
   EXPECT_NE(testing::read_file(target).find("vcan0"), std::string::npos) << "the target is replaced";
   EXPECT_EQ(std::filesystem::status(target).permissions(),
             std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+
+  // A link to no file yet: the file is created whole beside where it leads, or not at all.
+  const auto dangling = directory / "new.log";
+  const auto missing = directory / "missing.log";
+  std::filesystem::create_symlink(missing, dangling);
+  testing::write_file(directory / "bad.log", line("1700000000.000000", steering(0)) + "garbage\n");
+  const auto failed =
+      testing::run_hilemu("log convert '" + (directory / "bad.log").string() + "' '" + dangling.string() + "'");
+  EXPECT_EQ(failed.status, 2) << failed.output;
+  EXPECT_FALSE(std::filesystem::exists(missing)) << "no half a file";
+  const auto created = testing::run_hilemu("log convert '" + log.string() + "' '" + dangling.string() + "'");
+  ASSERT_EQ(created.status, 0) << created.output;
+  EXPECT_TRUE(std::filesystem::is_symlink(dangling));
+  EXPECT_NE(testing::read_file(missing).find("vcan0"), std::string::npos);
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(directory.path())) ++files;
-  EXPECT_EQ(files, 4U) << "in.log, pipe, target.log and the link: no temporary left";
+  EXPECT_EQ(files, 7U) << "in.log, pipe, target.log, out.log, new.log, missing.log, bad.log: no temporary left";
+}
+
+// /dev/stdout when a shell redirected it to a file is that file, shared with the commands before and
+// after: written through the stream, not replaced (which cut off what came before and after) nor reopened
+// (which wrote over it).
+TEST(OutputFiles, DevStdoutRedirectedToAFileIsWrittenThroughTheStream) {
+  ScratchDirectory directory("output-stdout");
+  const auto log = directory / "in.log";
+  testing::write_file(log, line("1700000000.000000", steering(0)));
+  const auto group = directory / "group.txt";
+  const std::string command = "{ echo BEFORE; '" HILEMU_EXECUTABLE "' log convert '" + log.string() +
+                              "' /dev/stdout --format candump 2>/dev/null; echo AFTER; } > '" + group.string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string text = testing::read_file(group);
+  EXPECT_TRUE(text.starts_with("BEFORE\n(1700000000.000000) vcan0 100#")) << text;
+  EXPECT_TRUE(text.ends_with("\nAFTER\n")) << text;
 }
 
 // A ReplayInput built by hand (frame ids 100, 101, ... in order) and the walk over it written out,

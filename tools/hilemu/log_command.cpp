@@ -125,7 +125,6 @@ int run_info(const LogOptions& options) {
   std::map<std::tuple<std::string, bool, std::uint32_t>, std::uint64_t> ids;
   std::uint64_t ids_not_listed = 0;
   std::optional<std::int64_t> first;
-  std::int64_t last = 0;
   std::int64_t earliest = 0;
   std::int64_t latest = 0;
   std::uint64_t backwards = 0;
@@ -151,15 +150,15 @@ int run_info(const LogOptions& options) {
     }
     if (record.entry.time_known) {
       const std::int64_t time = timed.time.count();
+      // As replay counts (and orders): a frame earlier than the latest one before it.
       if (!first) {
         first = earliest = latest = time;
-      } else if (time < last) {
+      } else if (time < latest) {
         ++backwards;
+        furthest_back = std::max(furthest_back, latest - time);
       }
-      if (first && time < latest) furthest_back = std::max(furthest_back, latest - time);
       earliest = std::min(earliest, time);
       latest = std::max(latest, time);
-      last = time;
     }
   }
   fmt::print("file: {} ({})\n", options.input, format_name(options.input, options.input_format));
@@ -169,7 +168,7 @@ int run_info(const LogOptions& options) {
                seconds_text(latest - earliest));
     if (backwards > 0) {
       fmt::print(
-          "time goes backwards: {} times, a frame at most {} s earlier than one before it (hilemu replay puts "
+          "time goes backwards: {} frames earlier than one before them, by at most {} s (hilemu replay puts "
           "frames back in time order within --reorder-window, default {:g} s)\n",
           backwards, seconds_text(furthest_back), std::chrono::duration<double>(hil::default_reorder_window).count());
     }
