@@ -230,10 +230,14 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
   setup.session_options.friction_coefficient = options.friction;
   setup.session_options.steering_mode = steering_override(options.steering_mode);
 
-  SetupFile dbc_file = given_or_read(files.dbc, options.dbc.empty() ? default_dbc() : fs::path(options.dbc));
+  const fs::path dbc_given = options.dbc.empty() ? default_dbc() : fs::path(options.dbc);
+  SetupFile dbc_file = given_or_read(files.dbc, dbc_given);
   setup.dbc_path = dbc_file.path;
   setup.dbc_bytes = std::move(dbc_file.bytes);
-  dbc::LoadResult database = dbc::parse(setup.dbc_bytes, setup.dbc_path.string());
+  // Messages name a file as the user gave it (a compiler's habit: `my.dbc:12:3: error`); the setup
+  // keeps its absolute path (a recording names it so).
+  const std::string dbc_name = files.dbc ? setup.dbc_path.string() : dbc_given.string();
+  dbc::LoadResult database = dbc::parse(setup.dbc_bytes, dbc_name);
   std::string errors;
   for (const auto& diagnostic : database.diagnostics) {
     if (diagnostic.severity == dbc::Severity::error) {
@@ -242,7 +246,7 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
       setup.warnings.push_back(dbc::to_string(diagnostic));
     }
   }
-  if (!database.ok()) throw SetupError(errors + setup.dbc_path.string() + ": database not loaded");
+  if (!database.ok()) throw SetupError(errors + dbc_name + ": database not loaded");
   setup.database = std::make_unique<dbc::Database>(std::move(*database.database));
 
   fs::path mapping_path = options.mapping;
@@ -256,13 +260,14 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
   SetupFile mapping_file = given_or_read(files.mapping, mapping_path);
   setup.mapping_path = mapping_file.path;
   setup.mapping_bytes = std::move(mapping_file.bytes);
-  MappingLoadResult loaded = parse_mapping(setup.mapping_bytes, setup.mapping_path.string(), *setup.database);
+  const std::string mapping_name = files.mapping ? setup.mapping_path.string() : mapping_path.string();
+  MappingLoadResult loaded = parse_mapping(setup.mapping_bytes, mapping_name, *setup.database);
   for (std::string& warning : loaded.warnings) setup.warnings.push_back(std::move(warning));
   if (!loaded.ok()) {
     errors.clear();
     for (const std::string& error : loaded.errors) errors += error + "\n";
-    throw SetupError(errors + fmt::format("{}: {} error{}; mapping not loaded", setup.mapping_path.string(),
-                                          loaded.errors.size(), loaded.errors.size() == 1 ? "" : "s"));
+    throw SetupError(errors + fmt::format("{}: {} error{}; mapping not loaded", mapping_name, loaded.errors.size(),
+                                          loaded.errors.size() == 1 ? "" : "s"));
   }
   setup.mapping = std::make_unique<SignalMapping>(std::move(*loaded.mapping));
 

@@ -181,6 +181,11 @@ hilemu_cli_test(hilemu_run_reports_every_mapping_error_with_its_position
   ARGS run --check --mapping ${data}/typos.mapping.toml
   CHECKS -DEXPECTED_EXIT=2
          "-DSTDERR_REGEX=typos.mapping.toml:3:9: error: \\[inputs.DRIVER_STEERING\\]: no signal 'SteeringWheelAngleComand' in DRIVER_STEERING \\(0x100\\) \\(did you mean 'SteeringWheelAngleCommand'.*typos.mapping.toml:6:19: error: .*no output 'yaw_rat' \\(did you mean 'yaw_rate'.*2 errors; mapping not loaded")
+# Errors name a mapping as it was given, as a compiler names its files (the setup keeps the absolute path).
+hilemu_cli_test(hilemu_run_names_a_relative_mapping_as_given_in_its_errors
+  ARGS run --check --mapping typos.mapping.toml
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=(^|\n)typos.mapping.toml:3:9: error: .*\ntypos.mapping.toml: 2 errors; mapping not loaded")
+set_tests_properties(hilemu_run_names_a_relative_mapping_as_given_in_its_errors PROPERTIES WORKING_DIRECTORY ${data})
 # The exit-status contract (README "Exit status"): 2 for usage and input errors in every command.
 hilemu_cli_test(hilemu_exit_status_two_for_an_unknown_option
   ARGS run --no-such-option
