@@ -43,11 +43,9 @@ void TimeOrderedFrames::hand_out_earliest(FrameLogRecord& record) {
   record = std::move(held_.back().record);
   held_.pop_back();
   if (has_time(record)) {
-    const std::int64_t time = record.entry.timed_frame.time.count();
-    if (!applied_ || time >= *applied_) {
-      applied_ = time;
-      applied_location_ = record.location;
-    }
+    // Never earlier than the last one: every frame held was at least that late when it came (else late).
+    applied_ = record.entry.timed_frame.time.count();
+    applied_location_ = record.location;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <utility>
 #include <string>
 #include <system_error>
 
@@ -27,11 +28,11 @@ std::string reason_of(int error) { return error != 0 ? std::strerror(error) : "u
 std::ostream* standard_stream_of(const fs::path& path) {
   struct stat named {};
   if (::stat(path.c_str(), &named) != 0) return nullptr;
-  struct stat open {};
-  if (::fstat(STDOUT_FILENO, &open) == 0 && open.st_dev == named.st_dev && open.st_ino == named.st_ino)
-    return &std::cout;
-  if (::fstat(STDERR_FILENO, &open) == 0 && open.st_dev == named.st_dev && open.st_ino == named.st_ino)
-    return &std::cerr;
+  for (const auto& [descriptor, stream] : {std::pair<int, std::ostream*>{STDOUT_FILENO, &std::cout},
+                                           std::pair<int, std::ostream*>{STDERR_FILENO, &std::cerr}}) {
+    struct stat open {};
+    if (::fstat(descriptor, &open) == 0 && open.st_dev == named.st_dev && open.st_ino == named.st_ino) return stream;
+  }
   return nullptr;
 }
 

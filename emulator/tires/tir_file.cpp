@@ -259,10 +259,6 @@ class Parser {
     }
     return line;
   }
-  static bool is_coefficient(std::string_view section, std::string_view key) {
-    return std::any_of(coefficient_fields().begin(), coefficient_fields().end(),
-                       [&](const CoefficientField& field) { return field.section == section && field.key == key; });
-  }
   static int column_of(std::string_view raw, std::string_view part) {
     return static_cast<int>(part.data() - raw.data()) + 1;
   }
