@@ -663,11 +663,6 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
            "magic_formula_6 tire model (this vehicle's is " +
                std::string{tire_model_name(p.tires.model)} + "); use 'trail'");
     }
-    if (p.tires.tir->version != MagicFormulaVersion::mf61) {
-      fail("tires.aligning_torque",
-           "'tir': the .tir file is MF 5.2, whose aligning-moment equations hilemu does "
-           "not implement (only MF 6.1's); use 'trail'");
-    }
     if (p.model == ModelKind::bicycle) {
       fail("tires.aligning_torque",
            "'tir': the bicycle model has one tire per axle and no .tir tire; its kingpin "

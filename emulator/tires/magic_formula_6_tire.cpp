@@ -169,26 +169,31 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
   } else {
     // Aligning moment, MF 6.1 eqs. 4.E31-4.E49 with turn slip off (every zeta 1, so zeta8 - 1 = 0) and
     // the combined-slip eqs. 4.E71-4.E78; cos'(alpha) = Vcx / |Vc| = cos(atan(alpha*)) going forwards.
+    // MF 5.2 (MF-Tyre 5.2, ADAMS PAC2002; the book's first edition) has the same structure with its own
+    // camber terms: gamma_z = gamma LGAZ, QBZ4 gamma_z + QBZ5 |gamma_z| in the trail's stiffness, a signed
+    // QDZ3 gamma_z in its peak, a residual torque without pressure and QDZ10/QDZ11 (docs/model.md section 7).
     const double r0 = p.UNLOADED_RADIUS;
-    const double gamma_z = inclination;  // gamma* (6.1)
+    const double gamma_z = mf61 ? inclination : inclination * p.LGAZ;  // gamma* (6.1), gamma LGAZ (5.2)
     const double kya_prime = kya + std::copysign(epsilon, kya);
     const double cos_alpha = cos_atan(alpha);
     const double alpha_t = alpha + p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gamma_z;  // eqs. 4.E34-35
     const double alpha_r = alpha + shy + svy / kya_prime;                                      // eqs. 4.E37-38
-    const double bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz) *
-                      (1.0 + p.QBZ5 * std::abs(gamma_z) + p.QBZ6 * gamma_z * gamma_z) * p.LKY / lmuy;  // eq. 4.E40
-    const double ct = p.QCZ1;                                                                          // eq. 4.E41
+    const double trail_camber = mf61 ? 1.0 + p.QBZ5 * std::abs(gamma_z) + p.QBZ6 * gamma_z * gamma_z
+                                     : 1.0 + p.QBZ4 * gamma_z + p.QBZ5 * std::abs(gamma_z);
+    const double bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz) * trail_camber * p.LKY / lmuy;  // eq. 4.E40
+    const double ct = p.QCZ1;                                                                      // eq. 4.E41
+    const double peak_camber = 1.0 + p.QDZ3 * (mf61 ? std::abs(gamma_z) : gamma_z) + p.QDZ4 * gamma_z * gamma_z;
     const double dt = fz * (r0 / nominal_load_) * (p.QDZ1 + p.QDZ2 * dfz) * (1.0 - p.PPZ1 * dpi) * p.LTR *
-                      (1.0 + p.QDZ3 * std::abs(gamma_z) + p.QDZ4 * gamma_z * gamma_z);  // eqs. 4.E42-43
+                      peak_camber;  // eqs. 4.E42-43 (dpi = 0 in 5.2)
     const double et = std::min(1.0, (p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz * dfz) *
                                         (1.0 + (p.QEZ4 + p.QEZ5 * gamma_z) * (2.0 / std::numbers::pi) *
                                                    portable::atan(bt * ct * alpha_t)));  // eq. 4.E44
     const double br = p.QBZ9 * p.LKY / lmuy + p.QBZ10 * by * cy;                         // eq. 4.E45
-    const double dr = fz * r0 *
-                      ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES + ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi) +
-                                                           (p.QDZ10 + p.QDZ11 * dfz) * std::abs(gamma_z)) *
-                                                              gamma_z * p.LKZC) *
-                      lmuy * cos_alpha;  // eq. 4.E47
+    const double residual_camber =
+        mf61 ? ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi) + (p.QDZ10 + p.QDZ11 * dfz) * std::abs(gamma_z)) *
+                   gamma_z * p.LKZC
+             : (p.QDZ8 + p.QDZ9 * dfz) * gamma_z;
+    const double dr = fz * r0 * ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES + residual_camber) * lmuy * cos_alpha;  // 4.E47
     // Combined slip: the slip ratio adds to the angles as an equivalent slip angle (eqs. 4.E77-78).
     const double slip_as_angle = kx / kya_prime * kappa;
     const double alpha_t_eq = std::sqrt(alpha_t * alpha_t + slip_as_angle * slip_as_angle) * sign(alpha_t);
@@ -197,7 +202,8 @@ MagicFormulaSlipForces MagicFormula6::compute(double kappa, double alpha, double
     aligning->residual_torque = dr * cos_atan(br * alpha_r_eq);                                 // eq. 4.E36, Cr = 1
     aligning->moment_arm =
         r0 * (p.SSZ1 + p.SSZ2 * (out.lateral / nominal_load_) + (p.SSZ3 + p.SSZ4 * dfz) * gamma_z) * p.LS;  // 4.E76
-    aligning->trail_lateral = gyk * out.lateral_pure;  // eq. 4.E74, at this camber (aligning() takes it at zero)
+    // Fy' = Gyk Fy0 (eq. 4.E74): 6.1's at zero camber (aligning() takes it so), 5.2's Fy - SVyk at this one.
+    aligning->trail_lateral = gyk * out.lateral_pure;
     return out;
   }
 }
@@ -210,11 +216,10 @@ MagicFormulaSlipForces MagicFormula6::evaluate(double kappa, double alpha, doubl
 MagicFormulaAligning MagicFormula6::aligning(double kappa, double alpha, double gamma, double fz, double friction,
                                              MagicFormulaSlipForces& forces) const {
   MagicFormulaAligning out;
-  if (c_.version != MagicFormulaVersion::mf61) throw std::logic_error("the MF 5.2 aligning moment is not implemented");
   forces = gamma == 0.0 ? compute<false, true>(kappa, alpha, 0.0, fz, friction, &out)
                         : compute<true, true>(kappa, alpha, gamma, fz, friction, &out);
-  // Mz' = -t Fy' with Fy' = Gyk Fy0 at zero camber (eq. 4.E74).
-  if (gamma != 0.0) {
+  // Mz' = -t Fy' with Fy' = Gyk Fy0 at zero camber in 6.1 (eq. 4.E74), at this camber in 5.2.
+  if (gamma != 0.0 && c_.version == MagicFormulaVersion::mf61) {
     MagicFormulaAligning upright;
     compute<false, true>(kappa, alpha, 0.0, fz, friction, &upright);
     out.trail_lateral = upright.trail_lateral;

@@ -54,8 +54,8 @@ class MagicFormula6 {
   // camber yet, docs/model.md section 7).
   MagicFormulaSlipForces evaluate_without_camber(double slip_ratio, double tan_slip_angle, double vertical_force,
                                                  double friction) const;
-  // The aligning moment at the same slip (and the forces, in `forces`). MF 6.1 files only: 5.2's
-  // aligning equations differ, and are not implemented (the preset loader refuses them).
+  // The aligning moment at the same slip (and the forces, in `forces`), by the file's version: MF 6.1's
+  // equations or MF 5.2's (which differ in their camber terms).
   MagicFormulaAligning aligning(double slip_ratio, double tan_slip_angle, double camber, double vertical_force,
                                 double friction, MagicFormulaSlipForces& forces) const;
   // The larger of the pure-slip peaks D_x = mu_x Fz and D_y = mu_y Fz at zero camber, N (0 without

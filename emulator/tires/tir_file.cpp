@@ -64,11 +64,12 @@ const std::set<std::string_view>& neutral_scaling_keys() {
 }
 
 // Coefficients that only MF 6.1 has (pressure, the camber of the combined-slip weights, 6.1's
-// cornering-stiffness and curvature terms): an MF 5.2 file that gives one not zero was written for
-// another formula, and the 5.2 formula does not use it (warned at its line).
+// cornering-stiffness, curvature and aligning-moment camber terms): an MF 5.2 file that gives one not zero was written
+// for another formula, and the 5.2 formula does not use it (warned at its line).
 const std::set<std::string_view>& mf61_only_keys() {
-  static const std::set<std::string_view> keys{"PPX1", "PPX2", "PPX3", "PPX4", "PPY1", "PPY2", "PPY3", "PPY4", "PPY5",
-                                               "PPZ1", "PPZ2", "RBX3", "RBY4", "PKY5", "PKY6", "PKY7", "PEY5"};
+  static const std::set<std::string_view> keys{"PPX1", "PPX2", "PPX3", "PPX4", "PPY1",  "PPY2", "PPY3",
+                                               "PPY4", "PPY5", "PPZ1", "PPZ2", "RBX3",  "RBY4", "PKY5",
+                                               "PKY6", "PKY7", "PEY5", "QBZ6", "QDZ10", "QDZ11"};
   return keys;
 }
 

@@ -290,6 +290,80 @@ TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
   EXPECT_GT(cases[1].moment, 0.0);
 }
 
+// The aligning moment, MF 5.2 (MF-Tyre 5.2 / ADAMS PAC2002, the first edition's eqs. 4.E31-4.E49 and
+// combined 4.E71-4.E78), against the Python below, written from those equations independently of this
+// code. The same coefficients as the MF 6.1 test plus 5.2's own camber terms (QBZ4, LGAZ, PHY3), so the
+// cases at zero camber agree with the 6.1 test's to the last digit and the others show where the
+// versions part: gamma_z = gamma LGAZ (not sin gamma), a signed QDZ3 gamma_z, no QBZ6/QDZ10/QDZ11, and
+// Fy' = Fy - SVyk at the tire's camber (5.2 keeps the camber thrust at the trail; 6.1 does not):
+//   (the 6.1 test's globals, and) QBZ4 = 0.6; PHY3 = 0.02; LGAZ = 0.8
+//   def mf(k, a, g, Fz): as the 6.1 test's, except SVy = Fz * (-0.15) * g and SHy = PHY3 * g
+//   def mz(k, a, g, Fz):
+//       f = mf(k, a, g, Fz); dfz = f['dfz']; gz = g * LGAZ
+//       at = a + QHZ1 + QHZ2 * dfz + (QHZ3 + QHZ4 * dfz) * gz
+//       ar = a + f['SHy'] + f['SVy'] / f['Kyap']
+//       Bt = (QBZ1 + QBZ2 * dfz + QBZ3 * dfz ** 2) * (1 + QBZ4 * gz + QBZ5 * abs(gz))
+//       Dt = Fz * (QDZ1 + QDZ2 * dfz) * (1 + QDZ3 * gz + QDZ4 * gz ** 2) * (R0 / Fz0)
+//       Et = min(1, (QEZ1 + QEZ2 * dfz + QEZ3 * dfz ** 2) * (1 + (QEZ4 + QEZ5 * gz) * (2 / pi) * atan(Bt * QCZ1 * at)))
+//       Br = QBZ9 + QBZ10 * f['By'] * f['Cy']; cosa = 1 / sqrt(1 + a * a)
+//       Dr = Fz * ((QDZ6 + QDZ7 * dfz) + (QDZ8 + QDZ9 * dfz) * gz) * R0
+//       w = f['Kx'] / f['Kyap'] * k
+//       ate = copysign(sqrt(at ** 2 + w ** 2), at); are = copysign(sqrt(ar ** 2 + w ** 2), ar)
+//       t = Dt * cos(QCZ1 * atan(Bt * ate - Et * (Bt * ate - atan(Bt * ate)))) * cosa
+//       Mzr = Dr * cos(atan(Br * are)) * cosa
+//       s = R0 * (SSZ1 + SSZ2 * (f['Fy'] / Fz0) + (SSZ3 + SSZ4 * dfz) * gz)
+//       return -t * f['Fy_trail'] + Mzr + s * f['Fx'], t, Mzr, s, f['Fy_trail']
+TEST(MagicFormula6, Mf52AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
+  MagicFormulaCoefficientSet c = shipped();
+  c.version = MagicFormulaVersion::mf52;
+  c.fittyp = 6;
+  c.PKY6 = 0.0;  // 6.1's camber stiffness: not in 5.2 (the reader warns it in a 5.2 file)
+  c.QBZ1 = 10, c.QBZ2 = -1.0, c.QBZ3 = 0.4, c.QBZ4 = 0.6, c.QBZ5 = -0.3, c.QBZ9 = 2.0, c.QBZ10 = 0.4;
+  c.QCZ1 = 1.1, c.QDZ1 = 0.12, c.QDZ2 = -0.01, c.QDZ3 = 0.5, c.QDZ4 = 2.0, c.QDZ6 = 0.003, c.QDZ7 = -0.002;
+  c.QDZ8 = -0.08, c.QDZ9 = 0.01;
+  c.QEZ1 = -1.5, c.QEZ2 = 0.5, c.QEZ3 = -0.2, c.QEZ4 = 0.3, c.QEZ5 = 1.5;
+  c.QHZ1 = 0.002, c.QHZ2 = -0.001, c.QHZ3 = 0.08, c.QHZ4 = 0.02;
+  c.SSZ1 = 0.03, c.SSZ2 = 0.02, c.SSZ3 = 0.4, c.SSZ4 = -0.1;
+  c.RVY1 = 0.02, c.RVY2 = 0.01, c.RVY3 = -0.1, c.RVY4 = 5.0, c.RVY5 = 1.9, c.RVY6 = 10.0;
+  c.PHY3 = 0.02, c.LGAZ = 0.8;
+  const MagicFormula6 formula{c};
+  struct Case {
+    double kappa, alpha, gamma, load, moment, trail, residual, arm, trail_lateral;
+  };
+  const Case cases[] = {
+      {0.0, 0.05, 0.0, 3000.0, 57.8568606493205, 0.0211778033764631, 3.75632183704303, 0.00694929450563779,
+       -2554.5868875336},
+      {0.0, 0.05, 0.0, 5000.0, 136.438172048819, 0.0351327977613699, 5.05908180224732, 0.00528425487926061,
+       -3739.49980126629},
+      {0.0, 0.05, 0.0, 7000.0, 216.584805192793, 0.0484496790110839, 5.28905002036226, 0.00441072833280538,
+       -4361.13839111487},
+      {0.05, 0.08, 0.03, 3000.0, 56.1978822783244, 0.012667970057691, 1.54571292754526, 0.0104676557697043,
+       -2718.18686065888},
+      {0.05, 0.08, 0.03, 5000.0, 117.516024717934, 0.0215172778431582, 1.6504203022396, 0.00802044500920639,
+       -4250.11485248186},
+      {0.05, 0.08, 0.03, 7000.0, 181.890619204422, 0.029113322051794, 0.8453992147048, 0.00616856211719054,
+       -5366.78908503177},
+      {-0.1, -0.12, -0.05, 3000.0, -29.5588392091927, 0.00713445033688483, 4.96995005033094, 0.00778317819214216,
+       2491.66017480836},
+      {-0.1, -0.12, -0.05, 5000.0, -76.5752388407291, 0.0119100520491697, 7.89130413215315, 0.0104320664666059,
+       4025.28804974198},
+      {-0.1, -0.12, -0.05, 7000.0, -133.251837453205, 0.0153366388527812, 10.2565431995288, 0.0128076212571123,
+       5373.55274110551},
+  };
+  for (const Case& k : cases) {
+    MagicFormulaSlipForces forces;
+    const MagicFormulaAligning a = formula.aligning(k.kappa, k.alpha, k.gamma, k.load, 1.0, forces);
+    expect_close(a.aligning_moment, k.moment, "Mz", k.load);
+    expect_close(a.pneumatic_trail, k.trail, "t", k.load);
+    expect_close(a.residual_torque, k.residual, "Mzr", k.load);
+    expect_close(a.moment_arm, k.arm, "s", k.load);
+    expect_close(a.trail_lateral, k.trail_lateral, "Fy' = Fy - SVyk at this camber", k.load);
+    const MagicFormulaSlipForces plain = formula.evaluate(k.kappa, k.alpha, k.gamma, k.load, 1.0);
+    EXPECT_EQ(forces.lateral, plain.lateral);
+    EXPECT_EQ(forces.longitudinal, plain.longitudinal);
+  }
+}
+
 // On a wheel of the side the file does not describe, the tire is the mirror image: the same forces as
 // evaluate_on_wheel bit for bit, and the moment the negative of the file's at -alpha, -gamma, so that a
 // symmetric steer gives opposite moments on the two front wheels.
@@ -438,8 +512,9 @@ TEST(MagicFormula6, TheLongitudinalFrictionFallsWithTheSquareOfTheCamberAngleIts
   EXPECT_NEAR(cambered / level, 1.0 - 2.0 * gamma * gamma, 1e-12);
 }
 
-// MF 5.2 has no pressure terms and no camber in its combined-slip weights: a 5.2 file that carries 6.1's
-// PPX*/PPY*/RBX3/RBY4 (a file written for 6.1 under FITTYP 6) gives the forces of the file without them.
+// MF 5.2 has no pressure terms, no camber in its combined-slip weights and other camber terms in its
+// aligning moment: a 5.2 file that carries 6.1's PPX*/PPY*/PPZ*/RBX3/RBY4/QBZ6/QDZ10/QDZ11 (a file written
+// for 6.1 under FITTYP 6) gives the forces and the moment of the file without them.
 TEST(MagicFormula6, Mf52IgnoresTheCoefficientsOnlyMf61Has) {
   MagicFormulaCoefficientSet plain = shipped();
   plain.version = MagicFormulaVersion::mf52;
@@ -451,18 +526,25 @@ TEST(MagicFormula6, Mf52IgnoresTheCoefficientsOnlyMf61Has) {
   MagicFormulaCoefficientSet extra = plain;
   extra.PPX1 = -0.5, extra.PPX3 = -0.9, extra.PPY3 = -0.6, extra.PPY4 = 0.3;
   extra.RBX3 = 3000.0, extra.RBY4 = 30.0;
+  extra.PPZ1 = 0.4, extra.PPZ2 = 0.5, extra.QBZ6 = 2.0, extra.QDZ10 = 0.3, extra.QDZ11 = 0.1;
   const MagicFormula6 without{plain}, with{extra};
   for (const double gamma : {0.0, 0.05}) {
-    const MagicFormulaSlipForces a = without.evaluate(0.1, 0.08, gamma, 5000.0, 1.0);
-    const MagicFormulaSlipForces b = with.evaluate(0.1, 0.08, gamma, 5000.0, 1.0);
+    MagicFormulaSlipForces a, b;
+    const double moment_a = without.aligning(0.1, 0.08, gamma, 5000.0, 1.0, a).aligning_moment;
+    const double moment_b = with.aligning(0.1, 0.08, gamma, 5000.0, 1.0, b).aligning_moment;
     EXPECT_EQ(a.longitudinal, b.longitudinal) << gamma;
     EXPECT_EQ(a.lateral, b.lateral) << gamma;
+    EXPECT_EQ(moment_a, moment_b) << gamma;
   }
   // The same coefficients under MF 6.1 do act (the test would pass trivially otherwise).
   extra.version = plain.version = MagicFormulaVersion::mf61;
   extra.fittyp = plain.fittyp = 61;
   EXPECT_NE(MagicFormula6{extra}.evaluate(0.1, 0.08, 0.05, 5000.0, 1.0).longitudinal,
             MagicFormula6{plain}.evaluate(0.1, 0.08, 0.05, 5000.0, 1.0).longitudinal);
+  extra.PPX1 = extra.PPX3 = extra.PPY3 = extra.PPY4 = extra.RBX3 = extra.RBY4 = 0.0;  // the moment's terms alone
+  MagicFormulaSlipForces ignored;
+  EXPECT_NE(MagicFormula6{extra}.aligning(0.1, 0.08, 0.05, 5000.0, 1.0, ignored).aligning_moment,
+            MagicFormula6{plain}.aligning(0.1, 0.08, 0.05, 5000.0, 1.0, ignored).aligning_moment);
 }
 
 // A fit with the lateral friction's sign flipped (PDY1 < 0, as in Goodyear's MF-Tyre 5.0 exports that

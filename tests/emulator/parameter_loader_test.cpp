@@ -422,10 +422,10 @@ TEST(ParameterLoader, CamberIsRefusedForATireModelThatDoesNotRespondToIt) {
       << message;
 }
 
-// tires.aligning_torque = "tir" takes the kingpin torque from the .tir file's MF 6.1 aligning moment.
-// Where there is none to take (another tire model, an MF 5.2 file, the bicycle's single track) it would
-// silently fall back to the trail model: refused at its line instead, with what to do.
-TEST(ParameterLoader, AligningTorqueFromTheTirFileIsRefusedWhereThereIsNoMf61Moment) {
+// tires.aligning_torque = "tir" takes the kingpin torque from the .tir file's MF 5.2 or 6.1 aligning
+// moment. Where there is none to take (another tire model, the bicycle's single track) it would silently
+// fall back to the trail model: refused at its line instead, with what to do.
+TEST(ParameterLoader, AligningTorqueFromTheTirFileIsRefusedWhereThereIsNoTirMoment) {
   const std::string key = "aligning_torque = \"tir\"\n";
   const auto with_key = [&](std::string text) { return text.insert(text.find("[tires]\n") + 8, key); };
   EXPECT_EQ(parse_vehicle_parameters(with_key(preset_text("volvo_s90")), "ok.toml").tires.aligning_torque,
@@ -448,18 +448,21 @@ TEST(ParameterLoader, AligningTorqueFromTheTirFileIsRefusedWhereThereIsNoMf61Mom
   EXPECT_NE(error_of(misspelt).find("tires.aligning_torque: 'tyre' is not one of trail, tir"), std::string::npos)
       << error_of(misspelt);
 
+  // An MF 5.2 file (PAC2002, the most common kind) has its own aligning moment: loaded, and its moment taken.
   MagicFormulaCoefficientSet mf52 = *testing::preset("volvo_s90").tires.tir;
   mf52.version = MagicFormulaVersion::mf52;
   mf52.fittyp = 6;
+  mf52.PKY6 = 0.0;  // 6.1's, warned in a 5.2 file
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "hilemu_aligning_mf52.tir";
   std::ofstream{file} << write_tir(mf52);
-  const std::string old_file = with_key(replace(preset_text("volvo_s90"), "tir_file = \"volvo_s90_245_45r18.tir\"",
-                                                "tir_file = \"" + file.string() + "\""));
-  EXPECT_NE(error_of(old_file).find("'tir': the .tir file is MF 5.2, whose aligning-moment equations hilemu does not "
-                                    "implement (only MF 6.1's); use 'trail'"),
-            std::string::npos)
-      << error_of(old_file);
+  const VehicleParameters old_file =
+      parse_vehicle_parameters(with_key(replace(preset_text("volvo_s90"), "tir_file = \"volvo_s90_245_45r18.tir\"",
+                                                "tir_file = \"" + file.string() + "\"")),
+                               "ok.toml");
   std::filesystem::remove(file);
+  EXPECT_EQ(old_file.tires.aligning_torque, AligningTorqueSource::tir);
+  EXPECT_EQ(old_file.tires.tir->version, MagicFormulaVersion::mf52);
+  EXPECT_TRUE(old_file.tires.tir_warnings.empty()) << old_file.tires.tir_warnings.front();
 }
 
 // A .tir file of another tire (another size, a truck's load class) would run and give nonsense grip and

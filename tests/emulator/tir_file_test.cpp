@@ -111,6 +111,11 @@ TEST(TirFile, FilesAsOtherToolsWriteThemLoadWithWarningsWhereTheyMatter) {
   EXPECT_EQ(mixed.warnings[0],
             "m.tir:19: warning: PPY3 = -0.6 is an MF 6.1 coefficient: the MF 5.2 formula (FITTYP "
             "6) does not use it");
+  // So is one of 6.1's aligning-moment camber terms (5.2 has QBZ4 and a signed QDZ3 instead).
+  const TirFile aligning = parse_tir(minimal("FITTYP = 6", "[ALIGNING_COEFFICIENTS]\nQDZ10 = 0.3\n"), "z.tir");
+  ASSERT_EQ(aligning.warnings.size(), 1U);
+  EXPECT_NE(aligning.warnings[0].find("z.tir:20: warning: QDZ10 = 0.3 is an MF 6.1 coefficient"), std::string::npos)
+      << aligning.warnings[0];
 }
 
 TEST(TirFile, AnEmptyValueIsAnOmittedKeyUnlessTheFormulaNeedsItAndUtf16IsRefused) {
