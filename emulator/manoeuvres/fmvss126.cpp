@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include "emulator/manoeuvres/butterworth_filter.hpp"
@@ -27,6 +28,7 @@ constexpr double zeroing_rate = 75.0 * degree;  // rad/s [S7.11.5.1]
 constexpr double zeroing_hold = 0.2;            // s [S7.11.5.1]
 constexpr double zeroing_length = 1.0;          // s [S7.11.5.2]
 constexpr double bos_angle = 5.0 * degree;      // rad, towards the first steer [S7.11.6]
+constexpr double peak_prominence = 0.001;       // share of a yaw-rate peak the rate must fall after it
 constexpr double rate_average = 0.1;            // s running average of the steering rate [S7.11.4]
 
 double round_to(double value, double step) { return std::round(value / step) * step; }
@@ -70,9 +72,10 @@ double at_time(const Recording& recording, const std::vector<double>& series, do
   return series[i - 1] + w * (series[i] - series[i - 1]);
 }
 
-// Time where series[i-1] -> series[i] crosses `level`, interpolated.
+// Time where series[i-1] -> series[i] crosses `level`, interpolated; time[i-1] when series[i-1] is past
+// it already (the first sample searched), never outside the two samples.
 double crossing(const Recording& recording, const std::vector<double>& series, std::size_t i, double level) {
-  const double w = (level - series[i - 1]) / (series[i] - series[i - 1]);
+  const double w = std::clamp((level - series[i - 1]) / (series[i] - series[i - 1]), 0.0, 1.0);
   return recording.time[i - 1] + w * (recording.time[i] - recording.time[i - 1]);
 }
 
@@ -178,17 +181,26 @@ double sine_with_dwell_angle(const Procedure& procedure, double amplitude, doubl
   return 0.0;
 }
 
-std::size_t zeroing_range_end(std::span<const double> rate, double step) {
-  const std::size_t n = rate.size();
+ZeroingRangeEnd zeroing_range_end(std::span<const double> rate, std::span<const double> angle, double step) {
+  const std::size_t n = std::min(rate.size(), angle.size());
   const auto hold = static_cast<std::size_t>(std::llround(zeroing_hold / step));
+  // A rise shorter than 200 ms in which the angle moved 5 deg (`none` if there is none), while the angle
+  // has not come back to within 5 deg of where it started (then it was a twitch of the wheel: forgotten).
+  constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+  std::size_t short_steer = none, moved_at = 0;
   for (std::size_t i = 1; i < n; ++i) {
+    if (short_steer != none && i > moved_at && std::abs(angle[i] - angle[short_steer]) < bos_angle) short_steer = none;
     if (!(std::abs(rate[i]) > zeroing_rate) || std::abs(rate[i - 1]) > zeroing_rate) continue;
     // Above 75 deg/s from sample i through sample i + hold, i.e. for the full 200 ms.
-    std::size_t j = i;
-    while (j < n && j <= i + hold && std::abs(rate[j]) > zeroing_rate) ++j;
-    if (j > i + hold) return i;
+    std::size_t j = i, moved = 0;
+    while (j < n && j <= i + hold && std::abs(rate[j]) > zeroing_rate) {
+      if (moved == 0 && std::abs(angle[j] - angle[i]) >= bos_angle) moved = j;
+      ++j;
+    }
+    if (j > i + hold) return short_steer != none ? ZeroingRangeEnd{short_steer, true} : ZeroingRangeEnd{i, false};
+    if (moved != 0 && short_steer == none) short_steer = i, moved_at = moved;
   }
-  return n;
+  return short_steer != none ? ZeroingRangeEnd{short_steer, true} : ZeroingRangeEnd{rate.size(), false};
 }
 
 Manoeuvre sine_with_dwell(const TestSettings& settings, double amplitude) {
@@ -257,8 +269,15 @@ SineWithDwellResult analyse_sine_with_dwell(const Recording& recording, const Te
       averaged[i] = sum / static_cast<double>(count);
     }
   }
-  // The zeroing range ends where |rate| first exceeds 75 deg/s and stays above for 200 ms [S7.11.5.1].
-  std::size_t zeroing_end = zeroing_range_end(averaged, dt);
+  // The zeroing range ends where |rate| first exceeds 75 deg/s and stays above for 200 ms [S7.11.5.1],
+  // or at the steer's first rise if that is shorter.
+  const ZeroingRangeEnd range_end = zeroing_range_end(averaged, channels.steering, dt);
+  std::size_t zeroing_end = range_end.index;
+  if (range_end.steer_began) {
+    remarks.push_back(
+        "the steering's first rise above 75 deg/s lasted less than 200 ms: the zeroing range ends "
+        "there (the next rise is inside the manoeuvre)");
+  }
   const PhaseSpan* steer = recording.find_phase("steer");
   if (zeroing_end == n) {
     // A steering rate below 75 deg/s throughout (1.5 A under ~17 deg): the range ends where the steering begins.
@@ -310,15 +329,16 @@ SineWithDwellResult analyse_sine_with_dwell(const Recording& recording, const Te
   result.speed_at_beginning = at_time(recording, recording.speed, result.beginning_of_steer);
 
   // The first yaw-rate peak produced by the reversal [S7.11.8]: the first local maximum of the yaw
-  // rate in the second half-wave's direction after the steering changed sign.
+  // rate in the second half-wave's direction after the steering changed sign, that the rate then falls
+  // 1 % below (the filter's ripple on a still-rising rate, 1e-4 deg/s, is not a peak).
   std::size_t peak = 0;
   double largest = 0.0;
   std::size_t largest_index = 0;
-  for (std::size_t i = reversal; i + 1 < n; ++i) {
+  for (std::size_t i = reversal; i < n; ++i) {
     const double value = -first * channels.yaw_rate[i];
     if (value > largest) largest = value, largest_index = i;
-    if (value > 0.0 && value >= -first * channels.yaw_rate[i - 1] && value > -first * channels.yaw_rate[i + 1]) {
-      peak = i;
+    if (largest > 0.0 && value < (1.0 - peak_prominence) * largest) {
+      peak = largest_index;
       break;
     }
   }
@@ -376,7 +396,16 @@ SineWithDwellResult analyse_sine_with_dwell(const Recording& recording, const Te
     missed.push_back("yaw rate at COS + 1.750 s " + format("%.1f", 100.0 * result.yaw_ratio_1750) +
                      " % of the peak > 20 %");
   }
-  result.displacement_checked = result.amplitude_in_a >= procedure.displacement_from_amplitude - 1e-9;
+  // "5A or greater but limited as provided in S7.9.4": where 5 A is above the series' cap (A > 60 deg),
+  // the capped largest run is the one checked.
+  const double largest_amplitude = amplitudes(procedure, a).back();
+  const bool five_a_capped = procedure.displacement_from_amplitude * a > largest_amplitude + 1e-9 &&
+                             std::abs(amplitude) >= largest_amplitude - 1e-9;
+  result.displacement_checked = result.amplitude_in_a >= procedure.displacement_from_amplitude - 1e-9 || five_a_capped;
+  if (five_a_capped) {
+    remarks.push_back("5 A (" + format("%.0f", procedure.displacement_from_amplitude * a / degree) +
+                      " deg) is above the series' largest amplitude: the displacement is checked on it (S7.9.4)");
+  }
   if (result.displacement_checked) {
     const double required = settings.gross_vehicle_weight_rating > procedure.heavy_gvwr ? procedure.displacement_heavy
                                                                                         : procedure.displacement_light;

@@ -84,15 +84,26 @@ Manoeuvre sine_with_dwell(const TestSettings& settings, double amplitude);
 
 // The end of the zeroing range [S7.11.5.1, S7.11.5.2]: the first sample where |rate| rises above 75 deg/s
 // and then stays above it for at least 200 ms (every sample up to and including the one 200 ms later);
-// a rise that falls back sooner is skipped and the next one tried. `rate` is the steering-wheel rate
-// after the 0.1 s running average of S7.11.4 (rad/s), one sample every `step` s. Returns rate.size()
-// when no rise qualifies.
-std::size_t zeroing_range_end(std::span<const double> rate, double step);
+// a rise that falls back sooner is skipped and the next one tried. The 200 ms rule keeps a twitch of
+// the wheel before the test out of the manoeuvre; taken literally it also skips the steer's own first
+// rise when that lasts less (1.5 A of about 17-28 deg: the averaged rate is above 75 deg/s for only
+// 150-200 ms) and ends the range inside the manoeuvre, zeroing on steered data where S7.11.1-3 zero on
+// pre-test data. So a shorter rise in which the angle moves 5 deg (the BOS threshold: the steer has
+// begun) ends the range (`steer_began`) when the angle has not come back to within 5 deg of where it
+// started before the next rise that lasts 200 ms (a wheel twitched and let go is still skipped). `rate` is the
+// steering-wheel rate after the 0.1 s running average of S7.11.4 and `angle` the filtered angle (rad/s, rad), one
+// sample every `step` s. `index` is rate.size() when no rise qualifies.
+struct ZeroingRangeEnd {
+  std::size_t index = 0;
+  bool steer_began = false;  // ended by the angle's 5 deg in a rise shorter than 200 ms
+};
+ZeroingRangeEnd zeroing_range_end(std::span<const double> rate, std::span<const double> angle, double step);
 
 struct SineWithDwellResult {
   double amplitude = 0.0;  // rad, signed: the first half-wave's direction
   double amplitude_in_a = 0.0;
   double zeroing_end = 0.0;  // s, steering rate first above 75 deg/s for 200 ms [S7.11.5.1, S7.11.5.2]
+  // Checked: 5 A and more [S5.2.3], or the series' largest run where 5 A is above its cap [S7.9.4].
   double beginning_of_steer = std::numeric_limits<double>::quiet_NaN();   // s [S7.11.6]
   double completion_of_steer = std::numeric_limits<double>::quiet_NaN();  // s [S7.11.7]
   double speed_at_beginning = std::numeric_limits<double>::quiet_NaN();   // m/s

@@ -60,14 +60,52 @@ TEST(Fmvss126, SineWithDwellPattern) {
 TEST(Fmvss126, ZeroingRangeNeedsTheRateAbove75DegPerSecondForTheFull200Ms) {
   const double step = 0.001;
   std::vector<double> rate(3000, 0.0);
+  const std::vector<double> still(3000, 0.0);  // the angle: these bursts do not move it (the rule alone)
   for (std::size_t i = 1000; i < 1200; ++i) rate[i] = 100.0 * degree;   // 1.000 .. 1.199 s: 199 ms
   for (std::size_t i = 1500; i <= 1700; ++i) rate[i] = 74.0 * degree;   // long, but not above 75 deg/s
   for (std::size_t i = 2000; i <= 2200; ++i) rate[i] = -80.0 * degree;  // 2.000 .. 2.200 s, clockwise
-  EXPECT_EQ(fmvss126::zeroing_range_end(rate, step), 2000u);
+  EXPECT_EQ(fmvss126::zeroing_range_end(rate, still, step).index, 2000u);
   rate[2200] = 0.0;  // now 199 ms as well: no rise qualifies
-  EXPECT_EQ(fmvss126::zeroing_range_end(rate, step), rate.size());
+  EXPECT_EQ(fmvss126::zeroing_range_end(rate, still, step).index, rate.size());
   for (std::size_t i = 1000; i <= 1200; ++i) rate[i] = 100.0 * degree;  // the first burst lengthened to 200 ms
-  EXPECT_EQ(fmvss126::zeroing_range_end(rate, step), 1000u);
+  const fmvss126::ZeroingRangeEnd end = fmvss126::zeroing_range_end(rate, still, step);
+  EXPECT_EQ(end.index, 1000u);
+  EXPECT_FALSE(end.steer_began);
+}
+
+// Taken literally, S7.11.5.1 skips the steer's own first rise when it lasts less than 200 ms (a 1.5 A of
+// 17-28 deg) and ends the zeroing range in the reversal, inside the manoeuvre: a 27.75 deg first
+// half-wave (semar_t with a 15:1 steering ratio, A = 18.5 deg) then zeroed the angle on 10 deg of steer
+// and its run failed with "no completion of steer". The rise in which the steering moved 5 deg, and
+// did not come back before the next rise, ends the range; a 5 deg twitch of the wheel that comes back
+// before the manoeuvre is still skipped, as the 200 ms rule intends.
+TEST(Fmvss126, ZeroingRangeEndsAtTheSteersFirstRiseEvenWhenItIsShorterThan200Ms) {
+  const double step = 0.001;
+  const fmvss126::Procedure procedure;
+  const double amplitude = 27.75 * degree;
+  std::vector<double> angle(6000, 0.0), rate(6000, 0.0);
+  for (std::size_t i = 0; i < angle.size(); ++i) {
+    angle[i] = fmvss126::sine_with_dwell_angle(procedure, amplitude, static_cast<double>(i) * step - 3.0);
+  }
+  for (std::size_t i = 1; i + 1 < angle.size(); ++i) rate[i] = (angle[i + 1] - angle[i - 1]) / (2.0 * step);
+  // Above 75 deg/s for acos(75 / (omega A)) / omega = 207 ms at first: shortened to 190 ms, as the
+  // running average does (0.1 s centred: the rate ramps up from the still wheel).
+  for (std::size_t i = 3190; i < 3300; ++i) rate[i] = std::min(rate[i], 70.0 * degree);
+  const fmvss126::ZeroingRangeEnd steer = fmvss126::zeroing_range_end(rate, angle, step);
+  EXPECT_EQ(steer.index, 3001u) << "the first sample above 75 deg/s, at the steer's start";
+  EXPECT_TRUE(steer.steer_began);
+  // The literal rule would have ended it in the reversal, where the angle is still 22 deg:
+  const std::vector<double> still(angle.size(), 0.0);
+  const std::size_t literal = fmvss126::zeroing_range_end(rate, still, step).index;
+  EXPECT_GT(angle[literal], 20.0 * degree) << literal;
+
+  // A twitch 1.5 s before: 6 deg out and back within 0.3 s, at 120 deg/s for 50 ms each way.
+  for (std::size_t i = 1500; i < 1550; ++i)
+    rate[i] = 120.0 * degree, angle[i] = static_cast<double>(i - 1500) * 0.12 * degree;
+  for (std::size_t i = 1550; i < 1750; ++i) rate[i] = 0.0, angle[i] = 6.0 * degree;
+  for (std::size_t i = 1750; i < 1800; ++i)
+    rate[i] = -120.0 * degree, angle[i] = static_cast<double>(1800 - i) * 0.12 * degree;
+  EXPECT_EQ(fmvss126::zeroing_range_end(rate, angle, step).index, 3001u) << "the twitch came back: skipped";
 }
 
 // A recording of a sine with dwell that no model produced: the steering pattern from 2 s on, a yaw rate
@@ -128,6 +166,22 @@ TEST(Fmvss126, SineWithDwellProcessingFindsTheRegulationsInstants) {
   EXPECT_FALSE(spinning.passed);
   EXPECT_NE(spinning.reason.find("COS + 1.000 s"), std::string::npos) << spinning.reason;
   EXPECT_NE(spinning.reason.find("COS + 1.750 s"), std::string::npos) << spinning.reason;
+}
+
+// S5.2: responsiveness is checked on the runs "of 5A or greater but limited as provided in S7.9.4". A
+// car with A above 60 deg has no run of 5 A (S7.9.4 caps the series at 300 deg): its final run is the
+// one checked, or a car that does not respond would pass. Below the cap, 4.8 A is not checked.
+TEST(Fmvss126, ResponsivenessIsCheckedOnTheCappedFinalRunWhenFiveAIsAboveTheCap) {
+  const fmvss126::TestSettings settings;
+  const double final_amplitude = 300.0 * degree;
+  const fmvss126::SineWithDwellResult capped =
+      fmvss126::analyse_sine_with_dwell(synthetic_run(final_amplitude, 0.0), settings, final_amplitude, 70.0 * degree);
+  EXPECT_LT(capped.amplitude_in_a, 5.0);
+  EXPECT_TRUE(capped.displacement_checked);
+  EXPECT_NE(capped.reason.find("the displacement is checked on it (S7.9.4)"), std::string::npos) << capped.reason;
+  const double below = 240.0 * degree;  // 4.8 A of 50 deg: 5 A = 250 deg is within the series
+  EXPECT_FALSE(fmvss126::analyse_sine_with_dwell(synthetic_run(below, 0.0), settings, below, 50.0 * degree)
+                   .displacement_checked);
 }
 
 // S7.6.1 on every preset against the prediction from the preset's parameters (linear_handling.hpp,
