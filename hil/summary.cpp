@@ -8,12 +8,29 @@
 namespace hilemu::hil {
 namespace {
 
+// Texts come from inputs too (a marker's text, a fault's name from a control command): their control
+// characters are written as \xHH, so that an escape sequence or a newline in them cannot reach the
+// terminal as one or break the summary's one line per section.
+std::string printable(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      out += fmt::format("\\x{:02x}", byte);
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::string value_text(const SummaryField& field) {
   if (const auto* count = std::get_if<std::uint64_t>(&field.value)) return std::to_string(*count);
   if (const auto* number = std::get_if<double>(&field.value)) {
     return field.decimals < 0 ? fmt::format("{:g}", *number) : fmt::format("{:.{}f}", *number, field.decimals);
   }
-  return std::get<std::string>(field.value);
+  return printable(std::get<std::string>(field.value));
 }
 
 std::string field_text(const SummaryField& field) {
@@ -32,7 +49,7 @@ std::string field_text(const SummaryField& field) {
 
 void append_text(const SummarySection& section, int indent, int child_indent, std::string& text) {
   std::string line(static_cast<std::size_t>(indent) * 2, ' ');
-  line += section.title() + ":";
+  line += printable(section.title()) + ":";
   const char* separator = " ";
   for (const SummaryField& field : section.fields()) {
     if (field.style == FieldStyle::verdict) {

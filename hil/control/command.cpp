@@ -163,15 +163,43 @@ std::string_view to_string(CommandKind kind) {
   return "?";
 }
 
-std::unique_ptr<Command> parse_command(std::string_view line, const Setup& setup, std::string& id) {
-  id = "null";
+namespace {
+
+// A request as JSON, refusing what the JSON library would take silently or throw unlocated: a key given
+// twice in one object ({"command": "status", "command": "stop"} would stop the run: the last wins, while
+// a script or a proxy that reads the first sees a read) and a number beyond a double (1e400).
+json parse_request(std::string_view line) {
+  std::vector<std::set<std::string>> keys;  // of each object being read, outermost first
+  std::string repeated;
+  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second &&
+        repeated.empty()) {
+      repeated = parsed.get<std::string>();
+    }
+    return true;
+  };
   json request;
   try {
-    request = json::parse(line);
+    request = json::parse(line, check);
   } catch (const json::parse_error& error) {
     // nlohmann's byte is 1-based, the position after the offending character.
     throw CommandError(fmt::format("not JSON at byte {}: {}", error.byte, error.what()));
+  } catch (const json::out_of_range&) {
+    throw CommandError("a number is beyond the range of a double (about 1.8e308)");
+  } catch (const json::exception& error) {
+    throw CommandError(fmt::format("not a valid request: {}", error.what()));
   }
+  if (!repeated.empty()) throw CommandError(fmt::format("the key \"{}\" is given twice", repeated));
+  return request;
+}
+
+}  // namespace
+
+std::unique_ptr<Command> parse_command(std::string_view line, const Setup& setup, std::string& id) {
+  id = "null";
+  json request = parse_request(line);
   if (!request.is_object()) throw CommandError("a request is a JSON object {\"id\": ..., \"command\": NAME, ...}");
   if (request.contains("id")) id = request.at("id").dump();
   if (!request.contains("command") || !request.at("command").is_string()) {
@@ -336,6 +364,7 @@ void answer_read(const Session& session, Command& command, std::uint64_t tick) {
   status.friction_override = session.friction_override();
   status.wind_override = session.wind_override();
   if (!session.faults().empty()) status.faults = session.faults().status();
+  status.unlisted_faults = session.faults().unlisted();
 }
 
 std::string format_error(std::string_view id, std::string_view error) {
@@ -377,6 +406,10 @@ std::string format_answer(const Command& command) {
                           {"cleared", fault.cleared}});
       }
       answer["faults"] = std::move(faults);
+      answer["faults_not_listed"] = status.unlisted_faults.count == 0
+                                        ? json(nullptr)
+                                        : json{{"count", status.unlisted_faults.count},
+                                               {"frames_affected", status.unlisted_faults.frames_affected}};
       json friction = json::array();
       bool any = false;
       for (const auto& mu : status.friction_override) {

@@ -77,6 +77,7 @@ struct StatusSnapshot {
   // The faults entered so far (active, waiting, over or cleared). Copied only when there are faults:
   // a status read with faults allocates their names on the loop thread (a rare operator read).
   std::vector<faults::FaultStatus> faults;
+  faults::UnlistedFaults unlisted_faults;  // finished before those listed (max_listed_finished_faults)
 };
 
 struct Command {

@@ -210,6 +210,12 @@ void ControlEndpoint::State::handle_line(std::string_view line, std::uint64_t co
     count(&EndpointStatistics::bad_requests);
     to.send(format_error(id, error.what()));
     return;
+  } catch (const std::exception& error) {
+    // Anything else (out of memory) is answered too: escaping, it would leave the connection open and
+    // unread, its slot lost to other clients.
+    count(&EndpointStatistics::bad_requests);
+    to.send(format_error(id, fmt::format("the request could not be read: {}", error.what())));
+    return;
   }
   command->connection = connection;
   if (!channel.submit(command)) {

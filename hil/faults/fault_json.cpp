@@ -8,7 +8,7 @@ FaultSpec fault_from_json(std::string_view json, const FaultContext& context) {
   nlohmann::json object;
   try {
     object = nlohmann::json::parse(json);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {
     throw FaultError({std::string("fault: error: not JSON: ") + error.what()});
   }
   if (!object.is_object()) throw FaultError({"fault: error: a fault is a JSON object of the keys of docs/faults.md"});

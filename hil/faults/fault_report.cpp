@@ -8,7 +8,14 @@ void add_fault_section(Summary& summary, const Session& session) {
   const double step_s = static_cast<double>(session.step().count()) / 1e9;
   const std::vector<FaultStatus> faults = stage.status();
   SummarySection& section = summary.section("faults", "faults");
-  section.count("count", "faults", faults.size()).quantity("seed", "seed", static_cast<double>(stage.seed()), "");
+  const UnlistedFaults& unlisted = stage.unlisted();
+  section.count("count", "faults", faults.size() + unlisted.count)
+      .quantity("seed", "seed", static_cast<double>(stage.seed()), "");
+  if (unlisted.count > 0) {
+    section.section("not_listed", "earlier, not listed")
+        .count("count", "faults", unlisted.count)
+        .count("frames_affected", "frames affected", unlisted.frames_affected);
+  }
   for (const FaultStatus& fault : faults) {
     SummarySection& entry = section.section(fault.name, fault.name);
     entry.text("kind", "", std::string(to_string(fault.kind)))

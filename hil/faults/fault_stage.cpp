@@ -130,7 +130,13 @@ void FaultStage::retire_finished(std::uint64_t now) {
   // Faults over (and with no delayed frame left) leave the active list for the report.
   const auto finished = [now](const Fault& fault) { return fault.end <= now && fault.queue_size == 0; };
   for (const Fault& fault : faults_) {
-    if (finished(fault)) retired_.push_back(status_of(fault));
+    if (!finished(fault)) continue;
+    if (retired_.size() == max_listed_finished_faults) {
+      ++unlisted_.count;
+      unlisted_.frames_affected += retired_.front().frames_affected;
+      retired_.pop_front();
+    }
+    retired_.push_back(status_of(fault));
   }
   faults_.erase(std::remove_if(faults_.begin(), faults_.end(), finished), faults_.end());
 }
@@ -424,7 +430,7 @@ FaultStatus FaultStage::status_of(const Fault& fault) {
 }
 
 std::vector<FaultStatus> FaultStage::status() const {
-  std::vector<FaultStatus> all = retired_;
+  std::vector<FaultStatus> all(retired_.begin(), retired_.end());
   for (const Fault& fault : faults_) all.push_back(status_of(fault));
   return all;
 }

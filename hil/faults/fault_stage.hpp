@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <span>
 #include <string>
@@ -28,6 +29,11 @@ namespace hilemu::hil::faults {
 
 inline constexpr std::uint64_t open_end = std::numeric_limits<std::uint64_t>::max();
 
+// Faults over are listed (status, summary) up to this many, the latest; the earlier ones are counted
+// only, so that a soak run injecting faults for days keeps its memory and its status answers bounded
+// (every fault is in the recording's control.log or schedule all the same).
+inline constexpr std::size_t max_listed_finished_faults = 256;
+
 // One fault of the run as it stands (for the summary and the control API's status).
 struct FaultStatus {
   std::string name;
@@ -37,6 +43,12 @@ struct FaultStatus {
   std::uint64_t end = open_end;       // exclusive; open_end: until the end of the run
   std::uint64_t frames_affected = 0;  // frames changed, dropped, delayed, ignored or added
   bool cleared = false;
+};
+
+// The finished faults no longer listed (max_listed_finished_faults).
+struct UnlistedFaults {
+  std::uint64_t count = 0;
+  std::uint64_t frames_affected = 0;
 };
 
 class FaultStage final : public SignalValueFilter {
@@ -63,8 +75,11 @@ class FaultStage final : public SignalValueFilter {
   void process_outputs(std::uint64_t tick, std::vector<can::TimedFrame>& frames) noexcept;
 
   bool empty() const noexcept { return faults_.empty() && retired_.empty(); }
-  // Every fault of the run so far, in the order they entered.
+  // The faults of the run so far: the latest max_listed_finished_faults finished ones, then those
+  // acting or waiting.
   std::vector<FaultStatus> status() const;
+  // The finished faults before those.
+  const UnlistedFaults& unlisted() const noexcept { return unlisted_; }
   std::uint64_t seed() const noexcept { return seed_; }
 
  private:
@@ -105,9 +120,10 @@ class FaultStage final : public SignalValueFilter {
   const SignalMapping& mapping_;
   std::chrono::nanoseconds step_;
   std::uint64_t seed_ = 1;
-  std::uint64_t entered_ = 0;  // faults that entered the run
-  std::vector<Fault> faults_;  // capacity max_faults
-  std::vector<FaultStatus> retired_;
+  std::uint64_t entered_ = 0;        // faults that entered the run
+  std::vector<Fault> faults_;        // capacity max_faults
+  std::deque<FaultStatus> retired_;  // at most max_listed_finished_faults
+  UnlistedFaults unlisted_;
   std::vector<std::uint8_t> filtered_;  // per output: signal faults on it
   // Indices into faults_ (rebuilt by update_filters(), capacities reserved at construction): the
   // faults on each output, the message delays, the bus faults. The per-frame and per-signal paths

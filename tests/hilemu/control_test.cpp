@@ -208,6 +208,20 @@ TEST(ControlCommands, BadRequestsAreRefusedWithWhatIsWrong) {
   EXPECT_NE(parse_error("{\"command\": ").find("not JSON at byte"), std::string::npos);
   EXPECT_NE(parse_error("[1, 2]").find("JSON object"), std::string::npos);
   EXPECT_NE(parse_error("{\"id\": 3}").find("no \"command\""), std::string::npos);
+  // What the JSON library takes silently or throws unlocated: a key twice (the last would win, and this
+  // read would stop the run) and a number beyond a double (its exception escaped, costing the slot).
+  EXPECT_EQ(parse_error("{\"command\": \"status\", \"command\": \"stop\"}"), "the key \"command\" is given twice");
+  EXPECT_EQ(parse_error("{\"command\": \"set_wind\", \"velocity_x\": 1, \"velocity_x\": 2}"),
+            "the key \"velocity_x\" is given twice");
+  EXPECT_EQ(parse_error("{\"command\": \"set_friction\", \"value\": 1e400}"),
+            "a number is beyond the range of a double (about 1.8e308)");
+  EXPECT_EQ(parse_error("{\"id\": 1e999, \"command\": \"status\"}"),
+            "a number is beyond the range of a double (about 1.8e308)");
+  EXPECT_EQ(parse_error("{\"command\": \"scenario.start\", \"name\": \"step_steer\", \"options\": {\"a\": 1}, "
+                        "\"driver\": \"seed001\", \"x\": {\"a\": 2}}")
+                .find("given twice"),
+            std::string::npos)
+      << "the same key in two objects is no repetition";
   EXPECT_EQ(parse_error("{\"command\": \"set_friction\", \"value\": 0.5, \"wheels\": [\"FL\", \"RL\"]}"), "");
 }
 
@@ -361,7 +375,8 @@ TEST(ControlEndpoint, BadCommandsChangeNothing) {
           "{\"command\": \"fault.inject\", \"fault\": {\"kind\": \"stop\", \"message\": \"YAW_ACEL\"}}",
           "{\"command\": \"fault.inject\", \"fault\": {\"kind\": \"stop\", \"message\": \"YAW_ACCEL\", \"rate\": 3}}",
           "{\"command\": \"fault.clear\", \"name\": \"never-injected\"}",
-          "{\"command\": \"set_wind\", \"velocity_x\": \"fast\"}", "not json at all"}) {
+          "{\"command\": \"set_wind\", \"velocity_x\": \"fast\"}", "not json at all",
+          "{\"command\": \"set_friction\", \"value\": 1e400}", "{\"command\": \"status\", \"command\": \"stop\"}"}) {
       const json answer = run.call(line);
       EXPECT_FALSE(answer.at("ok").get<bool>()) << line;
       EXPECT_FALSE(answer.at("error").get<std::string>().empty());
@@ -678,6 +693,8 @@ TEST(ControlRecording, AControlLogsBadLinesAreRefusedAtTheirLineAndColumn) {
   const auto prefix = [](const std::string& text, const std::string& start) { return text.substr(0, start.size()); };
   const std::string bad_value = where + "1:4: error: ";
   EXPECT_EQ(prefix(refusal("12 {\"command\":\"set_friction\",\"value\":9}\n"), bad_value), bad_value);
+  EXPECT_EQ(refusal("3 {\"command\":\"set_friction\",\"value\":1e400}\n"),
+            where + "1:3: error: a number is beyond the range of a double (about 1.8e308)");
   const std::string long_marker =
       "3 {\"command\":\"marker\",\"text\":\"" + std::string(max_control_log_line_bytes, 'x') + "\"}";
   const std::string too_long = where + "2:1: error: the line is longer than 131072 bytes";

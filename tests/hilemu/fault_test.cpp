@@ -409,6 +409,36 @@ TEST(FaultCommands, InjectActsFromTheNextTickClearEndsItBadOnesChangeNothing) {
   EXPECT_TRUE(session->inject_fault(spec).ok()) << "cleared faults make room";
 }
 
+// A soak run that injects and clears faults for days: the finished ones are listed up to
+// max_listed_finished_faults, the latest, and the earlier ones counted with their frames, so that
+// memory and a status answer stay bounded (4000 faults made one answer 546 KB, past what a client
+// that pipelines reads may leave unread).
+TEST(FaultCommands, FinishedFaultsAreListedUpToTheLimitAndCountedBeyondIt) {
+  auto session = session_with("");
+  run(*session, 10);
+  const std::size_t injected = faults::max_listed_finished_faults + 3 * faults::max_faults;
+  std::uint64_t tick = 10;
+  for (std::size_t index = 0; index < injected; ++index) {
+    const FaultChange change = session->inject_fault(faults::fault_from_json(
+        R"({"name": "f)" + std::to_string(index) + R"(", "kind": "stop", "message": "YAW_ACCEL"})", context()));
+    ASSERT_TRUE(change.ok()) << change.error;
+    run(*session, 10, tick);
+    tick += 10;
+    ASSERT_TRUE(session->clear_fault("f" + std::to_string(index)).ok());
+    run(*session, 1, tick);
+    tick += 1;
+  }
+  // Finished faults leave the active list when it is full (max_faults), so up to that many more are listed.
+  const auto status = session->faults().status();
+  const faults::UnlistedFaults& unlisted = session->faults().unlisted();
+  EXPECT_LE(status.size(), faults::max_listed_finished_faults + faults::max_faults);
+  EXPECT_GT(unlisted.count, 0U);
+  EXPECT_EQ(status.size() + unlisted.count, injected) << "each fault listed or counted";
+  EXPECT_EQ(status.front().name, "f" + std::to_string(unlisted.count)) << "the latest are listed, in order";
+  EXPECT_EQ(status.back().name, "f" + std::to_string(injected - 1));
+  EXPECT_EQ(unlisted.frames_affected, unlisted.count) << "one YAW_ACCEL frame per 10 ticks stopped";
+}
+
 TEST(FaultJson, ErrorsNameTheKeyAndTheClosestName) {
   const auto error_of = [](const std::string& json) {
     try {

@@ -56,5 +56,16 @@ TEST(Summary, TextIsOneLinePerSectionCountsBeforeTheirWordsAndTheVerdictLast) {
             "check: 6000 frames compared, 0 differing: identical to the recording\n");
 }
 
+// A text from an input (a marker's, sent over the control API) cannot write to the terminal: its
+// control characters are shown as \xHH, and a newline cannot break the one line per section.
+TEST(Summary, ControlCharactersOfATextAreShownNotWritten) {
+  Summary summary("", "hilemu replay");
+  summary.section("con\ntrol", "con\ntrol").text("marker_1", "marker", "tick 5: \x1b[31mRED\x1b[0m\nnext\x7f");
+  EXPECT_EQ(summary.render_text(), "hilemu replay:\ncon\\x0atrol: marker tick 5: \\x1b[31mRED\\x1b[0m\\x0anext\\x7f\n");
+  EXPECT_EQ(nlohmann::json::parse(summary.render_json())["con\ntrol"]["marker_1"],
+            "tick 5: \x1b[31mRED\x1b[0m\nnext\x7f")
+      << "JSON escapes on its own";
+}
+
 }  // namespace
 }  // namespace hilemu::hil

@@ -10,6 +10,14 @@ namespace hilemu::hil {
 // Exit status of the subcommand that ran; 0 unless a callback set it.
 int& command_exit_status();
 
+// For an option whose value names a file, a socket or a scenario: an empty value (`--control "$SOCK"`
+// with SOCK unset) is a usage error, not "the option left out".
+inline const CLI::Validator not_empty(
+    [](const std::string& value) {
+      return value.empty() ? std::string("an empty value (an unset shell variable?)") : std::string();
+    },
+    "", "not empty");
+
 void add_dbc_command(CLI::App& app);        // hilemu dbc info|decode|encode
 void add_scenario_command(CLI::App& app);   // hilemu scenario NAME --vehicle PRESET --out run.csv
 void add_linearize_command(CLI::App& app);  // hilemu linearize --vehicle PRESET --speed V

@@ -107,17 +107,22 @@ int run(const RunArguments& arguments) {
 void add_run_command(CLI::App& app) {
   auto arguments = std::make_shared<RunArguments>();
   auto* command = app.add_subcommand("run", "run the live emulator on a SocketCAN interface (vcan0, can0, ...)");
-  command->add_option("--vehicle", arguments->request.setup.vehicle, "preset name or TOML file")->capture_default_str();
+  command->add_option("--vehicle", arguments->request.setup.vehicle, "preset name or TOML file")
+      ->check(not_empty)
+      ->capture_default_str();
   command->add_option("--model", arguments->request.setup.model, "override the preset's model: two_track or bicycle");
   command->add_option("--step", arguments->request.setup.step, "fixed step in s (0.0001 to 0.01)")
       ->capture_default_str();
   command->add_option("--iface", arguments->request.interfaces,
                       "SocketCAN interface of a bus, as BUS=IFACE (repeatable; default: the mapping's [buses], vcan0 "
                       "for a one-bus mapping), or IFACE for a one-bus mapping");
-  command->add_option("--dbc", arguments->request.setup.dbc,
-                      "DBC database (default: the shipped dbc/hilemu_vehicle.dbc)");
-  command->add_option("--mapping", arguments->request.setup.mapping,
-                      "signal mapping TOML (default: <dbc name>.mapping.toml next to the DBC)");
+  command
+      ->add_option("--dbc", arguments->request.setup.dbc, "DBC database (default: the shipped dbc/hilemu_vehicle.dbc)")
+      ->check(not_empty);
+  command
+      ->add_option("--mapping", arguments->request.setup.mapping,
+                   "signal mapping TOML (default: <dbc name>.mapping.toml next to the DBC)")
+      ->check(not_empty);
   command->add_option("--speed", arguments->request.setup.speed_kmh, "initial speed in km/h")->capture_default_str();
   command->add_option("--friction", arguments->request.setup.friction,
                       "road friction coefficient, all wheels (default: preset's 1.0)");
@@ -125,10 +130,13 @@ void add_run_command(CLI::App& app) {
       ->add_option("--faults", arguments->request.setup.faults,
                    "fault schedule (TOML, docs/faults.md): faults on what hilemu sends and receives, by tick; "
                    "kept in the recording")
+      ->check(not_empty)
       ->type_name("FILE");
-  command->add_option("--road", arguments->request.setup.road,
-                      "road file or shipped road name: friction per wheel path, grade and bank by distance "
-                      "(docs/road.md, Live); excludes --friction");
+  command
+      ->add_option("--road", arguments->request.setup.road,
+                   "road file or shipped road name: friction per wheel path, grade and bank by distance "
+                   "(docs/road.md, Live); excludes --friction")
+      ->check(not_empty);
   command->add_option("--steering-mode", arguments->request.setup.steering_mode,
                       "wheel_angle or driver_torque (default: the mapping's)");
   command->add_option("--duration", arguments->request.duration, "stop after this many seconds");
@@ -157,9 +165,11 @@ void add_run_command(CLI::App& app) {
                    "ms of wall time a lock-step tick waits for the ECU before it runs without (counted)")
       ->capture_default_str()
       ->check(CLI::Range(1L, 3'600'000L));
-  command->add_option("--scenario", arguments->request.setup.scenario,
-                      "drive a manoeuvre of `hilemu scenario --list` with its built-in driver inside the session; "
-                      "the run ends with the manoeuvre unless --duration (docs/manoeuvres.md, Live)");
+  command
+      ->add_option("--scenario", arguments->request.setup.scenario,
+                   "drive a manoeuvre of `hilemu scenario --list` with its built-in driver inside the session; "
+                   "the run ends with the manoeuvre unless --duration (docs/manoeuvres.md, Live)")
+      ->check(not_empty);
   command->add_option("--scenario-option", arguments->scenario_options,
                       "an option of the scenario as NAME=VALUE, in the units `hilemu scenario NAME --list` shows "
                       "(repeatable)");
@@ -176,14 +186,19 @@ void add_run_command(CLI::App& app) {
                    "a thread of its own, off the loop's; 0 analyses it inside the tick that ends it")
       ->capture_default_str();
   command->add_flag("--check", arguments->check, "load the database, mapping and vehicle, print the mapping and exit");
-  command->add_option("--summary-json", arguments->summary_json, "write the exit summary as JSON to this file");
-  command->add_option("--junit", arguments->junit,
-                      "with --scenario: write its verdict as JUnit XML to this file (one test case per criterion, "
-                      "e.g. each FMVSS 126 run; for CI servers); the exit status is unchanged");
+  command->add_option("--summary-json", arguments->summary_json, "write the exit summary as JSON to this file")
+      ->check(not_empty);
+  command
+      ->add_option("--junit", arguments->junit,
+                   "with --scenario: write its verdict as JUnit XML to this file (one test case per criterion, "
+                   "e.g. each FMVSS 126 run; for CI servers); the exit status is unchanged")
+      ->check(not_empty);
   CLI::Option* record =
-      command->add_option("--record", arguments->request.record,
-                          "record every frame received and sent, the ticks and the set-up into this new directory "
-                          "(replay it with hilemu replay DIR --check; docs/replay.md)");
+      command
+          ->add_option("--record", arguments->request.record,
+                       "record every frame received and sent, the ticks and the set-up into this new directory "
+                       "(replay it with hilemu replay DIR --check; docs/replay.md)")
+          ->check(not_empty);
   command
       ->add_option("--record-format", arguments->request.record_format,
                    "the recording's frame logs: candump (input.log, output.log, what canplayer plays) or blf "
@@ -196,11 +211,15 @@ void add_run_command(CLI::App& app) {
                    "entries of the recorder's ring between the loop and the writer thread (one per frame)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 26));
-  command->add_option("--control", arguments->request.control,
-                      "serve the live control API on this Unix socket (created 0600; docs/control.md)");
+  command
+      ->add_option("--control", arguments->request.control,
+                   "serve the live control API on this Unix socket (created 0600; docs/control.md)")
+      ->check(not_empty);
   CLI::Option* control_tcp =
-      command->add_option("--control-tcp", arguments->request.control_tcp,
-                          "also serve it on TCP HOST:PORT (loopback only unless --control-allow-remote)");
+      command
+          ->add_option("--control-tcp", arguments->request.control_tcp,
+                       "also serve it on TCP HOST:PORT (loopback only unless --control-allow-remote)")
+          ->check(not_empty);
   // Needs --control-tcp: alone it would read as "remote control is on" while nothing listens.
   command
       ->add_flag("--control-allow-remote", arguments->request.control_allow_remote,
