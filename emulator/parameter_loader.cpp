@@ -11,6 +11,7 @@
 
 #include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
+#include "common/toml_key_depth.hpp"
 #include "emulator/bicycle_model.hpp"
 #include "emulator/data_file_lookup.hpp"
 #include "emulator/steering_system.hpp"
@@ -263,7 +264,8 @@ std::string join_path(std::string_view table, std::string_view key) {
 
 class Reader {
  public:
-  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+  Reader(const toml::table& root, std::string source, std::filesystem::path directory)
+      : root_(root), source_(std::move(source)), directory_(std::move(directory)) {}
 
   [[noreturn]] void fail(const toml::node* where, const std::string& message) const {
     std::ostringstream text;
@@ -367,7 +369,7 @@ class Reader {
     }
     const std::string name = read_string("tires", "tir_file", true);
     const std::filesystem::path given{name};
-    const std::filesystem::path preset_directory = std::filesystem::path{source_}.parent_path();
+    const std::filesystem::path& preset_directory = directory_;
     std::vector<std::filesystem::path> candidates;
     if (given.is_absolute()) {
       candidates.push_back(given);
@@ -377,7 +379,14 @@ class Reader {
     }
     std::error_code error;
     for (const std::filesystem::path& candidate : candidates) {
-      if (!std::filesystem::is_regular_file(candidate, error)) continue;
+      // Something in the way (a directory, a FIFO, a link to nothing) is refused, not passed over for
+      // the shipped file of the same name: the run would use another tire without a word.
+      const std::filesystem::file_status link = std::filesystem::symlink_status(candidate, error);
+      if (link.type() == std::filesystem::file_type::not_found) continue;
+      if (!std::filesystem::is_regular_file(candidate, error)) {
+        fail(value, "tires.tir_file: '" + candidate.string() + "' is not a regular file" +
+                        (std::filesystem::is_symlink(link) ? " (a link to nothing, or to no file)" : ""));
+      }
       TirFile file = emulator::read_tir_file(candidate);
       parameters.tires.tir_file = candidate.string();
       parameters.tires.tir = std::make_shared<const MagicFormulaCoefficientSet>(file.coefficients);
@@ -488,6 +497,7 @@ class Reader {
 
   const toml::table& root_;
   std::string source_;
+  std::filesystem::path directory_;  // where a relative tires.tir_file is looked up first
 };
 
 std::string location_of(const VehicleParameters& p, std::string_view key);
@@ -535,8 +545,8 @@ void warn_of_a_tire_file_for_another_tire(VehicleParameters& p) {
   }
 }
 
-VehicleParameters read(const toml::table& root, const std::string& source) {
-  Reader reader{root, source};
+VehicleParameters read(const toml::table& root, const std::string& source, const std::filesystem::path& directory) {
+  Reader reader{root, source, directory};
   reader.check_unknown_keys();
 
   VehicleParameters parameters;
@@ -834,16 +844,26 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
   }
 }
 
-VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name) {
+VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name,
+                                           const std::filesystem::path& directory) {
   try {
+    if (const auto deep = common::find_deep_toml_key(text)) {
+      throw toml::parse_error(common::deep_toml_key_message,
+                              toml::source_position{static_cast<toml::source_index>(deep->line),
+                                                    static_cast<toml::source_index>(deep->column)});
+    }
     const toml::table root = toml::parse(text, source_name);
-    return read(root, source_name);
+    return read(root, source_name, directory);
   } catch (const toml::parse_error& error) {
     std::ostringstream message;
     message << source_name << ':' << error.source().begin.line << ':' << error.source().begin.column
             << ": error: " << error.description();
     throw ParameterError(message.str());
   }
+}
+
+VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name) {
+  return parse_vehicle_parameters(text, source_name, std::filesystem::path{source_name}.parent_path());
 }
 
 namespace {

@@ -40,8 +40,13 @@ inline constexpr std::uint64_t max_preset_file_bytes = std::uint64_t{64} << 20; 
 
 // Parses one preset file, a regular file of at most max_preset_file_bytes. Throws ParameterError.
 VehicleParameters load_vehicle_parameters(const std::filesystem::path& file);
-// Parses preset text; `source_name` is used in messages in place of a file name. Throws ParameterError.
+// Parses preset text; `source_name` is used in messages in place of a file name, and a relative
+// tires.tir_file is looked up next to it. Throws ParameterError.
 VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name);
+// The same for text that is not the file's own (a sweep's edited copy of a preset): named `source_name`
+// in messages, its relative tires.tir_file looked up in `directory` (the preset file's).
+VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name,
+                                           const std::filesystem::path& directory);
 
 // Checks cross-field physics (static stability, loads, ...). Throws ParameterError naming `source`.
 void validate_vehicle_parameters(const VehicleParameters& parameters);

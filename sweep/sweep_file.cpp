@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <toml++/toml.h>
 
 #include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
+#include "common/toml_key_depth.hpp"
 #include "sweep/number_text.hpp"
 #include "sweep/vehicle_override.hpp"
 
@@ -87,7 +89,10 @@ class Reader {
 
   double number(const toml::node& node, const std::string& what) const {
     if (!node.is_number()) fail(node, what + ": expected a number");
-    const double value = *node.value<double>();
+    // An integer beyond 2^53 has no exact double: toml++ gives none (dereferenced, any bits).
+    const std::optional<double> exact = node.value<double>();
+    if (!exact) fail(node, what + ": an integer beyond 2^53, which no number here can hold exactly");
+    const double value = *exact;
     if (!std::isfinite(value)) fail(node, what + ": must be finite");
     return value;
   }
@@ -397,6 +402,11 @@ SweepFile parse_sweep_file(const std::string& text, const std::filesystem::path&
   Reader reader{file};
   toml::table root;
   try {
+    if (const auto deep = common::find_deep_toml_key(text)) {
+      throw toml::parse_error(common::deep_toml_key_message,
+                              toml::source_position{static_cast<toml::source_index>(deep->line),
+                                                    static_cast<toml::source_index>(deep->column)});
+    }
     root = toml::parse(text, path.string());
   } catch (const toml::parse_error& error) {
     throw SweepError(

@@ -5,6 +5,8 @@
 
 #include <toml++/toml.h>
 
+#include "common/regular_file.hpp"
+#include "common/toml_key_depth.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "sweep/sweep_file.hpp"
 
@@ -38,7 +40,15 @@ std::vector<std::string> vehicle_parameter_names() {
 
 VehiclePreset::VehiclePreset(const std::filesystem::path& file) : file_(file), table_(std::make_unique<Table>()) {
   try {
-    table_->root = toml::parse_file(file.string());
+    const std::string text = read_regular_file(file, emulator::max_preset_file_bytes);
+    if (const auto deep = common::find_deep_toml_key(text)) {
+      throw toml::parse_error(common::deep_toml_key_message,
+                              toml::source_position{static_cast<toml::source_index>(deep->line),
+                                                    static_cast<toml::source_index>(deep->column)});
+    }
+    table_->root = toml::parse(text, file.string());
+  } catch (const FileReadError& error) {
+    throw emulator::ParameterError(file.string() + ": error: " + error.reason());
   } catch (const toml::parse_error& error) {
     std::ostringstream message;
     message << file.string() << ':' << error.source().begin.line << ':' << error.source().begin.column
@@ -103,7 +113,8 @@ void VehiclePreset::set(const std::string& name, double value) {
 emulator::VehicleParameters VehiclePreset::parameters(const std::string& source_name) const {
   std::ostringstream text;
   text << table_->root;
-  return emulator::parse_vehicle_parameters(text.str(), source_name);
+  // The edited copy's relative tires.tir_file is the file's own: next to the preset file.
+  return emulator::parse_vehicle_parameters(text.str(), source_name, file_.parent_path());
 }
 
 }  // namespace hilemu::sweep

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <initializer_list>
+#include <optional>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -12,6 +13,7 @@
 
 #include "can/interface_name.hpp"
 #include "common/regular_file.hpp"
+#include "common/toml_key_depth.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/vehicle.hpp"
 #include "hil/replay/sha256.hpp"
@@ -93,7 +95,10 @@ class ConfigReader {
   double number(std::string_view table, std::string_view key) const {
     const toml::node& value = node(table, key);
     if (!value.is_number()) fail_type(value, table, key, "a number");
-    return *value.value<double>();
+    // An integer beyond 2^53 has no exact double: toml++ gives none (dereferenced, any bits).
+    const std::optional<double> exact = value.value<double>();
+    if (!exact) fail_type(value, table, key, "a number (not an integer beyond 2^53)");
+    return *exact;
   }
   std::int64_t integer(std::string_view table, std::string_view key) const {
     const toml::node& value = node(table, key);
@@ -371,6 +376,11 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   }
   toml::table root;
   try {
+    if (const auto deep = common::find_deep_toml_key(text)) {
+      throw toml::parse_error(common::deep_toml_key_message,
+                              toml::source_position{static_cast<toml::source_index>(deep->line),
+                                                    static_cast<toml::source_index>(deep->column)});
+    }
     root = toml::parse(text, name);
   } catch (const toml::parse_error& error) {
     const toml::source_position at = error.source().begin;

@@ -110,6 +110,16 @@ std::string error_of(const std::string& text) {
   return "no error";
 }
 
+// A 40 000-deep dotted key (a 100 KB line) overflowed the stack inside the TOML parser; every
+// loader (roads, presets, mappings, faults, sweeps, a recording's config.toml) checks the depth first.
+TEST(RoadFile, KeysNestedDeeperThanTheParserCanRecurseAreALocatedErrorNotACrash) {
+  std::string key = "a";
+  for (int index = 0; index < 40000; ++index) key += ".a";
+  EXPECT_EQ(error_of("[road]\n" + key + " = 1\n"),
+            "road.toml:2:1: error: keys or table headers nested more than 64 deep (the most a file may nest: the "
+            "TOML parser recurses once per level)");
+}
+
 TEST(RoadFile, ReadsSegmentsCarriesUnsetValuesForwardAndPaintsPatches) {
   const RoadFile file = parse_road(R"(description = "test road"
 [[segment]]

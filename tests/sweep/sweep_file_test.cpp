@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <algorithm>
 #include <string>
 
 #include <unistd.h>
@@ -64,6 +65,21 @@ TEST(SweepFile, EmptyRangesAreLocatedAtTheKeyThatEmptiesThem) {
                               "\"options.speed\"\nmin = 50\nmax = 50\n")
                 .find("study.toml:10:7: error: parameter options.speed: empty interval"),
             std::string::npos);
+}
+
+// An integer beyond 2^53 has no exact double, and toml++ then gives none: read, it was any bits (a
+// plan printed speed=4.67e-310 one run and another value the next). Refused at the value instead.
+TEST(SweepFile, AnIntegerBeyondTwoToThe53IsRefusedNotReadAsAnyBits) {
+  const std::string text = circle + "[[parameter]]\nname = \"options.speed\"\nvalues = [9007199254740993, 80]\n";
+  const std::string message = error_of(text);
+  EXPECT_NE(message.find(":" + std::to_string(std::count(text.begin(), text.end(), '\n')) + ":11: error: "),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("an integer beyond 2^53"), std::string::npos) << message;
+  EXPECT_EQ(
+      error_of(circle + "[[parameter]]\nname = \"options.speed\"\nvalues = [9007199254740992, 80]\n").find("2^53"),
+      std::string::npos)
+      << "2^53 itself is exact";
 }
 
 TEST(SweepFile, MoreCasesThanTheLimitAreRefusedAtTheParameterThatCrossesIt) {

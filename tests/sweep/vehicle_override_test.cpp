@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "emulator/parameter_loader.hpp"
@@ -24,6 +26,30 @@ TEST(VehicleOverride, AKeySetIsTheValueThePresetLoaderGives) {
   EXPECT_EQ(parameters.chassis.sprung_mass, original.chassis.sprung_mass);
   EXPECT_EQ(parameters.suspension.anti_roll_bar_rear, original.suspension.anti_roll_bar_rear);
   EXPECT_EQ(parameters.powertrain.combustion.full_load_torque, original.powertrain.combustion.full_load_torque);
+}
+
+// A preset with its own .tir next to it: a case's copy of it runs on that tire, as `scenario` does, not
+// on the shipped file of the same name (the copy was looked up from the working directory, and a sweep
+// gave the shipped tire's results without a word). Something in the way of the file is refused.
+TEST(VehicleOverride, ACasesCopyOfAPresetTakesTheTirFileNextToThePreset) {
+  const std::filesystem::path directory = std::filesystem::temp_directory_path() / "hilemu_sweep_local_tir";
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory);
+  std::filesystem::copy_file(emulator::find_preset("volvo_s90"), directory / "car.toml");
+  const std::filesystem::path shipped_tir = emulator::load_preset("volvo_s90").tires.tir_file;
+  std::filesystem::copy_file(shipped_tir, directory / shipped_tir.filename());
+  const VehiclePreset preset{directory / "car.toml"};
+  EXPECT_EQ(preset.parameters("car.toml with sweep case 0").tires.tir_file,
+            (directory / shipped_tir.filename()).string());
+  std::filesystem::remove(directory / shipped_tir.filename());
+  std::filesystem::create_directory(directory / shipped_tir.filename());
+  try {
+    preset.parameters("car.toml with sweep case 0");
+    ADD_FAILURE() << "a directory in the way of the .tir file was passed over";
+  } catch (const emulator::ParameterError& error) {
+    EXPECT_NE(std::string(error.what()).find("is not a regular file"), std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(directory);
 }
 
 TEST(VehicleOverride, AValueOutsideItsPhysicalRangeIsRefusedAsInAPreset) {
