@@ -25,6 +25,9 @@ void resolve_e2e(Diagnostics& diagnostics, const toml::table& table, const dbc::
     const toml::table* counter_table = node->as_table();
     if (const auto* text = node->as_string()) {
       name = text->get();
+      // Read as "no counter", an empty name would turn the check off without a word.
+      if (name.empty())
+        diagnostics.error(node->source(), context, "counter = \"\" names no signal (to check none, leave counter out)");
     } else if (counter_table != nullptr) {
       check_keys(diagnostics, *counter_table, {"signal", "max_delta", "resync_frames"}, context + " counter");
       name = read_string(diagnostics, *counter_table, "signal", context + " counter").value_or("");

@@ -8,6 +8,10 @@
 #include "hil/mapping/table_fields.hpp"
 
 namespace hilemu::hil::mapping {
+namespace {
+// driving_direction reads "standstill" below this: a threshold above 10 km/h would call a moving car parked.
+constexpr double max_standstill_speed_kmh = 10.0;
+}  // namespace
 
 void resolve_model(Resolution& resolution, const toml::node& node) {
   Diagnostics& diagnostics = resolution.diagnostics;
@@ -37,8 +41,11 @@ void resolve_model(Resolution& resolution, const toml::node& node) {
     }
   }
   if (auto speed = read_number(diagnostics, *table, "standstill_speed_kmh", "[model]")) {
-    if (*speed < 0.0) {
-      diagnostics.error(table->get("standstill_speed_kmh")->source(), "[model]", "standstill_speed_kmh must be >= 0");
+    if (!(*speed >= 0.0 && *speed <= max_standstill_speed_kmh)) {
+      diagnostics.error(table->get("standstill_speed_kmh")->source(), "[model]",
+                        fmt::format("standstill_speed_kmh = {:g} must be from 0 to {:g} km/h (a car faster than that "
+                                    "is driving)",
+                                    *speed, max_standstill_speed_kmh));
     }
     resolution.mapping.standstill_speed = *speed / 3.6;
   }

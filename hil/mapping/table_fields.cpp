@@ -64,7 +64,14 @@ std::optional<std::chrono::nanoseconds> read_duration_ms(Diagnostics& diagnostic
     return std::nullopt;
   }
   // Bounded above, so the product fits an int64 of nanoseconds with a wide margin.
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(*value * 1e6)));
+  const auto duration = std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(*value * 1e6)));
+  if (!zero_allowed && duration.count() == 0) {
+    // 1e-300 would be a timeout of 0 ns: every frame late, the input in fail-safe from its first tick.
+    diagnostics.error(node->source(), context,
+                      fmt::format("'{}' = {:g} is below 1e-6 ms, the resolution of a duration", key, *value));
+    return std::nullopt;
+  }
+  return duration;
 }
 
 std::optional<bool> read_bool(Diagnostics& diagnostics, const toml::table& table, std::string_view key,

@@ -13,6 +13,7 @@ namespace hilemu::hil {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::vehicle_database;
 
 MappingLoadResult parse(const std::string& text) {
@@ -257,6 +258,20 @@ std::string output_with(const std::string& keys) {
   return "[outputs.YAW_ACCEL]\n" + keys + "\nsignals.YawRate = \"yaw_rate\"\n";
 }
 
+// Values that would switch a protection or a derived signal off without a word: an empty counter name
+// (read as "no counter": the alive-counter check gone) and a standstill speed of 1e308 km/h (every
+// frame says "standstill").
+TEST(MappingFile, AnEmptyCounterNameAndAnAbsurdStandstillSpeedAreRefused) {
+  EXPECT_THAT(all_errors(parse("[inputs.DRIVER_STEERING]\ncounter = \"\"\n"
+                               "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = 0 "
+                               "}\n")),
+              HasSubstr("test.mapping.toml:2:11: error: [inputs.DRIVER_STEERING]: counter = \"\" names no signal"));
+  EXPECT_THAT(
+      all_errors(parse("[model]\nstandstill_speed_kmh = 1e308\n")),
+      HasSubstr("test.mapping.toml:2:24: error: [model]: standstill_speed_kmh = 1e+308 must be from 0 to 10 km/h"));
+  EXPECT_THAT(all_errors(parse("[model]\nstandstill_speed_kmh = 10\n")), Not(HasSubstr("standstill_speed_kmh")));
+}
+
 TEST(MappingFile, DurationsAreCheckedBeforeTheyBecomeNanoseconds) {
   const auto timeout = parse(
       "[inputs.DRIVER_STEERING]\ntimeout_ms = 1e13\n"
@@ -280,6 +295,11 @@ TEST(MappingFile, DurationsAreCheckedBeforeTheyBecomeNanoseconds) {
       all_errors(parse("[inputs.DRIVER_STEERING]\ntimeout_ms = -inf\n"
                        "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = 0 }\n")),
       HasSubstr("'timeout_ms' must be finite, not -inf"));
+  // Positive but below a nanosecond: a timeout of 0 ns would keep the input in fail-safe all run.
+  EXPECT_THAT(
+      all_errors(parse("[inputs.DRIVER_STEERING]\ntimeout_ms = 1e-300\n"
+                       "signals.SteeringWheelAngleCommand = { input = \"steering_wheel_angle\", fail_safe = 0 }\n")),
+      HasSubstr("test.mapping.toml:2:14: error: [inputs.DRIVER_STEERING]: 'timeout_ms' = 1e-300 is below 1e-6 ms"));
 
   const auto longest = parse(
       "[inputs.DRIVER_STEERING]\ntimeout_ms = 3600000\n"

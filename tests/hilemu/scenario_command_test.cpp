@@ -165,6 +165,23 @@ TEST_F(ScenarioCommand, MistakesGetAnErrorWithASuggestionAndExitStatusTwo) {
 
 // --road works for any scenario; the summary names the road and pins its content by SHA-256, so a
 // result can be traced to the exact road it ran on.
+// `--road "$ROAD"` with ROAD unset in a CI script would run on the preset's own road and pass: an empty
+// value of a file option is a usage error, as `run`'s and `replay`'s are.
+TEST_F(ScenarioCommand, AnEmptyFileOptionIsAUsageErrorNotTheOptionLeftOut) {
+  for (const char* option : {"--road", "--vehicle", "--out", "--summary", "--file"}) {
+    const Result empty = hilemu(std::string("scenario step_steer --vehicle semar_t --out x.csv ") + option + " ''");
+    EXPECT_EQ(empty.status, 2) << option;
+    EXPECT_NE(empty.output.find(std::string(option) + ": an empty value (an unset shell variable?)"), std::string::npos)
+        << empty.output;
+  }
+  const Result replay = hilemu("replay '" HILEMU_SOURCE_DIR "/tests/hilemu/data/drive_60s.log' --out - --faults ''");
+  EXPECT_EQ(replay.status, 2);
+  EXPECT_NE(replay.output.find("--faults: an empty value"), std::string::npos) << replay.output;
+  const Result run = hilemu("run --check --control ''");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.output.find("--control: an empty value"), std::string::npos) << run.output;
+}
+
 TEST_F(ScenarioCommand, RoadFileOfARunIsRecordedInTheSummaryWithItsSha256) {
   {
     std::ofstream road{directory_ / "ice.toml"};

@@ -65,8 +65,10 @@ void add_replay_command(CLI::App& app) {
       "replay", "re-run a recording (hilemu run --record DIR) or a plain candump -l log in virtual time");
   command->add_option("source", arguments->request.source, "a recording directory, or a candump -l log of input frames")
       ->required();
-  command->add_option("--out", arguments->request.out,
-                      "write the output frames here (candump -l, like output.log; - = stdout)");
+  command
+      ->add_option("--out", arguments->request.out,
+                   "write the output frames here (candump -l, like output.log; - = stdout)")
+      ->check(not_empty);
   command->add_flag("--check", arguments->request.check,
                     "compare with the recording's output.log: first difference and a summary; exit 1 if any");
   command->add_flag("--lenient", arguments->request.lenient,
@@ -74,11 +76,15 @@ void add_replay_command(CLI::App& app) {
   command->add_flag("--accept-invalid-frames", arguments->request.accept_invalid_frames,
                     "plain logs: feed ids the DBC lacks and wrong lengths to the session (which counts them) "
                     "instead of refusing them");
-  command->add_option("--vehicle", arguments->request.vehicle,
-                      "preset name or TOML file (recording: override, with a warning)");
-  command->add_option("--dbc", arguments->request.dbc, "DBC database (recording: override, with a warning)");
-  command->add_option("--mapping", arguments->request.mapping,
-                      "signal mapping TOML (recording: override, with a warning)");
+  command
+      ->add_option("--vehicle", arguments->request.vehicle,
+                   "preset name or TOML file (recording: override, with a warning)")
+      ->check(not_empty);
+  command->add_option("--dbc", arguments->request.dbc, "DBC database (recording: override, with a warning)")
+      ->check(not_empty);
+  command
+      ->add_option("--mapping", arguments->request.mapping, "signal mapping TOML (recording: override, with a warning)")
+      ->check(not_empty);
   command->add_option("--model", arguments->request.model, "plain logs: two_track or bicycle (default: the preset's)");
   command->add_option("--step", arguments->request.step, "plain logs: fixed step in s (default 0.001)");
   command->add_option("--speed", arguments->request.speed_kmh, "plain logs: initial speed in km/h (default 0)");
@@ -88,9 +94,12 @@ void add_replay_command(CLI::App& app) {
       ->add_option("--faults", arguments->request.faults,
                    "fault schedule (plain logs; recording: its own faults.toml applies by itself, this overrides "
                    "it with a warning)")
+      ->check(not_empty)
       ->type_name("FILE");
-  command->add_option("--road", arguments->request.road,
-                      "road file or shipped road name (plain logs; recording: override, with a warning)");
+  command
+      ->add_option("--road", arguments->request.road,
+                   "road file or shipped road name (plain logs; recording: override, with a warning)")
+      ->check(not_empty);
   command->add_option("--duration", arguments->request.duration,
                       "plain logs: run this many seconds (default: up to the tick of the last frame)");
   command
@@ -108,8 +117,10 @@ void add_replay_command(CLI::App& app) {
                       "interface of a bus, as BUS=IFACE (repeatable), or IFACE for a one-bus mapping: plain logs of "
                       "several buses route each line to the bus with its interface; the output lines name it "
                       "(default: the recording's, the mapping's, or a one-bus log's first)");
-  command->add_option("--summary-json", arguments->summary_json,
-                      "write the summary (and the --check verdict) as JSON to this file");
+  command
+      ->add_option("--summary-json", arguments->summary_json,
+                   "write the summary (and the --check verdict) as JSON to this file")
+      ->check(not_empty);
   command->add_flag("--quiet", arguments->request.quiet, "do not print the DBC and mapping warnings");
   command->callback([arguments] { command_exit_status() = replay(*arguments); });
 }

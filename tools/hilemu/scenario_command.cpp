@@ -618,17 +618,24 @@ void add_scenario_command(CLI::App& app) {
       app.add_subcommand("scenario", "run an offline manoeuvre in simulated time, write CSV + JSON metrics");
   command->add_option("name", arguments->name, "scenario (hilemu scenario --list)");
   command->add_flag("--list", arguments->list, "list the scenarios, or the options of the named one");
-  command->add_option("--vehicle", arguments->vehicle, "preset name (e.g. semar_t) or path to a .toml preset");
-  command->add_option(
-      "--out", arguments->out,
-      "CSV file for the time series (a series scenario such as fmvss126: a directory, one CSV per run)");
-  command->add_option("--summary", arguments->summary, "JSON file for the metrics (default: --out with .json)");
-  command->add_option("--junit", arguments->junit,
-                      "write the verdict as JUnit XML to this file (one test case per criterion, e.g. each FMVSS 126 "
-                      "run; for CI servers); the exit status is unchanged");
-  command->add_option("--road", arguments->road,
-                      "road file (docs/road.md) or shipped road name: friction per wheel path, grade and bank along "
-                      "the distance travelled; replaces the scenario's own road");
+  command->add_option("--vehicle", arguments->vehicle, "preset name (e.g. semar_t) or path to a .toml preset")
+      ->check(not_empty);
+  command
+      ->add_option("--out", arguments->out,
+                   "CSV file for the time series (a series scenario such as fmvss126: a directory, one CSV per run)")
+      ->check(not_empty);
+  command->add_option("--summary", arguments->summary, "JSON file for the metrics (default: --out with .json)")
+      ->check(not_empty);
+  command
+      ->add_option("--junit", arguments->junit,
+                   "write the verdict as JUnit XML to this file (one test case per criterion, e.g. each FMVSS 126 "
+                   "run; for CI servers); the exit status is unchanged")
+      ->check(not_empty);
+  command
+      ->add_option("--road", arguments->road,
+                   "road file (docs/road.md) or shipped road name: friction per wheel path, grade and bank along "
+                   "the distance travelled; replaces the scenario's own road")
+      ->check(not_empty);
   command->add_option("--every", arguments->every, "write every N-th step to the CSV (default 10; 1 = every step)");
   command->add_option("--step", arguments->step, "model step size in s (default 0.001)");
   command->add_option("--tire", arguments->tire, "override the preset's tire model: " + emulator::tire_model_choices());
@@ -640,16 +647,23 @@ void add_scenario_command(CLI::App& app) {
   command->add_option("--kp", arguments->kp, "override the proportional gain of --driver (N*m/(m/s) or %/(m/s))");
   command->add_option("--ki", arguments->ki, "override the integral gain of --driver (N*m/m or %/m)");
   command->add_option("--kd", arguments->kd, "override the derivative gain of --driver (N*m*s^2/m or %*s^2/m)");
-  command->add_option("--file", arguments->file,
-                      "scenario inputs: the drive, a CSV of model inputs (docs/manoeuvres.md) or a CAN log of input "
-                      "frames (candump -l, or a recording directory)");
-  command->add_option("--dbc", arguments->dbc, "scenario inputs, CAN log: the DBC (default: the shipped one)");
-  command->add_option("--mapping", arguments->mapping,
-                      "scenario inputs, CAN log: the signal mapping (default: the DBC's .mapping.toml)");
+  command
+      ->add_option("--file", arguments->file,
+                   "scenario inputs: the drive, a CSV of model inputs (docs/manoeuvres.md) or a CAN log of input "
+                   "frames (candump -l, or a recording directory)")
+      ->check(not_empty);
+  command->add_option("--dbc", arguments->dbc, "scenario inputs, CAN log: the DBC (default: the shipped one)")
+      ->check(not_empty);
+  command
+      ->add_option("--mapping", arguments->mapping,
+                   "scenario inputs, CAN log: the signal mapping (default: the DBC's .mapping.toml)")
+      ->check(not_empty);
   command->add_option("--steering-mode", arguments->steering_mode,
                       "scenario inputs: wheel_angle or driver_torque, unless the inputs set it");
-  command->add_option("--write-inputs", arguments->write_inputs,
-                      "scenario inputs: also write the inputs the run used as a CSV (e.g. a CAN log's, decoded)");
+  command
+      ->add_option("--write-inputs", arguments->write_inputs,
+                   "scenario inputs: also write the inputs the run used as a CSV (e.g. a CAN log's, decoded)")
+      ->check(not_empty);
   command
       ->add_option("--max-duration", arguments->max_duration,
                    fmt::format("scenario inputs, CAN log: refuse a log whose simulated time spans more than this "
