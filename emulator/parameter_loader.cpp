@@ -624,6 +624,15 @@ std::string location_of(const VehicleParameters& p, std::string_view key) {
 
 }  // namespace
 
+namespace {
+constexpr std::size_t max_gears = 32;  // a heavy truck's range-and-splitter box has 18 to 24
+std::string ratio_text(double ratio) {
+  std::ostringstream text;
+  text << ratio;
+  return text.str();
+}
+}  // namespace
+
 void validate_vehicle_parameters(const VehicleParameters& p) {
   // `key` names the preset key the problem is about; the message then starts with its file:line.
   auto fail = [&](std::string_view key, const std::string& message) {
@@ -841,6 +850,20 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
       fail("powertrain.combustion.downshift_speed_rpm", "must be below both upshift speeds (else the gearbox hunts)");
     }
     if (engine.gear_ratios.empty()) fail("powertrain.combustion.gear_ratios", "must not be empty");
+    // First gear first: the gearbox shifts up to the next lower ratio. Reversed (0.76 ... 3.45) it
+    // started in top gear and shifted into first, and accelerated 0-100 in 31 s instead of 12.
+    if (engine.gear_ratios.size() > max_gears) {
+      fail("powertrain.combustion.gear_ratios",
+           "has " + std::to_string(engine.gear_ratios.size()) + " gears, more than " + std::to_string(max_gears));
+    }
+    for (std::size_t gear = 1; gear < engine.gear_ratios.size(); ++gear) {
+      if (!(engine.gear_ratios[gear] < engine.gear_ratios[gear - 1])) {
+        fail("powertrain.combustion.gear_ratios",
+             "must fall from first gear to the top one: gear " + std::to_string(gear + 1) + "'s ratio " +
+                 ratio_text(engine.gear_ratios[gear]) + " is not below gear " + std::to_string(gear) + "'s " +
+                 ratio_text(engine.gear_ratios[gear - 1]));
+      }
+    }
   }
 }
 

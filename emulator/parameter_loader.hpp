@@ -36,7 +36,7 @@ struct ParameterRange {
 std::vector<ParameterRange> parameter_ranges();
 
 // A preset is a few kilobytes; a larger file is no preset (as for a DBC or a mapping).
-inline constexpr std::uint64_t max_preset_file_bytes = std::uint64_t{64} << 20;  // 64 MiB
+inline constexpr std::uint64_t max_preset_file_bytes = std::uint64_t{4} << 20;  // 4 MiB
 
 // Parses one preset file, a regular file of at most max_preset_file_bytes. Throws ParameterError.
 VehicleParameters load_vehicle_parameters(const std::filesystem::path& file);

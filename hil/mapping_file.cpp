@@ -37,6 +37,7 @@ MappingLoadResult resolve(const toml::table& root, const std::string& source_nam
   }
   MappingLoadResult result;
   result.errors = diagnostics.take_errors();
+  result.error_count = result.errors.size() + diagnostics.errors_not_listed();
   result.warnings = diagnostics.take_warnings();
   if (result.errors.empty()) result.mapping = std::move(result_mapping);
   return result;
@@ -78,6 +79,7 @@ MappingLoadResult parse_mapping(std::string_view text, const std::string& source
     MappingLoadResult result;
     result.errors.push_back(fmt::format("{}:{}:{}: error: {}", source_name, parse_error.source().begin.line,
                                         parse_error.source().begin.column, parse_error.description()));
+    result.error_count = 1;
     return result;
   }
   return resolve(root, source_name, database);

@@ -19,14 +19,15 @@ namespace hilemu::hil {
 
 struct MappingLoadResult {
   std::optional<SignalMapping> mapping;  // empty when there are errors
-  std::vector<std::string> errors;
+  std::vector<std::string> errors;       // the first mapping::max_listed_diagnostics by position
+  std::uint64_t error_count = 0;         // all of them
   std::vector<std::string> warnings;
   bool ok() const noexcept { return mapping.has_value(); }
 };
 
 // A mapping is a few kilobytes; it is read only from a regular file of at most this size (a FIFO would
 // block, /dev/zero never end).
-inline constexpr std::uint64_t max_mapping_file_bytes = std::uint64_t{64} << 20;  // 64 MiB
+inline constexpr std::uint64_t max_mapping_file_bytes = std::uint64_t{4} << 20;  // 4 MiB
 
 MappingLoadResult load_mapping(const std::filesystem::path& file, const dbc::Database& database);
 // The same from text; `source_name` stands for the file name in messages.

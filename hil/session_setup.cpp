@@ -266,8 +266,11 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
   if (!loaded.ok()) {
     errors.clear();
     for (const std::string& error : loaded.errors) errors += error + "\n";
-    throw SetupError(errors + fmt::format("{}: {} error{}; mapping not loaded", mapping_name, loaded.errors.size(),
-                                          loaded.errors.size() == 1 ? "" : "s"));
+    const std::string listed = loaded.error_count > loaded.errors.size()
+                                   ? fmt::format(", the first {} listed", loaded.errors.size())
+                                   : std::string();
+    throw SetupError(errors + fmt::format("{}: {} error{}{}; mapping not loaded", mapping_name, loaded.error_count,
+                                          loaded.error_count == 1 ? "" : "s", listed));
   }
   setup.mapping = std::make_unique<SignalMapping>(std::move(*loaded.mapping));
 

@@ -141,6 +141,7 @@ class Parser {
   }
   void warn(int line, const std::string& message) {
     warnings_.emplace_back(line, source_ + ':' + std::to_string(line) + ": warning: " + message);
+    if (warnings_.size() >= 2 * max_listed_warnings) keep_first_warnings();
   }
 
   Parsed parse(std::string_view text) {
@@ -234,13 +235,24 @@ class Parser {
     return result;
   }
 
-  // In file order.
+  // In file order, the first max_listed_warnings (a file of a million unknown keys is 16 MiB of them).
   std::vector<std::string> take_warnings() {
-    std::stable_sort(warnings_.begin(), warnings_.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    keep_first_warnings();
     std::vector<std::string> result;
     for (auto& warning : warnings_) result.push_back(std::move(warning.second));
+    if (warnings_not_listed_ > 0) {
+      result.push_back(source_ + ": warning: " + std::to_string(warnings_not_listed_) +
+                       " more warnings after these (not listed)");
+    }
     return result;
+  }
+  void keep_first_warnings() {
+    std::stable_sort(warnings_.begin(), warnings_.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (warnings_.size() > max_listed_warnings) {
+      warnings_not_listed_ += warnings_.size() - max_listed_warnings;
+      warnings_.resize(max_listed_warnings);
+    }
   }
   const std::string& source() const { return source_; }
 
@@ -265,7 +277,9 @@ class Parser {
   }
 
   std::string source_;
+  static constexpr std::size_t max_listed_warnings = 100;
   std::vector<std::pair<int, std::string>> warnings_;
+  std::size_t warnings_not_listed_ = 0;
 };
 
 // The [UNITS] the coefficients are written in: SI only (the coefficients of the formula are not

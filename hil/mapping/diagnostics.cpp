@@ -16,23 +16,45 @@ std::string Diagnostics::location(const toml::source_region& where) const {
 void Diagnostics::error(const toml::source_region& where, std::string_view context, std::string_view text) {
   errors_.push_back(
       {where.begin.line, where.begin.column, fmt::format("{}: error: {}: {}", location(where), context, text)});
+  if (errors_.size() >= 2 * max_listed_diagnostics) keep_first_errors();
 }
 
 void Diagnostics::warning(const toml::source_region& where, std::string_view context, std::string_view text) {
+  if (warnings_.size() == max_listed_diagnostics) {
+    ++warnings_not_listed_;
+    return;
+  }
   warnings_.push_back(fmt::format("{}: warning: {}: {}", location(where), context, text));
 }
 
-std::vector<std::string> Diagnostics::take_errors() {
+// Sorted by position, the first max_listed_diagnostics kept (errors come in the order the mapping is
+// resolved, not the file's).
+void Diagnostics::keep_first_errors() {
   std::stable_sort(errors_.begin(), errors_.end(), [](const Located& a, const Located& b) {
     return a.line != b.line ? a.line < b.line : a.column < b.column;
   });
+  if (errors_.size() > max_listed_diagnostics) {
+    errors_not_listed_ += errors_.size() - max_listed_diagnostics;
+    errors_.resize(max_listed_diagnostics);
+  }
+}
+
+std::vector<std::string> Diagnostics::take_errors() {
+  keep_first_errors();
   std::vector<std::string> texts;
   for (Located& located : errors_) texts.push_back(std::move(located.text));
   errors_.clear();
   return texts;
 }
 
-std::vector<std::string> Diagnostics::take_warnings() { return std::move(warnings_); }
+std::vector<std::string> Diagnostics::take_warnings() {
+  if (warnings_not_listed_ > 0) {
+    warnings_.push_back(
+        fmt::format("{}: warning: {} more warnings after these (not listed)", source_, warnings_not_listed_));
+    warnings_not_listed_ = 0;
+  }
+  return std::move(warnings_);
+}
 
 std::string quoted_list(const std::vector<std::string>& names) {
   std::string text;

@@ -12,6 +12,8 @@
 
 namespace hilemu::hil::mapping {
 
+inline constexpr std::size_t max_listed_diagnostics = 100;
+
 class Diagnostics {
  public:
   explicit Diagnostics(std::string source) : source_(std::move(source)) {}
@@ -24,7 +26,8 @@ class Diagnostics {
   void warning(const toml::source_region& where, std::string_view context, std::string_view text);
   bool has_errors() const noexcept { return !errors_.empty(); }
 
-  std::vector<std::string> take_errors();  // sorted by line, then column
+  std::vector<std::string> take_errors();  // sorted by line, then column; the first max_listed_diagnostics
+  std::uint64_t errors_not_listed() const noexcept { return errors_not_listed_; }
   std::vector<std::string> take_warnings();
 
  private:
@@ -33,9 +36,15 @@ class Diagnostics {
     std::uint32_t column;
     std::string text;
   };
+  void keep_first_errors();
+
   std::string source_;
+  // The first max_listed_diagnostics errors by position (and as many warnings): a file of five million
+  // bad tables wrote 667 MB of errors. The others are counted, and said in one last line.
   std::vector<Located> errors_;
+  std::uint64_t errors_not_listed_ = 0;
   std::vector<std::string> warnings_;
+  std::uint64_t warnings_not_listed_ = 0;
 };
 
 // "'a', 'b'"

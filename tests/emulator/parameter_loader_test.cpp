@@ -522,7 +522,28 @@ TEST(PresetLookup, FindsByNameByPathAndInTheGivenDirectoriesInOrder) {
   }
 }
 
-// A preset named by path is read only from a regular file of at most 64 MiB, and a refusal says what
+// Gear ratios first gear first: reversed, the car started in top gear and took 31 s to 100 km/h
+// instead of 12, without a word. Refused at the key, as more gears than any gearbox has.
+TEST(ParameterLoader, GearRatiosMustFallFromFirstGearToTheTopOne) {
+  const std::string reversed = replace(preset_text("b_segment"), "gear_ratios = [3.45, 1.95, 1.28, 0.95, 0.76]",
+                                       "gear_ratios = [0.76, 0.95, 1.28, 1.95, 3.45]");
+  EXPECT_NE(error_of(reversed).find("bad.toml:" + std::to_string(line_of(reversed, "gear_ratios")) +
+                                    ":15: error: powertrain.combustion.gear_ratios: must fall from first gear to "
+                                    "the top one: gear 2's ratio 0.95 is not below gear 1's 0.76"),
+            std::string::npos)
+      << error_of(reversed);
+  const std::string equal = replace(preset_text("b_segment"), "gear_ratios = [3.45, 1.95, 1.28, 0.95, 0.76]",
+                                    "gear_ratios = [3.45, 1.95, 1.95, 0.95, 0.76]");
+  EXPECT_NE(error_of(equal).find("gear 3's ratio 1.95 is not below gear 2's 1.95"), std::string::npos)
+      << error_of(equal);
+  std::string many = "gear_ratios = [";
+  for (int gear = 0; gear < 33; ++gear) many += std::to_string(20.0 - 0.5 * gear) + (gear < 32 ? ", " : "]");
+  EXPECT_NE(error_of(replace(preset_text("b_segment"), "gear_ratios = [3.45, 1.95, 1.28, 0.95, 0.76]", many))
+                .find("has 33 gears, more than 32"),
+            std::string::npos);
+}
+
+// A preset named by path is read only from a regular file of at most 4 MiB, and a refusal says what
 // the path is: one linked to /dev/zero was "no such preset file", and a 70 MB file was parsed whole.
 TEST(ParameterLoader, APresetPathThatIsNoRegularFileOrTooLargeIsRefusedWithWhatItIs) {
   const auto directory = std::filesystem::temp_directory_path() / ("hilemu_preset_files_" + std::to_string(::getpid()));
@@ -542,7 +563,7 @@ TEST(ParameterLoader, APresetPathThatIsNoRegularFileOrTooLargeIsRefusedWithWhatI
   EXPECT_NE(error_of_preset((directory / "missing.toml").string()).find("missing.toml: error: no such preset file"),
             std::string::npos);
   std::ofstream(directory / "large.toml") << std::string(max_preset_file_bytes + 1, '#');
-  EXPECT_NE(error_of_preset((directory / "large.toml").string()).find("more than the limit of 64 MiB"),
+  EXPECT_NE(error_of_preset((directory / "large.toml").string()).find("more than the limit of 4 MiB"),
             std::string::npos);
   std::filesystem::remove_all(directory);
 }

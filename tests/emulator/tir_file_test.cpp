@@ -118,6 +118,19 @@ TEST(TirFile, FilesAsOtherToolsWriteThemLoadWithWarningsWhereTheyMatter) {
       << aligning.warnings[0];
 }
 
+// A file of a million unknown keys (16 MiB) would print a million warnings: the first 100 in file order
+// are listed and the rest counted in one line.
+TEST(TirFile, WarningsAreListedUpToAHundredInFileOrderAndTheRestCounted) {
+  std::string extra;
+  for (int index = 0; index < 250; ++index) extra += "NO_SUCH_KEY_" + std::to_string(index) + " = 1\n";
+  const TirFile file = parse_tir(minimal("FITTYP = 61", extra), "w.tir");
+  ASSERT_EQ(file.warnings.size(), 101U);
+  EXPECT_NE(file.warnings.front().find("w.tir:19: warning: unknown key 'NO_SUCH_KEY_0'"), std::string::npos)
+      << file.warnings.front();
+  EXPECT_NE(file.warnings[99].find("'NO_SUCH_KEY_99'"), std::string::npos) << file.warnings[99];
+  EXPECT_EQ(file.warnings.back(), "w.tir: warning: 150 more warnings after these (not listed)");
+}
+
 TEST(TirFile, AnEmptyValueIsAnOmittedKeyUnlessTheFormulaNeedsItAndUtf16IsRefused) {
   expect_error(minimal().replace(minimal().find("PKY4 = 2"), 8, "PKY4 ="),
                "e.tir:18:7: error: PKY4: missing value after '='");

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/hilemu/core_support.hpp"
+#include "hil/mapping/diagnostics.hpp"
 #include "hil/mapping_file.hpp"
 
 namespace hilemu::hil {
@@ -270,6 +271,19 @@ TEST(MappingFile, AnEmptyCounterNameAndAnAbsurdStandstillSpeedAreRefused) {
       all_errors(parse("[model]\nstandstill_speed_kmh = 1e308\n")),
       HasSubstr("test.mapping.toml:2:24: error: [model]: standstill_speed_kmh = 1e+308 must be from 0 to 10 km/h"));
   EXPECT_THAT(all_errors(parse("[model]\nstandstill_speed_kmh = 10\n")), Not(HasSubstr("standstill_speed_kmh")));
+}
+
+// Five million bad tables in a mapping wrote 667 MB of errors: the first 100 by position are listed,
+// all are counted.
+TEST(MappingFile, ErrorsAreListedUpToAHundredAndAllCounted) {
+  std::string text;
+  for (int index = 0; index < 300; ++index) text += "[inputs.NO_SUCH_MESSAGE_" + std::to_string(index) + "]\n";
+  const auto result = parse(text);
+  ASSERT_FALSE(result.ok());
+  ASSERT_EQ(result.errors.size(), hil::mapping::max_listed_diagnostics);
+  EXPECT_EQ(result.error_count, 300U);
+  EXPECT_THAT(result.errors.front(), HasSubstr("test.mapping.toml:1:"));
+  EXPECT_THAT(result.errors.back(), HasSubstr("test.mapping.toml:100:"));
 }
 
 TEST(MappingFile, DurationsAreCheckedBeforeTheyBecomeNanoseconds) {
