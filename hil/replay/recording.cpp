@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <cmath>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "can/interface_name.hpp"
+#include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
 #include "common/toml_key_depth.hpp"
 #include "emulator/parameter_loader.hpp"
@@ -363,6 +365,55 @@ std::string format_config(const RecordingConfig& config) {
   return text;
 }
 
+namespace {
+
+// The keys format_config writes (and format 1's `interface`): a key not among them was written by no
+// hilemu, so it is an edit, and `frction = 0.3` under [options] would otherwise replay as if absent.
+void check_known_keys(const toml::table& root, const std::string& name) {
+  const std::vector<std::string> file_keys{"name", "path", "sha256"};
+  const std::map<std::string, std::vector<std::string>> tables{
+      {"",
+       {"format", "hilemu_version", "git_describe", "log_format", "interface", "buses", "vehicle", "dbc", "mapping",
+        "road", "tire_file", "faults", "options", "scenario", "result"}},
+      {"buses", {"name", "interface"}},
+      {"vehicle", {"name", "path", "sha256", "model"}},
+      {"dbc", file_keys},
+      {"mapping", file_keys},
+      {"road", file_keys},
+      {"tire_file", file_keys},
+      {"faults", file_keys},
+      {"options",
+       {"step_s", "step_ns", "speed_kmh", "friction", "steering_mode", "model", "buffer_entries", "between_runs_s"}},
+      {"scenario", {"name", "driver", "driver_override", "options"}},  // scenario.options: any option's name
+      {"result",
+       {"complete", "start_time", "stop_reason", "ticks_run", "last_tick", "frames_received", "frames_sent",
+        "dropped_ticks", "dropped_frames", "write_errors"}}};
+  const auto check = [&](const toml::table& table, const std::string& path) {
+    const std::vector<std::string>& known = tables.at(path);
+    for (const auto& [key, value] : table) {
+      const std::string text(key.str());
+      if (std::find(known.begin(), known.end(), text) != known.end()) continue;
+      const std::vector<std::string> closest = common::closest_names(text, known, 1);
+      const toml::source_position at = key.source().begin;
+      throw RecordingError(fmt::format(
+          "{}:{}:{}: error: unknown key '{}{}'{}; no hilemu writes it (the file was edited)", name, at.line, at.column,
+          path.empty() ? "" : path + ".", text, closest.empty() ? "" : " (did you mean '" + closest.front() + "'?)"));
+    }
+  };
+  check(root, "");
+  for (const auto& [path, known] : tables) {
+    if (path.empty()) continue;
+    if (const toml::table* table = root[path].as_table()) check(*table, path);
+    if (const toml::array* array = root[path].as_array()) {
+      for (const toml::node& element : *array) {
+        if (const toml::table* table = element.as_table()) check(*table, path);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 RecordingConfig read_config(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::string text;
@@ -386,6 +437,7 @@ RecordingConfig read_config(const std::filesystem::path& file) {
     const toml::source_position at = error.source().begin;
     throw RecordingError(fmt::format("{}:{}:{}: error: {}", name, at.line, at.column, error.description()));
   }
+  check_known_keys(root, name);
   const ConfigReader reader(root, name);
   RecordingConfig config;
   const std::int64_t format = reader.integer("", "format");  // compared before narrowing: 2^32 + 2 is not 2

@@ -66,6 +66,19 @@ class UntrustedRecording : public ::testing::Test {
   ScratchDirectory scratch_{"untrusted-scratch"};
 };
 
+// A key no hilemu writes is an edit: `frction = 0.3` under [options] replayed as if absent (a misspelt
+// friction), where every other input file refuses an unknown key.
+TEST_F(UntrustedRecording, AKeyNoHilemuWritesIsRefusedWithTheClosestName) {
+  const std::string at = set_key("options", "frction", "0.3");
+  const std::string key_at = at.substr(0, at.rfind(':')) + ":1";
+  const auto result = replay_check();
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find(key_at + ": error: unknown key 'options.frction' (did you mean 'friction'?); no hilemu "
+                                        "writes it (the file was edited)"),
+            std::string::npos)
+      << result.output;
+}
+
 TEST_F(UntrustedRecording, DevZeroAsTheDbcIsRefusedAtOnceNotHashedForever) {
   const std::string at = set_key("dbc", "path", "\"/dev/zero\"");
   const auto result = replay_check();
