@@ -61,6 +61,12 @@ fs::path absolute_path(const fs::path& path) {
   return error ? fs::absolute(path) : result;
 }
 
+// How messages name a file found from `given` (a path or a shipped file's name) at `found`: as given when
+// it is that path, as a compiler names its files; the path found when `given` was a name.
+std::string as_given(const std::string& given, const fs::path& found) {
+  return absolute_path(given) == found ? given : found.string();
+}
+
 // The given file if there is one, else `path` read now.
 SetupFile given_or_read(const std::optional<SetupFile>& given, const fs::path& path) {
   return given ? *given : read_setup_file(path);
@@ -108,21 +114,24 @@ void load_road_file(Setup& setup, const std::optional<SetupFile>& given) {
     }
   }
   SetupFile file;
+  std::string name;  // in messages: as the user gave it, or the shipped road a name found
   if (given) {
     file = *given;
+    name = file.path.string();
   } else {
     file.path = absolute_path(emulator::find_road(options.road, road_directories()));
+    name = as_given(options.road, file.path);
     try {
       file.bytes = read_regular_file(file.path, emulator::max_road_file_bytes);
     } catch (const FileReadError& error) {
-      throw emulator::RoadError(file.path.string() + ": error: " + error.reason() + " (a road file: docs/road.md)");
+      throw emulator::RoadError(name + ": error: " + error.reason() + " (a road file: docs/road.md)");
     }
   }
   if (file.bytes.size() > emulator::max_road_file_bytes) {
-    throw emulator::RoadError(fmt::format("{}: error: larger than {} bytes (a road file: docs/road.md)",
-                                          file.path.string(), emulator::max_road_file_bytes));
+    throw emulator::RoadError(fmt::format("{}: error: larger than {} bytes (a road file: docs/road.md)", name,
+                                          emulator::max_road_file_bytes));
   }
-  const emulator::RoadFile road = emulator::parse_road(file.bytes, file.path.string());
+  const emulator::RoadFile road = emulator::parse_road(file.bytes, name);
   setup.road_path = file.path;
   setup.road_bytes = std::move(file.bytes);
   setup.session_options.road = road.road;
@@ -130,20 +139,23 @@ void load_road_file(Setup& setup, const std::optional<SetupFile>& given) {
 
 void load_fault_file(Setup& setup, const std::optional<SetupFile>& given) {
   SetupFile file;
+  std::string name;  // in messages: as the user gave it
   if (given) {
     file = *given;
+    name = file.path.string();
   } else {
     file.path = absolute_path(setup.options.faults);
+    name = setup.options.faults;
     try {
       file.bytes = read_regular_file(file.path, faults::max_fault_schedule_bytes);
     } catch (const FileReadError& error) {
-      throw SetupError(file.path.string() + ": error: " + error.reason() + " (a fault schedule: docs/faults.md)");
+      throw SetupError(name + ": error: " + error.reason() + " (a fault schedule: docs/faults.md)");
     }
   }
   const faults::FaultContext context{*setup.mapping, *setup.database,
                                      std::chrono::nanoseconds(std::llround(setup.options.step * 1e9))};
   setup.session_options.faults = std::make_shared<const faults::FaultSchedule>(
-      faults::parse_fault_schedule(file.bytes, file.path.string(), context));
+      faults::parse_fault_schedule(file.bytes, name, context));
   setup.faults_path = file.path;
   setup.faults_bytes = std::move(file.bytes);
 }
@@ -278,7 +290,11 @@ Setup load_setup(const SetupOptions& options, const SetupFiles& files) {
       files.vehicle, files.vehicle ? fs::path() : emulator::find_preset(options.vehicle, preset_directories()));
   setup.vehicle_path = vehicle_file.path;
   setup.vehicle_bytes = std::move(vehicle_file.bytes);
-  setup.parameters = emulator::parse_vehicle_parameters(setup.vehicle_bytes, setup.vehicle_path.string());
+  // A relative tires.tir_file is found next to the preset's absolute path (a recording names the .tir
+  // by the path found); messages name the preset as given when it was given as a path.
+  setup.parameters = emulator::parse_vehicle_parameters(
+      setup.vehicle_bytes, files.vehicle ? setup.vehicle_path.string() : as_given(options.vehicle, setup.vehicle_path),
+      setup.vehicle_path.parent_path());
   for (const std::string& warning : setup.parameters.tires.tir_warnings) setup.warnings.push_back(warning);
   if (!options.road.empty() || files.road) load_road_file(setup, files.road);
   if (!options.faults.empty() || files.faults) load_fault_file(setup, files.faults);

@@ -186,6 +186,11 @@ hilemu_cli_test(hilemu_run_names_a_relative_mapping_as_given_in_its_errors
   ARGS run --check --mapping typos.mapping.toml
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=(^|\n)typos.mapping.toml:3:9: error: .*\ntypos.mapping.toml: 2 errors; mapping not loaded")
 set_tests_properties(hilemu_run_names_a_relative_mapping_as_given_in_its_errors PROPERTIES WORKING_DIRECTORY ${data})
+# ... and so a fault schedule (and a road, a preset): they were named by their absolute paths.
+hilemu_cli_test(hilemu_run_names_a_relative_fault_schedule_as_given_in_its_errors
+  ARGS run --check --faults bad_faults.toml
+  CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=(^|\n)bad_faults.toml:4:10: error: fault 'fault-1': no signal 'YawRat'")
+set_tests_properties(hilemu_run_names_a_relative_fault_schedule_as_given_in_its_errors PROPERTIES WORKING_DIRECTORY ${data})
 # The exit-status contract (README "Exit status"): 2 for usage and input errors in every command.
 hilemu_cli_test(hilemu_exit_status_two_for_an_unknown_option
   ARGS run --no-such-option
