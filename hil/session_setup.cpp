@@ -154,8 +154,8 @@ void load_fault_file(Setup& setup, const std::optional<SetupFile>& given) {
   }
   const faults::FaultContext context{*setup.mapping, *setup.database,
                                      std::chrono::nanoseconds(std::llround(setup.options.step * 1e9))};
-  setup.session_options.faults = std::make_shared<const faults::FaultSchedule>(
-      faults::parse_fault_schedule(file.bytes, name, context));
+  setup.session_options.faults =
+      std::make_shared<const faults::FaultSchedule>(faults::parse_fault_schedule(file.bytes, name, context));
   setup.faults_path = file.path;
   setup.faults_bytes = std::move(file.bytes);
 }

@@ -69,7 +69,15 @@ class Control:
         """Sends one request (a dict; an "id" is added) and returns the answer dict, ok or not."""
         request = dict(request)
         request.setdefault("id", next(self._ids))
-        self._socket.sendall(json.dumps(request, separators=(",", ":")).encode() + b"\n")
+        try:
+            self._socket.sendall(json.dumps(request, separators=(",", ":")).encode() + b"\n")
+        except (BrokenPipeError, ConnectionResetError) as error:
+            # The endpoint refused the connection (too many clients) and closed it: its reason is the
+            # line it wrote first, still there to read.
+            try:
+                return json.loads(self._read_line())
+            except (ControlError, OSError, ValueError):
+                raise ControlError(f"the endpoint closed the connection: {error}") from error
         # Answers come in the order the endpoint gives them: skip any of an earlier request
         # (one that timed out here) until ours.
         while True:

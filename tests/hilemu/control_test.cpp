@@ -572,7 +572,7 @@ TEST(ControlEndpoint, AFloodOfTenThousandCommandsPerSecondIsAnsweredAndTheLoopKe
 }
 
 TEST(ControlEndpoint, BeyondSixteenClientsAConnectionIsRefusedWithAReason) {
-  ControlledRun run("control-clients", 1000);
+  ControlledRun run("control-clients", 5000);
   std::this_thread::sleep_for(50ms);
   std::vector<int> clients;
   for (int index = 0; index < 16; ++index) {
@@ -586,13 +586,33 @@ TEST(ControlEndpoint, BeyondSixteenClientsAConnectionIsRefusedWithAReason) {
   ASSERT_EQ(refusal.size(), 1U);
   EXPECT_NE(refusal[0].find("too many connections"), std::string::npos) << refusal[0];
   ::close(extra);
+  // The python client says the endpoint's reason; it said "[Errno 32] Broken pipe" (its request
+  // written to a connection the endpoint had closed after the refusal).
+  write_file(run.socket().parent_path() / "refused.py", R"(
+import sys
+sys.path.insert(0, sys.argv[1] + "/tools")
+from hilemu_ctl import Control, ControlError
+try:
+    Control(sys.argv[2]).status()
+except ControlError as error:
+    print(error)
+)");
+  const std::string command = "/usr/bin/python3 '" + (run.socket().parent_path() / "refused.py").string() + "' '" +
+                              HILEMU_SOURCE_DIR + "' '" + run.socket().string() + "' 2>&1";
+  std::string output;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char chunk[4096];
+  for (std::size_t got; (got = std::fread(chunk, 1, sizeof chunk, pipe)) > 0;) output.append(chunk, got);
+  ::pclose(pipe);
+  EXPECT_NE(output.find("status: too many connections (16)"), std::string::npos) << output;
   ::close(clients.back());
   clients.pop_back();
   std::this_thread::sleep_for(100ms);
   EXPECT_TRUE(run.call("{\"command\": \"status\"}").at("ok").get<bool>()) << "a freed place is taken again";
   for (const int fd : clients) ::close(fd);
   EXPECT_EQ(run.join().loop.reason, realtime::StopReason::tick_limit_reached);
-  EXPECT_EQ(run.endpoint().statistics().refused_connections, 1U);
+  EXPECT_EQ(run.endpoint().statistics().refused_connections, 2U);
 }
 
 TEST(ControlEndpoint, StopEndsTheRunAtItsTick) {
