@@ -55,6 +55,7 @@ add_library(hilemu_hil STATIC
   live/socketcan_ports.cpp
   live/timing_window.cpp
   replay/output_comparison.cpp
+  replay/control_log.cpp
   replay/recorder.cpp
   replay/recording.cpp
   replay/replay.cpp

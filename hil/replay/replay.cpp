@@ -22,67 +22,33 @@ ReplayRun run_replay(Session& session, const ReplayInput& input) {
 }
 
 ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink) {
-  return run_replay(session, input, sink, {});
+  return run_replay(session, input, sink, nullptr);
 }
 
-std::vector<ReplayCommand> read_control_log(const std::filesystem::path& file, const Setup& setup) {
-  std::vector<ReplayCommand> commands;
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) throw ReplayError(file.string() + ": error: cannot open the file");
-  can::TextLineReader lines(stream, max_control_log_line_bytes);
-  can::TextLineReader::Line line;
-  while (lines.next(line)) {
-    const std::uint64_t number = line.number;
-    if (line.too_long) {
-      throw ReplayError(
-          fmt::format("{}:{}:1: error: the line is longer than {} bytes (a recorded command is a "
-                      "tick and one live command line of at most {} bytes)",
-                      file.string(), number, max_control_log_line_bytes, control::max_line_bytes));
-    }
-    const std::string_view text = line.text;
-    if (text.empty()) continue;
-    const std::size_t space = text.find(' ');
-    std::uint64_t tick = 0;
-    const char* end = text.data() + (space == std::string_view::npos ? text.size() : space);
-    const auto [parsed, status] = std::from_chars(text.data(), end, tick);
-    if (space == std::string_view::npos || status != std::errc() || parsed != end) {
-      throw ReplayError(fmt::format("{}:{}:1: error: a line is `<tick> <JSON command>`", file.string(), number));
-    }
-    if (!commands.empty() && tick < commands.back().tick) {
-      throw ReplayError(fmt::format("{}:{}:1: error: tick {} is before the previous line's {}", file.string(), number,
-                                    tick, commands.back().tick));
-    }
-    std::string id;
-    try {
-      commands.push_back(
-          {tick, static_cast<std::size_t>(number), control::parse_command(text.substr(space + 1), setup, id)});
-    } catch (const control::CommandError& error) {
-      throw ReplayError(fmt::format("{}:{}:{}: error: {}", file.string(), number, space + 2, error.what()));
-    }
-  }
-  return commands;
-}
-
-ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink,
-                     std::span<ReplayCommand> commands) {
+ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink, ControlLog* commands) {
   ReplayRun run;
-  std::size_t next_command = 0;
   TickWalk walk(input);
   while (const std::optional<TickWalk::Step> step = walk.next()) {
     const std::uint64_t tick = step->tick;
     if (step->entry != nullptr && step->entry->timing) session.set_timing(*step->entry->timing);
-    for (; next_command < commands.size() && commands[next_command].tick <= tick; ++next_command) {
-      control::Command& command = *commands[next_command].command;
+    while (commands != nullptr && commands->peek() != nullptr && commands->peek()->tick <= tick) {
+      const ReplayCommand taken = commands->take();
+      control::Command& command = *taken.command;
       control::apply_command(session, command, tick);
       if (!command.ok) {
-        run.command_failures.push_back(fmt::format("{}:{}: {} refused at tick {}: {}", recording_control_file,
-                                                   commands[next_command].line, control::to_string(command.kind), tick,
-                                                   command.error));
+        if (run.command_failures.size() < max_listed_replay_notes) {
+          run.command_failures.push_back(fmt::format("{}:{}: {} refused at tick {}: {}", recording_control_file,
+                                                     taken.line, control::to_string(command.kind), tick,
+                                                     command.error));
+        }
         continue;
       }
       ++run.commands_applied;
       if (command.kind == control::CommandKind::marker) {
-        run.markers.push_back(fmt::format("tick {}: {}", tick, command.text));
+        ++run.marker_count;
+        if (run.markers.size() < max_listed_replay_notes) {
+          run.markers.push_back(fmt::format("tick {}: {}", tick, command.text));
+        }
       }
     }
     for (const can::TimedFrame& sent : session.tick(tick, step->frames)) {

@@ -21,6 +21,7 @@
 #include "can/frame.hpp"
 #include "can/frame_log.hpp"
 #include "hil/control/command.hpp"
+#include "hil/replay/control_log.hpp"
 #include "hil/replay/replay_input.hpp"
 #include "hil/session.hpp"
 
@@ -39,23 +40,14 @@ struct ReplayRun {
   std::vector<OutputRecord> outputs;  // empty when they went to a sink
   std::uint64_t ticks_run = 0;
   std::uint64_t frames_sent = 0;
-  std::uint64_t commands_applied = 0;         // control.log's
-  std::vector<std::string> markers;           // "tick N: text", in order
+  std::uint64_t commands_applied = 0;  // control.log's
+  std::uint64_t marker_count = 0;
+  std::vector<std::string> markers;           // "tick N: text", in order: the first max_listed_replay_notes
   std::vector<std::string> command_failures;  // "control.log:LINE: ...": refused in replay (cannot happen)
 };
 
-// A command of a recording's control.log (docs/control.md), applied before its tick.
-struct ReplayCommand {
-  std::uint64_t tick = 0;
-  std::size_t line = 0;
-  std::unique_ptr<control::Command> command;
-};
-// Reads control.log with the live parser (the same validation; scenario.start builds its drive from
-// `setup`). Bad lines and ticks out of order are ReplayErrors at file:line. A line is a tick and the
-// command the live endpoint accepted (at most control::max_line_bytes, re-written compact): a longer
-// one is refused at its line without being kept (a file without line ends is not read as one line).
-inline constexpr std::size_t max_control_log_line_bytes = 2 * control::max_line_bytes;
-std::vector<ReplayCommand> read_control_log(const std::filesystem::path& file, const Setup& setup);
+// Markers and refusals a replay lists (a day's soak run may hold a million markers; all are counted).
+inline constexpr std::size_t max_listed_replay_notes = 100;
 
 // Runs `session` (fresh, at tick 0) through every tick of `input`, keeping every output.
 ReplayRun run_replay(Session& session, const ReplayInput& input);
@@ -63,9 +55,8 @@ ReplayRun run_replay(Session& session, const ReplayInput& input);
 // not the simulated span (hilemu replay --out without --check).
 using OutputSink = std::function<void(const OutputRecord&)>;
 ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink);
-// The same with the recording's control commands, each applied before its tick as live.
-ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink,
-                     std::span<ReplayCommand> commands);
+// The same with the recording's control commands (null: none), each applied before its tick as live.
+ReplayRun run_replay(Session& session, const ReplayInput& input, const OutputSink& sink, ControlLog* commands);
 
 // One record of an output log through the frame-log seam (as write_output_log writes each).
 void write_output_record(can::FrameLogWriter& writer, const OutputRecord& output, const can::CandumpTimestamp& start,

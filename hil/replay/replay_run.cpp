@@ -337,14 +337,14 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
                                 : read_plain_log(source, *setup.database, step_ns, read_options);
   // The live control commands (docs/control.md), applied at their ticks as live; none in a plain log
   // or a recording made before control.log existed.
-  std::vector<ReplayCommand> commands;
+  std::optional<ControlLog> commands;
   if (recording && fs::exists(source / recording_control_file)) {
     try {
       require_regular_file(source / recording_control_file);
     } catch (const FileReadError& error) {
       throw ReplayError((source / recording_control_file).string() + ": error: " + error.reason());
     }
-    commands = read_control_log(source / recording_control_file, setup);
+    commands.emplace(source / recording_control_file, setup);
   }
   // The names the recording's output.log uses (for --check), and those of the output written.
   const std::vector<std::string> recorded_interfaces = input.interfaces;
@@ -416,7 +416,7 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
             read_recorded_up_to(&output);
           }
         },
-        commands);
+        commands ? &*commands : nullptr);
     if (comparer) read_recorded_up_to(nullptr);
     if (writer) writer->close();
     if (output_file) output_file->commit();
@@ -437,15 +437,25 @@ ReplayOutcome run_replay_request(const ReplayRequest& request) {
   add_model_section(summary, *session);
   add_scenario_section(summary, *session);
   faults::add_fault_section(summary, *session);
-  if (!commands.empty()) {
+  if (commands && commands->size() > 0) {
     SummarySection& control = summary.section("control", "control commands (control.log)")
                                   .count("commands", "applied", run.commands_applied)
-                                  .count("markers", "markers", run.markers.size());
+                                  .count("markers", "markers", run.marker_count);
     for (std::size_t index = 0; index < run.markers.size(); ++index) {
       control.text(fmt::format("marker_{}", index + 1), "marker", run.markers[index]);
     }
+    if (run.marker_count > run.markers.size()) {
+      control.count("markers_not_listed", "more markers not listed", run.marker_count - run.markers.size());
+    }
     for (const std::string& failure : run.command_failures) {
       outcome.warnings.push_back("hilemu replay: warning: " + failure);
+    }
+    // A command stamped after the recording's last tick was never applied live either (the run had
+    // ended): an edit, or a recording cut short.
+    if (const std::uint64_t left = commands->size() - commands->taken(); left > 0) {
+      outcome.warnings.push_back(fmt::format(
+          "hilemu replay: warning: {}: {} command{} after the recording's last tick (the last at tick {}) not applied",
+          recording_control_file, left, left == 1 ? "" : "s", commands->last_tick()));
     }
   }
 

@@ -676,6 +676,17 @@ TEST(ControlRecording, ARunWithCommandsReplaysToZeroDifferences) {
   EXPECT_NE(summary.find(": steer"), std::string::npos) << summary;
   EXPECT_NE(summary.find(": again"), std::string::npos) << summary;
 
+  // A command stamped after the recording's last tick was applied by no run: said, not passed over.
+  write_file(recording / recording_control_file, control_log + "99999999 {\"command\":\"marker\",\"text\":\"late\"}\n");
+  const ReplayOutcome late = run_replay_request(request);
+  EXPECT_EQ(late.exit_status, 0);
+  std::string warnings;
+  for (const std::string& warning : late.warnings) warnings += warning + "\n";
+  EXPECT_NE(warnings.find("control.log: 1 command after the recording's last tick (the last at tick 99999999) not "
+                          "applied"),
+            std::string::npos)
+      << warnings;
+
   std::filesystem::remove(recording / recording_control_file);
   EXPECT_EQ(run_replay_request(request).exit_status, 1) << "without its commands the replay is another run";
 }
@@ -690,7 +701,7 @@ TEST(ControlRecording, AControlLogsBadLinesAreRefusedAtTheirLineAndColumn) {
   const auto refusal = [&](const std::string& text) {
     write_file(file, text);
     try {
-      read_control_log(file, setup);
+      ControlLog log(file, setup);
     } catch (const ReplayError& error) {
       return std::string(error.what());
     }
@@ -699,11 +710,17 @@ TEST(ControlRecording, AControlLogsBadLinesAreRefusedAtTheirLineAndColumn) {
   write_file(file,
              "5 {\"command\":\"marker\",\"text\":\"a\"}\n\n5 {\"command\":\"set_wind\",\"velocity_y\":3}\r\n"
              "9 {\"command\":\"scenario.stop\"}");
-  const std::vector<ReplayCommand> commands = read_control_log(file, setup);
+  ControlLog commands(file, setup);
   ASSERT_EQ(commands.size(), 3U) << "a blank line is no command, CRLF and a last line without its end are read";
-  EXPECT_EQ(commands[1].tick, 5U);
-  EXPECT_EQ(commands[1].line, 3U);
-  EXPECT_EQ(commands[2].tick, 9U);
+  EXPECT_EQ(commands.last_tick(), 9U);
+  commands.take();
+  ASSERT_NE(commands.peek(), nullptr);
+  EXPECT_EQ(commands.peek()->tick, 5U);
+  EXPECT_EQ(commands.take().line, 3U);
+  EXPECT_EQ(commands.take().tick, 9U);
+  EXPECT_EQ(commands.peek(), nullptr);
+  EXPECT_EQ(refusal("5 {\"command\":\"status\"}\n"),
+            file.string() + ":1:3: error: status is a read, which changes nothing and is never recorded");
 
   const std::string where = file.string() + ":";
   EXPECT_EQ(refusal("5 {\"command\":\"stop\"}\nfive {\"command\":\"stop\"}\n"),
@@ -723,7 +740,46 @@ TEST(ControlRecording, AControlLogsBadLinesAreRefusedAtTheirLineAndColumn) {
   const std::string longest =
       "{\"command\":\"marker\",\"text\":\"" + std::string(control::max_marker_bytes, 'y') + "\"}";
   write_file(file, "4 " + longest + "\n");
-  EXPECT_EQ(read_control_log(file, setup).size(), 1U);
+  EXPECT_EQ(ControlLog(file, setup).size(), 1U);
+}
+
+// control.log is read as the replay takes its commands, a block ahead, and none of it is held: a
+// file changed between the first pass and the second is refused at the block, none of it applied.
+TEST(ControlRecording, AControlLogIsReadAsItIsTakenAndAChangeBetweenThePassesIsRefused) {
+  ScratchDirectory directory("control-log-stream");
+  const hil::Setup setup = load_setup({});
+  const std::filesystem::path file = directory.path() / "control.log";
+  std::string text;
+  const std::size_t count = 3 * control_log_block + 7;
+  for (std::size_t index = 0; index < count; ++index) {
+    text += std::to_string(index) + " {\"command\":\"marker\",\"text\":\"m" + std::to_string(index) + "\"}" +
+            std::string(200, ' ') + "\n";  // 240 bytes a line
+  }
+  write_file(file, text);
+  ControlLog whole(file, setup);
+  ASSERT_EQ(whole.size(), count);
+  for (std::size_t index = 0; index < count; ++index) {
+    ASSERT_NE(whole.peek(), nullptr) << index;
+    EXPECT_EQ(whole.take().command->text, "m" + std::to_string(index));
+  }
+  EXPECT_EQ(whole.peek(), nullptr);
+
+  ControlLog changed(file, setup);
+  for (std::size_t index = 0; index < 2 * control_log_block; ++index) {
+    ASSERT_NE(changed.peek(), nullptr);
+    changed.take();
+  }
+  // In the third block, 40 kB past what the second pass has read (a read buffers 8 kB ahead).
+  const std::string edited = "\"m" + std::to_string(2 * control_log_block + 170) + "\"";
+  write_file(file, text.replace(text.find(edited), edited.size(), "\"M" + edited.substr(2)));
+  try {
+    changed.peek();
+    ADD_FAILURE() << "the changed block was handed out";
+  } catch (const ReplayError& error) {
+    EXPECT_EQ(std::string(error.what()), file.string() + ": error: the file changed while it was replayed: commands " +
+                                             std::to_string(2 * control_log_block + 1) + " to " +
+                                             std::to_string(3 * control_log_block) + " are not those read first");
+  }
 }
 
 TEST(ControlClient, KeyValueArgumentsBecomeTheRequest) {
