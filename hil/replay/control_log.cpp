@@ -106,9 +106,10 @@ void ControlLog::fill_block() {
   const std::size_t expected = static_cast<std::size_t>(std::min<std::uint64_t>(control_log_block, count_ - first));
   if (block_.size() != expected || fingerprint_of(block_, texts) != fingerprints_[blocks_read_]) {
     block_.clear();
-    throw ReplayError(fmt::format("{}: error: the file changed while it was replayed: commands {} to {} are not those "
-                                  "read first",
-                                  file_.string(), first + 1, first + expected));
+    throw ReplayError(
+        fmt::format("{}: error: the file changed while it was replayed: commands {} to {} are not those "
+                    "read first",
+                    file_.string(), first + 1, first + expected));
   }
   ++blocks_read_;
 }

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <span>
 #include <utility>
 
 namespace hilemu::emulator {
@@ -200,6 +201,40 @@ TEST(MagicFormula6, TheForceLimitIsTheTiresOwnPeakAboveMuFzAtLightLoad) {
   EXPECT_EQ(tire.force_limit(TireInput::from_slip(0.0, 0.0, 5000.0, 0.0), {}), 0.0) << "no friction";
 }
 
+// The aligning coefficients both hand computations below set: every term the shipped file leaves at 0
+// (load, camber, combined slip, residual torque, moment arm) and a slip-ratio-induced side force SVyk.
+MagicFormulaCoefficientSet aligning_test_coefficients() {
+  MagicFormulaCoefficientSet c = shipped();
+  c.QBZ1 = 10, c.QBZ2 = -1.0, c.QBZ3 = 0.4, c.QBZ5 = -0.3, c.QBZ6 = 0.5, c.QBZ9 = 2.0, c.QBZ10 = 0.4;
+  c.QCZ1 = 1.1, c.QDZ1 = 0.12, c.QDZ2 = -0.01, c.QDZ3 = 0.5, c.QDZ4 = 2.0, c.QDZ6 = 0.003, c.QDZ7 = -0.002;
+  c.QDZ8 = -0.08, c.QDZ9 = 0.01, c.QDZ10 = 0.05, c.QDZ11 = -0.02;
+  c.QEZ1 = -1.5, c.QEZ2 = 0.5, c.QEZ3 = -0.2, c.QEZ4 = 0.3, c.QEZ5 = 1.5;
+  c.QHZ1 = 0.002, c.QHZ2 = -0.001, c.QHZ3 = 0.08, c.QHZ4 = 0.02;
+  c.SSZ1 = 0.03, c.SSZ2 = 0.02, c.SSZ3 = 0.4, c.SSZ4 = -0.1;
+  c.RVY1 = 0.02, c.RVY2 = 0.01, c.RVY3 = -0.1, c.RVY4 = 5.0, c.RVY5 = 1.9, c.RVY6 = 10.0;  // SVyk: not at the trail
+  return c;
+}
+
+struct AligningCase {
+  double kappa, alpha, gamma, load, moment, trail, residual, arm, trail_lateral;
+};
+
+// Each part of the moment against the hand computation, and the forces those of evaluate().
+void expect_aligning(const MagicFormula6& formula, std::span<const AligningCase> cases, const char* trail_lateral) {
+  for (const AligningCase& k : cases) {
+    MagicFormulaSlipForces forces;
+    const MagicFormulaAligning a = formula.aligning(k.kappa, k.alpha, k.gamma, k.load, 1.0, forces);
+    expect_close(a.aligning_moment, k.moment, "Mz", k.load);
+    expect_close(a.pneumatic_trail, k.trail, "t", k.load);
+    expect_close(a.residual_torque, k.residual, "Mzr", k.load);
+    expect_close(a.moment_arm, k.arm, "s", k.load);
+    expect_close(a.trail_lateral, k.trail_lateral, trail_lateral, k.load);
+    const MagicFormulaSlipForces plain = formula.evaluate(k.kappa, k.alpha, k.gamma, k.load, 1.0);
+    EXPECT_EQ(forces.lateral, plain.lateral);
+    EXPECT_EQ(forces.longitudinal, plain.longitudinal);
+  }
+}
+
 // The aligning moment, MF 6.1 (eqs. 4.E31-4.E49 and combined 4.E71-4.E78, turn slip off), against the
 // Python below, written from the equations independently of this code: the shipped file's forces with
 // aligning coefficients that exercise every term the shipped file leaves at 0 (load, camber, combined
@@ -241,19 +276,8 @@ TEST(MagicFormula6, TheForceLimitIsTheTiresOwnPeakAboveMuFzAtLightLoad) {
 //       s = R0 * (SSZ1 + SSZ2 * (f['Fy'] / Fz0) + (SSZ3 + SSZ4 * dfz) * gs)
 //       return -t * f0['Fy_trail'] + Mzr + s * f['Fx'], t, Mzr, s, f0['Fy_trail']
 TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
-  MagicFormulaCoefficientSet c = shipped();
-  c.QBZ1 = 10, c.QBZ2 = -1.0, c.QBZ3 = 0.4, c.QBZ5 = -0.3, c.QBZ6 = 0.5, c.QBZ9 = 2.0, c.QBZ10 = 0.4;
-  c.QCZ1 = 1.1, c.QDZ1 = 0.12, c.QDZ2 = -0.01, c.QDZ3 = 0.5, c.QDZ4 = 2.0, c.QDZ6 = 0.003, c.QDZ7 = -0.002;
-  c.QDZ8 = -0.08, c.QDZ9 = 0.01, c.QDZ10 = 0.05, c.QDZ11 = -0.02;
-  c.QEZ1 = -1.5, c.QEZ2 = 0.5, c.QEZ3 = -0.2, c.QEZ4 = 0.3, c.QEZ5 = 1.5;
-  c.QHZ1 = 0.002, c.QHZ2 = -0.001, c.QHZ3 = 0.08, c.QHZ4 = 0.02;
-  c.SSZ1 = 0.03, c.SSZ2 = 0.02, c.SSZ3 = 0.4, c.SSZ4 = -0.1;
-  c.RVY1 = 0.02, c.RVY2 = 0.01, c.RVY3 = -0.1, c.RVY4 = 5.0, c.RVY5 = 1.9, c.RVY6 = 10.0;  // SVyk: not at the trail
-  const MagicFormula6 formula{c};
-  struct Case {
-    double kappa, alpha, gamma, load, moment, trail, residual, arm, trail_lateral;
-  };
-  const Case cases[] = {
+  const MagicFormula6 formula{aligning_test_coefficients()};
+  const AligningCase cases[] = {
       {0.0, 0.05, 0.0, 3000.0, 57.8568606493205, 0.0211778033764631, 3.75632183704303, 0.00694929450563779,
        -2554.5868875336},
       {0.0, 0.05, 0.0, 5000.0, 136.438172048819, 0.0351327977613699, 5.05908180224732, 0.00528425487926061,
@@ -273,19 +297,7 @@ TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
       {-0.1, -0.12, -0.05, 7000.0, -125.0967110464, 0.0152863232954181, 11.5096538723804, 0.0115566789409751,
        5330.0970687338},
   };
-  for (const Case& k : cases) {
-    MagicFormulaSlipForces forces;
-    const MagicFormulaAligning a = formula.aligning(k.kappa, k.alpha, k.gamma, k.load, 1.0, forces);
-    expect_close(a.aligning_moment, k.moment, "Mz", k.load);
-    expect_close(a.pneumatic_trail, k.trail, "t", k.load);
-    expect_close(a.residual_torque, k.residual, "Mzr", k.load);
-    expect_close(a.moment_arm, k.arm, "s", k.load);
-    expect_close(a.trail_lateral, k.trail_lateral, "Fy' = Gyk Fy0 at zero camber", k.load);
-    // The forces are those of evaluate().
-    const MagicFormulaSlipForces plain = formula.evaluate(k.kappa, k.alpha, k.gamma, k.load, 1.0);
-    EXPECT_EQ(forces.lateral, plain.lateral);
-    EXPECT_EQ(forces.longitudinal, plain.longitudinal);
-  }
+  expect_aligning(formula, cases, "Fy' = Gyk Fy0 at zero camber");
   // A positive ISO slip angle pushes the tire to the right and turns it back to the left: aligning.
   EXPECT_GT(cases[1].moment, 0.0);
 }
@@ -314,23 +326,13 @@ TEST(MagicFormula6, AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
 //       s = R0 * (SSZ1 + SSZ2 * (f['Fy'] / Fz0) + (SSZ3 + SSZ4 * dfz) * gz)
 //       return -t * f['Fy_trail'] + Mzr + s * f['Fx'], t, Mzr, s, f['Fy_trail']
 TEST(MagicFormula6, Mf52AligningMomentAtThreeLoadsMatchesTheHandComputedFormula) {
-  MagicFormulaCoefficientSet c = shipped();
+  MagicFormulaCoefficientSet c = aligning_test_coefficients();  // QBZ6, QDZ10, QDZ11 do not act in 5.2
   c.version = MagicFormulaVersion::mf52;
   c.fittyp = 6;
   c.PKY6 = 0.0;  // 6.1's camber stiffness: not in 5.2 (the reader warns it in a 5.2 file)
-  c.QBZ1 = 10, c.QBZ2 = -1.0, c.QBZ3 = 0.4, c.QBZ4 = 0.6, c.QBZ5 = -0.3, c.QBZ9 = 2.0, c.QBZ10 = 0.4;
-  c.QCZ1 = 1.1, c.QDZ1 = 0.12, c.QDZ2 = -0.01, c.QDZ3 = 0.5, c.QDZ4 = 2.0, c.QDZ6 = 0.003, c.QDZ7 = -0.002;
-  c.QDZ8 = -0.08, c.QDZ9 = 0.01;
-  c.QEZ1 = -1.5, c.QEZ2 = 0.5, c.QEZ3 = -0.2, c.QEZ4 = 0.3, c.QEZ5 = 1.5;
-  c.QHZ1 = 0.002, c.QHZ2 = -0.001, c.QHZ3 = 0.08, c.QHZ4 = 0.02;
-  c.SSZ1 = 0.03, c.SSZ2 = 0.02, c.SSZ3 = 0.4, c.SSZ4 = -0.1;
-  c.RVY1 = 0.02, c.RVY2 = 0.01, c.RVY3 = -0.1, c.RVY4 = 5.0, c.RVY5 = 1.9, c.RVY6 = 10.0;
-  c.PHY3 = 0.02, c.LGAZ = 0.8;
+  c.QBZ4 = 0.6, c.PHY3 = 0.02, c.LGAZ = 0.8;
   const MagicFormula6 formula{c};
-  struct Case {
-    double kappa, alpha, gamma, load, moment, trail, residual, arm, trail_lateral;
-  };
-  const Case cases[] = {
+  const AligningCase cases[] = {
       {0.0, 0.05, 0.0, 3000.0, 57.8568606493205, 0.0211778033764631, 3.75632183704303, 0.00694929450563779,
        -2554.5868875336},
       {0.0, 0.05, 0.0, 5000.0, 136.438172048819, 0.0351327977613699, 5.05908180224732, 0.00528425487926061,
@@ -350,18 +352,7 @@ TEST(MagicFormula6, Mf52AligningMomentAtThreeLoadsMatchesTheHandComputedFormula)
       {-0.1, -0.12, -0.05, 7000.0, -133.251837453205, 0.0153366388527812, 10.2565431995288, 0.0128076212571123,
        5373.55274110551},
   };
-  for (const Case& k : cases) {
-    MagicFormulaSlipForces forces;
-    const MagicFormulaAligning a = formula.aligning(k.kappa, k.alpha, k.gamma, k.load, 1.0, forces);
-    expect_close(a.aligning_moment, k.moment, "Mz", k.load);
-    expect_close(a.pneumatic_trail, k.trail, "t", k.load);
-    expect_close(a.residual_torque, k.residual, "Mzr", k.load);
-    expect_close(a.moment_arm, k.arm, "s", k.load);
-    expect_close(a.trail_lateral, k.trail_lateral, "Fy' = Fy - SVyk at this camber", k.load);
-    const MagicFormulaSlipForces plain = formula.evaluate(k.kappa, k.alpha, k.gamma, k.load, 1.0);
-    EXPECT_EQ(forces.lateral, plain.lateral);
-    EXPECT_EQ(forces.longitudinal, plain.longitudinal);
-  }
+  expect_aligning(formula, cases, "Fy' = Fy - SVyk at this camber");
 }
 
 // On a wheel of the side the file does not describe, the tire is the mirror image: the same forces as
