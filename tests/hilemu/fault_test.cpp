@@ -503,11 +503,23 @@ TEST(FaultSchedule, BadInputsGiveLocatedErrorsWithTheClosestNames) {
       {"[[fault]]\nkind = \"stuck\"\nsignal = \"VEHICLE_SPEED.DrivingDirection\"\nvalue = 1\n",
        "faults.toml:3:10: error: fault 'fault-1': VEHICLE_SPEED.DrivingDirection carries value names"},
       {"[[fault]]\nkind = \n", "faults.toml:2:8: error:"},
+      // An empty schedule injects nothing: a run meant to have faults would pass without them.
+      {"# no faults yet\nseed = 3\n", "faults.toml: error: no [[fault]] table: the schedule injects nothing"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string error = schedule_error(text);
     EXPECT_NE(error.find(expected), std::string::npos) << "schedule:\n" << text << "\ngave:\n" << error;
   }
+  // One fault more than a run holds: named at that fault (it was the file's 1:1).
+  std::string many;
+  for (std::size_t index = 0; index <= faults::max_faults; ++index) {
+    many += "[[fault]]\nkind = \"stop\"\nmessage = \"YAW_ACCEL\"\n";
+  }
+  EXPECT_NE(schedule_error(many).find("faults.toml:" + std::to_string(3 * faults::max_faults + 1) +
+                                      ":1: error: " + std::to_string(faults::max_faults + 1) +
+                                      " faults; a run holds at most " + std::to_string(faults::max_faults)),
+            std::string::npos)
+      << schedule_error(many);
 }
 
 TEST(FaultSchedule, TwentyActiveFaultsAllocateNothingPerTick) {
