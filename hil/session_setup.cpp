@@ -156,6 +156,11 @@ void load_fault_file(Setup& setup, const std::optional<SetupFile>& given) {
                                      std::chrono::nanoseconds(std::llround(setup.options.step * 1e9))};
   setup.session_options.faults =
       std::make_shared<const faults::FaultSchedule>(faults::parse_fault_schedule(file.bytes, name, context));
+  // A schedule without faults is how a faulted recording is replayed without them; in a run it may be a
+  // mistake (a run meant to have faults passes without them): said, either way.
+  if (setup.session_options.faults->faults.empty()) {
+    setup.warnings.push_back(name + ": warning: no [[fault]] in the schedule: the run injects no fault");
+  }
   setup.faults_path = file.path;
   setup.faults_bytes = std::move(file.bytes);
 }

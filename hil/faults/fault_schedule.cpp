@@ -71,14 +71,6 @@ FaultSchedule parse_fault_schedule(std::string_view text, const std::string& sou
     errors.push_back(fmt::format("{}: error: 'fault' must be [[fault]] tables", location(source_name, list->source())));
     faults = nullptr;
   }
-  if (list == nullptr) {
-    // An empty schedule (or one of comments) injects nothing: a run meant to have faults would pass
-    // without them, as with an unset --faults "$FILE".
-    errors.push_back(
-        fmt::format("{}: error: no [[fault]] table: the schedule injects nothing (for a run without "
-                    "faults, leave --faults out)",
-                    source_name));
-  }
   std::map<std::string, std::string> names;  // name -> where
   if (faults != nullptr) {
     if (faults->size() > max_faults) {

@@ -191,6 +191,11 @@ hilemu_cli_test(hilemu_run_names_a_relative_fault_schedule_as_given_in_its_error
   ARGS run --check --faults bad_faults.toml
   CHECKS -DEXPECTED_EXIT=2 "-DSTDERR_REGEX=(^|\n)bad_faults.toml:4:10: error: fault 'fault-1': no signal 'YawRat'")
 set_tests_properties(hilemu_run_names_a_relative_fault_schedule_as_given_in_its_errors PROPERTIES WORKING_DIRECTORY ${data})
+# A schedule without faults is read (replaying a faulted recording without them), and said.
+hilemu_cli_test(hilemu_run_warns_of_a_fault_schedule_without_faults
+  ARGS run --check --faults no_faults.toml
+  CHECKS "-DSTDERR_REGEX=no_faults.toml: warning: no \\[\\[fault\\]\\] in the schedule: the run injects no fault")
+set_tests_properties(hilemu_run_warns_of_a_fault_schedule_without_faults PROPERTIES WORKING_DIRECTORY ${data})
 # The exit-status contract (README "Exit status"): 2 for usage and input errors in every command.
 hilemu_cli_test(hilemu_exit_status_two_for_an_unknown_option
   ARGS run --no-such-option

@@ -503,8 +503,6 @@ TEST(FaultSchedule, BadInputsGiveLocatedErrorsWithTheClosestNames) {
       {"[[fault]]\nkind = \"stuck\"\nsignal = \"VEHICLE_SPEED.DrivingDirection\"\nvalue = 1\n",
        "faults.toml:3:10: error: fault 'fault-1': VEHICLE_SPEED.DrivingDirection carries value names"},
       {"[[fault]]\nkind = \n", "faults.toml:2:8: error:"},
-      // An empty schedule injects nothing: a run meant to have faults would pass without them.
-      {"# no faults yet\nseed = 3\n", "faults.toml: error: no [[fault]] table: the schedule injects nothing"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string error = schedule_error(text);
