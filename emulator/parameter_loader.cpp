@@ -11,7 +11,7 @@
 
 #include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
-#include "common/toml_key_depth.hpp"
+#include "common/toml_parse.hpp"
 #include "emulator/bicycle_model.hpp"
 #include "emulator/data_file_lookup.hpp"
 #include "emulator/steering_system.hpp"
@@ -870,12 +870,7 @@ void validate_vehicle_parameters(const VehicleParameters& p) {
 VehicleParameters parse_vehicle_parameters(std::string_view text, const std::string& source_name,
                                            const std::filesystem::path& directory) {
   try {
-    if (const auto deep = common::find_deep_toml_key(text)) {
-      throw toml::parse_error(common::deep_toml_key_message,
-                              toml::source_position{static_cast<toml::source_index>(deep->line),
-                                                    static_cast<toml::source_index>(deep->column)});
-    }
-    const toml::table root = toml::parse(text, source_name);
+    const toml::table root = common::parse_toml(text, source_name);
     return read(root, source_name, directory);
   } catch (const toml::parse_error& error) {
     std::ostringstream message;

@@ -10,7 +10,7 @@
 
 #include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
-#include "common/toml_key_depth.hpp"
+#include "common/toml_parse.hpp"
 #include "emulator/data_file_lookup.hpp"
 #include "emulator/portable_math.hpp"
 
@@ -227,12 +227,7 @@ RoadFile parse_road(std::string_view text, const std::string& source_name) {
                     std::to_string(max_road_file_bytes) + " a road file may have (docs/road.md)");
   }
   try {
-    if (const auto deep = common::find_deep_toml_key(text)) {
-      throw toml::parse_error(common::deep_toml_key_message,
-                              toml::source_position{static_cast<toml::source_index>(deep->line),
-                                                    static_cast<toml::source_index>(deep->column)});
-    }
-    const toml::table root = toml::parse(text, source_name);
+    const toml::table root = common::parse_toml(text, source_name);
     return read(root, source_name);
   } catch (const toml::parse_error& error) {
     std::ostringstream message;

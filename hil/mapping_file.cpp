@@ -7,7 +7,7 @@
 #include <toml++/toml.h>
 
 #include "common/regular_file.hpp"
-#include "common/toml_key_depth.hpp"
+#include "common/toml_parse.hpp"
 #include "hil/mapping/bus_section.hpp"
 #include "hil/mapping/input_messages.hpp"
 #include "hil/mapping/model_section.hpp"
@@ -69,12 +69,7 @@ std::optional<can::Channel> SignalMapping::find_bus(std::string_view name) const
 MappingLoadResult parse_mapping(std::string_view text, const std::string& source_name, const dbc::Database& database) {
   toml::table root;
   try {
-    if (const auto deep = common::find_deep_toml_key(text)) {
-      throw toml::parse_error(common::deep_toml_key_message,
-                              toml::source_position{static_cast<toml::source_index>(deep->line),
-                                                    static_cast<toml::source_index>(deep->column)});
-    }
-    root = toml::parse(text, source_name);
+    root = common::parse_toml(text, source_name);
   } catch (const toml::parse_error& parse_error) {
     MappingLoadResult result;
     result.errors.push_back(fmt::format("{}:{}:{}: error: {}", source_name, parse_error.source().begin.line,

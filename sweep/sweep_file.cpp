@@ -10,7 +10,7 @@
 
 #include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
-#include "common/toml_key_depth.hpp"
+#include "common/toml_parse.hpp"
 #include "sweep/number_text.hpp"
 #include "sweep/vehicle_override.hpp"
 
@@ -402,12 +402,7 @@ SweepFile parse_sweep_file(const std::string& text, const std::filesystem::path&
   Reader reader{file};
   toml::table root;
   try {
-    if (const auto deep = common::find_deep_toml_key(text)) {
-      throw toml::parse_error(common::deep_toml_key_message,
-                              toml::source_position{static_cast<toml::source_index>(deep->line),
-                                                    static_cast<toml::source_index>(deep->column)});
-    }
-    root = toml::parse(text, path.string());
+    root = common::parse_toml(text, path.string());
   } catch (const toml::parse_error& error) {
     throw SweepError(
         file.located({static_cast<long>(error.source().begin.line), static_cast<long>(error.source().begin.column)},

@@ -6,7 +6,7 @@
 #include <toml++/toml.h>
 
 #include "common/regular_file.hpp"
-#include "common/toml_key_depth.hpp"
+#include "common/toml_parse.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "sweep/sweep_file.hpp"
 
@@ -41,12 +41,7 @@ std::vector<std::string> vehicle_parameter_names() {
 VehiclePreset::VehiclePreset(const std::filesystem::path& file) : file_(file), table_(std::make_unique<Table>()) {
   try {
     const std::string text = read_regular_file(file, emulator::max_preset_file_bytes);
-    if (const auto deep = common::find_deep_toml_key(text)) {
-      throw toml::parse_error(common::deep_toml_key_message,
-                              toml::source_position{static_cast<toml::source_index>(deep->line),
-                                                    static_cast<toml::source_index>(deep->column)});
-    }
-    table_->root = toml::parse(text, file.string());
+    table_->root = common::parse_toml(text, file.string());
   } catch (const FileReadError& error) {
     throw emulator::ParameterError(file.string() + ": error: " + error.reason());
   } catch (const toml::parse_error& error) {

@@ -6,7 +6,7 @@
 #include <toml++/toml.h>
 
 #include "common/name_suggestion.hpp"
-#include "common/toml_key_depth.hpp"
+#include "common/toml_parse.hpp"
 
 namespace hilemu::hil::faults {
 namespace {
@@ -37,12 +37,7 @@ bool to_field(const toml::node& node, FieldValue& value) {
 FaultSchedule parse_fault_schedule(std::string_view text, const std::string& source_name, const FaultContext& context) {
   toml::table root;
   try {
-    if (const auto deep = common::find_deep_toml_key(text)) {
-      throw toml::parse_error(common::deep_toml_key_message,
-                              toml::source_position{static_cast<toml::source_index>(deep->line),
-                                                    static_cast<toml::source_index>(deep->column)});
-    }
-    root = toml::parse(text, source_name);
+    root = common::parse_toml(text, source_name);
   } catch (const toml::parse_error& error) {
     throw FaultError({fmt::format("{}:{}:{}: error: {}", source_name, error.source().begin.line,
                                   error.source().begin.column, error.description())});

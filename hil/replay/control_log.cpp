@@ -11,18 +11,6 @@
 #include "hil/session_setup.hpp"
 
 namespace hilemu::hil {
-namespace {
-
-std::uint64_t fingerprint_of(const std::deque<ReplayCommand>& block, const std::vector<std::string>& texts) {
-  Fnv1aHash hash;
-  for (std::size_t index = 0; index < block.size(); ++index) {
-    hash.add(block[index].tick);
-    hash.add(texts[index]);
-  }
-  return hash.value();
-}
-
-}  // namespace
 
 ControlLog::ControlLog(const std::filesystem::path& file, const Setup& setup) : file_(file), setup_(setup) {
   std::ifstream stream(file, std::ios::binary);
@@ -93,18 +81,19 @@ void ControlLog::fill_block() {
     lines_ = std::make_unique<can::TextLineReader>(*stream_, max_control_log_line_bytes);
   }
   const std::uint64_t first = blocks_read_ * control_log_block;
-  std::vector<std::string> texts;
+  Fnv1aHash block;  // as the first pass hashed it
   try {
     ReplayCommand command;
     while (block_.size() < control_log_block && read(*lines_, command, second_previous_tick_)) {
-      texts.push_back(*command.command->record);
+      block.add(command.tick);
+      block.add(*command.command->record);
       block_.push_back(std::move(command));
     }
   } catch (const ReplayError&) {
     block_.clear();  // a line the first pass read well: the file changed
   }
   const std::size_t expected = static_cast<std::size_t>(std::min<std::uint64_t>(control_log_block, count_ - first));
-  if (block_.size() != expected || fingerprint_of(block_, texts) != fingerprints_[blocks_read_]) {
+  if (block_.size() != expected || block.value() != fingerprints_[blocks_read_]) {
     block_.clear();
     throw ReplayError(
         fmt::format("{}: error: the file changed while it was replayed: commands {} to {} are not those "

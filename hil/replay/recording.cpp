@@ -15,7 +15,7 @@
 #include "can/interface_name.hpp"
 #include "common/name_suggestion.hpp"
 #include "common/regular_file.hpp"
-#include "common/toml_key_depth.hpp"
+#include "common/toml_parse.hpp"
 #include "emulator/parameter_loader.hpp"
 #include "emulator/vehicle.hpp"
 #include "hil/replay/sha256.hpp"
@@ -427,12 +427,7 @@ RecordingConfig read_config(const std::filesystem::path& file) {
   }
   toml::table root;
   try {
-    if (const auto deep = common::find_deep_toml_key(text)) {
-      throw toml::parse_error(common::deep_toml_key_message,
-                              toml::source_position{static_cast<toml::source_index>(deep->line),
-                                                    static_cast<toml::source_index>(deep->column)});
-    }
-    root = toml::parse(text, name);
+    root = common::parse_toml(text, name);
   } catch (const toml::parse_error& error) {
     const toml::source_position at = error.source().begin;
     throw RecordingError(fmt::format("{}:{}:{}: error: {}", name, at.line, at.column, error.description()));
